@@ -1,0 +1,70 @@
+"""The system C compiler: a generated package -> a shared library, cached by a content hash."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import tempfile
+from pathlib import Path
+
+STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror")
+FAST_FLAGS = ("-O3", "-march=native")
+
+
+class CompileError(RuntimeError):
+    """The C compiler refused the generated code (a bug in mrsgen, never in the spec)."""
+
+
+def compiler() -> str:
+    cc = os.environ.get("CC", "cc")
+    if shutil.which(cc) is None:
+        raise CompileError(f"no C compiler: '{cc}' is not on PATH (set CC)")
+    return cc
+
+
+def cache_root() -> Path:
+    root = os.environ.get("MRSGEN_CACHE") or Path.home() / ".cache" / "mrsgen"
+    return Path(root)
+
+
+def library_sources(package_dir: Path) -> list[Path]:
+    """The package's library sources: every .c but the example program."""
+    return sorted(p for p in Path(package_dir).glob("*.c") if p.name != "main.c")
+
+
+def content_hash(package_dir: Path, flags: tuple[str, ...]) -> str:
+    h = hashlib.sha256()
+    h.update(" ".join((compiler(),) + flags).encode())
+    for path in sorted(Path(package_dir).glob("*.[ch]")):
+        h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()[:24]
+
+
+def build_shared(package_dir: Path, name: str, flags: tuple[str, ...] = FAST_FLAGS) -> Path:
+    """lib<name>.so of the package, rebuilt only when a source or the flags changed."""
+    all_flags = STRICT_FLAGS + flags + ("-fPIC", "-shared")
+    target = cache_root() / content_hash(package_dir, all_flags) / f"lib{name}.so"
+    if target.exists():
+        return target
+    target.parent.mkdir(parents=True, exist_ok=True)
+    fd, tmp = tempfile.mkstemp(suffix=".so", dir=target.parent)
+    os.close(fd)
+    cmd = [compiler(), *all_flags, "-I", str(package_dir),
+           *map(str, library_sources(package_dir)), "-lm", "-o", tmp]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    if result.returncode != 0:
+        os.unlink(tmp)
+        raise CompileError(f"cc failed on {package_dir}:\n{result.stderr.strip()}")
+    os.replace(tmp, target)
+    return target
+
+
+def compile_object(source: Path, out: Path, flags: tuple[str, ...] = ("-O2",)) -> None:
+    """One source file with the strict flags, as a user's build would (used by the tests)."""
+    cmd = [compiler(), *STRICT_FLAGS, *flags, "-I", str(source.parent), "-c", str(source),
+           "-o", str(out)]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    if result.returncode != 0:
+        raise CompileError(f"cc failed on {source}:\n{result.stderr.strip()}")

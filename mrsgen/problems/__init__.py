@@ -1,0 +1,65 @@
+"""The solver IR: plain data that says everything a generated solver needs.
+
+Each solver kind has its module (ekf, nmpc, mhe) with a dataclass and a builder from the Spec;
+the templates only render these objects.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import casadi as ca
+
+from ..cfunctions import emit_function
+
+
+@dataclass(frozen=True)
+class CFunction:
+    """A CasADi function that becomes one static C function of the solver's source."""
+
+    c_name: str
+    function: ca.Function
+    args: tuple[str, ...]
+    results: tuple[str, ...]
+
+    def code(self) -> str:
+        return emit_function(self.function, self.c_name, list(self.args), list(self.results))
+
+
+def estimator_weights(spec, sigmas: tuple[float, ...], explicit: list[float] | None) -> tuple:
+    """LSQ weights from noise: inverse variance (statistically consistent), the paper's inverse
+    sigma, or the explicit numbers of the spec."""
+    rule = spec.estimator.weights
+    if rule == "explicit":
+        return tuple(float(w) for w in explicit)
+    power = 2 if rule == "inverse_variance" else 1
+    return tuple(1.0 / s**power for s in sigmas)
+
+
+def measurement_sigmas(sensors, kind: str) -> tuple[float, ...]:
+    """Range, bearing (and elevation) standard deviations of a sensor set or noise case."""
+    sig = (sensors.range_sigma, sensors.bearing_sigma)
+    return sig + ((sensors.elevation_sigma,) if kind == "aerial" else ())
+
+
+def odometry_sigmas(spec, robot_speeds: tuple[str, ...],
+                    observer_speeds: tuple[str, ...]) -> tuple[float, ...]:
+    """Odometry standard deviations: the observed robot's speeds, then the observer's."""
+    s = spec.sensors
+    return (tuple(s.odometry_sigma[n] for n in robot_speeds)
+            + tuple(s.observer_odometry_sigma[n] for n in observer_speeds))
+
+
+def package_problems(spec) -> list:
+    """Every solver of a spec's package, in a fixed order: the EKF of each robot, then the
+    solvers the spec's estimator and controller call for."""
+    from ..model import team_models
+    from .ekf import ekf_problem
+    from .mhe import mhe_problem
+    from .nmpc import nmpc_problem
+
+    models = team_models(spec)
+    problems = [ekf_problem(spec, m) for m in models]
+    problems += [mhe_problem(spec, m) for m in models]
+    problems.append(nmpc_problem(spec, models))
+    return [p for p in problems if p is not None]

@@ -1,0 +1,309 @@
+"""The spec: YAML -> a typed, validated Spec.
+
+pydantic checks types, unknown keys, NaN/inf and ranges and gives the field path; `_check_semantics`
+adds what only the whole spec can tell (speeds a robot has, vector lengths, parsable expressions).
+Every failure becomes one SpecError line: `FILE: field.path: what was expected, what was found`.
+"""
+
+from __future__ import annotations
+
+import keyword
+import math
+import re
+from pathlib import Path
+from typing import Annotated, Literal
+
+import casadi as ca
+import yaml
+from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+
+from .expressions import ExpressionError, parse_time_expression
+
+C_KEYWORDS = {
+    "auto", "break", "case", "char", "const", "continue", "default", "do", "double", "else",
+    "enum", "extern", "float", "for", "goto", "if", "inline", "int", "long", "register",
+    "restrict", "return", "short", "signed", "sizeof", "static", "struct", "switch", "typedef",
+    "union", "unsigned", "void", "volatile", "while", "main",
+}
+IDENTIFIER = re.compile(r"^[A-Za-z][A-Za-z0-9_]{0,31}$")
+
+Positive = Annotated[float, Field(gt=0)]
+NonNegative = Annotated[float, Field(ge=0)]
+Expression = float | str
+
+
+class SpecError(Exception):
+    """A spec that cannot be used; str() is the one line the CLI prints."""
+
+    def __init__(self, source: str, path: str, message: str):
+        self.source, self.path, self.message = source, path, message
+        super().__init__(f"{source}: {path}: {message}" if path else f"{source}: {message}")
+
+
+class Strict(BaseModel):
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, frozen=True)
+
+
+def _identifier(value: str) -> str:
+    if not IDENTIFIER.match(value) or value in C_KEYWORDS or keyword.iskeyword(value):
+        raise ValueError("expected a C identifier (a letter, then letters, digits or _, at most "
+                         f"32 characters, not a C keyword), found {value!r}")
+    return value
+
+
+Identifier = Annotated[str, Field(min_length=1)]
+
+
+class Observer(Strict):
+    """The observing robot: the frame every relative state is expressed in."""
+
+    kind: Literal["ground", "aerial"]
+    holonomic: bool = False
+    speeds: dict[str, Expression] = Field(default_factory=dict)
+
+
+class Observed(Strict):
+    name: Identifier
+    kind: Literal["ground", "aerial"]
+    holonomic: bool = False
+    initial: dict[str, float]
+    reference: dict[str, Expression]
+    limits: dict[str, tuple[float, float]] = Field(default_factory=dict)
+
+
+class NoiseCase(Strict):
+    range_sigma: Positive
+    bearing_sigma: Positive
+    elevation_sigma: Positive | None = None
+
+
+class Sensors(Strict):
+    range_sigma: Positive
+    bearing_sigma: Positive
+    elevation_sigma: Positive | None = None
+    odometry_sigma: dict[str, Positive]
+    observer_odometry_sigma: dict[str, Positive] = Field(default_factory=dict)
+
+
+class InitialUncertainty(Strict):
+    """What the estimators assume of the first pose they are not told (eq. 14 gives the guess)."""
+
+    position_sigma: Positive = 0.1
+    heading_sigma: Positive = math.pi / math.sqrt(3.0)
+
+
+class Estimator(Strict):
+    kind: Literal["mhe", "ekf"] = "mhe"
+    horizon: Annotated[int, Field(ge=1, le=200)] = 20
+    weights: Literal["inverse_variance", "inverse_sigma", "explicit"] = "inverse_variance"
+    measurement_weights: list[Positive] | None = None
+    odometry_weights: list[Positive] | None = None
+    initial: InitialUncertainty = InitialUncertainty()
+    heading_hypotheses: Annotated[int, Field(ge=1, le=16)] = 4
+    iterations: Annotated[int, Field(ge=1, le=50)] = 1
+
+    @model_validator(mode="after")
+    def _explicit_needs_weights(self) -> Estimator:
+        given = self.measurement_weights is not None and self.odometry_weights is not None
+        if (self.weights == "explicit") != given:
+            raise ValueError("expected measurement_weights and odometry_weights exactly when "
+                             f"weights is 'explicit', found weights: {self.weights}")
+        return self
+
+
+class Collision(Strict):
+    robot_radius: Positive
+    observer_radius: NonNegative
+    mode: Literal["hard", "soft"] = "hard"
+    soft_weight: Positive = 1000.0
+
+
+class Controller(Strict):
+    horizon: Annotated[int, Field(ge=1, le=200)]
+    Q: list[NonNegative]
+    R: list[Positive]
+    terminal_scale: NonNegative = 1.0
+    collision: Collision | None = None
+
+
+class Solver(Strict):
+    integrator: Literal["euler", "rk4"] = "euler"
+    iterations: Annotated[int, Field(ge=1, le=100)] = 1
+    kkt_tolerance: Positive = 1e-4
+
+
+class Spec(Strict):
+    name: Identifier
+    dt: Positive
+    duration: Positive
+    observer: Observer
+    observed: list[Observed] = Field(min_length=1, max_length=32)
+    sensors: Sensors
+    noise_cases: list[NoiseCase] = Field(default_factory=list)
+    estimator: Estimator = Estimator()
+    controller: Controller
+    solver: Solver = Solver()
+
+    @property
+    def steps(self) -> int:
+        return int(round(self.duration / self.dt))
+
+
+def state_names(kind: str) -> tuple[str, ...]:
+    return ("x", "y", "z", "phi") if kind == "aerial" else ("x", "y", "phi")
+
+
+def speed_names(kind: str, holonomic: bool) -> tuple[str, ...]:
+    """The speeds a robot commands: nonholonomic ones have no lateral speed vy (eq. 1-3)."""
+    names = ("vx", "vy", "vz", "wz") if kind == "aerial" else ("vx", "vy", "wz")
+    return names if holonomic else tuple(n for n in names if n != "vy")
+
+
+def measurement_names(kind: str) -> tuple[str, ...]:
+    return ("r", "theta", "alpha") if kind == "aerial" else ("r", "theta")
+
+
+def load_spec(path: str | Path) -> Spec:
+    """Read and validate a spec file; raises SpecError with one line naming file and field."""
+    source = str(path)
+    try:
+        text = Path(path).read_text(encoding="utf-8")
+    except (OSError, UnicodeDecodeError) as err:
+        raise SpecError(source, "", f"expected a readable UTF-8 YAML file, found {err}") from None
+    return parse_spec(text, source)
+
+
+def parse_spec(text: str, source: str = "<spec>") -> Spec:
+    try:
+        data = yaml.safe_load(text)
+    except yaml.YAMLError as err:
+        mark = getattr(err, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        problem = getattr(err, "problem", None) or "invalid YAML"
+        raise SpecError(source, "", f"expected valid YAML, found {problem}{where}") from None
+    if not isinstance(data, dict):
+        raise SpecError(source, "", "expected a YAML mapping of spec fields, found "
+                        f"{type(data).__name__}")
+    try:
+        spec = Spec.model_validate(data)
+    except ValidationError as err:
+        raise _first_error(source, err) from None
+    _check_semantics(spec, source)
+    return spec
+
+
+def _first_error(source: str, err: ValidationError) -> SpecError:
+    first = err.errors()[0]
+    path = ""
+    for part in first["loc"]:
+        path += f"[{part}]" if isinstance(part, int) else (f".{part}" if path else str(part))
+    message = first["msg"]
+    for prefix in ("Value error, ", "Assertion failed, "):
+        message = message.removeprefix(prefix)
+    if first["type"] == "missing":
+        return SpecError(source, path, "expected this field, found nothing")
+    if first["type"] == "extra_forbidden":
+        return SpecError(source, path, "expected no such field (unknown key)")
+    found = first.get("input")
+    shown = repr(found) if not isinstance(found, (dict, list)) else type(found).__name__
+    if len(shown) > 60:
+        shown = shown[:57] + "..."
+    return SpecError(source, path, f"expected: {message.lower()}; found {shown}")
+
+
+def _check_semantics(spec: Spec, source: str) -> None:
+    def fail(path: str, message: str) -> None:
+        raise SpecError(source, path, message)
+
+    def check_name(path: str, value: str) -> None:
+        try:
+            _identifier(value)
+        except ValueError as err:
+            fail(path, str(err))
+
+    def check_keys(path: str, given: dict, allowed: tuple[str, ...], required: bool) -> None:
+        for key in given:
+            if key not in allowed:
+                fail(f"{path}.{key}", f"expected one of {', '.join(allowed)}, found {key!r}")
+        missing = [k for k in allowed if k not in given]
+        if required and missing:
+            fail(f"{path}.{missing[0]}", "expected this field, found nothing")
+
+    def check_expression(path: str, value: Expression) -> None:
+        try:
+            parse_time_expression(value, ca.SX.sym("t"))
+        except ExpressionError as err:
+            fail(path, str(err))
+
+    check_name("name", spec.name)
+    obs = spec.observer
+    obs_speeds = speed_names(obs.kind, obs.holonomic)
+    check_keys("observer.speeds", obs.speeds, obs_speeds, required=False)
+    for key, value in obs.speeds.items():
+        check_expression(f"observer.speeds.{key}", value)
+    names = set()
+    for i, robot in enumerate(spec.observed):
+        where = f"observed[{i}]"
+        check_name(f"{where}.name", robot.name)
+        if robot.name in names:
+            fail(f"{where}.name", f"expected a unique robot name, found {robot.name!r} twice")
+        names.add(robot.name)
+        if robot.kind == "ground" and obs.kind == "aerial":
+            fail(f"{where}.kind", "expected 'aerial' (a ground robot seen from an aerial "
+                 "observer is not modelled), found 'ground'")
+        check_keys(f"{where}.initial", robot.initial, state_names(robot.kind), required=True)
+        axes = ("x", "y", "z") if robot.kind == "aerial" else ("x", "y")
+        check_keys(f"{where}.reference", robot.reference, axes, required=True)
+        for key, value in robot.reference.items():
+            check_expression(f"{where}.reference.{key}", value)
+        speeds = speed_names(robot.kind, robot.holonomic)
+        check_keys(f"{where}.limits", robot.limits, speeds, required=True)
+        for key, (low, high) in robot.limits.items():
+            if low >= high:
+                fail(f"{where}.limits.{key}", f"expected lower < upper, found [{low}, {high}]")
+            if low > 0 or high < 0:
+                fail(f"{where}.limits.{key}", f"expected limits around 0 (standing still must "
+                     f"be allowed), found [{low}, {high}]")
+    kinds = {(r.kind, r.holonomic) for r in spec.observed}
+    if len({r.kind for r in spec.observed}) > 1:
+        fail("observed", "expected observed robots of one kind (all ground or all aerial), "
+             f"found {sorted(k for k, _ in kinds)}")
+    robot0 = spec.observed[0]
+    check_keys("sensors.odometry_sigma", spec.sensors.odometry_sigma,
+               tuple(dict.fromkeys(n for r in spec.observed
+                                   for n in speed_names(r.kind, r.holonomic))), required=True)
+    check_keys("sensors.observer_odometry_sigma", spec.sensors.observer_odometry_sigma,
+               obs_speeds, required=True)
+    aerial = robot0.kind == "aerial"
+    for where, case in [("sensors", spec.sensors)] + [
+            (f"noise_cases[{i}]", c) for i, c in enumerate(spec.noise_cases)]:
+        if aerial and case.elevation_sigma is None:
+            fail(f"{where}.elevation_sigma", "expected a positive number for aerial robots, "
+                 "found nothing")
+        if not aerial and case.elevation_sigma is not None:
+            fail(f"{where}.elevation_sigma", "expected no elevation for ground robots (their "
+                 "measurement is range and bearing)")
+    nx = len(state_names(robot0.kind))
+    ctrl = spec.controller
+    if len(ctrl.Q) != nx:
+        fail("controller.Q", f"expected {nx} weights ({', '.join(state_names(robot0.kind))}), "
+             f"found {len(ctrl.Q)}")
+    if sum(ctrl.Q) <= 0:
+        fail("controller.Q", "expected at least one positive weight, found all zero")
+    nus = {len(speed_names(r.kind, r.holonomic)) for r in spec.observed}
+    if len(nus) > 1 or len(ctrl.R) != nus.pop():
+        fail("controller.R", f"expected one positive weight per speed "
+             f"({', '.join(speed_names(robot0.kind, robot0.holonomic))}), found {len(ctrl.R)}")
+    est = spec.estimator
+    if est.weights == "explicit":
+        ny = len(measurement_names(robot0.kind))
+        if len(est.measurement_weights) != ny:
+            fail("estimator.measurement_weights", f"expected {ny} weights "
+                 f"({', '.join(measurement_names(robot0.kind))}), found "
+                 f"{len(est.measurement_weights)}")
+        nodo = len(speed_names(robot0.kind, robot0.holonomic)) + len(obs_speeds)
+        if len(est.odometry_weights) != nodo:
+            fail("estimator.odometry_weights", f"expected {nodo} weights (the robot's speeds, "
+                 f"then the observer's), found {len(est.odometry_weights)}")
+    if spec.steps < 1:
+        fail("duration", f"expected at least one step of dt = {spec.dt}, found {spec.duration}")
