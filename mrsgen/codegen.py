@@ -9,7 +9,6 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
-from importlib import resources
 from pathlib import Path
 
 import jinja2
@@ -22,11 +21,10 @@ RUNTIME_PREFIX = "mrs_"
 
 
 def resource_dir(name: str) -> Path:
-    """templates/ or c_runtime/, from a source checkout or from the installed package."""
-    checkout = Path(__file__).resolve().parent.parent / name
-    if checkout.is_dir():
-        return checkout
-    return Path(str(resources.files(f"mrsgen.{name}")))
+    """templates/ or c_runtime/: inside the installed package, or at the top of a checkout."""
+    here = Path(__file__).resolve().parent
+    installed = here / name
+    return installed if installed.is_dir() else here.parent / name
 
 
 def _environment() -> jinja2.Environment:

@@ -204,11 +204,14 @@ def _first_error(source: str, err: ValidationError) -> SpecError:
         return SpecError(source, path, "expected this field, found nothing")
     if first["type"] == "extra_forbidden":
         return SpecError(source, path, "expected no such field (unknown key)")
+    if message.startswith("expected"):
+        return SpecError(source, path, message)
     found = first.get("input")
     shown = repr(found) if not isinstance(found, (dict, list)) else type(found).__name__
     if len(shown) > 60:
         shown = shown[:57] + "..."
-    return SpecError(source, path, f"expected: {message.lower()}; found {shown}")
+    message = message.removeprefix("Input should be ").split(", got")[0]
+    return SpecError(source, path, f"expected {message[0].lower() + message[1:]}, found {shown}")
 
 
 def _check_semantics(spec: Spec, source: str) -> None:

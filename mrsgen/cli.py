@@ -1,0 +1,159 @@
+"""The `mrsgen` command: thin click wrappers over the library."""
+
+from __future__ import annotations
+
+import json
+import sys
+from functools import wraps
+from pathlib import Path
+
+import click
+
+from .spec import Spec, SpecError, load_spec
+
+
+def _one_line_errors(fn):
+    """Spec errors become one line and exit status 2; solver build errors exit 1. No tracebacks."""
+
+    @wraps(fn)
+    def run(*args, **kwargs):
+        from .compiler import CompileError
+
+        try:
+            return fn(*args, **kwargs)
+        except SpecError as err:
+            click.echo(str(err), err=True)
+            sys.exit(2)
+        except CompileError as err:
+            click.echo(f"mrsgen: {str(err).splitlines()[0]}", err=True)
+            sys.exit(1)
+
+    return run
+
+
+SPEC_ARG = click.argument("spec_path", metavar="SPEC", type=click.Path(dir_okay=False))
+
+
+@click.group()
+@click.version_option(package_name="mrsgen")
+def main() -> None:
+    """Generate C99 estimators and a collision-avoiding NMPC for a multi-robot team."""
+
+
+@main.command()
+@SPEC_ARG
+@_one_line_errors
+def check(spec_path: str) -> None:
+    """Validate SPEC and print a short summary."""
+    spec = load_spec(spec_path)
+    click.echo(summary(spec))
+
+
+def summary(spec: Spec) -> str:
+    from .model import team_models
+
+    models = team_models(spec)
+    m0 = models[0]
+    lines = [
+        f"{spec.name}: dt {spec.dt} s, {spec.steps} steps ({spec.duration} s)",
+        f"  observer: {spec.observer.kind}, speeds {', '.join(m0.observer_speeds)}",
+    ]
+    for m in models:
+        lines.append(f"  {m.name}: {m.kind}, states {m.nx} ({', '.join(m.states)}), speeds "
+                     f"{m.nu} ({', '.join(m.speeds)}), measurements {m.ny} "
+                     f"({', '.join(m.measurements)})")
+    c, e = spec.controller, spec.estimator
+    col = c.collision
+    lines.append(f"  estimator: {e.kind}, horizon {e.horizon}, weights {e.weights}")
+    lines.append(f"  controller: NMPC, horizon {c.horizon}, {len(models)} robots, "
+                 + (f"collision {col.mode} (rc {col.robot_radius}, rp {col.observer_radius})"
+                    if col else "no collision constraints"))
+    lines.append(f"  solver: {spec.solver.integrator}, iterations {spec.solver.iterations}")
+    return "\n".join(lines)
+
+
+@main.command()
+@SPEC_ARG
+@click.option("-o", "--out", "out_dir", type=click.Path(file_okay=False),
+              help="Output directory (default generated/<spec name>).")
+@_one_line_errors
+def build(spec_path: str, out_dir: str | None) -> None:
+    """Write the C package of SPEC and compile it."""
+    from tqdm import tqdm
+
+    from .codegen import generate, write_package
+    from .compiler import build_shared
+
+    spec = load_spec(spec_path)
+    target = Path(out_dir) if out_dir else Path("generated") / spec.name
+    with tqdm(total=3, desc=f"build {spec.name}", unit="stage", leave=False) as bar:
+        files = generate(spec, spec_path)
+        bar.update()
+        written = write_package(files, target)
+        bar.update()
+        library = build_shared(target, spec.name)
+        bar.update()
+    for path in written:
+        click.echo(f"wrote {path}")
+    click.echo(f"compiled {library}")
+
+
+@main.command()
+@SPEC_ARG
+@click.option("--out", "out_dir", type=click.Path(file_okay=False),
+              help="Results directory (default results/<spec name>).")
+@click.option("--seed", default=0, show_default=True, help="Seed of the sensor noise.")
+@click.option("--estimator", type=click.Choice(["spec", "truth", "ekf", "mhe"]), default="spec",
+              show_default=True, help="State fed back to the controller ('spec': the spec's).")
+@click.option("--controller", type=click.Choice(["nmpc", "reference"]), default="nmpc",
+              show_default=True, help="NMPC, or the reference speeds without feedback.")
+@_one_line_errors
+def simulate(spec_path: str, out_dir: str | None, seed: int, estimator: str,
+             controller: str) -> None:
+    """Run Algorithm 1 on SPEC; write results.json and plots."""
+    from .closed_loop import run_closed_loop
+
+    spec = load_spec(spec_path)
+    out = Path(out_dir) if out_dir else Path("results") / spec.name
+    name = spec.estimator.kind if estimator == "spec" else estimator
+    result, plots = run_closed_loop(spec, name, controller, seed=seed, out=out, progress=True)
+    click.echo(json.dumps({k: result[k] for k in ("spec", "estimator", "controller",
+                                                   "solver_failures")}))
+    click.echo(f"results: {out / 'results.json'}")
+    for p in plots:
+        click.echo(f"plot: {p}")
+
+
+@main.command()
+@SPEC_ARG
+@click.option("--runs", default=15, show_default=True, help="Monte-Carlo runs per noise case.")
+@click.option("--workers", default=2, show_default=True, help="Worker processes.")
+@click.option("--seed", default=0, show_default=True)
+@click.option("--out", "out_dir", type=click.Path(file_okay=False),
+              help="Results directory (default results/<spec name>_compare).")
+@_one_line_errors
+def compare(spec_path: str, runs: int, workers: int, seed: int, out_dir: str | None) -> None:
+    """Monte-Carlo study of MHE against EKF over the spec's noise cases."""
+    from .compare import compare as run_compare
+
+    spec = load_spec(spec_path)
+    out = Path(out_dir) if out_dir else Path("results") / f"{spec.name}_compare"
+    result = run_compare(spec_path, runs=runs, workers=workers, seed=seed, out_dir=out)
+    click.echo(json.dumps(result.get("table", result), indent=1)[:4000])
+    click.echo(f"results: {out}")
+
+
+@main.command()
+@SPEC_ARG
+@click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
+@click.option("--runs", default=1, show_default=True, help="Closed-loop runs to time.")
+@_one_line_errors
+def bench(spec_path: str, as_json: bool, runs: int) -> None:
+    """Timing table of the generated solvers (measured inside C) against CasADi+IPOPT."""
+    from .bench import bench_table, run_bench
+
+    spec = load_spec(spec_path)
+    result = run_bench(spec, spec_path, runs=runs)
+    click.echo(json.dumps(result, indent=1) if as_json else bench_table(result))
+if __name__ == "__main__":
+    main()

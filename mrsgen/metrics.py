@@ -1,0 +1,137 @@
+"""Figures of merit of a run: estimation RMSE, settling, NEES, tracking error, distances, timing."""
+
+from __future__ import annotations
+
+import itertools
+
+import numpy as np
+
+from .sim import Log
+
+# Upper 95% quantiles of the chi-square distribution by degrees of freedom (standard tables).
+CHI2_95 = {1: 3.8415, 2: 5.9915, 3: 7.8147, 4: 9.4877, 5: 11.0705, 6: 12.5916}
+SKIP_S = 5.0  # the estimation RMSE is taken after the first 5 s
+
+
+def wrap(a: np.ndarray) -> np.ndarray:
+    return np.arctan2(np.sin(a), np.cos(a))
+
+
+def _split(log: Log) -> tuple[list[int], int]:
+    states = log.spec.observed[0]
+    names = ("x", "y", "z", "phi") if states.kind == "aerial" else ("x", "y", "phi")
+    return [i for i, n in enumerate(names) if n != "phi"], names.index("phi")
+
+
+def errors(a: np.ndarray, b: np.ndarray, pos: list[int], head: int) -> tuple[np.ndarray, ...]:
+    """Position error norm and wrapped heading error, per step and robot."""
+    return (np.linalg.norm(a[..., pos] - b[..., pos], axis=-1),
+            np.abs(wrap(a[..., head] - b[..., head])))
+
+
+def settle_time(err: np.ndarray, t: np.ndarray, dt: float) -> float:
+    """When the 2-s moving RMS of an error enters and stays within twice its final level (the
+    RMS over the last half of the run)."""
+    width = max(1, int(round(2.0 / dt)))
+    ms = np.convolve(err**2, np.ones(width) / width, mode="full")[: err.size]
+    moving = np.sqrt(ms)
+    final = np.sqrt(np.mean(err[-max(1, err.size // 2):] ** 2))
+    outside = np.nonzero(moving > 2 * final)[0]
+    return float(t[0] if outside.size == 0 else t[min(outside[-1] + 1, t.size - 1)])
+
+
+def nees(log: Log) -> np.ndarray:
+    """Normalised estimation error squared per step and robot (heading error wrapped)."""
+    pos, head = _split(log)
+    e = log.x_est - log.x_true
+    e[..., head] = wrap(e[..., head])
+    out = np.zeros(e.shape[:2])
+    for k, i in itertools.product(range(e.shape[0]), range(e.shape[1])):
+        try:
+            out[k, i] = e[k, i] @ np.linalg.solve(log.P_est[k, i], e[k, i])
+        except np.linalg.LinAlgError:
+            out[k, i] = np.inf
+    return out
+
+
+def summary_stats(values_s: np.ndarray) -> dict[str, float]:
+    """Median, mean, 99th percentile and max, in milliseconds."""
+    ms = np.asarray(values_s, dtype=float).ravel() * 1e3
+    if ms.size == 0:
+        return {"median": 0.0, "avg": 0.0, "p99": 0.0, "max": 0.0}
+    return {"median": float(np.median(ms)), "avg": float(ms.mean()),
+            "p99": float(np.percentile(ms, 99)), "max": float(ms.max())}
+
+
+def robot_metrics(log: Log) -> dict[str, dict[str, float]]:
+    pos, head = _split(log)
+    t, dt = log.t, log.spec.dt
+    late = t >= min(SKIP_S, t[-1] / 2)
+    steady = t >= t[-1] * 2 / 3
+    e_pos, e_head = errors(log.x_est, log.x_true, pos, head)
+    r_pos, r_head = errors(log.x_true, log.x_ref, pos, head)
+    out = {}
+    estimated = log.estimator != "truth"
+    bound = CHI2_95[log.x_true.shape[-1]]
+    n = nees(log) if estimated else None
+    for i, robot in enumerate(log.spec.observed):
+        m: dict[str, float] = {
+            "tracking_error_steady_m": float(r_pos[steady, i].mean()),
+            "heading_error_steady_rad": float(r_head[steady, i].mean()),
+        }
+        if estimated:
+            m.update({
+                "estimation_rmse_position_m": float(np.sqrt(np.mean(e_pos[late, i] ** 2))),
+                "estimation_rmse_heading_rad": float(np.sqrt(np.mean(e_head[late, i] ** 2))),
+                "estimation_settle_s": max(settle_time(e_pos[:, i], t, dt),
+                                           settle_time(e_head[:, i], t, dt)),
+                "nees_within_95_fraction": float(np.mean(n[1:, i] <= bound)),
+            })
+        out[robot.name] = m
+    return out
+
+
+def distances(log: Log) -> tuple[np.ndarray, np.ndarray]:
+    """Closest pair distance and closest observer distance per step (true states)."""
+    pos, _ = _split(log)
+    p = log.x_true[..., pos]
+    M = p.shape[1]
+    pairs = [np.linalg.norm(p[:, a] - p[:, b], axis=-1)
+             for a, b in itertools.combinations(range(M), 2)]
+    pair = np.min(pairs, axis=0) if pairs else np.full(p.shape[0], np.inf)
+    return pair, np.linalg.norm(p, axis=-1).min(axis=1)
+
+
+def results(log: Log) -> dict:
+    """The results.json object of a run."""
+    pair, observer = distances(log)
+    tm = log.timing_s
+    nmpc_step = tm["feedback"] + tm["preparation"]
+    per_sample = nmpc_step + tm["estimator"].sum(axis=1)
+    timing = {
+        "estimator": {r.name: _avg_max(tm["estimator"][:, i])
+                      for i, r in enumerate(log.spec.observed)},
+        "nmpc": {**_avg_max(nmpc_step), "feedback_avg": float(tm["feedback"].mean() * 1e3),
+                 "feedback_max": float(tm["feedback"].max() * 1e3)},
+        "total": _avg_max(per_sample),
+    }
+    if log.estimator == "mhe":
+        timing["mhe"] = timing["estimator"]
+    return {
+        "spec": log.spec.name,
+        "steps": int(log.t.size - 1),
+        "dt": log.spec.dt,
+        "estimator": log.estimator,
+        "controller": log.controller,
+        "robots": robot_metrics(log),
+        "min_pair_distance_m": float(pair.min()) if np.isfinite(pair).all() else None,
+        "min_observer_distance_m": float(observer.min()),
+        "solver_failures": int(log.controller_failures),
+        "estimator_failures": int(np.count_nonzero(log.estimator_status)),
+        "timing_ms": timing,
+    }
+
+
+def _avg_max(values_s: np.ndarray) -> dict[str, float]:
+    ms = np.asarray(values_s) * 1e3
+    return {"avg": float(ms.mean()), "max": float(ms.max())}

@@ -1,0 +1,143 @@
+"""The paper's figures of a run, as PNG files."""
+
+from __future__ import annotations
+
+import itertools
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+
+from .metrics import CHI2_95, errors, nees, wrap  # noqa: E402
+from .sim import Log  # noqa: E402
+
+
+def _indices(log: Log) -> tuple[list[str], list[int], int]:
+    kind = log.spec.observed[0].kind
+    names = ["x", "y", "z", "phi"] if kind == "aerial" else ["x", "y", "phi"]
+    return names, [i for i, n in enumerate(names) if n != "phi"], names.index("phi")
+
+
+def _save(fig, path: Path) -> Path:
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
+
+
+def plot_paths(log: Log, out: Path) -> Path:
+    """Fig. 3-4: true, estimated and reference paths in the observing robot's frame."""
+    fig, ax = plt.subplots(figsize=(7, 6))
+    for i, r in enumerate(log.spec.observed):
+        c = f"C{i}"
+        ax.plot(log.x_ref[:, i, 0], log.x_ref[:, i, 1], "--", color=c, lw=1, label=f"{r.name} ref")
+        ax.plot(log.x_true[:, i, 0], log.x_true[:, i, 1], "-", color=c, lw=1.5,
+                label=f"{r.name} true")
+        if log.estimator != "truth":
+            ax.plot(log.x_est[:, i, 0], log.x_est[:, i, 1], ":", color=c, lw=1,
+                    label=f"{r.name} {log.estimator}")
+        ax.plot(*log.x_true[0, i, :2], "o", color=c)
+    ax.plot(0, 0, "k^", ms=10, label="observer")
+    ax.set(xlabel="x (m)", ylabel="y (m)", title=f"{log.spec.name}: paths", aspect="equal")
+    ax.legend(fontsize=7, ncol=2)
+    return _save(fig, out / "paths.png")
+
+
+def plot_tracking(log: Log, out: Path) -> Path:
+    """Fig. 6-7: relative tracking error of position and heading."""
+    _, pos, head = _indices(log)
+    e_pos, e_head = errors(log.x_true, log.x_ref, pos, head)
+    fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    for i, r in enumerate(log.spec.observed):
+        axes[0].plot(log.t, e_pos[:, i], label=r.name)
+        axes[1].plot(log.t, e_head[:, i], label=r.name)
+    axes[0].set(xlabel="t (s)", ylabel="position error (m)", title="tracking error")
+    axes[1].set(xlabel="t (s)", ylabel="heading error (rad)", title="heading tracking error")
+    axes[0].legend()
+    return _save(fig, out / "tracking_errors.png")
+
+
+def plot_controls(log: Log, out: Path) -> Path:
+    """Fig. 8-9: the controls sent, against their limits."""
+    robots = log.spec.observed
+    names = list(robots[0].limits)
+    fig, axes = plt.subplots(len(names), 1, figsize=(9, 2.4 * len(names)), sharex=True)
+    axes = np.atleast_1d(axes)
+    for j, name in enumerate(names):
+        for i, r in enumerate(robots):
+            axes[j].step(log.t[:-1], log.u[:, i, j], where="post", label=r.name, lw=1)
+        lo, hi = robots[0].limits[name]
+        for v in (lo, hi):
+            axes[j].axhline(v, color="k", ls="--", lw=0.8)
+        axes[j].set(ylabel=name)
+    axes[0].legend(fontsize=8, ncol=len(robots))
+    axes[-1].set(xlabel="t (s)")
+    return _save(fig, out / "controls.png")
+
+
+def plot_distances(log: Log, out: Path) -> Path:
+    """Fig. 10: inter-robot and observer distances against their margins."""
+    _, pos, _ = _indices(log)
+    col = log.spec.controller.collision
+    p = log.x_true[..., pos]
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for a, b in itertools.combinations(range(p.shape[1]), 2):
+        names = f"{log.spec.observed[a].name}-{log.spec.observed[b].name}"
+        ax.plot(log.t, np.linalg.norm(p[:, a] - p[:, b], axis=-1), label=names)
+    for i, r in enumerate(log.spec.observed):
+        ax.plot(log.t, np.linalg.norm(p[:, i], axis=-1), ":", label=f"{r.name}-observer")
+    if col is not None:
+        ax.axhline(2 * col.robot_radius, color="r", ls="--", lw=1, label="2 rc")
+        ax.axhline(col.robot_radius + col.observer_radius, color="m", ls="--", lw=1,
+                   label="rc + rp")
+    ax.set(xlabel="t (s)", ylabel="distance (m)", title="distances", ylim=(0, None))
+    ax.legend(fontsize=7, ncol=3)
+    return _save(fig, out / "distances.png")
+
+
+def plot_estimation(log: Log, out: Path) -> Path:
+    """Fig. 5: estimation errors of each state with their 3-sigma bounds."""
+    names, _, head = _indices(log)
+    robots = log.spec.observed
+    fig, axes = plt.subplots(len(names), len(robots), figsize=(4 * len(robots), 2.2 * len(names)),
+                             sharex=True, squeeze=False)
+    for i, j in itertools.product(range(len(robots)), range(len(names))):
+        e = log.x_est[:, i, j] - log.x_true[:, i, j]
+        if j == head:
+            e = wrap(e)
+        s3 = 3 * np.sqrt(np.maximum(log.P_est[:, i, j, j], 0))
+        ax = axes[j, i]
+        ax.plot(log.t, e, lw=1)
+        ax.fill_between(log.t, -s3, s3, color="gray", alpha=0.3, lw=0)
+        ax.set(ylabel=f"{names[j]} error", ylim=(-4 * np.median(s3) - 1e-3, 4 * np.median(s3)
+                                                 + 1e-3))
+        if j == 0:
+            ax.set_title(f"{robots[i].name} ({log.estimator}, ±3σ)")
+    for ax in axes[-1]:
+        ax.set(xlabel="t (s)")
+    return _save(fig, out / "estimation_errors.png")
+
+
+def plot_nees(log: Log, out: Path) -> Path:
+    """Fig. 14: NEES against the 95% chi-square bound."""
+    n = nees(log)
+    fig, ax = plt.subplots(figsize=(9, 4))
+    for i, r in enumerate(log.spec.observed):
+        ax.semilogy(log.t[1:], n[1:, i], lw=1, label=r.name)
+    ax.axhline(CHI2_95[log.x_true.shape[-1]], color="k", ls="--", label="95% χ² bound")
+    ax.set(xlabel="t (s)", ylabel="NEES", title="normalised estimation error squared")
+    ax.legend()
+    return _save(fig, out / "nees.png")
+
+
+def plot_run(log: Log, out: Path) -> list[Path]:
+    out.mkdir(parents=True, exist_ok=True)
+    paths = [plot_paths(log, out), plot_tracking(log, out), plot_controls(log, out)]
+    if log.spec.controller.collision is not None:
+        paths.append(plot_distances(log, out))
+    if log.estimator != "truth":
+        paths += [plot_estimation(log, out), plot_nees(log, out)]
+    return paths

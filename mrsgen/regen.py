@@ -1,0 +1,28 @@
+"""`make regen`: rewrite generated/ from the shipped example specs (sources only)."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from .codegen import generate, write_package
+from .spec import load_spec
+
+ROOT = Path(__file__).resolve().parent.parent
+
+
+def example_specs() -> list[Path]:
+    return sorted((ROOT / "examples").glob("*.yaml"))
+
+
+def regenerate() -> list[Path]:
+    out = []
+    for path in example_specs():
+        spec = load_spec(path)
+        rel = path.relative_to(ROOT)
+        out.append(write_package(generate(spec, str(rel)), ROOT / "generated" / spec.name)[0].parent)
+    return out
+
+
+if __name__ == "__main__":
+    for d in regenerate():
+        print(f"regenerated {d}")

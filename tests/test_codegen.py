@@ -1,0 +1,124 @@
+"""The generated package: deterministic, strict C99, no heap or globals, builds without Python,
+links beside another spec's package, and generated/ is up to date."""
+
+import shutil
+import subprocess
+import sys
+
+import pytest
+from conftest import EXAMPLES, ROOT, write_spec
+
+from mrsgen.codegen import generate, write_package
+from mrsgen.compiler import compile_object
+from mrsgen.spec import load_spec
+
+HEAP = {"malloc", "calloc", "realloc", "free"}
+
+
+@pytest.fixture(scope="module")
+def package_dir(tmp_path_factory):
+    spec = load_spec(EXAMPLES / "paper_sim.yaml")
+    out = tmp_path_factory.mktemp("pkg") / "paper_sim"
+    write_package(generate(spec, "examples/paper_sim.yaml"), out)
+    return out
+
+
+def test_same_spec_gives_identical_files(tmp_path):
+    spec = load_spec(EXAMPLES / "paper_sim.yaml")
+    a, b = tmp_path / "a", tmp_path / "b"
+    write_package(generate(spec, "examples/paper_sim.yaml"), a)
+    write_package(generate(load_spec(EXAMPLES / "paper_sim.yaml"), "paper_sim.yaml"), b)
+    names = sorted(p.name for p in a.iterdir())
+    assert names == sorted(p.name for p in b.iterdir())
+    for n in names:
+        assert (a / n).read_bytes() == (b / n).read_bytes(), n
+
+
+def test_every_source_is_strict_c99_without_heap_or_globals(package_dir, tmp_path):
+    sources = sorted(package_dir.glob("*.c"))
+    assert len(sources) >= 4
+    for src in sources:
+        obj = tmp_path / (src.stem + ".o")
+        compile_object(src, obj, ("-O2", "-Werror=vla"))
+        symbols = subprocess.run(["nm", str(obj)], capture_output=True, text=True).stdout
+        for line in symbols.splitlines():
+            parts = line.split()
+            kind, name = (parts[-2], parts[-1]) if len(parts) >= 2 else ("", "")
+            assert name not in HEAP, f"{src.name} uses {name}"
+            assert kind not in ("B", "b", "D", "d", "C"), f"{src.name} has a global: {line}"
+            if kind in ("T", "R") and src.name != "main.c":
+                assert name.startswith("paper_sim_"), f"{src.name} exports {name}"
+
+
+def test_package_builds_with_its_own_makefile_without_python(package_dir, tmp_path):
+    work = tmp_path / "copy"
+    shutil.copytree(package_dir, work)
+    env = {"PATH": "/usr/bin:/bin"}
+    result = subprocess.run(["make", "-s"], cwd=work, env=env, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert (work / "libpaper_sim.a").exists()
+    run = subprocess.run(["./paper_sim_example"], cwd=work, capture_output=True, text=True)
+    assert run.returncode == 0 and "R1 EKF status 0" in run.stdout
+
+
+@pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")
+def test_package_builds_with_cmake(package_dir, tmp_path):
+    build = tmp_path / "build"
+    env = {"PATH": "/usr/bin:/bin"}
+    for cmd in (["cmake", "-S", str(package_dir), "-B", str(build)],
+                ["cmake", "--build", str(build)]):
+        result = subprocess.run(cmd, env=env, capture_output=True, text=True)
+        assert result.returncode == 0, result.stdout + result.stderr
+
+
+def test_two_specs_link_into_one_program(package_dir, tmp_path, small_spec_data):
+    tiny_dir = tmp_path / "tiny"
+    write_package(generate(load_spec(write_spec(tmp_path / "tiny.yaml", small_spec_data)),
+                           "tiny.yaml"), tiny_dir)
+    main = tmp_path / "both.c"
+    main.write_text(
+        '#include <stdio.h>\n#include "paper_sim_R1_ekf.h"\n#include "tiny_A_ekf.h"\n'
+        "int main(void) {\n  paper_sim_R1_ekf a; tiny_A_ekf b;\n"
+        "  const double ya[3] = {2.0, 0.1, 0.1}, yb[2] = {1.0, 0.2};\n"
+        "  paper_sim_R1_ekf_init(&a); tiny_A_ekf_init(&b);\n"
+        "  printf(\"%d %d\\n\", paper_sim_R1_ekf_start(&a, ya), tiny_A_ekf_start(&b, yb));\n"
+        "  return 0;\n}\n")
+    sources = [s for d in (package_dir, tiny_dir) for s in d.glob("*.c") if s.name != "main.c"]
+    exe = tmp_path / "both"
+    cmd = ["cc", "-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-I", str(package_dir),
+           "-I", str(tiny_dir), str(main), *map(str, sources), "-lm", "-o", str(exe)]
+    result = subprocess.run(cmd, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    assert subprocess.run([str(exe)], capture_output=True, text=True).stdout.strip() == "0 0"
+
+
+@pytest.mark.parametrize("example", sorted(p.stem for p in EXAMPLES.glob("*.yaml")))
+def test_generated_directory_is_up_to_date(example):
+    spec = load_spec(EXAMPLES / f"{example}.yaml")
+    files = generate(spec, f"examples/{example}.yaml")
+    committed = ROOT / "generated" / spec.name
+    assert committed.is_dir(), "run `make regen`"
+    present = {p.name for p in committed.iterdir() if p.is_file() and p.suffix in
+               (".c", ".h", ".txt", ".md", "") and not p.name.endswith((".o", ".a"))
+               and not p.name.endswith("_example")}
+    assert present == set(files), "generated/ is stale: run `make regen`"
+    for name, text in files.items():
+        assert (committed / name).read_text() == text, f"{name} is stale: run `make regen`"
+
+
+def test_installed_package_finds_templates_and_runtime(tmp_path):
+    """A non-editable install carries templates/ and c_runtime/."""
+    target = tmp_path / "site"
+    result = subprocess.run([sys.executable, "-m", "pip", "install", "--quiet", "--no-deps",
+                             "--target", str(target), str(ROOT)],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    code = ("import mrsgen.codegen as c, sys; from mrsgen.spec import load_spec;"
+            f"files = c.generate(load_spec(r'{EXAMPLES / 'paper_sim.yaml'}'));"
+            "print(c.resource_dir('templates')); print(len(files))")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
+                         env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"},
+                         cwd=tmp_path)
+    assert out.returncode == 0, out.stderr
+    where, count = out.stdout.split()
+    assert where.startswith(str(target)) and int(count) > 5
