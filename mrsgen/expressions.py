@@ -1,4 +1,4 @@
-"""Expressions of time t from the spec, parsed by a whitelist into CasADi (never evaluated as Python).
+"""Expressions of time t from the spec, parsed by a whitelist into CasADi (never run as Python).
 
 The text is parsed with the `ast` module and every node is checked against a short whitelist before
 it is translated; anything else (attributes, names other than t and pi, calls of other functions,
@@ -67,7 +67,8 @@ def _translate(node: ast.AST, t: ca.SX, text: str) -> ca.SX:
     if isinstance(node, ast.Name) and node.id in CONSTANTS:
         return ca.SX(CONSTANTS[node.id])
     if isinstance(node, ast.BinOp) and type(node.op) in BINARY:
-        return BINARY[type(node.op)](_translate(node.left, t, text), _translate(node.right, t, text))
+        left, right = _translate(node.left, t, text), _translate(node.right, t, text)
+        return BINARY[type(node.op)](left, right)
     if isinstance(node, ast.UnaryOp) and type(node.op) in UNARY:
         return UNARY[type(node.op)](_translate(node.operand, t, text))
     if (isinstance(node, ast.Call) and isinstance(node.func, ast.Name)

@@ -1,4 +1,5 @@
-"""The robots as CasADi functions: kinematics (eq. 1-3), measurements (eq. 4), references, collisions.
+"""The robots as CasADi functions: kinematics (eq. 1-3), measurements (eq. 4), references,
+collisions.
 
 Everything is relative to the observing robot's frame. A robot's model only knows its own kind and
 holonomy; the team is a list of such models sharing the observer's speeds xi.
@@ -126,7 +127,7 @@ class RobotModel:
 
     @cached_property
     def reference(self) -> ca.Function:
-        """t -> (reference state, reference speeds), derived from the path and the frame's motion."""
+        """t -> (reference state, reference speeds), from the path and the frame's motion."""
         t = TIME
         xr, yr = self.reference_exprs[0], self.reference_exprs[1]
         zr = self.reference_exprs[2] if self.kind == "aerial" else ca.SX(0)

@@ -19,7 +19,9 @@ def regenerate() -> list[Path]:
     for path in example_specs():
         spec = load_spec(path)
         rel = path.relative_to(ROOT)
-        out.append(write_package(generate(spec, str(rel)), ROOT / "generated" / spec.name)[0].parent)
+        target = ROOT / "generated" / spec.name
+        write_package(generate(spec, str(rel)), target)
+        out.append(target)
     return out
 
 

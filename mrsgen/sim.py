@@ -1,4 +1,5 @@
-"""Algorithm 1 of the paper: plant, noisy sensors and odometry, an estimator per robot, a controller.
+"""Algorithm 1 of the paper: plant, noisy sensors and odometry, an estimator per robot, a
+controller.
 
 The plant is the spec's relative kinematics integrated finely (RK4, 10 substeps); the robots
 execute the controls they are sent, the odometry reports them with noise. Everything is seeded.

@@ -1,0 +1,21 @@
+cmake_minimum_required(VERSION 3.10)
+project(paper_sim_case2 C)
+
+set(CMAKE_C_STANDARD 99)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+
+add_library(paper_sim_case2 STATIC
+    paper_sim_case2_R1_ekf.c
+    paper_sim_case2_R2_ekf.c
+    paper_sim_case2_R3_ekf.c
+    paper_sim_case2_linalg.c
+    paper_sim_case2_timer.c
+)
+target_include_directories(paper_sim_case2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+find_library(MATH_LIBRARY m)
+if(MATH_LIBRARY)
+    target_link_libraries(paper_sim_case2 PUBLIC ${MATH_LIBRARY})
+endif()
+
+add_executable(paper_sim_case2_example main.c)
+target_link_libraries(paper_sim_case2_example PRIVATE paper_sim_case2)

@@ -1,0 +1,37 @@
+"""The CLI as a user runs it."""
+
+import json
+import subprocess
+import sys
+
+from click.testing import CliRunner
+from conftest import write_spec
+
+from mrsgen.cli import main
+
+
+def test_build_writes_and_compiles(tmp_path, small_spec_data):
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    out = tmp_path / "gen"
+    result = CliRunner().invoke(main, ["build", str(spec), "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    assert f"wrote {out / 'tiny_A_ekf.c'}" in result.output and "compiled" in result.output
+    for name in ("Makefile", "CMakeLists.txt", "main.c", "tiny_A_ekf.h", "tiny_linalg.c"):
+        assert (out / name).exists(), name
+
+
+def test_simulate_with_the_ekf_and_reference_speeds(tmp_path, small_spec_data):
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    out = tmp_path / "res"
+    result = CliRunner().invoke(main, ["simulate", str(spec), "--out", str(out), "--seed", "3",
+                                       "--estimator", "ekf", "--controller", "reference"])
+    assert result.exit_code == 0, result.output
+    data = json.loads((out / "results.json").read_text())
+    assert data["seed"] == 3 and "A" in data["robots"]
+    assert f"results: {out / 'results.json'}" in result.output
+
+
+def test_console_script_reports_bad_usage_without_traceback(tmp_path):
+    result = subprocess.run([sys.executable, "-m", "mrsgen.cli", "check",
+                             str(tmp_path / "missing.yaml")], capture_output=True, text=True)
+    assert result.returncode == 2 and "Traceback" not in result.stderr
