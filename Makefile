@@ -25,7 +25,7 @@ test: $(STAMP) lint
 	$(BIN)/pytest -q
 
 lint: $(STAMP)
-	$(BIN)/ruff check mrsgen tests bench
+	$(BIN)/ruff check .
 
 regen: $(STAMP)
 	$(BIN)/python -m mrsgen.regen

@@ -50,6 +50,33 @@ def test_every_source_is_strict_c99_without_heap_or_globals(package_dir, tmp_pat
                 assert name.startswith("paper_sim_"), f"{src.name} exports {name}"
 
 
+def test_no_recursion_in_the_call_graph(package_dir, tmp_path):
+    """gcc's call graph of every source (-fcallgraph-info) has no cycle."""
+    import re
+
+    edges: dict[str, set[str]] = {}
+    for src in sorted(package_dir.glob("*.c")):
+        obj = tmp_path / (src.stem + ".o")
+        compile_object(src, obj, ("-O0", "-fcallgraph-info"))
+        text = (tmp_path / (src.stem + ".ci")).read_text()
+        for a, b in re.findall(r'sourcename: "([^"]+)" targetname: "([^"]+)"', text):
+            edges.setdefault(a, set()).add(b)
+    assert edges, "no call graph was produced"
+    state: dict[str, int] = {}
+
+    def visit(node: str, path: list[str]) -> None:  # iterative enough for these small graphs
+        state[node] = 1
+        for nxt in edges.get(node, ()):
+            assert state.get(nxt) != 1, f"recursion: {' -> '.join(path + [node, nxt])}"
+            if nxt not in state:
+                visit(nxt, path + [node])
+        state[node] = 2
+
+    for node in sorted(edges):
+        if node not in state:
+            visit(node, [])
+
+
 def test_package_builds_with_its_own_makefile_without_python(package_dir, tmp_path):
     work = tmp_path / "copy"
     shutil.copytree(package_dir, work)
