@@ -5,6 +5,10 @@
 #include "mhe_vs_ekf_R1_ekf.h"
 #include "mhe_vs_ekf_R2_ekf.h"
 #include "mhe_vs_ekf_R3_ekf.h"
+#include "mhe_vs_ekf_R1_mhe.h"
+#include "mhe_vs_ekf_R2_mhe.h"
+#include "mhe_vs_ekf_R3_mhe.h"
+#include "mhe_vs_ekf_nmpc.h"
 
 int main(void)
 {

@@ -4,6 +4,9 @@
 
 #include "paper_experiment_R1_ekf.h"
 #include "paper_experiment_R2_ekf.h"
+#include "paper_experiment_R1_mhe.h"
+#include "paper_experiment_R2_mhe.h"
+#include "paper_experiment_nmpc.h"
 
 int main(void)
 {

@@ -5,6 +5,10 @@
 #include "paper_sim_R1_ekf.h"
 #include "paper_sim_R2_ekf.h"
 #include "paper_sim_R3_ekf.h"
+#include "paper_sim_R1_mhe.h"
+#include "paper_sim_R2_mhe.h"
+#include "paper_sim_R3_mhe.h"
+#include "paper_sim_nmpc.h"
 
 int main(void)
 {

@@ -5,6 +5,10 @@
 #include "paper_sim_case2_R1_ekf.h"
 #include "paper_sim_case2_R2_ekf.h"
 #include "paper_sim_case2_R3_ekf.h"
+#include "paper_sim_case2_R1_mhe.h"
+#include "paper_sim_case2_R2_mhe.h"
+#include "paper_sim_case2_R3_mhe.h"
+#include "paper_sim_case2_nmpc.h"
 
 int main(void)
 {

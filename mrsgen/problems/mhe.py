@@ -1,5 +1,134 @@
-"""The MHE of one observed robot (placeholder until the MHE issue lands)."""
+"""The moving horizon estimator of one observed robot (paper eq. 5-6, Section 3.1).
+
+Window at sample q: states x_{q-NE..q}, and per interval the robot's speeds u and the observer's
+speeds xi (both measured by odometry) as decision variables; multiple shooting dynamics; LSQ cost
+
+    ||x_{q-NE} - xbar||^2_A + sum_k ||y_k - h(x_k)||^2_V + sum_k ||[u_k; xi_k] - odometry_k||^2_W.
+
+The generated C solves its Gauss-Newton system stage-wise: the GN system of this LSQ problem is a
+linear-Gaussian smoothing problem, so a Kalman filter forward and a Rauch-Tung-Striebel pass
+backward give the exact GN step in O(NE) (covariance form: A^-1, V^-1 and W^-1 are the prior,
+measurement and odometry covariances). This module only computes the data the template renders.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+import casadi as ca
+
+from ..model import RobotModel
+from ..spec import Spec
+from . import CFunction, estimator_weights, measurement_sigmas, odometry_sigmas
+from .ekf import initial_sigmas
+
+# Speed bounds are the robot's limits widened by this share of their range plus this many odometry
+# sigmas: odometry is noisy, and a bound meant for the controller must not bias the estimate.
+BOUND_MARGIN_RANGE = 0.1
+BOUND_MARGIN_SIGMAS = 3.0
+NO_BOUND = 1e20  # |bound| >= this means "no bound" (the observer's speeds have none)
 
 
-def mhe_problem(spec, model):
-    return None
+@dataclass(frozen=True)
+class MheProblem:
+    template: ClassVar[str] = "mhe"
+    prefix: str
+    robot: str
+    states: tuple[str, ...]
+    speeds: tuple[str, ...]
+    observer_speeds: tuple[str, ...]
+    measurements: tuple[str, ...]
+    nx: int
+    nu: int
+    nxi: int
+    ny: int
+    ne: int                                # NE: intervals of a full window (NE + 1 samples)
+    heading: int                           # index of phi in the state
+    angle_rows: tuple[int, ...]
+    weight_power: int                      # 2: inverse variance, 1: inverse sigma, 0: explicit
+    odometry_sigma: tuple[float, ...]      # default noise (spec sensors)
+    measurement_sigma: tuple[float, ...]
+    odometry_weight: tuple[float, ...]     # W and V diagonals from the spec's rule
+    measurement_weight: tuple[float, ...]
+    initial_sigma: tuple[float, ...]       # the arrival cost's first A = diag(sigma^-2)
+    w_lower: tuple[float, ...]             # bounds on [u; xi] (+-NO_BOUND: none)
+    w_upper: tuple[float, ...]
+    iterations: int                        # GN iterations per sample (1 = RTI)
+    tolerance: float                       # step size that counts as converged
+    heading_hypotheses: int
+    functions: tuple[CFunction, ...]
+
+    @property
+    def nw(self) -> int:
+        return self.nu + self.nxi
+
+    @property
+    def angle_mask(self) -> tuple[int, ...]:
+        return tuple(int(i in self.angle_rows) for i in range(self.ny))
+
+    @property
+    def bounded(self) -> tuple[int, ...]:
+        return tuple(int(lo > -NO_BOUND or hi < NO_BOUND)
+                     for lo, hi in zip(self.w_lower, self.w_upper, strict=True))
+
+    def hypotheses(self, count: int | None = None) -> tuple[float, ...]:
+        """Initial headings spread over the circle, the first one 0 (eq. 14's guess)."""
+        n = self.heading_hypotheses if count is None else count
+        return tuple(math.remainder(2 * math.pi * i / n, 2 * math.pi) for i in range(n))
+
+
+def speed_bounds(spec: Spec, model: RobotModel, sigmas: tuple[float, ...]):
+    robot = next(r for r in spec.observed if r.name == model.name)
+    lower, upper = [], []
+    for i, name in enumerate(model.speeds):
+        lo, hi = robot.limits[name]
+        margin = BOUND_MARGIN_RANGE * (hi - lo) + BOUND_MARGIN_SIGMAS * sigmas[i]
+        lower.append(lo - margin)
+        upper.append(hi + margin)
+    lower += [-NO_BOUND] * model.nxi
+    upper += [NO_BOUND] * model.nxi
+    return tuple(lower), tuple(upper)
+
+
+def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
+    prefix = f"{spec.name}_{model.name}_mhe"
+    est = spec.estimator
+    x, u, xi = model.symbols()
+    w = ca.vertcat(u, xi)
+    y = ca.SX.sym("y", model.ny)
+    xn = model.discrete(x, u, xi)
+    h = model.measure(x)
+    dynamics = ca.Function("dynamics", [x, w], [xn, ca.jacobian(xn, x), ca.jacobian(xn, w)])
+    measure = ca.Function("measure", [x], [h, ca.jacobian(h, x)])
+    guess = ca.Function("initial_guess", [y], [model.initial_guess(y)])
+    odo_sigma = odometry_sigmas(spec, model.speeds, model.observer_speeds)
+    meas_sigma = measurement_sigmas(spec.sensors, model.kind)
+    lower, upper = speed_bounds(spec, model, odo_sigma)
+    power = {"inverse_variance": 2, "inverse_sigma": 1, "explicit": 0}[est.weights]
+    return MheProblem(
+        prefix=prefix,
+        robot=model.name,
+        states=model.states, speeds=model.speeds,
+        observer_speeds=model.observer_speeds, measurements=model.measurements,
+        nx=model.nx, nu=model.nu, nxi=model.nxi, ny=model.ny,
+        ne=est.horizon,
+        heading=model.heading,
+        angle_rows=model.angle_measurements,
+        weight_power=power,
+        odometry_sigma=odo_sigma,
+        measurement_sigma=meas_sigma,
+        odometry_weight=estimator_weights(spec, odo_sigma, est.odometry_weights),
+        measurement_weight=estimator_weights(spec, meas_sigma, est.measurement_weights),
+        initial_sigma=initial_sigmas(spec, model),
+        w_lower=lower, w_upper=upper,
+        iterations=est.iterations,
+        tolerance=1e-10,
+        heading_hypotheses=est.heading_hypotheses,
+        functions=(
+            CFunction(f"{prefix}_dynamics", dynamics, ("x", "v"), ("xn", "F", "G")),
+            CFunction(f"{prefix}_measure", measure, ("x",), ("h", "H")),
+            CFunction(f"{prefix}_initial_guess", guess, ("y",), ("x",)),
+        ),
+    )

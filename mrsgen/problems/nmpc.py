@@ -1,5 +1,218 @@
-"""The team's NMPC (placeholder until the NMPC issue lands)."""
+"""The team's centralised NMPC (paper eq. 7-12): Gauss-Newton RTI, multiple shooting, condensing.
+
+The observer's speeds are known functions of time, so each robot's dynamics are decoupled: the
+condensed Hessian has one block per robot and only the linearised collision rows couple robots.
+Everything the template needs is computed here: dimensions, weights, bounds, the constraint rows
+(which robots each row touches), the QP's block sizes and the CasADi functions (dynamics with
+their Jacobians, references, observer speeds, collision constraints with their gradients).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import ClassVar
+
+import casadi as ca
+
+from ..model import (
+    TIME,
+    RobotModel,
+    collision_pairs,
+    observer_constraint,
+    pair_constraint,
+)
+from ..spec import Spec
+from . import CFunction
+
+QP_INF = 1e20
+#: quadratic weight on the slacks of soft constraints (keeps the QP strictly convex)
+SOFT_QUADRATIC = 1e-2
 
 
-def nmpc_problem(spec, models):
-    return None
+@dataclass(frozen=True)
+class NmpcRow:
+    """One collision constraint at one stage: robots a and b (b = -1: the observing robot)."""
+
+    kind: str  # "pair" or "observer"
+    a: int
+    b: int
+
+
+@dataclass(frozen=True)
+class NmpcProblem:
+    template: ClassVar[str] = "nmpc"
+    prefix: str
+    robots: tuple[str, ...]
+    states: tuple[str, ...]
+    speeds: tuple[str, ...]
+    observer_speeds: tuple[str, ...]
+    M: int
+    nx: int
+    nu: int
+    nxi: int
+    N: int
+    dt: float
+    Q: tuple[float, ...]
+    R: tuple[float, ...]
+    P: tuple[float, ...]
+    heading: int
+    u_min: tuple[float, ...]  # M*nu, robot-major
+    u_max: tuple[float, ...]
+    rows: tuple[NmpcRow, ...]  # the collision rows of one stage (stages 1..N repeat them)
+    robot_radius: float
+    observer_radius: float
+    soft: bool
+    soft_weight: float
+    soft_quadratic: float
+    iterations: int
+    kkt_tolerance: float
+    qp_max_iter: int
+    integrator: str
+    constraint_states: tuple[int, ...]  # states the collision constraints depend on
+    a_nonzeros: tuple[tuple[int, int], ...]  # structural nonzeros (row, col) of dx+/dx
+    b_nonzeros: tuple[tuple[int, int], ...]  # ... of dx+/du (union over the robots)
+    functions: tuple[CFunction, ...]
+
+    @property
+    def a_rows(self) -> tuple[tuple[int, ...], ...]:
+        """Columns of the nonzeros of each row of A (for A X)."""
+        return tuple(tuple(c for r, c in self.a_nonzeros if r == i) for i in range(self.nx))
+
+    @property
+    def a_cols(self) -> tuple[tuple[int, ...], ...]:
+        """Rows of the nonzeros of each column of A (for A' X)."""
+        return tuple(tuple(r for r, c in self.a_nonzeros if c == j) for j in range(self.nx))
+
+    @property
+    def b_cols(self) -> tuple[tuple[int, ...], ...]:
+        """Rows of the nonzeros of each column of B (for B' X)."""
+        return tuple(tuple(r for r, c in self.b_nonzeros if c == j) for j in range(self.nu))
+
+    @property
+    def nc_stage(self) -> int:
+        return len(self.rows)
+
+    @property
+    def nc(self) -> int:
+        """Collision rows of the whole horizon (stages 1..N)."""
+        return self.N * self.nc_stage
+
+    @property
+    def nv(self) -> int:
+        """Control variables of the condensed QP."""
+        return self.M * self.N * self.nu
+
+    @property
+    def ns(self) -> int:
+        """Slack variables (one per collision row in soft mode)."""
+        return self.nc if self.soft else 0
+
+    @property
+    def nq(self) -> int:
+        return self.nv + self.ns
+
+    @property
+    def block_sizes(self) -> tuple[int, ...]:
+        """The QP Hessian's blocks: one per robot, then one 1x1 block per slack."""
+        return (self.N * self.nu,) * self.M + (1,) * self.ns
+
+    @property
+    def row_a(self) -> tuple[int, ...]:
+        return tuple(r.a for r in self.rows)
+
+    @property
+    def row_b(self) -> tuple[int, ...]:
+        return tuple(r.b for r in self.rows)
+
+    @property
+    def row_kind(self) -> tuple[int, ...]:
+        """0: pair row, 1: observer row."""
+        return tuple(0 if r.kind == "pair" else 1 for r in self.rows)
+
+
+def _nonzeros(jac: ca.SX) -> set[tuple[int, int]]:
+    rows, cols = jac.sparsity().get_triplet()
+    return {(int(r), int(c)) for r, c in zip(rows, cols, strict=True)}
+
+
+def _team_rows(spec: Spec, m: int) -> tuple[NmpcRow, ...]:
+    if spec.controller.collision is None:
+        return ()
+    rows = [NmpcRow("pair", a, b) for a, b in collision_pairs(m)]
+    rows += [NmpcRow("observer", a, -1) for a in range(m)]
+    return tuple(rows)
+
+
+def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
+    prefix = f"{spec.name}_nmpc"
+    m0 = models[0]
+    if any(m.states != m0.states or m.speeds != m0.speeds for m in models):
+        raise ValueError("the NMPC expects observed robots with the same states and speeds")
+    ctrl, col = spec.controller, spec.controller.collision
+    nx, nu = m0.nx, m0.nu
+    u_min, u_max = [], []
+    for robot in spec.observed:
+        for name in m0.speeds:
+            lo, hi = robot.limits.get(name, (-QP_INF, QP_INF))
+            u_min.append(float(lo))
+            u_max.append(float(hi))
+
+    functions = []
+    a_nz, b_nz = set(), set()
+    x, u, xi = m0.symbols()
+    for i, model in enumerate(models):
+        xn = model.discrete(x, u, xi)
+        a_nz |= _nonzeros(ca.jacobian(xn, x))
+        b_nz |= _nonzeros(ca.jacobian(xn, u))
+        dyn = ca.Function(f"dyn{i}", [x, u, xi],
+                          [xn, ca.jacobian(xn, x), ca.jacobian(xn, u)])
+        functions.append(CFunction(f"{prefix}_dynamics_{i}", dyn, ("x", "u", "xi"),
+                                   ("xn", "A", "B")))
+        xr, ur = model.reference(TIME)
+        # The time is echoed so the C function uses its argument even for constant references.
+        ref = ca.Function(f"ref{i}", [TIME], [xr, ur, TIME])
+        functions.append(CFunction(f"{prefix}_reference_{i}", ref, ("t",),
+                                   ("xr", "ur", "t_echo")))
+    obs = ca.Function("xi", [TIME], [m0.observer_speed_function(TIME), TIME])
+    functions.append(CFunction(f"{prefix}_observer_speeds", obs, ("t",), ("xi", "t_echo")))
+
+    rr = col.robot_radius if col else 1.0
+    rp = col.observer_radius if col else 0.0
+    if col is not None:
+        xa, xb = ca.SX.sym("xa", nx), ca.SX.sym("xb", nx)
+        pos = list(m0.position)
+        hp = pair_constraint(xa[pos], xb[pos], rr)
+        pair = ca.Function("pair", [xa, xb],
+                           [hp, ca.jacobian(hp, xa), ca.jacobian(hp, xb)])
+        functions.append(CFunction(f"{prefix}_pair", pair, ("xa", "xb"), ("h", "Ja", "Jb")))
+        ho = observer_constraint(xa[pos], rr, rp)
+        obsc = ca.Function("obstacle", [xa], [ho, ca.jacobian(ho, xa)])
+        functions.append(CFunction(f"{prefix}_observer", obsc, ("xa",), ("h", "Ja")))
+
+    q = tuple(float(w) for w in ctrl.Q)
+    rows = _team_rows(spec, len(models))
+    soft = bool(col is not None and col.mode == "soft")
+    nq = len(models) * ctrl.horizon * nu + (ctrl.horizon * len(rows) if soft else 0)
+    return NmpcProblem(
+        prefix=prefix,
+        robots=tuple(m.name for m in models),
+        states=m0.states, speeds=m0.speeds, observer_speeds=m0.observer_speeds,
+        M=len(models), nx=nx, nu=nu, nxi=m0.nxi,
+        N=ctrl.horizon, dt=float(spec.dt),
+        Q=q, R=tuple(float(w) for w in ctrl.R),
+        P=tuple(ctrl.terminal_scale * w for w in q),
+        heading=m0.heading,
+        u_min=tuple(u_min), u_max=tuple(u_max),
+        rows=rows,
+        robot_radius=float(rr), observer_radius=float(rp),
+        soft=soft,
+        soft_weight=float(col.soft_weight) if col else 0.0,
+        soft_quadratic=SOFT_QUADRATIC,
+        iterations=spec.solver.iterations,
+        kkt_tolerance=float(spec.solver.kkt_tolerance),
+        qp_max_iter=max(100, 4 * nq),
+        integrator=spec.solver.integrator,
+        constraint_states=tuple(m0.position),
+        a_nonzeros=tuple(sorted(a_nz)), b_nonzeros=tuple(sorted(b_nz)),
+        functions=tuple(functions),
+    )

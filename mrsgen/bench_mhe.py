@@ -1,0 +1,114 @@
+"""Timing of the generated MHE (C-measured, per phase) against CasADi+IPOPT on the same windows.
+
+Per robot: an open-loop run of the spec (truth from the spec's initial pose with the reference
+speeds, noisy sensors and odometry as in mrsgen.compare), one generated MHE in its real-time
+iteration (spec.estimator.iterations GN steps per sample), timed inside C. Only samples with a
+full window (NE + 1 samples) count: those are the steady, most expensive steps. IPOPT
+(mrsgen.ipopt_mhe, the same NLP, exact Hessian, tol 1e-8) solves every `ipopt_stride`-th of those
+same windows, warm-started from the same shifted guess the MHE starts from; its time is CasADi's
+t_wall_total of the solve. The process is pinned to one core while timing, where the OS allows.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from contextlib import contextmanager
+
+import numpy as np
+
+from .spec import Spec, load_spec
+
+
+def stats_ms(seconds) -> dict:
+    a = 1e3 * np.asarray(seconds, float)
+    return {"median": float(np.median(a)), "avg": float(np.mean(a)),
+            "p99": float(np.percentile(a, 99)), "max": float(np.max(a)), "samples": int(a.size)}
+
+
+@contextmanager
+def one_core():
+    """Pin this process to one CPU for the measurement (restored afterwards)."""
+    if not hasattr(os, "sched_getaffinity"):
+        yield None
+        return
+    before = os.sched_getaffinity(0)
+    cpu = max(before)
+    try:
+        os.sched_setaffinity(0, {cpu})
+        yield cpu
+    finally:
+        os.sched_setaffinity(0, before)
+
+
+def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
+              repeats: int = 1) -> dict:
+    """{"mhe": {robot: {step_ms, preparation_ms, feedback_ms}}, "peers": {"ipopt_mhe":
+    {step_ms}}, "speedup_vs_ipopt_mhe": median IPOPT / median MHE step} (ms stats: median, avg,
+    p99, max). runs: open-loop runs per robot; repeats > 1 repeats each run's C timing and keeps
+    the fastest repeat of each step (against the noise of a shared machine; IPOPT is timed once)."""
+    from .compare import simulate
+    from .ipopt_mhe import IpoptMhe
+    from .model import team_models
+    from .problems import measurement_sigmas
+    from .runtime_mhe import Mhe, estimator_package
+
+    if not isinstance(spec, Spec):
+        spec = load_spec(spec)
+    package = estimator_package(spec)
+    sigma = measurement_sigmas(spec.sensors, spec.observed[0].kind)
+    out = {"mhe": {}, "peers": {"ipopt_mhe": {}}, "config": {
+        "spec": spec.name, "horizon": spec.estimator.horizon, "runs": runs,
+        "iterations": spec.estimator.iterations, "ipopt_stride": ipopt_stride,
+        "repeats": repeats, "steps_per_run": spec.steps}}
+    all_mhe, all_ipopt = [], []
+    with one_core() as cpu:
+        out["config"]["cpu"] = cpu
+        for model, robot in zip(team_models(spec), spec.observed, strict=True):
+            prefix = f"{spec.name}_{model.name}_mhe"
+            p = package.problems[prefix]
+            ipopt = IpoptMhe(spec, model.name)
+            V = np.array(p.measurement_weight)
+            W = np.array(p.odometry_weight)
+            prep_s, fb_s, ip_s = [], [], []
+            for run in range(runs):
+                rng = np.random.default_rng(np.random.SeedSequence([seed, run, len(prep_s)]))
+                x0 = np.array([robot.initial[s] for s in model.states], float)
+                traj = simulate(model, spec, x0, sigma, rng)
+                best_prep = best_fb = None
+                for rep in range(repeats):
+                    mhe = Mhe(package, prefix)
+                    mhe.start(traj.y[0])
+                    mhe.set_heading(x0[model.heading])
+                    preps, fbs = [], []
+                    for k in range(1, traj.y.shape[0]):
+                        mhe.preparation()
+                        full = mhe.n == p.ne + 1
+                        guess = mhe.window() if (rep == 0 and full) else None
+                        mhe.feedback(traj.y[k], traj.u_odo[k - 1], traj.xi_odo[k - 1])
+                        if full:
+                            preps.append(mhe.preparation_time)
+                            fbs.append(mhe.feedback_time)
+                            if guess is not None and len(preps) % ipopt_stride == 1:
+                                data = mhe.window()
+                                window = dict(data, x=guess["x"], w=guess["w"])
+                                sol = ipopt.solve(window, W, V)
+                                ip_s.append(sol["time_s"])
+                    if best_prep is None:
+                        best_prep, best_fb = np.array(preps), np.array(fbs)
+                    else:
+                        best_prep = np.minimum(best_prep, preps)
+                        best_fb = np.minimum(best_fb, fbs)
+                prep_s += list(best_prep)
+                fb_s += list(best_fb)
+            step = np.array(prep_s) + np.array(fb_s)
+            out["mhe"][model.name] = {"step_ms": stats_ms(step), "preparation_ms": stats_ms(prep_s),
+                                      "feedback_ms": stats_ms(fb_s)}
+            all_mhe += list(step)
+            all_ipopt += ip_s
+    out["peers"]["ipopt_mhe"] = {"step_ms": stats_ms(all_ipopt)}
+    med_mhe = float(np.median(all_mhe))
+    out["mhe_all_robots"] = {"step_ms": stats_ms(all_mhe)}
+    out["speedup_vs_ipopt_mhe"] = (float(np.median(all_ipopt)) / med_mhe
+                                   if med_mhe > 0 else math.inf)
+    return out

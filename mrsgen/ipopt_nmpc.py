@@ -1,0 +1,164 @@
+"""The team NMPC as a CasADi + IPOPT NLP: the peer the generated solver is benchmarked against.
+
+The same problem as problems/nmpc.py (multiple shooting with the spec's integrator, LSQ cost with
+the heading error wrapped, control bounds, collision constraints at stages 1..N, hard or soft),
+solved to convergence by IPOPT, warm-started from the previous solution shifted one stage.
+"""
+
+from __future__ import annotations
+
+import casadi as ca
+import numpy as np
+
+from .model import collision_pairs, observer_constraint, pair_constraint, team_models, wrap
+from .problems.nmpc import SOFT_QUADRATIC
+from .spec import Spec, load_spec
+
+
+class IpoptNmpc:
+    def __init__(self, spec: Spec | str, tol: float = 1e-8, print_level: int = 0,
+                 max_iter: int = 500):
+        if not isinstance(spec, Spec):
+            spec = load_spec(spec)
+        self.spec, self.tol = spec, tol
+        self.models = models = team_models(spec)
+        m0 = models[0]
+        self.M, self.nx, self.nu, self.N = len(models), m0.nx, m0.nu, spec.controller.horizon
+        self.dt = spec.dt
+        M, nx, nu, N = self.M, self.nx, self.nu, self.N
+        ctrl, col = spec.controller, spec.controller.collision
+        Q = np.array(ctrl.Q, dtype=float)
+        P = ctrl.terminal_scale * Q
+        R = np.array(ctrl.R, dtype=float)
+        self.soft = bool(col is not None and col.mode == "soft")
+
+        X = ca.SX.sym("X", M * nx, N + 1)
+        U = ca.SX.sym("U", M * nu, N)
+        x0 = ca.SX.sym("x0", M * nx)
+        Xr = ca.SX.sym("Xr", M * nx, N + 1)
+        Ur = ca.SX.sym("Ur", M * nu, N)
+        Xi = ca.SX.sym("Xi", m0.nxi, N)
+        xs, us, xis = m0.symbols()
+        steps = [ca.Function(f"f{i}", [xs, us, xis], [m.discrete(xs, us, xis)])
+                 for i, m in enumerate(models)]
+        J = 0
+        g = [X[:, 0] - x0]
+        lbg, ubg = [0.0] * (M * nx), [0.0] * (M * nx)
+        hs = []
+        for k in range(N):
+            for i in range(M):
+                xi_k = X[i * nx:(i + 1) * nx, k]
+                ui = U[i * nu:(i + 1) * nu, k]
+                eu = ui - Ur[i * nu:(i + 1) * nu, k]
+                J += ca.sum1(R * eu**2)
+                g.append(steps[i](xi_k, ui, Xi[:, k]) - X[i * nx:(i + 1) * nx, k + 1])
+                lbg += [0.0] * nx
+                ubg += [0.0] * nx
+        for k in range(1, N + 1):
+            W = P if k == N else Q
+            for i in range(M):
+                e = X[i * nx:(i + 1) * nx, k] - Xr[i * nx:(i + 1) * nx, k]
+                e = ca.vertcat(*[wrap(e[j]) if j == m0.heading else e[j] for j in range(nx)])
+                J += ca.sum1(W * e**2)
+            if col is not None:
+                pos = list(m0.position)
+                p = [X[i * nx:(i + 1) * nx, k][pos] for i in range(M)]
+                for a, b in collision_pairs(M):
+                    hs.append(pair_constraint(p[a], p[b], col.robot_radius))
+                for a in range(M):
+                    hs.append(observer_constraint(p[a], col.robot_radius, col.observer_radius))
+        w = [ca.vec(X), ca.vec(U)]
+        self.ns = len(hs) if self.soft else 0
+        if hs:
+            h = ca.vertcat(*hs)
+            if self.soft:
+                S = ca.SX.sym("S", len(hs))
+                w.append(S)
+                J += col.soft_weight * ca.sum1(S) + SOFT_QUADRATIC * ca.sum1(S**2)
+                h = h - S
+            g.append(h)
+            lbg += [-np.inf] * len(hs)
+            ubg += [0.0] * len(hs)
+        self.nh = len(hs)
+        nlp = {"x": ca.vertcat(*w), "f": J, "g": ca.vertcat(*g),
+               "p": ca.vertcat(x0, ca.vec(Xr), ca.vec(Ur), ca.vec(Xi))}
+        opts = {"ipopt.print_level": print_level, "print_time": False, "record_time": True,
+                "ipopt.tol": tol,
+                "ipopt.max_iter": max_iter, "ipopt.sb": "yes"}
+        self.solver = ca.nlpsol("nmpc_ipopt", "ipopt", nlp, opts)
+        self.lbg, self.ubg = np.array(lbg), np.array(ubg)
+        lo = np.array([r.limits[n][0] for r in spec.observed for n in m0.speeds])
+        hi = np.array([r.limits[n][1] for r in spec.observed for n in m0.speeds])
+        self.u_min, self.u_max = lo, hi
+        nX, nU = M * nx * (N + 1), M * nu * N
+        self.nX, self.nU = nX, nU
+        self.lbx = np.concatenate([np.full(nX, -np.inf), np.tile(lo, N), np.zeros(self.ns)])
+        self.ubx = np.concatenate([np.full(nX, np.inf), np.tile(hi, N), np.full(self.ns, np.inf)])
+        self._steps = steps
+        self._obs = m0.observer_speed_function
+        self._prev = None
+        self.last_time_s = 0.0
+
+    def horizon_data(self, t: float):
+        M, N, dt = self.M, self.N, self.dt
+        Xr = np.zeros((M * self.nx, N + 1))
+        Ur = np.zeros((M * self.nu, N))
+        Xi = np.zeros((self.models[0].nxi, N))
+        for k in range(N + 1):
+            tk = t + k * dt
+            for i, m in enumerate(self.models):
+                xr, ur = m.reference(tk)
+                Xr[i * self.nx:(i + 1) * self.nx, k] = np.array(xr).ravel()
+                if k < N:
+                    Ur[i * self.nu:(i + 1) * self.nu, k] = np.array(ur).ravel()
+            if k < N:
+                Xi[:, k] = np.array(self._obs(tk)).ravel()
+        return Xr, Ur, Xi
+
+    def initial_guess(self, x_team, t: float):
+        """Reference speeds (clipped) and the states they produce from x_team."""
+        Xr, Ur, Xi = self.horizon_data(t)
+        U = np.clip(Ur, self.u_min[:, None], self.u_max[:, None])
+        X = np.zeros((self.M * self.nx, self.N + 1))
+        X[:, 0] = np.asarray(x_team, dtype=float).ravel()
+        nx, nu = self.nx, self.nu
+        for k in range(self.N):
+            for i in range(self.M):
+                X[i * nx:(i + 1) * nx, k + 1] = np.array(self._steps[i](
+                    X[i * nx:(i + 1) * nx, k], U[i * nu:(i + 1) * nu, k], Xi[:, k])).ravel()
+        return X, U
+
+    def solve(self, x_team, t: float, warm: bool = True, shift: int = 1) -> dict:
+        """Solve from x_team at time t; warm: start from the previous solution moved `shift`
+        stages (its last stage repeated), else from reference speeds + forward simulation."""
+        x_team = np.asarray(x_team, dtype=float).ravel()
+        Xr, Ur, Xi = self.horizon_data(t)
+        if warm and self._prev is not None:
+            X, U, S = self._prev
+            n = min(max(int(shift), 0), self.N)
+            X = np.hstack([X[:, n:], np.repeat(X[:, -1:], n, axis=1)])
+            U = np.hstack([U[:, n:], np.repeat(U[:, -1:], n, axis=1)])
+            X[:, 0] = x_team
+            if self.ns:
+                per = self.nh // self.N
+                S = np.concatenate([S[n * per:], np.zeros(n * per)])
+        else:
+            X, U = self.initial_guess(x_team, t)
+            S = np.zeros(self.ns)
+        w0 = np.concatenate([X.ravel(order="F"), U.ravel(order="F"), S])
+        p = np.concatenate([x_team, Xr.ravel(order="F"), Ur.ravel(order="F"),
+                            Xi.ravel(order="F")])
+        sol = self.solver(x0=w0, p=p, lbx=self.lbx, ubx=self.ubx, lbg=self.lbg, ubg=self.ubg)
+        stats = self.solver.stats()
+        w = np.array(sol["x"]).ravel()
+        X = w[:self.nX].reshape((self.M * self.nx, self.N + 1), order="F")
+        U = w[self.nX:self.nX + self.nU].reshape((self.M * self.nu, self.N), order="F")
+        S = w[self.nX + self.nU:]
+        self._prev = (X, U, S)
+        self.last_time_s = float(stats.get("t_wall_total", stats.get("t_wall_nmpc_ipopt", 0.0)))
+        return {"u": U.T.copy(), "x": X.T.copy(), "cost": float(sol["f"]),
+                "status": stats["return_status"], "success": bool(stats["success"]),
+                "iterations": int(stats["iter_count"]), "time_s": self.last_time_s}
+
+    def reset(self) -> None:
+        self._prev = None

@@ -1,0 +1,83 @@
+"""The Monte-Carlo study of Problem M on a short run: outputs, determinism, MHE beats the EKF."""
+
+from __future__ import annotations
+
+import csv
+import json
+
+import numpy as np
+import pytest
+import yaml
+from conftest import EXAMPLES, write_spec
+
+SUMMARY_KEYS = {"position_rmse_avg", "heading_rmse_avg", "position_rmse_final",
+                "heading_rmse_final", "position_steps_to_1_5x_final",
+                "heading_steps_to_1_5x_final", "heading_success", "position_rmse",
+                "heading_rmse", "failures", "nees_avg"}
+
+
+@pytest.fixture(scope="module")
+def short_spec(tmp_path_factory):
+    data = yaml.safe_load((EXAMPLES / "mhe_vs_ekf.yaml").read_text())
+    data["duration"] = 8.0
+    return write_spec(tmp_path_factory.mktemp("spec") / "mhe_vs_ekf_short.yaml", data)
+
+
+@pytest.fixture(scope="module")
+def study(short_spec, tmp_path_factory):
+    from mrsgen.compare import compare
+
+    out = tmp_path_factory.mktemp("compare")
+    return compare(short_spec, runs=3, workers=2, seed=7, out_dir=out, progress=False), out
+
+
+def test_outputs_have_the_expected_keys(study):
+    report, out = study
+    for name in ("compare.json", "compare.csv", "compare.png"):
+        assert (out / name).stat().st_size > 0
+    saved = json.loads((out / "compare.json").read_text())
+    assert saved["cases"] == report["cases"]
+    assert {"spec", "runs", "robots", "seed", "dt", "steps", "cases", "elapsed_s"} <= set(saved)
+    assert len(report["cases"]) == 3
+    for case in report["cases"]:
+        assert case["trajectories"] == 9
+        for name in ("mhe", "ekf"):
+            assert SUMMARY_KEYS <= set(case[name])
+            assert len(case[name]["position_rmse"]) == report["steps"] + 1
+            assert case[name]["failures"] == 0
+    with open(out / "compare.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert set(rows[0]) == {"case", "estimator", "step", "t", "position_rmse", "heading_rmse"}
+    assert len(rows) == 3 * 2 * (report["steps"] + 1)
+    assert open(out / "compare.png", "rb").read(8) == b"\x89PNG\r\n\x1a\n"
+
+
+def test_mhe_beats_the_ekf(study):
+    report, _ = study
+    for case in report["cases"]:
+        assert case["mhe"]["position_rmse_avg"] < case["ekf"]["position_rmse_avg"]
+        assert case["mhe"]["heading_rmse_avg"] < case["ekf"]["heading_rmse_avg"]
+    for case in report["cases"][:2]:
+        assert case["mhe"]["heading_success"] >= 0.85
+
+
+def test_same_seed_same_numbers(short_spec, study, tmp_path):
+    from mrsgen.compare import compare
+
+    report, _ = study
+    again = compare(short_spec, runs=3, workers=1, seed=7, out_dir=tmp_path, progress=False)
+    assert again["cases"] == report["cases"]
+    other = compare(short_spec, runs=1, workers=1, seed=8, out_dir=tmp_path, progress=False)
+    assert other["cases"][0]["mhe"]["position_rmse"] != report["cases"][0]["mhe"]["position_rmse"]
+
+
+def test_settle_steps_and_summary():
+    from mrsgen.compare import settle_steps, summarise
+
+    rmse = np.concatenate([np.linspace(1.0, 0.1, 10), np.full(30, 0.1)])
+    k = settle_steps(rmse)
+    assert rmse[k] <= 0.15 and rmse[k - 1] > 0.15
+    e_head = np.zeros((2, 101))
+    e_head[1, 70] = 0.3  # one trajectory leaves the 0.2 rad band after 5 s
+    s = summarise(np.zeros((2, 101)), e_head, 0.1)
+    assert s["heading_success"] == 0.5

@@ -1,0 +1,64 @@
+"""The IPOPT peer (mrsgen.ipopt_nmpc) solves the same NLP as the generated NMPC, and bench_nmpc."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from mrsgen.bench import bench_nmpc, format_nmpc
+from mrsgen.ipopt_nmpc import IpoptNmpc
+from mrsgen.runtime_nmpc import nmpc_package
+from mrsgen.spec import load_spec
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+
+
+def _variant(tmp_path, name, *replacements):
+    text = (EXAMPLES / name).read_text()
+    for old, new in replacements:
+        assert old in text
+        text = text.replace(old, new)
+    path = tmp_path / f"variant_{len(replacements)}_{name}"
+    path.write_text(text)
+    return load_spec(path)
+
+
+def _initial(spec, states):
+    return np.array([[r.initial[n] for n in states] for r in spec.observed]).reshape(-1)
+
+
+@pytest.mark.parametrize("variant", ["experiment", "sim_rk4", "sim_soft"])
+def test_same_nlp_as_generated_solver(tmp_path, variant):
+    if variant == "experiment":
+        spec = load_spec(EXAMPLES / "paper_experiment.yaml")
+    elif variant == "sim_rk4":
+        spec = _variant(tmp_path, "paper_sim.yaml", ("integrator: euler", "integrator: rk4"))
+    else:
+        spec = _variant(tmp_path, "paper_sim.yaml", ("mode: hard", "mode: soft"))
+    solver = nmpc_package(spec).nmpc()
+    x0 = _initial(spec, solver.problem.states)
+    res = solver.solve(x0, 0.0, max_iter=300, tol=1e-10)
+    assert res["status"] == 0 and res["kkt"] < 1e-8
+    peer = IpoptNmpc(spec, tol=1e-12)
+    ref = peer.solve(x0, 0.0, warm=False)
+    assert ref["success"]
+    assert abs(res["cost"] - ref["cost"]) < 1e-6 * max(1.0, ref["cost"])
+    assert np.abs(res["u"] - ref["u"]).max() < 1e-5
+    # warm start from the shifted solution converges too
+    again = peer.solve(x0, 0.0, warm=True, shift=1)
+    assert again["success"]
+
+
+def test_bench_nmpc_reports_phases_and_peer():
+    result = bench_nmpc(EXAMPLES / "paper_experiment.yaml", runs=1, ipopt_states=3)
+    for phase in ("step_ms", "preparation_ms", "feedback_ms"):
+        stats = result["nmpc"][phase]
+        assert set(stats) == {"median", "avg", "p99", "max"}
+        assert 0 < stats["median"] <= stats["max"]
+    assert result["nmpc"]["failures"] == 0
+    ipopt = result["peers"]["ipopt"]
+    assert ipopt["states"] == 3 and ipopt["step_ms"]["median"] > 0
+    assert result["speedup_vs_ipopt"] > 1
+    assert "speedup" in format_nmpc(result)

@@ -1,0 +1,363 @@
+"""The generated MHE: converged windows against an independent CasADi+IPOPT NLP, window filling,
+arrival cost consistency (NEES), heading hypotheses, bounds, status codes, strict C."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+
+import casadi as ca
+import numpy as np
+import pytest
+from conftest import EXAMPLES, write_spec
+
+CHI2_4_95 = 9.487729036781154  # 95% quantile of chi^2 with 4 degrees of freedom
+CHI2_3_95 = 7.814727903251178
+
+
+# ---- the model, written out independently of mrsgen.model / mrsgen.problems ----
+
+def kinematics(x, u, xi, dt, kind):
+    """Euler step of eq. 1-3: aerial nonholonomic u = [vx, vz, wz], xi = [vbx, vbz, wbz];
+    ground nonholonomic u = [vx, wz], xi = [vbx, wbz]."""
+    if kind == "aerial":
+        px, py, pz, phi = x[0], x[1], x[2], x[3]
+        vx, vz, wz = u[0], u[1], u[2]
+        vbx, vbz, wbz = xi[0], xi[1], xi[2]
+        return ca.vertcat(px + dt * (vx * ca.cos(phi) - vbx + py * wbz),
+                          py + dt * (vx * ca.sin(phi) - px * wbz),
+                          pz + dt * (vz - vbz), phi + dt * (wz - wbz))
+    px, py, phi = x[0], x[1], x[2]
+    vx, wz = u[0], u[1]
+    vbx, wbz = xi[0], xi[1]
+    return ca.vertcat(px + dt * (vx * ca.cos(phi) - vbx + py * wbz),
+                      py + dt * (vx * ca.sin(phi) - px * wbz), phi + dt * (wz - wbz))
+
+
+def residual(y, x, kind):
+    if kind == "aerial":
+        rho = ca.sqrt(x[0] ** 2 + x[1] ** 2)
+        h = ca.vertcat(ca.sqrt(x[0] ** 2 + x[1] ** 2 + x[2] ** 2), ca.atan2(x[1], x[0]),
+                       ca.atan2(x[2], rho))
+    else:
+        h = ca.vertcat(ca.sqrt(x[0] ** 2 + x[1] ** 2), ca.atan2(x[1], x[0]))
+    e = y - h
+    return ca.vertcat(e[0], *[ca.atan2(ca.sin(e[i]), ca.cos(e[i])) for i in range(1, e.shape[0])])
+
+
+def reference_nlp(window, kind, dt, V, W, nu, lower, upper):
+    """Independent CasADi+IPOPT solve of one window (tight tolerance)."""
+    n = window["n"]
+    nx = window["x"].shape[1]
+    nw = len(W)
+    X = ca.SX.sym("X", nx, n)
+    U = ca.SX.sym("U", nw, n - 1)
+    A = np.linalg.inv(window["P0"])
+    e0 = X[:, 0] - window["xbar"]
+    J = ca.mtimes([e0.T, A, e0])
+    g = []
+    for k in range(n):
+        r = residual(window["y"][k], X[:, k], kind)
+        J += ca.sum1(V * r**2)
+    for k in range(n - 1):
+        J += ca.sum1(W * (U[:, k] - window["odometry"][k]) ** 2)
+        g.append(X[:, k + 1] - kinematics(X[:, k], U[:nu, k], U[nu:, k], dt, kind))
+    z = ca.vertcat(ca.vec(X), ca.vec(U))
+    solver = ca.nlpsol("ref", "ipopt", {"x": z, "f": J, "g": ca.vertcat(*g)},
+                       {"ipopt.print_level": 0, "print_time": False, "ipopt.sb": "yes",
+                        "ipopt.tol": 1e-12, "ipopt.acceptable_tol": 1e-12,
+                        "ipopt.max_iter": 200})
+    z0 = np.concatenate([window["x"].ravel(), window["w"].ravel()])
+    lbz = np.concatenate([np.full(nx * n, -np.inf), np.tile(lower, n - 1)])
+    ubz = np.concatenate([np.full(nx * n, np.inf), np.tile(upper, n - 1)])
+    sol = solver(x0=z0, lbx=lbz, ubx=ubz, lbg=0, ubg=0)
+    zs = np.asarray(sol["x"]).ravel()
+    return zs[:nx * n].reshape(n, nx), zs[nx * n:].reshape(n - 1, nw), float(sol["f"])
+
+
+def simulate(kind, steps, dt, rng, x0, meas_sigma, odo_sigma, u_fn, xi_fn):
+    f = lambda x, u, xi: np.asarray(kinematics(ca.DM(x), ca.DM(u), ca.DM(xi), dt, kind)).ravel()  # noqa: E731
+    xs, ys, odo = [np.asarray(x0, float)], [], []
+    for k in range(steps):
+        u, xi = np.asarray(u_fn(k), float), np.asarray(xi_fn(k), float)
+        xs.append(f(xs[-1], u, xi))
+        odo.append(np.concatenate([u, xi]) + odo_sigma * rng.standard_normal(len(odo_sigma)))
+    for x in xs:
+        y = -np.asarray(residual(ca.DM.zeros(len(meas_sigma)), ca.DM(x), kind)).ravel()
+        ys.append(y + meas_sigma * rng.standard_normal(len(meas_sigma)))
+    return np.array(xs), np.array(ys), np.array(odo)
+
+
+# ---- fixtures ----
+
+@pytest.fixture(scope="module")
+def sim_package():
+    from mrsgen.runtime_mhe import estimator_package
+
+    return estimator_package(EXAMPLES / "paper_sim.yaml")
+
+
+@pytest.fixture(scope="module")
+def ground_package(tmp_path_factory):
+    from conftest import SMALL_GROUND
+
+    from mrsgen.runtime_mhe import estimator_package
+
+    data = dict(SMALL_GROUND, estimator={"kind": "mhe", "horizon": 12})
+    path = write_spec(tmp_path_factory.mktemp("ground") / "tiny.yaml", data)
+    return estimator_package(path)
+
+
+@pytest.fixture(scope="module")
+def compare_package():
+    from mrsgen.runtime_mhe import estimator_package
+
+    return estimator_package(EXAMPLES / "mhe_vs_ekf.yaml")
+
+
+def aerial_data(rng, steps, dt, meas_sigma, odo_sigma):
+    x0 = np.array([1.0, 2.5, 0.3, 0.4])
+    return simulate("aerial", steps, dt, rng, x0, meas_sigma, odo_sigma,
+                    lambda k: [0.3 + 0.1 * np.sin(k / 7), 0.05, 0.3 * np.cos(k / 11)],
+                    lambda k: [0.1, 0.0, -0.05])
+
+
+def ground_data(rng, steps, dt, meas_sigma, odo_sigma):
+    x0 = np.array([1.0, 1.5, -0.5])
+    return simulate("ground", steps, dt, rng, x0, meas_sigma, odo_sigma,
+                    lambda k: [0.3, 0.2 * np.cos(k / 9)], lambda k: [0.1, 0.05])
+
+
+# ---- tests ----
+
+@pytest.mark.parametrize("which", ["aerial", "ground"])
+def test_converged_windows_match_independent_ipopt(sim_package, ground_package, which):
+    package = sim_package if which == "aerial" else ground_package
+    robot = "R1" if which == "aerial" else "A"
+    mhe = package.mhe(robot)
+    p = mhe.problem
+    dt = package.spec.dt
+    rng = np.random.default_rng(11)
+    # noise other than the spec's: set_noise must recompute V and W (inverse variance)
+    meas_sigma = np.array(p.measurement_sigma) * 1.5
+    odo_sigma = np.array(p.odometry_sigma) * 0.8
+    mhe.set_noise(odo_sigma, meas_sigma)
+    V, W = 1 / meas_sigma**2, 1 / odo_sigma**2
+    data = aerial_data if which == "aerial" else ground_data
+    steps = p.ne + 12
+    xs, ys, odo = data(rng, steps, dt, meas_sigma, odo_sigma)
+    lower = np.where(np.array(p.bounded) == 1, p.w_lower, -np.inf)
+    upper = np.where(np.array(p.bounded) == 1, p.w_upper, np.inf)
+    assert mhe.start(ys[0]) == 0
+    checked = 0
+    for k in range(1, steps + 1):
+        assert mhe.preparation() == 0
+        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
+        if k in (3, p.ne, p.ne + 1, steps):  # filling, just full, shifted (arrival cost), later
+            window = mhe.window()
+            x_ref, w_ref, cost_ref = reference_nlp(window, which, dt, V, W, p.nu, lower, upper)
+            assert mhe.iterate(60, 1e-13) == 0
+            got = mhe.window()
+            assert got["n"] == min(k + 1, p.ne + 1)
+            np.testing.assert_allclose(got["x"], x_ref, rtol=0, atol=1e-5)
+            np.testing.assert_allclose(got["w"], w_ref, rtol=0, atol=1e-5)
+            assert mhe.cost == pytest.approx(cost_ref, rel=1e-6)
+            checked += 1
+    assert checked == 4
+
+
+def test_active_speed_bound_matches_ipopt(sim_package):
+    """An odometry reading far past a speed bound: the clamped solve is the bounded NLP's."""
+    mhe = sim_package.mhe("R1")
+    p = mhe.problem
+    dt = sim_package.spec.dt
+    rng = np.random.default_rng(5)
+    meas_sigma, odo_sigma = np.array(p.measurement_sigma), np.array(p.odometry_sigma)
+    xs, ys, odo = aerial_data(rng, 12, dt, meas_sigma, odo_sigma)
+    odo[6, 0] = p.w_upper[0] + 0.5  # vx reading far above the widened bound
+    mhe.start(ys[0])
+    for k in range(1, 13):
+        mhe.preparation()
+        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
+    assert mhe.iterate(60, 1e-13) == 0
+    assert mhe.active_bounds >= 1
+    got = mhe.window()
+    assert got["w"][6, 0] == pytest.approx(p.w_upper[0], abs=1e-12)
+    lower = np.where(np.array(p.bounded) == 1, p.w_lower, -np.inf)
+    upper = np.where(np.array(p.bounded) == 1, p.w_upper, np.inf)
+    x_ref, w_ref, _ = reference_nlp(got, "aerial", dt, 1 / meas_sigma**2, 1 / odo_sigma**2,
+                                    p.nu, lower, upper)
+    np.testing.assert_allclose(got["x"], x_ref, atol=1e-5, rtol=0)
+    np.testing.assert_allclose(got["w"], w_ref, atol=1e-5, rtol=0)
+
+
+@pytest.mark.parametrize("seed", [1, 2, 3])
+def test_several_bounds_match_ipopt(sim_package, seed):
+    """Readings past and near the bounds of vx and wz in neighbouring intervals."""
+    mhe = sim_package.mhe("R2")
+    p = mhe.problem
+    dt = sim_package.spec.dt
+    rng = np.random.default_rng(seed)
+    meas_sigma, odo_sigma = np.array(p.measurement_sigma), np.array(p.odometry_sigma)
+    xs, ys, odo = aerial_data(rng, 16, dt, meas_sigma, odo_sigma)
+    for k in range(4, 12):
+        i = 0 if k % 2 else 2
+        odo[k, i] = p.w_upper[i] + rng.uniform(-0.02, 0.15) if rng.random() < 0.7 \
+            else p.w_lower[i] - rng.uniform(-0.02, 0.15)
+    mhe.start(ys[0])
+    for k in range(1, 17):
+        mhe.preparation()
+        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
+    # outliers make this a large-residual problem: Gauss-Newton converges only linearly here
+    assert mhe.iterate(300, 1e-12) in (0, 22)
+    assert mhe.active_bounds >= 1
+    got = mhe.window()
+    lower = np.where(np.array(p.bounded) == 1, p.w_lower, -np.inf)
+    upper = np.where(np.array(p.bounded) == 1, p.w_upper, np.inf)
+    assert np.all(got["w"] <= upper + 1e-12) and np.all(got["w"] >= lower - 1e-12)
+    x_ref, w_ref, cost_ref = reference_nlp(got, "aerial", dt, 1 / meas_sigma**2,
+                                           1 / odo_sigma**2, p.nu, lower, upper)
+    np.testing.assert_allclose(got["x"], x_ref, atol=1e-5, rtol=0)
+    np.testing.assert_allclose(got["w"], w_ref, atol=1e-5, rtol=0)
+    assert mhe.cost == pytest.approx(cost_ref, rel=1e-6)
+
+
+def test_window_fills_from_the_first_sample(sim_package):
+    mhe = sim_package.mhe("R2")
+    p = mhe.problem
+    rng = np.random.default_rng(2)
+    xs, ys, odo = aerial_data(rng, p.ne + 5, sim_package.spec.dt, np.array(p.measurement_sigma),
+                              np.array(p.odometry_sigma))
+    assert mhe.preparation() == 20          # not started
+    assert mhe.start(ys[0]) == 0
+    assert mhe.n == 1
+    # eq. 14 then one solve: position near the truth, heading 0, covariance from the solve
+    assert np.linalg.norm(mhe.x[:3] - xs[0, :3]) < 0.15
+    assert mhe.x[3] == 0.0
+    assert mhe.P[3, 3] == pytest.approx(p.initial_sigma[3] ** 2)
+    assert mhe.feedback(ys[1], odo[0][:3], odo[0][3:]) == 21  # not prepared
+    for k in range(1, p.ne + 5):
+        assert mhe.preparation() == 0
+        assert mhe.feedback(ys[k], odo[k - 1][:3], odo[k - 1][3:]) == 0
+        assert mhe.n == min(k + 1, p.ne + 1)
+        assert np.all(np.isfinite(mhe.x)) and np.all(np.linalg.eigvalsh(mhe.P) > 0)
+        assert np.linalg.norm(mhe.x[:3] - xs[k, :3]) < 0.15
+        assert mhe.preparation_time > 0 and mhe.feedback_time > 0
+
+
+def test_rti_tracks_the_converged_solution(sim_package):
+    mhe = sim_package.mhe("R1")
+    p = mhe.problem
+    rng = np.random.default_rng(8)
+    xs, ys, odo = aerial_data(rng, 60, sim_package.spec.dt, np.array(p.measurement_sigma),
+                              np.array(p.odometry_sigma))
+    mhe.start(ys[0])
+    mhe.set_heading(0.4)
+    for k in range(1, 61):
+        mhe.preparation()
+        mhe.feedback(ys[k], odo[k - 1][:3], odo[k - 1][3:])
+    rti, sd = mhe.x, np.sqrt(np.diag(mhe.P))
+    mhe.iterate(50, 1e-12)
+    # one Gauss-Newton step per sample stays within a small share of the estimate's sigma
+    assert np.all(np.abs(rti - mhe.x) < 0.1 * sd)
+
+
+def _mhe_vs_ekf_run(package, robot, seed, sigma_case=1):
+    from mrsgen.compare import _case_sigmas, errors, run_estimator, simulate
+    from mrsgen.model import team_models
+    from mrsgen.runtime_mhe import MheEstimator
+
+    spec = package.spec
+    model = next(m for m in team_models(spec) if m.name == robot)
+    sigma = _case_sigmas(spec)[sigma_case]
+    rng = np.random.default_rng(seed)
+    obs = next(r for r in spec.observed if r.name == robot)
+    x0 = np.array([obs.initial[s] for s in model.states])
+    x0[model.heading] = math.pi - 2 * math.pi * rng.random()
+    traj = simulate(model, spec, x0, sigma, rng)
+    p = package.problems[f"{spec.name}_{robot}_mhe"]
+    est = MheEstimator(package, robot, odometry_sigma=p.odometry_sigma, measurement_sigma=sigma)
+    xs, Ps, failures = run_estimator(est, traj)
+    return model, traj, xs, Ps, failures, errors(model, traj.x, xs)
+
+
+@pytest.mark.parametrize("robot,seed", [("R1", 1), ("R2", 2), ("R3", 3)])
+def test_nees_with_arrival_cost_updates(compare_package, robot, seed):
+    """Seeded noise case 2 runs of Problem M: the MHE's covariance of x_q is consistent."""
+    model, traj, xs, Ps, failures, (e_pos, e_head) = _mhe_vs_ekf_run(compare_package, robot, seed)
+    assert failures == 0
+    e = xs - traj.x
+    e[:, model.heading] = np.arctan2(np.sin(e[:, model.heading]), np.cos(e[:, model.heading]))
+    nees = np.array([ek @ np.linalg.solve(P, ek) for ek, P in zip(e, Ps, strict=True)])
+    assert np.mean(nees <= CHI2_4_95) >= 0.9
+    # position NEES alone (the heading's is loose in the first samples)
+    pos = list(model.position)
+    nees_p = np.array([ek[pos] @ np.linalg.solve(P[np.ix_(pos, pos)], ek[pos])
+                       for ek, P in zip(e, Ps, strict=True)])
+    assert np.mean(nees_p <= CHI2_3_95) >= 0.9
+
+
+@pytest.mark.parametrize("seed", [4, 5, 6])
+def test_heading_hypotheses_find_the_heading(compare_package, seed):
+    *_, (e_pos, e_head) = _mhe_vs_ekf_run(compare_package, "R1", seed)
+    k5 = int(round(5.0 / compare_package.spec.dt))
+    assert np.all(e_head[k5:] < 0.2)
+    assert np.sqrt(np.mean(e_pos[k5:] ** 2)) < 0.1
+
+
+def test_estimator_protocol_and_hypotheses(compare_package):
+    from mrsgen.runtime_mhe import MheEstimator
+
+    est = MheEstimator(compare_package, "R1", hypotheses=4)
+    assert len(est.solvers) == 4
+    assert est.headings == pytest.approx((0.0, math.pi / 2, math.pi, -math.pi / 2))
+    model, traj, *_ = _mhe_vs_ekf_run(compare_package, "R1", 9)
+    est.start(traj.y[0])
+    for k in range(1, compare_package.spec.estimator.horizon + 3):
+        est.step(traj.y[k], traj.u_odo[k - 1], traj.xi_odo[k - 1])
+        assert est.status == 0 and est.last_time_s > 0
+        assert est.x.shape == (4,) and est.P.shape == (4, 4)
+        full = k + 1 >= compare_package.spec.estimator.horizon + 1
+        assert len(est.solvers) == (1 if full else 4)
+    assert est.refinements == 1
+
+
+def test_strict_c_and_no_heap(sim_package, tmp_path):
+    from mrsgen.compiler import compile_object
+
+    sources = sorted(sim_package.directory.glob("*_mhe.c"))
+    assert len(sources) == 3
+    for src in sources:
+        obj = tmp_path / (src.stem + ".o")
+        compile_object(src, obj, ("-O2",))
+        symbols = subprocess.run(["nm", str(obj)], capture_output=True, text=True,
+                                 check=True).stdout
+        undefined = {line.split()[-1] for line in symbols.splitlines() if " U " in line}
+        assert not undefined & {"malloc", "calloc", "realloc", "free", "printf", "puts"}
+        exported = [line.split()[-1] for line in symbols.splitlines()
+                    if line.split()[-2:-1] and line.split()[-2] == "T"]
+        assert exported and all(s.startswith(src.stem) for s in exported), exported
+
+
+def test_settings_between_preparation_and_feedback(sim_package):
+    """A second preparation() does not advance the window again; set_noise() after preparation
+    gives the same step as set_noise() before it."""
+    p = sim_package.problems["paper_sim_R3_mhe"]
+    rng = np.random.default_rng(4)
+    xs, ys, odo = aerial_data(rng, p.ne + 8, sim_package.spec.dt, np.array(p.measurement_sigma),
+                              np.array(p.odometry_sigma))
+    a, b = sim_package.mhe("R3"), sim_package.mhe("R3")
+    noise = (np.array(p.odometry_sigma) * 2, np.array(p.measurement_sigma) * 3)
+    a.set_noise(*noise)
+    for m in (a, b):
+        m.start(ys[0])
+    for k in range(1, p.ne + 8):
+        for m in (a, b):
+            assert m.preparation() == 0
+        assert b.preparation() == 0  # again: no second shift
+        assert a.n == b.n == min(k + 1, p.ne + 1)
+        b.set_noise(*noise)
+        for m in (a, b):
+            assert m.feedback(ys[k], odo[k - 1][:3], odo[k - 1][3:]) == 0
+        np.testing.assert_allclose(a.x, b.x, rtol=0, atol=1e-12)
+        np.testing.assert_allclose(a.P, b.P, rtol=0, atol=1e-12)

@@ -1,0 +1,428 @@
+"""The generated team NMPC: against an independent CasADi+IPOPT NLP, in closed loop (Problems S
+and E, five robots), soft constraints, failure handling, and the C rules."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+from pathlib import Path
+
+import casadi as ca
+import numpy as np
+import pytest
+
+from mrsgen.compiler import compile_object
+from mrsgen.runtime_nmpc import NmpcController, nmpc_files, nmpc_package
+from mrsgen.spec import load_spec
+
+EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
+SIM = EXAMPLES / "paper_sim.yaml"
+SIM2 = EXAMPLES / "paper_sim_case2.yaml"
+EXPERIMENT = EXAMPLES / "paper_experiment.yaml"
+
+
+# ---------------------------------------------------------------- an independent NLP (Problem S)
+# Written from the paper (eq. 1-3, 7-12, Table 2), not from mrsgen.model / mrsgen.problems.
+
+def _problem_s_references(t):
+    """Case 1 paths of R1..R3 as CasADi expressions of t."""
+    s, c = ca.sin, ca.cos
+    return [(4 + 1.5 * s(0.22 * t), 1.5 * c(0.22 * t), 0.5 + 0 * t),
+            (2 + 1.5 * s(0.13 * t), -1 + 1.5 * c(0.13 * t), 0.5 + 0 * t),
+            (2 + 1.5 * s(0.14 * t), 0.5 + 1.5 * c(0.14 * t), 0.5 + 0 * t)]
+
+
+class IndependentNlp:
+    """Problem S case 1 (observer xi = [0.1, 0, 0]) as a multiple-shooting NLP for IPOPT."""
+
+    def __init__(self, N=20, dt=0.2):
+        self.N, self.dt, self.M = N, dt, 3
+        vb = 0.1
+        t = ca.SX.sym("t")
+        refs = []
+        for xr, yr, zr in _problem_s_references(t):
+            cx = ca.jacobian(xr, t) + vb
+            cy = ca.jacobian(yr, t)
+            phir = ca.atan2(cy, cx)
+            state = ca.vertcat(xr, yr, zr, phir)
+            speeds = ca.vertcat(ca.sqrt(cx**2 + cy**2), ca.jacobian(zr, t), ca.jacobian(phir, t))
+            refs.append(ca.Function("ref", [t], [state, speeds]))
+        self.refs = refs
+
+        def step(x, u):
+            return ca.vertcat(x[0] + dt * (u[0] * ca.cos(x[3]) - vb),
+                              x[1] + dt * (u[0] * ca.sin(x[3])),
+                              x[2] + dt * u[1],
+                              x[3] + dt * u[2])
+        self.step = step
+        Q = np.array([10.0, 10, 10, 0.1])
+        R = np.array([25.0, 25, 25])
+        P = 5 * Q
+        X = ca.SX.sym("X", 12, N + 1)
+        U = ca.SX.sym("U", 9, N)
+        par = ca.SX.sym("p", 12 + 12 * (N + 1) + 9 * N)
+        x0, Xr, Ur = par[:12], ca.reshape(par[12:12 + 12 * (N + 1)], 12, N + 1), \
+            ca.reshape(par[12 + 12 * (N + 1):], 9, N)
+        J, g, lbg, ubg = 0, [X[:, 0] - x0], [0.0] * 12, [0.0] * 12
+        for k in range(N):
+            for i in range(3):
+                eu = U[3 * i:3 * i + 3, k] - Ur[3 * i:3 * i + 3, k]
+                J += ca.dot(R * eu, eu)
+                g.append(step(X[4 * i:4 * i + 4, k], U[3 * i:3 * i + 3, k])
+                         - X[4 * i:4 * i + 4, k + 1])
+                lbg += [0.0] * 4
+                ubg += [0.0] * 4
+        for k in range(1, N + 1):
+            W = P if k == N else Q
+            for i in range(3):
+                e = X[4 * i:4 * i + 4, k] - Xr[4 * i:4 * i + 4, k]
+                e = ca.vertcat(e[:3], ca.atan2(ca.sin(e[3]), ca.cos(e[3])))
+                J += ca.dot(W * e, e)
+            pos = [X[4 * i:4 * i + 3, k] for i in range(3)]
+            for a, b in ((0, 1), (0, 2), (1, 2)):
+                d = pos[a] - pos[b]
+                g.append(1 - ca.dot(d, d) / (4 * 0.225**2))
+                lbg.append(-np.inf)
+                ubg.append(0.0)
+            for a in range(3):
+                g.append(1 - ca.dot(pos[a], pos[a]) / (0.225 + 0.3) ** 2)
+                lbg.append(-np.inf)
+                ubg.append(0.0)
+        nlp = {"x": ca.vertcat(ca.vec(X), ca.vec(U)), "f": J, "g": ca.vertcat(*g), "p": par}
+        self.solver = ca.nlpsol("independent", "ipopt", nlp, {
+            "print_time": False, "ipopt.print_level": 0, "ipopt.sb": "yes",
+            "ipopt.tol": 1e-12, "ipopt.acceptable_tol": 1e-12,
+            "ipopt.bound_relax_factor": 0.0, "ipopt.max_iter": 1000})
+        self.lbg, self.ubg = lbg, ubg
+        self.lo = np.tile([-0.25, -0.25, -0.7], 3)
+        self.hi = np.tile([0.6, 0.6, 0.7], 3)
+        self.cost = ca.Function("J", [nlp["x"], par], [J])
+
+    def solve(self, x0, t, U_init=None):
+        N, dt = self.N, self.dt
+        Xr = np.zeros((12, N + 1))
+        Ur = np.zeros((9, N))
+        for k in range(N + 1):
+            for i, ref in enumerate(self.refs):
+                xr, ur = ref(t + k * dt)
+                Xr[4 * i:4 * i + 4, k] = np.array(xr).ravel()
+                if k < N:
+                    Ur[3 * i:3 * i + 3, k] = np.array(ur).ravel()
+        # initial guess: reference speeds (clipped), the states they produce from x0
+        U0 = np.clip(Ur, self.lo[:, None], self.hi[:, None]) if U_init is None else U_init.T
+        X0 = np.zeros((12, N + 1))
+        X0[:, 0] = x0
+        for k in range(N):
+            for i in range(3):
+                X0[4 * i:4 * i + 4, k + 1] = np.array(
+                    self.step(X0[4 * i:4 * i + 4, k], U0[3 * i:3 * i + 3, k])).ravel()
+        nX = 12 * (N + 1)
+        lbx = np.concatenate([np.full(nX, -np.inf), np.tile(self.lo, N)])
+        ubx = np.concatenate([np.full(nX, np.inf), np.tile(self.hi, N)])
+        p = np.concatenate([x0, Xr.ravel(order="F"), Ur.ravel(order="F")])
+        sol = self.solver(x0=np.concatenate([X0.ravel(order="F"), U0.ravel(order="F")]),
+                          p=p, lbx=lbx, ubx=ubx, lbg=self.lbg, ubg=self.ubg)
+        assert self.solver.stats()["success"], self.solver.stats()["return_status"]
+        w = np.array(sol["x"]).ravel()
+        U = w[nX:].reshape((9, N), order="F").T
+        return U, float(sol["f"])
+
+
+# ---------------------------------------------------------------- helpers
+
+def _initial(spec):
+    return np.array([[r.initial[n] for n in _states(spec)] for r in spec.observed])
+
+
+def _states(spec):
+    return ("x", "y", "z", "phi") if spec.observed[0].kind == "aerial" else ("x", "y", "phi")
+
+
+def _plant(spec):
+    """Exact Euler plant of eq. 1-3 (independent of the generated code), team state (M, nx)."""
+    obs = spec.observer.speeds
+    vb = [float(obs.get(n, 0.0)) for n in ("vx", "vy", "vz", "wz")]
+    aerial = spec.observed[0].kind == "aerial"
+    dt = spec.dt
+
+    def step(X, U):
+        X = X.copy()
+        if aerial:
+            x, y, z, ph = X.T
+            vx, vz, wz = U.T
+        else:
+            x, y, ph = X.T
+            vx, wz = U.T
+            z = vz = None
+        nx_ = x + dt * (vx * np.cos(ph) - vb[0] + y * vb[3])
+        ny_ = y + dt * (vx * np.sin(ph) - vb[1] - x * vb[3])
+        nph = ph + dt * (wz - vb[3])
+        if aerial:
+            return np.stack([nx_, ny_, z + dt * (vz - vb[2]), nph], axis=1)
+        return np.stack([nx_, ny_, nph], axis=1)
+    return step
+
+
+def _closed_loop(pkg, spec, steps=None, iterations=1):
+    """RTI with true state feedback. Returns min pair distance, min observer distance,
+    mean position error over the last third, failures and the controller (its `qp_iter`:
+    the QP iterations of every step)."""
+    solver = pkg.nmpc(iterations=iterations)
+    ctl = NmpcController(solver)
+    X = _initial(spec)
+    step = _plant(spec)
+    npos = 3 if spec.observed[0].kind == "aerial" else 2
+    M = len(spec.observed)
+    ctl.reset(X, 0.0)
+    steps = steps or spec.steps
+    dmin, omin, errors = np.inf, np.inf, []
+    ctl.qp_iter, ctl.gn_iter = [], []
+    lo = np.array(solver.problem.u_min).reshape(M, -1)
+    hi = np.array(solver.problem.u_max).reshape(M, -1)
+    for k in range(steps):
+        t = k * spec.dt
+        U = ctl.control(X, t)
+        ctl.qp_iter.append(solver.qp_iterations)
+        ctl.gn_iter.append(solver.gn_iterations)
+        assert np.all(np.isfinite(U)) and np.all(U >= lo - 1e-12) and np.all(U <= hi + 1e-12)
+        X = step(X, U)
+        P = X[:, :npos]
+        for a in range(M):
+            for b in range(a + 1, M):
+                dmin = min(dmin, np.linalg.norm(P[a] - P[b]))
+        omin = min(omin, np.linalg.norm(P, axis=1).min())
+        # the solver's plan time is now t + dt: stage 0 of its reference is the reference at t+dt
+        xr, _ = solver.reference()
+        R = xr[0].reshape(M, -1)[:, :npos]
+        errors.append(np.linalg.norm(P - R, axis=1).mean())
+    errors = np.array(errors)
+    return dmin, omin, errors[2 * len(errors) // 3:].mean(), ctl.failures, ctl
+
+
+@pytest.fixture(scope="module")
+def sim_pkg():
+    return nmpc_package(SIM)
+
+
+# ---------------------------------------------------------------- 1. against IPOPT
+
+def test_iterated_matches_independent_ipopt(sim_pkg):
+    spec = sim_pkg.spec
+    ref = IndependentNlp(spec.controller.horizon, spec.dt)
+    loop = sim_pkg.nmpc(iterations=1)
+    ctl = NmpcController(loop)
+    exact = sim_pkg.nmpc()
+    nq = exact.problem.nq
+    step = _plant(spec)
+    X = _initial(spec)
+    ctl.reset(X, 0.0)
+    checked, pair_active = [], False
+    # the initial state, two on the way, and five around the R1-R2 / R1-R3 meetings (pair
+    # constraints active, robots head-on at z = 0.5: the z -> 1 - z symmetric optima)
+    for k in range(96):
+        t = k * spec.dt
+        if k in (0, 10, 40, 75, 77, 81, 93, 95):
+            res = exact.solve(X.reshape(-1), t, max_iter=300, tol=1e-10)
+            assert res["status"] == 0, (k, res["status"])
+            assert res["kkt"] < spec.solver.kkt_tolerance
+            U_ip, cost_ip = ref.solve(X.reshape(-1), t)
+            err = np.abs(res["u"] - U_ip).max()
+            if err > 1e-5:
+                # z -> 1 - z symmetry (robots meeting at z ~ 0.5): two optima of equal cost.
+                # Same cost, and IPOPT started from ours stays at ours (a local optimum).
+                assert abs(res["cost"] - cost_ip) < 1e-6 * max(1.0, cost_ip)
+                assert np.abs(res["u"][:, 1::3] + U_ip[:, 1::3]).max() < 1e-2  # mirrored vz
+                U_ip, cost_ip = ref.solve(X.reshape(-1), t, U_init=res["u"])
+                err = np.abs(res["u"] - U_ip).max()
+            assert err < 1e-5, (k, err)
+            assert abs(res["cost"] - cost_ip) < 1e-6 * max(1.0, cost_ip)
+            rows = [c - 2 * nq for c in exact.active_set if c >= 2 * nq]
+            pair_active |= any(r % exact.problem.nc_stage < 3 for r in rows)
+            checked.append(k)
+        U = ctl.control(X, t)
+        X = step(X, U)
+    assert len(checked) == 8
+    assert pair_active, "no checked instance had an active pair constraint"
+
+
+# ---------------------------------------------------------------- 2. closed loops
+
+@pytest.mark.parametrize("path", [SIM, SIM2], ids=["case1", "case2"])
+def test_closed_loop_problem_s(path):
+    spec = load_spec(path)
+    pkg = nmpc_package(spec)
+    dmin, omin, steady, failures, ctl = _closed_loop(pkg, spec)
+    assert failures == 0
+    assert dmin >= 0.45 - 1e-3
+    assert omin >= 0.525 - 1e-3
+    assert steady < 0.05
+    # warm start from the shifted active set: most samples need no QP iteration at all
+    assert np.median(ctl.qp_iter) <= 1
+
+
+def test_iterated_mode_controller(sim_pkg):
+    """solver.iterations = 10: Gauss-Newton steps per sample until the KKT residual is small."""
+    spec = sim_pkg.spec
+    dmin, omin, steady, failures, ctl = _closed_loop(sim_pkg, spec, iterations=10)
+    assert failures == 0
+    assert dmin >= 0.45 - 1e-3 and omin >= 0.525 - 1e-3
+    assert max(ctl.gn_iter) <= 10 and np.median(ctl.gn_iter) <= 3
+    assert steady < 0.05
+    assert ctl.solver.kkt < spec.solver.kkt_tolerance
+
+
+def test_closed_loop_problem_e():
+    spec = load_spec(EXPERIMENT)
+    pkg = nmpc_package(spec)
+    dmin, omin, steady, failures, _ = _closed_loop(pkg, spec)
+    assert failures == 0
+    assert dmin >= 1.0 - 1e-3
+    assert omin >= 0.8 - 1e-3
+    assert steady < 0.05
+
+
+FIVE = """
+name: five
+dt: 0.2
+duration: 40.0
+observer: {{kind: aerial, holonomic: false, speeds: {{vx: 0.1, vz: 0.0, wz: 0.0}}}}
+observed:
+{robots}
+sensors:
+  range_sigma: 0.0167
+  bearing_sigma: 0.0175
+  elevation_sigma: 0.0175
+  odometry_sigma: {{vx: 0.01, vz: 0.01, wz: 0.0873}}
+  observer_odometry_sigma: {{vx: 0.01, vz: 0.01, wz: 0.0873}}
+controller:
+  horizon: 15
+  Q: [10, 10, 10, 0.1]
+  R: [25, 25, 25]
+  terminal_scale: 5
+  collision: {{robot_radius: 0.225, observer_radius: 0.3, mode: {mode}}}
+solver: {{integrator: {integrator}, iterations: 1, kkt_tolerance: 1.0e-4}}
+"""
+
+
+def _five_spec(tmp_path, mode="hard", integrator="euler"):
+    robots = []
+    for i in range(5):
+        a = 2 * np.pi * i / 5
+        cx, cy = 3 + 0.8 * np.cos(a), 0.8 * np.sin(a)
+        w = 0.1 + 0.02 * i
+        robots.append(
+            f"  - name: R{i + 1}\n    kind: aerial\n    holonomic: false\n"
+            f"    initial: {{x: {2.5 + 0.6 * np.cos(a):.3f}, y: {0.6 * np.sin(a):.3f}, "
+            f"z: 0.0, phi: 0.0}}\n"
+            f"    reference: {{x: \"{cx:.3f} + 1.2*sin({w}*t)\", "
+            f"y: \"{cy:.3f} + 1.2*cos({w}*t)\", z: \"0.5\"}}\n"
+            f"    limits: {{vx: [-0.25, 0.6], vz: [-0.25, 0.6], wz: [-0.7, 0.7]}}")
+    path = tmp_path / f"five_{mode}_{integrator}.yaml"
+    path.write_text(FIVE.format(robots="\n".join(robots), mode=mode, integrator=integrator))
+    return load_spec(path)
+
+
+def test_five_robots_collision_free(tmp_path):
+    spec = _five_spec(tmp_path)
+    pkg = nmpc_package(spec)
+    assert pkg.nmpc().problem.M == 5
+    dmin, omin, _, failures, _ = _closed_loop(pkg, spec)
+    assert failures == 0
+    assert dmin >= 0.45 - 1e-3
+    assert omin >= 0.525 - 1e-3
+
+
+# ---------------------------------------------------------------- 3. soft mode and failures
+
+def test_soft_mode_runs_and_relaxes(tmp_path):
+    text = SIM.read_text().replace("mode: hard", "mode: soft, soft_weight: 1000")
+    path = tmp_path / "soft.yaml"
+    path.write_text(text)
+    spec = load_spec(path)
+    pkg = nmpc_package(spec)
+    assert pkg.nmpc().problem.soft
+    dmin, omin, steady, failures, _ = _closed_loop(pkg, spec, steps=150)
+    assert failures == 0
+    assert dmin >= 0.45 - 5e-3 and omin >= 0.525 - 5e-3
+    # robots on top of each other: hard constraints cannot hold, the soft QP still solves
+    s = pkg.nmpc()
+    X = _initial(spec)
+    X[1, :3] = X[0, :3] + [0.05, 0.0, 0.0]
+    s.initialize(X.reshape(-1), 0.0)
+    assert s.preparation() == 0
+    assert s.feedback(X.reshape(-1)) == 0
+    assert np.all(np.isfinite(s.controls))
+
+
+def test_infeasible_returns_status_and_shifted_plan(sim_pkg):
+    spec = sim_pkg.spec
+    s = sim_pkg.nmpc(iterations=1)
+    X = _initial(spec)
+    s.initialize(X.reshape(-1), 0.0)
+    assert s.preparation() == 0
+    assert s.feedback(X.reshape(-1)) == 0
+    s.shift()
+    assert s.preparation() == 0
+    plan = s.controls.copy()
+    # R2 jumps next to R1: no control keeps them 2 rc apart within one step
+    X[1, :3] = X[0, :3] + [0.05, 0.0, 0.0]
+    status = s.feedback(X.reshape(-1))
+    assert status != 0
+    assert s.status == status
+    np.testing.assert_array_equal(s.controls, plan)
+    assert np.all(np.isfinite(s.states)) and np.allclose(s.states[0], X.reshape(-1))
+    # a state that is not finite: a status, the plan stays finite
+    s.shift()
+    assert s.preparation() == 0
+    bad = X.reshape(-1).copy()
+    bad[0] = np.nan
+    assert s.feedback(bad) != 0
+    assert np.all(np.isfinite(s.controls)) and np.all(np.isfinite(s.states))
+    # the controller still returns the fallback and counts the failure
+    ctl = NmpcController(sim_pkg.nmpc(iterations=1))
+    ctl.reset(_initial(spec), 0.0)
+    u = ctl.control(X, 0.0)
+    assert ctl.failures == 1 and ctl.status != 0
+    assert np.all(np.isfinite(u))
+    assert np.all(u >= np.array(s.problem.u_min).reshape(3, 3) - 1e-12)
+    assert np.all(u <= np.array(s.problem.u_max).reshape(3, 3) + 1e-12)
+
+
+# ---------------------------------------------------------------- 4. the C rules
+
+def _variant_text(name):
+    """Spec texts covering the template's branches: hard/soft, Euler/RK4, aerial/ground,
+    one robot with and without collision rows."""
+    base = SIM.read_text()
+    one = re.sub(r"  - name: R2.*?(?=\nsensors:)", "", base, flags=re.S)
+    return {
+        "sim": base,
+        "soft_rk4": base.replace("mode: hard", "mode: soft").replace("euler", "rk4"),
+        "experiment": EXPERIMENT.read_text(),
+        "one_robot": one,
+        "no_collision": one.replace("  collision: {robot_radius: 0.225, observer_radius: 0.3, "
+                                    "mode: hard}\n", ""),
+    }[name]
+
+
+@pytest.mark.parametrize("variant", ["sim", "soft_rk4", "experiment", "one_robot",
+                                     "no_collision"])
+def test_generated_c_strict_and_allocation_free(tmp_path, variant):
+    path = tmp_path / f"{variant}.yaml"
+    path.write_text(_variant_text(variant))
+    spec = load_spec(path)
+    files = nmpc_files(spec, str(path))
+    for name, text in files.items():
+        (tmp_path / name).write_text(text)
+    prefix = f"{spec.name}_nmpc"
+    src = tmp_path / f"{prefix}.c"
+    obj = tmp_path / "nmpc.o"
+    compile_object(src, obj, flags=("-O2",))
+    out = subprocess.run(["nm", str(obj)], capture_output=True, text=True, check=True).stdout
+    undefined = {line.split()[-1] for line in out.splitlines() if " U " in line}
+    assert not undefined & {"malloc", "free", "calloc", "realloc"}
+    exported = [line.split()[-1] for line in out.splitlines() if " T " in line]
+    assert exported and all(n.startswith(prefix + "_") for n in exported)
+    assert not [line for line in out.splitlines() if " D " in line or " B " in line]  # no globals
+    assert "printf" not in files[f"{prefix}.c"]
+    assert nmpc_files(spec, str(path)) == files  # deterministic
