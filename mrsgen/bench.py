@@ -52,9 +52,10 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) 
     The step of sample k is the preparation done for it (after sample k-1) plus its feedback.
     The loop is deterministic, so with repeats > 1 each run is repeated and the fastest repeat
     of every step is kept (against the noise of a shared machine)."""
-    from .runtime_nmpc import NmpcController, nmpc_package
+    from .runtime import build
+    from .runtime_nmpc import NmpcController
 
-    pkg = package or nmpc_package(spec)
+    pkg = package or build(spec)
     solver = pkg.nmpc(iterations=1)
     p = solver.problem
     ctl = NmpcController(solver)

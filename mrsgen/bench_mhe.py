@@ -51,11 +51,12 @@ def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
     from .ipopt_mhe import IpoptMhe
     from .model import team_models
     from .problems import measurement_sigmas
-    from .runtime_mhe import Mhe, estimator_package
+    from .runtime import build
+    from .runtime_mhe import Mhe
 
     if not isinstance(spec, Spec):
         spec = load_spec(spec)
-    package = estimator_package(spec)
+    package = build(spec)
     sigma = measurement_sigmas(spec.sensors, spec.observed[0].kind)
     out = {"mhe": {}, "peers": {"ipopt_mhe": {}}, "config": {
         "spec": spec.name, "horizon": spec.estimator.horizon, "runs": runs,

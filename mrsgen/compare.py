@@ -143,12 +143,13 @@ def _task(args) -> dict:
     """One Monte-Carlo run of one noise case: every robot, both estimators, same data."""
     spec_path, case, run, seed, sigma, package_dir = args
     from .model import team_models
-    from .runtime_mhe import MheEstimator, estimator_package
+    from .runtime import build
+    from .runtime_mhe import MheEstimator
 
     key = (spec_path, package_dir)
     if key not in _PACKAGES:  # once per worker process
         spec = load_spec(spec_path)
-        _PACKAGES[key] = (spec, estimator_package(spec, out_dir=package_dir))
+        _PACKAGES[key] = (spec, build(spec, out_dir=package_dir))
     spec, package = _PACKAGES[key]
     rng = np.random.default_rng(_seed(seed, case, run))
     out = {"case": case, "run": run, "robots": []}
@@ -231,14 +232,14 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     """The Monte-Carlo study; writes out_dir/compare.json, compare.csv and compare.png."""
     from tqdm import tqdm
 
-    from .runtime_mhe import estimator_package
+    from .runtime import build
 
     t_start = time.perf_counter()
     spec_path = str(spec_path)
     spec = load_spec(spec_path)
     out_dir = Path(out_dir if out_dir is not None else Path("results") / spec.name)
     out_dir.mkdir(parents=True, exist_ok=True)
-    package = estimator_package(spec)  # compile once; the workers load it
+    package = build(spec)  # compile once; the workers load it
     sigmas = _case_sigmas(spec)
     tasks = [(spec_path, c, r, seed, sigmas[c], str(package.directory))
              for c in range(len(sigmas)) for r in range(runs)]

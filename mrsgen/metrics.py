@@ -127,6 +127,7 @@ def results(log: Log) -> dict:
         "min_pair_distance_m": float(pair.min()) if np.isfinite(pair).all() else None,
         "min_observer_distance_m": float(observer.min()),
         "solver_failures": int(log.controller_failures),
+        "constraint_relaxations": int(log.controller_relaxations),
         "estimator_failures": int(np.count_nonzero(log.estimator_status)),
         "timing_ms": timing,
     }

@@ -3,73 +3,17 @@
 `Nmpc` wraps one workspace of the generated `<spec>_nmpc` solver (numpy in, numpy out; all the
 numerics and timing happen in C). `NmpcController` runs it as a real-time iteration: feedback on
 the new state, read the first control, shift, preparation for the next sample.
-`nmpc_package(spec)` builds a package holding only the NMPC (and the runtime it needs), which is
-what tests and benchmarks of the controller alone use.
 """
 
 from __future__ import annotations
 
-import hashlib
-from pathlib import Path
-
 import numpy as np
 
-from .codegen import _environment, runtime_files, write_package
-from .compiler import FAST_FLAGS, build_shared, cache_root
-from .model import team_models
-from .problems.nmpc import nmpc_problem
-from .runtime import CSolver, Package, _same_files
-from .spec import Spec, load_spec
+from .runtime import CSolver, Package
 
 #: status codes of the generated NMPC (besides the QP's 1..4 and the linear algebra's 10, 11)
 NOT_PREPARED = 20
 NOT_CONVERGED = 21
-
-
-class _NmpcPackage(Package):
-    """A package of the NMPC alone (its problem is the only one the bindings know)."""
-
-    def __init__(self, spec: Spec, directory: Path, library: Path, problem):
-        import cffi
-
-        from .runtime import CDEF_BLOCK
-
-        self.spec, self.directory, self.library = spec, Path(directory), Path(library)
-        self.problems = {problem.prefix: problem}
-        self.ffi = cffi.FFI()
-        decls = [f"typedef struct {problem.prefix} {problem.prefix};"]
-        for header in sorted(self.directory.glob("*.h")):
-            decls += CDEF_BLOCK.findall(header.read_text(encoding="utf-8"))
-        self.ffi.cdef("\n".join(decls))
-        self.lib = self.ffi.dlopen(str(self.library))
-
-
-def nmpc_files(spec: Spec, source: str = "spec") -> dict[str, str]:
-    """The NMPC's header and source and the runtime files, as codegen renders them."""
-    env = _environment()
-    rt = f"{spec.name}_"
-    problem = nmpc_problem(spec, team_models(spec))
-    ctx = {"source": Path(source).name, "rt": rt, "RT": rt.upper(), "spec": spec,
-           "p": problem, "P": problem.prefix.upper()}
-    files = runtime_files(rt)
-    for ext in ("h", "c"):
-        files[f"{problem.prefix}.{ext}"] = env.get_template(f"nmpc.{ext}.j2").render(ctx)
-    return files
-
-
-def nmpc_package(spec: Spec | str | Path, flags: tuple[str, ...] = FAST_FLAGS) -> Package:
-    """Generate, compile and load the NMPC of a spec alone (cached by content)."""
-    source = "spec"
-    if not isinstance(spec, Spec):
-        source = str(spec)
-        spec = load_spec(spec)
-    files = nmpc_files(spec, source)
-    digest = hashlib.sha256(repr(sorted(files.items())).encode()).hexdigest()[:24]
-    out_dir = cache_root() / "packages" / f"{spec.name}-nmpc-{digest}"
-    if not _same_files(out_dir, files):
-        write_package(files, out_dir)
-    problem = nmpc_problem(spec, team_models(spec))
-    return _NmpcPackage(spec, out_dir, build_shared(out_dir, f"{spec.name}_nmpc", flags), problem)
 
 
 class Nmpc(CSolver):
@@ -194,6 +138,26 @@ class Nmpc(CSolver):
         return int(self._fn("gn_iterations")(self._ws))
 
     @property
+    def relaxations(self) -> int:
+        """QPs that were infeasible and solved keeping the violated rows no worse than the plan."""
+        return int(self._fn("relaxations")(self._ws))
+
+    def set_options(self, iterations: int | None = None, kkt_tolerance: float | None = None,
+                    qp_max_iter: int | None = None) -> None:
+        """Gauss-Newton steps per sample, KKT tolerance, QP iteration limit (None: unchanged)."""
+        if iterations is not None:
+            self.iterations = int(iterations)
+        if kkt_tolerance is not None:
+            self.kkt_tolerance = float(kkt_tolerance)
+        self._fn("set_options")(self._ws, self.iterations, self.kkt_tolerance,
+                                int(qp_max_iter or 0))
+
+    def set_row_distances(self, d) -> None:
+        """Distances each collision row of a stage keeps (pairs, then observer rows)."""
+        cd, _ = self._vec(d, self.problem.nc_stage)
+        self._checked("set_row_distances", cd)
+
+    @property
     def preparation_time(self) -> float:
         return float(self._fn("preparation_time")(self._ws))
 
@@ -206,9 +170,12 @@ class NmpcController:
     """The controller protocol of mrsgen.sim over the generated NMPC (real-time iteration).
 
     reset(x_team, t0): initialise (reference speeds, forward simulation) and prepare.
-    control(x_team, t) -> u (M, nu): feedback on the state, first control, shift, preparation.
-    A failed feedback still returns the solver's fallback (the shifted previous plan), clipped to
-    the limits, and is counted in `failures`.
+    control(x_team, t, P_team) -> u (M, nu): feedback on the state, first control, shift,
+    preparation. A failed feedback still returns the solver's fallback (the shifted previous
+    plan), clipped to the limits, and is counted in `failures`.
+    With the estimate's covariances P_team (M, nx, nx), the collision rows keep margin_sigmas
+    standard deviations of the estimated distance more (at most max_margin), from the next
+    preparation on: the robots' true distances then stay outside the radii too.
     """
 
     def __init__(self, package_or_solver, **options):
@@ -222,6 +189,12 @@ class NmpcController:
         self.failures = 0
         self.last_feedback_s = 0.0
         self.last_preparation_s = 0.0
+        col = self.solver.package.spec.controller.collision
+        self.margin_sigmas = col.margin_sigmas if col else 0.0
+        self.max_margin = col.max_margin if col else 0.0
+        self._position = [i for i, n in enumerate(p.states) if n != "phi"]
+        self._rows = [(r.a, r.b) for r in p.rows]
+        self._d0 = np.array(p.row_distances)
 
     def reset(self, x_team, t0: float) -> None:
         s = self.solver
@@ -231,7 +204,26 @@ class NmpcController:
         self.last_feedback_s = 0.0
         self.last_preparation_s = s.preparation_time
 
-    def control(self, x_team, t: float) -> np.ndarray:
+    @property
+    def relaxations(self) -> int:
+        return self.solver.relaxations
+
+    def row_distances(self, x_team, P_team) -> np.ndarray:
+        """Distances the collision rows keep given the estimates: the spec's plus margin_sigmas
+        standard deviations of each estimated distance (along the line between the two
+        robots, the estimates independent), at most max_margin."""
+        pos = self._position
+        x = np.asarray(x_team, dtype=float).reshape(self.M, -1)[:, pos]
+        cov = [np.asarray(P)[np.ix_(pos, pos)] for P in P_team]
+        sigma = np.zeros(len(self._rows))
+        for r, (a, b) in enumerate(self._rows):
+            d = x[a] - (x[b] if b >= 0 else 0.0)
+            u = d / max(np.linalg.norm(d), 1e-9)
+            var = u @ cov[a] @ u + (u @ cov[b] @ u if b >= 0 else 0.0)
+            sigma[r] = np.sqrt(max(var, 0.0))
+        return self._d0 + np.minimum(self.margin_sigmas * sigma, self.max_margin)
+
+    def control(self, x_team, t: float, P_team=None) -> np.ndarray:
         s = self.solver
         drift = abs(s.time - t)
         if drift > 0.5 * self.dt:
@@ -247,6 +239,8 @@ class NmpcController:
         u = np.clip(s.u0.reshape(self.M, self.nu), self._lo, self._hi)
         self.last_feedback_s = s.feedback_time
         s.shift()
+        if P_team is not None and self.margin_sigmas > 0 and len(self._rows):
+            s.set_row_distances(self.row_distances(x_team, P_team))
         s.preparation()
         self.last_preparation_s = s.preparation_time
         return u

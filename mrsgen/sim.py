@@ -69,7 +69,7 @@ class ReferenceSpeeds:
     def reset(self, x_team: np.ndarray, t0: float) -> None:
         pass
 
-    def control(self, x_team: np.ndarray, t: float) -> np.ndarray:
+    def control(self, x_team: np.ndarray, t: float, P_team=None) -> np.ndarray:
         return np.array([np.array(m.reference(t)[1]).ravel() for m in self.models])
 
 
@@ -118,6 +118,7 @@ class Log:
     estimator_status: np.ndarray | None = None
     controller_status: np.ndarray | None = None
     controller_failures: int = 0
+    controller_relaxations: int = 0
 
 
 def initial_team_state(spec: Spec, models: list[RobotModel]) -> np.ndarray:
@@ -175,7 +176,8 @@ def simulate(spec: Spec, make_estimator: Callable[[RobotModel], object] | None,
             break
         if k == 0:
             controller.reset(x_hat, t[0])
-        u = np.asarray(controller.control(x_hat, t[k]), dtype=float).reshape(M, nu)
+        P_hat = log.P_est[k] if make_estimator is not None else None
+        u = np.asarray(controller.control(x_hat, t[k], P_hat), dtype=float).reshape(M, nu)
         times["feedback"][k] = controller.last_feedback_s
         times["preparation"][k] = controller.last_preparation_s
         ctrl_status[k] = controller.status
@@ -185,4 +187,5 @@ def simulate(spec: Spec, make_estimator: Callable[[RobotModel], object] | None,
     log.timing_s = times
     log.estimator_status, log.controller_status = est_status, ctrl_status
     log.controller_failures = int(getattr(controller, "failures", 0))
+    log.controller_relaxations = int(getattr(controller, "relaxations", 0))
     return log

@@ -116,6 +116,8 @@ class Collision(Strict):
     observer_radius: NonNegative
     mode: Literal["hard", "soft"] = "hard"
     soft_weight: Positive = 1000.0
+    margin_sigmas: NonNegative = 3.0  # extra distance kept per std. dev. of an estimated one
+    max_margin: NonNegative = 0.3     # m, cap of that margin
 
 
 class Controller(Strict):

@@ -9,7 +9,7 @@ import pytest
 
 from mrsgen.bench import bench_nmpc, format_nmpc
 from mrsgen.ipopt_nmpc import IpoptNmpc
-from mrsgen.runtime_nmpc import nmpc_package
+from mrsgen.runtime import build
 from mrsgen.spec import load_spec
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -37,7 +37,7 @@ def test_same_nlp_as_generated_solver(tmp_path, variant):
         spec = _variant(tmp_path, "paper_sim.yaml", ("integrator: euler", "integrator: rk4"))
     else:
         spec = _variant(tmp_path, "paper_sim.yaml", ("mode: hard", "mode: soft"))
-    solver = nmpc_package(spec).nmpc()
+    solver = build(spec).nmpc()
     x0 = _initial(spec, solver.problem.states)
     res = solver.solve(x0, 0.0, max_iter=300, tol=1e-10)
     assert res["status"] == 0 and res["kkt"] < 1e-8

@@ -92,27 +92,27 @@ def simulate(kind, steps, dt, rng, x0, meas_sigma, odo_sigma, u_fn, xi_fn):
 
 @pytest.fixture(scope="module")
 def sim_package():
-    from mrsgen.runtime_mhe import estimator_package
+    from mrsgen.runtime import build
 
-    return estimator_package(EXAMPLES / "paper_sim.yaml")
+    return build(EXAMPLES / "paper_sim.yaml")
 
 
 @pytest.fixture(scope="module")
 def ground_package(tmp_path_factory):
     from conftest import SMALL_GROUND
 
-    from mrsgen.runtime_mhe import estimator_package
+    from mrsgen.runtime import build
 
     data = dict(SMALL_GROUND, estimator={"kind": "mhe", "horizon": 12})
     path = write_spec(tmp_path_factory.mktemp("ground") / "tiny.yaml", data)
-    return estimator_package(path)
+    return build(path)
 
 
 @pytest.fixture(scope="module")
 def compare_package():
-    from mrsgen.runtime_mhe import estimator_package
+    from mrsgen.runtime import build
 
-    return estimator_package(EXAMPLES / "mhe_vs_ekf.yaml")
+    return build(EXAMPLES / "mhe_vs_ekf.yaml")
 
 
 def aerial_data(rng, steps, dt, meas_sigma, odo_sigma):

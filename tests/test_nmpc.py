@@ -11,8 +11,10 @@ import casadi as ca
 import numpy as np
 import pytest
 
+from mrsgen.codegen import generate
 from mrsgen.compiler import compile_object
-from mrsgen.runtime_nmpc import NmpcController, nmpc_files, nmpc_package
+from mrsgen.runtime import build
+from mrsgen.runtime_nmpc import NmpcController
 from mrsgen.spec import load_spec
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -201,7 +203,7 @@ def _closed_loop(pkg, spec, steps=None, iterations=1):
 
 @pytest.fixture(scope="module")
 def sim_pkg():
-    return nmpc_package(SIM)
+    return build(SIM)
 
 
 # ---------------------------------------------------------------- 1. against IPOPT
@@ -250,7 +252,7 @@ def test_iterated_matches_independent_ipopt(sim_pkg):
 @pytest.mark.parametrize("path", [SIM, SIM2], ids=["case1", "case2"])
 def test_closed_loop_problem_s(path):
     spec = load_spec(path)
-    pkg = nmpc_package(spec)
+    pkg = build(spec)
     dmin, omin, steady, failures, ctl = _closed_loop(pkg, spec)
     assert failures == 0
     assert dmin >= 0.45 - 1e-3
@@ -273,7 +275,7 @@ def test_iterated_mode_controller(sim_pkg):
 
 def test_closed_loop_problem_e():
     spec = load_spec(EXPERIMENT)
-    pkg = nmpc_package(spec)
+    pkg = build(spec)
     dmin, omin, steady, failures, _ = _closed_loop(pkg, spec)
     assert failures == 0
     assert dmin >= 1.0 - 1e-3
@@ -324,7 +326,7 @@ def _five_spec(tmp_path, mode="hard", integrator="euler"):
 
 def test_five_robots_collision_free(tmp_path):
     spec = _five_spec(tmp_path)
-    pkg = nmpc_package(spec)
+    pkg = build(spec)
     assert pkg.nmpc().problem.M == 5
     dmin, omin, _, failures, _ = _closed_loop(pkg, spec)
     assert failures == 0
@@ -339,7 +341,7 @@ def test_soft_mode_runs_and_relaxes(tmp_path):
     path = tmp_path / "soft.yaml"
     path.write_text(text)
     spec = load_spec(path)
-    pkg = nmpc_package(spec)
+    pkg = build(spec)
     assert pkg.nmpc().problem.soft
     dmin, omin, steady, failures, _ = _closed_loop(pkg, spec, steps=150)
     assert failures == 0
@@ -354,20 +356,43 @@ def test_soft_mode_runs_and_relaxes(tmp_path):
     assert np.all(np.isfinite(s.controls))
 
 
-def test_infeasible_returns_status_and_shifted_plan(sim_pkg):
-    spec = sim_pkg.spec
-    s = sim_pkg.nmpc(iterations=1)
+def _jump_next_to_r1(s, spec):
+    """A prepared solver, and a team state where R2 jumped next to R1: no control keeps them
+    2 rc apart within one step."""
     X = _initial(spec)
     s.initialize(X.reshape(-1), 0.0)
     assert s.preparation() == 0
     assert s.feedback(X.reshape(-1)) == 0
     s.shift()
     assert s.preparation() == 0
-    plan = s.controls.copy()
-    # R2 jumps next to R1: no control keeps them 2 rc apart within one step
     X[1, :3] = X[0, :3] + [0.05, 0.0, 0.0]
+    return X
+
+
+def test_infeasible_qp_keeps_violated_rows_no_worse(sim_pkg):
+    spec = sim_pkg.spec
+    s = sim_pkg.nmpc(iterations=1)
+    X = _jump_next_to_r1(s, spec)
+    assert s.relaxations == 0
+    assert s.feedback(X.reshape(-1)) == 0
+    assert s.relaxations == 1
+    d = lambda x: np.linalg.norm(x[0:3] - x[4:7])  # noqa: E731
+    # the plan separates R1 and R2 (it may not get them 2 rc apart at once) and stays in bounds
+    assert d(s.states[1]) >= d(X.reshape(-1)) - 1e-9
+    assert d(s.states[-1]) > d(X.reshape(-1))
+    u = s.controls.reshape(-1, 3, 3)
+    assert np.all(u >= np.array(s.problem.u_min).reshape(3, 3) - 1e-9)
+    assert np.all(u <= np.array(s.problem.u_max).reshape(3, 3) + 1e-9)
+
+
+def test_failed_qp_returns_status_and_shifted_plan(sim_pkg):
+    spec = sim_pkg.spec
+    s = sim_pkg.nmpc(iterations=1)
+    X = _jump_next_to_r1(s, spec)
+    s.set_options(iterations=1, qp_max_iter=1)
+    plan = s.controls.copy()
     status = s.feedback(X.reshape(-1))
-    assert status != 0
+    assert status == 2  # the QP's iteration limit is a failure, not a success
     assert s.status == status
     np.testing.assert_array_equal(s.controls, plan)
     assert np.all(np.isfinite(s.states)) and np.allclose(s.states[0], X.reshape(-1))
@@ -381,6 +406,7 @@ def test_infeasible_returns_status_and_shifted_plan(sim_pkg):
     # the controller still returns the fallback and counts the failure
     ctl = NmpcController(sim_pkg.nmpc(iterations=1))
     ctl.reset(_initial(spec), 0.0)
+    ctl.solver.set_options(iterations=1, qp_max_iter=1)
     u = ctl.control(X, 0.0)
     assert ctl.failures == 1 and ctl.status != 0
     assert np.all(np.isfinite(u))
@@ -411,7 +437,7 @@ def test_generated_c_strict_and_allocation_free(tmp_path, variant):
     path = tmp_path / f"{variant}.yaml"
     path.write_text(_variant_text(variant))
     spec = load_spec(path)
-    files = nmpc_files(spec, str(path))
+    files = generate(spec, str(path))
     for name, text in files.items():
         (tmp_path / name).write_text(text)
     prefix = f"{spec.name}_nmpc"
@@ -425,4 +451,4 @@ def test_generated_c_strict_and_allocation_free(tmp_path, variant):
     assert exported and all(n.startswith(prefix + "_") for n in exported)
     assert not [line for line in out.splitlines() if " D " in line or " B " in line]  # no globals
     assert "printf" not in files[f"{prefix}.c"]
-    assert nmpc_files(spec, str(path)) == files  # deterministic
+    assert generate(spec, str(path)) == files  # deterministic

@@ -638,6 +638,7 @@ static const int row_kind[NCS] = { 0, 0, 0, 1, 1, 1 };  /* 0 pair, 1 observer */
 static const int row_a[NCS] = { 0, 0, 1, 0, 1, 2 };
 static const int row_b[NCS] = { 1, 2, 2, -1, -1, -1 };
 static const int block_size[NB] = { 80, 80, 80 };
+static const double row_distance[NCS] = { 0.45, 0.45, 0.45, 0.525, 0.525, 0.525 };  /* spec's, m */
 
 static void dynamics(int i, const double *x, const double *u, const double *xi, double *xn,
                      double *A, double *B)
@@ -672,17 +673,24 @@ static double clip(double v, double lo, double hi)
     return v < lo ? lo : (v > hi ? hi : v);
 }
 
-/* Constraint s of a stage at the team state x: value h and gradients Ja, Jb (robots a, b). */
-static double constraint(int s, const double *x, double *Ja, double *Jb)
+/* Constraint s of a stage at the team state x: value h and gradients Ja, Jb (robots a, b).
+ * The emitted functions use the spec's distances d0; a row kept at distance d instead is
+ * 1 - |p|^2 / d^2 = 1 - (1 - h0) * scale with scale = d0^2 / d^2 (set_row_distances). */
+static double constraint(int s, const double *scale, const double *x, double *Ja, double *Jb)
 {
     double h = 0.0;
+    int l;
     if (row_kind[s] == 0) {
         mhe_vs_ekf_nmpc_pair(x + row_a[s] * NX, x + row_b[s] * NX, &h, Ja, Jb);
     } else {
-        int l;
         mhe_vs_ekf_nmpc_observer(x + row_a[s] * NX, &h, Ja);
         for (l = 0; l < NX; ++l) Jb[l] = 0.0;
     }
+    for (l = 0; l < NX; ++l) {
+        Ja[l] *= scale[s];
+        Jb[l] *= scale[s];
+    }
+    h = 1.0 - (1.0 - h) * scale[s];
     return h;
 }
 
@@ -800,6 +808,7 @@ void mhe_vs_ekf_nmpc_init(mhe_vs_ekf_nmpc *ws)
     int i;
     memset(ws, 0, sizeof(*ws));
     for (i = 0; i < NB; ++i) ws->bsz[i] = block_size[i];
+    for (i = 0; i < NCS; ++i) ws->row_scale[i] = 1.0;
     mhe_vs_ekf_qp_init(&ws->qp, NQ, NC, NB, ws->bsz, ws->qp_dwork, ws->qp_iwork);
     mhe_vs_ekf_nmpc_set_options(ws, 1, 0.0001, 960);
     ws->kkt = QP_INF;
@@ -810,6 +819,22 @@ void mhe_vs_ekf_nmpc_set_options(mhe_vs_ekf_nmpc *ws, int iterations, double kkt
     ws->iterations = iterations > 0 ? iterations : 1;
     ws->kkt_tolerance = kkt_tolerance;
     if (qp_max_iter > 0) ws->qp.max_iter = qp_max_iter;
+}
+
+int mhe_vs_ekf_nmpc_set_row_distances(mhe_vs_ekf_nmpc *ws, const double *d)
+{
+    int s;
+    for (s = 0; s < NCS; ++s) {
+        if (!(d[s] > 0.0) || !mhe_vs_ekf_all_finite(1, d + s)) return MHE_VS_EKF_NOT_FINITE;
+    }
+    for (s = 0; s < NCS; ++s) ws->row_scale[s] = row_distance[s] * row_distance[s] / (d[s] * d[s]);
+    ws->prepared = 0;
+    return MHE_VS_EKF_OK;
+}
+
+int mhe_vs_ekf_nmpc_relaxations(mhe_vs_ekf_nmpc const *ws)
+{
+    return ws->relaxations;
 }
 
 void mhe_vs_ekf_nmpc_set_time(mhe_vs_ekf_nmpc *ws, double t)
@@ -978,7 +1003,7 @@ static int linearise_condense(mhe_vs_ekf_nmpc *ws)
             double h;
             int side;
             r = (k - 1) * NCS + s;
-            h = constraint(s, ws->xbar + k * MNX, J[0], J[1]);
+            h = constraint(s, ws->row_scale, ws->xbar + k * MNX, J[0], J[1]);
             ws->b0[r] = -h;
             for (side = 0; side < 2; ++side) {
                 const int rob = side == 0 ? row_a[s] : row_b[s];
@@ -1130,14 +1155,14 @@ static double lsq_cost(mhe_vs_ekf_nmpc const *ws, const double *x, const double 
 
 /* Sum of the collision violations max(0, h) of a plan's states; with s != NULL the slacks
  * max(0, h) of each row are stored. */
-static double violation(const double *x, double *s)
+static double violation(mhe_vs_ekf_nmpc const *ws, const double *x, double *s)
 {
     double v = 0.0;
     int k, c;
     for (k = 1; k <= N; ++k) {
         for (c = 0; c < NCS; ++c) {
             double Ja[NX], Jb[NX];
-            const double h = constraint(c, x + k * MNX, Ja, Jb);
+            const double h = constraint(c, ws->row_scale, x + k * MNX, Ja, Jb);
             if (h > 0.0) v += h;
             if (s) s[(k - 1) * NCS + c] = h > 0.0 ? h : 0.0;
         }
@@ -1164,6 +1189,20 @@ static void fallback(mhe_vs_ekf_nmpc *ws, const double *x0)
     ws->stats_valid = 1;
 }
 
+/* Rows the plan (QP point 0) violates get b = 0: "no worse than the plan". With the plan inside
+ * its bounds, 0 is then feasible. Returns the number of rows relaxed. */
+static int relax_rows(mhe_vs_ekf_nmpc *ws)
+{
+    int r, n = 0;
+    for (r = 0; r < NC; ++r) {
+        if (ws->b[r] < 0.0) {
+            ws->b[r] = 0.0;
+            ++n;
+        }
+    }
+    return n;
+}
+
 /* The QP at the prepared linearisation for the state x0 (solution in ws->qp.x). */
 static int qp_step(mhe_vs_ekf_nmpc *ws, const double *x0)
 {
@@ -1182,6 +1221,15 @@ static int qp_step(mhe_vs_ekf_nmpc *ws, const double *x0)
     qp_data(ws, x0);
     status = mhe_vs_ekf_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
     ws->qp_iterations = ws->qp.iter;
+    ws->relaxed = 0;
+    if (status == MHE_VS_EKF_QP_INFEASIBLE && relax_rows(ws)) {
+        /* The state moved so that some rows cannot be met at once (a noisy estimate, say):
+         * keep each such row no worse than the plan, which makes the QP feasible. */
+        status = mhe_vs_ekf_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
+        ws->qp_iterations += ws->qp.iter;
+        ws->relaxed = status == MHE_VS_EKF_QP_OK;
+        ws->relaxations += ws->relaxed;
+    }
     if (status == MHE_VS_EKF_QP_OK && !mhe_vs_ekf_all_finite(NQ, ws->qp.x)) status = MHE_VS_EKF_NOT_FINITE;
     if (status != MHE_VS_EKF_QP_OK) return status;
     memcpy(ws->lam, ws->qp.lam, sizeof(double) * (2 * NQ + NC));
@@ -1226,7 +1274,7 @@ static void apply_line_search(mhe_vs_ekf_nmpc *ws, const double *x0)
         if (4.0 * ws->lam[l] > mu) mu = 4.0 * ws->lam[l];
     }
     simulate_plan(ws, x0, ws->ubar, ws->xtry);
-    v0 = violation(ws->xtry, NULL);
+    v0 = violation(ws, ws->xtry, NULL);
     phi0 = lsq_cost(ws, ws->xtry, ws->ubar) + mu * v0;
     for (l = 0; l < NV; ++l) dphi += 2.0 * ws->g[l] * ws->qp.x[l];
     dphi -= mu * v0;
@@ -1243,7 +1291,7 @@ static void apply_line_search(mhe_vs_ekf_nmpc *ws, const double *x0)
             }
         }
         simulate_plan(ws, x0, ws->utry, ws->xtry);
-        phi = lsq_cost(ws, ws->xtry, ws->utry) + mu * violation(ws->xtry, NULL);
+        phi = lsq_cost(ws, ws->xtry, ws->utry) + mu * violation(ws, ws->xtry, NULL);
         if (phi <= phi0 + 1e-4 * alpha * (dphi < 0.0 ? dphi : 0.0)) break;
     }
     memcpy(ws->ubar, ws->utry, sizeof(ws->ubar));

@@ -77,6 +77,9 @@ typedef struct mhe_vs_ekf_nmpc {
     int work[2 * MHE_VS_EKF_NMPC_NQ + MHE_VS_EKF_NMPC_NCA];    /* working set for the next QP */
     int nwork;
     int bsz[MHE_VS_EKF_NMPC_NB];
+    double row_scale[MHE_VS_EKF_NMPC_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
+    int relaxed;               /* the last QP kept infeasible rows no worse than the plan */
+    int relaxations;           /* how often, since init */
     mhe_vs_ekf_qp qp;
     double qp_dwork[MHE_VS_EKF_QP_DWORK(MHE_VS_EKF_NMPC_NQ, MHE_VS_EKF_NMPC_NCA)];
     int qp_iwork[MHE_VS_EKF_QP_IWORK(MHE_VS_EKF_NMPC_NQ, MHE_VS_EKF_NMPC_NCA)];
@@ -118,6 +121,12 @@ int mhe_vs_ekf_nmpc_solve_to(mhe_vs_ekf_nmpc *ws, const double *x0, double t, in
 /* Moves the plan's time to t (references and observer speeds re-evaluated), keeps the plan;
  * preparation must follow. */
 void mhe_vs_ekf_nmpc_set_time(mhe_vs_ekf_nmpc *ws, double t);
+/* Distances (m) the collision rows of a stage keep: pairs first, then robot-observer rows, as
+ * in the spec's order; the spec gives 2 rc and rc + rp. Use it to add a margin for uncertain
+ * states. Preparation must follow. */
+int mhe_vs_ekf_nmpc_set_row_distances(mhe_vs_ekf_nmpc *ws, const double *d);
+/* How many QPs were infeasible and solved with the violated rows kept no worse than the plan. */
+int mhe_vs_ekf_nmpc_relaxations(mhe_vs_ekf_nmpc const *ws);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt. */
 void mhe_vs_ekf_nmpc_shift(mhe_vs_ekf_nmpc *ws);
 /* u: N x MNU, x: (N+1) x MNX, u0: MNU; any pointer may be NULL. */

@@ -329,6 +329,7 @@ static const int row_kind[NCS] = { 0, 1, 1 };  /* 0 pair, 1 observer */
 static const int row_a[NCS] = { 0, 0, 1 };
 static const int row_b[NCS] = { 1, -1, -1 };
 static const int block_size[NB] = { 60, 60 };
+static const double row_distance[NCS] = { 1.0, 0.8, 0.8 };  /* spec's, m */
 
 static void dynamics(int i, const double *x, const double *u, const double *xi, double *xn,
                      double *A, double *B)
@@ -361,17 +362,24 @@ static double clip(double v, double lo, double hi)
     return v < lo ? lo : (v > hi ? hi : v);
 }
 
-/* Constraint s of a stage at the team state x: value h and gradients Ja, Jb (robots a, b). */
-static double constraint(int s, const double *x, double *Ja, double *Jb)
+/* Constraint s of a stage at the team state x: value h and gradients Ja, Jb (robots a, b).
+ * The emitted functions use the spec's distances d0; a row kept at distance d instead is
+ * 1 - |p|^2 / d^2 = 1 - (1 - h0) * scale with scale = d0^2 / d^2 (set_row_distances). */
+static double constraint(int s, const double *scale, const double *x, double *Ja, double *Jb)
 {
     double h = 0.0;
+    int l;
     if (row_kind[s] == 0) {
         paper_experiment_nmpc_pair(x + row_a[s] * NX, x + row_b[s] * NX, &h, Ja, Jb);
     } else {
-        int l;
         paper_experiment_nmpc_observer(x + row_a[s] * NX, &h, Ja);
         for (l = 0; l < NX; ++l) Jb[l] = 0.0;
     }
+    for (l = 0; l < NX; ++l) {
+        Ja[l] *= scale[s];
+        Jb[l] *= scale[s];
+    }
+    h = 1.0 - (1.0 - h) * scale[s];
     return h;
 }
 
@@ -485,6 +493,7 @@ void paper_experiment_nmpc_init(paper_experiment_nmpc *ws)
     int i;
     memset(ws, 0, sizeof(*ws));
     for (i = 0; i < NB; ++i) ws->bsz[i] = block_size[i];
+    for (i = 0; i < NCS; ++i) ws->row_scale[i] = 1.0;
     paper_experiment_qp_init(&ws->qp, NQ, NC, NB, ws->bsz, ws->qp_dwork, ws->qp_iwork);
     paper_experiment_nmpc_set_options(ws, 1, 0.0001, 480);
     ws->kkt = QP_INF;
@@ -495,6 +504,22 @@ void paper_experiment_nmpc_set_options(paper_experiment_nmpc *ws, int iterations
     ws->iterations = iterations > 0 ? iterations : 1;
     ws->kkt_tolerance = kkt_tolerance;
     if (qp_max_iter > 0) ws->qp.max_iter = qp_max_iter;
+}
+
+int paper_experiment_nmpc_set_row_distances(paper_experiment_nmpc *ws, const double *d)
+{
+    int s;
+    for (s = 0; s < NCS; ++s) {
+        if (!(d[s] > 0.0) || !paper_experiment_all_finite(1, d + s)) return PAPER_EXPERIMENT_NOT_FINITE;
+    }
+    for (s = 0; s < NCS; ++s) ws->row_scale[s] = row_distance[s] * row_distance[s] / (d[s] * d[s]);
+    ws->prepared = 0;
+    return PAPER_EXPERIMENT_OK;
+}
+
+int paper_experiment_nmpc_relaxations(paper_experiment_nmpc const *ws)
+{
+    return ws->relaxations;
 }
 
 void paper_experiment_nmpc_set_time(paper_experiment_nmpc *ws, double t)
@@ -663,7 +688,7 @@ static int linearise_condense(paper_experiment_nmpc *ws)
             double h;
             int side;
             r = (k - 1) * NCS + s;
-            h = constraint(s, ws->xbar + k * MNX, J[0], J[1]);
+            h = constraint(s, ws->row_scale, ws->xbar + k * MNX, J[0], J[1]);
             ws->b0[r] = -h;
             for (side = 0; side < 2; ++side) {
                 const int rob = side == 0 ? row_a[s] : row_b[s];
@@ -815,14 +840,14 @@ static double lsq_cost(paper_experiment_nmpc const *ws, const double *x, const d
 
 /* Sum of the collision violations max(0, h) of a plan's states; with s != NULL the slacks
  * max(0, h) of each row are stored. */
-static double violation(const double *x, double *s)
+static double violation(paper_experiment_nmpc const *ws, const double *x, double *s)
 {
     double v = 0.0;
     int k, c;
     for (k = 1; k <= N; ++k) {
         for (c = 0; c < NCS; ++c) {
             double Ja[NX], Jb[NX];
-            const double h = constraint(c, x + k * MNX, Ja, Jb);
+            const double h = constraint(c, ws->row_scale, x + k * MNX, Ja, Jb);
             if (h > 0.0) v += h;
             if (s) s[(k - 1) * NCS + c] = h > 0.0 ? h : 0.0;
         }
@@ -849,6 +874,20 @@ static void fallback(paper_experiment_nmpc *ws, const double *x0)
     ws->stats_valid = 1;
 }
 
+/* Rows the plan (QP point 0) violates get b = 0: "no worse than the plan". With the plan inside
+ * its bounds, 0 is then feasible. Returns the number of rows relaxed. */
+static int relax_rows(paper_experiment_nmpc *ws)
+{
+    int r, n = 0;
+    for (r = 0; r < NC; ++r) {
+        if (ws->b[r] < 0.0) {
+            ws->b[r] = 0.0;
+            ++n;
+        }
+    }
+    return n;
+}
+
 /* The QP at the prepared linearisation for the state x0 (solution in ws->qp.x). */
 static int qp_step(paper_experiment_nmpc *ws, const double *x0)
 {
@@ -867,6 +906,15 @@ static int qp_step(paper_experiment_nmpc *ws, const double *x0)
     qp_data(ws, x0);
     status = paper_experiment_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
     ws->qp_iterations = ws->qp.iter;
+    ws->relaxed = 0;
+    if (status == PAPER_EXPERIMENT_QP_INFEASIBLE && relax_rows(ws)) {
+        /* The state moved so that some rows cannot be met at once (a noisy estimate, say):
+         * keep each such row no worse than the plan, which makes the QP feasible. */
+        status = paper_experiment_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
+        ws->qp_iterations += ws->qp.iter;
+        ws->relaxed = status == PAPER_EXPERIMENT_QP_OK;
+        ws->relaxations += ws->relaxed;
+    }
     if (status == PAPER_EXPERIMENT_QP_OK && !paper_experiment_all_finite(NQ, ws->qp.x)) status = PAPER_EXPERIMENT_NOT_FINITE;
     if (status != PAPER_EXPERIMENT_QP_OK) return status;
     memcpy(ws->lam, ws->qp.lam, sizeof(double) * (2 * NQ + NC));
@@ -911,7 +959,7 @@ static void apply_line_search(paper_experiment_nmpc *ws, const double *x0)
         if (4.0 * ws->lam[l] > mu) mu = 4.0 * ws->lam[l];
     }
     simulate_plan(ws, x0, ws->ubar, ws->xtry);
-    v0 = violation(ws->xtry, NULL);
+    v0 = violation(ws, ws->xtry, NULL);
     phi0 = lsq_cost(ws, ws->xtry, ws->ubar) + mu * v0;
     for (l = 0; l < NV; ++l) dphi += 2.0 * ws->g[l] * ws->qp.x[l];
     dphi -= mu * v0;
@@ -928,7 +976,7 @@ static void apply_line_search(paper_experiment_nmpc *ws, const double *x0)
             }
         }
         simulate_plan(ws, x0, ws->utry, ws->xtry);
-        phi = lsq_cost(ws, ws->xtry, ws->utry) + mu * violation(ws->xtry, NULL);
+        phi = lsq_cost(ws, ws->xtry, ws->utry) + mu * violation(ws, ws->xtry, NULL);
         if (phi <= phi0 + 1e-4 * alpha * (dphi < 0.0 ? dphi : 0.0)) break;
     }
     memcpy(ws->ubar, ws->utry, sizeof(ws->ubar));

@@ -77,6 +77,9 @@ typedef struct paper_sim_case2_nmpc {
     int work[2 * PAPER_SIM_CASE2_NMPC_NQ + PAPER_SIM_CASE2_NMPC_NCA];    /* working set for the next QP */
     int nwork;
     int bsz[PAPER_SIM_CASE2_NMPC_NB];
+    double row_scale[PAPER_SIM_CASE2_NMPC_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
+    int relaxed;               /* the last QP kept infeasible rows no worse than the plan */
+    int relaxations;           /* how often, since init */
     paper_sim_case2_qp qp;
     double qp_dwork[PAPER_SIM_CASE2_QP_DWORK(PAPER_SIM_CASE2_NMPC_NQ, PAPER_SIM_CASE2_NMPC_NCA)];
     int qp_iwork[PAPER_SIM_CASE2_QP_IWORK(PAPER_SIM_CASE2_NMPC_NQ, PAPER_SIM_CASE2_NMPC_NCA)];
@@ -118,6 +121,12 @@ int paper_sim_case2_nmpc_solve_to(paper_sim_case2_nmpc *ws, const double *x0, do
 /* Moves the plan's time to t (references and observer speeds re-evaluated), keeps the plan;
  * preparation must follow. */
 void paper_sim_case2_nmpc_set_time(paper_sim_case2_nmpc *ws, double t);
+/* Distances (m) the collision rows of a stage keep: pairs first, then robot-observer rows, as
+ * in the spec's order; the spec gives 2 rc and rc + rp. Use it to add a margin for uncertain
+ * states. Preparation must follow. */
+int paper_sim_case2_nmpc_set_row_distances(paper_sim_case2_nmpc *ws, const double *d);
+/* How many QPs were infeasible and solved with the violated rows kept no worse than the plan. */
+int paper_sim_case2_nmpc_relaxations(paper_sim_case2_nmpc const *ws);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt. */
 void paper_sim_case2_nmpc_shift(paper_sim_case2_nmpc *ws);
 /* u: N x MNU, x: (N+1) x MNX, u0: MNU; any pointer may be NULL. */

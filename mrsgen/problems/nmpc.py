@@ -125,6 +125,12 @@ class NmpcProblem:
         return tuple(r.b for r in self.rows)
 
     @property
+    def row_distances(self) -> tuple[float, ...]:
+        """The distance each stage row keeps: 2 rc for pairs, rc + rp from the observer."""
+        return tuple(2 * self.robot_radius if r.kind == "pair"
+                     else self.robot_radius + self.observer_radius for r in self.rows)
+
+    @property
     def row_kind(self) -> tuple[int, ...]:
         """0: pair row, 1: observer row."""
         return tuple(0 if r.kind == "pair" else 1 for r in self.rows)
