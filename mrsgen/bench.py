@@ -148,51 +148,68 @@ def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool, repeats: 
 def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs: int = 1,
               repeats: int = 3) -> dict:
     """Everything `mrsgen bench` reports: the NMPC and, when the spec's estimator is the MHE,
-    the MHE of each robot (mrsgen.bench_mhe), each against CasADi+IPOPT."""
+    the MHE of each robot (mrsgen.bench_mhe), each against CasADi+IPOPT in the same process,
+    and the total per sample of Algorithm 1 (estimators plus NMPC, noisy closed loop)."""
     if not isinstance(spec, Spec):
         spec_path = spec_path or spec
         spec = load_spec(spec)
+    nmpc = bench_nmpc(spec, runs=runs, repeats=repeats)
     result = {"spec": spec.name, "source": str(spec_path) if spec_path else None,
-              "nmpc": bench_nmpc(spec, runs=runs, repeats=repeats)}
+              "nmpc": nmpc["nmpc"], "peers": dict(nmpc["peers"]),
+              "speedup_vs_ipopt": nmpc["speedup_vs_ipopt"],
+              "details": {"nmpc": {k: v for k, v in nmpc.items()
+                                   if k not in ("nmpc", "peers", "speedup_vs_ipopt")}}}
     if spec.estimator.kind == "mhe":
         from .bench_mhe import bench_mhe
 
-        result["mhe"] = bench_mhe(spec, runs=runs, repeats=repeats)
+        mhe = bench_mhe(spec, runs=runs, repeats=repeats)
+        result["mhe"] = mhe["mhe"]
+        result["peers"]["ipopt_mhe"] = mhe["peers"]["ipopt_mhe"]
+        result["speedup_vs_ipopt_mhe"] = mhe["speedup_vs_ipopt_mhe"]
+        result["details"]["mhe"] = mhe.get("config", {})
+    result["total_ms"] = total_per_sample(spec, runs)
     return result
 
 
+def total_per_sample(spec: Spec, runs: int = 1) -> dict:
+    """C-measured time per sample of Algorithm 1 with the spec's estimator in the loop: every
+    robot's estimator step plus the NMPC's preparation and feedback (seeded noisy runs)."""
+    from .closed_loop import make_controller, make_estimator_factory
+    from .runtime import build
+    from .sim import simulate
+
+    package = build(spec)
+    totals = []
+    with one_core():
+        for run in range(runs):
+            log = simulate(spec, make_estimator_factory(package, spec.estimator.kind),
+                           make_controller(package, "nmpc"), seed=run)
+            tm = log.timing_s
+            totals.append(tm["estimator"].sum(axis=1) + tm["feedback"] + tm["preparation"])
+    return summary_ms(np.concatenate(totals))
+
+
 def bench_table(result: dict) -> str:
-    """Text tables of run_bench's result."""
-    lines = [format_nmpc(result["nmpc"])]
-    mhe = result.get("mhe")
-    if mhe:
-        lines += ["", "MHE per robot, ms:", f"{'robot':<10}{'phase':<14}{'median':>9}{'avg':>9}"
-                  f"{'p99':>9}{'max':>9}"]
-        for robot, phases in mhe.get("mhe", {}).items():
-            for name in ("preparation_ms", "feedback_ms", "step_ms"):
-                st = phases[name]
-                lines.append(f"{robot:<10}{name[:-3]:<14}{st['median']:9.4f}{st['avg']:9.4f}"
-                             f"{st['p99']:9.4f}{st['max']:9.4f}")
-        st = mhe.get("peers", {}).get("ipopt_mhe", {}).get("step_ms")
-        if st:
-            lines.append(f"{'ipopt':<10}{'step':<14}{st['median']:9.4f}{st['avg']:9.4f}"
-                         f"{st['p99']:9.4f}{st['max']:9.4f}")
-        if "speedup_vs_ipopt_mhe" in mhe:
-            lines.append(f"MHE speedup vs IPOPT: {mhe['speedup_vs_ipopt_mhe']:.1f}x")
-    return "\n".join(lines)
+    """Text tables of run_bench's result, as the paper's Tables 3 and 5 (ms)."""
+    head = f"{'solver':<10}{'phase':<14}{'median':>9}{'avg':>9}{'p99':>9}{'max':>9}"
 
+    def row(solver: str, phase: str, s: dict) -> str:
+        return (f"{solver:<10}{phase:<14}{s['median']:9.4f}{s['avg']:9.4f}{s['p99']:9.4f}"
+                f"{s['max']:9.4f}")
 
-def format_nmpc(result: dict) -> str:
-    """A small text table of bench_nmpc's result."""
-    lines = [f"NMPC {result['spec']} ({result['steps']} steps x {result['runs']} runs), ms:",
-             f"{'phase':<14}{'median':>9}{'avg':>9}{'p99':>9}{'max':>9}"]
+    lines = [f"{result['spec']}: times per sample measured inside C, one core (ms)", head]
     for name in ("preparation_ms", "feedback_ms", "step_ms"):
-        s = result["nmpc"][name]
-        lines.append(f"{name[:-3]:<14}{s['median']:9.4f}{s['avg']:9.4f}{s['p99']:9.4f}"
-                     f"{s['max']:9.4f}")
-    if "ipopt" in result["peers"]:
-        s = result["peers"]["ipopt"]["step_ms"]
-        lines.append(f"{'ipopt':<14}{s['median']:9.4f}{s['avg']:9.4f}{s['p99']:9.4f}"
-                     f"{s['max']:9.4f}")
-        lines.append(f"speedup vs IPOPT (ratio of medians): {result['speedup_vs_ipopt']:.1f}x")
+        lines.append(row("NMPC", name[:-3], result["nmpc"][name]))
+    for robot, phases in result.get("mhe", {}).items():
+        for name in ("preparation_ms", "feedback_ms", "step_ms"):
+            lines.append(row(f"MHE {robot}", name[:-3], phases[name]))
+    lines.append(row("total", "per sample", result["total_ms"]))
+    lines += ["", "peers (same NLP, same process):", head]
+    lines.append(row("IPOPT", "NMPC step", result["peers"]["ipopt"]["step_ms"]))
+    if "ipopt_mhe" in result["peers"]:
+        lines.append(row("IPOPT", "MHE step", result["peers"]["ipopt_mhe"]["step_ms"]))
+    lines.append(f"NMPC speedup vs IPOPT (ratio of medians): {result['speedup_vs_ipopt']:.1f}x")
+    if "speedup_vs_ipopt_mhe" in result:
+        lines.append(f"MHE speedup vs IPOPT (ratio of medians): "
+                     f"{result['speedup_vs_ipopt_mhe']:.1f}x")
     return "\n".join(lines)

@@ -12,33 +12,11 @@ t_wall_total of the solve. The process is pinned to one core while timing, where
 from __future__ import annotations
 
 import math
-import os
-from contextlib import contextmanager
 
 import numpy as np
 
+from .bench import one_core, summary_ms
 from .spec import Spec, load_spec
-
-
-def stats_ms(seconds) -> dict:
-    a = 1e3 * np.asarray(seconds, float)
-    return {"median": float(np.median(a)), "avg": float(np.mean(a)),
-            "p99": float(np.percentile(a, 99)), "max": float(np.max(a)), "samples": int(a.size)}
-
-
-@contextmanager
-def one_core():
-    """Pin this process to one CPU for the measurement (restored afterwards)."""
-    if not hasattr(os, "sched_getaffinity"):
-        yield None
-        return
-    before = os.sched_getaffinity(0)
-    cpu = max(before)
-    try:
-        os.sched_setaffinity(0, {cpu})
-        yield cpu
-    finally:
-        os.sched_setaffinity(0, before)
 
 
 def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
@@ -103,13 +81,14 @@ def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
                 prep_s += list(best_prep)
                 fb_s += list(best_fb)
             step = np.array(prep_s) + np.array(fb_s)
-            out["mhe"][model.name] = {"step_ms": stats_ms(step), "preparation_ms": stats_ms(prep_s),
-                                      "feedback_ms": stats_ms(fb_s)}
+            out["mhe"][model.name] = {"step_ms": summary_ms(step),
+                                      "preparation_ms": summary_ms(prep_s),
+                                      "feedback_ms": summary_ms(fb_s)}
             all_mhe += list(step)
             all_ipopt += ip_s
-    out["peers"]["ipopt_mhe"] = {"step_ms": stats_ms(all_ipopt)}
+    out["peers"]["ipopt_mhe"] = {"step_ms": summary_ms(all_ipopt)}
     med_mhe = float(np.median(all_mhe))
-    out["mhe_all_robots"] = {"step_ms": stats_ms(all_mhe)}
+    out["mhe_all_robots"] = {"step_ms": summary_ms(all_mhe)}
     out["speedup_vs_ipopt_mhe"] = (float(np.median(all_ipopt)) / med_mhe
                                    if med_mhe > 0 else math.inf)
     return out

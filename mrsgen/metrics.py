@@ -54,15 +54,6 @@ def nees(log: Log) -> np.ndarray:
     return out
 
 
-def summary_stats(values_s: np.ndarray) -> dict[str, float]:
-    """Median, mean, 99th percentile and max, in milliseconds."""
-    ms = np.asarray(values_s, dtype=float).ravel() * 1e3
-    if ms.size == 0:
-        return {"median": 0.0, "avg": 0.0, "p99": 0.0, "max": 0.0}
-    return {"median": float(np.median(ms)), "avg": float(ms.mean()),
-            "p99": float(np.percentile(ms, 99)), "max": float(ms.max())}
-
-
 def robot_metrics(log: Log) -> dict[str, dict[str, float]]:
     pos, head = _split(log)
     t, dt = log.t, log.spec.dt
@@ -128,6 +119,7 @@ def results(log: Log) -> dict:
         "min_observer_distance_m": float(observer.min()),
         "solver_failures": int(log.controller_failures),
         "constraint_relaxations": int(log.controller_relaxations),
+        "controller_replans": int(log.controller_replans),
         "estimator_failures": int(np.count_nonzero(log.estimator_status)),
         "timing_ms": timing,
     }

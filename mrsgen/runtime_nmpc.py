@@ -173,6 +173,10 @@ class NmpcController:
     control(x_team, t, P_team) -> u (M, nu): feedback on the state, first control, shift,
     preparation. A failed feedback still returns the solver's fallback (the shifted previous
     plan), clipped to the limits, and is counted in `failures`.
+    A fed-back heading that jumped from the plan's prediction by more than replan_heading_jump
+    (an estimator that settled in another basin, say) restarts the plan from the reference
+    speeds: the warm start only helps near its prediction, and a plan made for a heading off by
+    pi drives the robot backwards for good.
     With the estimate's covariances P_team (M, nx, nx), the collision rows keep margin_sigmas
     standard deviations of the estimated distance more (at most max_margin), from the next
     preparation on: the robots' true distances then stay outside the radii too.
@@ -193,6 +197,10 @@ class NmpcController:
         self.margin_sigmas = col.margin_sigmas if col else 0.0
         self.max_margin = col.max_margin if col else 0.0
         self._position = [i for i, n in enumerate(p.states) if n != "phi"]
+        self._heading = p.heading
+        self.replan_heading_jump = self.solver.package.spec.solver.replan_heading_jump
+        self.replans = 0
+
         self._rows = [(r.a, r.b) for r in p.rows]
         self._d0 = np.array(p.row_distances)
 
@@ -223,6 +231,14 @@ class NmpcController:
             sigma[r] = np.sqrt(max(var, 0.0))
         return self._d0 + np.minimum(self.margin_sigmas * sigma, self.max_margin)
 
+    def _heading_jumped(self, x_team) -> bool:
+        if not self.replan_heading_jump > 0:
+            return False
+        predicted = self.solver.states[0].reshape(self.M, -1)[:, self._heading]
+        now = np.asarray(x_team, dtype=float).reshape(self.M, -1)[:, self._heading]
+        jump = np.abs(np.arctan2(np.sin(now - predicted), np.cos(now - predicted)))
+        return bool(np.any(jump > self.replan_heading_jump))
+
     def control(self, x_team, t: float, P_team=None) -> np.ndarray:
         s = self.solver
         drift = abs(s.time - t)
@@ -233,11 +249,15 @@ class NmpcController:
         elif drift > 1e-9 * max(1.0, abs(t)):
             s.set_time(t)
             s.preparation()
+        elif self._heading_jumped(x_team):
+            s.initialize(x_team, t)
+            s.preparation()
+            self.replans += 1
         self.status = s.feedback(x_team)
+        self.last_feedback_s = s.feedback_time
         if self.status != 0:
             self.failures += 1
         u = np.clip(s.u0.reshape(self.M, self.nu), self._lo, self._hi)
-        self.last_feedback_s = s.feedback_time
         s.shift()
         if P_team is not None and self.margin_sigmas > 0 and len(self._rows):
             s.set_row_distances(self.row_distances(x_team, P_team))

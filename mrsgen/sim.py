@@ -119,6 +119,7 @@ class Log:
     controller_status: np.ndarray | None = None
     controller_failures: int = 0
     controller_relaxations: int = 0
+    controller_replans: int = 0
 
 
 def initial_team_state(spec: Spec, models: list[RobotModel]) -> np.ndarray:
@@ -188,4 +189,5 @@ def simulate(spec: Spec, make_estimator: Callable[[RobotModel], object] | None,
     log.estimator_status, log.controller_status = est_status, ctrl_status
     log.controller_failures = int(getattr(controller, "failures", 0))
     log.controller_relaxations = int(getattr(controller, "relaxations", 0))
+    log.controller_replans = int(getattr(controller, "replans", 0))
     return log

@@ -116,7 +116,7 @@ class Collision(Strict):
     observer_radius: NonNegative
     mode: Literal["hard", "soft"] = "hard"
     soft_weight: Positive = 1000.0
-    margin_sigmas: NonNegative = 3.0  # extra distance kept per std. dev. of an estimated one
+    margin_sigmas: NonNegative = 4.0  # extra distance kept per std. dev. of an estimated one
     max_margin: NonNegative = 0.3     # m, cap of that margin
 
 
@@ -132,6 +132,7 @@ class Solver(Strict):
     integrator: Literal["euler", "rk4"] = "euler"
     iterations: Annotated[int, Field(ge=1, le=100)] = 1
     kkt_tolerance: Positive = 1e-4
+    replan_heading_jump: NonNegative = 0.5  # rad; 0: never restart the NMPC plan
 
 
 class Spec(Strict):

@@ -7,7 +7,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mrsgen.bench import bench_nmpc, format_nmpc
+from mrsgen.bench import bench_nmpc
 from mrsgen.ipopt_nmpc import IpoptNmpc
 from mrsgen.runtime import build
 from mrsgen.spec import load_spec
@@ -61,4 +61,3 @@ def test_bench_nmpc_reports_phases_and_peer():
     ipopt = result["peers"]["ipopt"]
     assert ipopt["states"] == 3 and ipopt["step_ms"]["median"] > 0
     assert result["speedup_vs_ipopt"] > 1
-    assert "speedup" in format_nmpc(result)

@@ -1,0 +1,38 @@
+"""`mrsgen bench --json` on a small spec: the keys the timing tables promise, sane numbers."""
+
+import json
+
+from click.testing import CliRunner
+from conftest import write_spec
+
+from mrsgen.cli import main
+
+STATS = {"median", "avg", "p99", "max"}
+
+
+def test_bench_json_has_every_table(tmp_path, small_spec_data):
+    small_spec_data["estimator"] = {"kind": "mhe", "horizon": 10}
+    small_spec_data["duration"] = 4.0
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    result = CliRunner().invoke(main, ["bench", str(spec), "--json", "--runs", "1"])
+    assert result.exit_code == 0, result.output
+    data = json.loads(result.output[result.output.index("{"):])
+    for phase in ("step_ms", "preparation_ms", "feedback_ms"):
+        assert STATS <= set(data["nmpc"][phase])
+        assert STATS <= set(data["mhe"]["A"][phase])
+    nmpc = data["nmpc"]["step_ms"]
+    assert 0 < nmpc["median"] <= nmpc["p99"] <= nmpc["max"]
+    assert STATS <= set(data["total_ms"]) and data["total_ms"]["median"] > 0
+    assert STATS <= set(data["peers"]["ipopt"]["step_ms"])
+    assert STATS <= set(data["peers"]["ipopt_mhe"]["step_ms"])
+    # the generated solvers against IPOPT on the same NLPs, measured in the same process
+    assert data["speedup_vs_ipopt"] > 1 and data["speedup_vs_ipopt_mhe"] > 1
+
+
+def test_bench_table_is_readable(tmp_path, small_spec_data):
+    small_spec_data["duration"] = 3.0
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    result = CliRunner().invoke(main, ["bench", str(spec)])
+    assert result.exit_code == 0, result.output
+    for word in ("NMPC", "preparation", "feedback", "IPOPT", "speedup", "total"):
+        assert word in result.output
