@@ -15,7 +15,7 @@ import jinja2
 
 from .cfunctions import c_double
 from .problems import package_problems
-from .spec import Spec
+from .spec import Spec, state_names
 
 RUNTIME_PREFIX = "mrs_"
 
@@ -66,8 +66,9 @@ def generate(spec: Spec, source: str = "spec") -> dict[str, str]:
             files[f"{p.prefix}.{ext}"] = env.get_template(f"{p.template}.{ext}.j2").render(ctx)
     sources = sorted(n for n in files if n.endswith(".c"))
     headers = sorted(n for n in files if n.endswith(".h"))
+    team_initial = [r.initial[n] for r in spec.observed for n in state_names(r.kind)]
     ctx = {**common, "problems": problems, "sources": sources, "headers": headers,
-           "name": spec.name}
+           "name": spec.name, "team_initial": team_initial}
     for name, template in (("Makefile", "Makefile.j2"), ("CMakeLists.txt", "CMakeLists.txt.j2"),
                            ("main.c", "main.c.j2"), ("README.md", "package_readme.md.j2")):
         files[name] = env.get_template(template).render(ctx)

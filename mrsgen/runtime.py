@@ -116,7 +116,35 @@ class CSolver:
         return self._ffi.from_buffer("double[]", arr), arr
 
 
-class Ekf(CSolver):
+class EstimateAccess:
+    """x and P of an estimator whose C `get(ws, x, P)` fills either."""
+
+    @property
+    def x(self) -> np.ndarray:
+        cx, x = self._out(self.nx)
+        self._fn("get")(self._ws, cx, self._ffi.NULL)
+        return x
+
+    @property
+    def P(self) -> np.ndarray:
+        cP, P = self._out(self.nx * self.nx)
+        self._fn("get")(self._ws, self._ffi.NULL, cP)
+        return P.reshape(self.nx, self.nx)
+
+
+class RtiTiming:
+    """C-measured seconds of the last preparation and feedback of an RTI solver."""
+
+    @property
+    def preparation_time(self) -> float:
+        return float(self._fn("preparation_time")(self._ws))
+
+    @property
+    def feedback_time(self) -> float:
+        return float(self._fn("feedback_time")(self._ws))
+
+
+class Ekf(EstimateAccess, CSolver):
     """The generated EKF of one robot."""
 
     def __init__(self, package: Package, prefix: str):
@@ -148,17 +176,6 @@ class Ekf(CSolver):
         cy, _ = self._vec(y, self.ny)
         return self._call("update", cy)
 
-    @property
-    def x(self) -> np.ndarray:
-        cx, x = self._out(self.nx)
-        self._fn("get")(self._ws, cx, self._ffi.NULL)
-        return x
-
-    @property
-    def P(self) -> np.ndarray:
-        cP, P = self._out(self.nx * self.nx)
-        self._fn("get")(self._ws, self._ffi.NULL, cP)
-        return P.reshape(self.nx, self.nx)
 
     @property
     def solve_time(self) -> float:

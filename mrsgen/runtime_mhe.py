@@ -11,14 +11,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from .runtime import CSolver, Package
+from .runtime import CSolver, EstimateAccess, Package, RtiTiming
 
 # With several hypotheses the heading prior carries no information (each hypothesis would otherwise
 # be pulled to its own arbitrary mean and their costs would not compare): effectively flat.
 FLAT_HEADING_SIGMA = 100.0
 
 
-class Mhe(CSolver):
+class Mhe(EstimateAccess, RtiTiming, CSolver):
     """The generated MHE of one robot (one workspace)."""
 
     def __init__(self, package: Package, prefix: str, iterations: int | None = None):
@@ -79,17 +79,6 @@ class Mhe(CSolver):
         return self._call("iterate", int(max_iter), float(tol))
 
     # results
-    @property
-    def x(self) -> np.ndarray:
-        cx, x = self._out(self.nx)
-        self._fn("get")(self._ws, cx, self._ffi.NULL)
-        return x
-
-    @property
-    def P(self) -> np.ndarray:
-        cP, P = self._out(self.nx * self.nx)
-        self._fn("get")(self._ws, self._ffi.NULL, cP)
-        return P.reshape(self.nx, self.nx)
 
     def window(self) -> dict:
         """The current window: n samples, states (n, nx), speeds (n-1, nw), data, prior."""
@@ -126,13 +115,6 @@ class Mhe(CSolver):
     def last_iterations(self) -> int:
         return int(self._fn("last_iterations")(self._ws))
 
-    @property
-    def preparation_time(self) -> float:
-        return float(self._fn("preparation_time")(self._ws))
-
-    @property
-    def feedback_time(self) -> float:
-        return float(self._fn("feedback_time")(self._ws))
 
 
 class MheEstimator:

@@ -9,14 +9,14 @@ from __future__ import annotations
 
 import numpy as np
 
-from .runtime import CSolver, Package
+from .runtime import CSolver, Package, RtiTiming
 
 #: status codes of the generated NMPC (besides the QP's 1..4 and the linear algebra's 10, 11)
 NOT_PREPARED = 20
 NOT_CONVERGED = 21
 
 
-class Nmpc(CSolver):
+class Nmpc(RtiTiming, CSolver):
     """The generated team NMPC. Team vectors: robot-major (M*nx states, M*nu controls)."""
 
     def __init__(self, package: Package, prefix: str, iterations: int | None = None,
@@ -157,13 +157,6 @@ class Nmpc(CSolver):
         cd, _ = self._vec(d, self.problem.nc_stage)
         self._checked("set_row_distances", cd)
 
-    @property
-    def preparation_time(self) -> float:
-        return float(self._fn("preparation_time")(self._ws))
-
-    @property
-    def feedback_time(self) -> float:
-        return float(self._fn("feedback_time")(self._ws))
 
 
 class NmpcController:

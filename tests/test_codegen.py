@@ -45,7 +45,8 @@ def test_every_source_is_strict_c99_without_heap_or_globals(package_dir, tmp_pat
             parts = line.split()
             kind, name = (parts[-2], parts[-1]) if len(parts) >= 2 else ("", "")
             assert name not in HEAP, f"{src.name} uses {name}"
-            assert kind not in ("B", "b", "D", "d", "C"), f"{src.name} has a global: {line}"
+            if src.name != "main.c":  # the example program keeps big workspaces static
+                assert kind not in ("B", "b", "D", "d", "C"), f"{src.name} has a global: {line}"
             if kind in ("T", "R") and src.name != "main.c":
                 assert name.startswith("paper_sim_"), f"{src.name} exports {name}"
 
@@ -85,7 +86,9 @@ def test_package_builds_with_its_own_makefile_without_python(package_dir, tmp_pa
     assert result.returncode == 0, result.stderr
     assert (work / "libpaper_sim.a").exists()
     run = subprocess.run(["./paper_sim_example"], cwd=work, capture_output=True, text=True)
-    assert run.returncode == 0 and "R1 EKF status 0" in run.stdout
+    assert run.returncode == 0, run.stderr
+    for line in ("R1 EKF status 0", "R1 MHE status 0", "NMPC status 0"):
+        assert line in run.stdout, run.stdout
 
 
 @pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")

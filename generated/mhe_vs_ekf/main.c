@@ -60,5 +60,46 @@ int main(void)
         for (i = 0; i < MHE_VS_EKF_R3_EKF_NX; ++i) printf(" %.4f", x[i]);
         printf(" (%.1f us)\n", 1e6 * mhe_vs_ekf_R3_ekf_solve_time(&ekf));
     }
+    {   /* MHE of R1: eq. 14 start, then every sample preparation (before the data)
+         * and feedback with the new measurement and the odometry of the last sample. */
+        static mhe_vs_ekf_R1_mhe mhe;   /* large workspaces live in static storage, not the stack */
+        const double y[MHE_VS_EKF_R1_MHE_NY] = { 1.5, 0.1, 0.1 };
+        const double u[MHE_VS_EKF_R1_MHE_NU] = { 0 };
+        const double xi[MHE_VS_EKF_R1_MHE_NXI] = { 0 };
+        double x[MHE_VS_EKF_R1_MHE_NX];
+        int k, status;
+        mhe_vs_ekf_R1_mhe_init(&mhe);
+        status = mhe_vs_ekf_R1_mhe_start(&mhe, y);
+        for (k = 0; k < 5 && status == 0; ++k) {
+            status = mhe_vs_ekf_R1_mhe_preparation(&mhe);
+            if (status == 0) status = mhe_vs_ekf_R1_mhe_feedback(&mhe, y, u, xi);
+        }
+        mhe_vs_ekf_R1_mhe_get(&mhe, x, NULL);
+        printf("R1 MHE status %d, estimate", status);
+        for (k = 0; k < MHE_VS_EKF_R1_MHE_NX; ++k) printf(" %.4f", x[k]);
+        printf(" (feedback %.1f us)\n", 1e6 * mhe_vs_ekf_R1_mhe_feedback_time(&mhe));
+    }
+    {   /* NMPC of the team: initialise at the team state, then each sample feedback (the
+         * latency that matters), apply the first control, shift, prepare the next sample. */
+        static mhe_vs_ekf_nmpc nmpc;
+        double x0[MHE_VS_EKF_NMPC_MNX] = { 4.0, 2.0, 1.0, 0.0, 2.0, -2.5, 2.0, 0.0, 6.0, 3.0, 1.5, 0.0 };
+        double u0[MHE_VS_EKF_NMPC_MNU];
+        int k, l, status;
+        mhe_vs_ekf_nmpc_init(&nmpc);
+        status = mhe_vs_ekf_nmpc_initialize(&nmpc, x0, 0.0);
+        if (status == 0) status = mhe_vs_ekf_nmpc_preparation(&nmpc);
+        for (k = 0; k < 5 && status == 0; ++k) {
+            double xn[MHE_VS_EKF_NMPC_MNX];
+            status = mhe_vs_ekf_nmpc_feedback(&nmpc, x0);
+            mhe_vs_ekf_nmpc_get(&nmpc, NULL, NULL, u0);
+            mhe_vs_ekf_nmpc_simulate(&nmpc, x0, u0, mhe_vs_ekf_nmpc_time(&nmpc), xn);   /* stands in for the robots */
+            for (l = 0; l < MHE_VS_EKF_NMPC_MNX; ++l) x0[l] = xn[l];
+            mhe_vs_ekf_nmpc_shift(&nmpc);
+            if (status == 0) status = mhe_vs_ekf_nmpc_preparation(&nmpc);
+        }
+        printf("NMPC status %d, first controls", status);
+        for (l = 0; l < MHE_VS_EKF_NMPC_MNU; ++l) printf(" %.4f", u0[l]);
+        printf(" (feedback %.1f us)\n", 1e6 * mhe_vs_ekf_nmpc_feedback_time(&nmpc));
+    }
     return 0;
 }
