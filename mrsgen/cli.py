@@ -139,8 +139,24 @@ def compare(spec_path: str, runs: int, workers: int, seed: int, out_dir: str | N
     spec = load_spec(spec_path)
     out = Path(out_dir) if out_dir else Path("results") / f"{spec.name}_compare"
     result = run_compare(spec_path, runs=runs, workers=workers, seed=seed, out_dir=out)
-    click.echo(json.dumps(result.get("table", result), indent=1)[:4000])
-    click.echo(f"results: {out}")
+    click.echo(compare_table(result))
+    for name in ("compare.json", "compare.csv", "compare.png"):
+        click.echo(f"results: {out / name}")
+
+
+def compare_table(result: dict) -> str:
+    """Average RMSE per noise case and estimator, steps to 1.5x the final level, and the
+    share of trajectories whose heading is within 0.2 rad from 5 s to the end."""
+    lines = [f"{result['spec']}: {result['runs']} runs x {result['robots']} robots per case",
+             f"{'case':<6}{'est':<5}{'pos RMSE m':>11}{'head RMSE rad':>14}{'pos steps':>10}"
+             f"{'head steps':>11}{'heading ok':>11}"]
+    for case in result["cases"]:
+        for est in ("mhe", "ekf"):
+            c = case[est]
+            lines.append(f"{case['case']:<6}{est.upper():<5}{c['position_rmse_avg']:11.4f}"
+                         f"{c['heading_rmse_avg']:14.3f}{c['position_steps_to_1_5x_final']:10d}"
+                         f"{c['heading_steps_to_1_5x_final']:11d}{c['heading_success']:11.2f}")
+    return "\n".join(lines)
 
 
 @main.command()

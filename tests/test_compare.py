@@ -81,3 +81,38 @@ def test_settle_steps_and_summary():
     e_head[1, 70] = 0.3  # one trajectory leaves the 0.2 rad band after 5 s
     s = summarise(np.zeros((2, 101)), e_head, 0.1)
     assert s["heading_success"] == 0.5
+
+
+def test_compare_command_prints_the_table(tmp_path):
+    from click.testing import CliRunner
+
+    from mrsgen.cli import main
+
+    path = tmp_path / "m.yaml"
+    path.write_text((EXAMPLES / "mhe_vs_ekf.yaml").read_text().replace("duration: 20.0",
+                                                                        "duration: 4.0"))
+    out = tmp_path / "cmp"
+    result = CliRunner().invoke(main, ["compare", str(path), "--runs", "1", "--workers", "1",
+                                       "--out", str(out)])
+    assert result.exit_code == 0, result.output
+    assert "pos RMSE" in result.output and "MHE" in result.output and "EKF" in result.output
+    for name in ("compare.json", "compare.csv", "compare.png"):
+        assert (out / name).exists() and f"results: {out / name}" in result.output
+
+
+def test_full_study_of_problem_m(tmp_path):
+    """The shipped study as `mrsgen compare examples/mhe_vs_ekf.yaml` runs it (15 runs x 3
+    robots per case, headings drawn uniformly, neither estimator told them): paper Fig. 2."""
+    from mrsgen.compare import compare
+
+    report = compare(EXAMPLES / "mhe_vs_ekf.yaml", runs=15, workers=2, seed=0,
+                     out_dir=tmp_path, progress=False)
+    assert [c["trajectories"] for c in report["cases"]] == [45, 45, 45]
+    for case in report["cases"]:
+        mhe, ekf = case["mhe"], case["ekf"]
+        assert mhe["position_rmse_avg"] < ekf["position_rmse_avg"], case["case"]
+        assert mhe["heading_rmse_avg"] < 0.7 * ekf["heading_rmse_avg"], case["case"]
+    for case in report["cases"][:2]:  # noise cases 1 and 2
+        assert case["mhe"]["heading_success"] >= 0.9, case["case"]
+        steps = "position_steps_to_1_5x_final"
+        assert case["mhe"][steps] < case["ekf"][steps], case["case"]
