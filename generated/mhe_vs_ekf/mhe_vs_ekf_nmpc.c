@@ -1189,18 +1189,27 @@ static void fallback(mhe_vs_ekf_nmpc *ws, const double *x0)
     ws->stats_valid = 1;
 }
 
-/* Rows the plan (QP point 0) violates get b = 0: "no worse than the plan". With the plan inside
- * its bounds, 0 is then feasible. Returns the number of rows relaxed. */
-static int relax_rows(mhe_vs_ekf_nmpc *ws)
+/* An infeasible QP (the state jumped, a noisy estimate say): stage by stage from the first, the
+ * rows the plan (QP point 0) violates get b = 0, "no worse than the plan", until the QP is
+ * feasible; the later stages keep their constraints, so the plan still restores the distances.
+ * With the plan inside its bounds, relaxing every stage makes 0 feasible. */
+static int relaxed_solve(mhe_vs_ekf_nmpc *ws)
 {
-    int r, n = 0;
-    for (r = 0; r < NC; ++r) {
-        if (ws->b[r] < 0.0) {
-            ws->b[r] = 0.0;
-            ++n;
+    int k, s, status = MHE_VS_EKF_QP_INFEASIBLE;
+    for (k = 0; k < N && status == MHE_VS_EKF_QP_INFEASIBLE; ++k) {
+        int relaxed = 0;
+        for (s = 0; s < NCS; ++s) {
+            double *b = ws->b + k * NCS + s;
+            if (*b < 0.0) {
+                *b = 0.0;
+                relaxed = 1;
+            }
         }
+        if (!relaxed) continue;
+        status = mhe_vs_ekf_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
+        ws->qp_iterations += ws->qp.iter;
     }
-    return n;
+    return status;
 }
 
 /* The QP at the prepared linearisation for the state x0 (solution in ws->qp.x). */
@@ -1222,11 +1231,8 @@ static int qp_step(mhe_vs_ekf_nmpc *ws, const double *x0)
     status = mhe_vs_ekf_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
     ws->qp_iterations = ws->qp.iter;
     ws->relaxed = 0;
-    if (status == MHE_VS_EKF_QP_INFEASIBLE && relax_rows(ws)) {
-        /* The state moved so that some rows cannot be met at once (a noisy estimate, say):
-         * keep each such row no worse than the plan, which makes the QP feasible. */
-        status = mhe_vs_ekf_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
-        ws->qp_iterations += ws->qp.iter;
+    if (status == MHE_VS_EKF_QP_INFEASIBLE && NCS > 0) {
+        status = relaxed_solve(ws);
         ws->relaxed = status == MHE_VS_EKF_QP_OK;
         ws->relaxations += ws->relaxed;
     }

@@ -125,7 +125,8 @@ void paper_experiment_nmpc_set_time(paper_experiment_nmpc *ws, double t);
  * in the spec's order; the spec gives 2 rc and rc + rp. Use it to add a margin for uncertain
  * states. Preparation must follow. */
 int paper_experiment_nmpc_set_row_distances(paper_experiment_nmpc *ws, const double *d);
-/* How many QPs were infeasible and solved with the violated rows kept no worse than the plan. */
+/* How many QPs were infeasible and solved with the violated rows of their first stages kept no
+ * worse than the plan. */
 int paper_experiment_nmpc_relaxations(paper_experiment_nmpc const *ws);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt. */
 void paper_experiment_nmpc_shift(paper_experiment_nmpc *ws);
