@@ -28,6 +28,33 @@ def _save(fig, path: Path) -> Path:
     return path
 
 
+def avoidance_spans(log: Log) -> list[tuple[float, float]]:
+    """Time spans where some pair of robots is within 2 rc plus the largest margin: the
+    collision-avoidance episodes (shaded grey, as in the paper's figures)."""
+    col = log.spec.controller.collision
+    if col is None or log.x_true.shape[1] < 2:
+        return []
+    _, pos, _ = _indices(log)
+    p = log.x_true[..., pos]
+    d = np.min([np.linalg.norm(p[:, a] - p[:, b], axis=-1)
+                for a, b in itertools.combinations(range(p.shape[1]), 2)], axis=0)
+    near = d < 2 * col.robot_radius + max(col.max_margin, 0.1)
+    spans, start = [], None
+    for k, flag in enumerate(near):
+        if flag and start is None:
+            start = log.t[k]
+        if start is not None and (not flag or k == near.size - 1):
+            spans.append((start, log.t[k]))
+            start = None
+    return spans
+
+
+def _shade(ax, spans: list[tuple[float, float]]) -> None:
+    for i, (a, b) in enumerate(spans):
+        ax.axvspan(a, b, color="0.85", lw=0, zorder=0, label="collision avoidance" if i == 0
+                   else None)
+
+
 def plot_paths(log: Log, out: Path) -> Path:
     """Fig. 3-4: true, estimated and reference paths in the observing robot's frame."""
     fig, ax = plt.subplots(figsize=(7, 6))
@@ -51,6 +78,9 @@ def plot_tracking(log: Log, out: Path) -> Path:
     _, pos, head = _indices(log)
     e_pos, e_head = errors(log.x_true, log.x_ref, pos, head)
     fig, axes = plt.subplots(1, 2, figsize=(11, 4))
+    spans = avoidance_spans(log)
+    for ax in axes:
+        _shade(ax, spans)
     for i, r in enumerate(log.spec.observed):
         axes[0].plot(log.t, e_pos[:, i], label=r.name)
         axes[1].plot(log.t, e_head[:, i], label=r.name)
@@ -73,6 +103,7 @@ def plot_controls(log: Log, out: Path) -> Path:
         for v in (lo, hi):
             axes[j].axhline(v, color="k", ls="--", lw=0.8)
         axes[j].set(ylabel=name)
+        _shade(axes[j], avoidance_spans(log))
     axes[0].legend(fontsize=8, ncol=len(robots))
     axes[-1].set(xlabel="t (s)")
     return _save(fig, out / "controls.png")
@@ -84,6 +115,7 @@ def plot_distances(log: Log, out: Path) -> Path:
     col = log.spec.controller.collision
     p = log.x_true[..., pos]
     fig, ax = plt.subplots(figsize=(9, 4))
+    _shade(ax, avoidance_spans(log))
     for a, b in itertools.combinations(range(p.shape[1]), 2):
         names = f"{log.spec.observed[a].name}-{log.spec.observed[b].name}"
         ax.plot(log.t, np.linalg.norm(p[:, a] - p[:, b], axis=-1), label=names)
