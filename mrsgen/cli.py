@@ -107,16 +107,20 @@ def build(spec_path: str, out_dir: str | None) -> None:
               show_default=True, help="State fed back to the controller ('spec': the spec's).")
 @click.option("--controller", type=click.Choice(["nmpc", "reference"]), default="nmpc",
               show_default=True, help="NMPC, or the reference speeds without feedback.")
+@click.option("--plant", type=click.Choice(["model", "exact"]), default="model",
+              show_default=True, help="The robots move by the spec's discrete model (as the "
+              "paper's simulations), or by the kinematics integrated finely.")
 @_one_line_errors
 def simulate(spec_path: str, out_dir: str | None, seed: int, estimator: str,
-             controller: str) -> None:
+             controller: str, plant: str) -> None:
     """Run Algorithm 1 on SPEC; write results.json and plots."""
     from .closed_loop import run_closed_loop
 
     spec = load_spec(spec_path)
     out = Path(out_dir) if out_dir else Path("results") / spec.name
     name = spec.estimator.kind if estimator == "spec" else estimator
-    result, plots = run_closed_loop(spec, name, controller, seed=seed, out=out, progress=True)
+    result, plots = run_closed_loop(spec, name, controller, seed=seed, plant=plant, out=out,
+                                    progress=True)
     click.echo(json.dumps({k: result[k] for k in ("spec", "estimator", "controller",
                                                    "solver_failures")}))
     click.echo(f"results: {out / 'results.json'}")

@@ -35,11 +35,12 @@ def make_estimator_factory(package, name: str):
 
 
 def run_closed_loop(spec: Spec, estimator: str, controller: str, *, seed: int = 0,
-                    out: Path | None = None, progress: bool = False) -> tuple[dict, list[Path]]:
+                    plant: str = "model", out: Path | None = None,
+                    progress: bool = False) -> tuple[dict, list[Path]]:
     package = build(spec)
     log = simulate(spec, make_estimator_factory(package, estimator),
                    make_controller(package, controller), seed=seed, estimator_name=estimator,
-                   controller_name=controller, progress=progress)
+                   controller_name=controller, plant=plant, progress=progress)
     result = results(log)
     result["seed"] = seed
     plots: list[Path] = []

@@ -114,6 +114,7 @@ def results(log: Log) -> dict:
         "dt": log.spec.dt,
         "estimator": log.estimator,
         "controller": log.controller,
+        "plant": log.plant,
         "robots": robot_metrics(log),
         "min_pair_distance_m": float(pair.min()) if np.isfinite(pair).all() else None,
         "min_observer_distance_m": float(observer.min()),

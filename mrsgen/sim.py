@@ -1,8 +1,10 @@
 """Algorithm 1 of the paper: plant, noisy sensors and odometry, an estimator per robot, a
 controller.
 
-The plant is the spec's relative kinematics integrated finely (RK4, 10 substeps); the robots
-execute the controls they are sent, the odometry reports them with noise. Everything is seeded.
+The plant is the spec's discrete model ("model": the paper's simulations, solver and plant
+alike) or the kinematics integrated finely ("exact": RK4, 10 substeps per sample, so the Euler
+model the solver uses is off by its discretisation error). The robots execute the controls
+they are sent, the odometry reports them with noise. Everything is seeded.
 """
 
 from __future__ import annotations
@@ -20,9 +22,15 @@ from .spec import Spec
 PLANT_SUBSTEPS = 10
 
 
-def plant_step_function(model: RobotModel) -> ca.Function:
-    """x(t + dt) from x(t) under constant speeds, integrated finely (the truth, not the model)."""
+PLANTS = ("model", "exact")
+
+
+def plant_step_function(model: RobotModel, plant: str = "exact") -> ca.Function:
+    """x(t + dt) from x(t) under constant speeds: the spec's discrete model, or integrated
+    finely."""
     x, u, xi = model.symbols()
+    if plant == "model":
+        return ca.Function("plant", [x, u, xi], [model.discrete(x, u, xi)])
     h = model.dt / PLANT_SUBSTEPS
     xk = x
     for _ in range(PLANT_SUBSTEPS):
@@ -108,6 +116,7 @@ class Log:
     spec: Spec
     estimator: str
     controller: str
+    plant: str
     t: np.ndarray
     x_true: np.ndarray
     x_est: np.ndarray
@@ -131,7 +140,7 @@ def simulate(spec: Spec, make_estimator: Callable[[RobotModel], object] | None,
              controller, *, seed: int = 0, estimator_name: str = "truth",
              controller_name: str = "reference", x0: np.ndarray | None = None,
              measurement_sigma: tuple[float, ...] | None = None,
-             progress: bool = False) -> Log:
+             plant: str = "model", progress: bool = False) -> Log:
     """Run Algorithm 1 for spec.steps samples. `make_estimator(model)` gives one estimator per
     robot (None: feed back the truth); `controller` follows the controller protocol."""
     from tqdm import tqdm
@@ -140,14 +149,14 @@ def simulate(spec: Spec, make_estimator: Callable[[RobotModel], object] | None,
     M, nx, nu = len(models), models[0].nx, models[0].nu
     rng = np.random.default_rng(seed)
     sensors = [Sensors(spec, m, rng, measurement_sigma) for m in models]
-    plants = [plant_step_function(m) for m in models]
+    plants = [plant_step_function(m, plant) for m in models]
     xi_fn = models[0].observer_speed_function
     steps, dt = spec.steps, spec.dt
     x = initial_team_state(spec, models) if x0 is None else np.array(x0, dtype=float)
     estimators = ([make_estimator(m) for m in models] if make_estimator
                   else [TruthEstimator(nx) for _ in models])
     t = np.arange(steps + 1) * dt
-    log = Log(spec, estimator_name, controller_name, t,
+    log = Log(spec, estimator_name, controller_name, plant, t,
               x_true=np.zeros((steps + 1, M, nx)), x_est=np.zeros((steps + 1, M, nx)),
               P_est=np.zeros((steps + 1, M, nx, nx)), x_ref=np.zeros((steps + 1, M, nx)),
               u=np.zeros((steps, M, nu)))

@@ -59,7 +59,7 @@ def test_reference_speeds_reproduce_the_reference_path(example):
     w_r against the frame's motion."""
     spec = load_spec(EXAMPLES / example)
     for m in team_models(spec):
-        plant = plant_step_function(m)
+        plant = plant_step_function(m, "exact")
         worst = 0.0
         for t in np.arange(0.0, 40.0, 0.7):
             x, u = (np.array(v).ravel() for v in m.reference(t))
