@@ -52,3 +52,18 @@ def test_results_json_and_figures(problem_s_with_mhe):
     assert 0 < t["nmpc"]["feedback_avg"] <= t["nmpc"]["avg"] <= t["nmpc"]["max"]
     assert {p.name for p in plots} == {"paths.png", "tracking_errors.png", "controls.png",
                                        "distances.png", "estimation_errors.png", "nees.png"}
+
+
+@pytest.mark.parametrize("example", ["paper_sim", "paper_sim_case2", "paper_experiment"])
+def test_true_state_feedback_keeps_the_radii(example, tmp_path):
+    """`mrsgen simulate SPEC --estimator truth`, RTI: no failure, the radii kept (1 mm for the
+    linearisation), steady tracking under 5 cm; the pair constraint is active somewhere."""
+    spec = load_spec(EXAMPLES / f"{example}.yaml")
+    col = spec.controller.collision
+    r, _ = run_closed_loop(spec, "truth", "nmpc", seed=0)
+    assert r["solver_failures"] == 0 and r["constraint_relaxations"] == 0
+    assert r["min_pair_distance_m"] >= 2 * col.robot_radius - 1e-3
+    assert r["min_pair_distance_m"] <= 2 * col.robot_radius + 0.02  # avoidance happened
+    assert r["min_observer_distance_m"] >= col.robot_radius + col.observer_radius - 1e-3
+    for name, m in r["robots"].items():
+        assert m["tracking_error_steady_m"] < 0.05, name
