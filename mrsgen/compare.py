@@ -23,6 +23,8 @@ from pathlib import Path
 
 import numpy as np
 
+from .metrics import errors as metric_errors
+from .sim import EkfEstimator
 from .spec import Spec, load_spec
 
 HEADING_OK = 0.2        # rad
@@ -81,28 +83,6 @@ def simulate(model, spec: Spec, x0, measurement_sigma, rng: np.random.Generator,
     return Trajectory(xs, ys, u_odo, xi_odo)
 
 
-class EkfEstimator:
-    """The generated EKF behind the estimator protocol (start / step, x, P, status)."""
-
-    def __init__(self, package, robot: str, odometry_sigma=None, measurement_sigma=None):
-        self.ekf = package.ekf(robot)
-        if odometry_sigma is not None and measurement_sigma is not None:
-            self.ekf.set_noise(odometry_sigma, measurement_sigma)
-        self.status, self.last_time_s = 0, 0.0
-
-    def start(self, y) -> None:
-        self.ekf.start(y)
-        self.x, self.P = self.ekf.x, self.ekf.P
-
-    def step(self, y, u_odo, xi_odo) -> None:
-        st = self.ekf.predict(u_odo, xi_odo)
-        t = self.ekf.solve_time
-        st = st or self.ekf.update(y)
-        self.last_time_s = t + self.ekf.solve_time
-        self.status = st
-        self.x, self.P = self.ekf.x, self.ekf.P
-
-
 def run_estimator(estimator, traj: Trajectory) -> tuple[np.ndarray, np.ndarray, int]:
     """Estimates (steps+1, nx), covariances (steps+1, nx, nx) and the count of failed steps."""
     n = traj.y.shape[0]
@@ -120,11 +100,7 @@ def run_estimator(estimator, traj: Trajectory) -> tuple[np.ndarray, np.ndarray, 
 
 def errors(model, truth: np.ndarray, est: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """Position error norm and wrapped heading error over time."""
-    pos = list(model.position)
-    e_pos = np.linalg.norm(est[:, pos] - truth[:, pos], axis=1)
-    d = est[:, model.heading] - truth[:, model.heading]
-    e_head = np.abs(np.arctan2(np.sin(d), np.cos(d)))
-    return e_pos, e_head
+    return metric_errors(est, truth, list(model.position), model.heading)
 
 
 def _case_sigmas(spec: Spec) -> list[tuple[float, ...]]:
@@ -165,7 +141,7 @@ def _task(args) -> dict:
                 est = MheEstimator(package, model.name, odometry_sigma=odo_sigma,
                                    measurement_sigma=sigma)
             else:
-                est = EkfEstimator(package, model.name, odo_sigma, sigma)
+                est = EkfEstimator(package.ekf(model.name), odo_sigma, sigma)
             xs, Ps, failures = run_estimator(est, traj)
             e_pos, e_head = errors(model, traj.x, xs)
             result[name] = {"position_error": e_pos, "heading_error": e_head,

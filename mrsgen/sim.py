@@ -90,10 +90,13 @@ class TruthEstimator:
 
 
 class EkfEstimator:
-    """The generated EKF behind the estimator protocol: predict with odometry, then update."""
+    """The generated EKF behind the estimator protocol: predict with odometry, then update.
+    Noise sigmas given here replace the spec's (a study's noise case)."""
 
-    def __init__(self, ekf):
+    def __init__(self, ekf, odometry_sigma=None, measurement_sigma=None):
         self.ekf = ekf
+        if odometry_sigma is not None and measurement_sigma is not None:
+            ekf.set_noise(odometry_sigma, measurement_sigma)
         self.last_time_s, self.status = 0.0, 0
 
     def start(self, y: np.ndarray) -> None:
