@@ -40,6 +40,7 @@ estimator:
   kind: mhe
   horizon: 20                  # NE
   weights: inverse_variance    # or inverse_sigma (the paper's literal choice), or explicit
+  heading_hypotheses: 4        # headings solved side by side while the window fills
 
 controller:
   horizon: 20                  # NC

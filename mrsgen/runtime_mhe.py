@@ -143,7 +143,9 @@ class MheEstimator:
         self.problem = package.problems[prefix]
         self.package, self.robot = package, robot
         self.headings = self.problem.hypotheses(hypotheses)
-        self.keep_until = self.problem.ne + 1 if keep_until is None else int(keep_until)
+        if keep_until is None:
+            keep_until = package.spec.estimator.hypotheses_samples or self.problem.ne + 1
+        self.keep_until = int(keep_until)
         self.solvers = [Mhe(package, prefix, iterations=iterations) for _ in self.headings]
         self.restarts, self.recheck_every = int(restarts), recheck_every
         self.refine_iterations = int(refine_iterations)

@@ -100,6 +100,7 @@ class Estimator(Strict):
     odometry_weights: list[Positive] | None = None
     initial: InitialUncertainty = InitialUncertainty()
     heading_hypotheses: Annotated[int, Field(ge=1, le=16)] = 4
+    hypotheses_samples: Annotated[int, Field(ge=1)] | None = None  # default: horizon + 1
     iterations: Annotated[int, Field(ge=1, le=50)] = 1
 
     @model_validator(mode="after")
