@@ -29,15 +29,27 @@ def errors(a: np.ndarray, b: np.ndarray, pos: list[int], head: int) -> tuple[np.
             np.abs(wrap(a[..., head] - b[..., head])))
 
 
+SETTLE_HOLD_S = 10.0  # an error has settled once it stays in its band this long
+
+
 def settle_time(err: np.ndarray, t: np.ndarray, dt: float) -> float:
-    """When the 2-s moving RMS of an error enters and stays within twice its final level (the
-    RMS over the last half of the run)."""
+    """When the 2-s trailing RMS of an error enters twice its final level (its RMS after the
+    first 5 s) and stays there for 10 s (or to the end): the initial convergence, not a later
+    transient such as an avoidance manoeuvre."""
     width = max(1, int(round(2.0 / dt)))
-    ms = np.convolve(err**2, np.ones(width) / width, mode="full")[: err.size]
-    moving = np.sqrt(ms)
-    final = np.sqrt(np.mean(err[-max(1, err.size // 2):] ** 2))
-    outside = np.nonzero(moving > 2 * final)[0]
-    return float(t[0] if outside.size == 0 else t[min(outside[-1] + 1, t.size - 1)])
+    c = np.concatenate(([0.0], np.cumsum(err**2)))
+    k = np.arange(err.size)
+    lo = np.maximum(0, k - width + 1)
+    moving = np.sqrt((c[k + 1] - c[lo]) / (k + 1 - lo))
+    late = t >= min(SKIP_S, t[-1] / 2)
+    final = np.sqrt(np.mean(err[late] ** 2))
+    outside = np.concatenate(([0], np.cumsum(moving > 2 * final)))
+    hold = max(1, int(round(SETTLE_HOLD_S / dt)))
+    for i in range(err.size):
+        j = min(err.size, i + hold)
+        if outside[j] == outside[i]:
+            return float(t[i])
+    return float(t[-1])
 
 
 def nees(log: Log) -> np.ndarray:
