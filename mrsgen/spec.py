@@ -101,6 +101,7 @@ class Estimator(Strict):
     initial: InitialUncertainty = InitialUncertainty()
     heading_hypotheses: Annotated[int, Field(ge=1, le=16)] = 4
     hypotheses_samples: Annotated[int, Field(ge=1)] | None = None  # default: horizon + 1
+    state_bounds: dict[str, tuple[float, float]] = Field(default_factory=dict)
     iterations: Annotated[int, Field(ge=1, le=50)] = 1
 
     @model_validator(mode="after")
@@ -302,6 +303,11 @@ def _check_semantics(spec: Spec, source: str) -> None:
         fail("controller.R", f"expected one positive weight per speed "
              f"({', '.join(speed_names(robot0.kind, robot0.holonomic))}), found {len(ctrl.R)}")
     est = spec.estimator
+    check_keys("estimator.state_bounds", est.state_bounds, state_names(robot0.kind),
+               required=False)
+    for key, (low, high) in est.state_bounds.items():
+        if low >= high:
+            fail(f"estimator.state_bounds.{key}", f"expected lower < upper, found [{low}, {high}]")
     if est.weights == "explicit":
         ny = len(measurement_names(robot0.kind))
         if len(est.measurement_weights) != ny:

@@ -63,6 +63,8 @@ BAD = [
     ("observer.speeds", {"vz": 0.1}, "observer.speeds.vz"),
     ("observer.speeds", {"vx": "t.__class__"}, "observer.speeds.vx"),
     ("solver", {"integrator": "rk45"}, "solver.integrator"),
+    ("estimator.state_bounds", {"z": [0, 3]}, "estimator.state_bounds.z"),
+    ("estimator.state_bounds", {"x": [3, -3]}, "estimator.state_bounds.x"),
 ]
 
 
