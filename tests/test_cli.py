@@ -35,3 +35,17 @@ def test_console_script_reports_bad_usage_without_traceback(tmp_path):
     result = subprocess.run([sys.executable, "-m", "mrsgen.cli", "check",
                              str(tmp_path / "missing.yaml")], capture_output=True, text=True)
     assert result.returncode == 2 and "Traceback" not in result.stderr
+
+
+def test_every_command_refuses_a_bad_spec_in_one_line(tmp_path, small_spec_data):
+    from click.testing import CliRunner
+
+    small_spec_data["dt"] = -1
+    spec = write_spec(tmp_path / "bad.yaml", small_spec_data)
+    out = tmp_path / "out"
+    for args in (["simulate", str(spec), "--out", str(out)], ["bench", str(spec)],
+                 ["compare", str(spec), "--out", str(out)], ["build", str(spec), "-o", str(out)]):
+        result = CliRunner().invoke(main, args)
+        assert result.exit_code == 2, (args, result.output)
+        assert result.output.strip() == f"{spec}: dt: expected greater than 0, found -1"
+        assert not out.exists()
