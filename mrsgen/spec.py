@@ -220,103 +220,135 @@ def _first_error(source: str, err: ValidationError) -> SpecError:
 
 
 def _check_semantics(spec: Spec, source: str) -> None:
-    def fail(path: str, message: str) -> None:
-        raise SpecError(source, path, message)
+    _Semantics(spec, source).run()
 
-    def check_name(path: str, value: str) -> None:
+
+class _Semantics:
+    """What only the whole spec can tell: the speeds each robot has, vector lengths,
+    expressions that parse. Each section has its check; the first failure raises."""
+
+    def __init__(self, spec: Spec, source: str):
+        self.spec, self.source = spec, source
+        self.kind = spec.observed[0].kind
+        self.observer_speeds = speed_names(spec.observer.kind, spec.observer.holonomic)
+
+    def run(self) -> None:
+        self.name("name", self.spec.name)
+        self.observer()
+        self.observed()
+        self.sensors()
+        self.controller()
+        self.estimator()
+        if self.spec.steps < 1:
+            self.fail("duration", f"expected at least one step of dt = {self.spec.dt}, found "
+                      f"{self.spec.duration}")
+
+    # -- helpers
+    def fail(self, path: str, message: str) -> None:
+        raise SpecError(self.source, path, message)
+
+    def name(self, path: str, value: str) -> None:
         try:
             _identifier(value)
         except ValueError as err:
-            fail(path, str(err))
+            self.fail(path, str(err))
 
-    def check_keys(path: str, given: dict, allowed: tuple[str, ...], required: bool) -> None:
+    def keys(self, path: str, given: dict, allowed: tuple[str, ...], required: bool) -> None:
         for key in given:
             if key not in allowed:
-                fail(f"{path}.{key}", f"expected one of {', '.join(allowed)}, found {key!r}")
+                self.fail(f"{path}.{key}", f"expected one of {', '.join(allowed)}, found {key!r}")
         missing = [k for k in allowed if k not in given]
         if required and missing:
-            fail(f"{path}.{missing[0]}", "expected this field, found nothing")
+            self.fail(f"{path}.{missing[0]}", "expected this field, found nothing")
 
-    def check_expression(path: str, value: Expression) -> None:
+    def expression(self, path: str, value: Expression) -> None:
         try:
             parse_time_expression(value, ca.SX.sym("t"))
         except ExpressionError as err:
-            fail(path, str(err))
+            self.fail(path, str(err))
 
-    check_name("name", spec.name)
-    obs = spec.observer
-    obs_speeds = speed_names(obs.kind, obs.holonomic)
-    check_keys("observer.speeds", obs.speeds, obs_speeds, required=False)
-    for key, value in obs.speeds.items():
-        check_expression(f"observer.speeds.{key}", value)
-    names = set()
-    for i, robot in enumerate(spec.observed):
-        where = f"observed[{i}]"
-        check_name(f"{where}.name", robot.name)
-        if robot.name in names:
-            fail(f"{where}.name", f"expected a unique robot name, found {robot.name!r} twice")
-        names.add(robot.name)
-        if robot.kind == "ground" and obs.kind == "aerial":
-            fail(f"{where}.kind", "expected 'aerial' (a ground robot seen from an aerial "
-                 "observer is not modelled), found 'ground'")
-        check_keys(f"{where}.initial", robot.initial, state_names(robot.kind), required=True)
-        axes = ("x", "y", "z") if robot.kind == "aerial" else ("x", "y")
-        check_keys(f"{where}.reference", robot.reference, axes, required=True)
-        for key, value in robot.reference.items():
-            check_expression(f"{where}.reference.{key}", value)
-        speeds = speed_names(robot.kind, robot.holonomic)
-        check_keys(f"{where}.limits", robot.limits, speeds, required=True)
-        for key, (low, high) in robot.limits.items():
+    def intervals(self, path: str, bounds: dict, around_zero: bool) -> None:
+        for key, (low, high) in bounds.items():
             if low >= high:
-                fail(f"{where}.limits.{key}", f"expected lower < upper, found [{low}, {high}]")
-            if low > 0 or high < 0:
-                fail(f"{where}.limits.{key}", f"expected limits around 0 (standing still must "
-                     f"be allowed), found [{low}, {high}]")
-    kinds = {(r.kind, r.holonomic) for r in spec.observed}
-    if len({r.kind for r in spec.observed}) > 1:
-        fail("observed", "expected observed robots of one kind (all ground or all aerial), "
-             f"found {sorted(k for k, _ in kinds)}")
-    robot0 = spec.observed[0]
-    check_keys("sensors.odometry_sigma", spec.sensors.odometry_sigma,
-               tuple(dict.fromkeys(n for r in spec.observed
-                                   for n in speed_names(r.kind, r.holonomic))), required=True)
-    check_keys("sensors.observer_odometry_sigma", spec.sensors.observer_odometry_sigma,
-               obs_speeds, required=True)
-    aerial = robot0.kind == "aerial"
-    for where, case in [("sensors", spec.sensors)] + [
-            (f"noise_cases[{i}]", c) for i, c in enumerate(spec.noise_cases)]:
-        if aerial and case.elevation_sigma is None:
-            fail(f"{where}.elevation_sigma", "expected a positive number for aerial robots, "
-                 "found nothing")
-        if not aerial and case.elevation_sigma is not None:
-            fail(f"{where}.elevation_sigma", "expected no elevation for ground robots (their "
-                 "measurement is range and bearing)")
-    nx = len(state_names(robot0.kind))
-    ctrl = spec.controller
-    if len(ctrl.Q) != nx:
-        fail("controller.Q", f"expected {nx} weights ({', '.join(state_names(robot0.kind))}), "
-             f"found {len(ctrl.Q)}")
-    if sum(ctrl.Q) <= 0:
-        fail("controller.Q", "expected at least one positive weight, found all zero")
-    nus = {len(speed_names(r.kind, r.holonomic)) for r in spec.observed}
-    if len(nus) > 1 or len(ctrl.R) != nus.pop():
-        fail("controller.R", f"expected one positive weight per speed "
-             f"({', '.join(speed_names(robot0.kind, robot0.holonomic))}), found {len(ctrl.R)}")
-    est = spec.estimator
-    check_keys("estimator.state_bounds", est.state_bounds, state_names(robot0.kind),
-               required=False)
-    for key, (low, high) in est.state_bounds.items():
-        if low >= high:
-            fail(f"estimator.state_bounds.{key}", f"expected lower < upper, found [{low}, {high}]")
-    if est.weights == "explicit":
-        ny = len(measurement_names(robot0.kind))
-        if len(est.measurement_weights) != ny:
-            fail("estimator.measurement_weights", f"expected {ny} weights "
-                 f"({', '.join(measurement_names(robot0.kind))}), found "
-                 f"{len(est.measurement_weights)}")
-        nodo = len(speed_names(robot0.kind, robot0.holonomic)) + len(obs_speeds)
-        if len(est.odometry_weights) != nodo:
-            fail("estimator.odometry_weights", f"expected {nodo} weights (the robot's speeds, "
-                 f"then the observer's), found {len(est.odometry_weights)}")
-    if spec.steps < 1:
-        fail("duration", f"expected at least one step of dt = {spec.dt}, found {spec.duration}")
+                self.fail(f"{path}.{key}", f"expected lower < upper, found [{low}, {high}]")
+            if around_zero and (low > 0 or high < 0):
+                self.fail(f"{path}.{key}", "expected limits around 0 (standing still must be "
+                          f"allowed), found [{low}, {high}]")
+
+    # -- sections
+    def observer(self) -> None:
+        speeds = self.spec.observer.speeds
+        self.keys("observer.speeds", speeds, self.observer_speeds, required=False)
+        for key, value in speeds.items():
+            self.expression(f"observer.speeds.{key}", value)
+
+    def observed(self) -> None:
+        names = set()
+        for i, robot in enumerate(self.spec.observed):
+            where = f"observed[{i}]"
+            self.name(f"{where}.name", robot.name)
+            if robot.name in names:
+                self.fail(f"{where}.name", f"expected a unique robot name, found {robot.name!r} "
+                          "twice")
+            names.add(robot.name)
+            if robot.kind != self.kind:
+                self.fail(f"{where}.kind", "expected observed robots of one kind (all ground or "
+                          f"all aerial), found {robot.kind!r} after {self.kind!r}")
+            if robot.kind == "ground" and self.spec.observer.kind == "aerial":
+                self.fail(f"{where}.kind", "expected 'aerial' (a ground robot seen from an aerial "
+                          "observer is not modelled), found 'ground'")
+            self.keys(f"{where}.initial", robot.initial, state_names(robot.kind), required=True)
+            axes = ("x", "y", "z") if robot.kind == "aerial" else ("x", "y")
+            self.keys(f"{where}.reference", robot.reference, axes, required=True)
+            for key, value in robot.reference.items():
+                self.expression(f"{where}.reference.{key}", value)
+            speeds = speed_names(robot.kind, robot.holonomic)
+            self.keys(f"{where}.limits", robot.limits, speeds, required=True)
+            self.intervals(f"{where}.limits", robot.limits, around_zero=True)
+
+    def sensors(self) -> None:
+        sensors = self.spec.sensors
+        speeds = tuple(dict.fromkeys(n for r in self.spec.observed
+                                     for n in speed_names(r.kind, r.holonomic)))
+        self.keys("sensors.odometry_sigma", sensors.odometry_sigma, speeds, required=True)
+        self.keys("sensors.observer_odometry_sigma", sensors.observer_odometry_sigma,
+                  self.observer_speeds, required=True)
+        cases = [("sensors", sensors)] + [(f"noise_cases[{i}]", c)
+                                          for i, c in enumerate(self.spec.noise_cases)]
+        for where, case in cases:
+            if self.kind == "aerial" and case.elevation_sigma is None:
+                self.fail(f"{where}.elevation_sigma", "expected a positive number for aerial "
+                          "robots, found nothing")
+            if self.kind == "ground" and case.elevation_sigma is not None:
+                self.fail(f"{where}.elevation_sigma", "expected no elevation for ground robots "
+                          "(their measurement is range and bearing)")
+
+    def controller(self) -> None:
+        ctrl, states = self.spec.controller, state_names(self.kind)
+        if len(ctrl.Q) != len(states):
+            self.fail("controller.Q", f"expected {len(states)} weights ({', '.join(states)}), "
+                      f"found {len(ctrl.Q)}")
+        if sum(ctrl.Q) <= 0:
+            self.fail("controller.Q", "expected at least one positive weight, found all zero")
+        speeds = {speed_names(r.kind, r.holonomic) for r in self.spec.observed}
+        if len(speeds) > 1 or len(ctrl.R) != len(next(iter(speeds))):
+            first = speed_names(self.kind, self.spec.observed[0].holonomic)
+            self.fail("controller.R", f"expected one positive weight per speed "
+                      f"({', '.join(first)}), found {len(ctrl.R)}")
+
+    def estimator(self) -> None:
+        est = self.spec.estimator
+        self.keys("estimator.state_bounds", est.state_bounds, state_names(self.kind),
+                  required=False)
+        self.intervals("estimator.state_bounds", est.state_bounds, around_zero=False)
+        if est.weights != "explicit":
+            return
+        measurements = measurement_names(self.kind)
+        if len(est.measurement_weights) != len(measurements):
+            self.fail("estimator.measurement_weights", f"expected {len(measurements)} weights "
+                      f"({', '.join(measurements)}), found {len(est.measurement_weights)}")
+        robot = self.spec.observed[0]
+        n = len(speed_names(robot.kind, robot.holonomic)) + len(self.observer_speeds)
+        if len(est.odometry_weights) != n:
+            self.fail("estimator.odometry_weights", f"expected {n} weights (the robot's speeds, "
+                      f"then the observer's), found {len(est.odometry_weights)}")

@@ -141,3 +141,16 @@ def test_error_names_source():
     with pytest.raises(SpecError) as err:
         parse_spec("dt: 1", "team.yaml")
     assert str(err.value).startswith("team.yaml: ")
+
+
+def test_mixed_team_is_refused_at_the_robot(tmp_path):
+    data = copy.deepcopy(SMALL_GROUND)
+    other = copy.deepcopy(data["observed"][0])
+    other.update(name="B", kind="aerial", initial={"x": 1, "y": -1, "z": 0, "phi": 0},
+                 reference={"x": "1", "y": "1", "z": "1"},
+                 limits={"vx": [-1, 1], "vz": [-1, 1], "wz": [-1, 1]})
+    data["observed"].append(other)
+    path = write_spec(tmp_path / "mixed.yaml", data)
+    result = CliRunner().invoke(main, ["check", str(path)])
+    assert result.exit_code == 2
+    assert result.output.startswith(f"{path}: observed[1].kind: expected observed robots of one")
