@@ -2,8 +2,9 @@
 
 The same problem as templates/mhe.c.j2: multiple shooting over a window of n samples, decision
 variables the states and the speeds [u; xi] of each interval, the LSQ cost of the arrival prior
-(mean xbar, covariance P0 = A^-1), the measurements (V) and the odometry (W), the speed bounds of
-the MheProblem. One NLP per window length (built once), solved from a given initial point.
+(mean xbar, covariance P0 = A^-1), the measurements (V) and the odometry (W), the speed and
+state bounds of the MheProblem. One NLP per window length (built once), solved from a given
+initial point.
 """
 
 from __future__ import annotations
@@ -59,8 +60,10 @@ class IpoptMhe:
         solver = ca.nlpsol("mhe", "ipopt", {"x": z, "f": J, "g": ca.vertcat(*g), "p": par}, opts)
         lo = np.array([-np.inf if b <= -NO_BOUND else b for b in p.w_lower])
         hi = np.array([np.inf if b >= NO_BOUND else b for b in p.w_upper])
-        lbz = np.concatenate([np.full(nx * n, -np.inf), np.tile(lo, n - 1)])
-        ubz = np.concatenate([np.full(nx * n, np.inf), np.tile(hi, n - 1)])
+        xlo = np.array([-np.inf if b <= -NO_BOUND else b for b in p.x_lower])
+        xhi = np.array([np.inf if b >= NO_BOUND else b for b in p.x_upper])
+        lbz = np.concatenate([np.tile(xlo, n), np.tile(lo, n - 1)])
+        ubz = np.concatenate([np.tile(xhi, n), np.tile(hi, n - 1)])
         self._solvers[n] = (solver, lbz, ubz, len(g) * nx if g else 0)
         return self._solvers[n]
 

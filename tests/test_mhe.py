@@ -45,7 +45,7 @@ def residual(y, x, kind):
     return ca.vertcat(e[0], *[ca.atan2(ca.sin(e[i]), ca.cos(e[i])) for i in range(1, e.shape[0])])
 
 
-def reference_nlp(window, kind, dt, V, W, nu, lower, upper):
+def reference_nlp(window, kind, dt, V, W, nu, lower, upper, x_lower=None, x_upper=None):
     """Independent CasADi+IPOPT solve of one window (tight tolerance)."""
     n = window["n"]
     nx = window["x"].shape[1]
@@ -68,8 +68,10 @@ def reference_nlp(window, kind, dt, V, W, nu, lower, upper):
                         "ipopt.tol": 1e-12, "ipopt.acceptable_tol": 1e-12,
                         "ipopt.max_iter": 200})
     z0 = np.concatenate([window["x"].ravel(), window["w"].ravel()])
-    lbz = np.concatenate([np.full(nx * n, -np.inf), np.tile(lower, n - 1)])
-    ubz = np.concatenate([np.full(nx * n, np.inf), np.tile(upper, n - 1)])
+    x_lower = np.full(nx, -np.inf) if x_lower is None else x_lower
+    x_upper = np.full(nx, np.inf) if x_upper is None else x_upper
+    lbz = np.concatenate([np.tile(x_lower, n), np.tile(lower, n - 1)])
+    ubz = np.concatenate([np.tile(x_upper, n), np.tile(upper, n - 1)])
     sol = solver(x0=z0, lbx=lbz, ubx=ubz, lbg=0, ubg=0)
     zs = np.asarray(sol["x"]).ravel()
     return zs[:nx * n].reshape(n, nx), zs[nx * n:].reshape(n - 1, nw), float(sol["f"])
@@ -361,3 +363,172 @@ def test_settings_between_preparation_and_feedback(sim_package):
             assert m.feedback(ys[k], odo[k - 1][:3], odo[k - 1][3:]) == 0
         np.testing.assert_allclose(a.x, b.x, rtol=0, atol=1e-12)
         np.testing.assert_allclose(a.P, b.P, rtol=0, atol=1e-12)
+
+
+# ---- state bounds (spec estimator.state_bounds) ----
+
+STATE_BOUNDED_AERIAL = {
+    "name": "sbaer",
+    "dt": 0.2,
+    "duration": 3.0,
+    "observer": {"kind": "aerial", "holonomic": False,
+                 "speeds": {"vx": 0.1, "vz": 0.0, "wz": 0.0}},
+    "observed": [{
+        "name": "R1",
+        "kind": "aerial",
+        "holonomic": False,
+        "initial": {"x": 1.0, "y": 2.5, "z": 0.5, "phi": 0.0},
+        "reference": {"x": "4 + 1.5*sin(0.22*t)", "y": "1.5*cos(0.22*t)", "z": "0.5"},
+        "limits": {"vx": [-0.25, 0.6], "vz": [-0.25, 0.6], "wz": [-0.7, 0.7]},
+    }],
+    "sensors": {"range_sigma": 0.0167, "bearing_sigma": 0.0175, "elevation_sigma": 0.0175,
+                "odometry_sigma": {"vx": 0.01, "vz": 0.01, "wz": 0.0873},
+                "observer_odometry_sigma": {"vx": 0.01, "vz": 0.01, "wz": 0.0873}},
+    # z: the robot flies at 0.5 with noisy elevation; x: the upper bound cuts the path (max 1.06)
+    "estimator": {"kind": "mhe", "horizon": 12,
+                  "state_bounds": {"z": [0.45, 0.55], "x": [-5.0, 1.04]}},
+    "controller": {"horizon": 5, "Q": [10, 10, 10, 0.1], "R": [25, 25, 25], "terminal_scale": 5,
+                   "collision": {"robot_radius": 0.225, "observer_radius": 0.3}},
+}
+
+
+@pytest.fixture(scope="module")
+def state_bounds_package(tmp_path_factory):
+    from mrsgen.runtime import build
+
+    path = write_spec(tmp_path_factory.mktemp("sbaer") / "sbaer.yaml", STATE_BOUNDED_AERIAL)
+    return build(path)
+
+
+@pytest.fixture(scope="module")
+def ground_state_bounds_package(tmp_path_factory):
+    from conftest import SMALL_GROUND
+
+    from mrsgen.runtime import build
+
+    # the heading (not wrapped inside the bound) and y cut through ground_data's path
+    data = dict(SMALL_GROUND, name="sbgnd",
+                estimator={"kind": "mhe", "horizon": 10,
+                           "state_bounds": {"phi": [-0.47, 1.0], "y": [1.2, 5.0]}})
+    path = write_spec(tmp_path_factory.mktemp("sbgnd") / "sbgnd.yaml", data)
+    return build(path)
+
+
+def state_bounded_data(rng, steps, dt, meas_sigma, odo_sigma):
+    x0 = np.array([1.0, 2.5, 0.5, 0.4])  # z stays at 0.5, x peaks at 1.06
+    return simulate("aerial", steps, dt, rng, x0, meas_sigma, odo_sigma,
+                    lambda k: [0.3 + 0.1 * np.sin(k / 7), 0.0, 0.3 * np.cos(k / 11)],
+                    lambda k: [0.1, 0.0, -0.05])
+
+
+def _bounds(p):
+    def where(flags, values, none):
+        return np.where(np.array(flags) == 1, values, none)
+    return (where(p.bounded, p.w_lower, -np.inf), where(p.bounded, p.w_upper, np.inf),
+            where(p.x_bounded, p.x_lower, -np.inf), where(p.x_bounded, p.x_upper, np.inf))
+
+
+def test_state_bounds_ir(state_bounds_package, sim_package):
+    p = state_bounds_package.problems["sbaer_R1_mhe"]
+    assert p.state_bounds and p.bounded_states == ("x", "z")
+    assert p.x_bounded == (1, 0, 1, 0)
+    assert p.x_lower[0] == -5.0 and p.x_upper[2] == 0.55 and p.x_upper[1] >= 1e20
+    q = sim_package.problems["paper_sim_R1_mhe"]
+    assert not q.state_bounds and q.x_bounded == (0, 0, 0, 0)
+    # no state bounds: none of their code in the generated C
+    assert "xfixed" not in (sim_package.directory / "paper_sim_R1_mhe.c").read_text()
+    assert "xfixed" in (state_bounds_package.directory / "sbaer_R1_mhe.c").read_text()
+
+
+@pytest.mark.parametrize("which,seed", [("aerial", 1), ("aerial", 2), ("aerial", 5),
+                                        ("ground", 3)])
+def test_state_bounds_match_ipopt(state_bounds_package, ground_state_bounds_package, which,
+                                  seed):
+    """Windows of recorded data where the state bounds bind: the converged iterate is the bounded
+    NLP's optimum (independent CasADi+IPOPT), held states sit on their bounds."""
+    package = state_bounds_package if which == "aerial" else ground_state_bounds_package
+    robot = "R1" if which == "aerial" else "A"
+    mhe = package.mhe(robot)
+    p = mhe.problem
+    dt = package.spec.dt
+    rng = np.random.default_rng(seed)
+    meas_sigma = np.array(p.measurement_sigma) * (np.array([1.0, 1.0, 3.0]) if which == "aerial"
+                                                  else 1.0)
+    odo_sigma = np.array(p.odometry_sigma)
+    mhe.set_noise(odo_sigma, meas_sigma)
+    V, W = 1 / meas_sigma**2, 1 / odo_sigma**2
+    data = state_bounded_data if which == "aerial" else ground_data
+    steps = p.ne + 10
+    xs, ys, odo = data(rng, steps, dt, meas_sigma, odo_sigma)
+    lower, upper, x_lower, x_upper = _bounds(p)
+    assert mhe.start(ys[0]) == 0
+    active = 0
+    for k in range(1, steps + 1):
+        assert mhe.preparation() == 0
+        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
+        if k in (3, p.ne, p.ne + 1, steps):
+            window = mhe.window()
+            x_ref, w_ref, cost_ref = reference_nlp(window, which, dt, V, W, p.nu, lower, upper,
+                                                   x_lower, x_upper)
+            assert mhe.iterate(100, 1e-13) == 0
+            got = mhe.window()
+            assert np.all(got["x"] <= x_upper + 1e-9) and np.all(got["x"] >= x_lower - 1e-9)
+            np.testing.assert_allclose(got["x"], x_ref, rtol=0, atol=1e-5)
+            np.testing.assert_allclose(got["w"], w_ref, rtol=0, atol=1e-5)
+            assert mhe.cost == pytest.approx(cost_ref, rel=1e-6)
+            on_bound = np.isclose(got["x"], x_upper, rtol=0, atol=1e-12) | np.isclose(
+                got["x"], x_lower, rtol=0, atol=1e-12)
+            assert mhe.active_bounds >= np.count_nonzero(on_bound)
+            active += mhe.active_bounds
+            # without the state bounds the optimum leaves them: they matter here
+            if mhe.active_bounds:
+                x_free, _, _ = reference_nlp(window, which, dt, V, W, p.nu, lower, upper)
+                assert np.any(x_free > x_upper + 1e-4) or np.any(x_free < x_lower - 1e-4)
+    assert active > 0
+
+
+@pytest.mark.parametrize("scale,seed", [(1.0, 7), (8.0, 4)])
+def test_state_bounds_rti_loop(state_bounds_package, scale, seed):
+    """The real-time iteration with state bounds: status 0 and every estimate within bounds (with
+    8 times the noise some samples need more active-set passes than the limit: the states still
+    past their bounds are then put on them)."""
+    mhe = state_bounds_package.mhe("R1")
+    p = mhe.problem
+    rng = np.random.default_rng(seed)
+    meas_sigma = np.array(p.measurement_sigma) * np.array([1.0, 1.0, 3.0]) * scale
+    odo_sigma = np.array(p.odometry_sigma) * scale
+    mhe.set_noise(odo_sigma, meas_sigma)
+    xs, ys, odo = state_bounded_data(rng, 80, state_bounds_package.spec.dt, meas_sigma, odo_sigma)
+    _, _, x_lower, x_upper = _bounds(p)
+    assert mhe.start(ys[0]) == 0
+    active = 0
+    for k in range(1, 81):
+        assert mhe.preparation() == 0
+        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
+        active += mhe.active_bounds
+        assert np.all(mhe.x <= x_upper + 1e-9) and np.all(mhe.x >= x_lower - 1e-9)
+        window = mhe.window()["x"]
+        assert np.all(window <= x_upper + 1e-9) and np.all(window >= x_lower - 1e-9)
+        assert np.all(np.isfinite(mhe.P)) and np.all(np.linalg.eigvalsh(mhe.P) > -1e-12)
+        if scale == 1.0:
+            assert np.linalg.norm(mhe.x[:3] - xs[k, :3]) < 0.15
+    assert active > 0
+
+
+def test_state_bounds_strict_c(state_bounds_package, ground_state_bounds_package, tmp_path):
+    from mrsgen.compiler import compile_object
+
+    for package in (state_bounds_package, ground_state_bounds_package):
+        (src,) = sorted(package.directory.glob("*_mhe.c"))
+        compile_object(src, tmp_path / (src.stem + ".o"), ("-O2",))
+
+
+def test_ipopt_peer_has_the_state_bounds(state_bounds_package):
+    from mrsgen.ipopt_mhe import IpoptMhe
+
+    peer = IpoptMhe(state_bounds_package.spec, "R1")
+    _, lbz, ubz, _ = peer._solver(3)
+    nx = peer.model.nx
+    assert np.all(lbz[:3 * nx].reshape(3, nx)[:, 0] == -5.0)
+    assert np.all(ubz[:3 * nx].reshape(3, nx)[:, 2] == 0.55)
+    assert np.all(np.isinf(ubz[:3 * nx].reshape(3, nx)[:, [1, 3]]))

@@ -3,7 +3,9 @@
 Window at sample q: states x_{q-NE..q}, and per interval the robot's speeds u and the observer's
 speeds xi (both measured by odometry) as decision variables; multiple shooting dynamics; LSQ cost
 
-    ||x_{q-NE} - xbar||^2_A + sum_k ||y_k - h(x_k)||^2_V + sum_k ||[u_k; xi_k] - odometry_k||^2_W.
+    ||x_{q-NE} - xbar||^2_A + sum_k ||y_k - h(x_k)||^2_V + sum_k ||[u_k; xi_k] - odometry_k||^2_W,
+
+subject to bounds on the robot's speeds and (spec estimator.state_bounds) on the states.
 
 The generated C solves its Gauss-Newton system stage-wise: the GN system of this LSQ problem is a
 linear-Gaussian smoothing problem, so a Kalman filter forward and a Rauch-Tung-Striebel pass
@@ -55,6 +57,8 @@ class MheProblem:
     initial_sigma: tuple[float, ...]       # the arrival cost's first A = diag(sigma^-2)
     w_lower: tuple[float, ...]             # bounds on [u; xi] (+-NO_BOUND: none)
     w_upper: tuple[float, ...]
+    x_lower: tuple[float, ...]             # bounds on the states (spec estimator.state_bounds;
+    x_upper: tuple[float, ...]             # +-NO_BOUND: none)
     iterations: int                        # GN iterations per sample (1 = RTI)
     tolerance: float                       # step size that counts as converged
     heading_hypotheses: int
@@ -72,6 +76,20 @@ class MheProblem:
     def bounded(self) -> tuple[int, ...]:
         return tuple(int(lo > -NO_BOUND or hi < NO_BOUND)
                      for lo, hi in zip(self.w_lower, self.w_upper, strict=True))
+
+    @property
+    def x_bounded(self) -> tuple[int, ...]:
+        return tuple(int(lo > -NO_BOUND or hi < NO_BOUND)
+                     for lo, hi in zip(self.x_lower, self.x_upper, strict=True))
+
+    @property
+    def bounded_states(self) -> tuple[str, ...]:
+        return tuple(s for s, b in zip(self.states, self.x_bounded, strict=True) if b)
+
+    @property
+    def state_bounds(self) -> bool:
+        """Any state bounded: the generated C holds states at their bounds only then."""
+        return any(self.x_bounded)
 
     def hypotheses(self, count: int | None = None) -> tuple[float, ...]:
         """Initial headings spread over the circle, the first one 0 (eq. 14's guess)."""
@@ -92,6 +110,14 @@ def speed_bounds(spec: Spec, model: RobotModel, sigmas: tuple[float, ...]):
     return tuple(lower), tuple(upper)
 
 
+def state_bounds(spec: Spec, model: RobotModel):
+    """Per state (phi like any other component, no wrapping), +-NO_BOUND where none."""
+    bounds = spec.estimator.state_bounds
+    lower = tuple(float(bounds[s][0]) if s in bounds else -NO_BOUND for s in model.states)
+    upper = tuple(float(bounds[s][1]) if s in bounds else NO_BOUND for s in model.states)
+    return lower, upper
+
+
 def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
     prefix = f"{spec.name}_{model.name}_mhe"
     est = spec.estimator
@@ -106,6 +132,7 @@ def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
     odo_sigma = odometry_sigmas(spec, model.speeds, model.observer_speeds)
     meas_sigma = measurement_sigmas(spec.sensors, model.kind)
     lower, upper = speed_bounds(spec, model, odo_sigma)
+    x_lower, x_upper = state_bounds(spec, model)
     power = {"inverse_variance": 2, "inverse_sigma": 1, "explicit": 0}[est.weights]
     return MheProblem(
         prefix=prefix,
@@ -123,6 +150,7 @@ def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
         measurement_weight=estimator_weights(spec, meas_sigma, est.measurement_weights),
         initial_sigma=initial_sigmas(spec, model),
         w_lower=lower, w_upper=upper,
+        x_lower=x_lower, x_upper=x_upper,
         iterations=est.iterations,
         tolerance=1e-10,
         heading_hypotheses=est.heading_hypotheses,
