@@ -23,8 +23,7 @@ import casadi as ca
 
 from ..model import RobotModel
 from ..spec import Spec
-from . import CFunction, estimator_weights, measurement_sigmas, odometry_sigmas
-from .ekf import initial_sigmas
+from . import CFunction, RobotEstimator, estimator_weights, robot_estimator_fields
 
 # Speed bounds are the robot's limits widened by this share of their range plus this many odometry
 # sigmas: odometry is noisy, and a bound meant for the controller must not bias the estimate.
@@ -34,27 +33,16 @@ NO_BOUND = 1e20  # |bound| >= this means "no bound" (the observer's speeds have 
 
 
 @dataclass(frozen=True)
-class MheProblem:
+class MheProblem(RobotEstimator):
+    """initial_sigma gives the arrival cost's first A = diag(sigma^-2); the sigmas are the
+    default noise, which set_noise replaces at run time."""
+
     template: ClassVar[str] = "mhe"
-    prefix: str
-    robot: str
-    states: tuple[str, ...]
-    speeds: tuple[str, ...]
-    observer_speeds: tuple[str, ...]
-    measurements: tuple[str, ...]
-    nx: int
-    nu: int
-    nxi: int
-    ny: int
     ne: int                                # NE: intervals of a full window (NE + 1 samples)
     heading: int                           # index of phi in the state
-    angle_rows: tuple[int, ...]
     weight_power: int                      # 2: inverse variance, 1: inverse sigma, 0: explicit
-    odometry_sigma: tuple[float, ...]      # default noise (spec sensors)
-    measurement_sigma: tuple[float, ...]
     odometry_weight: tuple[float, ...]     # W and V diagonals from the spec's rule
     measurement_weight: tuple[float, ...]
-    initial_sigma: tuple[float, ...]       # the arrival cost's first A = diag(sigma^-2)
     w_lower: tuple[float, ...]             # bounds on [u; xi] (+-NO_BOUND: none)
     w_upper: tuple[float, ...]
     x_lower: tuple[float, ...]             # bounds on the states (spec estimator.state_bounds;
@@ -63,14 +51,6 @@ class MheProblem:
     tolerance: float                       # step size that counts as converged
     heading_hypotheses: int
     functions: tuple[CFunction, ...]
-
-    @property
-    def nw(self) -> int:
-        return self.nu + self.nxi
-
-    @property
-    def angle_mask(self) -> tuple[int, ...]:
-        return tuple(int(i in self.angle_rows) for i in range(self.ny))
 
     @property
     def bounded(self) -> tuple[int, ...]:
@@ -129,26 +109,18 @@ def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
     dynamics = ca.Function("dynamics", [x, w], [xn, ca.jacobian(xn, x), ca.jacobian(xn, w)])
     measure = ca.Function("measure", [x], [h, ca.jacobian(h, x)])
     guess = ca.Function("initial_guess", [y], [model.initial_guess(y)])
-    odo_sigma = odometry_sigmas(spec, model.speeds, model.observer_speeds)
-    meas_sigma = measurement_sigmas(spec.sensors, model.kind)
+    common = robot_estimator_fields(spec, model, prefix)
+    odo_sigma, meas_sigma = common["odometry_sigma"], common["measurement_sigma"]
     lower, upper = speed_bounds(spec, model, odo_sigma)
     x_lower, x_upper = state_bounds(spec, model)
     power = {"inverse_variance": 2, "inverse_sigma": 1, "explicit": 0}[est.weights]
     return MheProblem(
-        prefix=prefix,
-        robot=model.name,
-        states=model.states, speeds=model.speeds,
-        observer_speeds=model.observer_speeds, measurements=model.measurements,
-        nx=model.nx, nu=model.nu, nxi=model.nxi, ny=model.ny,
+        **common,
         ne=est.horizon,
         heading=model.heading,
-        angle_rows=model.angle_measurements,
         weight_power=power,
-        odometry_sigma=odo_sigma,
-        measurement_sigma=meas_sigma,
         odometry_weight=estimator_weights(spec, odo_sigma, est.odometry_weights),
         measurement_weight=estimator_weights(spec, meas_sigma, est.measurement_weights),
-        initial_sigma=initial_sigmas(spec, model),
         w_lower=lower, w_upper=upper,
         x_lower=x_lower, x_upper=x_upper,
         iterations=est.iterations,
