@@ -27,10 +27,6 @@ def summary_ms(seconds) -> dict:
             "p99": float(np.percentile(a, 99)), "max": float(a.max())}
 
 
-def _initial_team(spec: Spec, states: tuple[str, ...]) -> np.ndarray:
-    return np.array([[r.initial[n] for n in states] for r in spec.observed], dtype=float)
-
-
 @contextmanager
 def one_core():
     """Pin this process to one CPU while timing (restored afterwards), where the OS allows."""
@@ -52,6 +48,7 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) 
     The step of sample k is the preparation done for it (after sample k-1) plus its feedback.
     The loop is deterministic, so with repeats > 1 each run is repeated and the fastest repeat
     of every step is kept (against the noise of a shared machine)."""
+    from .model import initial_team_state
     from .runtime import build
     from .runtime_nmpc import NmpcController
 
@@ -63,7 +60,7 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) 
     for _ in range(max(1, runs)):
         best_prep = best_fb = None
         for rep in range(max(1, repeats)):
-            x = _initial_team(spec, p.states)
+            x = initial_team_state(spec)
             ctl.reset(x, 0.0)
             preps, fbs = [], []
             for k in range(spec.steps):

@@ -14,8 +14,9 @@ from pathlib import Path
 import jinja2
 
 from .cfunctions import c_double
+from .model import initial_team_state
 from .problems import package_problems
-from .spec import Spec, state_names
+from .spec import Spec
 
 RUNTIME_PREFIX = "mrs_"
 
@@ -66,7 +67,7 @@ def generate(spec: Spec, source: str = "spec") -> dict[str, str]:
             files[f"{p.prefix}.{ext}"] = env.get_template(f"{p.template}.{ext}.j2").render(ctx)
     sources = sorted(n for n in files if n.endswith(".c"))
     headers = sorted(n for n in files if n.endswith(".h"))
-    team_initial = [r.initial[n] for r in spec.observed for n in state_names(r.kind)]
+    team_initial = initial_team_state(spec).ravel()
     ctx = {**common, "problems": problems, "sources": sources, "headers": headers,
            "name": spec.name, "team_initial": team_initial}
     for name, template in (("Makefile", "Makefile.j2"), ("CMakeLists.txt", "CMakeLists.txt.j2"),

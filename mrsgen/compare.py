@@ -24,7 +24,10 @@ from pathlib import Path
 import numpy as np
 
 from .metrics import errors as metric_errors
-from .sim import EkfEstimator
+from .metrics import nees_values
+from .model import wrap_angle
+from .problems import odometry_sigmas
+from .sim import EkfEstimator, plant_step_function
 from .spec import Spec, load_spec
 
 HEADING_OK = 0.2        # rad
@@ -51,8 +54,8 @@ class _Functions:
     def __init__(self, model):
         import casadi as ca
 
-        x, u, xi = model.symbols()
-        self.f = ca.Function("f", [x, u, xi], [model.discrete(x, u, xi)])
+        x = ca.SX.sym("x", model.nx)
+        self.f = plant_step_function(model, "model")
         self.h = ca.Function("h", [x], [model.measure(x)])
         self.model = model
 
@@ -62,9 +65,8 @@ def simulate(model, spec: Spec, x0, measurement_sigma, rng: np.random.Generator,
     """Open-loop truth with the reference speeds, noisy measurements and odometry."""
     fn = functions or _Functions(model)
     steps = spec.steps if steps is None else steps
-    s = spec.sensors
-    u_sig = np.array([s.odometry_sigma[n] for n in model.speeds])
-    xi_sig = np.array([s.observer_odometry_sigma[n] for n in model.observer_speeds])
+    odo_sig = np.array(odometry_sigmas(spec, model.speeds, model.observer_speeds))
+    u_sig, xi_sig = odo_sig[:model.nu], odo_sig[model.nu:]
     m_sig = np.asarray(measurement_sigma, float)
     xs = np.zeros((steps + 1, model.nx))
     xs[0] = x0
@@ -164,14 +166,8 @@ def _functions(model) -> _Functions:
 
 def _nees(model, truth, est, Ps) -> np.ndarray:
     e = est - truth
-    e[:, model.heading] = np.arctan2(np.sin(e[:, model.heading]), np.cos(e[:, model.heading]))
-    out = np.zeros(len(e))
-    for k in range(len(e)):
-        try:
-            out[k] = float(e[k] @ np.linalg.solve(Ps[k], e[k]))
-        except np.linalg.LinAlgError:
-            out[k] = np.inf
-    return out
+    e[:, model.heading] = wrap_angle(e[:, model.heading])
+    return nees_values(e, Ps)
 
 
 def settle_steps(rmse: np.ndarray, factor: float = SETTLE_FACTOR,

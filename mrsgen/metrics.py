@@ -6,15 +6,12 @@ import itertools
 
 import numpy as np
 
+from .model import wrap_angle
 from .sim import Log
 
 # Upper 95% quantiles of the chi-square distribution by degrees of freedom (standard tables).
 CHI2_95 = {1: 3.8415, 2: 5.9915, 3: 7.8147, 4: 9.4877, 5: 11.0705, 6: 12.5916}
 SKIP_S = 5.0  # the estimation RMSE is taken after the first 5 s
-
-
-def wrap(a: np.ndarray) -> np.ndarray:
-    return np.arctan2(np.sin(a), np.cos(a))
 
 
 def _split(log: Log) -> tuple[list[int], int]:
@@ -26,7 +23,7 @@ def _split(log: Log) -> tuple[list[int], int]:
 def errors(a: np.ndarray, b: np.ndarray, pos: list[int], head: int) -> tuple[np.ndarray, ...]:
     """Position error norm and wrapped heading error, per step and robot."""
     return (np.linalg.norm(a[..., pos] - b[..., pos], axis=-1),
-            np.abs(wrap(a[..., head] - b[..., head])))
+            np.abs(wrap_angle(a[..., head] - b[..., head])))
 
 
 SETTLE_HOLD_S = 10.0  # an error has settled once it stays in its band this long
@@ -52,18 +49,25 @@ def settle_time(err: np.ndarray, t: np.ndarray, dt: float) -> float:
     return float(t[-1])
 
 
+def nees_values(e: np.ndarray, P: np.ndarray) -> np.ndarray:
+    """e' P^-1 e over the leading axes of e (..., nx) and P (..., nx, nx); inf where P is
+    singular."""
+    flat_e, flat_P = e.reshape(-1, e.shape[-1]), P.reshape(-1, *P.shape[-2:])
+    out = np.full(flat_e.shape[0], np.inf)
+    for k, (ek, Pk) in enumerate(zip(flat_e, flat_P, strict=True)):
+        try:
+            out[k] = ek @ np.linalg.solve(Pk, ek)
+        except np.linalg.LinAlgError:
+            pass
+    return out.reshape(e.shape[:-1])
+
+
 def nees(log: Log) -> np.ndarray:
     """Normalised estimation error squared per step and robot (heading error wrapped)."""
-    pos, head = _split(log)
+    _, head = _split(log)
     e = log.x_est - log.x_true
-    e[..., head] = wrap(e[..., head])
-    out = np.zeros(e.shape[:2])
-    for k, i in itertools.product(range(e.shape[0]), range(e.shape[1])):
-        try:
-            out[k, i] = e[k, i] @ np.linalg.solve(log.P_est[k, i], e[k, i])
-        except np.linalg.LinAlgError:
-            out[k, i] = np.inf
-    return out
+    e[..., head] = wrap_angle(e[..., head])
+    return nees_values(e, log.P_est)
 
 
 def robot_metrics(log: Log) -> dict[str, dict[str, float]]:

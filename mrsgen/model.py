@@ -11,6 +11,7 @@ from dataclasses import dataclass
 from functools import cached_property
 
 import casadi as ca
+import numpy as np
 
 from .expressions import parse_time_expression
 from .spec import Observed, Spec, measurement_names, speed_names, state_names
@@ -29,6 +30,11 @@ def _full(names: tuple[str, ...], values: ca.SX) -> dict[str, ca.SX]:
 def wrap(angle: ca.SX) -> ca.SX:
     """Angle to (-pi, pi], smooth where it matters (its derivative is 1 away from +-pi)."""
     return ca.atan2(ca.sin(angle), ca.cos(angle))
+
+
+def wrap_angle(angle):
+    """The same on numbers and numpy arrays."""
+    return np.arctan2(np.sin(angle), np.cos(angle))
 
 
 @dataclass(frozen=True)
@@ -171,6 +177,12 @@ def robot_model(spec: Spec, robot: Observed) -> RobotModel:
 
 def team_models(spec: Spec) -> list[RobotModel]:
     return [robot_model(spec, r) for r in spec.observed]
+
+
+def initial_team_state(spec: Spec) -> np.ndarray:
+    """The spec's initial relative states, (M, nx)."""
+    return np.array([[r.initial[s] for s in state_names(r.kind)] for r in spec.observed],
+                    dtype=float)
 
 
 def collision_pairs(m: int) -> list[tuple[int, int]]:

@@ -11,7 +11,8 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
-from .metrics import CHI2_95, errors, nees, wrap  # noqa: E402
+from .metrics import CHI2_95, errors, nees  # noqa: E402
+from .model import wrap_angle  # noqa: E402
 from .sim import Log  # noqa: E402
 
 
@@ -139,7 +140,7 @@ def plot_estimation(log: Log, out: Path) -> Path:
     for i, j in itertools.product(range(len(robots)), range(len(names))):
         e = log.x_est[:, i, j] - log.x_true[:, i, j]
         if j == head:
-            e = wrap(e)
+            e = wrap_angle(e)
         s3 = 3 * np.sqrt(np.maximum(log.P_est[:, i, j, j], 0))
         ax = axes[j, i]
         ax.plot(log.t, e, lw=1)

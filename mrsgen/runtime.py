@@ -176,7 +176,6 @@ class Ekf(EstimateAccess, CSolver):
         cy, _ = self._vec(y, self.ny)
         return self._call("update", cy)
 
-
     @property
     def solve_time(self) -> float:
         return float(self._fn("solve_time")(self._ws))

@@ -11,11 +11,13 @@ from __future__ import annotations
 
 import numpy as np
 
+from .model import wrap_angle
 from .runtime import CSolver, EstimateAccess, Package, RtiTiming
 
 # With several hypotheses the heading prior carries no information (each hypothesis would otherwise
 # be pulled to its own arbitrary mean and their costs would not compare): effectively flat.
 FLAT_HEADING_SIGMA = 100.0
+NOT_CONVERGED = 22  # the generated MHE's status when iterate() stops at its limit
 
 
 class Mhe(EstimateAccess, RtiTiming, CSolver):
@@ -79,7 +81,6 @@ class Mhe(EstimateAccess, RtiTiming, CSolver):
         return self._call("iterate", int(max_iter), float(tol))
 
     # results
-
     def window(self) -> dict:
         """The current window: n samples, states (n, nx), speeds (n-1, nw), data, prior."""
         ns = self.ne + 1
@@ -116,27 +117,27 @@ class Mhe(EstimateAccess, RtiTiming, CSolver):
         return int(self._fn("last_iterations")(self._ws))
 
 
-
 class MheEstimator:
     """Estimator protocol over the generated MHE with heading hypotheses while the window fills.
 
     hypotheses: number of initial headings spread over the circle (default: the spec's
     estimator.heading_hypotheses; 1 = a single MHE started at heading 0, as eq. 14).
-    keep_until: samples after which only the best hypothesis is kept (default: NE + 1, the window
-    is full). iterations: GN iterations per sample (default: the spec's estimator.iterations).
+    keep_until: samples after which only the best hypothesis is kept (default: the spec's
+    estimator.hypotheses_samples, else NE + 1, the window is full). iterations: GN iterations per
+    sample (default: the spec's estimator.iterations).
     heading_prior_sigma: the arrival prior's heading sigma at start (default: flat, 100 rad, with
     several hypotheses; the spec's estimator.initial.heading_sigma with one).
-    restarts: when the hypotheses are reduced to one (and every recheck_every samples after, if
-    given), each hypothesis is iterated to convergence and the best one is restarted with its
-    heading trajectory turned by `restarts` offsets spread over the circle, each iterated to
-    convergence; the lowest cost wins. The window's heading has several local minima (two basins
-    0.5-1 rad apart are common while the motion is short), and a real-time iteration started early
-    can settle in the wrong one: the restarts cost a few ms once and find the better basin.
+    restarts: when the hypotheses are reduced to one, each hypothesis is iterated to convergence
+    and the best one is restarted with its heading trajectory turned by `restarts` offsets spread
+    over the circle, each iterated to convergence; the lowest cost wins. The window's heading has
+    several local minima (two basins 0.5-1 rad apart are common while the motion is short), and a
+    real-time iteration started early can settle in the wrong one: the restarts cost a few ms once
+    and find the better basin.
     """
 
     def __init__(self, package: Package, robot: str, hypotheses: int | None = None,
                  iterations: int | None = None, keep_until: int | None = None,
-                 restarts: int = 8, recheck_every: int | None = None,
+                 restarts: int = 8,
                  refine_iterations: int = 30, heading_prior_sigma: float | None = None,
                  odometry_sigma=None, measurement_sigma=None):
         prefix = f"{package.spec.name}_{robot}_mhe"
@@ -147,7 +148,7 @@ class MheEstimator:
             keep_until = package.spec.estimator.hypotheses_samples or self.problem.ne + 1
         self.keep_until = int(keep_until)
         self.solvers = [Mhe(package, prefix, iterations=iterations) for _ in self.headings]
-        self.restarts, self.recheck_every = int(restarts), recheck_every
+        self.restarts = int(restarts)
         self.refine_iterations = int(refine_iterations)
         self._scratch = Mhe(package, prefix, iterations=iterations) if restarts else None
         self.refinements = 0
@@ -173,10 +174,6 @@ class MheEstimator:
         self._noise = (np.asarray(odometry_sigma, float), np.asarray(measurement_sigma, float))
         for s in self.solvers:
             s.set_noise(*self._noise)
-
-    @property
-    def active(self) -> list[Mhe]:
-        return self.solvers
 
     def start(self, y) -> None:
         y = np.asarray(y, float)
@@ -213,10 +210,7 @@ class MheEstimator:
         self.best = int(np.argmin(costs)) if np.isfinite(min(costs)) else 0
         self.status = statuses[self.best]
         self.cost = costs[self.best]
-        reduce = len(self.solvers) > 1 and self.samples >= self.keep_until
-        recheck = (self.recheck_every and self.samples > self.keep_until
-                   and (self.samples - self.keep_until) % self.recheck_every == 0)
-        if reduce or recheck:
+        if len(self.solvers) > 1 and self.samples >= self.keep_until:
             fb += self._refine(statuses)
         best = self.solvers[self.best]
         self.x, self.P = best.x, best.P
@@ -242,7 +236,7 @@ class MheEstimator:
             if wi < 1e-12:
                 continue
             d = solver.x - self.x
-            d[h] = np.arctan2(np.sin(d[h]), np.cos(d[h]))
+            d[h] = wrap_angle(d[h])
             P += wi * (solver.P + np.outer(d, d))
         return 0.5 * (P + P.T)
 
@@ -254,7 +248,7 @@ class MheEstimator:
         for solver, st in zip(self.solvers, statuses, strict=True):
             st = st or solver.iterate(self.refine_iterations, 1e-9)
             spent += solver.feedback_time
-            costs.append(solver.cost if st in (0, 22) else np.inf)
+            costs.append(solver.cost if st in (0, NOT_CONVERGED) else np.inf)
         best = int(np.argmin(costs))
         keep, cost = self.solvers[best], costs[best]
         heading = self.headings[best]
@@ -267,7 +261,7 @@ class MheEstimator:
                 scratch.rotate_heading(delta)
                 st = scratch.iterate(self.refine_iterations, 1e-9)
                 spent += scratch.feedback_time
-                c = scratch.cost if st in (0, 22) else np.inf
+                c = scratch.cost if st in (0, NOT_CONVERGED) else np.inf
                 if c < cost - 1e-9:
                     cost = c
                     keep, scratch = scratch, keep

@@ -9,6 +9,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from .model import wrap_angle
 from .runtime import CSolver, Package, RtiTiming
 
 #: status codes of the generated NMPC (besides the QP's 1..4 and the linear algebra's 10, 11)
@@ -139,7 +140,8 @@ class Nmpc(RtiTiming, CSolver):
 
     @property
     def relaxations(self) -> int:
-        """QPs that were infeasible and solved keeping the violated rows no worse than the plan."""
+        """QPs that were infeasible and solved with the violated rows of their first stages kept
+        no worse than the plan."""
         return int(self._fn("relaxations")(self._ws))
 
     def set_options(self, iterations: int | None = None, kkt_tolerance: float | None = None,
@@ -156,7 +158,6 @@ class Nmpc(RtiTiming, CSolver):
         """Distances each collision row of a stage keeps (pairs, then observer rows)."""
         cd, _ = self._vec(d, self.problem.nc_stage)
         self._checked("set_row_distances", cd)
-
 
 
 class NmpcController:
@@ -193,7 +194,6 @@ class NmpcController:
         self._heading = p.heading
         self.replan_heading_jump = self.solver.package.spec.solver.replan_heading_jump
         self.replans = 0
-
         self._rows = [(r.a, r.b) for r in p.rows]
         self._d0 = np.array(p.row_distances)
 
@@ -229,7 +229,7 @@ class NmpcController:
             return False
         predicted = self.solver.states[0].reshape(self.M, -1)[:, self._heading]
         now = np.asarray(x_team, dtype=float).reshape(self.M, -1)[:, self._heading]
-        jump = np.abs(np.arctan2(np.sin(now - predicted), np.cos(now - predicted)))
+        jump = np.abs(wrap_angle(now - predicted))
         return bool(np.any(jump > self.replan_heading_jump))
 
     def control(self, x_team, t: float, P_team=None) -> np.ndarray:

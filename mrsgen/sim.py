@@ -15,7 +15,7 @@ from dataclasses import dataclass, field
 import casadi as ca
 import numpy as np
 
-from .model import RobotModel, team_models
+from .model import RobotModel, initial_team_state, team_models, wrap_angle
 from .problems import measurement_sigmas, odometry_sigmas
 from .spec import Spec
 
@@ -58,7 +58,7 @@ class Sensors:
     def measure(self, x: np.ndarray) -> np.ndarray:
         y = np.array(self._h(x)).ravel() + self.rng.normal(0.0, self.measurement_sigma)
         for i in self.model.angle_measurements:
-            y[i] = np.arctan2(np.sin(y[i]), np.cos(y[i]))
+            y[i] = wrap_angle(y[i])
         return y
 
     def odometry(self, u: np.ndarray, xi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -134,11 +134,6 @@ class Log:
     controller_replans: int = 0
 
 
-def initial_team_state(spec: Spec, models: list[RobotModel]) -> np.ndarray:
-    return np.array([[r.initial[s] for s in m.states] for r, m in zip(spec.observed, models,
-                                                                      strict=True)])
-
-
 def simulate(spec: Spec, make_estimator: Callable[[RobotModel], object] | None,
              controller, *, seed: int = 0, estimator_name: str = "truth",
              controller_name: str = "reference", x0: np.ndarray | None = None,
@@ -155,7 +150,7 @@ def simulate(spec: Spec, make_estimator: Callable[[RobotModel], object] | None,
     plants = [plant_step_function(m, plant) for m in models]
     xi_fn = models[0].observer_speed_function
     steps, dt = spec.steps, spec.dt
-    x = initial_team_state(spec, models) if x0 is None else np.array(x0, dtype=float)
+    x = initial_team_state(spec) if x0 is None else np.array(x0, dtype=float)
     estimators = ([make_estimator(m) for m in models] if make_estimator
                   else [TruthEstimator(nx) for _ in models])
     t = np.arange(steps + 1) * dt

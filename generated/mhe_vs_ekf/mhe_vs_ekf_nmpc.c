@@ -1230,11 +1230,9 @@ static int qp_step(mhe_vs_ekf_nmpc *ws, const double *x0)
     qp_data(ws, x0);
     status = mhe_vs_ekf_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
     ws->qp_iterations = ws->qp.iter;
-    ws->relaxed = 0;
     if (status == MHE_VS_EKF_QP_INFEASIBLE && NCS > 0) {
         status = relaxed_solve(ws);
-        ws->relaxed = status == MHE_VS_EKF_QP_OK;
-        ws->relaxations += ws->relaxed;
+        ws->relaxations += status == MHE_VS_EKF_QP_OK;
     }
     if (status == MHE_VS_EKF_QP_OK && !mhe_vs_ekf_all_finite(NQ, ws->qp.x)) status = MHE_VS_EKF_NOT_FINITE;
     if (status != MHE_VS_EKF_QP_OK) return status;

@@ -78,8 +78,7 @@ typedef struct mhe_vs_ekf_nmpc {
     int nwork;
     int bsz[MHE_VS_EKF_NMPC_NB];
     double row_scale[MHE_VS_EKF_NMPC_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
-    int relaxed;               /* the last QP kept infeasible rows no worse than the plan */
-    int relaxations;           /* how often, since init */
+    int relaxations;           /* infeasible QPs solved with relaxed rows (relaxed_solve), since init */
     mhe_vs_ekf_qp qp;
     double qp_dwork[MHE_VS_EKF_QP_DWORK(MHE_VS_EKF_NMPC_NQ, MHE_VS_EKF_NMPC_NCA)];
     int qp_iwork[MHE_VS_EKF_QP_IWORK(MHE_VS_EKF_NMPC_NQ, MHE_VS_EKF_NMPC_NCA)];

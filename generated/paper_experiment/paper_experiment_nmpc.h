@@ -78,8 +78,7 @@ typedef struct paper_experiment_nmpc {
     int nwork;
     int bsz[PAPER_EXPERIMENT_NMPC_NB];
     double row_scale[PAPER_EXPERIMENT_NMPC_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
-    int relaxed;               /* the last QP kept infeasible rows no worse than the plan */
-    int relaxations;           /* how often, since init */
+    int relaxations;           /* infeasible QPs solved with relaxed rows (relaxed_solve), since init */
     paper_experiment_qp qp;
     double qp_dwork[PAPER_EXPERIMENT_QP_DWORK(PAPER_EXPERIMENT_NMPC_NQ, PAPER_EXPERIMENT_NMPC_NCA)];
     int qp_iwork[PAPER_EXPERIMENT_QP_IWORK(PAPER_EXPERIMENT_NMPC_NQ, PAPER_EXPERIMENT_NMPC_NCA)];

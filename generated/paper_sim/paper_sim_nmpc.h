@@ -78,8 +78,7 @@ typedef struct paper_sim_nmpc {
     int nwork;
     int bsz[PAPER_SIM_NMPC_NB];
     double row_scale[PAPER_SIM_NMPC_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
-    int relaxed;               /* the last QP kept infeasible rows no worse than the plan */
-    int relaxations;           /* how often, since init */
+    int relaxations;           /* infeasible QPs solved with relaxed rows (relaxed_solve), since init */
     paper_sim_qp qp;
     double qp_dwork[PAPER_SIM_QP_DWORK(PAPER_SIM_NMPC_NQ, PAPER_SIM_NMPC_NCA)];
     int qp_iwork[PAPER_SIM_QP_IWORK(PAPER_SIM_NMPC_NQ, PAPER_SIM_NMPC_NCA)];

@@ -1125,11 +1125,9 @@ static int qp_step(paper_sim_case2_nmpc *ws, const double *x0)
     qp_data(ws, x0);
     status = paper_sim_case2_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
     ws->qp_iterations = ws->qp.iter;
-    ws->relaxed = 0;
     if (status == PAPER_SIM_CASE2_QP_INFEASIBLE && NCS > 0) {
         status = relaxed_solve(ws);
-        ws->relaxed = status == PAPER_SIM_CASE2_QP_OK;
-        ws->relaxations += ws->relaxed;
+        ws->relaxations += status == PAPER_SIM_CASE2_QP_OK;
     }
     if (status == PAPER_SIM_CASE2_QP_OK && !paper_sim_case2_all_finite(NQ, ws->qp.x)) status = PAPER_SIM_CASE2_NOT_FINITE;
     if (status != PAPER_SIM_CASE2_QP_OK) return status;
