@@ -18,6 +18,12 @@ from .model import team_models
 from .problems.mhe import NO_BOUND, mhe_problem
 
 
+def _ipopt_bounds(bounds) -> np.ndarray:
+    """The IR's +-NO_BOUND as IPOPT's infinities."""
+    b = np.asarray(bounds, dtype=float)
+    return np.where(np.abs(b) >= NO_BOUND, np.sign(b) * np.inf, b)
+
+
 class IpoptMhe:
     """CasADi+IPOPT on the MHE window of one robot."""
 
@@ -58,12 +64,10 @@ class IpoptMhe:
                 "ipopt.sb": "yes"}
         opts.update(self.options)
         solver = ca.nlpsol("mhe", "ipopt", {"x": z, "f": J, "g": ca.vertcat(*g), "p": par}, opts)
-        lo = np.array([-np.inf if b <= -NO_BOUND else b for b in p.w_lower])
-        hi = np.array([np.inf if b >= NO_BOUND else b for b in p.w_upper])
-        xlo = np.array([-np.inf if b <= -NO_BOUND else b for b in p.x_lower])
-        xhi = np.array([np.inf if b >= NO_BOUND else b for b in p.x_upper])
-        lbz = np.concatenate([np.tile(xlo, n), np.tile(lo, n - 1)])
-        ubz = np.concatenate([np.tile(xhi, n), np.tile(hi, n - 1)])
+        lbz = np.concatenate([np.tile(_ipopt_bounds(p.x_lower), n),
+                              np.tile(_ipopt_bounds(p.w_lower), n - 1)])
+        ubz = np.concatenate([np.tile(_ipopt_bounds(p.x_upper), n),
+                              np.tile(_ipopt_bounds(p.w_upper), n - 1)])
         self._solvers[n] = (solver, lbz, ubz, len(g) * nx if g else 0)
         return self._solvers[n]
 
