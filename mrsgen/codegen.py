@@ -13,12 +13,13 @@ from pathlib import Path
 
 import jinja2
 
-from .cfunctions import c_double
+from .cfunctions import c_double, emit_function
 from .model import initial_team_state
 from .problems import package_problems
 from .spec import Spec
 
 RUNTIME_PREFIX = "mrs_"
+RUNTIME_SUFFIXES = (".c", ".h", ".inc")
 
 
 def resource_dir(name: str) -> Path:
@@ -39,6 +40,8 @@ def _environment() -> jinja2.Environment:
     )
     env.filters["cdoubles"] = lambda xs: ", ".join(c_double(x) for x in xs)
     env.filters["cints"] = lambda xs: ", ".join(str(int(x)) for x in xs)
+    env.filters["cfunction"] = lambda f: emit_function(f.function, f.c_name, list(f.args),
+                                                      list(f.results))
     env.globals["P_of"] = lambda p: p.prefix.upper()
     return env
 
@@ -46,7 +49,9 @@ def _environment() -> jinja2.Environment:
 def runtime_files(prefix: str) -> dict[str, str]:
     """c_runtime/ with every `mrs_`/`MRS_` renamed to the package prefix, so two packages link."""
     out = {}
-    for path in sorted(resource_dir("c_runtime").glob("mrs_*.[ch]")):
+    for path in sorted(resource_dir("c_runtime").glob("mrs_*")):
+        if path.suffix not in RUNTIME_SUFFIXES:
+            continue
         text = path.read_text(encoding="utf-8")
         text = text.replace(RUNTIME_PREFIX, prefix).replace(
             RUNTIME_PREFIX.upper(), prefix.upper())
@@ -63,8 +68,10 @@ def generate(spec: Spec, source: str = "spec") -> dict[str, str]:
     problems = package_problems(spec)
     for p in problems:
         ctx = {**common, "p": p, "P": p.prefix.upper()}
-        for ext in ("h", "c"):
-            files[f"{p.prefix}.{ext}"] = env.get_template(f"{p.template}.{ext}.j2").render(ctx)
+        for suffix in (".h", ".c", "_functions.h"):
+            name = f"{p.template}{suffix}.j2"
+            if name in env.list_templates():
+                files[f"{p.prefix}{suffix}"] = env.get_template(name).render(ctx)
     sources = sorted(n for n in files if n.endswith(".c"))
     headers = sorted(n for n in files if n.endswith(".h"))
     team_initial = initial_team_state(spec).ravel()

@@ -37,7 +37,9 @@ def library_sources(package_dir: Path) -> list[Path]:
 def content_hash(package_dir: Path, flags: tuple[str, ...]) -> str:
     h = hashlib.sha256()
     h.update(" ".join((compiler(),) + flags).encode())
-    for path in sorted(Path(package_dir).glob("*.[ch]")):
+    for path in sorted(Path(package_dir).iterdir()):
+        if path.suffix not in (".c", ".h", ".inc"):
+            continue
         h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
     return h.hexdigest()[:24]
 

@@ -29,6 +29,25 @@ class SolverError(RuntimeError):
         self.status = status
 
 
+class Statuses:
+    """The package's status codes, read from <name>_status.h: `status.NOT_CONVERGED`, ..."""
+
+    def __init__(self, ffi, lib, name: str):
+        prefix = f"{name.upper()}_"
+        self._codes = {k[len(prefix):]: int(getattr(lib, k)) for k in dir(lib)
+                       if k.startswith(prefix) and isinstance(getattr(lib, k), int)}
+        self._string = getattr(lib, f"{name}_status_string")
+        self._ffi = ffi
+        for key, value in self._codes.items():
+            setattr(self, key, value)
+
+    def name(self, code: int) -> str:
+        return self._ffi.string(self._string(int(code))).decode()
+
+    def __contains__(self, key: str) -> bool:
+        return key in self._codes
+
+
 class Package:
     """A compiled package of one spec, loaded into this process."""
 
@@ -36,11 +55,12 @@ class Package:
         self.spec, self.directory, self.library = spec, Path(directory), Path(library)
         self.problems = {p.prefix: p for p in package_problems(spec)}
         self.ffi = cffi.FFI()
-        decls = [f"typedef struct {prefix} {prefix};" for prefix in self.problems]
+        decls = []
         for header in sorted(self.directory.glob("*.h")):
             decls += CDEF_BLOCK.findall(header.read_text(encoding="utf-8"))
         self.ffi.cdef("\n".join(decls))
         self.lib = self.ffi.dlopen(str(self.library))
+        self.status = Statuses(self.ffi, self.lib, spec.name)
 
     def ekf(self, robot: str) -> Ekf:
         return Ekf(self, f"{self.spec.name}_{robot}_ekf")
@@ -101,7 +121,7 @@ class CSolver:
 
     def _checked(self, name: str, *args) -> None:
         status = self._call(name, *args)
-        if status != 0:
+        if status != self.package.status.OK:
             raise SolverError(f"{self.prefix}_{name}", status)
 
     def _vec(self, values, n: int):

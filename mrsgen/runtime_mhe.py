@@ -17,7 +17,6 @@ from .runtime import CSolver, EstimateAccess, Package, RtiTiming
 # With several hypotheses the heading prior carries no information (each hypothesis would otherwise
 # be pulled to its own arbitrary mean and their costs would not compare): effectively flat.
 FLAT_HEADING_SIGMA = 100.0
-NOT_CONVERGED = 22  # the generated MHE's status when iterate() stops at its limit
 
 
 class Mhe(EstimateAccess, RtiTiming, CSolver):
@@ -152,6 +151,7 @@ class MheEstimator:
         self.refine_iterations = int(refine_iterations)
         self._scratch = Mhe(package, prefix, iterations=iterations) if restarts else None
         self.refinements = 0
+        self._usable = (package.status.OK, package.status.NOT_CONVERGED)
         if heading_prior_sigma is None and len(self.headings) > 1:
             heading_prior_sigma = FLAT_HEADING_SIGMA
         self.heading_prior_sigma = heading_prior_sigma
@@ -248,7 +248,7 @@ class MheEstimator:
         for solver, st in zip(self.solvers, statuses, strict=True):
             st = st or solver.iterate(self.refine_iterations, 1e-9)
             spent += solver.feedback_time
-            costs.append(solver.cost if st in (0, NOT_CONVERGED) else np.inf)
+            costs.append(solver.cost if st in self._usable else np.inf)
         best = int(np.argmin(costs))
         keep, cost = self.solvers[best], costs[best]
         heading = self.headings[best]
@@ -261,7 +261,7 @@ class MheEstimator:
                 scratch.rotate_heading(delta)
                 st = scratch.iterate(self.refine_iterations, 1e-9)
                 spent += scratch.feedback_time
-                c = scratch.cost if st in (0, NOT_CONVERGED) else np.inf
+                c = scratch.cost if st in self._usable else np.inf
                 if c < cost - 1e-9:
                     cost = c
                     keep, scratch = scratch, keep

@@ -12,10 +12,6 @@ import numpy as np
 from .model import wrap_angle
 from .runtime import CSolver, Package, RtiTiming
 
-#: status codes of the generated NMPC (besides the QP's 1..4 and the linear algebra's 10, 11)
-NOT_PREPARED = 20
-NOT_CONVERGED = 21
-
 
 class Nmpc(RtiTiming, CSolver):
     """The generated team NMPC. Team vectors: robot-major (M*nx states, M*nu controls)."""

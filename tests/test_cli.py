@@ -16,7 +16,8 @@ def test_build_writes_and_compiles(tmp_path, small_spec_data):
     result = CliRunner().invoke(main, ["build", str(spec), "-o", str(out)])
     assert result.exit_code == 0, result.output
     assert f"wrote {out / 'tiny_A_ekf.c'}" in result.output and "compiled" in result.output
-    for name in ("Makefile", "CMakeLists.txt", "main.c", "tiny_A_ekf.h", "tiny_linalg.c"):
+    for name in ("Makefile", "CMakeLists.txt", "main.c", "tiny_A_ekf.h", "tiny_linalg.h",
+                 "tiny_status.h", "tiny_ekf.inc"):
         assert (out / name).exists(), name
 
 

@@ -129,7 +129,7 @@ def test_generated_directory_is_up_to_date(example):
     committed = ROOT / "generated" / spec.name
     assert committed.is_dir(), "run `make regen`"
     present = {p.name for p in committed.iterdir() if p.is_file() and p.suffix in
-               (".c", ".h", ".txt", ".md", "") and not p.name.endswith((".o", ".a"))
+               (".c", ".h", ".inc", ".txt", ".md", "") and not p.name.endswith((".o", ".a"))
                and not p.name.endswith("_example")}
     assert present == set(files), "generated/ is stale: run `make regen`"
     for name, text in files.items():

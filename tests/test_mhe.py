@@ -211,7 +211,8 @@ def test_several_bounds_match_ipopt(sim_package, seed):
         mhe.preparation()
         assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
     # outliers make this a large-residual problem: Gauss-Newton converges only linearly here
-    assert mhe.iterate(300, 1e-12) in (0, 22)
+    status = sim_package.status
+    assert mhe.iterate(300, 1e-12) in (status.OK, status.NOT_CONVERGED)
     assert mhe.active_bounds >= 1
     got = mhe.window()
     lower = np.where(np.array(p.bounded) == 1, p.w_lower, -np.inf)
@@ -230,17 +231,18 @@ def test_window_fills_from_the_first_sample(sim_package):
     rng = np.random.default_rng(2)
     xs, ys, odo = aerial_data(rng, p.ne + 5, sim_package.spec.dt, np.array(p.measurement_sigma),
                               np.array(p.odometry_sigma))
-    assert mhe.preparation() == 20          # not started
-    assert mhe.start(ys[0]) == 0
+    status = sim_package.status
+    assert mhe.preparation() == status.NOT_STARTED
+    assert mhe.start(ys[0]) == status.OK
     assert mhe.n == 1
     # eq. 14 then one solve: position near the truth, heading 0, covariance from the solve
     assert np.linalg.norm(mhe.x[:3] - xs[0, :3]) < 0.15
     assert mhe.x[3] == 0.0
     assert mhe.P[3, 3] == pytest.approx(p.initial_sigma[3] ** 2)
-    assert mhe.feedback(ys[1], odo[0][:3], odo[0][3:]) == 21  # not prepared
+    assert mhe.feedback(ys[1], odo[0][:3], odo[0][3:]) == status.NOT_PREPARED
     for k in range(1, p.ne + 5):
-        assert mhe.preparation() == 0
-        assert mhe.feedback(ys[k], odo[k - 1][:3], odo[k - 1][3:]) == 0
+        assert mhe.preparation() == status.OK
+        assert mhe.feedback(ys[k], odo[k - 1][:3], odo[k - 1][3:]) == status.OK
         assert mhe.n == min(k + 1, p.ne + 1)
         assert np.all(np.isfinite(mhe.x)) and np.all(np.linalg.eigvalsh(mhe.P) > 0)
         assert np.linalg.norm(mhe.x[:3] - xs[k, :3]) < 0.15
@@ -435,9 +437,12 @@ def test_state_bounds_ir(state_bounds_package, sim_package):
     assert p.x_lower[0] == -5.0 and p.x_upper[2] == 0.55 and p.x_upper[1] >= 1e20
     q = sim_package.problems["paper_sim_R1_mhe"]
     assert not q.state_bounds and q.x_bounded == (0, 0, 0, 0)
-    # no state bounds: none of their code in the generated C
-    assert "xfixed" not in (sim_package.directory / "paper_sim_R1_mhe.c").read_text()
-    assert "xfixed" in (state_bounds_package.directory / "sbaer_R1_mhe.c").read_text()
+    # no state bounds: their code and fields are compiled out, their data not generated
+    plain, bounded = sim_package.directory, state_bounds_package.directory
+    assert "#define STATE_BOUNDS 0" in (plain / "paper_sim_R1_mhe.c").read_text()
+    assert "#define STATE_BOUNDS 1" in (bounded / "sbaer_R1_mhe.c").read_text()
+    assert "x_lower" not in (plain / "paper_sim_R1_mhe_functions.h").read_text()
+    assert "x_lower" in (bounded / "sbaer_R1_mhe_functions.h").read_text()
 
 
 @pytest.mark.parametrize("which,seed", [("aerial", 1), ("aerial", 2), ("aerial", 5),

@@ -18,7 +18,6 @@ SRC = RUNTIME / "mrs_qp.c"
 HDR = RUNTIME / "mrs_qp.h"
 CC = shutil.which("cc") or shutil.which("gcc")
 STRICT = ["-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror"]
-OK, INFEASIBLE, MAX_ITER, NOT_CONVEX, BAD_INPUT = range(5)
 INF = 1e20
 
 pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
@@ -28,9 +27,30 @@ pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
 
 
 def cdef_source() -> str:
-    """The header without comments and preprocessor lines: what cffi's cdef accepts."""
-    text = re.sub(r"/\*.*?\*/", "", HDR.read_text(), flags=re.S)
-    return "\n".join(ln for ln in text.splitlines() if not ln.lstrip().startswith("#"))
+    """The status enum and the QP header without its C++ guards, comments and preprocessor
+    lines: what cffi's cdef accepts."""
+    text = re.sub(r"#ifdef __cplusplus.*?#endif", "", HDR.read_text(), flags=re.S)
+    text = re.sub(r"/\*.*?\*/", "", text, flags=re.S)
+    qp = "\n".join(ln for ln in text.splitlines() if not ln.lstrip().startswith("#"))
+    return status_block() + qp
+
+
+def status_block() -> str:
+    return re.search(r"/\* cffi-begin \*/(.*?)/\* cffi-end \*/",
+                     (RUNTIME / "mrs_status.h").read_text(), re.S).group(1)
+
+
+def _status_codes() -> dict[str, int]:
+    ffi = cffi.FFI()
+    ffi.cdef(status_block())
+    lib = ffi.dlopen(None)  # the enum's constants need no library
+    return {n: getattr(lib, f"MRS_{n}") for n in
+            ("OK", "QP_INFEASIBLE", "QP_MAX_ITER", "QP_NOT_CONVEX", "QP_BAD_INPUT")}
+
+
+_CODES = _status_codes()
+OK, INFEASIBLE, MAX_ITER = _CODES["OK"], _CODES["QP_INFEASIBLE"], _CODES["QP_MAX_ITER"]
+NOT_CONVEX, BAD_INPUT = _CODES["QP_NOT_CONVEX"], _CODES["QP_BAD_INPUT"]
 
 
 def compile_lib(out_dir: Path, flags: list[str]) -> Path:
@@ -259,7 +279,7 @@ def test_source_rules():
         # Prefixes must only start identifiers, so that the textual rename stays correct.
         assert not re.search(r"[A-Za-z0-9_](mrs_|MRS_)", text)
         for inc in re.findall(r"#include\s*[<\"]([^>\"]+)", text):
-            assert inc in {"mrs_qp.h", "math.h", "string.h", "stddef.h"}
+            assert inc in {"mrs_qp.h", "mrs_status.h", "math.h", "string.h", "stddef.h"}
         assert not re.search(r"\b(malloc|calloc|realloc|free|printf)\s*\(", text)
     for name in re.findall(r"^#define\s+(\w+)", src + hdr, flags=re.M):
         assert name.startswith("MRS_"), name
@@ -562,15 +582,23 @@ int main(void)
     mrs_qp_init(&qp, NV, NC, NB, bsz, dw, iw);
     for (rep = 0; rep < 2; ++rep) {
         st = mrs_qp_factor(&qp, H);
-        if (st == MRS_QP_OK) st = mrs_qp_warm(&qp, A, na, act);
-        if (st == MRS_QP_OK) st = mrs_qp_solve(&qp, g, A, b, lb, ub);
-        if (st != MRS_QP_OK) return 10 + st;
+        if (st == MRS_OK) st = mrs_qp_warm(&qp, A, na, act);
+        if (st == MRS_OK) st = mrs_qp_solve(&qp, g, A, b, lb, ub);
+        if (st != MRS_OK) return 10 + st;
         for (na = 0; na < qp.nact; ++na) act[na] = qp.active[na];
     }
     for (k = 0; k < NV; ++k) printf("%.17g\n", qp.x[k]);
     return 0;
 }
 """
+
+
+def sanitizers_available(tmp_path: Path) -> bool:
+    """Whether a trivial program builds with ASan and UBSan (the runtime libraries exist)."""
+    src = tmp_path / "probe.c"
+    src.write_text("int main(void) { return 0; }\n")
+    cmd = [CC, "-fsanitize=address,undefined", str(src), "-o", str(tmp_path / "probe")]
+    return subprocess.run(cmd, capture_output=True).returncode == 0
 
 
 def _c_array(ctype, name, vals):
@@ -604,10 +632,9 @@ def test_sanitizers(tmp_path, qplib):
         str(exe),
         "-lm",
     ]
-    try:
-        subprocess.run(cmd, check=True, capture_output=True)
-    except subprocess.CalledProcessError:
-        pytest.skip("sanitizers unavailable")
+    if not sanitizers_available(tmp_path):
+        pytest.skip("the C compiler has no ASan/UBSan runtime")
+    subprocess.run(cmd, check=True, capture_output=True)
     out = subprocess.run([str(exe)], capture_output=True, text=True, timeout=60)
     assert out.returncode == 0, out.stderr
     x = np.array([float(v) for v in out.stdout.split()])

@@ -11,9 +11,9 @@ add_library(mhe_vs_ekf STATIC
     mhe_vs_ekf_R2_mhe.c
     mhe_vs_ekf_R3_ekf.c
     mhe_vs_ekf_R3_mhe.c
-    mhe_vs_ekf_linalg.c
     mhe_vs_ekf_nmpc.c
     mhe_vs_ekf_qp.c
+    mhe_vs_ekf_status.c
     mhe_vs_ekf_timer.c
 )
 target_include_directories(mhe_vs_ekf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

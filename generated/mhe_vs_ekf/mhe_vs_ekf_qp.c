@@ -485,7 +485,7 @@ static int eqp(mhe_vs_ekf_qp *qp, const double *g, const double *A, const double
         const double *v = qp->J + (size_t)p * qp->n;
         for (i = qp->lo[p]; i < qp->hi[p]; ++i) x[i] += y[k] * v[i];
     }
-    return MHE_VS_EKF_QP_OK;
+    return MHE_VS_EKF_OK;
 }
 
 /* Blocking active constraint of the dual step r (smallest u_k / r_k over r_k > 0), or -1. */
@@ -536,7 +536,7 @@ static int add_step(mhe_vs_ekf_qp *qp, int p, double sp, const double *A)
         }
         if (full) {
             append(qp, p, d, up);
-            return MHE_VS_EKF_QP_OK;
+            return MHE_VS_EKF_OK;
         }
         u[kb] = 0.0;
         drop(qp, kb, d);
@@ -556,13 +556,13 @@ static int gi_loop(mhe_vs_ekf_qp *qp, const double *A, const double *b, const do
         const int p = most_violated(qp, b, lb, ub, &sp);
         int st;
         if (p < 0) {
-            if (fresh) return MHE_VS_EKF_QP_OK;
+            if (fresh) return MHE_VS_EKF_OK;
             full_ax(qp, A);
             fresh = 1;
             continue;
         }
         st = add_step(qp, p, sp, A);
-        if (st != MHE_VS_EKF_QP_OK) return st;
+        if (st != MHE_VS_EKF_OK) return st;
         fresh = 0;
     }
 }
@@ -643,7 +643,7 @@ int mhe_vs_ekf_qp_factor(mhe_vs_ekf_qp *qp, const double *H)
     for (j = 0; j < n; ++j) qp->colp[j] = j;
     for (j = 0; j < 2 * n + qp->m; ++j) qp->pos[j] = -1;
     qp->factored = 1;
-    return MHE_VS_EKF_QP_OK;
+    return MHE_VS_EKF_OK;
 }
 
 int mhe_vs_ekf_qp_set_rows(mhe_vs_ekf_qp *qp, const double *A)
@@ -654,7 +654,7 @@ int mhe_vs_ekf_qp_set_rows(mhe_vs_ekf_qp *qp, const double *A)
         row_segments(qp, A + (size_t)i * qp->n, qp->seg + 2 * MHE_VS_EKF_QP_NSEG * i, qp->nseg + i,
                      qp->anrm + i);
     qp->rows_ok = 1;
-    return MHE_VS_EKF_QP_OK;
+    return MHE_VS_EKF_OK;
 }
 
 int mhe_vs_ekf_qp_warm(mhe_vs_ekf_qp *qp, const double *A, int nw, const int *working)
@@ -662,7 +662,7 @@ int mhe_vs_ekf_qp_warm(mhe_vs_ekf_qp *qp, const double *A, int nw, const int *wo
     const int n = qp->n, nc = 2 * n + qp->m;
     int k;
     if (!qp->factored || (nw > 0 && working == NULL)) return MHE_VS_EKF_QP_BAD_INPUT;
-    if (mhe_vs_ekf_qp_set_rows(qp, A) != MHE_VS_EKF_QP_OK) return MHE_VS_EKF_QP_BAD_INPUT;
+    if (mhe_vs_ekf_qp_set_rows(qp, A) != MHE_VS_EKF_OK) return MHE_VS_EKF_QP_BAD_INPUT;
     for (k = 0; k < nw && qp->nact < n; ++k) {
         const int c = working[k];
         double delta;
@@ -672,7 +672,7 @@ int mhe_vs_ekf_qp_warm(mhe_vs_ekf_qp *qp, const double *A, int nw, const int *wo
         delta = concentrate(qp, qp->d);
         if (!dependent(qp, qp->d, delta)) append(qp, c, qp->d, 0.0);
     }
-    return MHE_VS_EKF_QP_OK;
+    return MHE_VS_EKF_OK;
 }
 
 int mhe_vs_ekf_qp_solve(mhe_vs_ekf_qp *qp, const double *g, const double *A, const double *b,
@@ -688,7 +688,7 @@ int mhe_vs_ekf_qp_solve(mhe_vs_ekf_qp *qp, const double *g, const double *A, con
     for (k = qp->nact - 1; k >= 0; --k)
         if (!present(qp, qp->active[k], b, lb, ub)) drop(qp, k, NULL);
     st = eqp(qp, g, A, b, lb, ub);
-    if (st == MHE_VS_EKF_QP_OK) st = gi_loop(qp, A, b, lb, ub);
+    if (st == MHE_VS_EKF_OK) st = gi_loop(qp, A, b, lb, ub);
     export_lam(qp);
     return st;
 }

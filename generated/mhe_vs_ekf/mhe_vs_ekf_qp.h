@@ -1,5 +1,15 @@
 /* Dual active-set QP solver (Goldfarb-Idnani) for the NMPC of a robot team.
  *
+ * Usage (no memory is allocated; nothing is global):
+ *   once:        mhe_vs_ekf_qp_init(&qp, n, m, nblk, bsz, dwork, iwork),
+ *   preparation: mhe_vs_ekf_qp_factor(H) then mhe_vs_ekf_qp_warm(A, previous active set),
+ *   feedback:    mhe_vs_ekf_qp_solve(g, A, b, lb, ub) with the very A given to mhe_vs_ekf_qp_warm (the
+ *                working set's factorisation and the rows' block pattern are built from it).
+ * Calling mhe_vs_ekf_qp_solve again without mhe_vs_ekf_qp_factor warm-starts from the last active set
+ * (valid while H and A are unchanged). A warm working set that is exactly the optimal one
+ * costs one pass: x0 = -H^-1 g by blocks, O(n nact) for the working set, A x, a scan.
+ *
+ * The problem:
  *   minimize    0.5 x'Hx + g'x
  *   subject to  lb <= x <= ub   (a bound with |value| >= MHE_VS_EKF_QP_INF is absent)
  *               A x <= b        (m dense rows, row-major m x n; b >= MHE_VS_EKF_QP_INF: row absent)
@@ -17,19 +27,17 @@
  * value b, a'x - b > feas_tol * (|a| + |b|) (default feas_tol = 1e-9, i.e. relative to the row
  * scale); a new normal is taken as linearly dependent on the working set when its component
  * outside the span of the active normals, measured in the H^-1 metric, is below dep_tol
- * (default 1e-10) times its full size.
- *
- * Use (no memory is allocated; nothing is global):
- *   preparation: mhe_vs_ekf_qp_factor(H) then mhe_vs_ekf_qp_warm(A, previous active set),
- *   feedback:    mhe_vs_ekf_qp_solve(g, A, b, lb, ub) with the very A given to mhe_vs_ekf_qp_warm (the
- *                working set's factorisation and the rows' block pattern are built from it).
- * Calling mhe_vs_ekf_qp_solve again without mhe_vs_ekf_qp_factor warm-starts from the last active set
- * (valid while H and A are unchanged). A warm working set that is exactly the optimal one
- * costs one pass: x0 = -H^-1 g by blocks, O(n nact) for the working set, A x, a scan. */
+ * (default 1e-10) times its full size. */
 #ifndef MHE_VS_EKF_QP_H
 #define MHE_VS_EKF_QP_H
 
 #include <stddef.h>
+
+#include "mhe_vs_ekf_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define MHE_VS_EKF_QP_INF 1e20
 /* At most this many column segments per general row are kept to skip zero blocks. */
@@ -38,15 +46,40 @@
 #define MHE_VS_EKF_QP_DWORK(n, m) (3 * (n) * (n) + 8 * (n) + 3 * (m) + 8)
 #define MHE_VS_EKF_QP_IWORK(n, m) (10 * (n) + (2 * MHE_VS_EKF_QP_NSEG + 2) * (m) + 8)
 
-enum {
-    MHE_VS_EKF_QP_OK = 0,
-    MHE_VS_EKF_QP_INFEASIBLE = 1,
-    MHE_VS_EKF_QP_MAX_ITER = 2,
-    MHE_VS_EKF_QP_NOT_CONVEX = 3,
-    MHE_VS_EKF_QP_BAD_INPUT = 4
-};
+typedef struct mhe_vs_ekf_qp mhe_vs_ekf_qp;
 
-typedef struct {
+/* Lays the solver out in dwork[MHE_VS_EKF_QP_DWORK(n, m)] and iwork[MHE_VS_EKF_QP_IWORK(n, m)]; bsz is copied.
+ * Bad dimensions leave it unusable: every later call returns MHE_VS_EKF_QP_BAD_INPUT. */
+void mhe_vs_ekf_qp_init(mhe_vs_ekf_qp *qp, int n, int m, int nblk, const int *bsz, double *dwork, int *iwork);
+/* Cholesky factorisation of each block of H, J = L^-T and the block inverses; clears the
+ * working set. MHE_VS_EKF_QP_NOT_CONVEX if a block is not (numerically) positive definite: a pivot
+ * below 1e-14 times its diagonal entry.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT (H NULL or not finite). */
+int mhe_vs_ekf_qp_factor(mhe_vs_ekf_qp *qp, const double *H);
+/* Records which blocks each row of A touches (called by mhe_vs_ekf_qp_warm, and by mhe_vs_ekf_qp_solve
+ * when no warm start followed the last factorisation).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_QP_BAD_INPUT (not factored, A NULL). */
+int mhe_vs_ekf_qp_set_rows(mhe_vs_ekf_qp *qp, const double *A);
+/* Adds the constraints working[0..nw) to the factorisation (uses only A). Codes that are out
+ * of range, duplicate, contradictory (both bounds of one variable) or linearly dependent on
+ * those already added are skipped.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_QP_BAD_INPUT (not factored, working NULL). */
+int mhe_vs_ekf_qp_warm(mhe_vs_ekf_qp *qp, const double *A, int nw, const int *working);
+/* Solves from the current working set; lb, ub may be NULL (no bounds), A and b may be NULL if
+ * m = 0. With MHE_VS_EKF_OK x, lam and the active set are the solution; with any other status x is
+ * the last iterate (not a solution) and the working set stays consistent for the next call.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_MAX_ITER, MHE_VS_EKF_QP_BAD_INPUT (not factored, NULL or
+ * NaN data). */
+int mhe_vs_ekf_qp_solve(mhe_vs_ekf_qp *qp, const double *g, const double *A, const double *b,
+                 const double *lb, const double *ub);
+
+/* Sizes for callers that cannot use the macros (e.g. through a foreign function interface). */
+size_t mhe_vs_ekf_qp_sizeof(void);
+int mhe_vs_ekf_qp_dwork_len(int n, int m);
+int mhe_vs_ekf_qp_iwork_len(int n, int m);
+
+/* The solver's state: pointers into the caller's dwork and iwork (set by mhe_vs_ekf_qp_init). */
+struct mhe_vs_ekf_qp {
     /* public: results */
     double *x;      /* [n] solution */
     double *lam;    /* [2n+m] multiplier of every constraint code, 0 when inactive */
@@ -79,30 +112,10 @@ typedef struct {
     int *pos;       /* [2n+m] position of a code in active[], or -1 */
     int *nseg;      /* [m] number of segments of each row */
     int *seg;       /* [2*MHE_VS_EKF_QP_NSEG*m] [begin, end) column segments holding a row's nonzeros */
-} mhe_vs_ekf_qp;
+};
 
-/* Lays the solver out in dwork[MHE_VS_EKF_QP_DWORK(n, m)] and iwork[MHE_VS_EKF_QP_IWORK(n, m)]; bsz is copied. */
-void mhe_vs_ekf_qp_init(mhe_vs_ekf_qp *qp, int n, int m, int nblk, const int *bsz, double *dwork, int *iwork);
-/* Cholesky factorisation of each block of H, J = L^-T and the block inverses; clears the
- * working set. MHE_VS_EKF_QP_NOT_CONVEX if a block is not (numerically) positive definite: a pivot
- * below 1e-14 times its diagonal entry. */
-int mhe_vs_ekf_qp_factor(mhe_vs_ekf_qp *qp, const double *H);
-/* Records which blocks each row of A touches (called by mhe_vs_ekf_qp_warm, and by mhe_vs_ekf_qp_solve
- * when no warm start followed the last factorisation). */
-int mhe_vs_ekf_qp_set_rows(mhe_vs_ekf_qp *qp, const double *A);
-/* Adds the constraints working[0..nw) to the factorisation (uses only A). Codes that are out
- * of range, duplicate, contradictory (both bounds of one variable) or linearly dependent on
- * those already added are skipped. */
-int mhe_vs_ekf_qp_warm(mhe_vs_ekf_qp *qp, const double *A, int nw, const int *working);
-/* Solves from the current working set; lb, ub may be NULL (no bounds), A and b may be NULL if
- * m = 0. Returns MHE_VS_EKF_QP_OK with x, lam, active set; on any other status x is the last iterate
- * (not a solution) and the working set stays consistent, ready for the next call. */
-int mhe_vs_ekf_qp_solve(mhe_vs_ekf_qp *qp, const double *g, const double *A, const double *b,
-                 const double *lb, const double *ub);
-
-/* Sizes for callers that cannot use the macros (e.g. through a foreign function interface). */
-size_t mhe_vs_ekf_qp_sizeof(void);
-int mhe_vs_ekf_qp_dwork_len(int n, int m);
-int mhe_vs_ekf_qp_iwork_len(int n, int m);
+#ifdef __cplusplus
+}
+#endif
 
 #endif

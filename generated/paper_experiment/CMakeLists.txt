@@ -9,9 +9,9 @@ add_library(paper_experiment STATIC
     paper_experiment_R1_mhe.c
     paper_experiment_R2_ekf.c
     paper_experiment_R2_mhe.c
-    paper_experiment_linalg.c
     paper_experiment_nmpc.c
     paper_experiment_qp.c
+    paper_experiment_status.c
     paper_experiment_timer.c
 )
 target_include_directories(paper_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,5 +1,15 @@
 /* Dual active-set QP solver (Goldfarb-Idnani) for the NMPC of a robot team.
  *
+ * Usage (no memory is allocated; nothing is global):
+ *   once:        paper_experiment_qp_init(&qp, n, m, nblk, bsz, dwork, iwork),
+ *   preparation: paper_experiment_qp_factor(H) then paper_experiment_qp_warm(A, previous active set),
+ *   feedback:    paper_experiment_qp_solve(g, A, b, lb, ub) with the very A given to paper_experiment_qp_warm (the
+ *                working set's factorisation and the rows' block pattern are built from it).
+ * Calling paper_experiment_qp_solve again without paper_experiment_qp_factor warm-starts from the last active set
+ * (valid while H and A are unchanged). A warm working set that is exactly the optimal one
+ * costs one pass: x0 = -H^-1 g by blocks, O(n nact) for the working set, A x, a scan.
+ *
+ * The problem:
  *   minimize    0.5 x'Hx + g'x
  *   subject to  lb <= x <= ub   (a bound with |value| >= PAPER_EXPERIMENT_QP_INF is absent)
  *               A x <= b        (m dense rows, row-major m x n; b >= PAPER_EXPERIMENT_QP_INF: row absent)
@@ -17,19 +27,17 @@
  * value b, a'x - b > feas_tol * (|a| + |b|) (default feas_tol = 1e-9, i.e. relative to the row
  * scale); a new normal is taken as linearly dependent on the working set when its component
  * outside the span of the active normals, measured in the H^-1 metric, is below dep_tol
- * (default 1e-10) times its full size.
- *
- * Use (no memory is allocated; nothing is global):
- *   preparation: paper_experiment_qp_factor(H) then paper_experiment_qp_warm(A, previous active set),
- *   feedback:    paper_experiment_qp_solve(g, A, b, lb, ub) with the very A given to paper_experiment_qp_warm (the
- *                working set's factorisation and the rows' block pattern are built from it).
- * Calling paper_experiment_qp_solve again without paper_experiment_qp_factor warm-starts from the last active set
- * (valid while H and A are unchanged). A warm working set that is exactly the optimal one
- * costs one pass: x0 = -H^-1 g by blocks, O(n nact) for the working set, A x, a scan. */
+ * (default 1e-10) times its full size. */
 #ifndef PAPER_EXPERIMENT_QP_H
 #define PAPER_EXPERIMENT_QP_H
 
 #include <stddef.h>
+
+#include "paper_experiment_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
 
 #define PAPER_EXPERIMENT_QP_INF 1e20
 /* At most this many column segments per general row are kept to skip zero blocks. */
@@ -38,15 +46,40 @@
 #define PAPER_EXPERIMENT_QP_DWORK(n, m) (3 * (n) * (n) + 8 * (n) + 3 * (m) + 8)
 #define PAPER_EXPERIMENT_QP_IWORK(n, m) (10 * (n) + (2 * PAPER_EXPERIMENT_QP_NSEG + 2) * (m) + 8)
 
-enum {
-    PAPER_EXPERIMENT_QP_OK = 0,
-    PAPER_EXPERIMENT_QP_INFEASIBLE = 1,
-    PAPER_EXPERIMENT_QP_MAX_ITER = 2,
-    PAPER_EXPERIMENT_QP_NOT_CONVEX = 3,
-    PAPER_EXPERIMENT_QP_BAD_INPUT = 4
-};
+typedef struct paper_experiment_qp paper_experiment_qp;
 
-typedef struct {
+/* Lays the solver out in dwork[PAPER_EXPERIMENT_QP_DWORK(n, m)] and iwork[PAPER_EXPERIMENT_QP_IWORK(n, m)]; bsz is copied.
+ * Bad dimensions leave it unusable: every later call returns PAPER_EXPERIMENT_QP_BAD_INPUT. */
+void paper_experiment_qp_init(paper_experiment_qp *qp, int n, int m, int nblk, const int *bsz, double *dwork, int *iwork);
+/* Cholesky factorisation of each block of H, J = L^-T and the block inverses; clears the
+ * working set. PAPER_EXPERIMENT_QP_NOT_CONVEX if a block is not (numerically) positive definite: a pivot
+ * below 1e-14 times its diagonal entry.
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_QP_NOT_CONVEX, PAPER_EXPERIMENT_QP_BAD_INPUT (H NULL or not finite). */
+int paper_experiment_qp_factor(paper_experiment_qp *qp, const double *H);
+/* Records which blocks each row of A touches (called by paper_experiment_qp_warm, and by paper_experiment_qp_solve
+ * when no warm start followed the last factorisation).
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_QP_BAD_INPUT (not factored, A NULL). */
+int paper_experiment_qp_set_rows(paper_experiment_qp *qp, const double *A);
+/* Adds the constraints working[0..nw) to the factorisation (uses only A). Codes that are out
+ * of range, duplicate, contradictory (both bounds of one variable) or linearly dependent on
+ * those already added are skipped.
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_QP_BAD_INPUT (not factored, working NULL). */
+int paper_experiment_qp_warm(paper_experiment_qp *qp, const double *A, int nw, const int *working);
+/* Solves from the current working set; lb, ub may be NULL (no bounds), A and b may be NULL if
+ * m = 0. With PAPER_EXPERIMENT_OK x, lam and the active set are the solution; with any other status x is
+ * the last iterate (not a solution) and the working set stays consistent for the next call.
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_QP_INFEASIBLE, PAPER_EXPERIMENT_QP_MAX_ITER, PAPER_EXPERIMENT_QP_BAD_INPUT (not factored, NULL or
+ * NaN data). */
+int paper_experiment_qp_solve(paper_experiment_qp *qp, const double *g, const double *A, const double *b,
+                 const double *lb, const double *ub);
+
+/* Sizes for callers that cannot use the macros (e.g. through a foreign function interface). */
+size_t paper_experiment_qp_sizeof(void);
+int paper_experiment_qp_dwork_len(int n, int m);
+int paper_experiment_qp_iwork_len(int n, int m);
+
+/* The solver's state: pointers into the caller's dwork and iwork (set by paper_experiment_qp_init). */
+struct paper_experiment_qp {
     /* public: results */
     double *x;      /* [n] solution */
     double *lam;    /* [2n+m] multiplier of every constraint code, 0 when inactive */
@@ -79,30 +112,10 @@ typedef struct {
     int *pos;       /* [2n+m] position of a code in active[], or -1 */
     int *nseg;      /* [m] number of segments of each row */
     int *seg;       /* [2*PAPER_EXPERIMENT_QP_NSEG*m] [begin, end) column segments holding a row's nonzeros */
-} paper_experiment_qp;
+};
 
-/* Lays the solver out in dwork[PAPER_EXPERIMENT_QP_DWORK(n, m)] and iwork[PAPER_EXPERIMENT_QP_IWORK(n, m)]; bsz is copied. */
-void paper_experiment_qp_init(paper_experiment_qp *qp, int n, int m, int nblk, const int *bsz, double *dwork, int *iwork);
-/* Cholesky factorisation of each block of H, J = L^-T and the block inverses; clears the
- * working set. PAPER_EXPERIMENT_QP_NOT_CONVEX if a block is not (numerically) positive definite: a pivot
- * below 1e-14 times its diagonal entry. */
-int paper_experiment_qp_factor(paper_experiment_qp *qp, const double *H);
-/* Records which blocks each row of A touches (called by paper_experiment_qp_warm, and by paper_experiment_qp_solve
- * when no warm start followed the last factorisation). */
-int paper_experiment_qp_set_rows(paper_experiment_qp *qp, const double *A);
-/* Adds the constraints working[0..nw) to the factorisation (uses only A). Codes that are out
- * of range, duplicate, contradictory (both bounds of one variable) or linearly dependent on
- * those already added are skipped. */
-int paper_experiment_qp_warm(paper_experiment_qp *qp, const double *A, int nw, const int *working);
-/* Solves from the current working set; lb, ub may be NULL (no bounds), A and b may be NULL if
- * m = 0. Returns PAPER_EXPERIMENT_QP_OK with x, lam, active set; on any other status x is the last iterate
- * (not a solution) and the working set stays consistent, ready for the next call. */
-int paper_experiment_qp_solve(paper_experiment_qp *qp, const double *g, const double *A, const double *b,
-                 const double *lb, const double *ub);
-
-/* Sizes for callers that cannot use the macros (e.g. through a foreign function interface). */
-size_t paper_experiment_qp_sizeof(void);
-int paper_experiment_qp_dwork_len(int n, int m);
-int paper_experiment_qp_iwork_len(int n, int m);
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -11,9 +11,9 @@ add_library(paper_sim STATIC
     paper_sim_R2_mhe.c
     paper_sim_R3_ekf.c
     paper_sim_R3_mhe.c
-    paper_sim_linalg.c
     paper_sim_nmpc.c
     paper_sim_qp.c
+    paper_sim_status.c
     paper_sim_timer.c
 )
 target_include_directories(paper_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -11,9 +11,9 @@ add_library(paper_sim_case2 STATIC
     paper_sim_case2_R2_mhe.c
     paper_sim_case2_R3_ekf.c
     paper_sim_case2_R3_mhe.c
-    paper_sim_case2_linalg.c
     paper_sim_case2_nmpc.c
     paper_sim_case2_qp.c
+    paper_sim_case2_status.c
     paper_sim_case2_timer.c
 )
 target_include_directories(paper_sim_case2 PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})

@@ -1,28 +1,123 @@
-/* Small dense linear algebra for the generated solvers: row-major, sizes given at run time,
- * memory given by the caller. Nothing here allocates. */
+/* Small dense linear algebra for the generated solvers: row-major, memory given by the caller,
+ * nothing allocated. The kernels are static inline: every call site in a solver passes
+ * compile-time sizes, so the compiler specialises and unrolls them there.
+ *
+ * Usage:
+ *     double S[3 * 3], B[3 * 4];
+ *     if (paper_sim_case2_cholesky(3, S) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
+ *     paper_sim_case2_cholesky_solve(3, 4, S, B);        (B <- S^-1 B)
+ */
 #ifndef PAPER_SIM_CASE2_LINALG_H
 #define PAPER_SIM_CASE2_LINALG_H
 
-/* Status codes shared by every generated solver. */
-enum {
-    PAPER_SIM_CASE2_OK = 0,
-    PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE = 10,
-    PAPER_SIM_CASE2_NOT_FINITE = 11
-};
+#include <math.h>
+
+#include "paper_sim_case2_status.h"
+
+#define PAPER_SIM_CASE2_PI 3.14159265358979323846
+#define PAPER_SIM_CASE2_TWO_PI 6.28318530717958647692
 
 /* C = A B with A m x k, B k x n. */
-void paper_sim_case2_mat_mul(int m, int k, int n, const double *A, const double *B, double *C);
+static inline void paper_sim_case2_mat_mul(int m, int k, int n, const double *A, const double *B, double *C)
+{
+    int i, j, l;
+    for (i = 0; i < m; ++i) {
+        for (j = 0; j < n; ++j) C[i * n + j] = 0.0;
+        for (l = 0; l < k; ++l) {
+            const double a = A[i * k + l];
+            for (j = 0; j < n; ++j) C[i * n + j] += a * B[l * n + j];
+        }
+    }
+}
+
 /* C = A B' with A m x k, B n x k. */
-void paper_sim_case2_mat_mul_nt(int m, int k, int n, const double *A, const double *B, double *C);
+static inline void paper_sim_case2_mat_mul_nt(int m, int k, int n, const double *A, const double *B,
+                                  double *C)
+{
+    int i, j, l;
+    for (i = 0; i < m; ++i) {
+        for (j = 0; j < n; ++j) {
+            double s = 0.0;
+            for (l = 0; l < k; ++l) s += A[i * k + l] * B[j * k + l];
+            C[i * n + j] = s;
+        }
+    }
+}
+
 /* A = (A + A') / 2 for A n x n: keeps covariances symmetric against rounding. */
-void paper_sim_case2_symmetrize(int n, double *A);
-/* In-place Cholesky A = L L' (lower triangle of A overwritten by L); PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE if not. */
-int paper_sim_case2_cholesky(int n, double *A);
-/* Solves L L' x = b in place (b becomes x), L from paper_sim_case2_cholesky. */
-void paper_sim_case2_cholesky_solve(int n, const double *L, double *b);
-/* 1 when all n entries are finite. */
-int paper_sim_case2_all_finite(int n, const double *x);
-/* Angle to (-pi, pi]. */
-double paper_sim_case2_wrap_angle(double a);
+static inline void paper_sim_case2_symmetrize(int n, double *A)
+{
+    int i, j;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < i; ++j) {
+            const double s = 0.5 * (A[i * n + j] + A[j * n + i]);
+            A[i * n + j] = s;
+            A[j * n + i] = s;
+        }
+    }
+}
+
+/* In-place Cholesky A = L L' (lower triangle of A overwritten by L); PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE
+ * when a pivot is not positive (or not a number). */
+static inline int paper_sim_case2_cholesky(int n, double *A)
+{
+    int i, j, l;
+    for (j = 0; j < n; ++j) {
+        double d = A[j * n + j];
+        for (l = 0; l < j; ++l) d -= A[j * n + l] * A[j * n + l];
+        if (!(d > 0.0)) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
+        d = sqrt(d);
+        A[j * n + j] = d;
+        for (i = j + 1; i < n; ++i) {
+            double s = A[i * n + j];
+            for (l = 0; l < j; ++l) s -= A[i * n + l] * A[j * n + l];
+            A[i * n + j] = s / d;
+        }
+    }
+    return PAPER_SIM_CASE2_OK;
+}
+
+/* B <- (L L')^-1 B for L n x n from paper_sim_case2_cholesky and B n x m (all m columns at once). */
+static inline void paper_sim_case2_cholesky_solve(int n, int m, const double *L, double *B)
+{
+    int i, j, l;
+    for (i = 0; i < n; ++i) {
+        const double inv = 1.0 / L[i * n + i];
+        for (l = 0; l < i; ++l) {
+            const double a = L[i * n + l];
+            for (j = 0; j < m; ++j) B[i * m + j] -= a * B[l * m + j];
+        }
+        for (j = 0; j < m; ++j) B[i * m + j] *= inv;
+    }
+    for (i = n - 1; i >= 0; --i) {
+        const double inv = 1.0 / L[i * n + i];
+        for (l = i + 1; l < n; ++l) {
+            const double a = L[l * n + i];
+            for (j = 0; j < m; ++j) B[i * m + j] -= a * B[l * m + j];
+        }
+        for (j = 0; j < m; ++j) B[i * m + j] *= inv;
+    }
+}
+
+/* 1 when all n entries are finite (x - x is 0 exactly then; NaN and inf give NaN). */
+static inline int paper_sim_case2_all_finite(int n, const double *x)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!(x[i] - x[i] == 0.0)) return 0;
+    }
+    return 1;
+}
+
+/* Angle to (-pi, pi]; exact for angles already inside (the common case, a fast path). */
+static inline double paper_sim_case2_wrap_angle(double a)
+{
+    if (a > PAPER_SIM_CASE2_PI || a <= -PAPER_SIM_CASE2_PI) {
+        a = fmod(a + PAPER_SIM_CASE2_PI, PAPER_SIM_CASE2_TWO_PI);
+        if (a <= 0.0) a += PAPER_SIM_CASE2_TWO_PI;
+        a -= PAPER_SIM_CASE2_PI;
+    }
+    return a;
+}
 
 #endif

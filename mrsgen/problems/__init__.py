@@ -10,20 +10,15 @@ from dataclasses import dataclass
 
 import casadi as ca
 
-from ..cfunctions import emit_function
-
 
 @dataclass(frozen=True)
 class CFunction:
-    """A CasADi function that becomes one static C function of the solver's source."""
+    """A CasADi function that becomes one static C function of the solver's functions header."""
 
     c_name: str
     function: ca.Function
     args: tuple[str, ...]
     results: tuple[str, ...]
-
-    def code(self) -> str:
-        return emit_function(self.function, self.c_name, list(self.args), list(self.results))
 
 
 @dataclass(frozen=True)

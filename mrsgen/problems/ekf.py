@@ -31,8 +31,8 @@ def ekf_problem(spec: Spec, model: RobotModel) -> EkfProblem:
     return EkfProblem(
         **robot_estimator_fields(spec, model, prefix),
         functions=(
-            CFunction(f"{prefix}_step", step, ("x", "u", "xi"), ("xn", "F", "G")),
-            CFunction(f"{prefix}_measure", measure, ("x",), ("h", "H")),
-            CFunction(f"{prefix}_initial_guess", guess, ("y",), ("x",)),
+            CFunction("ekf_step", step, ("x", "u", "xi"), ("xn", "F", "G")),
+            CFunction("ekf_measure", measure, ("x",), ("h", "H")),
+            CFunction("ekf_initial_guess", guess, ("y",), ("x",)),
         ),
     )

@@ -127,8 +127,8 @@ def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
         tolerance=1e-10,
         heading_hypotheses=est.heading_hypotheses,
         functions=(
-            CFunction(f"{prefix}_dynamics", dynamics, ("x", "v"), ("xn", "F", "G")),
-            CFunction(f"{prefix}_measure", measure, ("x",), ("h", "H")),
-            CFunction(f"{prefix}_initial_guess", guess, ("y",), ("x",)),
+            CFunction("mhe_dynamics", dynamics, ("x", "v"), ("xn", "F", "G")),
+            CFunction("mhe_measure", measure, ("x",), ("h", "H")),
+            CFunction("mhe_initial_guess", guess, ("y",), ("x",)),
         ),
     )

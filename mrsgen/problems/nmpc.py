@@ -172,15 +172,15 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         b_nz |= _nonzeros(ca.jacobian(xn, u))
         dyn = ca.Function(f"dyn{i}", [x, u, xi],
                           [xn, ca.jacobian(xn, x), ca.jacobian(xn, u)])
-        functions.append(CFunction(f"{prefix}_dynamics_{i}", dyn, ("x", "u", "xi"),
+        functions.append(CFunction(f"robot_dynamics_{i}", dyn, ("x", "u", "xi"),
                                    ("xn", "A", "B")))
         xr, ur = model.reference(TIME)
         # The time is echoed so the C function uses its argument even for constant references.
         ref = ca.Function(f"ref{i}", [TIME], [xr, ur, TIME])
-        functions.append(CFunction(f"{prefix}_reference_{i}", ref, ("t",),
+        functions.append(CFunction(f"robot_reference_{i}", ref, ("t",),
                                    ("xr", "ur", "t_echo")))
     obs = ca.Function("xi", [TIME], [m0.observer_speed_function(TIME), TIME])
-    functions.append(CFunction(f"{prefix}_observer_speeds", obs, ("t",), ("xi", "t_echo")))
+    functions.append(CFunction("observer_speed_function", obs, ("t",), ("xi", "t_echo")))
 
     rr = col.robot_radius if col else 1.0
     rp = col.observer_radius if col else 0.0
@@ -190,10 +190,10 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         hp = pair_constraint(xa[pos], xb[pos], rr)
         pair = ca.Function("pair", [xa, xb],
                            [hp, ca.jacobian(hp, xa), ca.jacobian(hp, xb)])
-        functions.append(CFunction(f"{prefix}_pair", pair, ("xa", "xb"), ("h", "Ja", "Jb")))
+        functions.append(CFunction("pair_function", pair, ("xa", "xb"), ("h", "Ja", "Jb")))
         ho = observer_constraint(xa[pos], rr, rp)
         obsc = ca.Function("obstacle", [xa], [ho, ca.jacobian(ho, xa)])
-        functions.append(CFunction(f"{prefix}_observer", obsc, ("xa",), ("h", "Ja")))
+        functions.append(CFunction("observer_function", obsc, ("xa",), ("h", "Ja")))
 
     q = tuple(float(w) for w in ctrl.Q)
     rows = _team_rows(spec, len(models))

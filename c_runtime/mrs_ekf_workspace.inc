@@ -1,0 +1,17 @@
+/* The EKF's workspace struct, for the dimensions the including header defines:
+ *   MRS_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   MRS_WS_NX, MRS_WS_NY, MRS_WS_NW  states, measurements, odometry (robot's + observer's)
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+struct MRS_WS_TYPE {
+    double x[MRS_WS_NX];                  /* estimate */
+    double P[MRS_WS_NX * MRS_WS_NX];     /* its covariance, row-major */
+    double odometry_var[MRS_WS_NW];       /* odometry variances: robot speeds, then observer's */
+    double measurement_var[MRS_WS_NY];
+    double initial_var[MRS_WS_NX];        /* covariance the filter starts from (diagonal) */
+    double solve_time;                     /* seconds spent in the last call */
+};
+
+#undef MRS_WS_TYPE
+#undef MRS_WS_NX
+#undef MRS_WS_NY
+#undef MRS_WS_NW

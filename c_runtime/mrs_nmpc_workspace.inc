@@ -1,0 +1,93 @@
+/* The team NMPC's workspace struct, for the dimensions the including header defines:
+ *   MRS_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   MRS_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   MRS_WS_N          horizon (stages);  MRS_WS_NCS  collision rows per stage
+ *   MRS_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
+ *   MRS_WS_NB         blocks of the QP Hessian
+ * Included once by the generated header; the parameters are undefined at the end.
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+#define MRS_WS_MNX_ (MRS_WS_M * MRS_WS_NX)
+#define MRS_WS_MNU_ (MRS_WS_M * MRS_WS_NU)
+#define MRS_WS_NBLK_ (MRS_WS_N * MRS_WS_NU)
+#define MRS_WS_NV_ (MRS_WS_M * MRS_WS_NBLK_)
+#define MRS_WS_NQ_ (MRS_WS_NV_ + MRS_WS_NS)
+#define MRS_WS_NCA_ (MRS_WS_N * MRS_WS_NCS > 0 ? MRS_WS_N * MRS_WS_NCS : 1)
+#define MRS_WS_RS_ (MRS_WS_M * MRS_WS_N)   /* robot-stage blocks */
+
+struct MRS_WS_TYPE {
+    /* settings */
+    int iterations;            /* Gauss-Newton steps per sample (1 = RTI) */
+    double kkt_tolerance;
+    /* plan: the linearisation point */
+    double t;                  /* time of stage 0 */
+    double xbar[(MRS_WS_N + 1) * MRS_WS_MNX_];
+    double ubar[MRS_WS_N * MRS_WS_MNU_];
+    double sbar[MRS_WS_NS + 1];       /* slacks (soft mode) */
+    /* data of the horizon */
+    double xref[(MRS_WS_N + 1) * MRS_WS_MNX_];
+    double uref[MRS_WS_N * MRS_WS_MNU_];
+    double xi[MRS_WS_N * MRS_WS_NXI];
+    /* linearisation, per robot: [robot][stage] */
+    double A[MRS_WS_RS_ * MRS_WS_NX * MRS_WS_NX];
+    double B[MRS_WS_RS_ * MRS_WS_NX * MRS_WS_NU];
+    double d[MRS_WS_RS_ * MRS_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+    double Gam[MRS_WS_RS_ * MRS_WS_N * MRS_WS_NX * MRS_WS_NU];  /* dx_k / du_j, k = 1..N, j < k */
+    double Phi[MRS_WS_RS_ * MRS_WS_NX * MRS_WS_NX];  /* dx_k / dx_0, k = 1..N */
+    double c[MRS_WS_RS_ * MRS_WS_NX];              /* propagated defects at k = 1..N */
+    /* condensed QP */
+    double H[MRS_WS_M * MRS_WS_NBLK_ * MRS_WS_NBLK_ + MRS_WS_NS];
+    double g0[MRS_WS_NQ_];          /* gradient at dx_0 = 0 */
+    double Gx[MRS_WS_NV_ * MRS_WS_NX];  /* its change per dx_0 of the variable's robot */
+    double Acon[MRS_WS_NCA_ * MRS_WS_NQ_];
+    double b0[MRS_WS_NCA_];
+    double bxa[MRS_WS_NCA_ * MRS_WS_NX];  /* right-hand side change per dx_0 of robot a */
+    double bxb[MRS_WS_NCA_ * MRS_WS_NX];  /* ... of robot b */
+    double g[MRS_WS_NQ_];
+    double b[MRS_WS_NCA_];
+    double lb[MRS_WS_NQ_];
+    double ub[MRS_WS_NQ_];
+    double dx0[MRS_WS_MNX_];
+    double lam[2 * MRS_WS_NQ_ + MRS_WS_NCA_];   /* multipliers of the last QP */
+    double y[MRS_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
+    double xtry[(MRS_WS_N + 1) * MRS_WS_MNX_];   /* line search trial */
+    double utry[MRS_WS_N * MRS_WS_MNU_];
+    double usave[MRS_WS_N * MRS_WS_MNU_];      /* best plan of solve() */
+    double xsave[(MRS_WS_N + 1) * MRS_WS_MNX_];
+    double ssave[MRS_WS_NS + 1];
+    int wsave[2 * MRS_WS_NQ_ + MRS_WS_NCA_];
+    int work[2 * MRS_WS_NQ_ + MRS_WS_NCA_];    /* working set for the next QP */
+    int nwork;
+    int bsz[MRS_WS_NB];
+    double row_scale[MRS_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
+    int relaxations;           /* infeasible QPs solved with relaxed rows, since init */
+    mrs_qp qp;
+    double qp_dwork[MRS_QP_DWORK(MRS_WS_NQ_, MRS_WS_NCA_)];
+    int qp_iwork[MRS_QP_IWORK(MRS_WS_NQ_, MRS_WS_NCA_)];
+    /* results */
+    int stats_valid;           /* cost and kkt belong to the current plan */
+    int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
+    int status;
+    int gn_iterations;
+    int qp_iterations;
+    double cost;
+    double kkt;
+    double preparation_time;   /* seconds */
+    double feedback_time;
+};
+
+#undef MRS_WS_MNX_
+#undef MRS_WS_MNU_
+#undef MRS_WS_NBLK_
+#undef MRS_WS_NV_
+#undef MRS_WS_NQ_
+#undef MRS_WS_NCA_
+#undef MRS_WS_RS_
+#undef MRS_WS_TYPE
+#undef MRS_WS_M
+#undef MRS_WS_NX
+#undef MRS_WS_NU
+#undef MRS_WS_NXI
+#undef MRS_WS_N
+#undef MRS_WS_NCS
+#undef MRS_WS_NS
+#undef MRS_WS_NB

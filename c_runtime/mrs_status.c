@@ -1,0 +1,18 @@
+#include "mrs_status.h"
+
+const char *mrs_status_string(int status)
+{
+    switch (status) {
+    case MRS_OK: return "ok";
+    case MRS_QP_INFEASIBLE: return "QP infeasible";
+    case MRS_QP_MAX_ITER: return "QP iteration limit reached";
+    case MRS_QP_NOT_CONVEX: return "QP Hessian not positive definite";
+    case MRS_QP_BAD_INPUT: return "QP data missing or not finite";
+    case MRS_NOT_POSITIVE_DEFINITE: return "matrix not positive definite";
+    case MRS_NOT_FINITE: return "value not finite";
+    case MRS_NOT_PREPARED: return "not prepared";
+    case MRS_NOT_CONVERGED: return "not converged";
+    case MRS_NOT_STARTED: return "estimator not started";
+    default: return "unknown status";
+    }
+}

@@ -1,0 +1,17 @@
+/* The EKF's workspace struct, for the dimensions the including header defines:
+ *   MHE_VS_EKF_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   MHE_VS_EKF_WS_NX, MHE_VS_EKF_WS_NY, MHE_VS_EKF_WS_NW  states, measurements, odometry (robot's + observer's)
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+struct MHE_VS_EKF_WS_TYPE {
+    double x[MHE_VS_EKF_WS_NX];                  /* estimate */
+    double P[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];     /* its covariance, row-major */
+    double odometry_var[MHE_VS_EKF_WS_NW];       /* odometry variances: robot speeds, then observer's */
+    double measurement_var[MHE_VS_EKF_WS_NY];
+    double initial_var[MHE_VS_EKF_WS_NX];        /* covariance the filter starts from (diagonal) */
+    double solve_time;                     /* seconds spent in the last call */
+};
+
+#undef MHE_VS_EKF_WS_TYPE
+#undef MHE_VS_EKF_WS_NX
+#undef MHE_VS_EKF_WS_NY
+#undef MHE_VS_EKF_WS_NW

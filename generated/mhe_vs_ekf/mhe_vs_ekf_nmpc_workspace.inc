@@ -1,0 +1,93 @@
+/* The team NMPC's workspace struct, for the dimensions the including header defines:
+ *   MHE_VS_EKF_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   MHE_VS_EKF_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   MHE_VS_EKF_WS_N          horizon (stages);  MHE_VS_EKF_WS_NCS  collision rows per stage
+ *   MHE_VS_EKF_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
+ *   MHE_VS_EKF_WS_NB         blocks of the QP Hessian
+ * Included once by the generated header; the parameters are undefined at the end.
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+#define MHE_VS_EKF_WS_MNX_ (MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX)
+#define MHE_VS_EKF_WS_MNU_ (MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NU)
+#define MHE_VS_EKF_WS_NBLK_ (MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_NU)
+#define MHE_VS_EKF_WS_NV_ (MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NBLK_)
+#define MHE_VS_EKF_WS_NQ_ (MHE_VS_EKF_WS_NV_ + MHE_VS_EKF_WS_NS)
+#define MHE_VS_EKF_WS_NCA_ (MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_NCS > 0 ? MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_NCS : 1)
+#define MHE_VS_EKF_WS_RS_ (MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_N)   /* robot-stage blocks */
+
+struct MHE_VS_EKF_WS_TYPE {
+    /* settings */
+    int iterations;            /* Gauss-Newton steps per sample (1 = RTI) */
+    double kkt_tolerance;
+    /* plan: the linearisation point */
+    double t;                  /* time of stage 0 */
+    double xbar[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];
+    double ubar[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU_];
+    double sbar[MHE_VS_EKF_WS_NS + 1];       /* slacks (soft mode) */
+    /* data of the horizon */
+    double xref[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];
+    double uref[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU_];
+    double xi[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_NXI];
+    /* linearisation, per robot: [robot][stage] */
+    double A[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
+    double B[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NU];
+    double d[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+    double Gam[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NU];  /* dx_k / du_j, k = 1..N, j < k */
+    double Phi[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];  /* dx_k / dx_0, k = 1..N */
+    double c[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX];              /* propagated defects at k = 1..N */
+    /* condensed QP */
+    double H[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NBLK_ * MHE_VS_EKF_WS_NBLK_ + MHE_VS_EKF_WS_NS];
+    double g0[MHE_VS_EKF_WS_NQ_];          /* gradient at dx_0 = 0 */
+    double Gx[MHE_VS_EKF_WS_NV_ * MHE_VS_EKF_WS_NX];  /* its change per dx_0 of the variable's robot */
+    double Acon[MHE_VS_EKF_WS_NCA_ * MHE_VS_EKF_WS_NQ_];
+    double b0[MHE_VS_EKF_WS_NCA_];
+    double bxa[MHE_VS_EKF_WS_NCA_ * MHE_VS_EKF_WS_NX];  /* right-hand side change per dx_0 of robot a */
+    double bxb[MHE_VS_EKF_WS_NCA_ * MHE_VS_EKF_WS_NX];  /* ... of robot b */
+    double g[MHE_VS_EKF_WS_NQ_];
+    double b[MHE_VS_EKF_WS_NCA_];
+    double lb[MHE_VS_EKF_WS_NQ_];
+    double ub[MHE_VS_EKF_WS_NQ_];
+    double dx0[MHE_VS_EKF_WS_MNX_];
+    double lam[2 * MHE_VS_EKF_WS_NQ_ + MHE_VS_EKF_WS_NCA_];   /* multipliers of the last QP */
+    double y[MHE_VS_EKF_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
+    double xtry[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];   /* line search trial */
+    double utry[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU_];
+    double usave[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU_];      /* best plan of solve() */
+    double xsave[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];
+    double ssave[MHE_VS_EKF_WS_NS + 1];
+    int wsave[2 * MHE_VS_EKF_WS_NQ_ + MHE_VS_EKF_WS_NCA_];
+    int work[2 * MHE_VS_EKF_WS_NQ_ + MHE_VS_EKF_WS_NCA_];    /* working set for the next QP */
+    int nwork;
+    int bsz[MHE_VS_EKF_WS_NB];
+    double row_scale[MHE_VS_EKF_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
+    int relaxations;           /* infeasible QPs solved with relaxed rows, since init */
+    mhe_vs_ekf_qp qp;
+    double qp_dwork[MHE_VS_EKF_QP_DWORK(MHE_VS_EKF_WS_NQ_, MHE_VS_EKF_WS_NCA_)];
+    int qp_iwork[MHE_VS_EKF_QP_IWORK(MHE_VS_EKF_WS_NQ_, MHE_VS_EKF_WS_NCA_)];
+    /* results */
+    int stats_valid;           /* cost and kkt belong to the current plan */
+    int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
+    int status;
+    int gn_iterations;
+    int qp_iterations;
+    double cost;
+    double kkt;
+    double preparation_time;   /* seconds */
+    double feedback_time;
+};
+
+#undef MHE_VS_EKF_WS_MNX_
+#undef MHE_VS_EKF_WS_MNU_
+#undef MHE_VS_EKF_WS_NBLK_
+#undef MHE_VS_EKF_WS_NV_
+#undef MHE_VS_EKF_WS_NQ_
+#undef MHE_VS_EKF_WS_NCA_
+#undef MHE_VS_EKF_WS_RS_
+#undef MHE_VS_EKF_WS_TYPE
+#undef MHE_VS_EKF_WS_M
+#undef MHE_VS_EKF_WS_NX
+#undef MHE_VS_EKF_WS_NU
+#undef MHE_VS_EKF_WS_NXI
+#undef MHE_VS_EKF_WS_N
+#undef MHE_VS_EKF_WS_NCS
+#undef MHE_VS_EKF_WS_NS
+#undef MHE_VS_EKF_WS_NB

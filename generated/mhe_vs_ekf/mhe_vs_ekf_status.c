@@ -1,0 +1,18 @@
+#include "mhe_vs_ekf_status.h"
+
+const char *mhe_vs_ekf_status_string(int status)
+{
+    switch (status) {
+    case MHE_VS_EKF_OK: return "ok";
+    case MHE_VS_EKF_QP_INFEASIBLE: return "QP infeasible";
+    case MHE_VS_EKF_QP_MAX_ITER: return "QP iteration limit reached";
+    case MHE_VS_EKF_QP_NOT_CONVEX: return "QP Hessian not positive definite";
+    case MHE_VS_EKF_QP_BAD_INPUT: return "QP data missing or not finite";
+    case MHE_VS_EKF_NOT_POSITIVE_DEFINITE: return "matrix not positive definite";
+    case MHE_VS_EKF_NOT_FINITE: return "value not finite";
+    case MHE_VS_EKF_NOT_PREPARED: return "not prepared";
+    case MHE_VS_EKF_NOT_CONVERGED: return "not converged";
+    case MHE_VS_EKF_NOT_STARTED: return "estimator not started";
+    default: return "unknown status";
+    }
+}

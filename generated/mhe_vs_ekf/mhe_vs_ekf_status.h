@@ -1,0 +1,42 @@
+/* Status codes: one enum for every call of the package.
+ *
+ * Usage:
+ *     int status = mhe_vs_ekf_station_step(&station, ...);
+ *     if (status != MHE_VS_EKF_OK) fprintf(stderr, "step: %s\n", mhe_vs_ekf_status_string(status));
+ *
+ * Every call returns one of these (0 = MHE_VS_EKF_OK); each header lists, beside each call, the codes
+ * it can return. A call that returns anything but MHE_VS_EKF_OK says why in the code, never in
+ * garbage outputs. */
+#ifndef MHE_VS_EKF_STATUS_H
+#define MHE_VS_EKF_STATUS_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* cffi-begin */
+enum mhe_vs_ekf_status {
+    MHE_VS_EKF_OK = 0,                     /* success */
+    /* the QP (mhe_vs_ekf_qp.h) */
+    MHE_VS_EKF_QP_INFEASIBLE = 1,          /* no point satisfies the constraints */
+    MHE_VS_EKF_QP_MAX_ITER = 2,            /* the active-set iteration limit was reached */
+    MHE_VS_EKF_QP_NOT_CONVEX = 3,          /* a Hessian block is not positive definite */
+    MHE_VS_EKF_QP_BAD_INPUT = 4,           /* QP data missing, not finite or of wrong dimensions */
+    /* linear algebra */
+    MHE_VS_EKF_NOT_POSITIVE_DEFINITE = 10, /* a covariance or Hessian lost positive definiteness */
+    MHE_VS_EKF_NOT_FINITE = 11,            /* an input or a result is NaN or infinite */
+    /* call order and iteration */
+    MHE_VS_EKF_NOT_PREPARED = 20,          /* feedback without a (successful) preparation */
+    MHE_VS_EKF_NOT_CONVERGED = 21,         /* an iterated solve stopped at its iteration limit */
+    MHE_VS_EKF_NOT_STARTED = 22            /* an estimator used before its start */
+};
+
+/* A short English description of a status code ("unknown status" for any other number). */
+const char *mhe_vs_ekf_status_string(int status);
+/* cffi-end */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

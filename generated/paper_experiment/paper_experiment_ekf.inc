@@ -1,0 +1,149 @@
+/* The extended Kalman filter of one robot, instantiated by the robot's generated source:
+ *
+ *   EKF           the workspace type;  EKF_FN(name)  the public name of a call
+ *   NX NU NY NW   states, robot speeds, measurements, odometry (NW = NU + observer speeds)
+ *   ekf_step(x, u, xi, xn, F, G)     the discrete model and its Jacobians (F: NX x NX,
+ *                                    G: NX x NW with respect to [u; xi])
+ *   ekf_measure(x, h, H)             the measurement and its Jacobian (NY x NX)
+ *   ekf_initial_guess(y, x)          eq. 14: the pose from one measurement
+ *   odometry_sigma_default[NW], measurement_sigma_default[NY], initial_sigma_default[NX],
+ *   angle_row[NY]                    the spec's noise; 1 where a measurement is an angle
+ *
+ * Covariance form, Joseph update, wrapped angle residuals. */
+#include <string.h>
+
+#include "paper_experiment_linalg.h"
+#include "paper_experiment_timer.h"
+
+size_t EKF_FN(sizeof)(void)
+{
+    return sizeof(EKF);
+}
+
+void EKF_FN(init)(EKF *e)
+{
+    int i;
+    memset(e, 0, sizeof(*e));
+    EKF_FN(set_noise)(e, odometry_sigma_default, measurement_sigma_default);
+    for (i = 0; i < NX; ++i) {
+        e->initial_var[i] = initial_sigma_default[i] * initial_sigma_default[i];
+        e->P[i * NX + i] = e->initial_var[i];
+    }
+}
+
+void EKF_FN(set_noise)(EKF *e, const double *odometry_sigma, const double *measurement_sigma)
+{
+    int i;
+    for (i = 0; i < NW; ++i) e->odometry_var[i] = odometry_sigma[i] * odometry_sigma[i];
+    for (i = 0; i < NY; ++i) e->measurement_var[i] = measurement_sigma[i] * measurement_sigma[i];
+}
+
+int EKF_FN(start)(EKF *e, const double *y)
+{
+    double x[NX];
+    int i;
+    ekf_initial_guess(y, x);
+    if (!paper_experiment_all_finite(NX, x)) return PAPER_EXPERIMENT_NOT_FINITE;
+    memcpy(e->x, x, sizeof(x));
+    memset(e->P, 0, sizeof(e->P));
+    for (i = 0; i < NX; ++i) e->P[i * NX + i] = e->initial_var[i];
+    return PAPER_EXPERIMENT_OK;
+}
+
+void EKF_FN(set_state)(EKF *e, const double *x, const double *P)
+{
+    memcpy(e->x, x, sizeof(e->x));
+    memcpy(e->P, P, sizeof(e->P));
+}
+
+/* x+ = f(x, u, xi), P+ = F P F' + G W G' with W the odometry covariance (diagonal). */
+static int predict(EKF *e, const double *u, const double *xi)
+{
+    double xn[NX], F[NX * NX], G[NX * NW], FP[NX * NX], GW[NX * NW], Pn[NX * NX];
+    int i, j;
+    ekf_step(e->x, u, xi, xn, F, G);
+    paper_experiment_mat_mul(NX, NX, NX, F, e->P, FP);
+    paper_experiment_mat_mul_nt(NX, NX, NX, FP, F, Pn);
+    for (i = 0; i < NX; ++i) {
+        for (j = 0; j < NW; ++j) GW[i * NW + j] = G[i * NW + j] * e->odometry_var[j];
+    }
+    paper_experiment_mat_mul_nt(NX, NW, NX, GW, G, FP);
+    for (i = 0; i < NX * NX; ++i) Pn[i] += FP[i];
+    paper_experiment_symmetrize(NX, Pn);
+    if (!paper_experiment_all_finite(NX, xn) || !paper_experiment_all_finite(NX * NX, Pn)) return PAPER_EXPERIMENT_NOT_FINITE;
+    memcpy(e->x, xn, sizeof(xn));
+    memcpy(e->P, Pn, sizeof(Pn));
+    return PAPER_EXPERIMENT_OK;
+}
+
+/* K = P H' S^-1 with S = H P H' + V; x += K r; Joseph form P = (I - K H) P (I - K H)' + K V K',
+ * symmetric and positive semi-definite by construction. */
+static int update(EKF *e, const double *y)
+{
+    double h[NY], H[NY * NX], PHt[NX * NY], S[NY * NY], K[NY * NX], r[NY];
+    double IKH[NX * NX], T[NX * NX], Pn[NX * NX], xn[NX];
+    int i, j, l, status;
+    ekf_measure(e->x, h, H);
+    for (i = 0; i < NY; ++i) r[i] = angle_row[i] ? paper_experiment_wrap_angle(y[i] - h[i]) : y[i] - h[i];
+    paper_experiment_mat_mul_nt(NX, NX, NY, e->P, H, PHt);
+    paper_experiment_mat_mul(NY, NX, NY, H, PHt, S);
+    for (i = 0; i < NY; ++i) S[i * NY + i] += e->measurement_var[i];
+    status = paper_experiment_cholesky(NY, S);
+    if (status != PAPER_EXPERIMENT_OK) return status;
+    for (i = 0; i < NX; ++i) {          /* K' = S^-1 H P */
+        for (j = 0; j < NY; ++j) K[j * NX + i] = PHt[i * NY + j];
+    }
+    paper_experiment_cholesky_solve(NY, NX, S, K);
+    for (i = 0; i < NX; ++i) {
+        xn[i] = e->x[i];
+        for (j = 0; j < NY; ++j) xn[i] += K[j * NX + i] * r[j];
+    }
+    for (i = 0; i < NX; ++i) {          /* I - K H */
+        for (j = 0; j < NX; ++j) {
+            double s = 0.0;
+            for (l = 0; l < NY; ++l) s += K[l * NX + i] * H[l * NX + j];
+            IKH[i * NX + j] = (i == j ? 1.0 : 0.0) - s;
+        }
+    }
+    paper_experiment_mat_mul(NX, NX, NX, IKH, e->P, T);
+    paper_experiment_mat_mul_nt(NX, NX, NX, T, IKH, Pn);
+    for (i = 0; i < NX; ++i) {
+        for (j = 0; j < NX; ++j) {
+            double s = 0.0;
+            for (l = 0; l < NY; ++l) s += K[l * NX + i] * e->measurement_var[l] * K[l * NX + j];
+            Pn[i * NX + j] += s;
+        }
+    }
+    paper_experiment_symmetrize(NX, Pn);
+    if (!paper_experiment_all_finite(NX, xn) || !paper_experiment_all_finite(NX * NX, Pn)) return PAPER_EXPERIMENT_NOT_FINITE;
+    memcpy(e->x, xn, sizeof(xn));
+    memcpy(e->P, Pn, sizeof(Pn));
+    return PAPER_EXPERIMENT_OK;
+}
+
+int EKF_FN(predict)(EKF *e, const double *u, const double *xi)
+{
+    const double t0 = paper_experiment_seconds();
+    const int status = predict(e, u, xi);
+    e->solve_time = paper_experiment_seconds() - t0;
+    return status;
+}
+
+int EKF_FN(update)(EKF *e, const double *y)
+{
+    const double t0 = paper_experiment_seconds();
+    const int status = update(e, y);
+    e->solve_time = paper_experiment_seconds() - t0;
+    return status;
+}
+
+void EKF_FN(get)(EKF const *e, double *x, double *P)
+{
+    if (x) memcpy(x, e->x, sizeof(e->x));
+    if (P) memcpy(P, e->P, sizeof(e->P));
+}
+
+double EKF_FN(solve_time)(EKF const *e)
+{
+    return e->solve_time;
+}

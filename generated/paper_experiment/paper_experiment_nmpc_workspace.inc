@@ -1,0 +1,93 @@
+/* The team NMPC's workspace struct, for the dimensions the including header defines:
+ *   PAPER_EXPERIMENT_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   PAPER_EXPERIMENT_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   PAPER_EXPERIMENT_WS_N          horizon (stages);  PAPER_EXPERIMENT_WS_NCS  collision rows per stage
+ *   PAPER_EXPERIMENT_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
+ *   PAPER_EXPERIMENT_WS_NB         blocks of the QP Hessian
+ * Included once by the generated header; the parameters are undefined at the end.
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+#define PAPER_EXPERIMENT_WS_MNX_ (PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NX)
+#define PAPER_EXPERIMENT_WS_MNU_ (PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NU)
+#define PAPER_EXPERIMENT_WS_NBLK_ (PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_NU)
+#define PAPER_EXPERIMENT_WS_NV_ (PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NBLK_)
+#define PAPER_EXPERIMENT_WS_NQ_ (PAPER_EXPERIMENT_WS_NV_ + PAPER_EXPERIMENT_WS_NS)
+#define PAPER_EXPERIMENT_WS_NCA_ (PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_NCS > 0 ? PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_NCS : 1)
+#define PAPER_EXPERIMENT_WS_RS_ (PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_N)   /* robot-stage blocks */
+
+struct PAPER_EXPERIMENT_WS_TYPE {
+    /* settings */
+    int iterations;            /* Gauss-Newton steps per sample (1 = RTI) */
+    double kkt_tolerance;
+    /* plan: the linearisation point */
+    double t;                  /* time of stage 0 */
+    double xbar[(PAPER_EXPERIMENT_WS_N + 1) * PAPER_EXPERIMENT_WS_MNX_];
+    double ubar[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_MNU_];
+    double sbar[PAPER_EXPERIMENT_WS_NS + 1];       /* slacks (soft mode) */
+    /* data of the horizon */
+    double xref[(PAPER_EXPERIMENT_WS_N + 1) * PAPER_EXPERIMENT_WS_MNX_];
+    double uref[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_MNU_];
+    double xi[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_NXI];
+    /* linearisation, per robot: [robot][stage] */
+    double A[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NX];
+    double B[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NU];
+    double d[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+    double Gam[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NU];  /* dx_k / du_j, k = 1..N, j < k */
+    double Phi[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NX];  /* dx_k / dx_0, k = 1..N */
+    double c[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX];              /* propagated defects at k = 1..N */
+    /* condensed QP */
+    double H[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NBLK_ * PAPER_EXPERIMENT_WS_NBLK_ + PAPER_EXPERIMENT_WS_NS];
+    double g0[PAPER_EXPERIMENT_WS_NQ_];          /* gradient at dx_0 = 0 */
+    double Gx[PAPER_EXPERIMENT_WS_NV_ * PAPER_EXPERIMENT_WS_NX];  /* its change per dx_0 of the variable's robot */
+    double Acon[PAPER_EXPERIMENT_WS_NCA_ * PAPER_EXPERIMENT_WS_NQ_];
+    double b0[PAPER_EXPERIMENT_WS_NCA_];
+    double bxa[PAPER_EXPERIMENT_WS_NCA_ * PAPER_EXPERIMENT_WS_NX];  /* right-hand side change per dx_0 of robot a */
+    double bxb[PAPER_EXPERIMENT_WS_NCA_ * PAPER_EXPERIMENT_WS_NX];  /* ... of robot b */
+    double g[PAPER_EXPERIMENT_WS_NQ_];
+    double b[PAPER_EXPERIMENT_WS_NCA_];
+    double lb[PAPER_EXPERIMENT_WS_NQ_];
+    double ub[PAPER_EXPERIMENT_WS_NQ_];
+    double dx0[PAPER_EXPERIMENT_WS_MNX_];
+    double lam[2 * PAPER_EXPERIMENT_WS_NQ_ + PAPER_EXPERIMENT_WS_NCA_];   /* multipliers of the last QP */
+    double y[PAPER_EXPERIMENT_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
+    double xtry[(PAPER_EXPERIMENT_WS_N + 1) * PAPER_EXPERIMENT_WS_MNX_];   /* line search trial */
+    double utry[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_MNU_];
+    double usave[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_MNU_];      /* best plan of solve() */
+    double xsave[(PAPER_EXPERIMENT_WS_N + 1) * PAPER_EXPERIMENT_WS_MNX_];
+    double ssave[PAPER_EXPERIMENT_WS_NS + 1];
+    int wsave[2 * PAPER_EXPERIMENT_WS_NQ_ + PAPER_EXPERIMENT_WS_NCA_];
+    int work[2 * PAPER_EXPERIMENT_WS_NQ_ + PAPER_EXPERIMENT_WS_NCA_];    /* working set for the next QP */
+    int nwork;
+    int bsz[PAPER_EXPERIMENT_WS_NB];
+    double row_scale[PAPER_EXPERIMENT_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
+    int relaxations;           /* infeasible QPs solved with relaxed rows, since init */
+    paper_experiment_qp qp;
+    double qp_dwork[PAPER_EXPERIMENT_QP_DWORK(PAPER_EXPERIMENT_WS_NQ_, PAPER_EXPERIMENT_WS_NCA_)];
+    int qp_iwork[PAPER_EXPERIMENT_QP_IWORK(PAPER_EXPERIMENT_WS_NQ_, PAPER_EXPERIMENT_WS_NCA_)];
+    /* results */
+    int stats_valid;           /* cost and kkt belong to the current plan */
+    int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
+    int status;
+    int gn_iterations;
+    int qp_iterations;
+    double cost;
+    double kkt;
+    double preparation_time;   /* seconds */
+    double feedback_time;
+};
+
+#undef PAPER_EXPERIMENT_WS_MNX_
+#undef PAPER_EXPERIMENT_WS_MNU_
+#undef PAPER_EXPERIMENT_WS_NBLK_
+#undef PAPER_EXPERIMENT_WS_NV_
+#undef PAPER_EXPERIMENT_WS_NQ_
+#undef PAPER_EXPERIMENT_WS_NCA_
+#undef PAPER_EXPERIMENT_WS_RS_
+#undef PAPER_EXPERIMENT_WS_TYPE
+#undef PAPER_EXPERIMENT_WS_M
+#undef PAPER_EXPERIMENT_WS_NX
+#undef PAPER_EXPERIMENT_WS_NU
+#undef PAPER_EXPERIMENT_WS_NXI
+#undef PAPER_EXPERIMENT_WS_N
+#undef PAPER_EXPERIMENT_WS_NCS
+#undef PAPER_EXPERIMENT_WS_NS
+#undef PAPER_EXPERIMENT_WS_NB

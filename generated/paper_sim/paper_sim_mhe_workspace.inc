@@ -1,0 +1,70 @@
+/* The MHE's workspace struct, for the dimensions the including header defines:
+ *   PAPER_SIM_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   PAPER_SIM_WS_NX, PAPER_SIM_WS_NY, PAPER_SIM_WS_NW  states, measurements, speeds (robot's + observer's)
+ *   PAPER_SIM_WS_NE         intervals of a full window (NE + 1 samples)
+ *   PAPER_SIM_WS_STATE_BOUNDS  1 when some state is bounded (the held-state fields exist)
+ * Included once per robot by its generated header; the parameters are undefined at the end.
+ * The window holds the oldest sample first. */
+struct PAPER_SIM_WS_TYPE {
+    int n;                                          /* samples in the window (1..NE+1) */
+    int started;
+    int prepared;                                   /* window advanced, awaiting feedback() */
+    int linearised;                                 /* its linearisation and forward pass current */
+    int samples;                                    /* samples seen since start() */
+    int iterations;                                 /* GN iterations per feedback (1 = RTI) */
+    int active_bounds;                              /* bounds active in the last solve */
+    int last_iterations;
+    double odometry_weight[PAPER_SIM_WS_NW];             /* W (diagonal) */
+    double measurement_weight[PAPER_SIM_WS_NY];          /* V (diagonal) */
+    double initial_var[PAPER_SIM_WS_NX];                 /* the first arrival covariance A^-1 */
+    /* the window: iterate (linearisation point) and data */
+    double x[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
+    double w[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];
+    double y[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NY];
+    double odo[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];
+    /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
+    double xbar[PAPER_SIM_WS_NX];
+    double P0[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    /* linearisation */
+    double F[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    double G[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NW];
+    double d[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX];              /* f(x_k, w_k) - x_{k+1} */
+    double h[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NY];
+    double H[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NY * PAPER_SIM_WS_NX];
+    /* stage-wise solve: filter means/covariances (of the GN step), smoother gains */
+    double qd[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];             /* W^-1 diagonal, 0 where a bound is fixed */
+    double m[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];              /* prior mean of the speed step */
+    int fixed[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];             /* -1 / +1: held at the lower / upper bound */
+#if PAPER_SIM_WS_STATE_BOUNDS
+    int xfixed[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];        /* states: -1 / +1 held at a bound */
+    double Kb[PAPER_SIM_WS_NX][PAPER_SIM_WS_NX];             /* gains of the newest sample's held states */
+#endif
+    double xp[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
+    double xf[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
+    double Pp[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    double Pf[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    double C[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];  /* RTS gains of the states */
+    double L[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW * PAPER_SIM_WS_NX];  /* RTS gains of the speeds */
+    double Lp[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX]; /* Cholesky factors of the predicted covariances */
+    double K[PAPER_SIM_WS_NX * PAPER_SIM_WS_NY];             /* Kalman gain of the newest sample */
+    double S[PAPER_SIM_WS_NY * PAPER_SIM_WS_NY];             /* its innovation covariance (Cholesky factor) */
+    double dx[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
+    double dw[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];
+    double x_save[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];     /* iterated mode's line search */
+    double w_save[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];
+    double penalty;
+    double model_cost_head;                         /* innovation terms of all but the newest */
+    double model_cost;                              /* GN model cost at the step */
+    double step_norm;
+    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
+    double xq[PAPER_SIM_WS_NX];
+    double Pq[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    double preparation_time, feedback_time;         /* seconds spent in the last calls */
+};
+
+#undef PAPER_SIM_WS_TYPE
+#undef PAPER_SIM_WS_NX
+#undef PAPER_SIM_WS_NY
+#undef PAPER_SIM_WS_NW
+#undef PAPER_SIM_WS_NE
+#undef PAPER_SIM_WS_STATE_BOUNDS

@@ -1,0 +1,17 @@
+/* The EKF's workspace struct, for the dimensions the including header defines:
+ *   PAPER_SIM_CASE2_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   PAPER_SIM_CASE2_WS_NX, PAPER_SIM_CASE2_WS_NY, PAPER_SIM_CASE2_WS_NW  states, measurements, odometry (robot's + observer's)
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+struct PAPER_SIM_CASE2_WS_TYPE {
+    double x[PAPER_SIM_CASE2_WS_NX];                  /* estimate */
+    double P[PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];     /* its covariance, row-major */
+    double odometry_var[PAPER_SIM_CASE2_WS_NW];       /* odometry variances: robot speeds, then observer's */
+    double measurement_var[PAPER_SIM_CASE2_WS_NY];
+    double initial_var[PAPER_SIM_CASE2_WS_NX];        /* covariance the filter starts from (diagonal) */
+    double solve_time;                     /* seconds spent in the last call */
+};
+
+#undef PAPER_SIM_CASE2_WS_TYPE
+#undef PAPER_SIM_CASE2_WS_NX
+#undef PAPER_SIM_CASE2_WS_NY
+#undef PAPER_SIM_CASE2_WS_NW

@@ -1,0 +1,93 @@
+/* The team NMPC's workspace struct, for the dimensions the including header defines:
+ *   PAPER_SIM_CASE2_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   PAPER_SIM_CASE2_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   PAPER_SIM_CASE2_WS_N          horizon (stages);  PAPER_SIM_CASE2_WS_NCS  collision rows per stage
+ *   PAPER_SIM_CASE2_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
+ *   PAPER_SIM_CASE2_WS_NB         blocks of the QP Hessian
+ * Included once by the generated header; the parameters are undefined at the end.
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+#define PAPER_SIM_CASE2_WS_MNX_ (PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_NX)
+#define PAPER_SIM_CASE2_WS_MNU_ (PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_NU)
+#define PAPER_SIM_CASE2_WS_NBLK_ (PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_NU)
+#define PAPER_SIM_CASE2_WS_NV_ (PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_NBLK_)
+#define PAPER_SIM_CASE2_WS_NQ_ (PAPER_SIM_CASE2_WS_NV_ + PAPER_SIM_CASE2_WS_NS)
+#define PAPER_SIM_CASE2_WS_NCA_ (PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_NCS > 0 ? PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_NCS : 1)
+#define PAPER_SIM_CASE2_WS_RS_ (PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_N)   /* robot-stage blocks */
+
+struct PAPER_SIM_CASE2_WS_TYPE {
+    /* settings */
+    int iterations;            /* Gauss-Newton steps per sample (1 = RTI) */
+    double kkt_tolerance;
+    /* plan: the linearisation point */
+    double t;                  /* time of stage 0 */
+    double xbar[(PAPER_SIM_CASE2_WS_N + 1) * PAPER_SIM_CASE2_WS_MNX_];
+    double ubar[PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_MNU_];
+    double sbar[PAPER_SIM_CASE2_WS_NS + 1];       /* slacks (soft mode) */
+    /* data of the horizon */
+    double xref[(PAPER_SIM_CASE2_WS_N + 1) * PAPER_SIM_CASE2_WS_MNX_];
+    double uref[PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_MNU_];
+    double xi[PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_NXI];
+    /* linearisation, per robot: [robot][stage] */
+    double A[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];
+    double B[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NU];
+    double d[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+    double Gam[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NU];  /* dx_k / du_j, k = 1..N, j < k */
+    double Phi[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];  /* dx_k / dx_0, k = 1..N */
+    double c[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX];              /* propagated defects at k = 1..N */
+    /* condensed QP */
+    double H[PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_NBLK_ * PAPER_SIM_CASE2_WS_NBLK_ + PAPER_SIM_CASE2_WS_NS];
+    double g0[PAPER_SIM_CASE2_WS_NQ_];          /* gradient at dx_0 = 0 */
+    double Gx[PAPER_SIM_CASE2_WS_NV_ * PAPER_SIM_CASE2_WS_NX];  /* its change per dx_0 of the variable's robot */
+    double Acon[PAPER_SIM_CASE2_WS_NCA_ * PAPER_SIM_CASE2_WS_NQ_];
+    double b0[PAPER_SIM_CASE2_WS_NCA_];
+    double bxa[PAPER_SIM_CASE2_WS_NCA_ * PAPER_SIM_CASE2_WS_NX];  /* right-hand side change per dx_0 of robot a */
+    double bxb[PAPER_SIM_CASE2_WS_NCA_ * PAPER_SIM_CASE2_WS_NX];  /* ... of robot b */
+    double g[PAPER_SIM_CASE2_WS_NQ_];
+    double b[PAPER_SIM_CASE2_WS_NCA_];
+    double lb[PAPER_SIM_CASE2_WS_NQ_];
+    double ub[PAPER_SIM_CASE2_WS_NQ_];
+    double dx0[PAPER_SIM_CASE2_WS_MNX_];
+    double lam[2 * PAPER_SIM_CASE2_WS_NQ_ + PAPER_SIM_CASE2_WS_NCA_];   /* multipliers of the last QP */
+    double y[PAPER_SIM_CASE2_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
+    double xtry[(PAPER_SIM_CASE2_WS_N + 1) * PAPER_SIM_CASE2_WS_MNX_];   /* line search trial */
+    double utry[PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_MNU_];
+    double usave[PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_MNU_];      /* best plan of solve() */
+    double xsave[(PAPER_SIM_CASE2_WS_N + 1) * PAPER_SIM_CASE2_WS_MNX_];
+    double ssave[PAPER_SIM_CASE2_WS_NS + 1];
+    int wsave[2 * PAPER_SIM_CASE2_WS_NQ_ + PAPER_SIM_CASE2_WS_NCA_];
+    int work[2 * PAPER_SIM_CASE2_WS_NQ_ + PAPER_SIM_CASE2_WS_NCA_];    /* working set for the next QP */
+    int nwork;
+    int bsz[PAPER_SIM_CASE2_WS_NB];
+    double row_scale[PAPER_SIM_CASE2_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
+    int relaxations;           /* infeasible QPs solved with relaxed rows, since init */
+    paper_sim_case2_qp qp;
+    double qp_dwork[PAPER_SIM_CASE2_QP_DWORK(PAPER_SIM_CASE2_WS_NQ_, PAPER_SIM_CASE2_WS_NCA_)];
+    int qp_iwork[PAPER_SIM_CASE2_QP_IWORK(PAPER_SIM_CASE2_WS_NQ_, PAPER_SIM_CASE2_WS_NCA_)];
+    /* results */
+    int stats_valid;           /* cost and kkt belong to the current plan */
+    int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
+    int status;
+    int gn_iterations;
+    int qp_iterations;
+    double cost;
+    double kkt;
+    double preparation_time;   /* seconds */
+    double feedback_time;
+};
+
+#undef PAPER_SIM_CASE2_WS_MNX_
+#undef PAPER_SIM_CASE2_WS_MNU_
+#undef PAPER_SIM_CASE2_WS_NBLK_
+#undef PAPER_SIM_CASE2_WS_NV_
+#undef PAPER_SIM_CASE2_WS_NQ_
+#undef PAPER_SIM_CASE2_WS_NCA_
+#undef PAPER_SIM_CASE2_WS_RS_
+#undef PAPER_SIM_CASE2_WS_TYPE
+#undef PAPER_SIM_CASE2_WS_M
+#undef PAPER_SIM_CASE2_WS_NX
+#undef PAPER_SIM_CASE2_WS_NU
+#undef PAPER_SIM_CASE2_WS_NXI
+#undef PAPER_SIM_CASE2_WS_N
+#undef PAPER_SIM_CASE2_WS_NCS
+#undef PAPER_SIM_CASE2_WS_NS
+#undef PAPER_SIM_CASE2_WS_NB

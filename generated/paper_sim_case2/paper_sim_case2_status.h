@@ -1,0 +1,42 @@
+/* Status codes: one enum for every call of the package.
+ *
+ * Usage:
+ *     int status = paper_sim_case2_station_step(&station, ...);
+ *     if (status != PAPER_SIM_CASE2_OK) fprintf(stderr, "step: %s\n", paper_sim_case2_status_string(status));
+ *
+ * Every call returns one of these (0 = PAPER_SIM_CASE2_OK); each header lists, beside each call, the codes
+ * it can return. A call that returns anything but PAPER_SIM_CASE2_OK says why in the code, never in
+ * garbage outputs. */
+#ifndef PAPER_SIM_CASE2_STATUS_H
+#define PAPER_SIM_CASE2_STATUS_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+/* cffi-begin */
+enum paper_sim_case2_status {
+    PAPER_SIM_CASE2_OK = 0,                     /* success */
+    /* the QP (paper_sim_case2_qp.h) */
+    PAPER_SIM_CASE2_QP_INFEASIBLE = 1,          /* no point satisfies the constraints */
+    PAPER_SIM_CASE2_QP_MAX_ITER = 2,            /* the active-set iteration limit was reached */
+    PAPER_SIM_CASE2_QP_NOT_CONVEX = 3,          /* a Hessian block is not positive definite */
+    PAPER_SIM_CASE2_QP_BAD_INPUT = 4,           /* QP data missing, not finite or of wrong dimensions */
+    /* linear algebra */
+    PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE = 10, /* a covariance or Hessian lost positive definiteness */
+    PAPER_SIM_CASE2_NOT_FINITE = 11,            /* an input or a result is NaN or infinite */
+    /* call order and iteration */
+    PAPER_SIM_CASE2_NOT_PREPARED = 20,          /* feedback without a (successful) preparation */
+    PAPER_SIM_CASE2_NOT_CONVERGED = 21,         /* an iterated solve stopped at its iteration limit */
+    PAPER_SIM_CASE2_NOT_STARTED = 22            /* an estimator used before its start */
+};
+
+/* A short English description of a status code ("unknown status" for any other number). */
+const char *paper_sim_case2_status_string(int status);
+/* cffi-end */
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
