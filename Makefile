@@ -28,7 +28,7 @@ lint: $(STAMP)
 	$(BIN)/ruff check .
 
 regen: $(STAMP)
-	$(BIN)/python -m mrsgen.regen
+	$(BIN)/python -m mrsgen.codegen.regen
 
 bench: $(STAMP)
 	$(BIN)/mrsgen bench $(DEMO_SPEC)

@@ -21,6 +21,7 @@ struct MRS_WS_TYPE {
     double x[MRS_WS_NE + 1][MRS_WS_NX];
     double w[MRS_WS_NE][MRS_WS_NW];
     double y[MRS_WS_NE + 1][MRS_WS_NY];
+    int yvalid[MRS_WS_NE + 1];                      /* 0: no measurement at that sample */
     double odo[MRS_WS_NE][MRS_WS_NW];
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[MRS_WS_NX];

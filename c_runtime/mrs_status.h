@@ -28,7 +28,9 @@ enum mrs_status {
     /* call order and iteration */
     MRS_NOT_PREPARED = 20,          /* feedback without a (successful) preparation */
     MRS_NOT_CONVERGED = 21,         /* an iterated solve stopped at its iteration limit */
-    MRS_NOT_STARTED = 22            /* an estimator used before its start */
+    MRS_NOT_STARTED = 22,           /* an estimator used before its start */
+    /* arguments */
+    MRS_BAD_ARGUMENT = 30           /* an argument out of its documented range */
 };
 
 /* A short English description of a status code ("unknown status" for any other number). */

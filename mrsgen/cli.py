@@ -17,7 +17,7 @@ def _one_line_errors(fn):
 
     @wraps(fn)
     def run(*args, **kwargs):
-        from .compiler import CompileError
+        from .codegen import CompileError
 
         try:
             return fn(*args, **kwargs)
@@ -81,8 +81,7 @@ def build(spec_path: str, out_dir: str | None) -> None:
     """Write the C package of SPEC and compile it."""
     from tqdm import tqdm
 
-    from .codegen import generate, write_package
-    from .compiler import build_shared
+    from .codegen import build_shared, generate, write_package
 
     spec = load_spec(spec_path)
     target = Path(out_dir) if out_dir else Path("generated") / spec.name
@@ -114,7 +113,7 @@ def build(spec_path: str, out_dir: str | None) -> None:
 def simulate(spec_path: str, out_dir: str | None, seed: int, estimator: str,
              controller: str, plant: str) -> None:
     """Run Algorithm 1 on SPEC; write results.json and plots."""
-    from .closed_loop import run_closed_loop
+    from .study.closed_loop import run_closed_loop
 
     spec = load_spec(spec_path)
     out = Path(out_dir) if out_dir else Path("results") / spec.name
@@ -138,7 +137,8 @@ def simulate(spec_path: str, out_dir: str | None, seed: int, estimator: str,
 @_one_line_errors
 def compare(spec_path: str, runs: int, workers: int, seed: int, out_dir: str | None) -> None:
     """Monte-Carlo study of MHE against EKF over the spec's noise cases."""
-    from .compare import compare as run_compare
+    from .study.compare import compare as run_compare
+    from .study.tables import compare_table
 
     spec = load_spec(spec_path)
     out = Path(out_dir) if out_dir else Path("results") / f"{spec.name}_compare"
@@ -148,21 +148,6 @@ def compare(spec_path: str, runs: int, workers: int, seed: int, out_dir: str | N
         click.echo(f"results: {out / name}")
 
 
-def compare_table(result: dict) -> str:
-    """Average RMSE per noise case and estimator, steps to 1.5x the final level, and the
-    share of trajectories whose heading is within 0.2 rad from 5 s to the end."""
-    lines = [f"{result['spec']}: {result['runs']} runs x {result['robots']} robots per case",
-             f"{'case':<6}{'est':<5}{'pos RMSE m':>11}{'head RMSE rad':>14}{'pos steps':>10}"
-             f"{'head steps':>11}{'heading ok':>11}"]
-    for case in result["cases"]:
-        for est in ("mhe", "ekf"):
-            c = case[est]
-            lines.append(f"{case['case']:<6}{est.upper():<5}{c['position_rmse_avg']:11.4f}"
-                         f"{c['heading_rmse_avg']:14.3f}{c['position_steps_to_1_5x_final']:10d}"
-                         f"{c['heading_steps_to_1_5x_final']:11d}{c['heading_success']:11.2f}")
-    return "\n".join(lines)
-
-
 @main.command()
 @SPEC_ARG
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
@@ -170,10 +155,13 @@ def compare_table(result: dict) -> str:
 @_one_line_errors
 def bench(spec_path: str, as_json: bool, runs: int) -> None:
     """Timing table of the generated solvers (measured inside C) against CasADi+IPOPT."""
-    from .bench import bench_table, run_bench
+    from .study.bench import run_bench
+    from .study.tables import bench_table
 
     spec = load_spec(spec_path)
     result = run_bench(spec, spec_path, runs=runs)
     click.echo(json.dumps(result, indent=1) if as_json else bench_table(result))
+
+
 if __name__ == "__main__":
     main()

@@ -9,7 +9,7 @@ import casadi as ca
 
 from ..model import RobotModel
 from ..spec import Spec
-from . import CFunction, RobotEstimator, robot_estimator_fields
+from .base import CFunction, RobotEstimator, robot_estimator_fields
 
 
 @dataclass(frozen=True)

@@ -15,7 +15,6 @@ measurement and odometry covariances). This module only computes the data the te
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -23,7 +22,7 @@ import casadi as ca
 
 from ..model import RobotModel
 from ..spec import Spec
-from . import CFunction, RobotEstimator, estimator_weights, robot_estimator_fields
+from .base import CFunction, RobotEstimator, estimator_weights, robot_estimator_fields
 
 # Speed bounds are the robot's limits widened by this share of their range plus this many odometry
 # sigmas: odometry is noisy, and a bound meant for the controller must not bias the estimate.
@@ -49,7 +48,6 @@ class MheProblem(RobotEstimator):
     x_upper: tuple[float, ...]             # +-NO_BOUND: none)
     iterations: int                        # GN iterations per sample (1 = RTI)
     tolerance: float                       # step size that counts as converged
-    heading_hypotheses: int
     functions: tuple[CFunction, ...]
 
     @property
@@ -71,10 +69,6 @@ class MheProblem(RobotEstimator):
         """Any state bounded: the generated C holds states at their bounds only then."""
         return any(self.x_bounded)
 
-    def hypotheses(self, count: int | None = None) -> tuple[float, ...]:
-        """Initial headings spread over the circle, the first one 0 (eq. 14's guess)."""
-        n = self.heading_hypotheses if count is None else count
-        return tuple(math.remainder(2 * math.pi * i / n, 2 * math.pi) for i in range(n))
 
 
 def speed_bounds(spec: Spec, model: RobotModel, sigmas: tuple[float, ...]):
@@ -125,7 +119,6 @@ def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
         x_lower=x_lower, x_upper=x_upper,
         iterations=est.iterations,
         tolerance=1e-10,
-        heading_hypotheses=est.heading_hypotheses,
         functions=(
             CFunction("mhe_dynamics", dynamics, ("x", "v"), ("xn", "F", "G")),
             CFunction("mhe_measure", measure, ("x",), ("h", "H")),

@@ -22,7 +22,7 @@ from ..model import (
     pair_constraint,
 )
 from ..spec import Spec
-from . import CFunction
+from .base import CFunction
 
 QP_INF = 1e20
 #: quadratic weight on the slacks of soft constraints (keeps the QP strictly convex)

@@ -4,10 +4,11 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from .codegen import generate, write_package
-from .spec import load_spec
+from ..spec import load_spec
+from .package import write_package
+from .render import generate
 
-ROOT = Path(__file__).resolve().parent.parent
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def example_specs() -> list[Path]:

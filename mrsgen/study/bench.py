@@ -1,79 +1,56 @@
 """Timing of the generated solvers, measured inside C (clock_gettime), per phase.
 
-bench_nmpc: the team NMPC as a real-time iteration in closed loop with true state feedback (the
-plant is the solver's own model), the times of preparation and feedback of every step; and
-CasADi + IPOPT (mrsgen.ipopt_nmpc, the same NLP) solving from states along that loop, warm
-started from its previous solution shifted.
+bench_nmpc: the station's NMPC as a real-time iteration in closed loop with true state feedback
+(the plant is the solver's own model), the times of preparation and feedback of every step (a
+replan's work included); and CasADi + IPOPT (mrsgen.peers.ipopt_nmpc, the same NLP) solving from
+states along that loop, warm started from its previous solution shifted. total_per_sample: the
+station's step and prepare in the noisy closed loop with the spec's estimator.
 """
 
 from __future__ import annotations
 
-import os
-from contextlib import contextmanager
 from pathlib import Path
 
 import numpy as np
 
-from .spec import Spec, load_spec
-
-
-def summary_ms(seconds) -> dict:
-    """median, avg, p99, max of a list of durations in seconds, in milliseconds."""
-    a = np.asarray(seconds, dtype=float) * 1e3
-    if a.size == 0:
-        return {"median": float("nan"), "avg": float("nan"), "p99": float("nan"),
-                "max": float("nan")}
-    return {"median": float(np.median(a)), "avg": float(a.mean()),
-            "p99": float(np.percentile(a, 99)), "max": float(a.max())}
-
-
-@contextmanager
-def one_core():
-    """Pin this process to one CPU while timing (restored afterwards), where the OS allows."""
-    if not hasattr(os, "sched_getaffinity"):
-        yield None
-        return
-    before = os.sched_getaffinity(0)
-    cpu = max(before)
-    try:
-        os.sched_setaffinity(0, {cpu})
-        yield cpu
-    finally:
-        os.sched_setaffinity(0, before)
+from ..loop import simulate
+from ..model import initial_team_state
+from ..runtime import build
+from ..spec import Spec, load_spec
+from .bench_mhe import bench_mhe
+from .timing import one_core, summary_ms
 
 
 def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) -> dict:
-    """RTI closed loop(s) with true state feedback; per-step C times and the visited states.
+    """RTI closed loop(s) of the station with true state feedback; per-step C times and the
+    visited states.
 
     The step of sample k is the preparation done for it (after sample k-1) plus its feedback.
     The loop is deterministic, so with repeats > 1 each run is repeated and the fastest repeat
     of every step is kept (against the noise of a shared machine)."""
-    from .model import initial_team_state
-    from .runtime import build
-    from .runtime_nmpc import NmpcController
-
     pkg = package or build(spec)
-    solver = pkg.nmpc(iterations=1)
-    p = solver.problem
-    ctl = NmpcController(solver)
     prep, feedback, states, failures, qp_iter = [], [], [], 0, []
     for _ in range(max(1, runs)):
         best_prep = best_fb = None
         for rep in range(max(1, repeats)):
+            station = pkg.station(estimate="external")
+            solver = station.nmpc
+            solver.set_options(iterations=1)
             x = initial_team_state(spec)
-            ctl.reset(x, 0.0)
-            preps, fbs = [], []
+            preps, fbs, last_prep = [], [], 0.0
             for k in range(spec.steps):
                 t = k * spec.dt
                 if rep == 0:
                     states.append((t, x.reshape(-1).copy()))
-                preps.append(ctl.last_preparation_s)
-                u = ctl.control(x, t)
-                fbs.append(ctl.last_feedback_s)
+                u = station.step_with_states(t, x)
+                preps.append(last_prep)
+                fbs.append(station.control_time)
                 if rep == 0:
                     qp_iter.append(solver.qp_iterations)
-                x = solver.simulate(x.reshape(-1), u.reshape(-1), t).reshape(p.M, p.nx)
-            failures += ctl.failures if rep == 0 else 0
+                station.prepare()
+                last_prep = station.nmpc_preparation_time
+                x = solver.simulate(x.reshape(-1), u.reshape(-1), t).reshape(x.shape)
+            failures += station.control_failures if rep == 0 else 0
             if best_prep is None:
                 best_prep, best_fb = np.array(preps), np.array(fbs)
             else:
@@ -116,7 +93,7 @@ def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool, repeats: 
         "speedup_vs_ipopt": None,
     }
     if ipopt:
-        from .ipopt_nmpc import IpoptNmpc
+        from ..peers.ipopt_nmpc import IpoptNmpc
 
         peer = IpoptNmpc(spec, print_level=0)
         every = max(1, (spec.steps - 1) // max(1, ipopt_states))
@@ -145,7 +122,7 @@ def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool, repeats: 
 def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs: int = 1,
               repeats: int = 3) -> dict:
     """Everything `mrsgen bench` reports: the NMPC and, when the spec's estimator is the MHE,
-    the MHE of each robot (mrsgen.bench_mhe), each against CasADi+IPOPT in the same process,
+    the MHE of each robot (study.bench_mhe), each against CasADi+IPOPT in the same process,
     and the total per sample of Algorithm 1 (estimators plus NMPC, noisy closed loop)."""
     if not isinstance(spec, Spec):
         spec_path = spec_path or spec
@@ -157,8 +134,6 @@ def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs
               "details": {"nmpc": {k: v for k, v in nmpc.items()
                                    if k not in ("nmpc", "peers", "speedup_vs_ipopt")}}}
     if spec.estimator.kind == "mhe":
-        from .bench_mhe import bench_mhe
-
         mhe = bench_mhe(spec, runs=runs, repeats=repeats)
         result["mhe"] = mhe["mhe"]
         result["peers"]["ipopt_mhe"] = mhe["peers"]["ipopt_mhe"]
@@ -169,44 +144,12 @@ def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs
 
 
 def total_per_sample(spec: Spec, runs: int = 1) -> dict:
-    """C-measured time per sample of Algorithm 1 with the spec's estimator in the loop: every
-    robot's estimator step plus the NMPC's preparation and feedback (seeded noisy runs)."""
-    from .closed_loop import make_controller, make_estimator_factory
-    from .runtime import build
-    from .sim import simulate
-
+    """C-measured time per sample of Algorithm 1 with the spec's estimator in the loop: the
+    station's step and prepare (seeded noisy runs)."""
     package = build(spec)
     totals = []
     with one_core():
         for run in range(runs):
-            log = simulate(spec, make_estimator_factory(package, spec.estimator.kind),
-                           make_controller(package, "nmpc"), seed=run)
-            tm = log.timing_s
-            totals.append(tm["estimator"].sum(axis=1) + tm["feedback"] + tm["preparation"])
+            log = simulate(spec, package, estimator=spec.estimator.kind, seed=run)
+            totals.append(log.timing_s["total"])
     return summary_ms(np.concatenate(totals))
-
-
-def bench_table(result: dict) -> str:
-    """Text tables of run_bench's result, as the paper's Tables 3 and 5 (ms)."""
-    head = f"{'solver':<10}{'phase':<14}{'median':>9}{'avg':>9}{'p99':>9}{'max':>9}"
-
-    def row(solver: str, phase: str, s: dict) -> str:
-        return (f"{solver:<10}{phase:<14}{s['median']:9.4f}{s['avg']:9.4f}{s['p99']:9.4f}"
-                f"{s['max']:9.4f}")
-
-    lines = [f"{result['spec']}: times per sample measured inside C, one core (ms)", head]
-    for name in ("preparation_ms", "feedback_ms", "step_ms"):
-        lines.append(row("NMPC", name[:-3], result["nmpc"][name]))
-    for robot, phases in result.get("mhe", {}).items():
-        for name in ("preparation_ms", "feedback_ms", "step_ms"):
-            lines.append(row(f"MHE {robot}", name[:-3], phases[name]))
-    lines.append(row("total", "per sample", result["total_ms"]))
-    lines += ["", "peers (same NLP, same process):", head]
-    lines.append(row("IPOPT", "NMPC step", result["peers"]["ipopt"]["step_ms"]))
-    if "ipopt_mhe" in result["peers"]:
-        lines.append(row("IPOPT", "MHE step", result["peers"]["ipopt_mhe"]["step_ms"]))
-    lines.append(f"NMPC speedup vs IPOPT (ratio of medians): {result['speedup_vs_ipopt']:.1f}x")
-    if "speedup_vs_ipopt_mhe" in result:
-        lines.append(f"MHE speedup vs IPOPT (ratio of medians): "
-                     f"{result['speedup_vs_ipopt_mhe']:.1f}x")
-    return "\n".join(lines)

@@ -6,8 +6,8 @@ import itertools
 
 import numpy as np
 
-from .model import wrap_angle
-from .sim import Log
+from ..loop import Log
+from ..model import wrap_angle
 
 # Upper 95% quantiles of the chi-square distribution by degrees of freedom (standard tables).
 CHI2_95 = {1: 3.8415, 2: 5.9915, 3: 7.8147, 4: 9.4877, 5: 11.0705, 6: 12.5916}
@@ -114,7 +114,7 @@ def results(log: Log) -> dict:
     pair, observer = distances(log)
     tm = log.timing_s
     nmpc_step = tm["feedback"] + tm["preparation"]
-    per_sample = nmpc_step + tm["estimator"].sum(axis=1)
+    per_sample = tm["total"]  # the station's step and prepare, measured inside C
     timing = {
         "estimator": {r.name: _avg_max(tm["estimator"][:, i])
                       for i, r in enumerate(log.spec.observed)},

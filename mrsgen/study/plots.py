@@ -11,9 +11,9 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
+from ..loop import Log  # noqa: E402
+from ..model import wrap_angle  # noqa: E402
 from .metrics import CHI2_95, errors, nees  # noqa: E402
-from .model import wrap_angle  # noqa: E402
-from .sim import Log  # noqa: E402
 
 
 def _indices(log: Log) -> tuple[list[str], list[int], int]:

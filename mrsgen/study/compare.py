@@ -1,13 +1,15 @@
 """Problem M (paper Sec. 4.1, Fig. 2): Monte-Carlo comparison of the generated MHE and EKF.
 
-For each noise case, `runs` x M robots trajectories: the true robot starts at its spec position with
-a heading drawn uniformly in (-pi, pi] and moves open loop with its reference speeds (the observer
-with its spec speeds); both estimators get the same noisy measurements (the case's sigmas, which
-they are also told) and odometry (the spec's sigmas), and neither knows the initial pose: both start
-from eq. 14 with heading 0 (the EKF's covariance from spec.estimator.initial; the MHE's arrival
-prior too, plus its heading hypotheses). Results: RMSE over time (position, heading) per estimator
-and case, its time average, the steps each needs to come within 1.5x of its final error level, and
-the share of trajectories whose heading error is below 0.2 rad at 5 s and stays there.
+For each noise case, `runs` x M robots trajectories: in each run the true robots start at their
+spec positions with headings drawn uniformly in (-pi, pi] and move open loop with their
+reference speeds (the observer with its spec speeds); two stations, one estimating with the MHEs
+and one with the EKFs, get the same noisy measurements (the case's sigmas, which they are also
+told) and odometry (the spec's sigmas, the observer's measured once for all robots), and neither
+knows the initial poses: both start from eq. 14 with heading 0 (the EKF's covariance from
+spec.estimator.initial; the MHE's arrival prior too, plus its heading hypotheses). Results: RMSE
+over time (position, heading) per estimator and case, its time average, the steps each needs to
+come within 1.5x of its final error level, and the share of trajectories whose heading error is
+below 0.2 rad at 5 s and stays there.
 """
 
 from __future__ import annotations
@@ -18,17 +20,16 @@ import math
 import os
 import time
 from concurrent.futures import ProcessPoolExecutor
-from dataclasses import dataclass
 from pathlib import Path
 
 import numpy as np
 
-from .metrics import errors as metric_errors
-from .metrics import nees_values
-from .model import wrap_angle
-from .problems import odometry_sigmas
-from .sim import EkfEstimator, plant_step_function
-from .spec import Spec, load_spec
+from ..loop import TeamTrajectory, open_loop
+from ..model import initial_team_state, team_models, wrap_angle
+from ..problems.base import measurement_sigmas
+from ..runtime import build
+from ..spec import Spec, load_spec
+from .metrics import errors, nees_values
 
 HEADING_OK = 0.2        # rad
 HEADING_OK_FROM = 5.0   # s
@@ -37,77 +38,26 @@ FINAL_SHARE = 0.25      # the final error level: mean RMSE over the last quarter
 ESTIMATORS = ("mhe", "ekf")
 
 
-@dataclass(frozen=True)
-class Trajectory:
-    """One robot's simulated run: truth (steps+1, nx), measurements (steps+1, ny), and the
-    odometry over each sample (steps, nu) and (steps, nxi): row k is applied from k to k+1."""
-
-    x: np.ndarray
-    y: np.ndarray
-    u_odo: np.ndarray
-    xi_odo: np.ndarray
-
-
-class _Functions:
-    """Numeric CasADi functions of one robot model (the plant and the sensors)."""
-
-    def __init__(self, model):
-        import casadi as ca
-
-        x = ca.SX.sym("x", model.nx)
-        self.f = plant_step_function(model, "model")
-        self.h = ca.Function("h", [x], [model.measure(x)])
-        self.model = model
-
-
-def simulate(model, spec: Spec, x0, measurement_sigma, rng: np.random.Generator,
-             steps: int | None = None, functions: _Functions | None = None) -> Trajectory:
-    """Open-loop truth with the reference speeds, noisy measurements and odometry."""
-    fn = functions or _Functions(model)
-    steps = spec.steps if steps is None else steps
-    odo_sig = np.array(odometry_sigmas(spec, model.speeds, model.observer_speeds))
-    u_sig, xi_sig = odo_sig[:model.nu], odo_sig[model.nu:]
-    m_sig = np.asarray(measurement_sigma, float)
-    xs = np.zeros((steps + 1, model.nx))
-    xs[0] = x0
-    u_odo = np.zeros((steps, model.nu))
-    xi_odo = np.zeros((steps, model.nxi))
-    for k in range(steps):
-        t = k * spec.dt
-        u = np.asarray(model.reference(t)[1]).ravel()
-        xi = np.asarray(model.observer_speed_function(t)).ravel()
-        xs[k + 1] = np.asarray(fn.f(xs[k], u, xi)).ravel()
-        u_odo[k] = u + u_sig * rng.standard_normal(model.nu)
-        xi_odo[k] = xi + xi_sig * rng.standard_normal(model.nxi)
-    ys = np.zeros((steps + 1, model.ny))
-    for k in range(steps + 1):
-        ys[k] = np.asarray(fn.h(xs[k])).ravel() + m_sig * rng.standard_normal(model.ny)
-    return Trajectory(xs, ys, u_odo, xi_odo)
-
-
-def run_estimator(estimator, traj: Trajectory) -> tuple[np.ndarray, np.ndarray, int]:
-    """Estimates (steps+1, nx), covariances (steps+1, nx, nx) and the count of failed steps."""
-    n = traj.y.shape[0]
-    nx = traj.x.shape[1]
-    xs, Ps = np.zeros((n, nx)), np.zeros((n, nx, nx))
-    estimator.start(traj.y[0])
-    xs[0], Ps[0] = estimator.x, estimator.P
-    failures = 0
-    for k in range(1, n):
-        estimator.step(traj.y[k], traj.u_odo[k - 1], traj.xi_odo[k - 1])
-        failures += int(estimator.status != 0)
-        xs[k], Ps[k] = estimator.x, estimator.P
+def run_estimators(station, traj: TeamTrajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The station's estimates (steps+1, M, nx), covariances (steps+1, M, nx, nx) and failed
+    steps per robot (M,) on a trajectory: its first measurements start the estimators."""
+    n, M = traj.y.shape[:2]
+    xs = np.zeros(traj.x.shape)
+    Ps = np.zeros(traj.x.shape + traj.x.shape[-1:])
+    failures = np.zeros(M, dtype=int)
+    ok = station.status_codes.OK
+    for k in range(n):
+        u_odo = traj.u_odo[k - 1] if k else np.zeros(traj.u_odo.shape[1:])
+        xi_odo = traj.xi_odo[k - 1] if k else np.zeros(traj.xi_odo.shape[1:])
+        station.estimate(traj.y[k], None, u_odo, xi_odo)
+        station.prepare()
+        xs[k], Ps[k] = station.estimates()
+        if k:
+            failures += [station.estimator_status(i) != ok for i in range(M)]
     return xs, Ps, failures
 
 
-def errors(model, truth: np.ndarray, est: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Position error norm and wrapped heading error over time."""
-    return metric_errors(est, truth, list(model.position), model.heading)
-
-
 def _case_sigmas(spec: Spec) -> list[tuple[float, ...]]:
-    from .problems import measurement_sigmas
-
     kind = spec.observed[0].kind
     cases = spec.noise_cases or [spec.sensors]
     return [measurement_sigmas(c, kind) for c in cases]
@@ -117,51 +67,37 @@ def _seed(seed: int, case: int, run: int) -> np.random.SeedSequence:
     return np.random.SeedSequence([seed, case, run])
 
 
-def _task(args) -> dict:
-    """One Monte-Carlo run of one noise case: every robot, both estimators, same data."""
-    spec_path, case, run, seed, sigma, package_dir = args
-    from .model import team_models
-    from .runtime import build
-    from .runtime_mhe import MheEstimator
+_PACKAGES: dict = {}
 
+
+def _task(args) -> dict:
+    """One Monte-Carlo run of one noise case: the team, both estimators, same data."""
+    spec_path, case, run, seed, sigma, package_dir = args
     key = (spec_path, package_dir)
     if key not in _PACKAGES:  # once per worker process
         spec = load_spec(spec_path)
         _PACKAGES[key] = (spec, build(spec, out_dir=package_dir))
     spec, package = _PACKAGES[key]
+    models = team_models(spec)
     rng = np.random.default_rng(_seed(seed, case, run))
-    out = {"case": case, "run": run, "robots": []}
-    for model, robot in zip(team_models(spec), spec.observed, strict=True):
-        x0 = np.array([robot.initial[s] for s in model.states], float)
-        x0[model.heading] = math.pi - 2 * math.pi * rng.random()  # uniform in (-pi, pi]
-        traj = simulate(model, spec, x0, sigma, rng, functions=_functions(model))
-        mhe_p = package.problems[f"{spec.name}_{model.name}_mhe"]
-        odo_sigma = mhe_p.odometry_sigma
-        result = {"robot": model.name, "heading0": float(x0[model.heading])}
-        for name in ESTIMATORS:
-            if name == "mhe":
-                est = MheEstimator(package, model.name, odometry_sigma=odo_sigma,
-                                   measurement_sigma=sigma)
-            else:
-                est = EkfEstimator(package.ekf(model.name), odo_sigma, sigma)
-            xs, Ps, failures = run_estimator(est, traj)
-            e_pos, e_head = errors(model, traj.x, xs)
-            result[name] = {"position_error": e_pos, "heading_error": e_head,
-                            "failures": failures, "nees": _nees(model, traj.x, xs, Ps)}
-        out["robots"].append(result)
+    x0 = initial_team_state(spec)
+    for i, m in enumerate(models):
+        x0[i, m.heading] = math.pi - 2 * math.pi * rng.random()  # uniform in (-pi, pi]
+    traj = open_loop(spec, models, x0, rng, sigma)
+    out = {"case": case, "run": run, "robots": [
+        {"robot": m.name, "heading0": float(x0[i, m.heading])} for i, m in enumerate(models)]}
+    for name in ESTIMATORS:
+        station = package.station(estimate=name)
+        for i in range(len(models)):
+            odo_sigma = package.problems[f"{spec.name}_{models[i].name}_mhe"].odometry_sigma
+            station.set_noise(i, odo_sigma, sigma)
+        xs, Ps, failures = run_estimators(station, traj)
+        for i, m in enumerate(models):
+            e_pos, e_head = errors(xs[:, i], traj.x[:, i], list(m.position), m.heading)
+            out["robots"][i][name] = {"position_error": e_pos, "heading_error": e_head,
+                                      "failures": int(failures[i]),
+                                      "nees": _nees(m, traj.x[:, i], xs[:, i], Ps[:, i])}
     return out
-
-
-_FUNCTIONS: dict = {}
-_PACKAGES: dict = {}
-
-
-def _functions(model) -> _Functions:
-    key = (model.name, model.kind, model.dt, model.integrator, model.speeds,
-           model.observer_speeds, str(model.reference_exprs), str(model.observer_exprs))
-    if key not in _FUNCTIONS:
-        _FUNCTIONS[key] = _Functions(model)
-    return _FUNCTIONS[key]
 
 
 def _nees(model, truth, est, Ps) -> np.ndarray:
@@ -203,8 +139,6 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
             out_dir=None, progress: bool = True) -> dict:
     """The Monte-Carlo study; writes out_dir/compare.json, compare.csv and compare.png."""
     from tqdm import tqdm
-
-    from .runtime import build
 
     t_start = time.perf_counter()
     spec_path = str(spec_path)
@@ -254,18 +188,6 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     _write_csv(out_dir / "compare.csv", report)
     _plot(out_dir / "compare.png", report)
     return report
-
-
-def table(report: dict) -> str:
-    """The summary as a plain text table."""
-    lines = ["case est  pos_rmse  head_rmse  pos_steps  head_steps  head_ok"]
-    for c in report["cases"]:
-        for name in ESTIMATORS:
-            s = c[name]
-            lines.append(f"{c['case']:>4} {name}  {s['position_rmse_avg']:8.4f}  "
-                         f"{s['heading_rmse_avg']:9.4f}  {s['position_steps_to_1_5x_final']:9d}  "
-                         f"{s['heading_steps_to_1_5x_final']:10d}  {s['heading_success']:7.2f}")
-    return "\n".join(lines)
 
 
 def _write_csv(path: Path, report: dict) -> None:

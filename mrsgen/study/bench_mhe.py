@@ -1,12 +1,13 @@
 """Timing of the generated MHE (C-measured, per phase) against CasADi+IPOPT on the same windows.
 
-Per robot: an open-loop run of the spec (truth from the spec's initial pose with the reference
-speeds, noisy sensors and odometry as in mrsgen.compare), one generated MHE in its real-time
+Per robot: an open-loop run of the spec (truth from the spec's initial poses with the reference
+speeds, noisy sensors and odometry as in study.compare), one generated MHE in its real-time
 iteration (spec.estimator.iterations GN steps per sample), timed inside C. Only samples with a
 full window (NE + 1 samples) count: those are the steady, most expensive steps. IPOPT
-(mrsgen.ipopt_mhe, the same NLP, exact Hessian, tol 1e-8) solves every `ipopt_stride`-th of those
-same windows, warm-started from the same shifted guess the MHE starts from; its time is CasADi's
-t_wall_total of the solve. The process is pinned to one core while timing, where the OS allows.
+(mrsgen.peers.ipopt_mhe, the same NLP, exact Hessian, tol 1e-8) solves every
+`ipopt_stride`-th of those same windows, warm-started from the same shifted guess the MHE
+starts from; its time is CasADi's t_wall_total of the solve. The process is pinned to one
+core while timing, where the OS allows.
 """
 
 from __future__ import annotations
@@ -15,23 +16,22 @@ import math
 
 import numpy as np
 
-from .bench import one_core, summary_ms
-from .spec import Spec, load_spec
+from ..loop import open_loop
+from ..model import initial_team_state, team_models
+from ..peers.ipopt_mhe import IpoptMhe
+from ..problems.base import measurement_sigmas
+from ..runtime import build
+from ..runtime.mhe import Mhe
+from ..spec import Spec, load_spec
+from .timing import one_core, summary_ms
 
 
 def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
               repeats: int = 1) -> dict:
     """{"mhe": {robot: {step_ms, preparation_ms, feedback_ms}}, "peers": {"ipopt_mhe":
     {step_ms}}, "speedup_vs_ipopt_mhe": median IPOPT / median MHE step} (ms stats: median, avg,
-    p99, max). runs: open-loop runs per robot; repeats > 1 repeats each run's C timing and keeps
+    p99, max). runs: open-loop runs of the team; repeats > 1 repeats each run's C timing and keeps
     the fastest repeat of each step (against the noise of a shared machine; IPOPT is timed once)."""
-    from .compare import simulate
-    from .ipopt_mhe import IpoptMhe
-    from .model import team_models
-    from .problems import measurement_sigmas
-    from .runtime import build
-    from .runtime_mhe import Mhe
-
     if not isinstance(spec, Spec):
         spec = load_spec(spec)
     package = build(spec)
@@ -40,31 +40,33 @@ def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
         "spec": spec.name, "horizon": spec.estimator.horizon, "runs": runs,
         "iterations": spec.estimator.iterations, "ipopt_stride": ipopt_stride,
         "repeats": repeats, "steps_per_run": spec.steps}}
+    models = team_models(spec)
+    x0 = initial_team_state(spec)
+    runs_data = [open_loop(spec, models, x0, np.random.default_rng(np.random.SeedSequence(
+        [seed, run])), sigma) for run in range(runs)]
     all_mhe, all_ipopt = [], []
     with one_core() as cpu:
         out["config"]["cpu"] = cpu
-        for model, robot in zip(team_models(spec), spec.observed, strict=True):
+        for i, model in enumerate(models):
             prefix = f"{spec.name}_{model.name}_mhe"
             p = package.problems[prefix]
             ipopt = IpoptMhe(spec, model.name)
             V = np.array(p.measurement_weight)
             W = np.array(p.odometry_weight)
             prep_s, fb_s, ip_s = [], [], []
-            for run in range(runs):
-                rng = np.random.default_rng(np.random.SeedSequence([seed, run, len(prep_s)]))
-                x0 = np.array([robot.initial[s] for s in model.states], float)
-                traj = simulate(model, spec, x0, sigma, rng)
+            for traj in runs_data:
+                _x, y, u_odo, xi_odo = traj.robot(i)
                 best_prep = best_fb = None
                 for rep in range(repeats):
                     mhe = Mhe(package, prefix)
-                    mhe.start(traj.y[0])
-                    mhe.set_heading(x0[model.heading])
+                    mhe.start(y[0])
+                    mhe.set_heading(x0[i, model.heading])
                     preps, fbs = [], []
-                    for k in range(1, traj.y.shape[0]):
+                    for k in range(1, y.shape[0]):
                         mhe.preparation()
                         full = mhe.n == p.ne + 1
                         guess = mhe.window() if (rep == 0 and full) else None
-                        mhe.feedback(traj.y[k], traj.u_odo[k - 1], traj.xi_odo[k - 1])
+                        mhe.feedback(y[k], u_odo[k - 1], xi_odo[k - 1])
                         if full:
                             preps.append(mhe.preparation_time)
                             fbs.append(mhe.feedback_time)

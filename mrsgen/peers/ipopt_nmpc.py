@@ -10,9 +10,9 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from .model import collision_pairs, observer_constraint, pair_constraint, team_models, wrap
-from .problems.nmpc import SOFT_QUADRATIC
-from .spec import Spec, load_spec
+from ..model import collision_pairs, observer_constraint, pair_constraint, team_models, wrap
+from ..problems.nmpc import SOFT_QUADRATIC
+from ..spec import Spec, load_spec
 
 
 class IpoptNmpc:

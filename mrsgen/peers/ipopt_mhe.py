@@ -14,8 +14,8 @@ import time
 import casadi as ca
 import numpy as np
 
-from .model import team_models
-from .problems.mhe import NO_BOUND, mhe_problem
+from ..model import team_models
+from ..problems.mhe import NO_BOUND, mhe_problem
 
 
 def _ipopt_bounds(bounds) -> np.ndarray:

@@ -1,0 +1,29 @@
+/* A robot's estimator workspace (its MHE hypotheses and its EKF), for the parameters the
+ * including header defines:
+ *   MRS_WS_TYPE        the struct's tag (a typedef of the same name must exist)
+ *   MRS_WS_MHE, MRS_WS_EKF  the robot's MHE and EKF workspace types
+ *   MRS_WS_NX          states;  MRS_WS_HYPOTHESES  heading hypotheses at the start
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+struct MRS_WS_TYPE {
+    MRS_WS_MHE mhe[MRS_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    MRS_WS_EKF ekf;
+    int kind;                  /* MRS_ESTIMATE_MHE or MRS_ESTIMATE_EKF */
+    int started;
+    int live;                  /* hypotheses solved side by side (1 after the reduction) */
+    int slot[MRS_WS_HYPOTHESES + 1];   /* the mhe[] of hypothesis h; slot[live] is the spare */
+    double heading[MRS_WS_HYPOTHESES]; /* the heading each live hypothesis started from */
+    int samples;               /* samples since the start */
+    int best;                  /* the hypothesis reported */
+    int status;                /* of the last call */
+    int reductions;            /* times the hypotheses were reduced to one */
+    double cost;               /* the reported hypothesis' cost */
+    double x[MRS_WS_NX];       /* the estimate and its covariance */
+    double P[MRS_WS_NX * MRS_WS_NX];
+    double feedback_time, preparation_time;   /* seconds spent in the last calls */
+};
+
+#undef MRS_WS_TYPE
+#undef MRS_WS_MHE
+#undef MRS_WS_EKF
+#undef MRS_WS_NX
+#undef MRS_WS_HYPOTHESES

@@ -1,0 +1,62 @@
+"""The C package of a spec: templates rendered from the solver IR, with CasADi's functions
+emitted into each solver's functions header, and the runtime. Deterministic: the same spec gives
+the same bytes."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import jinja2
+
+from ..model import initial_team_state
+from ..problems import package_problems
+from ..spec import Spec
+from .cfunctions import c_double, emit_function
+from .package import resource_dir, runtime_files
+
+#: the files each solver's template may render, by suffix of the solver's prefix
+SOLVER_FILES = (".h", ".c", "_functions.h")
+#: the package-level files and their templates
+PACKAGE_FILES = (("Makefile", "Makefile.j2"), ("CMakeLists.txt", "CMakeLists.txt.j2"),
+                 ("main.c", "main.c.j2"), ("README.md", "package_readme.md.j2"))
+
+
+def _environment() -> jinja2.Environment:
+    env = jinja2.Environment(
+        loader=jinja2.FileSystemLoader(str(resource_dir("templates"))),
+        undefined=jinja2.StrictUndefined,
+        keep_trailing_newline=True,
+        trim_blocks=True,
+        lstrip_blocks=True,
+        autoescape=False,
+    )
+    env.filters["cdoubles"] = lambda xs: ", ".join(c_double(x) for x in xs)
+    env.filters["cints"] = lambda xs: ", ".join(str(int(x)) for x in xs)
+    env.filters["cfunction"] = lambda f: emit_function(f.function, f.c_name, list(f.args),
+                                                      list(f.results))
+    env.globals["P_of"] = lambda p: p.prefix.upper()
+    env.globals["zip"] = zip
+    return env
+
+
+def generate(spec: Spec, source: str = "spec") -> dict[str, str]:
+    """File name -> content of the whole package."""
+    env = _environment()
+    rt = f"{spec.name}_"
+    common = {"source": Path(source).name, "rt": rt, "RT": rt.upper(), "spec": spec}
+    files = runtime_files(rt)
+    problems = package_problems(spec)
+    templates = set(env.list_templates())
+    for p in problems:
+        ctx = {**common, "p": p, "P": p.prefix.upper()}
+        for suffix in SOLVER_FILES:
+            name = f"{p.template}{suffix}.j2"
+            if name in templates:
+                files[f"{p.prefix}{suffix}"] = env.get_template(name).render(ctx)
+    sources = sorted(n for n in files if n.endswith(".c"))
+    headers = sorted(n for n in files if n.endswith(".h"))
+    ctx = {**common, "problems": problems, "sources": sources, "headers": headers,
+           "name": spec.name, "team_initial": initial_team_state(spec).ravel()}
+    for name, template in PACKAGE_FILES:
+        files[name] = env.get_template(template).render(ctx)
+    return files

@@ -1,0 +1,118 @@
+"""Algorithm 1 in simulation: the plant and the sensors in Python, everything a robot would run
+(the estimators, the margins, the NMPC and its policy) in the generated station, through cffi.
+
+Each sample k: the sensors measure the true team (and the odometry of the last sample), the
+station's step gives the commands, its preparation readies the next sample, the plant moves the
+robots. With estimator "truth" the station is given the true states (no covariance margins).
+Everything is seeded.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from ..model import initial_team_state, team_models
+from ..spec import Spec
+from .plant import TeamPlant
+from .sensors import TeamSensors
+
+ESTIMATORS = ("truth", "ekf", "mhe")
+CONTROLLERS = ("nmpc", "reference")
+
+
+@dataclass
+class Log:
+    """Everything a run produced, per step k = 0..steps (arrays indexed [k, robot, ...])."""
+
+    spec: Spec
+    estimator: str
+    controller: str
+    plant: str
+    t: np.ndarray
+    x_true: np.ndarray
+    x_est: np.ndarray
+    P_est: np.ndarray
+    x_ref: np.ndarray
+    u: np.ndarray
+    timing_s: dict[str, np.ndarray] = field(default_factory=dict)
+    estimator_status: np.ndarray | None = None
+    controller_status: np.ndarray | None = None
+    controller_failures: int = 0
+    controller_relaxations: int = 0
+    controller_replans: int = 0
+    #: what the station was given per sample: y (steps+1, M, ny), u_odometry (steps+1, M, nu),
+    #: xi_odometry (steps+1, nxi); zero odometry at the first sample (the estimators start)
+    inputs: dict[str, np.ndarray] = field(default_factory=dict)
+
+
+def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "nmpc",
+             seed: int = 0, x0: np.ndarray | None = None,
+             measurement_sigma: tuple[float, ...] | None = None, plant: str = "model",
+             progress: bool = False) -> Log:
+    """Run Algorithm 1 for spec.steps samples with the package's station."""
+    from tqdm import tqdm
+
+    models = team_models(spec)
+    M, nx, nu = len(models), models[0].nx, models[0].nu
+    rng = np.random.default_rng(seed)
+    sensors = TeamSensors(spec, models, rng, measurement_sigma)
+    team = TeamPlant(models, plant)
+    xi_fn = models[0].observer_speed_function
+    truth = estimator == "truth"
+    station = package.station(estimate="external" if truth else estimator, control=controller)
+    steps, dt = spec.steps, spec.dt
+    x = initial_team_state(spec) if x0 is None else np.array(x0, dtype=float)
+    t = np.arange(steps + 1) * dt
+    log = Log(spec, estimator, controller, plant, t,
+              x_true=np.zeros((steps + 1, M, nx)), x_est=np.zeros((steps + 1, M, nx)),
+              P_est=np.zeros((steps + 1, M, nx, nx)), x_ref=np.zeros((steps + 1, M, nx)),
+              u=np.zeros((steps, M, nu)))
+    times = {name: np.zeros(steps) for name in ("feedback", "preparation", "total")}
+    times["estimator"] = np.zeros((steps, M))
+    est_status = np.zeros((steps + 1, M), dtype=int)
+    ctrl_status = np.zeros(steps, dtype=int)
+    u_odo, xi_odo = np.zeros((M, nu)), np.zeros(models[0].nxi)
+    u, xi_prev = np.zeros((M, nu)), None
+    inputs = {"y": np.zeros((steps + 1, M, models[0].ny)),
+              "u_odometry": np.zeros((steps + 1, M, nu)),
+              "xi_odometry": np.zeros((steps + 1, models[0].nxi))}
+    for k in tqdm(range(steps + 1), disable=not progress, desc=spec.name, unit="step"):
+        xi = np.array(xi_fn(t[k])).ravel()
+        if not truth:
+            y = sensors.measure(x)
+            if k > 0:
+                u_odo, xi_odo = sensors.odometry(u, xi_prev)
+            inputs["y"][k], inputs["u_odometry"][k], inputs["xi_odometry"][k] = y, u_odo, xi_odo
+        if truth:
+            u = station.step_with_states(t[k], x) if k < steps else u
+        elif k < steps:
+            u = station.step(t[k], y, None, u_odo, xi_odo)
+        else:  # the last sample is only estimated
+            station.estimate(y, None, u_odo, xi_odo)
+        log.x_true[k] = x
+        if truth:
+            log.x_est[k] = x
+        else:
+            log.x_est[k], log.P_est[k] = station.estimates()
+        log.x_ref[k] = np.array([np.array(m.reference(t[k])[0]).ravel() for m in models])
+        est_status[k] = [station.estimator_status(i) for i in range(M)]
+        if k == steps:
+            break
+        station.prepare()
+        est_status[k] = [station.estimator_status(i) for i in range(M)]
+        ctrl_status[k] = station.control_status
+        times["feedback"][k] = station.control_time
+        times["preparation"][k] = station.nmpc_preparation_time
+        times["total"][k] = station.step_time + station.prepare_time
+        times["estimator"][k] = [0.0 if truth else station.estimator_time(i) for i in range(M)]
+        log.u[k] = u
+        x = team.step(x, u, xi)
+        xi_prev = xi
+    log.timing_s, log.inputs = times, inputs
+    log.estimator_status, log.controller_status = est_status, ctrl_status
+    log.controller_failures = station.control_failures
+    log.controller_relaxations = station.nmpc.relaxations if controller == "nmpc" else 0
+    log.controller_replans = station.replans
+    return log

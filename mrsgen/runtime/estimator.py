@@ -1,0 +1,69 @@
+"""A robot's estimator as the station runs it (its MHE with heading hypotheses, or its EKF),
+from Python: a thin wrapper of `<spec>_<robot>_estimator`."""
+
+from __future__ import annotations
+
+from .csolver import CSolver, EstimateAccess
+
+
+class Estimator(EstimateAccess, CSolver):
+    """kind: "mhe" or "ekf" (None: the spec's). Noise sigmas given replace the spec's."""
+
+    def __init__(self, package, robot: str, kind: str | None = None,
+                 odometry_sigma=None, measurement_sigma=None):
+        prefix = f"{package.spec.name}_{robot}_estimator"
+        super().__init__(package, prefix)
+        self._fn("init")(self._ws)
+        self.robot = robot
+        self.nx = self.problem.nx
+        mhe = package.problems[self.problem.mhe_prefix]
+        self.nu, self.nxi, self.ny = mhe.nu, mhe.nxi, mhe.ny
+        if kind is not None:
+            self._checked("set_kind", package.modes[f"ESTIMATE_{kind.upper()}"])
+        if odometry_sigma is not None or measurement_sigma is not None:
+            self.set_noise(mhe.odometry_sigma if odometry_sigma is None else odometry_sigma,
+                           mhe.measurement_sigma if measurement_sigma is None
+                           else measurement_sigma)
+
+    def set_noise(self, odometry_sigma, measurement_sigma) -> None:
+        odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
+        meas, _b = self._vec(measurement_sigma, self.ny)
+        self._fn("set_noise")(self._ws, odo, meas)
+
+    def start(self, y) -> int:
+        cy, _ = self._vec(y, self.ny)
+        return self._call("start", cy)
+
+    def feedback(self, y, u, xi) -> int:
+        """y None: no measurement this sample."""
+        cy, _a = (self._ffi.NULL, None) if y is None else self._vec(y, self.ny)
+        cu, _b = self._vec(u, self.nu)
+        cxi, _c = self._vec(xi, self.nxi)
+        return self._call("feedback", cy, cu, cxi)
+
+    def preparation(self) -> int:
+        return self._call("preparation")
+
+    @property
+    def status(self) -> int:
+        return self._call("status")
+
+    @property
+    def hypotheses(self) -> int:
+        return self._call("hypotheses")
+
+    @property
+    def reductions(self) -> int:
+        return self._call("reductions")
+
+    @property
+    def cost(self) -> float:
+        return float(self._fn("cost")(self._ws))
+
+    @property
+    def feedback_time(self) -> float:
+        return float(self._fn("feedback_time")(self._ws))
+
+    @property
+    def preparation_time(self) -> float:
+        return float(self._fn("preparation_time")(self._ws))

@@ -1,0 +1,98 @@
+"""The generated MHE of one robot from Python: one C workspace, its real-time iteration and its
+window. The heading hypotheses a robot's estimator runs are C (runtime.estimator)."""
+
+from __future__ import annotations
+
+from .csolver import CSolver, EstimateAccess, RtiTiming
+
+
+class Mhe(EstimateAccess, RtiTiming, CSolver):
+    """The generated MHE of one robot (one workspace)."""
+
+    def __init__(self, package, prefix: str, iterations: int | None = None):
+        super().__init__(package, prefix)
+        self._fn("init")(self._ws)
+        p = self.problem
+        self.nx, self.nu, self.nxi, self.ny, self.ne = p.nx, p.nu, p.nxi, p.ny, p.ne
+        self.nw = p.nw
+        if iterations is not None:
+            self.set_iterations(iterations)
+
+    # configuration
+    def set_noise(self, odometry_sigma, measurement_sigma) -> None:
+        odo, _a = self._vec(odometry_sigma, self.nw)
+        meas, _b = self._vec(measurement_sigma, self.ny)
+        self._fn("set_noise")(self._ws, odo, meas)
+
+    def set_weights(self, odometry_weight, measurement_weight) -> None:
+        odo, _a = self._vec(odometry_weight, self.nw)
+        meas, _b = self._vec(measurement_weight, self.ny)
+        self._fn("set_weights")(self._ws, odo, meas)
+
+    def set_iterations(self, iterations: int) -> None:
+        self._fn("set_iterations")(self._ws, int(iterations))
+
+    def set_heading(self, phi: float) -> None:
+        self._fn("set_heading")(self._ws, float(phi))
+
+    def rotate_heading(self, delta: float) -> None:
+        self._fn("rotate_heading")(self._ws, float(delta))
+
+    def set_prior(self, xbar, P0) -> None:
+        cx, _a = self._vec(xbar, self.nx)
+        cP, _b = self._vec(P0, self.nx * self.nx)
+        self._fn("set_prior")(self._ws, cx, cP)
+
+    # the RTI cycle
+    def start(self, y) -> int:
+        cy, _ = self._vec(y, self.ny)
+        return self._call("start", cy)
+
+    def preparation(self) -> int:
+        return self._call("preparation")
+
+    def feedback(self, y, u, xi) -> int:
+        """y None: no measurement this sample."""
+        cy, _a = (self._ffi.NULL, None) if y is None else self._vec(y, self.ny)
+        cu, _b = self._vec(u, self.nu)
+        cxi, _c = self._vec(xi, self.nxi)
+        return self._call("feedback", cy, cu, cxi)
+
+    def iterate(self, max_iter: int = 50, tol: float = 1e-10) -> int:
+        return self._call("iterate", int(max_iter), float(tol))
+
+    # results
+    def window(self) -> dict:
+        """The current window: n samples, states (n, nx), speeds (n-1, nw), data, prior."""
+        ns = self.ne + 1
+        cx, x = self._out(ns * self.nx)
+        cw, w = self._out(self.ne * self.nw)
+        cb, xbar = self._out(self.nx)
+        cP, P0 = self._out(self.nx * self.nx)
+        n = int(self._fn("get_window")(self._ws, cx, cw, cb, cP))
+        cy, y = self._out(ns * self.ny)
+        co, odo = self._out(self.ne * self.nw)
+        self._fn("get_data")(self._ws, cy, co)
+        return {"n": n, "x": x.reshape(ns, self.nx)[:n], "w": w.reshape(self.ne, self.nw)[:n - 1],
+                "y": y.reshape(ns, self.ny)[:n], "odometry": odo.reshape(self.ne, self.nw)[:n - 1],
+                "xbar": xbar, "P0": P0.reshape(self.nx, self.nx)}
+
+    @property
+    def cost(self) -> float:
+        return float(self._fn("cost")(self._ws))
+
+    @property
+    def model_cost(self) -> float:
+        return float(self._fn("model_cost")(self._ws))
+
+    @property
+    def n(self) -> int:
+        return int(self._fn("window")(self._ws))
+
+    @property
+    def active_bounds(self) -> int:
+        return int(self._fn("active_bounds")(self._ws))
+
+    @property
+    def last_iterations(self) -> int:
+        return int(self._fn("last_iterations")(self._ws))

@@ -1,0 +1,154 @@
+"""The generated team NMPC from Python: one workspace of `<spec>_nmpc` (numpy in, numpy out;
+the numerics and timing happen in C). The loop around it (margins, replans) is the station's."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .csolver import CSolver, RtiTiming
+
+
+class Nmpc(RtiTiming, CSolver):
+    """The generated team NMPC. Team vectors: robot-major (M*nx states, M*nu controls)."""
+
+    def __init__(self, package, prefix: str, iterations: int | None = None,
+                 kkt_tolerance: float | None = None, qp_max_iter: int | None = None,
+                 inside: tuple | None = None):
+        super().__init__(package, prefix, inside)
+        if inside is None:
+            self._fn("init")(self._ws)
+        p = self.problem
+        self.M, self.nx, self.nu, self.N = p.M, p.nx, p.nu, p.N
+        self.mnx, self.mnu = p.M * p.nx, p.M * p.nu
+        self.iterations = p.iterations if iterations is None else int(iterations)
+        self.kkt_tolerance = p.kkt_tolerance if kkt_tolerance is None else float(kkt_tolerance)
+        if inside is None or iterations is not None or kkt_tolerance is not None:
+            self._fn("set_options")(self._ws, self.iterations, self.kkt_tolerance,
+                                    int(qp_max_iter or 0))
+        # buffers reused every call (no allocation per step)
+        self._x0 = np.zeros(self.mnx)
+        self._cx0 = self._ffi.from_buffer("double[]", self._x0)
+        self._u0 = np.zeros(self.mnu)
+        self._cu0 = self._ffi.from_buffer("double[]", self._u0)
+        self._feedback = self._fn("feedback")
+        self._iterate = self._fn("iterate")
+        self._prep = self._fn("preparation")
+        self._shift = self._fn("shift")
+        self._get = self._fn("get")
+
+    def _set_x0(self, x_team) -> None:
+        self._x0[:] = np.asarray(x_team, dtype=np.float64).reshape(-1)
+
+    # --- the RTI phases
+    def initialize(self, x_team, t: float) -> int:
+        self._set_x0(x_team)
+        return int(self._fn("initialize")(self._ws, self._cx0, float(t)))
+
+    def preparation(self) -> int:
+        return int(self._prep(self._ws))
+
+    def feedback(self, x_team) -> int:
+        """One QP (RTI) or, with iterations > 1, up to that many Gauss-Newton steps."""
+        self._set_x0(x_team)
+        fn = self._iterate if self.iterations > 1 else self._feedback
+        return int(fn(self._ws, self._cx0))
+
+    def shift(self) -> None:
+        self._shift(self._ws)
+
+    def set_time(self, t: float) -> None:
+        self._fn("set_time")(self._ws, float(t))
+
+    # --- iterated to convergence
+    def solve(self, x_team, t: float, max_iter: int = 200, tol: float | None = None) -> dict:
+        """Iterated to convergence from scratch (KKT residual < tol, default the spec's)."""
+        self._set_x0(x_team)
+        tol = self.kkt_tolerance if tol is None else float(tol)
+        status = int(self._fn("solve_to")(self._ws, self._cx0, float(t), int(max_iter), tol))
+        return {"u": self.controls, "x": self.states, "cost": self.cost, "kkt": self.kkt,
+                "status": status, "iterations": self.gn_iterations,
+                "qp_iterations": self.qp_iterations}
+
+    # --- results
+    @property
+    def u0(self) -> np.ndarray:
+        self._get(self._ws, self._ffi.NULL, self._ffi.NULL, self._cu0)
+        return self._u0.copy()
+
+    @property
+    def controls(self) -> np.ndarray:
+        cu, u = self._out(self.N * self.mnu)
+        self._get(self._ws, cu, self._ffi.NULL, self._ffi.NULL)
+        return u.reshape(self.N, self.mnu)
+
+    @property
+    def states(self) -> np.ndarray:
+        cx, x = self._out((self.N + 1) * self.mnx)
+        self._get(self._ws, self._ffi.NULL, cx, self._ffi.NULL)
+        return x.reshape(self.N + 1, self.mnx)
+
+    def reference(self) -> tuple[np.ndarray, np.ndarray]:
+        cx, x = self._out((self.N + 1) * self.mnx)
+        cu, u = self._out(self.N * self.mnu)
+        self._fn("get_reference")(self._ws, cx, cu)
+        return x.reshape(self.N + 1, self.mnx), u.reshape(self.N, self.mnu)
+
+    def simulate(self, x_team, u_team, t: float) -> np.ndarray:
+        """One step of the team model (the plant of a simulation with the solver's model)."""
+        cx, _a = self._vec(x_team, self.mnx)
+        cu, _b = self._vec(u_team, self.mnu)
+        cn, xn = self._out(self.mnx)
+        self._fn("simulate")(self._ws, cx, cu, float(t), cn)
+        return xn
+
+    @property
+    def active_set(self) -> np.ndarray:
+        p = self.problem
+        codes = self._ffi.new("int[]", 2 * p.nq + max(p.nc, 1))
+        n = int(self._fn("active_set")(self._ws, codes))
+        return np.array([codes[i] for i in range(n)], dtype=int)
+
+    @property
+    def time(self) -> float:
+        return float(self._fn("time")(self._ws))
+
+    @property
+    def cost(self) -> float:
+        return float(self._fn("cost")(self._ws))
+
+    @property
+    def kkt(self) -> float:
+        return float(self._fn("kkt")(self._ws))
+
+    @property
+    def status(self) -> int:
+        return int(self._fn("status")(self._ws))
+
+    @property
+    def qp_iterations(self) -> int:
+        return int(self._fn("qp_iterations")(self._ws))
+
+    @property
+    def gn_iterations(self) -> int:
+        return int(self._fn("gn_iterations")(self._ws))
+
+    @property
+    def relaxations(self) -> int:
+        """QPs that were infeasible and solved with the violated rows of their first stages kept
+        no worse than the plan."""
+        return int(self._fn("relaxations")(self._ws))
+
+    def set_options(self, iterations: int | None = None, kkt_tolerance: float | None = None,
+                    qp_max_iter: int | None = None) -> None:
+        """Gauss-Newton steps per sample, KKT tolerance, QP iteration limit (None: unchanged)."""
+        if iterations is not None:
+            self.iterations = int(iterations)
+        if kkt_tolerance is not None:
+            self.kkt_tolerance = float(kkt_tolerance)
+        self._fn("set_options")(self._ws, self.iterations, self.kkt_tolerance,
+                                int(qp_max_iter or 0))
+
+    def set_row_distances(self, d) -> None:
+        """Distances each collision row of a stage keeps (pairs, then observer rows)."""
+        cd, _ = self._vec(d, self.problem.nc_stage)
+        self._checked("set_row_distances", cd)

@@ -1,0 +1,122 @@
+"""The team station (Algorithm 1 per sample, in C) from Python: a thin wrapper of
+`<spec>_station`. Team arrays are robot-major: y (M, ny), u (M, nu), x (M, nx), P (M, nx, nx)."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .csolver import CSolver
+from .nmpc import Nmpc
+
+ESTIMATES = ("mhe", "ekf", "external")
+CONTROLS = ("nmpc", "reference")
+
+
+class Station(CSolver):
+    """estimate: "mhe", "ekf" or "external" (states given to step_with_states); None: the spec's.
+    control: "nmpc" or "reference" (the reference speeds, no feedback)."""
+
+    def __init__(self, package, estimate: str | None = None, control: str = "nmpc"):
+        super().__init__(package, f"{package.spec.name}_station")
+        self._fn("init")(self._ws)
+        p = self.problem
+        self.M, self.nx, self.nu, self.ny, self.nxi = p.M, p.nx, p.nu, p.ny, p.nxi
+        self.estimate_kind = estimate or package.spec.estimator.kind
+        self.control_kind = control
+        if self.estimate_kind not in ESTIMATES or control not in CONTROLS:
+            raise ValueError(f"estimate one of {ESTIMATES}, control one of {CONTROLS}")
+        modes = package.modes
+        self._checked("set_modes", modes[f"ESTIMATE_{self.estimate_kind.upper()}"],
+                      modes[f"CONTROL_{control.upper()}"])
+        # buffers reused every call
+        self._y, self._cy = self._buffer(self.M * self.ny)
+        self._valid = self._ffi.new("int[]", self.M)
+        self._uo, self._cuo = self._buffer(self.M * self.nu)
+        self._xo, self._cxo = self._buffer(self.nxi)
+        self._u, self._cu = self._buffer(self.M * self.nu)
+        self._x, self._cx = self._buffer(self.M * self.nx)
+        self._P, self._cP = self._buffer(self.M * self.nx * self.nx)
+        self.nmpc = Nmpc(package, p.nmpc_prefix, inside=(self, self._fn("nmpc")(self._ws)))
+
+    def _buffer(self, n: int):
+        arr = np.zeros(n)
+        return arr, self._ffi.from_buffer("double[]", arr)
+
+    def set_noise(self, robot: int, odometry_sigma, measurement_sigma) -> None:
+        odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
+        meas, _b = self._vec(measurement_sigma, self.ny)
+        self._checked("set_noise", int(robot), odo, meas)
+
+    def _inputs(self, y, y_valid, u_odometry, xi_odometry) -> None:
+        self._y[:] = np.asarray(y, dtype=float).reshape(-1)
+        valid = np.ones(self.M, dtype=bool) if y_valid is None else np.asarray(y_valid, bool)
+        for i in range(self.M):
+            self._valid[i] = int(valid[i])
+        self._uo[:] = np.asarray(u_odometry, dtype=float).reshape(-1)
+        self._xo[:] = np.asarray(xi_odometry, dtype=float).reshape(-1)
+
+    # --- one sample
+    def step(self, t: float, y, y_valid, u_odometry, xi_odometry) -> np.ndarray:
+        """Commands (M, nu) for the measurements y (M, ny; y_valid (M,) or None: all valid) and
+        the odometry of the last sample; the status is in `last_status`."""
+        self._inputs(y, y_valid, u_odometry, xi_odometry)
+        self.last_status = int(self._fn("step")(self._ws, float(t), self._cy, self._valid,
+                                                self._cuo, self._cxo, self._cu))
+        return self._u.reshape(self.M, self.nu).copy()
+
+    def step_with_states(self, t: float, x, P=None) -> np.ndarray:
+        """Commands for given states (M, nx) and covariances (M, nx, nx) or None (no margins)."""
+        self._x[:] = np.asarray(x, dtype=float).reshape(-1)
+        cP = self._ffi.NULL
+        if P is not None:
+            self._P[:] = np.asarray(P, dtype=float).reshape(-1)
+            cP = self._cP
+        self.last_status = int(self._fn("step_with_states")(self._ws, float(t), self._cx, cP,
+                                                            self._cu))
+        return self._u.reshape(self.M, self.nu).copy()
+
+    def estimate(self, y, y_valid, u_odometry, xi_odometry) -> int:
+        """Only the estimators' part of a step."""
+        self._inputs(y, y_valid, u_odometry, xi_odometry)
+        self.last_status = int(self._fn("estimate")(self._ws, self._cy, self._valid, self._cuo,
+                                                    self._cxo))
+        return self.last_status
+
+    def prepare(self) -> int:
+        return self._call("prepare")
+
+    # --- results
+    def estimates(self) -> tuple[np.ndarray, np.ndarray]:
+        """The team's estimate (M, nx) and covariances (M, nx, nx)."""
+        self._fn("get_estimate")(self._ws, self._cx, self._cP)
+        return (self._x.reshape(self.M, self.nx).copy(),
+                self._P.reshape(self.M, self.nx, self.nx).copy())
+
+    @property
+    def row_distances(self) -> np.ndarray:
+        n = len(self.problem.row_a)
+        cd, d = self._out(max(n, 1))
+        self._fn("get_row_distances")(self._ws, cd)
+        return d[:n]
+
+    def estimator_status(self, robot: int) -> int:
+        return int(self._fn("estimator_status")(self._ws, int(robot)))
+
+    def estimator_time(self, robot: int) -> float:
+        return float(self._fn("estimator_time")(self._ws, int(robot)))
+
+    def _int(self, name: str) -> int:
+        return int(self._fn(name)(self._ws))
+
+    def _seconds(self, name: str) -> float:
+        return float(self._fn(name)(self._ws))
+
+    control_status = property(lambda self: self._int("control_status"))
+    prepare_status = property(lambda self: self._int("prepare_status"))
+    replans = property(lambda self: self._int("replans"))
+    control_failures = property(lambda self: self._int("control_failures"))
+    estimator_failures = property(lambda self: self._int("estimator_failures"))
+    step_time = property(lambda self: self._seconds("step_time"))
+    prepare_time = property(lambda self: self._seconds("prepare_time"))
+    control_time = property(lambda self: self._seconds("control_time"))
+    nmpc_preparation_time = property(lambda self: self._seconds("nmpc_preparation_time"))

@@ -1,0 +1,29 @@
+"""The main job: build the spec's package, run Algorithm 1, write results.json and the plots."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+from ..loop import simulate
+from ..runtime import build
+from ..spec import Spec
+from .metrics import results
+from .plots import plot_run
+
+
+def run_closed_loop(spec: Spec, estimator: str, controller: str, *, seed: int = 0,
+                    plant: str = "model", out: Path | None = None,
+                    progress: bool = False) -> tuple[dict, list[Path]]:
+    package = build(spec)
+    log = simulate(spec, package, estimator=estimator, controller=controller, seed=seed,
+                   plant=plant, progress=progress)
+    result = results(log)
+    result["seed"] = seed
+    plots: list[Path] = []
+    if out is not None:
+        out = Path(out)
+        out.mkdir(parents=True, exist_ok=True)
+        (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
+        plots = plot_run(log, out)
+    return result, plots

@@ -1,0 +1,45 @@
+"""The text tables the commands print: timing (as the paper's Tables 3 and 5) and the MHE-vs-EKF
+study (as its Fig. 2 in numbers)."""
+
+from __future__ import annotations
+
+
+def bench_table(result: dict) -> str:
+    """Text tables of run_bench's result (ms)."""
+    head = f"{'solver':<10}{'phase':<14}{'median':>9}{'avg':>9}{'p99':>9}{'max':>9}"
+
+    def row(solver: str, phase: str, s: dict) -> str:
+        return (f"{solver:<10}{phase:<14}{s['median']:9.4f}{s['avg']:9.4f}{s['p99']:9.4f}"
+                f"{s['max']:9.4f}")
+
+    lines = [f"{result['spec']}: times per sample measured inside C, one core (ms)", head]
+    for name in ("preparation_ms", "feedback_ms", "step_ms"):
+        lines.append(row("NMPC", name[:-3], result["nmpc"][name]))
+    for robot, phases in result.get("mhe", {}).items():
+        for name in ("preparation_ms", "feedback_ms", "step_ms"):
+            lines.append(row(f"MHE {robot}", name[:-3], phases[name]))
+    lines.append(row("total", "per sample", result["total_ms"]))
+    lines += ["", "peers (same NLP, same process):", head]
+    lines.append(row("IPOPT", "NMPC step", result["peers"]["ipopt"]["step_ms"]))
+    if "ipopt_mhe" in result["peers"]:
+        lines.append(row("IPOPT", "MHE step", result["peers"]["ipopt_mhe"]["step_ms"]))
+    lines.append(f"NMPC speedup vs IPOPT (ratio of medians): {result['speedup_vs_ipopt']:.1f}x")
+    if "speedup_vs_ipopt_mhe" in result:
+        lines.append(f"MHE speedup vs IPOPT (ratio of medians): "
+                     f"{result['speedup_vs_ipopt_mhe']:.1f}x")
+    return "\n".join(lines)
+
+
+def compare_table(result: dict) -> str:
+    """Average RMSE per noise case and estimator, steps to 1.5x the final level, and the share
+    of trajectories whose heading is within 0.2 rad from 5 s to the end."""
+    lines = [f"{result['spec']}: {result['runs']} runs x {result['robots']} robots per case",
+             f"{'case':<6}{'est':<5}{'pos RMSE m':>11}{'head RMSE rad':>14}{'pos steps':>10}"
+             f"{'head steps':>11}{'heading ok':>11}"]
+    for case in result["cases"]:
+        for est in ("mhe", "ekf"):
+            c = case[est]
+            lines.append(f"{case['case']:<6}{est.upper():<5}{c['position_rmse_avg']:11.4f}"
+                         f"{c['heading_rmse_avg']:14.3f}{c['position_steps_to_1_5x_final']:10d}"
+                         f"{c['heading_steps_to_1_5x_final']:11d}{c['heading_success']:11.2f}")
+    return "\n".join(lines)

@@ -1,0 +1,33 @@
+"""Durations as the benchmarks report them, and timing on one core."""
+
+from __future__ import annotations
+
+import os
+from contextlib import contextmanager
+
+import numpy as np
+
+
+def summary_ms(seconds) -> dict:
+    """median, avg, p99, max of a list of durations in seconds, in milliseconds."""
+    a = np.asarray(seconds, dtype=float) * 1e3
+    if a.size == 0:
+        return {"median": float("nan"), "avg": float("nan"), "p99": float("nan"),
+                "max": float("nan")}
+    return {"median": float(np.median(a)), "avg": float(a.mean()),
+            "p99": float(np.percentile(a, 99)), "max": float(a.max())}
+
+
+@contextmanager
+def one_core():
+    """Pin this process to one CPU while timing (restored afterwards), where the OS allows."""
+    if not hasattr(os, "sched_getaffinity"):
+        yield None
+        return
+    before = os.sched_getaffinity(0)
+    cpu = max(before)
+    try:
+        os.sched_setaffinity(0, {cpu})
+        yield cpu
+    finally:
+        os.sched_setaffinity(0, before)
