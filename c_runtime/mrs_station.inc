@@ -132,7 +132,8 @@ int STATION_FN(set_noise)(STATION *st, int robot, const double *odometry_sigma, 
 
 /* ---- one sample */
 
-/* Each robot's estimator: started by its first measurement, then fed every sample. */
+/* Each robot's estimator: started by its first measurement, then fed every sample (robot i's
+ * odometry u[i], and the observer's as robot i's estimator uses it, xi[i]). */
 static int estimate(STATION *st, const double *y, const int *y_valid, const double *u, const double *xi)
 {
     int i, status = MRS_OK;
@@ -143,7 +144,7 @@ static int estimate(STATION *st, const double *y, const int *y_valid, const doub
         if (!estimator_started(st, i)) {
             st_i = yi ? estimator_start(st, i, yi) : MRS_NOT_STARTED;
         } else {
-            st_i = estimator_feedback(st, i, yi, u + i * NU, xi);
+            st_i = estimator_feedback(st, i, yi, u + i * NU, xi + i * NXI);
         }
         estimator_results(st, i, st->core.x + i * NX, st->core.P + i * NX * NX, times);
         st->core.estimator_feedback_time[i] = times[0];

@@ -5,8 +5,8 @@ import numpy as np
 import pytest
 from conftest import EXAMPLES
 
+from mrsgen.loop.plant import plant_step_function
 from mrsgen.model import observer_constraint, pair_constraint, team_models
-from mrsgen.sim import plant_step_function
 from mrsgen.spec import load_spec
 
 

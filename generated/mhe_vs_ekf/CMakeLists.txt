@@ -6,13 +6,17 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 
 add_library(mhe_vs_ekf STATIC
     mhe_vs_ekf_R1_ekf.c
+    mhe_vs_ekf_R1_estimator.c
     mhe_vs_ekf_R1_mhe.c
     mhe_vs_ekf_R2_ekf.c
+    mhe_vs_ekf_R2_estimator.c
     mhe_vs_ekf_R2_mhe.c
     mhe_vs_ekf_R3_ekf.c
+    mhe_vs_ekf_R3_estimator.c
     mhe_vs_ekf_R3_mhe.c
     mhe_vs_ekf_nmpc.c
     mhe_vs_ekf_qp.c
+    mhe_vs_ekf_station.c
     mhe_vs_ekf_status.c
     mhe_vs_ekf_timer.c
 )

@@ -65,9 +65,9 @@ void mhe_vs_ekf_R1_mhe_set_prior(mhe_vs_ekf_R1_mhe *e, const double *xbar, const
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_NOT_FINITE (the old
  * prior is kept). */
 int mhe_vs_ekf_R1_mhe_preparation(mhe_vs_ekf_R1_mhe *e);
-/* The newest measurement y and the odometry u (robot), xi (observer) measured over the last
- * sample: the GN step(s); the estimate of x_q and its covariance are then ready (on a failure:
- * the prediction).
+/* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
+ * measured over the last sample: the GN step(s); the estimate of x_q and its covariance are then
+ * ready (on a failure: the prediction).
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE,
  * MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
 int mhe_vs_ekf_R1_mhe_feedback(mhe_vs_ekf_R1_mhe *e, const double *y, const double *u, const double *xi);

@@ -21,6 +21,7 @@ struct MHE_VS_EKF_WS_TYPE {
     double x[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX];
     double w[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];
     double y[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NY];
+    int yvalid[MHE_VS_EKF_WS_NE + 1];                      /* 0: no measurement at that sample */
     double odo[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[MHE_VS_EKF_WS_NX];

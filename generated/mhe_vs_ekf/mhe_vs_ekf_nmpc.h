@@ -87,8 +87,12 @@ int mhe_vs_ekf_nmpc_set_row_distances(mhe_vs_ekf_nmpc *ws, const double *d);
 int mhe_vs_ekf_nmpc_relaxations(mhe_vs_ekf_nmpc const *ws);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt. */
 void mhe_vs_ekf_nmpc_shift(mhe_vs_ekf_nmpc *ws);
-/* u: N x MNU, x: (N+1) x MNX, u0: MNU; any pointer may be NULL. */
+/* The plan: u N x MNU, x (N+1) x MNX, u0 its first controls (MNU, always within the
+ * limits); any pointer may be NULL. */
 void mhe_vs_ekf_nmpc_get(mhe_vs_ekf_nmpc const *ws, double *u, double *x, double *u0);
+/* The plan's team state at stage k (MNX): after a shift, stage 0 is the state predicted for now.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT (k outside 0..N). */
+int mhe_vs_ekf_nmpc_plan_state(mhe_vs_ekf_nmpc const *ws, int k, double *x);
 /* Reference of the horizon at the plan's time: xr (N+1) x MNX, ur N x MNU (either may be NULL). */
 void mhe_vs_ekf_nmpc_get_reference(mhe_vs_ekf_nmpc const *ws, double *xr, double *ur);
 /* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL). */

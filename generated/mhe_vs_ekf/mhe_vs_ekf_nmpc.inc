@@ -483,6 +483,13 @@ void NMPC_FN(get)(NMPC const *ws, double *u, double *x, double *u0)
     if (u0) memcpy(u0, ws->ubar, sizeof(double) * MNU);
 }
 
+int NMPC_FN(plan_state)(NMPC const *ws, int k, double *x)
+{
+    if (k < 0 || k > N) return MHE_VS_EKF_BAD_ARGUMENT;
+    memcpy(x, ws->xbar + k * MNX, sizeof(double) * MNX);
+    return MHE_VS_EKF_OK;
+}
+
 void NMPC_FN(get_reference)(NMPC const *ws, double *xr, double *ur)
 {
     int i, k;

@@ -28,7 +28,9 @@ enum mhe_vs_ekf_status {
     /* call order and iteration */
     MHE_VS_EKF_NOT_PREPARED = 20,          /* feedback without a (successful) preparation */
     MHE_VS_EKF_NOT_CONVERGED = 21,         /* an iterated solve stopped at its iteration limit */
-    MHE_VS_EKF_NOT_STARTED = 22            /* an estimator used before its start */
+    MHE_VS_EKF_NOT_STARTED = 22,           /* an estimator used before its start */
+    /* arguments */
+    MHE_VS_EKF_BAD_ARGUMENT = 30           /* an argument out of its documented range */
 };
 
 /* A short English description of a status code ("unknown status" for any other number). */

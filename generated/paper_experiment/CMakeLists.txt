@@ -6,11 +6,14 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 
 add_library(paper_experiment STATIC
     paper_experiment_R1_ekf.c
+    paper_experiment_R1_estimator.c
     paper_experiment_R1_mhe.c
     paper_experiment_R2_ekf.c
+    paper_experiment_R2_estimator.c
     paper_experiment_R2_mhe.c
     paper_experiment_nmpc.c
     paper_experiment_qp.c
+    paper_experiment_station.c
     paper_experiment_status.c
     paper_experiment_timer.c
 )

@@ -1,7 +1,7 @@
 # Builds libpaper_experiment.a and the example program; needs only a C99 compiler.
 CC ?= cc
 CFLAGS ?= -std=c99 -Wall -Wextra -pedantic -O2
-SOURCES = paper_experiment_R1_ekf.c paper_experiment_R1_mhe.c paper_experiment_R2_ekf.c paper_experiment_R2_mhe.c paper_experiment_nmpc.c paper_experiment_qp.c paper_experiment_status.c paper_experiment_timer.c
+SOURCES = paper_experiment_R1_ekf.c paper_experiment_R1_estimator.c paper_experiment_R1_mhe.c paper_experiment_R2_ekf.c paper_experiment_R2_estimator.c paper_experiment_R2_mhe.c paper_experiment_nmpc.c paper_experiment_qp.c paper_experiment_station.c paper_experiment_status.c paper_experiment_timer.c
 OBJECTS = $(SOURCES:.c=.o)
 
 all: libpaper_experiment.a paper_experiment_example

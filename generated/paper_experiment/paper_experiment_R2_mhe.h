@@ -65,9 +65,9 @@ void paper_experiment_R2_mhe_set_prior(paper_experiment_R2_mhe *e, const double 
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_STARTED, PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE, PAPER_EXPERIMENT_NOT_FINITE (the old
  * prior is kept). */
 int paper_experiment_R2_mhe_preparation(paper_experiment_R2_mhe *e);
-/* The newest measurement y and the odometry u (robot), xi (observer) measured over the last
- * sample: the GN step(s); the estimate of x_q and its covariance are then ready (on a failure:
- * the prediction).
+/* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
+ * measured over the last sample: the GN step(s); the estimate of x_q and its covariance are then
+ * ready (on a failure: the prediction).
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_STARTED, PAPER_EXPERIMENT_NOT_PREPARED, PAPER_EXPERIMENT_NOT_FINITE,
  * PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE. */
 int paper_experiment_R2_mhe_feedback(paper_experiment_R2_mhe *e, const double *y, const double *u, const double *xi);

@@ -17,6 +17,7 @@ static double objective(MHE const *e, int n)
         for (i = 0; i < NX; ++i) cost += v[i] * z[i];
     }
     for (k = 0; k < n; ++k) {
+        if (!e->yvalid[k]) continue;
         mhe_measure(e->x[k], h, H);
         for (i = 0; i < NY; ++i) {
             const double r = angle_row[i] ? paper_experiment_wrap_angle(e->y[k][i] - h[i]) : e->y[k][i] - h[i];

@@ -21,6 +21,7 @@ struct PAPER_EXPERIMENT_WS_TYPE {
     double x[PAPER_EXPERIMENT_WS_NE + 1][PAPER_EXPERIMENT_WS_NX];
     double w[PAPER_EXPERIMENT_WS_NE][PAPER_EXPERIMENT_WS_NW];
     double y[PAPER_EXPERIMENT_WS_NE + 1][PAPER_EXPERIMENT_WS_NY];
+    int yvalid[PAPER_EXPERIMENT_WS_NE + 1];                      /* 0: no measurement at that sample */
     double odo[PAPER_EXPERIMENT_WS_NE][PAPER_EXPERIMENT_WS_NW];
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[PAPER_EXPERIMENT_WS_NX];

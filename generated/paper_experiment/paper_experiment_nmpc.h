@@ -87,8 +87,12 @@ int paper_experiment_nmpc_set_row_distances(paper_experiment_nmpc *ws, const dou
 int paper_experiment_nmpc_relaxations(paper_experiment_nmpc const *ws);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt. */
 void paper_experiment_nmpc_shift(paper_experiment_nmpc *ws);
-/* u: N x MNU, x: (N+1) x MNX, u0: MNU; any pointer may be NULL. */
+/* The plan: u N x MNU, x (N+1) x MNX, u0 its first controls (MNU, always within the
+ * limits); any pointer may be NULL. */
 void paper_experiment_nmpc_get(paper_experiment_nmpc const *ws, double *u, double *x, double *u0);
+/* The plan's team state at stage k (MNX): after a shift, stage 0 is the state predicted for now.
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_BAD_ARGUMENT (k outside 0..N). */
+int paper_experiment_nmpc_plan_state(paper_experiment_nmpc const *ws, int k, double *x);
 /* Reference of the horizon at the plan's time: xr (N+1) x MNX, ur N x MNU (either may be NULL). */
 void paper_experiment_nmpc_get_reference(paper_experiment_nmpc const *ws, double *xr, double *ur);
 /* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL). */

@@ -28,7 +28,9 @@ enum paper_experiment_status {
     /* call order and iteration */
     PAPER_EXPERIMENT_NOT_PREPARED = 20,          /* feedback without a (successful) preparation */
     PAPER_EXPERIMENT_NOT_CONVERGED = 21,         /* an iterated solve stopped at its iteration limit */
-    PAPER_EXPERIMENT_NOT_STARTED = 22            /* an estimator used before its start */
+    PAPER_EXPERIMENT_NOT_STARTED = 22,           /* an estimator used before its start */
+    /* arguments */
+    PAPER_EXPERIMENT_BAD_ARGUMENT = 30           /* an argument out of its documented range */
 };
 
 /* A short English description of a status code ("unknown status" for any other number). */

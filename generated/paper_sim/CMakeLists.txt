@@ -6,13 +6,17 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 
 add_library(paper_sim STATIC
     paper_sim_R1_ekf.c
+    paper_sim_R1_estimator.c
     paper_sim_R1_mhe.c
     paper_sim_R2_ekf.c
+    paper_sim_R2_estimator.c
     paper_sim_R2_mhe.c
     paper_sim_R3_ekf.c
+    paper_sim_R3_estimator.c
     paper_sim_R3_mhe.c
     paper_sim_nmpc.c
     paper_sim_qp.c
+    paper_sim_station.c
     paper_sim_status.c
     paper_sim_timer.c
 )

@@ -65,9 +65,9 @@ void paper_sim_R1_mhe_set_prior(paper_sim_R1_mhe *e, const double *xbar, const d
  * Returns PAPER_SIM_OK, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_POSITIVE_DEFINITE, PAPER_SIM_NOT_FINITE (the old
  * prior is kept). */
 int paper_sim_R1_mhe_preparation(paper_sim_R1_mhe *e);
-/* The newest measurement y and the odometry u (robot), xi (observer) measured over the last
- * sample: the GN step(s); the estimate of x_q and its covariance are then ready (on a failure:
- * the prediction).
+/* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
+ * measured over the last sample: the GN step(s); the estimate of x_q and its covariance are then
+ * ready (on a failure: the prediction).
  * Returns PAPER_SIM_OK, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_PREPARED, PAPER_SIM_NOT_FINITE,
  * PAPER_SIM_NOT_POSITIVE_DEFINITE. */
 int paper_sim_R1_mhe_feedback(paper_sim_R1_mhe *e, const double *y, const double *u, const double *xi);

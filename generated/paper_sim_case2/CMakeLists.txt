@@ -6,13 +6,17 @@ set(CMAKE_C_STANDARD_REQUIRED ON)
 
 add_library(paper_sim_case2 STATIC
     paper_sim_case2_R1_ekf.c
+    paper_sim_case2_R1_estimator.c
     paper_sim_case2_R1_mhe.c
     paper_sim_case2_R2_ekf.c
+    paper_sim_case2_R2_estimator.c
     paper_sim_case2_R2_mhe.c
     paper_sim_case2_R3_ekf.c
+    paper_sim_case2_R3_estimator.c
     paper_sim_case2_R3_mhe.c
     paper_sim_case2_nmpc.c
     paper_sim_case2_qp.c
+    paper_sim_case2_station.c
     paper_sim_case2_status.c
     paper_sim_case2_timer.c
 )

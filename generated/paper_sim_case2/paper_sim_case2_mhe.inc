@@ -167,9 +167,37 @@ static void hold_update(double *P, double *xm, int j, double target, double *g)
 }
 
 #endif
+/* The measurement update of sample k's covariance: Pf = Pp - Pp H' S^-1 H Pp with
+ * S = H Pp H' + V^-1 (Cholesky factor to S), PHt = Pp H', T = S^-1 H Pp = K'. Without a
+ * measurement Pf = Pp and K = 0. */
+static int covariance_update(MHE *e, int k, double *PHt, double *S, double *T)
+{
+    const double *H = e->H[k], *Pp = e->Pp[k];
+    double *Pf = e->Pf[k];
+    int i, j;
+    if (!e->yvalid[k]) {
+        memcpy(Pf, Pp, sizeof(e->Pf[k]));
+        memset(T, 0, sizeof(double) * NY * NX);
+        memset(PHt, 0, sizeof(double) * NX * NY);
+        return PAPER_SIM_CASE2_OK;
+    }
+    paper_sim_case2_mat_mul_nt(NX, NX, NY, Pp, H, PHt);
+    paper_sim_case2_mat_mul(NY, NX, NY, H, PHt, S);
+    for (i = 0; i < NY; ++i) S[i * NY + i] += 1.0 / e->measurement_weight[i];
+    if (paper_sim_case2_cholesky(NY, S) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
+    for (i = 0; i < NX; ++i) {
+        for (j = 0; j < NY; ++j) T[j * NX + i] = PHt[i * NY + j];
+    }
+    paper_sim_case2_cholesky_solve(NY, NX, S, T);
+    paper_sim_case2_mat_mul(NX, NY, NX, PHt, T, Pf);
+    for (i = 0; i < NX * NX; ++i) Pf[i] = Pp[i] - Pf[i];
+    paper_sim_case2_symmetrize(NX, Pf);
+    return PAPER_SIM_CASE2_OK;
+}
+
 /* Kalman filter of the GN step over samples 0..n-1: covariances and gains everywhere, means up to
  * sample n-2 (the newest sample's measurement and the last interval's odometry may be unknown:
- * finish() completes them). */
+ * finish() completes them). A sample without a measurement (yvalid 0) has no update. */
 static int forward(MHE *e)
 {
     const int n = e->n;
@@ -181,19 +209,8 @@ static int forward(MHE *e)
     memcpy(e->Pp[0], e->P0, sizeof(e->P0));
     for (k = 0; k < n; ++k) {
         const double *H = e->H[k];
-        double *Pp = e->Pp[k], *Pf = e->Pf[k];
-        /* measurement update: S = H Pp H' + V^-1, Pf = Pp - Pp H' S^-1 H Pp */
-        paper_sim_case2_mat_mul_nt(NX, NX, NY, Pp, H, PHt);
-        paper_sim_case2_mat_mul(NY, NX, NY, H, PHt, S);
-        for (i = 0; i < NY; ++i) S[i * NY + i] += 1.0 / e->measurement_weight[i];
-        if (paper_sim_case2_cholesky(NY, S) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
-        for (i = 0; i < NX; ++i) {
-            for (j = 0; j < NY; ++j) T[j * NX + i] = PHt[i * NY + j];
-        }
-        paper_sim_case2_cholesky_solve(NY, NX, S, T); /* T = S^-1 H Pp = K' */
-        paper_sim_case2_mat_mul(NX, NY, NX, PHt, T, Pf);
-        for (i = 0; i < NX * NX; ++i) Pf[i] = Pp[i] - Pf[i];
-        paper_sim_case2_symmetrize(NX, Pf);
+        double *Pf = e->Pf[k];
+        if (covariance_update(e, k, PHt, S, T) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
         if (k == n - 1) {
 #if STATE_BOUNDS
             /* held states of the newest sample: covariance and gains now, means in finish() */
@@ -208,19 +225,23 @@ static int forward(MHE *e)
             memcpy(e->S, S, sizeof(S));
             break;
         }
-        residual(e, k, r);
-        for (i = 0; i < NY; ++i) {
-            double s = r[i];
-            for (j = 0; j < NX; ++j) s -= H[i * NX + j] * e->xp[k][j];
-            nu[i] = s;
-            r[i] = s;
-        }
-        paper_sim_case2_cholesky_solve(NY, 1, S, r); /* r = S^-1 nu */
-        for (i = 0; i < NY; ++i) e->model_cost_head += nu[i] * r[i];
-        for (i = 0; i < NX; ++i) {
-            double s = e->xp[k][i];
-            for (j = 0; j < NY; ++j) s += PHt[i * NY + j] * r[j];
-            e->xf[k][i] = s;
+        if (e->yvalid[k]) {
+            residual(e, k, r);
+            for (i = 0; i < NY; ++i) {
+                double s = r[i];
+                for (j = 0; j < NX; ++j) s -= H[i * NX + j] * e->xp[k][j];
+                nu[i] = s;
+                r[i] = s;
+            }
+            paper_sim_case2_cholesky_solve(NY, 1, S, r); /* r = S^-1 nu */
+            for (i = 0; i < NY; ++i) e->model_cost_head += nu[i] * r[i];
+            for (i = 0; i < NX; ++i) {
+                double s = e->xp[k][i];
+                for (j = 0; j < NY; ++j) s += PHt[i * NY + j] * r[j];
+                e->xf[k][i] = s;
+            }
+        } else {
+            memcpy(e->xf[k], e->xp[k], sizeof(e->xf[k]));
         }
 #if STATE_BOUNDS
         for (j = 0; j < NX; ++j) {
@@ -279,16 +300,20 @@ static int finish(MHE *e)
             e->xp[k + 1][i] = s;
         }
     }
-    residual(e, n - 1, r);
-    for (i = 0; i < NY; ++i) {
-        double s = r[i];
-        for (j = 0; j < NX; ++j) s -= e->H[n - 1][i * NX + j] * e->xp[n - 1][j];
-        nu[i] = s;
-        z[i] = s;
-    }
-    paper_sim_case2_cholesky_solve(NY, 1, e->S, z);
     e->model_cost = e->model_cost_head;
-    for (i = 0; i < NY; ++i) e->model_cost += nu[i] * z[i];
+    if (e->yvalid[n - 1]) {
+        residual(e, n - 1, r);
+        for (i = 0; i < NY; ++i) {
+            double s = r[i];
+            for (j = 0; j < NX; ++j) s -= e->H[n - 1][i * NX + j] * e->xp[n - 1][j];
+            nu[i] = s;
+            z[i] = s;
+        }
+        paper_sim_case2_cholesky_solve(NY, 1, e->S, z);
+        for (i = 0; i < NY; ++i) e->model_cost += nu[i] * z[i];
+    } else {
+        memset(nu, 0, sizeof(nu));  /* K = 0: no innovation */
+    }
     for (i = 0; i < NX; ++i) {
         double s = e->xp[n - 1][i];
         for (j = 0; j < NY; ++j) s += e->K[i * NY + j] * nu[j];
@@ -437,7 +462,7 @@ static int release_states(MHE *e)
         for (i = 0; i < NY; ++i) {
             double s = r[i];
             for (j = 0; j < NX; ++j) s -= e->H[k][i * NX + j] * e->dx[k][j];
-            r[i] = e->measurement_weight[i] * s;
+            r[i] = e->yvalid[k] ? e->measurement_weight[i] * s : 0.0;
         }
         for (j = 0; j < NX; ++j) {
             double s = 0.0, mu;
@@ -572,6 +597,7 @@ int MHE_FN(start)(MHE *e, const double *y)
     memcpy(e->x[0], x0, sizeof(x0));
     memcpy(e->xbar, x0, sizeof(x0));
     memcpy(e->y[0], y, sizeof(e->y[0]));
+    e->yvalid[0] = 1;
     memset(e->P0, 0, sizeof(e->P0));
     for (i = 0; i < NX; ++i) e->P0[i * NX + i] = e->initial_var[i];
     memcpy(e->xq, x0, sizeof(x0));
@@ -613,30 +639,34 @@ static int arrival_update(MHE *e)
     double PHt[NX * NY], S[NY * NY], T[NY * NX], r[NY], dx0[NX], P00[NX * NX], FP[NX * NX];
     double GQ[NX * NW], GQG[NX * NX], xn[NX], Pn[NX * NX];
     int i, j;
-    mhe_measure(e->x[0], h0, H0);
     mhe_dynamics(e->x[0], e->w[0], f0, F0, G0);
-    paper_sim_case2_mat_mul_nt(NX, NX, NY, e->P0, H0, PHt);
-    paper_sim_case2_mat_mul(NY, NX, NY, H0, PHt, S);
-    for (i = 0; i < NY; ++i) S[i * NY + i] += 1.0 / e->measurement_weight[i];
-    if (paper_sim_case2_cholesky(NY, S) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
-    for (i = 0; i < NX; ++i) {
-        for (j = 0; j < NY; ++j) T[j * NX + i] = PHt[i * NY + j];
+    for (i = 0; i < NX; ++i) dx0[i] = e->xbar[i] - e->x[0][i];  /* x_{0|0} - x_0 */
+    memcpy(P00, e->P0, sizeof(P00));
+    if (e->yvalid[0]) {
+        mhe_measure(e->x[0], h0, H0);
+        paper_sim_case2_mat_mul_nt(NX, NX, NY, e->P0, H0, PHt);
+        paper_sim_case2_mat_mul(NY, NX, NY, H0, PHt, S);
+        for (i = 0; i < NY; ++i) S[i * NY + i] += 1.0 / e->measurement_weight[i];
+        if (paper_sim_case2_cholesky(NY, S) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
+        for (i = 0; i < NX; ++i) {
+            for (j = 0; j < NY; ++j) T[j * NX + i] = PHt[i * NY + j];
+        }
+        paper_sim_case2_cholesky_solve(NY, NX, S, T);
+        for (i = 0; i < NY; ++i) {
+            const double v = e->y[0][i] - h0[i];
+            double s = angle_row[i] ? paper_sim_case2_wrap_angle(v) : v;
+            for (j = 0; j < NX; ++j) s -= H0[i * NX + j] * (e->xbar[j] - e->x[0][j]);
+            r[i] = s;
+        }
+        paper_sim_case2_cholesky_solve(NY, 1, S, r);
+        for (i = 0; i < NX; ++i) {
+            double s = e->xbar[i] - e->x[0][i];
+            for (j = 0; j < NY; ++j) s += PHt[i * NY + j] * r[j];
+            dx0[i] = s;
+        }
+        paper_sim_case2_mat_mul(NX, NY, NX, PHt, T, P00);
+        for (i = 0; i < NX * NX; ++i) P00[i] = e->P0[i] - P00[i];
     }
-    paper_sim_case2_cholesky_solve(NY, NX, S, T);
-    for (i = 0; i < NY; ++i) {
-        const double v = e->y[0][i] - h0[i];
-        double s = angle_row[i] ? paper_sim_case2_wrap_angle(v) : v;
-        for (j = 0; j < NX; ++j) s -= H0[i * NX + j] * (e->xbar[j] - e->x[0][j]);
-        r[i] = s;
-    }
-    paper_sim_case2_cholesky_solve(NY, 1, S, r);
-    for (i = 0; i < NX; ++i) {
-        double s = e->xbar[i] - e->x[0][i];
-        for (j = 0; j < NY; ++j) s += PHt[i * NY + j] * r[j];
-        dx0[i] = s; /* x_{0|0} - x_0 */
-    }
-    paper_sim_case2_mat_mul(NX, NY, NX, PHt, T, P00);
-    for (i = 0; i < NX * NX; ++i) P00[i] = e->P0[i] - P00[i];
     for (i = 0; i < NX; ++i) {
         double s = f0[i];
         for (j = 0; j < NX; ++j) s += F0[i * NX + j] * dx0[j];
@@ -670,6 +700,7 @@ int MHE_FN(preparation)(MHE *e)
             status = arrival_update(e);  /* on failure the old prior is kept */
             memmove(e->x[0], e->x[1], sizeof(e->x[0]) * (NS - 1));
             memmove(e->y[0], e->y[1], sizeof(e->y[0]) * (NS - 1));
+            memmove(e->yvalid, e->yvalid + 1, sizeof(e->yvalid[0]) * (NS - 1));
             memmove(e->w[0], e->w[1], sizeof(e->w[0]) * (NE - 1));
             memmove(e->odo[0], e->odo[1], sizeof(e->odo[0]) * (NE - 1));
         }
@@ -685,6 +716,7 @@ int MHE_FN(preparation)(MHE *e)
         mhe_dynamics(e->x[k], e->w[k], fx, e->F[k], e->G[k]);
         memcpy(e->x[k + 1], fx, sizeof(fx));
         memset(e->y[k + 1], 0, sizeof(e->y[k + 1]));
+        e->yvalid[k + 1] = 1;   /* linearised as if the measurement will come */
         e->prepared = 1;
     }
     {
@@ -703,13 +735,15 @@ int MHE_FN(feedback)(MHE *e, const double *y, const double *u, const double *xi)
     int status, i;
     if (!e->started) return PAPER_SIM_CASE2_NOT_STARTED;
     if (!e->prepared) return PAPER_SIM_CASE2_NOT_PREPARED;
-    if (!paper_sim_case2_all_finite(NY, y) || !paper_sim_case2_all_finite(NU, u) || !paper_sim_case2_all_finite(NW - NU, xi)) return PAPER_SIM_CASE2_NOT_FINITE;
-    memcpy(e->y[n - 1], y, sizeof(e->y[0]));
+    if ((y && !paper_sim_case2_all_finite(NY, y)) || !paper_sim_case2_all_finite(NU, u) || !paper_sim_case2_all_finite(NW - NU, xi))
+        return PAPER_SIM_CASE2_NOT_FINITE;
+    if (y) memcpy(e->y[n - 1], y, sizeof(e->y[0]));
+    e->yvalid[n - 1] = y != NULL;
     for (i = 0; i < NU; ++i) e->odo[n - 2][i] = u[i];
     for (i = NU; i < NW; ++i) e->odo[n - 2][i] = xi[i - NU];
-    if (!e->linearised) {
-        /* settings changed since preparation(): linearise again (the newest sample still has
-         * no data; the same pass preparation() makes) */
+    if (!e->linearised || !y) {
+        /* settings changed since preparation(), or no measurement after all: linearise again
+         * (the newest sample still has no odometry; the same pass preparation() makes) */
         status = relinearise(e, 0);
         if (status != PAPER_SIM_CASE2_OK) {
             e->feedback_time = paper_sim_case2_seconds() - t0;

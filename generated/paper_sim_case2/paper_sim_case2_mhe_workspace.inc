@@ -21,6 +21,7 @@ struct PAPER_SIM_CASE2_WS_TYPE {
     double x[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NX];
     double w[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];
     double y[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NY];
+    int yvalid[PAPER_SIM_CASE2_WS_NE + 1];                      /* 0: no measurement at that sample */
     double odo[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[PAPER_SIM_CASE2_WS_NX];

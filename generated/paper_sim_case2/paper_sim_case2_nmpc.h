@@ -87,8 +87,12 @@ int paper_sim_case2_nmpc_set_row_distances(paper_sim_case2_nmpc *ws, const doubl
 int paper_sim_case2_nmpc_relaxations(paper_sim_case2_nmpc const *ws);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt. */
 void paper_sim_case2_nmpc_shift(paper_sim_case2_nmpc *ws);
-/* u: N x MNU, x: (N+1) x MNX, u0: MNU; any pointer may be NULL. */
+/* The plan: u N x MNU, x (N+1) x MNX, u0 its first controls (MNU, always within the
+ * limits); any pointer may be NULL. */
 void paper_sim_case2_nmpc_get(paper_sim_case2_nmpc const *ws, double *u, double *x, double *u0);
+/* The plan's team state at stage k (MNX): after a shift, stage 0 is the state predicted for now.
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_BAD_ARGUMENT (k outside 0..N). */
+int paper_sim_case2_nmpc_plan_state(paper_sim_case2_nmpc const *ws, int k, double *x);
 /* Reference of the horizon at the plan's time: xr (N+1) x MNX, ur N x MNU (either may be NULL). */
 void paper_sim_case2_nmpc_get_reference(paper_sim_case2_nmpc const *ws, double *xr, double *ur);
 /* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL). */

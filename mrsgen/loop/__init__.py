@@ -4,7 +4,7 @@ station (estimators, NMPC and their policy) through cffi."""
 from .plant import PLANTS, TeamPlant, plant_step_function
 from .sensors import TeamSensors
 from .simulate import CONTROLLERS, ESTIMATORS, Log, simulate
-from .trajectories import TeamTrajectory, open_loop
+from .trajectories import Trajectory, open_loop, team_inputs
 
 __all__ = ["CONTROLLERS", "ESTIMATORS", "PLANTS", "Log", "TeamPlant", "TeamSensors",
-           "TeamTrajectory", "open_loop", "plant_step_function", "simulate"]
+           "Trajectory", "open_loop", "plant_step_function", "simulate", "team_inputs"]

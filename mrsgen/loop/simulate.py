@@ -43,7 +43,7 @@ class Log:
     controller_relaxations: int = 0
     controller_replans: int = 0
     #: what the station was given per sample: y (steps+1, M, ny), u_odometry (steps+1, M, nu),
-    #: xi_odometry (steps+1, nxi); zero odometry at the first sample (the estimators start)
+    #: xi_odometry (steps+1, M, nxi); zero odometry at the first sample (the estimators start)
     inputs: dict[str, np.ndarray] = field(default_factory=dict)
 
 
@@ -73,17 +73,18 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     times["estimator"] = np.zeros((steps, M))
     est_status = np.zeros((steps + 1, M), dtype=int)
     ctrl_status = np.zeros(steps, dtype=int)
-    u_odo, xi_odo = np.zeros((M, nu)), np.zeros(models[0].nxi)
+    u_odo, xi_odo = np.zeros((M, nu)), np.zeros((M, models[0].nxi))
     u, xi_prev = np.zeros((M, nu)), None
     inputs = {"y": np.zeros((steps + 1, M, models[0].ny)),
               "u_odometry": np.zeros((steps + 1, M, nu)),
-              "xi_odometry": np.zeros((steps + 1, models[0].nxi))}
+              "xi_odometry": np.zeros((steps + 1, M, models[0].nxi))}
     for k in tqdm(range(steps + 1), disable=not progress, desc=spec.name, unit="step"):
         xi = np.array(xi_fn(t[k])).ravel()
         if not truth:
-            y = sensors.measure(x)
-            if k > 0:
-                u_odo, xi_odo = sensors.odometry(u, xi_prev)
+            if k == 0:
+                y, _, _ = sensors.sample(x)
+            else:
+                y, u_odo, xi_odo = sensors.sample(x, u, xi_prev)
             inputs["y"][k], inputs["u_odometry"][k], inputs["xi_odometry"][k] = y, u_odo, xi_odo
         if truth:
             u = station.step_with_states(t[k], x) if k < steps else u

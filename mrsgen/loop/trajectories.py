@@ -1,49 +1,64 @@
-"""Open-loop runs of a team for studies of the estimators: every robot drives its reference
-speeds from a given start (the observer its speeds), and the sensors report it, seeded."""
+"""Open-loop runs for studies of the estimators: a robot drives its reference speeds from a given
+start (the observer its speeds), and the sensors report it, seeded (as the paper's Sec. 4.1)."""
 
 from __future__ import annotations
 
 from dataclasses import dataclass
 
+import casadi as ca
 import numpy as np
 
 from ..model import RobotModel
+from ..problems.base import odometry_sigmas
 from ..spec import Spec
-from .plant import TeamPlant
-from .sensors import TeamSensors
+from .plant import plant_step_function
 
 
 @dataclass(frozen=True)
-class TeamTrajectory:
-    """Truth x (steps+1, M, nx), measurements y (steps+1, M, ny), and the odometry over each
-    sample, row k applied from k to k+1: u_odo (steps, M, nu), xi_odo (steps, nxi)."""
+class Trajectory:
+    """One robot's run: truth (steps+1, nx), measurements (steps+1, ny), and the odometry over
+    each sample (steps, nu) and (steps, nxi): row k is applied from k to k+1."""
 
     x: np.ndarray
     y: np.ndarray
     u_odo: np.ndarray
     xi_odo: np.ndarray
 
-    def robot(self, i: int) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
-        """Robot i's x, y, u_odo and the observer's xi_odo."""
-        return self.x[:, i], self.y[:, i], self.u_odo[:, i], self.xi_odo
 
-
-def open_loop(spec: Spec, models: list[RobotModel], x0: np.ndarray, rng: np.random.Generator,
-              measurement_sigma: tuple[float, ...] | None = None,
-              steps: int | None = None) -> TeamTrajectory:
+def open_loop(spec: Spec, model: RobotModel, x0: np.ndarray, rng: np.random.Generator,
+              measurement_sigma: tuple[float, ...], steps: int | None = None) -> Trajectory:
+    """The truth with the reference speeds, then the odometry of every sample, then every
+    measurement."""
     steps = spec.steps if steps is None else steps
-    plant = TeamPlant(models, "model")
-    sensors = TeamSensors(spec, models, rng, measurement_sigma)
-    M = len(models)
-    xs = np.zeros((steps + 1, M, models[0].nx))
+    f = plant_step_function(model, "model")
+    xs_ = ca.SX.sym("x", model.nx)
+    h = ca.Function("h", [xs_], [model.measure(xs_)])
+    odo_sig = np.array(odometry_sigmas(spec, model.speeds, model.observer_speeds))
+    u_sig, xi_sig = odo_sig[:model.nu], odo_sig[model.nu:]
+    m_sig = np.asarray(measurement_sigma, float)
+    xs = np.zeros((steps + 1, model.nx))
     xs[0] = x0
-    u_odo = np.zeros((steps, M, models[0].nu))
-    xi_odo = np.zeros((steps, models[0].nxi))
+    u_odo = np.zeros((steps, model.nu))
+    xi_odo = np.zeros((steps, model.nxi))
     for k in range(steps):
         t = k * spec.dt
-        u = np.array([np.asarray(m.reference(t)[1]).ravel() for m in models])
-        xi = np.asarray(models[0].observer_speed_function(t)).ravel()
-        xs[k + 1] = plant.step(xs[k], u, xi)
-        u_odo[k], xi_odo[k] = sensors.odometry(u, xi)
-    ys = np.array([sensors.measure(xs[k]) for k in range(steps + 1)])
-    return TeamTrajectory(xs, ys, u_odo, xi_odo)
+        u = np.asarray(model.reference(t)[1]).ravel()
+        xi = np.asarray(model.observer_speed_function(t)).ravel()
+        xs[k + 1] = np.asarray(f(xs[k], u, xi)).ravel()
+        u_odo[k] = u + u_sig * rng.standard_normal(model.nu)
+        xi_odo[k] = xi + xi_sig * rng.standard_normal(model.nxi)
+    ys = np.zeros((steps + 1, model.ny))
+    for k in range(steps + 1):
+        ys[k] = np.asarray(h(xs[k])).ravel() + m_sig * rng.standard_normal(model.ny)
+    return Trajectory(xs, ys, u_odo, xi_odo)
+
+
+def team_inputs(trajectories: list[Trajectory], k: int) -> tuple[np.ndarray, ...]:
+    """What a station gets at sample k from the robots' runs: y (M, ny), u_odometry (M, nu),
+    xi_odometry (M, nxi) of the last sample (zeros at the first)."""
+    y = np.array([t.y[k] for t in trajectories])
+    if k == 0:
+        return (y, np.zeros((len(trajectories),) + trajectories[0].u_odo.shape[1:]),
+                np.zeros((len(trajectories),) + trajectories[0].xi_odo.shape[1:]))
+    return (y, np.array([t.u_odo[k - 1] for t in trajectories]),
+            np.array([t.xi_odo[k - 1] for t in trajectories]))

@@ -32,7 +32,7 @@ class Station(CSolver):
         self._y, self._cy = self._buffer(self.M * self.ny)
         self._valid = self._ffi.new("int[]", self.M)
         self._uo, self._cuo = self._buffer(self.M * self.nu)
-        self._xo, self._cxo = self._buffer(self.nxi)
+        self._xo, self._cxo = self._buffer(self.M * self.nxi)
         self._u, self._cu = self._buffer(self.M * self.nu)
         self._x, self._cx = self._buffer(self.M * self.nx)
         self._P, self._cP = self._buffer(self.M * self.nx * self.nx)
@@ -53,12 +53,14 @@ class Station(CSolver):
         for i in range(self.M):
             self._valid[i] = int(valid[i])
         self._uo[:] = np.asarray(u_odometry, dtype=float).reshape(-1)
-        self._xo[:] = np.asarray(xi_odometry, dtype=float).reshape(-1)
+        xi = np.asarray(xi_odometry, dtype=float)
+        self._xo[:] = (np.tile(xi, self.M) if xi.size == self.nxi else xi).reshape(-1)
 
     # --- one sample
     def step(self, t: float, y, y_valid, u_odometry, xi_odometry) -> np.ndarray:
         """Commands (M, nu) for the measurements y (M, ny; y_valid (M,) or None: all valid) and
-        the odometry of the last sample; the status is in `last_status`."""
+        the odometry of the last sample (robots' (M, nu); the observer's (M, nxi) as each
+        robot's estimator uses it, or (nxi,) for all); the status is in `last_status`."""
         self._inputs(y, y_valid, u_odometry, xi_odometry)
         self.last_status = int(self._fn("step")(self._ws, float(t), self._cy, self._valid,
                                                 self._cuo, self._cxo, self._cu))

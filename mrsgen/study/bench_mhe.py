@@ -30,7 +30,7 @@ def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
               repeats: int = 1) -> dict:
     """{"mhe": {robot: {step_ms, preparation_ms, feedback_ms}}, "peers": {"ipopt_mhe":
     {step_ms}}, "speedup_vs_ipopt_mhe": median IPOPT / median MHE step} (ms stats: median, avg,
-    p99, max). runs: open-loop runs of the team; repeats > 1 repeats each run's C timing and keeps
+    p99, max). runs: open-loop runs per robot; repeats > 1 repeats each run's C timing and keeps
     the fastest repeat of each step (against the noise of a shared machine; IPOPT is timed once)."""
     if not isinstance(spec, Spec):
         spec = load_spec(spec)
@@ -42,8 +42,6 @@ def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
         "repeats": repeats, "steps_per_run": spec.steps}}
     models = team_models(spec)
     x0 = initial_team_state(spec)
-    runs_data = [open_loop(spec, models, x0, np.random.default_rng(np.random.SeedSequence(
-        [seed, run])), sigma) for run in range(runs)]
     all_mhe, all_ipopt = [], []
     with one_core() as cpu:
         out["config"]["cpu"] = cpu
@@ -54,19 +52,20 @@ def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
             V = np.array(p.measurement_weight)
             W = np.array(p.odometry_weight)
             prep_s, fb_s, ip_s = [], [], []
-            for traj in runs_data:
-                _x, y, u_odo, xi_odo = traj.robot(i)
+            for run in range(runs):
+                rng = np.random.default_rng(np.random.SeedSequence([seed, run, len(prep_s)]))
+                traj = open_loop(spec, model, x0[i], rng, sigma)
                 best_prep = best_fb = None
                 for rep in range(repeats):
                     mhe = Mhe(package, prefix)
-                    mhe.start(y[0])
+                    mhe.start(traj.y[0])
                     mhe.set_heading(x0[i, model.heading])
                     preps, fbs = [], []
-                    for k in range(1, y.shape[0]):
+                    for k in range(1, traj.y.shape[0]):
                         mhe.preparation()
                         full = mhe.n == p.ne + 1
                         guess = mhe.window() if (rep == 0 and full) else None
-                        mhe.feedback(y[k], u_odo[k - 1], xi_odo[k - 1])
+                        mhe.feedback(traj.y[k], traj.u_odo[k - 1], traj.xi_odo[k - 1])
                         if full:
                             preps.append(mhe.preparation_time)
                             fbs.append(mhe.feedback_time)

@@ -4,7 +4,7 @@ For each noise case, `runs` x M robots trajectories: in each run the true robots
 spec positions with headings drawn uniformly in (-pi, pi] and move open loop with their
 reference speeds (the observer with its spec speeds); two stations, one estimating with the MHEs
 and one with the EKFs, get the same noisy measurements (the case's sigmas, which they are also
-told) and odometry (the spec's sigmas, the observer's measured once for all robots), and neither
+told) and odometry (the spec's sigmas), and neither
 knows the initial poses: both start from eq. 14 with heading 0 (the EKF's covariance from
 spec.estimator.initial; the MHE's arrival prior too, plus its heading hypotheses). Results: RMSE
 over time (position, heading) per estimator and case, its time average, the steps each needs to
@@ -24,7 +24,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..loop import TeamTrajectory, open_loop
+from ..loop import Trajectory, open_loop, team_inputs
 from ..model import initial_team_state, team_models, wrap_angle
 from ..problems.base import measurement_sigmas
 from ..runtime import build
@@ -38,18 +38,17 @@ FINAL_SHARE = 0.25      # the final error level: mean RMSE over the last quarter
 ESTIMATORS = ("mhe", "ekf")
 
 
-def run_estimators(station, traj: TeamTrajectory) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+def run_estimators(station, trajectories: list[Trajectory]) -> tuple[np.ndarray, ...]:
     """The station's estimates (steps+1, M, nx), covariances (steps+1, M, nx, nx) and failed
-    steps per robot (M,) on a trajectory: its first measurements start the estimators."""
-    n, M = traj.y.shape[:2]
-    xs = np.zeros(traj.x.shape)
-    Ps = np.zeros(traj.x.shape + traj.x.shape[-1:])
+    samples per robot (M,) on the robots' runs: their first measurements start the estimators."""
+    n, M = trajectories[0].y.shape[0], len(trajectories)
+    nx = trajectories[0].x.shape[1]
+    xs, Ps = np.zeros((n, M, nx)), np.zeros((n, M, nx, nx))
     failures = np.zeros(M, dtype=int)
     ok = station.status_codes.OK
     for k in range(n):
-        u_odo = traj.u_odo[k - 1] if k else np.zeros(traj.u_odo.shape[1:])
-        xi_odo = traj.xi_odo[k - 1] if k else np.zeros(traj.xi_odo.shape[1:])
-        station.estimate(traj.y[k], None, u_odo, xi_odo)
+        y, u_odo, xi_odo = team_inputs(trajectories, k)
+        station.estimate(y, None, u_odo, xi_odo)
         station.prepare()
         xs[k], Ps[k] = station.estimates()
         if k:
@@ -81,22 +80,24 @@ def _task(args) -> dict:
     models = team_models(spec)
     rng = np.random.default_rng(_seed(seed, case, run))
     x0 = initial_team_state(spec)
+    trajectories = []
     for i, m in enumerate(models):
         x0[i, m.heading] = math.pi - 2 * math.pi * rng.random()  # uniform in (-pi, pi]
-    traj = open_loop(spec, models, x0, rng, sigma)
+        trajectories.append(open_loop(spec, m, x0[i], rng, sigma))
     out = {"case": case, "run": run, "robots": [
         {"robot": m.name, "heading0": float(x0[i, m.heading])} for i, m in enumerate(models)]}
     for name in ESTIMATORS:
         station = package.station(estimate=name)
-        for i in range(len(models)):
-            odo_sigma = package.problems[f"{spec.name}_{models[i].name}_mhe"].odometry_sigma
-            station.set_noise(i, odo_sigma, sigma)
-        xs, Ps, failures = run_estimators(station, traj)
         for i, m in enumerate(models):
-            e_pos, e_head = errors(xs[:, i], traj.x[:, i], list(m.position), m.heading)
+            odo_sigma = package.problems[f"{spec.name}_{m.name}_mhe"].odometry_sigma
+            station.set_noise(i, odo_sigma, sigma)
+        xs, Ps, failures = run_estimators(station, trajectories)
+        for i, m in enumerate(models):
+            truth = trajectories[i].x
+            e_pos, e_head = errors(xs[:, i], truth, list(m.position), m.heading)
             out["robots"][i][name] = {"position_error": e_pos, "heading_error": e_head,
                                       "failures": int(failures[i]),
-                                      "nees": _nees(m, traj.x[:, i], xs[:, i], Ps[:, i])}
+                                      "nees": _nees(m, truth, xs[:, i], Ps[:, i])}
     return out
 
 

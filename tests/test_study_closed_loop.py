@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 from conftest import EXAMPLES
 
-from mrsgen.closed_loop import run_closed_loop
 from mrsgen.spec import load_spec
+from mrsgen.study.closed_loop import run_closed_loop
 
 
 @pytest.fixture(scope="module")

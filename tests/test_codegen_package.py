@@ -8,8 +8,7 @@ import sys
 import pytest
 from conftest import EXAMPLES, ROOT, write_spec
 
-from mrsgen.codegen import generate, write_package
-from mrsgen.compiler import compile_object
+from mrsgen.codegen import compile_object, generate, write_package
 from mrsgen.spec import load_spec
 
 HEAP = {"malloc", "calloc", "realloc", "free"}
@@ -87,8 +86,7 @@ def test_package_builds_with_its_own_makefile_without_python(package_dir, tmp_pa
     assert (work / "libpaper_sim.a").exists()
     run = subprocess.run(["./paper_sim_example"], cwd=work, capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
-    for line in ("R1 EKF status 0", "R1 MHE status 0", "NMPC status 0"):
-        assert line in run.stdout, run.stdout
+    assert "station: 50 samples, status 0 (ok)" in run.stdout, run.stdout
 
 
 @pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")
@@ -143,9 +141,10 @@ def test_installed_package_finds_templates_and_runtime(tmp_path):
                              "--target", str(target), str(ROOT)],
                             capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
-    code = ("import mrsgen.codegen as c, sys; from mrsgen.spec import load_spec;"
+    code = ("import mrsgen.codegen as c, sys; from mrsgen.codegen.package import resource_dir;"
+            "from mrsgen.spec import load_spec;"
             f"files = c.generate(load_spec(r'{EXAMPLES / 'paper_sim.yaml'}'));"
-            "print(c.resource_dir('templates')); print(len(files))")
+            "print(resource_dir('templates')); print(len(files))")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"},
                          cwd=tmp_path)

@@ -4,8 +4,8 @@ import casadi as ca
 import cffi
 import numpy as np
 
-from mrsgen.cfunctions import emit_function
-from mrsgen.compiler import STRICT_FLAGS, compiler
+from mrsgen.codegen.cfunctions import emit_function
+from mrsgen.codegen.compiler import STRICT_FLAGS, compiler
 
 
 def test_emitted_function_matches_casadi(tmp_path):

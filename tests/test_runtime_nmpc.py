@@ -1,5 +1,6 @@
-"""The generated team NMPC: against an independent CasADi+IPOPT NLP, in closed loop (Problems S
-and E, five robots), soft constraints, failure handling, and the C rules."""
+"""The generated team NMPC: against an independent CasADi+IPOPT NLP, in the station's closed loop
+with true states (Problems S and E, five robots), soft constraints, failure handling, the C
+rules."""
 
 from __future__ import annotations
 
@@ -12,9 +13,8 @@ import numpy as np
 import pytest
 
 from mrsgen.codegen import generate
-from mrsgen.compiler import compile_object
+from mrsgen.codegen.compiler import compile_object
 from mrsgen.runtime import build
-from mrsgen.runtime_nmpc import NmpcController
 from mrsgen.spec import load_spec
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
@@ -165,29 +165,42 @@ def _plant(spec):
     return step
 
 
+class TrueStateLoop:
+    """The station's RTI with true state feedback; the plant is _plant (independent)."""
+
+    def __init__(self, pkg, spec, iterations=1):
+        self.station = pkg.station(estimate="external")
+        self.solver = self.station.nmpc
+        self.solver.set_options(iterations=iterations)
+        self.step = _plant(spec)
+        self.qp_iter, self.gn_iter = [], []
+
+    def control(self, X, t):
+        U = self.station.step_with_states(t, X)
+        self.qp_iter.append(self.solver.qp_iterations)
+        self.gn_iter.append(self.solver.gn_iterations)
+        self.station.prepare()
+        return U
+
+
 def _closed_loop(pkg, spec, steps=None, iterations=1):
     """RTI with true state feedback. Returns min pair distance, min observer distance,
-    mean position error over the last third, failures and the controller (its `qp_iter`:
-    the QP iterations of every step)."""
-    solver = pkg.nmpc(iterations=iterations)
-    ctl = NmpcController(solver)
+    mean position error over the last third, failures and the loop (its `qp_iter`: the QP
+    iterations of every step)."""
+    loop = TrueStateLoop(pkg, spec, iterations)
+    solver = loop.solver
     X = _initial(spec)
-    step = _plant(spec)
     npos = 3 if spec.observed[0].kind == "aerial" else 2
     M = len(spec.observed)
-    ctl.reset(X, 0.0)
     steps = steps or spec.steps
     dmin, omin, errors = np.inf, np.inf, []
-    ctl.qp_iter, ctl.gn_iter = [], []
     lo = np.array(solver.problem.u_min).reshape(M, -1)
     hi = np.array(solver.problem.u_max).reshape(M, -1)
     for k in range(steps):
         t = k * spec.dt
-        U = ctl.control(X, t)
-        ctl.qp_iter.append(solver.qp_iterations)
-        ctl.gn_iter.append(solver.gn_iterations)
+        U = loop.control(X, t)
         assert np.all(np.isfinite(U)) and np.all(U >= lo - 1e-12) and np.all(U <= hi + 1e-12)
-        X = step(X, U)
+        X = loop.step(X, U)
         P = X[:, :npos]
         for a in range(M):
             for b in range(a + 1, M):
@@ -198,7 +211,7 @@ def _closed_loop(pkg, spec, steps=None, iterations=1):
         R = xr[0].reshape(M, -1)[:, :npos]
         errors.append(np.linalg.norm(P - R, axis=1).mean())
     errors = np.array(errors)
-    return dmin, omin, errors[2 * len(errors) // 3:].mean(), ctl.failures, ctl
+    return dmin, omin, errors[2 * len(errors) // 3:].mean(), loop.station.control_failures, loop
 
 
 @pytest.fixture(scope="module")
@@ -211,13 +224,11 @@ def sim_pkg():
 def test_iterated_matches_independent_ipopt(sim_pkg):
     spec = sim_pkg.spec
     ref = IndependentNlp(spec.controller.horizon, spec.dt)
-    loop = sim_pkg.nmpc(iterations=1)
-    ctl = NmpcController(loop)
+    loop = TrueStateLoop(sim_pkg, spec)
     exact = sim_pkg.nmpc()
+    ok = sim_pkg.status.OK
     nq = exact.problem.nq
-    step = _plant(spec)
     X = _initial(spec)
-    ctl.reset(X, 0.0)
     checked, pair_active = [], False
     # the initial state, two on the way, and five around the R1-R2 / R1-R3 meetings (pair
     # constraints active, robots head-on at z = 0.5: the z -> 1 - z symmetric optima)
@@ -225,7 +236,7 @@ def test_iterated_matches_independent_ipopt(sim_pkg):
         t = k * spec.dt
         if k in (0, 10, 40, 75, 77, 81, 93, 95):
             res = exact.solve(X.reshape(-1), t, max_iter=300, tol=1e-10)
-            assert res["status"] == 0, (k, res["status"])
+            assert res["status"] == ok, (k, res["status"])
             assert res["kkt"] < spec.solver.kkt_tolerance
             U_ip, cost_ip = ref.solve(X.reshape(-1), t)
             err = np.abs(res["u"] - U_ip).max()
@@ -241,8 +252,8 @@ def test_iterated_matches_independent_ipopt(sim_pkg):
             rows = [c - 2 * nq for c in exact.active_set if c >= 2 * nq]
             pair_active |= any(r % exact.problem.nc_stage < 3 for r in rows)
             checked.append(k)
-        U = ctl.control(X, t)
-        X = step(X, U)
+        U = loop.control(X, t)
+        X = loop.step(X, U)
     assert len(checked) == 8
     assert pair_active, "no checked instance had an active pair constraint"
 
@@ -253,24 +264,24 @@ def test_iterated_matches_independent_ipopt(sim_pkg):
 def test_closed_loop_problem_s(path):
     spec = load_spec(path)
     pkg = build(spec)
-    dmin, omin, steady, failures, ctl = _closed_loop(pkg, spec)
+    dmin, omin, steady, failures, loop = _closed_loop(pkg, spec)
     assert failures == 0
     assert dmin >= 0.45 - 1e-3
     assert omin >= 0.525 - 1e-3
     assert steady < 0.05
     # warm start from the shifted active set: most samples need no QP iteration at all
-    assert np.median(ctl.qp_iter) <= 1
+    assert np.median(loop.qp_iter) <= 1
 
 
 def test_iterated_mode_controller(sim_pkg):
     """solver.iterations = 10: Gauss-Newton steps per sample until the KKT residual is small."""
     spec = sim_pkg.spec
-    dmin, omin, steady, failures, ctl = _closed_loop(sim_pkg, spec, iterations=10)
+    dmin, omin, steady, failures, loop = _closed_loop(sim_pkg, spec, iterations=10)
     assert failures == 0
     assert dmin >= 0.45 - 1e-3 and omin >= 0.525 - 1e-3
-    assert max(ctl.gn_iter) <= 10 and np.median(ctl.gn_iter) <= 3
+    assert max(loop.gn_iter) <= 10 and np.median(loop.gn_iter) <= 3
     assert steady < 0.05
-    assert ctl.solver.kkt < spec.solver.kkt_tolerance
+    assert loop.solver.kkt < spec.solver.kkt_tolerance
 
 
 def test_closed_loop_problem_e():
@@ -351,8 +362,8 @@ def test_soft_mode_runs_and_relaxes(tmp_path):
     X = _initial(spec)
     X[1, :3] = X[0, :3] + [0.05, 0.0, 0.0]
     s.initialize(X.reshape(-1), 0.0)
-    assert s.preparation() == 0
-    assert s.feedback(X.reshape(-1)) == 0
+    assert s.preparation() == pkg.status.OK
+    assert s.feedback(X.reshape(-1)) == pkg.status.OK
     assert np.all(np.isfinite(s.controls))
 
 
@@ -360,11 +371,12 @@ def _jump_next_to_r1(s, spec):
     """A prepared solver, and a team state where R2 jumped next to R1: no control keeps them
     2 rc apart within one step."""
     X = _initial(spec)
+    ok = s.status_codes.OK
     s.initialize(X.reshape(-1), 0.0)
-    assert s.preparation() == 0
-    assert s.feedback(X.reshape(-1)) == 0
+    assert s.preparation() == ok
+    assert s.feedback(X.reshape(-1)) == ok
     s.shift()
-    assert s.preparation() == 0
+    assert s.preparation() == ok
     X[1, :3] = X[0, :3] + [0.05, 0.0, 0.0]
     return X
 
@@ -374,7 +386,7 @@ def test_infeasible_qp_keeps_violated_rows_no_worse(sim_pkg):
     s = sim_pkg.nmpc(iterations=1)
     X = _jump_next_to_r1(s, spec)
     assert s.relaxations == 0
-    assert s.feedback(X.reshape(-1)) == 0
+    assert s.feedback(X.reshape(-1)) == sim_pkg.status.OK
     assert s.relaxations == 1
     d = lambda x: np.linalg.norm(x[0:3] - x[4:7])  # noqa: E731
     # the plan separates R1 and R2 (it may not get them 2 rc apart at once) and stays in bounds
@@ -392,23 +404,26 @@ def test_failed_qp_returns_status_and_shifted_plan(sim_pkg):
     s.set_options(iterations=1, qp_max_iter=1)
     plan = s.controls.copy()
     status = s.feedback(X.reshape(-1))
-    assert status == 2  # the QP's iteration limit is a failure, not a success
+    codes = sim_pkg.status
+    assert status == codes.QP_MAX_ITER  # the QP's iteration limit is a failure, not a success
     assert s.status == status
     np.testing.assert_array_equal(s.controls, plan)
     assert np.all(np.isfinite(s.states)) and np.allclose(s.states[0], X.reshape(-1))
     # a state that is not finite: a status, the plan stays finite
     s.shift()
-    assert s.preparation() == 0
+    assert s.preparation() == codes.OK
     bad = X.reshape(-1).copy()
     bad[0] = np.nan
-    assert s.feedback(bad) != 0
+    assert s.feedback(bad) == codes.NOT_FINITE
     assert np.all(np.isfinite(s.controls)) and np.all(np.isfinite(s.states))
-    # the controller still returns the fallback and counts the failure
-    ctl = NmpcController(sim_pkg.nmpc(iterations=1))
-    ctl.reset(_initial(spec), 0.0)
-    ctl.solver.set_options(iterations=1, qp_max_iter=1)
-    u = ctl.control(X, 0.0)
-    assert ctl.failures == 1 and ctl.status != 0
+    # the station still commands the fallback and counts the failure
+    station = sim_pkg.station(estimate="external")
+    station.step_with_states(0.0, _initial(spec))
+    station.prepare()
+    station.nmpc.set_options(iterations=1, qp_max_iter=1)
+    u = station.step_with_states(spec.dt, X)
+    assert station.control_failures == 1 and station.control_status == codes.QP_MAX_ITER
+    assert station.last_status == codes.QP_MAX_ITER
     assert np.all(np.isfinite(u))
     assert np.all(u >= np.array(s.problem.u_min).reshape(3, 3) - 1e-12)
     assert np.all(u <= np.array(s.problem.u_max).reshape(3, 3) + 1e-12)

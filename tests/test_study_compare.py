@@ -25,7 +25,7 @@ def short_spec(tmp_path_factory):
 
 @pytest.fixture(scope="module")
 def study(short_spec, tmp_path_factory):
-    from mrsgen.compare import compare
+    from mrsgen.study.compare import compare
 
     out = tmp_path_factory.mktemp("compare")
     return compare(short_spec, runs=3, workers=2, seed=7, out_dir=out, progress=False), out
@@ -62,7 +62,7 @@ def test_mhe_beats_the_ekf(study):
 
 
 def test_same_seed_same_numbers(short_spec, study, tmp_path):
-    from mrsgen.compare import compare
+    from mrsgen.study.compare import compare
 
     report, _ = study
     again = compare(short_spec, runs=3, workers=1, seed=7, out_dir=tmp_path, progress=False)
@@ -72,7 +72,7 @@ def test_same_seed_same_numbers(short_spec, study, tmp_path):
 
 
 def test_settle_steps_and_summary():
-    from mrsgen.compare import settle_steps, summarise
+    from mrsgen.study.compare import settle_steps, summarise
 
     rmse = np.concatenate([np.linspace(1.0, 0.1, 10), np.full(30, 0.1)])
     k = settle_steps(rmse)
@@ -103,7 +103,7 @@ def test_compare_command_prints_the_table(tmp_path):
 def test_full_study_of_problem_m(tmp_path):
     """The shipped study as `mrsgen compare examples/mhe_vs_ekf.yaml` runs it (15 runs x 3
     robots per case, headings drawn uniformly, neither estimator told them): paper Fig. 2."""
-    from mrsgen.compare import compare
+    from mrsgen.study.compare import compare
 
     report = compare(EXAMPLES / "mhe_vs_ekf.yaml", runs=15, workers=2, seed=0,
                      out_dir=tmp_path, progress=False)

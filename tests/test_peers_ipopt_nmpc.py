@@ -7,10 +7,10 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mrsgen.bench import bench_nmpc
-from mrsgen.ipopt_nmpc import IpoptNmpc
+from mrsgen.peers.ipopt_nmpc import IpoptNmpc
 from mrsgen.runtime import build
 from mrsgen.spec import load_spec
+from mrsgen.study.bench import bench_nmpc
 
 EXAMPLES = Path(__file__).resolve().parent.parent / "examples"
 

@@ -3,7 +3,6 @@ arrival cost consistency (NEES), heading hypotheses, bounds, status codes, stric
 
 from __future__ import annotations
 
-import math
 import subprocess
 
 import casadi as ca
@@ -45,8 +44,10 @@ def residual(y, x, kind):
     return ca.vertcat(e[0], *[ca.atan2(ca.sin(e[i]), ca.cos(e[i])) for i in range(1, e.shape[0])])
 
 
-def reference_nlp(window, kind, dt, V, W, nu, lower, upper, x_lower=None, x_upper=None):
-    """Independent CasADi+IPOPT solve of one window (tight tolerance)."""
+def reference_nlp(window, kind, dt, V, W, nu, lower, upper, x_lower=None, x_upper=None,
+                  missing=()):
+    """Independent CasADi+IPOPT solve of one window (tight tolerance); `missing`: the window's
+    samples without a measurement."""
     n = window["n"]
     nx = window["x"].shape[1]
     nw = len(W)
@@ -57,6 +58,8 @@ def reference_nlp(window, kind, dt, V, W, nu, lower, upper, x_lower=None, x_uppe
     J = ca.mtimes([e0.T, A, e0])
     g = []
     for k in range(n):
+        if k in missing:
+            continue
         r = residual(window["y"][k], X[:, k], kind)
         J += ca.sum1(V * r**2)
     for k in range(n - 1):
@@ -110,13 +113,6 @@ def ground_package(tmp_path_factory):
     return build(path)
 
 
-@pytest.fixture(scope="module")
-def compare_package():
-    from mrsgen.runtime import build
-
-    return build(EXAMPLES / "mhe_vs_ekf.yaml")
-
-
 def aerial_data(rng, steps, dt, meas_sigma, odo_sigma):
     x0 = np.array([1.0, 2.5, 0.3, 0.4])
     return simulate("aerial", steps, dt, rng, x0, meas_sigma, odo_sigma,
@@ -166,6 +162,40 @@ def test_converged_windows_match_independent_ipopt(sim_package, ground_package, 
             assert mhe.cost == pytest.approx(cost_ref, rel=1e-6)
             checked += 1
     assert checked == 4
+
+
+def test_missing_measurements_match_ipopt_without_them(sim_package):
+    """Samples without a measurement (y NULL) leave their term out of the window's cost, also
+    the newest sample's and, once shifted to the front, the arrival cost's update."""
+    mhe = sim_package.mhe("R2")
+    p = mhe.problem
+    dt = sim_package.spec.dt
+    rng = np.random.default_rng(17)
+    meas_sigma, odo_sigma = np.array(p.measurement_sigma), np.array(p.odometry_sigma)
+    V, W = 1 / meas_sigma**2, 1 / odo_sigma**2
+    steps = p.ne + 10
+    xs, ys, odo = aerial_data(rng, steps, dt, meas_sigma, odo_sigma)
+    lower = np.where(np.array(p.bounded) == 1, p.w_lower, -np.inf)
+    upper = np.where(np.array(p.bounded) == 1, p.w_upper, np.inf)
+    dropped = {4, 5, 9, p.ne + 2, steps}
+    ok = sim_package.status.OK
+    assert mhe.start(ys[0]) == ok
+    for k in range(1, steps + 1):
+        assert mhe.preparation() == ok
+        y = None if k in dropped else ys[k]
+        assert mhe.feedback(y, odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == ok
+        if k in (6, p.ne + 2, steps):
+            window = mhe.window()
+            first = k - window["n"] + 1
+            missing = {d - first for d in dropped if first <= d <= k}
+            x_ref, w_ref, cost_ref = reference_nlp(window, "aerial", dt, V, W, p.nu, lower,
+                                                   upper, missing=missing)
+            assert mhe.iterate(60, 1e-13) == ok
+            got = mhe.window()
+            np.testing.assert_allclose(got["x"], x_ref, rtol=0, atol=1e-5)
+            np.testing.assert_allclose(got["w"], w_ref, rtol=0, atol=1e-5)
+            assert mhe.cost == pytest.approx(cost_ref, rel=1e-6)
+            assert np.linalg.norm(mhe.x[:3] - xs[k, :3]) < 0.15
 
 
 def test_active_speed_bound_matches_ipopt(sim_package):
@@ -266,68 +296,8 @@ def test_rti_tracks_the_converged_solution(sim_package):
     assert np.all(np.abs(rti - mhe.x) < 0.1 * sd)
 
 
-def _mhe_vs_ekf_run(package, robot, seed, sigma_case=1):
-    from mrsgen.compare import _case_sigmas, errors, run_estimator, simulate
-    from mrsgen.model import team_models
-    from mrsgen.runtime_mhe import MheEstimator
-
-    spec = package.spec
-    model = next(m for m in team_models(spec) if m.name == robot)
-    sigma = _case_sigmas(spec)[sigma_case]
-    rng = np.random.default_rng(seed)
-    obs = next(r for r in spec.observed if r.name == robot)
-    x0 = np.array([obs.initial[s] for s in model.states])
-    x0[model.heading] = math.pi - 2 * math.pi * rng.random()
-    traj = simulate(model, spec, x0, sigma, rng)
-    p = package.problems[f"{spec.name}_{robot}_mhe"]
-    est = MheEstimator(package, robot, odometry_sigma=p.odometry_sigma, measurement_sigma=sigma)
-    xs, Ps, failures = run_estimator(est, traj)
-    return model, traj, xs, Ps, failures, errors(model, traj.x, xs)
-
-
-@pytest.mark.parametrize("robot,seed", [("R1", 1), ("R2", 2), ("R3", 3)])
-def test_nees_with_arrival_cost_updates(compare_package, robot, seed):
-    """Seeded noise case 2 runs of Problem M: the MHE's covariance of x_q is consistent."""
-    model, traj, xs, Ps, failures, (e_pos, e_head) = _mhe_vs_ekf_run(compare_package, robot, seed)
-    assert failures == 0
-    e = xs - traj.x
-    e[:, model.heading] = np.arctan2(np.sin(e[:, model.heading]), np.cos(e[:, model.heading]))
-    nees = np.array([ek @ np.linalg.solve(P, ek) for ek, P in zip(e, Ps, strict=True)])
-    assert np.mean(nees <= CHI2_4_95) >= 0.9
-    # position NEES alone (the heading's is loose in the first samples)
-    pos = list(model.position)
-    nees_p = np.array([ek[pos] @ np.linalg.solve(P[np.ix_(pos, pos)], ek[pos])
-                       for ek, P in zip(e, Ps, strict=True)])
-    assert np.mean(nees_p <= CHI2_3_95) >= 0.9
-
-
-@pytest.mark.parametrize("seed", [4, 5, 6])
-def test_heading_hypotheses_find_the_heading(compare_package, seed):
-    *_, (e_pos, e_head) = _mhe_vs_ekf_run(compare_package, "R1", seed)
-    k5 = int(round(5.0 / compare_package.spec.dt))
-    assert np.all(e_head[k5:] < 0.2)
-    assert np.sqrt(np.mean(e_pos[k5:] ** 2)) < 0.1
-
-
-def test_estimator_protocol_and_hypotheses(compare_package):
-    from mrsgen.runtime_mhe import MheEstimator
-
-    est = MheEstimator(compare_package, "R1", hypotheses=4)
-    assert len(est.solvers) == 4
-    assert est.headings == pytest.approx((0.0, math.pi / 2, math.pi, -math.pi / 2))
-    model, traj, *_ = _mhe_vs_ekf_run(compare_package, "R1", 9)
-    est.start(traj.y[0])
-    for k in range(1, compare_package.spec.estimator.horizon + 3):
-        est.step(traj.y[k], traj.u_odo[k - 1], traj.xi_odo[k - 1])
-        assert est.status == 0 and est.last_time_s > 0
-        assert est.x.shape == (4,) and est.P.shape == (4, 4)
-        full = k + 1 >= compare_package.spec.estimator.horizon + 1
-        assert len(est.solvers) == (1 if full else 4)
-    assert est.refinements == 1
-
-
 def test_strict_c_and_no_heap(sim_package, tmp_path):
-    from mrsgen.compiler import compile_object
+    from mrsgen.codegen.compiler import compile_object
 
     sources = sorted(sim_package.directory.glob("*_mhe.c"))
     assert len(sources) == 3
@@ -521,7 +491,7 @@ def test_state_bounds_rti_loop(state_bounds_package, scale, seed):
 
 
 def test_state_bounds_strict_c(state_bounds_package, ground_state_bounds_package, tmp_path):
-    from mrsgen.compiler import compile_object
+    from mrsgen.codegen.compiler import compile_object
 
     for package in (state_bounds_package, ground_state_bounds_package):
         (src,) = sorted(package.directory.glob("*_mhe.c"))
@@ -529,7 +499,7 @@ def test_state_bounds_strict_c(state_bounds_package, ground_state_bounds_package
 
 
 def test_ipopt_peer_has_the_state_bounds(state_bounds_package):
-    from mrsgen.ipopt_mhe import IpoptMhe
+    from mrsgen.peers.ipopt_mhe import IpoptMhe
 
     peer = IpoptMhe(state_bounds_package.spec, "R1")
     _, lbz, ubz, _ = peer._solver(3)

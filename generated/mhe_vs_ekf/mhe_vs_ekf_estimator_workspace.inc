@@ -1,0 +1,29 @@
+/* A robot's estimator workspace (its MHE hypotheses and its EKF), for the parameters the
+ * including header defines:
+ *   MHE_VS_EKF_WS_TYPE        the struct's tag (a typedef of the same name must exist)
+ *   MHE_VS_EKF_WS_MHE, MHE_VS_EKF_WS_EKF  the robot's MHE and EKF workspace types
+ *   MHE_VS_EKF_WS_NX          states;  MHE_VS_EKF_WS_HYPOTHESES  heading hypotheses at the start
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+struct MHE_VS_EKF_WS_TYPE {
+    MHE_VS_EKF_WS_MHE mhe[MHE_VS_EKF_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    MHE_VS_EKF_WS_EKF ekf;
+    int kind;                  /* MHE_VS_EKF_ESTIMATE_MHE or MHE_VS_EKF_ESTIMATE_EKF */
+    int started;
+    int live;                  /* hypotheses solved side by side (1 after the reduction) */
+    int slot[MHE_VS_EKF_WS_HYPOTHESES + 1];   /* the mhe[] of hypothesis h; slot[live] is the spare */
+    double heading[MHE_VS_EKF_WS_HYPOTHESES]; /* the heading each live hypothesis started from */
+    int samples;               /* samples since the start */
+    int best;                  /* the hypothesis reported */
+    int status;                /* of the last call */
+    int reductions;            /* times the hypotheses were reduced to one */
+    double cost;               /* the reported hypothesis' cost */
+    double x[MHE_VS_EKF_WS_NX];       /* the estimate and its covariance */
+    double P[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
+    double feedback_time, preparation_time;   /* seconds spent in the last calls */
+};
+
+#undef MHE_VS_EKF_WS_TYPE
+#undef MHE_VS_EKF_WS_MHE
+#undef MHE_VS_EKF_WS_EKF
+#undef MHE_VS_EKF_WS_NX
+#undef MHE_VS_EKF_WS_HYPOTHESES

@@ -1,0 +1,40 @@
+/* The station's own state (besides its robots' estimators and its NMPC), for the dimensions the
+ * including header defines:
+ *   MHE_VS_EKF_WS_TYPE     the struct's tag
+ *   MHE_VS_EKF_WS_M, MHE_VS_EKF_WS_NX, MHE_VS_EKF_WS_NU   robots, states and speeds per robot
+ *   MHE_VS_EKF_WS_NCS      collision rows per stage
+ * Included once by the station's generated header; the parameters are undefined at the end. */
+struct MHE_VS_EKF_WS_TYPE {
+    int estimate;              /* MHE_VS_EKF_ESTIMATE_* */
+    int control;               /* MHE_VS_EKF_CONTROL_* */
+    int planned;               /* the NMPC has a plan */
+    double t;                  /* time of the last step */
+    double x[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX];              /* the team's estimate */
+    double P[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];  /* each robot's covariance */
+    int has_covariance;        /* P belongs to x (estimators, or given with external states) */
+    double u[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NU];              /* the commands of the last step */
+    double row_distance[MHE_VS_EKF_WS_NCS + 1];         /* distances the collision rows keep */
+    double plan[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX];           /* scratch: the plan's predicted state */
+    /* settings */
+    double margin_sigmas;      /* standard deviations of an estimated distance kept in addition */
+    double max_margin;         /* m, at most */
+    double replan_heading_jump;   /* rad: a heading this far from the plan's restarts it */
+    /* the last step's statuses and counters since init */
+    int estimator_status[MHE_VS_EKF_WS_M];
+    int control_status;
+    int prepare_status;
+    int replans;
+    int control_failures;
+    int estimator_failures;
+    /* seconds spent: in the last step and prepare, and in their parts */
+    double step_time, prepare_time;
+    double estimator_feedback_time[MHE_VS_EKF_WS_M], estimator_preparation_time[MHE_VS_EKF_WS_M];
+    double control_time;       /* the NMPC's feedback, with any replan's initialise + preparation */
+    double nmpc_preparation_time;   /* shift, margins, preparation */
+};
+
+#undef MHE_VS_EKF_WS_TYPE
+#undef MHE_VS_EKF_WS_M
+#undef MHE_VS_EKF_WS_NX
+#undef MHE_VS_EKF_WS_NU
+#undef MHE_VS_EKF_WS_NCS

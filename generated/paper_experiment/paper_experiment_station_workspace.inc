@@ -1,0 +1,40 @@
+/* The station's own state (besides its robots' estimators and its NMPC), for the dimensions the
+ * including header defines:
+ *   PAPER_EXPERIMENT_WS_TYPE     the struct's tag
+ *   PAPER_EXPERIMENT_WS_M, PAPER_EXPERIMENT_WS_NX, PAPER_EXPERIMENT_WS_NU   robots, states and speeds per robot
+ *   PAPER_EXPERIMENT_WS_NCS      collision rows per stage
+ * Included once by the station's generated header; the parameters are undefined at the end. */
+struct PAPER_EXPERIMENT_WS_TYPE {
+    int estimate;              /* PAPER_EXPERIMENT_ESTIMATE_* */
+    int control;               /* PAPER_EXPERIMENT_CONTROL_* */
+    int planned;               /* the NMPC has a plan */
+    double t;                  /* time of the last step */
+    double x[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NX];              /* the team's estimate */
+    double P[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NX];  /* each robot's covariance */
+    int has_covariance;        /* P belongs to x (estimators, or given with external states) */
+    double u[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NU];              /* the commands of the last step */
+    double row_distance[PAPER_EXPERIMENT_WS_NCS + 1];         /* distances the collision rows keep */
+    double plan[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NX];           /* scratch: the plan's predicted state */
+    /* settings */
+    double margin_sigmas;      /* standard deviations of an estimated distance kept in addition */
+    double max_margin;         /* m, at most */
+    double replan_heading_jump;   /* rad: a heading this far from the plan's restarts it */
+    /* the last step's statuses and counters since init */
+    int estimator_status[PAPER_EXPERIMENT_WS_M];
+    int control_status;
+    int prepare_status;
+    int replans;
+    int control_failures;
+    int estimator_failures;
+    /* seconds spent: in the last step and prepare, and in their parts */
+    double step_time, prepare_time;
+    double estimator_feedback_time[PAPER_EXPERIMENT_WS_M], estimator_preparation_time[PAPER_EXPERIMENT_WS_M];
+    double control_time;       /* the NMPC's feedback, with any replan's initialise + preparation */
+    double nmpc_preparation_time;   /* shift, margins, preparation */
+};
+
+#undef PAPER_EXPERIMENT_WS_TYPE
+#undef PAPER_EXPERIMENT_WS_M
+#undef PAPER_EXPERIMENT_WS_NX
+#undef PAPER_EXPERIMENT_WS_NU
+#undef PAPER_EXPERIMENT_WS_NCS

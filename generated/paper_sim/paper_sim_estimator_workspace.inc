@@ -1,0 +1,29 @@
+/* A robot's estimator workspace (its MHE hypotheses and its EKF), for the parameters the
+ * including header defines:
+ *   PAPER_SIM_WS_TYPE        the struct's tag (a typedef of the same name must exist)
+ *   PAPER_SIM_WS_MHE, PAPER_SIM_WS_EKF  the robot's MHE and EKF workspace types
+ *   PAPER_SIM_WS_NX          states;  PAPER_SIM_WS_HYPOTHESES  heading hypotheses at the start
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+struct PAPER_SIM_WS_TYPE {
+    PAPER_SIM_WS_MHE mhe[PAPER_SIM_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    PAPER_SIM_WS_EKF ekf;
+    int kind;                  /* PAPER_SIM_ESTIMATE_MHE or PAPER_SIM_ESTIMATE_EKF */
+    int started;
+    int live;                  /* hypotheses solved side by side (1 after the reduction) */
+    int slot[PAPER_SIM_WS_HYPOTHESES + 1];   /* the mhe[] of hypothesis h; slot[live] is the spare */
+    double heading[PAPER_SIM_WS_HYPOTHESES]; /* the heading each live hypothesis started from */
+    int samples;               /* samples since the start */
+    int best;                  /* the hypothesis reported */
+    int status;                /* of the last call */
+    int reductions;            /* times the hypotheses were reduced to one */
+    double cost;               /* the reported hypothesis' cost */
+    double x[PAPER_SIM_WS_NX];       /* the estimate and its covariance */
+    double P[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    double feedback_time, preparation_time;   /* seconds spent in the last calls */
+};
+
+#undef PAPER_SIM_WS_TYPE
+#undef PAPER_SIM_WS_MHE
+#undef PAPER_SIM_WS_EKF
+#undef PAPER_SIM_WS_NX
+#undef PAPER_SIM_WS_HYPOTHESES

@@ -1,0 +1,94 @@
+"""Algorithm 1 in simulation (mrsgen/loop): seeded, the station fed the sensors, what it was
+given recorded; the EKF with the reference speeds, the results.json figures."""
+
+import numpy as np
+from conftest import write_spec
+
+from mrsgen.loop import simulate
+from mrsgen.loop.sensors import TeamSensors
+from mrsgen.model import team_models
+from mrsgen.runtime import build
+from mrsgen.spec import load_spec
+from mrsgen.study.closed_loop import run_closed_loop
+from mrsgen.study.metrics import results, settle_time
+
+
+def run(spec, seed, **options):
+    return simulate(spec, build(spec), estimator="ekf", controller="reference", seed=seed,
+                    **options)
+
+
+def test_ekf_run_is_seeded_and_accurate(tmp_path, small_spec_data):
+    small_spec_data["duration"] = 20.0
+    spec = load_spec(write_spec(tmp_path / "s.yaml", small_spec_data))
+    a, b, c = run(spec, 1), run(spec, 1), run(spec, 2)
+    np.testing.assert_array_equal(a.x_est, b.x_est)
+    assert not np.array_equal(a.x_est, c.x_est)
+    r = results(a)["robots"]["A"]
+    # 2 cm range noise at ~2 m: the position error is a few cm, well under the 0.1 m prior
+    assert r["estimation_rmse_position_m"] < 0.06
+    assert r["estimation_rmse_heading_rad"] < 0.3
+    # an EKF is somewhat over-confident in heading (linearisation); NEES mostly in bound
+    assert 0.6 <= r["nees_within_95_fraction"] <= 1.0
+    # the robot follows its reference speeds in open loop: it moves, and the truth is logged
+    assert np.linalg.norm(a.x_true[-1, 0, :2] - a.x_true[0, 0, :2]) > 0.5
+
+
+def test_the_station_gets_what_the_sensors_report(tmp_path, small_spec_data):
+    """Reference speeds without feedback: the commands are the reference speeds, the recorded
+    measurements are the truth's plus noise of the spec's size, the odometry the commands'."""
+    small_spec_data["observed"].append({**small_spec_data["observed"][0], "name": "B",
+                                        "initial": {"x": 2.0, "y": -1.0, "phi": 0.5}})
+    spec = load_spec(write_spec(tmp_path / "s.yaml", small_spec_data))
+    log = run(spec, 3)
+    models = team_models(spec)
+    for k in range(0, spec.steps, 7):
+        ref = np.array([np.asarray(m.reference(log.t[k])[1]).ravel() for m in models])
+        np.testing.assert_allclose(log.u[k], ref, rtol=0, atol=1e-12)
+    y = log.inputs["y"]
+    r_true = np.linalg.norm(log.x_true[..., :2], axis=-1)
+    range_sigma = spec.sensors.range_sigma
+    assert abs(np.std(y[..., 0] - r_true) - range_sigma) < 0.3 * range_sigma
+    odo = log.inputs["u_odometry"][1:] - log.u
+    sigma = spec.sensors.odometry_sigma["vx"]
+    assert abs(np.std(odo[..., 0]) - sigma) < 0.3 * sigma
+    assert np.all(log.inputs["u_odometry"][0] == 0.0)  # the estimators start at the first sample
+
+
+def test_each_robot_draws_its_own_odometry(small_spec_data, tmp_path):
+    """Robot by robot: its measurement, its speeds and the observer's speeds as its estimator
+    gets them (a draw of its own), seeded."""
+    spec = load_spec(write_spec(tmp_path / "s.yaml", small_spec_data))
+    models = team_models(spec) * 2
+    x = np.array([[1.0, 1.5, 0.0], [2.0, -1.0, 0.3]])
+    a = TeamSensors(spec, models, np.random.default_rng(0)).sample(x, np.zeros((2, 2)),
+                                                                    np.array([0.1, 0.05]))
+    b = TeamSensors(spec, models, np.random.default_rng(0)).sample(x, np.zeros((2, 2)),
+                                                                    np.array([0.1, 0.05]))
+    for ai, bi in zip(a, b, strict=True):
+        np.testing.assert_array_equal(ai, bi)
+    y, u_odo, xi_odo = a
+    assert y.shape == (2, 2) and u_odo.shape == (2, 2) and xi_odo.shape == (2, 2)
+    assert not np.array_equal(xi_odo[0], xi_odo[1])
+
+
+def test_results_json_and_plots(tmp_path, small_spec_data):
+    spec = load_spec(write_spec(tmp_path / "s.yaml", small_spec_data))
+    result, plots = run_closed_loop(spec, "ekf", "reference", seed=0, out=tmp_path / "out")
+    assert (tmp_path / "out" / "results.json").exists()
+    assert {p.name for p in plots} >= {"paths.png", "tracking_errors.png", "controls.png",
+                                       "distances.png", "estimation_errors.png", "nees.png"}
+    assert all(p.stat().st_size > 10_000 for p in plots)
+    assert result["spec"] == "tiny" and result["steps"] == spec.steps and result["dt"] == 0.1
+    robot = result["robots"]["A"]
+    for key in ("estimation_rmse_position_m", "estimation_rmse_heading_rad",
+                "estimation_settle_s", "tracking_error_steady_m", "nees_within_95_fraction"):
+        assert np.isfinite(robot[key]), key
+    assert result["timing_ms"]["estimator"]["A"]["max"] > 0
+    assert result["timing_ms"]["total"]["max"] >= result["timing_ms"]["estimator"]["A"]["max"]
+
+
+def test_settle_time_finds_when_the_error_stays_small():
+    t = np.arange(200) * 0.1
+    err = np.where(t < 6.0, 1.0, 0.01)
+    assert 6.0 <= settle_time(err, t, 0.1) <= 8.1
