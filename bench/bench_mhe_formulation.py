@@ -6,7 +6,7 @@ Condensing the MHE window leaves the first state and every interval's speeds as 
 nx + NE * (nu + nxi) of them, with a dense Hessian. This times one Cholesky factorisation of a
 dense SPD matrix of that size with the runtime's own kernel (best of 50, -O3 -march=native,
 measured in C), and one step of the generated stage-wise MHE in the same process
-(mrsgen.bench_mhe), and prints both.
+(mrsgen.study.bench_mhe), and prints both.
 """
 
 from __future__ import annotations
@@ -72,9 +72,9 @@ def cholesky_seconds(n: int) -> float:
 
 
 def main(spec_path: str) -> None:
-    from mrsgen.bench_mhe import bench_mhe
     from mrsgen.model import team_models
     from mrsgen.spec import load_spec
+    from mrsgen.study.bench_mhe import bench_mhe
 
     spec = load_spec(spec_path)
     m = team_models(spec)[0]

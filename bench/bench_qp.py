@@ -49,7 +49,7 @@ int bench_run(mrs_qp *qp, const double *H, const double *A, const double *g, con
         t1 = now();
         st = mrs_qp_solve(qp, g + (long)p * qp->n, A, b + (long)p * qp->m, lb, ub);
         t2 = now();
-        bad += st != MRS_QP_OK;
+        bad += st != MRS_OK;
         tprep[r] = t1 - t0;
         tsolve[r] = t2 - t1;
         nact[r] = qp->nact;

@@ -151,3 +151,55 @@ def test_installed_package_finds_templates_and_runtime(tmp_path):
     assert out.returncode == 0, out.stderr
     where, count = out.stdout.split()
     assert where.startswith(str(target)) and int(count) > 5
+
+
+def test_every_header_starts_with_its_usage_block(package_dir):
+    headers = sorted(package_dir.glob("*.h"))
+    assert len(headers) >= 20
+    for header in headers:
+        text = header.read_text()
+        assert text.startswith("/*"), header.name
+        assert "Usage" in text[:text.index("*/")], f"{header.name}: no usage block at the top"
+        if not header.name.endswith("_functions.h"):
+            assert 'extern "C"' in text, header.name
+
+
+@pytest.mark.skipif(shutil.which("c++") is None, reason="no C++ compiler")
+def test_every_header_compiles_in_cpp_and_links_from_a_cpp_program(package_dir, tmp_path):
+    """Each header alone in a C++ translation unit (the functions headers' static functions
+    are unused there, so that warning is off), and a C++ program linking the C library."""
+    cxx = ["c++", "-std=c++11", "-Wall", "-Wextra", "-pedantic", "-Werror", "-I",
+           str(package_dir)]
+    for header in sorted(package_dir.glob("*.h")):
+        unit = tmp_path / f"{header.stem}.cpp"
+        unit.write_text(f'#include "{header.name}"\nint main() {{ return 0; }}\n')
+        result = subprocess.run([*cxx, "-Wno-unused-function", "-fsyntax-only", str(unit)],
+                                capture_output=True, text=True)
+        assert result.returncode == 0, f"{header.name}:\n{result.stderr}"
+    objects = []
+    for src in sorted(package_dir.glob("*.c")):
+        if src.name == "main.c":
+            continue
+        obj = tmp_path / f"{src.stem}.o"
+        compile_object(src, obj, ("-O1",))
+        objects.append(str(obj))
+    program = tmp_path / "robot.cpp"
+    program.write_text(
+        '#include <cstdio>\n#include "paper_sim_station.h"\n'
+        "static paper_sim_station station;\n"
+        "int main() {\n"
+        "  double x[PAPER_SIM_STATION_M * PAPER_SIM_STATION_NX] = {1, 2.5, 0, 0, 1, -2.5, 0, 0,"
+        " 3, 0, 0, 3.14};\n"
+        "  double u[PAPER_SIM_STATION_M * PAPER_SIM_STATION_NU];\n"
+        "  paper_sim_station_init(&station);\n"
+        "  paper_sim_station_set_modes(&station, PAPER_SIM_ESTIMATE_EXTERNAL, "
+        "PAPER_SIM_CONTROL_NMPC);\n"
+        "  int status = paper_sim_station_step_with_states(&station, 0.0, x, 0, u);\n"
+        '  std::printf("%s\\n", paper_sim_status_string(status));\n'
+        "  return status;\n}\n")
+    exe = tmp_path / "robot"
+    result = subprocess.run([*cxx, str(program), *objects, "-lm", "-o", str(exe)],
+                            capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    run = subprocess.run([str(exe)], capture_output=True, text=True)
+    assert run.returncode == 0 and run.stdout.strip() == "ok", run.stdout + run.stderr

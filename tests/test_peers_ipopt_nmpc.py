@@ -40,7 +40,7 @@ def test_same_nlp_as_generated_solver(tmp_path, variant):
     solver = build(spec).nmpc()
     x0 = _initial(spec, solver.problem.states)
     res = solver.solve(x0, 0.0, max_iter=300, tol=1e-10)
-    assert res["status"] == 0 and res["kkt"] < 1e-8
+    assert res["status"] == solver.status_codes.OK and res["kkt"] < 1e-8
     peer = IpoptNmpc(spec, tol=1e-12)
     ref = peer.solve(x0, 0.0, warm=False)
     assert ref["success"]

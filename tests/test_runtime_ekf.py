@@ -75,8 +75,8 @@ def test_generated_ekf_equals_numpy_ekf(paper_sim_package, robot):
     meas_var = np.array([0.0167, 0.0175, 0.0175]) ** 2
     reference = numpy_ekf(x, P, data, spec.dt, odo_var, meas_var)
     for (u, xi, y), (xr, Pr) in zip(data, reference, strict=True):
-        assert ekf.predict(u, xi) == 0
-        assert ekf.update(y) == 0
+        assert ekf.predict(u, xi) == ekf.status_codes.OK
+        assert ekf.update(y) == ekf.status_codes.OK
         np.testing.assert_allclose(ekf.x, xr, rtol=0, atol=1e-9)
         np.testing.assert_allclose(ekf.P, Pr, rtol=0, atol=1e-9)
         assert np.array_equal(ekf.P, ekf.P.T)
@@ -90,7 +90,7 @@ def test_ekf_wraps_bearing_residuals(paper_sim_package):
     ekf.set_state(x, P)
     # true bearing just below +pi, measured just above -pi: the residual is small, not ~2 pi
     y = np.array([np.linalg.norm(x), -np.pi + 1e-3, np.arctan2(0.5, 2.0)])
-    assert ekf.update(y) == 0
+    assert ekf.update(y) == ekf.status_codes.OK
     assert np.linalg.norm(ekf.x - x) < 0.05
 
 
@@ -98,5 +98,5 @@ def test_ekf_reports_non_finite_input(paper_sim_package):
     ekf = paper_sim_package.ekf("R1")
     ekf.start([2.0, 0.1, 0.1])
     before = ekf.x
-    assert ekf.predict([np.nan, 0, 0], [0, 0, 0]) != 0
+    assert ekf.predict([np.nan, 0, 0], [0, 0, 0]) != ekf.status_codes.OK
     np.testing.assert_array_equal(ekf.x, before)

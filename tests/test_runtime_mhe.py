@@ -146,15 +146,15 @@ def test_converged_windows_match_independent_ipopt(sim_package, ground_package, 
     xs, ys, odo = data(rng, steps, dt, meas_sigma, odo_sigma)
     lower = np.where(np.array(p.bounded) == 1, p.w_lower, -np.inf)
     upper = np.where(np.array(p.bounded) == 1, p.w_upper, np.inf)
-    assert mhe.start(ys[0]) == 0
+    assert mhe.start(ys[0]) == mhe.status_codes.OK
     checked = 0
     for k in range(1, steps + 1):
-        assert mhe.preparation() == 0
-        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
+        assert mhe.preparation() == mhe.status_codes.OK
+        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == mhe.status_codes.OK
         if k in (3, p.ne, p.ne + 1, steps):  # filling, just full, shifted (arrival cost), later
             window = mhe.window()
             x_ref, w_ref, cost_ref = reference_nlp(window, which, dt, V, W, p.nu, lower, upper)
-            assert mhe.iterate(60, 1e-13) == 0
+            assert mhe.iterate(60, 1e-13) == mhe.status_codes.OK
             got = mhe.window()
             assert got["n"] == min(k + 1, p.ne + 1)
             np.testing.assert_allclose(got["x"], x_ref, rtol=0, atol=1e-5)
@@ -210,8 +210,8 @@ def test_active_speed_bound_matches_ipopt(sim_package):
     mhe.start(ys[0])
     for k in range(1, 13):
         mhe.preparation()
-        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
-    assert mhe.iterate(60, 1e-13) == 0
+        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == mhe.status_codes.OK
+    assert mhe.iterate(60, 1e-13) == mhe.status_codes.OK
     assert mhe.active_bounds >= 1
     got = mhe.window()
     assert got["w"][6, 0] == pytest.approx(p.w_upper[0], abs=1e-12)
@@ -239,7 +239,7 @@ def test_several_bounds_match_ipopt(sim_package, seed):
     mhe.start(ys[0])
     for k in range(1, 17):
         mhe.preparation()
-        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
+        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == mhe.status_codes.OK
     # outliers make this a large-residual problem: Gauss-Newton converges only linearly here
     status = sim_package.status
     assert mhe.iterate(300, 1e-12) in (status.OK, status.NOT_CONVERGED)
@@ -327,12 +327,12 @@ def test_settings_between_preparation_and_feedback(sim_package):
         m.start(ys[0])
     for k in range(1, p.ne + 8):
         for m in (a, b):
-            assert m.preparation() == 0
-        assert b.preparation() == 0  # again: no second shift
+            assert m.preparation() == m.status_codes.OK
+        assert b.preparation() == b.status_codes.OK  # again: no second shift
         assert a.n == b.n == min(k + 1, p.ne + 1)
         b.set_noise(*noise)
         for m in (a, b):
-            assert m.feedback(ys[k], odo[k - 1][:3], odo[k - 1][3:]) == 0
+            assert m.feedback(ys[k], odo[k - 1][:3], odo[k - 1][3:]) == m.status_codes.OK
         np.testing.assert_allclose(a.x, b.x, rtol=0, atol=1e-12)
         np.testing.assert_allclose(a.P, b.P, rtol=0, atol=1e-12)
 
@@ -436,16 +436,16 @@ def test_state_bounds_match_ipopt(state_bounds_package, ground_state_bounds_pack
     steps = p.ne + 10
     xs, ys, odo = data(rng, steps, dt, meas_sigma, odo_sigma)
     lower, upper, x_lower, x_upper = _bounds(p)
-    assert mhe.start(ys[0]) == 0
+    assert mhe.start(ys[0]) == mhe.status_codes.OK
     active = 0
     for k in range(1, steps + 1):
-        assert mhe.preparation() == 0
-        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
+        assert mhe.preparation() == mhe.status_codes.OK
+        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == mhe.status_codes.OK
         if k in (3, p.ne, p.ne + 1, steps):
             window = mhe.window()
             x_ref, w_ref, cost_ref = reference_nlp(window, which, dt, V, W, p.nu, lower, upper,
                                                    x_lower, x_upper)
-            assert mhe.iterate(100, 1e-13) == 0
+            assert mhe.iterate(100, 1e-13) == mhe.status_codes.OK
             got = mhe.window()
             assert np.all(got["x"] <= x_upper + 1e-9) and np.all(got["x"] >= x_lower - 1e-9)
             np.testing.assert_allclose(got["x"], x_ref, rtol=0, atol=1e-5)
@@ -475,11 +475,11 @@ def test_state_bounds_rti_loop(state_bounds_package, scale, seed):
     mhe.set_noise(odo_sigma, meas_sigma)
     xs, ys, odo = state_bounded_data(rng, 80, state_bounds_package.spec.dt, meas_sigma, odo_sigma)
     _, _, x_lower, x_upper = _bounds(p)
-    assert mhe.start(ys[0]) == 0
+    assert mhe.start(ys[0]) == mhe.status_codes.OK
     active = 0
     for k in range(1, 81):
-        assert mhe.preparation() == 0
-        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == 0
+        assert mhe.preparation() == mhe.status_codes.OK
+        assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == mhe.status_codes.OK
         active += mhe.active_bounds
         assert np.all(mhe.x <= x_upper + 1e-9) and np.all(mhe.x >= x_lower - 1e-9)
         window = mhe.window()["x"]

@@ -14,6 +14,10 @@
 
 #include "mhe_vs_ekf_status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define MHE_VS_EKF_PI 3.14159265358979323846
 #define MHE_VS_EKF_TWO_PI 6.28318530717958647692
 
@@ -119,5 +123,9 @@ static inline double mhe_vs_ekf_wrap_angle(double a)
     }
     return a;
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -14,6 +14,10 @@
 
 #include "paper_experiment_status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define PAPER_EXPERIMENT_PI 3.14159265358979323846
 #define PAPER_EXPERIMENT_TWO_PI 6.28318530717958647692
 
@@ -119,5 +123,9 @@ static inline double paper_experiment_wrap_angle(double a)
     }
     return a;
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -14,6 +14,10 @@
 
 #include "paper_sim_case2_status.h"
 
+#ifdef __cplusplus
+extern "C" {
+#endif
+
 #define PAPER_SIM_CASE2_PI 3.14159265358979323846
 #define PAPER_SIM_CASE2_TWO_PI 6.28318530717958647692
 
@@ -119,5 +123,9 @@ static inline double paper_sim_case2_wrap_angle(double a)
     }
     return a;
 }
+
+#ifdef __cplusplus
+}
+#endif
 
 #endif

@@ -93,6 +93,13 @@ class Nmpc(RtiTiming, CSolver):
         self._fn("get_reference")(self._ws, cx, cu)
         return x.reshape(self.N + 1, self.mnx), u.reshape(self.N, self.mnu)
 
+    def reference_at(self, t: float) -> tuple[np.ndarray, np.ndarray]:
+        """The team's reference state (M*nx) and speeds (M*nu) at time t."""
+        cx, x = self._out(self.mnx)
+        cu, u = self._out(self.mnu)
+        self._fn("reference_at")(self._ws, float(t), cx, cu)
+        return x, u
+
     def simulate(self, x_team, u_team, t: float) -> np.ndarray:
         """One step of the team model (the plant of a simulation with the solver's model)."""
         cx, _a = self._vec(x_team, self.mnx)

@@ -1,0 +1,179 @@
+"""The team station (c_runtime/mrs_station.inc): the same outputs from C alone (the package's
+example program replaying recorded inputs, built by its Makefile) as through cffi; and its
+policy: margins from the covariances, replans, time, reference speeds, a late estimator start."""
+
+import copy
+import shutil
+import subprocess
+
+import numpy as np
+import pytest
+from conftest import SMALL_GROUND, write_spec
+
+from mrsgen.codegen import generate, write_package
+from mrsgen.codegen.compiler import FAST_FLAGS, STRICT_FLAGS
+from mrsgen.loop import simulate
+from mrsgen.runtime import build
+from mrsgen.spec import load_spec
+
+
+def two_ground_robots() -> dict:
+    """Two ground robots whose paths cross (pair rows active), MHE with hypotheses."""
+    data = copy.deepcopy(SMALL_GROUND)
+    data["name"] = "duo"
+    data["duration"] = 8.0
+    second = copy.deepcopy(data["observed"][0])
+    second.update(name="B", initial={"x": 2.5, "y": -1.0, "phi": 3.0},
+                  reference={"x": "2 + sin(0.2*t + 2)", "y": "-0.3 + cos(0.2*t + 2)"})
+    data["observed"].append(second)
+    data["estimator"] = {"kind": "mhe", "horizon": 8, "heading_hypotheses": 4}
+    return data
+
+
+@pytest.fixture(scope="module")
+def duo(tmp_path_factory):
+    path = write_spec(tmp_path_factory.mktemp("duo") / "duo.yaml", two_ground_robots())
+    spec = load_spec(path)
+    return spec, build(spec)
+
+
+def replay_file(path, kind: str, inputs: dict, steps: int) -> None:
+    lines = [f"estimate {kind}"]
+    for k in range(steps):
+        values = [k * 0.1, *inputs["y"][k].ravel(), *np.ones(inputs["y"].shape[1]),
+                  *inputs["u_odometry"][k].ravel(), *inputs["xi_odometry"][k].ravel()]
+        lines.append(" ".join(repr(float(v)) for v in values))
+    path.write_text("\n".join(lines) + "\n")
+
+
+def cffi_replay(package, kind: str, inputs: dict, steps: int) -> list[list[float]]:
+    """What main.c's replay prints, through cffi: statuses, commands, estimates, covariances."""
+    station = package.station(estimate=kind)
+    rows = []
+    for k in range(steps):
+        u = station.step(k * 0.1, inputs["y"][k], None, inputs["u_odometry"][k],
+                         inputs["xi_odometry"][k])
+        x, P = station.estimates()
+        statuses = [station.estimator_status(i) for i in range(station.M)]
+        rows.append([*statuses, station.control_status, *u.ravel(), *x.ravel(), *P.ravel()])
+        station.prepare()
+    return rows
+
+
+@pytest.mark.parametrize("kind", ["mhe", "ekf"])
+def test_the_station_from_c_alone_equals_the_station_through_cffi(duo, tmp_path, kind):
+    spec, package = duo
+    log = simulate(spec, package, estimator=kind, seed=4)
+    steps = spec.steps
+    work = tmp_path / "duo"
+    write_package(generate(spec, "duo.yaml"), work)
+    cflags = " ".join(STRICT_FLAGS + FAST_FLAGS)  # the flags of the library cffi loads
+    result = subprocess.run(["make", "-s", f"CFLAGS={cflags}"], cwd=work,
+                            env={"PATH": "/usr/bin:/bin"}, capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    replay_file(tmp_path / "inputs.txt", kind, log.inputs, steps)
+    run = subprocess.run(["./duo_example", "--replay", str(tmp_path / "inputs.txt")],
+                         cwd=work, capture_output=True, text=True, timeout=120)
+    assert run.returncode == 0, run.stderr
+    from_c = [[float(v) for v in line.split()] for line in run.stdout.splitlines()]
+    through_cffi = cffi_replay(package, kind, log.inputs, steps)
+    assert len(from_c) == steps
+    assert from_c == through_cffi  # bit for bit (%.17g round-trips)
+    # and the simulation itself commanded the same
+    np.testing.assert_array_equal(np.array([r[3:3 + 4] for r in from_c]).reshape(-1, 2, 2),
+                                  log.u[:steps])
+
+
+def test_margins_follow_the_covariances(duo):
+    """Row distances = the spec's + min(margin_sigmas * sigma along the line, max_margin)."""
+    spec, package = duo
+    station = package.station(estimate="external")
+    col = spec.controller.collision
+    x = np.array([[1.0, 1.5, 0.0], [2.0, -0.5, 0.3]])
+    P = np.array([np.diag([0.01, 0.04, 0.1]), np.diag([0.02, 0.01, 0.1])])
+    station.step_with_states(0.0, x, P)
+    station.prepare()
+    d = x[0, :2] - x[1, :2]
+    n = d / np.linalg.norm(d)
+    sigma = np.sqrt(n @ P[0, :2, :2] @ n + n @ P[1, :2, :2] @ n)
+    pair = 2 * col.robot_radius + min(col.margin_sigmas * sigma, col.max_margin)
+    observer = [col.robot_radius + col.observer_radius
+                + min(col.margin_sigmas * np.sqrt(p[:2, :2].diagonal() @ (xi[:2] / np.linalg.norm(
+                    xi[:2])) ** 2), col.max_margin) for xi, p in zip(x, P, strict=True)]
+    np.testing.assert_allclose(station.row_distances, [pair, *observer], rtol=1e-12)
+    # without covariances (true states): the spec's distances stay
+    plain = package.station(estimate="external")
+    plain.step_with_states(0.0, x)
+    plain.prepare()
+    np.testing.assert_allclose(plain.row_distances, [2 * col.robot_radius, *(
+        [col.robot_radius + col.observer_radius] * 2)], rtol=0)
+
+
+def test_a_heading_jump_restarts_the_plan_and_time_keeps_it_in_step(duo):
+    spec, package = duo
+    station = package.station(estimate="external")
+    x = np.array([[1.0, 1.5, 0.0], [2.5, -1.0, 3.0]])
+    for k in range(3):
+        station.step_with_states(k * spec.dt, x)
+        station.prepare()
+    assert station.replans == 0
+    jumped = x.copy()
+    jumped[1, 2] -= 1.0  # the estimate of B's heading moved by 1 rad: more than 0.5
+    station.step_with_states(3 * spec.dt, jumped)
+    assert station.replans == 1
+    assert np.allclose(station.nmpc.states[0].reshape(2, 3), jumped)
+    station.prepare()
+    # a missed sample: the plan starts again at the new time (not counted as a replan)
+    station.step_with_states(6 * spec.dt, jumped)
+    assert station.replans == 1 and station.nmpc.time == pytest.approx(6 * spec.dt)
+    assert station.control_status == package.status.OK
+
+
+def test_reference_speeds_without_feedback(duo):
+    spec, package = duo
+    station = package.station(estimate="external", control="reference")
+    x = np.zeros((2, 3))
+    u = station.step_with_states(1.3, x)
+    _, ur = package.nmpc().reference_at(1.3)
+    np.testing.assert_array_equal(u.ravel(), ur)
+    assert station.control_time < 1e-3 and station.replans == 0
+
+
+def test_a_robot_without_a_first_measurement_holds_the_team(duo):
+    """The NMPC needs every robot's state: until B's estimator has started, the commands are
+    zero and the control status says why; B starts at its first valid measurement."""
+    spec, package = duo
+    log = simulate(spec, package, estimator="mhe", seed=1)
+    station = package.station(estimate="mhe")
+    codes = package.status
+    inputs = log.inputs
+    u = station.step(0.0, inputs["y"][0], [True, False], inputs["u_odometry"][0],
+                     inputs["xi_odometry"][0])
+    assert station.estimator_status(1) == codes.NOT_STARTED
+    assert station.control_status == codes.NOT_STARTED and np.all(u == 0.0)
+    station.prepare()
+    u = station.step(spec.dt, inputs["y"][1], None, inputs["u_odometry"][1],
+                     inputs["xi_odometry"][1])
+    assert station.last_status == codes.OK and np.any(u != 0.0)
+
+
+def test_bad_modes_are_refused(duo):
+    _, package = duo
+    station = package.station()
+    assert station._call("set_modes", 7, 0) == package.status.BAD_ARGUMENT
+    assert station._call("set_noise", 5, station._ffi.NULL, station._ffi.NULL) == \
+        package.status.BAD_ARGUMENT
+    with pytest.raises(ValueError):
+        package.station(estimate="particle")
+
+
+@pytest.mark.skipif(shutil.which("make") is None, reason="no make")
+def test_replay_refuses_a_bad_file(duo, tmp_path):
+    spec, _ = duo
+    work = tmp_path / "pkg"
+    write_package(generate(spec, "duo.yaml"), work)
+    subprocess.run(["make", "-s"], cwd=work, check=True, capture_output=True)
+    (tmp_path / "bad.txt").write_text("estimate nothing\n")
+    run = subprocess.run(["./duo_example", "--replay", str(tmp_path / "bad.txt")], cwd=work,
+                         capture_output=True, text=True)
+    assert run.returncode == 2 and "expected a first line" in run.stderr
