@@ -60,16 +60,8 @@ void EKF_FN(set_state)(EKF *e, const double *x, const double *P)
 static int predict(EKF *e, const double *u, const double *xi)
 {
     double xn[NX], F[NX * NX], G[NX * NW], FP[NX * NX], GW[NX * NW], Pn[NX * NX];
-    int i, j;
     ekf_step(e->x, u, xi, xn, F, G);
-    mrs_mat_mul(NX, NX, NX, F, e->P, FP);
-    mrs_mat_mul_nt(NX, NX, NX, FP, F, Pn);
-    for (i = 0; i < NX; ++i) {
-        for (j = 0; j < NW; ++j) GW[i * NW + j] = G[i * NW + j] * e->odometry_var[j];
-    }
-    mrs_mat_mul_nt(NX, NW, NX, GW, G, FP);
-    for (i = 0; i < NX * NX; ++i) Pn[i] += FP[i];
-    mrs_symmetrize(NX, Pn);
+    mrs_propagate_covariance(NX, NW, F, e->P, G, e->odometry_var, FP, GW, Pn);
     if (!mrs_all_finite(NX, xn) || !mrs_all_finite(NX * NX, Pn)) return MRS_NOT_FINITE;
     memcpy(e->x, xn, sizeof(xn));
     memcpy(e->P, Pn, sizeof(Pn));

@@ -60,16 +60,8 @@ void EKF_FN(set_state)(EKF *e, const double *x, const double *P)
 static int predict(EKF *e, const double *u, const double *xi)
 {
     double xn[NX], F[NX * NX], G[NX * NW], FP[NX * NX], GW[NX * NW], Pn[NX * NX];
-    int i, j;
     ekf_step(e->x, u, xi, xn, F, G);
-    paper_sim_mat_mul(NX, NX, NX, F, e->P, FP);
-    paper_sim_mat_mul_nt(NX, NX, NX, FP, F, Pn);
-    for (i = 0; i < NX; ++i) {
-        for (j = 0; j < NW; ++j) GW[i * NW + j] = G[i * NW + j] * e->odometry_var[j];
-    }
-    paper_sim_mat_mul_nt(NX, NW, NX, GW, G, FP);
-    for (i = 0; i < NX * NX; ++i) Pn[i] += FP[i];
-    paper_sim_symmetrize(NX, Pn);
+    paper_sim_propagate_covariance(NX, NW, F, e->P, G, e->odometry_var, FP, GW, Pn);
     if (!paper_sim_all_finite(NX, xn) || !paper_sim_all_finite(NX * NX, Pn)) return PAPER_SIM_NOT_FINITE;
     memcpy(e->x, xn, sizeof(xn));
     memcpy(e->P, Pn, sizeof(Pn));

@@ -2,9 +2,8 @@
  * Instantiated by the robot's generated source:
  *
  *   ESTIMATOR      the workspace type;  ESTIMATOR_FN(name)  the public name of a call
- *   MHE_CALL(name), EKF_CALL(name)  the robot's MHE and EKF calls
- *   NX NU NY NW    states, robot speeds, measurements, odometry (robot's + observer's)
- *   HEADING        index of the heading in the state
+ *   MHE            the robot's MHE workspace type;  MHE_CALL(name), EKF_CALL(name)  its calls
+ *   NX             states;  HEADING  index of the heading in the state
  *   HYPOTHESES     initial headings solved side by side (hypothesis_heading[HYPOTHESES])
  *   KEEP_UNTIL     samples after which only the best hypothesis is kept
  *   RESTARTS       turned restarts of the best hypothesis at the reduction (< 2: none)

@@ -103,6 +103,29 @@ static inline void paper_sim_case2_cholesky_solve(int n, int m, const double *L,
     }
 }
 
+/* Covariance through a linear step: Pn = F P F' + G diag(q) G' (symmetrised), F n x n, G n x m;
+ * also gives FP = F P and GQ = G diag(q), which smoothers reuse. */
+static inline void paper_sim_case2_propagate_covariance(int n, int m, const double *F, const double *P,
+                                            const double *G, const double *q, double *FP,
+                                            double *GQ, double *Pn)
+{
+    int i, j;
+    paper_sim_case2_mat_mul(n, n, n, F, P, FP);
+    paper_sim_case2_mat_mul_nt(n, n, n, FP, F, Pn);
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < m; ++j) GQ[i * m + j] = G[i * m + j] * q[j];
+    }
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            int l;
+            double s = 0.0;
+            for (l = 0; l < m; ++l) s += GQ[i * m + l] * G[j * m + l];
+            Pn[i * n + j] += s;
+        }
+    }
+    paper_sim_case2_symmetrize(n, Pn);
+}
+
 /* 1 when all n entries are finite (x - x is 0 exactly then; NaN and inf give NaN). */
 static inline int paper_sim_case2_all_finite(int n, const double *x)
 {

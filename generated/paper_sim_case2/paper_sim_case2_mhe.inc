@@ -167,21 +167,13 @@ static void hold_update(double *P, double *xm, int j, double target, double *g)
 }
 
 #endif
-/* The measurement update of sample k's covariance: Pf = Pp - Pp H' S^-1 H Pp with
- * S = H Pp H' + V^-1 (Cholesky factor to S), PHt = Pp H', T = S^-1 H Pp = K'. Without a
- * measurement Pf = Pp and K = 0. */
-static int covariance_update(MHE *e, int k, double *PHt, double *S, double *T)
+/* The covariance of a measurement update: Pf = P - P H' S^-1 H P with S = H P H' + V^-1 (its
+ * Cholesky factor left in S), PHt = P H', T = S^-1 H P = K'. */
+static int measurement_update(const MHE *e, const double *P, const double *H, double *PHt,
+                              double *S, double *T, double *Pf)
 {
-    const double *H = e->H[k], *Pp = e->Pp[k];
-    double *Pf = e->Pf[k];
     int i, j;
-    if (!e->yvalid[k]) {
-        memcpy(Pf, Pp, sizeof(e->Pf[k]));
-        memset(T, 0, sizeof(double) * NY * NX);
-        memset(PHt, 0, sizeof(double) * NX * NY);
-        return PAPER_SIM_CASE2_OK;
-    }
-    paper_sim_case2_mat_mul_nt(NX, NX, NY, Pp, H, PHt);
+    paper_sim_case2_mat_mul_nt(NX, NX, NY, P, H, PHt);
     paper_sim_case2_mat_mul(NY, NX, NY, H, PHt, S);
     for (i = 0; i < NY; ++i) S[i * NY + i] += 1.0 / e->measurement_weight[i];
     if (paper_sim_case2_cholesky(NY, S) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
@@ -190,9 +182,21 @@ static int covariance_update(MHE *e, int k, double *PHt, double *S, double *T)
     }
     paper_sim_case2_cholesky_solve(NY, NX, S, T);
     paper_sim_case2_mat_mul(NX, NY, NX, PHt, T, Pf);
-    for (i = 0; i < NX * NX; ++i) Pf[i] = Pp[i] - Pf[i];
+    for (i = 0; i < NX * NX; ++i) Pf[i] = P[i] - Pf[i];
     paper_sim_case2_symmetrize(NX, Pf);
     return PAPER_SIM_CASE2_OK;
+}
+
+/* The update of sample k's covariance; without a measurement Pf = Pp and K = 0. */
+static int covariance_update(MHE *e, int k, double *PHt, double *S, double *T)
+{
+    if (!e->yvalid[k]) {
+        memcpy(e->Pf[k], e->Pp[k], sizeof(e->Pf[k]));
+        memset(T, 0, sizeof(double) * NY * NX);
+        memset(PHt, 0, sizeof(double) * NX * NY);
+        return PAPER_SIM_CASE2_OK;
+    }
+    return measurement_update(e, e->Pp[k], e->H[k], PHt, S, T, e->Pf[k]);
 }
 
 /* Kalman filter of the GN step over samples 0..n-1: covariances and gains everywhere, means up to
@@ -254,17 +258,7 @@ static int forward(MHE *e)
         {
             const double *F = e->F[k], *G = e->G[k];
             double *Pn = e->Pp[k + 1];
-            paper_sim_case2_mat_mul(NX, NX, NX, F, Pf, FP);
-            paper_sim_case2_mat_mul_nt(NX, NX, NX, FP, F, Pn);
-            for (i = 0; i < NX; ++i) {
-                for (j = 0; j < NW; ++j) GQ[i * NW + j] = G[i * NW + j] * e->qd[k][j];
-            }
-            {
-                double GQG[NX * NX];
-                paper_sim_case2_mat_mul_nt(NX, NW, NX, GQ, G, GQG);
-                for (i = 0; i < NX * NX; ++i) Pn[i] += GQG[i];
-            }
-            paper_sim_case2_symmetrize(NX, Pn);
+            paper_sim_case2_propagate_covariance(NX, NW, F, Pf, G, e->qd[k], FP, GQ, Pn);
             memcpy(Lp, Pn, sizeof(e->Lp[k]));
             if (paper_sim_case2_cholesky(NX, Lp) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
             /* RTS gains, stored transposed: C' = Pp'^-1 F Pf, L' = Pp'^-1 G Q */
@@ -637,21 +631,14 @@ static int arrival_update(MHE *e)
 {
     double h0[NY], H0[NY * NX], f0[NX], F0[NX * NX], G0[NX * NW];
     double PHt[NX * NY], S[NY * NY], T[NY * NX], r[NY], dx0[NX], P00[NX * NX], FP[NX * NX];
-    double GQ[NX * NW], GQG[NX * NX], xn[NX], Pn[NX * NX];
+    double GQ[NX * NW], q[NW], xn[NX], Pn[NX * NX];
     int i, j;
     mhe_dynamics(e->x[0], e->w[0], f0, F0, G0);
     for (i = 0; i < NX; ++i) dx0[i] = e->xbar[i] - e->x[0][i];  /* x_{0|0} - x_0 */
     memcpy(P00, e->P0, sizeof(P00));
     if (e->yvalid[0]) {
         mhe_measure(e->x[0], h0, H0);
-        paper_sim_case2_mat_mul_nt(NX, NX, NY, e->P0, H0, PHt);
-        paper_sim_case2_mat_mul(NY, NX, NY, H0, PHt, S);
-        for (i = 0; i < NY; ++i) S[i * NY + i] += 1.0 / e->measurement_weight[i];
-        if (paper_sim_case2_cholesky(NY, S) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
-        for (i = 0; i < NX; ++i) {
-            for (j = 0; j < NY; ++j) T[j * NX + i] = PHt[i * NY + j];
-        }
-        paper_sim_case2_cholesky_solve(NY, NX, S, T);
+        if (measurement_update(e, e->P0, H0, PHt, S, T, P00) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
         for (i = 0; i < NY; ++i) {
             const double v = e->y[0][i] - h0[i];
             double s = angle_row[i] ? paper_sim_case2_wrap_angle(v) : v;
@@ -664,8 +651,6 @@ static int arrival_update(MHE *e)
             for (j = 0; j < NY; ++j) s += PHt[i * NY + j] * r[j];
             dx0[i] = s;
         }
-        paper_sim_case2_mat_mul(NX, NY, NX, PHt, T, P00);
-        for (i = 0; i < NX * NX; ++i) P00[i] = e->P0[i] - P00[i];
     }
     for (i = 0; i < NX; ++i) {
         double s = f0[i];
@@ -673,14 +658,8 @@ static int arrival_update(MHE *e)
         for (j = 0; j < NW; ++j) s += G0[i * NW + j] * (e->odo[0][j] - e->w[0][j]);
         xn[i] = s;
     }
-    paper_sim_case2_mat_mul(NX, NX, NX, F0, P00, FP);
-    paper_sim_case2_mat_mul_nt(NX, NX, NX, FP, F0, Pn);
-    for (i = 0; i < NX; ++i) {
-        for (j = 0; j < NW; ++j) GQ[i * NW + j] = G0[i * NW + j] / e->odometry_weight[j];
-    }
-    paper_sim_case2_mat_mul_nt(NX, NW, NX, GQ, G0, GQG);
-    for (i = 0; i < NX * NX; ++i) Pn[i] += GQG[i];
-    paper_sim_case2_symmetrize(NX, Pn);
+    for (j = 0; j < NW; ++j) q[j] = 1.0 / e->odometry_weight[j];
+    paper_sim_case2_propagate_covariance(NX, NW, F0, P00, G0, q, FP, GQ, Pn);
     if (!paper_sim_case2_all_finite(NX, xn) || !paper_sim_case2_all_finite(NX * NX, Pn)) return PAPER_SIM_CASE2_NOT_FINITE;
     memcpy(e->xbar, xn, sizeof(xn));
     memcpy(e->P0, Pn, sizeof(Pn));

@@ -60,8 +60,23 @@ class CSolver:
         self._ffi.memmove(self._ws, other._ws, self._fn("sizeof")())
 
 
-class EstimateAccess:
-    """x and P of an estimator whose C `get(ws, x, P)` fills either."""
+class EstimatorCalls:
+    """What the calls of every robot estimator (EKF, MHE, a robot's estimator) share: x and P
+    (C `get(ws, x, P)` fills either), the noise it assumes, the start from a measurement.
+    Needs nx, nu, nxi, ny."""
+
+    def set_noise(self, odometry_sigma, measurement_sigma) -> None:
+        odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
+        meas, _b = self._vec(measurement_sigma, self.ny)
+        self._fn("set_noise")(self._ws, odo, meas)
+
+    def start(self, y) -> int:
+        cy, _ = self._vec(y, self.ny)
+        return self._call("start", cy)
+
+    def _measurement(self, y):
+        """A C view of y, or NULL for None (no measurement this sample)."""
+        return (self._ffi.NULL, None) if y is None else self._vec(y, self.ny)
 
     @property
     def x(self) -> np.ndarray:

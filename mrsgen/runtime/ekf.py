@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from .csolver import CSolver, EstimateAccess
+from .csolver import CSolver, EstimatorCalls
 
 
-class Ekf(EstimateAccess, CSolver):
+class Ekf(EstimatorCalls, CSolver):
     """The generated EKF of one robot (one workspace)."""
 
     def __init__(self, package, prefix: str):
@@ -13,15 +13,6 @@ class Ekf(EstimateAccess, CSolver):
         self._fn("init")(self._ws)
         p = self.problem
         self.nx, self.nu, self.nxi, self.ny = p.nx, p.nu, p.nxi, p.ny
-
-    def set_noise(self, odometry_sigma, measurement_sigma) -> None:
-        odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
-        meas, _b = self._vec(measurement_sigma, self.ny)
-        self._fn("set_noise")(self._ws, odo, meas)
-
-    def start(self, y) -> int:
-        cy, _ = self._vec(y, self.ny)
-        return self._call("start", cy)
 
     def set_state(self, x, P) -> None:
         cx, _a = self._vec(x, self.nx)

@@ -3,10 +3,10 @@ from Python: a thin wrapper of `<spec>_<robot>_estimator`."""
 
 from __future__ import annotations
 
-from .csolver import CSolver, EstimateAccess
+from .csolver import CSolver, EstimatorCalls
 
 
-class Estimator(EstimateAccess, CSolver):
+class Estimator(EstimatorCalls, CSolver):
     """kind: "mhe" or "ekf" (None: the spec's). Noise sigmas given replace the spec's."""
 
     def __init__(self, package, robot: str, kind: str | None = None,
@@ -25,18 +25,9 @@ class Estimator(EstimateAccess, CSolver):
                            mhe.measurement_sigma if measurement_sigma is None
                            else measurement_sigma)
 
-    def set_noise(self, odometry_sigma, measurement_sigma) -> None:
-        odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
-        meas, _b = self._vec(measurement_sigma, self.ny)
-        self._fn("set_noise")(self._ws, odo, meas)
-
-    def start(self, y) -> int:
-        cy, _ = self._vec(y, self.ny)
-        return self._call("start", cy)
-
     def feedback(self, y, u, xi) -> int:
         """y None: no measurement this sample."""
-        cy, _a = (self._ffi.NULL, None) if y is None else self._vec(y, self.ny)
+        cy, _a = self._measurement(y)
         cu, _b = self._vec(u, self.nu)
         cxi, _c = self._vec(xi, self.nxi)
         return self._call("feedback", cy, cu, cxi)

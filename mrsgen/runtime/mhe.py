@@ -3,10 +3,10 @@ window. The heading hypotheses a robot's estimator runs are C (runtime.estimator
 
 from __future__ import annotations
 
-from .csolver import CSolver, EstimateAccess, RtiTiming
+from .csolver import CSolver, EstimatorCalls, RtiTiming
 
 
-class Mhe(EstimateAccess, RtiTiming, CSolver):
+class Mhe(EstimatorCalls, RtiTiming, CSolver):
     """The generated MHE of one robot (one workspace)."""
 
     def __init__(self, package, prefix: str, iterations: int | None = None):
@@ -19,11 +19,6 @@ class Mhe(EstimateAccess, RtiTiming, CSolver):
             self.set_iterations(iterations)
 
     # configuration
-    def set_noise(self, odometry_sigma, measurement_sigma) -> None:
-        odo, _a = self._vec(odometry_sigma, self.nw)
-        meas, _b = self._vec(measurement_sigma, self.ny)
-        self._fn("set_noise")(self._ws, odo, meas)
-
     def set_weights(self, odometry_weight, measurement_weight) -> None:
         odo, _a = self._vec(odometry_weight, self.nw)
         meas, _b = self._vec(measurement_weight, self.ny)
@@ -44,16 +39,12 @@ class Mhe(EstimateAccess, RtiTiming, CSolver):
         self._fn("set_prior")(self._ws, cx, cP)
 
     # the RTI cycle
-    def start(self, y) -> int:
-        cy, _ = self._vec(y, self.ny)
-        return self._call("start", cy)
-
     def preparation(self) -> int:
         return self._call("preparation")
 
     def feedback(self, y, u, xi) -> int:
         """y None: no measurement this sample."""
-        cy, _a = (self._ffi.NULL, None) if y is None else self._vec(y, self.ny)
+        cy, _a = self._measurement(y)
         cu, _b = self._vec(u, self.nu)
         cxi, _c = self._vec(xi, self.nxi)
         return self._call("feedback", cy, cu, cxi)
