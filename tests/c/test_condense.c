@@ -1,0 +1,541 @@
+/* Unit test of c_runtime/mrs_nmpc.inc, mrs_condense.inc and mrs_nmpc_converged.inc (with
+ * mrs_qp.c), instantiated for a toy team: M = 2 robots with linear dynamics (constant
+ * Jacobians, different per robot, the observer's speed entering as xi), N = 4 stages and one
+ * linear pair row per stage (h = GAP + p_a - p_b <= 0, GAP set by the test). A brute-force dense
+ * condensing built in the test by forward simulation of unit perturbations gives Gamma, Phi,
+ * H = Gamma' W Gamma + R, the gradient and its change with dx_0, and the collision rows; these
+ * must equal the runtime's condensed QP, for a plan with multiple-shooting defects. Then:
+ *   - with the row inactive, the feedback's plan (first control and all) equals the
+ *     unconstrained optimum solved densely in the test, its states the simulation, its cost
+ *     the test's cost; a second real-time iteration does not move it; solve() agrees;
+ *   - with the row active, the feedback's step and multipliers satisfy the KKT conditions of
+ *     the test's dense QP, and solve() reaches the same plan;
+ *   - call-order and argument errors. */
+#include <math.h>
+#include <string.h>
+
+#include "check.h"
+#include "mrs_qp.h"
+#include "mrs_status.h"
+#include "refmath.h"
+
+#define M 2
+#define NX 2
+#define NU 1
+#define NXI 1
+#define N 4
+#define MNX (M * NX)
+#define MNU (M * NU)
+#define NBLK (N * NU)
+#define NV (M * NBLK)
+#define NCS 1
+#define NC (N * NCS)
+#define NS 0
+#define NQ (NV + NS)
+#define NB M
+#define HEADING 1
+#define DT 0.2
+#define SOFT 0
+#define SOFT_WEIGHT 0.0
+#define SOFT_QUAD 0.0
+#define DEFAULT_ITERATIONS 1
+#define DEFAULT_KKT_TOLERANCE 1e-9
+#define DEFAULT_QP_MAX_ITER 100
+
+/* ---- the model (hand-written) */
+
+static double GAP = -100.0;  /* the pair row: p_b - p_a >= GAP */
+
+/* robot 0: damped speed, u accelerates it; robot 1: double integrator */
+static const double Am[M][NX * NX] = {{1.0, DT, 0.0, 0.9}, {1.0, DT, 0.0, 1.0}};
+static const double Bm[M][NX * NU] = {{0.0, DT}, {0.5 * DT * DT, DT}};
+
+static void dynamics(int i, const double *x, const double *u, const double *xi, double *xn,
+                     double *A, double *B)
+{
+    const double *a = Am[i], *b = Bm[i];
+    xn[0] = a[0] * x[0] + a[1] * x[1] + b[0] * u[0] - DT * xi[0];
+    xn[1] = a[2] * x[0] + a[3] * x[1] + b[1] * u[0];
+    memcpy(A, a, sizeof(Am[i]));
+    memcpy(B, b, sizeof(Bm[i]));
+}
+
+static void reference(int i, double t, double *xr, double *ur)
+{
+    xr[0] = 0.5 * t + 1.5 * i + 0.1 * sin(t);
+    xr[1] = 0.5 + 0.1 * cos(t);
+    ur[0] = 0.05 * (1 + i);
+}
+
+static void observer_speeds(double t, double *xi)
+{
+    xi[0] = 0.2 + 0.1 * sin(2.0 * t);
+}
+
+static void pair_function(const double *xa, const double *xb, double *h, double *Ja, double *Jb)
+{
+    *h = GAP + xa[0] - xb[0];
+    Ja[0] = 1.0;  Ja[1] = 0.0;
+    Jb[0] = -1.0; Jb[1] = 0.0;
+}
+
+static void observer_function(const double *xa, double *h, double *Ja)
+{
+    *h = xa[0] - 100.0;  /* no row of this kind here */
+    Ja[0] = 1.0;
+    Ja[1] = 0.0;
+}
+
+static void mul_A_X(const double *A, const double *X, double *C)
+{
+    ref_mul(NX, NX, NU, A, X, C);
+}
+
+static void mul_At_X(const double *A, const double *X, double *C)
+{
+    double At[NX * NX];
+    ref_transpose(NX, NX, A, At);
+    ref_mul(NX, NX, NU, At, X, C);
+}
+
+static void mul_Bt_X(const double *B, const double *X, double *C)
+{
+    double Bt[NU * NX];
+    ref_transpose(NX, NU, B, Bt);
+    ref_mul(NU, NX, NU, Bt, X, C);
+}
+
+static double row_gamma(const double *J, const double *G, int a)
+{
+    int q;
+    double s = 0.0;
+    for (q = 0; q < NX; ++q) s += J[q] * G[q * NU + a];
+    return s;
+}
+
+static const double Qw[NX] = {10.0, 1.0};
+static const double Pw[NX] = {50.0, 5.0};
+static const double Rw[NU] = {2.0};
+static const double u_min[MNU] = {-100.0, -100.0};
+static const double u_max[MNU] = {100.0, 100.0};
+static const int block_size[NB] = {NBLK, NBLK};
+static const int row_kind[NCS] = {0};
+static const int row_a[NCS] = {0};
+static const int row_b[NCS] = {1};
+static const double row_distance[NCS] = {1.0};
+
+/* ---- the instantiation (what the generated NMPC header and source do) */
+
+typedef struct test_nmpc test_nmpc;
+#define MRS_WS_TYPE test_nmpc
+#define MRS_WS_M M
+#define MRS_WS_NX NX
+#define MRS_WS_NU NU
+#define MRS_WS_NXI NXI
+#define MRS_WS_N N
+#define MRS_WS_NCS NCS
+#define MRS_WS_NS NS
+#define MRS_WS_NB NB
+#include "mrs_nmpc_workspace.inc"
+
+size_t test_nmpc_sizeof(void);
+void test_nmpc_init(test_nmpc *ws);
+void test_nmpc_set_options(test_nmpc *ws, int iterations, double kkt_tolerance, int qp_max_iter);
+int test_nmpc_initialize(test_nmpc *ws, const double *x0, double t);
+int test_nmpc_preparation(test_nmpc *ws);
+int test_nmpc_feedback(test_nmpc *ws, const double *x0);
+int test_nmpc_iterate(test_nmpc *ws, const double *x0);
+int test_nmpc_solve(test_nmpc *ws, const double *x0, double t);
+int test_nmpc_solve_to(test_nmpc *ws, const double *x0, double t, int max_iter, double tol);
+void test_nmpc_set_time(test_nmpc *ws, double t);
+int test_nmpc_set_row_distances(test_nmpc *ws, const double *d);
+int test_nmpc_relaxations(test_nmpc const *ws);
+void test_nmpc_shift(test_nmpc *ws);
+void test_nmpc_get(test_nmpc const *ws, double *u, double *x, double *u0);
+int test_nmpc_plan_state(test_nmpc const *ws, int k, double *x);
+void test_nmpc_get_reference(test_nmpc const *ws, double *xr, double *ur);
+void test_nmpc_reference_at(test_nmpc const *ws, double t, double *xr, double *ur);
+void test_nmpc_simulate(test_nmpc const *ws, const double *x, const double *u, double t, double *xn);
+double test_nmpc_time(test_nmpc const *ws);
+double test_nmpc_cost(test_nmpc *ws);
+double test_nmpc_kkt(test_nmpc *ws);
+int test_nmpc_status(test_nmpc const *ws);
+int test_nmpc_qp_iterations(test_nmpc const *ws);
+int test_nmpc_gn_iterations(test_nmpc const *ws);
+int test_nmpc_active_set(test_nmpc const *ws, int *codes);
+double test_nmpc_preparation_time(test_nmpc const *ws);
+double test_nmpc_feedback_time(test_nmpc const *ws);
+
+#define NMPC test_nmpc
+#define NMPC_FN(name) test_nmpc_##name
+#include "mrs_nmpc.inc"
+#include "mrs_condense.inc"
+#include "mrs_nmpc_converged.inc"
+
+/* ---- brute-force dense condensing */
+
+/* Robot i's states X (N+1 x NX) from x0 under its controls U (N x NU), plan time t. */
+static void simulate_robot(int i, double t, const double *x0, const double *U, double *X)
+{
+    double A[NX * NX], B[NX * NU], xi[NXI];
+    int k;
+    memcpy(X, x0, sizeof(double) * NX);
+    for (k = 0; k < N; ++k) {
+        observer_speeds(t + k * DT, xi);
+        dynamics(i, X + k * NX, U + k * NU, xi, X + (k + 1) * NX, A, B);
+    }
+}
+
+typedef struct {
+    double X[(N + 1) * NX];          /* states of the plan */
+    double Gam[(N + 1) * NX * NBLK]; /* dX_k / dU: stage k, state l, control j */
+    double Phi[(N + 1) * NX * NX];   /* dX_k / dx0 */
+    double H[NBLK * NBLK];           /* Gam' W Gam + R */
+    double g[NBLK];                  /* gradient of the half cost at (x0, U) */
+    double Gx[NBLK * NX];            /* its change per x0 */
+} dense;
+
+static void condense_robot(int i, double t, const double *x0, const double *U, dense *d)
+{
+    double Up[NBLK], xp[NX], Xp[(N + 1) * NX], xr[NX], ur[NU];
+    int j, k, l, a, b;
+    simulate_robot(i, t, x0, U, d->X);
+    for (j = 0; j < NBLK; ++j) {
+        memcpy(Up, U, sizeof(Up));
+        Up[j] += 1.0;
+        simulate_robot(i, t, x0, Up, Xp);
+        for (k = 0; k <= N; ++k) {
+            for (l = 0; l < NX; ++l) d->Gam[(k * NX + l) * NBLK + j] = Xp[k * NX + l] - d->X[k * NX + l];
+        }
+    }
+    for (j = 0; j < NX; ++j) {
+        memcpy(xp, x0, sizeof(xp));
+        xp[j] += 1.0;
+        simulate_robot(i, t, xp, U, Xp);
+        for (k = 0; k <= N; ++k) {
+            for (l = 0; l < NX; ++l) d->Phi[(k * NX + l) * NX + j] = Xp[k * NX + l] - d->X[k * NX + l];
+        }
+    }
+    memset(d->H, 0, sizeof(d->H));
+    memset(d->g, 0, sizeof(d->g));
+    memset(d->Gx, 0, sizeof(d->Gx));
+    for (k = 0; k < N; ++k) {
+        reference(i, t + k * DT, xr, ur);
+        for (a = 0; a < NU; ++a) {
+            d->H[(k * NU + a) * NBLK + k * NU + a] += Rw[a];
+            d->g[k * NU + a] += Rw[a] * (U[k * NU + a] - ur[a]);
+        }
+    }
+    for (k = 1; k <= N; ++k) {
+        const double *W = k == N ? Pw : Qw;
+        reference(i, t + k * DT, xr, ur);
+        for (l = 0; l < NX; ++l) {
+            const double e = d->X[k * NX + l] - xr[l];
+            for (a = 0; a < NBLK; ++a) {
+                const double ga = d->Gam[(k * NX + l) * NBLK + a];
+                d->g[a] += ga * W[l] * e;
+                for (b = 0; b < NBLK; ++b) d->H[a * NBLK + b] += ga * W[l] * d->Gam[(k * NX + l) * NBLK + b];
+                for (b = 0; b < NX; ++b) d->Gx[a * NX + b] += ga * W[l] * d->Phi[(k * NX + l) * NX + b];
+            }
+        }
+    }
+}
+
+/* The team's plan controls of robot i (N x NU) from a stage-major team vector. */
+static void robot_controls(const double *u, int i, double *U)
+{
+    int k, a;
+    for (k = 0; k < N; ++k) {
+        for (a = 0; a < NU; ++a) U[k * NU + a] = u[k * MNU + i * NU + a];
+    }
+}
+
+/* The dense QP of the team at (x0, u): H, g of both robots and the pair rows A du <= b. */
+typedef struct {
+    dense r[M];
+    double A[NC * NQ], b[NC];
+} team_qp;
+
+static void condense_team(double t, const double *x0, const double *u, team_qp *qp)
+{
+    double U[NBLK];
+    int i, k, j;
+    for (i = 0; i < M; ++i) {
+        robot_controls(u, i, U);
+        condense_robot(i, t, x0 + i * NX, U, &qp->r[i]);
+    }
+    memset(qp->A, 0, sizeof(qp->A));
+    for (k = 1; k <= N; ++k) {
+        const int r = k - 1;
+        const dense *a = &qp->r[row_a[0]], *b = &qp->r[row_b[0]];
+        qp->b[r] = -(GAP + a->X[k * NX] - b->X[k * NX]);
+        for (j = 0; j < NBLK; ++j) {
+            qp->A[r * NQ + row_a[0] * NBLK + j] += a->Gam[(k * NX + 0) * NBLK + j];
+            qp->A[r * NQ + row_b[0] * NBLK + j] -= b->Gam[(k * NX + 0) * NBLK + j];
+        }
+    }
+}
+
+/* The unconstrained minimiser du = -H^-1 g of robot i's block. */
+static void unconstrained_step(const dense *d, double *du)
+{
+    double H[NBLK * NBLK];
+    int j;
+    memcpy(H, d->H, sizeof(H));
+    for (j = 0; j < NBLK; ++j) du[j] = -d->g[j];
+    CHECK(ref_solve(NBLK, 1, H, du));
+}
+
+/* The test's cost of a team plan (the runtime's lsq cost: weights times squared errors). */
+static double plan_cost_of(double t, const double *x, const double *u)
+{
+    double J = 0.0, xr[NX], ur[NU];
+    int i, k, l;
+    for (k = 0; k <= N; ++k) {
+        for (i = 0; i < M; ++i) {
+            reference(i, t + k * DT, xr, ur);
+            if (k < N) J += Rw[0] * (u[k * MNU + i] - ur[0]) * (u[k * MNU + i] - ur[0]);
+            if (k > 0) {
+                for (l = 0; l < NX; ++l) {
+                    const double e = x[k * MNX + i * NX + l] - xr[l];
+                    J += (k == N ? Pw : Qw)[l] * e * e;
+                }
+            }
+        }
+    }
+    return J;
+}
+
+/* ---- the tests */
+
+static void check_condensed(test_nmpc *ws, double t)
+{
+    team_qp bf;
+    int i, r, l;
+    /* the plan's stage 0 and controls: the linearisation point, dx0 = 0 */
+    condense_team(t, ws->xbar, ws->ubar, &bf);
+    for (i = 0; i < M; ++i) {
+        const dense *d = &bf.r[i];
+        char what[64];
+        snprintf(what, sizeof(what), "H block of robot %d", i);
+        CHECK_ARRAY_NEAR(NBLK * NBLK, ws->H + i * NBLK * NBLK, d->H, 1e-10, what);
+        snprintf(what, sizeof(what), "g0 of robot %d", i);
+        CHECK_ARRAY_NEAR(NBLK, ws->g0 + i * NBLK, d->g, 1e-10, what);
+        snprintf(what, sizeof(what), "Gx of robot %d", i);
+        CHECK_ARRAY_NEAR(NBLK * NX, ws->Gx + i * NBLK * NX, d->Gx, 1e-10, what);
+        snprintf(what, sizeof(what), "Phi of robot %d", i);
+        CHECK_ARRAY_NEAR(N * NX * NX, ws->Phi + ID(i, 0) * NX, d->Phi + NX * NX, 1e-12, what);
+        for (l = 0; l < NBLK; ++l) {
+            CHECK_NEAR(ws->lb[i * NBLK + l], u_min[i] - ws->ubar[l * MNU + i], 1e-15);
+            CHECK_NEAR(ws->ub[i * NBLK + l], u_max[i] - ws->ubar[l * MNU + i], 1e-15);
+        }
+    }
+    CHECK_ARRAY_NEAR(NC * NQ, ws->Acon, bf.A, 1e-12, "collision rows");
+    CHECK_ARRAY_NEAR(NC, ws->b0, bf.b, 1e-10, "collision right-hand sides");
+    for (r = 0; r < NC; ++r) {
+        const int k = r + 1;
+        double bxa[NX], bxb[NX];
+        for (l = 0; l < NX; ++l) {
+            bxa[l] = bf.r[0].Phi[(k * NX + 0) * NX + l];
+            bxb[l] = -bf.r[1].Phi[(k * NX + 0) * NX + l];
+        }
+        CHECK_ARRAY_NEAR(NX, ws->bxa + r * NX, bxa, 1e-12, "row change per dx0 of robot a");
+        CHECK_ARRAY_NEAR(NX, ws->bxb + r * NX, bxb, 1e-12, "row change per dx0 of robot b");
+    }
+}
+
+/* A plan away from the simulated one: controls changed, states with defects. */
+static void perturb_plan(test_nmpc *ws)
+{
+    int l;
+    for (l = 0; l < N * MNU; ++l) ws->ubar[l] += 0.3 * ref_rand();
+    for (l = MNX; l < (N + 1) * MNX; ++l) ws->xbar[l] += 0.05 * ref_rand();
+}
+
+static void test_unconstrained(void)
+{
+    static test_nmpc ws, ws2;
+    const double t = 0.3;
+    double x0[MNX] = {0.1, 0.4, 1.7, 0.6}, xmeas[MNX];
+    double u[N * MNU], x[(N + 1) * MNX], u0[MNU], ubefore[N * MNU], u2[N * MNU];
+    double want_u[N * MNU], want_x[(N + 1) * MNX];
+    team_qp bf;
+    int i, k, l;
+    GAP = -100.0;
+    test_nmpc_init(&ws);
+    CHECK_INT(test_nmpc_sizeof(), sizeof(test_nmpc));
+    CHECK_INT(test_nmpc_initialize(&ws, x0, t), MRS_OK);
+    CHECK_NEAR(test_nmpc_time(&ws), t, 0.0);
+    /* initialize: reference controls, states simulated */
+    for (k = 0; k < N; ++k) {
+        for (i = 0; i < M; ++i) {
+            double xr[NX], ur[NU];
+            reference(i, t + k * DT, xr, ur);
+            CHECK_NEAR(ws.ubar[k * MNU + i], ur[0], 0.0);
+        }
+    }
+    for (i = 0; i < M; ++i) {
+        double U[NBLK], X[(N + 1) * NX];
+        robot_controls(ws.ubar, i, U);
+        simulate_robot(i, t, x0 + i * NX, U, X);
+        for (k = 0; k <= N; ++k) {
+            CHECK_ARRAY_NEAR(NX, ws.xbar + k * MNX + i * NX, X + k * NX, 1e-14, "initial plan");
+        }
+    }
+    /* condensing of a plan with defects */
+    perturb_plan(&ws);
+    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
+    check_condensed(&ws, t);
+    /* feedback from a state off the plan: the unconstrained optimum of the dense QP */
+    for (l = 0; l < MNX; ++l) xmeas[l] = ws.xbar[l] + 0.1 * ref_rand();
+    memcpy(ubefore, ws.ubar, sizeof(ubefore));
+    condense_team(t, xmeas, ubefore, &bf);
+    for (i = 0; i < M; ++i) {
+        double du[NBLK], U[NBLK], X[(N + 1) * NX];
+        unconstrained_step(&bf.r[i], du);
+        for (k = 0; k < N; ++k) want_u[k * MNU + i] = ubefore[k * MNU + i] + du[k];
+        robot_controls(want_u, i, U);
+        simulate_robot(i, t, xmeas + i * NX, U, X);
+        for (k = 0; k <= N; ++k) memcpy(want_x + k * MNX + i * NX, X + k * NX, sizeof(double) * NX);
+    }
+    CHECK_INT(test_nmpc_feedback(&ws, xmeas), MRS_OK);
+    CHECK_INT(test_nmpc_status(&ws), MRS_OK);
+    test_nmpc_get(&ws, u, x, u0);
+    CHECK_ARRAY_NEAR(MNU, u0, want_u, 1e-10, "first control = unconstrained optimum");
+    CHECK_ARRAY_NEAR(N * MNU, u, want_u, 1e-10, "controls = unconstrained optimum");
+    CHECK_ARRAY_NEAR((N + 1) * MNX, x, want_x, 1e-10, "states = simulation of the optimum");
+    CHECK_NEAR(test_nmpc_cost(&ws), plan_cost_of(t, want_x, want_u), 1e-10);
+    CHECK_INT(test_nmpc_active_set(&ws, NULL), 0);
+    /* a second real-time iteration at the optimum does not move it */
+    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
+    CHECK_INT(test_nmpc_feedback(&ws, xmeas), MRS_OK);
+    test_nmpc_get(&ws, u2, NULL, NULL);
+    CHECK_ARRAY_NEAR(N * MNU, u2, want_u, 1e-10, "controls after a second iteration");
+    CHECK(test_nmpc_kkt(&ws) < 1e-8);
+    /* the converged mode from scratch reaches the same optimum */
+    test_nmpc_init(&ws2);
+    CHECK_INT(test_nmpc_solve(&ws2, xmeas, t), MRS_OK);
+    test_nmpc_get(&ws2, u2, x, NULL);
+    CHECK_ARRAY_NEAR(N * MNU, u2, want_u, 1e-9, "controls of solve()");
+    CHECK_ARRAY_NEAR((N + 1) * MNX, x, want_x, 1e-9, "states of solve()");
+    CHECK(test_nmpc_kkt(&ws2) < DEFAULT_KKT_TOLERANCE);
+    CHECK(test_nmpc_gn_iterations(&ws2) >= 1);
+    /* shift: one stage on, time advanced, the new last control the reference's */
+    test_nmpc_get(&ws, ubefore, NULL, NULL);
+    test_nmpc_shift(&ws);
+    CHECK_NEAR(test_nmpc_time(&ws), t + DT, 1e-15);
+    {
+        double xs[MNX], xr[NX], ur[NU];
+        CHECK_INT(test_nmpc_plan_state(&ws, 0, xs), MRS_OK);
+        CHECK_ARRAY_NEAR(MNX, xs, want_x + MNX, 1e-10, "plan state 0 after the shift");
+        test_nmpc_get(&ws, u, NULL, NULL);
+        CHECK_ARRAY_NEAR((N - 1) * MNU, u, ubefore + MNU, 0.0, "controls after the shift");
+        for (i = 0; i < M; ++i) {
+            reference(i, t + DT + (N - 1) * DT, xr, ur);
+            CHECK_NEAR(u[(N - 1) * MNU + i], ur[0], 0.0);
+        }
+        CHECK_INT(test_nmpc_plan_state(&ws, -1, xs), MRS_BAD_ARGUMENT);
+        CHECK_INT(test_nmpc_plan_state(&ws, N + 1, xs), MRS_BAD_ARGUMENT);
+    }
+    /* the shifted plan condenses as the brute force says */
+    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
+    check_condensed(&ws, t + DT);
+}
+
+static void test_constrained(void)
+{
+    static test_nmpc ws, ws2;
+    const double t = 1.1;
+    const double x0[MNX] = {0.0, 0.6, 2.0, 0.3};
+    double ubefore[N * MNU], u[N * MNU], du[NQ], st[NQ], ax[NC], u2[N * MNU];
+    team_qp bf;
+    int i, k, r, v, active = 0;
+    GAP = 1.85;  /* the references keep 1.5 apart: the row binds */
+    test_nmpc_init(&ws);
+    CHECK_INT(test_nmpc_initialize(&ws, x0, t), MRS_OK);
+    perturb_plan(&ws);
+    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
+    check_condensed(&ws, t);
+    memcpy(ubefore, ws.ubar, sizeof(ubefore));
+    CHECK_INT(test_nmpc_feedback(&ws, x0), MRS_OK);
+    test_nmpc_get(&ws, u, NULL, NULL);
+    for (i = 0; i < M; ++i) {
+        for (k = 0; k < N; ++k) du[i * NBLK + k] = u[k * MNU + i] - ubefore[k * MNU + i];
+    }
+    /* KKT of the dense QP at x0: H du + g + A' lam = 0, A du <= b, lam >= 0, lam (A du - b) = 0 */
+    condense_team(t, x0, ubefore, &bf);
+    for (i = 0; i < M; ++i) {
+        for (v = 0; v < NBLK; ++v) {
+            double s = bf.r[i].g[v];
+            int w;
+            for (w = 0; w < NBLK; ++w) s += bf.r[i].H[v * NBLK + w] * du[i * NBLK + w];
+            st[i * NBLK + v] = s;
+        }
+    }
+    for (r = 0; r < NC; ++r) {
+        const double lam = ws.lam[2 * NQ + r];
+        ax[r] = 0.0;
+        for (v = 0; v < NQ; ++v) {
+            ax[r] += bf.A[r * NQ + v] * du[v];
+            st[v] += bf.A[r * NQ + v] * lam;
+        }
+        CHECK(lam >= 0.0);
+        CHECK(ax[r] - bf.b[r] <= 1e-9);
+        CHECK(fabs(lam * (ax[r] - bf.b[r])) <= 1e-9);
+        active += lam > 1e-6;
+    }
+    for (v = 0; v < 2 * NQ; ++v) CHECK_NEAR(ws.lam[v], 0.0, 0.0);  /* bounds far away */
+    for (v = 0; v < NQ; ++v) CHECK_NEAR(st[v], 0.0, 1e-9);
+    CHECK(active >= 1);
+    CHECK_INT(test_nmpc_active_set(&ws, NULL), active);
+    /* the unconstrained optimum would violate the row */
+    {
+        double dfree[NBLK], viol = -HUGE_VAL;
+        double dall[NQ];
+        for (i = 0; i < M; ++i) {
+            unconstrained_step(&bf.r[i], dfree);
+            memcpy(dall + i * NBLK, dfree, sizeof(dfree));
+        }
+        for (r = 0; r < NC; ++r) {
+            double s = -bf.b[r];
+            for (v = 0; v < NQ; ++v) s += bf.A[r * NQ + v] * dall[v];
+            if (s > viol) viol = s;
+        }
+        CHECK(viol > 1e-3);
+    }
+    /* the converged mode from scratch reaches the same plan (a strictly convex QP) */
+    test_nmpc_init(&ws2);
+    CHECK_INT(test_nmpc_solve(&ws2, x0, t), MRS_OK);
+    test_nmpc_get(&ws2, u2, NULL, NULL);
+    CHECK_ARRAY_NEAR(N * MNU, u2, u, 1e-8, "constrained plan of solve() = feedback's");
+}
+
+static void test_errors(void)
+{
+    static test_nmpc ws;
+    const double x0[MNX] = {0.1, 0.4, 1.7, 0.6};
+    double bad[MNX] = {0.1, 0.4, 1.7, 0.6}, d = 0.0;
+    GAP = -100.0;
+    test_nmpc_init(&ws);
+    bad[2] = NAN;
+    CHECK_INT(test_nmpc_initialize(&ws, bad, 0.0), MRS_NOT_FINITE);
+    CHECK_INT(test_nmpc_initialize(&ws, x0, 0.0), MRS_OK);
+    CHECK_INT(test_nmpc_feedback(&ws, x0), MRS_NOT_PREPARED);
+    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
+    CHECK_INT(test_nmpc_feedback(&ws, bad), MRS_NOT_FINITE);
+    CHECK_INT(test_nmpc_feedback(&ws, x0), MRS_NOT_PREPARED);  /* the preparation was used */
+    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
+    CHECK_INT(test_nmpc_feedback(&ws, x0), MRS_OK);
+    CHECK_INT(test_nmpc_set_row_distances(&ws, &d), MRS_NOT_FINITE);
+    d = 2.0;
+    CHECK_INT(test_nmpc_set_row_distances(&ws, &d), MRS_OK);
+    CHECK_NEAR(ws.row_scale[0], 0.25, 1e-15);
+}
+
+int main(void)
+{
+    test_unconstrained();
+    test_constrained();
+    test_errors();
+    return check_report("test_condense");
+}
