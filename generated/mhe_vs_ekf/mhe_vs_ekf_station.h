@@ -14,7 +14,7 @@
  *
  * A step: each robot's estimator takes its measurement (a robot's first valid one starts it,
  * eq. 14; an invalid one is skipped) and the odometry measured over the last sample; the NMPC's
- * feedback on the team's estimate gives u (the reference speeds with MRS_CONTROL_REFERENCE; zero
+ * feedback on the team's estimate gives u (the reference speeds with MHE_VS_EKF_CONTROL_REFERENCE; zero
  * until every robot is estimated). The plan restarts when a heading jumped more than
  * 0.5 rad from its prediction or time left the plan's step. A prepare: the estimators'
  * preparations, the plan shifted, the collision rows' margins from the covariances
