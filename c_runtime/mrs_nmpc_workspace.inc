@@ -59,7 +59,11 @@ struct MRS_WS_TYPE {
     int nwork;
     int bsz[MRS_WS_NB];
     double row_scale[MRS_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
-    int relaxations;           /* infeasible QPs solved with relaxed rows, since init */
+    double reach[MRS_WS_NCA_];  /* each row's minimum over the bound box (keep_reachable) */
+    int qp_cap;                /* active-set changes of one feedback, over its QPs */
+    int use_plan;              /* the capped iterate was not safe: the shifted plan */
+    int relaxations;           /* QPs solved with relaxed rows, since init */
+    int capped;                /* feedbacks the cap ended, since init */
     mrs_qp qp;
     double qp_dwork[MRS_QP_DWORK(MRS_WS_NQ_, MRS_WS_NCA_)];
     int qp_iwork[MRS_QP_IWORK(MRS_WS_NQ_, MRS_WS_NCA_)];

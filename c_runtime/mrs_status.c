@@ -13,6 +13,7 @@ const char *mrs_status_string(int status)
     case MRS_NOT_PREPARED: return "not prepared";
     case MRS_NOT_CONVERGED: return "not converged";
     case MRS_NOT_STARTED: return "estimator not started";
+    case MRS_CAPPED: return "stopped at the iteration cap (best safe answer)";
     case MRS_BAD_ARGUMENT: return "argument out of range";
     default: return "unknown status";
     }

@@ -29,6 +29,8 @@ enum mrs_status {
     MRS_NOT_PREPARED = 20,          /* feedback without a (successful) preparation */
     MRS_NOT_CONVERGED = 21,         /* an iterated solve stopped at its iteration limit */
     MRS_NOT_STARTED = 22,           /* an estimator used before its start */
+    MRS_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
+                                     * safe one found (not a failure) */
     /* arguments */
     MRS_BAD_ARGUMENT = 30           /* an argument out of its documented range */
 };

@@ -100,8 +100,17 @@ def build(spec_path: str, out_dir: str | None) -> None:
 @main.command()
 @SPEC_ARG
 @click.option("--out", "out_dir", type=click.Path(file_okay=False),
-              help="Results directory (default results/<spec name>).")
+              help="Results directory (default results/<spec name>, with --seeds "
+              "results/<spec name>_campaign).")
 @click.option("--seed", default=0, show_default=True, help="Seed of the sensor noise.")
+@click.option("--seeds", type=click.IntRange(min=1), default=None,
+              help="Campaign: seeds 0..N-1, in worker processes; writes campaign.json, .csv "
+              "and .png.")
+@click.option("--headings", type=click.IntRange(min=1), default=None,
+              help="Campaign: each seed also from K evenly spaced start headings of all "
+              "robots (implies --seeds 1).")
+@click.option("--workers", type=click.IntRange(min=1), default=None,
+              help="Campaign worker processes (default: the number of CPUs).")
 @click.option("--estimator", type=click.Choice(["spec", "truth", "ekf", "mhe"]), default="spec",
               show_default=True, help="State fed back to the controller ('spec': the spec's).")
 @click.option("--controller", type=click.Choice(["nmpc", "reference"]), default="nmpc",
@@ -109,10 +118,19 @@ def build(spec_path: str, out_dir: str | None) -> None:
 @click.option("--plant", type=click.Choice(["model", "exact"]), default="model",
               show_default=True, help="The robots move by the spec's discrete model (as the "
               "paper's simulations), or by the kinematics integrated finely.")
+@click.pass_context
 @_one_line_errors
-def simulate(spec_path: str, out_dir: str | None, seed: int, estimator: str,
+def simulate(ctx: click.Context, spec_path: str, out_dir: str | None, seed: int,
+             seeds: int | None, headings: int | None, workers: int | None, estimator: str,
              controller: str, plant: str) -> None:
-    """Run Algorithm 1 on SPEC; write results.json and plots."""
+    """Run Algorithm 1 on SPEC; write results.json and plots (or, with --seeds/--headings, a
+    campaign of runs)."""
+    if seeds is not None or headings is not None:
+        if ctx.get_parameter_source("seed") is not click.core.ParameterSource.DEFAULT:
+            raise click.UsageError("--seed is for one run; a campaign runs seeds 0..N-1")
+        _campaign(spec_path, out_dir, seeds or 1, headings, workers, estimator, controller,
+                  plant)
+        return
     from .study.closed_loop import run_closed_loop
 
     spec = load_spec(spec_path)
@@ -125,6 +143,22 @@ def simulate(spec_path: str, out_dir: str | None, seed: int, estimator: str,
     click.echo(f"results: {out / 'results.json'}")
     for p in plots:
         click.echo(f"plot: {p}")
+
+
+def _campaign(spec_path: str, out_dir: str | None, seeds: int, headings: int | None,
+              workers: int | None, estimator: str, controller: str, plant: str) -> None:
+    from .study.campaign import campaign
+
+    spec = load_spec(spec_path)  # a bad spec stops here, before anything is written
+    out = Path(out_dir) if out_dir else Path("results") / f"{spec.name}_campaign"
+    report = campaign(spec_path, seeds, headings=headings, workers=workers,
+                      estimator=estimator, controller=controller, plant=plant, out_dir=out,
+                      progress=True)
+    click.echo(json.dumps({"spec": report["spec"], "estimator": report["estimator"],
+                           **report["summary"]}))
+    for name in ("campaign.json", "campaign.csv"):
+        click.echo(f"results: {out / name}")
+    click.echo(f"plot: {out / 'campaign.png'}")
 
 
 @main.command()
@@ -151,7 +185,8 @@ def compare(spec_path: str, runs: int, workers: int, seed: int, out_dir: str | N
 @main.command()
 @SPEC_ARG
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
-@click.option("--runs", default=1, show_default=True, help="Closed-loop runs to time.")
+@click.option("--runs", type=click.IntRange(min=1), default=5, show_default=True,
+              help="Seeded noisy closed loops timed for the total per sample.")
 @_one_line_errors
 def bench(spec_path: str, as_json: bool, runs: int) -> None:
     """Timing table of the generated solvers (measured inside C) against CasADi+IPOPT."""

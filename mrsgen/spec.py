@@ -103,6 +103,9 @@ class Estimator(Strict):
     hypotheses_samples: Annotated[int, Field(ge=1)] | None = None  # default: horizon + 1
     state_bounds: dict[str, tuple[float, float]] = Field(default_factory=dict)
     iterations: Annotated[int, Field(ge=1, le=50)] = 1
+    # Gauss-Newton iterations a sample the MHE spends on reducing its heading hypotheses (their
+    # convergence and restarts): the start-up's bounded work
+    startup_iterations: Annotated[int, Field(ge=1, le=10000)] = 10
 
     @model_validator(mode="after")
     def _explicit_needs_weights(self) -> Estimator:
@@ -128,6 +131,9 @@ class Controller(Strict):
     R: list[Positive]
     terminal_scale: NonNegative = 1.0
     collision: Collision | None = None
+    # "reach": the paper's NLP plus a terminal cost that prices the turn the horizon cannot see
+    # (a robot facing away from its path turns instead of driving backwards); "paper": eq. 7-12
+    formulation: Literal["reach", "paper"] = "reach"
 
 
 class Solver(Strict):
@@ -135,6 +141,8 @@ class Solver(Strict):
     iterations: Annotated[int, Field(ge=1, le=100)] = 1
     kkt_tolerance: Positive = 1e-4
     replan_heading_jump: NonNegative = 0.5  # rad; 0: never restart the NMPC plan
+    # the cap of the QP's active-set changes in one feedback (the worst sample's work)
+    active_set_changes: Annotated[int, Field(ge=1, le=10000)] = 16
 
 
 class Spec(Strict):

@@ -194,6 +194,7 @@ def test_every_header_compiles_in_cpp_and_links_from_a_cpp_program(package_dir, 
         "  paper_sim_station_init(&station);\n"
         "  paper_sim_station_set_modes(&station, PAPER_SIM_ESTIMATE_EXTERNAL, "
         "PAPER_SIM_CONTROL_NMPC);\n"
+        "  paper_sim_nmpc_set_options(paper_sim_station_nmpc(&station), 1, 1e-4, 1000);\n"
         "  int status = paper_sim_station_step_with_states(&station, 0.0, x, 0, u);\n"
         '  std::printf("%s\\n", paper_sim_status_string(status));\n'
         "  return status;\n}\n")

@@ -55,7 +55,7 @@ def test_bench_nmpc_reports_phases_and_peer():
     result = bench_nmpc(EXAMPLES / "paper_experiment.yaml", runs=1, ipopt_states=3)
     for phase in ("step_ms", "preparation_ms", "feedback_ms"):
         stats = result["nmpc"][phase]
-        assert set(stats) == {"median", "avg", "p99", "max"}
+        assert set(stats) == {"median", "avg", "p99", "p999", "max"}
         assert 0 < stats["median"] <= stats["max"]
     assert result["nmpc"]["failures"] == 0
     ipopt = result["peers"]["ipopt"]

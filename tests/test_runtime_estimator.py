@@ -88,7 +88,9 @@ def test_heading_hypotheses_find_the_heading(compare_package, seed):
     assert np.sqrt(np.mean(e_pos[k5:] ** 2)) < 0.1
 
 
-def test_hypotheses_run_side_by_side_until_the_window_is_full(compare_package):
+def test_hypotheses_run_side_by_side_then_reduce_in_bounded_steps(compare_package):
+    """Four hypotheses until the window is full; then their reduction (convergence, restarts)
+    at most startup_iterations Gauss-Newton iterations a sample, until one MHE is left."""
     spec = compare_package.spec
     p = compare_package.problems[f"{spec.name}_R1_estimator"]
     assert p.hypothesis_headings == pytest.approx((0.0, math.pi / 2, math.pi, -math.pi / 2))
@@ -97,15 +99,22 @@ def test_hypotheses_run_side_by_side_until_the_window_is_full(compare_package):
     est = compare_package.estimator("R1")
     ok = est.status_codes.OK
     assert est.start(y[0]) == ok and est.hypotheses == 4
-    for k in range(1, spec.estimator.horizon + 3):
+    spent, done_at = [], None
+    for k in range(1, 120):
+        before = est.reduction_iterations
         assert est.preparation() == ok
         assert est.feedback(y[k], u_odo[k - 1], xi_odo[k - 1]) == ok
-        assert est.feedback_time > 0 and est.preparation_time > 0
-        assert est.x.shape == (4,) and est.P.shape == (4, 4)
-        assert np.all(np.linalg.eigvalsh(est.P) > 0)
-        full = k + 1 >= p.keep_until
-        assert est.hypotheses == (1 if full else 4)
-    assert est.reductions == 1
+        spent.append(est.reduction_iterations - before)
+        assert est.x.shape == (4,) and np.all(np.linalg.eigvalsh(est.P) > 0)
+        if k + 1 < p.keep_until:
+            assert est.hypotheses == 4 and spent[-1] == 0
+        if est.reductions and done_at is None:
+            done_at = k
+    assert max(spent) <= p.startup_iterations
+    assert done_at is not None and est.hypotheses == 1 and est.reductions == 1
+    # the work of the old all-at-once reduction, spread over several samples
+    assert est.reduction_iterations > 3 * p.startup_iterations
+    assert done_at - (p.keep_until - 1) >= est.reduction_iterations // p.startup_iterations - 1
 
 
 def test_hypotheses_and_mixture_against_a_numpy_reference(compare_package):

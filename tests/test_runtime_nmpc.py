@@ -34,10 +34,21 @@ def _problem_s_references(t):
             (2 + 1.5 * s(0.14 * t), 0.5 + 1.5 * c(0.14 * t), 0.5 + 0 * t)]
 
 
-class IndependentNlp:
-    """Problem S case 1 (observer xi = [0.1, 0, 0]) as a multiple-shooting NLP for IPOPT."""
+def turn_price(v, dt=0.2):
+    """The "reach" formulation's price of the turn, from its model: turning in place at the wz
+    limit 0.7 for |e| / 0.7 while the reference moves on at v, then catching up at vx = 0.6 (R 25
+    on vx and wz, Q 10 on the position): a1 |e| + a3 |e|^3, matched at e = pi by c |e|^3."""
+    w, u, r, q = 0.7, 0.6, 25.0, 10.0
+    a1 = (r * w**2 + r * v * u) / (w * dt)
+    a3 = q * v**2 * u / (3 * dt * w**3 * ca.fmax(u - v, 0.1 * u))
+    return a3 + a1 / np.pi**2
 
-    def __init__(self, N=20, dt=0.2):
+
+class IndependentNlp:
+    """Problem S case 1 (observer xi = [0.1, 0, 0]) as a multiple-shooting NLP for IPOPT;
+    reach=True adds the turn's price at the last stage."""
+
+    def __init__(self, N=20, dt=0.2, reach=False):
         self.N, self.dt, self.M = N, dt, 3
         vb = 0.1
         t = ca.SX.sym("t")
@@ -80,6 +91,8 @@ class IndependentNlp:
                 e = X[4 * i:4 * i + 4, k] - Xr[4 * i:4 * i + 4, k]
                 e = ca.vertcat(e[:3], ca.atan2(ca.sin(e[3]), ca.cos(e[3])))
                 J += ca.dot(W * e, e)
+                if reach and k == N:
+                    J += turn_price(Ur[3 * i, N - 1], dt) * ca.fabs(e[3]) ** 3
             pos = [X[4 * i:4 * i + 3, k] for i in range(3)]
             for a, b in ((0, 1), (0, 2), (1, 2)):
                 d = pos[a] - pos[b]
@@ -168,10 +181,10 @@ def _plant(spec):
 class TrueStateLoop:
     """The station's RTI with true state feedback; the plant is _plant (independent)."""
 
-    def __init__(self, pkg, spec, iterations=1):
+    def __init__(self, pkg, spec, iterations=1, qp_cap=None):
         self.station = pkg.station(estimate="external")
         self.solver = self.station.nmpc
-        self.solver.set_options(iterations=iterations)
+        self.solver.set_options(iterations=iterations, qp_cap=qp_cap)
         self.step = _plant(spec)
         self.qp_iter, self.gn_iter = [], []
 
@@ -221,10 +234,19 @@ def sim_pkg():
 
 # ---------------------------------------------------------------- 1. against IPOPT
 
-def test_iterated_matches_independent_ipopt(sim_pkg):
+@pytest.mark.parametrize("formulation", ["paper", "reach"])
+def test_iterated_matches_independent_ipopt(sim_pkg, tmp_path, formulation):
+    """Converged, the generated NMPC equals IPOPT on the paper's NLP (formulation "paper") and
+    on the NLP with the turn's price (the default), written independently here."""
+    if formulation == "paper":
+        path = tmp_path / "paper.yaml"
+        path.write_text(SIM.read_text().replace("  terminal_scale: 5 ",
+                                                "  formulation: paper\n  terminal_scale: 5 "))
+        sim_pkg = build(path)
+        assert sim_pkg.nmpc().problem.turn_price == ((0.0,) * 4,) * 3
     spec = sim_pkg.spec
-    ref = IndependentNlp(spec.controller.horizon, spec.dt)
-    loop = TrueStateLoop(sim_pkg, spec)
+    ref = IndependentNlp(spec.controller.horizon, spec.dt, reach=formulation == "reach")
+    loop = TrueStateLoop(sim_pkg, spec, qp_cap=10_000)  # the states of the RTI loop, uncapped
     exact = sim_pkg.nmpc()
     ok = sim_pkg.status.OK
     nq = exact.problem.nq
@@ -358,7 +380,7 @@ def test_soft_mode_runs_and_relaxes(tmp_path):
     assert failures == 0
     assert dmin >= 0.45 - 5e-3 and omin >= 0.525 - 5e-3
     # robots on top of each other: hard constraints cannot hold, the soft QP still solves
-    s = pkg.nmpc()
+    s = pkg.nmpc(qp_cap=10_000)
     X = _initial(spec)
     X[1, :3] = X[0, :3] + [0.05, 0.0, 0.0]
     s.initialize(X.reshape(-1), 0.0)
@@ -381,52 +403,94 @@ def _jump_next_to_r1(s, spec):
     return X
 
 
-def test_infeasible_qp_keeps_violated_rows_no_worse(sim_pkg):
+def test_unreachable_rows_are_relaxed_in_one_qp(sim_pkg):
+    """R2 jumped next to R1: no control keeps them 2 rc apart within one step. One feedback
+    (the rows no control can meet asked for part of what the controls can do, then, with rows
+    that cannot be met together, no worse than the plan): the plan does not bring them closer
+    and separates them over the horizon."""
     spec = sim_pkg.spec
-    s = sim_pkg.nmpc(iterations=1)
+    s = sim_pkg.nmpc(iterations=1, qp_cap=10_000)
     X = _jump_next_to_r1(s, spec)
     assert s.relaxations == 0
     assert s.feedback(X.reshape(-1)) == sim_pkg.status.OK
     assert s.relaxations == 1
     d = lambda x: np.linalg.norm(x[0:3] - x[4:7])  # noqa: E731
-    # the plan separates R1 and R2 (it may not get them 2 rc apart at once) and stays in bounds
     assert d(s.states[1]) >= d(X.reshape(-1)) - 1e-9
-    assert d(s.states[-1]) > d(X.reshape(-1))
+    assert d(s.states[-1]) > 2 * d(X.reshape(-1))
     u = s.controls.reshape(-1, 3, 3)
     assert np.all(u >= np.array(s.problem.u_min).reshape(3, 3) - 1e-9)
     assert np.all(u <= np.array(s.problem.u_max).reshape(3, 3) + 1e-9)
 
 
-def test_failed_qp_returns_status_and_shifted_plan(sim_pkg):
+def _violation(states, spec):
+    """Summed collision violation max(0, h) of a plan's stages 1..N (eq. 11-12)."""
+    col = spec.controller.collision
+    p = states[1:].reshape(states.shape[0] - 1, 3, 4)[:, :, :3]
+    v = 0.0
+    for a, b in ((0, 1), (0, 2), (1, 2)):
+        v += np.maximum(0.0, 1 - np.sum((p[:, a] - p[:, b]) ** 2, axis=1)
+                        / (4 * col.robot_radius**2)).sum()
+    for a in range(3):
+        v += np.maximum(0.0, 1 - np.sum(p[:, a] ** 2, axis=1)
+                        / (col.robot_radius + col.observer_radius) ** 2).sum()
+    return v
+
+
+def _rollout(s, x0, controls, t):
+    """The states the controls (N, M*nu) produce from x0, by the solver's own model."""
+    xs = [np.asarray(x0, float).reshape(-1)]
+    for k, u in enumerate(controls):
+        xs.append(s.simulate(xs[-1], u, t + k * s.problem.dt))
+    return np.array(xs)
+
+
+def test_the_cap_bounds_a_feedback_and_answers_safely(sim_pkg):
+    """At most `cap` active-set changes: CAPPED (not a failure), the plan no worse than the
+    shifted one (to the linearisation's first order)."""
     spec = sim_pkg.spec
-    s = sim_pkg.nmpc(iterations=1)
-    X = _jump_next_to_r1(s, spec)
-    s.set_options(iterations=1, qp_max_iter=1)
-    plan = s.controls.copy()
-    status = s.feedback(X.reshape(-1))
     codes = sim_pkg.status
-    assert status == codes.QP_MAX_ITER  # the QP's iteration limit is a failure, not a success
-    assert s.status == status
-    np.testing.assert_array_equal(s.controls, plan)
-    assert np.all(np.isfinite(s.states)) and np.allclose(s.states[0], X.reshape(-1))
-    # a state that is not finite: a status, the plan stays finite
+    s = sim_pkg.nmpc(iterations=1, qp_cap=10_000)
+    X = _jump_next_to_r1(s, spec)
+    s.set_options(iterations=1, qp_cap=2)
+    plan = s.controls.copy()
+    shifted = _rollout(s, X, plan, s.time)
+    assert s.feedback(X.reshape(-1)) == codes.CAPPED
+    assert s.qp_iterations <= 2 and s.capped == 1
+    assert np.allclose(s.states[0], X.reshape(-1)) and np.all(np.isfinite(s.states))
+    if np.array_equal(s.controls, plan):  # the shifted plan, simulated from X
+        np.testing.assert_allclose(s.states, shifted, rtol=0, atol=1e-12)
+    else:  # the iterate, safe in the QP's model
+        assert _violation(s.states, spec) <= _violation(shifted, spec) + 1e-2
+    # a state that is not finite is a failure: a status, the plan stays finite
     s.shift()
     assert s.preparation() == codes.OK
     bad = X.reshape(-1).copy()
     bad[0] = np.nan
     assert s.feedback(bad) == codes.NOT_FINITE
     assert np.all(np.isfinite(s.controls)) and np.all(np.isfinite(s.states))
-    # the station still commands the fallback and counts the failure
-    station = sim_pkg.station(estimate="external")
-    station.step_with_states(0.0, _initial(spec))
-    station.prepare()
-    station.nmpc.set_options(iterations=1, qp_max_iter=1)
-    u = station.step_with_states(spec.dt, X)
-    assert station.control_failures == 1 and station.control_status == codes.QP_MAX_ITER
-    assert station.last_status == codes.QP_MAX_ITER
+
+
+def test_a_capped_loop_goes_on_and_a_failure_is_counted(sim_pkg):
+    """The working set a capped QP reached goes on to the next sample: with 8 changes a
+    feedback the loop converges within the transient; a failure is counted, capping is not."""
+    spec = sim_pkg.spec
+    codes = sim_pkg.status
+    loop = TrueStateLoop(sim_pkg, spec, qp_cap=8)
+    X = _initial(spec)
+    statuses = []
+    for k in range(60):
+        X = loop.step(X, loop.control(X, k * spec.dt))
+        statuses.append(loop.station.control_status)
+    assert max(loop.qp_iter) <= 8
+    assert statuses[0] == codes.CAPPED and statuses[-30:] == [codes.OK] * 30
+    assert loop.station.control_failures == 0 and loop.solver.capped == statuses.count(codes.CAPPED)
+    bad = X.copy()
+    bad[2, 0] = np.inf
+    u = loop.station.step_with_states(60 * spec.dt, bad)
+    assert loop.station.control_status == codes.NOT_FINITE and loop.station.control_failures == 1
     assert np.all(np.isfinite(u))
-    assert np.all(u >= np.array(s.problem.u_min).reshape(3, 3) - 1e-12)
-    assert np.all(u <= np.array(s.problem.u_max).reshape(3, 3) + 1e-12)
+    assert np.all(u >= np.array(loop.solver.problem.u_min).reshape(3, 3) - 1e-12)
+    assert np.all(u <= np.array(loop.solver.problem.u_max).reshape(3, 3) + 1e-12)
 
 
 # ---------------------------------------------------------------- 4. the C rules

@@ -30,6 +30,7 @@ static int demo(void)
     for (k = 0; k < 50 && status == MHE_VS_EKF_OK; ++k) {
         const double t = k * 0.1;
         status = mhe_vs_ekf_station_step_with_states(&station, t, x, NULL, u);
+        if (status == MHE_VS_EKF_CAPPED) status = MHE_VS_EKF_OK;   /* the cap's answer is safe */
         if (mhe_vs_ekf_station_step_time(&station) > worst) worst = mhe_vs_ekf_station_step_time(&station);
         mhe_vs_ekf_nmpc_simulate(mhe_vs_ekf_station_nmpc(&station), x, u, t, xn);   /* the robots */
         memcpy(x, xn, sizeof(x));
@@ -80,7 +81,8 @@ static int replay(const char *path)
             return 2;
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
-        failed |= mhe_vs_ekf_station_step(&station, t, y, flags, uo, xo, u) != MHE_VS_EKF_OK;
+        i = mhe_vs_ekf_station_step(&station, t, y, flags, uo, xo, u);
+        failed |= i != MHE_VS_EKF_OK && i != MHE_VS_EKF_CAPPED;
         mhe_vs_ekf_station_get_estimate(&station, x, P);
         for (i = 0; i < M; ++i) printf("%d ", mhe_vs_ekf_station_estimator_status(&station, i));
         printf("%d", mhe_vs_ekf_station_control_status(&station));

@@ -11,8 +11,8 @@
  *         mhe_vs_ekf_R2_estimator_get(&est, x, P);
  *         mhe_vs_ekf_R2_estimator_preparation(&est);          before the next sample's data
  *
- * The policy (hypotheses, their reduction at sample 31 with 8 turned restarts, the
- * mixture covariance): mhe_vs_ekf_estimator.inc. */
+ * The policy (hypotheses, their reduction from sample 31 on with 8 turned restarts,
+ * at most 10 Gauss-Newton iterations a sample, the mixture covariance): mhe_vs_ekf_estimator.inc. */
 #ifndef MHE_VS_EKF_R2_ESTIMATOR_H
 #define MHE_VS_EKF_R2_ESTIMATOR_H
 
@@ -54,12 +54,13 @@ int mhe_vs_ekf_R2_estimator_feedback(mhe_vs_ekf_R2_estimator *e, const double *y
 int mhe_vs_ekf_R2_estimator_preparation(mhe_vs_ekf_R2_estimator *e);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void mhe_vs_ekf_R2_estimator_get(mhe_vs_ekf_R2_estimator const *e, double *x, double *P);
-/* Status of the last call; 1 once started; hypotheses still solved; reductions done; the
- * reported hypothesis' cost. */
+/* Status of the last call; 1 once started; hypotheses still solved (a restart in work is one);
+ * reductions done and their Gauss-Newton iterations in all; the reported hypothesis' cost. */
 int mhe_vs_ekf_R2_estimator_status(mhe_vs_ekf_R2_estimator const *e);
 int mhe_vs_ekf_R2_estimator_started(mhe_vs_ekf_R2_estimator const *e);
 int mhe_vs_ekf_R2_estimator_hypotheses(mhe_vs_ekf_R2_estimator const *e);
 int mhe_vs_ekf_R2_estimator_reductions(mhe_vs_ekf_R2_estimator const *e);
+int mhe_vs_ekf_R2_estimator_reduction_iterations(mhe_vs_ekf_R2_estimator const *e);
 double mhe_vs_ekf_R2_estimator_cost(mhe_vs_ekf_R2_estimator const *e);
 /* Seconds spent in the last start or feedback, and in the last preparation. */
 double mhe_vs_ekf_R2_estimator_feedback_time(mhe_vs_ekf_R2_estimator const *e);

@@ -16,6 +16,11 @@ struct MHE_VS_EKF_WS_TYPE {
     int best;                  /* the hypothesis reported */
     int status;                /* of the last call */
     int reductions;            /* times the hypotheses were reduced to one */
+    int phase;                 /* hypotheses, their convergence, restarts, a single MHE */
+    int task;                  /* the hypothesis converging, or the restart in work */
+    int task_iterations;       /* Gauss-Newton iterations spent on the current task */
+    int reduction_iterations;  /* ... on the reduction in all */
+    int failed[MHE_VS_EKF_WS_HYPOTHESES + 1];  /* a live hypothesis that failed (cost infinite) */
     double cost;               /* the reported hypothesis' cost */
     double x[MHE_VS_EKF_WS_NX];       /* the estimate and its covariance */
     double P[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];

@@ -21,13 +21,16 @@
 #define NQ MHE_VS_EKF_NMPC_NQ
 #define NB MHE_VS_EKF_NMPC_NB
 #define HEADING 3
+#define FORWARD_SPEED 0
+#define MIN_CATCH_UP 0.1
 #define DT 0.1
 #define SOFT 0
 #define SOFT_WEIGHT 1000.0
 #define SOFT_QUAD 0.01
 #define DEFAULT_ITERATIONS 1
 #define DEFAULT_KKT_TOLERANCE 0.0001
-#define DEFAULT_QP_MAX_ITER 960
+#define DEFAULT_QP_CAP 16
+#define CONVERGED_QP_MAX_ITER 960
 
 #include "mhe_vs_ekf_nmpc.inc"
 #include "mhe_vs_ekf_condense.inc"

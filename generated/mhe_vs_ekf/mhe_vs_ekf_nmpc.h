@@ -50,9 +50,9 @@ typedef struct mhe_vs_ekf_nmpc mhe_vs_ekf_nmpc;
 size_t mhe_vs_ekf_nmpc_sizeof(void);
 /* Settings from the spec; empty plan. */
 void mhe_vs_ekf_nmpc_init(mhe_vs_ekf_nmpc *ws);
-/* Gauss-Newton steps per sample (1 = RTI), the KKT tolerance of the iterated mode and the QP's
- * iteration limit (0: unchanged). */
-void mhe_vs_ekf_nmpc_set_options(mhe_vs_ekf_nmpc *ws, int iterations, double kkt_tolerance, int qp_max_iter);
+/* Gauss-Newton steps per sample (1 = RTI), the KKT tolerance of the iterated mode and the cap
+ * of the QP's active-set changes in one feedback (0: unchanged; the spec's 16). */
+void mhe_vs_ekf_nmpc_set_options(mhe_vs_ekf_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
  * the states they produce by forward simulation. Clears the working set.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE (nothing changed). */
@@ -60,10 +60,14 @@ int mhe_vs_ekf_nmpc_initialize(mhe_vs_ekf_nmpc *ws, const double *x0, double t);
 /* Linearises and condenses at the plan, factors the QP and its warm working set.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT. */
 int mhe_vs_ekf_nmpc_preparation(mhe_vs_ekf_nmpc *ws);
-/* One QP from the new team state x0; the plan becomes its solution. On failure the plan is
- * the shifted previous one (forward simulated from x0) and the status is returned.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_PREPARED (or the failed preparation's status), MHE_VS_EKF_NOT_FINITE,
- * MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_MAX_ITER, MHE_VS_EKF_QP_BAD_INPUT. */
+/* The new team state x0 -> the plan moved along the QP's solution. At most 16 active-set changes
+ * (spec solver.active_set_changes) over at most two QPs: rows no control can meet are kept as
+ * close as the controls bring them, rows that cannot be met together no worse than the plan. At
+ * the cap the plan moves along the iterate when it is no worse than the shifted plan in
+ * violation and cost, else it is the shifted plan (MHE_VS_EKF_CAPPED: a safe answer, not a failure).
+ * On failure the plan is the shifted previous one (forward simulated from x0).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_CAPPED, MHE_VS_EKF_NOT_PREPARED (or the failed preparation's status),
+ * MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_BAD_INPUT. */
 int mhe_vs_ekf_nmpc_feedback(mhe_vs_ekf_nmpc *ws, const double *x0);
 /* feedback, then further Gauss-Newton steps from x0 (up to `iterations`) until the KKT
  * residual is below the tolerance. Returns what feedback and preparation return. */
@@ -82,9 +86,9 @@ void mhe_vs_ekf_nmpc_set_time(mhe_vs_ekf_nmpc *ws, double t);
  * states. Preparation must follow.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE (a distance not positive or not finite; nothing changed). */
 int mhe_vs_ekf_nmpc_set_row_distances(mhe_vs_ekf_nmpc *ws, const double *d);
-/* How many QPs were infeasible and solved with the violated rows of their first stages kept no
- * worse than the plan. */
+/* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int mhe_vs_ekf_nmpc_relaxations(mhe_vs_ekf_nmpc const *ws);
+int mhe_vs_ekf_nmpc_capped(mhe_vs_ekf_nmpc const *ws);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt. */
 void mhe_vs_ekf_nmpc_shift(mhe_vs_ekf_nmpc *ws);
 /* The plan: u N x MNU, x (N+1) x MNX, u0 its first controls (MNU, always within the

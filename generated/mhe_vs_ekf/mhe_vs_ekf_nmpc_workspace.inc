@@ -59,7 +59,11 @@ struct MHE_VS_EKF_WS_TYPE {
     int nwork;
     int bsz[MHE_VS_EKF_WS_NB];
     double row_scale[MHE_VS_EKF_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
-    int relaxations;           /* infeasible QPs solved with relaxed rows, since init */
+    double reach[MHE_VS_EKF_WS_NCA_];  /* each row's minimum over the bound box (keep_reachable) */
+    int qp_cap;                /* active-set changes of one feedback, over its QPs */
+    int use_plan;              /* the capped iterate was not safe: the shifted plan */
+    int relaxations;           /* QPs solved with relaxed rows, since init */
+    int capped;                /* feedbacks the cap ended, since init */
     mhe_vs_ekf_qp qp;
     double qp_dwork[MHE_VS_EKF_QP_DWORK(MHE_VS_EKF_WS_NQ_, MHE_VS_EKF_WS_NCA_)];
     int qp_iwork[MHE_VS_EKF_QP_IWORK(MHE_VS_EKF_WS_NQ_, MHE_VS_EKF_WS_NCA_)];

@@ -220,7 +220,7 @@ static int control(STATION *st, double t, double *u)
         ++st->core.replans;
     }
     status = NMPC_CALL(iterate)(&st->nmpc, st->core.x);   /* one QP, or iterations from the spec */
-    st->core.control_failures += status != MHE_VS_EKF_OK;
+    st->core.control_failures += status != MHE_VS_EKF_OK && status != MHE_VS_EKF_CAPPED;  /* capped: safe */
     NMPC_CALL(get)(&st->nmpc, NULL, NULL, u);   /* the plan's first controls, within the limits */
     return status;
 }

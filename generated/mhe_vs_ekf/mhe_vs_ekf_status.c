@@ -13,6 +13,7 @@ const char *mhe_vs_ekf_status_string(int status)
     case MHE_VS_EKF_NOT_PREPARED: return "not prepared";
     case MHE_VS_EKF_NOT_CONVERGED: return "not converged";
     case MHE_VS_EKF_NOT_STARTED: return "estimator not started";
+    case MHE_VS_EKF_CAPPED: return "stopped at the iteration cap (best safe answer)";
     case MHE_VS_EKF_BAD_ARGUMENT: return "argument out of range";
     default: return "unknown status";
     }

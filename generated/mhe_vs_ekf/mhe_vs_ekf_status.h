@@ -29,6 +29,8 @@ enum mhe_vs_ekf_status {
     MHE_VS_EKF_NOT_PREPARED = 20,          /* feedback without a (successful) preparation */
     MHE_VS_EKF_NOT_CONVERGED = 21,         /* an iterated solve stopped at its iteration limit */
     MHE_VS_EKF_NOT_STARTED = 22,           /* an estimator used before its start */
+    MHE_VS_EKF_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
+                                     * safe one found (not a failure) */
     /* arguments */
     MHE_VS_EKF_BAD_ARGUMENT = 30           /* an argument out of its documented range */
 };

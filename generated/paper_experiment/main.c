@@ -30,6 +30,7 @@ static int demo(void)
     for (k = 0; k < 50 && status == PAPER_EXPERIMENT_OK; ++k) {
         const double t = k * 0.1;
         status = paper_experiment_station_step_with_states(&station, t, x, NULL, u);
+        if (status == PAPER_EXPERIMENT_CAPPED) status = PAPER_EXPERIMENT_OK;   /* the cap's answer is safe */
         if (paper_experiment_station_step_time(&station) > worst) worst = paper_experiment_station_step_time(&station);
         paper_experiment_nmpc_simulate(paper_experiment_station_nmpc(&station), x, u, t, xn);   /* the robots */
         memcpy(x, xn, sizeof(x));
@@ -80,7 +81,8 @@ static int replay(const char *path)
             return 2;
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
-        failed |= paper_experiment_station_step(&station, t, y, flags, uo, xo, u) != PAPER_EXPERIMENT_OK;
+        i = paper_experiment_station_step(&station, t, y, flags, uo, xo, u);
+        failed |= i != PAPER_EXPERIMENT_OK && i != PAPER_EXPERIMENT_CAPPED;
         paper_experiment_station_get_estimate(&station, x, P);
         for (i = 0; i < M; ++i) printf("%d ", paper_experiment_station_estimator_status(&station, i));
         printf("%d", paper_experiment_station_control_status(&station));

@@ -5,6 +5,31 @@
  * stage: h(x_k) + J (Phi_k dx_0 + Gam_k du + c_k) <= s. Included by the NMPC's generated source
  * after paper_experiment_nmpc.inc (same parameters). */
 
+/* Each collision row's minimum over the bound box, over the controls it depends on (its two
+ * robots up to its stage; a soft row's slack has no upper bound): how far the controls can move
+ * it, known before the state arrives. */
+static void row_reach(NMPC *ws)
+{
+#if NCS > 0
+    int r;
+    for (r = 0; r < NC; ++r) {
+        const int s = r % NCS, k = r / NCS + 1;
+        const int robots[2] = { row_a[s], row_b[s] };
+        const double *row = ws->Acon + (size_t)r * NQ;
+        double m = 0.0;
+        int side, v;
+        for (side = 0; side < 2; ++side) {
+            if (robots[side] < 0) continue;
+            for (v = robots[side] * NBLK; v < robots[side] * NBLK + k * NU; ++v)
+                m += row[v] > 0.0 ? row[v] * ws->lb[v] : row[v] * ws->ub[v];
+        }
+        ws->reach[r] = SOFT ? -QP_INF : m;
+    }
+#else
+    (void)ws;
+#endif
+}
+
 /* Linearisation, condensing of each robot, collision rows, bounds. */
 static int linearise_condense(NMPC *ws)
 {
@@ -48,10 +73,9 @@ static int linearise_condense(NMPC *ws)
         }
         /* backward: gradient (lam), its dx0 part (Lam) and S_k = W_k + A_k' S_k+1 A_k */
         for (k = N; k >= 1; --k) {
-            const double *W = stage_weight(k);
-            double e[NX], T[NX * NX];
+            double W[NX], e[NX], T[NX * NX];
             const double *ck = ws->c + ID(i, k - 1), *Phik = ws->Phi + ID(i, k - 1) * NX;
-            state_error(ws->xbar + k * MNX + i * NX, ws->xref + k * MNX + i * NX, e);
+            stage_residual(ws, i, k, ws->xbar + k * MNX + i * NX, W, e);
             if (k == N) {
                 for (l = 0; l < NX; ++l) {
                     int m2;
@@ -185,6 +209,7 @@ static int linearise_condense(NMPC *ws)
     }
 #endif
     if (!paper_experiment_all_finite(NQ, ws->g0) || !paper_experiment_all_finite(NC, ws->b0)) return PAPER_EXPERIMENT_NOT_FINITE;
+    row_reach(ws);
     (void)r; (void)s;
     return PAPER_EXPERIMENT_OK;
 }

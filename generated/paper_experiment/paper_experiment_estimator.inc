@@ -7,7 +7,9 @@
  *   HYPOTHESES     initial headings solved side by side (hypothesis_heading[HYPOTHESES])
  *   KEEP_UNTIL     samples after which only the best hypothesis is kept
  *   RESTARTS       turned restarts of the best hypothesis at the reduction (< 2: none)
- *   REFINE_ITERATIONS, REFINE_TOLERANCE   Gauss-Newton iterations of the reduction
+ *   REFINE_ITERATIONS, REFINE_TOLERANCE   Gauss-Newton iterations of one hypothesis' or one
+ *                  restart's convergence at the reduction, and its step tolerance
+ *   STARTUP_ITERATIONS   of those, at most this many a sample (the reduction's bounded work)
  *   FLAT_HEADING_SIGMA   heading sigma of the arrival prior when hypotheses compete
  *   DEFAULT_KIND   PAPER_EXPERIMENT_ESTIMATE_MHE or PAPER_EXPERIMENT_ESTIMATE_EKF (the spec's)
  *
@@ -24,6 +26,9 @@
 #include "paper_experiment_linalg.h"
 #include "paper_experiment_modes.h"
 #include "paper_experiment_timer.h"
+
+/* The MHE's phases: hypotheses side by side, their convergence, restarts of the best, one MHE. */
+enum { PHASE_HYPOTHESES, PHASE_CONVERGE, PHASE_RESTARTS, PHASE_SINGLE };
 
 size_t ESTIMATOR_FN(sizeof)(void)
 {
@@ -87,6 +92,13 @@ static int start(ESTIMATOR *e, const double *y)
 {
     int h, status = PAPER_EXPERIMENT_OK;
     if (e->kind == PAPER_EXPERIMENT_ESTIMATE_EKF) return EKF_CALL(start)(&e->ekf, y);
+    e->live = HYPOTHESES;
+    e->phase = PHASE_HYPOTHESES;
+    for (h = 0; h <= HYPOTHESES; ++h) {
+        e->slot[h] = h;
+        e->failed[h] = 0;
+    }
+    for (h = 0; h < HYPOTHESES; ++h) e->heading[h] = hypothesis_heading[h];
     for (h = 0; h < e->live; ++h) {
         MHE *m = hypothesis(e, h);
         const int st = MHE_CALL(start)(m, y);
@@ -117,7 +129,7 @@ int ESTIMATOR_FN(start)(ESTIMATOR *e, const double *y)
  * covariances. */
 static void mixture_covariance(ESTIMATOR *e, const double *cost)
 {
-    double w[HYPOTHESES], sum = 0.0, lowest = HUGE_VAL;
+    double w[HYPOTHESES + 1], sum = 0.0, lowest = HUGE_VAL;
     int h, i, j;
     for (h = 0; h < e->live; ++h) {
         if (cost[h] < lowest) lowest = cost[h];
@@ -141,6 +153,12 @@ static void mixture_covariance(ESTIMATOR *e, const double *cost)
     paper_experiment_symmetrize(NX, e->P);
 }
 
+/* The heading offset of restart r: RESTARTS offsets over the circle, -pi first. */
+static double restart_delta(int r)
+{
+    return (double)r * ((PAPER_EXPERIMENT_PI - (-PAPER_EXPERIMENT_PI)) / RESTARTS) + (-PAPER_EXPERIMENT_PI);
+}
+
 static double usable_cost(MHE const *m, int status)
 {
     return status == PAPER_EXPERIMENT_OK || status == PAPER_EXPERIMENT_NOT_CONVERGED ? MHE_CALL(cost)(m) : HUGE_VAL;
@@ -155,68 +173,119 @@ static int lowest(const double *cost, int n)
     return best;
 }
 
-/* The reduction to one hypothesis: each iterated to convergence, the best one restarted from
- * turned headings, the lowest cost kept. */
-static void reduce(ESTIMATOR *e, int *status)
+/* Up to `budget` Gauss-Newton iterations of the current reduction task on m (its total capped
+ * at REFINE_ITERATIONS); 1 when the task is done (converged, failed or its iterations spent). */
+static int work_on(ESTIMATOR *e, MHE *m, int *budget, int *status)
 {
-    double cost[HYPOTHESES], best_cost;
-    int h, r, keep, spare = e->slot[e->live];
+    int n = REFINE_ITERATIONS - e->task_iterations, used;
+    if (n > *budget) n = *budget;
+    *status = MHE_CALL(iterate)(m, n, REFINE_TOLERANCE);
+    used = MHE_CALL(last_iterations)(m);
+    if (used < 1) used = 1;
+    *budget -= used;
+    e->task_iterations += used;
+    e->reduction_iterations += used;
+    return *status != PAPER_EXPERIMENT_NOT_CONVERGED || e->task_iterations >= REFINE_ITERATIONS;
+}
+
+/* The first phase's end: the hypothesis of lowest cost is kept (slot 0), the others are spares. */
+static void keep_best(ESTIMATOR *e)
+{
+    double cost[HYPOTHESES];
+    int h, r, keep;
     for (h = 0; h < e->live; ++h) {
-        if (status[h] == PAPER_EXPERIMENT_OK) status[h] = MHE_CALL(iterate)(hypothesis(e, h), REFINE_ITERATIONS, REFINE_TOLERANCE);
-        cost[h] = usable_cost(hypothesis(e, h), status[h]);
+        cost[h] = e->failed[h] ? HUGE_VAL : MHE_CALL(cost)(hypothesis(e, h));
     }
     h = lowest(cost, e->live);
     keep = e->slot[h];
-    best_cost = cost[h];
     e->heading[0] = e->heading[h];
-    for (r = 0; RESTARTS > 1 && r < RESTARTS; ++r) {
-        const double delta = (double)r * ((PAPER_EXPERIMENT_PI - (-PAPER_EXPERIMENT_PI)) / RESTARTS) + (-PAPER_EXPERIMENT_PI);
-        double c;
-        int st;
-        if (fabs(delta) < 1e-12) continue;
-        memcpy(&e->mhe[spare], &e->mhe[keep], sizeof(MHE));
-        MHE_CALL(rotate_heading)(&e->mhe[spare], delta);
-        st = MHE_CALL(iterate)(&e->mhe[spare], REFINE_ITERATIONS, REFINE_TOLERANCE);
-        c = usable_cost(&e->mhe[spare], st);
-        if (c < best_cost - 1e-9) {
-            const int t = keep;
-            best_cost = c;
-            keep = spare;
-            spare = t;
-            e->heading[0] += delta;
-        }
-    }
-    /* hypothesis 0 is the kept one; the other slots are spares from now on */
+    e->failed[0] = !(cost[h] < HUGE_VAL);
     for (h = 0, r = 1; h <= HYPOTHESES; ++h) {
         if (h != keep) e->slot[r++] = h;
     }
     e->slot[0] = keep;
     e->live = 1;
-    e->best = 0;
-    e->cost = best_cost;
-    e->status = PAPER_EXPERIMENT_OK;
-    ++e->reductions;
+    e->phase = PHASE_RESTARTS;
+    e->task = 0;
+}
+
+/* Begins the next restart (a turned copy of the kept hypothesis in slot 1); 0 when none is left. */
+static int next_restart(ESTIMATOR *e)
+{
+    while (e->task < RESTARTS && fabs(restart_delta(e->task)) < 1e-12) ++e->task;
+    if (RESTARTS < 2 || e->task >= RESTARTS) return 0;
+    memcpy(hypothesis(e, 1), hypothesis(e, 0), sizeof(MHE));
+    MHE_CALL(rotate_heading)(hypothesis(e, 1), restart_delta(e->task));
+    e->failed[1] = e->failed[0];
+    e->live = 2;
+    e->task_iterations = 0;
+    return 1;
+}
+
+/* The restart's end: the turned copy (slot 1) replaces the kept one when its cost is lower. */
+static void judge_restart(ESTIMATOR *e, int status)
+{
+    const double c = e->failed[1] ? HUGE_VAL : usable_cost(hypothesis(e, 1), status);
+    const double kept = e->failed[0] ? HUGE_VAL : MHE_CALL(cost)(hypothesis(e, 0));
+    if (c < kept - 1e-9) {
+        const int t = e->slot[0];
+        e->slot[0] = e->slot[1];
+        e->slot[1] = t;
+        e->failed[0] = 0;
+        e->heading[0] += restart_delta(e->task);
+    }
+    e->live = 1;
+    ++e->task;
+}
+
+/* The reduction to one hypothesis, STARTUP_ITERATIONS Gauss-Newton iterations a sample (the
+ * live hypotheses keep taking every sample's data meanwhile): each hypothesis iterated to
+ * convergence, the lowest cost kept, then restarted from turned headings one at a time, each
+ * restart kept when it ends with a lower cost. */
+static void reduction_work(ESTIMATOR *e)
+{
+    int budget = STARTUP_ITERATIONS, status = PAPER_EXPERIMENT_OK;
+    while (budget > 0 && e->phase != PHASE_SINGLE) {
+        if (e->phase == PHASE_CONVERGE) {
+            if (!e->failed[e->task] && !work_on(e, hypothesis(e, e->task), &budget, &status))
+                continue;
+            e->failed[e->task] |= status != PAPER_EXPERIMENT_OK && status != PAPER_EXPERIMENT_NOT_CONVERGED;
+            e->task_iterations = 0;
+            status = PAPER_EXPERIMENT_OK;
+            if (++e->task == e->live) keep_best(e);
+        } else if (e->live == 1) {
+            if (!next_restart(e)) {
+                e->phase = PHASE_SINGLE;
+                ++e->reductions;
+            }
+        } else if (work_on(e, hypothesis(e, 1), &budget, &status)) {
+            judge_restart(e, status);
+        }
+    }
 }
 
 static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const double *xi)
 {
-    double cost[HYPOTHESES];
-    int status[HYPOTHESES], h, best;
-    const int several = e->live > 1;
-    for (h = 0; h < HYPOTHESES; ++h) {
-        cost[h] = HUGE_VAL;
-        status[h] = PAPER_EXPERIMENT_NOT_STARTED;
-    }
+    double cost[HYPOTHESES + 1];
+    int status[HYPOTHESES + 1], h, best;
     for (h = 0; h < e->live; ++h) {
         status[h] = MHE_CALL(feedback)(hypothesis(e, h), y, u, xi);
-        cost[h] = status[h] == PAPER_EXPERIMENT_OK ? MHE_CALL(cost)(hypothesis(e, h)) : HUGE_VAL;
+        /* while the hypotheses compete a failure counts for this sample; later for good */
+        e->failed[h] = (e->phase != PHASE_HYPOTHESES && e->failed[h]) || status[h] != PAPER_EXPERIMENT_OK;
     }
     ++e->samples;
+    if (e->phase == PHASE_HYPOTHESES && e->samples >= KEEP_UNTIL && (e->live > 1 || RESTARTS > 1)) {
+        e->phase = PHASE_CONVERGE;
+        e->task = e->task_iterations = 0;
+    }
+    if (e->phase == PHASE_CONVERGE || e->phase == PHASE_RESTARTS) reduction_work(e);
+    for (h = 0; h < e->live; ++h) {   /* the hypotheses as they are now */
+        cost[h] = e->failed[h] ? HUGE_VAL : MHE_CALL(cost)(hypothesis(e, h));
+    }
     best = lowest(cost, e->live);
     e->best = cost[best] < HUGE_VAL ? best : 0;
-    e->status = status[e->best];
+    e->status = cost[best] < HUGE_VAL ? PAPER_EXPERIMENT_OK : status[0];
     e->cost = cost[e->best];
-    if (several && e->samples >= KEEP_UNTIL) reduce(e, status);
     publish(e);
     if (e->live > 1) mixture_covariance(e, cost);
     return e->status;
@@ -281,6 +350,7 @@ int ESTIMATOR_FN(status)(ESTIMATOR const *e) { return e->status; }
 int ESTIMATOR_FN(started)(ESTIMATOR const *e) { return e->started; }
 int ESTIMATOR_FN(hypotheses)(ESTIMATOR const *e) { return e->kind == PAPER_EXPERIMENT_ESTIMATE_MHE ? e->live : 1; }
 int ESTIMATOR_FN(reductions)(ESTIMATOR const *e) { return e->reductions; }
+int ESTIMATOR_FN(reduction_iterations)(ESTIMATOR const *e) { return e->reduction_iterations; }
 double ESTIMATOR_FN(cost)(ESTIMATOR const *e) { return e->cost; }
 double ESTIMATOR_FN(feedback_time)(ESTIMATOR const *e) { return e->feedback_time; }
 double ESTIMATOR_FN(preparation_time)(ESTIMATOR const *e) { return e->preparation_time; }

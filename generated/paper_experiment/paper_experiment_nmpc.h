@@ -50,9 +50,9 @@ typedef struct paper_experiment_nmpc paper_experiment_nmpc;
 size_t paper_experiment_nmpc_sizeof(void);
 /* Settings from the spec; empty plan. */
 void paper_experiment_nmpc_init(paper_experiment_nmpc *ws);
-/* Gauss-Newton steps per sample (1 = RTI), the KKT tolerance of the iterated mode and the QP's
- * iteration limit (0: unchanged). */
-void paper_experiment_nmpc_set_options(paper_experiment_nmpc *ws, int iterations, double kkt_tolerance, int qp_max_iter);
+/* Gauss-Newton steps per sample (1 = RTI), the KKT tolerance of the iterated mode and the cap
+ * of the QP's active-set changes in one feedback (0: unchanged; the spec's 16). */
+void paper_experiment_nmpc_set_options(paper_experiment_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
  * the states they produce by forward simulation. Clears the working set.
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_FINITE (nothing changed). */
@@ -60,10 +60,14 @@ int paper_experiment_nmpc_initialize(paper_experiment_nmpc *ws, const double *x0
 /* Linearises and condenses at the plan, factors the QP and its warm working set.
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_QP_NOT_CONVEX, PAPER_EXPERIMENT_QP_BAD_INPUT. */
 int paper_experiment_nmpc_preparation(paper_experiment_nmpc *ws);
-/* One QP from the new team state x0; the plan becomes its solution. On failure the plan is
- * the shifted previous one (forward simulated from x0) and the status is returned.
- * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_PREPARED (or the failed preparation's status), PAPER_EXPERIMENT_NOT_FINITE,
- * PAPER_EXPERIMENT_QP_INFEASIBLE, PAPER_EXPERIMENT_QP_MAX_ITER, PAPER_EXPERIMENT_QP_BAD_INPUT. */
+/* The new team state x0 -> the plan moved along the QP's solution. At most 16 active-set changes
+ * (spec solver.active_set_changes) over at most two QPs: rows no control can meet are kept as
+ * close as the controls bring them, rows that cannot be met together no worse than the plan. At
+ * the cap the plan moves along the iterate when it is no worse than the shifted plan in
+ * violation and cost, else it is the shifted plan (PAPER_EXPERIMENT_CAPPED: a safe answer, not a failure).
+ * On failure the plan is the shifted previous one (forward simulated from x0).
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_CAPPED, PAPER_EXPERIMENT_NOT_PREPARED (or the failed preparation's status),
+ * PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_QP_INFEASIBLE, PAPER_EXPERIMENT_QP_BAD_INPUT. */
 int paper_experiment_nmpc_feedback(paper_experiment_nmpc *ws, const double *x0);
 /* feedback, then further Gauss-Newton steps from x0 (up to `iterations`) until the KKT
  * residual is below the tolerance. Returns what feedback and preparation return. */
@@ -82,9 +86,9 @@ void paper_experiment_nmpc_set_time(paper_experiment_nmpc *ws, double t);
  * states. Preparation must follow.
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_FINITE (a distance not positive or not finite; nothing changed). */
 int paper_experiment_nmpc_set_row_distances(paper_experiment_nmpc *ws, const double *d);
-/* How many QPs were infeasible and solved with the violated rows of their first stages kept no
- * worse than the plan. */
+/* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int paper_experiment_nmpc_relaxations(paper_experiment_nmpc const *ws);
+int paper_experiment_nmpc_capped(paper_experiment_nmpc const *ws);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt. */
 void paper_experiment_nmpc_shift(paper_experiment_nmpc *ws);
 /* The plan: u N x MNU, x (N+1) x MNX, u0 its first controls (MNU, always within the

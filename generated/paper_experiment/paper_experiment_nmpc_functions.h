@@ -298,6 +298,8 @@ static void observer_function(const double *xa, double *h, double *Ja)
 static const double Qw[3] = { 10.0, 10.0, 0.1 };
 static const double Pw[3] = { 50.0, 50.0, 0.5 };
 static const double Rw[2] = { 25.0, 25.0 };
+/* formulation "reach": per robot A, B, D, U of the turn's price (zeros: none) */
+static const double turn_factor[2][4] = { { 175.0, 214.2857142857143, 58.30903790087464, 0.6 }, { 175.0, 214.2857142857143, 58.30903790087464, 0.6 } };
 static const double u_min[4] = { -0.25, -0.7, -0.25, -0.7 };
 static const double u_max[4] = { 0.6, 0.7, 0.6, 0.7 };
 static const int block_size[2] = { 60, 60 };

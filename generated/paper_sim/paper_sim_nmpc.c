@@ -21,13 +21,16 @@
 #define NQ PAPER_SIM_NMPC_NQ
 #define NB PAPER_SIM_NMPC_NB
 #define HEADING 3
+#define FORWARD_SPEED 0
+#define MIN_CATCH_UP 0.1
 #define DT 0.2
 #define SOFT 0
 #define SOFT_WEIGHT 1000.0
 #define SOFT_QUAD 0.01
 #define DEFAULT_ITERATIONS 1
 #define DEFAULT_KKT_TOLERANCE 0.0001
-#define DEFAULT_QP_MAX_ITER 720
+#define DEFAULT_QP_CAP 16
+#define CONVERGED_QP_MAX_ITER 720
 
 #include "paper_sim_nmpc.inc"
 #include "paper_sim_condense.inc"

@@ -73,7 +73,7 @@ static int iterate(NMPC *ws, const double *x0, int max_iter, double tol)
                 break;
             }
         }
-        status = qp_step(ws, x0);
+        status = qp_step(ws, x0, CONVERGED_QP_MAX_ITER);
         qp_iter += ws->qp_iterations;
         ws->gn_iterations = it + 1;
         if (status != PAPER_SIM_OK) {

@@ -59,7 +59,11 @@ struct PAPER_SIM_WS_TYPE {
     int nwork;
     int bsz[PAPER_SIM_WS_NB];
     double row_scale[PAPER_SIM_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
-    int relaxations;           /* infeasible QPs solved with relaxed rows, since init */
+    double reach[PAPER_SIM_WS_NCA_];  /* each row's minimum over the bound box (keep_reachable) */
+    int qp_cap;                /* active-set changes of one feedback, over its QPs */
+    int use_plan;              /* the capped iterate was not safe: the shifted plan */
+    int relaxations;           /* QPs solved with relaxed rows, since init */
+    int capped;                /* feedbacks the cap ended, since init */
     paper_sim_qp qp;
     double qp_dwork[PAPER_SIM_QP_DWORK(PAPER_SIM_WS_NQ_, PAPER_SIM_WS_NCA_)];
     int qp_iwork[PAPER_SIM_QP_IWORK(PAPER_SIM_WS_NQ_, PAPER_SIM_WS_NCA_)];

@@ -13,6 +13,7 @@ const char *paper_sim_status_string(int status)
     case PAPER_SIM_NOT_PREPARED: return "not prepared";
     case PAPER_SIM_NOT_CONVERGED: return "not converged";
     case PAPER_SIM_NOT_STARTED: return "estimator not started";
+    case PAPER_SIM_CAPPED: return "stopped at the iteration cap (best safe answer)";
     case PAPER_SIM_BAD_ARGUMENT: return "argument out of range";
     default: return "unknown status";
     }

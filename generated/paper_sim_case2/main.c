@@ -30,6 +30,7 @@ static int demo(void)
     for (k = 0; k < 50 && status == PAPER_SIM_CASE2_OK; ++k) {
         const double t = k * 0.2;
         status = paper_sim_case2_station_step_with_states(&station, t, x, NULL, u);
+        if (status == PAPER_SIM_CASE2_CAPPED) status = PAPER_SIM_CASE2_OK;   /* the cap's answer is safe */
         if (paper_sim_case2_station_step_time(&station) > worst) worst = paper_sim_case2_station_step_time(&station);
         paper_sim_case2_nmpc_simulate(paper_sim_case2_station_nmpc(&station), x, u, t, xn);   /* the robots */
         memcpy(x, xn, sizeof(x));
@@ -80,7 +81,8 @@ static int replay(const char *path)
             return 2;
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
-        failed |= paper_sim_case2_station_step(&station, t, y, flags, uo, xo, u) != PAPER_SIM_CASE2_OK;
+        i = paper_sim_case2_station_step(&station, t, y, flags, uo, xo, u);
+        failed |= i != PAPER_SIM_CASE2_OK && i != PAPER_SIM_CASE2_CAPPED;
         paper_sim_case2_station_get_estimate(&station, x, P);
         for (i = 0; i < M; ++i) printf("%d ", paper_sim_case2_station_estimator_status(&station, i));
         printf("%d", paper_sim_case2_station_control_status(&station));

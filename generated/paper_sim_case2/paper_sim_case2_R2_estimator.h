@@ -11,8 +11,8 @@
  *         paper_sim_case2_R2_estimator_get(&est, x, P);
  *         paper_sim_case2_R2_estimator_preparation(&est);          before the next sample's data
  *
- * The policy (hypotheses, their reduction at sample 21 with 8 turned restarts, the
- * mixture covariance): paper_sim_case2_estimator.inc. */
+ * The policy (hypotheses, their reduction from sample 21 on with 8 turned restarts,
+ * at most 10 Gauss-Newton iterations a sample, the mixture covariance): paper_sim_case2_estimator.inc. */
 #ifndef PAPER_SIM_CASE2_R2_ESTIMATOR_H
 #define PAPER_SIM_CASE2_R2_ESTIMATOR_H
 
@@ -54,12 +54,13 @@ int paper_sim_case2_R2_estimator_feedback(paper_sim_case2_R2_estimator *e, const
 int paper_sim_case2_R2_estimator_preparation(paper_sim_case2_R2_estimator *e);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void paper_sim_case2_R2_estimator_get(paper_sim_case2_R2_estimator const *e, double *x, double *P);
-/* Status of the last call; 1 once started; hypotheses still solved; reductions done; the
- * reported hypothesis' cost. */
+/* Status of the last call; 1 once started; hypotheses still solved (a restart in work is one);
+ * reductions done and their Gauss-Newton iterations in all; the reported hypothesis' cost. */
 int paper_sim_case2_R2_estimator_status(paper_sim_case2_R2_estimator const *e);
 int paper_sim_case2_R2_estimator_started(paper_sim_case2_R2_estimator const *e);
 int paper_sim_case2_R2_estimator_hypotheses(paper_sim_case2_R2_estimator const *e);
 int paper_sim_case2_R2_estimator_reductions(paper_sim_case2_R2_estimator const *e);
+int paper_sim_case2_R2_estimator_reduction_iterations(paper_sim_case2_R2_estimator const *e);
 double paper_sim_case2_R2_estimator_cost(paper_sim_case2_R2_estimator const *e);
 /* Seconds spent in the last start or feedback, and in the last preparation. */
 double paper_sim_case2_R2_estimator_feedback_time(paper_sim_case2_R2_estimator const *e);

@@ -7,7 +7,9 @@
  *   MNX MNU NBLK NV team state, team controls, condensed variables of one robot and of all
  *   NCS NC NS NQ NB collision rows per stage and in all, slacks, QP variables, Hessian blocks
  *   HEADING DT      heading index, sample time;  SOFT SOFT_WEIGHT SOFT_QUAD  soft-row settings
- *   DEFAULT_ITERATIONS DEFAULT_KKT_TOLERANCE DEFAULT_QP_MAX_ITER   the spec's solver settings
+ *   FORWARD_SPEED MIN_CATCH_UP turn_factor[M][4]   the turn's price (formulation "reach")
+ *   DEFAULT_ITERATIONS DEFAULT_KKT_TOLERANCE DEFAULT_QP_CAP   the spec's solver settings (the
+ *                   cap: active-set changes of one feedback); CONVERGED_QP_MAX_ITER  of solve()
  *   dynamics(i, x, u, xi, xn, A, B), reference(i, t, xr, ur), observer_speeds(t, xi)
  *   pair_function(xa, xb, h, Ja, Jb), observer_function(xa, h, Ja)   (collision rows, spec
  *   distances), mul_A_X, mul_At_X, mul_Bt_X, row_gamma   (kernels on the Jacobians' nonzeros)
@@ -27,6 +29,7 @@
 
 #define QP_INF PAPER_SIM_CASE2_QP_INF
 #define SOLVE_MAX_ITER 200   /* Gauss-Newton steps of solve() */
+#define REACH_SHARE 0.5      /* of what the controls can do, asked of a row they cannot meet */
 
 /* index helpers: robot i, stage k */
 #define IA(i, k) ((size_t)((i) * N + (k)) * NX * NX)
@@ -74,9 +77,33 @@ static void state_error(const double *x, const double *xr, double *e)
     e[HEADING] = paper_sim_case2_wrap_angle(e[HEADING]);
 }
 
-static const double *stage_weight(int k)
+/* The turn's price c at the last stage (formulation "reach", else 0), from the reference's
+ * forward speed v there: c = D v^2 / (U - v) + (A + B v) / pi^2; the terminal cost gains c |e|^3
+ * for a heading error e (see problems/nmpc.py for the model). */
+static double turn_price(NMPC const *ws, int i)
 {
-    return k == N ? Pw : Qw;
+    const double *f = turn_factor[i];   /* A, B, D, U */
+    const double v = ws->uref[(N - 1) * MNU + i * NU + FORWARD_SPEED];
+    const double catch_up = f[3] - v > MIN_CATCH_UP * f[3] ? f[3] - v : MIN_CATCH_UP * f[3];
+    if (!(f[3] > 0.0)) return 0.0;
+    return f[2] * v * v / catch_up + (f[0] + f[1] * v) / (PAPER_SIM_CASE2_PI * PAPER_SIM_CASE2_PI);
+}
+
+/* Robot i's weights W and residual e at stage k as the Gauss-Newton model sees them: Q (P at N)
+ * and x - xr with the heading wrapped; at N the turn's price joins the heading's term, its
+ * Gauss-Newton form: weight P + 2.25 c |e| and residual (P e + 1.5 c e |e|) / weight. */
+static void stage_residual(NMPC const *ws, int i, int k, const double *x, double *W, double *e)
+{
+    state_error(x, ws->xref + k * MNX + i * NX, e);
+    memcpy(W, k == N ? Pw : Qw, sizeof(double) * NX);
+    if (k == N) {
+        const double c = turn_price(ws, i), a = fabs(e[HEADING]);
+        if (c > 0.0) {
+            const double w = W[HEADING] + 2.25 * c * a;
+            e[HEADING] = (W[HEADING] * e[HEADING] + 1.5 * c * e[HEADING] * a) / w;
+            W[HEADING] = w;
+        }
+    }
 }
 
 /* References and observer speeds of the horizon at the plan's time. */
@@ -120,7 +147,7 @@ void NMPC_FN(init)(NMPC *ws)
     for (i = 0; i < NB; ++i) ws->bsz[i] = block_size[i];
     for (i = 0; i < NCS; ++i) ws->row_scale[i] = 1.0;
     paper_sim_case2_qp_init(&ws->qp, NQ, NC, NB, ws->bsz, ws->qp_dwork, ws->qp_iwork);
-    NMPC_FN(set_options)(ws, DEFAULT_ITERATIONS, DEFAULT_KKT_TOLERANCE, DEFAULT_QP_MAX_ITER);
+    NMPC_FN(set_options)(ws, DEFAULT_ITERATIONS, DEFAULT_KKT_TOLERANCE, DEFAULT_QP_CAP);
 #if SOFT
     for (i = 0; i < NC; ++i) {
         ws->Acon[(size_t)i * NQ + NV + i] = -1.0;
@@ -130,11 +157,11 @@ void NMPC_FN(init)(NMPC *ws)
     ws->kkt = QP_INF;
 }
 
-void NMPC_FN(set_options)(NMPC *ws, int iterations, double kkt_tolerance, int qp_max_iter)
+void NMPC_FN(set_options)(NMPC *ws, int iterations, double kkt_tolerance, int qp_cap)
 {
     ws->iterations = iterations > 0 ? iterations : 1;
     ws->kkt_tolerance = kkt_tolerance;
-    if (qp_max_iter > 0) ws->qp.max_iter = qp_max_iter;
+    if (qp_cap > 0) ws->qp_cap = qp_cap;
 }
 
 int NMPC_FN(set_row_distances)(NMPC *ws, const double *d)
@@ -151,6 +178,11 @@ int NMPC_FN(set_row_distances)(NMPC *ws, const double *d)
 int NMPC_FN(relaxations)(NMPC const *ws)
 {
     return ws->relaxations;
+}
+
+int NMPC_FN(capped)(NMPC const *ws)
+{
+    return ws->capped;
 }
 
 void NMPC_FN(set_time)(NMPC *ws, double t)
@@ -292,9 +324,10 @@ static double lsq_cost(NMPC const *ws, const double *x, const double *u)
             }
             if (k > 0) {
                 double e[NX];
-                const double *W = stage_weight(k);
+                const double *W = k == N ? Pw : Qw;
                 state_error(x + k * MNX + i * NX, ws->xref + k * MNX + i * NX, e);
                 for (l = 0; l < NX; ++l) J += W[l] * e[l] * e[l];
+                if (k == N) J += turn_price(ws, i) * fabs(e[HEADING]) * e[HEADING] * e[HEADING];
             }
         }
     }
@@ -323,39 +356,90 @@ static void fallback(NMPC *ws, const double *x0)
 {
     /* a state that is not finite leaves the (shifted) plan as it is */
     if (paper_sim_case2_all_finite(MNX, x0)) simulate_plan(ws, x0, ws->ubar, ws->xbar);
-    ws->nwork = 0;
+    if (!ws->use_plan) ws->nwork = 0;  /* a capped QP's working set goes on next sample */
     ws->cost = plan_cost(ws);
     ws->kkt = QP_INF;
     ws->stats_valid = 1;
 }
 
-/* An infeasible QP (the state jumped, a noisy estimate say): stage by stage from the first, the
- * rows the plan (QP point 0) violates get b = 0, "no worse than the plan", until the QP is
- * feasible; the later stages keep their constraints, so the plan still restores the distances.
- * With the plan inside its bounds, relaxing every stage makes 0 feasible. */
-static int relaxed_solve(NMPC *ws)
+/* Rows that no control within its bounds can meet (the state jumped: robots closer than two
+ * steps can separate) ask for REACH_SHARE of the most the controls can do instead: b no lower
+ * than that share of the row's minimum over the bound box (from preparation). Less than all of
+ * it, so that rows sharing a robot can still be met together; the later stages' rows, reachable,
+ * stay as they are. 1 when a row was moved. */
+static int keep_reachable(NMPC *ws)
 {
-    int k, s, status = PAPER_SIM_CASE2_QP_INFEASIBLE;
-    for (k = 0; k < N && status == PAPER_SIM_CASE2_QP_INFEASIBLE; ++k) {
-        int relaxed = 0;
-        for (s = 0; s < NCS; ++s) {
-            double *b = ws->b + k * NCS + s;
-            if (*b < 0.0) {
-                *b = 0.0;
-                relaxed = 1;
-            }
+    int r, moved = 0;
+    for (r = 0; r < NC; ++r) {
+        const double reach = ws->reach[r];
+        const double floor = reach < 0.0 ? REACH_SHARE * reach : reach + 1e-9 * (1.0 + reach);
+        if (ws->b[r] < floor) {
+            ws->b[r] = floor;
+            moved = 1;
         }
-        if (!relaxed) continue;
-        status = paper_sim_case2_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
-        ws->qp_iterations += ws->qp.iter;
     }
-    return status;
+    return moved;
 }
 
-/* The QP at the prepared linearisation for the state x0 (solution in ws->qp.x). */
-static int qp_step(NMPC *ws, const double *x0)
+/* Rows that cannot be met together are kept no worse than the plan (QP point 0): b >= 0. With
+ * the plan inside its bounds, 0 is then feasible. 1 when a row was moved. */
+static int keep_no_worse(NMPC *ws)
 {
-    int status;
+    int r, moved = 0;
+    for (r = 0; r < NC; ++r) {
+        if (ws->b[r] < 0.0) {
+            ws->b[r] = 0.0;
+            moved = 1;
+        }
+    }
+    return moved;
+}
+
+/* The QP model's cost and summed row and bound violation at the point y (NQ). */
+static void model_at(NMPC const *ws, const double *y, double *cost, double *violation)
+{
+    double q = 0.0, v = 0.0;
+    int i, r, a, c;
+    for (i = 0; i < M; ++i) {
+        const double *H = ws->H + (size_t)i * NBLK * NBLK, *yi = y + i * NBLK;
+        for (a = 0; a < NBLK; ++a) {
+            double hy = 0.0;
+            for (c = 0; c < NBLK; ++c) hy += H[(size_t)a * NBLK + c] * yi[c];
+            q += yi[a] * (0.5 * hy + ws->g[i * NBLK + a]);
+        }
+    }
+    for (a = NV; a < NQ; ++a) q += y[a] * (0.5 * ws->H[M * NBLK * NBLK + a - NV] * y[a] + ws->g[a]);
+    for (r = 0; r < NC; ++r) {
+        const double *row = ws->Acon + (size_t)r * NQ;
+        double ay = 0.0;
+        for (c = 0; c < NQ; ++c) ay += row[c] * y[c];
+        if (ay > ws->b[r]) v += ay - ws->b[r];
+    }
+    for (a = 0; a < NQ; ++a) {
+        if (y[a] < ws->lb[a]) v += ws->lb[a] - y[a];
+        if (y[a] > ws->ub[a]) v += y[a] - ws->ub[a];
+    }
+    *cost = q;
+    *violation = v;
+}
+
+/* At the cap: the QP's iterate if it is no worse than the shifted plan (QP point 0) in violation
+ * and in cost, else the shifted plan. 1 for the iterate. */
+static int iterate_is_safe(NMPC const *ws)
+{
+    double cost, violation, cost0, violation0;
+    model_at(ws, ws->qp.x, &cost, &violation);
+    model_at(ws, ws->y, &cost0, &violation0);
+    return violation <= violation0 * (1.0 + 1e-12) + 1e-12 && cost <= cost0;
+}
+
+/* The QP at the prepared linearisation for the state x0 with at most `cap` active-set changes
+ * over its solves (solution in ws->qp.x). PAPER_SIM_CASE2_CAPPED: the cap ended it, ws->use_plan tells
+ * whether the safe answer is the iterate (0) or the shifted plan (1). */
+static int qp_step(NMPC *ws, const double *x0, int cap)
+{
+    int status, relaxed;
+    ws->use_plan = 0;
     if (ws->prepared != 1) {
         status = ws->prepared > 1 ? ws->prepared - 1 : PAPER_SIM_CASE2_NOT_PREPARED;
         ws->prepared = 0;
@@ -368,18 +452,30 @@ static int qp_step(NMPC *ws, const double *x0)
         return PAPER_SIM_CASE2_NOT_FINITE;
     }
     qp_data(ws, x0);
+    relaxed = keep_reachable(ws);
+    ws->qp.max_iter = cap;
     status = paper_sim_case2_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
     ws->qp_iterations = ws->qp.iter;
-    if (status == PAPER_SIM_CASE2_QP_INFEASIBLE && NCS > 0) {
-        status = relaxed_solve(ws);
-        ws->relaxations += status == PAPER_SIM_CASE2_OK;
+    if (status == PAPER_SIM_CASE2_QP_INFEASIBLE && NCS > 0 && !SOFT) {   /* one QP more, bounded alike */
+        relaxed |= keep_no_worse(ws);
+        ws->qp.max_iter = cap - ws->qp_iterations;
+        status = ws->qp.max_iter > 0 ? paper_sim_case2_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub)
+                                     : PAPER_SIM_CASE2_QP_MAX_ITER;
+        ws->qp_iterations += ws->qp.max_iter > 0 ? ws->qp.iter : 0;
+    }
+    ws->relaxations += relaxed;
+    if (status == PAPER_SIM_CASE2_QP_MAX_ITER) {
+        status = PAPER_SIM_CASE2_CAPPED;
+        ws->use_plan = !iterate_is_safe(ws);
+        ++ws->capped;
     }
     if (status == PAPER_SIM_CASE2_OK && !paper_sim_case2_all_finite(NQ, ws->qp.x)) status = PAPER_SIM_CASE2_NOT_FINITE;
-    if (status != PAPER_SIM_CASE2_OK) return status;
+    if (status != PAPER_SIM_CASE2_OK && status != PAPER_SIM_CASE2_CAPPED) return status;
+    /* the working set reached is the next sample's warm start (a capped solve goes on there) */
     memcpy(ws->lam, ws->qp.lam, sizeof(double) * (2 * NQ + NC));
     ws->nwork = ws->qp.nact;
     memcpy(ws->work, ws->qp.active, sizeof(int) * (size_t)ws->qp.nact);
-    return PAPER_SIM_CASE2_OK;
+    return status;
 }
 
 /* RTI update: u += du, x += dx with dx from the linearised dynamics (x_0 = x0). */
@@ -408,18 +504,19 @@ static void apply_linear(NMPC *ws, const double *x0)
     for (l = 0; l < NS; ++l) ws->sbar[l] = ws->qp.x[NV + l];
 }
 
-/* The RTI feedback: one QP for the new state x0, the plan moved along its solution; on a
- * failure the shifted plan simulated from x0, and the status. */
+/* The RTI feedback: one bounded QP for the new state x0, the plan moved along its solution or
+ * its safe capped iterate; the shifted plan simulated from x0 when the iterate is not safe, and
+ * on a failure (with the status). */
 static int feedback(NMPC *ws, const double *x0)
 {
-    const int status = qp_step(ws, x0);
-    if (status != PAPER_SIM_CASE2_OK) {
+    const int status = qp_step(ws, x0, ws->qp_cap);
+    if ((status != PAPER_SIM_CASE2_OK && status != PAPER_SIM_CASE2_CAPPED) || ws->use_plan) {
         fallback(ws, x0);
         return status;
     }
     apply_linear(ws, x0);
     ws->stats_valid = 0;   /* cost and KKT residual are computed when asked (or at shift) */
-    return PAPER_SIM_CASE2_OK;
+    return status;
 }
 
 int NMPC_FN(feedback)(NMPC *ws, const double *x0)

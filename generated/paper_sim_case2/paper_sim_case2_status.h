@@ -29,6 +29,8 @@ enum paper_sim_case2_status {
     PAPER_SIM_CASE2_NOT_PREPARED = 20,          /* feedback without a (successful) preparation */
     PAPER_SIM_CASE2_NOT_CONVERGED = 21,         /* an iterated solve stopped at its iteration limit */
     PAPER_SIM_CASE2_NOT_STARTED = 22,           /* an estimator used before its start */
+    PAPER_SIM_CASE2_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
+                                     * safe one found (not a failure) */
     /* arguments */
     PAPER_SIM_CASE2_BAD_ARGUMENT = 30           /* an argument out of its documented range */
 };

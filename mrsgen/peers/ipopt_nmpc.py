@@ -1,8 +1,9 @@
 """The team NMPC as a CasADi + IPOPT NLP: the peer the generated solver is benchmarked against.
 
 The same problem as problems/nmpc.py (multiple shooting with the spec's integrator, LSQ cost with
-the heading error wrapped, control bounds, collision constraints at stages 1..N, hard or soft),
-solved to convergence by IPOPT, warm-started from the previous solution shifted one stage.
+the heading error wrapped and, in formulation "reach", the turn's price at the last stage, control
+bounds, collision constraints at stages 1..N, hard or soft), with the IR's weights, solved to
+convergence by IPOPT, warm-started from the previous solution shifted one stage.
 """
 
 from __future__ import annotations
@@ -11,7 +12,7 @@ import casadi as ca
 import numpy as np
 
 from ..model import collision_pairs, observer_constraint, pair_constraint, team_models, wrap
-from ..problems.nmpc import SOFT_QUADRATIC
+from ..problems.nmpc import SOFT_QUADRATIC, nmpc_problem, turn_price
 from ..spec import Spec, load_spec
 
 
@@ -26,10 +27,9 @@ class IpoptNmpc:
         self.M, self.nx, self.nu, self.N = len(models), m0.nx, m0.nu, spec.controller.horizon
         self.dt = spec.dt
         M, nx, nu, N = self.M, self.nx, self.nu, self.N
-        ctrl, col = spec.controller, spec.controller.collision
-        Q = np.array(ctrl.Q, dtype=float)
-        P = ctrl.terminal_scale * Q
-        R = np.array(ctrl.R, dtype=float)
+        col = spec.controller.collision
+        ir = nmpc_problem(spec, models)
+        Q, P, R = np.array(ir.Q), np.array(ir.P), np.array(ir.R)
         self.soft = bool(col is not None and col.mode == "soft")
 
         X = ca.SX.sym("X", M * nx, N + 1)
@@ -60,6 +60,9 @@ class IpoptNmpc:
                 e = X[i * nx:(i + 1) * nx, k] - Xr[i * nx:(i + 1) * nx, k]
                 e = ca.vertcat(*[wrap(e[j]) if j == m0.heading else e[j] for j in range(nx)])
                 J += ca.sum1(W * e**2)
+                if k == N and ir.turn_price[i][3] > 0:  # the turn's price c(v) |e|^3
+                    c = turn_price(ir.turn_price[i], Ur[i * nu + ir.forward_speed, N - 1])
+                    J += c * ca.fabs(e[m0.heading]) ** 3
             if col is not None:
                 pos = list(m0.position)
                 p = [X[i * nx:(i + 1) * nx, k][pos] for i in range(M)]

@@ -39,6 +39,7 @@ class EstimatorProblem:
     restarts: int
     refine_iterations: int
     refine_tolerance: float
+    startup_iterations: int           # of the reduction's, at most this many a sample
     flat_heading_sigma: float
 
 
@@ -58,5 +59,6 @@ def estimator_problem(spec: Spec, model: RobotModel) -> EstimatorProblem:
         hypothesis_headings=hypothesis_headings(est.heading_hypotheses),
         keep_until=est.hypotheses_samples or est.horizon + 1,
         restarts=RESTARTS, refine_iterations=REFINE_ITERATIONS,
-        refine_tolerance=REFINE_TOLERANCE, flat_heading_sigma=FLAT_HEADING_SIGMA,
+        refine_tolerance=REFINE_TOLERANCE, startup_iterations=est.startup_iterations,
+        flat_heading_sigma=FLAT_HEADING_SIGMA,
     )

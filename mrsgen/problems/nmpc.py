@@ -1,10 +1,14 @@
 """The team's centralised NMPC (paper eq. 7-12): Gauss-Newton RTI, multiple shooting, condensing.
 
-The observer's speeds are known functions of time, so each robot's dynamics are decoupled: the
-condensed Hessian has one block per robot and only the linearised collision rows couple robots.
-Everything the template needs is computed here: dimensions, weights, bounds, the constraint rows
-(which robots each row touches), the QP's block sizes and the CasADi functions (dynamics with
-their Jacobians, references, observer speeds, collision constraints with their gradients).
+Formulation "reach" (the default) adds to the paper's terminal cost a price of the turn the
+horizon cannot see. A nonholonomic robot whose heading is off by e at stage N still has to turn
+in place for T = |e| / w_max while its reference moves on at v (then catch up at the speed limit
+U): that costs about a1 |e| + a3 |e|^3 beyond the horizon, with a1 = (R_w w_max^2 + R_v v U) /
+(w_max dt) (the controls) and a3 = Q_p v^2 U / (3 dt w_max^3 (U - v)) (the lag), Q_p the mean
+position weight. The terminal stage costs c |e|^3 more, c = a3 + a1 / pi^2 (the model's value at
+e = pi): nil near e = 0, so the paper's tracking is unchanged, and at e = pi more than driving
+backwards along the path, which the paper's NLP prefers when the U-turn is longer than the
+horizon. Holonomic robots need no turn (c = 0).
 """
 
 from __future__ import annotations
@@ -25,6 +29,9 @@ from ..spec import Spec
 from .base import CFunction
 
 QP_INF = 1e20
+#: the turn's price: the catch-up speed is at least this share of the speed limit (a reference
+#: faster than the robot can never be caught up with; the price stays finite)
+MIN_CATCH_UP = 0.1
 #: quadratic weight on the slacks of soft constraints (keeps the QP strictly convex)
 SOFT_QUADRATIC = 1e-2
 
@@ -66,8 +73,13 @@ class NmpcProblem:
     soft_quadratic: float
     iterations: int
     kkt_tolerance: float
-    qp_max_iter: int
+    qp_cap: int                        # active-set changes of one RTI feedback (over its QPs)
+    converged_qp_max_iter: int         # ... of one QP of the converged mode (solve, iterate)
     integrator: str
+    formulation: str                   # "reach" or "paper"
+    turn_price: tuple[tuple[float, ...], ...]  # per robot (A, B, D, U): c(v) below (zeros: none)
+    forward_speed: int                 # index of vx among the speeds (the reference's speed v)
+    min_catch_up: float                # the turn's price: catch-up speed >= this share of U
     constraint_states: tuple[int, ...]  # states the collision constraints depend on
     a_nonzeros: tuple[tuple[int, int], ...]  # structural nonzeros (row, col) of dx+/dx
     b_nonzeros: tuple[tuple[int, int], ...]  # ... of dx+/du (union over the robots)
@@ -149,6 +161,35 @@ def _team_rows(spec: Spec, m: int) -> tuple[NmpcRow, ...]:
     return tuple(rows)
 
 
+def turn_prices(spec: Spec, models: list[RobotModel]) -> tuple[tuple[float, ...], ...]:
+    """Per robot (A, B, D, U) of the turn's price c(v) = D v^2 / (U - v) + (A + B v) / pi^2
+    (v: the reference's forward speed at stage N): A = R_w w_max / dt, B = R_v U / (w_max dt),
+    D = Q_p U / (3 dt w_max^3). Zeros for holonomic robots and formulation "paper"."""
+    ctrl = spec.controller
+    speeds = models[0].speeds
+    q_pos = sum(ctrl.Q[i] for i in models[0].position) / len(models[0].position)
+    r_v, r_w = ctrl.R[speeds.index("vx")], ctrl.R[speeds.index("wz")]
+    prices = []
+    for robot in spec.observed:
+        w_max = max(abs(v) for v in robot.limits["wz"])
+        u_max = robot.limits["vx"][1]
+        if ctrl.formulation != "reach" or robot.holonomic or w_max <= 0 or u_max <= 0:
+            prices.append((0.0, 0.0, 0.0, 0.0))
+            continue
+        dt = spec.dt
+        prices.append((r_w * w_max / dt, r_v * u_max / (w_max * dt),
+                       q_pos * u_max / (3.0 * dt * w_max**3), u_max))
+    return tuple(prices)
+
+
+def turn_price(factors: tuple[float, ...], v):
+    """c(v) of one robot; works on numbers and CasADi expressions alike."""
+    import casadi as ca
+
+    a, b, d, u = factors
+    return d * v**2 / ca.fmax(u - v, MIN_CATCH_UP * u) + (a + b * v) / ca.pi**2
+
+
 def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
     prefix = f"{spec.name}_nmpc"
     m0 = models[0]
@@ -216,8 +257,13 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         soft_quadratic=SOFT_QUADRATIC,
         iterations=spec.solver.iterations,
         kkt_tolerance=float(spec.solver.kkt_tolerance),
-        qp_max_iter=max(100, 4 * nq),
+        qp_cap=spec.solver.active_set_changes,
+        converged_qp_max_iter=max(100, 4 * nq),
         integrator=spec.solver.integrator,
+        formulation=ctrl.formulation,
+        turn_price=turn_prices(spec, models),
+        forward_speed=m0.speeds.index("vx"),
+        min_catch_up=MIN_CATCH_UP,
         constraint_states=tuple(m0.position),
         a_nonzeros=tuple(sorted(a_nz)), b_nonzeros=tuple(sorted(b_nz)),
         functions=tuple(functions),

@@ -48,6 +48,10 @@ class Estimator(EstimatorCalls, CSolver):
         return self._call("reductions")
 
     @property
+    def reduction_iterations(self) -> int:
+        return self._call("reduction_iterations")
+
+    @property
     def cost(self) -> float:
         return float(self._fn("cost")(self._ws))
 

@@ -12,7 +12,7 @@ class Nmpc(RtiTiming, CSolver):
     """The generated team NMPC. Team vectors: robot-major (M*nx states, M*nu controls)."""
 
     def __init__(self, package, prefix: str, iterations: int | None = None,
-                 kkt_tolerance: float | None = None, qp_max_iter: int | None = None,
+                 kkt_tolerance: float | None = None, qp_cap: int | None = None,
                  inside: tuple | None = None):
         super().__init__(package, prefix, inside)
         if inside is None:
@@ -24,7 +24,7 @@ class Nmpc(RtiTiming, CSolver):
         self.kkt_tolerance = p.kkt_tolerance if kkt_tolerance is None else float(kkt_tolerance)
         if inside is None or iterations is not None or kkt_tolerance is not None:
             self._fn("set_options")(self._ws, self.iterations, self.kkt_tolerance,
-                                    int(qp_max_iter or 0))
+                                    int(qp_cap or 0))
         # buffers reused every call (no allocation per step)
         self._x0 = np.zeros(self.mnx)
         self._cx0 = self._ffi.from_buffer("double[]", self._x0)
@@ -145,15 +145,21 @@ class Nmpc(RtiTiming, CSolver):
         no worse than the plan."""
         return int(self._fn("relaxations")(self._ws))
 
+    @property
+    def capped(self) -> int:
+        """Feedbacks the cap of active-set changes ended (a safe answer each), since init."""
+        return int(self._fn("capped")(self._ws))
+
     def set_options(self, iterations: int | None = None, kkt_tolerance: float | None = None,
-                    qp_max_iter: int | None = None) -> None:
-        """Gauss-Newton steps per sample, KKT tolerance, QP iteration limit (None: unchanged)."""
+                    qp_cap: int | None = None) -> None:
+        """Gauss-Newton steps per sample, KKT tolerance, the cap of one feedback's active-set
+        changes (None: unchanged)."""
         if iterations is not None:
             self.iterations = int(iterations)
         if kkt_tolerance is not None:
             self.kkt_tolerance = float(kkt_tolerance)
         self._fn("set_options")(self._ws, self.iterations, self.kkt_tolerance,
-                                int(qp_max_iter or 0))
+                                int(qp_cap or 0))
 
     def set_row_distances(self, d) -> None:
         """Distances each collision row of a stage keeps (pairs, then observer rows)."""

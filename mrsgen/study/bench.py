@@ -4,7 +4,8 @@ bench_nmpc: the station's NMPC as a real-time iteration in closed loop with true
 (the plant is the solver's own model), the times of preparation and feedback of every step (a
 replan's work included); and CasADi + IPOPT (mrsgen.peers.ipopt_nmpc, the same NLP) solving from
 states along that loop, warm started from its previous solution shifted. total_per_sample: the
-station's step and prepare in the noisy closed loop with the spec's estimator.
+station's step and prepare in seeded noisy closed loops with the spec's estimator.
+workspace_bytes: the size of every solver's workspace struct, from the compiled library.
 """
 
 from __future__ import annotations
@@ -119,37 +120,54 @@ def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool, repeats: 
     return out
 
 
-def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs: int = 1,
-              repeats: int = 3) -> dict:
+def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs: int = 5,
+              repeats: int = 3, solver_runs: int = 1) -> dict:
     """Everything `mrsgen bench` reports: the NMPC and, when the spec's estimator is the MHE,
     the MHE of each robot (study.bench_mhe), each against CasADi+IPOPT in the same process,
-    and the total per sample of Algorithm 1 (estimators plus NMPC, noisy closed loop)."""
+    the total per sample of Algorithm 1 (estimators plus NMPC) over `runs` seeded noisy closed
+    loops (the loop a robot runs: its tail is what misses a deadline), and the workspace size
+    of every solver (the memory a robot must set aside).
+
+    The solvers' own benchmarks take `solver_runs` runs of `repeats` repeats: the NMPC's
+    true-state loop is deterministic, so more runs of it would only repeat the same samples."""
     if not isinstance(spec, Spec):
         spec_path = spec_path or spec
         spec = load_spec(spec)
-    nmpc = bench_nmpc(spec, runs=runs, repeats=repeats)
+    nmpc = bench_nmpc(spec, runs=solver_runs, repeats=repeats)
     result = {"spec": spec.name, "source": str(spec_path) if spec_path else None,
               "nmpc": nmpc["nmpc"], "peers": dict(nmpc["peers"]),
               "speedup_vs_ipopt": nmpc["speedup_vs_ipopt"],
               "details": {"nmpc": {k: v for k, v in nmpc.items()
                                    if k not in ("nmpc", "peers", "speedup_vs_ipopt")}}}
     if spec.estimator.kind == "mhe":
-        mhe = bench_mhe(spec, runs=runs, repeats=repeats)
+        mhe = bench_mhe(spec, runs=solver_runs, repeats=repeats)
         result["mhe"] = mhe["mhe"]
         result["peers"]["ipopt_mhe"] = mhe["peers"]["ipopt_mhe"]
         result["speedup_vs_ipopt_mhe"] = mhe["speedup_vs_ipopt_mhe"]
         result["details"]["mhe"] = mhe.get("config", {})
     result["total_ms"] = total_per_sample(spec, runs)
+    result["details"]["total"] = {"runs": int(max(1, runs)), "seeds": list(range(max(1, runs))),
+                                  "estimator": spec.estimator.kind,
+                                  "samples": int(max(1, runs) * spec.steps)}
+    result["workspace_bytes"] = workspace_bytes(build(spec))
     return result
 
 
-def total_per_sample(spec: Spec, runs: int = 1) -> dict:
+def workspace_bytes(package) -> dict[str, int]:
+    """sizeof of each solver's C workspace struct, by prefix, as the generated library reports
+    it (`<prefix>_sizeof()`): what a robot's program must hold, e.g. statically."""
+    return {prefix: int(getattr(package.lib, f"{prefix}_sizeof")())
+            for prefix in package.problems}
+
+
+def total_per_sample(spec: Spec, runs: int = 5) -> dict:
     """C-measured time per sample of Algorithm 1 with the spec's estimator in the loop: the
-    station's step and prepare (seeded noisy runs)."""
+    station's step and prepare over `runs` seeded noisy closed loops (seeds 0..runs-1), on one
+    core: the samples a robot would run, start-up and avoidance included."""
     package = build(spec)
     totals = []
     with one_core():
-        for run in range(runs):
+        for run in range(max(1, runs)):
             log = simulate(spec, package, estimator=spec.estimator.kind, seed=run)
             totals.append(log.timing_s["total"])
     return summary_ms(np.concatenate(totals))

@@ -6,11 +6,12 @@ from __future__ import annotations
 
 def bench_table(result: dict) -> str:
     """Text tables of run_bench's result (ms)."""
-    head = f"{'solver':<10}{'phase':<14}{'median':>9}{'avg':>9}{'p99':>9}{'max':>9}"
+    head = (f"{'solver':<10}{'phase':<14}{'median':>9}{'avg':>9}{'p99':>9}{'p99.9':>9}"
+            f"{'max':>9}")
 
     def row(solver: str, phase: str, s: dict) -> str:
         return (f"{solver:<10}{phase:<14}{s['median']:9.4f}{s['avg']:9.4f}{s['p99']:9.4f}"
-                f"{s['max']:9.4f}")
+                f"{s.get('p999', float('nan')):9.4f}{s['max']:9.4f}")
 
     lines = [f"{result['spec']}: times per sample measured inside C, one core (ms)", head]
     for name in ("preparation_ms", "feedback_ms", "step_ms"):
@@ -27,6 +28,11 @@ def bench_table(result: dict) -> str:
     if "speedup_vs_ipopt_mhe" in result:
         lines.append(f"MHE speedup vs IPOPT (ratio of medians): "
                      f"{result['speedup_vs_ipopt_mhe']:.1f}x")
+    if result.get("workspace_bytes"):
+        lines += ["", "workspace (sizeof the C struct, bytes):"]
+        width = max(len(prefix) for prefix in result["workspace_bytes"])
+        lines += [f"  {prefix:<{width}}{size:>12,d}"
+                  for prefix, size in result["workspace_bytes"].items()]
     return "\n".join(lines)
 
 

@@ -9,13 +9,14 @@ import numpy as np
 
 
 def summary_ms(seconds) -> dict:
-    """median, avg, p99, max of a list of durations in seconds, in milliseconds."""
+    """median, avg, p99, p999 (99.9th percentile), max of durations in seconds, in ms: the tail
+    is what misses a deadline, so it is reported beside the median."""
     a = np.asarray(seconds, dtype=float) * 1e3
     if a.size == 0:
-        return {"median": float("nan"), "avg": float("nan"), "p99": float("nan"),
-                "max": float("nan")}
+        return {key: float("nan") for key in ("median", "avg", "p99", "p999", "max")}
     return {"median": float(np.median(a)), "avg": float(a.mean()),
-            "p99": float(np.percentile(a, 99)), "max": float(a.max())}
+            "p99": float(np.percentile(a, 99)), "p999": float(np.percentile(a, 99.9)),
+            "max": float(a.max())}
 
 
 @contextmanager

@@ -40,7 +40,10 @@
 #define SOFT_QUAD 0.0
 #define DEFAULT_ITERATIONS 1
 #define DEFAULT_KKT_TOLERANCE 1e-9
-#define DEFAULT_QP_MAX_ITER 100
+#define DEFAULT_QP_CAP 100
+#define CONVERGED_QP_MAX_ITER 100
+#define FORWARD_SPEED 0
+#define MIN_CATCH_UP 0.1
 
 /* ---- the model (hand-written) */
 
@@ -116,6 +119,7 @@ static double row_gamma(const double *J, const double *G, int a)
 static const double Qw[NX] = {10.0, 1.0};
 static const double Pw[NX] = {50.0, 5.0};
 static const double Rw[NU] = {2.0};
+static const double turn_factor[M][4] = {{0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}};  /* paper */
 static const double u_min[MNU] = {-100.0, -100.0};
 static const double u_max[MNU] = {100.0, 100.0};
 static const int block_size[NB] = {NBLK, NBLK};

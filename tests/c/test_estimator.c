@@ -122,6 +122,12 @@ static int mock_mhe_iterate(mock_mhe *m, int max_iter, double tol)
     return MRS_OK;
 }
 
+static int mock_mhe_last_iterations(mock_mhe const *m)
+{
+    (void)m;
+    return 1;   /* the mock's iterate converges at once */
+}
+
 static double mock_mhe_cost(mock_mhe const *m)
 {
     const double c = basin(m->x[HEADING]), d = mrs_wrap_angle(m->x[HEADING] - c);
@@ -192,6 +198,7 @@ static void mock_ekf_get(mock_ekf const *f, double *x, double *P)
 #define RESTARTS 4
 #define REFINE_ITERATIONS 30
 #define REFINE_TOLERANCE 1e-9
+#define STARTUP_ITERATIONS 1000   /* the whole reduction within the sample that starts it */
 #define FLAT_HEADING_SIGMA 100.0
 #define DEFAULT_KIND MRS_ESTIMATE_MHE
 

@@ -1,0 +1,218 @@
+"""A validation campaign: the closed loop over many seeds (and start headings) before a spec is
+trusted, since one run says little about the worst case (DESIGN: the worst sample matters;
+every robot must reach its path from any start).
+
+Each run is Algorithm 1 (loop.simulate) with seed s; with K headings each seed also runs once
+per heading h_j = -pi + 2 pi (j + 1) / K, every robot started at its spec position with heading
+h_j. Runs go to worker processes (the package is compiled once, each worker loads it once).
+Per run: the worst steady tracking error over the robots, the closest distances, the failure
+counts and the slowest sample (C-measured; with several workers sharing the CPUs this is an
+upper figure, `mrsgen bench` times one core). Everything but the timing is the same for any
+number of workers.
+"""
+
+from __future__ import annotations
+
+import csv
+import json
+import math
+import os
+import time
+from concurrent.futures import ProcessPoolExecutor, as_completed
+from pathlib import Path
+
+import numpy as np
+
+from ..loop import simulate
+from ..model import initial_team_state, team_models
+from ..runtime import build
+from ..spec import Spec, load_spec
+from .metrics import results
+
+TRACKING_LIMIT_M = 0.12  # a run whose worst steady tracking error exceeds this is counted
+RUN_KEYS = ("seed", "heading", "worst_tracking_m", "min_pair_distance_m",
+            "min_observer_distance_m", "solver_failures", "max_sample_ms",
+            "estimator_failures", "constraint_relaxations")
+
+
+def start_headings(count: int) -> list[float]:
+    """K evenly spaced start headings in (-pi, pi]: -pi + 2 pi (j + 1) / K, j = 0..K-1."""
+    return [-math.pi + 2 * math.pi * (j + 1) / count for j in range(count)]
+
+
+def start_state(spec: Spec, heading: float | None) -> np.ndarray:
+    """The spec's initial team state with every robot's heading replaced (None: as the spec)."""
+    x0 = initial_team_state(spec)
+    if heading is not None:
+        x0[:, team_models(spec)[0].heading] = heading
+    return x0
+
+
+def run_figures(result: dict, seed: int, heading: float | None) -> dict:
+    """The campaign's row of one run, from its results.json object (study.metrics.results)."""
+    return {
+        "seed": int(seed),
+        "heading": None if heading is None else float(heading),
+        "worst_tracking_m": max(float(r["tracking_error_steady_m"])
+                                for r in result["robots"].values()),
+        "min_pair_distance_m": result["min_pair_distance_m"],
+        "min_observer_distance_m": result["min_observer_distance_m"],
+        "solver_failures": int(result["solver_failures"]),
+        "max_sample_ms": float(result["timing_ms"]["total"]["max"]),
+        "estimator_failures": int(result["estimator_failures"]),
+        "constraint_relaxations": int(result["constraint_relaxations"]),
+    }
+
+
+def _worst(values: list, pick) -> float | None:
+    """pick (max or min) of the values that exist; NaN if any is NaN (a broken run must not
+    hide behind the others)."""
+    present = [float(v) for v in values if v is not None]
+    if not present:
+        return None
+    if any(math.isnan(v) for v in present):
+        return float("nan")
+    return pick(present)
+
+
+def summarise(runs: list[dict]) -> dict:
+    """The campaign's summary of its runs: the count, how many tracked worse than 0.12 m (NaN
+    counts as worse), the worst of each figure and the total solver failures."""
+    return {
+        "runs": len(runs),
+        "tracking_over_0_12": sum(1 for r in runs
+                                  if not r["worst_tracking_m"] <= TRACKING_LIMIT_M),
+        "worst_tracking_m": _worst([r["worst_tracking_m"] for r in runs], max),
+        "min_pair_distance_m": _worst([r["min_pair_distance_m"] for r in runs], min),
+        "min_observer_distance_m": _worst([r["min_observer_distance_m"] for r in runs], min),
+        "solver_failures": sum(int(r["solver_failures"]) for r in runs),
+        "max_sample_ms": _worst([r["max_sample_ms"] for r in runs], max),
+        "estimator_failures": sum(int(r.get("estimator_failures", 0)) for r in runs),
+        "constraint_relaxations": sum(int(r.get("constraint_relaxations", 0)) for r in runs),
+    }
+
+
+_PACKAGES: dict = {}
+
+
+def _task(args: tuple) -> tuple[int, dict]:
+    """One closed loop in a worker: the package is loaded once per process."""
+    index, spec_path, package_dir, seed, heading, estimator, controller, plant = args
+    key = (spec_path, package_dir)
+    if key not in _PACKAGES:
+        spec = load_spec(spec_path)
+        _PACKAGES[key] = (spec, build(spec, out_dir=Path(package_dir)))
+    spec, package = _PACKAGES[key]
+    log = simulate(spec, package, estimator=estimator, controller=controller, seed=seed,
+                   x0=start_state(spec, heading), plant=plant)
+    return index, run_figures(results(log), seed, heading)
+
+
+def campaign(spec_path: str | Path, seeds: int, headings: int | None = None,
+             workers: int | None = None, estimator: str = "spec", controller: str = "nmpc",
+             plant: str = "model", out_dir: str | Path | None = None,
+             progress: bool = True) -> dict:
+    """Closed loops of seeds 0..seeds-1 (times `headings` start headings when given); writes
+    out_dir/campaign.json, campaign.csv and campaign.png and returns the JSON's object.
+    estimator "spec" is the spec's; workers default to the CPUs (1: in this process)."""
+    from tqdm import tqdm
+
+    if seeds < 1 or (headings is not None and headings < 1) or (workers is not None
+                                                                  and workers < 1):
+        raise ValueError("seeds, headings and workers must be at least 1")
+    t_start = time.perf_counter()
+    spec_path = str(spec_path)
+    spec = load_spec(spec_path)
+    estimator = spec.estimator.kind if estimator == "spec" else estimator
+    out_dir = Path(out_dir if out_dir is not None else Path("results") / f"{spec.name}_campaign")
+    package = build(spec)  # compile once in the parent; the workers load it
+    heads = start_headings(headings) if headings else [None]
+    tasks = [(i, spec_path, str(package.directory), seed, h, estimator, controller, plant)
+             for i, (seed, h) in enumerate((s, h) for s in range(seeds) for h in heads)]
+    workers = min(len(tasks), workers or os.cpu_count() or 1)
+    runs: list[dict | None] = [None] * len(tasks)
+    with tqdm(total=len(tasks), desc=f"campaign {spec.name}", unit="run",
+              disable=not progress) as bar:
+        if workers == 1:
+            for task in tasks:
+                i, row = _task(task)
+                runs[i] = row
+                bar.update()
+        else:
+            with ProcessPoolExecutor(max_workers=workers) as pool:
+                for done in as_completed([pool.submit(_task, t) for t in tasks]):
+                    i, row = done.result()
+                    runs[i] = row
+                    bar.update()
+    report = {
+        "spec": spec.name, "source": spec_path, "estimator": estimator,
+        "controller": controller, "plant": plant, "seeds": seeds, "headings": headings,
+        "steps": spec.steps, "dt": spec.dt, "workers": workers,
+        "tracking_limit_m": TRACKING_LIMIT_M,
+        "runs": runs, "summary": summarise(runs),
+        "elapsed_s": time.perf_counter() - t_start,
+    }
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "campaign.json").write_text(json.dumps(report, indent=1) + "\n", encoding="utf-8")
+    write_csv(out_dir / "campaign.csv", runs)
+    plot(out_dir / "campaign.png", report, spec)
+    return report
+
+
+def write_csv(path: Path, runs: list[dict]) -> None:
+    """One row per run, the run objects' keys as columns (None: an empty cell)."""
+    keys = list(RUN_KEYS) + [k for k in (runs[0] if runs else {}) if k not in RUN_KEYS]
+    with open(path, "w", newline="", encoding="utf-8") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for r in runs:
+            w.writerow({k: "" if r.get(k) is None else r[k] for k in keys})
+
+
+def _label(run: dict) -> str:
+    return str(run["seed"]) if run["heading"] is None else f"{run['seed']}/{run['heading']:.2f}"
+
+
+def plot(path: Path, report: dict, spec: Spec) -> Path:
+    """Per run: worst tracking (with the 0.12 m line), the closest distances (with 2 rc and
+    rc + rp), the slowest sample."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    runs = report["runs"]
+    idx = np.arange(len(runs))
+
+    def values(key: str) -> np.ndarray:
+        return np.array([np.nan if r[key] is None else r[key] for r in runs], dtype=float)
+
+    fig, ax = plt.subplots(3, 1, figsize=(max(7.0, 0.25 * len(runs) + 3), 8), sharex=True)
+    ax[0].plot(idx, values("worst_tracking_m"), "o", label="worst robot")
+    ax[0].axhline(TRACKING_LIMIT_M, color="r", ls="--", label=f"{TRACKING_LIMIT_M} m")
+    ax[0].set(title="steady tracking error", ylabel="m")
+    pairs = any(r["min_pair_distance_m"] is not None for r in runs)  # None: one robot
+    if pairs:
+        ax[1].plot(idx, values("min_pair_distance_m"), "o", label="closest pair")
+    ax[1].plot(idx, values("min_observer_distance_m"), "s", color="C1",
+               label="closest to observer")
+    col = spec.controller.collision
+    if col is not None:
+        if pairs:
+            ax[1].axhline(2 * col.robot_radius, color="C0", ls="--", label="2 rc")
+        ax[1].axhline(col.robot_radius + col.observer_radius, color="C1", ls=":",
+                      label="rc + rp")
+    ax[1].set(title="minimum distances (true states)", ylabel="m")
+    ax[2].plot(idx, values("max_sample_ms"), "o", color="C2", label="slowest sample")
+    ax[2].set(title="time per sample (C-measured, max)", ylabel="ms",
+              xlabel="run (seed/heading rad)" if report["headings"] else "run (seed)")
+    step = max(1, len(runs) // 40)
+    ax[2].set_xticks(idx[::step], [_label(r) for r in runs[::step]], rotation=90)
+    for a in ax:
+        a.legend(fontsize="small")
+        a.grid(alpha=0.3)
+    fig.suptitle(f"{report['spec']}: {len(runs)} runs, estimator {report['estimator']}")
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+    return path
