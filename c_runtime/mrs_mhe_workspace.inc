@@ -54,6 +54,7 @@ struct MRS_WS_TYPE {
     double x_save[MRS_WS_NE + 1][MRS_WS_NX];     /* iterated mode's line search */
     double w_save[MRS_WS_NE][MRS_WS_NW];
     double penalty;
+    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
     double model_cost_head;                         /* innovation terms of all but the newest */
     double model_cost;                              /* GN model cost at the step */
     double step_norm;

@@ -187,8 +187,10 @@ def compare(spec_path: str, runs: int, workers: int, seed: int, out_dir: str | N
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @click.option("--runs", type=click.IntRange(min=1), default=5, show_default=True,
               help="Seeded noisy closed loops timed for the total per sample.")
+@click.option("--record", is_flag=True,
+              help="Also write SPEC's .bench.json beside it: the worst case its headers quote.")
 @_one_line_errors
-def bench(spec_path: str, as_json: bool, runs: int) -> None:
+def bench(spec_path: str, as_json: bool, runs: int, record: bool) -> None:
     """Timing table of the generated solvers (measured inside C) against CasADi+IPOPT."""
     from .study.bench import run_bench
     from .study.tables import bench_table
@@ -196,6 +198,11 @@ def bench(spec_path: str, as_json: bool, runs: int) -> None:
     spec = load_spec(spec_path)
     result = run_bench(spec, spec_path, runs=runs)
     click.echo(json.dumps(result, indent=1) if as_json else bench_table(result))
+    if record:
+        from .codegen.measured import bench_record, write_record
+
+        path = write_record(bench_record(result, spec_path, runs), spec_path)
+        click.echo(f"record: {path} (quoted by the headers of the next build)", err=as_json)
 
 
 if __name__ == "__main__":

@@ -103,9 +103,9 @@ class Estimator(Strict):
     hypotheses_samples: Annotated[int, Field(ge=1)] | None = None  # default: horizon + 1
     state_bounds: dict[str, tuple[float, float]] = Field(default_factory=dict)
     iterations: Annotated[int, Field(ge=1, le=50)] = 1
-    # Gauss-Newton iterations a sample the MHE spends on reducing its heading hypotheses (their
-    # convergence and restarts): the start-up's bounded work
-    startup_iterations: Annotated[int, Field(ge=1, le=10000)] = 10
+    # Gauss-Newton iterations a sample each robot's MHE spends on reducing its heading
+    # hypotheses (their convergence and restarts): the start-up's bounded work
+    startup_iterations: Annotated[int, Field(ge=1, le=10000)] = 8
 
     @model_validator(mode="after")
     def _explicit_needs_weights(self) -> Estimator:
@@ -141,8 +141,9 @@ class Solver(Strict):
     iterations: Annotated[int, Field(ge=1, le=100)] = 1
     kkt_tolerance: Positive = 1e-4
     replan_heading_jump: NonNegative = 0.5  # rad; 0: never restart the NMPC plan
-    # the cap of the QP's active-set changes in one feedback (the worst sample's work)
-    active_set_changes: Annotated[int, Field(ge=1, le=10000)] = 16
+    # the cap of the QP's active-set changes in one feedback (the worst sample's work); default:
+    # 6.5e5 / (the QP's variables)^2, within 8..64 (a change costs about O(n^2))
+    active_set_changes: Annotated[int, Field(ge=1, le=10000)] | None = None
 
 
 class Spec(Strict):

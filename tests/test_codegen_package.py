@@ -25,8 +25,9 @@ def package_dir(tmp_path_factory):
 def test_same_spec_gives_identical_files(tmp_path):
     spec = load_spec(EXAMPLES / "paper_sim.yaml")
     a, b = tmp_path / "a", tmp_path / "b"
-    write_package(generate(spec, "examples/paper_sim.yaml"), a)
-    write_package(generate(load_spec(EXAMPLES / "paper_sim.yaml"), "paper_sim.yaml"), b)
+    path = str(EXAMPLES / "paper_sim.yaml")
+    write_package(generate(spec, path), a)
+    write_package(generate(load_spec(path), path), b)
     names = sorted(p.name for p in a.iterdir())
     assert names == sorted(p.name for p in b.iterdir())
     for n in names:

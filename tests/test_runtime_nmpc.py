@@ -446,7 +446,7 @@ def _rollout(s, x0, controls, t):
 
 def test_the_cap_bounds_a_feedback_and_answers_safely(sim_pkg):
     """At most `cap` active-set changes: CAPPED (not a failure), the plan no worse than the
-    shifted one (to the linearisation's first order)."""
+    shifted one."""
     spec = sim_pkg.spec
     codes = sim_pkg.status
     s = sim_pkg.nmpc(iterations=1, qp_cap=10_000)
@@ -459,8 +459,9 @@ def test_the_cap_bounds_a_feedback_and_answers_safely(sim_pkg):
     assert np.allclose(s.states[0], X.reshape(-1)) and np.all(np.isfinite(s.states))
     if np.array_equal(s.controls, plan):  # the shifted plan, simulated from X
         np.testing.assert_allclose(s.states, shifted, rtol=0, atol=1e-12)
-    else:  # the iterate, safe in the QP's model
-        assert _violation(s.states, spec) <= _violation(shifted, spec) + 1e-2
+    else:  # the iterate: its controls, simulated from X, violate the rows no more
+        mine = _rollout(s, X, s.controls.reshape(plan.shape), s.time)
+        assert _violation(mine, spec) <= _violation(shifted, spec)
     # a state that is not finite is a failure: a status, the plan stays finite
     s.shift()
     assert s.preparation() == codes.OK
@@ -482,7 +483,7 @@ def test_a_capped_loop_goes_on_and_a_failure_is_counted(sim_pkg):
         X = loop.step(X, loop.control(X, k * spec.dt))
         statuses.append(loop.station.control_status)
     assert max(loop.qp_iter) <= 8
-    assert statuses[0] == codes.CAPPED and statuses[-30:] == [codes.OK] * 30
+    assert codes.CAPPED in statuses[:5] and statuses[-30:] == [codes.OK] * 30
     assert loop.station.control_failures == 0 and loop.solver.capped == statuses.count(codes.CAPPED)
     bad = X.copy()
     bad[2, 0] = np.inf

@@ -120,9 +120,15 @@ def test_a_heading_jump_restarts_the_plan_and_time_keeps_it_in_step(duo):
     jumped = x.copy()
     jumped[1, 2] -= 1.0  # the estimate of B's heading moved by 1 rad: more than 0.5
     station.step_with_states(3 * spec.dt, jumped)
-    assert station.replans == 1
-    assert np.allclose(station.nmpc.states[0].reshape(2, 3), jumped)
+    assert station.replans == 0  # the new plan is made in the prepare, off the step's latency
     station.prepare()
+    assert station.replans == 1
+    # the new plan starts from the jumped estimate: its shifted stage 0 is the model's step
+    nmpc = station.nmpc
+    u0 = nmpc.controls[0]  # after the shift: stage 1 of the plan made from `jumped`
+    assert nmpc.time == pytest.approx(4 * spec.dt)
+    assert abs(nmpc.states[0].reshape(2, 3)[1, 2] - jumped[1, 2]) < 0.7 * spec.dt + 1e-9
+    assert np.all(np.isfinite(u0))
     # a missed sample: the plan starts again at the new time (not counted as a replan)
     station.step_with_states(6 * spec.dt, jumped)
     assert station.replans == 1 and station.nmpc.time == pytest.approx(6 * spec.dt)

@@ -9,7 +9,8 @@
  *   RESTARTS       turned restarts of the best hypothesis at the reduction (< 2: none)
  *   REFINE_ITERATIONS, REFINE_TOLERANCE   Gauss-Newton iterations of one hypothesis' or one
  *                  restart's convergence at the reduction, and its step tolerance
- *   STARTUP_ITERATIONS   of those, at most this many a sample (the reduction's bounded work)
+ *   STARTUP_ITERATIONS   of those, at most this many a sample (the reduction's bounded work;
+ *                  set_startup_budget changes it: a station shares it among its robots)
  *   FLAT_HEADING_SIGMA   heading sigma of the arrival prior when hypotheses compete
  *   DEFAULT_KIND   MHE_VS_EKF_ESTIMATE_MHE or MHE_VS_EKF_ESTIMATE_EKF (the spec's)
  *
@@ -45,6 +46,7 @@ void ESTIMATOR_FN(init)(ESTIMATOR *e)
     }
     EKF_CALL(init)(&e->ekf);
     e->kind = DEFAULT_KIND;
+    e->budget = STARTUP_ITERATIONS;
     e->live = HYPOTHESES;
     for (h = 0; h < HYPOTHESES; ++h) e->heading[h] = hypothesis_heading[h];
     for (h = 0; h < NX; ++h) e->P[h * NX + h] = 1.0;
@@ -244,7 +246,7 @@ static void judge_restart(ESTIMATOR *e, int status)
  * restart kept when it ends with a lower cost. */
 static void reduction_work(ESTIMATOR *e)
 {
-    int budget = STARTUP_ITERATIONS, status = MHE_VS_EKF_OK;
+    int budget = e->budget, status = MHE_VS_EKF_OK;
     while (budget > 0 && e->phase != PHASE_SINGLE) {
         if (e->phase == PHASE_CONVERGE) {
             if (!e->failed[e->task] && !work_on(e, hypothesis(e, e->task), &budget, &status))
@@ -350,6 +352,18 @@ int ESTIMATOR_FN(status)(ESTIMATOR const *e) { return e->status; }
 int ESTIMATOR_FN(started)(ESTIMATOR const *e) { return e->started; }
 int ESTIMATOR_FN(hypotheses)(ESTIMATOR const *e) { return e->kind == MHE_VS_EKF_ESTIMATE_MHE ? e->live : 1; }
 int ESTIMATOR_FN(reductions)(ESTIMATOR const *e) { return e->reductions; }
+
+int ESTIMATOR_FN(set_startup_budget)(ESTIMATOR *e, int iterations)
+{
+    if (iterations < 0) return MHE_VS_EKF_BAD_ARGUMENT;
+    e->budget = iterations;
+    return MHE_VS_EKF_OK;
+}
+
+int ESTIMATOR_FN(reducing)(ESTIMATOR const *e)
+{
+    return e->started && e->kind == MHE_VS_EKF_ESTIMATE_MHE && e->phase != PHASE_SINGLE;
+}
 int ESTIMATOR_FN(reduction_iterations)(ESTIMATOR const *e) { return e->reduction_iterations; }
 double ESTIMATOR_FN(cost)(ESTIMATOR const *e) { return e->cost; }
 double ESTIMATOR_FN(feedback_time)(ESTIMATOR const *e) { return e->feedback_time; }

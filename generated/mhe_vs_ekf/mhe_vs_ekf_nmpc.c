@@ -29,7 +29,7 @@
 #define SOFT_QUAD 0.01
 #define DEFAULT_ITERATIONS 1
 #define DEFAULT_KKT_TOLERANCE 0.0001
-#define DEFAULT_QP_CAP 16
+#define DEFAULT_QP_CAP 11
 #define CONVERGED_QP_MAX_ITER 960
 
 #include "mhe_vs_ekf_nmpc.inc"

@@ -15,11 +15,25 @@
  * A step: each robot's estimator takes its measurement (a robot's first valid one starts it,
  * eq. 14; an invalid one is skipped) and the odometry measured over the last sample; the NMPC's
  * feedback on the team's estimate gives u (the reference speeds with MHE_VS_EKF_CONTROL_REFERENCE; zero
- * until every robot is estimated). The plan restarts when a heading jumped more than
- * 0.5 rad from its prediction or time left the plan's step. A prepare: the estimators'
- * preparations, the plan shifted, the collision rows' margins from the covariances
+ * until every robot is estimated). The plan restarts when time left the plan's step, and in the
+ * prepare after a step whose heading jumped more than 0.5 rad from its prediction. A
+ * prepare: the estimators' preparations, the plan shifted, the collision rows' margins from the covariances
  * (4.0 sigmas, at most 0.3 m), the NMPC's preparation. Everything is timed here.
- * The algorithm: mhe_vs_ekf_station.inc. */
+ * The algorithm: mhe_vs_ekf_station.inc.
+ *
+ * The work of one sample (step + prepare) is bounded, whatever the data:
+ *   NMPC preparation: 20 stages linearised and condensed, the QP factorised and the last feedback's
+ *     working set re-added (at most 240 bounds and 120 collision rows), plus one new plan's
+ *     initialisation after a heading jump;
+ *   NMPC feedback: at most 11 active-set changes over at most 2 QPs of 240 variables (each change
+ *     one O(n^2) factor update);
+ *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 31 samples, then
+ *     at most 8 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
+ *     turned restart, 3 restarts), then one real-time iteration.
+ * Measured:
+ *   not measured for this spec yet: `mrsgen bench mhe_vs_ekf.yaml --record` writes the figures that
+ *     the next build quotes here.
+ */
 #ifndef MHE_VS_EKF_STATION_H
 #define MHE_VS_EKF_STATION_H
 

@@ -8,6 +8,7 @@ struct MHE_VS_EKF_WS_TYPE {
     int estimate;              /* MHE_VS_EKF_ESTIMATE_* */
     int control;               /* MHE_VS_EKF_CONTROL_* */
     int planned;               /* the NMPC has a plan */
+    int replan_pending;        /* a heading jumped: the prepare makes a new plan */
     double t;                  /* time of the last step */
     double x[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX];              /* the team's estimate */
     double P[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];  /* each robot's covariance */

@@ -29,7 +29,7 @@
 #define SOFT_QUAD 0.01
 #define DEFAULT_ITERATIONS 1
 #define DEFAULT_KKT_TOLERANCE 0.0001
-#define DEFAULT_QP_CAP 16
+#define DEFAULT_QP_CAP 45
 #define CONVERGED_QP_MAX_ITER 480
 
 #include "paper_experiment_nmpc.inc"

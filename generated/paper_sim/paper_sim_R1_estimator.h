@@ -11,8 +11,8 @@
  *         paper_sim_R1_estimator_get(&est, x, P);
  *         paper_sim_R1_estimator_preparation(&est);          before the next sample's data
  *
- * The policy (hypotheses, their reduction from sample 21 on with 8 turned restarts,
- * at most 10 Gauss-Newton iterations a sample, the mixture covariance): paper_sim_estimator.inc. */
+ * The policy (hypotheses, their reduction from sample 21 on with 4 turned restarts,
+ * at most 8 Gauss-Newton iterations a sample, the mixture covariance): paper_sim_estimator.inc. */
 #ifndef PAPER_SIM_R1_ESTIMATOR_H
 #define PAPER_SIM_R1_ESTIMATOR_H
 
@@ -49,6 +49,11 @@ int paper_sim_R1_estimator_start(paper_sim_R1_estimator *e, const double *y);
  * Returns PAPER_SIM_OK, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_PREPARED, PAPER_SIM_NOT_FINITE,
  * PAPER_SIM_NOT_POSITIVE_DEFINITE. */
 int paper_sim_R1_estimator_feedback(paper_sim_R1_estimator *e, const double *y, const double *u, const double *xi);
+/* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 8;
+ * 0 pauses it: the hypotheses go on side by side). Returns PAPER_SIM_OK, PAPER_SIM_BAD_ARGUMENT (< 0). */
+int paper_sim_R1_estimator_set_startup_budget(paper_sim_R1_estimator *e, int iterations);
+/* 1 while the MHE's hypotheses are not yet reduced to one. */
+int paper_sim_R1_estimator_reducing(paper_sim_R1_estimator const *e);
 /* Before the next sample's data (the MHE's shift and linearisation; the EKF has none).
  * Returns PAPER_SIM_OK, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_POSITIVE_DEFINITE, PAPER_SIM_NOT_FINITE. */
 int paper_sim_R1_estimator_preparation(paper_sim_R1_estimator *e);

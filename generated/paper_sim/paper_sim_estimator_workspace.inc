@@ -19,6 +19,7 @@ struct PAPER_SIM_WS_TYPE {
     int phase;                 /* hypotheses, their convergence, restarts, a single MHE */
     int task;                  /* the hypothesis converging, or the restart in work */
     int task_iterations;       /* Gauss-Newton iterations spent on the current task */
+    int budget;                /* of those, at most this many a sample */
     int reduction_iterations;  /* ... on the reduction in all */
     int failed[PAPER_SIM_WS_HYPOTHESES + 1];  /* a live hypothesis that failed (cost infinite) */
     double cost;               /* the reported hypothesis' cost */

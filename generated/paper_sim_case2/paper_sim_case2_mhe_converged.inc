@@ -77,20 +77,30 @@ static int step_with_line_search(MHE *e, double tol)
     }
     if (norm < tol) {
         apply(e, 1.0);
+        e->merit_here = HUGE_VAL;
         return PAPER_SIM_CASE2_OK;
     }
     penalty = merit_penalty(e);
-    if (penalty > e->penalty) e->penalty = penalty;
-    m0 = merit(e, e->penalty);
+    if (penalty > e->penalty) {
+        e->penalty = penalty;
+        e->merit_here = HUGE_VAL;
+    }
+    m0 = e->merit_here < HUGE_VAL ? e->merit_here : merit(e, e->penalty); /* the last trial's */
     memcpy(e->x_save, e->x, sizeof(e->x));
     memcpy(e->w_save, e->w, sizeof(e->w));
     for (t = 0; t < LINE_SEARCH_STEPS; ++t) {
+        double trial;
         apply(e, alpha);
-        if (merit(e, e->penalty) <= m0 + 1e-12 * (1.0 + fabs(m0))) return PAPER_SIM_CASE2_OK; /* rounding */
+        trial = merit(e, e->penalty);
+        if (trial <= m0 + 1e-12 * (1.0 + fabs(m0))) { /* (rounding) */
+            e->merit_here = trial;
+            return PAPER_SIM_CASE2_OK;
+        }
         memcpy(e->x, e->x_save, sizeof(e->x));
         memcpy(e->w, e->w_save, sizeof(e->w));
         alpha *= 0.5;
     }
+    e->merit_here = m0;
     e->step_norm = 0.0; /* no decrease along the step: the iterate stays */
     memcpy(e->xq, e->x[e->n - 1], sizeof(e->xq));
     return PAPER_SIM_CASE2_NOT_CONVERGED;
@@ -101,6 +111,7 @@ static int iterate(MHE *e, int max_iter, double tol)
 {
     int it, status = PAPER_SIM_CASE2_OK;
     e->penalty = 0.0;
+    e->merit_here = HUGE_VAL;
     for (it = 0; it < max_iter; ++it) {
         status = relinearise(e, 1);
         if (status == PAPER_SIM_CASE2_OK) status = step_with_line_search(e, tol);

@@ -51,7 +51,7 @@ size_t paper_sim_case2_nmpc_sizeof(void);
 /* Settings from the spec; empty plan. */
 void paper_sim_case2_nmpc_init(paper_sim_case2_nmpc *ws);
 /* Gauss-Newton steps per sample (1 = RTI), the KKT tolerance of the iterated mode and the cap
- * of the QP's active-set changes in one feedback (0: unchanged; the spec's 16). */
+ * of the QP's active-set changes in one feedback (0: unchanged; the spec's 20). */
 void paper_sim_case2_nmpc_set_options(paper_sim_case2_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
  * the states they produce by forward simulation. Clears the working set.
@@ -60,7 +60,7 @@ int paper_sim_case2_nmpc_initialize(paper_sim_case2_nmpc *ws, const double *x0, 
 /* Linearises and condenses at the plan, factors the QP and its warm working set.
  * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_QP_NOT_CONVEX, PAPER_SIM_CASE2_QP_BAD_INPUT. */
 int paper_sim_case2_nmpc_preparation(paper_sim_case2_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 16 active-set changes
+/* The new team state x0 -> the plan moved along the QP's solution. At most 20 active-set changes
  * (spec solver.active_set_changes) over at most two QPs: rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in

@@ -395,7 +395,7 @@ static int keep_no_worse(NMPC *ws)
     return moved;
 }
 
-/* The QP model's cost and summed row and bound violation at the point y (NQ). */
+/* The QP model's cost and summed collision-row violation at the point y (NQ). */
 static void model_at(NMPC const *ws, const double *y, double *cost, double *violation)
 {
     double q = 0.0, v = 0.0;
@@ -415,19 +415,18 @@ static void model_at(NMPC const *ws, const double *y, double *cost, double *viol
         for (c = 0; c < NQ; ++c) ay += row[c] * y[c];
         if (ay > ws->b[r]) v += ay - ws->b[r];
     }
-    for (a = 0; a < NQ; ++a) {
-        if (y[a] < ws->lb[a]) v += ws->lb[a] - y[a];
-        if (y[a] > ws->ub[a]) v += y[a] - ws->ub[a];
-    }
     *cost = q;
     *violation = v;
 }
 
-/* At the cap: the QP's iterate if it is no worse than the shifted plan (QP point 0) in violation
- * and in cost, else the shifted plan. 1 for the iterate. */
-static int iterate_is_safe(NMPC const *ws)
+/* At the cap: the QP's iterate, within the bounds (the plan's controls are clipped to them
+ * anyway), if it is no worse than the shifted plan (QP point 0) in collision violation and in
+ * cost; else the shifted plan. 1 for the iterate. */
+static int iterate_is_safe(NMPC *ws)
 {
     double cost, violation, cost0, violation0;
+    int v;
+    for (v = 0; v < NQ; ++v) ws->qp.x[v] = clip(ws->qp.x[v], ws->lb[v], ws->ub[v]);
     model_at(ws, ws->qp.x, &cost, &violation);
     model_at(ws, ws->y, &cost0, &violation0);
     return violation <= violation0 * (1.0 + 1e-12) + 1e-12 && cost <= cost0;

@@ -166,8 +166,9 @@ static int all_started(STATION const *st)
 }
 
 /* A fed-back heading this far from the plan's prediction (an estimator that settled in another
- * basin) restarts the plan: the warm start only helps near its prediction, and a plan made for a
- * heading off by pi drives the robot backwards for good. */
+ * basin) restarts the plan, in the prepare that follows (the step keeps its latency): the warm
+ * start only helps near its prediction, and a plan made for a heading off by pi drives the
+ * robot backwards for good. */
 static int heading_jumped(STATION *st)
 {
     int i;
@@ -202,12 +203,11 @@ static int control(STATION *st, double t, double *u)
         memset(u, 0, sizeof(double) * MNU);   /* stand still until every robot is estimated */
         return PAPER_SIM_CASE2_NOT_STARTED;
     }
-    if (!st->core.planned) {
+    if (!st->core.planned) {   /* the first plan's first controls: its QP starts next sample */
         status = replan(st, t);
-        if (status != PAPER_SIM_CASE2_OK) {
-            memset(u, 0, sizeof(double) * MNU);
-            return status;
-        }
+        if (status != PAPER_SIM_CASE2_OK) memset(u, 0, sizeof(double) * MNU);
+        else NMPC_CALL(get)(&st->nmpc, NULL, NULL, u);
+        return status;
     }
     drift = fabs(NMPC_CALL(time)(&st->nmpc) - t);
     if (drift > 0.5 * DT) {                      /* out of step (a missed sample): start again */
@@ -216,8 +216,7 @@ static int control(STATION *st, double t, double *u)
         NMPC_CALL(set_time)(&st->nmpc, t);
         NMPC_CALL(preparation)(&st->nmpc);
     } else if (heading_jumped(st)) {
-        replan(st, t);
-        ++st->core.replans;
+        st->core.replan_pending = 1;             /* made in the prepare: off the latency */
     }
     status = NMPC_CALL(iterate)(&st->nmpc, st->core.x);   /* one QP, or iterations from the spec */
     st->core.control_failures += status != PAPER_SIM_CASE2_OK && status != PAPER_SIM_CASE2_CAPPED;  /* capped: safe */
@@ -333,6 +332,11 @@ int STATION_FN(prepare)(STATION *st)
     if (st->core.control == PAPER_SIM_CASE2_CONTROL_NMPC && st->core.planned) {
         const double p0 = paper_sim_case2_seconds();
         int st_n;
+        if (st->core.replan_pending) {   /* a new plan from this sample's estimate */
+            NMPC_CALL(initialize)(&st->nmpc, st->core.x, st->core.t);
+            st->core.replan_pending = 0;
+            ++st->core.replans;
+        }
         NMPC_CALL(shift)(&st->nmpc);
         if (st->core.has_covariance && st->core.margin_sigmas > 0.0 && NCS > 0) {
             row_distances(st, st->core.row_distance);

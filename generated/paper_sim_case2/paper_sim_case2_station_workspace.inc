@@ -8,6 +8,7 @@ struct PAPER_SIM_CASE2_WS_TYPE {
     int estimate;              /* PAPER_SIM_CASE2_ESTIMATE_* */
     int control;               /* PAPER_SIM_CASE2_CONTROL_* */
     int planned;               /* the NMPC has a plan */
+    int replan_pending;        /* a heading jumped: the prepare makes a new plan */
     double t;                  /* time of the last step */
     double x[PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_NX];              /* the team's estimate */
     double P[PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];  /* each robot's covariance */

@@ -12,6 +12,7 @@ from ..model import initial_team_state
 from ..problems import package_problems
 from ..spec import Spec
 from .cfunctions import c_double, emit_function
+from .measured import measured_lines
 from .package import resource_dir, runtime_files
 
 #: the files each solver's template may render, by suffix of the solver's prefix
@@ -43,7 +44,8 @@ def generate(spec: Spec, source: str = "spec") -> dict[str, str]:
     """File name -> content of the whole package."""
     env = _environment()
     rt = f"{spec.name}_"
-    common = {"source": Path(source).name, "rt": rt, "RT": rt.upper(), "spec": spec}
+    common = {"source": Path(source).name, "rt": rt, "RT": rt.upper(), "spec": spec,
+              "measured": measured_lines(source)}
     files = runtime_files(rt)
     problems = package_problems(spec)
     templates = set(env.list_templates())

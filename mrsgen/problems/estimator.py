@@ -16,10 +16,10 @@ from ..model import RobotModel
 from ..spec import Spec
 
 #: turned restarts of the best hypothesis at the reduction
-RESTARTS = 8
+RESTARTS = 4
 #: Gauss-Newton iterations and step tolerance of the reduction's convergence runs
 REFINE_ITERATIONS = 30
-REFINE_TOLERANCE = 1e-9
+REFINE_TOLERANCE = 1e-6
 #: heading sigma of the arrival prior while hypotheses compete: effectively flat
 FLAT_HEADING_SIGMA = 100.0
 

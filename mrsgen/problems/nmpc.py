@@ -29,6 +29,8 @@ from ..spec import Spec
 from .base import CFunction
 
 QP_INF = 1e20
+#: the default cap of a feedback's active-set changes: QP_CAP_WORK / nq^2 within these bounds
+QP_CAP_WORK, QP_CAP_MIN, QP_CAP_MAX = 6.5e5, 8, 64
 #: the turn's price: the catch-up speed is at least this share of the speed limit (a reference
 #: faster than the robot can never be caught up with; the price stays finite)
 MIN_CATCH_UP = 0.1
@@ -161,6 +163,13 @@ def _team_rows(spec: Spec, m: int) -> tuple[NmpcRow, ...]:
     return tuple(rows)
 
 
+def default_qp_cap(nq: int) -> int:
+    """Active-set changes of one feedback by default: one change of the dense QP costs about
+    O(nq^2) (measured 4-12 us at nq = 180 in closed loops), so about 6.5e5 / nq^2 changes keep
+    a feedback's worst case near 0.2 ms (Problem S: 20)."""
+    return int(max(QP_CAP_MIN, min(QP_CAP_MAX, QP_CAP_WORK // nq**2)))
+
+
 def turn_prices(spec: Spec, models: list[RobotModel]) -> tuple[tuple[float, ...], ...]:
     """Per robot (A, B, D, U) of the turn's price c(v) = D v^2 / (U - v) + (A + B v) / pi^2
     (v: the reference's forward speed at stage N): A = R_w w_max / dt, B = R_v U / (w_max dt),
@@ -257,7 +266,7 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         soft_quadratic=SOFT_QUADRATIC,
         iterations=spec.solver.iterations,
         kkt_tolerance=float(spec.solver.kkt_tolerance),
-        qp_cap=spec.solver.active_set_changes,
+        qp_cap=spec.solver.active_set_changes or default_qp_cap(nq),
         converged_qp_max_iter=max(100, 4 * nq),
         integrator=spec.solver.integrator,
         formulation=ctrl.formulation,

@@ -38,6 +38,7 @@ class StationProblem:
     max_margin: float
     replan_heading_jump: float
     default_estimate: str             # "mhe" or "ekf"
+    work_bound: tuple[str, ...]       # the worst sample's work, in iterations (header lines)
 
 
 def station_problem(spec: Spec, models: list[RobotModel], estimators: list[EstimatorProblem],
@@ -55,4 +56,25 @@ def station_problem(spec: Spec, models: list[RobotModel], estimators: list[Estim
         max_margin=float(col.max_margin) if col else 0.0,
         replan_heading_jump=float(spec.solver.replan_heading_jump),
         default_estimate=spec.estimator.kind,
+        work_bound=work_bound(estimators[0], nmpc),
+    )
+
+
+def work_bound(estimator: EstimatorProblem, nmpc: NmpcProblem) -> tuple[str, ...]:
+    """What one sample can cost at most, known when the code is generated: the lines the
+    station's header states."""
+    e = estimator
+    hypotheses = len(e.hypothesis_headings)
+    stages = nmpc.N
+    return (
+        f"NMPC preparation: {stages} stages linearised and condensed, the QP factorised and the "
+        f"last feedback's working set re-added (at most {nmpc.nq} bounds and "
+        f"{len(nmpc.row_a) * stages} collision rows), plus one new plan's initialisation after a "
+        "heading jump;",
+        f"NMPC feedback: at most {nmpc.qp_cap} active-set changes over at most 2 QPs of "
+        f"{nmpc.nq} variables (each change one O(n^2) factor update);",
+        f"each robot's MHE: {hypotheses} hypotheses' real-time iterations side by side for the "
+        f"first {e.keep_until} samples, then at most {e.startup_iterations} Gauss-Newton "
+        f"iterations a sample reducing them ({e.refine_iterations} at most per hypothesis and "
+        f"per turned restart, {max(e.restarts - 1, 0)} restarts), then one real-time iteration.",
     )

@@ -26,9 +26,11 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) 
     """RTI closed loop(s) of the station with true state feedback; per-step C times and the
     visited states.
 
-    The step of sample k is the preparation done for it (after sample k-1) plus its feedback.
-    The loop is deterministic, so with repeats > 1 each run is repeated and the fastest repeat
-    of every step is kept (against the noise of a shared machine)."""
+    The step of sample k is the preparation done for it (after sample k-1) plus the station's
+    control (a replan's initialise and preparation, then the NMPC's feedback); "feedback" is the
+    NMPC's feedback alone (the latency after the state arrives), "preparation" the rest. The
+    loop is deterministic, so with repeats > 1 each run is repeated and the fastest repeat of
+    every step is kept (against the noise of a shared machine)."""
     pkg = package or build(spec)
     prep, feedback, states, failures, qp_iter = [], [], [], 0, []
     for _ in range(max(1, runs)):
@@ -44,8 +46,8 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) 
                 if rep == 0:
                     states.append((t, x.reshape(-1).copy()))
                 u = station.step_with_states(t, x)
-                preps.append(last_prep)
-                fbs.append(station.control_time)
+                fbs.append(solver.feedback_time)
+                preps.append(last_prep + station.control_time - solver.feedback_time)
                 if rep == 0:
                     qp_iter.append(solver.qp_iterations)
                 station.prepare()
@@ -145,10 +147,12 @@ def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs
         result["peers"]["ipopt_mhe"] = mhe["peers"]["ipopt_mhe"]
         result["speedup_vs_ipopt_mhe"] = mhe["speedup_vs_ipopt_mhe"]
         result["details"]["mhe"] = mhe.get("config", {})
-    result["total_ms"] = total_per_sample(spec, runs)
+    result["total_ms"], single = total_per_sample(spec, runs, repeats)
     result["details"]["total"] = {"runs": int(max(1, runs)), "seeds": list(range(max(1, runs))),
-                                  "estimator": spec.estimator.kind,
-                                  "samples": int(max(1, runs) * spec.steps)}
+                                  "estimator": spec.estimator.kind, "repeats": repeats,
+                                  "samples": int(max(1, runs) * spec.steps),
+                                  "figure": "each sample's fastest of the repeats",
+                                  "single_pass_ms": single}
     result["workspace_bytes"] = workspace_bytes(build(spec))
     return result
 
@@ -160,14 +164,20 @@ def workspace_bytes(package) -> dict[str, int]:
             for prefix in package.problems}
 
 
-def total_per_sample(spec: Spec, runs: int = 5) -> dict:
+def total_per_sample(spec: Spec, runs: int = 5, repeats: int = 3) -> tuple[dict, dict]:
     """C-measured time per sample of Algorithm 1 with the spec's estimator in the loop: the
     station's step and prepare over `runs` seeded noisy closed loops (seeds 0..runs-1), on one
-    core: the samples a robot would run, start-up and avoidance included."""
+    core: the samples a robot would run, start-up and avoidance included.
+
+    Each seeded loop is deterministic, so it is run `repeats` times and every sample's fastest
+    repeat is the figure: the solver's work, without the shared machine's interruptions. The
+    first pass alone is returned too (its spikes include the machine's)."""
     package = build(spec)
-    totals = []
+    best, first = [], []
     with one_core():
         for run in range(max(1, runs)):
-            log = simulate(spec, package, estimator=spec.estimator.kind, seed=run)
-            totals.append(log.timing_s["total"])
-    return summary_ms(np.concatenate(totals))
+            passes = [simulate(spec, package, estimator=spec.estimator.kind,
+                               seed=run).timing_s["total"] for _ in range(max(1, repeats))]
+            best.append(np.min(passes, axis=0))
+            first.append(passes[0])
+    return summary_ms(np.concatenate(best)), summary_ms(np.concatenate(first))

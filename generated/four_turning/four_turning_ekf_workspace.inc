@@ -1,0 +1,17 @@
+/* The EKF's workspace struct, for the dimensions the including header defines:
+ *   FOUR_TURNING_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   FOUR_TURNING_WS_NX, FOUR_TURNING_WS_NY, FOUR_TURNING_WS_NW  states, measurements, odometry (robot's + observer's)
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+struct FOUR_TURNING_WS_TYPE {
+    double x[FOUR_TURNING_WS_NX];                  /* estimate */
+    double P[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];     /* its covariance, row-major */
+    double odometry_var[FOUR_TURNING_WS_NW];       /* odometry variances: robot speeds, then observer's */
+    double measurement_var[FOUR_TURNING_WS_NY];
+    double initial_var[FOUR_TURNING_WS_NX];        /* covariance the filter starts from (diagonal) */
+    double solve_time;                     /* seconds spent in the last call */
+};
+
+#undef FOUR_TURNING_WS_TYPE
+#undef FOUR_TURNING_WS_NX
+#undef FOUR_TURNING_WS_NY
+#undef FOUR_TURNING_WS_NW

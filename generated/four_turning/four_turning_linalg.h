@@ -1,0 +1,154 @@
+/* Small dense linear algebra for the generated solvers: row-major, memory given by the caller,
+ * nothing allocated. The kernels are static inline: every call site in a solver passes
+ * compile-time sizes, so the compiler specialises and unrolls them there.
+ *
+ * Usage:
+ *     double S[3 * 3], B[3 * 4];
+ *     if (four_turning_cholesky(3, S) != FOUR_TURNING_OK) return FOUR_TURNING_NOT_POSITIVE_DEFINITE;
+ *     four_turning_cholesky_solve(3, 4, S, B);        (B <- S^-1 B)
+ */
+#ifndef FOUR_TURNING_LINALG_H
+#define FOUR_TURNING_LINALG_H
+
+#include <math.h>
+
+#include "four_turning_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FOUR_TURNING_PI 3.14159265358979323846
+#define FOUR_TURNING_TWO_PI 6.28318530717958647692
+
+/* C = A B with A m x k, B k x n. */
+static inline void four_turning_mat_mul(int m, int k, int n, const double *A, const double *B, double *C)
+{
+    int i, j, l;
+    for (i = 0; i < m; ++i) {
+        for (j = 0; j < n; ++j) C[i * n + j] = 0.0;
+        for (l = 0; l < k; ++l) {
+            const double a = A[i * k + l];
+            for (j = 0; j < n; ++j) C[i * n + j] += a * B[l * n + j];
+        }
+    }
+}
+
+/* C = A B' with A m x k, B n x k. */
+static inline void four_turning_mat_mul_nt(int m, int k, int n, const double *A, const double *B,
+                                  double *C)
+{
+    int i, j, l;
+    for (i = 0; i < m; ++i) {
+        for (j = 0; j < n; ++j) {
+            double s = 0.0;
+            for (l = 0; l < k; ++l) s += A[i * k + l] * B[j * k + l];
+            C[i * n + j] = s;
+        }
+    }
+}
+
+/* A = (A + A') / 2 for A n x n: keeps covariances symmetric against rounding. */
+static inline void four_turning_symmetrize(int n, double *A)
+{
+    int i, j;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < i; ++j) {
+            const double s = 0.5 * (A[i * n + j] + A[j * n + i]);
+            A[i * n + j] = s;
+            A[j * n + i] = s;
+        }
+    }
+}
+
+/* In-place Cholesky A = L L' (lower triangle of A overwritten by L); FOUR_TURNING_NOT_POSITIVE_DEFINITE
+ * when a pivot is not positive (or not a number). */
+static inline int four_turning_cholesky(int n, double *A)
+{
+    int i, j, l;
+    for (j = 0; j < n; ++j) {
+        double d = A[j * n + j];
+        for (l = 0; l < j; ++l) d -= A[j * n + l] * A[j * n + l];
+        if (!(d > 0.0)) return FOUR_TURNING_NOT_POSITIVE_DEFINITE;
+        d = sqrt(d);
+        A[j * n + j] = d;
+        for (i = j + 1; i < n; ++i) {
+            double s = A[i * n + j];
+            for (l = 0; l < j; ++l) s -= A[i * n + l] * A[j * n + l];
+            A[i * n + j] = s / d;
+        }
+    }
+    return FOUR_TURNING_OK;
+}
+
+/* B <- (L L')^-1 B for L n x n from four_turning_cholesky and B n x m (all m columns at once). */
+static inline void four_turning_cholesky_solve(int n, int m, const double *L, double *B)
+{
+    int i, j, l;
+    for (i = 0; i < n; ++i) {
+        const double inv = 1.0 / L[i * n + i];
+        for (l = 0; l < i; ++l) {
+            const double a = L[i * n + l];
+            for (j = 0; j < m; ++j) B[i * m + j] -= a * B[l * m + j];
+        }
+        for (j = 0; j < m; ++j) B[i * m + j] *= inv;
+    }
+    for (i = n - 1; i >= 0; --i) {
+        const double inv = 1.0 / L[i * n + i];
+        for (l = i + 1; l < n; ++l) {
+            const double a = L[l * n + i];
+            for (j = 0; j < m; ++j) B[i * m + j] -= a * B[l * m + j];
+        }
+        for (j = 0; j < m; ++j) B[i * m + j] *= inv;
+    }
+}
+
+/* Covariance through a linear step: Pn = F P F' + G diag(q) G' (symmetrised), F n x n, G n x m;
+ * also gives FP = F P and GQ = G diag(q), which smoothers reuse. */
+static inline void four_turning_propagate_covariance(int n, int m, const double *F, const double *P,
+                                            const double *G, const double *q, double *FP,
+                                            double *GQ, double *Pn)
+{
+    int i, j;
+    four_turning_mat_mul(n, n, n, F, P, FP);
+    four_turning_mat_mul_nt(n, n, n, FP, F, Pn);
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < m; ++j) GQ[i * m + j] = G[i * m + j] * q[j];
+    }
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            int l;
+            double s = 0.0;
+            for (l = 0; l < m; ++l) s += GQ[i * m + l] * G[j * m + l];
+            Pn[i * n + j] += s;
+        }
+    }
+    four_turning_symmetrize(n, Pn);
+}
+
+/* 1 when all n entries are finite (x - x is 0 exactly then; NaN and inf give NaN). */
+static inline int four_turning_all_finite(int n, const double *x)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!(x[i] - x[i] == 0.0)) return 0;
+    }
+    return 1;
+}
+
+/* Angle to (-pi, pi]; exact for angles already inside (the common case, a fast path). */
+static inline double four_turning_wrap_angle(double a)
+{
+    if (a > FOUR_TURNING_PI || a <= -FOUR_TURNING_PI) {
+        a = fmod(a + FOUR_TURNING_PI, FOUR_TURNING_TWO_PI);
+        if (a <= 0.0) a += FOUR_TURNING_TWO_PI;
+        a -= FOUR_TURNING_PI;
+    }
+    return a;
+}
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

@@ -1,0 +1,72 @@
+/* The MHE's workspace struct, for the dimensions the including header defines:
+ *   FOUR_TURNING_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   FOUR_TURNING_WS_NX, FOUR_TURNING_WS_NY, FOUR_TURNING_WS_NW  states, measurements, speeds (robot's + observer's)
+ *   FOUR_TURNING_WS_NE         intervals of a full window (NE + 1 samples)
+ *   FOUR_TURNING_WS_STATE_BOUNDS  1 when some state is bounded (the held-state fields exist)
+ * Included once per robot by its generated header; the parameters are undefined at the end.
+ * The window holds the oldest sample first. */
+struct FOUR_TURNING_WS_TYPE {
+    int n;                                          /* samples in the window (1..NE+1) */
+    int started;
+    int prepared;                                   /* window advanced, awaiting feedback() */
+    int linearised;                                 /* its linearisation and forward pass current */
+    int samples;                                    /* samples seen since start() */
+    int iterations;                                 /* GN iterations per feedback (1 = RTI) */
+    int active_bounds;                              /* bounds active in the last solve */
+    int last_iterations;
+    double odometry_weight[FOUR_TURNING_WS_NW];             /* W (diagonal) */
+    double measurement_weight[FOUR_TURNING_WS_NY];          /* V (diagonal) */
+    double initial_var[FOUR_TURNING_WS_NX];                 /* the first arrival covariance A^-1 */
+    /* the window: iterate (linearisation point) and data */
+    double x[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];
+    double w[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];
+    double y[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NY];
+    int yvalid[FOUR_TURNING_WS_NE + 1];                      /* 0: no measurement at that sample */
+    double odo[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];
+    /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
+    double xbar[FOUR_TURNING_WS_NX];
+    double P0[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
+    /* linearisation */
+    double F[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
+    double G[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NW];
+    double d[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NX];              /* f(x_k, w_k) - x_{k+1} */
+    double h[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NY];
+    double H[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NY * FOUR_TURNING_WS_NX];
+    /* stage-wise solve: filter means/covariances (of the GN step), smoother gains */
+    double qd[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];             /* W^-1 diagonal, 0 where a bound is fixed */
+    double m[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];              /* prior mean of the speed step */
+    int fixed[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];             /* -1 / +1: held at the lower / upper bound */
+#if FOUR_TURNING_WS_STATE_BOUNDS
+    int xfixed[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];        /* states: -1 / +1 held at a bound */
+    double Kb[FOUR_TURNING_WS_NX][FOUR_TURNING_WS_NX];             /* gains of the newest sample's held states */
+#endif
+    double xp[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];
+    double xf[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];
+    double Pp[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
+    double Pf[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
+    double C[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];  /* RTS gains of the states */
+    double L[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW * FOUR_TURNING_WS_NX];  /* RTS gains of the speeds */
+    double Lp[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX]; /* Cholesky factors of the predicted covariances */
+    double K[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NY];             /* Kalman gain of the newest sample */
+    double S[FOUR_TURNING_WS_NY * FOUR_TURNING_WS_NY];             /* its innovation covariance (Cholesky factor) */
+    double dx[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];
+    double dw[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];
+    double x_save[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];     /* iterated mode's line search */
+    double w_save[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];
+    double penalty;
+    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
+    double model_cost_head;                         /* innovation terms of all but the newest */
+    double model_cost;                              /* GN model cost at the step */
+    double step_norm;
+    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
+    double xq[FOUR_TURNING_WS_NX];
+    double Pq[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
+    double preparation_time, feedback_time;         /* seconds spent in the last calls */
+};
+
+#undef FOUR_TURNING_WS_TYPE
+#undef FOUR_TURNING_WS_NX
+#undef FOUR_TURNING_WS_NY
+#undef FOUR_TURNING_WS_NW
+#undef FOUR_TURNING_WS_NE
+#undef FOUR_TURNING_WS_STATE_BOUNDS

@@ -1,0 +1,97 @@
+/* The team NMPC's workspace struct, for the dimensions the including header defines:
+ *   FOUR_TURNING_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   FOUR_TURNING_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   FOUR_TURNING_WS_N          horizon (stages);  FOUR_TURNING_WS_NCS  collision rows per stage
+ *   FOUR_TURNING_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
+ *   FOUR_TURNING_WS_NB         blocks of the QP Hessian
+ * Included once by the generated header; the parameters are undefined at the end.
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+#define FOUR_TURNING_WS_MNX_ (FOUR_TURNING_WS_M * FOUR_TURNING_WS_NX)
+#define FOUR_TURNING_WS_MNU_ (FOUR_TURNING_WS_M * FOUR_TURNING_WS_NU)
+#define FOUR_TURNING_WS_NBLK_ (FOUR_TURNING_WS_N * FOUR_TURNING_WS_NU)
+#define FOUR_TURNING_WS_NV_ (FOUR_TURNING_WS_M * FOUR_TURNING_WS_NBLK_)
+#define FOUR_TURNING_WS_NQ_ (FOUR_TURNING_WS_NV_ + FOUR_TURNING_WS_NS)
+#define FOUR_TURNING_WS_NCA_ (FOUR_TURNING_WS_N * FOUR_TURNING_WS_NCS > 0 ? FOUR_TURNING_WS_N * FOUR_TURNING_WS_NCS : 1)
+#define FOUR_TURNING_WS_RS_ (FOUR_TURNING_WS_M * FOUR_TURNING_WS_N)   /* robot-stage blocks */
+
+struct FOUR_TURNING_WS_TYPE {
+    /* settings */
+    int iterations;            /* Gauss-Newton steps per sample (1 = RTI) */
+    double kkt_tolerance;
+    /* plan: the linearisation point */
+    double t;                  /* time of stage 0 */
+    double xbar[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];
+    double ubar[FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU_];
+    double sbar[FOUR_TURNING_WS_NS + 1];       /* slacks (soft mode) */
+    /* data of the horizon */
+    double xref[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];
+    double uref[FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU_];
+    double xi[FOUR_TURNING_WS_N * FOUR_TURNING_WS_NXI];
+    /* linearisation, per robot: [robot][stage] */
+    double A[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
+    double B[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NU];
+    double d[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+    double Gam[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_N * FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NU];  /* dx_k / du_j, k = 1..N, j < k */
+    double Phi[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];  /* dx_k / dx_0, k = 1..N */
+    double c[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX];              /* propagated defects at k = 1..N */
+    /* condensed QP */
+    double H[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NBLK_ * FOUR_TURNING_WS_NBLK_ + FOUR_TURNING_WS_NS];
+    double g0[FOUR_TURNING_WS_NQ_];          /* gradient at dx_0 = 0 */
+    double Gx[FOUR_TURNING_WS_NV_ * FOUR_TURNING_WS_NX];  /* its change per dx_0 of the variable's robot */
+    double Acon[FOUR_TURNING_WS_NCA_ * FOUR_TURNING_WS_NQ_];
+    double b0[FOUR_TURNING_WS_NCA_];
+    double bxa[FOUR_TURNING_WS_NCA_ * FOUR_TURNING_WS_NX];  /* right-hand side change per dx_0 of robot a */
+    double bxb[FOUR_TURNING_WS_NCA_ * FOUR_TURNING_WS_NX];  /* ... of robot b */
+    double g[FOUR_TURNING_WS_NQ_];
+    double b[FOUR_TURNING_WS_NCA_];
+    double lb[FOUR_TURNING_WS_NQ_];
+    double ub[FOUR_TURNING_WS_NQ_];
+    double dx0[FOUR_TURNING_WS_MNX_];
+    double lam[2 * FOUR_TURNING_WS_NQ_ + FOUR_TURNING_WS_NCA_];   /* multipliers of the last QP */
+    double y[FOUR_TURNING_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
+    double xtry[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];   /* line search trial */
+    double utry[FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU_];
+    double usave[FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU_];      /* best plan of solve() */
+    double xsave[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];
+    double ssave[FOUR_TURNING_WS_NS + 1];
+    int wsave[2 * FOUR_TURNING_WS_NQ_ + FOUR_TURNING_WS_NCA_];
+    int work[2 * FOUR_TURNING_WS_NQ_ + FOUR_TURNING_WS_NCA_];    /* working set for the next QP */
+    int nwork;
+    int bsz[FOUR_TURNING_WS_NB];
+    double row_scale[FOUR_TURNING_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
+    double reach[FOUR_TURNING_WS_NCA_];  /* each row's minimum over the bound box (keep_reachable) */
+    int qp_cap;                /* active-set changes of one feedback, over its QPs */
+    int use_plan;              /* the capped iterate was not safe: the shifted plan */
+    int relaxations;           /* QPs solved with relaxed rows, since init */
+    int capped;                /* feedbacks the cap ended, since init */
+    four_turning_qp qp;
+    double qp_dwork[FOUR_TURNING_QP_DWORK(FOUR_TURNING_WS_NQ_, FOUR_TURNING_WS_NCA_)];
+    int qp_iwork[FOUR_TURNING_QP_IWORK(FOUR_TURNING_WS_NQ_, FOUR_TURNING_WS_NCA_)];
+    /* results */
+    int stats_valid;           /* cost and kkt belong to the current plan */
+    int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
+    int status;
+    int gn_iterations;
+    int qp_iterations;
+    double cost;
+    double kkt;
+    double preparation_time;   /* seconds */
+    double feedback_time;
+};
+
+#undef FOUR_TURNING_WS_MNX_
+#undef FOUR_TURNING_WS_MNU_
+#undef FOUR_TURNING_WS_NBLK_
+#undef FOUR_TURNING_WS_NV_
+#undef FOUR_TURNING_WS_NQ_
+#undef FOUR_TURNING_WS_NCA_
+#undef FOUR_TURNING_WS_RS_
+#undef FOUR_TURNING_WS_TYPE
+#undef FOUR_TURNING_WS_M
+#undef FOUR_TURNING_WS_NX
+#undef FOUR_TURNING_WS_NU
+#undef FOUR_TURNING_WS_NXI
+#undef FOUR_TURNING_WS_N
+#undef FOUR_TURNING_WS_NCS
+#undef FOUR_TURNING_WS_NS
+#undef FOUR_TURNING_WS_NB

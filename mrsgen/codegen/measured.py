@@ -1,0 +1,76 @@
+"""The measured worst case a generated header quotes: `mrsgen bench SPEC --record` writes it
+beside the spec (<spec>.bench.json, with the spec's hash); a package generated from that spec
+quotes it while the spec is unchanged."""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import platform
+from pathlib import Path
+
+RECORD_SUFFIX = ".bench.json"
+
+
+def spec_digest(spec_path: str | Path) -> str:
+    return hashlib.sha256(Path(spec_path).read_bytes()).hexdigest()
+
+
+def record_path(spec_path: str | Path) -> Path:
+    path = Path(spec_path)
+    return path.with_name(path.stem + RECORD_SUFFIX)
+
+
+def machine_name() -> str:
+    """The CPU's model name (Linux), else the architecture."""
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.machine() or "unknown machine"
+
+
+def bench_record(result: dict, spec_path: str | Path, runs: int) -> dict:
+    """The figures of a bench result that decide a robot's deadline."""
+    mhe = result.get("mhe", {})
+    return {
+        "spec_sha256": spec_digest(spec_path),
+        "command": f"mrsgen bench {Path(spec_path).name} --runs {runs} --record",
+        "machine": machine_name(),
+        "total_ms": {k: result["total_ms"][k] for k in ("median", "max")},
+        "nmpc_feedback_ms": {k: result["nmpc"]["feedback_ms"][k] for k in ("median", "max")},
+        "nmpc_step_ms": {k: result["nmpc"]["step_ms"][k] for k in ("median", "max")},
+        "mhe_step_ms_max": max((r["step_ms"]["max"] for r in mhe.values()), default=None),
+    }
+
+
+def write_record(record: dict, spec_path: str | Path) -> Path:
+    path = record_path(spec_path)
+    path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
+    return path
+
+
+def measured_lines(spec_path: str | Path) -> tuple[str, ...]:
+    """The header's lines on the measured time: the record's, or how to make one."""
+    path = record_path(spec_path)
+    name = Path(spec_path).name
+    if not Path(spec_path).is_file():
+        return ("not measured: generated from a spec without a file.",)
+    try:
+        record = json.loads(path.read_text(encoding="utf-8"))
+        fresh = record.get("spec_sha256") == spec_digest(spec_path)
+    except (OSError, ValueError):
+        record, fresh = None, False
+    if not fresh:
+        return (f"not measured for this spec yet: `mrsgen bench {name} --record` writes the "
+                "figures that the next build quotes here.",)
+    t, f, mhe = record["total_ms"], record["nmpc_feedback_ms"], record["mhe_step_ms_max"]
+    return (
+        f"`{record['command']}` on {record['machine']}, one core: a whole sample (every "
+        f"estimator, the NMPC's preparation and feedback) median {t['median']:.3f} ms, "
+        f"max {t['max']:.3f} ms;",
+        f"the NMPC's feedback median {f['median']:.4f} ms, max {f['max']:.3f} ms"
+        + (f"; a robot's MHE step at most {mhe:.4f} ms." if mhe is not None else "."),
+    )
