@@ -105,7 +105,9 @@ class Estimator(Strict):
     iterations: Annotated[int, Field(ge=1, le=50)] = 1
     # Gauss-Newton iterations a sample each robot's MHE spends on reducing its heading
     # hypotheses (their convergence and restarts): the start-up's bounded work
-    startup_iterations: Annotated[int, Field(ge=1, le=10000)] = 8
+    startup_iterations: Annotated[int, Field(ge=1, le=10000)] = 6
+    # robots of a station that reduce their hypotheses in the same sample (the others wait)
+    startup_robots: Annotated[int, Field(ge=1)] = 2
 
     @model_validator(mode="after")
     def _explicit_needs_weights(self) -> Estimator:

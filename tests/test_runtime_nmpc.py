@@ -4,6 +4,7 @@ rules."""
 
 from __future__ import annotations
 
+import copy
 import re
 import subprocess
 from pathlib import Path
@@ -11,6 +12,7 @@ from pathlib import Path
 import casadi as ca
 import numpy as np
 import pytest
+from conftest import SMALL_GROUND, write_spec
 
 from mrsgen.codegen import generate
 from mrsgen.codegen.compiler import compile_object
@@ -365,6 +367,33 @@ def test_five_robots_collision_free(tmp_path):
     assert failures == 0
     assert dmin >= 0.45 - 1e-3
     assert omin >= 0.525 - 1e-3
+
+
+@pytest.mark.parametrize("formulation", ["reach", "paper"])
+def test_any_start_heading_reaches_the_path(tmp_path, formulation):
+    """Two ground robots, NC = 10 (2 s: shorter than a U-turn and the catch-up), started at 4
+    headings over the circle, true states fed back. With the turn's price (the default) each
+    robot reaches and tracks its path from every start; the paper's NLP leaves a robot that
+    started facing away driving along its path backwards or circling."""
+    from mrsgen.study.campaign import campaign
+
+    data = copy.deepcopy(SMALL_GROUND)
+    data.update(dt=0.2, duration=40.0)
+    data["controller"].update(horizon=10, formulation=formulation)
+    second = copy.deepcopy(data["observed"][0])
+    second.update(name="B", initial={"x": 1.2, "y": -1.5, "phi": 0.0},
+                  reference={"x": "2 + sin(0.2*t)", "y": "-1.5 + cos(0.2*t)"})
+    data["observed"].append(second)
+    spec = write_spec(tmp_path / "anystart.yaml", data)
+    report = campaign(spec, 1, headings=4, workers=1, estimator="truth", out_dir=tmp_path / "c",
+                      progress=False)
+    worst = [run["worst_tracking_m"] for run in report["runs"]]
+    assert report["summary"]["solver_failures"] == 0
+    assert report["summary"]["min_pair_distance_m"] >= 2 * 0.3 - 1e-3
+    if formulation == "reach":
+        assert max(worst) <= 0.1, worst
+    else:
+        assert max(worst) > 0.5, worst
 
 
 # ---------------------------------------------------------------- 3. soft mode and failures

@@ -183,3 +183,37 @@ def test_replay_refuses_a_bad_file(duo, tmp_path):
     run = subprocess.run(["./duo_example", "--replay", str(tmp_path / "bad.txt")], cwd=work,
                          capture_output=True, text=True)
     assert run.returncode == 2 and "expected a first line" in run.stderr
+
+
+def test_at_most_startup_robots_reduce_in_one_sample(tmp_path):
+    """Three robots started together: while their MHEs reduce the heading hypotheses, at most
+    estimator.startup_robots (2) of them iterate in a sample, each at most startup_iterations;
+    the third waits and reduces when one is done."""
+    from mrsgen.loop.trajectories import open_loop, team_inputs
+    from mrsgen.model import initial_team_state, team_models
+
+    data = two_ground_robots()
+    data.update(name="trio", duration=6.0)
+    third = copy.deepcopy(data["observed"][0])
+    third.update(name="C", initial={"x": 3.0, "y": 1.5, "phi": -2.0},
+                 reference={"x": "3 + sin(0.2*t)", "y": "1.5 + cos(0.2*t)"})
+    data["observed"].append(third)
+    data["estimator"].update(startup_iterations=3, startup_robots=2)
+    spec = load_spec(write_spec(tmp_path / "trio.yaml", data))
+    station = build(spec).station(estimate="mhe", control="reference")
+    rng = np.random.default_rng(0)
+    x0 = initial_team_state(spec)
+    runs = [open_loop(spec, m, x0[i], rng, (0.02, 0.02)) for i, m in enumerate(team_models(spec))]
+    spent, last = [], np.zeros(3, dtype=int)
+    for k in range(spec.steps):
+        y, u_odo, xi_odo = team_inputs(runs, k)
+        station.step(k * spec.dt, y, None, u_odo, xi_odo)
+        station.prepare()
+        now = np.array([station.reduction_iterations(i) for i in range(3)])
+        spent.append(now - last)
+        last = now
+    spent = np.array(spent)
+    assert spent.max() <= 3 and np.all((spent > 0).sum(axis=1) <= 2)
+    assert np.all(last > 0)  # every robot reduced in the end
+    first = [int(np.argmax(spent[:, i] > 0)) for i in range(3)]
+    assert first[2] > max(first[:2])  # the third waited for a slot

@@ -12,7 +12,7 @@
  *         four_turning_A_estimator_preparation(&est);          before the next sample's data
  *
  * The policy (hypotheses, their reduction from sample 21 on with 4 turned restarts,
- * at most 8 Gauss-Newton iterations a sample, the mixture covariance): four_turning_estimator.inc. */
+ * at most 6 Gauss-Newton iterations a sample, the mixture covariance): four_turning_estimator.inc. */
 #ifndef FOUR_TURNING_A_ESTIMATOR_H
 #define FOUR_TURNING_A_ESTIMATOR_H
 
@@ -49,7 +49,7 @@ int four_turning_A_estimator_start(four_turning_A_estimator *e, const double *y)
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE,
  * FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
 int four_turning_A_estimator_feedback(four_turning_A_estimator *e, const double *y, const double *u, const double *xi);
-/* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 8;
+/* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 6;
  * 0 pauses it: the hypotheses go on side by side). Returns FOUR_TURNING_OK, FOUR_TURNING_BAD_ARGUMENT (< 0). */
 int four_turning_A_estimator_set_startup_budget(four_turning_A_estimator *e, int iterations);
 /* 1 while the MHE's hypotheses are not yet reduced to one. */

@@ -28,13 +28,14 @@
  *   NMPC feedback: at most 8 active-set changes over at most 2 QPs of 300 variables (each change one
  *     O(n^2) factor update);
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 21 samples, then
- *     at most 8 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
- *     turned restart, 3 restarts), then one real-time iteration.
+ *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
+ *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
+ *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench four_turning.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core: a
- *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.492 ms, max 2.261
+ *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.468 ms, max 1.847
  *     ms;
- *   the NMPC's feedback median 0.0144 ms, max 0.302 ms; a robot's MHE step at most 0.0194 ms.
+ *   the NMPC's feedback median 0.0142 ms, max 0.300 ms; a robot's MHE step at most 0.0183 ms.
  */
 #ifndef FOUR_TURNING_STATION_H
 #define FOUR_TURNING_STATION_H
@@ -101,6 +102,9 @@ int four_turning_station_prepare_status(four_turning_station const *st);
 int four_turning_station_replans(four_turning_station const *st);
 int four_turning_station_control_failures(four_turning_station const *st);
 int four_turning_station_estimator_failures(four_turning_station const *st);
+/* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
+ * 2 robots at 6 a sample). */
+int four_turning_station_reduction_iterations(four_turning_station const *st, int robot);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double four_turning_station_step_time(four_turning_station const *st);

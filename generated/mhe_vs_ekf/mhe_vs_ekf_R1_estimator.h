@@ -12,7 +12,7 @@
  *         mhe_vs_ekf_R1_estimator_preparation(&est);          before the next sample's data
  *
  * The policy (hypotheses, their reduction from sample 31 on with 4 turned restarts,
- * at most 8 Gauss-Newton iterations a sample, the mixture covariance): mhe_vs_ekf_estimator.inc. */
+ * at most 6 Gauss-Newton iterations a sample, the mixture covariance): mhe_vs_ekf_estimator.inc. */
 #ifndef MHE_VS_EKF_R1_ESTIMATOR_H
 #define MHE_VS_EKF_R1_ESTIMATOR_H
 
@@ -49,7 +49,7 @@ int mhe_vs_ekf_R1_estimator_start(mhe_vs_ekf_R1_estimator *e, const double *y);
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE,
  * MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
 int mhe_vs_ekf_R1_estimator_feedback(mhe_vs_ekf_R1_estimator *e, const double *y, const double *u, const double *xi);
-/* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 8;
+/* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 6;
  * 0 pauses it: the hypotheses go on side by side). Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT (< 0). */
 int mhe_vs_ekf_R1_estimator_set_startup_budget(mhe_vs_ekf_R1_estimator *e, int iterations);
 /* 1 while the MHE's hypotheses are not yet reduced to one. */

@@ -28,8 +28,9 @@
  *   NMPC feedback: at most 11 active-set changes over at most 2 QPs of 240 variables (each change
  *     one O(n^2) factor update);
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 31 samples, then
- *     at most 8 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
- *     turned restart, 3 restarts), then one real-time iteration.
+ *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
+ *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
+ *     (the others wait in team order).
  * Measured:
  *   not measured for this spec yet: `mrsgen bench mhe_vs_ekf.yaml --record` writes the figures that
  *     the next build quotes here.
@@ -98,6 +99,9 @@ int mhe_vs_ekf_station_prepare_status(mhe_vs_ekf_station const *st);
 int mhe_vs_ekf_station_replans(mhe_vs_ekf_station const *st);
 int mhe_vs_ekf_station_control_failures(mhe_vs_ekf_station const *st);
 int mhe_vs_ekf_station_estimator_failures(mhe_vs_ekf_station const *st);
+/* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
+ * 2 robots at 6 a sample). */
+int mhe_vs_ekf_station_reduction_iterations(mhe_vs_ekf_station const *st, int robot);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double mhe_vs_ekf_station_step_time(mhe_vs_ekf_station const *st);

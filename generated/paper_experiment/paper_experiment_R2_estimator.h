@@ -12,7 +12,7 @@
  *         paper_experiment_R2_estimator_preparation(&est);          before the next sample's data
  *
  * The policy (hypotheses, their reduction from sample 31 on with 4 turned restarts,
- * at most 8 Gauss-Newton iterations a sample, the mixture covariance): paper_experiment_estimator.inc. */
+ * at most 6 Gauss-Newton iterations a sample, the mixture covariance): paper_experiment_estimator.inc. */
 #ifndef PAPER_EXPERIMENT_R2_ESTIMATOR_H
 #define PAPER_EXPERIMENT_R2_ESTIMATOR_H
 
@@ -49,7 +49,7 @@ int paper_experiment_R2_estimator_start(paper_experiment_R2_estimator *e, const 
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_STARTED, PAPER_EXPERIMENT_NOT_PREPARED, PAPER_EXPERIMENT_NOT_FINITE,
  * PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE. */
 int paper_experiment_R2_estimator_feedback(paper_experiment_R2_estimator *e, const double *y, const double *u, const double *xi);
-/* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 8;
+/* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 6;
  * 0 pauses it: the hypotheses go on side by side). Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_BAD_ARGUMENT (< 0). */
 int paper_experiment_R2_estimator_set_startup_budget(paper_experiment_R2_estimator *e, int iterations);
 /* 1 while the MHE's hypotheses are not yet reduced to one. */

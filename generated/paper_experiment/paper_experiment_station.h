@@ -28,13 +28,14 @@
  *   NMPC feedback: at most 45 active-set changes over at most 2 QPs of 120 variables (each change
  *     one O(n^2) factor update);
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 31 samples, then
- *     at most 8 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
- *     turned restart, 3 restarts), then one real-time iteration.
+ *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
+ *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
+ *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench paper_experiment.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core:
- *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.108 ms, max 0.847
+ *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.101 ms, max 0.521
  *     ms;
- *   the NMPC's feedback median 0.0038 ms, max 0.050 ms; a robot's MHE step at most 0.0059 ms.
+ *   the NMPC's feedback median 0.0036 ms, max 0.048 ms; a robot's MHE step at most 0.0060 ms.
  */
 #ifndef PAPER_EXPERIMENT_STATION_H
 #define PAPER_EXPERIMENT_STATION_H
@@ -99,6 +100,9 @@ int paper_experiment_station_prepare_status(paper_experiment_station const *st);
 int paper_experiment_station_replans(paper_experiment_station const *st);
 int paper_experiment_station_control_failures(paper_experiment_station const *st);
 int paper_experiment_station_estimator_failures(paper_experiment_station const *st);
+/* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
+ * 2 robots at 6 a sample). */
+int paper_experiment_station_reduction_iterations(paper_experiment_station const *st, int robot);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double paper_experiment_station_step_time(paper_experiment_station const *st);

@@ -12,7 +12,7 @@
  *         paper_sim_R3_estimator_preparation(&est);          before the next sample's data
  *
  * The policy (hypotheses, their reduction from sample 21 on with 4 turned restarts,
- * at most 8 Gauss-Newton iterations a sample, the mixture covariance): paper_sim_estimator.inc. */
+ * at most 6 Gauss-Newton iterations a sample, the mixture covariance): paper_sim_estimator.inc. */
 #ifndef PAPER_SIM_R3_ESTIMATOR_H
 #define PAPER_SIM_R3_ESTIMATOR_H
 
@@ -49,7 +49,7 @@ int paper_sim_R3_estimator_start(paper_sim_R3_estimator *e, const double *y);
  * Returns PAPER_SIM_OK, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_PREPARED, PAPER_SIM_NOT_FINITE,
  * PAPER_SIM_NOT_POSITIVE_DEFINITE. */
 int paper_sim_R3_estimator_feedback(paper_sim_R3_estimator *e, const double *y, const double *u, const double *xi);
-/* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 8;
+/* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 6;
  * 0 pauses it: the hypotheses go on side by side). Returns PAPER_SIM_OK, PAPER_SIM_BAD_ARGUMENT (< 0). */
 int paper_sim_R3_estimator_set_startup_budget(paper_sim_R3_estimator *e, int iterations);
 /* 1 while the MHE's hypotheses are not yet reduced to one. */

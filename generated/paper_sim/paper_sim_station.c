@@ -22,6 +22,8 @@
 #define MAX_MARGIN 0.3
 #define REPLAN_HEADING_JUMP 0.5
 #define DEFAULT_ESTIMATE PAPER_SIM_ESTIMATE_MHE
+#define STARTUP_ROBOTS 2
+#define STARTUP_ITERATIONS 6
 
 static const int position[NPOS] = { 0, 1, 2 };
 static const int row_a[NCS] = { 0, 0, 1, 0, 1, 2 };

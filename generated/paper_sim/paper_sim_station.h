@@ -28,13 +28,14 @@
  *   NMPC feedback: at most 20 active-set changes over at most 2 QPs of 180 variables (each change
  *     one O(n^2) factor update);
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 21 samples, then
- *     at most 8 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
- *     turned restart, 3 restarts), then one real-time iteration.
+ *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
+ *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
+ *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench paper_sim.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core: a
- *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.179 ms, max 0.873
+ *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.182 ms, max 1.005
  *     ms;
- *   the NMPC's feedback median 0.0059 ms, max 0.109 ms; a robot's MHE step at most 0.0101 ms.
+ *   the NMPC's feedback median 0.0077 ms, max 0.150 ms; a robot's MHE step at most 0.0121 ms.
  */
 #ifndef PAPER_SIM_STATION_H
 #define PAPER_SIM_STATION_H
@@ -100,6 +101,9 @@ int paper_sim_station_prepare_status(paper_sim_station const *st);
 int paper_sim_station_replans(paper_sim_station const *st);
 int paper_sim_station_control_failures(paper_sim_station const *st);
 int paper_sim_station_estimator_failures(paper_sim_station const *st);
+/* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
+ * 2 robots at 6 a sample). */
+int paper_sim_station_reduction_iterations(paper_sim_station const *st, int robot);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double paper_sim_station_step_time(paper_sim_station const *st);

@@ -10,7 +10,7 @@
  *   REFINE_ITERATIONS, REFINE_TOLERANCE   Gauss-Newton iterations of one hypothesis' or one
  *                  restart's convergence at the reduction, and its step tolerance
  *   STARTUP_ITERATIONS   of those, at most this many a sample (the reduction's bounded work;
- *                  set_startup_budget changes it: a station shares it among its robots)
+ *                  set_startup_budget changes it: a station gives it to a few robots at once)
  *   FLAT_HEADING_SIGMA   heading sigma of the arrival prior when hypotheses compete
  *   DEFAULT_KIND   PAPER_SIM_CASE2_ESTIMATE_MHE or PAPER_SIM_CASE2_ESTIMATE_EKF (the spec's)
  *

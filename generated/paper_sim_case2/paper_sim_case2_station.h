@@ -28,13 +28,14 @@
  *   NMPC feedback: at most 20 active-set changes over at most 2 QPs of 180 variables (each change
  *     one O(n^2) factor update);
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 21 samples, then
- *     at most 8 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
- *     turned restart, 3 restarts), then one real-time iteration.
+ *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
+ *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
+ *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench paper_sim_case2.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core:
- *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.184 ms, max 0.911
+ *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.189 ms, max 0.854
  *     ms;
- *   the NMPC's feedback median 0.0108 ms, max 0.159 ms; a robot's MHE step at most 0.0134 ms.
+ *   the NMPC's feedback median 0.0058 ms, max 0.114 ms; a robot's MHE step at most 0.0089 ms.
  */
 #ifndef PAPER_SIM_CASE2_STATION_H
 #define PAPER_SIM_CASE2_STATION_H
@@ -100,6 +101,9 @@ int paper_sim_case2_station_prepare_status(paper_sim_case2_station const *st);
 int paper_sim_case2_station_replans(paper_sim_case2_station const *st);
 int paper_sim_case2_station_control_failures(paper_sim_case2_station const *st);
 int paper_sim_case2_station_estimator_failures(paper_sim_case2_station const *st);
+/* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
+ * 2 robots at 6 a sample). */
+int paper_sim_case2_station_reduction_iterations(paper_sim_case2_station const *st, int robot);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double paper_sim_case2_station_step_time(paper_sim_case2_station const *st);

@@ -12,6 +12,7 @@
  *   HEADING DT     heading index, sample time
  *   row_a[NCS], row_b[NCS] (-1: the observer), row_distance0[NCS]   the rows and their distances
  *   MARGIN_SIGMAS MAX_MARGIN REPLAN_HEADING_JUMP DEFAULT_ESTIMATE   the spec's settings
+ *   STARTUP_ROBOTS STARTUP_ITERATIONS   robots reducing hypotheses at once, and their iterations
  */
 #include <math.h>
 #include <string.h>
@@ -72,6 +73,21 @@ static void estimator_results(STATION const *st, int i, double *x, double *P, do
 #undef X
     default: break;
     }
+}
+
+/* At most STARTUP_ROBOTS robots reduce their hypotheses in one sample (in team order; the others
+ * wait with their hypotheses running): the team's start-up work a sample is bounded whatever M. */
+static void share_startup_budget(STATION *st)
+{
+    int given = 0;
+#define X(index, E, member) \
+    { \
+        const int r = E##_reducing(&st->member); \
+        E##_set_startup_budget(&st->member, r && given < STARTUP_ROBOTS ? STARTUP_ITERATIONS : 0); \
+        given += r; \
+    }
+    ROBOTS(X)
+#undef X
 }
 
 static int estimator_set_kind(STATION *st, int i, int kind)
@@ -137,6 +153,7 @@ int STATION_FN(set_noise)(STATION *st, int robot, const double *odometry_sigma, 
 static int estimate(STATION *st, const double *y, const int *y_valid, const double *u, const double *xi)
 {
     int i, status = PAPER_SIM_CASE2_OK;
+    share_startup_budget(st);
     for (i = 0; i < M; ++i) {
         const double *yi = y_valid[i] ? y + i * NY : NULL;
         double times[2];
@@ -383,6 +400,16 @@ double STATION_FN(estimator_time)(STATION const *st, int robot)
 {
     if (robot < 0 || robot >= M) return 0.0;
     return st->core.estimator_feedback_time[robot] + st->core.estimator_preparation_time[robot];
+}
+
+int STATION_FN(reduction_iterations)(STATION const *st, int robot)
+{
+    switch (robot) {
+#define X(index, E, member) case index: return E##_reduction_iterations(&st->member);
+    ROBOTS(X)
+#undef X
+    default: return 0;
+    }
 }
 
 NMPC *STATION_FN(nmpc)(STATION *st)

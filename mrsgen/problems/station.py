@@ -38,6 +38,8 @@ class StationProblem:
     max_margin: float
     replan_heading_jump: float
     default_estimate: str             # "mhe" or "ekf"
+    startup_robots: int               # robots reducing their hypotheses in one sample
+    startup_iterations: int           # each one's Gauss-Newton iterations a sample
     work_bound: tuple[str, ...]       # the worst sample's work, in iterations (header lines)
 
 
@@ -56,11 +58,15 @@ def station_problem(spec: Spec, models: list[RobotModel], estimators: list[Estim
         max_margin=float(col.max_margin) if col else 0.0,
         replan_heading_jump=float(spec.solver.replan_heading_jump),
         default_estimate=spec.estimator.kind,
-        work_bound=work_bound(estimators[0], nmpc),
+        startup_robots=min(spec.estimator.startup_robots, len(models)),
+        startup_iterations=spec.estimator.startup_iterations,
+        work_bound=work_bound(estimators[0], nmpc, min(spec.estimator.startup_robots,
+                                                          len(models))),
     )
 
 
-def work_bound(estimator: EstimatorProblem, nmpc: NmpcProblem) -> tuple[str, ...]:
+def work_bound(estimator: EstimatorProblem, nmpc: NmpcProblem,
+               startup_robots: int) -> tuple[str, ...]:
     """What one sample can cost at most, known when the code is generated: the lines the
     station's header states."""
     e = estimator
@@ -76,5 +82,6 @@ def work_bound(estimator: EstimatorProblem, nmpc: NmpcProblem) -> tuple[str, ...
         f"each robot's MHE: {hypotheses} hypotheses' real-time iterations side by side for the "
         f"first {e.keep_until} samples, then at most {e.startup_iterations} Gauss-Newton "
         f"iterations a sample reducing them ({e.refine_iterations} at most per hypothesis and "
-        f"per turned restart, {max(e.restarts - 1, 0)} restarts), then one real-time iteration.",
+        f"per turned restart, {max(e.restarts - 1, 0)} restarts), then one real-time iteration; "
+        f"at most {startup_robots} robots reduce in one sample (the others wait in team order).",
     )

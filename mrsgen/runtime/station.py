@@ -104,6 +104,9 @@ class Station(CSolver):
     def estimator_status(self, robot: int) -> int:
         return int(self._fn("estimator_status")(self._ws, int(robot)))
 
+    def reduction_iterations(self, robot: int) -> int:
+        return int(self._fn("reduction_iterations")(self._ws, int(robot)))
+
     def estimator_time(self, robot: int) -> float:
         return float(self._fn("estimator_time")(self._ws, int(robot)))
 

@@ -123,7 +123,7 @@ def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool, repeats: 
 
 
 def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs: int = 5,
-              repeats: int = 3, solver_runs: int = 1) -> dict:
+              repeats: int = 3, solver_runs: int = 1, total_repeats: int = 5) -> dict:
     """Everything `mrsgen bench` reports: the NMPC and, when the spec's estimator is the MHE,
     the MHE of each robot (study.bench_mhe), each against CasADi+IPOPT in the same process,
     the total per sample of Algorithm 1 (estimators plus NMPC) over `runs` seeded noisy closed
@@ -131,7 +131,9 @@ def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs
     of every solver (the memory a robot must set aside).
 
     The solvers' own benchmarks take `solver_runs` runs of `repeats` repeats: the NMPC's
-    true-state loop is deterministic, so more runs of it would only repeat the same samples."""
+    true-state loop is deterministic, so more runs of it would only repeat the same samples.
+    Each closed loop of the total runs `total_repeats` times (its max is the figure that decides
+    a deadline: more repeats strip more of the shared machine's interruptions from it)."""
     if not isinstance(spec, Spec):
         spec_path = spec_path or spec
         spec = load_spec(spec)
@@ -147,9 +149,9 @@ def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs
         result["peers"]["ipopt_mhe"] = mhe["peers"]["ipopt_mhe"]
         result["speedup_vs_ipopt_mhe"] = mhe["speedup_vs_ipopt_mhe"]
         result["details"]["mhe"] = mhe.get("config", {})
-    result["total_ms"], single = total_per_sample(spec, runs, repeats)
+    result["total_ms"], single = total_per_sample(spec, runs, total_repeats)
     result["details"]["total"] = {"runs": int(max(1, runs)), "seeds": list(range(max(1, runs))),
-                                  "estimator": spec.estimator.kind, "repeats": repeats,
+                                  "estimator": spec.estimator.kind, "repeats": total_repeats,
                                   "samples": int(max(1, runs) * spec.steps),
                                   "figure": "each sample's fastest of the repeats",
                                   "single_pass_ms": single}
