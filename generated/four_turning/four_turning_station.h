@@ -33,9 +33,9 @@
  *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench four_turning.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core: a
- *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.468 ms, max 1.847
+ *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.474 ms, max 1.570
  *     ms;
- *   the NMPC's feedback median 0.0142 ms, max 0.300 ms; a robot's MHE step at most 0.0183 ms.
+ *   the NMPC's feedback median 0.0143 ms, max 0.306 ms; a robot's MHE step at most 0.0266 ms.
  */
 #ifndef FOUR_TURNING_STATION_H
 #define FOUR_TURNING_STATION_H

@@ -33,9 +33,9 @@
  *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench paper_sim_case2.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core:
- *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.189 ms, max 0.854
+ *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.186 ms, max 0.792
  *     ms;
- *   the NMPC's feedback median 0.0058 ms, max 0.114 ms; a robot's MHE step at most 0.0089 ms.
+ *   the NMPC's feedback median 0.0060 ms, max 0.109 ms; a robot's MHE step at most 0.0107 ms.
  */
 #ifndef PAPER_SIM_CASE2_STATION_H
 #define PAPER_SIM_CASE2_STATION_H

@@ -171,15 +171,17 @@ def total_per_sample(spec: Spec, runs: int = 5, repeats: int = 3) -> tuple[dict,
     station's step and prepare over `runs` seeded noisy closed loops (seeds 0..runs-1), on one
     core: the samples a robot would run, start-up and avoidance included.
 
-    Each seeded loop is deterministic, so it is run `repeats` times and every sample's fastest
-    repeat is the figure: the solver's work, without the shared machine's interruptions. The
+    Each seeded loop is deterministic, so it is run `repeats` times (every seed once, then again,
+    so that one loop's repeats lie apart in time) and every sample's fastest repeat is the
+    figure: the solver's work, without the shared machine's interruptions. The
     first pass alone is returned too (its spikes include the machine's)."""
     package = build(spec)
-    best, first = [], []
+    seeds = range(max(1, runs))
+    passes: list[list[np.ndarray]] = [[] for _ in seeds]
     with one_core():
-        for run in range(max(1, runs)):
-            passes = [simulate(spec, package, estimator=spec.estimator.kind,
-                               seed=run).timing_s["total"] for _ in range(max(1, repeats))]
-            best.append(np.min(passes, axis=0))
-            first.append(passes[0])
-    return summary_ms(np.concatenate(best)), summary_ms(np.concatenate(first))
+        for _ in range(max(1, repeats)):  # repeats apart in time: a slow spell spoils one
+            for run in seeds:
+                passes[run].append(simulate(spec, package, estimator=spec.estimator.kind,
+                                            seed=run).timing_s["total"])
+    best = [np.min(p, axis=0) for p in passes]
+    return summary_ms(np.concatenate(best)), summary_ms(np.concatenate([p[0] for p in passes]))
