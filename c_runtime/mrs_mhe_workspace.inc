@@ -5,6 +5,8 @@
  *   MRS_WS_STATE_BOUNDS  1 when some state is bounded (the held-state fields exist)
  * Included once per robot by its generated header; the parameters are undefined at the end.
  * The window holds the oldest sample first. */
+#include "mrs_gate.h"
+
 struct MRS_WS_TYPE {
     int n;                                          /* samples in the window (1..NE+1) */
     int started;
@@ -22,7 +24,18 @@ struct MRS_WS_TYPE {
     double w[MRS_WS_NE][MRS_WS_NW];
     double y[MRS_WS_NE + 1][MRS_WS_NY];
     int yvalid[MRS_WS_NE + 1];                      /* 0: no measurement at that sample */
+    int ygated[MRS_WS_NE + 1];                      /* 1: its measurement failed the gate */
+    double rw[MRS_WS_NE + 1][MRS_WS_NY];           /* Huber IRLS weights (robust loss only) */
     double odo[MRS_WS_NE][MRS_WS_NW];
+    int oheld[MRS_WS_NE][MRS_WS_NW];               /* 1: odometry missing, held (inflated) */
+    double odo_last[MRS_WS_NW];                    /* the last odometry: held when missing */
+    int gated, held;                                /* counts since init */
+    mrs_gate_state gate;                            /* its state across samples */
+    /* the last good iterate and estimate: restored when a step fails or diverges */
+    double x_good[MRS_WS_NE + 1][MRS_WS_NX];
+    double w_good[MRS_WS_NE][MRS_WS_NW];
+    double xq_good[MRS_WS_NX];
+    double Pq_good[MRS_WS_NX * MRS_WS_NX];
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[MRS_WS_NX];
     double P0[MRS_WS_NX * MRS_WS_NX];

@@ -14,6 +14,13 @@
  *   pair_function(xa, xb, h, Ja, Jb), observer_function(xa, h, Ja)   (collision rows, spec
  *   distances), mul_A_X, mul_At_X, mul_Bt_X, row_gamma   (kernels on the Jacobians' nonzeros)
  *   Qw Pw Rw u_min u_max block_size row_distance row_kind row_a row_b   the spec's numbers
+ *   MAX_TIME POSITION_BOX HEADING_BOX MAX_ROW_MARGIN   the boxes of what a call is given (the
+ *                   header documents them); MAX_ITERATIONS MAX_SOLVE_ITER MAX_QP_CAP   settings
+ *
+ * Every entry point checks what it is given (NULL, call order, finite, box) before it changes
+ * anything: a refused call leaves the workspace byte for byte as it was. A call that ends with
+ * a plan outside twice the state box (or not finite) restores the plan it started from
+ * (MRS_DIVERGED), so no call leaves a poisoned plan behind.
  *
  * QP variables: du of robot i, stage j, speed c at i*NBLK + j*NU + c (one Hessian block per
  * robot), then (soft mode) one slack per collision row (absolute value, >= 0). Collision row
@@ -30,6 +37,9 @@
 #define QP_INF MRS_QP_INF
 #define SOLVE_MAX_ITER 200   /* Gauss-Newton steps of solve() */
 #define REACH_SHARE 0.5      /* of what the controls can do, asked of a row they cannot meet */
+#define PLAN_BOX_FACTOR 2.0  /* a plan may stray twice as far from its reference as a state given
+                              * (the motion of a horizon from the box's edge stays inside) */
+#define READY_MAGIC 0x4e4d5043   /* set by init: a zeroed or garbage workspace is refused */
 
 /* index helpers: robot i, stage k */
 #define IA(i, k) ((size_t)((i) * N + (k)) * NX * NX)
@@ -75,6 +85,48 @@ static void state_error(const double *x, const double *xr, double *e)
     int l;
     for (l = 0; l < NX; ++l) e[l] = x[l] - xr[l];
     e[HEADING] = mrs_wrap_angle(e[HEADING]);
+}
+
+/* ---- the checks of what a call is given (shared by the calls that take the same thing) */
+
+/* A team state x (MNX) against the team reference xr: MRS_NOT_FINITE, MRS_OUT_OF_RANGE (a
+ * position further than factor * POSITION_BOX from its reference, a heading further than
+ * factor * HEADING_BOX: the model's numbers mean nothing there) or MRS_OK. */
+static int state_check(const double *x, const double *xr, double factor)
+{
+    int l;
+    if (!mrs_all_finite(MNX, x)) return MRS_NOT_FINITE;
+    for (l = 0; l < MNX; ++l) {
+        const double box = factor * (l % NX == HEADING ? HEADING_BOX : POSITION_BOX);
+        if (!(fabs(x[l] - xr[l]) <= box)) return MRS_OUT_OF_RANGE;
+    }
+    return MRS_OK;
+}
+
+/* A time: finite and |t| <= MAX_TIME (beyond it t + k dt loses the sample time's digits). */
+static int time_check(double t)
+{
+    if (!mrs_all_finite(1, &t)) return MRS_NOT_FINITE;
+    return fabs(t) <= MAX_TIME ? MRS_OK : MRS_OUT_OF_RANGE;
+}
+
+/* A team state x given for time t (initialize, solve_to, simulate): the time, then the state
+ * against the team's reference at t. */
+static int state_at_check(const double *x, double t)
+{
+    double xr[MNX], ur[NU];
+    int i, status = time_check(t);
+    if (status != MRS_OK) return status;
+    for (i = 0; i < M; ++i) reference(i, t, xr + i * NX, ur);
+    return state_check(x, xr, 1.0);
+}
+
+/* The workspace went through init (and, with `planned`, through initialize). */
+static int usable(NMPC const *ws, int planned)
+{
+    if (!ws) return MRS_NULL_ARGUMENT;
+    if (ws->ready != READY_MAGIC || (planned && ws->initialized != 1)) return MRS_NOT_INITIALIZED;
+    return MRS_OK;
 }
 
 /* The turn's price c at the last stage (formulation "reach", else 0), from the reference's
@@ -143,7 +195,9 @@ size_t NMPC_FN(sizeof)(void)
 void NMPC_FN(init)(NMPC *ws)
 {
     int i;
+    if (!ws) return;
     memset(ws, 0, sizeof(*ws));
+    ws->ready = READY_MAGIC;
     for (i = 0; i < NB; ++i) ws->bsz[i] = block_size[i];
     for (i = 0; i < NCS; ++i) ws->row_scale[i] = 1.0;
     mrs_qp_init(&ws->qp, NQ, NC, NB, ws->bsz, ws->qp_dwork, ws->qp_iwork);
@@ -157,19 +211,38 @@ void NMPC_FN(init)(NMPC *ws)
     ws->kkt = QP_INF;
 }
 
-void NMPC_FN(set_options)(NMPC *ws, int iterations, double kkt_tolerance, int qp_cap)
+int NMPC_FN(set_options)(NMPC *ws, int iterations, double kkt_tolerance, int qp_cap)
 {
-    ws->iterations = iterations > 0 ? iterations : 1;
+    const int status = usable(ws, 0);
+    if (status != MRS_OK) return status;
+    if (iterations < 1 || iterations > MAX_ITERATIONS || !mrs_all_finite(1, &kkt_tolerance) ||
+        !(kkt_tolerance > 0.0) || qp_cap < 0 || qp_cap > MAX_QP_CAP)
+        return MRS_BAD_ARGUMENT;
+    ws->iterations = iterations;
     ws->kkt_tolerance = kkt_tolerance;
     if (qp_cap > 0) ws->qp_cap = qp_cap;
+    return MRS_OK;
+}
+
+/* Each distance finite and within [spec's, spec's + MAX_ROW_MARGIN]: a row kept closer than the
+ * spec's lets robots collide, one far beyond it makes every row unreachable. */
+static int distances_check(const double *d)
+{
+    int s;
+    if (!mrs_all_finite(NCS, d)) return MRS_NOT_FINITE;
+    for (s = 0; s < NCS; ++s) {
+        if (!(d[s] >= row_distance[s] && d[s] <= row_distance[s] + MAX_ROW_MARGIN))
+            return MRS_OUT_OF_RANGE;
+    }
+    return MRS_OK;
 }
 
 int NMPC_FN(set_row_distances)(NMPC *ws, const double *d)
 {
-    int s;
-    for (s = 0; s < NCS; ++s) {
-        if (!(d[s] > 0.0) || !mrs_all_finite(1, d + s)) return MRS_NOT_FINITE;
-    }
+    int s, status = usable(ws, 0);
+    if (status == MRS_OK && !d && NCS > 0) status = MRS_NULL_ARGUMENT;
+    if (status == MRS_OK && NCS > 0) status = distances_check(d);
+    if (status != MRS_OK) return status;
     for (s = 0; s < NCS; ++s) ws->row_scale[s] = row_distance[s] * row_distance[s] / (d[s] * d[s]);
     ws->prepared = 0;
     return MRS_OK;
@@ -177,25 +250,32 @@ int NMPC_FN(set_row_distances)(NMPC *ws, const double *d)
 
 int NMPC_FN(relaxations)(NMPC const *ws)
 {
-    return ws->relaxations;
+    return ws ? ws->relaxations : 0;
 }
 
 int NMPC_FN(capped)(NMPC const *ws)
 {
-    return ws->capped;
+    return ws ? ws->capped : 0;
 }
 
-void NMPC_FN(set_time)(NMPC *ws, double t)
+int NMPC_FN(set_time)(NMPC *ws, double t)
 {
+    int status = usable(ws, 1);
+    if (status == MRS_OK) status = time_check(t);
+    if (status != MRS_OK) return status;
     ws->t = t;
     horizon_data(ws);
     ws->prepared = 0;
+    return MRS_OK;
 }
 
 int NMPC_FN(initialize)(NMPC *ws, const double *x0, double t)
 {
-    int k, l;
-    if (!mrs_all_finite(MNX, x0) || !mrs_all_finite(1, &t)) return MRS_NOT_FINITE;
+    int k, l, status = usable(ws, 0);
+    if (status == MRS_OK && !x0) status = MRS_NULL_ARGUMENT;
+    if (status == MRS_OK) status = state_at_check(x0, t);
+    if (status != MRS_OK) return status;
+    ws->initialized = 1;
     ws->t = t;
     horizon_data(ws);
     for (k = 0; k < N; ++k) {
@@ -233,7 +313,9 @@ static int prepare(NMPC *ws)
 int NMPC_FN(preparation)(NMPC *ws)
 {
     const double t0 = mrs_seconds();
-    const int status = prepare(ws);
+    int status = usable(ws, 1);
+    if (status != MRS_OK) return status;
+    status = prepare(ws);
     ws->preparation_time = mrs_seconds() - t0;
     return status;
 }
@@ -518,10 +600,62 @@ static int feedback(NMPC *ws, const double *x0)
     return status;
 }
 
+/* What feedback and iterate are given: an initialised, prepared workspace (a failed
+ * preparation's status is returned until the next one) and a state within the box of the
+ * plan's reference at stage 0. */
+static int feedback_check(NMPC const *ws, const double *x0)
+{
+    const int status = usable(ws, 1);
+    if (status != MRS_OK) return status;
+    if (!x0) return MRS_NULL_ARGUMENT;
+    if (ws->prepared != 1) return ws->prepared > 1 ? ws->prepared - 1 : MRS_NOT_PREPARED;
+    return state_check(x0, ws->xref, 1.0);
+}
+
+/* The plan a call starts from, kept to restore it if the call's plan blows up. */
+static void save_plan(NMPC *ws)
+{
+    memcpy(ws->ugood, ws->ubar, sizeof(ws->ugood));
+    memcpy(ws->xgood, ws->xbar, sizeof(ws->xgood));
+    memcpy(ws->sgood, ws->sbar, sizeof(ws->sgood));
+}
+
+/* 1 when the plan is finite, its states within PLAN_BOX_FACTOR times the state box of their
+ * references and, when it is known, its cost finite. */
+static int plan_sane(NMPC const *ws)
+{
+    int k;
+    if (!mrs_all_finite(N * MNU, ws->ubar) || !mrs_all_finite(NS + 1, ws->sbar)) return 0;
+    if (ws->stats_valid && !mrs_all_finite(1, &ws->cost)) return 0;
+    for (k = 0; k <= N; ++k) {
+        if (state_check(ws->xbar + k * MNX, ws->xref + k * MNX, PLAN_BOX_FACTOR) != MRS_OK) return 0;
+    }
+    return 1;
+}
+
+/* The status of a call that planned: MRS_DIVERGED with the plan it started from restored
+ * (its controls within the limits, its working set dropped) when its own plan is not sane. */
+static int guard_plan(NMPC *ws, int status)
+{
+    if (plan_sane(ws)) return status;
+    memcpy(ws->ubar, ws->ugood, sizeof(ws->ugood));
+    memcpy(ws->xbar, ws->xgood, sizeof(ws->xgood));
+    memcpy(ws->sbar, ws->sgood, sizeof(ws->sgood));
+    ws->nwork = 0;
+    ws->prepared = 0;
+    ws->cost = plan_cost(ws);
+    ws->kkt = QP_INF;
+    ws->stats_valid = 1;
+    return MRS_DIVERGED;
+}
+
 int NMPC_FN(feedback)(NMPC *ws, const double *x0)
 {
     const double t0 = mrs_seconds();
-    ws->status = feedback(ws, x0);
+    const int status = feedback_check(ws, x0);
+    if (status != MRS_OK) return status;
+    save_plan(ws);
+    ws->status = guard_plan(ws, feedback(ws, x0));
     ws->gn_iterations = 1;
     ws->feedback_time = mrs_seconds() - t0;
     return ws->status;
@@ -538,11 +672,13 @@ static int shifted_code(int code)
     return (code - 2 * NQ) < NCS ? -1 : code - NCS;
 }
 
-void NMPC_FN(shift)(NMPC *ws)
+int NMPC_FN(shift)(NMPC *ws)
 {
     int k, l, n = 0;
     double A[NX * NX], B[NX * NU], ur[NU], xr[NX], xi[NXI];
     int i;
+    const int status = usable(ws, 1);
+    if (status != MRS_OK) return status;
     if (!ws->stats_valid) solution_stats(ws);
     memmove(ws->xbar, ws->xbar + MNX, sizeof(double) * N * MNX);
     memmove(ws->ubar, ws->ubar + MNU, sizeof(double) * (N - 1) * MNU);
@@ -570,10 +706,12 @@ void NMPC_FN(shift)(NMPC *ws)
     }
     ws->nwork = n;
     ws->prepared = 0;
+    return MRS_OK;
 }
 
 void NMPC_FN(get)(NMPC const *ws, double *u, double *x, double *u0)
 {
+    if (!ws) return;
     if (u) memcpy(u, ws->ubar, sizeof(ws->ubar));
     if (x) memcpy(x, ws->xbar, sizeof(ws->xbar));
     if (u0) memcpy(u0, ws->ubar, sizeof(double) * MNU);
@@ -581,6 +719,7 @@ void NMPC_FN(get)(NMPC const *ws, double *u, double *x, double *u0)
 
 int NMPC_FN(plan_state)(NMPC const *ws, int k, double *x)
 {
+    if (!ws || !x) return MRS_NULL_ARGUMENT;
     if (k < 0 || k > N) return MRS_BAD_ARGUMENT;
     memcpy(x, ws->xbar + k * MNX, sizeof(double) * MNX);
     return MRS_OK;
@@ -589,6 +728,7 @@ int NMPC_FN(plan_state)(NMPC const *ws, int k, double *x)
 void NMPC_FN(get_reference)(NMPC const *ws, double *xr, double *ur)
 {
     int i, k;
+    if (!ws) return;
     for (k = 0; k <= N; ++k) {
         for (i = 0; i < M; ++i) {
             double x[NX], u[NU];
@@ -611,35 +751,46 @@ void NMPC_FN(reference_at)(NMPC const *ws, double t, double *xr, double *ur)
     }
 }
 
-void NMPC_FN(simulate)(NMPC const *ws, const double *x, const double *u, double t, double *xn)
+int NMPC_FN(simulate)(NMPC const *ws, const double *x, const double *u, double t, double *xn)
 {
-    double A[NX * NX], B[NX * NU], xi[NXI];
-    int i;
-    (void)ws;
+    double A[NX * NX], B[NX * NU], xi[NXI], next[MNX];
+    int i, status;
+    (void)ws;   /* the model needs no workspace */
+    if (!x || !u || !xn) return MRS_NULL_ARGUMENT;
+    status = state_at_check(x, t);
+    if (status == MRS_OK && !mrs_all_finite(MNU, u)) status = MRS_NOT_FINITE;
+    if (status != MRS_OK) return status;
     observer_speeds(t, xi);
-    for (i = 0; i < M; ++i) dynamics(i, x + i * NX, u + i * NU, xi, xn + i * NX, A, B);
+    for (i = 0; i < M; ++i) dynamics(i, x + i * NX, u + i * NU, xi, next + i * NX, A, B);
+    if (!mrs_all_finite(MNX, next)) return MRS_NOT_FINITE;   /* xn untouched */
+    memcpy(xn, next, sizeof(next));
+    return MRS_OK;
 }
 
-double NMPC_FN(time)(NMPC const *ws) { return ws->t; }
+/* Getters: a NULL workspace gives NaN (times, cost), 0 (counts) or MRS_NULL_ARGUMENT (status). */
+double NMPC_FN(time)(NMPC const *ws) { return ws ? ws->t : NAN; }
 double NMPC_FN(cost)(NMPC *ws)
 {
+    if (!ws) return NAN;
     if (!ws->stats_valid) solution_stats(ws);
     return ws->cost;
 }
 
 double NMPC_FN(kkt)(NMPC *ws)
 {
+    if (!ws) return NAN;
     if (!ws->stats_valid) solution_stats(ws);
     return ws->kkt;
 }
-int NMPC_FN(status)(NMPC const *ws) { return ws->status; }
-int NMPC_FN(qp_iterations)(NMPC const *ws) { return ws->qp_iterations; }
-int NMPC_FN(gn_iterations)(NMPC const *ws) { return ws->gn_iterations; }
-double NMPC_FN(preparation_time)(NMPC const *ws) { return ws->preparation_time; }
-double NMPC_FN(feedback_time)(NMPC const *ws) { return ws->feedback_time; }
+int NMPC_FN(status)(NMPC const *ws) { return ws ? ws->status : MRS_NULL_ARGUMENT; }
+int NMPC_FN(qp_iterations)(NMPC const *ws) { return ws ? ws->qp_iterations : 0; }
+int NMPC_FN(gn_iterations)(NMPC const *ws) { return ws ? ws->gn_iterations : 0; }
+double NMPC_FN(preparation_time)(NMPC const *ws) { return ws ? ws->preparation_time : NAN; }
+double NMPC_FN(feedback_time)(NMPC const *ws) { return ws ? ws->feedback_time : NAN; }
 
 int NMPC_FN(active_set)(NMPC const *ws, int *codes)
 {
+    if (!ws) return 0;
     if (codes) memcpy(codes, ws->work, sizeof(int) * (size_t)ws->nwork);
     return ws->nwork;
 }

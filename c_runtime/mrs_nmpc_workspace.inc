@@ -15,6 +15,8 @@
 #define MRS_WS_RS_ (MRS_WS_M * MRS_WS_N)   /* robot-stage blocks */
 
 struct MRS_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
+    int initialized;           /* 1 once initialize accepted a state */
     /* settings */
     int iterations;            /* Gauss-Newton steps per sample (1 = RTI) */
     double kkt_tolerance;
@@ -55,6 +57,9 @@ struct MRS_WS_TYPE {
     double xsave[(MRS_WS_N + 1) * MRS_WS_MNX_];
     double ssave[MRS_WS_NS + 1];
     int wsave[2 * MRS_WS_NQ_ + MRS_WS_NCA_];
+    double ugood[MRS_WS_N * MRS_WS_MNU_];      /* the plan a call started from (guard_plan) */
+    double xgood[(MRS_WS_N + 1) * MRS_WS_MNX_];
+    double sgood[MRS_WS_NS + 1];
     int work[2 * MRS_WS_NQ_ + MRS_WS_NCA_];    /* working set for the next QP */
     int nwork;
     int bsz[MRS_WS_NB];

@@ -9,6 +9,7 @@ struct MRS_WS_TYPE {
     int control;               /* MRS_CONTROL_* */
     int planned;               /* the NMPC has a plan */
     int replan_pending;        /* a heading jumped: the prepare makes a new plan */
+    int stepped;               /* a step was made (at core.t): the next must be later */
     double t;                  /* time of the last step */
     double x[MRS_WS_M * MRS_WS_NX];              /* the team's estimate */
     double P[MRS_WS_M * MRS_WS_NX * MRS_WS_NX];  /* each robot's covariance */

@@ -32,6 +32,25 @@ def _one_line_errors(fn):
 
 
 SPEC_ARG = click.argument("spec_path", metavar="SPEC", type=click.Path(dir_okay=False))
+PROBABILITY = click.FloatRange(0.0, 1.0)
+
+
+def fault_options(fn):
+    """--outliers, --dropouts, --odometry-dropouts: faults injected into the estimators' inputs
+    (per robot and sample, seeded with the run)."""
+    for name, what in (("odometry-dropouts", "robot odometry samples missing"),
+                       ("dropouts", "measurements missing"),
+                       ("outliers", "measurements replaced by a gross error (range 0.5-3 m or "
+                        "an angle 0.3-1.5 rad off)")):
+        fn = click.option(f"--{name}", type=PROBABILITY, default=0.0, show_default=True,
+                          help=f"Fraction of {what}.")(fn)
+    return fn
+
+
+def _faults(outliers: float, dropouts: float, odometry_dropouts: float):
+    from .loop.faults import Faults
+
+    return Faults(outliers=outliers, dropouts=dropouts, odometry_dropouts=odometry_dropouts)
 
 
 @click.group()
@@ -111,6 +130,8 @@ def build(spec_path: str, out_dir: str | None) -> None:
               "robots (implies --seeds 1).")
 @click.option("--workers", type=click.IntRange(min=1), default=None,
               help="Campaign worker processes (default: the number of CPUs).")
+@click.option("--scheduler", default=None, metavar="ADDRESS",
+              help="Campaign runs on the Dask cluster at ADDRESS (e.g. tcp://host:8786).")
 @click.option("--estimator", type=click.Choice(["spec", "truth", "ekf", "mhe"]), default="spec",
               show_default=True, help="State fed back to the controller ('spec': the spec's).")
 @click.option("--controller", type=click.Choice(["nmpc", "reference"]), default="nmpc",
@@ -118,26 +139,31 @@ def build(spec_path: str, out_dir: str | None) -> None:
 @click.option("--plant", type=click.Choice(["model", "exact"]), default="model",
               show_default=True, help="The robots move by the spec's discrete model (as the "
               "paper's simulations), or by the kinematics integrated finely.")
+@fault_options
 @click.pass_context
 @_one_line_errors
 def simulate(ctx: click.Context, spec_path: str, out_dir: str | None, seed: int,
-             seeds: int | None, headings: int | None, workers: int | None, estimator: str,
-             controller: str, plant: str) -> None:
+             seeds: int | None, headings: int | None, workers: int | None,
+             scheduler: str | None, estimator: str, controller: str, plant: str,
+             outliers: float, dropouts: float, odometry_dropouts: float) -> None:
     """Run Algorithm 1 on SPEC; write results.json and plots (or, with --seeds/--headings, a
     campaign of runs)."""
+    faults = _faults(outliers, dropouts, odometry_dropouts)
     if seeds is not None or headings is not None:
         if ctx.get_parameter_source("seed") is not click.core.ParameterSource.DEFAULT:
             raise click.UsageError("--seed is for one run; a campaign runs seeds 0..N-1")
         _campaign(spec_path, out_dir, seeds or 1, headings, workers, estimator, controller,
-                  plant)
+                  plant, faults, scheduler)
         return
+    if scheduler:
+        raise click.UsageError("--scheduler is for a campaign (--seeds or --headings)")
     from .study.closed_loop import run_closed_loop
 
     spec = load_spec(spec_path)
     out = Path(out_dir) if out_dir else Path("results") / spec.name
     name = spec.estimator.kind if estimator == "spec" else estimator
     result, plots = run_closed_loop(spec, name, controller, seed=seed, plant=plant, out=out,
-                                    progress=True)
+                                    faults=faults, progress=True)
     click.echo(json.dumps({k: result[k] for k in ("spec", "estimator", "controller",
                                                    "solver_failures")}))
     click.echo(f"results: {out / 'results.json'}")
@@ -146,14 +172,15 @@ def simulate(ctx: click.Context, spec_path: str, out_dir: str | None, seed: int,
 
 
 def _campaign(spec_path: str, out_dir: str | None, seeds: int, headings: int | None,
-              workers: int | None, estimator: str, controller: str, plant: str) -> None:
+              workers: int | None, estimator: str, controller: str, plant: str,
+              faults, scheduler: str | None) -> None:
     from .study.campaign import campaign
 
     spec = load_spec(spec_path)  # a bad spec stops here, before anything is written
     out = Path(out_dir) if out_dir else Path("results") / f"{spec.name}_campaign"
     report = campaign(spec_path, seeds, headings=headings, workers=workers,
                       estimator=estimator, controller=controller, plant=plant, out_dir=out,
-                      progress=True)
+                      progress=True, faults=faults, scheduler=scheduler)
     click.echo(json.dumps({"spec": report["spec"], "estimator": report["estimator"],
                            **report["summary"]}))
     for name in ("campaign.json", "campaign.csv"):
@@ -165,18 +192,25 @@ def _campaign(spec_path: str, out_dir: str | None, seeds: int, headings: int | N
 @SPEC_ARG
 @click.option("--runs", default=15, show_default=True, help="Monte-Carlo runs per noise case.")
 @click.option("--workers", default=2, show_default=True, help="Worker processes.")
+@click.option("--scheduler", default=None, metavar="ADDRESS",
+              help="Run on the Dask cluster at ADDRESS instead (e.g. tcp://host:8786).")
 @click.option("--seed", default=0, show_default=True)
 @click.option("--out", "out_dir", type=click.Path(file_okay=False),
               help="Results directory (default results/<spec name>_compare).")
+@fault_options
 @_one_line_errors
-def compare(spec_path: str, runs: int, workers: int, seed: int, out_dir: str | None) -> None:
+def compare(spec_path: str, runs: int, workers: int, scheduler: str | None, seed: int,
+            out_dir: str | None, outliers: float, dropouts: float,
+            odometry_dropouts: float) -> None:
     """Monte-Carlo study of MHE against EKF over the spec's noise cases."""
     from .study.compare import compare as run_compare
     from .study.tables import compare_table
 
     spec = load_spec(spec_path)
     out = Path(out_dir) if out_dir else Path("results") / f"{spec.name}_compare"
-    result = run_compare(spec_path, runs=runs, workers=workers, seed=seed, out_dir=out)
+    result = run_compare(spec_path, runs=runs, workers=workers, seed=seed, out_dir=out,
+                         faults=_faults(outliers, dropouts, odometry_dropouts),
+                         scheduler=scheduler)
     click.echo(compare_table(result))
     for name in ("compare.json", "compare.csv", "compare.png"):
         click.echo(f"results: {out / name}")

@@ -83,6 +83,8 @@ class Sensors(Strict):
     elevation_sigma: Positive | None = None
     odometry_sigma: dict[str, Positive]
     observer_odometry_sigma: dict[str, Positive] = Field(default_factory=dict)
+    # the sensor's physical range: a measured range outside (0, max_range] is refused
+    max_range: Positive = 50.0
 
 
 class InitialUncertainty(Strict):
@@ -108,6 +110,13 @@ class Estimator(Strict):
     startup_iterations: Annotated[int, Field(ge=1, le=10000)] = 6
     # robots of a station that reduce their hypotheses in the same sample (the others wait)
     startup_robots: Annotated[int, Field(ge=1)] = 2
+    # innovation gate: a measurement whose chi-square statistic on its predicted covariance
+    # exceeds the quantile of this probability is treated as missing (and counted); null: no gate
+    gate_probability: Annotated[float, Field(gt=0.5, lt=1.0)] | None = 0.9999
+    # the MHE's loss on measurement residuals that pass the gate: huber (quadratic within
+    # huber_threshold sigmas, linear outside) or quadratic
+    robust_loss: Literal["huber", "quadratic"] = "quadratic"
+    huber_threshold: Positive = 3.0
 
     @model_validator(mode="after")
     def _explicit_needs_weights(self) -> Estimator:

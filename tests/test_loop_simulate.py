@@ -92,3 +92,38 @@ def test_settle_time_finds_when_the_error_stays_small():
     t = np.arange(200) * 0.1
     err = np.where(t < 6.0, 1.0, 0.01)
     assert 6.0 <= settle_time(err, t, 0.1) <= 8.1
+
+
+def test_faults_reach_the_station_and_are_counted(tmp_path, small_spec_data):
+    """--dropouts: the station is told which measurements are missing (the valid flags it was
+    given are recorded), results.json counts them; no fault: the clean run."""
+    from mrsgen.loop.faults import Faults
+
+    small_spec_data["duration"] = 6.0
+    spec = load_spec(write_spec(tmp_path / "s.yaml", small_spec_data))
+    clean, none = run(spec, 3), run(spec, 3, faults=Faults())
+    np.testing.assert_array_equal(clean.x_est, none.x_est)
+    log = run(spec, 3, faults=Faults(dropouts=0.3))
+    missing = int(np.sum(~log.inputs["y_valid"]))
+    assert missing > 0 and results(log)["faults"]["dropouts"] == missing
+    injected = {"outliers": 0, "dropouts": 0, "odometry_dropouts": 0}
+    assert {k: results(clean)["faults"][k] for k in injected} == injected
+    assert not np.array_equal(log.x_est, clean.x_est) and np.all(np.isfinite(log.x_est))
+
+
+def test_outliers_are_gated_and_missing_odometry_held(tmp_path, small_spec_data):
+    """results.json counts per robot what its estimator gated and held; a gross outlier every
+    few samples is gated, each missing odometry sample held; none is a failure."""
+    from mrsgen.loop.faults import Faults
+
+    small_spec_data["duration"] = 6.0
+    spec = load_spec(write_spec(tmp_path / "s.yaml", small_spec_data))
+    log = run(spec, 3, faults=Faults(outliers=0.2, odometry_dropouts=0.2))
+    faults = results(log)["faults"]
+    names = [r.name for r in spec.observed]
+    assert set(faults["gated"]) == set(names) == set(faults["held"])
+    assert 0 < sum(faults["gated"].values()) <= faults["outliers"]
+    held = int(np.sum(~log.inputs["odometry_valid"][1:]))  # the first sample has no odometry
+    assert sum(faults["held"].values()) == held == faults["odometry_dropouts"] - int(
+        np.sum(~log.inputs["odometry_valid"][0]))
+    assert results(log)["estimator_failures"] == 0

@@ -45,9 +45,9 @@ def residual(y, x, kind):
 
 
 def reference_nlp(window, kind, dt, V, W, nu, lower, upper, x_lower=None, x_upper=None,
-                  missing=()):
+                  missing=(), huber=0.0):
     """Independent CasADi+IPOPT solve of one window (tight tolerance); `missing`: the window's
-    samples without a measurement."""
+    samples without a measurement; huber > 0: the Huber loss beyond that many sigmas."""
     n = window["n"]
     nx = window["x"].shape[1]
     nw = len(W)
@@ -61,7 +61,10 @@ def reference_nlp(window, kind, dt, V, W, nu, lower, upper, x_lower=None, x_uppe
         if k in missing:
             continue
         r = residual(window["y"][k], X[:, k], kind)
-        J += ca.sum1(V * r**2)
+        z2 = V * r**2
+        if huber > 0:
+            z2 = ca.if_else(z2 > huber**2, 2 * huber * np.sqrt(V) * ca.fabs(r) - huber**2, z2)
+        J += ca.sum1(z2)
     for k in range(n - 1):
         J += ca.sum1(W * (U[:, k] - window["odometry"][k]) ** 2)
         g.append(X[:, k + 1] - kinematics(X[:, k], U[:nu, k], U[nu:, k], dt, kind))
@@ -100,6 +103,19 @@ def sim_package():
     from mrsgen.runtime import build
 
     return build(EXAMPLES / "paper_sim.yaml")
+
+
+@pytest.fixture(scope="module")
+def sim_nogate_package(tmp_path_factory):
+    """Problem S without the innovation gate: odometry far past a bound makes honest innovations
+    large enough to gate valid measurements, and these tests are about the bounds."""
+    import yaml
+
+    from mrsgen.runtime import build
+
+    data = yaml.safe_load((EXAMPLES / "paper_sim.yaml").read_text())
+    data["estimator"]["gate_probability"] = None
+    return build(write_spec(tmp_path_factory.mktemp("nogate") / "paper_sim.yaml", data))
 
 
 @pytest.fixture(scope="module")
@@ -153,7 +169,8 @@ def test_converged_windows_match_independent_ipopt(sim_package, ground_package, 
         assert mhe.feedback(ys[k], odo[k - 1][:p.nu], odo[k - 1][p.nu:]) == mhe.status_codes.OK
         if k in (3, p.ne, p.ne + 1, steps):  # filling, just full, shifted (arrival cost), later
             window = mhe.window()
-            x_ref, w_ref, cost_ref = reference_nlp(window, which, dt, V, W, p.nu, lower, upper)
+            x_ref, w_ref, cost_ref = reference_nlp(window, which, dt, V, W, p.nu, lower, upper,
+                                                   huber=p.huber)
             assert mhe.iterate(60, 1e-13) == mhe.status_codes.OK
             got = mhe.window()
             assert got["n"] == min(k + 1, p.ne + 1)
@@ -189,7 +206,7 @@ def test_missing_measurements_match_ipopt_without_them(sim_package):
             first = k - window["n"] + 1
             missing = {d - first for d in dropped if first <= d <= k}
             x_ref, w_ref, cost_ref = reference_nlp(window, "aerial", dt, V, W, p.nu, lower,
-                                                   upper, missing=missing)
+                                                   upper, missing=missing, huber=p.huber)
             assert mhe.iterate(60, 1e-13) == ok
             got = mhe.window()
             np.testing.assert_allclose(got["x"], x_ref, rtol=0, atol=1e-5)
@@ -198,11 +215,11 @@ def test_missing_measurements_match_ipopt_without_them(sim_package):
             assert np.linalg.norm(mhe.x[:3] - xs[k, :3]) < 0.15
 
 
-def test_active_speed_bound_matches_ipopt(sim_package):
+def test_active_speed_bound_matches_ipopt(sim_nogate_package):
     """An odometry reading far past a speed bound: the clamped solve is the bounded NLP's."""
-    mhe = sim_package.mhe("R1")
+    mhe = sim_nogate_package.mhe("R1")
     p = mhe.problem
-    dt = sim_package.spec.dt
+    dt = sim_nogate_package.spec.dt
     rng = np.random.default_rng(5)
     meas_sigma, odo_sigma = np.array(p.measurement_sigma), np.array(p.odometry_sigma)
     xs, ys, odo = aerial_data(rng, 12, dt, meas_sigma, odo_sigma)
@@ -218,14 +235,15 @@ def test_active_speed_bound_matches_ipopt(sim_package):
     lower = np.where(np.array(p.bounded) == 1, p.w_lower, -np.inf)
     upper = np.where(np.array(p.bounded) == 1, p.w_upper, np.inf)
     x_ref, w_ref, _ = reference_nlp(got, "aerial", dt, 1 / meas_sigma**2, 1 / odo_sigma**2,
-                                    p.nu, lower, upper)
+                                    p.nu, lower, upper, huber=p.huber)
     np.testing.assert_allclose(got["x"], x_ref, atol=1e-5, rtol=0)
     np.testing.assert_allclose(got["w"], w_ref, atol=1e-5, rtol=0)
 
 
 @pytest.mark.parametrize("seed", [1, 2, 3])
-def test_several_bounds_match_ipopt(sim_package, seed):
+def test_several_bounds_match_ipopt(sim_nogate_package, seed):
     """Readings past and near the bounds of vx and wz in neighbouring intervals."""
+    sim_package = sim_nogate_package
     mhe = sim_package.mhe("R2")
     p = mhe.problem
     dt = sim_package.spec.dt
@@ -249,7 +267,7 @@ def test_several_bounds_match_ipopt(sim_package, seed):
     upper = np.where(np.array(p.bounded) == 1, p.w_upper, np.inf)
     assert np.all(got["w"] <= upper + 1e-12) and np.all(got["w"] >= lower - 1e-12)
     x_ref, w_ref, cost_ref = reference_nlp(got, "aerial", dt, 1 / meas_sigma**2,
-                                           1 / odo_sigma**2, p.nu, lower, upper)
+                                           1 / odo_sigma**2, p.nu, lower, upper, huber=p.huber)
     np.testing.assert_allclose(got["x"], x_ref, atol=1e-5, rtol=0)
     np.testing.assert_allclose(got["w"], w_ref, atol=1e-5, rtol=0)
     assert mhe.cost == pytest.approx(cost_ref, rel=1e-6)
@@ -444,7 +462,7 @@ def test_state_bounds_match_ipopt(state_bounds_package, ground_state_bounds_pack
         if k in (3, p.ne, p.ne + 1, steps):
             window = mhe.window()
             x_ref, w_ref, cost_ref = reference_nlp(window, which, dt, V, W, p.nu, lower, upper,
-                                                   x_lower, x_upper)
+                                                   x_lower, x_upper, huber=p.huber)
             assert mhe.iterate(100, 1e-13) == mhe.status_codes.OK
             got = mhe.window()
             assert np.all(got["x"] <= x_upper + 1e-9) and np.all(got["x"] >= x_lower - 1e-9)
@@ -457,7 +475,8 @@ def test_state_bounds_match_ipopt(state_bounds_package, ground_state_bounds_pack
             active += mhe.active_bounds
             # without the state bounds the optimum leaves them: they matter here
             if mhe.active_bounds:
-                x_free, _, _ = reference_nlp(window, which, dt, V, W, p.nu, lower, upper)
+                x_free, _, _ = reference_nlp(window, which, dt, V, W, p.nu, lower, upper,
+                                             huber=p.huber)
                 assert np.any(x_free > x_upper + 1e-4) or np.any(x_free < x_lower - 1e-4)
     assert active > 0
 

@@ -217,3 +217,32 @@ def test_at_most_startup_robots_reduce_in_one_sample(tmp_path):
     assert np.all(last > 0)  # every robot reduced in the end
     first = [int(np.argmax(spent[:, i] > 0)) for i in range(3)]
     assert first[2] > max(first[:2])  # the third waited for a slot
+
+
+def test_a_bad_time_is_refused_with_nothing_changed_and_missing_data_is_held(duo):
+    """t NaN or not after the last step's: a status, the workspace byte for byte as it was; the
+    next valid step goes on. Missing odometry (a flag, or no odometry at all) and a missing
+    measurement vector are what the estimators hold, not failures."""
+    spec, package = duo
+    codes = package.status
+    station = package.station(estimate="mhe")
+    inputs = simulate(spec, package, estimator="mhe", seed=2).inputs
+    snapshot = lambda: bytes(station._ffi.buffer(station._memory))  # noqa: E731
+    for k in range(3):
+        station.step(k * spec.dt, inputs["y"][k], None, inputs["u_odometry"][k],
+                     inputs["xi_odometry"][k])
+        station.prepare()
+    before = snapshot()
+    for t in (float("nan"), 2 * spec.dt, 1.0 * spec.dt):
+        station.step(t, inputs["y"][3], None, inputs["u_odometry"][3], inputs["xi_odometry"][3])
+        assert station.last_status == (codes.NOT_FINITE if t != t else codes.BAD_ARGUMENT)
+        assert snapshot() == before
+    for k in range(3, 8):
+        odometry, measured = [k % 2 == 0, True], [True, k % 5 > 0]
+        station.step(k * spec.dt, inputs["y"][k], measured, inputs["u_odometry"][k],
+                     inputs["xi_odometry"][k], odometry_valid=odometry)
+        assert station.last_status in (codes.OK, codes.CAPPED)
+        station.prepare()
+    assert station.estimator_failures == 0
+    x, _ = station.estimates()
+    assert np.all(np.isfinite(x))

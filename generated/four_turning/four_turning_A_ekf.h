@@ -6,8 +6,8 @@
  *     four_turning_A_ekf_init(&ekf);               once: noise and prior from the spec
  *     four_turning_A_ekf_start(&ekf, y);           the first measurement: eq. 14
  *     every sample after it:
- *         four_turning_A_ekf_predict(&ekf, u, xi); odometry measured over the last sample
- *         four_turning_A_ekf_update(&ekf, y);      the new measurement
+ *         four_turning_A_ekf_predict(&ekf, u, xi); odometry measured over the last sample (NULL: missing)
+ *         four_turning_A_ekf_update(&ekf, y);      the new measurement (NULL: none this sample)
  *         four_turning_A_ekf_get(&ekf, x, P);
  */
 #ifndef FOUR_TURNING_A_EKF_H
@@ -30,27 +30,50 @@ extern "C" {
 /* cffi-begin */
 typedef struct four_turning_A_ekf four_turning_A_ekf;
 
+/* Every call takes e non-NULL (FOUR_TURNING_NULL_ARGUMENT otherwise; the getters then return 0 or do
+ * nothing); a call that returns anything but FOUR_TURNING_OK has changed nothing in e. The boxes it
+ * checks: ranges in (0, 50.0] m; angles any finite value; odometry |speed| <= the
+ * speed box (6.0, 6.0, 7.0, 250.0, 250.0, 15.707963267948966: ODOMETRY_SPEED_FACTOR times the robot's limit, the
+ * observer's from max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0). */
 size_t four_turning_A_ekf_sizeof(void);
-/* Noise and initial uncertainty from the spec; estimate at zero. */
+/* Noise and initial uncertainty from the spec; estimate at zero; not started. */
 void four_turning_A_ekf_init(four_turning_A_ekf *e);
 /* Overrides the noise the filter assumes (standard deviations, as in the spec: the robot's
- * speeds, then the observer's; range, bearing[, elevation]). */
-void four_turning_A_ekf_set_noise(four_turning_A_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec.
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_FINITE (the guess is not finite; nothing changed). */
+ * speeds, then the observer's; range, bearing[, elevation]); all finite and > 0.
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_BAD_ARGUMENT (a sigma <= 0). */
+int four_turning_A_ekf_set_noise(four_turning_A_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
+/* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec; started.
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE (a range
+ * outside its box, or a guess outside the state box): then nothing changed (not started if it
+ * was not). */
 int four_turning_A_ekf_start(four_turning_A_ekf *e, const double *y);
-/* Sets the estimate and its covariance (row-major). */
-void four_turning_A_ekf_set_state(four_turning_A_ekf *e, const double *x, const double *P);
-/* Prediction over one sample with the measured speeds u (robot) and xi (observer).
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_FINITE (nothing changed). */
+/* Sets the estimate and its covariance (row-major, symmetric positive definite); started.
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE (x outside the
+ * state box), FOUR_TURNING_BAD_ARGUMENT (P not symmetric), FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
+int four_turning_A_ekf_set_state(four_turning_A_ekf *e, const double *x, const double *P);
+/* Prediction over one sample with the measured speeds u (robot) and xi (observer). u or xi NULL:
+ * missing odometry, the last sample's values are held with their sigmas times
+ * 3.0 (counted by held()).
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_FINITE,
+ * FOUR_TURNING_OUT_OF_RANGE (a speed outside the speed box), FOUR_TURNING_DIVERGED (the prediction left the
+ * state box or is not finite: the last good state is kept). */
 int four_turning_A_ekf_predict(four_turning_A_ekf *e, const double *u, const double *xi);
 /* Update with a measurement [r, theta, alpha]; angle residuals wrapped to (-pi, pi].
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_NOT_FINITE (nothing changed). */
+ * y NULL: no measurement this sample (FOUR_TURNING_OK, nothing done).
+ * A measurement whose innovation nu' S^-1 nu (S = H P H' + V on the predicted P) exceeds
+ * 21.107513466173287 (the chi-square quantile of the spec's gate_probability) is an outlier:
+ * treated as missing, FOUR_TURNING_OK, counted by gated(); after FOUR_TURNING_GATE_PATIENCE gated in a row the
+ * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_FINITE,
+ * FOUR_TURNING_OUT_OF_RANGE, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_DIVERGED (nothing changed). */
 int four_turning_A_ekf_update(four_turning_A_ekf *e, const double *y);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void four_turning_A_ekf_get(four_turning_A_ekf const *e, double *x, double *P);
-/* Seconds spent in the last predict or update. */
+/* Seconds spent in the last predict or update that got past its argument checks. */
 double four_turning_A_ekf_solve_time(four_turning_A_ekf const *e);
+/* Measurements refused by the innovation gate, and predictions with held odometry, since init. */
+int four_turning_A_ekf_gated(four_turning_A_ekf const *e);
+int four_turning_A_ekf_held(four_turning_A_ekf const *e);
 /* cffi-end */
 
 /* The workspace: all the filter's memory (several live side by side, nothing is global). Its

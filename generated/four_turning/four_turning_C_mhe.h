@@ -8,6 +8,7 @@
  *     every sample after it:
  *         four_turning_C_mhe_preparation(&mhe);        before the data: shift, arrival cost, linearise
  *         four_turning_C_mhe_feedback(&mhe, y, u, xi); the new measurement, the last sample's odometry
+ *                                                  (y NULL: none; u or xi NULL: missing, held)
  *         four_turning_C_mhe_get(&mhe, x, P);
  *
  * Window at sample q: samples q-NE..q. Decision variables: the states of the window and, per
@@ -38,49 +39,75 @@ extern "C" {
 /* cffi-begin */
 typedef struct four_turning_C_mhe four_turning_C_mhe;
 
+/* Every call takes e non-NULL (FOUR_TURNING_NULL_ARGUMENT otherwise; the getters then return 0 or do
+ * nothing); other pointers must be given unless a call says NULL is allowed. A call refused for its
+ * arguments or its call order changes nothing in e. The boxes: ranges in (0, 50.0] m,
+ * angles any finite value; odometry |speed| <= (6.0, 6.0, 7.0, 250.0, 250.0, 15.707963267948966) (robot's: ODOMETRY_SPEED_FACTOR
+ * times its limit; observer's: max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0)
+ * (positions 2 max_range, the heading only finite-ish). */
 size_t four_turning_C_mhe_sizeof(void);
 /* Weights and the initial arrival covariance from the spec; nothing started. */
 void four_turning_C_mhe_init(four_turning_C_mhe *e);
-/* Noise (standard deviations, robot's speeds then observer's; range, bearing[, elevation]):
- * recomputes W and V with the spec's rule (inverse variance). */
-void four_turning_C_mhe_set_noise(four_turning_C_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Sets W and V (diagonals) directly. */
-void four_turning_C_mhe_set_weights(four_turning_C_mhe *e, const double *odometry_weight, const double *measurement_weight);
-/* GN iterations per feedback (1 = real-time iteration). */
-void four_turning_C_mhe_set_iterations(four_turning_C_mhe *e, int iterations);
+/* Noise (standard deviations, robot's speeds then observer's; range, bearing[, elevation]), all
+ * finite and > 0: recomputes W and V with the spec's rule (inverse variance).
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_BAD_ARGUMENT (a sigma <= 0). */
+int four_turning_C_mhe_set_noise(four_turning_C_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
+/* Sets W and V (diagonals) directly; all finite and > 0.
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_BAD_ARGUMENT. */
+int four_turning_C_mhe_set_weights(four_turning_C_mhe *e, const double *odometry_weight, const double *measurement_weight);
+/* GN iterations per feedback (1 = real-time iteration), in 1..10000.
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_BAD_ARGUMENT. */
+int four_turning_C_mhe_set_iterations(four_turning_C_mhe *e, int iterations);
 /* Eq. 14: a window of one sample, the pose from the measurement, heading 0, the arrival prior
- * from the spec's initial sigmas; solved.
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
+ * from the spec's initial sigmas; solved. A start that fails leaves the estimator not started.
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE (nothing
+ * changed), FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_DIVERGED. */
 int four_turning_C_mhe_start(four_turning_C_mhe *e, const double *y);
-/* Puts the heading of the whole window and of the prior mean at phi (heading hypotheses). */
-void four_turning_C_mhe_set_heading(four_turning_C_mhe *e, double phi);
+/* Puts the heading of the whole window and of the prior mean at phi (heading hypotheses).
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE. */
+int four_turning_C_mhe_set_heading(four_turning_C_mhe *e, double phi);
 /* Adds delta to the heading of every state of the window (not the prior): a restart of the
- * heading in another basin, to be followed by iterate(). */
-void four_turning_C_mhe_rotate_heading(four_turning_C_mhe *e, double delta);
-/* Overrides the arrival prior (mean and covariance A^-1, row-major). */
-void four_turning_C_mhe_set_prior(four_turning_C_mhe *e, const double *xbar, const double *P0);
+ * heading in another basin, to be followed by iterate().
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE. */
+int four_turning_C_mhe_rotate_heading(four_turning_C_mhe *e, double delta);
+/* Overrides the arrival prior (mean in the state box, covariance A^-1 row-major, symmetric
+ * positive definite). Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED,
+ * FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE, FOUR_TURNING_BAD_ARGUMENT (not symmetric), FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
+int four_turning_C_mhe_set_prior(four_turning_C_mhe *e, const double *xbar, const double *P0);
 /* Grows or shifts the window (arrival cost update on a shift) and linearises it. Called again
  * before feedback (e.g. after set_noise) it only linearises again. Setters between preparation
  * and feedback are fine: feedback then linearises again itself.
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_NOT_FINITE (the old
- * prior is kept). */
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_POSITIVE_DEFINITE,
+ * FOUR_TURNING_DIVERGED (the arrival update failed or left the state box: the old prior is kept; the
+ * window has advanced, feedback may follow). */
 int four_turning_C_mhe_preparation(four_turning_C_mhe *e);
 /* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
- * measured over the last sample: the GN step(s); the estimate of x_q and its covariance are then
- * ready (on a failure: the prediction).
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE,
- * FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
+ * measured over the last sample (either NULL: missing, the last sample's values held with their
+ * sigmas times 3.0, counted by held()): the GN step(s); the estimate of x_q
+ * and its covariance are then ready.
+ * A measurement whose innovation nu' S^-1 nu on the filter's prediction exceeds
+ * 21.107513466173287 (the chi-square quantile of gate_probability) is treated as missing
+ * (counted by gated(); its cost counts as that threshold); after FOUR_TURNING_GATE_PATIENCE gated in a
+ * row the gate is suspended until as many pass it in a row
+ * (no lockout of an estimate that is off).
+ * Returns FOUR_TURNING_OK; refused with nothing changed: FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED,
+ * FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE; the sample taken without its
+ * measurement, the estimate the prediction (the last good iterate kept): FOUR_TURNING_NOT_POSITIVE_DEFINITE,
+ * FOUR_TURNING_NOT_FINITE, FOUR_TURNING_DIVERGED (the step left the state box or is not finite). */
 int four_turning_C_mhe_feedback(four_turning_C_mhe *e, const double *y, const double *u, const double *xi);
 /* Gauss-Newton on the current window to convergence (step < tol) or max_iter iterations, with
- * backtracking on an l1 merit function (the real-time iteration takes full steps).
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_CONVERGED, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_PREPARED (between
- * preparation and feedback), FOUR_TURNING_NOT_FINITE, FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
+ * backtracking on an l1 merit function (the real-time iteration takes full steps); max_iter in
+ * 1..10000, tol finite and > 0.
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_CONVERGED; refused: FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED,
+ * FOUR_TURNING_NOT_PREPARED (between preparation and feedback), FOUR_TURNING_BAD_ARGUMENT; the window as it was
+ * before the call: FOUR_TURNING_NOT_FINITE, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_DIVERGED. */
 int four_turning_C_mhe_iterate(four_turning_C_mhe *e, int max_iter, double tol);
 /* The estimate of x_q and its covariance (either may be NULL). */
 void four_turning_C_mhe_get(four_turning_C_mhe const *e, double *x, double *P);
-/* The window: states (NS x NX), speeds (NE x NW), prior mean and covariance; returns n. */
+/* The window: states (NS x NX), speeds (NE x NW), prior mean and covariance (any may be NULL);
+ * returns n. */
 int four_turning_C_mhe_get_window(four_turning_C_mhe const *e, double *x, double *w, double *xbar, double *P0);
-/* The window's data: measurements (NS x NY) and odometry (NE x NW); returns n. */
+/* The window's data: measurements (NS x NY) and odometry (NE x NW), either may be NULL; returns n. */
 int four_turning_C_mhe_get_data(four_turning_C_mhe const *e, double *y, double *odometry);
 /* The objective at the current iterate (nonlinear; not timed). */
 double four_turning_C_mhe_cost(four_turning_C_mhe const *e);
@@ -93,6 +120,9 @@ int four_turning_C_mhe_last_iterations(four_turning_C_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double four_turning_C_mhe_preparation_time(four_turning_C_mhe const *e);
 double four_turning_C_mhe_feedback_time(four_turning_C_mhe const *e);
+/* Measurements refused by the innovation gate, and samples with held odometry, since init. */
+int four_turning_C_mhe_gated(four_turning_C_mhe const *e);
+int four_turning_C_mhe_held(four_turning_C_mhe const *e);
 /* cffi-end */
 
 /* The workspace: all the estimator's memory (several live side by side, nothing is global).

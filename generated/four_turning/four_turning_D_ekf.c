@@ -9,5 +9,8 @@
 #define NU FOUR_TURNING_D_EKF_NU
 #define NY FOUR_TURNING_D_EKF_NY
 #define NW FOUR_TURNING_D_EKF_NW
+#define MAX_RANGE 50.0
+#define GATE_THRESHOLD 21.107513466173287
+#define HOLD_SIGMA_FACTOR 3.0
 
 #include "four_turning_ekf.inc"

@@ -39,10 +39,13 @@ void four_turning_D_estimator_init(four_turning_D_estimator *e);
 /* FOUR_TURNING_ESTIMATE_MHE or FOUR_TURNING_ESTIMATE_EKF; the estimator must start again.
  * Returns FOUR_TURNING_OK, FOUR_TURNING_BAD_ARGUMENT (nothing changed). */
 int four_turning_D_estimator_set_kind(four_turning_D_estimator *e, int kind);
-/* The noise both estimators assume (standard deviations as in the spec). */
-void four_turning_D_estimator_set_noise(four_turning_D_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14 from the first measurement.
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
+/* The noise both estimators assume (standard deviations as in the spec, finite and > 0).
+ * Returns FOUR_TURNING_OK; refused with nothing changed: FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE,
+ * FOUR_TURNING_BAD_ARGUMENT. */
+int four_turning_D_estimator_set_noise(four_turning_D_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
+/* Eq. 14 from the first measurement; a failed start leaves the estimator not started.
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE,
+ * FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
 int four_turning_D_estimator_start(four_turning_D_estimator *e, const double *y);
 /* The new measurement y (NULL: none this sample) and the odometry u (robot) and xi (observer)
  * measured over the last sample; the estimate is then ready (on a failure: the prediction).
@@ -66,6 +69,9 @@ int four_turning_D_estimator_started(four_turning_D_estimator const *e);
 int four_turning_D_estimator_hypotheses(four_turning_D_estimator const *e);
 int four_turning_D_estimator_reductions(four_turning_D_estimator const *e);
 int four_turning_D_estimator_reduction_iterations(four_turning_D_estimator const *e);
+/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry. */
+int four_turning_D_estimator_gated(four_turning_D_estimator const *e);
+int four_turning_D_estimator_held(four_turning_D_estimator const *e);
 double four_turning_D_estimator_cost(four_turning_D_estimator const *e);
 /* Seconds spent in the last start or feedback, and in the last preparation. */
 double four_turning_D_estimator_feedback_time(four_turning_D_estimator const *e);

@@ -136,6 +136,65 @@ static inline int four_turning_all_finite(int n, const double *x)
     return 1;
 }
 
+/* A value's box check: FOUR_TURNING_OK when all n entries are finite and |x[i]| <= box[i];
+ * FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE otherwise (odometry speeds, states). */
+static inline int four_turning_check_box(int n, const double *x, const double *box)
+{
+    int i;
+    if (!four_turning_all_finite(n, x)) return FOUR_TURNING_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!(fabs(x[i]) <= box[i])) return FOUR_TURNING_OUT_OF_RANGE;
+    }
+    return FOUR_TURNING_OK;
+}
+
+/* A measurement [range, angles...]: finite (FOUR_TURNING_NOT_FINITE) and every range row (angle_row 0)
+ * in (0, max_range] (FOUR_TURNING_OUT_OF_RANGE); angles may be any finite value (wrapped where compared). */
+static inline int four_turning_check_measurement(int n, const double *y, const int *angle_row,
+                                        double max_range)
+{
+    int i;
+    if (!four_turning_all_finite(n, y)) return FOUR_TURNING_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!angle_row[i] && !(y[i] > 0.0 && y[i] <= max_range)) return FOUR_TURNING_OUT_OF_RANGE;
+    }
+    return FOUR_TURNING_OK;
+}
+
+/* Noise sigmas or weights: finite (FOUR_TURNING_NOT_FINITE) and positive (FOUR_TURNING_BAD_ARGUMENT). */
+static inline int four_turning_check_positive(int n, const double *v)
+{
+    int i;
+    if (!four_turning_all_finite(n, v)) return FOUR_TURNING_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!(v[i] > 0.0)) return FOUR_TURNING_BAD_ARGUMENT;
+    }
+    return FOUR_TURNING_OK;
+}
+
+/* A covariance P (n x n): finite (FOUR_TURNING_NOT_FINITE), symmetric to rounding (FOUR_TURNING_BAD_ARGUMENT) and
+ * positive definite (FOUR_TURNING_NOT_POSITIVE_DEFINITE, by a Cholesky factorisation in scratch, n x n). */
+static inline int four_turning_check_covariance(int n, const double *P, double *scratch)
+{
+    int i, j;
+    if (!four_turning_all_finite(n * n, P)) return FOUR_TURNING_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < i; ++j) {
+            const double a = P[i * n + j], b = P[j * n + i];
+            if (fabs(a - b) > 1e-9 * (fabs(a) + fabs(b)) + 1e-300) return FOUR_TURNING_BAD_ARGUMENT;
+        }
+    }
+    for (i = 0; i < n * n; ++i) scratch[i] = P[i];
+    return four_turning_cholesky(n, scratch);
+}
+
+/* The Huber loss's IRLS weight of a residual of z sigmas: 1 within c sigmas, c / |z| outside. */
+static inline double four_turning_huber_weight(double z, double c)
+{
+    const double a = fabs(z);
+    return a > c ? c / a : 1.0;
+}
+
 /* Angle to (-pi, pi]; exact for angles already inside (the common case, a fast path). */
 static inline double four_turning_wrap_angle(double a)
 {

@@ -5,6 +5,8 @@
  *   FOUR_TURNING_WS_STATE_BOUNDS  1 when some state is bounded (the held-state fields exist)
  * Included once per robot by its generated header; the parameters are undefined at the end.
  * The window holds the oldest sample first. */
+#include "four_turning_gate.h"
+
 struct FOUR_TURNING_WS_TYPE {
     int n;                                          /* samples in the window (1..NE+1) */
     int started;
@@ -22,7 +24,18 @@ struct FOUR_TURNING_WS_TYPE {
     double w[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];
     double y[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NY];
     int yvalid[FOUR_TURNING_WS_NE + 1];                      /* 0: no measurement at that sample */
+    int ygated[FOUR_TURNING_WS_NE + 1];                      /* 1: its measurement failed the gate */
+    double rw[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NY];           /* Huber IRLS weights (robust loss only) */
     double odo[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];
+    int oheld[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];               /* 1: odometry missing, held (inflated) */
+    double odo_last[FOUR_TURNING_WS_NW];                    /* the last odometry: held when missing */
+    int gated, held;                                /* counts since init */
+    four_turning_gate_state gate;                            /* its state across samples */
+    /* the last good iterate and estimate: restored when a step fails or diverges */
+    double x_good[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];
+    double w_good[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];
+    double xq_good[FOUR_TURNING_WS_NX];
+    double Pq_good[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[FOUR_TURNING_WS_NX];
     double P0[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];

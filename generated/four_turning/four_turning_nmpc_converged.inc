@@ -92,10 +92,13 @@ static int iterate(NMPC *ws, const double *x0, int max_iter, double tol)
 int NMPC_FN(iterate)(NMPC *ws, const double *x0)
 {
     const double t0 = four_turning_seconds();
+    int status = feedback_check(ws, x0);
+    if (status != FOUR_TURNING_OK) return status;
     if (ws->iterations <= 1) return NMPC_FN(feedback)(ws, x0);
-    ws->status = iterate(ws, x0, ws->iterations, ws->kkt_tolerance);
+    save_plan(ws);
+    status = iterate(ws, x0, ws->iterations, ws->kkt_tolerance);
     /* stopping at the iteration limit is what the iterated mode does each sample */
-    if (ws->status == FOUR_TURNING_NOT_CONVERGED) ws->status = FOUR_TURNING_OK;
+    ws->status = guard_plan(ws, status == FOUR_TURNING_NOT_CONVERGED ? FOUR_TURNING_OK : status);
     ws->feedback_time = four_turning_seconds() - t0;
     return ws->status;
 }
@@ -114,14 +117,21 @@ static int pair_active(NMPC const *ws)
 #endif
 int NMPC_FN(solve)(NMPC *ws, const double *x0, double t)
 {
+    if (!ws) return FOUR_TURNING_NULL_ARGUMENT;
     return NMPC_FN(solve_to)(ws, x0, t, SOLVE_MAX_ITER, ws->kkt_tolerance);
 }
 
 int NMPC_FN(solve_to)(NMPC *ws, const double *x0, double t, int max_iter, double tol)
 {
     const double t0 = four_turning_seconds();
-    ws->status = NMPC_FN(initialize)(ws, x0, t);
-    if (ws->status != FOUR_TURNING_OK) return ws->status;
+    int status = usable(ws, 0);
+    if (status == FOUR_TURNING_OK && !x0) status = FOUR_TURNING_NULL_ARGUMENT;
+    if (status == FOUR_TURNING_OK && (max_iter < 1 || max_iter > MAX_SOLVE_ITER ||
+                             !four_turning_all_finite(1, &tol) || !(tol > 0.0)))
+        status = FOUR_TURNING_BAD_ARGUMENT;
+    if (status == FOUR_TURNING_OK) status = NMPC_FN(initialize)(ws, x0, t);   /* checks x0 and t */
+    if (status != FOUR_TURNING_OK) return status;
+    save_plan(ws);   /* the initial plan: what a solve that blows up leaves */
     prepare(ws);
     ws->status = iterate(ws, x0, max_iter, tol);
     if (ws->status == FOUR_TURNING_QP_INFEASIBLE && ws->gn_iterations == 1) {
@@ -169,6 +179,7 @@ int NMPC_FN(solve_to)(NMPC *ws, const double *x0, double t, int max_iter, double
         }
     }
 #endif
+    ws->status = guard_plan(ws, ws->status);
     ws->feedback_time = four_turning_seconds() - t0;
     return ws->status;
 }

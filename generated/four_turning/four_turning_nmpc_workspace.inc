@@ -15,6 +15,8 @@
 #define FOUR_TURNING_WS_RS_ (FOUR_TURNING_WS_M * FOUR_TURNING_WS_N)   /* robot-stage blocks */
 
 struct FOUR_TURNING_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
+    int initialized;           /* 1 once initialize accepted a state */
     /* settings */
     int iterations;            /* Gauss-Newton steps per sample (1 = RTI) */
     double kkt_tolerance;
@@ -55,6 +57,9 @@ struct FOUR_TURNING_WS_TYPE {
     double xsave[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];
     double ssave[FOUR_TURNING_WS_NS + 1];
     int wsave[2 * FOUR_TURNING_WS_NQ_ + FOUR_TURNING_WS_NCA_];
+    double ugood[FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU_];      /* the plan a call started from (guard_plan) */
+    double xgood[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];
+    double sgood[FOUR_TURNING_WS_NS + 1];
     int work[2 * FOUR_TURNING_WS_NQ_ + FOUR_TURNING_WS_NCA_];    /* working set for the next QP */
     int nwork;
     int bsz[FOUR_TURNING_WS_NB];

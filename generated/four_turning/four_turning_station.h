@@ -71,22 +71,30 @@ void four_turning_station_init(four_turning_station *st);
  * (FOUR_TURNING_CONTROL_NMPC, _REFERENCE); the estimators start again and the plan is made anew.
  * Returns FOUR_TURNING_OK, FOUR_TURNING_BAD_ARGUMENT (nothing changed). */
 int four_turning_station_set_modes(four_turning_station *st, int estimate, int control);
-/* The noise robot's estimators assume (standard deviations as in the spec).
- * Returns FOUR_TURNING_OK, FOUR_TURNING_BAD_ARGUMENT (no such robot). */
+/* The noise robot's estimators assume (standard deviations as in the spec, finite and > 0).
+ * Returns FOUR_TURNING_OK; refused with nothing changed: FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE,
+ * FOUR_TURNING_BAD_ARGUMENT (no such robot, or a sigma <= 0). */
 int four_turning_station_set_noise(four_turning_station *st, int robot, const double *odometry_sigma, const double *measurement_sigma);
-/* One sample at time t: the measurements y (M x NY, y_valid[i] 0: robot i's is missing), the
- * odometry of the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator
- * uses it; the same row M times with one odometer, rows of their own when each robot's
- * measurements come on their own clock) over the last sample -> the commands u (M x NU). Returns FOUR_TURNING_OK, else the first failing part's status (each in
- * _estimator_status and _control_status): FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_PREPARED,
- * FOUR_TURNING_NOT_FINITE, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_QP_INFEASIBLE, FOUR_TURNING_QP_MAX_ITER,
- * FOUR_TURNING_QP_NOT_CONVEX, FOUR_TURNING_QP_BAD_INPUT; FOUR_TURNING_BAD_ARGUMENT with external states. */
-int four_turning_station_step(four_turning_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, double *u);
+/* One sample at time t (finite, later than the last step's): the measurements y (M x NY;
+ * y_valid[i] 0: robot i's is missing; y_valid NULL: all valid; y NULL: none), the odometry of
+ * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
+ * same row M times with one odometer, rows of their own when each robot's measurements come on
+ * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
+ * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
+ * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns FOUR_TURNING_OK, FOUR_TURNING_CAPPED,
+ * else the first failing part's status (each in _estimator_status and _control_status):
+ * FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE,
+ * FOUR_TURNING_DIVERGED, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_QP_INFEASIBLE, FOUR_TURNING_QP_MAX_ITER,
+ * FOUR_TURNING_QP_NOT_CONVEX, FOUR_TURNING_QP_BAD_INPUT. Refused with nothing changed: FOUR_TURNING_NULL_ARGUMENT
+ * (st or u NULL), FOUR_TURNING_NOT_FINITE (t), FOUR_TURNING_BAD_ARGUMENT (t not after the last step's, or
+ * external states). */
+int four_turning_station_step(four_turning_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid, double *u);
 /* The same with the states given (M x NX; covariances M x NX x NX or NULL: no margins), for
- * FOUR_TURNING_ESTIMATE_EXTERNAL. Returns what _step returns; FOUR_TURNING_BAD_ARGUMENT otherwise. */
+ * FOUR_TURNING_ESTIMATE_EXTERNAL. Returns what _step returns (FOUR_TURNING_NULL_ARGUMENT for x NULL);
+ * FOUR_TURNING_BAD_ARGUMENT in another mode. */
 int four_turning_station_step_with_states(four_turning_station *st, double t, const double *x, const double *P, double *u);
 /* Only the estimators' part of a step (a study of the estimators, no control). */
-int four_turning_station_estimate(four_turning_station *st, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry);
+int four_turning_station_estimate(four_turning_station *st, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid);
 /* Before the next sample's data. Returns FOUR_TURNING_OK or the first failing preparation's status
  * (FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_QP_NOT_CONVEX, FOUR_TURNING_QP_BAD_INPUT). */
 int four_turning_station_prepare(four_turning_station *st);
@@ -105,6 +113,9 @@ int four_turning_station_estimator_failures(four_turning_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int four_turning_station_reduction_iterations(four_turning_station const *st, int robot);
+/* Since init: robot's measurements refused by its innovation gate, and its samples with held
+ * (missing) odometry. Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_BAD_ARGUMENT (no such robot). */
+int four_turning_station_data_counts(four_turning_station const *st, int robot, int *gated, int *held);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double four_turning_station_step_time(four_turning_station const *st);

@@ -9,6 +9,7 @@ struct FOUR_TURNING_WS_TYPE {
     int control;               /* FOUR_TURNING_CONTROL_* */
     int planned;               /* the NMPC has a plan */
     int replan_pending;        /* a heading jumped: the prepare makes a new plan */
+    int stepped;               /* a step was made (at core.t): the next must be later */
     double t;                  /* time of the last step */
     double x[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NX];              /* the team's estimate */
     double P[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];  /* each robot's covariance */

@@ -25,14 +25,19 @@ enum four_turning_status {
     /* linear algebra */
     FOUR_TURNING_NOT_POSITIVE_DEFINITE = 10, /* a covariance or Hessian lost positive definiteness */
     FOUR_TURNING_NOT_FINITE = 11,            /* an input or a result is NaN or infinite */
+    FOUR_TURNING_DIVERGED = 12,              /* the solver's state blew up (outside its documented box):
+                                     * its last good state was restored */
     /* call order and iteration */
     FOUR_TURNING_NOT_PREPARED = 20,          /* feedback without a (successful) preparation */
     FOUR_TURNING_NOT_CONVERGED = 21,         /* an iterated solve stopped at its iteration limit */
     FOUR_TURNING_NOT_STARTED = 22,           /* an estimator used before its start */
+    FOUR_TURNING_NOT_INITIALIZED = 24,       /* a controller used before its initialise */
     FOUR_TURNING_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
                                      * safe one found (not a failure) */
     /* arguments */
-    FOUR_TURNING_BAD_ARGUMENT = 30           /* an argument out of its documented range */
+    FOUR_TURNING_BAD_ARGUMENT = 30,          /* an argument out of its documented range */
+    FOUR_TURNING_NULL_ARGUMENT = 31,         /* a NULL pointer where the header does not allow one */
+    FOUR_TURNING_OUT_OF_RANGE = 32           /* a finite value outside its documented physical box */
 };
 
 /* A short English description of a status code ("unknown status" for any other number). */

@@ -81,7 +81,7 @@ static int replay(const char *path)
             return 2;
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
-        i = four_turning_station_step(&station, t, y, flags, uo, xo, u);
+        i = four_turning_station_step(&station, t, y, flags, uo, xo, NULL, u);
         failed |= i != FOUR_TURNING_OK && i != FOUR_TURNING_CAPPED;
         four_turning_station_get_estimate(&station, x, P);
         for (i = 0; i < M; ++i) printf("%d ", four_turning_station_estimator_status(&station, i));

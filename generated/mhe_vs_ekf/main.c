@@ -81,7 +81,7 @@ static int replay(const char *path)
             return 2;
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
-        i = mhe_vs_ekf_station_step(&station, t, y, flags, uo, xo, u);
+        i = mhe_vs_ekf_station_step(&station, t, y, flags, uo, xo, NULL, u);
         failed |= i != MHE_VS_EKF_OK && i != MHE_VS_EKF_CAPPED;
         mhe_vs_ekf_station_get_estimate(&station, x, P);
         for (i = 0; i < M; ++i) printf("%d ", mhe_vs_ekf_station_estimator_status(&station, i));

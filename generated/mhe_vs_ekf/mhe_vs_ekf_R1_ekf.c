@@ -9,5 +9,8 @@
 #define NU MHE_VS_EKF_R1_EKF_NU
 #define NY MHE_VS_EKF_R1_EKF_NY
 #define NW MHE_VS_EKF_R1_EKF_NW
+#define MAX_RANGE 50.0
+#define GATE_THRESHOLD 21.107513466173287
+#define HOLD_SIGMA_FACTOR 3.0
 
 #include "mhe_vs_ekf_ekf.inc"

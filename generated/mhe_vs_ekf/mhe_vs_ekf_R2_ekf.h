@@ -6,8 +6,8 @@
  *     mhe_vs_ekf_R2_ekf_init(&ekf);               once: noise and prior from the spec
  *     mhe_vs_ekf_R2_ekf_start(&ekf, y);           the first measurement: eq. 14
  *     every sample after it:
- *         mhe_vs_ekf_R2_ekf_predict(&ekf, u, xi); odometry measured over the last sample
- *         mhe_vs_ekf_R2_ekf_update(&ekf, y);      the new measurement
+ *         mhe_vs_ekf_R2_ekf_predict(&ekf, u, xi); odometry measured over the last sample (NULL: missing)
+ *         mhe_vs_ekf_R2_ekf_update(&ekf, y);      the new measurement (NULL: none this sample)
  *         mhe_vs_ekf_R2_ekf_get(&ekf, x, P);
  */
 #ifndef MHE_VS_EKF_R2_EKF_H
@@ -30,27 +30,50 @@ extern "C" {
 /* cffi-begin */
 typedef struct mhe_vs_ekf_R2_ekf mhe_vs_ekf_R2_ekf;
 
+/* Every call takes e non-NULL (MHE_VS_EKF_NULL_ARGUMENT otherwise; the getters then return 0 or do
+ * nothing); a call that returns anything but MHE_VS_EKF_OK has changed nothing in e. The boxes it
+ * checks: ranges in (0, 50.0] m; angles any finite value; odometry |speed| <= the
+ * speed box (6.0, 6.0, 6.0, 7.0, 500.0, 500.0, 31.41592653589793: ODOMETRY_SPEED_FACTOR times the robot's limit, the
+ * observer's from max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0). */
 size_t mhe_vs_ekf_R2_ekf_sizeof(void);
-/* Noise and initial uncertainty from the spec; estimate at zero. */
+/* Noise and initial uncertainty from the spec; estimate at zero; not started. */
 void mhe_vs_ekf_R2_ekf_init(mhe_vs_ekf_R2_ekf *e);
 /* Overrides the noise the filter assumes (standard deviations, as in the spec: the robot's
- * speeds, then the observer's; range, bearing[, elevation]). */
-void mhe_vs_ekf_R2_ekf_set_noise(mhe_vs_ekf_R2_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE (the guess is not finite; nothing changed). */
+ * speeds, then the observer's; range, bearing[, elevation]); all finite and > 0.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_BAD_ARGUMENT (a sigma <= 0). */
+int mhe_vs_ekf_R2_ekf_set_noise(mhe_vs_ekf_R2_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
+/* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec; started.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (a range
+ * outside its box, or a guess outside the state box): then nothing changed (not started if it
+ * was not). */
 int mhe_vs_ekf_R2_ekf_start(mhe_vs_ekf_R2_ekf *e, const double *y);
-/* Sets the estimate and its covariance (row-major). */
-void mhe_vs_ekf_R2_ekf_set_state(mhe_vs_ekf_R2_ekf *e, const double *x, const double *P);
-/* Prediction over one sample with the measured speeds u (robot) and xi (observer).
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE (nothing changed). */
+/* Sets the estimate and its covariance (row-major, symmetric positive definite); started.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (x outside the
+ * state box), MHE_VS_EKF_BAD_ARGUMENT (P not symmetric), MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
+int mhe_vs_ekf_R2_ekf_set_state(mhe_vs_ekf_R2_ekf *e, const double *x, const double *P);
+/* Prediction over one sample with the measured speeds u (robot) and xi (observer). u or xi NULL:
+ * missing odometry, the last sample's values are held with their sigmas times
+ * 3.0 (counted by held()).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_FINITE,
+ * MHE_VS_EKF_OUT_OF_RANGE (a speed outside the speed box), MHE_VS_EKF_DIVERGED (the prediction left the
+ * state box or is not finite: the last good state is kept). */
 int mhe_vs_ekf_R2_ekf_predict(mhe_vs_ekf_R2_ekf *e, const double *u, const double *xi);
 /* Update with a measurement [r, theta, alpha]; angle residuals wrapped to (-pi, pi].
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_NOT_FINITE (nothing changed). */
+ * y NULL: no measurement this sample (MHE_VS_EKF_OK, nothing done).
+ * A measurement whose innovation nu' S^-1 nu (S = H P H' + V on the predicted P) exceeds
+ * 21.107513466173287 (the chi-square quantile of the spec's gate_probability) is an outlier:
+ * treated as missing, MHE_VS_EKF_OK, counted by gated(); after MHE_VS_EKF_GATE_PATIENCE gated in a row the
+ * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_FINITE,
+ * MHE_VS_EKF_OUT_OF_RANGE, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_DIVERGED (nothing changed). */
 int mhe_vs_ekf_R2_ekf_update(mhe_vs_ekf_R2_ekf *e, const double *y);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void mhe_vs_ekf_R2_ekf_get(mhe_vs_ekf_R2_ekf const *e, double *x, double *P);
-/* Seconds spent in the last predict or update. */
+/* Seconds spent in the last predict or update that got past its argument checks. */
 double mhe_vs_ekf_R2_ekf_solve_time(mhe_vs_ekf_R2_ekf const *e);
+/* Measurements refused by the innovation gate, and predictions with held odometry, since init. */
+int mhe_vs_ekf_R2_ekf_gated(mhe_vs_ekf_R2_ekf const *e);
+int mhe_vs_ekf_R2_ekf_held(mhe_vs_ekf_R2_ekf const *e);
 /* cffi-end */
 
 /* The workspace: all the filter's memory (several live side by side, nothing is global). Its

@@ -39,10 +39,13 @@ void mhe_vs_ekf_R3_estimator_init(mhe_vs_ekf_R3_estimator *e);
 /* MHE_VS_EKF_ESTIMATE_MHE or MHE_VS_EKF_ESTIMATE_EKF; the estimator must start again.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT (nothing changed). */
 int mhe_vs_ekf_R3_estimator_set_kind(mhe_vs_ekf_R3_estimator *e, int kind);
-/* The noise both estimators assume (standard deviations as in the spec). */
-void mhe_vs_ekf_R3_estimator_set_noise(mhe_vs_ekf_R3_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14 from the first measurement.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
+/* The noise both estimators assume (standard deviations as in the spec, finite and > 0).
+ * Returns MHE_VS_EKF_OK; refused with nothing changed: MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE,
+ * MHE_VS_EKF_BAD_ARGUMENT. */
+int mhe_vs_ekf_R3_estimator_set_noise(mhe_vs_ekf_R3_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
+/* Eq. 14 from the first measurement; a failed start leaves the estimator not started.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE,
+ * MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
 int mhe_vs_ekf_R3_estimator_start(mhe_vs_ekf_R3_estimator *e, const double *y);
 /* The new measurement y (NULL: none this sample) and the odometry u (robot) and xi (observer)
  * measured over the last sample; the estimate is then ready (on a failure: the prediction).
@@ -66,6 +69,9 @@ int mhe_vs_ekf_R3_estimator_started(mhe_vs_ekf_R3_estimator const *e);
 int mhe_vs_ekf_R3_estimator_hypotheses(mhe_vs_ekf_R3_estimator const *e);
 int mhe_vs_ekf_R3_estimator_reductions(mhe_vs_ekf_R3_estimator const *e);
 int mhe_vs_ekf_R3_estimator_reduction_iterations(mhe_vs_ekf_R3_estimator const *e);
+/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry. */
+int mhe_vs_ekf_R3_estimator_gated(mhe_vs_ekf_R3_estimator const *e);
+int mhe_vs_ekf_R3_estimator_held(mhe_vs_ekf_R3_estimator const *e);
 double mhe_vs_ekf_R3_estimator_cost(mhe_vs_ekf_R3_estimator const *e);
 /* Seconds spent in the last start or feedback, and in the last preparation. */
 double mhe_vs_ekf_R3_estimator_feedback_time(mhe_vs_ekf_R3_estimator const *e);

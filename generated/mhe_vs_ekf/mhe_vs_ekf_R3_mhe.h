@@ -8,6 +8,7 @@
  *     every sample after it:
  *         mhe_vs_ekf_R3_mhe_preparation(&mhe);        before the data: shift, arrival cost, linearise
  *         mhe_vs_ekf_R3_mhe_feedback(&mhe, y, u, xi); the new measurement, the last sample's odometry
+ *                                                  (y NULL: none; u or xi NULL: missing, held)
  *         mhe_vs_ekf_R3_mhe_get(&mhe, x, P);
  *
  * Window at sample q: samples q-NE..q. Decision variables: the states of the window and, per
@@ -38,49 +39,75 @@ extern "C" {
 /* cffi-begin */
 typedef struct mhe_vs_ekf_R3_mhe mhe_vs_ekf_R3_mhe;
 
+/* Every call takes e non-NULL (MHE_VS_EKF_NULL_ARGUMENT otherwise; the getters then return 0 or do
+ * nothing); other pointers must be given unless a call says NULL is allowed. A call refused for its
+ * arguments or its call order changes nothing in e. The boxes: ranges in (0, 50.0] m,
+ * angles any finite value; odometry |speed| <= (6.0, 6.0, 6.0, 7.0, 500.0, 500.0, 31.41592653589793) (robot's: ODOMETRY_SPEED_FACTOR
+ * times its limit; observer's: max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0)
+ * (positions 2 max_range, the heading only finite-ish). */
 size_t mhe_vs_ekf_R3_mhe_sizeof(void);
 /* Weights and the initial arrival covariance from the spec; nothing started. */
 void mhe_vs_ekf_R3_mhe_init(mhe_vs_ekf_R3_mhe *e);
-/* Noise (standard deviations, robot's speeds then observer's; range, bearing[, elevation]):
- * recomputes W and V with the spec's rule (inverse variance). */
-void mhe_vs_ekf_R3_mhe_set_noise(mhe_vs_ekf_R3_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Sets W and V (diagonals) directly. */
-void mhe_vs_ekf_R3_mhe_set_weights(mhe_vs_ekf_R3_mhe *e, const double *odometry_weight, const double *measurement_weight);
-/* GN iterations per feedback (1 = real-time iteration). */
-void mhe_vs_ekf_R3_mhe_set_iterations(mhe_vs_ekf_R3_mhe *e, int iterations);
+/* Noise (standard deviations, robot's speeds then observer's; range, bearing[, elevation]), all
+ * finite and > 0: recomputes W and V with the spec's rule (inverse variance).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_BAD_ARGUMENT (a sigma <= 0). */
+int mhe_vs_ekf_R3_mhe_set_noise(mhe_vs_ekf_R3_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
+/* Sets W and V (diagonals) directly; all finite and > 0.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_BAD_ARGUMENT. */
+int mhe_vs_ekf_R3_mhe_set_weights(mhe_vs_ekf_R3_mhe *e, const double *odometry_weight, const double *measurement_weight);
+/* GN iterations per feedback (1 = real-time iteration), in 1..10000.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_BAD_ARGUMENT. */
+int mhe_vs_ekf_R3_mhe_set_iterations(mhe_vs_ekf_R3_mhe *e, int iterations);
 /* Eq. 14: a window of one sample, the pose from the measurement, heading 0, the arrival prior
- * from the spec's initial sigmas; solved.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
+ * from the spec's initial sigmas; solved. A start that fails leaves the estimator not started.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (nothing
+ * changed), MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_DIVERGED. */
 int mhe_vs_ekf_R3_mhe_start(mhe_vs_ekf_R3_mhe *e, const double *y);
-/* Puts the heading of the whole window and of the prior mean at phi (heading hypotheses). */
-void mhe_vs_ekf_R3_mhe_set_heading(mhe_vs_ekf_R3_mhe *e, double phi);
+/* Puts the heading of the whole window and of the prior mean at phi (heading hypotheses).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE. */
+int mhe_vs_ekf_R3_mhe_set_heading(mhe_vs_ekf_R3_mhe *e, double phi);
 /* Adds delta to the heading of every state of the window (not the prior): a restart of the
- * heading in another basin, to be followed by iterate(). */
-void mhe_vs_ekf_R3_mhe_rotate_heading(mhe_vs_ekf_R3_mhe *e, double delta);
-/* Overrides the arrival prior (mean and covariance A^-1, row-major). */
-void mhe_vs_ekf_R3_mhe_set_prior(mhe_vs_ekf_R3_mhe *e, const double *xbar, const double *P0);
+ * heading in another basin, to be followed by iterate().
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE. */
+int mhe_vs_ekf_R3_mhe_rotate_heading(mhe_vs_ekf_R3_mhe *e, double delta);
+/* Overrides the arrival prior (mean in the state box, covariance A^-1 row-major, symmetric
+ * positive definite). Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED,
+ * MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE, MHE_VS_EKF_BAD_ARGUMENT (not symmetric), MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
+int mhe_vs_ekf_R3_mhe_set_prior(mhe_vs_ekf_R3_mhe *e, const double *xbar, const double *P0);
 /* Grows or shifts the window (arrival cost update on a shift) and linearises it. Called again
  * before feedback (e.g. after set_noise) it only linearises again. Setters between preparation
  * and feedback are fine: feedback then linearises again itself.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_NOT_FINITE (the old
- * prior is kept). */
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_POSITIVE_DEFINITE,
+ * MHE_VS_EKF_DIVERGED (the arrival update failed or left the state box: the old prior is kept; the
+ * window has advanced, feedback may follow). */
 int mhe_vs_ekf_R3_mhe_preparation(mhe_vs_ekf_R3_mhe *e);
 /* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
- * measured over the last sample: the GN step(s); the estimate of x_q and its covariance are then
- * ready (on a failure: the prediction).
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE,
- * MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
+ * measured over the last sample (either NULL: missing, the last sample's values held with their
+ * sigmas times 3.0, counted by held()): the GN step(s); the estimate of x_q
+ * and its covariance are then ready.
+ * A measurement whose innovation nu' S^-1 nu on the filter's prediction exceeds
+ * 21.107513466173287 (the chi-square quantile of gate_probability) is treated as missing
+ * (counted by gated(); its cost counts as that threshold); after MHE_VS_EKF_GATE_PATIENCE gated in a
+ * row the gate is suspended until as many pass it in a row
+ * (no lockout of an estimate that is off).
+ * Returns MHE_VS_EKF_OK; refused with nothing changed: MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED,
+ * MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE; the sample taken without its
+ * measurement, the estimate the prediction (the last good iterate kept): MHE_VS_EKF_NOT_POSITIVE_DEFINITE,
+ * MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_DIVERGED (the step left the state box or is not finite). */
 int mhe_vs_ekf_R3_mhe_feedback(mhe_vs_ekf_R3_mhe *e, const double *y, const double *u, const double *xi);
 /* Gauss-Newton on the current window to convergence (step < tol) or max_iter iterations, with
- * backtracking on an l1 merit function (the real-time iteration takes full steps).
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_CONVERGED, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_PREPARED (between
- * preparation and feedback), MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
+ * backtracking on an l1 merit function (the real-time iteration takes full steps); max_iter in
+ * 1..10000, tol finite and > 0.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_CONVERGED; refused: MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED,
+ * MHE_VS_EKF_NOT_PREPARED (between preparation and feedback), MHE_VS_EKF_BAD_ARGUMENT; the window as it was
+ * before the call: MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_DIVERGED. */
 int mhe_vs_ekf_R3_mhe_iterate(mhe_vs_ekf_R3_mhe *e, int max_iter, double tol);
 /* The estimate of x_q and its covariance (either may be NULL). */
 void mhe_vs_ekf_R3_mhe_get(mhe_vs_ekf_R3_mhe const *e, double *x, double *P);
-/* The window: states (NS x NX), speeds (NE x NW), prior mean and covariance; returns n. */
+/* The window: states (NS x NX), speeds (NE x NW), prior mean and covariance (any may be NULL);
+ * returns n. */
 int mhe_vs_ekf_R3_mhe_get_window(mhe_vs_ekf_R3_mhe const *e, double *x, double *w, double *xbar, double *P0);
-/* The window's data: measurements (NS x NY) and odometry (NE x NW); returns n. */
+/* The window's data: measurements (NS x NY) and odometry (NE x NW), either may be NULL; returns n. */
 int mhe_vs_ekf_R3_mhe_get_data(mhe_vs_ekf_R3_mhe const *e, double *y, double *odometry);
 /* The objective at the current iterate (nonlinear; not timed). */
 double mhe_vs_ekf_R3_mhe_cost(mhe_vs_ekf_R3_mhe const *e);
@@ -93,6 +120,9 @@ int mhe_vs_ekf_R3_mhe_last_iterations(mhe_vs_ekf_R3_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double mhe_vs_ekf_R3_mhe_preparation_time(mhe_vs_ekf_R3_mhe const *e);
 double mhe_vs_ekf_R3_mhe_feedback_time(mhe_vs_ekf_R3_mhe const *e);
+/* Measurements refused by the innovation gate, and samples with held odometry, since init. */
+int mhe_vs_ekf_R3_mhe_gated(mhe_vs_ekf_R3_mhe const *e);
+int mhe_vs_ekf_R3_mhe_held(mhe_vs_ekf_R3_mhe const *e);
 /* cffi-end */
 
 /* The workspace: all the estimator's memory (several live side by side, nothing is global).

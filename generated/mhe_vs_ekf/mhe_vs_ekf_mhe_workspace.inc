@@ -5,6 +5,8 @@
  *   MHE_VS_EKF_WS_STATE_BOUNDS  1 when some state is bounded (the held-state fields exist)
  * Included once per robot by its generated header; the parameters are undefined at the end.
  * The window holds the oldest sample first. */
+#include "mhe_vs_ekf_gate.h"
+
 struct MHE_VS_EKF_WS_TYPE {
     int n;                                          /* samples in the window (1..NE+1) */
     int started;
@@ -22,7 +24,18 @@ struct MHE_VS_EKF_WS_TYPE {
     double w[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];
     double y[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NY];
     int yvalid[MHE_VS_EKF_WS_NE + 1];                      /* 0: no measurement at that sample */
+    int ygated[MHE_VS_EKF_WS_NE + 1];                      /* 1: its measurement failed the gate */
+    double rw[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NY];           /* Huber IRLS weights (robust loss only) */
     double odo[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];
+    int oheld[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];               /* 1: odometry missing, held (inflated) */
+    double odo_last[MHE_VS_EKF_WS_NW];                    /* the last odometry: held when missing */
+    int gated, held;                                /* counts since init */
+    mhe_vs_ekf_gate_state gate;                            /* its state across samples */
+    /* the last good iterate and estimate: restored when a step fails or diverges */
+    double x_good[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX];
+    double w_good[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];
+    double xq_good[MHE_VS_EKF_WS_NX];
+    double Pq_good[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[MHE_VS_EKF_WS_NX];
     double P0[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];

@@ -14,6 +14,14 @@
  *         mhe_vs_ekf_nmpc_shift(&nmpc);                the plan one stage on
  *         mhe_vs_ekf_nmpc_preparation(&nmpc);          for the next sample
  *
+ * Every call returns a status (init and the getters excepted: they cannot fail). A call that
+ * refuses (NULL, call order, an argument not finite or outside its box below) changes nothing
+ * in the workspace; after any failure the next valid call succeeds. A call whose plan blew up
+ * (a state outside twice the box below, or not finite) restores the plan it started from and
+ * returns MHE_VS_EKF_DIVERGED. A NULL workspace pointer ws is refused (MHE_VS_EKF_NULL_ARGUMENT; init
+ * and the void getters then do nothing, the others give NaN, 0 or MHE_VS_EKF_NULL_ARGUMENT); any
+ * other pointer may be NULL only where its call says so.
+ *
  * Team vectors are robot-major (M*NX states, M*NU controls); plans stage-major. The algorithm:
  * mhe_vs_ekf_nmpc.inc (real time), mhe_vs_ekf_condense.inc, mhe_vs_ekf_nmpc_converged.inc (iterated mode). */
 #ifndef MHE_VS_EKF_NMPC_H
@@ -44,77 +52,103 @@ extern "C" {
 #define MHE_VS_EKF_NMPC_NB 3    /* QP Hessian blocks */
 #define MHE_VS_EKF_NMPC_NCA (MHE_VS_EKF_NMPC_NC > 0 ? MHE_VS_EKF_NMPC_NC : 1)
 
+/* The boxes of what a call is given (MHE_VS_EKF_OUT_OF_RANGE outside, MHE_VS_EKF_NOT_FINITE for NaN/inf): */
+#define MHE_VS_EKF_NMPC_POSITION_BOX 180.0   /* m: a state's positions from their reference at its time
+                                          * (10 x the team's extent in the spec + 100 m) */
+#define MHE_VS_EKF_NMPC_HEADING_BOX 1000000.0   /* rad: a heading from its reference (turns add up) */
+#define MHE_VS_EKF_NMPC_MAX_TIME 1000000000.0   /* s: |t| of a call (time since the mission's start) */
+#define MHE_VS_EKF_NMPC_MAX_ROW_MARGIN 10.0   /* m: a row distance beyond the spec's, at most */
+/* ... and the ranges of the settings (MHE_VS_EKF_BAD_ARGUMENT outside): */
+#define MHE_VS_EKF_NMPC_MAX_ITERATIONS 100   /* Gauss-Newton steps per sample: 1.. */
+#define MHE_VS_EKF_NMPC_MAX_SOLVE_ITER 1000   /* steps of solve_to: 1.. */
+#define MHE_VS_EKF_NMPC_MAX_QP_CAP 1000000   /* active-set changes of one feedback: 0 (unchanged).. */
+
 /* cffi-begin */
 typedef struct mhe_vs_ekf_nmpc mhe_vs_ekf_nmpc;
 
 size_t mhe_vs_ekf_nmpc_sizeof(void);
-/* Settings from the spec; empty plan. */
+/* Settings from the spec; empty plan (initialize must follow). A NULL ws does nothing. */
 void mhe_vs_ekf_nmpc_init(mhe_vs_ekf_nmpc *ws);
-/* Gauss-Newton steps per sample (1 = RTI), the KKT tolerance of the iterated mode and the cap
- * of the QP's active-set changes in one feedback (0: unchanged; the spec's 11). */
-void mhe_vs_ekf_nmpc_set_options(mhe_vs_ekf_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
+/* Gauss-Newton steps per sample (1..MHE_VS_EKF_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
+ * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
+ * (0: unchanged; 1..MHE_VS_EKF_NMPC_MAX_QP_CAP; the spec's 11).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT, MHE_VS_EKF_NOT_INITIALIZED (no init), MHE_VS_EKF_NULL_ARGUMENT. */
+int mhe_vs_ekf_nmpc_set_options(mhe_vs_ekf_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
  * the states they produce by forward simulation. Clears the working set.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE (nothing changed). */
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (x0 outside the state box of the
+ * reference at t, |t| > MHE_VS_EKF_NMPC_MAX_TIME), MHE_VS_EKF_NOT_INITIALIZED (no init), MHE_VS_EKF_NULL_ARGUMENT. */
 int mhe_vs_ekf_nmpc_initialize(mhe_vs_ekf_nmpc *ws, const double *x0, double t);
 /* Linearises and condenses at the plan, factors the QP and its warm working set.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT. */
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT (a feedback
+ * then returns the same until the next preparation), MHE_VS_EKF_NOT_INITIALIZED, MHE_VS_EKF_NULL_ARGUMENT. */
 int mhe_vs_ekf_nmpc_preparation(mhe_vs_ekf_nmpc *ws);
 /* The new team state x0 -> the plan moved along the QP's solution. At most 11 active-set changes
  * (spec solver.active_set_changes) over at most two QPs: rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (MHE_VS_EKF_CAPPED: a safe answer, not a failure).
- * On failure the plan is the shifted previous one (forward simulated from x0).
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_CAPPED, MHE_VS_EKF_NOT_PREPARED (or the failed preparation's status),
- * MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_BAD_INPUT. */
+ * On a failed QP the plan is the shifted previous one (forward simulated from x0).
+ * Refused (nothing changed, the preparation kept for a valid state): MHE_VS_EKF_NOT_INITIALIZED,
+ * MHE_VS_EKF_NOT_PREPARED (or the failed preparation's status), MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (x0
+ * outside the state box of the plan's reference at stage 0), MHE_VS_EKF_NULL_ARGUMENT.
+ * Returns also MHE_VS_EKF_OK, MHE_VS_EKF_CAPPED, MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_BAD_INPUT, MHE_VS_EKF_DIVERGED. */
 int mhe_vs_ekf_nmpc_feedback(mhe_vs_ekf_nmpc *ws, const double *x0);
 /* feedback, then further Gauss-Newton steps from x0 (up to `iterations`) until the KKT
  * residual is below the tolerance. Returns what feedback and preparation return. */
 int mhe_vs_ekf_nmpc_iterate(mhe_vs_ekf_nmpc *ws, const double *x0);
 /* Iterated mode to convergence from scratch: initialize + preparation + Gauss-Newton steps
  * (line search on an L1 merit) until the KKT residual < kkt_tolerance, at most 200 steps.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_CONVERGED, and what initialize, preparation and feedback return. */
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_CONVERGED, MHE_VS_EKF_DIVERGED (the initial plan restored), and what
+ * initialize, preparation and feedback return. */
 int mhe_vs_ekf_nmpc_solve(mhe_vs_ekf_nmpc *ws, const double *x0, double t);
-/* The same with the iteration limit and the tolerance given. */
+/* The same with the iteration limit (1..MHE_VS_EKF_NMPC_MAX_SOLVE_ITER) and the tolerance (finite, > 0)
+ * given: MHE_VS_EKF_BAD_ARGUMENT otherwise (nothing changed). */
 int mhe_vs_ekf_nmpc_solve_to(mhe_vs_ekf_nmpc *ws, const double *x0, double t, int max_iter, double tol);
 /* Moves the plan's time to t (references and observer speeds re-evaluated), keeps the plan;
- * preparation must follow. */
-void mhe_vs_ekf_nmpc_set_time(mhe_vs_ekf_nmpc *ws, double t);
+ * preparation must follow. For a resync after a missed sample: any t, earlier or later, within
+ * |t| <= MHE_VS_EKF_NMPC_MAX_TIME (a plan far from its time is better made again by initialize).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE, MHE_VS_EKF_NOT_INITIALIZED, MHE_VS_EKF_NULL_ARGUMENT. */
+int mhe_vs_ekf_nmpc_set_time(mhe_vs_ekf_nmpc *ws, double t);
 /* Distances (m) the collision rows of a stage keep: pairs first, then robot-observer rows, as
  * in the spec's order; the spec gives 2 rc and rc + rp. Use it to add a margin for uncertain
- * states. Preparation must follow.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE (a distance not positive or not finite; nothing changed). */
+ * states: each within [the spec's, the spec's + MHE_VS_EKF_NMPC_MAX_ROW_MARGIN]. Preparation must follow.
+ * d may be NULL only without collision rows. Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE,
+ * MHE_VS_EKF_OUT_OF_RANGE, MHE_VS_EKF_NOT_INITIALIZED (no init), MHE_VS_EKF_NULL_ARGUMENT (nothing changed). */
 int mhe_vs_ekf_nmpc_set_row_distances(mhe_vs_ekf_nmpc *ws, const double *d);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int mhe_vs_ekf_nmpc_relaxations(mhe_vs_ekf_nmpc const *ws);
 int mhe_vs_ekf_nmpc_capped(mhe_vs_ekf_nmpc const *ws);
-/* Moves the plan one stage (the last one gets the reference speeds), advances time by dt. */
-void mhe_vs_ekf_nmpc_shift(mhe_vs_ekf_nmpc *ws);
+/* Moves the plan one stage (the last one gets the reference speeds), advances time by dt.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_INITIALIZED, MHE_VS_EKF_NULL_ARGUMENT. */
+int mhe_vs_ekf_nmpc_shift(mhe_vs_ekf_nmpc *ws);
 /* The plan: u N x MNU, x (N+1) x MNX, u0 its first controls (MNU, always within the
  * limits); any pointer may be NULL. */
 void mhe_vs_ekf_nmpc_get(mhe_vs_ekf_nmpc const *ws, double *u, double *x, double *u0);
 /* The plan's team state at stage k (MNX): after a shift, stage 0 is the state predicted for now.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT (k outside 0..N). */
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT (k outside 0..N), MHE_VS_EKF_NULL_ARGUMENT (x may not be NULL). */
 int mhe_vs_ekf_nmpc_plan_state(mhe_vs_ekf_nmpc const *ws, int k, double *x);
 /* Reference of the horizon at the plan's time: xr (N+1) x MNX, ur N x MNU (either may be NULL). */
 void mhe_vs_ekf_nmpc_get_reference(mhe_vs_ekf_nmpc const *ws, double *xr, double *ur);
-/* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL). */
+/* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL; ws is unused). */
 void mhe_vs_ekf_nmpc_reference_at(mhe_vs_ekf_nmpc const *ws, double t, double *xr, double *ur);
-/* One model step of the team (plant for simulations): x (MNX), u (MNU) at time t. */
-void mhe_vs_ekf_nmpc_simulate(mhe_vs_ekf_nmpc const *ws, const double *x, const double *u, double t, double *xn);
+/* One model step of the team (plant for simulations): x (MNX) in the state box of the
+ * reference at t, u (MNU) finite, at time t -> xn (MNX; untouched unless MHE_VS_EKF_OK). ws is unused
+ * (may be NULL); x, u, xn may not. Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE,
+ * MHE_VS_EKF_NULL_ARGUMENT. */
+int mhe_vs_ekf_nmpc_simulate(mhe_vs_ekf_nmpc const *ws, const double *x, const double *u, double t, double *xn);
 /* Time of the plan's stage 0. */
 double mhe_vs_ekf_nmpc_time(mhe_vs_ekf_nmpc const *ws);
 /* Cost of the plan; KKT residual (inf-norm of stationarity, infeasibility, complementarity)
  * at the last linearisation with the last QP's multipliers. */
 double mhe_vs_ekf_nmpc_cost(mhe_vs_ekf_nmpc *ws);
 double mhe_vs_ekf_nmpc_kkt(mhe_vs_ekf_nmpc *ws);
-/* Status of the last feedback, iterate or solve. */
+/* Status of the last feedback, iterate or solve that was not refused. */
 int mhe_vs_ekf_nmpc_status(mhe_vs_ekf_nmpc const *ws);
 /* QP iterations and Gauss-Newton steps of the last feedback, iterate or solve. */
 int mhe_vs_ekf_nmpc_qp_iterations(mhe_vs_ekf_nmpc const *ws);
 int mhe_vs_ekf_nmpc_gn_iterations(mhe_vs_ekf_nmpc const *ws);
-/* The working set for the next QP (codes as in mhe_vs_ekf_qp.h); returns its size. */
+/* The working set for the next QP (codes as in mhe_vs_ekf_qp.h; codes may be NULL); returns its size. */
 int mhe_vs_ekf_nmpc_active_set(mhe_vs_ekf_nmpc const *ws, int *codes);
 /* Seconds spent in the last preparation and in the last feedback, iterate or solve. */
 double mhe_vs_ekf_nmpc_preparation_time(mhe_vs_ekf_nmpc const *ws);

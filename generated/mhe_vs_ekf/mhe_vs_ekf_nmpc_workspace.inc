@@ -15,6 +15,8 @@
 #define MHE_VS_EKF_WS_RS_ (MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_N)   /* robot-stage blocks */
 
 struct MHE_VS_EKF_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
+    int initialized;           /* 1 once initialize accepted a state */
     /* settings */
     int iterations;            /* Gauss-Newton steps per sample (1 = RTI) */
     double kkt_tolerance;
@@ -55,6 +57,9 @@ struct MHE_VS_EKF_WS_TYPE {
     double xsave[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];
     double ssave[MHE_VS_EKF_WS_NS + 1];
     int wsave[2 * MHE_VS_EKF_WS_NQ_ + MHE_VS_EKF_WS_NCA_];
+    double ugood[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU_];      /* the plan a call started from (guard_plan) */
+    double xgood[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];
+    double sgood[MHE_VS_EKF_WS_NS + 1];
     int work[2 * MHE_VS_EKF_WS_NQ_ + MHE_VS_EKF_WS_NCA_];    /* working set for the next QP */
     int nwork;
     int bsz[MHE_VS_EKF_WS_NB];

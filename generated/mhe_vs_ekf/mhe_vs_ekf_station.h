@@ -68,22 +68,30 @@ void mhe_vs_ekf_station_init(mhe_vs_ekf_station *st);
  * (MHE_VS_EKF_CONTROL_NMPC, _REFERENCE); the estimators start again and the plan is made anew.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT (nothing changed). */
 int mhe_vs_ekf_station_set_modes(mhe_vs_ekf_station *st, int estimate, int control);
-/* The noise robot's estimators assume (standard deviations as in the spec).
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT (no such robot). */
+/* The noise robot's estimators assume (standard deviations as in the spec, finite and > 0).
+ * Returns MHE_VS_EKF_OK; refused with nothing changed: MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE,
+ * MHE_VS_EKF_BAD_ARGUMENT (no such robot, or a sigma <= 0). */
 int mhe_vs_ekf_station_set_noise(mhe_vs_ekf_station *st, int robot, const double *odometry_sigma, const double *measurement_sigma);
-/* One sample at time t: the measurements y (M x NY, y_valid[i] 0: robot i's is missing), the
- * odometry of the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator
- * uses it; the same row M times with one odometer, rows of their own when each robot's
- * measurements come on their own clock) over the last sample -> the commands u (M x NU). Returns MHE_VS_EKF_OK, else the first failing part's status (each in
- * _estimator_status and _control_status): MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_PREPARED,
- * MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_MAX_ITER,
- * MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT; MHE_VS_EKF_BAD_ARGUMENT with external states. */
-int mhe_vs_ekf_station_step(mhe_vs_ekf_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, double *u);
+/* One sample at time t (finite, later than the last step's): the measurements y (M x NY;
+ * y_valid[i] 0: robot i's is missing; y_valid NULL: all valid; y NULL: none), the odometry of
+ * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
+ * same row M times with one odometer, rows of their own when each robot's measurements come on
+ * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
+ * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
+ * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns MHE_VS_EKF_OK, MHE_VS_EKF_CAPPED,
+ * else the first failing part's status (each in _estimator_status and _control_status):
+ * MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE,
+ * MHE_VS_EKF_DIVERGED, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_MAX_ITER,
+ * MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT. Refused with nothing changed: MHE_VS_EKF_NULL_ARGUMENT
+ * (st or u NULL), MHE_VS_EKF_NOT_FINITE (t), MHE_VS_EKF_BAD_ARGUMENT (t not after the last step's, or
+ * external states). */
+int mhe_vs_ekf_station_step(mhe_vs_ekf_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid, double *u);
 /* The same with the states given (M x NX; covariances M x NX x NX or NULL: no margins), for
- * MHE_VS_EKF_ESTIMATE_EXTERNAL. Returns what _step returns; MHE_VS_EKF_BAD_ARGUMENT otherwise. */
+ * MHE_VS_EKF_ESTIMATE_EXTERNAL. Returns what _step returns (MHE_VS_EKF_NULL_ARGUMENT for x NULL);
+ * MHE_VS_EKF_BAD_ARGUMENT in another mode. */
 int mhe_vs_ekf_station_step_with_states(mhe_vs_ekf_station *st, double t, const double *x, const double *P, double *u);
 /* Only the estimators' part of a step (a study of the estimators, no control). */
-int mhe_vs_ekf_station_estimate(mhe_vs_ekf_station *st, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry);
+int mhe_vs_ekf_station_estimate(mhe_vs_ekf_station *st, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid);
 /* Before the next sample's data. Returns MHE_VS_EKF_OK or the first failing preparation's status
  * (MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT). */
 int mhe_vs_ekf_station_prepare(mhe_vs_ekf_station *st);
@@ -102,6 +110,9 @@ int mhe_vs_ekf_station_estimator_failures(mhe_vs_ekf_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int mhe_vs_ekf_station_reduction_iterations(mhe_vs_ekf_station const *st, int robot);
+/* Since init: robot's measurements refused by its innovation gate, and its samples with held
+ * (missing) odometry. Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_BAD_ARGUMENT (no such robot). */
+int mhe_vs_ekf_station_data_counts(mhe_vs_ekf_station const *st, int robot, int *gated, int *held);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double mhe_vs_ekf_station_step_time(mhe_vs_ekf_station const *st);

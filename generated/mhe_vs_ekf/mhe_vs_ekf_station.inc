@@ -138,8 +138,9 @@ int STATION_FN(set_modes)(STATION *st, int estimate, int control)
 
 int STATION_FN(set_noise)(STATION *st, int robot, const double *odometry_sigma, const double *measurement_sigma)
 {
+    if (!st) return MHE_VS_EKF_NULL_ARGUMENT;
     switch (robot) {
-#define X(index, E, member) case index: E##_set_noise(&st->member, odometry_sigma, measurement_sigma); return MHE_VS_EKF_OK;
+#define X(index, E, member) case index: return E##_set_noise(&st->member, odometry_sigma, measurement_sigma);
     ROBOTS(X)
 #undef X
     default: return MHE_VS_EKF_BAD_ARGUMENT;
@@ -149,24 +150,29 @@ int STATION_FN(set_noise)(STATION *st, int robot, const double *odometry_sigma, 
 /* ---- one sample */
 
 /* Each robot's estimator: started by its first measurement, then fed every sample (robot i's
- * odometry u[i], and the observer's as robot i's estimator uses it, xi[i]). */
-static int estimate(STATION *st, const double *y, const int *y_valid, const double *u, const double *xi)
+ * odometry u[i], and the observer's as robot i's estimator uses it, xi[i]; NULL when missing:
+ * the estimator holds the last with its noise inflated). */
+static int estimate(STATION *st, const double *y, const int *y_valid, const double *u, const double *xi,
+                    const int *odometry_valid)
 {
     int i, status = MHE_VS_EKF_OK;
     share_startup_budget(st);
     for (i = 0; i < M; ++i) {
-        const double *yi = y_valid[i] ? y + i * NY : NULL;
+        const double *yi = y && (!y_valid || y_valid[i]) ? y + i * NY : NULL;
+        const int odometry = u && xi && (!odometry_valid || odometry_valid[i]);
         double times[2];
         int st_i;
         if (!estimator_started(st, i)) {
             st_i = yi ? estimator_start(st, i, yi) : MHE_VS_EKF_NOT_STARTED;
         } else {
-            st_i = estimator_feedback(st, i, yi, u + i * NU, xi + i * NXI);
+            st_i = estimator_feedback(st, i, yi, odometry ? u + i * NU : NULL,
+                                      odometry ? xi + i * NXI : NULL);
         }
         estimator_results(st, i, st->core.x + i * NX, st->core.P + i * NX * NX, times);
         st->core.estimator_feedback_time[i] = times[0];
         st->core.estimator_status[i] = st_i;
-        st->core.estimator_failures += st_i != MHE_VS_EKF_OK;
+        /* a robot still waiting for its first measurement has not failed */
+        st->core.estimator_failures += st_i != MHE_VS_EKF_OK && (yi || st_i != MHE_VS_EKF_NOT_STARTED);
         if (status == MHE_VS_EKF_OK) status = st_i;
     }
     st->core.has_covariance = 1;
@@ -246,6 +252,7 @@ static int finish_step(STATION *st, double t, double *u, double t0)
     double c0 = mhe_vs_ekf_seconds();
     int i, status = MHE_VS_EKF_OK;
     st->core.t = t;
+    st->core.stepped = 1;
     st->core.control_status = control(st, t, st->core.u);
     st->core.control_time = mhe_vs_ekf_seconds() - c0;
     memcpy(u, st->core.u, sizeof(st->core.u));
@@ -255,31 +262,47 @@ static int finish_step(STATION *st, double t, double *u, double t0)
     return status;
 }
 
+/* A sample's time: finite and after the last step's (a station never goes back in time). */
+static int check_time(STATION const *st, double t)
+{
+    if (!isfinite(t)) return MHE_VS_EKF_NOT_FINITE;
+    if (st->core.stepped && !(t > st->core.t)) return MHE_VS_EKF_BAD_ARGUMENT;
+    return MHE_VS_EKF_OK;
+}
+
 int STATION_FN(estimate)(STATION *st, const double *y, const int *y_valid, const double *u_odometry,
-                         const double *xi_odometry)
+                         const double *xi_odometry, const int *odometry_valid)
 {
     const double t0 = mhe_vs_ekf_seconds();
     int status;
+    if (!st) return MHE_VS_EKF_NULL_ARGUMENT;
     if (st->core.estimate == MHE_VS_EKF_ESTIMATE_EXTERNAL) return MHE_VS_EKF_BAD_ARGUMENT;
-    status = estimate(st, y, y_valid, u_odometry, xi_odometry);
+    status = estimate(st, y, y_valid, u_odometry, xi_odometry, odometry_valid);
     st->core.step_time = mhe_vs_ekf_seconds() - t0;
     return status;
 }
 
 int STATION_FN(step)(STATION *st, double t, const double *y, const int *y_valid, const double *u_odometry,
-                     const double *xi_odometry, double *u)
+                     const double *xi_odometry, const int *odometry_valid, double *u)
 {
     const double t0 = mhe_vs_ekf_seconds();
+    int status;
+    if (!st || !u) return MHE_VS_EKF_NULL_ARGUMENT;
     if (st->core.estimate == MHE_VS_EKF_ESTIMATE_EXTERNAL) return MHE_VS_EKF_BAD_ARGUMENT;
-    estimate(st, y, y_valid, u_odometry, xi_odometry);
+    status = check_time(st, t);
+    if (status != MHE_VS_EKF_OK) return status;
+    estimate(st, y, y_valid, u_odometry, xi_odometry, odometry_valid);
     return finish_step(st, t, u, t0);
 }
 
 int STATION_FN(step_with_states)(STATION *st, double t, const double *x, const double *P, double *u)
 {
     const double t0 = mhe_vs_ekf_seconds();
-    int i;
+    int i, status;
+    if (!st || !x || !u) return MHE_VS_EKF_NULL_ARGUMENT;
     if (st->core.estimate != MHE_VS_EKF_ESTIMATE_EXTERNAL) return MHE_VS_EKF_BAD_ARGUMENT;
+    status = check_time(st, t);
+    if (status != MHE_VS_EKF_OK) return status;
     memcpy(st->core.x, x, sizeof(st->core.x));
     if (P) memcpy(st->core.P, P, sizeof(st->core.P));
     st->core.has_covariance = P != NULL;
@@ -409,6 +432,17 @@ int STATION_FN(reduction_iterations)(STATION const *st, int robot)
     ROBOTS(X)
 #undef X
     default: return 0;
+    }
+}
+
+int STATION_FN(data_counts)(STATION const *st, int robot, int *gated, int *held)
+{
+    if (!st || !gated || !held) return MHE_VS_EKF_NULL_ARGUMENT;
+    switch (robot) {
+#define X(index, E, member) case index: *gated = E##_gated(&st->member); *held = E##_held(&st->member); return MHE_VS_EKF_OK;
+    ROBOTS(X)
+#undef X
+    default: return MHE_VS_EKF_BAD_ARGUMENT;
     }
 }
 

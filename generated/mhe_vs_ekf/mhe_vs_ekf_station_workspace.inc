@@ -9,6 +9,7 @@ struct MHE_VS_EKF_WS_TYPE {
     int control;               /* MHE_VS_EKF_CONTROL_* */
     int planned;               /* the NMPC has a plan */
     int replan_pending;        /* a heading jumped: the prepare makes a new plan */
+    int stepped;               /* a step was made (at core.t): the next must be later */
     double t;                  /* time of the last step */
     double x[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX];              /* the team's estimate */
     double P[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];  /* each robot's covariance */

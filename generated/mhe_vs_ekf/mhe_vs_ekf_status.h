@@ -25,14 +25,19 @@ enum mhe_vs_ekf_status {
     /* linear algebra */
     MHE_VS_EKF_NOT_POSITIVE_DEFINITE = 10, /* a covariance or Hessian lost positive definiteness */
     MHE_VS_EKF_NOT_FINITE = 11,            /* an input or a result is NaN or infinite */
+    MHE_VS_EKF_DIVERGED = 12,              /* the solver's state blew up (outside its documented box):
+                                     * its last good state was restored */
     /* call order and iteration */
     MHE_VS_EKF_NOT_PREPARED = 20,          /* feedback without a (successful) preparation */
     MHE_VS_EKF_NOT_CONVERGED = 21,         /* an iterated solve stopped at its iteration limit */
     MHE_VS_EKF_NOT_STARTED = 22,           /* an estimator used before its start */
+    MHE_VS_EKF_NOT_INITIALIZED = 24,       /* a controller used before its initialise */
     MHE_VS_EKF_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
                                      * safe one found (not a failure) */
     /* arguments */
-    MHE_VS_EKF_BAD_ARGUMENT = 30           /* an argument out of its documented range */
+    MHE_VS_EKF_BAD_ARGUMENT = 30,          /* an argument out of its documented range */
+    MHE_VS_EKF_NULL_ARGUMENT = 31,         /* a NULL pointer where the header does not allow one */
+    MHE_VS_EKF_OUT_OF_RANGE = 32           /* a finite value outside its documented physical box */
 };
 
 /* A short English description of a status code ("unknown status" for any other number). */

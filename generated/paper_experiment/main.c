@@ -81,7 +81,7 @@ static int replay(const char *path)
             return 2;
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
-        i = paper_experiment_station_step(&station, t, y, flags, uo, xo, u);
+        i = paper_experiment_station_step(&station, t, y, flags, uo, xo, NULL, u);
         failed |= i != PAPER_EXPERIMENT_OK && i != PAPER_EXPERIMENT_CAPPED;
         paper_experiment_station_get_estimate(&station, x, P);
         for (i = 0; i < M; ++i) printf("%d ", paper_experiment_station_estimator_status(&station, i));

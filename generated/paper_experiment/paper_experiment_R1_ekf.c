@@ -9,5 +9,8 @@
 #define NU PAPER_EXPERIMENT_R1_EKF_NU
 #define NY PAPER_EXPERIMENT_R1_EKF_NY
 #define NW PAPER_EXPERIMENT_R1_EKF_NW
+#define MAX_RANGE 50.0
+#define GATE_THRESHOLD 18.420680743953213
+#define HOLD_SIGMA_FACTOR 3.0
 
 #include "paper_experiment_ekf.inc"

@@ -127,5 +127,7 @@ static const double odometry_sigma_default[4] = { 0.01, 0.0873, 0.01, 0.0873 };
 static const double measurement_sigma_default[2] = { 0.0167, 0.0175 };
 static const double initial_sigma_default[3] = { 0.1, 0.1, 1.8137993642342178 };
 static const int angle_row[2] = { 0, 1 };
+static const double speed_box[4] = { 6.0, 7.0, 500.0, 31.41592653589793 };
+static const double state_box[3] = { 100.0, 100.0, 1000000.0 };
 
 #endif

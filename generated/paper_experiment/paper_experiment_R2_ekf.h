@@ -6,8 +6,8 @@
  *     paper_experiment_R2_ekf_init(&ekf);               once: noise and prior from the spec
  *     paper_experiment_R2_ekf_start(&ekf, y);           the first measurement: eq. 14
  *     every sample after it:
- *         paper_experiment_R2_ekf_predict(&ekf, u, xi); odometry measured over the last sample
- *         paper_experiment_R2_ekf_update(&ekf, y);      the new measurement
+ *         paper_experiment_R2_ekf_predict(&ekf, u, xi); odometry measured over the last sample (NULL: missing)
+ *         paper_experiment_R2_ekf_update(&ekf, y);      the new measurement (NULL: none this sample)
  *         paper_experiment_R2_ekf_get(&ekf, x, P);
  */
 #ifndef PAPER_EXPERIMENT_R2_EKF_H
@@ -30,27 +30,50 @@ extern "C" {
 /* cffi-begin */
 typedef struct paper_experiment_R2_ekf paper_experiment_R2_ekf;
 
+/* Every call takes e non-NULL (PAPER_EXPERIMENT_NULL_ARGUMENT otherwise; the getters then return 0 or do
+ * nothing); a call that returns anything but PAPER_EXPERIMENT_OK has changed nothing in e. The boxes it
+ * checks: ranges in (0, 50.0] m; angles any finite value; odometry |speed| <= the
+ * speed box (6.0, 7.0, 500.0, 31.41592653589793: ODOMETRY_SPEED_FACTOR times the robot's limit, the
+ * observer's from max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 1000000.0). */
 size_t paper_experiment_R2_ekf_sizeof(void);
-/* Noise and initial uncertainty from the spec; estimate at zero. */
+/* Noise and initial uncertainty from the spec; estimate at zero; not started. */
 void paper_experiment_R2_ekf_init(paper_experiment_R2_ekf *e);
 /* Overrides the noise the filter assumes (standard deviations, as in the spec: the robot's
- * speeds, then the observer's; range, bearing[, elevation]). */
-void paper_experiment_R2_ekf_set_noise(paper_experiment_R2_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec.
- * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_FINITE (the guess is not finite; nothing changed). */
+ * speeds, then the observer's; range, bearing[, elevation]); all finite and > 0.
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_BAD_ARGUMENT (a sigma <= 0). */
+int paper_experiment_R2_ekf_set_noise(paper_experiment_R2_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
+/* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec; started.
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE (a range
+ * outside its box, or a guess outside the state box): then nothing changed (not started if it
+ * was not). */
 int paper_experiment_R2_ekf_start(paper_experiment_R2_ekf *e, const double *y);
-/* Sets the estimate and its covariance (row-major). */
-void paper_experiment_R2_ekf_set_state(paper_experiment_R2_ekf *e, const double *x, const double *P);
-/* Prediction over one sample with the measured speeds u (robot) and xi (observer).
- * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_FINITE (nothing changed). */
+/* Sets the estimate and its covariance (row-major, symmetric positive definite); started.
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE (x outside the
+ * state box), PAPER_EXPERIMENT_BAD_ARGUMENT (P not symmetric), PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE. */
+int paper_experiment_R2_ekf_set_state(paper_experiment_R2_ekf *e, const double *x, const double *P);
+/* Prediction over one sample with the measured speeds u (robot) and xi (observer). u or xi NULL:
+ * missing odometry, the last sample's values are held with their sigmas times
+ * 3.0 (counted by held()).
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_STARTED, PAPER_EXPERIMENT_NOT_FINITE,
+ * PAPER_EXPERIMENT_OUT_OF_RANGE (a speed outside the speed box), PAPER_EXPERIMENT_DIVERGED (the prediction left the
+ * state box or is not finite: the last good state is kept). */
 int paper_experiment_R2_ekf_predict(paper_experiment_R2_ekf *e, const double *u, const double *xi);
 /* Update with a measurement [r, theta]; angle residuals wrapped to (-pi, pi].
- * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE, PAPER_EXPERIMENT_NOT_FINITE (nothing changed). */
+ * y NULL: no measurement this sample (PAPER_EXPERIMENT_OK, nothing done).
+ * A measurement whose innovation nu' S^-1 nu (S = H P H' + V on the predicted P) exceeds
+ * 18.420680743953213 (the chi-square quantile of the spec's gate_probability) is an outlier:
+ * treated as missing, PAPER_EXPERIMENT_OK, counted by gated(); after PAPER_EXPERIMENT_GATE_PATIENCE gated in a row the
+ * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_STARTED, PAPER_EXPERIMENT_NOT_FINITE,
+ * PAPER_EXPERIMENT_OUT_OF_RANGE, PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE, PAPER_EXPERIMENT_DIVERGED (nothing changed). */
 int paper_experiment_R2_ekf_update(paper_experiment_R2_ekf *e, const double *y);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void paper_experiment_R2_ekf_get(paper_experiment_R2_ekf const *e, double *x, double *P);
-/* Seconds spent in the last predict or update. */
+/* Seconds spent in the last predict or update that got past its argument checks. */
 double paper_experiment_R2_ekf_solve_time(paper_experiment_R2_ekf const *e);
+/* Measurements refused by the innovation gate, and predictions with held odometry, since init. */
+int paper_experiment_R2_ekf_gated(paper_experiment_R2_ekf const *e);
+int paper_experiment_R2_ekf_held(paper_experiment_R2_ekf const *e);
 /* cffi-end */
 
 /* The workspace: all the filter's memory (several live side by side, nothing is global). Its

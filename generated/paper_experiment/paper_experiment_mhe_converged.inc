@@ -1,7 +1,17 @@
 /* The MHE of one robot, iterated to convergence: Gauss-Newton with backtracking on an l1 merit
  * function. Included after paper_experiment_mhe.inc by the robot's generated source (same parameters). */
 
-/* The objective over the first n samples of the window. */
+/* One measurement row's loss at z^2 = V r^2: quadratic, or Huber beyond HUBER sigmas. */
+static double loss(double z2)
+{
+#if ROBUST
+    if (z2 > HUBER * HUBER) return 2.0 * HUBER * sqrt(z2) - HUBER * HUBER;
+#endif
+    return z2;
+}
+
+/* The objective over the first n samples of the window; a gated measurement costs
+ * GATE_THRESHOLD (so windows that gated different samples compare). */
 static double objective(MHE const *e, int n)
 {
     double L[NX * NX], v[NX], h[NY], H[NY * NX];
@@ -17,17 +27,20 @@ static double objective(MHE const *e, int n)
         for (i = 0; i < NX; ++i) cost += v[i] * z[i];
     }
     for (k = 0; k < n; ++k) {
-        if (!e->yvalid[k]) continue;
+        if (!e->yvalid[k]) {
+            if (e->ygated[k]) cost += GATE_THRESHOLD;
+            continue;
+        }
         mhe_measure(e->x[k], h, H);
         for (i = 0; i < NY; ++i) {
             const double r = angle_row[i] ? paper_experiment_wrap_angle(e->y[k][i] - h[i]) : e->y[k][i] - h[i];
-            cost += e->measurement_weight[i] * r * r;
+            cost += loss(e->measurement_weight[i] * r * r);
         }
     }
     for (k = 0; k + 1 < n; ++k) {
         for (i = 0; i < NW; ++i) {
             const double r = e->w[k][i] - e->odo[k][i];
-            cost += e->odometry_weight[i] * r * r;
+            cost += odo_weight(e, k, i) * r * r;
         }
     }
     return cost;
@@ -107,14 +120,18 @@ static int step_with_line_search(MHE *e, double tol)
 }
 
 /* Further GN iterations on a window with all its data; counts them in last_iterations. */
-static int iterate(MHE *e, int max_iter, double tol)
+static int iterations(MHE *e, int max_iter, double tol)
 {
     int it, status = PAPER_EXPERIMENT_OK;
     e->penalty = 0.0;
     e->merit_here = HUGE_VAL;
     for (it = 0; it < max_iter; ++it) {
+        robust_weights(e, e->n);
         status = relinearise(e, 1);
         if (status == PAPER_EXPERIMENT_OK) status = step_with_line_search(e, tol);
+        if (status == PAPER_EXPERIMENT_OK || status == PAPER_EXPERIMENT_NOT_CONVERGED) {
+            if (!sane(e)) return PAPER_EXPERIMENT_DIVERGED;
+        }
         if (status != PAPER_EXPERIMENT_OK) return status;
         ++e->last_iterations;
         if (e->step_norm < tol) return PAPER_EXPERIMENT_OK;
@@ -122,12 +139,27 @@ static int iterate(MHE *e, int max_iter, double tol)
     return PAPER_EXPERIMENT_NOT_CONVERGED;
 }
 
+/* GN iterations from the current window; a failure or divergence restores the iterate and the
+ * estimate it started from. */
+static int iterate(MHE *e, int max_iter, double tol)
+{
+    int status;
+    save_good(e, e->xq, e->Pq);
+    status = iterations(e, max_iter, tol);
+    if (status != PAPER_EXPERIMENT_OK && status != PAPER_EXPERIMENT_NOT_CONVERGED) restore_good(e);
+    return status;
+}
+
 int MHE_FN(iterate)(MHE *e, int max_iter, double tol)
 {
-    const double t0 = paper_experiment_seconds();
+    double t0;
     int status;
+    if (!e) return PAPER_EXPERIMENT_NULL_ARGUMENT;
     if (!e->started) return PAPER_EXPERIMENT_NOT_STARTED;
     if (e->prepared) return PAPER_EXPERIMENT_NOT_PREPARED; /* the newest sample has no data yet */
+    if (max_iter < 1 || max_iter > MAX_ITERATIONS || !(tol > 0.0 && tol - tol == 0.0))
+        return PAPER_EXPERIMENT_BAD_ARGUMENT;
+    t0 = paper_experiment_seconds();
     e->last_iterations = 0;
     status = iterate(e, max_iter, tol);
     e->feedback_time = paper_experiment_seconds() - t0;
@@ -136,7 +168,7 @@ int MHE_FN(iterate)(MHE *e, int max_iter, double tol)
 
 double MHE_FN(cost)(MHE const *e)
 {
-    if (!e->started) return 0.0;
+    if (!e || !e->started) return 0.0;
     return objective(e, e->prepared ? e->n - 1 : e->n); /* the newest sample may lack data */
 }
 

@@ -9,6 +9,7 @@ struct PAPER_EXPERIMENT_WS_TYPE {
     int control;               /* PAPER_EXPERIMENT_CONTROL_* */
     int planned;               /* the NMPC has a plan */
     int replan_pending;        /* a heading jumped: the prepare makes a new plan */
+    int stepped;               /* a step was made (at core.t): the next must be later */
     double t;                  /* time of the last step */
     double x[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NX];              /* the team's estimate */
     double P[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NX];  /* each robot's covariance */

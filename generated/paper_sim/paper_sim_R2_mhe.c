@@ -16,6 +16,12 @@
 #define DEFAULT_ITERATIONS 1
 #define TOLERANCE 1e-10
 #define STATE_BOUNDS 0
+#define MAX_RANGE 50.0
+#define GATE_THRESHOLD 21.107513466173287
+#define HOLD_SIGMA_FACTOR 3.0
+#define HUBER 0.0
+#define ROBUST 0
+#define MAX_ITERATIONS 10000
 
 #include "paper_sim_mhe.inc"
 #include "paper_sim_mhe_converged.inc"

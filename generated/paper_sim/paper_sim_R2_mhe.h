@@ -8,6 +8,7 @@
  *     every sample after it:
  *         paper_sim_R2_mhe_preparation(&mhe);        before the data: shift, arrival cost, linearise
  *         paper_sim_R2_mhe_feedback(&mhe, y, u, xi); the new measurement, the last sample's odometry
+ *                                                  (y NULL: none; u or xi NULL: missing, held)
  *         paper_sim_R2_mhe_get(&mhe, x, P);
  *
  * Window at sample q: samples q-NE..q. Decision variables: the states of the window and, per
@@ -38,49 +39,75 @@ extern "C" {
 /* cffi-begin */
 typedef struct paper_sim_R2_mhe paper_sim_R2_mhe;
 
+/* Every call takes e non-NULL (PAPER_SIM_NULL_ARGUMENT otherwise; the getters then return 0 or do
+ * nothing); other pointers must be given unless a call says NULL is allowed. A call refused for its
+ * arguments or its call order changes nothing in e. The boxes: ranges in (0, 50.0] m,
+ * angles any finite value; odometry |speed| <= (6.0, 6.0, 7.0, 250.0, 250.0, 15.707963267948966) (robot's: ODOMETRY_SPEED_FACTOR
+ * times its limit; observer's: max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0)
+ * (positions 2 max_range, the heading only finite-ish). */
 size_t paper_sim_R2_mhe_sizeof(void);
 /* Weights and the initial arrival covariance from the spec; nothing started. */
 void paper_sim_R2_mhe_init(paper_sim_R2_mhe *e);
-/* Noise (standard deviations, robot's speeds then observer's; range, bearing[, elevation]):
- * recomputes W and V with the spec's rule (inverse variance). */
-void paper_sim_R2_mhe_set_noise(paper_sim_R2_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Sets W and V (diagonals) directly. */
-void paper_sim_R2_mhe_set_weights(paper_sim_R2_mhe *e, const double *odometry_weight, const double *measurement_weight);
-/* GN iterations per feedback (1 = real-time iteration). */
-void paper_sim_R2_mhe_set_iterations(paper_sim_R2_mhe *e, int iterations);
+/* Noise (standard deviations, robot's speeds then observer's; range, bearing[, elevation]), all
+ * finite and > 0: recomputes W and V with the spec's rule (inverse variance).
+ * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_FINITE, PAPER_SIM_BAD_ARGUMENT (a sigma <= 0). */
+int paper_sim_R2_mhe_set_noise(paper_sim_R2_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
+/* Sets W and V (diagonals) directly; all finite and > 0.
+ * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_FINITE, PAPER_SIM_BAD_ARGUMENT. */
+int paper_sim_R2_mhe_set_weights(paper_sim_R2_mhe *e, const double *odometry_weight, const double *measurement_weight);
+/* GN iterations per feedback (1 = real-time iteration), in 1..10000.
+ * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_BAD_ARGUMENT. */
+int paper_sim_R2_mhe_set_iterations(paper_sim_R2_mhe *e, int iterations);
 /* Eq. 14: a window of one sample, the pose from the measurement, heading 0, the arrival prior
- * from the spec's initial sigmas; solved.
- * Returns PAPER_SIM_OK, PAPER_SIM_NOT_FINITE, PAPER_SIM_NOT_POSITIVE_DEFINITE. */
+ * from the spec's initial sigmas; solved. A start that fails leaves the estimator not started.
+ * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE (nothing
+ * changed), PAPER_SIM_NOT_POSITIVE_DEFINITE, PAPER_SIM_DIVERGED. */
 int paper_sim_R2_mhe_start(paper_sim_R2_mhe *e, const double *y);
-/* Puts the heading of the whole window and of the prior mean at phi (heading hypotheses). */
-void paper_sim_R2_mhe_set_heading(paper_sim_R2_mhe *e, double phi);
+/* Puts the heading of the whole window and of the prior mean at phi (heading hypotheses).
+ * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE. */
+int paper_sim_R2_mhe_set_heading(paper_sim_R2_mhe *e, double phi);
 /* Adds delta to the heading of every state of the window (not the prior): a restart of the
- * heading in another basin, to be followed by iterate(). */
-void paper_sim_R2_mhe_rotate_heading(paper_sim_R2_mhe *e, double delta);
-/* Overrides the arrival prior (mean and covariance A^-1, row-major). */
-void paper_sim_R2_mhe_set_prior(paper_sim_R2_mhe *e, const double *xbar, const double *P0);
+ * heading in another basin, to be followed by iterate().
+ * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE. */
+int paper_sim_R2_mhe_rotate_heading(paper_sim_R2_mhe *e, double delta);
+/* Overrides the arrival prior (mean in the state box, covariance A^-1 row-major, symmetric
+ * positive definite). Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED,
+ * PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE, PAPER_SIM_BAD_ARGUMENT (not symmetric), PAPER_SIM_NOT_POSITIVE_DEFINITE. */
+int paper_sim_R2_mhe_set_prior(paper_sim_R2_mhe *e, const double *xbar, const double *P0);
 /* Grows or shifts the window (arrival cost update on a shift) and linearises it. Called again
  * before feedback (e.g. after set_noise) it only linearises again. Setters between preparation
  * and feedback are fine: feedback then linearises again itself.
- * Returns PAPER_SIM_OK, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_POSITIVE_DEFINITE, PAPER_SIM_NOT_FINITE (the old
- * prior is kept). */
+ * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_POSITIVE_DEFINITE,
+ * PAPER_SIM_DIVERGED (the arrival update failed or left the state box: the old prior is kept; the
+ * window has advanced, feedback may follow). */
 int paper_sim_R2_mhe_preparation(paper_sim_R2_mhe *e);
 /* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
- * measured over the last sample: the GN step(s); the estimate of x_q and its covariance are then
- * ready (on a failure: the prediction).
- * Returns PAPER_SIM_OK, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_PREPARED, PAPER_SIM_NOT_FINITE,
- * PAPER_SIM_NOT_POSITIVE_DEFINITE. */
+ * measured over the last sample (either NULL: missing, the last sample's values held with their
+ * sigmas times 3.0, counted by held()): the GN step(s); the estimate of x_q
+ * and its covariance are then ready.
+ * A measurement whose innovation nu' S^-1 nu on the filter's prediction exceeds
+ * 21.107513466173287 (the chi-square quantile of gate_probability) is treated as missing
+ * (counted by gated(); its cost counts as that threshold); after PAPER_SIM_GATE_PATIENCE gated in a
+ * row the gate is suspended until as many pass it in a row
+ * (no lockout of an estimate that is off).
+ * Returns PAPER_SIM_OK; refused with nothing changed: PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED,
+ * PAPER_SIM_NOT_PREPARED, PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE; the sample taken without its
+ * measurement, the estimate the prediction (the last good iterate kept): PAPER_SIM_NOT_POSITIVE_DEFINITE,
+ * PAPER_SIM_NOT_FINITE, PAPER_SIM_DIVERGED (the step left the state box or is not finite). */
 int paper_sim_R2_mhe_feedback(paper_sim_R2_mhe *e, const double *y, const double *u, const double *xi);
 /* Gauss-Newton on the current window to convergence (step < tol) or max_iter iterations, with
- * backtracking on an l1 merit function (the real-time iteration takes full steps).
- * Returns PAPER_SIM_OK, PAPER_SIM_NOT_CONVERGED, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_PREPARED (between
- * preparation and feedback), PAPER_SIM_NOT_FINITE, PAPER_SIM_NOT_POSITIVE_DEFINITE. */
+ * backtracking on an l1 merit function (the real-time iteration takes full steps); max_iter in
+ * 1..10000, tol finite and > 0.
+ * Returns PAPER_SIM_OK, PAPER_SIM_NOT_CONVERGED; refused: PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED,
+ * PAPER_SIM_NOT_PREPARED (between preparation and feedback), PAPER_SIM_BAD_ARGUMENT; the window as it was
+ * before the call: PAPER_SIM_NOT_FINITE, PAPER_SIM_NOT_POSITIVE_DEFINITE, PAPER_SIM_DIVERGED. */
 int paper_sim_R2_mhe_iterate(paper_sim_R2_mhe *e, int max_iter, double tol);
 /* The estimate of x_q and its covariance (either may be NULL). */
 void paper_sim_R2_mhe_get(paper_sim_R2_mhe const *e, double *x, double *P);
-/* The window: states (NS x NX), speeds (NE x NW), prior mean and covariance; returns n. */
+/* The window: states (NS x NX), speeds (NE x NW), prior mean and covariance (any may be NULL);
+ * returns n. */
 int paper_sim_R2_mhe_get_window(paper_sim_R2_mhe const *e, double *x, double *w, double *xbar, double *P0);
-/* The window's data: measurements (NS x NY) and odometry (NE x NW); returns n. */
+/* The window's data: measurements (NS x NY) and odometry (NE x NW), either may be NULL; returns n. */
 int paper_sim_R2_mhe_get_data(paper_sim_R2_mhe const *e, double *y, double *odometry);
 /* The objective at the current iterate (nonlinear; not timed). */
 double paper_sim_R2_mhe_cost(paper_sim_R2_mhe const *e);
@@ -93,6 +120,9 @@ int paper_sim_R2_mhe_last_iterations(paper_sim_R2_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double paper_sim_R2_mhe_preparation_time(paper_sim_R2_mhe const *e);
 double paper_sim_R2_mhe_feedback_time(paper_sim_R2_mhe const *e);
+/* Measurements refused by the innovation gate, and samples with held odometry, since init. */
+int paper_sim_R2_mhe_gated(paper_sim_R2_mhe const *e);
+int paper_sim_R2_mhe_held(paper_sim_R2_mhe const *e);
 /* cffi-end */
 
 /* The workspace: all the estimator's memory (several live side by side, nothing is global).

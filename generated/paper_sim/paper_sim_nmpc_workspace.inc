@@ -15,6 +15,8 @@
 #define PAPER_SIM_WS_RS_ (PAPER_SIM_WS_M * PAPER_SIM_WS_N)   /* robot-stage blocks */
 
 struct PAPER_SIM_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
+    int initialized;           /* 1 once initialize accepted a state */
     /* settings */
     int iterations;            /* Gauss-Newton steps per sample (1 = RTI) */
     double kkt_tolerance;
@@ -55,6 +57,9 @@ struct PAPER_SIM_WS_TYPE {
     double xsave[(PAPER_SIM_WS_N + 1) * PAPER_SIM_WS_MNX_];
     double ssave[PAPER_SIM_WS_NS + 1];
     int wsave[2 * PAPER_SIM_WS_NQ_ + PAPER_SIM_WS_NCA_];
+    double ugood[PAPER_SIM_WS_N * PAPER_SIM_WS_MNU_];      /* the plan a call started from (guard_plan) */
+    double xgood[(PAPER_SIM_WS_N + 1) * PAPER_SIM_WS_MNX_];
+    double sgood[PAPER_SIM_WS_NS + 1];
     int work[2 * PAPER_SIM_WS_NQ_ + PAPER_SIM_WS_NCA_];    /* working set for the next QP */
     int nwork;
     int bsz[PAPER_SIM_WS_NB];

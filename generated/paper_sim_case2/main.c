@@ -81,7 +81,7 @@ static int replay(const char *path)
             return 2;
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
-        i = paper_sim_case2_station_step(&station, t, y, flags, uo, xo, u);
+        i = paper_sim_case2_station_step(&station, t, y, flags, uo, xo, NULL, u);
         failed |= i != PAPER_SIM_CASE2_OK && i != PAPER_SIM_CASE2_CAPPED;
         paper_sim_case2_station_get_estimate(&station, x, P);
         for (i = 0; i < M; ++i) printf("%d ", paper_sim_case2_station_estimator_status(&station, i));

@@ -39,10 +39,13 @@ void paper_sim_case2_R1_estimator_init(paper_sim_case2_R1_estimator *e);
 /* PAPER_SIM_CASE2_ESTIMATE_MHE or PAPER_SIM_CASE2_ESTIMATE_EKF; the estimator must start again.
  * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_BAD_ARGUMENT (nothing changed). */
 int paper_sim_case2_R1_estimator_set_kind(paper_sim_case2_R1_estimator *e, int kind);
-/* The noise both estimators assume (standard deviations as in the spec). */
-void paper_sim_case2_R1_estimator_set_noise(paper_sim_case2_R1_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14 from the first measurement.
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE. */
+/* The noise both estimators assume (standard deviations as in the spec, finite and > 0).
+ * Returns PAPER_SIM_CASE2_OK; refused with nothing changed: PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE,
+ * PAPER_SIM_CASE2_BAD_ARGUMENT. */
+int paper_sim_case2_R1_estimator_set_noise(paper_sim_case2_R1_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
+/* Eq. 14 from the first measurement; a failed start leaves the estimator not started.
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE,
+ * PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE. */
 int paper_sim_case2_R1_estimator_start(paper_sim_case2_R1_estimator *e, const double *y);
 /* The new measurement y (NULL: none this sample) and the odometry u (robot) and xi (observer)
  * measured over the last sample; the estimate is then ready (on a failure: the prediction).
@@ -66,6 +69,9 @@ int paper_sim_case2_R1_estimator_started(paper_sim_case2_R1_estimator const *e);
 int paper_sim_case2_R1_estimator_hypotheses(paper_sim_case2_R1_estimator const *e);
 int paper_sim_case2_R1_estimator_reductions(paper_sim_case2_R1_estimator const *e);
 int paper_sim_case2_R1_estimator_reduction_iterations(paper_sim_case2_R1_estimator const *e);
+/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry. */
+int paper_sim_case2_R1_estimator_gated(paper_sim_case2_R1_estimator const *e);
+int paper_sim_case2_R1_estimator_held(paper_sim_case2_R1_estimator const *e);
 double paper_sim_case2_R1_estimator_cost(paper_sim_case2_R1_estimator const *e);
 /* Seconds spent in the last start or feedback, and in the last preparation. */
 double paper_sim_case2_R1_estimator_feedback_time(paper_sim_case2_R1_estimator const *e);

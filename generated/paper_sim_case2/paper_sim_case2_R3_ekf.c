@@ -9,5 +9,8 @@
 #define NU PAPER_SIM_CASE2_R3_EKF_NU
 #define NY PAPER_SIM_CASE2_R3_EKF_NY
 #define NW PAPER_SIM_CASE2_R3_EKF_NW
+#define MAX_RANGE 50.0
+#define GATE_THRESHOLD 21.107513466173287
+#define HOLD_SIGMA_FACTOR 3.0
 
 #include "paper_sim_case2_ekf.inc"

@@ -60,11 +60,14 @@ int ESTIMATOR_FN(set_kind)(ESTIMATOR *e, int kind)
     return PAPER_SIM_CASE2_OK;
 }
 
-void ESTIMATOR_FN(set_noise)(ESTIMATOR *e, const double *odometry_sigma, const double *measurement_sigma)
+/* The EKF checks the sigmas as every MHE does: refused by it, nothing has changed. */
+int ESTIMATOR_FN(set_noise)(ESTIMATOR *e, const double *odometry_sigma, const double *measurement_sigma)
 {
-    int h;
-    for (h = 0; h <= HYPOTHESES; ++h) MHE_CALL(set_noise)(&e->mhe[h], odometry_sigma, measurement_sigma);
-    EKF_CALL(set_noise)(&e->ekf, odometry_sigma, measurement_sigma);
+    int h, status = EKF_CALL(set_noise)(&e->ekf, odometry_sigma, measurement_sigma);
+    for (h = 0; h <= HYPOTHESES && status == PAPER_SIM_CASE2_OK; ++h) {
+        status = MHE_CALL(set_noise)(&e->mhe[h], odometry_sigma, measurement_sigma);
+    }
+    return status;
 }
 
 static MHE *hypothesis(ESTIMATOR *e, int h)
@@ -117,7 +120,7 @@ int ESTIMATOR_FN(start)(ESTIMATOR *e, const double *y)
 {
     const double t0 = paper_sim_case2_seconds();
     e->status = start(e, y);
-    e->started = 1;
+    e->started = e->status == PAPER_SIM_CASE2_OK; /* a failed start is tried again with the next measurement */
     e->samples = 1;
     e->best = 0;
     publish(e);
@@ -268,6 +271,8 @@ static void reduction_work(ESTIMATOR *e)
 
 static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const double *xi)
 {
+    MHE *first = hypothesis(e, 0);  /* every hypothesis takes the same data: count it once */
+    const int gated = MHE_CALL(gated)(first), held = MHE_CALL(held)(first);
     double cost[HYPOTHESES + 1];
     int status[HYPOTHESES + 1], h, best;
     for (h = 0; h < e->live; ++h) {
@@ -275,6 +280,8 @@ static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const do
         /* while the hypotheses compete a failure counts for this sample; later for good */
         e->failed[h] = (e->phase != PHASE_HYPOTHESES && e->failed[h]) || status[h] != PAPER_SIM_CASE2_OK;
     }
+    e->gated += MHE_CALL(gated)(first) - gated;
+    e->held += MHE_CALL(held)(first) - held;
     ++e->samples;
     if (e->phase == PHASE_HYPOTHESES && e->samples >= KEEP_UNTIL && (e->live > 1 || RESTARTS > 1)) {
         e->phase = PHASE_CONVERGE;
@@ -295,11 +302,14 @@ static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const do
 
 static int ekf_feedback(ESTIMATOR *e, const double *y, const double *u, const double *xi)
 {
+    const int gated = EKF_CALL(gated)(&e->ekf), held = EKF_CALL(held)(&e->ekf);
     int status = EKF_CALL(predict)(&e->ekf, u, xi);
     if (y) {
         const int st = EKF_CALL(update)(&e->ekf, y);
         if (status == PAPER_SIM_CASE2_OK) status = st;
     }
+    e->gated += EKF_CALL(gated)(&e->ekf) - gated;
+    e->held += EKF_CALL(held)(&e->ekf) - held;
     e->status = status;
     ++e->samples;
     publish(e);
@@ -352,6 +362,8 @@ int ESTIMATOR_FN(status)(ESTIMATOR const *e) { return e->status; }
 int ESTIMATOR_FN(started)(ESTIMATOR const *e) { return e->started; }
 int ESTIMATOR_FN(hypotheses)(ESTIMATOR const *e) { return e->kind == PAPER_SIM_CASE2_ESTIMATE_MHE ? e->live : 1; }
 int ESTIMATOR_FN(reductions)(ESTIMATOR const *e) { return e->reductions; }
+int ESTIMATOR_FN(gated)(ESTIMATOR const *e) { return e->gated; }
+int ESTIMATOR_FN(held)(ESTIMATOR const *e) { return e->held; }
 
 int ESTIMATOR_FN(set_startup_budget)(ESTIMATOR *e, int iterations)
 {

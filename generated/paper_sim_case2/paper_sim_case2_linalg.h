@@ -136,6 +136,65 @@ static inline int paper_sim_case2_all_finite(int n, const double *x)
     return 1;
 }
 
+/* A value's box check: PAPER_SIM_CASE2_OK when all n entries are finite and |x[i]| <= box[i];
+ * PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE otherwise (odometry speeds, states). */
+static inline int paper_sim_case2_check_box(int n, const double *x, const double *box)
+{
+    int i;
+    if (!paper_sim_case2_all_finite(n, x)) return PAPER_SIM_CASE2_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!(fabs(x[i]) <= box[i])) return PAPER_SIM_CASE2_OUT_OF_RANGE;
+    }
+    return PAPER_SIM_CASE2_OK;
+}
+
+/* A measurement [range, angles...]: finite (PAPER_SIM_CASE2_NOT_FINITE) and every range row (angle_row 0)
+ * in (0, max_range] (PAPER_SIM_CASE2_OUT_OF_RANGE); angles may be any finite value (wrapped where compared). */
+static inline int paper_sim_case2_check_measurement(int n, const double *y, const int *angle_row,
+                                        double max_range)
+{
+    int i;
+    if (!paper_sim_case2_all_finite(n, y)) return PAPER_SIM_CASE2_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!angle_row[i] && !(y[i] > 0.0 && y[i] <= max_range)) return PAPER_SIM_CASE2_OUT_OF_RANGE;
+    }
+    return PAPER_SIM_CASE2_OK;
+}
+
+/* Noise sigmas or weights: finite (PAPER_SIM_CASE2_NOT_FINITE) and positive (PAPER_SIM_CASE2_BAD_ARGUMENT). */
+static inline int paper_sim_case2_check_positive(int n, const double *v)
+{
+    int i;
+    if (!paper_sim_case2_all_finite(n, v)) return PAPER_SIM_CASE2_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!(v[i] > 0.0)) return PAPER_SIM_CASE2_BAD_ARGUMENT;
+    }
+    return PAPER_SIM_CASE2_OK;
+}
+
+/* A covariance P (n x n): finite (PAPER_SIM_CASE2_NOT_FINITE), symmetric to rounding (PAPER_SIM_CASE2_BAD_ARGUMENT) and
+ * positive definite (PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE, by a Cholesky factorisation in scratch, n x n). */
+static inline int paper_sim_case2_check_covariance(int n, const double *P, double *scratch)
+{
+    int i, j;
+    if (!paper_sim_case2_all_finite(n * n, P)) return PAPER_SIM_CASE2_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < i; ++j) {
+            const double a = P[i * n + j], b = P[j * n + i];
+            if (fabs(a - b) > 1e-9 * (fabs(a) + fabs(b)) + 1e-300) return PAPER_SIM_CASE2_BAD_ARGUMENT;
+        }
+    }
+    for (i = 0; i < n * n; ++i) scratch[i] = P[i];
+    return paper_sim_case2_cholesky(n, scratch);
+}
+
+/* The Huber loss's IRLS weight of a residual of z sigmas: 1 within c sigmas, c / |z| outside. */
+static inline double paper_sim_case2_huber_weight(double z, double c)
+{
+    const double a = fabs(z);
+    return a > c ? c / a : 1.0;
+}
+
 /* Angle to (-pi, pi]; exact for angles already inside (the common case, a fast path). */
 static inline double paper_sim_case2_wrap_angle(double a)
 {

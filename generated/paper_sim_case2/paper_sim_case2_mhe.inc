@@ -13,6 +13,11 @@
  *   mhe_initial_guess(y, x)       eq. 14: the pose from one measurement
  *   odometry_weight_default[NW], measurement_weight_default[NY], initial_sigma_default[NX],
  *   w_lower[NW], w_upper[NW], bounded[NW], angle_row[NY]   the spec's numbers
+ *   MAX_RANGE, speed_box[NW], state_box[NX]   the boxes inputs and the window are checked against
+ *   GATE_THRESHOLD  chi-square quantile of the innovation gate (0: no gate)
+ *   ROBUST, HUBER   1: Huber loss on the measurements beyond HUBER sigmas (IRLS weights rw)
+ *   HOLD_SIGMA_FACTOR  missing odometry: the last sample's held, its sigmas times this
+ *   MAX_ITERATIONS  the most Gauss-Newton iterations one call may be asked for
  *
  * Window at sample q: samples q-NE..q. Decision variables: the states of the window and, per
  * interval, the robot's and the observer's speeds (measured by odometry). Cost:
@@ -30,6 +35,14 @@
  * State bounds: the same active set; a held state is a pseudo-measurement dx_k[j] = bound -
  * x_k[j] of variance HOLD_VARIANCE (relative) in the forward pass, freed when its multiplier
  * (from the GN model's stationarity in dx_k) has the wrong sign.
+ *
+ * Robustness: every call checks its arguments before it changes anything. The newest measurement
+ * is screened at feedback on its innovation against the filter's prediction (S = H Pp H' + V, the
+ * forward pass's): outside the chi-square gate it is treated as missing (its cost counts as
+ * GATE_THRESHOLD, so windows that gated different samples still compare); with the Huber loss a
+ * row beyond HUBER standardised innovations gets weight HUBER / |z|, and the older samples are
+ * reweighted from their residuals at the iterate at each linearisation (IRLS). A step that fails
+ * or leaves the state box restores the last good iterate (x_good ...).
  *
  * This file is the real-time path (start, preparation, feedback); paper_sim_case2_mhe_converged.inc, included
  * after it, iterates to convergence (start() and iterate() use it). */
@@ -54,6 +67,7 @@ size_t MHE_FN(sizeof)(void)
 void MHE_FN(init)(MHE *e)
 {
     int i;
+    if (!e) return;
     memset(e, 0, sizeof(*e));
     memcpy(e->odometry_weight, odometry_weight_default, sizeof(e->odometry_weight));
     memcpy(e->measurement_weight, measurement_weight_default, sizeof(e->measurement_weight));
@@ -61,14 +75,21 @@ void MHE_FN(init)(MHE *e)
     e->iterations = DEFAULT_ITERATIONS;
 }
 
-void MHE_FN(set_noise)(MHE *e, const double *odometry_sigma, const double *measurement_sigma)
+/* Both vectors given (PAPER_SIM_CASE2_NULL_ARGUMENT), finite and positive. */
+static int check_pair(const MHE *e, const double *odometry, const double *measurement)
 {
-#if WEIGHT_POWER == 0
-    (void)e;
-    (void)odometry_sigma;
-    (void)measurement_sigma;
-#else
+    int status;
+    if (!e || !odometry || !measurement) return PAPER_SIM_CASE2_NULL_ARGUMENT;
+    status = paper_sim_case2_check_positive(NW, odometry);
+    return status == PAPER_SIM_CASE2_OK ? paper_sim_case2_check_positive(NY, measurement) : status;
+}
+
+int MHE_FN(set_noise)(MHE *e, const double *odometry_sigma, const double *measurement_sigma)
+{
+    const int status = check_pair(e, odometry_sigma, measurement_sigma);
+#if WEIGHT_POWER != 0
     int i;
+    if (status != PAPER_SIM_CASE2_OK) return status;
     for (i = 0; i < NW; ++i) {
         e->odometry_weight[i] = WEIGHT_POWER == 2 ? 1.0 / (odometry_sigma[i] * odometry_sigma[i])
                                                   : 1.0 / odometry_sigma[i];
@@ -79,18 +100,43 @@ void MHE_FN(set_noise)(MHE *e, const double *odometry_sigma, const double *measu
     }
     e->linearised = 0;
 #endif
+    return status;
 }
 
-void MHE_FN(set_weights)(MHE *e, const double *odometry_weight, const double *measurement_weight)
+int MHE_FN(set_weights)(MHE *e, const double *odometry_weight, const double *measurement_weight)
 {
+    const int status = check_pair(e, odometry_weight, measurement_weight);
+    if (status != PAPER_SIM_CASE2_OK) return status;
     memcpy(e->odometry_weight, odometry_weight, sizeof(e->odometry_weight));
     memcpy(e->measurement_weight, measurement_weight, sizeof(e->measurement_weight));
     e->linearised = 0;
+    return PAPER_SIM_CASE2_OK;
 }
 
-void MHE_FN(set_iterations)(MHE *e, int iterations)
+int MHE_FN(set_iterations)(MHE *e, int iterations)
 {
-    e->iterations = iterations < 1 ? 1 : iterations;
+    if (!e) return PAPER_SIM_CASE2_NULL_ARGUMENT;
+    if (iterations < 1 || iterations > MAX_ITERATIONS) return PAPER_SIM_CASE2_BAD_ARGUMENT;
+    e->iterations = iterations;
+    return PAPER_SIM_CASE2_OK;
+}
+
+/* W of speed i over interval k: held (missing) odometry weighs HOLD_SIGMA_FACTOR^2 less. */
+static double odo_weight(const MHE *e, int k, int i)
+{
+    const double w = e->odometry_weight[i];
+    return e->oheld[k][i] ? w / (HOLD_SIGMA_FACTOR * HOLD_SIGMA_FACTOR) : w;
+}
+
+/* V of row i at sample k, times its Huber IRLS weight under the robust loss. */
+static double meas_weight(const MHE *e, int k, int i)
+{
+#if ROBUST
+    return e->measurement_weight[i] * e->rw[k][i];
+#else
+    (void)k;
+    return e->measurement_weight[i];
+#endif
 }
 
 /* y_k - h(x_k), angles wrapped */
@@ -128,7 +174,7 @@ static void speed_prior(MHE *e, int k)
             e->qd[k][i] = 0.0;
             e->m[k][i] = (e->fixed[k][i] > 0 ? w_upper[i] : w_lower[i]) - e->w[k][i];
         } else {
-            e->qd[k][i] = 1.0 / e->odometry_weight[i];
+            e->qd[k][i] = 1.0 / odo_weight(e, k, i);
             e->m[k][i] = e->odo[k][i] - e->w[k][i];
         }
     }
@@ -169,13 +215,13 @@ static void hold_update(double *P, double *xm, int j, double target, double *g)
 #endif
 /* The covariance of a measurement update: Pf = P - P H' S^-1 H P with S = H P H' + V^-1 (its
  * Cholesky factor left in S), PHt = P H', T = S^-1 H P = K'. */
-static int measurement_update(const MHE *e, const double *P, const double *H, double *PHt,
+static int measurement_update(const MHE *e, int k, const double *P, const double *H, double *PHt,
                               double *S, double *T, double *Pf)
 {
     int i, j;
     paper_sim_case2_mat_mul_nt(NX, NX, NY, P, H, PHt);
     paper_sim_case2_mat_mul(NY, NX, NY, H, PHt, S);
-    for (i = 0; i < NY; ++i) S[i * NY + i] += 1.0 / e->measurement_weight[i];
+    for (i = 0; i < NY; ++i) S[i * NY + i] += 1.0 / meas_weight(e, k, i);
     if (paper_sim_case2_cholesky(NY, S) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
     for (i = 0; i < NX; ++i) {
         for (j = 0; j < NY; ++j) T[j * NX + i] = PHt[i * NY + j];
@@ -196,7 +242,7 @@ static int covariance_update(MHE *e, int k, double *PHt, double *S, double *T)
         memset(PHt, 0, sizeof(double) * NX * NY);
         return PAPER_SIM_CASE2_OK;
     }
-    return measurement_update(e, e->Pp[k], e->H[k], PHt, S, T, e->Pf[k]);
+    return measurement_update(e, k, e->Pp[k], e->H[k], PHt, S, T, e->Pf[k]);
 }
 
 /* Kalman filter of the GN step over samples 0..n-1: covariances and gains everywhere, means up to
@@ -280,29 +326,41 @@ static int forward(MHE *e)
 }
 
 /* The newest sample's mean update and the backward pass: the GN step (dx, dw). */
+/* The filter's prediction xp of the newest sample (its mean: the odometry is in by now). */
+static void predict_newest(MHE *e)
+{
+    const int k = e->n - 2;
+    int i, j;
+    if (k < 0) return;
+    for (i = 0; i < NX; ++i) {
+        double s = e->d[k][i];
+        for (j = 0; j < NX; ++j) s += e->F[k][i * NX + j] * e->xf[k][j];
+        for (j = 0; j < NW; ++j) s += e->G[k][i * NW + j] * e->m[k][j];
+        e->xp[k + 1][i] = s;
+    }
+}
+
+/* The newest sample's innovation nu = r - H xp of the GN step (after predict_newest). */
+static void innovation(const MHE *e, double *nu)
+{
+    const int k = e->n - 1;
+    int i, j;
+    residual(e, k, nu);
+    for (i = 0; i < NY; ++i) {
+        for (j = 0; j < NX; ++j) nu[i] -= e->H[k][i * NX + j] * e->xp[k][j];
+    }
+}
+
 static int finish(MHE *e)
 {
     const int n = e->n;
-    double r[NY], nu[NY], z[NY], ev[NX];
+    double nu[NY], z[NY], ev[NX];
     int k, i, j;
-    if (n >= 2) {
-        k = n - 2;
-        for (i = 0; i < NX; ++i) {
-            double s = e->d[k][i];
-            for (j = 0; j < NX; ++j) s += e->F[k][i * NX + j] * e->xf[k][j];
-            for (j = 0; j < NW; ++j) s += e->G[k][i * NW + j] * e->m[k][j];
-            e->xp[k + 1][i] = s;
-        }
-    }
+    predict_newest(e);
     e->model_cost = e->model_cost_head;
     if (e->yvalid[n - 1]) {
-        residual(e, n - 1, r);
-        for (i = 0; i < NY; ++i) {
-            double s = r[i];
-            for (j = 0; j < NX; ++j) s -= e->H[n - 1][i * NX + j] * e->xp[n - 1][j];
-            nu[i] = s;
-            z[i] = s;
-        }
+        innovation(e, nu);
+        memcpy(z, nu, sizeof(z));
         paper_sim_case2_cholesky_solve(NY, 1, e->S, z);
         for (i = 0; i < NY; ++i) e->model_cost += nu[i] * z[i];
     } else {
@@ -384,7 +442,7 @@ static int release_wrong_sign(MHE *e)
             double g = 0.0, mu;
             if (!e->fixed[k][i]) continue;
             for (j = 0; j < NX; ++j) g += e->G[k][j * NW + i] * lam[j];
-            mu = g - e->odometry_weight[i] * (e->dw[k][i] - (e->odo[k][i] - e->w[k][i]));
+            mu = g - odo_weight(e, k, i) * (e->dw[k][i] - (e->odo[k][i] - e->w[k][i]));
             if (e->fixed[k][i] < 0) mu = -mu;
             if (mu < -1e-9 * (1.0 + fabs(g))) {
                 e->fixed[k][i] = 0;
@@ -456,7 +514,7 @@ static int release_states(MHE *e)
         for (i = 0; i < NY; ++i) {
             double s = r[i];
             for (j = 0; j < NX; ++j) s -= e->H[k][i * NX + j] * e->dx[k][j];
-            r[i] = e->yvalid[k] ? e->measurement_weight[i] * s : 0.0;
+            r[i] = e->yvalid[k] ? meas_weight(e, k, i) * s : 0.0;
         }
         for (j = 0; j < NX; ++j) {
             double s = 0.0, mu;
@@ -574,12 +632,77 @@ static int relinearise(MHE *e, int keep_active)
     return forward(e);
 }
 
+#if ROBUST
+/* Huber IRLS weights of samples 0..n-1 from their residuals at the iterate (z in sigmas of V). */
+static void robust_weights(MHE *e, int n)
+{
+    double r[NY];
+    int k, i;
+    for (k = 0; k < n; ++k) {
+        residual(e, k, r);
+        for (i = 0; i < NY; ++i) {
+            e->rw[k][i] = paper_sim_case2_huber_weight(r[i] * sqrt(e->measurement_weight[i]), HUBER);
+        }
+    }
+}
+#else
+static void robust_weights(MHE *e, int n)
+{
+    (void)e;
+    (void)n;
+}
+#endif
+
+/* The window's iterate and the result may be kept: finite, inside the boxes, a finite cost. */
+static int sane(const MHE *e)
+{
+    int k;
+    for (k = 0; k < e->n; ++k) {
+        if (paper_sim_case2_check_box(NX, e->x[k], state_box) != PAPER_SIM_CASE2_OK) return 0;
+    }
+    for (k = 0; k + 1 < e->n; ++k) {
+        if (paper_sim_case2_check_box(NW, e->w[k], speed_box) != PAPER_SIM_CASE2_OK) return 0;
+    }
+    return paper_sim_case2_all_finite(NX * NX, e->Pq) && e->model_cost - e->model_cost == 0.0;
+}
+
+/* The last good iterate and estimate, and back to them. */
+static void save_good(MHE *e, const double *xq, const double *Pq)
+{
+    memcpy(e->x_good, e->x, sizeof(e->x));
+    memcpy(e->w_good, e->w, sizeof(e->w));
+    memcpy(e->xq_good, xq, sizeof(e->xq_good));
+    memcpy(e->Pq_good, Pq, sizeof(e->Pq_good));
+}
+
+static void restore_good(MHE *e)
+{
+    memcpy(e->x, e->x_good, sizeof(e->x));
+    memcpy(e->w, e->w_good, sizeof(e->w));
+    memcpy(e->xq, e->xq_good, sizeof(e->xq));
+    memcpy(e->Pq, e->Pq_good, sizeof(e->Pq));
+    e->linearised = 0;
+}
+
+/* Clears the per-sample flags of sample k (and of interval k when it exists). */
+static void clear_sample(MHE *e, int k)
+{
+    int i;
+    e->ygated[k] = 0;
+    for (i = 0; i < NY; ++i) e->rw[k][i] = 1.0;
+    if (k < NE) memset(e->oheld[k], 0, sizeof(e->oheld[k]));
+}
+
 int MHE_FN(start)(MHE *e, const double *y)
 {
     double x0[NX];
     int i, status;
+    if (!e || !y) return PAPER_SIM_CASE2_NULL_ARGUMENT;
+    status = paper_sim_case2_check_measurement(NY, y, angle_row, MAX_RANGE);
+    if (status != PAPER_SIM_CASE2_OK) return status;
     mhe_initial_guess(y, x0);
-    if (!paper_sim_case2_all_finite(NX, x0) || !paper_sim_case2_all_finite(NY, y)) return PAPER_SIM_CASE2_NOT_FINITE;
+    status = paper_sim_case2_check_box(NX, x0, state_box);
+    if (status != PAPER_SIM_CASE2_OK) return status;
     e->n = 1;
     e->samples = 1;
     e->started = 1;
@@ -588,6 +711,9 @@ int MHE_FN(start)(MHE *e, const double *y)
 #if STATE_BOUNDS
     memset(e->xfixed, 0, sizeof(e->xfixed));
 #endif
+    for (i = 0; i < NS; ++i) clear_sample(e, i);
+    memset(e->odo_last, 0, sizeof(e->odo_last));
+    memset(&e->gate, 0, sizeof(e->gate));
     memcpy(e->x[0], x0, sizeof(x0));
     memcpy(e->xbar, x0, sizeof(x0));
     memcpy(e->y[0], y, sizeof(e->y[0]));
@@ -598,31 +724,70 @@ int MHE_FN(start)(MHE *e, const double *y)
     memcpy(e->Pq, e->P0, sizeof(e->P0));
     e->last_iterations = 0;
     status = iterate(e, START_ITERATIONS, TOLERANCE);
-    return status == PAPER_SIM_CASE2_NOT_CONVERGED ? PAPER_SIM_CASE2_OK : status;
+    if (status == PAPER_SIM_CASE2_NOT_CONVERGED) status = PAPER_SIM_CASE2_OK;
+    e->started = status == PAPER_SIM_CASE2_OK; /* a failed start leaves the estimator not started */
+    return status;
 }
 
-void MHE_FN(set_heading)(MHE *e, double phi)
+/* Headings of the window (and of the prior mean when prior) after a finite offset or value. */
+static int check_heading(const MHE *e, double phi)
 {
-    int k;
+    if (!e) return PAPER_SIM_CASE2_NULL_ARGUMENT;
+    if (!e->started) return PAPER_SIM_CASE2_NOT_STARTED;
+    if (!(phi - phi == 0.0)) return PAPER_SIM_CASE2_NOT_FINITE;
+    return PAPER_SIM_CASE2_OK;
+}
+
+int MHE_FN(set_heading)(MHE *e, double phi)
+{
+    int k, status = check_heading(e, phi);
+    if (status != PAPER_SIM_CASE2_OK) return status;
+    if (!(fabs(phi) <= state_box[HEADING])) return PAPER_SIM_CASE2_OUT_OF_RANGE;
     for (k = 0; k < e->n; ++k) e->x[k][HEADING] = phi;
     e->xbar[HEADING] = phi;
     e->xq[HEADING] = phi;
     e->linearised = 0;
+    return PAPER_SIM_CASE2_OK;
 }
 
-void MHE_FN(rotate_heading)(MHE *e, double delta)
+int MHE_FN(rotate_heading)(MHE *e, double delta)
 {
-    int k;
+    int k, status = check_heading(e, delta);
+    if (status != PAPER_SIM_CASE2_OK) return status;
+    for (k = 0; k < e->n; ++k) {
+        if (!(fabs(e->x[k][HEADING] + delta) <= state_box[HEADING])) return PAPER_SIM_CASE2_OUT_OF_RANGE;
+    }
+    if (!(fabs(e->xq[HEADING] + delta) <= state_box[HEADING])) return PAPER_SIM_CASE2_OUT_OF_RANGE;
     for (k = 0; k < e->n; ++k) e->x[k][HEADING] += delta;
     e->xq[HEADING] += delta;
     e->linearised = 0;
+    return PAPER_SIM_CASE2_OK;
 }
 
-void MHE_FN(set_prior)(MHE *e, const double *xbar, const double *P0)
+int MHE_FN(set_prior)(MHE *e, const double *xbar, const double *P0)
 {
+    double L[NX * NX];
+    int status;
+    if (!e || !xbar || !P0) return PAPER_SIM_CASE2_NULL_ARGUMENT;
+    if (!e->started) return PAPER_SIM_CASE2_NOT_STARTED;
+    status = paper_sim_case2_check_box(NX, xbar, state_box);
+    if (status == PAPER_SIM_CASE2_OK) status = paper_sim_case2_check_covariance(NX, P0, L);
+    if (status != PAPER_SIM_CASE2_OK) return status;
     memcpy(e->xbar, xbar, sizeof(e->xbar));
     memcpy(e->P0, P0, sizeof(e->P0));
     e->linearised = 0;
+    return PAPER_SIM_CASE2_OK;
+}
+
+/* An arrival covariance worth keeping: positive definite, no sigma wider than the state box. */
+static int prior_sane(const double *P)
+{
+    double L[NX * NX];
+    int i;
+    for (i = 0; i < NX; ++i) {
+        if (!(P[i * NX + i] <= state_box[i] * state_box[i])) return 0;
+    }
+    return paper_sim_case2_check_covariance(NX, P, L) == PAPER_SIM_CASE2_OK;
 }
 
 /* Arrival cost of the next window: an EKF step from the prior of sample 0 (update with y_0, predict
@@ -638,7 +803,7 @@ static int arrival_update(MHE *e)
     memcpy(P00, e->P0, sizeof(P00));
     if (e->yvalid[0]) {
         mhe_measure(e->x[0], h0, H0);
-        if (measurement_update(e, e->P0, H0, PHt, S, T, P00) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
+        if (measurement_update(e, 0, e->P0, H0, PHt, S, T, P00) != PAPER_SIM_CASE2_OK) return PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE;
         for (i = 0; i < NY; ++i) {
             const double v = e->y[0][i] - h0[i];
             double s = angle_row[i] ? paper_sim_case2_wrap_angle(v) : v;
@@ -658,33 +823,44 @@ static int arrival_update(MHE *e)
         for (j = 0; j < NW; ++j) s += G0[i * NW + j] * (e->odo[0][j] - e->w[0][j]);
         xn[i] = s;
     }
-    for (j = 0; j < NW; ++j) q[j] = 1.0 / e->odometry_weight[j];
+    for (j = 0; j < NW; ++j) q[j] = 1.0 / odo_weight(e, 0, j);
     paper_sim_case2_propagate_covariance(NX, NW, F0, P00, G0, q, FP, GQ, Pn);
-    if (!paper_sim_case2_all_finite(NX, xn) || !paper_sim_case2_all_finite(NX * NX, Pn)) return PAPER_SIM_CASE2_NOT_FINITE;
+    if (paper_sim_case2_check_box(NX, xn, state_box) != PAPER_SIM_CASE2_OK || !prior_sane(Pn)) return PAPER_SIM_CASE2_DIVERGED;
     memcpy(e->xbar, xn, sizeof(xn));
     memcpy(e->P0, Pn, sizeof(Pn));
     return PAPER_SIM_CASE2_OK;
 }
 
+/* Drops the oldest sample (after its arrival update) and every per-sample array with it. */
+static void shift(MHE *e)
+{
+    memmove(e->x[0], e->x[1], sizeof(e->x[0]) * (NS - 1));
+    memmove(e->y[0], e->y[1], sizeof(e->y[0]) * (NS - 1));
+    memmove(e->yvalid, e->yvalid + 1, sizeof(e->yvalid[0]) * (NS - 1));
+    memmove(e->ygated, e->ygated + 1, sizeof(e->ygated[0]) * (NS - 1));
+    memmove(e->rw[0], e->rw[1], sizeof(e->rw[0]) * (NS - 1));
+    memmove(e->w[0], e->w[1], sizeof(e->w[0]) * (NE - 1));
+    memmove(e->odo[0], e->odo[1], sizeof(e->odo[0]) * (NE - 1));
+    memmove(e->oheld[0], e->oheld[1], sizeof(e->oheld[0]) * (NE - 1));
+}
+
 int MHE_FN(preparation)(MHE *e)
 {
-    const double t0 = paper_sim_case2_seconds();
-    double fx[NX];
+    double fx[NX], t0;
     int k, status = PAPER_SIM_CASE2_OK;
+    if (!e) return PAPER_SIM_CASE2_NULL_ARGUMENT;
     if (!e->started) return PAPER_SIM_CASE2_NOT_STARTED;
+    t0 = paper_sim_case2_seconds();
     if (!e->prepared) { /* advance the window once per sample; a repeated call only relinearises */
         if (e->n < NS) {
             ++e->n;
         } else {
             status = arrival_update(e);  /* on failure the old prior is kept */
-            memmove(e->x[0], e->x[1], sizeof(e->x[0]) * (NS - 1));
-            memmove(e->y[0], e->y[1], sizeof(e->y[0]) * (NS - 1));
-            memmove(e->yvalid, e->yvalid + 1, sizeof(e->yvalid[0]) * (NS - 1));
-            memmove(e->w[0], e->w[1], sizeof(e->w[0]) * (NE - 1));
-            memmove(e->odo[0], e->odo[1], sizeof(e->odo[0]) * (NE - 1));
+            shift(e);
         }
         /* the new interval: speeds as last estimated, state by the dynamics */
         k = e->n - 2;
+        clear_sample(e, k + 1);
         if (k >= 1) {
             memcpy(e->w[k], e->w[k - 1], sizeof(e->w[k]));
             memcpy(e->odo[k], e->odo[k - 1], sizeof(e->odo[k]));
@@ -692,72 +868,135 @@ int MHE_FN(preparation)(MHE *e)
             memset(e->w[k], 0, sizeof(e->w[k]));
             memset(e->odo[k], 0, sizeof(e->odo[k]));
         }
+        memset(e->oheld[k], 0, sizeof(e->oheld[k]));
         mhe_dynamics(e->x[k], e->w[k], fx, e->F[k], e->G[k]);
         memcpy(e->x[k + 1], fx, sizeof(fx));
         memset(e->y[k + 1], 0, sizeof(e->y[k + 1]));
         e->yvalid[k + 1] = 1;   /* linearised as if the measurement will come */
         e->prepared = 1;
     }
+    robust_weights(e, e->n - 1);
     {
         const int st = relinearise(e, 0);
         if (status == PAPER_SIM_CASE2_OK) status = st;
         e->linearised = st == PAPER_SIM_CASE2_OK;
+        /* feedback's fallback: this prediction */
+        save_good(e, e->x[e->n - 1], st == PAPER_SIM_CASE2_OK ? e->Pp[e->n - 1] : e->Pq);
     }
     e->preparation_time = paper_sim_case2_seconds() - t0;
     return status;
 }
 
-int MHE_FN(feedback)(MHE *e, const double *y, const double *u, const double *xi)
+/* The odometry [u; xi]: a NULL part held at the last sample's values (held[i] 1), a given part
+ * inside speed_box (PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE). */
+static int odometry(const MHE *e, const double *u, const double *xi, double *w, int *held)
 {
-    const double t0 = paper_sim_case2_seconds();
-    const int n = e->n;
-    int status, i;
-    if (!e->started) return PAPER_SIM_CASE2_NOT_STARTED;
-    if (!e->prepared) return PAPER_SIM_CASE2_NOT_PREPARED;
-    if ((y && !paper_sim_case2_all_finite(NY, y)) || !paper_sim_case2_all_finite(NU, u) || !paper_sim_case2_all_finite(NW - NU, xi))
-        return PAPER_SIM_CASE2_NOT_FINITE;
-    if (y) memcpy(e->y[n - 1], y, sizeof(e->y[0]));
-    e->yvalid[n - 1] = y != NULL;
-    for (i = 0; i < NU; ++i) e->odo[n - 2][i] = u[i];
-    for (i = NU; i < NW; ++i) e->odo[n - 2][i] = xi[i - NU];
-    if (!e->linearised || !y) {
-        /* settings changed since preparation(), or no measurement after all: linearise again
-         * (the newest sample still has no odometry; the same pass preparation() makes) */
-        status = relinearise(e, 0);
-        if (status != PAPER_SIM_CASE2_OK) {
-            e->feedback_time = paper_sim_case2_seconds() - t0;
-            return status;
+    int i;
+    memcpy(w, e->odo_last, sizeof(e->odo_last));
+    if (u) memcpy(w, u, sizeof(double) * NU);
+    if (xi) memcpy(w + NU, xi, sizeof(double) * (NW - NU));
+    for (i = 0; i < NW; ++i) held[i] = !(i < NU ? u : xi);
+    return paper_sim_case2_check_box(NW, w, speed_box);
+}
+
+/* The newest measurement against the filter's prediction: outside the gate it is treated as
+ * missing (counted); with the Huber loss rows beyond HUBER standardised innovations are
+ * down-weighted. Linearises again when either changed the newest sample's update. */
+static int screen(MHE *e)
+{
+    const int k = e->n - 1;
+    double nu[NY];
+    int change = 0;
+    predict_newest(e);
+    innovation(e, nu);
+    if (paper_sim_case2_gate(&e->gate, NY, e->S, nu, GATE_THRESHOLD)) {
+        e->yvalid[k] = 0;
+        e->ygated[k] = 1;
+        ++e->gated;
+        change = 1;
+    }
+#if ROBUST
+    else {
+        int i, l;
+        for (i = 0; i < NY; ++i) {
+            double s2 = 0.0;  /* S_ii from its Cholesky factor */
+            for (l = 0; l <= i; ++l) s2 += e->S[i * NY + l] * e->S[i * NY + l];
+            e->rw[k][i] = paper_sim_case2_huber_weight(nu[i] / sqrt(s2), HUBER);
+            change |= e->rw[k][i] < 1.0;
         }
     }
+#endif
+    return change ? relinearise(e, 0) : PAPER_SIM_CASE2_OK;
+}
+
+/* The sample's data into the window, then its GN step. */
+static int take(MHE *e, const double *y, const double *w, const int *held)
+{
+    const int n = e->n;
+    int i, any = 0, status = PAPER_SIM_CASE2_OK;
+    if (y) memcpy(e->y[n - 1], y, sizeof(e->y[0]));
+    e->yvalid[n - 1] = y != NULL;
+    memcpy(e->odo[n - 2], w, sizeof(e->odo[0]));
+    memcpy(e->odo_last, w, sizeof(e->odo_last));
+    for (i = 0; i < NW; ++i) {
+        e->oheld[n - 2][i] = held[i];
+        any |= held[i];
+    }
+    e->held += any;
+    if (!e->linearised || !y || any) {
+        /* settings changed since preparation(), no measurement after all or held odometry:
+         * linearise again (the newest sample still has no odometry; preparation()'s pass) */
+        status = relinearise(e, 0);
+    }
     speed_prior(e, n - 2);
+    if (status == PAPER_SIM_CASE2_OK && y) status = screen(e);
+    if (status == PAPER_SIM_CASE2_OK) status = step(e);
+    if (status == PAPER_SIM_CASE2_OK && !sane(e)) status = PAPER_SIM_CASE2_DIVERGED;
+    return status;
+}
+
+int MHE_FN(feedback)(MHE *e, const double *y, const double *u, const double *xi)
+{
+    double w[NW], t0;
+    int held[NW], status;
+    if (!e) return PAPER_SIM_CASE2_NULL_ARGUMENT;
+    if (!e->started) return PAPER_SIM_CASE2_NOT_STARTED;
+    if (!e->prepared) return PAPER_SIM_CASE2_NOT_PREPARED;
+    if (y && (status = paper_sim_case2_check_measurement(NY, y, angle_row, MAX_RANGE)) != PAPER_SIM_CASE2_OK) return status;
+    status = odometry(e, u, xi, w, held);
+    if (status != PAPER_SIM_CASE2_OK) return status;
+    t0 = paper_sim_case2_seconds();
     e->prepared = 0;
-    e->linearised = 0;
     ++e->samples;
     e->last_iterations = 0;
-    status = step(e);
+    status = take(e, y, w, held);
     if (status == PAPER_SIM_CASE2_OK) {
         e->last_iterations = 1;
         if (e->iterations > 1) {
-            status = iterate(e, e->iterations - 1, TOLERANCE);
+            status = iterate(e, e->iterations - 1, TOLERANCE); /* restores the RTI's on failure */
             if (status == PAPER_SIM_CASE2_NOT_CONVERGED) status = PAPER_SIM_CASE2_OK;
         }
     } else {
-        /* usable fallback: the predicted window */
-        memcpy(e->xq, e->x[n - 1], sizeof(e->xq));
-        memcpy(e->Pq, e->Pp[n - 1], sizeof(e->Pq));
+        /* usable fallback: the predicted window, the measurement not used */
+        restore_good(e);
+        e->yvalid[e->n - 1] = 0;
+        clear_sample(e, e->n - 1);
     }
+    e->linearised = 0;
     e->feedback_time = paper_sim_case2_seconds() - t0;
     return status;
 }
 
 void MHE_FN(get)(MHE const *e, double *x, double *P)
 {
+    if (!e) return;
     if (x) memcpy(x, e->xq, sizeof(e->xq));
     if (P) memcpy(P, e->Pq, sizeof(e->Pq));
 }
 
 int MHE_FN(get_window)(MHE const *e, double *x, double *w, double *xbar, double *P0)
 {
+    if (!e) return 0;
     if (x) memcpy(x, e->x, sizeof(e->x));
     if (w) memcpy(w, e->w, sizeof(e->w));
     if (xbar) memcpy(xbar, e->xbar, sizeof(e->xbar));
@@ -767,6 +1006,7 @@ int MHE_FN(get_window)(MHE const *e, double *x, double *w, double *xbar, double 
 
 int MHE_FN(get_data)(MHE const *e, double *y, double *odometry)
 {
+    if (!e) return 0;
     if (y) memcpy(y, e->y, sizeof(e->y));
     if (odometry) memcpy(odometry, e->odo, sizeof(e->odo));
     return e->n;
@@ -774,30 +1014,40 @@ int MHE_FN(get_data)(MHE const *e, double *y, double *odometry)
 
 double MHE_FN(model_cost)(MHE const *e)
 {
-    return e->model_cost;
+    return e ? e->model_cost : 0.0;
 }
 
 int MHE_FN(window)(MHE const *e)
 {
-    return e->n;
+    return e ? e->n : 0;
 }
 
 int MHE_FN(active_bounds)(MHE const *e)
 {
-    return e->active_bounds;
+    return e ? e->active_bounds : 0;
 }
 
 int MHE_FN(last_iterations)(MHE const *e)
 {
-    return e->last_iterations;
+    return e ? e->last_iterations : 0;
 }
 
 double MHE_FN(preparation_time)(MHE const *e)
 {
-    return e->preparation_time;
+    return e ? e->preparation_time : 0.0;
 }
 
 double MHE_FN(feedback_time)(MHE const *e)
 {
-    return e->feedback_time;
+    return e ? e->feedback_time : 0.0;
+}
+
+int MHE_FN(gated)(MHE const *e)
+{
+    return e ? e->gated : 0;
+}
+
+int MHE_FN(held)(MHE const *e)
+{
+    return e ? e->held : 0;
 }

@@ -5,6 +5,8 @@
  *   PAPER_SIM_CASE2_WS_STATE_BOUNDS  1 when some state is bounded (the held-state fields exist)
  * Included once per robot by its generated header; the parameters are undefined at the end.
  * The window holds the oldest sample first. */
+#include "paper_sim_case2_gate.h"
+
 struct PAPER_SIM_CASE2_WS_TYPE {
     int n;                                          /* samples in the window (1..NE+1) */
     int started;
@@ -22,7 +24,18 @@ struct PAPER_SIM_CASE2_WS_TYPE {
     double w[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];
     double y[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NY];
     int yvalid[PAPER_SIM_CASE2_WS_NE + 1];                      /* 0: no measurement at that sample */
+    int ygated[PAPER_SIM_CASE2_WS_NE + 1];                      /* 1: its measurement failed the gate */
+    double rw[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NY];           /* Huber IRLS weights (robust loss only) */
     double odo[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];
+    int oheld[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];               /* 1: odometry missing, held (inflated) */
+    double odo_last[PAPER_SIM_CASE2_WS_NW];                    /* the last odometry: held when missing */
+    int gated, held;                                /* counts since init */
+    paper_sim_case2_gate_state gate;                            /* its state across samples */
+    /* the last good iterate and estimate: restored when a step fails or diverges */
+    double x_good[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NX];
+    double w_good[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];
+    double xq_good[PAPER_SIM_CASE2_WS_NX];
+    double Pq_good[PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[PAPER_SIM_CASE2_WS_NX];
     double P0[PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];

@@ -14,6 +14,14 @@
  *         paper_sim_case2_nmpc_shift(&nmpc);                the plan one stage on
  *         paper_sim_case2_nmpc_preparation(&nmpc);          for the next sample
  *
+ * Every call returns a status (init and the getters excepted: they cannot fail). A call that
+ * refuses (NULL, call order, an argument not finite or outside its box below) changes nothing
+ * in the workspace; after any failure the next valid call succeeds. A call whose plan blew up
+ * (a state outside twice the box below, or not finite) restores the plan it started from and
+ * returns PAPER_SIM_CASE2_DIVERGED. A NULL workspace pointer ws is refused (PAPER_SIM_CASE2_NULL_ARGUMENT; init
+ * and the void getters then do nothing, the others give NaN, 0 or PAPER_SIM_CASE2_NULL_ARGUMENT); any
+ * other pointer may be NULL only where its call says so.
+ *
  * Team vectors are robot-major (M*NX states, M*NU controls); plans stage-major. The algorithm:
  * paper_sim_case2_nmpc.inc (real time), paper_sim_case2_condense.inc, paper_sim_case2_nmpc_converged.inc (iterated mode). */
 #ifndef PAPER_SIM_CASE2_NMPC_H
@@ -44,77 +52,103 @@ extern "C" {
 #define PAPER_SIM_CASE2_NMPC_NB 3    /* QP Hessian blocks */
 #define PAPER_SIM_CASE2_NMPC_NCA (PAPER_SIM_CASE2_NMPC_NC > 0 ? PAPER_SIM_CASE2_NMPC_NC : 1)
 
+/* The boxes of what a call is given (PAPER_SIM_CASE2_OUT_OF_RANGE outside, PAPER_SIM_CASE2_NOT_FINITE for NaN/inf): */
+#define PAPER_SIM_CASE2_NMPC_POSITION_BOX 155.0   /* m: a state's positions from their reference at its time
+                                          * (10 x the team's extent in the spec + 100 m) */
+#define PAPER_SIM_CASE2_NMPC_HEADING_BOX 1000000.0   /* rad: a heading from its reference (turns add up) */
+#define PAPER_SIM_CASE2_NMPC_MAX_TIME 1000000000.0   /* s: |t| of a call (time since the mission's start) */
+#define PAPER_SIM_CASE2_NMPC_MAX_ROW_MARGIN 10.0   /* m: a row distance beyond the spec's, at most */
+/* ... and the ranges of the settings (PAPER_SIM_CASE2_BAD_ARGUMENT outside): */
+#define PAPER_SIM_CASE2_NMPC_MAX_ITERATIONS 100   /* Gauss-Newton steps per sample: 1.. */
+#define PAPER_SIM_CASE2_NMPC_MAX_SOLVE_ITER 1000   /* steps of solve_to: 1.. */
+#define PAPER_SIM_CASE2_NMPC_MAX_QP_CAP 1000000   /* active-set changes of one feedback: 0 (unchanged).. */
+
 /* cffi-begin */
 typedef struct paper_sim_case2_nmpc paper_sim_case2_nmpc;
 
 size_t paper_sim_case2_nmpc_sizeof(void);
-/* Settings from the spec; empty plan. */
+/* Settings from the spec; empty plan (initialize must follow). A NULL ws does nothing. */
 void paper_sim_case2_nmpc_init(paper_sim_case2_nmpc *ws);
-/* Gauss-Newton steps per sample (1 = RTI), the KKT tolerance of the iterated mode and the cap
- * of the QP's active-set changes in one feedback (0: unchanged; the spec's 20). */
-void paper_sim_case2_nmpc_set_options(paper_sim_case2_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
+/* Gauss-Newton steps per sample (1..PAPER_SIM_CASE2_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
+ * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
+ * (0: unchanged; 1..PAPER_SIM_CASE2_NMPC_MAX_QP_CAP; the spec's 20).
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_BAD_ARGUMENT, PAPER_SIM_CASE2_NOT_INITIALIZED (no init), PAPER_SIM_CASE2_NULL_ARGUMENT. */
+int paper_sim_case2_nmpc_set_options(paper_sim_case2_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
  * the states they produce by forward simulation. Clears the working set.
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE (nothing changed). */
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE (x0 outside the state box of the
+ * reference at t, |t| > PAPER_SIM_CASE2_NMPC_MAX_TIME), PAPER_SIM_CASE2_NOT_INITIALIZED (no init), PAPER_SIM_CASE2_NULL_ARGUMENT. */
 int paper_sim_case2_nmpc_initialize(paper_sim_case2_nmpc *ws, const double *x0, double t);
 /* Linearises and condenses at the plan, factors the QP and its warm working set.
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_QP_NOT_CONVEX, PAPER_SIM_CASE2_QP_BAD_INPUT. */
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_QP_NOT_CONVEX, PAPER_SIM_CASE2_QP_BAD_INPUT (a feedback
+ * then returns the same until the next preparation), PAPER_SIM_CASE2_NOT_INITIALIZED, PAPER_SIM_CASE2_NULL_ARGUMENT. */
 int paper_sim_case2_nmpc_preparation(paper_sim_case2_nmpc *ws);
 /* The new team state x0 -> the plan moved along the QP's solution. At most 20 active-set changes
  * (spec solver.active_set_changes) over at most two QPs: rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (PAPER_SIM_CASE2_CAPPED: a safe answer, not a failure).
- * On failure the plan is the shifted previous one (forward simulated from x0).
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_CAPPED, PAPER_SIM_CASE2_NOT_PREPARED (or the failed preparation's status),
- * PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_QP_INFEASIBLE, PAPER_SIM_CASE2_QP_BAD_INPUT. */
+ * On a failed QP the plan is the shifted previous one (forward simulated from x0).
+ * Refused (nothing changed, the preparation kept for a valid state): PAPER_SIM_CASE2_NOT_INITIALIZED,
+ * PAPER_SIM_CASE2_NOT_PREPARED (or the failed preparation's status), PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE (x0
+ * outside the state box of the plan's reference at stage 0), PAPER_SIM_CASE2_NULL_ARGUMENT.
+ * Returns also PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_CAPPED, PAPER_SIM_CASE2_QP_INFEASIBLE, PAPER_SIM_CASE2_QP_BAD_INPUT, PAPER_SIM_CASE2_DIVERGED. */
 int paper_sim_case2_nmpc_feedback(paper_sim_case2_nmpc *ws, const double *x0);
 /* feedback, then further Gauss-Newton steps from x0 (up to `iterations`) until the KKT
  * residual is below the tolerance. Returns what feedback and preparation return. */
 int paper_sim_case2_nmpc_iterate(paper_sim_case2_nmpc *ws, const double *x0);
 /* Iterated mode to convergence from scratch: initialize + preparation + Gauss-Newton steps
  * (line search on an L1 merit) until the KKT residual < kkt_tolerance, at most 200 steps.
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_CONVERGED, and what initialize, preparation and feedback return. */
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_CONVERGED, PAPER_SIM_CASE2_DIVERGED (the initial plan restored), and what
+ * initialize, preparation and feedback return. */
 int paper_sim_case2_nmpc_solve(paper_sim_case2_nmpc *ws, const double *x0, double t);
-/* The same with the iteration limit and the tolerance given. */
+/* The same with the iteration limit (1..PAPER_SIM_CASE2_NMPC_MAX_SOLVE_ITER) and the tolerance (finite, > 0)
+ * given: PAPER_SIM_CASE2_BAD_ARGUMENT otherwise (nothing changed). */
 int paper_sim_case2_nmpc_solve_to(paper_sim_case2_nmpc *ws, const double *x0, double t, int max_iter, double tol);
 /* Moves the plan's time to t (references and observer speeds re-evaluated), keeps the plan;
- * preparation must follow. */
-void paper_sim_case2_nmpc_set_time(paper_sim_case2_nmpc *ws, double t);
+ * preparation must follow. For a resync after a missed sample: any t, earlier or later, within
+ * |t| <= PAPER_SIM_CASE2_NMPC_MAX_TIME (a plan far from its time is better made again by initialize).
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE, PAPER_SIM_CASE2_NOT_INITIALIZED, PAPER_SIM_CASE2_NULL_ARGUMENT. */
+int paper_sim_case2_nmpc_set_time(paper_sim_case2_nmpc *ws, double t);
 /* Distances (m) the collision rows of a stage keep: pairs first, then robot-observer rows, as
  * in the spec's order; the spec gives 2 rc and rc + rp. Use it to add a margin for uncertain
- * states. Preparation must follow.
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE (a distance not positive or not finite; nothing changed). */
+ * states: each within [the spec's, the spec's + PAPER_SIM_CASE2_NMPC_MAX_ROW_MARGIN]. Preparation must follow.
+ * d may be NULL only without collision rows. Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE,
+ * PAPER_SIM_CASE2_OUT_OF_RANGE, PAPER_SIM_CASE2_NOT_INITIALIZED (no init), PAPER_SIM_CASE2_NULL_ARGUMENT (nothing changed). */
 int paper_sim_case2_nmpc_set_row_distances(paper_sim_case2_nmpc *ws, const double *d);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int paper_sim_case2_nmpc_relaxations(paper_sim_case2_nmpc const *ws);
 int paper_sim_case2_nmpc_capped(paper_sim_case2_nmpc const *ws);
-/* Moves the plan one stage (the last one gets the reference speeds), advances time by dt. */
-void paper_sim_case2_nmpc_shift(paper_sim_case2_nmpc *ws);
+/* Moves the plan one stage (the last one gets the reference speeds), advances time by dt.
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_INITIALIZED, PAPER_SIM_CASE2_NULL_ARGUMENT. */
+int paper_sim_case2_nmpc_shift(paper_sim_case2_nmpc *ws);
 /* The plan: u N x MNU, x (N+1) x MNX, u0 its first controls (MNU, always within the
  * limits); any pointer may be NULL. */
 void paper_sim_case2_nmpc_get(paper_sim_case2_nmpc const *ws, double *u, double *x, double *u0);
 /* The plan's team state at stage k (MNX): after a shift, stage 0 is the state predicted for now.
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_BAD_ARGUMENT (k outside 0..N). */
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_BAD_ARGUMENT (k outside 0..N), PAPER_SIM_CASE2_NULL_ARGUMENT (x may not be NULL). */
 int paper_sim_case2_nmpc_plan_state(paper_sim_case2_nmpc const *ws, int k, double *x);
 /* Reference of the horizon at the plan's time: xr (N+1) x MNX, ur N x MNU (either may be NULL). */
 void paper_sim_case2_nmpc_get_reference(paper_sim_case2_nmpc const *ws, double *xr, double *ur);
-/* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL). */
+/* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL; ws is unused). */
 void paper_sim_case2_nmpc_reference_at(paper_sim_case2_nmpc const *ws, double t, double *xr, double *ur);
-/* One model step of the team (plant for simulations): x (MNX), u (MNU) at time t. */
-void paper_sim_case2_nmpc_simulate(paper_sim_case2_nmpc const *ws, const double *x, const double *u, double t, double *xn);
+/* One model step of the team (plant for simulations): x (MNX) in the state box of the
+ * reference at t, u (MNU) finite, at time t -> xn (MNX; untouched unless PAPER_SIM_CASE2_OK). ws is unused
+ * (may be NULL); x, u, xn may not. Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE,
+ * PAPER_SIM_CASE2_NULL_ARGUMENT. */
+int paper_sim_case2_nmpc_simulate(paper_sim_case2_nmpc const *ws, const double *x, const double *u, double t, double *xn);
 /* Time of the plan's stage 0. */
 double paper_sim_case2_nmpc_time(paper_sim_case2_nmpc const *ws);
 /* Cost of the plan; KKT residual (inf-norm of stationarity, infeasibility, complementarity)
  * at the last linearisation with the last QP's multipliers. */
 double paper_sim_case2_nmpc_cost(paper_sim_case2_nmpc *ws);
 double paper_sim_case2_nmpc_kkt(paper_sim_case2_nmpc *ws);
-/* Status of the last feedback, iterate or solve. */
+/* Status of the last feedback, iterate or solve that was not refused. */
 int paper_sim_case2_nmpc_status(paper_sim_case2_nmpc const *ws);
 /* QP iterations and Gauss-Newton steps of the last feedback, iterate or solve. */
 int paper_sim_case2_nmpc_qp_iterations(paper_sim_case2_nmpc const *ws);
 int paper_sim_case2_nmpc_gn_iterations(paper_sim_case2_nmpc const *ws);
-/* The working set for the next QP (codes as in paper_sim_case2_qp.h); returns its size. */
+/* The working set for the next QP (codes as in paper_sim_case2_qp.h; codes may be NULL); returns its size. */
 int paper_sim_case2_nmpc_active_set(paper_sim_case2_nmpc const *ws, int *codes);
 /* Seconds spent in the last preparation and in the last feedback, iterate or solve. */
 double paper_sim_case2_nmpc_preparation_time(paper_sim_case2_nmpc const *ws);

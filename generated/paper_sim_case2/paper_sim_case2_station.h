@@ -70,22 +70,30 @@ void paper_sim_case2_station_init(paper_sim_case2_station *st);
  * (PAPER_SIM_CASE2_CONTROL_NMPC, _REFERENCE); the estimators start again and the plan is made anew.
  * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_BAD_ARGUMENT (nothing changed). */
 int paper_sim_case2_station_set_modes(paper_sim_case2_station *st, int estimate, int control);
-/* The noise robot's estimators assume (standard deviations as in the spec).
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_BAD_ARGUMENT (no such robot). */
+/* The noise robot's estimators assume (standard deviations as in the spec, finite and > 0).
+ * Returns PAPER_SIM_CASE2_OK; refused with nothing changed: PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE,
+ * PAPER_SIM_CASE2_BAD_ARGUMENT (no such robot, or a sigma <= 0). */
 int paper_sim_case2_station_set_noise(paper_sim_case2_station *st, int robot, const double *odometry_sigma, const double *measurement_sigma);
-/* One sample at time t: the measurements y (M x NY, y_valid[i] 0: robot i's is missing), the
- * odometry of the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator
- * uses it; the same row M times with one odometer, rows of their own when each robot's
- * measurements come on their own clock) over the last sample -> the commands u (M x NU). Returns PAPER_SIM_CASE2_OK, else the first failing part's status (each in
- * _estimator_status and _control_status): PAPER_SIM_CASE2_NOT_STARTED, PAPER_SIM_CASE2_NOT_PREPARED,
- * PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE, PAPER_SIM_CASE2_QP_INFEASIBLE, PAPER_SIM_CASE2_QP_MAX_ITER,
- * PAPER_SIM_CASE2_QP_NOT_CONVEX, PAPER_SIM_CASE2_QP_BAD_INPUT; PAPER_SIM_CASE2_BAD_ARGUMENT with external states. */
-int paper_sim_case2_station_step(paper_sim_case2_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, double *u);
+/* One sample at time t (finite, later than the last step's): the measurements y (M x NY;
+ * y_valid[i] 0: robot i's is missing; y_valid NULL: all valid; y NULL: none), the odometry of
+ * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
+ * same row M times with one odometer, rows of their own when each robot's measurements come on
+ * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
+ * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
+ * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_CAPPED,
+ * else the first failing part's status (each in _estimator_status and _control_status):
+ * PAPER_SIM_CASE2_NOT_STARTED, PAPER_SIM_CASE2_NOT_PREPARED, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE,
+ * PAPER_SIM_CASE2_DIVERGED, PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE, PAPER_SIM_CASE2_QP_INFEASIBLE, PAPER_SIM_CASE2_QP_MAX_ITER,
+ * PAPER_SIM_CASE2_QP_NOT_CONVEX, PAPER_SIM_CASE2_QP_BAD_INPUT. Refused with nothing changed: PAPER_SIM_CASE2_NULL_ARGUMENT
+ * (st or u NULL), PAPER_SIM_CASE2_NOT_FINITE (t), PAPER_SIM_CASE2_BAD_ARGUMENT (t not after the last step's, or
+ * external states). */
+int paper_sim_case2_station_step(paper_sim_case2_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid, double *u);
 /* The same with the states given (M x NX; covariances M x NX x NX or NULL: no margins), for
- * PAPER_SIM_CASE2_ESTIMATE_EXTERNAL. Returns what _step returns; PAPER_SIM_CASE2_BAD_ARGUMENT otherwise. */
+ * PAPER_SIM_CASE2_ESTIMATE_EXTERNAL. Returns what _step returns (PAPER_SIM_CASE2_NULL_ARGUMENT for x NULL);
+ * PAPER_SIM_CASE2_BAD_ARGUMENT in another mode. */
 int paper_sim_case2_station_step_with_states(paper_sim_case2_station *st, double t, const double *x, const double *P, double *u);
 /* Only the estimators' part of a step (a study of the estimators, no control). */
-int paper_sim_case2_station_estimate(paper_sim_case2_station *st, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry);
+int paper_sim_case2_station_estimate(paper_sim_case2_station *st, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid);
 /* Before the next sample's data. Returns PAPER_SIM_CASE2_OK or the first failing preparation's status
  * (PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_QP_NOT_CONVEX, PAPER_SIM_CASE2_QP_BAD_INPUT). */
 int paper_sim_case2_station_prepare(paper_sim_case2_station *st);
@@ -104,6 +112,9 @@ int paper_sim_case2_station_estimator_failures(paper_sim_case2_station const *st
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int paper_sim_case2_station_reduction_iterations(paper_sim_case2_station const *st, int robot);
+/* Since init: robot's measurements refused by its innovation gate, and its samples with held
+ * (missing) odometry. Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_BAD_ARGUMENT (no such robot). */
+int paper_sim_case2_station_data_counts(paper_sim_case2_station const *st, int robot, int *gated, int *held);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double paper_sim_case2_station_step_time(paper_sim_case2_station const *st);

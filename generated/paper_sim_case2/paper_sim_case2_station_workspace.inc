@@ -9,6 +9,7 @@ struct PAPER_SIM_CASE2_WS_TYPE {
     int control;               /* PAPER_SIM_CASE2_CONTROL_* */
     int planned;               /* the NMPC has a plan */
     int replan_pending;        /* a heading jumped: the prepare makes a new plan */
+    int stepped;               /* a step was made (at core.t): the next must be later */
     double t;                  /* time of the last step */
     double x[PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_NX];              /* the team's estimate */
     double P[PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];  /* each robot's covariance */

@@ -15,6 +15,7 @@ import numpy as np
 
 from ..model import initial_team_state, team_models
 from ..spec import Spec
+from .faults import FaultInjector, Faults
 from .plant import TeamPlant
 from .sensors import TeamSensors
 
@@ -41,23 +42,31 @@ class Log:
     controller_status: np.ndarray | None = None
     controller_failures: int = 0
     controller_relaxations: int = 0
+    #: failed estimator calls (a robot waiting for its first measurement has not failed)
+    estimator_failures: int = 0
     controller_replans: int = 0
     #: what the station was given per sample: y (steps+1, M, ny), u_odometry (steps+1, M, nu),
-    #: xi_odometry (steps+1, M, nxi); zero odometry at the first sample (the estimators start)
+    #: xi_odometry (steps+1, M, nxi); zero odometry at the first sample (the estimators start);
+    #: y_valid, odometry_valid (steps+1, M)
     inputs: dict[str, np.ndarray] = field(default_factory=dict)
+    #: the faults injected (outliers, dropouts, odometry_dropouts) and, per robot, what the
+    #: estimators gated and held
+    faults: dict = field(default_factory=dict)
 
 
 def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "nmpc",
              seed: int = 0, x0: np.ndarray | None = None,
              measurement_sigma: tuple[float, ...] | None = None, plant: str = "model",
-             progress: bool = False) -> Log:
-    """Run Algorithm 1 for spec.steps samples with the package's station."""
+             faults: Faults | None = None, progress: bool = False) -> Log:
+    """Run Algorithm 1 for spec.steps samples with the package's station (with `faults`
+    injected into its inputs)."""
     from tqdm import tqdm
 
     models = team_models(spec)
     M, nx, nu = len(models), models[0].nx, models[0].nu
     rng = np.random.default_rng(seed)
     sensors = TeamSensors(spec, models, rng, measurement_sigma)
+    injector = FaultInjector(faults or Faults(), models, seed)
     team = TeamPlant(models, plant)
     xi_fn = models[0].observer_speed_function
     truth = estimator == "truth"
@@ -77,7 +86,9 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     u, xi_prev = np.zeros((M, nu)), None
     inputs = {"y": np.zeros((steps + 1, M, models[0].ny)),
               "u_odometry": np.zeros((steps + 1, M, nu)),
-              "xi_odometry": np.zeros((steps + 1, M, models[0].nxi))}
+              "xi_odometry": np.zeros((steps + 1, M, models[0].nxi)),
+              "y_valid": np.ones((steps + 1, M), dtype=bool),
+              "odometry_valid": np.ones((steps + 1, M), dtype=bool)}
     for k in tqdm(range(steps + 1), disable=not progress, desc=spec.name, unit="step"):
         xi = np.array(xi_fn(t[k])).ravel()
         if not truth:
@@ -85,13 +96,15 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
                 y, _, _ = sensors.sample(x)
             else:
                 y, u_odo, xi_odo = sensors.sample(x, u, xi_prev)
+            y, y_valid, odo_valid = injector.apply(y)
             inputs["y"][k], inputs["u_odometry"][k], inputs["xi_odometry"][k] = y, u_odo, xi_odo
+            inputs["y_valid"][k], inputs["odometry_valid"][k] = y_valid, odo_valid
         if truth:
             u = station.step_with_states(t[k], x) if k < steps else u
         elif k < steps:
-            u = station.step(t[k], y, None, u_odo, xi_odo)
+            u = station.step(t[k], y, y_valid, u_odo, xi_odo, odometry_valid=odo_valid)
         else:  # the last sample is only estimated
-            station.estimate(y, None, u_odo, xi_odo)
+            station.estimate(y, y_valid, u_odo, xi_odo, odometry_valid=odo_valid)
         log.x_true[k] = x
         if truth:
             log.x_est[k] = x
@@ -114,6 +127,12 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     log.timing_s, log.inputs = times, inputs
     log.estimator_status, log.controller_status = est_status, ctrl_status
     log.controller_failures = station.control_failures
+    log.estimator_failures = station.estimator_failures
     log.controller_relaxations = station.nmpc.relaxations if controller == "nmpc" else 0
     log.controller_replans = station.replans
+    log.faults = dict(injector.counts)
+    if not truth:
+        counts = {r.name: station.data_counts(i) for i, r in enumerate(spec.observed)}
+        log.faults["gated"] = {name: c[0] for name, c in counts.items()}
+        log.faults["held"] = {name: c[1] for name, c in counts.items()}
     return log

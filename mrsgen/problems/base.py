@@ -1,11 +1,27 @@
 """What every solver IR shares: CasADi functions to emit, a robot's estimator dimensions and
-noise, the estimators' weight rules."""
+noise, the estimators' weight rules, the physical boxes the estimators check their inputs against
+and the innovation gate's threshold."""
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import casadi as ca
+
+# A measured robot speed beyond this multiple of the robot's own limit magnitude (per speed,
+# max(|lower|, |upper|)) is not odometry but a glitch: the estimators refuse it.
+ODOMETRY_SPEED_FACTOR = 10.0
+# The observer has no limits in the spec; its odometry is refused beyond what makes consecutive
+# measurements unrelated: a linear speed crossing the sensor's range in one sample
+# (max_range / dt), an angular speed of more than half a turn a sample (pi / dt).
+# The state box: relative positions within this multiple of max_range (the sensor sees no
+# farther), the heading (integrated, never wrapped) within HEADING_BOX rad: far beyond any run's
+# accumulated turn, it only catches a blown-up estimate.
+POSITION_BOX_FACTOR = 2.0
+HEADING_BOX = 1e6
+# Missing odometry (NULL) is held at the last sample's values with the sigmas multiplied by this.
+HOLD_SIGMA_FACTOR = 3.0
 
 
 @dataclass(frozen=True)
@@ -37,6 +53,11 @@ class RobotEstimator:
     odometry_sigma: tuple[float, ...]
     measurement_sigma: tuple[float, ...]
     initial_sigma: tuple[float, ...]
+    max_range: float                       # a range outside (0, max_range] is refused
+    speed_box: tuple[float, ...]           # |odometry| above these (robot's, observer's) refused
+    state_box: tuple[float, ...]           # |state| above these: refused or diverged
+    gate_threshold: float                  # chi2 quantile of the gate (0: no gate)
+    hold_sigma_factor: float               # missing odometry: held, sigmas times this
 
     @property
     def nw(self) -> int:
@@ -59,7 +80,54 @@ def robot_estimator_fields(spec, model, prefix: str) -> dict:
         measurement_sigma=measurement_sigmas(spec.sensors, model.kind),
         initial_sigma=tuple(init.heading_sigma if s == "phi" else init.position_sigma
                             for s in model.states),
+        max_range=spec.sensors.max_range,
+        speed_box=speed_box(spec, model),
+        state_box=tuple(HEADING_BOX if s == "phi" else POSITION_BOX_FACTOR * spec.sensors.max_range
+                        for s in model.states),
+        gate_threshold=gate_threshold(spec.estimator.gate_probability, model.ny),
+        hold_sigma_factor=HOLD_SIGMA_FACTOR,
     )
+
+
+def speed_box(spec, model) -> tuple[float, ...]:
+    """The largest odometry magnitude the estimators accept: the robot's speeds, then the
+    observer's (see ODOMETRY_SPEED_FACTOR)."""
+    robot = next(r for r in spec.observed if r.name == model.name)
+    box = [ODOMETRY_SPEED_FACTOR * max(abs(lo), abs(hi)) for lo, hi in
+           (robot.limits[n] for n in model.speeds)]
+    for name in model.observer_speeds:
+        box.append(math.pi / spec.dt if name.startswith("w") else spec.sensors.max_range / spec.dt)
+    return tuple(box)
+
+
+def gate_threshold(probability: float | None, dof: int) -> float:
+    """The innovation gate's threshold on nu' S^-1 nu: the chi-square quantile; 0: no gate."""
+    return 0.0 if probability is None else chi2_quantile(probability, dof)
+
+
+def chi2_cdf(x: float, dof: int) -> float:
+    """P(chi2_dof <= x): the regularised lower incomplete gamma P(dof/2, x/2) by its series."""
+    if x <= 0.0:
+        return 0.0
+    a, z = 0.5 * dof, 0.5 * x
+    term = total = 1.0 / a
+    n = 0
+    while abs(term) > 1e-17 * abs(total) and n < 100000:
+        n += 1
+        term *= z / (a + n)
+        total += term
+    return min(1.0, math.exp(a * math.log(z) - z - math.lgamma(a)) * total)
+
+
+def chi2_quantile(probability: float, dof: int) -> float:
+    """x with chi2_cdf(x, dof) = probability, by bisection (the cdf is increasing)."""
+    lo, hi = 0.0, 1.0
+    while chi2_cdf(hi, dof) < probability:
+        hi *= 2.0
+    for _ in range(200):
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if chi2_cdf(mid, dof) < probability else (lo, mid)
+    return 0.5 * (lo + hi)
 
 
 def estimator_weights(spec, sigmas: tuple[float, ...], explicit: list[float] | None) -> tuple:

@@ -29,6 +29,9 @@ from .base import CFunction, RobotEstimator, estimator_weights, robot_estimator_
 BOUND_MARGIN_RANGE = 0.1
 BOUND_MARGIN_SIGMAS = 3.0
 NO_BOUND = 1e20  # |bound| >= this means "no bound" (the observer's speeds have none)
+# iterate() and set_iterations() accept 1..MAX_ITERATIONS Gauss-Newton iterations (a bound on the
+# work of one call; the spec's startup_iterations are at most this many too)
+MAX_ITERATIONS = 10000
 
 
 @dataclass(frozen=True)
@@ -48,6 +51,8 @@ class MheProblem(RobotEstimator):
     x_upper: tuple[float, ...]             # +-NO_BOUND: none)
     iterations: int                        # GN iterations per sample (1 = RTI)
     tolerance: float                       # step size that counts as converged
+    huber: float                           # Huber threshold in sigmas (0: quadratic loss)
+    max_iterations: int                    # iterate()'s cap (MAX_ITERATIONS)
     functions: tuple[CFunction, ...]
 
     @property
@@ -119,6 +124,8 @@ def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
         x_lower=x_lower, x_upper=x_upper,
         iterations=est.iterations,
         tolerance=1e-10,
+        huber=est.huber_threshold if est.robust_loss == "huber" else 0.0,
+        max_iterations=MAX_ITERATIONS,
         functions=(
             CFunction("mhe_dynamics", dynamics, ("x", "v"), ("xn", "F", "G")),
             CFunction("mhe_measure", measure, ("x",), ("h", "H")),

@@ -17,11 +17,13 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 import casadi as ca
+import numpy as np
 
 from ..model import (
     TIME,
     RobotModel,
     collision_pairs,
+    initial_team_state,
     observer_constraint,
     pair_constraint,
 )
@@ -36,6 +38,18 @@ QP_CAP_WORK, QP_CAP_MIN, QP_CAP_MAX = 6.5e5, 8, 64
 MIN_CATCH_UP = 0.1
 #: quadratic weight on the slacks of soft constraints (keeps the QP strictly convex)
 SOFT_QUADRATIC = 1e-2
+#: the box of the states a call is given: each position within POSITION_BOX of its reference,
+#: POSITION_BOX = BOX_SCALE * (the team's extent: the farthest reference position over the
+#: spec's duration or initial position from the observer) + BOX_MARGIN; each heading within
+#: HEADING_BOX of its reference (headings are integrated, not wrapped: turns add up)
+BOX_SCALE, BOX_MARGIN, HEADING_BOX = 10.0, 100.0, 1e6
+#: |t| of a call at most (s): beyond, t + k dt keeps too few digits of dt
+MAX_TIME = 1e9
+#: a collision row keeps at most this much more than the spec's distance (set_row_distances)
+MAX_ROW_MARGIN = 10.0
+#: the settings' ranges: Gauss-Newton steps per sample (as the spec's solver.iterations),
+#: steps of solve_to, the cap of a feedback's active-set changes
+MAX_ITERATIONS, MAX_SOLVE_ITER, MAX_QP_CAP = 100, 1000, 1_000_000
 
 
 @dataclass(frozen=True)
@@ -83,9 +97,17 @@ class NmpcProblem:
     forward_speed: int                 # index of vx among the speeds (the reference's speed v)
     min_catch_up: float                # the turn's price: catch-up speed >= this share of U
     constraint_states: tuple[int, ...]  # states the collision constraints depend on
+    position_box: float                # m: a given position this far from its reference at most
     a_nonzeros: tuple[tuple[int, int], ...]  # structural nonzeros (row, col) of dx+/dx
     b_nonzeros: tuple[tuple[int, int], ...]  # ... of dx+/du (union over the robots)
     functions: tuple[CFunction, ...]
+
+    heading_box: ClassVar[float] = HEADING_BOX
+    max_time: ClassVar[float] = MAX_TIME
+    max_row_margin: ClassVar[float] = MAX_ROW_MARGIN
+    max_iterations: ClassVar[int] = MAX_ITERATIONS
+    max_solve_iter: ClassVar[int] = MAX_SOLVE_ITER
+    max_qp_cap: ClassVar[int] = MAX_QP_CAP
 
     @property
     def a_rows(self) -> tuple[tuple[int, ...], ...]:
@@ -199,6 +221,18 @@ def turn_price(factors: tuple[float, ...], v):
     return d * v**2 / ca.fmax(u - v, MIN_CATCH_UP * u) + (a + b * v) / ca.pi**2
 
 
+def position_box(spec: Spec, models: list[RobotModel]) -> float:
+    """BOX_SCALE * the team's extent + BOX_MARGIN (m): the extent is the farthest position of
+    the references at the samples of the spec's duration and of the initial states."""
+    times = ca.DM(np.arange(spec.steps + 1) * spec.dt).T
+    pos = list(models[0].position)
+    extent = float(np.abs(initial_team_state(spec)[:, pos]).max())
+    for model in models:
+        xr = np.array(model.reference.map(times.shape[1])(times)[0])
+        extent = max(extent, float(np.abs(xr[pos]).max()))
+    return float(np.ceil(BOX_SCALE * extent + BOX_MARGIN))   # a round number for the header
+
+
 def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
     prefix = f"{spec.name}_nmpc"
     m0 = models[0]
@@ -274,6 +308,7 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         forward_speed=m0.speeds.index("vx"),
         min_catch_up=MIN_CATCH_UP,
         constraint_states=tuple(m0.position),
+        position_box=position_box(spec, models),
         a_nonzeros=tuple(sorted(a_nz)), b_nonzeros=tuple(sorted(b_nz)),
         functions=tuple(functions),
     )

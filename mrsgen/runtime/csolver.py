@@ -49,6 +49,10 @@ class CSolver:
             raise ValueError(f"{self.prefix}: expected {n} values, got {arr.size}")
         return self._ffi.from_buffer("double[]", arr), arr
 
+    def _optional(self, values, n: int):
+        """A C view of `values`, or NULL for None."""
+        return (self._ffi.NULL, None) if values is None else self._vec(values, n)
+
     def _out(self, n: int):
         arr = np.zeros(n)
         return self._ffi.from_buffer("double[]", arr), arr
@@ -65,10 +69,10 @@ class EstimatorCalls:
     (C `get(ws, x, P)` fills either), the noise it assumes, the start from a measurement.
     Needs nx, nu, nxi, ny."""
 
-    def set_noise(self, odometry_sigma, measurement_sigma) -> None:
+    def set_noise(self, odometry_sigma, measurement_sigma) -> int:
         odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
         meas, _b = self._vec(measurement_sigma, self.ny)
-        self._fn("set_noise")(self._ws, odo, meas)
+        return self._call("set_noise", odo, meas)
 
     def start(self, y) -> int:
         cy, _ = self._vec(y, self.ny)

@@ -14,19 +14,29 @@ class Ekf(EstimatorCalls, CSolver):
         p = self.problem
         self.nx, self.nu, self.nxi, self.ny = p.nx, p.nu, p.nxi, p.ny
 
-    def set_state(self, x, P) -> None:
+    def set_state(self, x, P) -> int:
         cx, _a = self._vec(x, self.nx)
         cP, _b = self._vec(P, self.nx * self.nx)
-        self._fn("set_state")(self._ws, cx, cP)
+        return self._call("set_state", cx, cP)
 
     def predict(self, u, xi) -> int:
-        cu, _a = self._vec(u, self.nu)
-        cxi, _b = self._vec(xi, self.nxi)
+        """u or xi None: missing odometry (held, see the header)."""
+        cu, _a = self._optional(u, self.nu)
+        cxi, _b = self._optional(xi, self.nxi)
         return self._call("predict", cu, cxi)
 
     def update(self, y) -> int:
-        cy, _ = self._vec(y, self.ny)
+        """y None: no measurement this sample."""
+        cy, _ = self._measurement(y)
         return self._call("update", cy)
+
+    @property
+    def gated(self) -> int:
+        return int(self._fn("gated")(self._ws))
+
+    @property
+    def held(self) -> int:
+        return int(self._fn("held")(self._ws))
 
     @property
     def solve_time(self) -> float:

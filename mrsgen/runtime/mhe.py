@@ -18,35 +18,35 @@ class Mhe(EstimatorCalls, RtiTiming, CSolver):
         if iterations is not None:
             self.set_iterations(iterations)
 
-    # configuration
-    def set_weights(self, odometry_weight, measurement_weight) -> None:
+    # configuration (each returns the C status)
+    def set_weights(self, odometry_weight, measurement_weight) -> int:
         odo, _a = self._vec(odometry_weight, self.nw)
         meas, _b = self._vec(measurement_weight, self.ny)
-        self._fn("set_weights")(self._ws, odo, meas)
+        return self._call("set_weights", odo, meas)
 
-    def set_iterations(self, iterations: int) -> None:
-        self._fn("set_iterations")(self._ws, int(iterations))
+    def set_iterations(self, iterations: int) -> int:
+        return self._call("set_iterations", int(iterations))
 
-    def set_heading(self, phi: float) -> None:
-        self._fn("set_heading")(self._ws, float(phi))
+    def set_heading(self, phi: float) -> int:
+        return self._call("set_heading", float(phi))
 
-    def rotate_heading(self, delta: float) -> None:
-        self._fn("rotate_heading")(self._ws, float(delta))
+    def rotate_heading(self, delta: float) -> int:
+        return self._call("rotate_heading", float(delta))
 
-    def set_prior(self, xbar, P0) -> None:
+    def set_prior(self, xbar, P0) -> int:
         cx, _a = self._vec(xbar, self.nx)
         cP, _b = self._vec(P0, self.nx * self.nx)
-        self._fn("set_prior")(self._ws, cx, cP)
+        return self._call("set_prior", cx, cP)
 
     # the RTI cycle
     def preparation(self) -> int:
         return self._call("preparation")
 
     def feedback(self, y, u, xi) -> int:
-        """y None: no measurement this sample."""
+        """y None: no measurement this sample; u or xi None: missing odometry (held)."""
         cy, _a = self._measurement(y)
-        cu, _b = self._vec(u, self.nu)
-        cxi, _c = self._vec(xi, self.nxi)
+        cu, _b = self._optional(u, self.nu)
+        cxi, _c = self._optional(xi, self.nxi)
         return self._call("feedback", cy, cu, cxi)
 
     def iterate(self, max_iter: int = 50, tol: float = 1e-10) -> int:
@@ -87,3 +87,11 @@ class Mhe(EstimatorCalls, RtiTiming, CSolver):
     @property
     def last_iterations(self) -> int:
         return int(self._fn("last_iterations")(self._ws))
+
+    @property
+    def gated(self) -> int:
+        return int(self._fn("gated")(self._ws))
+
+    @property
+    def held(self) -> int:
+        return int(self._fn("held")(self._ws))

@@ -1,5 +1,9 @@
 """The generated team NMPC from Python: one workspace of `<spec>_nmpc` (numpy in, numpy out;
-the numerics and timing happen in C). The loop around it (margins, replans) is the station's."""
+the numerics and timing happen in C). The loop around it (margins, replans) is the station's.
+
+The per-sample calls (initialize, preparation, feedback, shift, set_time, solve) return the C
+status; the settings (set_options, set_row_distances) and simulate raise SolverError on a
+refusal (the C workspace is then unchanged)."""
 
 from __future__ import annotations
 
@@ -23,8 +27,7 @@ class Nmpc(RtiTiming, CSolver):
         self.iterations = p.iterations if iterations is None else int(iterations)
         self.kkt_tolerance = p.kkt_tolerance if kkt_tolerance is None else float(kkt_tolerance)
         if inside is None or iterations is not None or kkt_tolerance is not None:
-            self._fn("set_options")(self._ws, self.iterations, self.kkt_tolerance,
-                                    int(qp_cap or 0))
+            self._checked("set_options", self.iterations, self.kkt_tolerance, int(qp_cap or 0))
         # buffers reused every call (no allocation per step)
         self._x0 = np.zeros(self.mnx)
         self._cx0 = self._ffi.from_buffer("double[]", self._x0)
@@ -53,11 +56,12 @@ class Nmpc(RtiTiming, CSolver):
         fn = self._iterate if self.iterations > 1 else self._feedback
         return int(fn(self._ws, self._cx0))
 
-    def shift(self) -> None:
-        self._shift(self._ws)
+    def shift(self) -> int:
+        return int(self._shift(self._ws))
 
-    def set_time(self, t: float) -> None:
-        self._fn("set_time")(self._ws, float(t))
+    def set_time(self, t: float) -> int:
+        """The plan's time moved to t (a resync); preparation must follow."""
+        return int(self._fn("set_time")(self._ws, float(t)))
 
     # --- iterated to convergence
     def solve(self, x_team, t: float, max_iter: int = 200, tol: float | None = None) -> dict:
@@ -105,7 +109,7 @@ class Nmpc(RtiTiming, CSolver):
         cx, _a = self._vec(x_team, self.mnx)
         cu, _b = self._vec(u_team, self.mnu)
         cn, xn = self._out(self.mnx)
-        self._fn("simulate")(self._ws, cx, cu, float(t), cn)
+        self._checked("simulate", cx, cu, float(t), cn)
         return xn
 
     @property
@@ -154,12 +158,10 @@ class Nmpc(RtiTiming, CSolver):
                     qp_cap: int | None = None) -> None:
         """Gauss-Newton steps per sample, KKT tolerance, the cap of one feedback's active-set
         changes (None: unchanged)."""
-        if iterations is not None:
-            self.iterations = int(iterations)
-        if kkt_tolerance is not None:
-            self.kkt_tolerance = float(kkt_tolerance)
-        self._fn("set_options")(self._ws, self.iterations, self.kkt_tolerance,
-                                int(qp_cap or 0))
+        iterations = self.iterations if iterations is None else int(iterations)
+        kkt_tolerance = self.kkt_tolerance if kkt_tolerance is None else float(kkt_tolerance)
+        self._checked("set_options", iterations, kkt_tolerance, int(qp_cap or 0))
+        self.iterations, self.kkt_tolerance = iterations, kkt_tolerance
 
     def set_row_distances(self, d) -> None:
         """Distances each collision row of a stage keeps (pairs, then observer rows)."""

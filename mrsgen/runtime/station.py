@@ -31,6 +31,7 @@ class Station(CSolver):
         # buffers reused every call
         self._y, self._cy = self._buffer(self.M * self.ny)
         self._valid = self._ffi.new("int[]", self.M)
+        self._odo_valid = self._ffi.new("int[]", self.M)
         self._uo, self._cuo = self._buffer(self.M * self.nu)
         self._xo, self._cxo = self._buffer(self.M * self.nxi)
         self._u, self._cu = self._buffer(self.M * self.nu)
@@ -47,23 +48,31 @@ class Station(CSolver):
         meas, _b = self._vec(measurement_sigma, self.ny)
         self._checked("set_noise", int(robot), odo, meas)
 
-    def _inputs(self, y, y_valid, u_odometry, xi_odometry) -> None:
+    @staticmethod
+    def _flags(flags, out, M: int) -> None:
+        valid = np.ones(M, dtype=bool) if flags is None else np.asarray(flags, bool)
+        for i in range(M):
+            out[i] = int(valid[i])
+
+    def _inputs(self, y, y_valid, u_odometry, xi_odometry, odometry_valid) -> None:
         self._y[:] = np.asarray(y, dtype=float).reshape(-1)
-        valid = np.ones(self.M, dtype=bool) if y_valid is None else np.asarray(y_valid, bool)
-        for i in range(self.M):
-            self._valid[i] = int(valid[i])
+        self._flags(y_valid, self._valid, self.M)
+        self._flags(odometry_valid, self._odo_valid, self.M)
         self._uo[:] = np.asarray(u_odometry, dtype=float).reshape(-1)
         xi = np.asarray(xi_odometry, dtype=float)
         self._xo[:] = (np.tile(xi, self.M) if xi.size == self.nxi else xi).reshape(-1)
 
     # --- one sample
-    def step(self, t: float, y, y_valid, u_odometry, xi_odometry) -> np.ndarray:
+    def step(self, t: float, y, y_valid, u_odometry, xi_odometry,
+             odometry_valid=None) -> np.ndarray:
         """Commands (M, nu) for the measurements y (M, ny; y_valid (M,) or None: all valid) and
         the odometry of the last sample (robots' (M, nu); the observer's (M, nxi) as each
-        robot's estimator uses it, or (nxi,) for all); the status is in `last_status`."""
-        self._inputs(y, y_valid, u_odometry, xi_odometry)
+        robot's estimator uses it, or (nxi,) for all; odometry_valid (M,) or None: all valid);
+        the status is in `last_status`."""
+        self._inputs(y, y_valid, u_odometry, xi_odometry, odometry_valid)
         self.last_status = int(self._fn("step")(self._ws, float(t), self._cy, self._valid,
-                                                self._cuo, self._cxo, self._cu))
+                                                self._cuo, self._cxo, self._odo_valid,
+                                                self._cu))
         return self._u.reshape(self.M, self.nu).copy()
 
     def step_with_states(self, t: float, x, P=None) -> np.ndarray:
@@ -77,11 +86,11 @@ class Station(CSolver):
                                                             self._cu))
         return self._u.reshape(self.M, self.nu).copy()
 
-    def estimate(self, y, y_valid, u_odometry, xi_odometry) -> int:
+    def estimate(self, y, y_valid, u_odometry, xi_odometry, odometry_valid=None) -> int:
         """Only the estimators' part of a step."""
-        self._inputs(y, y_valid, u_odometry, xi_odometry)
+        self._inputs(y, y_valid, u_odometry, xi_odometry, odometry_valid)
         self.last_status = int(self._fn("estimate")(self._ws, self._cy, self._valid, self._cuo,
-                                                    self._cxo))
+                                                    self._cxo, self._odo_valid))
         return self.last_status
 
     def prepare(self) -> int:
@@ -106,6 +115,13 @@ class Station(CSolver):
 
     def reduction_iterations(self, robot: int) -> int:
         return int(self._fn("reduction_iterations")(self._ws, int(robot)))
+
+    def data_counts(self, robot: int) -> tuple[int, int]:
+        """(gated, held) of robot's estimator since init: refused measurements, samples of held
+        odometry."""
+        counts = self._ffi.new("int[2]")
+        self._checked("data_counts", int(robot), counts, counts + 1)
+        return int(counts[0]), int(counts[1])
 
     def estimator_time(self, robot: int) -> float:
         return float(self._fn("estimator_time")(self._ws, int(robot)))

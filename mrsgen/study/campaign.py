@@ -18,16 +18,17 @@ import json
 import math
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor, as_completed
 from pathlib import Path
 
 import numpy as np
 
 from ..loop import simulate
+from ..loop.faults import Faults
 from ..model import initial_team_state, team_models
 from ..runtime import build
 from ..spec import Spec, load_spec
 from .metrics import results
+from .workers import run_tasks
 
 TRACKING_LIMIT_M = 0.12  # a run whose worst steady tracking error exceeds this is counted
 RUN_KEYS = ("seed", "heading", "worst_tracking_m", "min_pair_distance_m",
@@ -97,21 +98,22 @@ _PACKAGES: dict = {}
 
 def _task(args: tuple) -> tuple[int, dict]:
     """One closed loop in a worker: the package is loaded once per process."""
-    index, spec_path, package_dir, seed, heading, estimator, controller, plant = args
+    index, spec_path, package_dir, seed, heading, estimator, controller, plant, faults = args
     key = (spec_path, package_dir)
     if key not in _PACKAGES:
         spec = load_spec(spec_path)
         _PACKAGES[key] = (spec, build(spec, out_dir=Path(package_dir)))
     spec, package = _PACKAGES[key]
     log = simulate(spec, package, estimator=estimator, controller=controller, seed=seed,
-                   x0=start_state(spec, heading), plant=plant)
+                   x0=start_state(spec, heading), plant=plant, faults=faults)
     return index, run_figures(results(log), seed, heading)
 
 
 def campaign(spec_path: str | Path, seeds: int, headings: int | None = None,
              workers: int | None = None, estimator: str = "spec", controller: str = "nmpc",
              plant: str = "model", out_dir: str | Path | None = None,
-             progress: bool = True) -> dict:
+             progress: bool = True, faults: Faults | None = None,
+             scheduler: str | None = None) -> dict:
     """Closed loops of seeds 0..seeds-1 (times `headings` start headings when given); writes
     out_dir/campaign.json, campaign.csv and campaign.png and returns the JSON's object.
     estimator "spec" is the spec's; workers default to the CPUs (1: in this process)."""
@@ -127,27 +129,18 @@ def campaign(spec_path: str | Path, seeds: int, headings: int | None = None,
     out_dir = Path(out_dir if out_dir is not None else Path("results") / f"{spec.name}_campaign")
     package = build(spec)  # compile once in the parent; the workers load it
     heads = start_headings(headings) if headings else [None]
-    tasks = [(i, spec_path, str(package.directory), seed, h, estimator, controller, plant)
+    tasks = [(i, spec_path, str(package.directory), seed, h, estimator, controller, plant,
+              faults)
              for i, (seed, h) in enumerate((s, h) for s in range(seeds) for h in heads)]
     workers = min(len(tasks), workers or os.cpu_count() or 1)
-    runs: list[dict | None] = [None] * len(tasks)
     with tqdm(total=len(tasks), desc=f"campaign {spec.name}", unit="run",
               disable=not progress) as bar:
-        if workers == 1:
-            for task in tasks:
-                i, row = _task(task)
-                runs[i] = row
-                bar.update()
-        else:
-            with ProcessPoolExecutor(max_workers=workers) as pool:
-                for done in as_completed([pool.submit(_task, t) for t in tasks]):
-                    i, row = done.result()
-                    runs[i] = row
-                    bar.update()
+        runs = [row for _, row in run_tasks(_task, tasks, workers, scheduler, bar)]
     report = {
         "spec": spec.name, "source": spec_path, "estimator": estimator,
         "controller": controller, "plant": plant, "seeds": seeds, "headings": headings,
         "steps": spec.steps, "dt": spec.dt, "workers": workers,
+        "scheduler": scheduler,
         "tracking_limit_m": TRACKING_LIMIT_M,
         "runs": runs, "summary": summarise(runs),
         "elapsed_s": time.perf_counter() - t_start,

@@ -6,6 +6,7 @@ import json
 from pathlib import Path
 
 from ..loop import simulate
+from ..loop.faults import Faults
 from ..runtime import build
 from ..spec import Spec
 from .metrics import results
@@ -14,10 +15,11 @@ from .plots import plot_run
 
 def run_closed_loop(spec: Spec, estimator: str, controller: str, *, seed: int = 0,
                     plant: str = "model", out: Path | None = None,
+                    faults: Faults | None = None,
                     progress: bool = False) -> tuple[dict, list[Path]]:
     package = build(spec)
     log = simulate(spec, package, estimator=estimator, controller=controller, seed=seed,
-                   plant=plant, progress=progress)
+                   plant=plant, faults=faults, progress=progress)
     result = results(log)
     result["seed"] = seed
     plots: list[Path] = []

@@ -19,17 +19,18 @@ import json
 import math
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
 import numpy as np
 
 from ..loop import Trajectory, open_loop, team_inputs
+from ..loop.faults import FaultInjector, Faults, fault_keys
 from ..model import initial_team_state, team_models, wrap_angle
 from ..problems.base import measurement_sigmas
 from ..runtime import build
 from ..spec import Spec, load_spec
 from .metrics import errors, nees_values
+from .workers import run_tasks
 
 HEADING_OK = 0.2        # rad
 HEADING_OK_FROM = 5.0   # s
@@ -38,21 +39,31 @@ FINAL_SHARE = 0.25      # the final error level: mean RMSE over the last quarter
 ESTIMATORS = ("mhe", "ekf")
 
 
-def run_estimators(station, trajectories: list[Trajectory]) -> tuple[np.ndarray, ...]:
+def station_inputs(trajectories: list[Trajectory], injector: FaultInjector) -> list[tuple]:
+    """Per sample what the station is given: (y, y_valid, u_odometry, xi_odometry,
+    odometry_valid), the faults injected (the same data for every estimator)."""
+    out = []
+    for k in range(trajectories[0].y.shape[0]):
+        y, u_odo, xi_odo = team_inputs(trajectories, k)
+        y, y_valid, odo_valid = injector.apply(y)
+        out.append((y, y_valid, u_odo, xi_odo, odo_valid))
+    return out
+
+
+def run_estimators(station, inputs: list[tuple]) -> tuple[np.ndarray, ...]:
     """The station's estimates (steps+1, M, nx), covariances (steps+1, M, nx, nx) and failed
     samples per robot (M,) on the robots' runs: their first measurements start the estimators."""
-    n, M = trajectories[0].y.shape[0], len(trajectories)
-    nx = trajectories[0].x.shape[1]
-    xs, Ps = np.zeros((n, M, nx)), np.zeros((n, M, nx, nx))
+    n, M = len(inputs), station.M
+    xs, Ps = np.zeros((n, M, station.nx)), np.zeros((n, M, station.nx, station.nx))
     failures = np.zeros(M, dtype=int)
-    ok = station.status_codes.OK
-    for k in range(n):
-        y, u_odo, xi_odo = team_inputs(trajectories, k)
-        station.estimate(y, None, u_odo, xi_odo)
+    codes = station.status_codes
+    fine = (codes.OK, codes.NOT_STARTED)  # waiting for a first measurement is no failure
+    for k, (y, y_valid, u_odo, xi_odo, odo_valid) in enumerate(inputs):
+        station.estimate(y, y_valid, u_odo, xi_odo, odometry_valid=odo_valid)
         station.prepare()
         xs[k], Ps[k] = station.estimates()
         if k:
-            failures += [station.estimator_status(i) != ok for i in range(M)]
+            failures += [station.estimator_status(i) not in fine for i in range(M)]
     return xs, Ps, failures
 
 
@@ -71,7 +82,7 @@ _PACKAGES: dict = {}
 
 def _task(args) -> dict:
     """One Monte-Carlo run of one noise case: the team, both estimators, same data."""
-    spec_path, case, run, seed, sigma, package_dir = args
+    spec_path, case, run, seed, sigma, package_dir, faults = args
     key = (spec_path, package_dir)
     if key not in _PACKAGES:  # once per worker process
         spec = load_spec(spec_path)
@@ -84,14 +95,16 @@ def _task(args) -> dict:
     for i, m in enumerate(models):
         x0[i, m.heading] = math.pi - 2 * math.pi * rng.random()  # uniform in (-pi, pi]
         trajectories.append(open_loop(spec, m, x0[i], rng, sigma))
-    out = {"case": case, "run": run, "robots": [
+    injector = FaultInjector(faults or Faults(), models, (seed, case, run))
+    inputs = station_inputs(trajectories, injector)
+    out = {"case": case, "run": run, "faults": injector.counts, "robots": [
         {"robot": m.name, "heading0": float(x0[i, m.heading])} for i, m in enumerate(models)]}
     for name in ESTIMATORS:
         station = package.station(estimate=name)
         for i, m in enumerate(models):
             odo_sigma = package.problems[f"{spec.name}_{m.name}_mhe"].odometry_sigma
             station.set_noise(i, odo_sigma, sigma)
-        xs, Ps, failures = run_estimators(station, trajectories)
+        xs, Ps, failures = run_estimators(station, inputs)
         for i, m in enumerate(models):
             truth = trajectories[i].x
             e_pos, e_head = errors(xs[:, i], truth, list(m.position), m.heading)
@@ -137,8 +150,10 @@ def summarise(errors_pos: np.ndarray, errors_head: np.ndarray, dt: float) -> dic
 
 
 def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0,
-            out_dir=None, progress: bool = True) -> dict:
-    """The Monte-Carlo study; writes out_dir/compare.json, compare.csv and compare.png."""
+            out_dir=None, progress: bool = True, faults: Faults | None = None,
+            scheduler: str | None = None) -> dict:
+    """The Monte-Carlo study (with `faults` injected into the estimators' inputs, the same for
+    both); writes out_dir/compare.json, compare.csv and compare.png."""
     from tqdm import tqdm
 
     t_start = time.perf_counter()
@@ -148,26 +163,18 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     out_dir.mkdir(parents=True, exist_ok=True)
     package = build(spec)  # compile once; the workers load it
     sigmas = _case_sigmas(spec)
-    tasks = [(spec_path, c, r, seed, sigmas[c], str(package.directory))
+    tasks = [(spec_path, c, r, seed, sigmas[c], str(package.directory), faults)
              for c in range(len(sigmas)) for r in range(runs)]
     workers = workers or max(1, min(len(tasks), os.cpu_count() or 1))
-    results = []
-    bar = tqdm(total=len(tasks), desc="compare", unit="run", disable=not progress)
-    if workers == 1:
-        for t in tasks:
-            results.append(_task(t))
-            bar.update()
-    else:
-        with ProcessPoolExecutor(max_workers=workers) as pool:
-            for res in pool.map(_task, tasks):
-                results.append(res)
-                bar.update()
-    bar.close()
+    with tqdm(total=len(tasks), desc="compare", unit="run", disable=not progress) as bar:
+        results = run_tasks(_task, tasks, workers, scheduler, bar)
     results.sort(key=lambda r: (r["case"], r["run"]))
     cases = []
     for c, sigma in enumerate(sigmas):
         robots = [rob for r in results if r["case"] == c for rob in r["robots"]]
-        entry = {"case": c + 1, "measurement_sigma": list(sigma), "trajectories": len(robots)}
+        entry = {"case": c + 1, "measurement_sigma": list(sigma), "trajectories": len(robots),
+                 "faults": {key: sum(r["faults"][key] for r in results if r["case"] == c)
+                            for key in fault_keys()}}
         for name in ESTIMATORS:
             e_pos = np.array([rob[name]["position_error"] for rob in robots])
             e_head = np.array([rob[name]["heading_error"] for rob in robots])
@@ -179,6 +186,7 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     report = {
         "spec": spec.name, "runs": runs, "robots": len(spec.observed), "seed": seed,
         "dt": spec.dt, "steps": spec.steps, "workers": workers,
+        "scheduler": scheduler,
         "mhe": {"horizon": spec.estimator.horizon, "weights": spec.estimator.weights,
                 "heading_hypotheses": spec.estimator.heading_hypotheses,
                 "iterations": spec.estimator.iterations},

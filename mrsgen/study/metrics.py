@@ -137,7 +137,8 @@ def results(log: Log) -> dict:
         "solver_failures": int(log.controller_failures),
         "constraint_relaxations": int(log.controller_relaxations),
         "controller_replans": int(log.controller_replans),
-        "estimator_failures": int(np.count_nonzero(log.estimator_status)),
+        "estimator_failures": int(log.estimator_failures),
+        "faults": dict(log.faults),
         "timing_ms": timing,
     }
 

@@ -10,7 +10,10 @@
  *     the test's cost; a second real-time iteration does not move it; solve() agrees;
  *   - with the row active, the feedback's step and multipliers satisfy the KKT conditions of
  *     the test's dense QP, and solve() reaches the same plan;
- *   - call-order and argument errors. */
+ *   - call-order and argument errors: every refused call leaves the workspace byte for byte
+ *     as it was, and the next valid call succeeds;
+ *   - a model that blows up in a preparation: the feedback returns MRS_DIVERGED with the plan it
+ *     started from, and the loop goes on once the model is sane again. */
 #include <math.h>
 #include <string.h>
 
@@ -44,10 +47,18 @@
 #define CONVERGED_QP_MAX_ITER 100
 #define FORWARD_SPEED 0
 #define MIN_CATCH_UP 0.1
+#define MAX_TIME 1e9
+#define POSITION_BOX 50.0
+#define HEADING_BOX 50.0   /* state 1 (a speed here) stands for the heading */
+#define MAX_ROW_MARGIN 10.0
+#define MAX_ITERATIONS 100
+#define MAX_SOLVE_ITER 1000
+#define MAX_QP_CAP 1000000
 
 /* ---- the model (hand-written) */
 
 static double GAP = -100.0;  /* the pair row: p_b - p_a >= GAP */
+static double BLOW = 1.0;    /* the model's next state scaled by it (a model that blows up) */
 
 /* robot 0: damped speed, u accelerates it; robot 1: double integrator */
 static const double Am[M][NX * NX] = {{1.0, DT, 0.0, 0.9}, {1.0, DT, 0.0, 1.0}};
@@ -59,6 +70,8 @@ static void dynamics(int i, const double *x, const double *u, const double *xi, 
     const double *a = Am[i], *b = Bm[i];
     xn[0] = a[0] * x[0] + a[1] * x[1] + b[0] * u[0] - DT * xi[0];
     xn[1] = a[2] * x[0] + a[3] * x[1] + b[1] * u[0];
+    xn[0] *= BLOW;
+    xn[1] *= BLOW;
     memcpy(A, a, sizeof(Am[i]));
     memcpy(B, b, sizeof(Bm[i]));
 }
@@ -144,22 +157,22 @@ typedef struct test_nmpc test_nmpc;
 
 size_t test_nmpc_sizeof(void);
 void test_nmpc_init(test_nmpc *ws);
-void test_nmpc_set_options(test_nmpc *ws, int iterations, double kkt_tolerance, int qp_max_iter);
+int test_nmpc_set_options(test_nmpc *ws, int iterations, double kkt_tolerance, int qp_max_iter);
 int test_nmpc_initialize(test_nmpc *ws, const double *x0, double t);
 int test_nmpc_preparation(test_nmpc *ws);
 int test_nmpc_feedback(test_nmpc *ws, const double *x0);
 int test_nmpc_iterate(test_nmpc *ws, const double *x0);
 int test_nmpc_solve(test_nmpc *ws, const double *x0, double t);
 int test_nmpc_solve_to(test_nmpc *ws, const double *x0, double t, int max_iter, double tol);
-void test_nmpc_set_time(test_nmpc *ws, double t);
+int test_nmpc_set_time(test_nmpc *ws, double t);
 int test_nmpc_set_row_distances(test_nmpc *ws, const double *d);
 int test_nmpc_relaxations(test_nmpc const *ws);
-void test_nmpc_shift(test_nmpc *ws);
+int test_nmpc_shift(test_nmpc *ws);
 void test_nmpc_get(test_nmpc const *ws, double *u, double *x, double *u0);
 int test_nmpc_plan_state(test_nmpc const *ws, int k, double *x);
 void test_nmpc_get_reference(test_nmpc const *ws, double *xr, double *ur);
 void test_nmpc_reference_at(test_nmpc const *ws, double t, double *xr, double *ur);
-void test_nmpc_simulate(test_nmpc const *ws, const double *x, const double *u, double t, double *xn);
+int test_nmpc_simulate(test_nmpc const *ws, const double *x, const double *u, double t, double *xn);
 double test_nmpc_time(test_nmpc const *ws);
 double test_nmpc_cost(test_nmpc *ws);
 double test_nmpc_kkt(test_nmpc *ws);
@@ -514,26 +527,135 @@ static void test_constrained(void)
     CHECK_ARRAY_NEAR(N * MNU, u2, u, 1e-8, "constrained plan of solve() = feedback's");
 }
 
+/* A refused call: the status, and the workspace byte for byte as before. */
+static test_nmpc before_;
+#define REFUSED(ws, call, want) do { \
+        memcpy(&before_, (ws), sizeof(before_)); \
+        CHECK_INT(call, want); \
+        CHECK(memcmp(&before_, (ws), sizeof(before_)) == 0); \
+    } while (0)
+
 static void test_errors(void)
 {
-    static test_nmpc ws;
+    static test_nmpc ws, zero;
     const double x0[MNX] = {0.1, 0.4, 1.7, 0.6};
-    double bad[MNX] = {0.1, 0.4, 1.7, 0.6}, d = 0.0;
+    double bad[MNX] = {0.1, 0.4, 1.7, 0.6}, far[MNX] = {0.1, 0.4, 1.7, 0.6}, d = 0.0;
+    double u[N * MNU] = {0.0}, x[(N + 1) * MNX] = {0.0}, xn[MNX] = {0.0};
     GAP = -100.0;
+    /* a workspace init never saw, and one init saw but initialize did not */
+    REFUSED(&zero, test_nmpc_initialize(&zero, x0, 0.0), MRS_NOT_INITIALIZED);
+    REFUSED(&zero, test_nmpc_set_options(&zero, 1, 1e-6, 0), MRS_NOT_INITIALIZED);
+    test_nmpc_init(NULL);
     test_nmpc_init(&ws);
+    REFUSED(&ws, test_nmpc_preparation(&ws), MRS_NOT_INITIALIZED);
+    REFUSED(&ws, test_nmpc_feedback(&ws, x0), MRS_NOT_INITIALIZED);
+    REFUSED(&ws, test_nmpc_iterate(&ws, x0), MRS_NOT_INITIALIZED);
+    REFUSED(&ws, test_nmpc_shift(&ws), MRS_NOT_INITIALIZED);
+    REFUSED(&ws, test_nmpc_set_time(&ws, 1.0), MRS_NOT_INITIALIZED);
+    /* NULL */
+    CHECK_INT(test_nmpc_initialize(NULL, x0, 0.0), MRS_NULL_ARGUMENT);
+    REFUSED(&ws, test_nmpc_initialize(&ws, NULL, 0.0), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_nmpc_preparation(NULL), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_nmpc_feedback(NULL, x0), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_nmpc_solve(NULL, x0, 0.0), MRS_NULL_ARGUMENT);
+    REFUSED(&ws, test_nmpc_solve_to(&ws, NULL, 0.0, 10, 1e-6), MRS_NULL_ARGUMENT);
+    REFUSED(&ws, test_nmpc_set_row_distances(&ws, NULL), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_nmpc_shift(NULL), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_nmpc_set_time(NULL, 0.0), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_nmpc_set_options(NULL, 1, 1e-6, 0), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_nmpc_plan_state(&ws, 0, NULL), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_nmpc_simulate(&ws, x0, NULL, 0.0, xn), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_nmpc_status(NULL), MRS_NULL_ARGUMENT);
+    CHECK(isnan(test_nmpc_time(NULL)) && isnan(test_nmpc_cost(NULL)));
+    CHECK_INT(test_nmpc_active_set(NULL, NULL), 0);
+    test_nmpc_get(NULL, u, x, NULL);
+    test_nmpc_get_reference(NULL, x, u);
+    /* the states' box and the times */
     bad[2] = NAN;
-    CHECK_INT(test_nmpc_initialize(&ws, bad, 0.0), MRS_NOT_FINITE);
+    far[2] = 1e300;
+    REFUSED(&ws, test_nmpc_initialize(&ws, bad, 0.0), MRS_NOT_FINITE);
+    REFUSED(&ws, test_nmpc_initialize(&ws, far, 0.0), MRS_OUT_OF_RANGE);
+    far[2] = 1.5 + POSITION_BOX * 1.001;   /* robot 1's reference is at 1.5 + 0.1 sin(0) */
+    REFUSED(&ws, test_nmpc_initialize(&ws, far, 0.0), MRS_OUT_OF_RANGE);
+    REFUSED(&ws, test_nmpc_initialize(&ws, x0, NAN), MRS_NOT_FINITE);
+    REFUSED(&ws, test_nmpc_initialize(&ws, x0, 2.0 * MAX_TIME), MRS_OUT_OF_RANGE);
+    /* the settings */
+    REFUSED(&ws, test_nmpc_set_options(&ws, 0, 1e-6, 0), MRS_BAD_ARGUMENT);
+    REFUSED(&ws, test_nmpc_set_options(&ws, MAX_ITERATIONS + 1, 1e-6, 0), MRS_BAD_ARGUMENT);
+    REFUSED(&ws, test_nmpc_set_options(&ws, 1, NAN, 0), MRS_BAD_ARGUMENT);
+    REFUSED(&ws, test_nmpc_set_options(&ws, 1, 0.0, 0), MRS_BAD_ARGUMENT);
+    REFUSED(&ws, test_nmpc_set_options(&ws, 1, 1e-6, -1), MRS_BAD_ARGUMENT);
+    REFUSED(&ws, test_nmpc_solve_to(&ws, x0, 0.0, 0, 1e-6), MRS_BAD_ARGUMENT);
+    REFUSED(&ws, test_nmpc_solve_to(&ws, x0, 0.0, 2147483647, 1e-6), MRS_BAD_ARGUMENT);
+    REFUSED(&ws, test_nmpc_solve_to(&ws, x0, 0.0, 10, NAN), MRS_BAD_ARGUMENT);
+    REFUSED(&ws, test_nmpc_solve_to(&ws, far, 0.0, 10, 1e-6), MRS_OUT_OF_RANGE);
+    REFUSED(&ws, test_nmpc_set_row_distances(&ws, &d), MRS_OUT_OF_RANGE);
+    d = 1e-310;
+    REFUSED(&ws, test_nmpc_set_row_distances(&ws, &d), MRS_OUT_OF_RANGE);
+    d = 1e150;
+    REFUSED(&ws, test_nmpc_set_row_distances(&ws, &d), MRS_OUT_OF_RANGE);
+    d = INFINITY;
+    REFUSED(&ws, test_nmpc_set_row_distances(&ws, &d), MRS_NOT_FINITE);
+    /* the call order of a sample */
     CHECK_INT(test_nmpc_initialize(&ws, x0, 0.0), MRS_OK);
-    CHECK_INT(test_nmpc_feedback(&ws, x0), MRS_NOT_PREPARED);
+    REFUSED(&ws, test_nmpc_feedback(&ws, x0), MRS_NOT_PREPARED);
     CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
-    CHECK_INT(test_nmpc_feedback(&ws, bad), MRS_NOT_FINITE);
-    CHECK_INT(test_nmpc_feedback(&ws, x0), MRS_NOT_PREPARED);  /* the preparation was used */
-    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
-    CHECK_INT(test_nmpc_feedback(&ws, x0), MRS_OK);
-    CHECK_INT(test_nmpc_set_row_distances(&ws, &d), MRS_NOT_FINITE);
+    REFUSED(&ws, test_nmpc_feedback(&ws, bad), MRS_NOT_FINITE);
+    REFUSED(&ws, test_nmpc_feedback(&ws, far), MRS_OUT_OF_RANGE);
+    REFUSED(&ws, test_nmpc_iterate(&ws, far), MRS_OUT_OF_RANGE);
+    REFUSED(&ws, test_nmpc_set_time(&ws, NAN), MRS_NOT_FINITE);
+    REFUSED(&ws, test_nmpc_set_time(&ws, -2.0 * MAX_TIME), MRS_OUT_OF_RANGE);
+    REFUSED(&ws, test_nmpc_simulate(&ws, far, u, 0.0, xn), MRS_OUT_OF_RANGE);
+    CHECK_INT(test_nmpc_feedback(&ws, x0), MRS_OK);   /* the preparation was kept */
+    test_nmpc_get(&ws, u, x, NULL);
+    CHECK(mrs_all_finite(N * MNU, u) && mrs_all_finite((N + 1) * MNX, x));
+    CHECK_INT(test_nmpc_simulate(NULL, x0, u, 0.0, xn), MRS_OK);
+    CHECK_INT(test_nmpc_shift(&ws), MRS_OK);
+    CHECK_INT(test_nmpc_set_time(&ws, DT + 0.01), MRS_OK);
     d = 2.0;
     CHECK_INT(test_nmpc_set_row_distances(&ws, &d), MRS_OK);
     CHECK_NEAR(ws.row_scale[0], 0.25, 1e-15);
+    CHECK_INT(test_nmpc_set_options(&ws, 3, 1e-6, 0), MRS_OK);
+    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
+    CHECK_INT(test_nmpc_iterate(&ws, x0), MRS_OK);
+    CHECK_INT(test_nmpc_solve_to(&ws, x0, 0.0, 50, 1e-6), MRS_OK);
+}
+
+/* A model that blows up in the preparation: MRS_DIVERGED, the plan the feedback started from
+ * (byte for byte), and the loop goes on with the sane model. */
+static void test_diverged(void)
+{
+    static test_nmpc ws;
+    const double x0[MNX] = {0.1, 0.4, 1.7, 0.6};
+    double u0[N * MNU], x0plan[(N + 1) * MNX], u[N * MNU], x[(N + 1) * MNX];
+    int l;
+    GAP = -100.0;
+    test_nmpc_init(&ws);
+    CHECK_INT(test_nmpc_initialize(&ws, x0, 0.0), MRS_OK);
+    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
+    CHECK_INT(test_nmpc_feedback(&ws, x0), MRS_OK);
+    CHECK_INT(test_nmpc_shift(&ws), MRS_OK);
+    test_nmpc_get(&ws, u0, x0plan, NULL);
+    BLOW = 1e3;
+    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
+    CHECK_INT(test_nmpc_feedback(&ws, x0plan), MRS_DIVERGED);
+    test_nmpc_get(&ws, u, x, NULL);
+    CHECK(memcmp(u, u0, sizeof(u)) == 0 && memcmp(x, x0plan, sizeof(x)) == 0);
+    CHECK(mrs_all_finite(1, &ws.cost));
+    for (l = 0; l < N * MNU; ++l) CHECK(u[l] >= u_min[l % MNU] && u[l] <= u_max[l % MNU]);
+    CHECK_INT(test_nmpc_feedback(&ws, x0plan), MRS_NOT_PREPARED);
+    BLOW = 1.0;
+    CHECK_INT(test_nmpc_preparation(&ws), MRS_OK);
+    CHECK_INT(test_nmpc_feedback(&ws, x0plan), MRS_OK);
+    test_nmpc_get(&ws, u, x, NULL);
+    CHECK(mrs_all_finite(N * MNU, u) && mrs_all_finite((N + 1) * MNX, x));
+    /* the iterated mode from a blown-up model: the initial plan is what remains */
+    BLOW = 1e3;
+    CHECK_INT(test_nmpc_solve_to(&ws, x0, 0.0, 20, 1e-9), MRS_DIVERGED);
+    test_nmpc_get(&ws, u, x, NULL);
+    CHECK(mrs_all_finite(N * MNU, u) && mrs_all_finite((N + 1) * MNX, x));
+    BLOW = 1.0;
+    CHECK_INT(test_nmpc_solve_to(&ws, x0, 0.0, 50, 1e-9), MRS_OK);
 }
 
 int main(void)
@@ -541,5 +663,6 @@ int main(void)
     test_unconstrained();
     test_constrained();
     test_errors();
+    test_diverged();
     return check_report("test_condense");
 }

@@ -51,6 +51,11 @@ static const double odometry_sigma_default[NW] = {0.3, 0.05};
 static const double measurement_sigma_default[NY] = {0.05, 0.1};
 static const double initial_sigma_default[NX] = {0.5, 1.0};
 static const int angle_row[NY] = {0, 1};
+static const double speed_box[NW] = {10.0, 10.0};
+static const double state_box[NX] = {100.0, 100.0};
+#define MAX_RANGE 50.0
+#define GATE_THRESHOLD 18.420680743952364 /* chi2 2 dof, 0.9999 */
+#define HOLD_SIGMA_FACTOR 3.0
 
 /* ---- the instantiation (what a generated robot header and source do) */
 
@@ -65,13 +70,15 @@ typedef struct test_ekf test_ekf;
 #define EKF_FN(name) test_ekf_##name
 size_t test_ekf_sizeof(void);
 void test_ekf_init(test_ekf *e);
-void test_ekf_set_noise(test_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
+int test_ekf_set_noise(test_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 int test_ekf_start(test_ekf *e, const double *y);
-void test_ekf_set_state(test_ekf *e, const double *x, const double *P);
+int test_ekf_set_state(test_ekf *e, const double *x, const double *P);
 int test_ekf_predict(test_ekf *e, const double *u, const double *xi);
 int test_ekf_update(test_ekf *e, const double *y);
 void test_ekf_get(test_ekf const *e, double *x, double *P);
 double test_ekf_solve_time(test_ekf const *e);
+int test_ekf_gated(test_ekf const *e);
+int test_ekf_held(test_ekf const *e);
 #include "mrs_ekf.inc"
 
 /* ---- the textbook Kalman filter */
@@ -147,7 +154,7 @@ static void test_against_kalman(void)
 {
     test_ekf e;
     kf f;
-    double truth[NX] = {1.2, -0.3}, y[NY], x0[NX];
+    double truth[NX] = {5.2, -0.3}, y[NY], x0[NX];  /* row 0 is a range: positive */
     int k, i, status;
     test_ekf_init(&e);
     CHECK_INT(test_ekf_sizeof(), sizeof(test_ekf));
@@ -210,8 +217,10 @@ static void test_errors(void)
     const double zero_sigma[NY] = {0.0, 0.0};
     const double zeroP[NX * NX] = {0.0, 0.0, 0.0, 0.0};
     const double x1[NX] = {0.3, 0.4};
+    double yb0[NY] = {1.0, 0.2};
     int i;
     test_ekf_init(&e);
+    CHECK_INT(test_ekf_predict(&e, &u, &xi), MRS_NOT_STARTED);
     CHECK_INT(test_ekf_start(&e, y), MRS_OK);
     CHECK_INT(test_ekf_predict(&e, &u, &xi), MRS_OK);
     memcpy(x, e.x, sizeof(x));
@@ -234,17 +243,53 @@ static void test_errors(void)
         CHECK_INT(test_ekf_start(&e, yb), MRS_NOT_FINITE);
         CHECK(unchanged(&e, x, P));
     }
-    /* a filter that is certain and a noiseless measurement: S = 0 */
-    test_ekf_set_state(&e, x1, zeroP);
-    test_ekf_set_noise(&e, odometry_sigma_default, zero_sigma);
+    /* refused arguments change nothing */
+    CHECK_INT(test_ekf_set_noise(&e, odometry_sigma_default, zero_sigma), MRS_BAD_ARGUMENT);
+    CHECK_INT(test_ekf_set_noise(&e, NULL, measurement_sigma_default), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_ekf_set_state(&e, x1, zeroP), MRS_NOT_POSITIVE_DEFINITE);
+    CHECK_INT(test_ekf_update(NULL, y), MRS_NULL_ARGUMENT);
+    CHECK_INT(test_ekf_start(&e, NULL), MRS_NULL_ARGUMENT);
+    yb0[0] = 0.0;
+    CHECK_INT(test_ekf_update(&e, yb0), MRS_OUT_OF_RANGE);
+    yb0[0] = MAX_RANGE * 1.01;
+    CHECK_INT(test_ekf_start(&e, yb0), MRS_OUT_OF_RANGE);
+    bad = 11.0;
+    CHECK_INT(test_ekf_predict(&e, &bad, &xi), MRS_OUT_OF_RANGE);
+    CHECK(unchanged(&e, x, P));
+    CHECK_INT(test_ekf_update(&e, NULL), MRS_OK); /* no measurement: nothing to do */
+    CHECK(unchanged(&e, x, P));
+    /* a filter that is certain and a noiseless measurement (set inside: the setters refuse
+     * them): S = 0 */
+    memcpy(e.x, x1, sizeof(x1));
+    memset(e.P, 0, sizeof(e.P));
+    memset(e.measurement_var, 0, sizeof(e.measurement_var));
     CHECK_INT(test_ekf_update(&e, y), MRS_NOT_POSITIVE_DEFINITE);
     CHECK(unchanged(&e, x1, zeroP));
     /* the filter still works afterwards */
-    test_ekf_set_noise(&e, odometry_sigma_default, measurement_sigma_default);
+    CHECK_INT(test_ekf_set_noise(&e, odometry_sigma_default, measurement_sigma_default), MRS_OK);
     CHECK_INT(test_ekf_predict(&e, &u, &xi), MRS_OK);
     CHECK_INT(test_ekf_update(&e, y), MRS_OK);
     test_ekf_get(&e, x, P);
     CHECK(mrs_all_finite(NX, x) && ref_positive_definite(NX, P));
+    /* an outlier is gated (nothing changes, counted); missing odometry is held, inflated */
+    memcpy(x, e.x, sizeof(x));
+    memcpy(P, e.P, sizeof(P));
+    yb0[0] = y[0] + 10.0;
+    yb0[1] = y[1];
+    i = test_ekf_gated(&e);
+    CHECK_INT(test_ekf_update(&e, yb0), MRS_OK);
+    CHECK(unchanged(&e, x, P));
+    CHECK_INT(test_ekf_gated(&e), i + 1);
+    {
+        test_ekf given = e;
+        double Pg[NX * NX];
+        CHECK_INT(test_ekf_predict(&given, &u, &xi), MRS_OK);
+        CHECK_INT(test_ekf_predict(&e, NULL, &xi), MRS_OK);
+        CHECK_INT(test_ekf_held(&e), 1);
+        CHECK_ARRAY_NEAR(NX, e.x, given.x, 1e-15, "held odometry: the last sample's");
+        test_ekf_get(&given, NULL, Pg);
+        CHECK(e.P[0] > Pg[0]);
+    }
 }
 
 int main(void)

@@ -28,7 +28,7 @@
 typedef struct {
     double x[NX], P[NX * NX], xbar[NX], P0[NX * NX];
     double odometry_sigma0, measurement_sigma0;
-    int started, prepared, feedbacks, preparations, iterations;
+    int started, prepared, feedbacks, preparations, iterations, held;
 } mock_mhe;
 
 static double basin(double phi)
@@ -39,12 +39,18 @@ static double basin(double phi)
 
 static void mock_mhe_init(mock_mhe *m) { memset(m, 0, sizeof(*m)); }
 
-static void mock_mhe_set_noise(mock_mhe *m, const double *odometry_sigma,
-                               const double *measurement_sigma)
+static int mock_mhe_set_noise(mock_mhe *m, const double *odometry_sigma,
+                              const double *measurement_sigma)
 {
+    if (!(odometry_sigma[0] > 0.0)) return MRS_BAD_ARGUMENT;
     m->odometry_sigma0 = odometry_sigma[0];
     m->measurement_sigma0 = measurement_sigma[0];
+    return MRS_OK;
 }
+
+/* The mock gates no measurement; odometry it is not given counts as held. */
+static int mock_mhe_gated(mock_mhe const *m) { (void)m; return 0; }
+static int mock_mhe_held(mock_mhe const *m) { return m->held; }
 
 static int mock_mhe_start(mock_mhe *m, const double *y)
 {
@@ -106,7 +112,8 @@ static int mock_mhe_feedback(mock_mhe *m, const double *y, const double *u, cons
     m->prepared = 0;
     ++m->feedbacks;
     if (y) m->x[0] = 0.5 * (m->x[0] + y[0]);
-    m->x[1] += u[0];
+    if (u) m->x[1] += u[0];
+    m->held += !u;
     m->x[HEADING] += 0.5 * mrs_wrap_angle(basin(m->x[HEADING]) - m->x[HEADING]);
     m->P[HEADING * NX + HEADING] *= 0.8;
     return MRS_OK;
@@ -145,17 +152,23 @@ static void mock_mhe_get(mock_mhe const *m, double *x, double *P)
 typedef struct {
     double x[NX], P[NX * NX];
     double odometry_sigma0;
-    int predicts, updates;
+    int predicts, updates, gated;
 } mock_ekf;
 
 static void mock_ekf_init(mock_ekf *f) { memset(f, 0, sizeof(*f)); }
 
-static void mock_ekf_set_noise(mock_ekf *f, const double *odometry_sigma,
-                               const double *measurement_sigma)
+static int mock_ekf_set_noise(mock_ekf *f, const double *odometry_sigma,
+                              const double *measurement_sigma)
 {
     (void)measurement_sigma;
+    if (!(odometry_sigma[0] > 0.0)) return MRS_BAD_ARGUMENT;
     f->odometry_sigma0 = odometry_sigma[0];
+    return MRS_OK;
 }
+
+/* The mock EKF gates a measurement of a negative range; it counts no held odometry. */
+static int mock_ekf_gated(mock_ekf const *f) { return f->gated; }
+static int mock_ekf_held(mock_ekf const *f) { (void)f; return 0; }
 
 static int mock_ekf_start(mock_ekf *f, const double *y)
 {
@@ -180,6 +193,7 @@ static int mock_ekf_predict(mock_ekf *f, const double *u, const double *xi)
 static int mock_ekf_update(mock_ekf *f, const double *y)
 {
     ++f->updates;
+    f->gated += y[0] < 0.0;
     if (y[0] < 0.0) return MRS_NOT_POSITIVE_DEFINITE;
     f->x[0] = 0.5 * (f->x[0] + y[0]);
     return MRS_OK;
@@ -215,8 +229,10 @@ typedef struct test_estimator test_estimator;
 size_t test_estimator_sizeof(void);
 void test_estimator_init(test_estimator *e);
 int test_estimator_set_kind(test_estimator *e, int kind);
-void test_estimator_set_noise(test_estimator *e, const double *odometry_sigma,
-                              const double *measurement_sigma);
+int test_estimator_set_noise(test_estimator *e, const double *odometry_sigma,
+                             const double *measurement_sigma);
+int test_estimator_gated(test_estimator const *e);
+int test_estimator_held(test_estimator const *e);
 int test_estimator_start(test_estimator *e, const double *y);
 int test_estimator_feedback(test_estimator *e, const double *y, const double *u, const double *xi);
 int test_estimator_preparation(test_estimator *e);
@@ -290,13 +306,22 @@ static void test_mhe_mode(void)
     CHECK_INT(test_estimator_preparation(&e), MRS_NOT_STARTED);
     CHECK_INT(test_estimator_set_kind(&e, 7), MRS_BAD_ARGUMENT);
     CHECK_INT(test_estimator_set_kind(&e, MRS_ESTIMATE_EXTERNAL), MRS_BAD_ARGUMENT);
-    test_estimator_set_noise(&e, sig_o, sig_m);
+    CHECK_INT(test_estimator_set_noise(&e, sig_o, sig_m), MRS_OK);
+    {   /* a sigma every solver refuses: nothing changed */
+        const double zero[2] = {0.0, 0.4};
+        CHECK_INT(test_estimator_set_noise(&e, zero, sig_m), MRS_BAD_ARGUMENT);
+    }
     for (h = 0; h <= HYPOTHESES; ++h) {
         CHECK_NEAR(e.mhe[h].odometry_sigma0, 0.3, 0.0);
         CHECK_NEAR(e.mhe[h].measurement_sigma0, 0.05, 0.0);
     }
     CHECK_NEAR(e.ekf.odometry_sigma0, 0.3, 0.0);
 
+    {   /* a failed start leaves it not started: the next measurement starts it */
+        const double ynan[2] = {NAN, 2.0};
+        CHECK_INT(test_estimator_start(&e, ynan), MRS_NOT_FINITE);
+        CHECK_INT(test_estimator_started(&e), 0);
+    }
     CHECK_INT(test_estimator_start(&e, y0), MRS_OK);
     CHECK_INT(test_estimator_started(&e), 1);
     for (h = 0; h < HYPOTHESES; ++h) {
@@ -320,7 +345,9 @@ static void test_mhe_mode(void)
         const int live = test_estimator_hypotheses(&e);
         char what[64];
         CHECK_INT(test_estimator_preparation(&e), MRS_OK);
-        CHECK_INT(test_estimator_feedback(&e, q == 3 ? NULL : y, &u, &xi), MRS_OK);
+        CHECK_INT(test_estimator_feedback(&e, q == 3 ? NULL : y, q == 4 ? NULL : &u, &xi),
+                  MRS_OK);
+        CHECK_INT(test_estimator_held(&e), q >= 4);  /* once, not once per hypothesis */
         CHECK_INT(test_estimator_status(&e), MRS_OK);
         CHECK(test_estimator_feedback_time(&e) >= 0.0 && test_estimator_preparation_time(&e) >= 0.0);
         if (q + 1 < KEEP_UNTIL) {
@@ -381,6 +408,7 @@ static void test_ekf_mode(void)
     CHECK_INT(e.ekf.predicts, 2);
     CHECK_INT(e.ekf.updates, 1);
     CHECK_INT(test_estimator_feedback(&e, ybad, &u, &xi), MRS_NOT_POSITIVE_DEFINITE);
+    CHECK_INT(test_estimator_gated(&e), 1);
     CHECK_INT(test_estimator_status(&e), MRS_NOT_POSITIVE_DEFINITE);
     test_estimator_get(&e, xs, NULL);
     CHECK_INT(test_estimator_feedback(&e, y, &nan, &xi), MRS_NOT_FINITE);

@@ -75,7 +75,9 @@ static const double initial_sigma_default[NX] = {0.5, 0.8};
 static const double w_lower[NW] = {-1e20, -1e20};
 static const double w_upper[NW] = {1e20, 1e20};
 static const int bounded[NW] = {0, 0};
-static const int angle_row[NY] = {0, 0};
+static const int angle_row[NY] = {0, 1};  /* row 0 a range (positive), row 1 an angle */
+static const double speed_box[NW] = {10.0, 10.0};
+static const double state_box[NX] = {100.0, 100.0};
 
 /* ---- the instantiation (what a generated robot header and source do) */
 
@@ -90,13 +92,13 @@ typedef struct test_mhe test_mhe;
 
 size_t test_mhe_sizeof(void);
 void test_mhe_init(test_mhe *e);
-void test_mhe_set_noise(test_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
-void test_mhe_set_weights(test_mhe *e, const double *odometry_weight, const double *measurement_weight);
-void test_mhe_set_iterations(test_mhe *e, int iterations);
+int test_mhe_set_noise(test_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
+int test_mhe_set_weights(test_mhe *e, const double *odometry_weight, const double *measurement_weight);
+int test_mhe_set_iterations(test_mhe *e, int iterations);
 int test_mhe_start(test_mhe *e, const double *y);
-void test_mhe_set_heading(test_mhe *e, double phi);
-void test_mhe_rotate_heading(test_mhe *e, double delta);
-void test_mhe_set_prior(test_mhe *e, const double *xbar, const double *P0);
+int test_mhe_set_heading(test_mhe *e, double phi);
+int test_mhe_rotate_heading(test_mhe *e, double delta);
+int test_mhe_set_prior(test_mhe *e, const double *xbar, const double *P0);
 int test_mhe_preparation(test_mhe *e);
 int test_mhe_feedback(test_mhe *e, const double *y, const double *u, const double *xi);
 int test_mhe_iterate(test_mhe *e, int max_iter, double tol);
@@ -108,6 +110,8 @@ double test_mhe_model_cost(test_mhe const *e);
 int test_mhe_window(test_mhe const *e);
 int test_mhe_active_bounds(test_mhe const *e);
 int test_mhe_last_iterations(test_mhe const *e);
+int test_mhe_gated(test_mhe const *e);
+int test_mhe_held(test_mhe const *e);
 double test_mhe_preparation_time(test_mhe const *e);
 double test_mhe_feedback_time(test_mhe const *e);
 
@@ -118,6 +122,12 @@ double test_mhe_feedback_time(test_mhe const *e);
 #define DEFAULT_ITERATIONS 1
 #define TOLERANCE 1e-10
 #define STATE_BOUNDS 0
+#define MAX_RANGE 50.0
+#define GATE_THRESHOLD 0.0   /* no gate, quadratic loss: the exact Kalman / dense solutions */
+#define HOLD_SIGMA_FACTOR 3.0
+#define HUBER 0.0
+#define ROBUST 0
+#define MAX_ITERATIONS 10000
 #include "mrs_mhe.inc"
 #include "mrs_mhe_converged.inc"
 
@@ -295,7 +305,7 @@ static void test_against_kalman(void)
     static test_mhe e, e3;  /* real-time (1 GN iteration) and 3 iterations per sample */
     kf f;
     kf prior[SAMPLES + 1];  /* the filter's prediction of each sample (before its update) */
-    double truth[NX] = {0.4, 0.7};
+    double truth[NX] = {5.4, 0.7};  /* row 0 is a range: positive */
     double ys[SAMPLES + 1][NY], odos[SAMPLES + 1][NW];
     int valid[SAMPLES + 1];
     double x[NX], P[NX * NX], x3[NX];
@@ -445,6 +455,34 @@ static void test_call_order(void)
     CHECK_INT(test_mhe_preparation(&e), MRS_OK);
     CHECK_INT(test_mhe_feedback(&e, NULL, &u, &xi), MRS_OK);
     CHECK_INT(test_mhe_window(&e), 3);
+    /* refused arguments: statuses, nothing changed */
+    {
+        static test_mhe before;
+        const double zero[NW] = {0.0, 1.0}, P0bad[NX * NX] = {1.0, 2.0, 2.0, 1.0};
+        double yr[NY] = {0.0, 0.1};
+        memcpy(&before, &e, sizeof(e));
+        CHECK_INT(test_mhe_iterate(&e, 0, 1e-10), MRS_BAD_ARGUMENT);
+        CHECK_INT(test_mhe_iterate(&e, MAX_ITERATIONS + 1, 1e-10), MRS_BAD_ARGUMENT);
+        CHECK_INT(test_mhe_iterate(&e, 3, NAN), MRS_BAD_ARGUMENT);
+        CHECK_INT(test_mhe_iterate(&e, 3, 0.0), MRS_BAD_ARGUMENT);
+        CHECK_INT(test_mhe_set_iterations(&e, 0), MRS_BAD_ARGUMENT);
+        CHECK_INT(test_mhe_set_noise(&e, zero, measurement_sigma), MRS_BAD_ARGUMENT);
+        CHECK_INT(test_mhe_set_weights(&e, odometry_weight_default, NULL), MRS_NULL_ARGUMENT);
+        CHECK_INT(test_mhe_set_heading(&e, INFINITY), MRS_NOT_FINITE);
+        CHECK_INT(test_mhe_rotate_heading(&e, 1e3), MRS_OUT_OF_RANGE);
+        CHECK_INT(test_mhe_set_prior(&e, xs, P0bad), MRS_NOT_POSITIVE_DEFINITE);
+        CHECK_INT(test_mhe_start(&e, yr), MRS_OUT_OF_RANGE);
+        CHECK_INT(test_mhe_preparation(NULL), MRS_NULL_ARGUMENT);
+        CHECK_INT(test_mhe_preparation(&e), MRS_OK);
+        memcpy(&before, &e, sizeof(e));
+        CHECK_INT(test_mhe_feedback(&e, yr, &u, &xi), MRS_OUT_OF_RANGE);
+        bad = 11.0;
+        CHECK_INT(test_mhe_feedback(&e, y, &bad, &xi), MRS_OUT_OF_RANGE);
+        CHECK(memcmp(&before, &e, sizeof(e)) == 0);
+        /* missing odometry: held, counted */
+        CHECK_INT(test_mhe_feedback(&e, y, NULL, &xi), MRS_OK);
+        CHECK_INT(test_mhe_held(&e), 1);
+    }
 }
 
 int main(void)

@@ -1,0 +1,294 @@
+"""Hostile input to the generated EKF and MHE of one robot: every defect of the issue reproduced
+(the status, the workspace byte for byte unchanged, recovery on valid data after), the innovation
+gate, the Huber loss against the quadratic one, missing odometry held."""
+
+from __future__ import annotations
+
+import copy
+
+import numpy as np
+import pytest
+from conftest import SMALL_GROUND, write_spec
+from test_runtime_mhe import ground_data
+
+STEPS = 30
+SANE_M = 0.15  # an estimate this close to the truth after recovery is sane (window of 10)
+
+
+def _package(tmp_path_factory, name, **estimator):
+    from mrsgen.runtime import build
+
+    data = copy.deepcopy(SMALL_GROUND)
+    data["estimator"] = {"kind": "mhe", "horizon": 10, **estimator}
+    return build(write_spec(tmp_path_factory.mktemp(name) / "tiny.yaml", data))
+
+
+@pytest.fixture(scope="module")
+def package(tmp_path_factory):
+    return _package(tmp_path_factory, "huber", robust_loss="huber")
+
+
+@pytest.fixture(scope="module")
+def quadratic_package(tmp_path_factory):
+    return _package(tmp_path_factory, "quadratic", robust_loss="quadratic")
+
+
+@pytest.fixture(scope="module")
+def data(package):
+    p = package.problems["tiny_A_mhe"]
+    return ground_data(np.random.default_rng(7), STEPS, package.spec.dt,
+                       np.array(p.measurement_sigma), np.array(p.odometry_sigma))
+
+
+def snapshot(solver) -> bytes:
+    return bytes(solver._ffi.buffer(solver._ws, solver._fn("sizeof")()))
+
+
+def mhe_steps(mhe, data, first, last, replace=None):
+    """Samples first..last-1 (RTI); replace: {sample: y} measurements to use instead."""
+    xs, ys, odo = data
+    nu = mhe.nu
+    for k in range(first, last):
+        assert mhe.preparation() == mhe.status_codes.OK
+        y = (replace or {}).get(k, ys[k])
+        assert mhe.feedback(y, odo[k - 1][:nu], odo[k - 1][nu:]) == mhe.status_codes.OK
+    return np.linalg.norm(mhe.x[:2] - xs[last - 1][:2])
+
+
+def started_mhe(package, data, samples=15):
+    mhe = package.mhe("A")
+    assert mhe.start(data[1][0]) == mhe.status_codes.OK
+    mhe_steps(mhe, data, 1, samples)
+    return mhe
+
+
+def ekf_steps(ekf, data, first, last, replace=None):
+    xs, ys, odo = data
+    for k in range(first, last):
+        assert ekf.predict(odo[k - 1][:ekf.nu], odo[k - 1][ekf.nu:]) == ekf.status_codes.OK
+        assert ekf.update((replace or {}).get(k, ys[k])) == ekf.status_codes.OK
+    return np.linalg.norm(ekf.x[:2] - xs[last - 1][:2])
+
+
+def started_ekf(package, data, samples=15):
+    ekf = package.ekf("A")
+    assert ekf.start(data[1][0]) == ekf.status_codes.OK
+    ekf_steps(ekf, data, 1, samples)
+    return ekf
+
+
+BAD_RANGES = [(100.0, "OUT_OF_RANGE"), (1e300, "OUT_OF_RANGE"), (0.0, "OUT_OF_RANGE"),
+              (-1.0, "OUT_OF_RANGE"), (np.nan, "NOT_FINITE"), (np.inf, "NOT_FINITE")]
+
+
+# ---- MHE ----
+
+@pytest.mark.parametrize("bad,status", BAD_RANGES)
+def test_mhe_refuses_a_bad_range_and_recovers(package, data, bad, status):
+    """100 m glitch (diverged to 3e13 m), 1e300 (NOT_POSITIVE_DEFINITE forever), range <= 0
+    (accepted)."""
+    mhe = started_mhe(package, data)
+    assert mhe.preparation() == mhe.status_codes.OK
+    before = snapshot(mhe)
+    y = data[1][15].copy()
+    y[0] = bad
+    assert mhe.feedback(y, data[2][14][:2], data[2][14][2:]) == getattr(mhe.status_codes, status)
+    assert snapshot(mhe) == before
+    xs, ys, odo = data
+    assert mhe.feedback(ys[15], odo[14][:2], odo[14][2:]) == mhe.status_codes.OK
+    assert mhe_steps(mhe, data, 16, 26) < SANE_M
+
+
+def test_mhe_refuses_huge_odometry(package, data):
+    """A speed of 1e300 was stored and poisoned the arrival cost ~20 samples later."""
+    mhe = started_mhe(package, data)
+    assert mhe.preparation() == mhe.status_codes.OK
+    before = snapshot(mhe)
+    u = data[2][14].copy()
+    u[0] = 1e300
+    assert mhe.feedback(data[1][15], u[:2], u[2:]) == mhe.status_codes.OUT_OF_RANGE
+    u[0] = 10.0 * 0.6 + 0.01  # just past ODOMETRY_SPEED_FACTOR times the limit
+    assert mhe.feedback(data[1][15], u[:2], u[2:]) == mhe.status_codes.OUT_OF_RANGE
+    assert snapshot(mhe) == before
+    assert mhe.feedback(data[1][15], data[2][14][:2], data[2][14][2:]) == mhe.status_codes.OK
+    assert mhe_steps(mhe, data, 16, STEPS + 1) < SANE_M  # past a whole window (arrival cost)
+
+
+def test_mhe_start_from_range_zero_is_refused(package, data):
+    """It failed but stayed 'started', failing forever."""
+    mhe = package.mhe("A")
+    before = snapshot(mhe)
+    assert mhe.start([0.0, 0.3]) == mhe.status_codes.OUT_OF_RANGE
+    assert snapshot(mhe) == before
+    assert mhe.preparation() == mhe.status_codes.NOT_STARTED
+    assert mhe.start(data[1][0]) == mhe.status_codes.OK
+    assert mhe_steps(mhe, data, 1, 20) < SANE_M
+
+
+def test_mhe_setters_refuse_nonsense(package, data):
+    """The setters returned void and took NaN, inf, 0, negatives silently."""
+    mhe = started_mhe(package, data)
+    s = mhe.status_codes
+    p = mhe.problem
+    odo, meas = np.array(p.odometry_sigma), np.array(p.measurement_sigma)
+    xbar, P0 = mhe.window()["xbar"], mhe.window()["P0"]
+    before = snapshot(mhe)
+    refused = [
+        (mhe.set_noise(np.r_[0.0, odo[1:]], meas), s.BAD_ARGUMENT),
+        (mhe.set_noise(odo, -meas), s.BAD_ARGUMENT),
+        (mhe.set_noise(odo, np.r_[np.nan, meas[1:]]), s.NOT_FINITE),
+        (mhe.set_weights(np.full(4, np.inf), np.ones(2)), s.NOT_FINITE),
+        (mhe.set_weights(np.ones(4), np.zeros(2)), s.BAD_ARGUMENT),
+        (mhe.set_prior(xbar, -P0), s.NOT_POSITIVE_DEFINITE),
+        (mhe.set_prior(xbar, np.full((3, 3), np.nan)), s.NOT_FINITE),
+        (mhe.set_prior(xbar + [1e3, 0, 0], P0), s.OUT_OF_RANGE),
+        (mhe.set_heading(np.nan), s.NOT_FINITE),
+        (mhe.rotate_heading(np.inf), s.NOT_FINITE),
+        (mhe.set_iterations(0), s.BAD_ARGUMENT),
+        (mhe.set_iterations(p.max_iterations + 1), s.BAD_ARGUMENT),
+        (mhe.iterate(2**31 - 1, 0.0), s.BAD_ARGUMENT),  # never returned
+        (mhe.iterate(5, np.nan), s.BAD_ARGUMENT),
+        (mhe.iterate(0, 1e-8), s.BAD_ARGUMENT),
+    ]
+    assert [got for got, _ in refused] == [want for _, want in refused]
+    assert snapshot(mhe) == before
+    assert mhe_steps(mhe, data, 15, 25) < SANE_M
+
+
+def test_mhe_null_arguments_are_a_status(package, data):
+    mhe = started_mhe(package, data)
+    lib, ffi, pre, s = mhe._lib, mhe._ffi, mhe.prefix, mhe.status_codes
+    meas = ffi.new("double[]", list(mhe.problem.measurement_sigma))
+    before = snapshot(mhe)
+    assert getattr(lib, f"{pre}_start")(mhe._ws, ffi.NULL) == s.NULL_ARGUMENT
+    assert getattr(lib, f"{pre}_set_noise")(mhe._ws, ffi.NULL, meas) == s.NULL_ARGUMENT
+    assert getattr(lib, f"{pre}_set_prior")(mhe._ws, ffi.NULL, ffi.NULL) == s.NULL_ARGUMENT
+    assert getattr(lib, f"{pre}_preparation")(ffi.NULL) == s.NULL_ARGUMENT
+    assert getattr(lib, f"{pre}_feedback")(ffi.NULL, ffi.NULL, ffi.NULL, ffi.NULL) \
+        == s.NULL_ARGUMENT
+    assert snapshot(mhe) == before
+
+
+def test_mhe_gated_outlier_does_not_move_the_estimate(package, data):
+    """A 5 m range instead of ~1.9 m moved the estimate by 0.14 m, 5 samples later 0.25 m."""
+    clean, hit = started_mhe(package, data), started_mhe(package, data)
+    y = data[1][15].copy()
+    y[0] = 5.0
+    mhe_steps(clean, data, 15, 16)
+    mhe_steps(hit, data, 15, 16, replace={15: y})
+    assert hit.gated == 1 and clean.gated == 0
+    assert np.linalg.norm(hit.x[:2] - clean.x[:2]) < 0.01
+    mhe_steps(clean, data, 16, 21)
+    mhe_steps(hit, data, 16, 21)
+    assert np.linalg.norm(hit.x[:2] - clean.x[:2]) < 0.01
+
+
+def test_huber_beats_quadratic_on_an_outlier_inside_the_gate(package, quadratic_package, data):
+    sigma = package.problems["tiny_A_mhe"].measurement_sigma[0]
+    y = data[1][15].copy()
+    y[0] += 6.0 * sigma  # about 4 standardised innovations: passes the gate (18.4)
+    moved = {}
+    for name, pkg in (("huber", package), ("quadratic", quadratic_package)):
+        clean, hit = started_mhe(pkg, data), started_mhe(pkg, data)
+        mhe_steps(clean, data, 15, 18)
+        mhe_steps(hit, data, 15, 18, replace={15: y})
+        assert hit.gated == 0
+        moved[name] = np.linalg.norm(hit.x[:2] - clean.x[:2])
+    assert moved["huber"] < 0.9 * moved["quadratic"]
+
+
+def test_quadratic_loss_without_outliers_is_the_huber_one(package, quadratic_package, data):
+    """Clean data within the threshold: the two losses give the same estimate."""
+    a, b = started_mhe(package, data, 12), started_mhe(quadratic_package, data, 12)
+    assert np.linalg.norm(a.x - b.x) < 1e-3
+
+
+def test_mhe_missing_odometry_is_held(package, data):
+    mhe = started_mhe(package, data)
+    xs, ys, odo = data
+    for k in range(15, 20):
+        assert mhe.preparation() == mhe.status_codes.OK
+        u = None if k % 2 else odo[k - 1][:2]
+        xi = None if k == 16 else odo[k - 1][2:]
+        assert mhe.feedback(ys[k], u, xi) == mhe.status_codes.OK
+    assert mhe.held == 4  # u at 15, 17, 19; xi at 16
+    assert np.linalg.norm(mhe.x[:2] - xs[19][:2]) < SANE_M
+
+
+def test_mhe_failed_step_recovers_without_restart(package, data):
+    """Weights that blow the covariances up (finite and positive, so accepted): whatever the
+    step returns, the next samples with sane weights succeed."""
+    mhe = started_mhe(package, data)
+    p = mhe.problem
+    assert mhe.set_weights(np.full(4, 1e-300), p.measurement_weight) == mhe.status_codes.OK
+    s = mhe.status_codes
+    assert mhe.preparation() in (s.OK, s.NOT_POSITIVE_DEFINITE, s.DIVERGED)  # old prior kept
+    mhe.feedback(data[1][15], data[2][14][:2], data[2][14][2:])
+    assert np.all(np.isfinite(mhe.x))
+    assert mhe.set_weights(p.odometry_weight, p.measurement_weight) == mhe.status_codes.OK
+    assert mhe_steps(mhe, data, 16, 26) < SANE_M
+
+
+# ---- EKF ----
+
+@pytest.mark.parametrize("bad,status", BAD_RANGES)
+def test_ekf_refuses_a_bad_range_and_recovers(package, data, bad, status):
+    """A range of 1e300 gave status 0, then 10/11 forever."""
+    ekf = started_ekf(package, data)
+    assert ekf.predict(data[2][14][:2], data[2][14][2:]) == ekf.status_codes.OK
+    before = snapshot(ekf)
+    y = data[1][15].copy()
+    y[0] = bad
+    assert ekf.update(y) == getattr(ekf.status_codes, status)
+    assert snapshot(ekf) == before
+    assert ekf.update(data[1][15]) == ekf.status_codes.OK
+    assert ekf_steps(ekf, data, 16, 26) < SANE_M
+
+
+def test_ekf_start_from_range_zero_is_refused(package, data):
+    """It gave status 0 with x = 0, then every update failed."""
+    ekf = package.ekf("A")
+    before = snapshot(ekf)
+    assert ekf.start([0.0, 0.3]) == ekf.status_codes.OUT_OF_RANGE
+    assert snapshot(ekf) == before
+    assert ekf.predict([0.1, 0.0], [0.1, 0.0]) == ekf.status_codes.NOT_STARTED
+    assert ekf.start(data[1][0]) == ekf.status_codes.OK
+    assert ekf_steps(ekf, data, 1, 25) < SANE_M
+
+
+def test_ekf_setters_refuse_nonsense(package, data):
+    """set_noise(0) made every update fail after ~10 samples."""
+    ekf = started_ekf(package, data)
+    s, p = ekf.status_codes, ekf.problem
+    odo, meas = np.array(p.odometry_sigma), np.array(p.measurement_sigma)
+    before = snapshot(ekf)
+    assert ekf.set_noise(odo, np.zeros(2)) == s.BAD_ARGUMENT
+    assert ekf.set_noise(np.r_[np.nan, odo[1:]], meas) == s.NOT_FINITE
+    assert ekf.set_state(ekf.x, -np.eye(3)) == s.NOT_POSITIVE_DEFINITE
+    assert ekf.set_state(ekf.x, np.array([[1, 2, 0], [0, 1, 0], [0, 0, 1.0]])) == s.BAD_ARGUMENT
+    assert ekf.set_state([np.inf, 0, 0], np.eye(3)) == s.NOT_FINITE
+    assert ekf.set_state([1e3, 0, 0], np.eye(3)) == s.OUT_OF_RANGE
+    u = data[2][14].copy()
+    u[1] = 1e300
+    assert ekf.predict(u[:2], u[2:]) == s.OUT_OF_RANGE
+    assert snapshot(ekf) == before
+    lib, ffi = ekf._lib, ekf._ffi
+    assert getattr(lib, f"{ekf.prefix}_set_noise")(ekf._ws, ffi.NULL, ffi.NULL) == s.NULL_ARGUMENT
+    assert getattr(lib, f"{ekf.prefix}_predict")(ffi.NULL, ffi.NULL, ffi.NULL) == s.NULL_ARGUMENT
+    assert snapshot(ekf) == before
+    assert ekf_steps(ekf, data, 15, 25) < SANE_M
+
+
+def test_ekf_gated_outlier_and_held_odometry(package, data):
+    clean, hit = started_ekf(package, data), started_ekf(package, data)
+    y = data[1][15].copy()
+    y[0] = 5.0
+    ekf_steps(clean, data, 15, 16)
+    ekf_steps(hit, data, 15, 16, replace={15: y})
+    assert hit.gated == 1
+    assert np.linalg.norm(hit.x[:2] - clean.x[:2]) < 0.01
+    assert hit.update(None) == hit.status_codes.OK
+    assert hit.predict(None, None) == hit.status_codes.OK
+    assert hit.held == 1
+    assert hit.update(data[1][16]) == hit.status_codes.OK
+    assert ekf_steps(hit, data, 17, 25) < SANE_M
