@@ -217,18 +217,30 @@ def compare(spec_path: str, runs: int, workers: int, scheduler: str | None, seed
 
 
 @main.command()
-@SPEC_ARG
+@click.argument("spec_path", metavar="[SPEC]", required=False, type=click.Path(dir_okay=False))
 @click.option("--json", "as_json", is_flag=True, help="Print one JSON object.")
 @click.option("--runs", type=click.IntRange(min=1), default=5, show_default=True,
               help="Seeded noisy closed loops timed for the total per sample.")
 @click.option("--record", is_flag=True,
               help="Also write SPEC's .bench.json beside it: the worst case its headers quote.")
+@click.option("--sweep", "sweeps", multiple=True, metavar="NAME=V1,V2,...",
+              help="Time the NMPC against robots=... or horizon=... (the other at its default); "
+                   "teams from SPEC's robots, or generated with crossing paths without SPEC.")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False),
+              help="Sweep results directory (default results/sweep).")
 @_one_line_errors
-def bench(spec_path: str, as_json: bool, runs: int, record: bool) -> None:
-    """Timing table of the generated solvers (measured inside C) against CasADi+IPOPT."""
+def bench(spec_path: str | None, as_json: bool, runs: int, record: bool,
+          sweeps: tuple[str, ...], out_dir: str | None) -> None:
+    """Timing table of the generated solvers (measured inside C) against CasADi+IPOPT; with
+    --sweep, the NMPC's cost against the team size and the horizon."""
     from .study.bench import run_bench
     from .study.tables import bench_table
 
+    if sweeps:
+        _bench_sweep(spec_path, sweeps, out_dir, as_json)
+        return
+    if spec_path is None:
+        raise click.UsageError("bench needs SPEC (or --sweep)")
     spec = load_spec(spec_path)
     result = run_bench(spec, spec_path, runs=runs)
     click.echo(json.dumps(result, indent=1) if as_json else bench_table(result))
@@ -237,6 +249,43 @@ def bench(spec_path: str, as_json: bool, runs: int, record: bool) -> None:
 
         path = write_record(bench_record(result, spec_path, runs), spec_path)
         click.echo(f"record: {path} (quoted by the headers of the next build)", err=as_json)
+
+
+def _bench_sweep(spec_path: str | None, sweeps: tuple[str, ...], out_dir: str | None,
+                 as_json: bool) -> None:
+    import yaml
+
+    from .study import sweep
+
+    try:
+        parsed = sweep.parse_sweeps(sweeps)
+    except ValueError as err:
+        raise click.BadParameter(str(err), param_hint="--sweep") from None
+    data = None
+    if spec_path is not None:
+        load_spec(spec_path)  # one-line errors for a bad spec
+        data = yaml.safe_load(Path(spec_path).read_text(encoding="utf-8"))
+    report = sweep.run_sweep(parsed, data, progress=not as_json)
+    out = Path(out_dir or "results/sweep")
+    out.mkdir(parents=True, exist_ok=True)
+    paths = [sweep.write_csv(out / "sweep.csv", report["points"]),
+             sweep.plot(out / "sweep.png", report)]
+    (out / "sweep.json").write_text(json.dumps(report, indent=1), encoding="utf-8")
+    if as_json:
+        keys = ("points", "exponent_robots", "exponent_horizon")
+        click.echo(json.dumps({k: report[k] for k in keys}, indent=1))
+        return
+    click.echo(f"{'robots':>6} {'horizon':>7} {'median ms':>10} {'p99 ms':>8} {'max ms':>8} "
+               f"{'workspace':>11} {'failures':>8}")
+    for p in report["points"]:
+        click.echo(f"{p['robots']:>6} {p['horizon']:>7} {p['median_ms']:>10.3f} "
+                   f"{p['p99_ms']:>8.3f} {p['max_ms']:>8.3f} {p['workspace_bytes']:>11} "
+                   f"{p['failures']:>8}")
+    for key in ("robots", "horizon"):
+        e = report[f"exponent_{key}"]
+        click.echo(f"median ~ {key}^{e:.2f}" if e is not None else f"{key}: too few points")
+    for path in [*paths, out / "sweep.json"]:
+        click.echo(f"results: {path}")
 
 
 if __name__ == "__main__":

@@ -112,7 +112,7 @@ class Estimator(Strict):
     startup_robots: Annotated[int, Field(ge=1)] = 2
     # innovation gate: a measurement whose chi-square statistic on its predicted covariance
     # exceeds the quantile of this probability is treated as missing (and counted); null: no gate
-    gate_probability: Annotated[float, Field(gt=0.5, lt=1.0)] | None = 0.9999
+    gate_probability: Annotated[float, Field(gt=0.5, lt=1.0)] | None = 0.99999999
     # the MHE's loss on measurement residuals that pass the gate: huber (quadratic within
     # huber_threshold sigmas, linear outside) or quadratic
     robust_loss: Literal["huber", "quadratic"] = "quadratic"

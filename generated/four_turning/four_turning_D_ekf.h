@@ -61,7 +61,7 @@ int four_turning_D_ekf_predict(four_turning_D_ekf *e, const double *u, const dou
 /* Update with a measurement [r, theta, alpha]; angle residuals wrapped to (-pi, pi].
  * y NULL: no measurement this sample (FOUR_TURNING_OK, nothing done).
  * A measurement whose innovation nu' S^-1 nu (S = H P H' + V on the predicted P) exceeds
- * 21.107513466173287 (the chi-square quantile of the spec's gate_probability) is an outlier:
+ * 40.12999908240042 (the chi-square quantile of the spec's gate_probability) is an outlier:
  * treated as missing, FOUR_TURNING_OK, counted by gated(); after FOUR_TURNING_GATE_PATIENCE gated in a row the
  * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_FINITE,

@@ -10,7 +10,7 @@
 #define NY MHE_VS_EKF_R2_EKF_NY
 #define NW MHE_VS_EKF_R2_EKF_NW
 #define MAX_RANGE 50.0
-#define GATE_THRESHOLD 21.107513466173287
+#define GATE_THRESHOLD 40.12999908240042
 #define HOLD_SIGMA_FACTOR 3.0
 
 #include "mhe_vs_ekf_ekf.inc"

@@ -61,7 +61,7 @@ int mhe_vs_ekf_R3_ekf_predict(mhe_vs_ekf_R3_ekf *e, const double *u, const doubl
 /* Update with a measurement [r, theta, alpha]; angle residuals wrapped to (-pi, pi].
  * y NULL: no measurement this sample (MHE_VS_EKF_OK, nothing done).
  * A measurement whose innovation nu' S^-1 nu (S = H P H' + V on the predicted P) exceeds
- * 21.107513466173287 (the chi-square quantile of the spec's gate_probability) is an outlier:
+ * 40.12999908240042 (the chi-square quantile of the spec's gate_probability) is an outlier:
  * treated as missing, MHE_VS_EKF_OK, counted by gated(); after MHE_VS_EKF_GATE_PATIENCE gated in a row the
  * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_FINITE,

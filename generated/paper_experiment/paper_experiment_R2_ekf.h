@@ -61,7 +61,7 @@ int paper_experiment_R2_ekf_predict(paper_experiment_R2_ekf *e, const double *u,
 /* Update with a measurement [r, theta]; angle residuals wrapped to (-pi, pi].
  * y NULL: no measurement this sample (PAPER_EXPERIMENT_OK, nothing done).
  * A measurement whose innovation nu' S^-1 nu (S = H P H' + V on the predicted P) exceeds
- * 18.420680743953213 (the chi-square quantile of the spec's gate_probability) is an outlier:
+ * 36.841361352233804 (the chi-square quantile of the spec's gate_probability) is an outlier:
  * treated as missing, PAPER_EXPERIMENT_OK, counted by gated(); after PAPER_EXPERIMENT_GATE_PATIENCE gated in a row the
  * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_STARTED, PAPER_EXPERIMENT_NOT_FINITE,

@@ -86,7 +86,7 @@ int paper_sim_R2_mhe_preparation(paper_sim_R2_mhe *e);
  * sigmas times 3.0, counted by held()): the GN step(s); the estimate of x_q
  * and its covariance are then ready.
  * A measurement whose innovation nu' S^-1 nu on the filter's prediction exceeds
- * 21.107513466173287 (the chi-square quantile of gate_probability) is treated as missing
+ * 40.12999908240042 (the chi-square quantile of gate_probability) is treated as missing
  * (counted by gated(); its cost counts as that threshold); after PAPER_SIM_GATE_PATIENCE gated in a
  * row the gate is suspended until as many pass it in a row
  * (no lockout of an estimate that is off).

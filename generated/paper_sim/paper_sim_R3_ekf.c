@@ -10,7 +10,7 @@
 #define NY PAPER_SIM_R3_EKF_NY
 #define NW PAPER_SIM_R3_EKF_NW
 #define MAX_RANGE 50.0
-#define GATE_THRESHOLD 21.107513466173287
+#define GATE_THRESHOLD 40.12999908240042
 #define HOLD_SIGMA_FACTOR 3.0
 
 #include "paper_sim_ekf.inc"

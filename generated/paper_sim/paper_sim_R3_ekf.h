@@ -61,7 +61,7 @@ int paper_sim_R3_ekf_predict(paper_sim_R3_ekf *e, const double *u, const double 
 /* Update with a measurement [r, theta, alpha]; angle residuals wrapped to (-pi, pi].
  * y NULL: no measurement this sample (PAPER_SIM_OK, nothing done).
  * A measurement whose innovation nu' S^-1 nu (S = H P H' + V on the predicted P) exceeds
- * 21.107513466173287 (the chi-square quantile of the spec's gate_probability) is an outlier:
+ * 40.12999908240042 (the chi-square quantile of the spec's gate_probability) is an outlier:
  * treated as missing, PAPER_SIM_OK, counted by gated(); after PAPER_SIM_GATE_PATIENCE gated in a row the
  * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
  * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_FINITE,

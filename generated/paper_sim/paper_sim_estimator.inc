@@ -196,7 +196,7 @@ static int work_on(ESTIMATOR *e, MHE *m, int *budget, int *status)
 /* The first phase's end: the hypothesis of lowest cost is kept (slot 0), the others are spares. */
 static void keep_best(ESTIMATOR *e)
 {
-    double cost[HYPOTHESES];
+    double cost[HYPOTHESES] = {0.0};  /* one hypothesis: gcc cannot see live >= 1 */
     int h, r, keep;
     for (h = 0; h < e->live; ++h) {
         cost[h] = e->failed[h] ? HUGE_VAL : MHE_CALL(cost)(hypothesis(e, h));

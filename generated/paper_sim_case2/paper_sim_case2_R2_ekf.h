@@ -61,7 +61,7 @@ int paper_sim_case2_R2_ekf_predict(paper_sim_case2_R2_ekf *e, const double *u, c
 /* Update with a measurement [r, theta, alpha]; angle residuals wrapped to (-pi, pi].
  * y NULL: no measurement this sample (PAPER_SIM_CASE2_OK, nothing done).
  * A measurement whose innovation nu' S^-1 nu (S = H P H' + V on the predicted P) exceeds
- * 21.107513466173287 (the chi-square quantile of the spec's gate_probability) is an outlier:
+ * 40.12999908240042 (the chi-square quantile of the spec's gate_probability) is an outlier:
  * treated as missing, PAPER_SIM_CASE2_OK, counted by gated(); after PAPER_SIM_CASE2_GATE_PATIENCE gated in a row the
  * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
  * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_STARTED, PAPER_SIM_CASE2_NOT_FINITE,

@@ -1,0 +1,235 @@
+/* The extended Kalman filter of one robot, instantiated by the robot's generated source:
+ *
+ *   EKF           the workspace type;  EKF_FN(name)  the public name of a call
+ *   NX NU NY NW   states, robot speeds, measurements, odometry (NW = NU + observer speeds)
+ *   MAX_RANGE     a range outside (0, MAX_RANGE] is refused
+ *   GATE_THRESHOLD     chi-square quantile of the innovation gate (0: no gate)
+ *   HOLD_SIGMA_FACTOR  missing odometry: the last sample's held, its sigmas times this
+ *   ekf_step(x, u, xi, xn, F, G)     the discrete model and its Jacobians (F: NX x NX,
+ *                                    G: NX x NW with respect to [u; xi])
+ *   ekf_measure(x, h, H)             the measurement and its Jacobian (NY x NX)
+ *   ekf_initial_guess(y, x)          eq. 14: the pose from one measurement
+ *   odometry_sigma_default[NW], measurement_sigma_default[NY], initial_sigma_default[NX],
+ *   angle_row[NY]                    the spec's noise; 1 where a measurement is an angle
+ *   speed_box[NW], state_box[NX]     the physical boxes of odometry and states
+ *
+ * Covariance form, Joseph update, wrapped angle residuals. Every call checks its arguments
+ * before it changes anything and computes into locals: a refused or failed call leaves the
+ * filter as it was (its last good state). */
+#include <string.h>
+
+#include "twenty_crossing_linalg.h"
+#include "twenty_crossing_timer.h"
+
+size_t EKF_FN(sizeof)(void)
+{
+    return sizeof(EKF);
+}
+
+/* Variances from sigmas (checked by the caller). */
+static void set_variances(EKF *e, const double *odometry_sigma, const double *measurement_sigma)
+{
+    int i;
+    for (i = 0; i < NW; ++i) e->odometry_var[i] = odometry_sigma[i] * odometry_sigma[i];
+    for (i = 0; i < NY; ++i) e->measurement_var[i] = measurement_sigma[i] * measurement_sigma[i];
+}
+
+void EKF_FN(init)(EKF *e)
+{
+    int i;
+    if (!e) return;
+    memset(e, 0, sizeof(*e));
+    set_variances(e, odometry_sigma_default, measurement_sigma_default);
+    for (i = 0; i < NX; ++i) {
+        e->initial_var[i] = initial_sigma_default[i] * initial_sigma_default[i];
+        e->P[i * NX + i] = e->initial_var[i];
+    }
+}
+
+int EKF_FN(set_noise)(EKF *e, const double *odometry_sigma, const double *measurement_sigma)
+{
+    int status;
+    if (!e || !odometry_sigma || !measurement_sigma) return TWENTY_CROSSING_NULL_ARGUMENT;
+    status = twenty_crossing_check_positive(NW, odometry_sigma);
+    if (status == TWENTY_CROSSING_OK) status = twenty_crossing_check_positive(NY, measurement_sigma);
+    if (status == TWENTY_CROSSING_OK) set_variances(e, odometry_sigma, measurement_sigma);
+    return status;
+}
+
+/* The filter from x and P (checked by the caller); missing odometry is held at zero speeds. */
+static void begin(EKF *e, const double *x, const double *P)
+{
+    memcpy(e->x, x, sizeof(e->x));
+    memcpy(e->P, P, sizeof(e->P));
+    memset(e->w_last, 0, sizeof(e->w_last));
+    memset(&e->gate, 0, sizeof(e->gate));
+    e->started = 1;
+}
+
+int EKF_FN(start)(EKF *e, const double *y)
+{
+    double x[NX], P[NX * NX];
+    int i, status;
+    if (!e || !y) return TWENTY_CROSSING_NULL_ARGUMENT;
+    status = twenty_crossing_check_measurement(NY, y, angle_row, MAX_RANGE);
+    if (status != TWENTY_CROSSING_OK) return status;
+    ekf_initial_guess(y, x);
+    status = twenty_crossing_check_box(NX, x, state_box);
+    if (status != TWENTY_CROSSING_OK) return status;
+    memset(P, 0, sizeof(P));
+    for (i = 0; i < NX; ++i) P[i * NX + i] = e->initial_var[i];
+    begin(e, x, P);
+    return TWENTY_CROSSING_OK;
+}
+
+int EKF_FN(set_state)(EKF *e, const double *x, const double *P)
+{
+    double L[NX * NX];
+    int status;
+    if (!e || !x || !P) return TWENTY_CROSSING_NULL_ARGUMENT;
+    status = twenty_crossing_check_box(NX, x, state_box);
+    if (status == TWENTY_CROSSING_OK) status = twenty_crossing_check_covariance(NX, P, L);
+    if (status == TWENTY_CROSSING_OK) begin(e, x, P);
+    return status;
+}
+
+/* The odometry w = [u; xi] and its variances; a NULL part is held at the last sample's values
+ * with its variances inflated (*held 1). TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE for a given part
+ * outside speed_box. */
+static int odometry(const EKF *e, const double *u, const double *xi, double *w, double *var,
+                    int *held)
+{
+    const double inflate = HOLD_SIGMA_FACTOR * HOLD_SIGMA_FACTOR;
+    int i;
+    memcpy(w, e->w_last, sizeof(e->w_last));
+    memcpy(var, e->odometry_var, sizeof(e->odometry_var));
+    if (u) memcpy(w, u, sizeof(double) * NU);
+    if (xi) memcpy(w + NU, xi, sizeof(double) * (NW - NU));
+    for (i = 0; i < NW; ++i) {
+        if (!(i < NU ? u : xi)) var[i] *= inflate;
+    }
+    *held = !u || (NW > NU && !xi);
+    return twenty_crossing_check_box(NW, w, speed_box);
+}
+
+/* A result the filter may keep: finite, the estimate inside its box. */
+static int sane(const double *x, const double *P)
+{
+    return twenty_crossing_check_box(NX, x, state_box) == TWENTY_CROSSING_OK && twenty_crossing_all_finite(NX * NX, P);
+}
+
+/* x+ = f(x, u, xi), P+ = F P F' + G W G' with W the odometry covariance (diagonal). */
+static int predict(EKF *e, const double *w, const double *var)
+{
+    double xn[NX], F[NX * NX], G[NX * NW], FP[NX * NX], GW[NX * NW], Pn[NX * NX];
+    ekf_step(e->x, w, w + NU, xn, F, G);
+    twenty_crossing_propagate_covariance(NX, NW, F, e->P, G, var, FP, GW, Pn);
+    if (!sane(xn, Pn)) return TWENTY_CROSSING_DIVERGED;
+    memcpy(e->x, xn, sizeof(xn));
+    memcpy(e->P, Pn, sizeof(Pn));
+    return TWENTY_CROSSING_OK;
+}
+
+/* K = P H' S^-1 with S = H P H' + V; x += K r; Joseph form P = (I - K H) P (I - K H)' + K V K',
+ * symmetric and positive semi-definite by construction. A residual outside the chi-square gate
+ * on S is not used (*gated 1). */
+static int update(EKF *e, const double *y, int *gated)
+{
+    double h[NY], H[NY * NX], PHt[NX * NY], S[NY * NY], K[NY * NX], r[NY];
+    double IKH[NX * NX], T[NX * NX], Pn[NX * NX], xn[NX];
+    int i, j, l, status;
+    ekf_measure(e->x, h, H);
+    for (i = 0; i < NY; ++i) r[i] = angle_row[i] ? twenty_crossing_wrap_angle(y[i] - h[i]) : y[i] - h[i];
+    twenty_crossing_mat_mul_nt(NX, NX, NY, e->P, H, PHt);
+    twenty_crossing_mat_mul(NY, NX, NY, H, PHt, S);
+    for (i = 0; i < NY; ++i) S[i * NY + i] += e->measurement_var[i];
+    status = twenty_crossing_cholesky(NY, S);
+    if (status != TWENTY_CROSSING_OK) return status;
+    *gated = twenty_crossing_gate(&e->gate, NY, S, r, GATE_THRESHOLD);
+    if (*gated) return TWENTY_CROSSING_OK;
+    for (i = 0; i < NX; ++i) {          /* K' = S^-1 H P */
+        for (j = 0; j < NY; ++j) K[j * NX + i] = PHt[i * NY + j];
+    }
+    twenty_crossing_cholesky_solve(NY, NX, S, K);
+    for (i = 0; i < NX; ++i) {
+        xn[i] = e->x[i];
+        for (j = 0; j < NY; ++j) xn[i] += K[j * NX + i] * r[j];
+    }
+    for (i = 0; i < NX; ++i) {          /* I - K H */
+        for (j = 0; j < NX; ++j) {
+            double s = 0.0;
+            for (l = 0; l < NY; ++l) s += K[l * NX + i] * H[l * NX + j];
+            IKH[i * NX + j] = (i == j ? 1.0 : 0.0) - s;
+        }
+    }
+    twenty_crossing_mat_mul(NX, NX, NX, IKH, e->P, T);
+    twenty_crossing_mat_mul_nt(NX, NX, NX, T, IKH, Pn);
+    for (i = 0; i < NX; ++i) {
+        for (j = 0; j < NX; ++j) {
+            double s = 0.0;
+            for (l = 0; l < NY; ++l) s += K[l * NX + i] * e->measurement_var[l] * K[l * NX + j];
+            Pn[i * NX + j] += s;
+        }
+    }
+    twenty_crossing_symmetrize(NX, Pn);
+    if (!sane(xn, Pn)) return TWENTY_CROSSING_DIVERGED;
+    memcpy(e->x, xn, sizeof(xn));
+    memcpy(e->P, Pn, sizeof(Pn));
+    return TWENTY_CROSSING_OK;
+}
+
+int EKF_FN(predict)(EKF *e, const double *u, const double *xi)
+{
+    double w[NW], var[NW], t0;
+    int held, status;
+    if (!e) return TWENTY_CROSSING_NULL_ARGUMENT;
+    if (!e->started) return TWENTY_CROSSING_NOT_STARTED;
+    status = odometry(e, u, xi, w, var, &held);
+    if (status != TWENTY_CROSSING_OK) return status;
+    t0 = twenty_crossing_seconds();
+    status = predict(e, w, var);
+    if (status == TWENTY_CROSSING_OK) {
+        memcpy(e->w_last, w, sizeof(w));
+        e->held += held;
+    }
+    e->solve_time = twenty_crossing_seconds() - t0;
+    return status;
+}
+
+int EKF_FN(update)(EKF *e, const double *y)
+{
+    double t0;
+    int gated = 0, status;
+    if (!e) return TWENTY_CROSSING_NULL_ARGUMENT;
+    if (!e->started) return TWENTY_CROSSING_NOT_STARTED;
+    if (!y) return TWENTY_CROSSING_OK; /* no measurement this sample */
+    status = twenty_crossing_check_measurement(NY, y, angle_row, MAX_RANGE);
+    if (status != TWENTY_CROSSING_OK) return status;
+    t0 = twenty_crossing_seconds();
+    status = update(e, y, &gated);
+    e->gated += gated;
+    e->solve_time = twenty_crossing_seconds() - t0;
+    return status;
+}
+
+void EKF_FN(get)(EKF const *e, double *x, double *P)
+{
+    if (!e) return;
+    if (x) memcpy(x, e->x, sizeof(e->x));
+    if (P) memcpy(P, e->P, sizeof(e->P));
+}
+
+double EKF_FN(solve_time)(EKF const *e)
+{
+    return e ? e->solve_time : 0.0;
+}
+
+int EKF_FN(gated)(EKF const *e)
+{
+    return e ? e->gated : 0;
+}
+
+int EKF_FN(held)(EKF const *e)
+{
+    return e ? e->held : 0;
+}

@@ -1,0 +1,24 @@
+/* The EKF's workspace struct, for the dimensions the including header defines:
+ *   TWENTY_CROSSING_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   TWENTY_CROSSING_WS_NX, TWENTY_CROSSING_WS_NY, TWENTY_CROSSING_WS_NW  states, measurements, odometry (robot's + observer's)
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+#include "twenty_crossing_gate.h"
+
+struct TWENTY_CROSSING_WS_TYPE {
+    double x[TWENTY_CROSSING_WS_NX];                  /* estimate */
+    double P[TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];     /* its covariance, row-major */
+    double odometry_var[TWENTY_CROSSING_WS_NW];       /* odometry variances: robot speeds, then observer's */
+    double measurement_var[TWENTY_CROSSING_WS_NY];
+    double initial_var[TWENTY_CROSSING_WS_NX];        /* covariance the filter starts from (diagonal) */
+    double w_last[TWENTY_CROSSING_WS_NW];             /* the last odometry used: held when it goes missing */
+    int started;                           /* start() or set_state() succeeded */
+    int gated;                             /* measurements refused by the gate since init */
+    twenty_crossing_gate_state gate;                   /* the innovation gate's state across samples */
+    int held;                              /* predictions with held (missing) odometry */
+    double solve_time;                     /* seconds spent in the last call */
+};
+
+#undef TWENTY_CROSSING_WS_TYPE
+#undef TWENTY_CROSSING_WS_NX
+#undef TWENTY_CROSSING_WS_NY
+#undef TWENTY_CROSSING_WS_NW

@@ -1,0 +1,213 @@
+/* Small dense linear algebra for the generated solvers: row-major, memory given by the caller,
+ * nothing allocated. The kernels are static inline: every call site in a solver passes
+ * compile-time sizes, so the compiler specialises and unrolls them there.
+ *
+ * Usage:
+ *     double S[3 * 3], B[3 * 4];
+ *     if (twenty_crossing_cholesky(3, S) != TWENTY_CROSSING_OK) return TWENTY_CROSSING_NOT_POSITIVE_DEFINITE;
+ *     twenty_crossing_cholesky_solve(3, 4, S, B);        (B <- S^-1 B)
+ */
+#ifndef TWENTY_CROSSING_LINALG_H
+#define TWENTY_CROSSING_LINALG_H
+
+#include <math.h>
+
+#include "twenty_crossing_status.h"
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define TWENTY_CROSSING_PI 3.14159265358979323846
+#define TWENTY_CROSSING_TWO_PI 6.28318530717958647692
+
+/* C = A B with A m x k, B k x n. */
+static inline void twenty_crossing_mat_mul(int m, int k, int n, const double *A, const double *B, double *C)
+{
+    int i, j, l;
+    for (i = 0; i < m; ++i) {
+        for (j = 0; j < n; ++j) C[i * n + j] = 0.0;
+        for (l = 0; l < k; ++l) {
+            const double a = A[i * k + l];
+            for (j = 0; j < n; ++j) C[i * n + j] += a * B[l * n + j];
+        }
+    }
+}
+
+/* C = A B' with A m x k, B n x k. */
+static inline void twenty_crossing_mat_mul_nt(int m, int k, int n, const double *A, const double *B,
+                                  double *C)
+{
+    int i, j, l;
+    for (i = 0; i < m; ++i) {
+        for (j = 0; j < n; ++j) {
+            double s = 0.0;
+            for (l = 0; l < k; ++l) s += A[i * k + l] * B[j * k + l];
+            C[i * n + j] = s;
+        }
+    }
+}
+
+/* A = (A + A') / 2 for A n x n: keeps covariances symmetric against rounding. */
+static inline void twenty_crossing_symmetrize(int n, double *A)
+{
+    int i, j;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < i; ++j) {
+            const double s = 0.5 * (A[i * n + j] + A[j * n + i]);
+            A[i * n + j] = s;
+            A[j * n + i] = s;
+        }
+    }
+}
+
+/* In-place Cholesky A = L L' (lower triangle of A overwritten by L); TWENTY_CROSSING_NOT_POSITIVE_DEFINITE
+ * when a pivot is not positive (or not a number). */
+static inline int twenty_crossing_cholesky(int n, double *A)
+{
+    int i, j, l;
+    for (j = 0; j < n; ++j) {
+        double d = A[j * n + j];
+        for (l = 0; l < j; ++l) d -= A[j * n + l] * A[j * n + l];
+        if (!(d > 0.0)) return TWENTY_CROSSING_NOT_POSITIVE_DEFINITE;
+        d = sqrt(d);
+        A[j * n + j] = d;
+        for (i = j + 1; i < n; ++i) {
+            double s = A[i * n + j];
+            for (l = 0; l < j; ++l) s -= A[i * n + l] * A[j * n + l];
+            A[i * n + j] = s / d;
+        }
+    }
+    return TWENTY_CROSSING_OK;
+}
+
+/* B <- (L L')^-1 B for L n x n from twenty_crossing_cholesky and B n x m (all m columns at once). */
+static inline void twenty_crossing_cholesky_solve(int n, int m, const double *L, double *B)
+{
+    int i, j, l;
+    for (i = 0; i < n; ++i) {
+        const double inv = 1.0 / L[i * n + i];
+        for (l = 0; l < i; ++l) {
+            const double a = L[i * n + l];
+            for (j = 0; j < m; ++j) B[i * m + j] -= a * B[l * m + j];
+        }
+        for (j = 0; j < m; ++j) B[i * m + j] *= inv;
+    }
+    for (i = n - 1; i >= 0; --i) {
+        const double inv = 1.0 / L[i * n + i];
+        for (l = i + 1; l < n; ++l) {
+            const double a = L[l * n + i];
+            for (j = 0; j < m; ++j) B[i * m + j] -= a * B[l * m + j];
+        }
+        for (j = 0; j < m; ++j) B[i * m + j] *= inv;
+    }
+}
+
+/* Covariance through a linear step: Pn = F P F' + G diag(q) G' (symmetrised), F n x n, G n x m;
+ * also gives FP = F P and GQ = G diag(q), which smoothers reuse. */
+static inline void twenty_crossing_propagate_covariance(int n, int m, const double *F, const double *P,
+                                            const double *G, const double *q, double *FP,
+                                            double *GQ, double *Pn)
+{
+    int i, j;
+    twenty_crossing_mat_mul(n, n, n, F, P, FP);
+    twenty_crossing_mat_mul_nt(n, n, n, FP, F, Pn);
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < m; ++j) GQ[i * m + j] = G[i * m + j] * q[j];
+    }
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) {
+            int l;
+            double s = 0.0;
+            for (l = 0; l < m; ++l) s += GQ[i * m + l] * G[j * m + l];
+            Pn[i * n + j] += s;
+        }
+    }
+    twenty_crossing_symmetrize(n, Pn);
+}
+
+/* 1 when all n entries are finite (x - x is 0 exactly then; NaN and inf give NaN). */
+static inline int twenty_crossing_all_finite(int n, const double *x)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        if (!(x[i] - x[i] == 0.0)) return 0;
+    }
+    return 1;
+}
+
+/* A value's box check: TWENTY_CROSSING_OK when all n entries are finite and |x[i]| <= box[i];
+ * TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE otherwise (odometry speeds, states). */
+static inline int twenty_crossing_check_box(int n, const double *x, const double *box)
+{
+    int i;
+    if (!twenty_crossing_all_finite(n, x)) return TWENTY_CROSSING_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!(fabs(x[i]) <= box[i])) return TWENTY_CROSSING_OUT_OF_RANGE;
+    }
+    return TWENTY_CROSSING_OK;
+}
+
+/* A measurement [range, angles...]: finite (TWENTY_CROSSING_NOT_FINITE) and every range row (angle_row 0)
+ * in (0, max_range] (TWENTY_CROSSING_OUT_OF_RANGE); angles may be any finite value (wrapped where compared). */
+static inline int twenty_crossing_check_measurement(int n, const double *y, const int *angle_row,
+                                        double max_range)
+{
+    int i;
+    if (!twenty_crossing_all_finite(n, y)) return TWENTY_CROSSING_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!angle_row[i] && !(y[i] > 0.0 && y[i] <= max_range)) return TWENTY_CROSSING_OUT_OF_RANGE;
+    }
+    return TWENTY_CROSSING_OK;
+}
+
+/* Noise sigmas or weights: finite (TWENTY_CROSSING_NOT_FINITE) and positive (TWENTY_CROSSING_BAD_ARGUMENT). */
+static inline int twenty_crossing_check_positive(int n, const double *v)
+{
+    int i;
+    if (!twenty_crossing_all_finite(n, v)) return TWENTY_CROSSING_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!(v[i] > 0.0)) return TWENTY_CROSSING_BAD_ARGUMENT;
+    }
+    return TWENTY_CROSSING_OK;
+}
+
+/* A covariance P (n x n): finite (TWENTY_CROSSING_NOT_FINITE), symmetric to rounding (TWENTY_CROSSING_BAD_ARGUMENT) and
+ * positive definite (TWENTY_CROSSING_NOT_POSITIVE_DEFINITE, by a Cholesky factorisation in scratch, n x n). */
+static inline int twenty_crossing_check_covariance(int n, const double *P, double *scratch)
+{
+    int i, j;
+    if (!twenty_crossing_all_finite(n * n, P)) return TWENTY_CROSSING_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < i; ++j) {
+            const double a = P[i * n + j], b = P[j * n + i];
+            if (fabs(a - b) > 1e-9 * (fabs(a) + fabs(b)) + 1e-300) return TWENTY_CROSSING_BAD_ARGUMENT;
+        }
+    }
+    for (i = 0; i < n * n; ++i) scratch[i] = P[i];
+    return twenty_crossing_cholesky(n, scratch);
+}
+
+/* The Huber loss's IRLS weight of a residual of z sigmas: 1 within c sigmas, c / |z| outside. */
+static inline double twenty_crossing_huber_weight(double z, double c)
+{
+    const double a = fabs(z);
+    return a > c ? c / a : 1.0;
+}
+
+/* Angle to (-pi, pi]; exact for angles already inside (the common case, a fast path). */
+static inline double twenty_crossing_wrap_angle(double a)
+{
+    if (a > TWENTY_CROSSING_PI || a <= -TWENTY_CROSSING_PI) {
+        a = fmod(a + TWENTY_CROSSING_PI, TWENTY_CROSSING_TWO_PI);
+        if (a <= 0.0) a += TWENTY_CROSSING_TWO_PI;
+        a -= TWENTY_CROSSING_PI;
+    }
+    return a;
+}
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif

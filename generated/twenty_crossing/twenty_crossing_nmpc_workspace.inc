@@ -1,0 +1,102 @@
+/* The team NMPC's workspace struct, for the dimensions the including header defines:
+ *   TWENTY_CROSSING_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   TWENTY_CROSSING_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   TWENTY_CROSSING_WS_N          horizon (stages);  TWENTY_CROSSING_WS_NCS  collision rows per stage
+ *   TWENTY_CROSSING_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
+ *   TWENTY_CROSSING_WS_NB         blocks of the QP Hessian
+ * Included once by the generated header; the parameters are undefined at the end.
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+#define TWENTY_CROSSING_WS_MNX_ (TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NX)
+#define TWENTY_CROSSING_WS_MNU_ (TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NU)
+#define TWENTY_CROSSING_WS_NBLK_ (TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_NU)
+#define TWENTY_CROSSING_WS_NV_ (TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NBLK_)
+#define TWENTY_CROSSING_WS_NQ_ (TWENTY_CROSSING_WS_NV_ + TWENTY_CROSSING_WS_NS)
+#define TWENTY_CROSSING_WS_NCA_ (TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_NCS > 0 ? TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_NCS : 1)
+#define TWENTY_CROSSING_WS_RS_ (TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_N)   /* robot-stage blocks */
+
+struct TWENTY_CROSSING_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
+    int initialized;           /* 1 once initialize accepted a state */
+    /* settings */
+    int iterations;            /* Gauss-Newton steps per sample (1 = RTI) */
+    double kkt_tolerance;
+    /* plan: the linearisation point */
+    double t;                  /* time of stage 0 */
+    double xbar[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_MNX_];
+    double ubar[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU_];
+    double sbar[TWENTY_CROSSING_WS_NS + 1];       /* slacks (soft mode) */
+    /* data of the horizon */
+    double xref[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_MNX_];
+    double uref[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU_];
+    double xi[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_NXI];
+    /* linearisation, per robot: [robot][stage] */
+    double A[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];
+    double B[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NU];
+    double d[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+    double Gam[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NU];  /* dx_k / du_j, k = 1..N, j < k */
+    double Phi[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];  /* dx_k / dx_0, k = 1..N */
+    double c[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX];              /* propagated defects at k = 1..N */
+    /* condensed QP */
+    double H[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NBLK_ * TWENTY_CROSSING_WS_NBLK_ + TWENTY_CROSSING_WS_NS];
+    double g0[TWENTY_CROSSING_WS_NQ_];          /* gradient at dx_0 = 0 */
+    double Gx[TWENTY_CROSSING_WS_NV_ * TWENTY_CROSSING_WS_NX];  /* its change per dx_0 of the variable's robot */
+    double Acon[TWENTY_CROSSING_WS_NCA_ * TWENTY_CROSSING_WS_NQ_];
+    double b0[TWENTY_CROSSING_WS_NCA_];
+    double bxa[TWENTY_CROSSING_WS_NCA_ * TWENTY_CROSSING_WS_NX];  /* right-hand side change per dx_0 of robot a */
+    double bxb[TWENTY_CROSSING_WS_NCA_ * TWENTY_CROSSING_WS_NX];  /* ... of robot b */
+    double g[TWENTY_CROSSING_WS_NQ_];
+    double b[TWENTY_CROSSING_WS_NCA_];
+    double lb[TWENTY_CROSSING_WS_NQ_];
+    double ub[TWENTY_CROSSING_WS_NQ_];
+    double dx0[TWENTY_CROSSING_WS_MNX_];
+    double lam[2 * TWENTY_CROSSING_WS_NQ_ + TWENTY_CROSSING_WS_NCA_];   /* multipliers of the last QP */
+    double y[TWENTY_CROSSING_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
+    double xtry[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_MNX_];   /* line search trial */
+    double utry[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU_];
+    double usave[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU_];      /* best plan of solve() */
+    double xsave[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_MNX_];
+    double ssave[TWENTY_CROSSING_WS_NS + 1];
+    int wsave[2 * TWENTY_CROSSING_WS_NQ_ + TWENTY_CROSSING_WS_NCA_];
+    double ugood[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU_];      /* the plan a call started from (guard_plan) */
+    double xgood[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_MNX_];
+    double sgood[TWENTY_CROSSING_WS_NS + 1];
+    int work[2 * TWENTY_CROSSING_WS_NQ_ + TWENTY_CROSSING_WS_NCA_];    /* working set for the next QP */
+    int nwork;
+    int bsz[TWENTY_CROSSING_WS_NB];
+    double row_scale[TWENTY_CROSSING_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
+    double reach[TWENTY_CROSSING_WS_NCA_];  /* each row's minimum over the bound box (keep_reachable) */
+    int qp_cap;                /* active-set changes of one feedback, over its QPs */
+    int use_plan;              /* the capped iterate was not safe: the shifted plan */
+    int relaxations;           /* QPs solved with relaxed rows, since init */
+    int capped;                /* feedbacks the cap ended, since init */
+    twenty_crossing_qp qp;
+    double qp_dwork[TWENTY_CROSSING_QP_DWORK(TWENTY_CROSSING_WS_NQ_, TWENTY_CROSSING_WS_NCA_)];
+    int qp_iwork[TWENTY_CROSSING_QP_IWORK(TWENTY_CROSSING_WS_NQ_, TWENTY_CROSSING_WS_NCA_)];
+    /* results */
+    int stats_valid;           /* cost and kkt belong to the current plan */
+    int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
+    int status;
+    int gn_iterations;
+    int qp_iterations;
+    double cost;
+    double kkt;
+    double preparation_time;   /* seconds */
+    double feedback_time;
+};
+
+#undef TWENTY_CROSSING_WS_MNX_
+#undef TWENTY_CROSSING_WS_MNU_
+#undef TWENTY_CROSSING_WS_NBLK_
+#undef TWENTY_CROSSING_WS_NV_
+#undef TWENTY_CROSSING_WS_NQ_
+#undef TWENTY_CROSSING_WS_NCA_
+#undef TWENTY_CROSSING_WS_RS_
+#undef TWENTY_CROSSING_WS_TYPE
+#undef TWENTY_CROSSING_WS_M
+#undef TWENTY_CROSSING_WS_NX
+#undef TWENTY_CROSSING_WS_NU
+#undef TWENTY_CROSSING_WS_NXI
+#undef TWENTY_CROSSING_WS_N
+#undef TWENTY_CROSSING_WS_NCS
+#undef TWENTY_CROSSING_WS_NS
+#undef TWENTY_CROSSING_WS_NB

@@ -1,0 +1,42 @@
+/* The station's own state (besides its robots' estimators and its NMPC), for the dimensions the
+ * including header defines:
+ *   TWENTY_CROSSING_WS_TYPE     the struct's tag
+ *   TWENTY_CROSSING_WS_M, TWENTY_CROSSING_WS_NX, TWENTY_CROSSING_WS_NU   robots, states and speeds per robot
+ *   TWENTY_CROSSING_WS_NCS      collision rows per stage
+ * Included once by the station's generated header; the parameters are undefined at the end. */
+struct TWENTY_CROSSING_WS_TYPE {
+    int estimate;              /* TWENTY_CROSSING_ESTIMATE_* */
+    int control;               /* TWENTY_CROSSING_CONTROL_* */
+    int planned;               /* the NMPC has a plan */
+    int replan_pending;        /* a heading jumped: the prepare makes a new plan */
+    int stepped;               /* a step was made (at core.t): the next must be later */
+    double t;                  /* time of the last step */
+    double x[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NX];              /* the team's estimate */
+    double P[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];  /* each robot's covariance */
+    int has_covariance;        /* P belongs to x (estimators, or given with external states) */
+    double u[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NU];              /* the commands of the last step */
+    double row_distance[TWENTY_CROSSING_WS_NCS + 1];         /* distances the collision rows keep */
+    double plan[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NX];           /* scratch: the plan's predicted state */
+    /* settings */
+    double margin_sigmas;      /* standard deviations of an estimated distance kept in addition */
+    double max_margin;         /* m, at most */
+    double replan_heading_jump;   /* rad: a heading this far from the plan's restarts it */
+    /* the last step's statuses and counters since init */
+    int estimator_status[TWENTY_CROSSING_WS_M];
+    int control_status;
+    int prepare_status;
+    int replans;
+    int control_failures;
+    int estimator_failures;
+    /* seconds spent: in the last step and prepare, and in their parts */
+    double step_time, prepare_time;
+    double estimator_feedback_time[TWENTY_CROSSING_WS_M], estimator_preparation_time[TWENTY_CROSSING_WS_M];
+    double control_time;       /* the NMPC's feedback, with any replan's initialise + preparation */
+    double nmpc_preparation_time;   /* shift, margins, preparation */
+};
+
+#undef TWENTY_CROSSING_WS_TYPE
+#undef TWENTY_CROSSING_WS_M
+#undef TWENTY_CROSSING_WS_NX
+#undef TWENTY_CROSSING_WS_NU
+#undef TWENTY_CROSSING_WS_NCS
