@@ -251,6 +251,7 @@ def bench(spec_path: str | None, as_json: bool, runs: int, record: bool,
         click.echo(f"record: {path} (quoted by the headers of the next build)", err=as_json)
 
 
+
 def _bench_sweep(spec_path: str | None, sweeps: tuple[str, ...], out_dir: str | None,
                  as_json: bool) -> None:
     import yaml
@@ -286,6 +287,78 @@ def _bench_sweep(spec_path: str | None, sweeps: tuple[str, ...], out_dir: str | 
         click.echo(f"median ~ {key}^{e:.2f}" if e is not None else f"{key}: too few points")
     for path in [*paths, out / "sweep.json"]:
         click.echo(f"results: {path}")
+
+
+def _silent(ctx, param, values) -> dict[str, float]:
+    out = {}
+    for value in values:
+        robot, at, t = value.partition("@")
+        try:
+            out[robot] = float(t)
+        except ValueError:
+            raise click.BadParameter(f"expected ROBOT@T (T in team seconds), found {value!r}",
+                                     ctx, param) from None
+        if not at or not robot or out[robot] < 0:
+            raise click.BadParameter(f"expected ROBOT@T with T >= 0, found {value!r}", ctx,
+                                     param)
+    return out
+
+
+@main.command()
+@SPEC_ARG
+@click.option("--speed", type=click.FloatRange(min=0.0, min_open=True), default=1.0,
+              show_default=True, help="Team time runs this many times faster than real time (the "
+              "sample time shrinks by X; the physics does not change).")
+@click.option("--loss", type=PROBABILITY, default=0.0, show_default=True,
+              help="Probability that a message is lost (every link).")
+@click.option("--delay-ms", type=click.FloatRange(min=0.0), default=0.0, show_default=True,
+              help="Delay of every message (team ms).")
+@click.option("--jitter-ms", type=click.FloatRange(min=0.0), default=0.0, show_default=True,
+              help="Each message's delay is delay + U(-J, J), at least 0 (team ms).")
+@click.option("--silent", multiple=True, callback=_silent, metavar="ROBOT@T",
+              help="ROBOT stops answering at team time T s (repeatable).")
+@click.option("--seed", default=0, show_default=True, help="Seed of the noise and faults.")
+@click.option("--window", type=click.FloatRange(0.0, 1.0, min_open=True, max_open=True),
+              default=0.5, show_default=True,
+              help="Fraction of a sample the station waits for late data before it goes on.")
+@click.option("--domain", type=click.IntRange(0, 232), default=None,
+              help="DDS domain (default $ROS_DOMAIN_ID or 0).")
+@click.option("--out", "out_dir", type=click.Path(file_okay=False),
+              help="Results directory (default results/<spec name>_field).")
+@_one_line_errors
+def field(spec_path: str, speed: float, loss: float, delay_ms: float, jitter_ms: float,
+          silent: dict[str, float], seed: int, window: float, domain: int | None,
+          out_dir: str | None) -> None:
+    """A networked team on this machine: a process per robot, the sensor, the station, over
+    DDS (ROS 2 topics); writes results.json and plots."""
+    from .field import FieldError, FieldOptions, run_field
+    from .field.run import check_options
+
+    spec = load_spec(spec_path)
+    out = Path(out_dir) if out_dir else Path("results") / f"{spec.name}_field"
+    options = FieldOptions(speed=speed, loss=loss, delay_ms=delay_ms, jitter_ms=jitter_ms,
+                           silent=silent, seed=seed, window=window, domain=domain)
+    try:
+        check_options(spec, options)
+    except FieldError as err:
+        raise click.UsageError(str(err)) from None
+    try:
+        result, plots = run_field(spec_path, options, out=out, progress=True)
+    except FieldError as err:
+        click.echo(f"mrsgen field: {err}", err=True)
+        sys.exit(1)
+    except KeyboardInterrupt:
+        click.echo("mrsgen field: interrupted; every process it started has ended", err=True)
+        sys.exit(130)
+    f = result["field"]
+    click.echo(json.dumps({"spec": result["spec"], "min_pair_distance_m":
+                           result["min_pair_distance_m"], "tracking_error_steady_m":
+                           {n: m["tracking_error_steady_m"] for n, m in result["robots"].items()},
+                           "deadline_misses": f["station"]["deadline_misses"],
+                           "lost_robots": sorted(result["lost_robots"])}))
+    click.echo(f"results: {out / 'results.json'}")
+    for p in plots:
+        click.echo(f"plot: {p}")
 
 
 if __name__ == "__main__":

@@ -314,6 +314,12 @@ class _Semantics:
             if robot.kind != self.kind:
                 self.fail(f"{where}.kind", "expected observed robots of one kind (all ground or "
                           f"all aerial), found {robot.kind!r} after {self.kind!r}")
+            first = self.spec.observed[0]
+            if speed_names(robot.kind, robot.holonomic) != speed_names(first.kind, first.holonomic):
+                self.fail(f"{where}.holonomic", "expected every observed robot holonomic or none "
+                          "(the team NMPC has one block size: a mixed team is not supported "
+                          f"yet), found {str(robot.holonomic).lower()} for {robot.name} after "
+                          f"{str(first.holonomic).lower()} for {first.name}")
             if robot.kind == "ground" and self.spec.observer.kind == "aerial":
                 self.fail(f"{where}.kind", "expected 'aerial' (a ground robot seen from an aerial "
                           "observer is not modelled), found 'ground'")
@@ -350,11 +356,10 @@ class _Semantics:
                       f"found {len(ctrl.Q)}")
         if sum(ctrl.Q) <= 0:
             self.fail("controller.Q", "expected at least one positive weight, found all zero")
-        speeds = {speed_names(r.kind, r.holonomic) for r in self.spec.observed}
-        if len(speeds) > 1 or len(ctrl.R) != len(next(iter(speeds))):
-            first = speed_names(self.kind, self.spec.observed[0].holonomic)
+        speeds = speed_names(self.kind, self.spec.observed[0].holonomic)
+        if len(ctrl.R) != len(speeds):
             self.fail("controller.R", f"expected one positive weight per speed "
-                      f"({', '.join(first)}), found {len(ctrl.R)}")
+                      f"({', '.join(speeds)}), found {len(ctrl.R)}")
 
     def estimator(self) -> None:
         est = self.spec.estimator

@@ -87,7 +87,9 @@ def test_package_builds_with_its_own_makefile_without_python(package_dir, tmp_pa
     assert (work / "libpaper_sim.a").exists()
     run = subprocess.run(["./paper_sim_example"], cwd=work, capture_output=True, text=True)
     assert run.returncode == 0, run.stderr
-    assert "station: 50 samples, status 0 (ok)" in run.stdout, run.stdout
+    # the whole closed loop with the spec's estimator and the example's own noise generator
+    assert "paper_sim: closed loop of 375 samples of 0.2 s (75 s), estimator mhe" in run.stdout
+    assert "status: ok" in run.stdout, run.stdout
 
 
 @pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake not installed")

@@ -154,3 +154,17 @@ def test_mixed_team_is_refused_at_the_robot(tmp_path):
     result = CliRunner().invoke(main, ["check", str(path)])
     assert result.exit_code == 2
     assert result.output.startswith(f"{path}: observed[1].kind: expected observed robots of one")
+
+
+def test_mixed_speed_sets_are_refused_at_the_robot_not_at_the_weights(tmp_path):
+    """A holonomic robot in a nonholonomic team: the line names the robot's field, not R."""
+    data = copy.deepcopy(SMALL_GROUND)
+    other = copy.deepcopy(data["observed"][0])
+    other.update(name="B", holonomic=True, initial={"x": 1, "y": -1, "phi": 0},
+                 limits={"vx": [-1, 1], "vy": [-1, 1], "wz": [-1, 1]})
+    data["observed"].append(other)
+    path = write_spec(tmp_path / "mixed.yaml", data)
+    result = CliRunner().invoke(main, ["check", str(path)])
+    assert result.exit_code == 2
+    assert result.output.startswith(f"{path}: observed[1].holonomic: expected every observed")
+    assert "controller.R" not in result.output and len(result.output.splitlines()) == 1

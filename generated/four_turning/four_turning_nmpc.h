@@ -132,6 +132,9 @@ int four_turning_nmpc_plan_state(four_turning_nmpc const *ws, int k, double *x);
 void four_turning_nmpc_get_reference(four_turning_nmpc const *ws, double *xr, double *ur);
 /* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL; ws is unused). */
 void four_turning_nmpc_reference_at(four_turning_nmpc const *ws, double t, double *xr, double *ur);
+/* The observing robot's speeds (NXI) at time t, from the spec's expressions (xi NULL: nothing
+ * done; ws is unused). */
+void four_turning_nmpc_observer_speeds_at(four_turning_nmpc const *ws, double t, double *xi);
 /* One model step of the team (plant for simulations): x (MNX) in the state box of the
  * reference at t, u (MNU) finite, at time t -> xn (MNX; untouched unless FOUR_TURNING_OK). ws is unused
  * (may be NULL); x, u, xn may not. Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE,

@@ -1,8 +1,25 @@
+# The mhe_vs_ekf package: the static library mhe_vs_ekf (every solver and the station) and, built on
+# its own, the example program mhe_vs_ekf_example (main.c). Needs only a C99 compiler and libm.
+#
+#   cmake -S . -B build && cmake --build build             the library and the example
+#   cmake --install build --prefix PREFIX                  headers, library, CMake package
+#
+# A robot program links it either way:
+#   add_subdirectory(path/to/mhe_vs_ekf)                   or   find_package(mhe_vs_ekf REQUIRED)
+#   target_link_libraries(robot PRIVATE mhe_vs_ekf)        (mhe_vs_ekf::mhe_vs_ekf works too)
 cmake_minimum_required(VERSION 3.10)
-project(mhe_vs_ekf C)
+project(mhe_vs_ekf VERSION 1.0 LANGUAGES C)
 
-set(CMAKE_C_STANDARD 99)
-set(CMAKE_C_STANDARD_REQUIRED ON)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+    set(mhe_vs_ekf_top_level ON)
+else()
+    set(mhe_vs_ekf_top_level OFF)
+endif()
+option(MHE_VS_EKF_BUILD_EXAMPLE "Build mhe_vs_ekf_example (main.c)" ${mhe_vs_ekf_top_level})
+option(MHE_VS_EKF_INSTALL "Install the library, headers and CMake package" ${mhe_vs_ekf_top_level})
 
 add_library(mhe_vs_ekf STATIC
     mhe_vs_ekf_R1_ekf.c
@@ -20,11 +37,75 @@ add_library(mhe_vs_ekf STATIC
     mhe_vs_ekf_status.c
     mhe_vs_ekf_timer.c
 )
-target_include_directories(mhe_vs_ekf PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-find_library(MATH_LIBRARY m)
-if(MATH_LIBRARY)
-    target_link_libraries(mhe_vs_ekf PUBLIC ${MATH_LIBRARY})
+add_library(mhe_vs_ekf::mhe_vs_ekf ALIAS mhe_vs_ekf)
+# -std=c99, not gnu99: no floating-point contraction, the same arithmetic as the Makefile's build
+set_target_properties(mhe_vs_ekf PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                      POSITION_INDEPENDENT_CODE ON)
+target_include_directories(mhe_vs_ekf PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mhe_vs_ekf>)
+find_library(MHE_VS_EKF_MATH_LIBRARY m)
+if(MHE_VS_EKF_MATH_LIBRARY)
+    target_link_libraries(mhe_vs_ekf PUBLIC m)
 endif()
 
-add_executable(mhe_vs_ekf_example main.c)
-target_link_libraries(mhe_vs_ekf_example PRIVATE mhe_vs_ekf)
+if(MHE_VS_EKF_BUILD_EXAMPLE)
+    add_executable(mhe_vs_ekf_example main.c)
+    set_target_properties(mhe_vs_ekf_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                          C_EXTENSIONS OFF)
+    target_link_libraries(mhe_vs_ekf_example PRIVATE mhe_vs_ekf)
+endif()
+
+if(MHE_VS_EKF_INSTALL)
+    set(mhe_vs_ekf_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/mhe_vs_ekf)
+    install(TARGETS mhe_vs_ekf EXPORT mhe_vs_ekfTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mhe_vs_ekf)
+    install(FILES
+        mhe_vs_ekf_R1_ekf.h
+        mhe_vs_ekf_R1_ekf_functions.h
+        mhe_vs_ekf_R1_estimator.h
+        mhe_vs_ekf_R1_mhe.h
+        mhe_vs_ekf_R1_mhe_functions.h
+        mhe_vs_ekf_R2_ekf.h
+        mhe_vs_ekf_R2_ekf_functions.h
+        mhe_vs_ekf_R2_estimator.h
+        mhe_vs_ekf_R2_mhe.h
+        mhe_vs_ekf_R2_mhe_functions.h
+        mhe_vs_ekf_R3_ekf.h
+        mhe_vs_ekf_R3_ekf_functions.h
+        mhe_vs_ekf_R3_estimator.h
+        mhe_vs_ekf_R3_mhe.h
+        mhe_vs_ekf_R3_mhe_functions.h
+        mhe_vs_ekf_gate.h
+        mhe_vs_ekf_linalg.h
+        mhe_vs_ekf_modes.h
+        mhe_vs_ekf_nmpc.h
+        mhe_vs_ekf_nmpc_functions.h
+        mhe_vs_ekf_qp.h
+        mhe_vs_ekf_station.h
+        mhe_vs_ekf_status.h
+        mhe_vs_ekf_timer.h
+        mhe_vs_ekf_ekf_workspace.inc
+        mhe_vs_ekf_estimator_workspace.inc
+        mhe_vs_ekf_mhe_workspace.inc
+        mhe_vs_ekf_nmpc_workspace.inc
+        mhe_vs_ekf_station_workspace.inc
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mhe_vs_ekf)
+    # the imported target is mhe_vs_ekf, as in the source tree; mhe_vs_ekf::mhe_vs_ekf is its alias
+    install(EXPORT mhe_vs_ekfTargets FILE mhe_vs_ekfTargets.cmake DESTINATION ${mhe_vs_ekf_cmake_dir})
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/mhe_vs_ekfConfig.cmake
+"# find_package(mhe_vs_ekf): the imported static library mhe_vs_ekf (alias mhe_vs_ekf::mhe_vs_ekf).
+include(\"\${CMAKE_CURRENT_LIST_DIR}/mhe_vs_ekfTargets.cmake\")
+if(NOT TARGET mhe_vs_ekf::mhe_vs_ekf)
+    add_library(mhe_vs_ekf::mhe_vs_ekf INTERFACE IMPORTED)
+    set_target_properties(mhe_vs_ekf::mhe_vs_ekf PROPERTIES INTERFACE_LINK_LIBRARIES mhe_vs_ekf)
+endif()
+")
+    write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mhe_vs_ekfConfigVersion.cmake
+                                     VERSION ${PROJECT_VERSION} COMPATIBILITY ExactVersion)
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mhe_vs_ekfConfig.cmake
+                  ${CMAKE_CURRENT_BINARY_DIR}/mhe_vs_ekfConfigVersion.cmake
+            DESTINATION ${mhe_vs_ekf_cmake_dir})
+endif()

@@ -132,6 +132,9 @@ int mhe_vs_ekf_nmpc_plan_state(mhe_vs_ekf_nmpc const *ws, int k, double *x);
 void mhe_vs_ekf_nmpc_get_reference(mhe_vs_ekf_nmpc const *ws, double *xr, double *ur);
 /* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL; ws is unused). */
 void mhe_vs_ekf_nmpc_reference_at(mhe_vs_ekf_nmpc const *ws, double t, double *xr, double *ur);
+/* The observing robot's speeds (NXI) at time t, from the spec's expressions (xi NULL: nothing
+ * done; ws is unused). */
+void mhe_vs_ekf_nmpc_observer_speeds_at(mhe_vs_ekf_nmpc const *ws, double t, double *xi);
 /* One model step of the team (plant for simulations): x (MNX) in the state box of the
  * reference at t, u (MNU) finite, at time t -> xn (MNX; untouched unless MHE_VS_EKF_OK). ws is unused
  * (may be NULL); x, u, xn may not. Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE,

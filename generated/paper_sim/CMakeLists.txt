@@ -1,8 +1,25 @@
+# The paper_sim package: the static library paper_sim (every solver and the station) and, built on
+# its own, the example program paper_sim_example (main.c). Needs only a C99 compiler and libm.
+#
+#   cmake -S . -B build && cmake --build build             the library and the example
+#   cmake --install build --prefix PREFIX                  headers, library, CMake package
+#
+# A robot program links it either way:
+#   add_subdirectory(path/to/paper_sim)                   or   find_package(paper_sim REQUIRED)
+#   target_link_libraries(robot PRIVATE paper_sim)        (paper_sim::paper_sim works too)
 cmake_minimum_required(VERSION 3.10)
-project(paper_sim C)
+project(paper_sim VERSION 1.0 LANGUAGES C)
 
-set(CMAKE_C_STANDARD 99)
-set(CMAKE_C_STANDARD_REQUIRED ON)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+    set(paper_sim_top_level ON)
+else()
+    set(paper_sim_top_level OFF)
+endif()
+option(PAPER_SIM_BUILD_EXAMPLE "Build paper_sim_example (main.c)" ${paper_sim_top_level})
+option(PAPER_SIM_INSTALL "Install the library, headers and CMake package" ${paper_sim_top_level})
 
 add_library(paper_sim STATIC
     paper_sim_R1_ekf.c
@@ -20,11 +37,75 @@ add_library(paper_sim STATIC
     paper_sim_status.c
     paper_sim_timer.c
 )
-target_include_directories(paper_sim PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-find_library(MATH_LIBRARY m)
-if(MATH_LIBRARY)
-    target_link_libraries(paper_sim PUBLIC ${MATH_LIBRARY})
+add_library(paper_sim::paper_sim ALIAS paper_sim)
+# -std=c99, not gnu99: no floating-point contraction, the same arithmetic as the Makefile's build
+set_target_properties(paper_sim PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                      POSITION_INDEPENDENT_CODE ON)
+target_include_directories(paper_sim PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/paper_sim>)
+find_library(PAPER_SIM_MATH_LIBRARY m)
+if(PAPER_SIM_MATH_LIBRARY)
+    target_link_libraries(paper_sim PUBLIC m)
 endif()
 
-add_executable(paper_sim_example main.c)
-target_link_libraries(paper_sim_example PRIVATE paper_sim)
+if(PAPER_SIM_BUILD_EXAMPLE)
+    add_executable(paper_sim_example main.c)
+    set_target_properties(paper_sim_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                          C_EXTENSIONS OFF)
+    target_link_libraries(paper_sim_example PRIVATE paper_sim)
+endif()
+
+if(PAPER_SIM_INSTALL)
+    set(paper_sim_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/paper_sim)
+    install(TARGETS paper_sim EXPORT paper_simTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/paper_sim)
+    install(FILES
+        paper_sim_R1_ekf.h
+        paper_sim_R1_ekf_functions.h
+        paper_sim_R1_estimator.h
+        paper_sim_R1_mhe.h
+        paper_sim_R1_mhe_functions.h
+        paper_sim_R2_ekf.h
+        paper_sim_R2_ekf_functions.h
+        paper_sim_R2_estimator.h
+        paper_sim_R2_mhe.h
+        paper_sim_R2_mhe_functions.h
+        paper_sim_R3_ekf.h
+        paper_sim_R3_ekf_functions.h
+        paper_sim_R3_estimator.h
+        paper_sim_R3_mhe.h
+        paper_sim_R3_mhe_functions.h
+        paper_sim_gate.h
+        paper_sim_linalg.h
+        paper_sim_modes.h
+        paper_sim_nmpc.h
+        paper_sim_nmpc_functions.h
+        paper_sim_qp.h
+        paper_sim_station.h
+        paper_sim_status.h
+        paper_sim_timer.h
+        paper_sim_ekf_workspace.inc
+        paper_sim_estimator_workspace.inc
+        paper_sim_mhe_workspace.inc
+        paper_sim_nmpc_workspace.inc
+        paper_sim_station_workspace.inc
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/paper_sim)
+    # the imported target is paper_sim, as in the source tree; paper_sim::paper_sim is its alias
+    install(EXPORT paper_simTargets FILE paper_simTargets.cmake DESTINATION ${paper_sim_cmake_dir})
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/paper_simConfig.cmake
+"# find_package(paper_sim): the imported static library paper_sim (alias paper_sim::paper_sim).
+include(\"\${CMAKE_CURRENT_LIST_DIR}/paper_simTargets.cmake\")
+if(NOT TARGET paper_sim::paper_sim)
+    add_library(paper_sim::paper_sim INTERFACE IMPORTED)
+    set_target_properties(paper_sim::paper_sim PROPERTIES INTERFACE_LINK_LIBRARIES paper_sim)
+endif()
+")
+    write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/paper_simConfigVersion.cmake
+                                     VERSION ${PROJECT_VERSION} COMPATIBILITY ExactVersion)
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/paper_simConfig.cmake
+                  ${CMAKE_CURRENT_BINARY_DIR}/paper_simConfigVersion.cmake
+            DESTINATION ${paper_sim_cmake_dir})
+endif()

@@ -1,7 +1,14 @@
-# Builds libpaper_sim.a and the example program; needs only a C99 compiler.
+# Builds libpaper_sim.a and the example program paper_sim_example; needs only a C99 compiler and libm.
+#   make                          the library and the example (./paper_sim_example --help for its options)
+#   make CFLAGS="..."             other flags (keep -std=c99: no floating-point contraction)
+#   make install PREFIX=/usr/local    the headers in PREFIX/include/paper_sim, the library in PREFIX/lib
+# A robot program: cc -std=c99 -I<this directory> robot.c libpaper_sim.a -lm
 CC ?= cc
+AR ?= ar
 CFLAGS ?= -std=c99 -Wall -Wextra -pedantic -O2
+PREFIX ?= /usr/local
 SOURCES = paper_sim_R1_ekf.c paper_sim_R1_estimator.c paper_sim_R1_mhe.c paper_sim_R2_ekf.c paper_sim_R2_estimator.c paper_sim_R2_mhe.c paper_sim_R3_ekf.c paper_sim_R3_estimator.c paper_sim_R3_mhe.c paper_sim_nmpc.c paper_sim_qp.c paper_sim_station.c paper_sim_status.c paper_sim_timer.c
+HEADERS = paper_sim_R1_ekf.h paper_sim_R1_ekf_functions.h paper_sim_R1_estimator.h paper_sim_R1_mhe.h paper_sim_R1_mhe_functions.h paper_sim_R2_ekf.h paper_sim_R2_ekf_functions.h paper_sim_R2_estimator.h paper_sim_R2_mhe.h paper_sim_R2_mhe_functions.h paper_sim_R3_ekf.h paper_sim_R3_ekf_functions.h paper_sim_R3_estimator.h paper_sim_R3_mhe.h paper_sim_R3_mhe_functions.h paper_sim_gate.h paper_sim_linalg.h paper_sim_modes.h paper_sim_nmpc.h paper_sim_nmpc_functions.h paper_sim_qp.h paper_sim_station.h paper_sim_status.h paper_sim_timer.h paper_sim_ekf_workspace.inc paper_sim_estimator_workspace.inc paper_sim_mhe_workspace.inc paper_sim_nmpc_workspace.inc paper_sim_station_workspace.inc
 OBJECTS = $(SOURCES:.c=.o)
 
 all: libpaper_sim.a paper_sim_example
@@ -15,7 +22,12 @@ libpaper_sim.a: $(OBJECTS)
 paper_sim_example: main.c libpaper_sim.a
 	$(CC) $(CFLAGS) main.c libpaper_sim.a -lm -o $@
 
+install: libpaper_sim.a
+	mkdir -p $(DESTDIR)$(PREFIX)/include/paper_sim $(DESTDIR)$(PREFIX)/lib
+	cp $(HEADERS) $(DESTDIR)$(PREFIX)/include/paper_sim/
+	cp libpaper_sim.a $(DESTDIR)$(PREFIX)/lib/
+
 clean:
 	rm -f $(OBJECTS) libpaper_sim.a paper_sim_example
 
-.PHONY: all clean
+.PHONY: all install clean

@@ -132,6 +132,9 @@ int paper_sim_case2_nmpc_plan_state(paper_sim_case2_nmpc const *ws, int k, doubl
 void paper_sim_case2_nmpc_get_reference(paper_sim_case2_nmpc const *ws, double *xr, double *ur);
 /* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL; ws is unused). */
 void paper_sim_case2_nmpc_reference_at(paper_sim_case2_nmpc const *ws, double t, double *xr, double *ur);
+/* The observing robot's speeds (NXI) at time t, from the spec's expressions (xi NULL: nothing
+ * done; ws is unused). */
+void paper_sim_case2_nmpc_observer_speeds_at(paper_sim_case2_nmpc const *ws, double t, double *xi);
 /* One model step of the team (plant for simulations): x (MNX) in the state box of the
  * reference at t, u (MNU) finite, at time t -> xn (MNX; untouched unless PAPER_SIM_CASE2_OK). ws is unused
  * (may be NULL); x, u, xn may not. Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE,

@@ -751,6 +751,12 @@ void NMPC_FN(reference_at)(NMPC const *ws, double t, double *xr, double *ur)
     }
 }
 
+void NMPC_FN(observer_speeds_at)(NMPC const *ws, double t, double *xi)
+{
+    (void)ws;   /* the spec's expressions need no workspace */
+    if (xi) observer_speeds(t, xi);
+}
+
 int NMPC_FN(simulate)(NMPC const *ws, const double *x, const double *u, double t, double *xn)
 {
     double A[NX * NX], B[NX * NU], xi[NXI], next[MNX];

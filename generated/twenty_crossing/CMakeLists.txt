@@ -1,8 +1,25 @@
+# The twenty_crossing package: the static library twenty_crossing (every solver and the station) and, built on
+# its own, the example program twenty_crossing_example (main.c). Needs only a C99 compiler and libm.
+#
+#   cmake -S . -B build && cmake --build build             the library and the example
+#   cmake --install build --prefix PREFIX                  headers, library, CMake package
+#
+# A robot program links it either way:
+#   add_subdirectory(path/to/twenty_crossing)                   or   find_package(twenty_crossing REQUIRED)
+#   target_link_libraries(robot PRIVATE twenty_crossing)        (twenty_crossing::twenty_crossing works too)
 cmake_minimum_required(VERSION 3.10)
-project(twenty_crossing C)
+project(twenty_crossing VERSION 1.0 LANGUAGES C)
 
-set(CMAKE_C_STANDARD 99)
-set(CMAKE_C_STANDARD_REQUIRED ON)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+    set(twenty_crossing_top_level ON)
+else()
+    set(twenty_crossing_top_level OFF)
+endif()
+option(TWENTY_CROSSING_BUILD_EXAMPLE "Build twenty_crossing_example (main.c)" ${twenty_crossing_top_level})
+option(TWENTY_CROSSING_INSTALL "Install the library, headers and CMake package" ${twenty_crossing_top_level})
 
 add_library(twenty_crossing STATIC
     twenty_crossing_R10_ekf.c
@@ -71,11 +88,160 @@ add_library(twenty_crossing STATIC
     twenty_crossing_status.c
     twenty_crossing_timer.c
 )
-target_include_directories(twenty_crossing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
-find_library(MATH_LIBRARY m)
-if(MATH_LIBRARY)
-    target_link_libraries(twenty_crossing PUBLIC ${MATH_LIBRARY})
+add_library(twenty_crossing::twenty_crossing ALIAS twenty_crossing)
+# -std=c99, not gnu99: no floating-point contraction, the same arithmetic as the Makefile's build
+set_target_properties(twenty_crossing PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                      POSITION_INDEPENDENT_CODE ON)
+target_include_directories(twenty_crossing PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twenty_crossing>)
+find_library(TWENTY_CROSSING_MATH_LIBRARY m)
+if(TWENTY_CROSSING_MATH_LIBRARY)
+    target_link_libraries(twenty_crossing PUBLIC m)
 endif()
 
-add_executable(twenty_crossing_example main.c)
-target_link_libraries(twenty_crossing_example PRIVATE twenty_crossing)
+if(TWENTY_CROSSING_BUILD_EXAMPLE)
+    add_executable(twenty_crossing_example main.c)
+    set_target_properties(twenty_crossing_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                          C_EXTENSIONS OFF)
+    target_link_libraries(twenty_crossing_example PRIVATE twenty_crossing)
+endif()
+
+if(TWENTY_CROSSING_INSTALL)
+    set(twenty_crossing_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/twenty_crossing)
+    install(TARGETS twenty_crossing EXPORT twenty_crossingTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twenty_crossing)
+    install(FILES
+        twenty_crossing_R10_ekf.h
+        twenty_crossing_R10_ekf_functions.h
+        twenty_crossing_R10_estimator.h
+        twenty_crossing_R10_mhe.h
+        twenty_crossing_R10_mhe_functions.h
+        twenty_crossing_R11_ekf.h
+        twenty_crossing_R11_ekf_functions.h
+        twenty_crossing_R11_estimator.h
+        twenty_crossing_R11_mhe.h
+        twenty_crossing_R11_mhe_functions.h
+        twenty_crossing_R12_ekf.h
+        twenty_crossing_R12_ekf_functions.h
+        twenty_crossing_R12_estimator.h
+        twenty_crossing_R12_mhe.h
+        twenty_crossing_R12_mhe_functions.h
+        twenty_crossing_R13_ekf.h
+        twenty_crossing_R13_ekf_functions.h
+        twenty_crossing_R13_estimator.h
+        twenty_crossing_R13_mhe.h
+        twenty_crossing_R13_mhe_functions.h
+        twenty_crossing_R14_ekf.h
+        twenty_crossing_R14_ekf_functions.h
+        twenty_crossing_R14_estimator.h
+        twenty_crossing_R14_mhe.h
+        twenty_crossing_R14_mhe_functions.h
+        twenty_crossing_R15_ekf.h
+        twenty_crossing_R15_ekf_functions.h
+        twenty_crossing_R15_estimator.h
+        twenty_crossing_R15_mhe.h
+        twenty_crossing_R15_mhe_functions.h
+        twenty_crossing_R16_ekf.h
+        twenty_crossing_R16_ekf_functions.h
+        twenty_crossing_R16_estimator.h
+        twenty_crossing_R16_mhe.h
+        twenty_crossing_R16_mhe_functions.h
+        twenty_crossing_R17_ekf.h
+        twenty_crossing_R17_ekf_functions.h
+        twenty_crossing_R17_estimator.h
+        twenty_crossing_R17_mhe.h
+        twenty_crossing_R17_mhe_functions.h
+        twenty_crossing_R18_ekf.h
+        twenty_crossing_R18_ekf_functions.h
+        twenty_crossing_R18_estimator.h
+        twenty_crossing_R18_mhe.h
+        twenty_crossing_R18_mhe_functions.h
+        twenty_crossing_R19_ekf.h
+        twenty_crossing_R19_ekf_functions.h
+        twenty_crossing_R19_estimator.h
+        twenty_crossing_R19_mhe.h
+        twenty_crossing_R19_mhe_functions.h
+        twenty_crossing_R1_ekf.h
+        twenty_crossing_R1_ekf_functions.h
+        twenty_crossing_R1_estimator.h
+        twenty_crossing_R1_mhe.h
+        twenty_crossing_R1_mhe_functions.h
+        twenty_crossing_R20_ekf.h
+        twenty_crossing_R20_ekf_functions.h
+        twenty_crossing_R20_estimator.h
+        twenty_crossing_R20_mhe.h
+        twenty_crossing_R20_mhe_functions.h
+        twenty_crossing_R2_ekf.h
+        twenty_crossing_R2_ekf_functions.h
+        twenty_crossing_R2_estimator.h
+        twenty_crossing_R2_mhe.h
+        twenty_crossing_R2_mhe_functions.h
+        twenty_crossing_R3_ekf.h
+        twenty_crossing_R3_ekf_functions.h
+        twenty_crossing_R3_estimator.h
+        twenty_crossing_R3_mhe.h
+        twenty_crossing_R3_mhe_functions.h
+        twenty_crossing_R4_ekf.h
+        twenty_crossing_R4_ekf_functions.h
+        twenty_crossing_R4_estimator.h
+        twenty_crossing_R4_mhe.h
+        twenty_crossing_R4_mhe_functions.h
+        twenty_crossing_R5_ekf.h
+        twenty_crossing_R5_ekf_functions.h
+        twenty_crossing_R5_estimator.h
+        twenty_crossing_R5_mhe.h
+        twenty_crossing_R5_mhe_functions.h
+        twenty_crossing_R6_ekf.h
+        twenty_crossing_R6_ekf_functions.h
+        twenty_crossing_R6_estimator.h
+        twenty_crossing_R6_mhe.h
+        twenty_crossing_R6_mhe_functions.h
+        twenty_crossing_R7_ekf.h
+        twenty_crossing_R7_ekf_functions.h
+        twenty_crossing_R7_estimator.h
+        twenty_crossing_R7_mhe.h
+        twenty_crossing_R7_mhe_functions.h
+        twenty_crossing_R8_ekf.h
+        twenty_crossing_R8_ekf_functions.h
+        twenty_crossing_R8_estimator.h
+        twenty_crossing_R8_mhe.h
+        twenty_crossing_R8_mhe_functions.h
+        twenty_crossing_R9_ekf.h
+        twenty_crossing_R9_ekf_functions.h
+        twenty_crossing_R9_estimator.h
+        twenty_crossing_R9_mhe.h
+        twenty_crossing_R9_mhe_functions.h
+        twenty_crossing_gate.h
+        twenty_crossing_linalg.h
+        twenty_crossing_modes.h
+        twenty_crossing_nmpc.h
+        twenty_crossing_nmpc_functions.h
+        twenty_crossing_qp.h
+        twenty_crossing_station.h
+        twenty_crossing_status.h
+        twenty_crossing_timer.h
+        twenty_crossing_ekf_workspace.inc
+        twenty_crossing_estimator_workspace.inc
+        twenty_crossing_mhe_workspace.inc
+        twenty_crossing_nmpc_workspace.inc
+        twenty_crossing_station_workspace.inc
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twenty_crossing)
+    # the imported target is twenty_crossing, as in the source tree; twenty_crossing::twenty_crossing is its alias
+    install(EXPORT twenty_crossingTargets FILE twenty_crossingTargets.cmake DESTINATION ${twenty_crossing_cmake_dir})
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/twenty_crossingConfig.cmake
+"# find_package(twenty_crossing): the imported static library twenty_crossing (alias twenty_crossing::twenty_crossing).
+include(\"\${CMAKE_CURRENT_LIST_DIR}/twenty_crossingTargets.cmake\")
+if(NOT TARGET twenty_crossing::twenty_crossing)
+    add_library(twenty_crossing::twenty_crossing INTERFACE IMPORTED)
+    set_target_properties(twenty_crossing::twenty_crossing PROPERTIES INTERFACE_LINK_LIBRARIES twenty_crossing)
+endif()
+")
+    write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/twenty_crossingConfigVersion.cmake
+                                     VERSION ${PROJECT_VERSION} COMPATIBILITY ExactVersion)
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/twenty_crossingConfig.cmake
+                  ${CMAKE_CURRENT_BINARY_DIR}/twenty_crossingConfigVersion.cmake
+            DESTINATION ${twenty_crossing_cmake_dir})
+endif()

@@ -56,6 +56,15 @@ int EKF_FN(set_noise)(EKF *e, const double *odometry_sigma, const double *measur
     return status;
 }
 
+int EKF_FN(measure)(const double *x, double *y)
+{
+    double H[NY * NX];
+    if (!x || !y) return TWENTY_CROSSING_NULL_ARGUMENT;
+    if (!twenty_crossing_all_finite(NX, x)) return TWENTY_CROSSING_NOT_FINITE;
+    ekf_measure(x, y, H);
+    return TWENTY_CROSSING_OK;
+}
+
 /* The filter from x and P (checked by the caller); missing odometry is held at zero speeds. */
 static void begin(EKF *e, const double *x, const double *P)
 {

@@ -132,6 +132,9 @@ int twenty_crossing_nmpc_plan_state(twenty_crossing_nmpc const *ws, int k, doubl
 void twenty_crossing_nmpc_get_reference(twenty_crossing_nmpc const *ws, double *xr, double *ur);
 /* The team's reference state (MNX) and speeds (MNU) at time t (either may be NULL; ws is unused). */
 void twenty_crossing_nmpc_reference_at(twenty_crossing_nmpc const *ws, double t, double *xr, double *ur);
+/* The observing robot's speeds (NXI) at time t, from the spec's expressions (xi NULL: nothing
+ * done; ws is unused). */
+void twenty_crossing_nmpc_observer_speeds_at(twenty_crossing_nmpc const *ws, double t, double *xi);
 /* One model step of the team (plant for simulations): x (MNX) in the state box of the
  * reference at t, u (MNU) finite, at time t -> xn (MNX; untouched unless TWENTY_CROSSING_OK). ws is unused
  * (may be NULL); x, u, xn may not. Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE,

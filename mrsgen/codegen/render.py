@@ -8,8 +8,8 @@ from pathlib import Path
 
 import jinja2
 
-from ..model import initial_team_state
 from ..problems import package_problems
+from ..problems.example import example_problem
 from ..spec import Spec
 from .cfunctions import c_double, emit_function
 from .measured import measured_lines
@@ -57,8 +57,10 @@ def generate(spec: Spec, source: str = "spec") -> dict[str, str]:
                 files[f"{p.prefix}{suffix}"] = env.get_template(name).render(ctx)
     sources = sorted(n for n in files if n.endswith(".c"))
     headers = sorted(n for n in files if n.endswith(".h"))
+    # what an install puts beside the headers: the workspace layouts they include
+    installed = headers + sorted(n for n in files if n.endswith("_workspace.inc"))
     ctx = {**common, "problems": problems, "sources": sources, "headers": headers,
-           "name": spec.name, "team_initial": initial_team_state(spec).ravel()}
+           "installed_headers": installed, "name": spec.name, "ex": example_problem(spec)}
     for name, template in PACKAGE_FILES:
         files[name] = env.get_template(template).render(ctx)
     return files

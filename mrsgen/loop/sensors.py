@@ -2,16 +2,37 @@
 odometry of the robots and of itself, with Gaussian noise of the spec's sigmas, seeded.
 
 Each robot's estimator gets the observer's odometry with a noise draw of its own (as if each
-robot's measurements came on their own clock), the model of the paper's simulations here."""
+robot's measurements came on their own clock), the model of the paper's simulations here.
+
+The noise of a sample is drawn robot by robot: its measurement's (ny), then, from the second
+sample on, its speeds' (nu) and the observer's speeds' (nxi). `draw` gives a sample's noise on
+its own, `apply` what the sensors report with it: the generated example program (main.c) does
+the same arithmetic, so that with the noise recorded (`mrsgen.loop.noise`) it runs this loop.
+"""
 
 from __future__ import annotations
+
+import math
 
 import casadi as ca
 import numpy as np
 
-from ..model import RobotModel, wrap_angle
+from ..model import RobotModel
 from ..problems.base import measurement_sigmas, odometry_sigmas
 from ..spec import Spec
+
+
+def wrap_turns(angle: float) -> float:
+    """An angle into (-pi, pi] by whole turns: exact IEEE arithmetic, the same result in C (the
+    example program's wrap_turns) and in Python; numpy's arctan2(sin, cos) is not glibc's."""
+    a = float(angle)
+    if not math.isfinite(a):
+        return a
+    while a > math.pi:
+        a -= 2.0 * math.pi
+    while a <= -math.pi:
+        a += 2.0 * math.pi
+    return a
 
 
 class RobotSensors:
@@ -28,33 +49,62 @@ class RobotSensors:
         self.speed_sigma, self.observer_sigma = odo[:model.nu], odo[model.nu:]
         self.model, self.rng = model, rng
 
-    def measure(self, x: np.ndarray) -> np.ndarray:
-        y = np.array(self._h(x)).ravel() + self.rng.normal(0.0, self.measurement_sigma)
+    def measurement_noise(self) -> np.ndarray:
+        return self.rng.normal(0.0, self.measurement_sigma)
+
+    def odometry_noise(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.rng.normal(0.0, self.speed_sigma), self.rng.normal(0.0, self.observer_sigma)
+
+    def measure(self, x: np.ndarray, noise: np.ndarray | None = None) -> np.ndarray:
+        """h(x) plus the noise (drawn now when not given), angles wrapped by whole turns."""
+        noise = self.measurement_noise() if noise is None else noise
+        y = np.array(self._h(x)).ravel() + noise
         for i in self.model.angle_measurements:
-            y[i] = wrap_angle(y[i])
+            y[i] = wrap_turns(y[i])
         return y
 
-    def odometry(self, u: np.ndarray, xi: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-        return (u + self.rng.normal(0.0, self.speed_sigma),
-                xi + self.rng.normal(0.0, self.observer_sigma))
+    def odometry(self, u: np.ndarray, xi: np.ndarray,
+                 noise: tuple[np.ndarray, np.ndarray] | None = None):
+        n_u, n_xi = self.odometry_noise() if noise is None else noise
+        return u + n_u, xi + n_xi
 
 
 class TeamSensors:
     """sample(x (M, nx), u (M, nu), xi) -> y (M, ny), u_odo (M, nu), xi_odo (M, nxi), drawn robot
-    by robot (its measurement, then its odometry); without u, xi (the first sample) only y."""
+    by robot (its measurement, then its odometry); without u, xi (the first sample) only y.
+    The noise of the last sample is kept in `last_noise` (y, u, xi; zero odometry noise at the
+    first sample)."""
 
     def __init__(self, spec: Spec, models: list[RobotModel], rng: np.random.Generator,
                  measurement_sigma: tuple[float, ...] | None = None):
         self.robots = [RobotSensors(spec, m, rng, measurement_sigma) for m in models]
+        self.last_noise: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
+
+    def draw(self, odometry: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """One sample's noise in the order sample() draws it: (M, ny), (M, nu), (M, nxi); the
+        odometry's zero (and not drawn) when `odometry` is False (the first sample)."""
+        ny, nu, nxi = [], [], []
+        for robot in self.robots:
+            ny.append(robot.measurement_noise())
+            if odometry:
+                a, b = robot.odometry_noise()
+            else:
+                a, b = np.zeros(robot.model.nu), np.zeros(robot.model.nxi)
+            nu.append(a)
+            nxi.append(b)
+        return np.array(ny), np.array(nu), np.array(nxi)
+
+    def apply(self, noise, x: np.ndarray, u: np.ndarray | None = None,
+              xi: np.ndarray | None = None):
+        """What the sensors report of the team x (and of the speeds u, xi applied over the last
+        sample) with a sample's noise."""
+        ny, nu, nxi = noise
+        y = np.array([r.measure(x[i], ny[i]) for i, r in enumerate(self.robots)])
+        if u is None:
+            return y, None, None
+        odo = [r.odometry(u[i], xi, (nu[i], nxi[i])) for i, r in enumerate(self.robots)]
+        return y, np.array([o[0] for o in odo]), np.array([o[1] for o in odo])
 
     def sample(self, x: np.ndarray, u: np.ndarray | None = None, xi: np.ndarray | None = None):
-        ys, us, xis = [], [], []
-        for i, robot in enumerate(self.robots):
-            ys.append(robot.measure(x[i]))
-            if u is not None:
-                ui, xii = robot.odometry(u[i], xi)
-                us.append(ui)
-                xis.append(xii)
-        if u is None:
-            return np.array(ys), None, None
-        return np.array(ys), np.array(us), np.array(xis)
+        self.last_noise = self.draw(odometry=u is not None)
+        return self.apply(self.last_noise, x, u, xi)

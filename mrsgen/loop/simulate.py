@@ -10,12 +10,14 @@ Everything is seeded.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from pathlib import Path
 
 import numpy as np
 
 from ..model import initial_team_state, team_models
 from ..spec import Spec
 from .faults import FaultInjector, Faults
+from .noise import Noise, write_noise
 from .plant import TeamPlant
 from .sensors import TeamSensors
 
@@ -52,14 +54,20 @@ class Log:
     #: the faults injected (outliers, dropouts, odometry_dropouts) and, per robot, what the
     #: estimators gated and held
     faults: dict = field(default_factory=dict)
+    #: the sensors' noise of every sample (None with the true states): what
+    #: simulate(record_noise=...) writes for the example program's --noise
+    noise: Noise | None = None
 
 
 def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "nmpc",
              seed: int = 0, x0: np.ndarray | None = None,
              measurement_sigma: tuple[float, ...] | None = None, plant: str = "model",
-             faults: Faults | None = None, progress: bool = False) -> Log:
+             faults: Faults | None = None, progress: bool = False,
+             record_noise: str | Path | None = None) -> Log:
     """Run Algorithm 1 for spec.steps samples with the package's station (with `faults`
-    injected into its inputs)."""
+    injected into its inputs); `record_noise`: write the sensors' noise there (mrsgen.loop.noise's
+    file: `./<name>_example --noise FILE` runs this loop in C on it, with plant "model" and
+    without faults: the example program has neither the exact plant nor fault injection)."""
     from tqdm import tqdm
 
     models = team_models(spec)
@@ -70,6 +78,8 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     team = TeamPlant(models, plant)
     xi_fn = models[0].observer_speed_function
     truth = estimator == "truth"
+    if record_noise is not None and truth:
+        raise ValueError("record_noise: with the true states the sensors draw no noise")
     station = package.station(estimate="external" if truth else estimator, control=controller)
     steps, dt = spec.steps, spec.dt
     x = initial_team_state(spec) if x0 is None else np.array(x0, dtype=float)
@@ -89,6 +99,7 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
               "xi_odometry": np.zeros((steps + 1, M, models[0].nxi)),
               "y_valid": np.ones((steps + 1, M), dtype=bool),
               "odometry_valid": np.ones((steps + 1, M), dtype=bool)}
+    drawn = [] if not truth else None
     for k in tqdm(range(steps + 1), disable=not progress, desc=spec.name, unit="step"):
         xi = np.array(xi_fn(t[k])).ravel()
         if not truth:
@@ -96,6 +107,7 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
                 y, _, _ = sensors.sample(x)
             else:
                 y, u_odo, xi_odo = sensors.sample(x, u, xi_prev)
+            drawn.append(sensors.last_noise)
             y, y_valid, odo_valid = injector.apply(y)
             inputs["y"][k], inputs["u_odometry"][k], inputs["xi_odometry"][k] = y, u_odo, xi_odo
             inputs["y_valid"][k], inputs["odometry_valid"][k] = y_valid, odo_valid
@@ -131,6 +143,10 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     log.controller_relaxations = station.nmpc.relaxations if controller == "nmpc" else 0
     log.controller_replans = station.replans
     log.faults = dict(injector.counts)
+    if drawn:
+        log.noise = Noise(*(np.array([d[j] for d in drawn]) for j in range(3)))
+        if record_noise is not None:
+            write_noise(record_noise, spec, log.noise)
     if not truth:
         counts = {r.name: station.data_counts(i) for i, r in enumerate(spec.observed)}
         log.faults["gated"] = {name: c[0] for name, c in counts.items()}

@@ -1,0 +1,134 @@
+"""Faults where a real link has them, injected at the sender of every message: loss, delay and
+jitter (all in team time), seeded.
+
+A message is lost with probability `loss`; one that goes is delivered `delay + U(-jitter,
+jitter)` (at least 0) after it was sent, but never before the message sent before it on the
+same link (a link keeps its order, as a radio link's queue; a delayed message delays the ones
+behind it). Delayed messages wait in the process's `Courier`, a thread that writes each at its
+instant. With no fault a message is written at once, in the caller's thread.
+
+Each link counts what it sent, dropped, and, when told a message's deadline (cmd_vel, whose
+Twist has no stamp a receiver could judge), the ones it delivers after it. Receivers count what
+they got and, for stamped messages, what came after they needed it."""
+
+from __future__ import annotations
+
+import heapq
+import threading
+import time
+import zlib
+from dataclasses import dataclass
+
+import numpy as np
+
+from .clock import TeamClock
+
+LINK_STREAM = 0x11A4
+
+
+@dataclass(frozen=True)
+class LinkFaults:
+    """Per message: the probability it is lost, its delay and the jitter around it (team s)."""
+
+    loss: float = 0.0
+    delay_s: float = 0.0
+    jitter_s: float = 0.0
+
+    def __post_init__(self):
+        if not 0.0 <= self.loss <= 1.0:
+            raise ValueError(f"loss must be in [0, 1], got {self.loss}")
+        if self.delay_s < 0 or self.jitter_s < 0:
+            raise ValueError("delay and jitter must be >= 0")
+
+    @property
+    def delays(self) -> bool:
+        return self.delay_s > 0 or self.jitter_s > 0
+
+    @property
+    def worst_delay_s(self) -> float:
+        return self.delay_s + self.jitter_s
+
+
+class Courier:
+    """A thread that writes delayed messages at their wall-clock instants."""
+
+    def __init__(self):
+        self._heap: list[tuple[float, int, object, object]] = []
+        self._cv = threading.Condition()
+        self._seq = 0
+        self._closed = False
+        self.undelivered = 0
+        self._thread = threading.Thread(target=self._run, name="courier", daemon=True)
+        self._thread.start()
+
+    def post(self, wall_due: float, write, msg) -> None:
+        with self._cv:
+            heapq.heappush(self._heap, (wall_due, self._seq, write, msg))
+            self._seq += 1
+            self._cv.notify()
+
+    def _run(self) -> None:
+        while True:
+            with self._cv:
+                while not self._closed and (not self._heap
+                                            or self._heap[0][0] > time.monotonic()):
+                    timeout = None if not self._heap else self._heap[0][0] - time.monotonic()
+                    self._cv.wait(timeout)
+                if self._closed:
+                    return
+                _, _, write, msg = heapq.heappop(self._heap)
+            write(msg)
+
+    def close(self) -> int:
+        """Stops; returns how many messages were still waiting (never delivered)."""
+        with self._cv:
+            self._closed = True
+            self.undelivered = len(self._heap)
+            self._heap.clear()
+            self._cv.notify()
+        self._thread.join(timeout=1.0)
+        return self.undelivered
+
+
+def link_rng(seed: int, name: str) -> np.random.Generator:
+    """The faults of a link: a stream of its own (the run's seed, the link's name)."""
+    return np.random.default_rng([int(seed), LINK_STREAM, zlib.crc32(name.encode())])
+
+
+class Link:
+    """The sending side of one topic, with its faults. `write(msg)` puts a message on the
+    network (a DataWriter's write); `send` is what the process calls."""
+
+    def __init__(self, name: str, write, faults: LinkFaults, clock: TeamClock,
+                 rng: np.random.Generator, courier: Courier | None = None):
+        if faults.delays and courier is None:
+            raise ValueError(f"link {name}: a delayed link needs a courier")
+        self.name, self._write, self.faults = name, write, faults
+        self.clock, self.rng, self.courier = clock, rng, courier
+        self.sent = self.dropped = self.late = 0
+        self._last_due = -np.inf
+
+    def send(self, msg, deadline: float | None = None) -> bool:
+        """Offers msg to the link: False when the link loses it. deadline (team s): the
+        delivery counts as late after it."""
+        self.sent += 1
+        f = self.faults
+        if f.loss and self.rng.random() < f.loss:
+            self.dropped += 1
+            return False
+        now = self.clock.now()
+        delay = f.delay_s
+        if f.jitter_s:
+            delay = max(0.0, delay + self.rng.uniform(-f.jitter_s, f.jitter_s))
+        due = max(now + delay, self._last_due)
+        self._last_due = due
+        if deadline is not None and due > deadline:
+            self.late += 1
+        if due <= now or self.courier is None:
+            self._write(msg)
+        else:
+            self.courier.post(self.clock.wall(due), self._write, msg)
+        return True
+
+    def counts(self) -> dict[str, int]:
+        return {"sent": self.sent, "dropped": self.dropped, "late": self.late}

@@ -1,0 +1,124 @@
+"""The child's side of a field process: its configuration, its tie to the parent (it dies with
+it), the handshake with run.py (`ready` on its protocol pipe once its DDS endpoints have matched
+their peers, then `start <t0>` on stdin: the monotonic instant of team time 0), its DDS
+participant and endpoints, and its result file.
+
+A child's stdout is the protocol pipe only: anything else printed (by Python or by a C library)
+goes to its stderr, which run.py keeps in a log file."""
+
+from __future__ import annotations
+
+import ctypes
+import json
+import os
+import signal
+import sys
+import time
+from pathlib import Path
+
+from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet
+from cyclonedds.domain import DomainParticipant
+from cyclonedds.pub import DataWriter
+from cyclonedds.sub import DataReader
+from cyclonedds.topic import Topic
+
+from . import topics
+
+PR_SET_PDEATHSIG = 1
+MATCH_TIMEOUT_S = 60.0
+
+
+class Child:
+    """One field process as its main function sees it."""
+
+    def __init__(self, config_path: str, role: str, name: str = ""):
+        self.config = json.loads(Path(config_path).read_text())
+        self.role, self.name = role, name
+        self.parent = int(self.config["parent_pid"])
+        _die_with_parent(self.parent)
+        # the protocol pipe is a copy of stdout; stdout itself becomes stderr
+        self._protocol = os.fdopen(os.dup(1), "w", buffering=1)
+        os.dup2(2, 1)
+        sys.stdout = sys.stderr
+        self.participant = DomainParticipant(int(self.config["domain"]))
+        self._topics: dict[str, Topic] = {}
+        self._expected: list[tuple[object, int]] = []
+
+    # --- endpoints
+    def _topic(self, name: str, kind) -> Topic:
+        if name not in self._topics:
+            self._topics[name] = Topic(self.participant, name, kind)
+        return self._topics[name]
+
+    def writer(self, name: str, kind, readers: int = 1) -> DataWriter:
+        """A best-effort writer of topic name; the handshake waits for `readers` readers."""
+        w = DataWriter(self.participant, self._topic(name, kind), qos=topics.qos())
+        self._expected.append((w, readers))
+        return w
+
+    def reader(self, name: str, kind, writers: int = 1) -> DataReader:
+        r = DataReader(self.participant, self._topic(name, kind), qos=topics.qos())
+        self._expected.append((r, writers))
+        return r
+
+    def waitset(self, readers: list[DataReader]) -> WaitSet:
+        """A wait set that wakes when one of readers has data not yet taken."""
+        ws = WaitSet(self.participant)
+        for r in readers:
+            ws.attach(ReadCondition(r, SampleState.NotRead | ViewState.Any
+                                    | InstanceState.Any))
+        return ws
+
+    # --- the handshake
+    def _matched(self) -> bool:
+        for entity, n in self._expected:
+            status = (entity.get_publication_matched_status() if isinstance(entity, DataWriter)
+                      else entity.get_subscription_matched_status())
+            if status.current_count < n:
+                return False
+        return True
+
+    def ready_and_wait_start(self) -> float:
+        """Waits for every endpoint's peers, says `ready`, returns the start instant."""
+        deadline = time.monotonic() + MATCH_TIMEOUT_S
+        while not self._matched():
+            if time.monotonic() > deadline:
+                raise RuntimeError(f"{self.role} {self.name}: DDS peers not matched in "
+                                   f"{MATCH_TIMEOUT_S:.0f} s")
+            self.check_parent()
+            time.sleep(0.01)
+        self._protocol.write("ready\n")
+        line = sys.stdin.readline().split()
+        if len(line) != 2 or line[0] != "start":
+            raise SystemExit(f"{self.role} {self.name}: no start from the parent ({line})")
+        return float(line[1])
+
+    def check_parent(self) -> None:
+        """Ends this process when its parent is gone (a fallback of the death signal)."""
+        if os.getppid() != self.parent:
+            os._exit(3)
+
+    def write_result(self, data: dict) -> None:
+        work = Path(self.config["work_dir"])
+        path = work / f"{self.role}{'_' + self.name if self.name else ''}.json"
+        tmp = path.with_suffix(".tmp")
+        tmp.write_text(json.dumps(data))
+        os.replace(tmp, path)
+
+
+def _die_with_parent(parent: int) -> None:
+    """The kernel kills this process when its parent dies (Linux); if the parent is already
+    gone, end now."""
+    if sys.platform.startswith("linux"):
+        try:
+            libc = ctypes.CDLL(None, use_errno=True)
+            libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+        except (OSError, AttributeError):
+            pass
+    if os.getppid() != parent:
+        os._exit(3)
+
+
+def wait_ns(seconds: float) -> int:
+    """A wait set's timeout: seconds (>= 0) in ns."""
+    return max(0, int(seconds * 1e9))

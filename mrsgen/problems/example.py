@@ -1,0 +1,73 @@
+"""The package's example program (main.c): the spec's whole Algorithm 1 closed loop in C, the
+plant, the sensors and the station. This module gives the numbers it runs with: the duration,
+the initial states, the sensors' noise, which measurements are angles and the figures' windows
+(as `mrsgen simulate` computes them).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from typing import ClassVar
+
+from ..model import initial_team_state, team_models
+from ..spec import Spec
+from .base import measurement_sigmas, odometry_sigmas
+
+#: the estimation RMSE is taken from min(SKIP_S, duration / 2) on (as study.metrics.SKIP_S)
+SKIP_S = 5.0
+#: the noise file main.c --noise reads starts with this word (mrsgen.loop.noise writes it)
+NOISE_MAGIC = "mrsgen-noise"
+
+
+@dataclass(frozen=True)
+class ExampleProblem:
+    template: ClassVar[str] = "main"
+    name: str                               # the spec's name: the package prefix
+    robots: tuple[str, ...]
+    ekf_prefixes: tuple[str, ...]           # whose _measure(x, y) is each robot's h(x)
+    steps: int                              # samples 0..steps, as simulate: steps = duration / dt
+    dt: float
+    duration: float
+    initial: tuple[float, ...]              # the team's initial states, robot-major (M x NX)
+    measurement_sigma: tuple[float, ...]    # M x NY: range, bearing[, elevation]
+    speed_sigma: tuple[float, ...]          # M x NU: the robots' odometry
+    observer_sigma: tuple[float, ...]       # M x NXI: the observer's odometry, per robot's row
+    angle_mask: tuple[int, ...]             # M x NY: 1 where a measurement is an angle
+    positions: tuple[int, ...]              # state indices of the position
+    heading: int                            # state index of the heading
+    skip_s: float                           # estimation figures from this time on
+    steady_s: float                         # tracking figures from this time on
+    pair_distance: float                    # 2 rc (0 without collision rows)
+    observer_distance: float                # rc + rp
+    default_estimate: str                   # "mhe" or "ekf": the spec's estimator
+    pi: float = math.pi                     # angles are wrapped by whole turns of this
+    noise_magic: str = NOISE_MAGIC          # the first word of a noise file
+
+
+def example_problem(spec: Spec) -> ExampleProblem:
+    models = team_models(spec)
+    m0 = models[0]
+    meas, speed, observer, mask = [], [], [], []
+    for m in models:
+        meas += measurement_sigmas(spec.sensors, m.kind)
+        odo = odometry_sigmas(spec, m.speeds, m.observer_speeds)
+        speed += odo[:m.nu]
+        observer += odo[m.nu:]
+        mask += [int(i in m.angle_measurements) for i in range(m.ny)]
+    col = spec.controller.collision
+    steps = spec.steps
+    end = steps * spec.dt
+    return ExampleProblem(
+        name=spec.name, robots=tuple(m.name for m in models),
+        ekf_prefixes=tuple(f"{spec.name}_{m.name}_ekf" for m in models),
+        steps=steps, dt=float(spec.dt), duration=float(spec.duration),
+        initial=tuple(float(v) for v in initial_team_state(spec).ravel()),
+        measurement_sigma=tuple(map(float, meas)), speed_sigma=tuple(map(float, speed)),
+        observer_sigma=tuple(map(float, observer)), angle_mask=tuple(mask),
+        positions=tuple(m0.position), heading=m0.heading,
+        skip_s=min(SKIP_S, end / 2), steady_s=end * 2 / 3,   # the last third
+        pair_distance=2 * col.robot_radius if col else 0.0,
+        observer_distance=col.robot_radius + col.observer_radius if col else 0.0,
+        default_estimate=spec.estimator.kind,
+    )
