@@ -139,6 +139,10 @@ def test_mhe_setters_refuse_nonsense(package, data):
         (mhe.set_noise(odo, np.r_[np.nan, meas[1:]]), s.NOT_FINITE),
         (mhe.set_weights(np.full(4, np.inf), np.ones(2)), s.NOT_FINITE),
         (mhe.set_weights(np.ones(4), np.zeros(2)), s.BAD_ARGUMENT),
+        # a weight of 1e-61 (sigma 3e30) made every later arrival update diverge
+        (mhe.set_weights(np.r_[1e-61, np.ones(3)], np.ones(2)), s.OUT_OF_RANGE),
+        (mhe.set_noise(np.r_[1e9, odo[1:]], meas), s.OUT_OF_RANGE),
+        (mhe.set_noise(odo, np.r_[meas[0], 1e-300]), s.OUT_OF_RANGE),
         (mhe.set_prior(xbar, -P0), s.NOT_POSITIVE_DEFINITE),
         (mhe.set_prior(xbar, np.full((3, 3), np.nan)), s.NOT_FINITE),
         (mhe.set_prior(xbar + [1e3, 0, 0], P0), s.OUT_OF_RANGE),
@@ -216,13 +220,21 @@ def test_mhe_missing_odometry_is_held(package, data):
 
 
 def test_mhe_failed_step_recovers_without_restart(package, data):
-    """Weights that blow the covariances up (finite and positive, so accepted): whatever the
-    step returns, the next samples with sane weights succeed."""
+    """Weights that would blow the covariances up are refused (1e-300: a sigma of 1e150); the
+    widest accepted (a sigma of the whole speed box) leave the arrival covariance capped at the
+    state box: whatever the step returns, the next samples with sane weights succeed."""
     mhe = started_mhe(package, data)
     p = mhe.problem
-    assert mhe.set_weights(np.full(4, 1e-300), p.measurement_weight) == mhe.status_codes.OK
     s = mhe.status_codes
-    assert mhe.preparation() in (s.OK, s.NOT_POSITIVE_DEFINITE, s.DIVERGED)  # old prior kept
+    before = snapshot(mhe)
+    assert mhe.set_weights(np.full(4, 1e-300), p.measurement_weight) == s.OUT_OF_RANGE
+    assert snapshot(mhe) == before
+    widest = 1.0 / np.array(p.speed_box) ** 2
+    assert mhe.set_weights(widest, p.measurement_weight) == s.OK
+    for _ in range(3):
+        assert mhe.preparation() in (s.OK, s.DIVERGED)  # capped: never NOT_POSITIVE_DEFINITE
+        assert np.all(np.diag(mhe.window()["P0"]) <= np.array(p.state_box) ** 2 * (1 + 1e-12))
+        mhe.feedback(data[1][15], data[2][14][:2], data[2][14][2:])
     mhe.feedback(data[1][15], data[2][14][:2], data[2][14][2:])
     assert np.all(np.isfinite(mhe.x))
     assert mhe.set_weights(p.odometry_weight, p.measurement_weight) == mhe.status_codes.OK
@@ -264,6 +276,7 @@ def test_ekf_setters_refuse_nonsense(package, data):
     before = snapshot(ekf)
     assert ekf.set_noise(odo, np.zeros(2)) == s.BAD_ARGUMENT
     assert ekf.set_noise(np.r_[np.nan, odo[1:]], meas) == s.NOT_FINITE
+    assert ekf.set_noise(np.r_[1e9, odo[1:]], meas) == s.OUT_OF_RANGE  # wider than any speed
     assert ekf.set_state(ekf.x, -np.eye(3)) == s.NOT_POSITIVE_DEFINITE
     assert ekf.set_state(ekf.x, np.array([[1, 2, 0], [0, 1, 0], [0, 0, 1.0]])) == s.BAD_ARGUMENT
     assert ekf.set_state([np.inf, 0, 0], np.eye(3)) == s.NOT_FINITE
@@ -292,3 +305,22 @@ def test_ekf_gated_outlier_and_held_odometry(package, data):
     assert hit.held == 1
     assert hit.update(data[1][16]) == hit.status_codes.OK
     assert ekf_steps(hit, data, 17, 25) < SANE_M
+
+
+def test_ekf_prediction_out_of_its_box_recovers_on_the_next_measurements(package, data):
+    """A state at the box's edge with a tiny covariance, driven outward: the prediction is
+    refused (DIVERGED, state kept) and the covariance reset, so the measurements bring the
+    filter back instead of every later prediction failing."""
+    ekf = package.ekf("A")
+    s = ekf.status_codes
+    edge = ekf.problem.state_box[0]
+    assert ekf.set_state([edge, 0.0, 0.0], 1e-12 * np.eye(3)) == s.OK
+    assert ekf.predict([0.5, 0.0], [0.0, 0.0]) == s.DIVERGED
+    assert np.all(np.diag(ekf.P) > 1e-6)  # the initial covariance, not the tiny one
+    xs, ys, odo = data
+    statuses = []
+    for k in range(1, 15):
+        statuses.append(ekf.predict(odo[k - 1][:2], odo[k - 1][2:]))
+        statuses.append(ekf.update(ys[k]))
+    assert statuses[-6:] == [s.OK] * 6
+    assert np.linalg.norm(ekf.x[:2] - xs[14][:2]) < 10 * SANE_M

@@ -39,8 +39,10 @@ size_t four_turning_C_ekf_sizeof(void);
 /* Noise and initial uncertainty from the spec; estimate at zero; not started. */
 void four_turning_C_ekf_init(four_turning_C_ekf *e);
 /* Overrides the noise the filter assumes (standard deviations, as in the spec: the robot's
- * speeds, then the observer's; range, bearing[, elevation]); all finite and > 0.
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_BAD_ARGUMENT (a sigma <= 0). */
+ * speeds, then the observer's; range, bearing[, elevation]); each finite, > 0 and within
+ * [FOUR_TURNING_SIGMA_FLOOR box, box] of its box (speeds: the speed box; ranges: the sensor's range;
+ * angles: pi). Returns FOUR_TURNING_OK; refused with nothing changed: FOUR_TURNING_NULL_ARGUMENT,
+ * FOUR_TURNING_NOT_FINITE, FOUR_TURNING_BAD_ARGUMENT (a sigma <= 0), FOUR_TURNING_OUT_OF_RANGE (outside its box). */
 int four_turning_C_ekf_set_noise(four_turning_C_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 /* The measurement h(x) [r, theta, alpha] a noiseless sensor reports of the state x (NX,
  * finite) -> y (NY): what a simulation of the robot's sensor adds its noise to (needs no workspace).
@@ -51,7 +53,8 @@ int four_turning_C_ekf_measure(const double *x, double *y);
  * outside its box, or a guess outside the state box): then nothing changed (not started if it
  * was not). */
 int four_turning_C_ekf_start(four_turning_C_ekf *e, const double *y);
-/* Sets the estimate and its covariance (row-major, symmetric positive definite); started.
+/* Sets the estimate and its covariance (row-major, symmetric positive definite, variances within
+ * the state box's squares: FOUR_TURNING_OUT_OF_RANGE otherwise); started.
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE (x outside the
  * state box), FOUR_TURNING_BAD_ARGUMENT (P not symmetric), FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
 int four_turning_C_ekf_set_state(four_turning_C_ekf *e, const double *x, const double *P);
@@ -60,7 +63,8 @@ int four_turning_C_ekf_set_state(four_turning_C_ekf *e, const double *x, const d
  * 3.0 (counted by held()).
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_FINITE,
  * FOUR_TURNING_OUT_OF_RANGE (a speed outside the speed box), FOUR_TURNING_DIVERGED (the prediction left the
- * state box or is not finite: the last good state is kept). */
+ * state box or is not finite: the last good state is kept, its covariance reset to the initial
+ * one so that the next measurement moves it). Variances are capped at the state box's. */
 int four_turning_C_ekf_predict(four_turning_C_ekf *e, const double *u, const double *xi);
 /* Update with a measurement [r, theta, alpha]; angle residuals wrapped to (-pi, pi].
  * y NULL: no measurement this sample (FOUR_TURNING_OK, nothing done).

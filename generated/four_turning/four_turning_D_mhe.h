@@ -50,10 +50,13 @@ size_t four_turning_D_mhe_sizeof(void);
 void four_turning_D_mhe_init(four_turning_D_mhe *e);
 /* Noise (standard deviations, robot's speeds then observer's; range, bearing[, elevation]), all
  * finite and > 0: recomputes W and V with the spec's rule (inverse variance).
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_BAD_ARGUMENT (a sigma <= 0). */
+ * Each sigma within [FOUR_TURNING_SIGMA_FLOOR box, box] of its box (speeds: the speed box; ranges: the
+ * sensor's range; angles: pi). Returns FOUR_TURNING_OK; refused with nothing changed:
+ * FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_BAD_ARGUMENT (a sigma <= 0), FOUR_TURNING_OUT_OF_RANGE. */
 int four_turning_D_mhe_set_noise(four_turning_D_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Sets W and V (diagonals) directly; all finite and > 0.
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_BAD_ARGUMENT. */
+/* Sets W and V (diagonals) directly; all finite and > 0, each 1 / sqrt(w) a sigma set_noise
+ * would take. Returns FOUR_TURNING_OK; refused with nothing changed: FOUR_TURNING_NULL_ARGUMENT,
+ * FOUR_TURNING_NOT_FINITE, FOUR_TURNING_BAD_ARGUMENT, FOUR_TURNING_OUT_OF_RANGE. */
 int four_turning_D_mhe_set_weights(four_turning_D_mhe *e, const double *odometry_weight, const double *measurement_weight);
 /* GN iterations per feedback (1 = real-time iteration), in 1..10000.
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_BAD_ARGUMENT. */
@@ -71,7 +74,7 @@ int four_turning_D_mhe_set_heading(four_turning_D_mhe *e, double phi);
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE. */
 int four_turning_D_mhe_rotate_heading(four_turning_D_mhe *e, double delta);
 /* Overrides the arrival prior (mean in the state box, covariance A^-1 row-major, symmetric
- * positive definite). Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED,
+ * positive definite, variances within the state box's squares: FOUR_TURNING_OUT_OF_RANGE otherwise). Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED,
  * FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE, FOUR_TURNING_BAD_ARGUMENT (not symmetric), FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
 int four_turning_D_mhe_set_prior(four_turning_D_mhe *e, const double *xbar, const double *P0);
 /* Grows or shifts the window (arrival cost update on a shift) and linearises it. Called again
@@ -79,7 +82,8 @@ int four_turning_D_mhe_set_prior(four_turning_D_mhe *e, const double *xbar, cons
  * and feedback are fine: feedback then linearises again itself.
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_POSITIVE_DEFINITE,
  * FOUR_TURNING_DIVERGED (the arrival update failed or left the state box: the old prior is kept; the
- * window has advanced, feedback may follow). */
+ * window has advanced, feedback may follow). The arrival covariance's variances are capped at
+ * the state box's. */
 int four_turning_D_mhe_preparation(four_turning_D_mhe *e);
 /* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
  * measured over the last sample (either NULL: missing, the last sample's values held with their

@@ -172,6 +172,58 @@ static inline int four_turning_check_positive(int n, const double *v)
     return FOUR_TURNING_OK;
 }
 
+/* A sigma below this fraction of its box is refused: its weight would overflow the solvers. */
+#define FOUR_TURNING_SIGMA_FLOOR 1e-9
+
+/* Noise sigmas against the box of what they are sigmas of: finite (FOUR_TURNING_NOT_FINITE), positive
+ * (FOUR_TURNING_BAD_ARGUMENT) and within [FOUR_TURNING_SIGMA_FLOOR box, box] (FOUR_TURNING_OUT_OF_RANGE): a sigma wider
+ * than anything the box holds says nothing, and makes an estimator's covariance meaningless. */
+static inline int four_turning_check_sigmas(int n, const double *sigma, const double *box)
+{
+    int i;
+    if (!four_turning_all_finite(n, sigma)) return FOUR_TURNING_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!(sigma[i] > 0.0)) return FOUR_TURNING_BAD_ARGUMENT;
+        if (!(sigma[i] <= box[i] && sigma[i] >= FOUR_TURNING_SIGMA_FLOOR * box[i])) return FOUR_TURNING_OUT_OF_RANGE;
+    }
+    return FOUR_TURNING_OK;
+}
+
+/* Weights as inverse variances, checked as the sigmas 1 / sqrt(w) they stand for. */
+static inline int four_turning_check_weights(int n, const double *w, const double *box)
+{
+    double sigma[16];
+    int i;
+    if (n > 16) return FOUR_TURNING_BAD_ARGUMENT;
+    if (!four_turning_all_finite(n, w)) return FOUR_TURNING_NOT_FINITE;
+    for (i = 0; i < n; ++i) sigma[i] = w[i] > 0.0 ? 1.0 / sqrt(w[i]) : w[i];
+    return four_turning_check_sigmas(n, sigma, box);
+}
+
+/* The box of a measurement's rows: ranges up to max_range, angles up to pi. */
+static inline void four_turning_measurement_box(int n, const int *angle_row, double max_range, double *box)
+{
+    int i;
+    for (i = 0; i < n; ++i) box[i] = angle_row[i] ? FOUR_TURNING_PI : max_range;
+}
+
+/* Caps every variance at box_i^2 by the congruence D P D (D diagonal, entries <= 1): P stays
+ * symmetric positive definite; a variance beyond the box's carries no information, and left to
+ * grow (a heading nothing measures) it would overflow. */
+static inline void four_turning_cap_covariance(int n, double *P, const double *box)
+{
+    double d[16];
+    int i, j;
+    if (n > 16) return;
+    for (i = 0; i < n; ++i) {
+        const double v = P[i * n + i], cap = box[i] * box[i];
+        d[i] = v > cap ? sqrt(cap / v) : 1.0;
+    }
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) P[i * n + j] *= d[i] * d[j];
+    }
+}
+
 /* A covariance P (n x n): finite (FOUR_TURNING_NOT_FINITE), symmetric to rounding (FOUR_TURNING_BAD_ARGUMENT) and
  * positive definite (FOUR_TURNING_NOT_POSITIVE_DEFINITE, by a Cholesky factorisation in scratch, n x n). */
 static inline int four_turning_check_covariance(int n, const double *P, double *scratch)
@@ -186,6 +238,20 @@ static inline int four_turning_check_covariance(int n, const double *P, double *
     }
     for (i = 0; i < n * n; ++i) scratch[i] = P[i];
     return four_turning_cholesky(n, scratch);
+}
+
+/* A state's covariance: a covariance (four_turning_check_covariance) whose variances are within the
+ * state box's squares (FOUR_TURNING_OUT_OF_RANGE): a wider one is no information, only overflow. */
+static inline int four_turning_check_state_covariance(int n, const double *P, const double *box,
+                                             double *scratch)
+{
+    int i;
+    const int status = four_turning_check_covariance(n, P, scratch);
+    if (status != FOUR_TURNING_OK) return status;
+    for (i = 0; i < n; ++i) {
+        if (!(P[i * n + i] <= box[i] * box[i])) return FOUR_TURNING_OUT_OF_RANGE;
+    }
+    return FOUR_TURNING_OK;
 }
 
 /* The Huber loss's IRLS weight of a residual of z sigmas: 1 within c sigmas, c / |z| outside. */

@@ -75,7 +75,8 @@ int four_turning_station_set_modes(four_turning_station *st, int estimate, int c
  * Returns FOUR_TURNING_OK; refused with nothing changed: FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE,
  * FOUR_TURNING_BAD_ARGUMENT (no such robot, or a sigma <= 0). */
 int four_turning_station_set_noise(four_turning_station *st, int robot, const double *odometry_sigma, const double *measurement_sigma);
-/* One sample at time t (finite, later than the last step's): the measurements y (M x NY;
+/* One sample at time t (finite, |t| <= FOUR_TURNING_NMPC_MAX_TIME, later than the last
+ * step's): the measurements y (M x NY;
  * y_valid[i] 0: robot i's is missing; y_valid NULL: all valid; y NULL: none), the odometry of
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
@@ -86,8 +87,8 @@ int four_turning_station_set_noise(four_turning_station *st, int robot, const do
  * FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE,
  * FOUR_TURNING_DIVERGED, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_QP_INFEASIBLE, FOUR_TURNING_QP_MAX_ITER,
  * FOUR_TURNING_QP_NOT_CONVEX, FOUR_TURNING_QP_BAD_INPUT. Refused with nothing changed: FOUR_TURNING_NULL_ARGUMENT
- * (st or u NULL), FOUR_TURNING_NOT_FINITE (t), FOUR_TURNING_BAD_ARGUMENT (t not after the last step's, or
- * external states). */
+ * (st or u NULL), FOUR_TURNING_NOT_FINITE (t), FOUR_TURNING_OUT_OF_RANGE (|t| too large), FOUR_TURNING_BAD_ARGUMENT
+ * (t not after the last step's, or external states). */
 int four_turning_station_step(four_turning_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid, double *u);
 /* The same with the states given (M x NX; covariances M x NX x NX or NULL: no margins), for
  * FOUR_TURNING_ESTIMATE_EXTERNAL. Returns what _step returns (FOUR_TURNING_NULL_ARGUMENT for x NULL);

@@ -39,8 +39,10 @@ size_t mhe_vs_ekf_R2_ekf_sizeof(void);
 /* Noise and initial uncertainty from the spec; estimate at zero; not started. */
 void mhe_vs_ekf_R2_ekf_init(mhe_vs_ekf_R2_ekf *e);
 /* Overrides the noise the filter assumes (standard deviations, as in the spec: the robot's
- * speeds, then the observer's; range, bearing[, elevation]); all finite and > 0.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_BAD_ARGUMENT (a sigma <= 0). */
+ * speeds, then the observer's; range, bearing[, elevation]); each finite, > 0 and within
+ * [MHE_VS_EKF_SIGMA_FLOOR box, box] of its box (speeds: the speed box; ranges: the sensor's range;
+ * angles: pi). Returns MHE_VS_EKF_OK; refused with nothing changed: MHE_VS_EKF_NULL_ARGUMENT,
+ * MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_BAD_ARGUMENT (a sigma <= 0), MHE_VS_EKF_OUT_OF_RANGE (outside its box). */
 int mhe_vs_ekf_R2_ekf_set_noise(mhe_vs_ekf_R2_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 /* The measurement h(x) [r, theta, alpha] a noiseless sensor reports of the state x (NX,
  * finite) -> y (NY): what a simulation of the robot's sensor adds its noise to (needs no workspace).
@@ -51,7 +53,8 @@ int mhe_vs_ekf_R2_ekf_measure(const double *x, double *y);
  * outside its box, or a guess outside the state box): then nothing changed (not started if it
  * was not). */
 int mhe_vs_ekf_R2_ekf_start(mhe_vs_ekf_R2_ekf *e, const double *y);
-/* Sets the estimate and its covariance (row-major, symmetric positive definite); started.
+/* Sets the estimate and its covariance (row-major, symmetric positive definite, variances within
+ * the state box's squares: MHE_VS_EKF_OUT_OF_RANGE otherwise); started.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (x outside the
  * state box), MHE_VS_EKF_BAD_ARGUMENT (P not symmetric), MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
 int mhe_vs_ekf_R2_ekf_set_state(mhe_vs_ekf_R2_ekf *e, const double *x, const double *P);
@@ -60,7 +63,8 @@ int mhe_vs_ekf_R2_ekf_set_state(mhe_vs_ekf_R2_ekf *e, const double *x, const dou
  * 3.0 (counted by held()).
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_FINITE,
  * MHE_VS_EKF_OUT_OF_RANGE (a speed outside the speed box), MHE_VS_EKF_DIVERGED (the prediction left the
- * state box or is not finite: the last good state is kept). */
+ * state box or is not finite: the last good state is kept, its covariance reset to the initial
+ * one so that the next measurement moves it). Variances are capped at the state box's. */
 int mhe_vs_ekf_R2_ekf_predict(mhe_vs_ekf_R2_ekf *e, const double *u, const double *xi);
 /* Update with a measurement [r, theta, alpha]; angle residuals wrapped to (-pi, pi].
  * y NULL: no measurement this sample (MHE_VS_EKF_OK, nothing done).

@@ -50,10 +50,13 @@ size_t mhe_vs_ekf_R3_mhe_sizeof(void);
 void mhe_vs_ekf_R3_mhe_init(mhe_vs_ekf_R3_mhe *e);
 /* Noise (standard deviations, robot's speeds then observer's; range, bearing[, elevation]), all
  * finite and > 0: recomputes W and V with the spec's rule (inverse variance).
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_BAD_ARGUMENT (a sigma <= 0). */
+ * Each sigma within [MHE_VS_EKF_SIGMA_FLOOR box, box] of its box (speeds: the speed box; ranges: the
+ * sensor's range; angles: pi). Returns MHE_VS_EKF_OK; refused with nothing changed:
+ * MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_BAD_ARGUMENT (a sigma <= 0), MHE_VS_EKF_OUT_OF_RANGE. */
 int mhe_vs_ekf_R3_mhe_set_noise(mhe_vs_ekf_R3_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Sets W and V (diagonals) directly; all finite and > 0.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_BAD_ARGUMENT. */
+/* Sets W and V (diagonals) directly; all finite and > 0, each 1 / sqrt(w) a sigma set_noise
+ * would take. Returns MHE_VS_EKF_OK; refused with nothing changed: MHE_VS_EKF_NULL_ARGUMENT,
+ * MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_BAD_ARGUMENT, MHE_VS_EKF_OUT_OF_RANGE. */
 int mhe_vs_ekf_R3_mhe_set_weights(mhe_vs_ekf_R3_mhe *e, const double *odometry_weight, const double *measurement_weight);
 /* GN iterations per feedback (1 = real-time iteration), in 1..10000.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_BAD_ARGUMENT. */
@@ -71,7 +74,7 @@ int mhe_vs_ekf_R3_mhe_set_heading(mhe_vs_ekf_R3_mhe *e, double phi);
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE. */
 int mhe_vs_ekf_R3_mhe_rotate_heading(mhe_vs_ekf_R3_mhe *e, double delta);
 /* Overrides the arrival prior (mean in the state box, covariance A^-1 row-major, symmetric
- * positive definite). Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED,
+ * positive definite, variances within the state box's squares: MHE_VS_EKF_OUT_OF_RANGE otherwise). Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED,
  * MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE, MHE_VS_EKF_BAD_ARGUMENT (not symmetric), MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
 int mhe_vs_ekf_R3_mhe_set_prior(mhe_vs_ekf_R3_mhe *e, const double *xbar, const double *P0);
 /* Grows or shifts the window (arrival cost update on a shift) and linearises it. Called again
@@ -79,7 +82,8 @@ int mhe_vs_ekf_R3_mhe_set_prior(mhe_vs_ekf_R3_mhe *e, const double *xbar, const 
  * and feedback are fine: feedback then linearises again itself.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_POSITIVE_DEFINITE,
  * MHE_VS_EKF_DIVERGED (the arrival update failed or left the state box: the old prior is kept; the
- * window has advanced, feedback may follow). */
+ * window has advanced, feedback may follow). The arrival covariance's variances are capped at
+ * the state box's. */
 int mhe_vs_ekf_R3_mhe_preparation(mhe_vs_ekf_R3_mhe *e);
 /* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
  * measured over the last sample (either NULL: missing, the last sample's values held with their

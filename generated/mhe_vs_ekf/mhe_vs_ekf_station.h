@@ -72,7 +72,8 @@ int mhe_vs_ekf_station_set_modes(mhe_vs_ekf_station *st, int estimate, int contr
  * Returns MHE_VS_EKF_OK; refused with nothing changed: MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE,
  * MHE_VS_EKF_BAD_ARGUMENT (no such robot, or a sigma <= 0). */
 int mhe_vs_ekf_station_set_noise(mhe_vs_ekf_station *st, int robot, const double *odometry_sigma, const double *measurement_sigma);
-/* One sample at time t (finite, later than the last step's): the measurements y (M x NY;
+/* One sample at time t (finite, |t| <= MHE_VS_EKF_NMPC_MAX_TIME, later than the last
+ * step's): the measurements y (M x NY;
  * y_valid[i] 0: robot i's is missing; y_valid NULL: all valid; y NULL: none), the odometry of
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
@@ -83,8 +84,8 @@ int mhe_vs_ekf_station_set_noise(mhe_vs_ekf_station *st, int robot, const double
  * MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE,
  * MHE_VS_EKF_DIVERGED, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_MAX_ITER,
  * MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT. Refused with nothing changed: MHE_VS_EKF_NULL_ARGUMENT
- * (st or u NULL), MHE_VS_EKF_NOT_FINITE (t), MHE_VS_EKF_BAD_ARGUMENT (t not after the last step's, or
- * external states). */
+ * (st or u NULL), MHE_VS_EKF_NOT_FINITE (t), MHE_VS_EKF_OUT_OF_RANGE (|t| too large), MHE_VS_EKF_BAD_ARGUMENT
+ * (t not after the last step's, or external states). */
 int mhe_vs_ekf_station_step(mhe_vs_ekf_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid, double *u);
 /* The same with the states given (M x NX; covariances M x NX x NX or NULL: no margins), for
  * MHE_VS_EKF_ESTIMATE_EXTERNAL. Returns what _step returns (MHE_VS_EKF_NULL_ARGUMENT for x NULL);

@@ -39,8 +39,10 @@ size_t paper_experiment_R1_ekf_sizeof(void);
 /* Noise and initial uncertainty from the spec; estimate at zero; not started. */
 void paper_experiment_R1_ekf_init(paper_experiment_R1_ekf *e);
 /* Overrides the noise the filter assumes (standard deviations, as in the spec: the robot's
- * speeds, then the observer's; range, bearing[, elevation]); all finite and > 0.
- * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_BAD_ARGUMENT (a sigma <= 0). */
+ * speeds, then the observer's; range, bearing[, elevation]); each finite, > 0 and within
+ * [PAPER_EXPERIMENT_SIGMA_FLOOR box, box] of its box (speeds: the speed box; ranges: the sensor's range;
+ * angles: pi). Returns PAPER_EXPERIMENT_OK; refused with nothing changed: PAPER_EXPERIMENT_NULL_ARGUMENT,
+ * PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_BAD_ARGUMENT (a sigma <= 0), PAPER_EXPERIMENT_OUT_OF_RANGE (outside its box). */
 int paper_experiment_R1_ekf_set_noise(paper_experiment_R1_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 /* The measurement h(x) [r, theta] a noiseless sensor reports of the state x (NX,
  * finite) -> y (NY): what a simulation of the robot's sensor adds its noise to (needs no workspace).
@@ -51,7 +53,8 @@ int paper_experiment_R1_ekf_measure(const double *x, double *y);
  * outside its box, or a guess outside the state box): then nothing changed (not started if it
  * was not). */
 int paper_experiment_R1_ekf_start(paper_experiment_R1_ekf *e, const double *y);
-/* Sets the estimate and its covariance (row-major, symmetric positive definite); started.
+/* Sets the estimate and its covariance (row-major, symmetric positive definite, variances within
+ * the state box's squares: PAPER_EXPERIMENT_OUT_OF_RANGE otherwise); started.
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE (x outside the
  * state box), PAPER_EXPERIMENT_BAD_ARGUMENT (P not symmetric), PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE. */
 int paper_experiment_R1_ekf_set_state(paper_experiment_R1_ekf *e, const double *x, const double *P);
@@ -60,7 +63,8 @@ int paper_experiment_R1_ekf_set_state(paper_experiment_R1_ekf *e, const double *
  * 3.0 (counted by held()).
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_STARTED, PAPER_EXPERIMENT_NOT_FINITE,
  * PAPER_EXPERIMENT_OUT_OF_RANGE (a speed outside the speed box), PAPER_EXPERIMENT_DIVERGED (the prediction left the
- * state box or is not finite: the last good state is kept). */
+ * state box or is not finite: the last good state is kept, its covariance reset to the initial
+ * one so that the next measurement moves it). Variances are capped at the state box's. */
 int paper_experiment_R1_ekf_predict(paper_experiment_R1_ekf *e, const double *u, const double *xi);
 /* Update with a measurement [r, theta]; angle residuals wrapped to (-pi, pi].
  * y NULL: no measurement this sample (PAPER_EXPERIMENT_OK, nothing done).

@@ -73,7 +73,8 @@ int paper_experiment_station_set_modes(paper_experiment_station *st, int estimat
  * Returns PAPER_EXPERIMENT_OK; refused with nothing changed: PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE,
  * PAPER_EXPERIMENT_BAD_ARGUMENT (no such robot, or a sigma <= 0). */
 int paper_experiment_station_set_noise(paper_experiment_station *st, int robot, const double *odometry_sigma, const double *measurement_sigma);
-/* One sample at time t (finite, later than the last step's): the measurements y (M x NY;
+/* One sample at time t (finite, |t| <= PAPER_EXPERIMENT_NMPC_MAX_TIME, later than the last
+ * step's): the measurements y (M x NY;
  * y_valid[i] 0: robot i's is missing; y_valid NULL: all valid; y NULL: none), the odometry of
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
@@ -84,8 +85,8 @@ int paper_experiment_station_set_noise(paper_experiment_station *st, int robot, 
  * PAPER_EXPERIMENT_NOT_STARTED, PAPER_EXPERIMENT_NOT_PREPARED, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE,
  * PAPER_EXPERIMENT_DIVERGED, PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE, PAPER_EXPERIMENT_QP_INFEASIBLE, PAPER_EXPERIMENT_QP_MAX_ITER,
  * PAPER_EXPERIMENT_QP_NOT_CONVEX, PAPER_EXPERIMENT_QP_BAD_INPUT. Refused with nothing changed: PAPER_EXPERIMENT_NULL_ARGUMENT
- * (st or u NULL), PAPER_EXPERIMENT_NOT_FINITE (t), PAPER_EXPERIMENT_BAD_ARGUMENT (t not after the last step's, or
- * external states). */
+ * (st or u NULL), PAPER_EXPERIMENT_NOT_FINITE (t), PAPER_EXPERIMENT_OUT_OF_RANGE (|t| too large), PAPER_EXPERIMENT_BAD_ARGUMENT
+ * (t not after the last step's, or external states). */
 int paper_experiment_station_step(paper_experiment_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid, double *u);
 /* The same with the states given (M x NX; covariances M x NX x NX or NULL: no margins), for
  * PAPER_EXPERIMENT_ESTIMATE_EXTERNAL. Returns what _step returns (PAPER_EXPERIMENT_NULL_ARGUMENT for x NULL);

@@ -50,10 +50,13 @@ size_t paper_sim_R3_mhe_sizeof(void);
 void paper_sim_R3_mhe_init(paper_sim_R3_mhe *e);
 /* Noise (standard deviations, robot's speeds then observer's; range, bearing[, elevation]), all
  * finite and > 0: recomputes W and V with the spec's rule (inverse variance).
- * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_FINITE, PAPER_SIM_BAD_ARGUMENT (a sigma <= 0). */
+ * Each sigma within [PAPER_SIM_SIGMA_FLOOR box, box] of its box (speeds: the speed box; ranges: the
+ * sensor's range; angles: pi). Returns PAPER_SIM_OK; refused with nothing changed:
+ * PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_FINITE, PAPER_SIM_BAD_ARGUMENT (a sigma <= 0), PAPER_SIM_OUT_OF_RANGE. */
 int paper_sim_R3_mhe_set_noise(paper_sim_R3_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Sets W and V (diagonals) directly; all finite and > 0.
- * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_FINITE, PAPER_SIM_BAD_ARGUMENT. */
+/* Sets W and V (diagonals) directly; all finite and > 0, each 1 / sqrt(w) a sigma set_noise
+ * would take. Returns PAPER_SIM_OK; refused with nothing changed: PAPER_SIM_NULL_ARGUMENT,
+ * PAPER_SIM_NOT_FINITE, PAPER_SIM_BAD_ARGUMENT, PAPER_SIM_OUT_OF_RANGE. */
 int paper_sim_R3_mhe_set_weights(paper_sim_R3_mhe *e, const double *odometry_weight, const double *measurement_weight);
 /* GN iterations per feedback (1 = real-time iteration), in 1..10000.
  * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_BAD_ARGUMENT. */
@@ -71,7 +74,7 @@ int paper_sim_R3_mhe_set_heading(paper_sim_R3_mhe *e, double phi);
  * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE. */
 int paper_sim_R3_mhe_rotate_heading(paper_sim_R3_mhe *e, double delta);
 /* Overrides the arrival prior (mean in the state box, covariance A^-1 row-major, symmetric
- * positive definite). Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED,
+ * positive definite, variances within the state box's squares: PAPER_SIM_OUT_OF_RANGE otherwise). Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED,
  * PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE, PAPER_SIM_BAD_ARGUMENT (not symmetric), PAPER_SIM_NOT_POSITIVE_DEFINITE. */
 int paper_sim_R3_mhe_set_prior(paper_sim_R3_mhe *e, const double *xbar, const double *P0);
 /* Grows or shifts the window (arrival cost update on a shift) and linearises it. Called again
@@ -79,7 +82,8 @@ int paper_sim_R3_mhe_set_prior(paper_sim_R3_mhe *e, const double *xbar, const do
  * and feedback are fine: feedback then linearises again itself.
  * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_POSITIVE_DEFINITE,
  * PAPER_SIM_DIVERGED (the arrival update failed or left the state box: the old prior is kept; the
- * window has advanced, feedback may follow). */
+ * window has advanced, feedback may follow). The arrival covariance's variances are capped at
+ * the state box's. */
 int paper_sim_R3_mhe_preparation(paper_sim_R3_mhe *e);
 /* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
  * measured over the last sample (either NULL: missing, the last sample's values held with their

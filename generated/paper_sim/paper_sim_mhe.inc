@@ -75,18 +75,24 @@ void MHE_FN(init)(MHE *e)
     e->iterations = DEFAULT_ITERATIONS;
 }
 
-/* Both vectors given (PAPER_SIM_NULL_ARGUMENT), finite and positive. */
-static int check_pair(const MHE *e, const double *odometry, const double *measurement)
+/* Both vectors given (PAPER_SIM_NULL_ARGUMENT), sigmas (weights: inverse variances) of the odometry
+ * within speed_box and of the measurement within its rows' box (paper_sim_check_sigmas). */
+static int check_pair(const MHE *e, const double *odometry, const double *measurement,
+                      int weights)
 {
+    double box[NY];
     int status;
     if (!e || !odometry || !measurement) return PAPER_SIM_NULL_ARGUMENT;
-    status = paper_sim_check_positive(NW, odometry);
-    return status == PAPER_SIM_OK ? paper_sim_check_positive(NY, measurement) : status;
+    paper_sim_measurement_box(NY, angle_row, MAX_RANGE, box);
+    status = weights ? paper_sim_check_weights(NW, odometry, speed_box)
+                     : paper_sim_check_sigmas(NW, odometry, speed_box);
+    if (status != PAPER_SIM_OK) return status;
+    return weights ? paper_sim_check_weights(NY, measurement, box) : paper_sim_check_sigmas(NY, measurement, box);
 }
 
 int MHE_FN(set_noise)(MHE *e, const double *odometry_sigma, const double *measurement_sigma)
 {
-    const int status = check_pair(e, odometry_sigma, measurement_sigma);
+    const int status = check_pair(e, odometry_sigma, measurement_sigma, 0);
 #if WEIGHT_POWER != 0
     int i;
     if (status != PAPER_SIM_OK) return status;
@@ -105,7 +111,7 @@ int MHE_FN(set_noise)(MHE *e, const double *odometry_sigma, const double *measur
 
 int MHE_FN(set_weights)(MHE *e, const double *odometry_weight, const double *measurement_weight)
 {
-    const int status = check_pair(e, odometry_weight, measurement_weight);
+    const int status = check_pair(e, odometry_weight, measurement_weight, 1);
     if (status != PAPER_SIM_OK) return status;
     memcpy(e->odometry_weight, odometry_weight, sizeof(e->odometry_weight));
     memcpy(e->measurement_weight, measurement_weight, sizeof(e->measurement_weight));
@@ -771,7 +777,7 @@ int MHE_FN(set_prior)(MHE *e, const double *xbar, const double *P0)
     if (!e || !xbar || !P0) return PAPER_SIM_NULL_ARGUMENT;
     if (!e->started) return PAPER_SIM_NOT_STARTED;
     status = paper_sim_check_box(NX, xbar, state_box);
-    if (status == PAPER_SIM_OK) status = paper_sim_check_covariance(NX, P0, L);
+    if (status == PAPER_SIM_OK) status = paper_sim_check_state_covariance(NX, P0, state_box, L);
     if (status != PAPER_SIM_OK) return status;
     memcpy(e->xbar, xbar, sizeof(e->xbar));
     memcpy(e->P0, P0, sizeof(e->P0));
@@ -783,11 +789,7 @@ int MHE_FN(set_prior)(MHE *e, const double *xbar, const double *P0)
 static int prior_sane(const double *P)
 {
     double L[NX * NX];
-    int i;
-    for (i = 0; i < NX; ++i) {
-        if (!(P[i * NX + i] <= state_box[i] * state_box[i])) return 0;
-    }
-    return paper_sim_check_covariance(NX, P, L) == PAPER_SIM_OK;
+    return paper_sim_check_state_covariance(NX, P, state_box, L) == PAPER_SIM_OK;
 }
 
 /* Arrival cost of the next window: an EKF step from the prior of sample 0 (update with y_0, predict
@@ -825,6 +827,7 @@ static int arrival_update(MHE *e)
     }
     for (j = 0; j < NW; ++j) q[j] = 1.0 / odo_weight(e, 0, j);
     paper_sim_propagate_covariance(NX, NW, F0, P00, G0, q, FP, GQ, Pn);
+    paper_sim_cap_covariance(NX, Pn, state_box);
     if (paper_sim_check_box(NX, xn, state_box) != PAPER_SIM_OK || !prior_sane(Pn)) return PAPER_SIM_DIVERGED;
     memcpy(e->xbar, xn, sizeof(xn));
     memcpy(e->P0, Pn, sizeof(Pn));

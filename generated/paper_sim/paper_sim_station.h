@@ -74,7 +74,8 @@ int paper_sim_station_set_modes(paper_sim_station *st, int estimate, int control
  * Returns PAPER_SIM_OK; refused with nothing changed: PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_FINITE,
  * PAPER_SIM_BAD_ARGUMENT (no such robot, or a sigma <= 0). */
 int paper_sim_station_set_noise(paper_sim_station *st, int robot, const double *odometry_sigma, const double *measurement_sigma);
-/* One sample at time t (finite, later than the last step's): the measurements y (M x NY;
+/* One sample at time t (finite, |t| <= PAPER_SIM_NMPC_MAX_TIME, later than the last
+ * step's): the measurements y (M x NY;
  * y_valid[i] 0: robot i's is missing; y_valid NULL: all valid; y NULL: none), the odometry of
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
@@ -85,8 +86,8 @@ int paper_sim_station_set_noise(paper_sim_station *st, int robot, const double *
  * PAPER_SIM_NOT_STARTED, PAPER_SIM_NOT_PREPARED, PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE,
  * PAPER_SIM_DIVERGED, PAPER_SIM_NOT_POSITIVE_DEFINITE, PAPER_SIM_QP_INFEASIBLE, PAPER_SIM_QP_MAX_ITER,
  * PAPER_SIM_QP_NOT_CONVEX, PAPER_SIM_QP_BAD_INPUT. Refused with nothing changed: PAPER_SIM_NULL_ARGUMENT
- * (st or u NULL), PAPER_SIM_NOT_FINITE (t), PAPER_SIM_BAD_ARGUMENT (t not after the last step's, or
- * external states). */
+ * (st or u NULL), PAPER_SIM_NOT_FINITE (t), PAPER_SIM_OUT_OF_RANGE (|t| too large), PAPER_SIM_BAD_ARGUMENT
+ * (t not after the last step's, or external states). */
 int paper_sim_station_step(paper_sim_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid, double *u);
 /* The same with the states given (M x NX; covariances M x NX x NX or NULL: no margins), for
  * PAPER_SIM_ESTIMATE_EXTERNAL. Returns what _step returns (PAPER_SIM_NULL_ARGUMENT for x NULL);

@@ -9,7 +9,7 @@
  *   NMPC_CALL(name)   the team NMPC's calls;  ROBOTS(X)  X(i, estimator prefix, member) per robot
  *   M NX NU NY     robots, states, speeds and measurements per robot;  MNX MNU  team sizes
  *   NXI NCS NPOS   observer speeds, collision rows per stage, position states (position[NPOS])
- *   HEADING DT     heading index, sample time
+ *   HEADING DT     heading index, sample time;  MAX_TIME  the largest |t| of a step (the NMPC's)
  *   row_a[NCS], row_b[NCS] (-1: the observer), row_distance0[NCS]   the rows and their distances
  *   MARGIN_SIGMAS MAX_MARGIN REPLAN_HEADING_JUMP DEFAULT_ESTIMATE   the spec's settings
  *   STARTUP_ROBOTS STARTUP_ITERATIONS   robots reducing hypotheses at once, and their iterations
@@ -262,10 +262,12 @@ static int finish_step(STATION *st, double t, double *u, double t0)
     return status;
 }
 
-/* A sample's time: finite and after the last step's (a station never goes back in time). */
+/* A sample's time: finite, within the NMPC's |t| <= MAX_TIME (a step the NMPC would refuse
+ * must not move the station's clock) and after the last step's (it never goes back in time). */
 static int check_time(STATION const *st, double t)
 {
     if (!isfinite(t)) return PAPER_SIM_NOT_FINITE;
+    if (!(fabs(t) <= MAX_TIME)) return PAPER_SIM_OUT_OF_RANGE;
     if (st->core.stepped && !(t > st->core.t)) return PAPER_SIM_BAD_ARGUMENT;
     return PAPER_SIM_OK;
 }

@@ -39,8 +39,10 @@ size_t paper_sim_case2_R1_ekf_sizeof(void);
 /* Noise and initial uncertainty from the spec; estimate at zero; not started. */
 void paper_sim_case2_R1_ekf_init(paper_sim_case2_R1_ekf *e);
 /* Overrides the noise the filter assumes (standard deviations, as in the spec: the robot's
- * speeds, then the observer's; range, bearing[, elevation]); all finite and > 0.
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_BAD_ARGUMENT (a sigma <= 0). */
+ * speeds, then the observer's; range, bearing[, elevation]); each finite, > 0 and within
+ * [PAPER_SIM_CASE2_SIGMA_FLOOR box, box] of its box (speeds: the speed box; ranges: the sensor's range;
+ * angles: pi). Returns PAPER_SIM_CASE2_OK; refused with nothing changed: PAPER_SIM_CASE2_NULL_ARGUMENT,
+ * PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_BAD_ARGUMENT (a sigma <= 0), PAPER_SIM_CASE2_OUT_OF_RANGE (outside its box). */
 int paper_sim_case2_R1_ekf_set_noise(paper_sim_case2_R1_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 /* The measurement h(x) [r, theta, alpha] a noiseless sensor reports of the state x (NX,
  * finite) -> y (NY): what a simulation of the robot's sensor adds its noise to (needs no workspace).
@@ -51,7 +53,8 @@ int paper_sim_case2_R1_ekf_measure(const double *x, double *y);
  * outside its box, or a guess outside the state box): then nothing changed (not started if it
  * was not). */
 int paper_sim_case2_R1_ekf_start(paper_sim_case2_R1_ekf *e, const double *y);
-/* Sets the estimate and its covariance (row-major, symmetric positive definite); started.
+/* Sets the estimate and its covariance (row-major, symmetric positive definite, variances within
+ * the state box's squares: PAPER_SIM_CASE2_OUT_OF_RANGE otherwise); started.
  * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE (x outside the
  * state box), PAPER_SIM_CASE2_BAD_ARGUMENT (P not symmetric), PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE. */
 int paper_sim_case2_R1_ekf_set_state(paper_sim_case2_R1_ekf *e, const double *x, const double *P);
@@ -60,7 +63,8 @@ int paper_sim_case2_R1_ekf_set_state(paper_sim_case2_R1_ekf *e, const double *x,
  * 3.0 (counted by held()).
  * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_STARTED, PAPER_SIM_CASE2_NOT_FINITE,
  * PAPER_SIM_CASE2_OUT_OF_RANGE (a speed outside the speed box), PAPER_SIM_CASE2_DIVERGED (the prediction left the
- * state box or is not finite: the last good state is kept). */
+ * state box or is not finite: the last good state is kept, its covariance reset to the initial
+ * one so that the next measurement moves it). Variances are capped at the state box's. */
 int paper_sim_case2_R1_ekf_predict(paper_sim_case2_R1_ekf *e, const double *u, const double *xi);
 /* Update with a measurement [r, theta, alpha]; angle residuals wrapped to (-pi, pi].
  * y NULL: no measurement this sample (PAPER_SIM_CASE2_OK, nothing done).

@@ -49,9 +49,11 @@ void EKF_FN(init)(EKF *e)
 int EKF_FN(set_noise)(EKF *e, const double *odometry_sigma, const double *measurement_sigma)
 {
     int status;
+    double box[NY];
     if (!e || !odometry_sigma || !measurement_sigma) return PAPER_SIM_CASE2_NULL_ARGUMENT;
-    status = paper_sim_case2_check_positive(NW, odometry_sigma);
-    if (status == PAPER_SIM_CASE2_OK) status = paper_sim_case2_check_positive(NY, measurement_sigma);
+    paper_sim_case2_measurement_box(NY, angle_row, MAX_RANGE, box);
+    status = paper_sim_case2_check_sigmas(NW, odometry_sigma, speed_box);
+    if (status == PAPER_SIM_CASE2_OK) status = paper_sim_case2_check_sigmas(NY, measurement_sigma, box);
     if (status == PAPER_SIM_CASE2_OK) set_variances(e, odometry_sigma, measurement_sigma);
     return status;
 }
@@ -97,7 +99,7 @@ int EKF_FN(set_state)(EKF *e, const double *x, const double *P)
     int status;
     if (!e || !x || !P) return PAPER_SIM_CASE2_NULL_ARGUMENT;
     status = paper_sim_case2_check_box(NX, x, state_box);
-    if (status == PAPER_SIM_CASE2_OK) status = paper_sim_case2_check_covariance(NX, P, L);
+    if (status == PAPER_SIM_CASE2_OK) status = paper_sim_case2_check_state_covariance(NX, P, state_box, L);
     if (status == PAPER_SIM_CASE2_OK) begin(e, x, P);
     return status;
 }
@@ -133,10 +135,20 @@ static int predict(EKF *e, const double *w, const double *var)
     double xn[NX], F[NX * NX], G[NX * NW], FP[NX * NX], GW[NX * NW], Pn[NX * NX];
     ekf_step(e->x, w, w + NU, xn, F, G);
     paper_sim_case2_propagate_covariance(NX, NW, F, e->P, G, var, FP, GW, Pn);
+    paper_sim_case2_cap_covariance(NX, Pn, state_box);
     if (!sane(xn, Pn)) return PAPER_SIM_CASE2_DIVERGED;
     memcpy(e->x, xn, sizeof(xn));
     memcpy(e->P, Pn, sizeof(Pn));
     return PAPER_SIM_CASE2_OK;
+}
+
+/* After a prediction that left the box: the state kept, its covariance the initial one, so
+ * that the next measurement, not a confidence the filter can no longer justify, moves it. */
+static void distrust(EKF *e)
+{
+    int i;
+    memset(e->P, 0, sizeof(e->P));
+    for (i = 0; i < NX; ++i) e->P[i * NX + i] = e->initial_var[i];
 }
 
 /* K = P H' S^-1 with S = H P H' + V; x += K r; Joseph form P = (I - K H) P (I - K H)' + K V K',
@@ -200,6 +212,8 @@ int EKF_FN(predict)(EKF *e, const double *u, const double *xi)
     if (status == PAPER_SIM_CASE2_OK) {
         memcpy(e->w_last, w, sizeof(w));
         e->held += held;
+    } else {
+        distrust(e);
     }
     e->solve_time = paper_sim_case2_seconds() - t0;
     return status;

@@ -18,6 +18,7 @@
 #define NPOS 3
 #define HEADING 3
 #define DT 0.2
+#define MAX_TIME PAPER_SIM_CASE2_NMPC_MAX_TIME   /* |t| of a step: the NMPC's */
 #define MARGIN_SIGMAS 4.0
 #define MAX_MARGIN 0.3
 #define REPLAN_HEADING_JUMP 0.5

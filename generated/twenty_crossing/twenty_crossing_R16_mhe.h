@@ -50,10 +50,13 @@ size_t twenty_crossing_R16_mhe_sizeof(void);
 void twenty_crossing_R16_mhe_init(twenty_crossing_R16_mhe *e);
 /* Noise (standard deviations, robot's speeds then observer's; range, bearing[, elevation]), all
  * finite and > 0: recomputes W and V with the spec's rule (inverse variance).
- * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_BAD_ARGUMENT (a sigma <= 0). */
+ * Each sigma within [TWENTY_CROSSING_SIGMA_FLOOR box, box] of its box (speeds: the speed box; ranges: the
+ * sensor's range; angles: pi). Returns TWENTY_CROSSING_OK; refused with nothing changed:
+ * TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_BAD_ARGUMENT (a sigma <= 0), TWENTY_CROSSING_OUT_OF_RANGE. */
 int twenty_crossing_R16_mhe_set_noise(twenty_crossing_R16_mhe *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Sets W and V (diagonals) directly; all finite and > 0.
- * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_BAD_ARGUMENT. */
+/* Sets W and V (diagonals) directly; all finite and > 0, each 1 / sqrt(w) a sigma set_noise
+ * would take. Returns TWENTY_CROSSING_OK; refused with nothing changed: TWENTY_CROSSING_NULL_ARGUMENT,
+ * TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_BAD_ARGUMENT, TWENTY_CROSSING_OUT_OF_RANGE. */
 int twenty_crossing_R16_mhe_set_weights(twenty_crossing_R16_mhe *e, const double *odometry_weight, const double *measurement_weight);
 /* GN iterations per feedback (1 = real-time iteration), in 1..10000.
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_BAD_ARGUMENT. */
@@ -71,7 +74,7 @@ int twenty_crossing_R16_mhe_set_heading(twenty_crossing_R16_mhe *e, double phi);
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_STARTED, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE. */
 int twenty_crossing_R16_mhe_rotate_heading(twenty_crossing_R16_mhe *e, double delta);
 /* Overrides the arrival prior (mean in the state box, covariance A^-1 row-major, symmetric
- * positive definite). Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_STARTED,
+ * positive definite, variances within the state box's squares: TWENTY_CROSSING_OUT_OF_RANGE otherwise). Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_STARTED,
  * TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE, TWENTY_CROSSING_BAD_ARGUMENT (not symmetric), TWENTY_CROSSING_NOT_POSITIVE_DEFINITE. */
 int twenty_crossing_R16_mhe_set_prior(twenty_crossing_R16_mhe *e, const double *xbar, const double *P0);
 /* Grows or shifts the window (arrival cost update on a shift) and linearises it. Called again
@@ -79,7 +82,8 @@ int twenty_crossing_R16_mhe_set_prior(twenty_crossing_R16_mhe *e, const double *
  * and feedback are fine: feedback then linearises again itself.
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_STARTED, TWENTY_CROSSING_NOT_POSITIVE_DEFINITE,
  * TWENTY_CROSSING_DIVERGED (the arrival update failed or left the state box: the old prior is kept; the
- * window has advanced, feedback may follow). */
+ * window has advanced, feedback may follow). The arrival covariance's variances are capped at
+ * the state box's. */
 int twenty_crossing_R16_mhe_preparation(twenty_crossing_R16_mhe *e);
 /* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
  * measured over the last sample (either NULL: missing, the last sample's values held with their

@@ -39,8 +39,10 @@ size_t twenty_crossing_R8_ekf_sizeof(void);
 /* Noise and initial uncertainty from the spec; estimate at zero; not started. */
 void twenty_crossing_R8_ekf_init(twenty_crossing_R8_ekf *e);
 /* Overrides the noise the filter assumes (standard deviations, as in the spec: the robot's
- * speeds, then the observer's; range, bearing[, elevation]); all finite and > 0.
- * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_BAD_ARGUMENT (a sigma <= 0). */
+ * speeds, then the observer's; range, bearing[, elevation]); each finite, > 0 and within
+ * [TWENTY_CROSSING_SIGMA_FLOOR box, box] of its box (speeds: the speed box; ranges: the sensor's range;
+ * angles: pi). Returns TWENTY_CROSSING_OK; refused with nothing changed: TWENTY_CROSSING_NULL_ARGUMENT,
+ * TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_BAD_ARGUMENT (a sigma <= 0), TWENTY_CROSSING_OUT_OF_RANGE (outside its box). */
 int twenty_crossing_R8_ekf_set_noise(twenty_crossing_R8_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 /* The measurement h(x) [r, theta, alpha] a noiseless sensor reports of the state x (NX,
  * finite) -> y (NY): what a simulation of the robot's sensor adds its noise to (needs no workspace).
@@ -51,7 +53,8 @@ int twenty_crossing_R8_ekf_measure(const double *x, double *y);
  * outside its box, or a guess outside the state box): then nothing changed (not started if it
  * was not). */
 int twenty_crossing_R8_ekf_start(twenty_crossing_R8_ekf *e, const double *y);
-/* Sets the estimate and its covariance (row-major, symmetric positive definite); started.
+/* Sets the estimate and its covariance (row-major, symmetric positive definite, variances within
+ * the state box's squares: TWENTY_CROSSING_OUT_OF_RANGE otherwise); started.
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE (x outside the
  * state box), TWENTY_CROSSING_BAD_ARGUMENT (P not symmetric), TWENTY_CROSSING_NOT_POSITIVE_DEFINITE. */
 int twenty_crossing_R8_ekf_set_state(twenty_crossing_R8_ekf *e, const double *x, const double *P);
@@ -60,7 +63,8 @@ int twenty_crossing_R8_ekf_set_state(twenty_crossing_R8_ekf *e, const double *x,
  * 3.0 (counted by held()).
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_STARTED, TWENTY_CROSSING_NOT_FINITE,
  * TWENTY_CROSSING_OUT_OF_RANGE (a speed outside the speed box), TWENTY_CROSSING_DIVERGED (the prediction left the
- * state box or is not finite: the last good state is kept). */
+ * state box or is not finite: the last good state is kept, its covariance reset to the initial
+ * one so that the next measurement moves it). Variances are capped at the state box's. */
 int twenty_crossing_R8_ekf_predict(twenty_crossing_R8_ekf *e, const double *u, const double *xi);
 /* Update with a measurement [r, theta, alpha]; angle residuals wrapped to (-pi, pi].
  * y NULL: no measurement this sample (TWENTY_CROSSING_OK, nothing done).

@@ -172,6 +172,58 @@ static inline int twenty_crossing_check_positive(int n, const double *v)
     return TWENTY_CROSSING_OK;
 }
 
+/* A sigma below this fraction of its box is refused: its weight would overflow the solvers. */
+#define TWENTY_CROSSING_SIGMA_FLOOR 1e-9
+
+/* Noise sigmas against the box of what they are sigmas of: finite (TWENTY_CROSSING_NOT_FINITE), positive
+ * (TWENTY_CROSSING_BAD_ARGUMENT) and within [TWENTY_CROSSING_SIGMA_FLOOR box, box] (TWENTY_CROSSING_OUT_OF_RANGE): a sigma wider
+ * than anything the box holds says nothing, and makes an estimator's covariance meaningless. */
+static inline int twenty_crossing_check_sigmas(int n, const double *sigma, const double *box)
+{
+    int i;
+    if (!twenty_crossing_all_finite(n, sigma)) return TWENTY_CROSSING_NOT_FINITE;
+    for (i = 0; i < n; ++i) {
+        if (!(sigma[i] > 0.0)) return TWENTY_CROSSING_BAD_ARGUMENT;
+        if (!(sigma[i] <= box[i] && sigma[i] >= TWENTY_CROSSING_SIGMA_FLOOR * box[i])) return TWENTY_CROSSING_OUT_OF_RANGE;
+    }
+    return TWENTY_CROSSING_OK;
+}
+
+/* Weights as inverse variances, checked as the sigmas 1 / sqrt(w) they stand for. */
+static inline int twenty_crossing_check_weights(int n, const double *w, const double *box)
+{
+    double sigma[16];
+    int i;
+    if (n > 16) return TWENTY_CROSSING_BAD_ARGUMENT;
+    if (!twenty_crossing_all_finite(n, w)) return TWENTY_CROSSING_NOT_FINITE;
+    for (i = 0; i < n; ++i) sigma[i] = w[i] > 0.0 ? 1.0 / sqrt(w[i]) : w[i];
+    return twenty_crossing_check_sigmas(n, sigma, box);
+}
+
+/* The box of a measurement's rows: ranges up to max_range, angles up to pi. */
+static inline void twenty_crossing_measurement_box(int n, const int *angle_row, double max_range, double *box)
+{
+    int i;
+    for (i = 0; i < n; ++i) box[i] = angle_row[i] ? TWENTY_CROSSING_PI : max_range;
+}
+
+/* Caps every variance at box_i^2 by the congruence D P D (D diagonal, entries <= 1): P stays
+ * symmetric positive definite; a variance beyond the box's carries no information, and left to
+ * grow (a heading nothing measures) it would overflow. */
+static inline void twenty_crossing_cap_covariance(int n, double *P, const double *box)
+{
+    double d[16];
+    int i, j;
+    if (n > 16) return;
+    for (i = 0; i < n; ++i) {
+        const double v = P[i * n + i], cap = box[i] * box[i];
+        d[i] = v > cap ? sqrt(cap / v) : 1.0;
+    }
+    for (i = 0; i < n; ++i) {
+        for (j = 0; j < n; ++j) P[i * n + j] *= d[i] * d[j];
+    }
+}
+
 /* A covariance P (n x n): finite (TWENTY_CROSSING_NOT_FINITE), symmetric to rounding (TWENTY_CROSSING_BAD_ARGUMENT) and
  * positive definite (TWENTY_CROSSING_NOT_POSITIVE_DEFINITE, by a Cholesky factorisation in scratch, n x n). */
 static inline int twenty_crossing_check_covariance(int n, const double *P, double *scratch)
@@ -186,6 +238,20 @@ static inline int twenty_crossing_check_covariance(int n, const double *P, doubl
     }
     for (i = 0; i < n * n; ++i) scratch[i] = P[i];
     return twenty_crossing_cholesky(n, scratch);
+}
+
+/* A state's covariance: a covariance (twenty_crossing_check_covariance) whose variances are within the
+ * state box's squares (TWENTY_CROSSING_OUT_OF_RANGE): a wider one is no information, only overflow. */
+static inline int twenty_crossing_check_state_covariance(int n, const double *P, const double *box,
+                                             double *scratch)
+{
+    int i;
+    const int status = twenty_crossing_check_covariance(n, P, scratch);
+    if (status != TWENTY_CROSSING_OK) return status;
+    for (i = 0; i < n; ++i) {
+        if (!(P[i * n + i] <= box[i] * box[i])) return TWENTY_CROSSING_OUT_OF_RANGE;
+    }
+    return TWENTY_CROSSING_OK;
 }
 
 /* The Huber loss's IRLS weight of a residual of z sigmas: 1 within c sigmas, c / |z| outside. */

@@ -89,7 +89,8 @@ int twenty_crossing_station_set_modes(twenty_crossing_station *st, int estimate,
  * Returns TWENTY_CROSSING_OK; refused with nothing changed: TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE,
  * TWENTY_CROSSING_BAD_ARGUMENT (no such robot, or a sigma <= 0). */
 int twenty_crossing_station_set_noise(twenty_crossing_station *st, int robot, const double *odometry_sigma, const double *measurement_sigma);
-/* One sample at time t (finite, later than the last step's): the measurements y (M x NY;
+/* One sample at time t (finite, |t| <= TWENTY_CROSSING_NMPC_MAX_TIME, later than the last
+ * step's): the measurements y (M x NY;
  * y_valid[i] 0: robot i's is missing; y_valid NULL: all valid; y NULL: none), the odometry of
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
@@ -100,8 +101,8 @@ int twenty_crossing_station_set_noise(twenty_crossing_station *st, int robot, co
  * TWENTY_CROSSING_NOT_STARTED, TWENTY_CROSSING_NOT_PREPARED, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE,
  * TWENTY_CROSSING_DIVERGED, TWENTY_CROSSING_NOT_POSITIVE_DEFINITE, TWENTY_CROSSING_QP_INFEASIBLE, TWENTY_CROSSING_QP_MAX_ITER,
  * TWENTY_CROSSING_QP_NOT_CONVEX, TWENTY_CROSSING_QP_BAD_INPUT. Refused with nothing changed: TWENTY_CROSSING_NULL_ARGUMENT
- * (st or u NULL), TWENTY_CROSSING_NOT_FINITE (t), TWENTY_CROSSING_BAD_ARGUMENT (t not after the last step's, or
- * external states). */
+ * (st or u NULL), TWENTY_CROSSING_NOT_FINITE (t), TWENTY_CROSSING_OUT_OF_RANGE (|t| too large), TWENTY_CROSSING_BAD_ARGUMENT
+ * (t not after the last step's, or external states). */
 int twenty_crossing_station_step(twenty_crossing_station *st, double t, const double *y, const int *y_valid, const double *u_odometry, const double *xi_odometry, const int *odometry_valid, double *u);
 /* The same with the states given (M x NX; covariances M x NX x NX or NULL: no margins), for
  * TWENTY_CROSSING_ESTIMATE_EXTERNAL. Returns what _step returns (TWENTY_CROSSING_NULL_ARGUMENT for x NULL);
