@@ -60,10 +60,14 @@ int EKF_FN(set_noise)(EKF *e, const double *odometry_sigma, const double *measur
 
 int EKF_FN(measure)(const double *x, double *y)
 {
-    double H[NY * NX];
+    double H[NY * NX], h[NY];
+    int status;
     if (!x || !y) return MRS_NULL_ARGUMENT;
-    if (!mrs_all_finite(NX, x)) return MRS_NOT_FINITE;
-    ekf_measure(x, y, H);
+    status = mrs_check_box(NX, x, state_box);  /* beyond it h(x) may overflow */
+    if (status != MRS_OK) return status;
+    ekf_measure(x, h, H);
+    if (!mrs_all_finite(NY, h)) return MRS_NOT_FINITE;
+    memcpy(y, h, sizeof(h));
     return MRS_OK;
 }
 

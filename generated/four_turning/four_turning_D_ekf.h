@@ -45,8 +45,9 @@ void four_turning_D_ekf_init(four_turning_D_ekf *e);
  * FOUR_TURNING_NOT_FINITE, FOUR_TURNING_BAD_ARGUMENT (a sigma <= 0), FOUR_TURNING_OUT_OF_RANGE (outside its box). */
 int four_turning_D_ekf_set_noise(four_turning_D_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 /* The measurement h(x) [r, theta, alpha] a noiseless sensor reports of the state x (NX,
- * finite) -> y (NY): what a simulation of the robot's sensor adds its noise to (needs no workspace).
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE (y untouched). */
+ * finite, within the state box) -> y (NY): what a simulation of the robot's sensor adds its noise
+ * to (needs no workspace). Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE,
+ * FOUR_TURNING_OUT_OF_RANGE (y untouched). */
 int four_turning_D_ekf_measure(const double *x, double *y);
 /* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec; started.
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE (a range

@@ -60,10 +60,14 @@ int EKF_FN(set_noise)(EKF *e, const double *odometry_sigma, const double *measur
 
 int EKF_FN(measure)(const double *x, double *y)
 {
-    double H[NY * NX];
+    double H[NY * NX], h[NY];
+    int status;
     if (!x || !y) return FOUR_TURNING_NULL_ARGUMENT;
-    if (!four_turning_all_finite(NX, x)) return FOUR_TURNING_NOT_FINITE;
-    ekf_measure(x, y, H);
+    status = four_turning_check_box(NX, x, state_box);  /* beyond it h(x) may overflow */
+    if (status != FOUR_TURNING_OK) return status;
+    ekf_measure(x, h, H);
+    if (!four_turning_all_finite(NY, h)) return FOUR_TURNING_NOT_FINITE;
+    memcpy(y, h, sizeof(h));
     return FOUR_TURNING_OK;
 }
 

@@ -45,8 +45,9 @@ void mhe_vs_ekf_R1_ekf_init(mhe_vs_ekf_R1_ekf *e);
  * MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_BAD_ARGUMENT (a sigma <= 0), MHE_VS_EKF_OUT_OF_RANGE (outside its box). */
 int mhe_vs_ekf_R1_ekf_set_noise(mhe_vs_ekf_R1_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 /* The measurement h(x) [r, theta, alpha] a noiseless sensor reports of the state x (NX,
- * finite) -> y (NY): what a simulation of the robot's sensor adds its noise to (needs no workspace).
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE (y untouched). */
+ * finite, within the state box) -> y (NY): what a simulation of the robot's sensor adds its noise
+ * to (needs no workspace). Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE,
+ * MHE_VS_EKF_OUT_OF_RANGE (y untouched). */
 int mhe_vs_ekf_R1_ekf_measure(const double *x, double *y);
 /* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec; started.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (a range

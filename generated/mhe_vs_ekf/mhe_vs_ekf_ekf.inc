@@ -60,10 +60,14 @@ int EKF_FN(set_noise)(EKF *e, const double *odometry_sigma, const double *measur
 
 int EKF_FN(measure)(const double *x, double *y)
 {
-    double H[NY * NX];
+    double H[NY * NX], h[NY];
+    int status;
     if (!x || !y) return MHE_VS_EKF_NULL_ARGUMENT;
-    if (!mhe_vs_ekf_all_finite(NX, x)) return MHE_VS_EKF_NOT_FINITE;
-    ekf_measure(x, y, H);
+    status = mhe_vs_ekf_check_box(NX, x, state_box);  /* beyond it h(x) may overflow */
+    if (status != MHE_VS_EKF_OK) return status;
+    ekf_measure(x, h, H);
+    if (!mhe_vs_ekf_all_finite(NY, h)) return MHE_VS_EKF_NOT_FINITE;
+    memcpy(y, h, sizeof(h));
     return MHE_VS_EKF_OK;
 }
 

@@ -45,8 +45,9 @@ void paper_experiment_R2_ekf_init(paper_experiment_R2_ekf *e);
  * PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_BAD_ARGUMENT (a sigma <= 0), PAPER_EXPERIMENT_OUT_OF_RANGE (outside its box). */
 int paper_experiment_R2_ekf_set_noise(paper_experiment_R2_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 /* The measurement h(x) [r, theta] a noiseless sensor reports of the state x (NX,
- * finite) -> y (NY): what a simulation of the robot's sensor adds its noise to (needs no workspace).
- * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE (y untouched). */
+ * finite, within the state box) -> y (NY): what a simulation of the robot's sensor adds its noise
+ * to (needs no workspace). Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE,
+ * PAPER_EXPERIMENT_OUT_OF_RANGE (y untouched). */
 int paper_experiment_R2_ekf_measure(const double *x, double *y);
 /* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec; started.
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE (a range

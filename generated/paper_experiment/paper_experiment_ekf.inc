@@ -60,10 +60,14 @@ int EKF_FN(set_noise)(EKF *e, const double *odometry_sigma, const double *measur
 
 int EKF_FN(measure)(const double *x, double *y)
 {
-    double H[NY * NX];
+    double H[NY * NX], h[NY];
+    int status;
     if (!x || !y) return PAPER_EXPERIMENT_NULL_ARGUMENT;
-    if (!paper_experiment_all_finite(NX, x)) return PAPER_EXPERIMENT_NOT_FINITE;
-    ekf_measure(x, y, H);
+    status = paper_experiment_check_box(NX, x, state_box);  /* beyond it h(x) may overflow */
+    if (status != PAPER_EXPERIMENT_OK) return status;
+    ekf_measure(x, h, H);
+    if (!paper_experiment_all_finite(NY, h)) return PAPER_EXPERIMENT_NOT_FINITE;
+    memcpy(y, h, sizeof(h));
     return PAPER_EXPERIMENT_OK;
 }
 

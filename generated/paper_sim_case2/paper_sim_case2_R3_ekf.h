@@ -45,8 +45,9 @@ void paper_sim_case2_R3_ekf_init(paper_sim_case2_R3_ekf *e);
  * PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_BAD_ARGUMENT (a sigma <= 0), PAPER_SIM_CASE2_OUT_OF_RANGE (outside its box). */
 int paper_sim_case2_R3_ekf_set_noise(paper_sim_case2_R3_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 /* The measurement h(x) [r, theta, alpha] a noiseless sensor reports of the state x (NX,
- * finite) -> y (NY): what a simulation of the robot's sensor adds its noise to (needs no workspace).
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE (y untouched). */
+ * finite, within the state box) -> y (NY): what a simulation of the robot's sensor adds its noise
+ * to (needs no workspace). Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE,
+ * PAPER_SIM_CASE2_OUT_OF_RANGE (y untouched). */
 int paper_sim_case2_R3_ekf_measure(const double *x, double *y);
 /* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec; started.
  * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE (a range

@@ -45,8 +45,9 @@ void twenty_crossing_R5_ekf_init(twenty_crossing_R5_ekf *e);
  * TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_BAD_ARGUMENT (a sigma <= 0), TWENTY_CROSSING_OUT_OF_RANGE (outside its box). */
 int twenty_crossing_R5_ekf_set_noise(twenty_crossing_R5_ekf *e, const double *odometry_sigma, const double *measurement_sigma);
 /* The measurement h(x) [r, theta, alpha] a noiseless sensor reports of the state x (NX,
- * finite) -> y (NY): what a simulation of the robot's sensor adds its noise to (needs no workspace).
- * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE (y untouched). */
+ * finite, within the state box) -> y (NY): what a simulation of the robot's sensor adds its noise
+ * to (needs no workspace). Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE,
+ * TWENTY_CROSSING_OUT_OF_RANGE (y untouched). */
 int twenty_crossing_R5_ekf_measure(const double *x, double *y);
 /* Eq. 14: the pose from the first measurement, heading 0, covariance from the spec; started.
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE (a range
