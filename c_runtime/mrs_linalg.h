@@ -161,15 +161,18 @@ static inline int mrs_check_measurement(int n, const double *y, const int *angle
     return MRS_OK;
 }
 
-/* Noise sigmas or weights: finite (MRS_NOT_FINITE) and positive (MRS_BAD_ARGUMENT). */
-static inline int mrs_check_positive(int n, const double *v)
+/* The odometry w = [u; xi] of one sample (nu robot speeds, nw in all): a NULL part held at
+ * last's values (held[i] 1); w within box (mrs_check_box). */
+static inline int mrs_held_odometry(int nu, int nw, const double *last, const double *u,
+                                    const double *xi, const double *box, double *w, int *held)
 {
     int i;
-    if (!mrs_all_finite(n, v)) return MRS_NOT_FINITE;
-    for (i = 0; i < n; ++i) {
-        if (!(v[i] > 0.0)) return MRS_BAD_ARGUMENT;
+    for (i = 0; i < nw; ++i) {
+        const double *part = i < nu ? u : xi;
+        held[i] = part == NULL;
+        w[i] = part ? part[i < nu ? i : i - nu] : last[i];
     }
-    return MRS_OK;
+    return mrs_check_box(nw, w, box);
 }
 
 /* A sigma below this fraction of its box is refused: its weight would overflow the solvers. */

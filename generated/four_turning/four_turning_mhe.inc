@@ -894,12 +894,7 @@ int MHE_FN(preparation)(MHE *e)
  * inside speed_box (FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE). */
 static int odometry(const MHE *e, const double *u, const double *xi, double *w, int *held)
 {
-    int i;
-    memcpy(w, e->odo_last, sizeof(e->odo_last));
-    if (u) memcpy(w, u, sizeof(double) * NU);
-    if (xi) memcpy(w + NU, xi, sizeof(double) * (NW - NU));
-    for (i = 0; i < NW; ++i) held[i] = !(i < NU ? u : xi);
-    return four_turning_check_box(NW, w, speed_box);
+    return four_turning_held_odometry(NU, NW, e->odo_last, u, xi, speed_box, w, held);
 }
 
 /* The newest measurement against the filter's prediction: outside the gate it is treated as

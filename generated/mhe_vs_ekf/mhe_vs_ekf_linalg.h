@@ -161,15 +161,18 @@ static inline int mhe_vs_ekf_check_measurement(int n, const double *y, const int
     return MHE_VS_EKF_OK;
 }
 
-/* Noise sigmas or weights: finite (MHE_VS_EKF_NOT_FINITE) and positive (MHE_VS_EKF_BAD_ARGUMENT). */
-static inline int mhe_vs_ekf_check_positive(int n, const double *v)
+/* The odometry w = [u; xi] of one sample (nu robot speeds, nw in all): a NULL part held at
+ * last's values (held[i] 1); w within box (mhe_vs_ekf_check_box). */
+static inline int mhe_vs_ekf_held_odometry(int nu, int nw, const double *last, const double *u,
+                                    const double *xi, const double *box, double *w, int *held)
 {
     int i;
-    if (!mhe_vs_ekf_all_finite(n, v)) return MHE_VS_EKF_NOT_FINITE;
-    for (i = 0; i < n; ++i) {
-        if (!(v[i] > 0.0)) return MHE_VS_EKF_BAD_ARGUMENT;
+    for (i = 0; i < nw; ++i) {
+        const double *part = i < nu ? u : xi;
+        held[i] = part == NULL;
+        w[i] = part ? part[i < nu ? i : i - nu] : last[i];
     }
-    return MHE_VS_EKF_OK;
+    return mhe_vs_ekf_check_box(nw, w, box);
 }
 
 /* A sigma below this fraction of its box is refused: its weight would overflow the solvers. */

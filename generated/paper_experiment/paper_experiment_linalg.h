@@ -161,15 +161,18 @@ static inline int paper_experiment_check_measurement(int n, const double *y, con
     return PAPER_EXPERIMENT_OK;
 }
 
-/* Noise sigmas or weights: finite (PAPER_EXPERIMENT_NOT_FINITE) and positive (PAPER_EXPERIMENT_BAD_ARGUMENT). */
-static inline int paper_experiment_check_positive(int n, const double *v)
+/* The odometry w = [u; xi] of one sample (nu robot speeds, nw in all): a NULL part held at
+ * last's values (held[i] 1); w within box (paper_experiment_check_box). */
+static inline int paper_experiment_held_odometry(int nu, int nw, const double *last, const double *u,
+                                    const double *xi, const double *box, double *w, int *held)
 {
     int i;
-    if (!paper_experiment_all_finite(n, v)) return PAPER_EXPERIMENT_NOT_FINITE;
-    for (i = 0; i < n; ++i) {
-        if (!(v[i] > 0.0)) return PAPER_EXPERIMENT_BAD_ARGUMENT;
+    for (i = 0; i < nw; ++i) {
+        const double *part = i < nu ? u : xi;
+        held[i] = part == NULL;
+        w[i] = part ? part[i < nu ? i : i - nu] : last[i];
     }
-    return PAPER_EXPERIMENT_OK;
+    return paper_experiment_check_box(nw, w, box);
 }
 
 /* A sigma below this fraction of its box is refused: its weight would overflow the solvers. */

@@ -115,16 +115,14 @@ static int odometry(const EKF *e, const double *u, const double *xi, double *w, 
                     int *held)
 {
     const double inflate = HOLD_SIGMA_FACTOR * HOLD_SIGMA_FACTOR;
-    int i;
-    memcpy(w, e->w_last, sizeof(e->w_last));
-    memcpy(var, e->odometry_var, sizeof(e->odometry_var));
-    if (u) memcpy(w, u, sizeof(double) * NU);
-    if (xi) memcpy(w + NU, xi, sizeof(double) * (NW - NU));
+    int flags[NW], i;
+    const int status = twenty_crossing_held_odometry(NU, NW, e->w_last, u, xi, speed_box, w, flags);
+    *held = 0;
     for (i = 0; i < NW; ++i) {
-        if (!(i < NU ? u : xi)) var[i] *= inflate;
+        var[i] = flags[i] ? e->odometry_var[i] * inflate : e->odometry_var[i];
+        *held |= flags[i];
     }
-    *held = !u || (NW > NU && !xi);
-    return twenty_crossing_check_box(NW, w, speed_box);
+    return status;
 }
 
 /* A result the filter may keep: finite, the estimate inside its box. */
