@@ -29,7 +29,7 @@ struct MRS_WS_TYPE {
     double odo[MRS_WS_NE][MRS_WS_NW];
     int oheld[MRS_WS_NE][MRS_WS_NW];               /* 1: odometry missing, held (inflated) */
     double odo_last[MRS_WS_NW];                    /* the last odometry: held when missing */
-    int gated, held;                                /* counts since init */
+    int gated, held, reacquired;                    /* counts since init */
     mrs_gate_state gate;                            /* its state across samples */
     /* the last good iterate and estimate: restored when a step fails or diverges */
     double x_good[MRS_WS_NE + 1][MRS_WS_NX];

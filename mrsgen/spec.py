@@ -83,8 +83,17 @@ class Sensors(Strict):
     elevation_sigma: Positive | None = None
     odometry_sigma: dict[str, Positive]
     observer_odometry_sigma: dict[str, Positive] = Field(default_factory=dict)
-    # the sensor's physical range: a measured range outside (0, max_range] is refused
+    # the sensor's physical range: a measured range outside [min_range, max_range] is refused
+    # (below the floor a range is no measurement of a robot, and its Jacobian breaks down)
+    min_range: Positive = 0.01
     max_range: Positive = 50.0
+
+    @model_validator(mode="after")
+    def _range_floor_below_range(self) -> Sensors:
+        if self.min_range >= self.max_range:
+            raise ValueError(f"expected min_range below max_range ({self.max_range} m), found "
+                             f"min_range: {self.min_range}")
+        return self
 
 
 class InitialUncertainty(Strict):

@@ -41,13 +41,7 @@ TARGETS = [
     ("nmpc", "paper_experiment", "nmpc"),
 ]
 IDS = [f"{kind}-{name}-{solver}" for kind, name, solver in TARGETS]
-#: open findings (see the issue note), left out here rather than passed: the EKF target finds
-#: an update that fails for good (NOT_POSITIVE_DEFINITE) after hostile noise, and the gcc
-#: driver's fixed stream on the paper_experiment station an estimate outside MAX_STATE with OK
-OPEN = [("ekf", "paper_sim", "R1_ekf")]
-#: and libFuzzer's seed-1 stream on the MHE an input that fails it (open as well)
-OPEN_LIBFUZZER = [*OPEN, ("mhe", "paper_sim", "R1_mhe")]
-DRIVER_TARGETS = [t for t in TARGETS if t not in OPEN and t[:2] != ("station", "paper_experiment")]
+DRIVER_TARGETS = TARGETS
 DRIVER_IDS = [f"{kind}-{name}-{solver}" for kind, name, solver in DRIVER_TARGETS]
 
 
@@ -127,10 +121,7 @@ def test_random_call_sequences_under_the_sanitizers(tmp_path, shared_build, kind
     assert done == DRIVER_INPUTS
 
 
-@pytest.mark.parametrize(("kind", "name", "solver"),
-                         [t for t in TARGETS if t not in OPEN_LIBFUZZER],
-                         ids=[i for t, i in zip(TARGETS, IDS, strict=True)
-                              if t not in OPEN_LIBFUZZER])
+@pytest.mark.parametrize(("kind", "name", "solver"), TARGETS, ids=IDS)
 def test_libfuzzer_finds_nothing(tmp_path, shared_build, kind, name, solver):
     clang = shutil.which("clang")
     if clang is None:

@@ -121,7 +121,8 @@ def test_outliers_are_gated_and_missing_odometry_held(tmp_path, small_spec_data)
     log = run(spec, 3, faults=Faults(outliers=0.2, odometry_dropouts=0.2))
     faults = results(log)["faults"]
     names = [r.name for r in spec.observed]
-    assert set(faults["gated"]) == set(names) == set(faults["held"])
+    assert set(faults["gated"]) == set(names) == set(faults["held"]) == set(faults["reacquired"])
+    assert sum(faults["reacquired"].values()) == 0  # outliers are gated, never a new start
     assert 0 < sum(faults["gated"].values()) <= faults["outliers"]
     held = int(np.sum(~log.inputs["odometry_valid"][1:]))  # the first sample has no odometry
     assert sum(faults["held"].values()) == held == faults["odometry_dropouts"] - int(

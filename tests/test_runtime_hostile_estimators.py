@@ -78,7 +78,9 @@ def started_ekf(package, data, samples=15):
 
 
 BAD_RANGES = [(100.0, "OUT_OF_RANGE"), (1e300, "OUT_OF_RANGE"), (0.0, "OUT_OF_RANGE"),
-              (-1.0, "OUT_OF_RANGE"), (np.nan, "NOT_FINITE"), (np.inf, "NOT_FINITE")]
+              (-1.0, "OUT_OF_RANGE"), (np.nan, "NOT_FINITE"), (np.inf, "NOT_FINITE"),
+              # below the sensor's floor (min_range, 0.01 m): the Jacobian of h breaks down
+              (1e-310, "OUT_OF_RANGE"), (1e-8, "OUT_OF_RANGE"), (0.0099, "OUT_OF_RANGE")]
 
 
 # ---- MHE ----
@@ -123,6 +125,51 @@ def test_mhe_start_from_range_zero_is_refused(package, data):
     assert mhe.preparation() == mhe.status_codes.NOT_STARTED
     assert mhe.start(data[1][0]) == mhe.status_codes.OK
     assert mhe_steps(mhe, data, 1, 20) < SANE_M
+
+
+@pytest.mark.parametrize("tiny", [1e-310, 1e-100, 1e-8])
+def test_a_start_below_the_range_floor_is_refused(package, data, tiny):
+    """A start from a range of 1e-310 .. 1e-8 was taken: the EKF's updates failed for good
+    afterwards, the MHE's covariance came out with a negative variance."""
+    for solver in (package.mhe("A"), package.ekf("A")):
+        before = snapshot(solver)
+        assert solver.start([tiny, 0.3]) == solver.status_codes.OUT_OF_RANGE
+        assert snapshot(solver) == before
+        assert solver.start(data[1][0]) == solver.status_codes.OK
+        assert np.all(np.diag(solver.P) > 0.0)
+
+
+def test_mhe_at_its_heading_box_recovers(package, data):
+    """A heading set at the box's edge (1e6 rad) froze the estimate: every feedback DIVERGED.
+    Now the window that cannot take a valid measurement starts again from it."""
+    mhe = started_mhe(package, data)
+    s = mhe.status_codes
+    assert mhe.set_heading(mhe.problem.state_box[2]) == s.OK
+    xs, ys, odo = data
+    statuses = []
+    for k in range(15, 25):
+        assert mhe.preparation() in (s.OK, s.DIVERGED)
+        statuses.append(mhe.feedback(ys[k], odo[k - 1][:2], odo[k - 1][2:]))
+    assert statuses == [s.OK] * 10
+    assert mhe.reacquired >= 1
+    assert np.linalg.norm(mhe.x[:2] - xs[24][:2]) < SANE_M
+
+
+def test_mhe_heading_of_a_still_robot_stays_bounded(package):
+    """A still robot (zero odometry) whose measurement jumps by 1.8 m: the heading is not
+    observable, and the real-time iteration's full steps turned it by tens of radians a sample
+    (17, 77, -26, 66 rad). Steps are shortened to half a turn: it stays within a turn."""
+    mhe = package.mhe("A")
+    s = mhe.status_codes
+    assert mhe.start([3.457, 0.0]) == s.OK
+    headings = []
+    for k in range(30):
+        assert mhe.preparation() == s.OK
+        y = None if k == 3 else [1.689, 0.286]
+        assert mhe.feedback(y, [0.0, 0.0], [0.0, 0.0]) == s.OK
+        headings.append(mhe.x[2])
+    assert np.max(np.abs(headings)) < 2.0 * np.pi
+    assert np.all(np.isfinite(mhe.P)) and np.all(np.diag(mhe.P) > 0.0)
 
 
 def test_mhe_setters_refuse_nonsense(package, data):
@@ -305,6 +352,32 @@ def test_ekf_gated_outlier_and_held_odometry(package, data):
     assert hit.held == 1
     assert hit.update(data[1][16]) == hit.status_codes.OK
     assert ekf_steps(hit, data, 17, 25) < SANE_M
+
+
+@pytest.mark.parametrize("far", [60.0, 99.0])
+def test_ekf_far_off_takes_the_measurement_again(package, data, far):
+    """An estimate 60-100 m off: once the gate let the measurements through, the full-gain update
+    left the box and every update failed (DIVERGED) for good. Now the filter starts again from
+    the measurement."""
+    ekf = package.ekf("A")
+    s = ekf.status_codes
+    assert ekf.set_state([far, 0.0, 0.0], 0.01 * np.eye(3)) == s.OK
+    xs, ys, odo = data
+    for k in range(1, 15):
+        assert ekf.predict(odo[k - 1][:2], odo[k - 1][2:]) == s.OK
+        assert ekf.update(ys[k]) == s.OK
+    assert np.linalg.norm(ekf.x[:2] - xs[14][:2]) < SANE_M
+
+
+def test_ekf_on_the_observer_takes_the_measurement_again(package, data):
+    """A state on the observer (x = y = 0): h(x) has no Jacobian there and every update failed
+    (NOT_POSITIVE_DEFINITE) for good."""
+    ekf = package.ekf("A")
+    s = ekf.status_codes
+    assert ekf.set_state([0.0, 0.0, 0.0], 0.01 * np.eye(3)) == s.OK
+    assert ekf.update(data[1][1]) == s.OK
+    assert ekf.reacquired == 1
+    assert ekf_steps(ekf, data, 2, 15) < SANE_M
 
 
 def test_ekf_prediction_out_of_its_box_recovers_on_the_next_measurements(package, data):

@@ -168,3 +168,13 @@ def test_mixed_speed_sets_are_refused_at_the_robot_not_at_the_weights(tmp_path):
     assert result.exit_code == 2
     assert result.output.startswith(f"{path}: observed[1].holonomic: expected every observed")
     assert "controller.R" not in result.output and len(result.output.splitlines()) == 1
+
+
+def test_range_floor_must_be_below_the_range(tmp_path):
+    data = copy.deepcopy(SMALL_GROUND)
+    data["sensors"]["min_range"] = 60.0
+    with pytest.raises(SpecError) as err:
+        load_spec(write_spec(tmp_path / "s.yaml", data))
+    message = str(err.value)
+    assert "s.yaml" in message and "sensors" in message and "min_range" in message
+    assert load_spec(EXAMPLES / "paper_sim.yaml").sensors.min_range == 0.01  # the default

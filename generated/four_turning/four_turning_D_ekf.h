@@ -32,7 +32,7 @@ typedef struct four_turning_D_ekf four_turning_D_ekf;
 
 /* Every call takes e non-NULL (FOUR_TURNING_NULL_ARGUMENT otherwise; the getters then return 0 or do
  * nothing); a call that returns anything but FOUR_TURNING_OK has changed nothing in e. The boxes it
- * checks: ranges in (0, 50.0] m; angles any finite value; odometry |speed| <= the
+ * checks: ranges in [0.01, 50.0] m; angles any finite value; odometry |speed| <= the
  * speed box (6.0, 6.0, 7.0, 250.0, 250.0, 15.707963267948966: ODOMETRY_SPEED_FACTOR times the robot's limit, the
  * observer's from max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0). */
 size_t four_turning_D_ekf_sizeof(void);
@@ -73,16 +73,23 @@ int four_turning_D_ekf_predict(four_turning_D_ekf *e, const double *u, const dou
  * 40.12999908240042 (the chi-square quantile of the spec's gate_probability) is an outlier:
  * treated as missing, FOUR_TURNING_OK, counted by gated(); after FOUR_TURNING_GATE_PATIENCE gated in a row the
  * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
+ * An estimate that cannot take a valid measurement (the update is not finite, not positive
+ * definite or leaves the state box: an estimate far off, on a singularity of h, or a covariance
+ * gone bad) is given up: the filter starts again from the measurement, as start() does
+ * (FOUR_TURNING_OK, counted by reacquired()).
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_FINITE,
- * FOUR_TURNING_OUT_OF_RANGE, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_DIVERGED (nothing changed). */
+ * FOUR_TURNING_OUT_OF_RANGE (nothing changed; also when the measurement's pose is outside the state
+ * box after a failed update). */
 int four_turning_D_ekf_update(four_turning_D_ekf *e, const double *y);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void four_turning_D_ekf_get(four_turning_D_ekf const *e, double *x, double *P);
 /* Seconds spent in the last predict or update that got past its argument checks. */
 double four_turning_D_ekf_solve_time(four_turning_D_ekf const *e);
-/* Measurements refused by the innovation gate, and predictions with held odometry, since init. */
+/* Measurements refused by the innovation gate, predictions with held odometry, and updates that
+ * started the filter again from the measurement, since init. */
 int four_turning_D_ekf_gated(four_turning_D_ekf const *e);
 int four_turning_D_ekf_held(four_turning_D_ekf const *e);
+int four_turning_D_ekf_reacquired(four_turning_D_ekf const *e);
 /* cffi-end */
 
 /* The workspace: all the filter's memory (several live side by side, nothing is global). Its

@@ -69,9 +69,11 @@ int four_turning_D_estimator_started(four_turning_D_estimator const *e);
 int four_turning_D_estimator_hypotheses(four_turning_D_estimator const *e);
 int four_turning_D_estimator_reductions(four_turning_D_estimator const *e);
 int four_turning_D_estimator_reduction_iterations(four_turning_D_estimator const *e);
-/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry. */
+/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry,
+ * feedbacks that gave an estimate up and started it again from the measurement. */
 int four_turning_D_estimator_gated(four_turning_D_estimator const *e);
 int four_turning_D_estimator_held(four_turning_D_estimator const *e);
+int four_turning_D_estimator_reacquired(four_turning_D_estimator const *e);
 double four_turning_D_estimator_cost(four_turning_D_estimator const *e);
 /* Seconds spent in the last start or feedback, and in the last preparation. */
 double four_turning_D_estimator_feedback_time(four_turning_D_estimator const *e);

@@ -29,7 +29,7 @@ struct FOUR_TURNING_WS_TYPE {
     double odo[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];
     int oheld[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];               /* 1: odometry missing, held (inflated) */
     double odo_last[FOUR_TURNING_WS_NW];                    /* the last odometry: held when missing */
-    int gated, held;                                /* counts since init */
+    int gated, held, reacquired;                    /* counts since init */
     four_turning_gate_state gate;                            /* its state across samples */
     /* the last good iterate and estimate: restored when a step fails or diverges */
     double x_good[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];

@@ -114,9 +114,11 @@ int four_turning_station_estimator_failures(four_turning_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int four_turning_station_reduction_iterations(four_turning_station const *st, int robot);
-/* Since init: robot's measurements refused by its innovation gate, and its samples with held
- * (missing) odometry. Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_BAD_ARGUMENT (no such robot). */
-int four_turning_station_data_counts(four_turning_station const *st, int robot, int *gated, int *held);
+/* Since init: robot's measurements refused by its innovation gate, its samples with held
+ * (missing) odometry, and its estimator's feedbacks that gave the estimate up and started it
+ * again from the measurement. Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_BAD_ARGUMENT (no
+ * such robot). */
+int four_turning_station_data_counts(four_turning_station const *st, int robot, int *gated, int *held, int *reacquired);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double four_turning_station_step_time(four_turning_station const *st);

@@ -69,9 +69,11 @@ int mhe_vs_ekf_R1_estimator_started(mhe_vs_ekf_R1_estimator const *e);
 int mhe_vs_ekf_R1_estimator_hypotheses(mhe_vs_ekf_R1_estimator const *e);
 int mhe_vs_ekf_R1_estimator_reductions(mhe_vs_ekf_R1_estimator const *e);
 int mhe_vs_ekf_R1_estimator_reduction_iterations(mhe_vs_ekf_R1_estimator const *e);
-/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry. */
+/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry,
+ * feedbacks that gave an estimate up and started it again from the measurement. */
 int mhe_vs_ekf_R1_estimator_gated(mhe_vs_ekf_R1_estimator const *e);
 int mhe_vs_ekf_R1_estimator_held(mhe_vs_ekf_R1_estimator const *e);
+int mhe_vs_ekf_R1_estimator_reacquired(mhe_vs_ekf_R1_estimator const *e);
 double mhe_vs_ekf_R1_estimator_cost(mhe_vs_ekf_R1_estimator const *e);
 /* Seconds spent in the last start or feedback, and in the last preparation. */
 double mhe_vs_ekf_R1_estimator_feedback_time(mhe_vs_ekf_R1_estimator const *e);

@@ -32,7 +32,7 @@ typedef struct mhe_vs_ekf_R2_ekf mhe_vs_ekf_R2_ekf;
 
 /* Every call takes e non-NULL (MHE_VS_EKF_NULL_ARGUMENT otherwise; the getters then return 0 or do
  * nothing); a call that returns anything but MHE_VS_EKF_OK has changed nothing in e. The boxes it
- * checks: ranges in (0, 50.0] m; angles any finite value; odometry |speed| <= the
+ * checks: ranges in [0.01, 50.0] m; angles any finite value; odometry |speed| <= the
  * speed box (6.0, 6.0, 6.0, 7.0, 500.0, 500.0, 31.41592653589793: ODOMETRY_SPEED_FACTOR times the robot's limit, the
  * observer's from max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0). */
 size_t mhe_vs_ekf_R2_ekf_sizeof(void);
@@ -73,16 +73,23 @@ int mhe_vs_ekf_R2_ekf_predict(mhe_vs_ekf_R2_ekf *e, const double *u, const doubl
  * 40.12999908240042 (the chi-square quantile of the spec's gate_probability) is an outlier:
  * treated as missing, MHE_VS_EKF_OK, counted by gated(); after MHE_VS_EKF_GATE_PATIENCE gated in a row the
  * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
+ * An estimate that cannot take a valid measurement (the update is not finite, not positive
+ * definite or leaves the state box: an estimate far off, on a singularity of h, or a covariance
+ * gone bad) is given up: the filter starts again from the measurement, as start() does
+ * (MHE_VS_EKF_OK, counted by reacquired()).
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_FINITE,
- * MHE_VS_EKF_OUT_OF_RANGE, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_DIVERGED (nothing changed). */
+ * MHE_VS_EKF_OUT_OF_RANGE (nothing changed; also when the measurement's pose is outside the state
+ * box after a failed update). */
 int mhe_vs_ekf_R2_ekf_update(mhe_vs_ekf_R2_ekf *e, const double *y);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void mhe_vs_ekf_R2_ekf_get(mhe_vs_ekf_R2_ekf const *e, double *x, double *P);
 /* Seconds spent in the last predict or update that got past its argument checks. */
 double mhe_vs_ekf_R2_ekf_solve_time(mhe_vs_ekf_R2_ekf const *e);
-/* Measurements refused by the innovation gate, and predictions with held odometry, since init. */
+/* Measurements refused by the innovation gate, predictions with held odometry, and updates that
+ * started the filter again from the measurement, since init. */
 int mhe_vs_ekf_R2_ekf_gated(mhe_vs_ekf_R2_ekf const *e);
 int mhe_vs_ekf_R2_ekf_held(mhe_vs_ekf_R2_ekf const *e);
+int mhe_vs_ekf_R2_ekf_reacquired(mhe_vs_ekf_R2_ekf const *e);
 /* cffi-end */
 
 /* The workspace: all the filter's memory (several live side by side, nothing is global). Its

@@ -41,7 +41,7 @@ typedef struct mhe_vs_ekf_R2_mhe mhe_vs_ekf_R2_mhe;
 
 /* Every call takes e non-NULL (MHE_VS_EKF_NULL_ARGUMENT otherwise; the getters then return 0 or do
  * nothing); other pointers must be given unless a call says NULL is allowed. A call refused for its
- * arguments or its call order changes nothing in e. The boxes: ranges in (0, 50.0] m,
+ * arguments or its call order changes nothing in e. The boxes: ranges in [0.01, 50.0] m,
  * angles any finite value; odometry |speed| <= (6.0, 6.0, 6.0, 7.0, 500.0, 500.0, 31.41592653589793) (robot's: ODOMETRY_SPEED_FACTOR
  * times its limit; observer's: max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0)
  * (positions 2 max_range, the heading only finite-ish). */
@@ -94,10 +94,16 @@ int mhe_vs_ekf_R2_mhe_preparation(mhe_vs_ekf_R2_mhe *e);
  * (counted by gated(); its cost counts as that threshold); after MHE_VS_EKF_GATE_PATIENCE gated in a
  * row the gate is suspended until as many pass it in a row
  * (no lockout of an estimate that is off).
+ * The real-time step turns no heading by more than half a turn (shortened, same direction): a robot
+ * that barely moves says little about its heading.
+ * A window that cannot take a valid measurement (the step fails or leaves the state box: an
+ * estimate far off, a covariance gone bad) is given up and started again from the measurement,
+ * as start() does (MHE_VS_EKF_OK, counted by reacquired()).
  * Returns MHE_VS_EKF_OK; refused with nothing changed: MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED,
- * MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE; the sample taken without its
- * measurement, the estimate the prediction (the last good iterate kept): MHE_VS_EKF_NOT_POSITIVE_DEFINITE,
- * MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_DIVERGED (the step left the state box or is not finite). */
+ * MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE; without a measurement (y NULL)
+ * the sample taken without it, the estimate the prediction (the last good iterate kept):
+ * MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_DIVERGED (the step left the state box
+ * or is not finite). */
 int mhe_vs_ekf_R2_mhe_feedback(mhe_vs_ekf_R2_mhe *e, const double *y, const double *u, const double *xi);
 /* Gauss-Newton on the current window to convergence (step < tol) or max_iter iterations, with
  * backtracking on an l1 merit function (the real-time iteration takes full steps); max_iter in
@@ -124,9 +130,11 @@ int mhe_vs_ekf_R2_mhe_last_iterations(mhe_vs_ekf_R2_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double mhe_vs_ekf_R2_mhe_preparation_time(mhe_vs_ekf_R2_mhe const *e);
 double mhe_vs_ekf_R2_mhe_feedback_time(mhe_vs_ekf_R2_mhe const *e);
-/* Measurements refused by the innovation gate, and samples with held odometry, since init. */
+/* Measurements refused by the innovation gate, samples with held odometry, and feedbacks that
+ * started the window again from the measurement, since init. */
 int mhe_vs_ekf_R2_mhe_gated(mhe_vs_ekf_R2_mhe const *e);
 int mhe_vs_ekf_R2_mhe_held(mhe_vs_ekf_R2_mhe const *e);
+int mhe_vs_ekf_R2_mhe_reacquired(mhe_vs_ekf_R2_mhe const *e);
 /* cffi-end */
 
 /* The workspace: all the estimator's memory (several live side by side, nothing is global).

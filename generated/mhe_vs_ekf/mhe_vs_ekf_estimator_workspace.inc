@@ -17,6 +17,7 @@ struct MHE_VS_EKF_WS_TYPE {
     int status;                /* of the last call */
     int reductions;            /* times the hypotheses were reduced to one */
     int gated, held;           /* measurements gated, samples of held odometry, since init */
+    int reacquired;            /* feedbacks that started an MHE or the EKF again from y */
     int phase;                 /* hypotheses, their convergence, restarts, a single MHE */
     int task;                  /* the hypothesis converging, or the restart in work */
     int task_iterations;       /* Gauss-Newton iterations spent on the current task */

@@ -29,7 +29,7 @@ struct MHE_VS_EKF_WS_TYPE {
     double odo[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];
     int oheld[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];               /* 1: odometry missing, held (inflated) */
     double odo_last[MHE_VS_EKF_WS_NW];                    /* the last odometry: held when missing */
-    int gated, held;                                /* counts since init */
+    int gated, held, reacquired;                    /* counts since init */
     mhe_vs_ekf_gate_state gate;                            /* its state across samples */
     /* the last good iterate and estimate: restored when a step fails or diverges */
     double x_good[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX];

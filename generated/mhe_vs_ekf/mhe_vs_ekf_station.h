@@ -111,9 +111,11 @@ int mhe_vs_ekf_station_estimator_failures(mhe_vs_ekf_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int mhe_vs_ekf_station_reduction_iterations(mhe_vs_ekf_station const *st, int robot);
-/* Since init: robot's measurements refused by its innovation gate, and its samples with held
- * (missing) odometry. Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_BAD_ARGUMENT (no such robot). */
-int mhe_vs_ekf_station_data_counts(mhe_vs_ekf_station const *st, int robot, int *gated, int *held);
+/* Since init: robot's measurements refused by its innovation gate, its samples with held
+ * (missing) odometry, and its estimator's feedbacks that gave the estimate up and started it
+ * again from the measurement. Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_BAD_ARGUMENT (no
+ * such robot). */
+int mhe_vs_ekf_station_data_counts(mhe_vs_ekf_station const *st, int robot, int *gated, int *held, int *reacquired);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double mhe_vs_ekf_station_step_time(mhe_vs_ekf_station const *st);

@@ -69,9 +69,11 @@ int paper_experiment_R1_estimator_started(paper_experiment_R1_estimator const *e
 int paper_experiment_R1_estimator_hypotheses(paper_experiment_R1_estimator const *e);
 int paper_experiment_R1_estimator_reductions(paper_experiment_R1_estimator const *e);
 int paper_experiment_R1_estimator_reduction_iterations(paper_experiment_R1_estimator const *e);
-/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry. */
+/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry,
+ * feedbacks that gave an estimate up and started it again from the measurement. */
 int paper_experiment_R1_estimator_gated(paper_experiment_R1_estimator const *e);
 int paper_experiment_R1_estimator_held(paper_experiment_R1_estimator const *e);
+int paper_experiment_R1_estimator_reacquired(paper_experiment_R1_estimator const *e);
 double paper_experiment_R1_estimator_cost(paper_experiment_R1_estimator const *e);
 /* Seconds spent in the last start or feedback, and in the last preparation. */
 double paper_experiment_R1_estimator_feedback_time(paper_experiment_R1_estimator const *e);

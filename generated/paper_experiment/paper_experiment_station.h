@@ -112,9 +112,11 @@ int paper_experiment_station_estimator_failures(paper_experiment_station const *
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int paper_experiment_station_reduction_iterations(paper_experiment_station const *st, int robot);
-/* Since init: robot's measurements refused by its innovation gate, and its samples with held
- * (missing) odometry. Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_BAD_ARGUMENT (no such robot). */
-int paper_experiment_station_data_counts(paper_experiment_station const *st, int robot, int *gated, int *held);
+/* Since init: robot's measurements refused by its innovation gate, its samples with held
+ * (missing) odometry, and its estimator's feedbacks that gave the estimate up and started it
+ * again from the measurement. Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_BAD_ARGUMENT (no
+ * such robot). */
+int paper_experiment_station_data_counts(paper_experiment_station const *st, int robot, int *gated, int *held, int *reacquired);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double paper_experiment_station_step_time(paper_experiment_station const *st);

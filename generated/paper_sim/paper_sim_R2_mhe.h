@@ -41,7 +41,7 @@ typedef struct paper_sim_R2_mhe paper_sim_R2_mhe;
 
 /* Every call takes e non-NULL (PAPER_SIM_NULL_ARGUMENT otherwise; the getters then return 0 or do
  * nothing); other pointers must be given unless a call says NULL is allowed. A call refused for its
- * arguments or its call order changes nothing in e. The boxes: ranges in (0, 50.0] m,
+ * arguments or its call order changes nothing in e. The boxes: ranges in [0.01, 50.0] m,
  * angles any finite value; odometry |speed| <= (6.0, 6.0, 7.0, 250.0, 250.0, 15.707963267948966) (robot's: ODOMETRY_SPEED_FACTOR
  * times its limit; observer's: max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0)
  * (positions 2 max_range, the heading only finite-ish). */
@@ -94,10 +94,16 @@ int paper_sim_R2_mhe_preparation(paper_sim_R2_mhe *e);
  * (counted by gated(); its cost counts as that threshold); after PAPER_SIM_GATE_PATIENCE gated in a
  * row the gate is suspended until as many pass it in a row
  * (no lockout of an estimate that is off).
+ * The real-time step turns no heading by more than half a turn (shortened, same direction): a robot
+ * that barely moves says little about its heading.
+ * A window that cannot take a valid measurement (the step fails or leaves the state box: an
+ * estimate far off, a covariance gone bad) is given up and started again from the measurement,
+ * as start() does (PAPER_SIM_OK, counted by reacquired()).
  * Returns PAPER_SIM_OK; refused with nothing changed: PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_STARTED,
- * PAPER_SIM_NOT_PREPARED, PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE; the sample taken without its
- * measurement, the estimate the prediction (the last good iterate kept): PAPER_SIM_NOT_POSITIVE_DEFINITE,
- * PAPER_SIM_NOT_FINITE, PAPER_SIM_DIVERGED (the step left the state box or is not finite). */
+ * PAPER_SIM_NOT_PREPARED, PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE; without a measurement (y NULL)
+ * the sample taken without it, the estimate the prediction (the last good iterate kept):
+ * PAPER_SIM_NOT_POSITIVE_DEFINITE, PAPER_SIM_NOT_FINITE, PAPER_SIM_DIVERGED (the step left the state box
+ * or is not finite). */
 int paper_sim_R2_mhe_feedback(paper_sim_R2_mhe *e, const double *y, const double *u, const double *xi);
 /* Gauss-Newton on the current window to convergence (step < tol) or max_iter iterations, with
  * backtracking on an l1 merit function (the real-time iteration takes full steps); max_iter in
@@ -124,9 +130,11 @@ int paper_sim_R2_mhe_last_iterations(paper_sim_R2_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double paper_sim_R2_mhe_preparation_time(paper_sim_R2_mhe const *e);
 double paper_sim_R2_mhe_feedback_time(paper_sim_R2_mhe const *e);
-/* Measurements refused by the innovation gate, and samples with held odometry, since init. */
+/* Measurements refused by the innovation gate, samples with held odometry, and feedbacks that
+ * started the window again from the measurement, since init. */
 int paper_sim_R2_mhe_gated(paper_sim_R2_mhe const *e);
 int paper_sim_R2_mhe_held(paper_sim_R2_mhe const *e);
+int paper_sim_R2_mhe_reacquired(paper_sim_R2_mhe const *e);
 /* cffi-end */
 
 /* The workspace: all the estimator's memory (several live side by side, nothing is global).

@@ -149,14 +149,15 @@ static inline int paper_sim_check_box(int n, const double *x, const double *box)
 }
 
 /* A measurement [range, angles...]: finite (PAPER_SIM_NOT_FINITE) and every range row (angle_row 0)
- * in (0, max_range] (PAPER_SIM_OUT_OF_RANGE); angles may be any finite value (wrapped where compared). */
+ * in [min_range, max_range] (PAPER_SIM_OUT_OF_RANGE); angles may be any finite value (wrapped where
+ * compared). */
 static inline int paper_sim_check_measurement(int n, const double *y, const int *angle_row,
-                                        double max_range)
+                                        double min_range, double max_range)
 {
     int i;
     if (!paper_sim_all_finite(n, y)) return PAPER_SIM_NOT_FINITE;
     for (i = 0; i < n; ++i) {
-        if (!angle_row[i] && !(y[i] > 0.0 && y[i] <= max_range)) return PAPER_SIM_OUT_OF_RANGE;
+        if (!angle_row[i] && !(y[i] >= min_range && y[i] <= max_range)) return PAPER_SIM_OUT_OF_RANGE;
     }
     return PAPER_SIM_OK;
 }

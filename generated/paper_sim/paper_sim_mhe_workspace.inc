@@ -29,7 +29,7 @@ struct PAPER_SIM_WS_TYPE {
     double odo[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];
     int oheld[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];               /* 1: odometry missing, held (inflated) */
     double odo_last[PAPER_SIM_WS_NW];                    /* the last odometry: held when missing */
-    int gated, held;                                /* counts since init */
+    int gated, held, reacquired;                    /* counts since init */
     paper_sim_gate_state gate;                            /* its state across samples */
     /* the last good iterate and estimate: restored when a step fails or diverges */
     double x_good[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];

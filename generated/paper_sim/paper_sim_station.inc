@@ -437,11 +437,12 @@ int STATION_FN(reduction_iterations)(STATION const *st, int robot)
     }
 }
 
-int STATION_FN(data_counts)(STATION const *st, int robot, int *gated, int *held)
+int STATION_FN(data_counts)(STATION const *st, int robot, int *gated, int *held, int *reacquired)
 {
-    if (!st || !gated || !held) return PAPER_SIM_NULL_ARGUMENT;
+    if (!st || !gated || !held || !reacquired) return PAPER_SIM_NULL_ARGUMENT;
     switch (robot) {
-#define X(index, E, member) case index: *gated = E##_gated(&st->member); *held = E##_held(&st->member); return PAPER_SIM_OK;
+#define X(index, E, member) case index: *gated = E##_gated(&st->member); *held = E##_held(&st->member); \
+                            *reacquired = E##_reacquired(&st->member); return PAPER_SIM_OK;
     ROBOTS(X)
 #undef X
     default: return PAPER_SIM_BAD_ARGUMENT;

@@ -32,7 +32,7 @@ typedef struct paper_sim_case2_R2_ekf paper_sim_case2_R2_ekf;
 
 /* Every call takes e non-NULL (PAPER_SIM_CASE2_NULL_ARGUMENT otherwise; the getters then return 0 or do
  * nothing); a call that returns anything but PAPER_SIM_CASE2_OK has changed nothing in e. The boxes it
- * checks: ranges in (0, 50.0] m; angles any finite value; odometry |speed| <= the
+ * checks: ranges in [0.01, 50.0] m; angles any finite value; odometry |speed| <= the
  * speed box (6.0, 6.0, 7.0, 250.0, 250.0, 15.707963267948966: ODOMETRY_SPEED_FACTOR times the robot's limit, the
  * observer's from max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0). */
 size_t paper_sim_case2_R2_ekf_sizeof(void);
@@ -73,16 +73,23 @@ int paper_sim_case2_R2_ekf_predict(paper_sim_case2_R2_ekf *e, const double *u, c
  * 40.12999908240042 (the chi-square quantile of the spec's gate_probability) is an outlier:
  * treated as missing, PAPER_SIM_CASE2_OK, counted by gated(); after PAPER_SIM_CASE2_GATE_PATIENCE gated in a row the
  * gate is suspended until as many pass it in a row (no lockout of an estimate that is off).
+ * An estimate that cannot take a valid measurement (the update is not finite, not positive
+ * definite or leaves the state box: an estimate far off, on a singularity of h, or a covariance
+ * gone bad) is given up: the filter starts again from the measurement, as start() does
+ * (PAPER_SIM_CASE2_OK, counted by reacquired()).
  * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_STARTED, PAPER_SIM_CASE2_NOT_FINITE,
- * PAPER_SIM_CASE2_OUT_OF_RANGE, PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE, PAPER_SIM_CASE2_DIVERGED (nothing changed). */
+ * PAPER_SIM_CASE2_OUT_OF_RANGE (nothing changed; also when the measurement's pose is outside the state
+ * box after a failed update). */
 int paper_sim_case2_R2_ekf_update(paper_sim_case2_R2_ekf *e, const double *y);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void paper_sim_case2_R2_ekf_get(paper_sim_case2_R2_ekf const *e, double *x, double *P);
 /* Seconds spent in the last predict or update that got past its argument checks. */
 double paper_sim_case2_R2_ekf_solve_time(paper_sim_case2_R2_ekf const *e);
-/* Measurements refused by the innovation gate, and predictions with held odometry, since init. */
+/* Measurements refused by the innovation gate, predictions with held odometry, and updates that
+ * started the filter again from the measurement, since init. */
 int paper_sim_case2_R2_ekf_gated(paper_sim_case2_R2_ekf const *e);
 int paper_sim_case2_R2_ekf_held(paper_sim_case2_R2_ekf const *e);
+int paper_sim_case2_R2_ekf_reacquired(paper_sim_case2_R2_ekf const *e);
 /* cffi-end */
 
 /* The workspace: all the filter's memory (several live side by side, nothing is global). Its

@@ -15,6 +15,7 @@ struct PAPER_SIM_CASE2_WS_TYPE {
     int gated;                             /* measurements refused by the gate since init */
     paper_sim_case2_gate_state gate;                   /* the innovation gate's state across samples */
     int held;                              /* predictions with held (missing) odometry */
+    int reacquired;                        /* updates that started again from the measurement */
     double solve_time;                     /* seconds spent in the last call */
 };
 

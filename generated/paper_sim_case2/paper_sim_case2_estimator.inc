@@ -276,7 +276,9 @@ static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const do
     double cost[HYPOTHESES + 1];
     int status[HYPOTHESES + 1], h, best;
     for (h = 0; h < e->live; ++h) {
+        const int reacquired = MHE_CALL(reacquired)(hypothesis(e, h));
         status[h] = MHE_CALL(feedback)(hypothesis(e, h), y, u, xi);
+        e->reacquired += MHE_CALL(reacquired)(hypothesis(e, h)) - reacquired;
         /* while the hypotheses compete a failure counts for this sample; later for good */
         e->failed[h] = (e->phase != PHASE_HYPOTHESES && e->failed[h]) || status[h] != PAPER_SIM_CASE2_OK;
     }
@@ -303,6 +305,7 @@ static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const do
 static int ekf_feedback(ESTIMATOR *e, const double *y, const double *u, const double *xi)
 {
     const int gated = EKF_CALL(gated)(&e->ekf), held = EKF_CALL(held)(&e->ekf);
+    const int reacquired = EKF_CALL(reacquired)(&e->ekf);
     int status = EKF_CALL(predict)(&e->ekf, u, xi);
     if (y) {
         const int st = EKF_CALL(update)(&e->ekf, y);
@@ -310,6 +313,7 @@ static int ekf_feedback(ESTIMATOR *e, const double *y, const double *u, const do
     }
     e->gated += EKF_CALL(gated)(&e->ekf) - gated;
     e->held += EKF_CALL(held)(&e->ekf) - held;
+    e->reacquired += EKF_CALL(reacquired)(&e->ekf) - reacquired;
     e->status = status;
     ++e->samples;
     publish(e);
@@ -364,6 +368,7 @@ int ESTIMATOR_FN(hypotheses)(ESTIMATOR const *e) { return e->kind == PAPER_SIM_C
 int ESTIMATOR_FN(reductions)(ESTIMATOR const *e) { return e->reductions; }
 int ESTIMATOR_FN(gated)(ESTIMATOR const *e) { return e->gated; }
 int ESTIMATOR_FN(held)(ESTIMATOR const *e) { return e->held; }
+int ESTIMATOR_FN(reacquired)(ESTIMATOR const *e) { return e->reacquired; }
 
 int ESTIMATOR_FN(set_startup_budget)(ESTIMATOR *e, int iterations)
 {

@@ -13,7 +13,7 @@
  *   mhe_initial_guess(y, x)       eq. 14: the pose from one measurement
  *   odometry_weight_default[NW], measurement_weight_default[NY], initial_sigma_default[NX],
  *   w_lower[NW], w_upper[NW], bounded[NW], angle_row[NY]   the spec's numbers
- *   MAX_RANGE, speed_box[NW], state_box[NX]   the boxes inputs and the window are checked against
+ *   MIN_RANGE, MAX_RANGE, speed_box[NW], state_box[NX]   the boxes inputs and the window are checked against
  *   GATE_THRESHOLD  chi-square quantile of the innovation gate (0: no gate)
  *   ROBUST, HUBER   1: Huber loss on the measurements beyond HUBER sigmas (IRLS weights rw)
  *   HOLD_SIGMA_FACTOR  missing odometry: the last sample's held, its sigmas times this
@@ -56,6 +56,7 @@
 #define LINE_SEARCH_STEPS 12
 #define BOUND_SLACK 1e-9
 #define HOLD_VARIANCE 1e-12
+#define MAX_HEADING_STEP PAPER_SIM_CASE2_PI   /* rad: half a turn, the most one real-time iteration turns a heading */
 
 static int iterate(MHE *e, int max_iter, double tol);
 
@@ -560,8 +561,9 @@ static int direction(MHE *e)
     return status;
 }
 
-/* iterate += alpha * step (held speeds exactly at their bounds); the result x_q, P_q. */
-static void apply(MHE *e, double alpha)
+/* iterate += alpha * step; land: held speeds and states exactly at their bounds, free states
+ * past theirs put on them (a step that ends the sample's iterations); the result x_q, P_q. */
+static void apply(MHE *e, double alpha, int land)
 {
     int k, i;
     double norm = 0.0;
@@ -572,7 +574,7 @@ static void apply(MHE *e, double alpha)
             double d = e->dx[k][i];
             if (e->xfixed[k][i]) {
                 ++e->active_bounds;
-                if (alpha == 1.0) { /* a held state lands exactly on its bound */
+                if (land) { /* a held state lands exactly on its bound */
                     d = held_step(e, k, i);
                     e->x[k][i] = e->xfixed[k][i] > 0 ? x_upper[i] : x_lower[i];
                 } else {
@@ -580,7 +582,7 @@ static void apply(MHE *e, double alpha)
                 }
             } else {
                 e->x[k][i] += alpha * d;
-                if (alpha == 1.0 && x_bounded[i]) {
+                if (land && x_bounded[i]) {
                     /* still past its bound when the passes ran out: on the bound, held from
                      * here on (the iterated mode's next step starts from that active set) */
                     const double b = e->x[k][i] > x_upper[i] + BOUND_SLACK ? x_upper[i]
@@ -604,7 +606,7 @@ static void apply(MHE *e, double alpha)
         for (i = 0; i < NW; ++i) {
             e->w[k][i] += alpha * e->dw[k][i];
             if (e->fixed[k][i]) {
-                if (alpha == 1.0) e->w[k][i] = e->fixed[k][i] > 0 ? w_upper[i] : w_lower[i];
+                if (land) e->w[k][i] = e->fixed[k][i] > 0 ? w_upper[i] : w_lower[i];
                 ++e->active_bounds;
             }
             if (fabs(e->dw[k][i]) > norm) norm = fabs(e->dw[k][i]);
@@ -615,11 +617,20 @@ static void apply(MHE *e, double alpha)
     memcpy(e->Pq, e->Pf[e->n - 1], sizeof(e->Pq));
 }
 
-/* The full GN step (the real-time iteration's). */
+/* The GN step of the real-time iteration: full, unless it turns a heading by more than
+ * MAX_HEADING_STEP. The heading enters the model only through v cos(phi), v sin(phi): on a robot
+ * that barely moves the linearisation says nothing about it and the full step can turn it by
+ * tens of radians, sample after sample; shortened, the step keeps its direction. */
 static int step(MHE *e)
 {
     const int status = direction(e);
-    if (status == PAPER_SIM_CASE2_OK) apply(e, 1.0);
+    double turn = 0.0;
+    int k;
+    if (status != PAPER_SIM_CASE2_OK) return status;
+    for (k = 0; k < e->n; ++k) {
+        if (fabs(e->dx[k][HEADING]) > turn) turn = fabs(e->dx[k][HEADING]);
+    }
+    apply(e, turn > MAX_HEADING_STEP ? MAX_HEADING_STEP / turn : 1.0, 1);
     return status;
 }
 
@@ -699,13 +710,12 @@ static void clear_sample(MHE *e, int k)
     if (k < NE) memset(e->oheld[k], 0, sizeof(e->oheld[k]));
 }
 
-int MHE_FN(start)(MHE *e, const double *y)
+/* The window of one (checked) measurement: its pose (eq. 14) with the initial covariance,
+ * iterated to convergence. A failure leaves the estimator not started. */
+static int acquire(MHE *e, const double *y)
 {
     double x0[NX];
     int i, status;
-    if (!e || !y) return PAPER_SIM_CASE2_NULL_ARGUMENT;
-    status = paper_sim_case2_check_measurement(NY, y, angle_row, MAX_RANGE);
-    if (status != PAPER_SIM_CASE2_OK) return status;
     mhe_initial_guess(y, x0);
     status = paper_sim_case2_check_box(NX, x0, state_box);
     if (status != PAPER_SIM_CASE2_OK) return status;
@@ -733,6 +743,14 @@ int MHE_FN(start)(MHE *e, const double *y)
     if (status == PAPER_SIM_CASE2_NOT_CONVERGED) status = PAPER_SIM_CASE2_OK;
     e->started = status == PAPER_SIM_CASE2_OK; /* a failed start leaves the estimator not started */
     return status;
+}
+
+int MHE_FN(start)(MHE *e, const double *y)
+{
+    int status;
+    if (!e || !y) return PAPER_SIM_CASE2_NULL_ARGUMENT;
+    status = paper_sim_case2_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);
+    return status == PAPER_SIM_CASE2_OK ? acquire(e, y) : status;
 }
 
 /* Headings of the window (and of the prior mean when prior) after a finite offset or value. */
@@ -960,7 +978,7 @@ int MHE_FN(feedback)(MHE *e, const double *y, const double *u, const double *xi)
     if (!e) return PAPER_SIM_CASE2_NULL_ARGUMENT;
     if (!e->started) return PAPER_SIM_CASE2_NOT_STARTED;
     if (!e->prepared) return PAPER_SIM_CASE2_NOT_PREPARED;
-    if (y && (status = paper_sim_case2_check_measurement(NY, y, angle_row, MAX_RANGE)) != PAPER_SIM_CASE2_OK) return status;
+    if (y && (status = paper_sim_case2_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE)) != PAPER_SIM_CASE2_OK) return status;
     status = odometry(e, u, xi, w, held);
     if (status != PAPER_SIM_CASE2_OK) return status;
     t0 = paper_sim_case2_seconds();
@@ -975,10 +993,16 @@ int MHE_FN(feedback)(MHE *e, const double *y, const double *u, const double *xi)
             if (status == PAPER_SIM_CASE2_NOT_CONVERGED) status = PAPER_SIM_CASE2_OK;
         }
     } else {
-        /* usable fallback: the predicted window, the measurement not used */
+        /* usable fallback: the predicted window, the measurement not used; a window that
+         * cannot take a valid measurement (far off, or a covariance gone bad) is given up and
+         * started again from the measurement */
         restore_good(e);
         e->yvalid[e->n - 1] = 0;
         clear_sample(e, e->n - 1);
+        if (y && acquire(e, y) == PAPER_SIM_CASE2_OK) {
+            ++e->reacquired;
+            status = PAPER_SIM_CASE2_OK;
+        }
     }
     e->linearised = 0;
     e->feedback_time = paper_sim_case2_seconds() - t0;
@@ -1043,6 +1067,11 @@ double MHE_FN(feedback_time)(MHE const *e)
 int MHE_FN(gated)(MHE const *e)
 {
     return e ? e->gated : 0;
+}
+
+int MHE_FN(reacquired)(MHE const *e)
+{
+    return e ? e->reacquired : 0;
 }
 
 int MHE_FN(held)(MHE const *e)

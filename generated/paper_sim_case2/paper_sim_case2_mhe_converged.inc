@@ -89,7 +89,7 @@ static int step_with_line_search(MHE *e, double tol)
         for (i = 0; i < NW; ++i) norm = fabs(e->dw[k][i]) > norm ? fabs(e->dw[k][i]) : norm;
     }
     if (norm < tol) {
-        apply(e, 1.0);
+        apply(e, 1.0, 1);
         e->merit_here = HUGE_VAL;
         return PAPER_SIM_CASE2_OK;
     }
@@ -103,7 +103,7 @@ static int step_with_line_search(MHE *e, double tol)
     memcpy(e->w_save, e->w, sizeof(e->w));
     for (t = 0; t < LINE_SEARCH_STEPS; ++t) {
         double trial;
-        apply(e, alpha);
+        apply(e, alpha, alpha == 1.0);
         trial = merit(e, e->penalty);
         if (trial <= m0 + 1e-12 * (1.0 + fabs(m0))) { /* (rounding) */
             e->merit_here = trial;

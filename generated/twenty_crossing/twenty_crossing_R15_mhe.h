@@ -41,7 +41,7 @@ typedef struct twenty_crossing_R15_mhe twenty_crossing_R15_mhe;
 
 /* Every call takes e non-NULL (TWENTY_CROSSING_NULL_ARGUMENT otherwise; the getters then return 0 or do
  * nothing); other pointers must be given unless a call says NULL is allowed. A call refused for its
- * arguments or its call order changes nothing in e. The boxes: ranges in (0, 50.0] m,
+ * arguments or its call order changes nothing in e. The boxes: ranges in [0.01, 50.0] m,
  * angles any finite value; odometry |speed| <= (6.0, 6.0, 7.0, 500.0, 500.0, 31.41592653589793) (robot's: ODOMETRY_SPEED_FACTOR
  * times its limit; observer's: max_range / dt and pi / dt); states |x| <= (100.0, 100.0, 100.0, 1000000.0)
  * (positions 2 max_range, the heading only finite-ish). */
@@ -94,10 +94,16 @@ int twenty_crossing_R15_mhe_preparation(twenty_crossing_R15_mhe *e);
  * (counted by gated(); its cost counts as that threshold); after TWENTY_CROSSING_GATE_PATIENCE gated in a
  * row the gate is suspended until as many pass it in a row
  * (no lockout of an estimate that is off).
+ * The real-time step turns no heading by more than half a turn (shortened, same direction): a robot
+ * that barely moves says little about its heading.
+ * A window that cannot take a valid measurement (the step fails or leaves the state box: an
+ * estimate far off, a covariance gone bad) is given up and started again from the measurement,
+ * as start() does (TWENTY_CROSSING_OK, counted by reacquired()).
  * Returns TWENTY_CROSSING_OK; refused with nothing changed: TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_STARTED,
- * TWENTY_CROSSING_NOT_PREPARED, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE; the sample taken without its
- * measurement, the estimate the prediction (the last good iterate kept): TWENTY_CROSSING_NOT_POSITIVE_DEFINITE,
- * TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_DIVERGED (the step left the state box or is not finite). */
+ * TWENTY_CROSSING_NOT_PREPARED, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE; without a measurement (y NULL)
+ * the sample taken without it, the estimate the prediction (the last good iterate kept):
+ * TWENTY_CROSSING_NOT_POSITIVE_DEFINITE, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_DIVERGED (the step left the state box
+ * or is not finite). */
 int twenty_crossing_R15_mhe_feedback(twenty_crossing_R15_mhe *e, const double *y, const double *u, const double *xi);
 /* Gauss-Newton on the current window to convergence (step < tol) or max_iter iterations, with
  * backtracking on an l1 merit function (the real-time iteration takes full steps); max_iter in
@@ -124,9 +130,11 @@ int twenty_crossing_R15_mhe_last_iterations(twenty_crossing_R15_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double twenty_crossing_R15_mhe_preparation_time(twenty_crossing_R15_mhe const *e);
 double twenty_crossing_R15_mhe_feedback_time(twenty_crossing_R15_mhe const *e);
-/* Measurements refused by the innovation gate, and samples with held odometry, since init. */
+/* Measurements refused by the innovation gate, samples with held odometry, and feedbacks that
+ * started the window again from the measurement, since init. */
 int twenty_crossing_R15_mhe_gated(twenty_crossing_R15_mhe const *e);
 int twenty_crossing_R15_mhe_held(twenty_crossing_R15_mhe const *e);
+int twenty_crossing_R15_mhe_reacquired(twenty_crossing_R15_mhe const *e);
 /* cffi-end */
 
 /* The workspace: all the estimator's memory (several live side by side, nothing is global).

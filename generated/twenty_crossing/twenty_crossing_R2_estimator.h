@@ -69,9 +69,11 @@ int twenty_crossing_R2_estimator_started(twenty_crossing_R2_estimator const *e);
 int twenty_crossing_R2_estimator_hypotheses(twenty_crossing_R2_estimator const *e);
 int twenty_crossing_R2_estimator_reductions(twenty_crossing_R2_estimator const *e);
 int twenty_crossing_R2_estimator_reduction_iterations(twenty_crossing_R2_estimator const *e);
-/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry. */
+/* Since init: measurements refused by the innovation gate, samples with held (missing) odometry,
+ * feedbacks that gave an estimate up and started it again from the measurement. */
 int twenty_crossing_R2_estimator_gated(twenty_crossing_R2_estimator const *e);
 int twenty_crossing_R2_estimator_held(twenty_crossing_R2_estimator const *e);
+int twenty_crossing_R2_estimator_reacquired(twenty_crossing_R2_estimator const *e);
 double twenty_crossing_R2_estimator_cost(twenty_crossing_R2_estimator const *e);
 /* Seconds spent in the last start or feedback, and in the last preparation. */
 double twenty_crossing_R2_estimator_feedback_time(twenty_crossing_R2_estimator const *e);

@@ -2,7 +2,7 @@
  *
  *   EKF           the workspace type;  EKF_FN(name)  the public name of a call
  *   NX NU NY NW   states, robot speeds, measurements, odometry (NW = NU + observer speeds)
- *   MAX_RANGE     a range outside (0, MAX_RANGE] is refused
+ *   MIN_RANGE, MAX_RANGE   a range outside [MIN_RANGE, MAX_RANGE] is refused
  *   GATE_THRESHOLD     chi-square quantile of the innovation gate (0: no gate)
  *   HOLD_SIGMA_FACTOR  missing odometry: the last sample's held, its sigmas times this
  *   ekf_step(x, u, xi, xn, F, G)     the discrete model and its Jacobians (F: NX x NX,
@@ -81,20 +81,25 @@ static void begin(EKF *e, const double *x, const double *P)
     e->started = 1;
 }
 
-int EKF_FN(start)(EKF *e, const double *y)
+/* The pose of one (checked) measurement (eq. 14) with the initial covariance. */
+static int acquire(EKF *e, const double *y)
 {
     double x[NX], P[NX * NX];
-    int i, status;
-    if (!e || !y) return TWENTY_CROSSING_NULL_ARGUMENT;
-    status = twenty_crossing_check_measurement(NY, y, angle_row, MAX_RANGE);
-    if (status != TWENTY_CROSSING_OK) return status;
-    ekf_initial_guess(y, x);
-    status = twenty_crossing_check_box(NX, x, state_box);
+    int i;
+    const int status = (ekf_initial_guess(y, x), twenty_crossing_check_box(NX, x, state_box));
     if (status != TWENTY_CROSSING_OK) return status;
     memset(P, 0, sizeof(P));
     for (i = 0; i < NX; ++i) P[i * NX + i] = e->initial_var[i];
     begin(e, x, P);
     return TWENTY_CROSSING_OK;
+}
+
+int EKF_FN(start)(EKF *e, const double *y)
+{
+    int status;
+    if (!e || !y) return TWENTY_CROSSING_NULL_ARGUMENT;
+    status = twenty_crossing_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);
+    return status == TWENTY_CROSSING_OK ? acquire(e, y) : status;
 }
 
 int EKF_FN(set_state)(EKF *e, const double *x, const double *P)
@@ -155,13 +160,16 @@ static void distrust(EKF *e)
 
 /* K = P H' S^-1 with S = H P H' + V; x += K r; Joseph form P = (I - K H) P (I - K H)' + K V K',
  * symmetric and positive semi-definite by construction. A residual outside the chi-square gate
- * on S is not used (*gated 1). */
+ * on S is not used (*gated 1). TWENTY_CROSSING_NOT_FINITE when h(x) cannot be linearised at the estimate
+ * (a robot on the observer's vertical axis), TWENTY_CROSSING_NOT_POSITIVE_DEFINITE, TWENTY_CROSSING_DIVERGED when the
+ * result leaves the box: the estimate cannot use this measurement. */
 static int update(EKF *e, const double *y, int *gated)
 {
     double h[NY], H[NY * NX], PHt[NX * NY], S[NY * NY], K[NY * NX], r[NY];
     double IKH[NX * NX], T[NX * NX], Pn[NX * NX], xn[NX];
     int i, j, l, status;
     ekf_measure(e->x, h, H);
+    if (!twenty_crossing_all_finite(NY, h) || !twenty_crossing_all_finite(NY * NX, H)) return TWENTY_CROSSING_NOT_FINITE;
     for (i = 0; i < NY; ++i) r[i] = angle_row[i] ? twenty_crossing_wrap_angle(y[i] - h[i]) : y[i] - h[i];
     twenty_crossing_mat_mul_nt(NX, NX, NY, e->P, H, PHt);
     twenty_crossing_mat_mul(NY, NX, NY, H, PHt, S);
@@ -228,10 +236,16 @@ int EKF_FN(update)(EKF *e, const double *y)
     if (!e) return TWENTY_CROSSING_NULL_ARGUMENT;
     if (!e->started) return TWENTY_CROSSING_NOT_STARTED;
     if (!y) return TWENTY_CROSSING_OK; /* no measurement this sample */
-    status = twenty_crossing_check_measurement(NY, y, angle_row, MAX_RANGE);
+    status = twenty_crossing_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);
     if (status != TWENTY_CROSSING_OK) return status;
     t0 = twenty_crossing_seconds();
     status = update(e, y, &gated);
+    if (status != TWENTY_CROSSING_OK) {
+        /* an estimate that cannot take a valid measurement (far off, on a singularity of h,
+         * a covariance gone bad) is given up: the filter starts again from the measurement */
+        status = acquire(e, y);
+        e->reacquired += status == TWENTY_CROSSING_OK;
+    }
     e->gated += gated;
     e->solve_time = twenty_crossing_seconds() - t0;
     return status;
@@ -257,4 +271,9 @@ int EKF_FN(gated)(EKF const *e)
 int EKF_FN(held)(EKF const *e)
 {
     return e ? e->held : 0;
+}
+
+int EKF_FN(reacquired)(EKF const *e)
+{
+    return e ? e->reacquired : 0;
 }

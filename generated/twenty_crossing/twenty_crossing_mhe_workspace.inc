@@ -29,7 +29,7 @@ struct TWENTY_CROSSING_WS_TYPE {
     double odo[TWENTY_CROSSING_WS_NE][TWENTY_CROSSING_WS_NW];
     int oheld[TWENTY_CROSSING_WS_NE][TWENTY_CROSSING_WS_NW];               /* 1: odometry missing, held (inflated) */
     double odo_last[TWENTY_CROSSING_WS_NW];                    /* the last odometry: held when missing */
-    int gated, held;                                /* counts since init */
+    int gated, held, reacquired;                    /* counts since init */
     twenty_crossing_gate_state gate;                            /* its state across samples */
     /* the last good iterate and estimate: restored when a step fails or diverges */
     double x_good[TWENTY_CROSSING_WS_NE + 1][TWENTY_CROSSING_WS_NX];

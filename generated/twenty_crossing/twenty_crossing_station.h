@@ -128,9 +128,11 @@ int twenty_crossing_station_estimator_failures(twenty_crossing_station const *st
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int twenty_crossing_station_reduction_iterations(twenty_crossing_station const *st, int robot);
-/* Since init: robot's measurements refused by its innovation gate, and its samples with held
- * (missing) odometry. Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_BAD_ARGUMENT (no such robot). */
-int twenty_crossing_station_data_counts(twenty_crossing_station const *st, int robot, int *gated, int *held);
+/* Since init: robot's measurements refused by its innovation gate, its samples with held
+ * (missing) odometry, and its estimator's feedbacks that gave the estimate up and started it
+ * again from the measurement. Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_BAD_ARGUMENT (no
+ * such robot). */
+int twenty_crossing_station_data_counts(twenty_crossing_station const *st, int robot, int *gated, int *held, int *reacquired);
 /* Seconds: the last step, the last prepare, robot's estimator in both, the NMPC's part of the
  * step (a replan's initialise and preparation included) and of the prepare. */
 double twenty_crossing_station_step_time(twenty_crossing_station const *st);

@@ -39,7 +39,8 @@ def field_log(spec, station: dict, robots: dict[str, dict]) -> Log:
                                                    strict=True)),
                   "invalid_odometry": dict(zip(names, map(int, (~odo_valid[1:]).sum(0)),
                                                strict=True)),
-                  "gated": station["gated"], "held": station["held"]}
+                  "gated": station["gated"], "held": station["held"],
+                  "reacquired": station["reacquired"]}
     return log
 
 

@@ -289,6 +289,7 @@ def main(config_path: str) -> None:
         "controller_replans": station.replans,
         "gated": {n: c[0] for n, c in zip(names, counts, strict=True)},
         "held": {n: c[1] for n, c in zip(names, counts, strict=True)},
+        "reacquired": {n: c[2] for n, c in zip(names, counts, strict=True)},
         "lost_events": watch.events,
         "links": {**{lk.name: {**lk.counts()} for lk in links},
                   **{_link_name(key, names): {"received": inbox.received[key],

@@ -52,7 +52,7 @@ class Log:
     #: y_valid, odometry_valid (steps+1, M)
     inputs: dict[str, np.ndarray] = field(default_factory=dict)
     #: the faults injected (outliers, dropouts, odometry_dropouts) and, per robot, what the
-    #: estimators gated and held
+    #: estimators gated, held and reacquired (started again from a measurement)
     faults: dict = field(default_factory=dict)
     #: the sensors' noise of every sample (None with the true states): what
     #: simulate(record_noise=...) writes for the example program's --noise
@@ -151,4 +151,5 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
         counts = {r.name: station.data_counts(i) for i, r in enumerate(spec.observed)}
         log.faults["gated"] = {name: c[0] for name, c in counts.items()}
         log.faults["held"] = {name: c[1] for name, c in counts.items()}
+        log.faults["reacquired"] = {name: c[2] for name, c in counts.items()}
     return log

@@ -53,7 +53,8 @@ class RobotEstimator:
     odometry_sigma: tuple[float, ...]
     measurement_sigma: tuple[float, ...]
     initial_sigma: tuple[float, ...]
-    max_range: float                       # a range outside (0, max_range] is refused
+    min_range: float                       # a range outside [min_range, max_range] is refused
+    max_range: float
     speed_box: tuple[float, ...]           # |odometry| above these (robot's, observer's) refused
     state_box: tuple[float, ...]           # |state| above these: refused or diverged
     gate_threshold: float                  # chi2 quantile of the gate (0: no gate)
@@ -80,6 +81,7 @@ def robot_estimator_fields(spec, model, prefix: str) -> dict:
         measurement_sigma=measurement_sigmas(spec.sensors, model.kind),
         initial_sigma=tuple(init.heading_sigma if s == "phi" else init.position_sigma
                             for s in model.states),
+        min_range=spec.sensors.min_range,
         max_range=spec.sensors.max_range,
         speed_box=speed_box(spec, model),
         state_box=tuple(HEADING_BOX if s == "phi" else POSITION_BOX_FACTOR * spec.sensors.max_range

@@ -95,6 +95,23 @@ class EstimatorCalls:
         return P.reshape(self.nx, self.nx)
 
 
+class DataCounts:
+    """What the MHE and the EKF count since init: measurements refused by the gate, samples with
+    held odometry, and calls that gave the estimate up and started again from the measurement."""
+
+    @property
+    def gated(self) -> int:
+        return int(self._fn("gated")(self._ws))
+
+    @property
+    def held(self) -> int:
+        return int(self._fn("held")(self._ws))
+
+    @property
+    def reacquired(self) -> int:
+        return int(self._fn("reacquired")(self._ws))
+
+
 class RtiTiming:
     """C-measured seconds of the last preparation and feedback of an RTI solver."""
 

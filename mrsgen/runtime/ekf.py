@@ -2,10 +2,10 @@
 
 from __future__ import annotations
 
-from .csolver import CSolver, EstimatorCalls
+from .csolver import CSolver, DataCounts, EstimatorCalls
 
 
-class Ekf(EstimatorCalls, CSolver):
+class Ekf(EstimatorCalls, DataCounts, CSolver):
     """The generated EKF of one robot (one workspace)."""
 
     def __init__(self, package, prefix: str):
@@ -29,14 +29,6 @@ class Ekf(EstimatorCalls, CSolver):
         """y None: no measurement this sample."""
         cy, _ = self._measurement(y)
         return self._call("update", cy)
-
-    @property
-    def gated(self) -> int:
-        return int(self._fn("gated")(self._ws))
-
-    @property
-    def held(self) -> int:
-        return int(self._fn("held")(self._ws))
 
     @property
     def solve_time(self) -> float:

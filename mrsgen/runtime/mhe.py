@@ -3,10 +3,10 @@ window. The heading hypotheses a robot's estimator runs are C (runtime.estimator
 
 from __future__ import annotations
 
-from .csolver import CSolver, EstimatorCalls, RtiTiming
+from .csolver import CSolver, DataCounts, EstimatorCalls, RtiTiming
 
 
-class Mhe(EstimatorCalls, RtiTiming, CSolver):
+class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
     """The generated MHE of one robot (one workspace)."""
 
     def __init__(self, package, prefix: str, iterations: int | None = None):
@@ -87,11 +87,3 @@ class Mhe(EstimatorCalls, RtiTiming, CSolver):
     @property
     def last_iterations(self) -> int:
         return int(self._fn("last_iterations")(self._ws))
-
-    @property
-    def gated(self) -> int:
-        return int(self._fn("gated")(self._ws))
-
-    @property
-    def held(self) -> int:
-        return int(self._fn("held")(self._ws))

@@ -116,12 +116,12 @@ class Station(CSolver):
     def reduction_iterations(self, robot: int) -> int:
         return int(self._fn("reduction_iterations")(self._ws, int(robot)))
 
-    def data_counts(self, robot: int) -> tuple[int, int]:
-        """(gated, held) of robot's estimator since init: refused measurements, samples of held
-        odometry."""
-        counts = self._ffi.new("int[2]")
-        self._checked("data_counts", int(robot), counts, counts + 1)
-        return int(counts[0]), int(counts[1])
+    def data_counts(self, robot: int) -> tuple[int, int, int]:
+        """(gated, held, reacquired) of robot's estimator since init: refused measurements,
+        samples of held odometry, feedbacks that started the estimate again from y."""
+        counts = self._ffi.new("int[3]")
+        self._checked("data_counts", int(robot), counts, counts + 1, counts + 2)
+        return int(counts[0]), int(counts[1]), int(counts[2])
 
     def estimator_time(self, robot: int) -> float:
         return float(self._fn("estimator_time")(self._ws, int(robot)))
