@@ -155,21 +155,26 @@ def test_mhe_at_its_heading_box_recovers(package, data):
     assert np.linalg.norm(mhe.x[:2] - xs[24][:2]) < SANE_M
 
 
-def test_mhe_heading_of_a_still_robot_stays_bounded(package):
+def test_mhe_heading_of_a_still_robot_turns_at_most_half_a_turn_a_sample(package):
     """A still robot (zero odometry) whose measurement jumps by 1.8 m: the heading is not
     observable, and the real-time iteration's full steps turned it by tens of radians a sample
-    (17, 77, -26, 66 rad). Steps are shortened to half a turn: it stays within a turn."""
+    (17, 77, -26, 66 rad: 2030 rad through the station, whose NMPC then failed). The heading part
+    of a step is shortened to half a turn, and the covariance says the heading is unknown."""
     mhe = package.mhe("A")
     s = mhe.status_codes
     assert mhe.start([3.457, 0.0]) == s.OK
-    headings = []
+    headings = [mhe.x[2]]
     for k in range(30):
         assert mhe.preparation() == s.OK
         y = None if k == 3 else [1.689, 0.286]
         assert mhe.feedback(y, [0.0, 0.0], [0.0, 0.0]) == s.OK
         headings.append(mhe.x[2])
-    assert np.max(np.abs(headings)) < 2.0 * np.pi
-    assert np.all(np.isfinite(mhe.P)) and np.all(np.diag(mhe.P) > 0.0)
+    # half a turn of step, plus the prediction's turn (within the turn rate's box over dt)
+    assert np.max(np.abs(np.diff(headings))) <= np.pi + 0.1
+    assert np.all(np.isfinite(mhe.P)) and np.all(np.linalg.eigvalsh(mhe.P) > 0.0)
+    assert np.sqrt(mhe.P[2, 2]) > 0.3  # honest: nothing measures it
+    seen = np.array([1.689 * np.cos(0.286), 1.689 * np.sin(0.286)])
+    assert np.linalg.norm(mhe.x[:2] - seen) < 0.3
 
 
 def test_mhe_setters_refuse_nonsense(package, data):

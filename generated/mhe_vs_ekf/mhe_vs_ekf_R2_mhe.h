@@ -94,8 +94,8 @@ int mhe_vs_ekf_R2_mhe_preparation(mhe_vs_ekf_R2_mhe *e);
  * (counted by gated(); its cost counts as that threshold); after MHE_VS_EKF_GATE_PATIENCE gated in a
  * row the gate is suspended until as many pass it in a row
  * (no lockout of an estimate that is off).
- * The real-time step turns no heading by more than half a turn (shortened, same direction): a robot
- * that barely moves says little about its heading.
+ * The real-time step turns no heading by more than half a turn (its heading part shortened): a
+ * robot that barely moves says little about its heading.
  * A window that cannot take a valid measurement (the step fails or leaves the state box: an
  * estimate far off, a covariance gone bad) is given up and started again from the measurement,
  * as start() does (MHE_VS_EKF_OK, counted by reacquired()).

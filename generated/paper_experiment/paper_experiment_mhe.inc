@@ -56,7 +56,7 @@
 #define LINE_SEARCH_STEPS 12
 #define BOUND_SLACK 1e-9
 #define HOLD_VARIANCE 1e-12
-#define MAX_HEADING_STEP PAPER_EXPERIMENT_PI   /* rad: half a turn, the most one real-time iteration turns a heading */
+#define MAX_HEADING_STEP PAPER_EXPERIMENT_PI   /* rad: the most one real-time iteration turns a heading */
 
 static int iterate(MHE *e, int max_iter, double tol);
 
@@ -617,10 +617,11 @@ static void apply(MHE *e, double alpha, int land)
     memcpy(e->Pq, e->Pf[e->n - 1], sizeof(e->Pq));
 }
 
-/* The GN step of the real-time iteration: full, unless it turns a heading by more than
- * MAX_HEADING_STEP. The heading enters the model only through v cos(phi), v sin(phi): on a robot
- * that barely moves the linearisation says nothing about it and the full step can turn it by
- * tens of radians, sample after sample; shortened, the step keeps its direction. */
+/* The GN step of the real-time iteration, its heading part shortened to turn no heading by
+ * more than MAX_HEADING_STEP. The heading enters the model only through v cos(phi), v sin(phi):
+ * on a robot that barely moves the linearisation says nothing about it and the full step can
+ * turn it by tens of radians, sample after sample (the positions' part is the GN one: shortening
+ * it too slowed the recovery from outliers). */
 static int step(MHE *e)
 {
     const int status = direction(e);
@@ -630,7 +631,10 @@ static int step(MHE *e)
     for (k = 0; k < e->n; ++k) {
         if (fabs(e->dx[k][HEADING]) > turn) turn = fabs(e->dx[k][HEADING]);
     }
-    apply(e, turn > MAX_HEADING_STEP ? MAX_HEADING_STEP / turn : 1.0, 1);
+    if (turn > MAX_HEADING_STEP) {
+        for (k = 0; k < e->n; ++k) e->dx[k][HEADING] *= MAX_HEADING_STEP / turn;
+    }
+    apply(e, 1.0, 1);
     return status;
 }
 

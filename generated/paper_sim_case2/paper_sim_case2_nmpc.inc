@@ -320,11 +320,17 @@ int NMPC_FN(preparation)(NMPC *ws)
     return status;
 }
 
-/* g and b of the QP for the state x0. */
+/* g and b of the QP for the state x0. A heading is an angle: the model and the costs take it
+ * through cos, sin and wrapped errors, so x0's heading is read as the turn nearest the plan's
+ * (an estimate whose heading drifted by whole turns is the same state, not one the plan must
+ * unwind). */
 static void qp_data(NMPC *ws, const double *x0)
 {
     int i, l, r;
-    for (l = 0; l < MNX; ++l) ws->dx0[l] = x0[l] - ws->xbar[l];
+    for (l = 0; l < MNX; ++l) {
+        const double d = x0[l] - ws->xbar[l];
+        ws->dx0[l] = l % NX == HEADING ? paper_sim_case2_wrap_angle(d) : d;
+    }
     for (i = 0; i < M; ++i) {
         const double *dx = ws->dx0 + i * NX;
         for (l = 0; l < NBLK; ++l) {
@@ -566,7 +572,10 @@ static void apply_linear(NMPC *ws, const double *x0)
     for (i = 0; i < M; ++i) {
         double dx[NX], dn[NX];
         memcpy(dx, ws->dx0 + i * NX, sizeof(dx));
-        for (l = 0; l < NX; ++l) ws->xbar[i * NX + l] = x0[i * NX + l];
+        for (l = 0; l < NX; ++l) {  /* x0, its heading the turn nearest the plan's (qp_data) */
+            double *x = ws->xbar + i * NX + l;
+            *x = dx[l] == x0[i * NX + l] - *x ? x0[i * NX + l] : *x + dx[l];
+        }
         for (k = 0; k < N; ++k) {
             const double *A = ws->A + IA(i, k), *B = ws->B + IB(i, k), *du = ws->qp.x + i * NBLK + k * NU;
             double *u = ws->ubar + k * MNU + i * NU;
