@@ -71,6 +71,18 @@ int EKF_FN(measure)(const double *x, double *y)
     return MRS_OK;
 }
 
+/* A state nearer the observer than the sensor's floor: h's Jacobian breaks down there (1/r). */
+static int too_close(const double *x)
+{
+    double h[NY], H[NY * NX];
+    int i;
+    ekf_measure(x, h, H);
+    for (i = 0; i < NY; ++i) {
+        if (!angle_row[i] && !(h[i] >= MIN_RANGE)) return 1;
+    }
+    return 0;
+}
+
 /* The filter from x and P (checked by the caller); missing odometry is held at zero speeds. */
 static void begin(EKF *e, const double *x, const double *P)
 {
@@ -108,6 +120,7 @@ int EKF_FN(set_state)(EKF *e, const double *x, const double *P)
     int status;
     if (!e || !x || !P) return MRS_NULL_ARGUMENT;
     status = mrs_check_box(NX, x, state_box);
+    if (status == MRS_OK && too_close(x)) status = MRS_OUT_OF_RANGE;
     if (status == MRS_OK) status = mrs_check_state_covariance(NX, P, state_box, L);
     if (status == MRS_OK) begin(e, x, P);
     return status;
@@ -130,10 +143,14 @@ static int odometry(const EKF *e, const double *u, const double *xi, double *w, 
     return status;
 }
 
-/* A result the filter may keep: finite, the estimate inside its box. */
+/* A result the filter may keep: the estimate inside its box, not nearer than the sensor's floor,
+ * the covariance positive definite (the Joseph form is in exact arithmetic; with a Jacobian of
+ * 1e100 its rounding is not). */
 static int sane(const double *x, const double *P)
 {
-    return mrs_check_box(NX, x, state_box) == MRS_OK && mrs_all_finite(NX * NX, P);
+    double L[NX * NX];
+    return mrs_check_box(NX, x, state_box) == MRS_OK && !too_close(x) &&
+           mrs_check_covariance(NX, P, L) == MRS_OK;
 }
 
 /* x+ = f(x, u, xi), P+ = F P F' + G W G' with W the odometry covariance (diagonal). */
@@ -168,6 +185,7 @@ static int update(EKF *e, const double *y, int *gated)
     double h[NY], H[NY * NX], PHt[NX * NY], S[NY * NY], K[NY * NX], r[NY];
     double IKH[NX * NX], T[NX * NX], Pn[NX * NX], xn[NX];
     int i, j, l, status;
+    if (too_close(e->x)) return MRS_OUT_OF_RANGE;
     ekf_measure(e->x, h, H);
     if (!mrs_all_finite(NY, h) || !mrs_all_finite(NY * NX, H)) return MRS_NOT_FINITE;
     for (i = 0; i < NY; ++i) r[i] = angle_row[i] ? mrs_wrap_angle(y[i] - h[i]) : y[i] - h[i];

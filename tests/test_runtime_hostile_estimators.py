@@ -374,15 +374,31 @@ def test_ekf_far_off_takes_the_measurement_again(package, data, far):
     assert np.linalg.norm(ekf.x[:2] - xs[14][:2]) < SANE_M
 
 
-def test_ekf_on_the_observer_takes_the_measurement_again(package, data):
-    """A state on the observer (x = y = 0): h(x) has no Jacobian there and every update failed
-    (NOT_POSITIVE_DEFINITE) for good."""
-    ekf = package.ekf("A")
+def test_ekf_above_the_observer_takes_the_measurement_again(paper_sim_package):
+    """An aerial robot straight above the observer (x = y = 0): its bearing has no Jacobian there
+    and every update failed (NOT_POSITIVE_DEFINITE) for good."""
+    ekf = paper_sim_package.ekf("R1")
     s = ekf.status_codes
-    assert ekf.set_state([0.0, 0.0, 0.0], 0.01 * np.eye(3)) == s.OK
-    assert ekf.update(data[1][1]) == s.OK
+    assert ekf.set_state([0.0, 0.0, 0.46, 0.0], 0.01 * np.eye(4)) == s.OK
+    y = [2.0, 0.3, 0.2]
+    for _ in range(5):
+        assert ekf.predict([0.0] * 3, [0.0] * 3) == s.OK
+        assert ekf.update(y) == s.OK
     assert ekf.reacquired == 1
-    assert ekf_steps(ekf, data, 2, 15) < SANE_M
+    assert abs(np.linalg.norm(ekf.x[:3]) - y[0]) < 0.05  # where the measurement puts it
+
+
+def test_ekf_state_nearer_than_the_range_floor_is_refused(package, data):
+    """A state 1e-158 m from the observer (libFuzzer, 10-minute run): its update came back OK
+    with a negative variance (a Jacobian of 1e158 in the Joseph form). Refused at set_state;
+    a filter that gets there anyway starts again from the measurement."""
+    ekf = started_ekf(package, data)
+    s = ekf.status_codes
+    before = snapshot(ekf)
+    for near in ([0.0, 0.0, 0.0], [1e-158, 1e-158, 0.0], [0.005, 0.0, 0.0]):
+        assert ekf.set_state(near, 0.01 * np.eye(3)) == s.OUT_OF_RANGE
+    assert snapshot(ekf) == before
+    assert ekf_steps(ekf, data, 15, 25) < SANE_M
 
 
 def test_ekf_prediction_out_of_its_box_recovers_on_the_next_measurements(package, data):

@@ -55,7 +55,8 @@ int four_turning_D_ekf_measure(const double *x, double *y);
  * was not). */
 int four_turning_D_ekf_start(four_turning_D_ekf *e, const double *y);
 /* Sets the estimate and its covariance (row-major, symmetric positive definite, variances within
- * the state box's squares: FOUR_TURNING_OUT_OF_RANGE otherwise); started.
+ * the state box's squares: FOUR_TURNING_OUT_OF_RANGE otherwise; so is a state nearer the observer than
+ * 0.01 m); started.
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE (x outside the
  * state box), FOUR_TURNING_BAD_ARGUMENT (P not symmetric), FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
 int four_turning_D_ekf_set_state(four_turning_D_ekf *e, const double *x, const double *P);

@@ -55,7 +55,8 @@ int mhe_vs_ekf_R2_ekf_measure(const double *x, double *y);
  * was not). */
 int mhe_vs_ekf_R2_ekf_start(mhe_vs_ekf_R2_ekf *e, const double *y);
 /* Sets the estimate and its covariance (row-major, symmetric positive definite, variances within
- * the state box's squares: MHE_VS_EKF_OUT_OF_RANGE otherwise); started.
+ * the state box's squares: MHE_VS_EKF_OUT_OF_RANGE otherwise; so is a state nearer the observer than
+ * 0.01 m); started.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (x outside the
  * state box), MHE_VS_EKF_BAD_ARGUMENT (P not symmetric), MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
 int mhe_vs_ekf_R2_ekf_set_state(mhe_vs_ekf_R2_ekf *e, const double *x, const double *P);

@@ -55,7 +55,8 @@ int paper_experiment_R1_ekf_measure(const double *x, double *y);
  * was not). */
 int paper_experiment_R1_ekf_start(paper_experiment_R1_ekf *e, const double *y);
 /* Sets the estimate and its covariance (row-major, symmetric positive definite, variances within
- * the state box's squares: PAPER_EXPERIMENT_OUT_OF_RANGE otherwise); started.
+ * the state box's squares: PAPER_EXPERIMENT_OUT_OF_RANGE otherwise; so is a state nearer the observer than
+ * 0.01 m); started.
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE (x outside the
  * state box), PAPER_EXPERIMENT_BAD_ARGUMENT (P not symmetric), PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE. */
 int paper_experiment_R1_ekf_set_state(paper_experiment_R1_ekf *e, const double *x, const double *P);

@@ -55,7 +55,8 @@ int paper_sim_R3_ekf_measure(const double *x, double *y);
  * was not). */
 int paper_sim_R3_ekf_start(paper_sim_R3_ekf *e, const double *y);
 /* Sets the estimate and its covariance (row-major, symmetric positive definite, variances within
- * the state box's squares: PAPER_SIM_OUT_OF_RANGE otherwise); started.
+ * the state box's squares: PAPER_SIM_OUT_OF_RANGE otherwise; so is a state nearer the observer than
+ * 0.01 m); started.
  * Returns PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE (x outside the
  * state box), PAPER_SIM_BAD_ARGUMENT (P not symmetric), PAPER_SIM_NOT_POSITIVE_DEFINITE. */
 int paper_sim_R3_ekf_set_state(paper_sim_R3_ekf *e, const double *x, const double *P);

@@ -55,7 +55,8 @@ int twenty_crossing_R8_ekf_measure(const double *x, double *y);
  * was not). */
 int twenty_crossing_R8_ekf_start(twenty_crossing_R8_ekf *e, const double *y);
 /* Sets the estimate and its covariance (row-major, symmetric positive definite, variances within
- * the state box's squares: TWENTY_CROSSING_OUT_OF_RANGE otherwise); started.
+ * the state box's squares: TWENTY_CROSSING_OUT_OF_RANGE otherwise; so is a state nearer the observer than
+ * 0.01 m); started.
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE (x outside the
  * state box), TWENTY_CROSSING_BAD_ARGUMENT (P not symmetric), TWENTY_CROSSING_NOT_POSITIVE_DEFINITE. */
 int twenty_crossing_R8_ekf_set_state(twenty_crossing_R8_ekf *e, const double *x, const double *P);
