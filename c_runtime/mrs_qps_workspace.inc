@@ -1,0 +1,48 @@
+/* The structured QP's state (mrs_qps.inc), for the dimensions the including header defines:
+ *   MRS_QS_TYPE  the struct's tag;  MRS_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   MRS_QS_NR    capacity of live rows;  MRS_QS_NW  capacity of the working set
+ * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
+ * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b with
+ * dX = sum_j Gam_k,j x_j, the condensing's sensitivities. */
+#define MRS_QS_NBLK_ (MRS_QS_N * MRS_QS_NU)
+#define MRS_QS_NV_ (MRS_QS_M * MRS_QS_NBLK_)
+
+struct MRS_QS_TYPE {
+    /* live rows (set by the owner, then mrs_qs_rows_ready) */
+    int nrow;
+    int ra[MRS_QS_NR], rb[MRS_QS_NR], rk[MRS_QS_NR];
+    double ja[MRS_QS_NR * MRS_QS_NX], jb[MRS_QS_NR * MRS_QS_NX];
+    double anrm[MRS_QS_NR];    /* Euclidean norm of each row's normal */
+    double ax[MRS_QS_NR];      /* row'x at the iterate */
+    /* results */
+    double x[MRS_QS_NV_];
+    double u[MRS_QS_NW];       /* multipliers by working position */
+    int active[MRS_QS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
+    int nact;
+    int iter;                  /* add/drop steps of the last solve */
+    /* settings */
+    int max_iter;
+    double feas_tol, dep_tol;
+    /* private */
+    int factored;
+    int pos[2 * MRS_QS_NV_ + MRS_QS_NR];      /* working position of a code, or -1 */
+    double L[MRS_QS_NW * MRS_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
+    double w[MRS_QS_NW * 2 * MRS_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
+    int wblk[MRS_QS_NW * 2];                  /* those blocks (-1: none) */
+    double cp[2 * MRS_QS_NBLK_], wp[2 * MRS_QS_NBLK_];   /* normal and H^-1 normal being added */
+    double v[MRS_QS_NW], r[MRS_QS_NW], y[MRS_QS_NW];      /* scratch of the working set */
+    double z[MRS_QS_NV_];                     /* primal step */
+    double dX[MRS_QS_M * MRS_QS_N * MRS_QS_NX];   /* state responses of x (or of the step) */
+    unsigned char touched[MRS_QS_M];          /* blocks a step changed */
+};
+
+#undef MRS_QS_NBLK_
+#undef MRS_QS_NV_
+#undef MRS_QS_TYPE
+#undef MRS_QS_M
+#undef MRS_QS_NX
+#undef MRS_QS_NU
+#undef MRS_QS_N
+#undef MRS_QS_NR
+#undef MRS_QS_NW

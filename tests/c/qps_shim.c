@@ -1,0 +1,84 @@
+/* The structured QP (c_runtime/mrs_qps.inc) instantiated for a small team, with plain entry
+ * points for tests/test_c_runtime_qps.py (cffi): M = 4 robots, NX = 3 states, NU = 2 speeds,
+ * N = 5 stages, room for 48 rows and a working set of 48. */
+#include <string.h>
+
+#include "mrs_qp.h"
+#include "mrs_status.h"
+
+#define SHIM_M 4
+#define SHIM_NX 3
+#define SHIM_NU 2
+#define SHIM_N 5
+#define SHIM_NR 48
+#define SHIM_NW 48
+
+#define MRS_QS_TYPE shim_qs
+#define MRS_QS_M SHIM_M
+#define MRS_QS_NX SHIM_NX
+#define MRS_QS_NU SHIM_NU
+#define MRS_QS_N SHIM_N
+#define MRS_QS_NR SHIM_NR
+#define MRS_QS_NW SHIM_NW
+#include "mrs_qps_workspace.inc"
+
+typedef struct shim_qs shim_qs;
+#define QS shim_qs
+#define QS_FN(name) qs_##name
+#define QS_M SHIM_M
+#define QS_NX SHIM_NX
+#define QS_NU SHIM_NU
+#define QS_N SHIM_N
+#define QS_NR SHIM_NR
+#define QS_NW SHIM_NW
+#define QS_IG(i, k, j) ((size_t)((i) * SHIM_N * (SHIM_N + 1) / 2 + ((k) - 1) * (k) / 2 + (j)) * SHIM_NX * SHIM_NU)
+#include "mrs_qps.inc"
+
+#define NBLK (SHIM_N * SHIM_NU)
+#define GAM_LEN (SHIM_M * SHIM_N * (SHIM_N + 1) / 2 * SHIM_NX * SHIM_NU)
+
+int shim_dims[7] = { SHIM_M, SHIM_NX, SHIM_NU, SHIM_N, SHIM_NR, SHIM_NW, GAM_LEN };
+
+static shim_qs qs;
+static double H[SHIM_M * NBLK * NBLK];
+static double Gam[GAM_LEN];
+
+void shim_init(void) { qs_init(&qs); }
+
+int shim_factor(const double *h)
+{
+    memcpy(H, h, sizeof(H));
+    return qs_factor(&qs, H);
+}
+
+void shim_set(const double *gam, int nrow, const int *ra, const int *rb, const int *rk,
+              const double *ja, const double *jb)
+{
+    memcpy(Gam, gam, sizeof(Gam));
+    qs.nrow = nrow;
+    memcpy(qs.ra, ra, sizeof(int) * (size_t)nrow);
+    memcpy(qs.rb, rb, sizeof(int) * (size_t)nrow);
+    memcpy(qs.rk, rk, sizeof(int) * (size_t)nrow);
+    memcpy(qs.ja, ja, sizeof(double) * (size_t)nrow * SHIM_NX);
+    memcpy(qs.jb, jb, sizeof(double) * (size_t)nrow * SHIM_NX);
+    qs_rows_ready(&qs, Gam);
+}
+
+int shim_warm(int nw, const int *codes) { return qs_warm(&qs, H, Gam, nw, codes); }
+
+int shim_solve(const double *g, const double *b, const double *lb, const double *ub, int max_iter)
+{
+    qs.max_iter = max_iter;
+    return qs_solve(&qs, H, Gam, g, b, lb, ub);
+}
+
+double shim_half_quad(const double *y) { return qs_half_quad(H, y); }
+
+int shim_result(double *x, double *u, int *active, int *iter)
+{
+    memcpy(x, qs.x, sizeof(qs.x));
+    memcpy(u, qs.u, sizeof(double) * (size_t)qs.nact);
+    memcpy(active, qs.active, sizeof(int) * (size_t)qs.nact);
+    *iter = qs.iter;
+    return qs.nact;
+}

@@ -1,0 +1,246 @@
+"""Tests of the structured QP c_runtime/mrs_qps.inc (through tests/c/qps_shim.c, cffi): on random
+QPs of the condensed team's structure (block-diagonal H per robot, speed bounds, collision rows
+acting on one or two robots at one stage through state sensitivities Gam) it returns the dense
+solver's (mrs_qp.c) optimum, satisfies the KKT conditions, detects infeasibility, warm starts,
+and keeps to its iteration cap and working-set capacity."""
+
+from __future__ import annotations
+
+import subprocess
+from pathlib import Path
+
+import cffi
+import numpy as np
+import pytest
+from test_c_runtime_qp import CC, INFEASIBLE, MAX_ITER, OK, STRICT, Qp, cdef_source, compile_lib
+
+ROOT = Path(__file__).resolve().parents[1]
+SHIM = ROOT / "tests" / "c" / "qps_shim.c"
+INF = 1e20
+
+pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
+
+CDEF = """
+extern int shim_dims[7];
+void shim_init(void);
+int shim_factor(const double *h);
+void shim_set(const double *gam, int nrow, const int *ra, const int *rb, const int *rk,
+              const double *ja, const double *jb);
+int shim_warm(int nw, const int *codes);
+int shim_solve(const double *g, const double *b, const double *lb, const double *ub, int max_iter);
+double shim_half_quad(const double *y);
+int shim_result(double *x, double *u, int *active, int *iter);
+"""
+
+
+@pytest.fixture(scope="session")
+def qplib(tmp_path_factory):
+    """The dense solver mrs_qp.c, the reference."""
+    ffi = cffi.FFI()
+    ffi.cdef(cdef_source())
+    return ffi, ffi.dlopen(str(compile_lib(tmp_path_factory.mktemp("qp"), ["-O2"])))
+
+
+@pytest.fixture(scope="session")
+def shim(tmp_path_factory):
+    so = tmp_path_factory.mktemp("qps") / "libqps.so"
+    subprocess.run([CC, *STRICT, "-O2", f"-I{ROOT / 'c_runtime'}", "-shared", "-fPIC",
+                    str(SHIM), "-o", str(so), "-lm"], check=True, capture_output=True, text=True)
+    ffi = cffi.FFI()
+    ffi.cdef(CDEF)
+    return ffi, ffi.dlopen(str(so))
+
+
+class Team:
+    """A random QP of the team's structure and its dense form (A for mrs_qp)."""
+
+    def __init__(self, rng, dims, nrow, frac_rows=0.3, frac_bounds=0.15, single=0.3):
+        M, NX, NU, N, NR, NW, glen = dims
+        self.M, self.NX, self.NU, self.N = M, NX, NU, N
+        nblk = N * NU
+        n = M * nblk
+        self.n, self.nblk = n, nblk
+        self.gam = rng.standard_normal(glen) * 0.5
+        blocks = []
+        for _ in range(M):
+            R = rng.standard_normal((nblk, nblk))
+            blocks.append(R @ R.T / nblk + (0.2 + rng.random()) * np.eye(nblk))
+        self.Hpacked = np.concatenate([b.ravel() for b in blocks])
+        self.H = np.zeros((n, n))
+        for i, b in enumerate(blocks):
+            self.H[i * nblk:(i + 1) * nblk, i * nblk:(i + 1) * nblk] = b
+        self.ra = rng.integers(0, M, nrow)
+        self.rb = np.array([-1 if rng.random() < single else
+                            int(rng.choice([j for j in range(M) if j != a])) for a in self.ra])
+        self.rk = rng.integers(1, N + 1, nrow)
+        self.ja = rng.standard_normal((nrow, NX))
+        self.jb = rng.standard_normal((nrow, NX))
+        self.A = np.zeros((nrow, n))
+        for r in range(nrow):
+            for rob, J in ((self.ra[r], self.ja[r]), (self.rb[r], self.jb[r])):
+                if rob < 0:
+                    continue
+                for j in range(self.rk[r]):
+                    G = self.gamma(rob, self.rk[r], j)
+                    self.A[r, rob * nblk + j * NU:rob * nblk + (j + 1) * NU] += J @ G
+        self.m = nrow
+        self.g = 3.0 * rng.standard_normal(n)
+        x0 = np.linalg.solve(self.H, -self.g)
+        xf = x0 + 0.5 * rng.standard_normal(n)
+        margin = rng.uniform(0.05, 1.0, nrow)
+        cut = rng.random(nrow) < frac_rows
+        ax0, axf = self.A @ x0, self.A @ xf
+        self.b = np.where(cut, np.maximum(ax0 - margin, axf + 0.1 * margin), ax0 + margin)
+        self.b = np.maximum(self.b, axf + 0.01)
+        lo, hi = np.minimum(x0, xf), np.maximum(x0, xf)
+        w1, w2 = rng.uniform(0.05, 1.0, n), rng.uniform(0.05, 1.0, n)
+        cut = rng.random(n) < frac_bounds
+        self.lb = np.where(cut & (rng.random(n) < 0.5), np.minimum(x0 + w1, xf - 0.01), lo - w1)
+        self.ub = np.where(cut & (self.lb < x0), np.maximum(x0 - w2, xf + 0.01), hi + w2)
+        self.lb[rng.random(n) < 0.2] = -INF
+        self.ub[rng.random(n) < 0.2] = INF
+
+    def gamma(self, i, k, j):
+        N, NX, NU = self.N, self.NX, self.NU
+        off = (i * N * (N + 1) // 2 + (k - 1) * k // 2 + j) * NX * NU
+        return self.gam[off:off + NX * NU].reshape(NX, NU)
+
+
+class Structured:
+    def __init__(self, shim, team: Team):
+        self.ffi, self.lib = shim
+        self.t = team
+        self.lib.shim_init()
+        self._keep = []
+
+    def _d(self, a):
+        a = np.ascontiguousarray(a, dtype=np.float64)
+        self._keep.append(a)
+        return self.ffi.from_buffer("double[]", a)
+
+    def _i(self, a):
+        return self.ffi.new("int[]", [int(v) for v in a] or [0])
+
+    def prepare(self, working=()):
+        t = self.t
+        st = self.lib.shim_factor(self._d(t.Hpacked))
+        if st != OK:
+            return st
+        self.lib.shim_set(self._d(t.gam), t.m, self._i(t.ra), self._i(t.rb), self._i(t.rk),
+                          self._d(t.ja.ravel()), self._d(t.jb.ravel()))
+        return self.lib.shim_warm(len(working), self._i(working))
+
+    def solve(self, max_iter=10000):
+        t = self.t
+        return self.lib.shim_solve(self._d(t.g), self._d(t.b), self._d(t.lb), self._d(t.ub),
+                                   max_iter)
+
+    def result(self):
+        n = self.t.n
+        x = self.ffi.new("double[]", n)
+        u = self.ffi.new("double[]", 2 * n + self.t.m)
+        act = self.ffi.new("int[]", 2 * n + self.t.m)
+        it = self.ffi.new("int *")
+        na = self.lib.shim_result(x, u, act, it)
+        lam = np.zeros(2 * n + self.t.m)
+        for k in range(na):
+            lam[act[k]] = u[k]
+        return np.array(list(x)), lam, [act[k] for k in range(na)], it[0]
+
+
+def dense(qplib, team):
+    qp = Qp(qplib, [team.nblk] * team.M, team.m)
+    st = qp.run(team)
+    return st, qp
+
+
+def kkt(team, x, lam, tol):
+    n = team.n
+    ll, lu, lr = lam[:n], lam[n:2 * n], lam[2 * n:]
+    st = team.H @ x + team.g - ll + lu + team.A.T @ lr
+    assert np.abs(st).max() < tol, "stationarity"
+    assert (lam >= 0).all(), "dual feasibility"
+    assert (team.A @ x <= team.b + tol).all() and (x >= team.lb - tol).all() \
+        and (x <= team.ub + tol).all(), "primal feasibility"
+    lbf = np.where(team.lb > -INF, x - team.lb, 0.0)
+    ubf = np.where(team.ub < INF, team.ub - x, 0.0)
+    comp = max(np.abs(ll * lbf).max(), np.abs(lu * ubf).max(),
+               np.abs(lr * (team.b - team.A @ x)).max())
+    assert comp < tol, "complementarity"
+
+
+@pytest.mark.parametrize("seed", range(40))
+def test_equals_the_dense_solver_and_kkt(shim, qplib, seed):
+    rng = np.random.default_rng(seed)
+    dims = list(shim[1].shim_dims)
+    team = Team(rng, dims, nrow=int(rng.integers(1, dims[4] + 1)))
+    s = Structured(shim, team)
+    assert s.prepare() == OK
+    st = s.solve()
+    std, qp = dense(qplib, team)
+    assert std == OK and st == OK
+    x, lam, active, _ = s.result()
+    assert np.abs(x - qp.x).max() < 1e-8 * (1 + np.abs(qp.x).max())
+    assert np.abs(lam - qp.lam).max() < 1e-6 * (1 + np.abs(qp.lam).max())
+    kkt(team, x, lam, 1e-7)
+
+
+@pytest.mark.parametrize("seed", range(10))
+def test_warm_start_from_the_solution_takes_no_step(shim, seed):
+    rng = np.random.default_rng(100 + seed)
+    dims = list(shim[1].shim_dims)
+    team = Team(rng, dims, nrow=dims[4])
+    s = Structured(shim, team)
+    assert s.prepare() == OK and s.solve() == OK
+    x, lam, active, it_cold = s.result()
+    assert s.prepare(active) == OK and s.solve() == OK
+    x2, lam2, _, it = s.result()
+    assert it == 0
+    assert np.abs(x2 - x).max() < 1e-9 * (1 + np.abs(x).max())
+    team.g += 1e-3 * rng.standard_normal(team.n)   # a nearby QP: the warm set is nearly right
+    assert s.prepare(active) == OK and s.solve() == OK
+    x3, lam3, _, it = s.result()
+    kkt(team, x3, lam3, 1e-7)
+
+
+def test_infeasible_rows_are_detected(shim, qplib):
+    rng = np.random.default_rng(7)
+    dims = list(shim[1].shim_dims)
+    team = Team(rng, dims, nrow=2)
+    # two opposite rows on the same robot and stage that no x satisfies
+    team.ra[:] = 0
+    team.rb[:] = -1
+    team.rk[:] = 3
+    team.ja[1] = -team.ja[0]
+    team.A[1] = -team.A[0]
+    team.b[:] = -1.0
+    s = Structured(shim, team)
+    assert s.prepare() == OK
+    assert s.solve() == INFEASIBLE
+    assert dense(qplib, team)[0] == INFEASIBLE
+
+
+def test_iteration_cap(shim):
+    rng = np.random.default_rng(3)
+    dims = list(shim[1].shim_dims)
+    team = Team(rng, dims, nrow=dims[4], frac_rows=0.6, frac_bounds=0.4)
+    s = Structured(shim, team)
+    assert s.prepare() == OK and s.solve() == OK
+    needed = s.result()[3]
+    assert needed > 1
+    assert s.prepare() == OK and s.solve(max_iter=1) == MAX_ITER
+    assert s.result()[3] == 1
+    assert s.prepare() == OK and s.solve(max_iter=needed) == OK
+
+
+def test_not_convex_and_half_quad(shim):
+    rng = np.random.default_rng(5)
+    dims = list(shim[1].shim_dims)
+    team = Team(rng, dims, nrow=4)
+    s = Structured(shim, team)
+    assert s.prepare() == OK
+    y = rng.standard_normal(team.n)
+    assert abs(s.lib.shim_half_quad(s._d(y)) - 0.5 * y @ team.H @ y) < 1e-9 * (1 + y @ team.H @ y)
+    team.Hpacked = team.Hpacked.copy()
+    team.Hpacked[0] = -1.0
+    assert s.prepare() == 3   # MRS_QP_NOT_CONVEX
