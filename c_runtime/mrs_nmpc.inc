@@ -16,6 +16,8 @@
  *   Qw Pw Rw u_min u_max block_size row_distance row_kind row_a row_b   the spec's numbers
  *   MAX_TIME POSITION_BOX HEADING_BOX MAX_ROW_MARGIN   the boxes of what a call is given (the
  *                   header documents them); MAX_ITERATIONS MAX_SOLVE_ITER MAX_QP_CAP   settings
+ *   STRUCTURED      1: the structured QP (mrs_qps.inc, its QS_* parameters defined), rows pruned
+ *                   at preparation (NR NW PRUNE_ALLOWANCE NPOS position_state); 0: mrs_qp
  *
  * Every entry point checks what it is given (NULL, call order, finite, box) before it changes
  * anything: a refused call leaves the workspace byte for byte as it was. A call that ends with
@@ -45,7 +47,16 @@
 #define IA(i, k) ((size_t)((i) * N + (k)) * NX * NX)
 #define IB(i, k) ((size_t)((i) * N + (k)) * NX * NU)
 #define ID(i, k) ((size_t)((i) * N + (k)) * NX)
-#define IG(i, k, j) ((size_t)(((i) * N + (k) - 1) * N + (j)) * NX * NU)
+#define IG(i, k, j) ((size_t)((i) * N * (N + 1) / 2 + ((k) - 1) * (k) / 2 + (j)) * NX * NU)
+
+#if STRUCTURED
+#include "mrs_qps.inc"
+#define QP_X(ws) ((ws)->qs.x)
+#define NLIVE(ws) ((ws)->qs.nrow)
+#else
+#define QP_X(ws) ((ws)->qp.x)
+#define NLIVE(ws) NC
+#endif
 
 static int linearise_condense(NMPC *ws);
 
@@ -200,9 +211,14 @@ void NMPC_FN(init)(NMPC *ws)
     ws->ready = READY_MAGIC;
     for (i = 0; i < NB; ++i) ws->bsz[i] = block_size[i];
     for (i = 0; i < NCS; ++i) ws->row_scale[i] = 1.0;
+#if STRUCTURED
+    qs_init(&ws->qs);
+    for (i = 0; i < NCS * N; ++i) ws->row_live[i] = -1;
+#else
     mrs_qp_init(&ws->qp, NQ, NC, NB, ws->bsz, ws->qp_dwork, ws->qp_iwork);
+#endif
     NMPC_FN(set_options)(ws, DEFAULT_ITERATIONS, DEFAULT_KKT_TOLERANCE, DEFAULT_QP_CAP);
-#if SOFT
+#if SOFT && !STRUCTURED
     for (i = 0; i < NC; ++i) {
         ws->Acon[(size_t)i * NQ + NV + i] = -1.0;
         ws->H[M * NBLK * NBLK + i] = SOFT_QUAD;
@@ -292,6 +308,32 @@ int NMPC_FN(initialize)(NMPC *ws, const double *x0, double t)
     return MRS_OK;
 }
 
+#if STRUCTURED
+/* The warm working set in live codes (rows pruned now cannot be active: left out), then into
+ * the factorisation. */
+static int warm_structured(NMPC *ws)
+{
+    int k, n = 0;
+    for (k = 0; k < ws->nwork && n < NW; ++k) {
+        const int c = ws->work[k];
+        if (c < 2 * NQ) {
+            ws->wlive[n++] = c;
+        } else if (ws->row_live[c - 2 * NQ] >= 0) {
+            ws->wlive[n++] = 2 * NQ + ws->row_live[c - 2 * NQ];
+        }
+    }
+    return qs_warm(&ws->qs, ws->H, ws->Gam, n, ws->wlive);
+}
+
+static int prepare(NMPC *ws)
+{
+    int status = linearise_condense(ws);
+    if (status == MRS_OK) status = qs_factor(&ws->qs, ws->H);   /* H becomes its factor */
+    if (status == MRS_OK) status = warm_structured(ws);
+    ws->prepared = status + 1;
+    return status;
+}
+#else
 static int prepare(NMPC *ws)
 {
     int status = linearise_condense(ws);
@@ -309,6 +351,7 @@ static int prepare(NMPC *ws)
     ws->prepared = status + 1;
     return status;
 }
+#endif
 
 int NMPC_FN(preparation)(NMPC *ws)
 {
@@ -319,6 +362,47 @@ int NMPC_FN(preparation)(NMPC *ws)
     ws->preparation_time = mrs_seconds() - t0;
     return status;
 }
+
+#if STRUCTURED
+static void late_rows(NMPC *ws);
+
+/* The live rows' b for dx0 (set in ws->dx0): Phi_k dx0 per robot and stage, how far it moves
+ * each robot's positions (rows pruned for a smaller move are looked at again), then
+ * b = b0 - ja' Phi_a,k dx0_a - jb' Phi_b,k dx0_b. */
+static void shifted_rows(NMPC *ws)
+{
+    int i, k, l, q, r;
+    for (i = 0; i < M; ++i) {
+        double far = 0.0;
+        for (k = 1; k <= N; ++k) {
+            const double *Phi = ws->Phi + ID(i, k - 1) * NX;
+            double *p = ws->pdx + ID(i, k - 1), s2 = 0.0;
+            for (l = 0; l < NX; ++l) {
+                double w = 0.0;
+                for (q = 0; q < NX; ++q) w += Phi[l * NX + q] * ws->dx0[i * NX + q];
+                p[l] = w;
+            }
+#if NCS > 0
+            for (l = 0; l < NPOS; ++l) s2 += p[position_state[l]] * p[position_state[l]];
+#endif
+            if (sqrt(s2) > far) far = sqrt(s2);
+        }
+        ws->shift_dist[i] = far;
+    }
+    late_rows(ws);
+    for (r = 0; r < ws->qs.nrow; ++r) {
+        const int a = ws->qs.ra[r], b = ws->qs.rb[r], k = ws->qs.rk[r];
+        const double *pa = ws->pdx + ID(a, k - 1), *ja = ws->qs.ja + r * NX;
+        double w = ws->b0[r];
+        for (l = 0; l < NX; ++l) w -= ja[l] * pa[l];
+        if (b >= 0) {
+            const double *pb = ws->pdx + ID(b, k - 1), *jb = ws->qs.jb + r * NX;
+            for (l = 0; l < NX; ++l) w -= jb[l] * pb[l];
+        }
+        ws->b[r] = w;
+    }
+}
+#endif
 
 /* g and b of the QP for the state x0. */
 static void qp_data(NMPC *ws, const double *x0)
@@ -337,7 +421,10 @@ static void qp_data(NMPC *ws, const double *x0)
         }
     }
     for (l = NV; l < NQ; ++l) ws->g[l] = ws->g0[l];
-#if NCS > 0
+#if STRUCTURED
+    shifted_rows(ws);
+    (void)r;
+#elif NCS > 0
     for (r = 0; r < NC; ++r) {
         const int s = r % NCS;
         const double *dxa = ws->dx0 + row_a[s] * NX;
@@ -364,6 +451,23 @@ static double kkt_residual(NMPC const *ws)
     const double *lam = ws->lam;
     for (v = 0; v < NQ; ++v) st[v] = ws->g[v] - lam[v] + lam[NQ + v];
     for (v = NV; v < NQ; ++v) st[v] += SOFT_QUAD * ws->y[v];
+#if STRUCTURED
+    for (r = 0; r < ws->qs.nrow; ++r) {   /* hard rows: y = 0, the row's value is 0 */
+        const double lr = lam[2 * NQ + ws->row_id[r]], viol = -ws->b[r];
+        if (lr != 0.0) {
+            double cp[2 * NBLK];
+            int side;
+            qs_normal(&ws->qs, ws->Gam, 2 * NV + r, cp);
+            for (side = 0; side < 2; ++side) {
+                const int rob = side == 0 ? ws->qs.ra[r] : ws->qs.rb[r];
+                if (rob < 0) continue;
+                for (l = 0; l < NBLK; ++l) st[rob * NBLK + l] += cp[side * NBLK + l] * lr;
+            }
+        }
+        if (viol > res) res = viol;
+        if (fabs(lr * viol) > res) res = fabs(lr * viol);
+    }
+#else
     for (r = 0; r < NC; ++r) {
         const double lr = lam[2 * NQ + r];
         const double *a = ws->Acon + (size_t)r * NQ;
@@ -376,6 +480,7 @@ static double kkt_residual(NMPC const *ws)
         if (viol > res) res = viol;
         if (fabs(lr * viol) > res) res = fabs(lr * viol);
     }
+#endif
     for (v = 0; v < NQ; ++v) {
         if (fabs(st[v]) > res) res = fabs(st[v]);
         if (ws->lb[v] - ws->y[v] > res) res = ws->lb[v] - ws->y[v];
@@ -449,11 +554,19 @@ static void fallback(NMPC *ws, const double *x0)
  * than that share of the row's minimum over the bound box (from preparation). Less than all of
  * it, so that rows sharing a robot can still be met together; the later stages' rows, reachable,
  * stay as they are. 1 when a row was moved. */
+#if STRUCTURED
+static double row_box_min(NMPC *ws, int r);
+#define ROW_REACH(ws, r) row_box_min(ws, r)
+#else
+#define ROW_REACH(ws, r) ((ws)->reach[r])
+#endif
 static int keep_reachable(NMPC *ws)
 {
     int r, moved = 0;
-    for (r = 0; r < NC; ++r) {
-        const double reach = ws->reach[r];
+    for (r = 0; r < NLIVE(ws); ++r) {
+        /* the floor is at most 1e-9 (the box holds 0: reach <= 0), rows above are left alone
+         * (the structured QP's reach is computed for the others only) */
+        const double reach = ws->b[r] < 1e-9 ? ROW_REACH(ws, r) : 0.0;
         const double floor = reach < 0.0 ? REACH_SHARE * reach : reach + 1e-9 * (1.0 + reach);
         if (ws->b[r] < floor) {
             ws->b[r] = floor;
@@ -468,7 +581,7 @@ static int keep_reachable(NMPC *ws)
 static int keep_no_worse(NMPC *ws)
 {
     int r, moved = 0;
-    for (r = 0; r < NC; ++r) {
+    for (r = 0; r < NLIVE(ws); ++r) {
         if (ws->b[r] < 0.0) {
             ws->b[r] = 0.0;
             moved = 1;
@@ -477,6 +590,21 @@ static int keep_no_worse(NMPC *ws)
     return moved;
 }
 
+#if STRUCTURED
+/* The QP model's cost and summed collision-row violation at the point y (NV): H is factored,
+ * the rows' values come from the state responses of y (the QP's row values are reused). */
+static void model_at(NMPC *ws, const double *y, double *cost, double *violation)
+{
+    double q = qs_half_quad(ws->H, y), v = 0.0;
+    int a, r;
+    for (a = 0; a < NV; ++a) q += ws->g[a] * y[a];
+    qs_rows_times(&ws->qs, ws->Gam, y, NULL, 0.0);
+    for (r = 0; r < ws->qs.nrow; ++r)
+        if (ws->qs.ax[r] > ws->b[r]) v += ws->qs.ax[r] - ws->b[r];
+    *cost = q;
+    *violation = v;
+}
+#else
 /* The QP model's cost and summed collision-row violation at the point y (NQ). */
 static void model_at(NMPC const *ws, const double *y, double *cost, double *violation)
 {
@@ -500,6 +628,7 @@ static void model_at(NMPC const *ws, const double *y, double *cost, double *viol
     *cost = q;
     *violation = v;
 }
+#endif
 
 /* At the cap: the QP's iterate, within the bounds (the plan's controls are clipped to them
  * anyway), if it is no worse than the shifted plan (QP point 0) in collision violation and in
@@ -508,14 +637,60 @@ static int iterate_is_safe(NMPC *ws)
 {
     double cost, violation, cost0, violation0;
     int v;
-    for (v = 0; v < NQ; ++v) ws->qp.x[v] = clip(ws->qp.x[v], ws->lb[v], ws->ub[v]);
-    model_at(ws, ws->qp.x, &cost, &violation);
+    for (v = 0; v < NQ; ++v) QP_X(ws)[v] = clip(QP_X(ws)[v], ws->lb[v], ws->ub[v]);
+    model_at(ws, QP_X(ws), &cost, &violation);
     model_at(ws, ws->y, &cost0, &violation0);
     return violation <= violation0 * (1.0 + 1e-12) + 1e-12 && cost <= cost0;
 }
 
+#if STRUCTURED
+/* One QP with at most `cap` active-set changes. */
+static int qp_solve(NMPC *ws, int cap)
+{
+    ws->qs.max_iter = cap;
+    return qs_solve(&ws->qs, ws->H, ws->Gam, ws->g, ws->b, ws->lb, ws->ub);
+}
+
+static int qp_iter(NMPC const *ws)
+{
+    return ws->qs.iter;
+}
+
+/* Multipliers and working set in the rows' numbering (2 NQ + (k - 1)*NCS + s). */
+static void keep_working_set(NMPC *ws)
+{
+    int k;
+    memset(ws->lam, 0, sizeof(ws->lam));
+    for (k = 0; k < ws->qs.nact; ++k) {
+        const int c = ws->qs.active[k];
+        const int code = c < 2 * NV ? c : 2 * NQ + ws->row_id[c - 2 * NV];
+        ws->lam[code] = ws->qs.u[k] > 0.0 ? ws->qs.u[k] : 0.0;
+        ws->work[k] = code;
+    }
+    ws->nwork = ws->qs.nact;
+}
+#else
+static int qp_solve(NMPC *ws, int cap)
+{
+    ws->qp.max_iter = cap;
+    return mrs_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
+}
+
+static int qp_iter(NMPC const *ws)
+{
+    return ws->qp.iter;
+}
+
+static void keep_working_set(NMPC *ws)
+{
+    memcpy(ws->lam, ws->qp.lam, sizeof(double) * (2 * NQ + NC));
+    ws->nwork = ws->qp.nact;
+    memcpy(ws->work, ws->qp.active, sizeof(int) * (size_t)ws->qp.nact);
+}
+#endif
+
 /* The QP at the prepared linearisation for the state x0 with at most `cap` active-set changes
- * over its solves (solution in ws->qp.x). MRS_CAPPED: the cap ended it, ws->use_plan tells
+ * over its solves (solution in QP_X(ws)). MRS_CAPPED: the cap ended it, ws->use_plan tells
  * whether the safe answer is the iterate (0) or the shifted plan (1). */
 static int qp_step(NMPC *ws, const double *x0, int cap)
 {
@@ -534,15 +709,12 @@ static int qp_step(NMPC *ws, const double *x0, int cap)
     }
     qp_data(ws, x0);
     relaxed = keep_reachable(ws);
-    ws->qp.max_iter = cap;
-    status = mrs_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
-    ws->qp_iterations = ws->qp.iter;
+    status = qp_solve(ws, cap);
+    ws->qp_iterations = qp_iter(ws);
     if (status == MRS_QP_INFEASIBLE && NCS > 0 && !SOFT) {   /* one QP more, bounded alike */
         relaxed |= keep_no_worse(ws);
-        ws->qp.max_iter = cap - ws->qp_iterations;
-        status = ws->qp.max_iter > 0 ? mrs_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub)
-                                     : MRS_QP_MAX_ITER;
-        ws->qp_iterations += ws->qp.max_iter > 0 ? ws->qp.iter : 0;
+        status = cap > ws->qp_iterations ? qp_solve(ws, cap - ws->qp_iterations) : MRS_QP_MAX_ITER;
+        ws->qp_iterations += cap > ws->qp_iterations ? qp_iter(ws) : 0;
     }
     ws->relaxations += relaxed;
     if (status == MRS_QP_MAX_ITER) {
@@ -550,12 +722,10 @@ static int qp_step(NMPC *ws, const double *x0, int cap)
         ws->use_plan = !iterate_is_safe(ws);
         ++ws->capped;
     }
-    if (status == MRS_OK && !mrs_all_finite(NQ, ws->qp.x)) status = MRS_NOT_FINITE;
+    if (status == MRS_OK && !mrs_all_finite(NQ, QP_X(ws))) status = MRS_NOT_FINITE;
     if (status != MRS_OK && status != MRS_CAPPED) return status;
     /* the working set reached is the next sample's warm start (a capped solve goes on there) */
-    memcpy(ws->lam, ws->qp.lam, sizeof(double) * (2 * NQ + NC));
-    ws->nwork = ws->qp.nact;
-    memcpy(ws->work, ws->qp.active, sizeof(int) * (size_t)ws->qp.nact);
+    keep_working_set(ws);
     return status;
 }
 
@@ -568,7 +738,7 @@ static void apply_linear(NMPC *ws, const double *x0)
         memcpy(dx, ws->dx0 + i * NX, sizeof(dx));
         for (l = 0; l < NX; ++l) ws->xbar[i * NX + l] = x0[i * NX + l];
         for (k = 0; k < N; ++k) {
-            const double *A = ws->A + IA(i, k), *B = ws->B + IB(i, k), *du = ws->qp.x + i * NBLK + k * NU;
+            const double *A = ws->A + IA(i, k), *B = ws->B + IB(i, k), *du = QP_X(ws) + i * NBLK + k * NU;
             double *u = ws->ubar + k * MNU + i * NU;
             for (l = 0; l < NX; ++l) {
                 int q;
@@ -582,7 +752,7 @@ static void apply_linear(NMPC *ws, const double *x0)
             for (l = 0; l < NX; ++l) ws->xbar[(k + 1) * MNX + i * NX + l] += dx[l];
         }
     }
-    for (l = 0; l < NS; ++l) ws->sbar[l] = ws->qp.x[NV + l];
+    for (l = 0; l < NS; ++l) ws->sbar[l] = QP_X(ws)[NV + l];
 }
 
 /* The RTI feedback: one bounded QP for the new state x0, the plan moved along its solution or

@@ -4,6 +4,8 @@
  *   MRS_WS_N          horizon (stages);  MRS_WS_NCS  collision rows per stage
  *   MRS_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   MRS_WS_NB         blocks of the QP Hessian
+ *   MRS_WS_STRUCTURED 1: the structured QP (mrs_qps.inc), then also MRS_WS_QS (its state's
+ *                     type), MRS_WS_NR, MRS_WS_NW (capacities of live rows and working set)
  * Included once by the generated header; the parameters are undefined at the end.
  * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
 #define MRS_WS_MNX_ (MRS_WS_M * MRS_WS_NX)
@@ -13,6 +15,11 @@
 #define MRS_WS_NQ_ (MRS_WS_NV_ + MRS_WS_NS)
 #define MRS_WS_NCA_ (MRS_WS_N * MRS_WS_NCS > 0 ? MRS_WS_N * MRS_WS_NCS : 1)
 #define MRS_WS_RS_ (MRS_WS_M * MRS_WS_N)   /* robot-stage blocks */
+#if MRS_WS_STRUCTURED
+#define MRS_WS_NWS_ MRS_WS_NW   /* working set codes at most */
+#else
+#define MRS_WS_NWS_ (2 * MRS_WS_NQ_ + MRS_WS_NCA_)
+#endif
 
 struct MRS_WS_TYPE {
     int ready;                 /* READY_MAGIC once init ran */
@@ -33,19 +40,39 @@ struct MRS_WS_TYPE {
     double A[MRS_WS_RS_ * MRS_WS_NX * MRS_WS_NX];
     double B[MRS_WS_RS_ * MRS_WS_NX * MRS_WS_NU];
     double d[MRS_WS_RS_ * MRS_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
-    double Gam[MRS_WS_RS_ * MRS_WS_N * MRS_WS_NX * MRS_WS_NU];  /* dx_k / du_j, k = 1..N, j < k */
+    double Gam[MRS_WS_M * MRS_WS_N * (MRS_WS_N + 1) / 2 * MRS_WS_NX * MRS_WS_NU];  /* dx_k / du_j,
+                                                       * k = 1..N, j < k (packed) */
     double Phi[MRS_WS_RS_ * MRS_WS_NX * MRS_WS_NX];  /* dx_k / dx_0, k = 1..N */
     double c[MRS_WS_RS_ * MRS_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
+#if MRS_WS_STRUCTURED
+    double H[MRS_WS_M * MRS_WS_NBLK_ * (MRS_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
+#else
     double H[MRS_WS_M * MRS_WS_NBLK_ * MRS_WS_NBLK_ + MRS_WS_NS];
+#endif
     double g0[MRS_WS_NQ_];          /* gradient at dx_0 = 0 */
     double Gx[MRS_WS_NV_ * MRS_WS_NX];  /* its change per dx_0 of the variable's robot */
+#if MRS_WS_STRUCTURED
+    /* live collision rows (those the controls can bring within their distance), in the QP */
+    int row_live[MRS_WS_NCA_];     /* row (k - 1)*NCS + s -> live index, or -1 (pruned) */
+    int row_id[MRS_WS_NR];         /* live index -> row */
+    double b0[MRS_WS_NR];
+    double b[MRS_WS_NR];
+    double reach[MRS_WS_NR];       /* each live row's minimum over the bound box */
+    double pos_reach[MRS_WS_RS_];  /* m: how far the bound box moves a robot's position at k */
+    double pdx[MRS_WS_RS_ * MRS_WS_NX];   /* Phi_k dx_0 per robot and stage (feedback) */
+    double shift_dist[MRS_WS_M];   /* m: max_k |position part of Phi_k dx_0| (feedback) */
+    int wlive[MRS_WS_NW];          /* the warm working set in live codes */
+    MRS_WS_QS qs;
+#else
     double Acon[MRS_WS_NCA_ * MRS_WS_NQ_];
     double b0[MRS_WS_NCA_];
     double bxa[MRS_WS_NCA_ * MRS_WS_NX];  /* right-hand side change per dx_0 of robot a */
     double bxb[MRS_WS_NCA_ * MRS_WS_NX];  /* ... of robot b */
-    double g[MRS_WS_NQ_];
     double b[MRS_WS_NCA_];
+    double reach[MRS_WS_NCA_];  /* each row's minimum over the bound box (keep_reachable) */
+#endif
+    double g[MRS_WS_NQ_];
     double lb[MRS_WS_NQ_];
     double ub[MRS_WS_NQ_];
     double dx0[MRS_WS_MNX_];
@@ -56,22 +83,23 @@ struct MRS_WS_TYPE {
     double usave[MRS_WS_N * MRS_WS_MNU_];      /* best plan of solve() */
     double xsave[(MRS_WS_N + 1) * MRS_WS_MNX_];
     double ssave[MRS_WS_NS + 1];
-    int wsave[2 * MRS_WS_NQ_ + MRS_WS_NCA_];
+    int wsave[MRS_WS_NWS_];
     double ugood[MRS_WS_N * MRS_WS_MNU_];      /* the plan a call started from (guard_plan) */
     double xgood[(MRS_WS_N + 1) * MRS_WS_MNX_];
     double sgood[MRS_WS_NS + 1];
-    int work[2 * MRS_WS_NQ_ + MRS_WS_NCA_];    /* working set for the next QP */
+    int work[MRS_WS_NWS_];    /* working set for the next QP */
     int nwork;
     int bsz[MRS_WS_NB];
     double row_scale[MRS_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
-    double reach[MRS_WS_NCA_];  /* each row's minimum over the bound box (keep_reachable) */
     int qp_cap;                /* active-set changes of one feedback, over its QPs */
     int use_plan;              /* the capped iterate was not safe: the shifted plan */
     int relaxations;           /* QPs solved with relaxed rows, since init */
     int capped;                /* feedbacks the cap ended, since init */
+#if !MRS_WS_STRUCTURED
     mrs_qp qp;
     double qp_dwork[MRS_QP_DWORK(MRS_WS_NQ_, MRS_WS_NCA_)];
     int qp_iwork[MRS_QP_IWORK(MRS_WS_NQ_, MRS_WS_NCA_)];
+#endif
     /* results */
     int stats_valid;           /* cost and kkt belong to the current plan */
     int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
@@ -91,6 +119,7 @@ struct MRS_WS_TYPE {
 #undef MRS_WS_NQ_
 #undef MRS_WS_NCA_
 #undef MRS_WS_RS_
+#undef MRS_WS_NWS_
 #undef MRS_WS_TYPE
 #undef MRS_WS_M
 #undef MRS_WS_NX
@@ -100,3 +129,7 @@ struct MRS_WS_TYPE {
 #undef MRS_WS_NCS
 #undef MRS_WS_NS
 #undef MRS_WS_NB
+#undef MRS_WS_STRUCTURED
+#undef MRS_WS_QS
+#undef MRS_WS_NR
+#undef MRS_WS_NW

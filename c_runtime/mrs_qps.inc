@@ -4,8 +4,9 @@
  *   subject to  lb <= x <= ub              (a bound with |value| >= MRS_QP_INF is absent)
  *               row_r'x <= b_r, r < nrow   (live collision rows; b >= MRS_QP_INF: absent)
  *
- * H is block-diagonal, one NBLK x NBLK block per robot (row-major, both triangles stored; the
- * factorisation overwrites it with its lower Cholesky factor). A row acts on one or two robots
+ * H is block-diagonal, one NBLK x NBLK block per robot, each its lower triangle packed by rows
+ * (entry (i, j), j <= i, at i (i + 1) / 2 + j: QS_HB doubles a block); the factorisation
+ * overwrites it with its lower Cholesky factor. A row acts on one or two robots
  * at one stage through the state sensitivities: row'x = ja' dX_a,k + jb' dX_b,k with
  * dX_i,k = sum_j<k Gam_i,k,j x_i,j; it is never stored dense. With C_W the working set's
  * normals (bounds as unit normals) the Schur complement S = C_W H^-1 C_W' is kept as its
@@ -22,6 +23,7 @@
  *   QS            the state's type (mrs_qps_workspace.inc);  QS_FN(name)  a function's name
  *   QS_M QS_NX QS_NU QS_N QS_NR QS_NW   robots, states, speeds, stages, row and set capacities
  *   QS_IG(i, k, j)  offset of Gam_i,k,j (NX x NU, row-major) for k = 1..N, j < k
+ *   QS_ROW_GAMMA(J, G, c)  sum_l J[l] G[l][c] (optional: a kernel on the states J can touch)
  * Codes: [0,NV) lower bound of x[c], [NV,2NV) upper bound of x[c-NV], 2NV + r live row r. */
 #include <math.h>
 #include <string.h>
@@ -29,6 +31,19 @@
 #define QS_NBLK (QS_N * QS_NU)
 #define QS_NV (QS_M * QS_NBLK)
 #define QS_CODES (2 * QS_NV + QS_NR)
+#define QS_HB (QS_NBLK * (QS_NBLK + 1) / 2)
+#define QS_ROW(L, i) ((L) + (i) * ((i) + 1) / 2)
+
+#ifndef QS_ROW_GAMMA
+#define QS_ROW_GAMMA(J, G, c) qs_row_gamma(J, G, c)
+static double qs_row_gamma(const double *J, const double *G, int c)
+{
+    double s = 0.0;
+    int l;
+    for (l = 0; l < QS_NX; ++l) s += J[l] * G[l * QS_NU + c];
+    return s;
+}
+#endif
 
 static const double qs_piv_tol = 1e-14;  /* relative Cholesky pivot below which H is not PD */
 static const double qs_blk_tol = 1e-12;  /* relative size of r_j below which j does not block */
@@ -47,19 +62,19 @@ static double qs_dot(const double *a, const double *b, int len)
 
 /* ---------------------------------------------------------------- blocks of H */
 
-/* In-place lower Cholesky factor of a row-major block; -1 if not positive definite. */
+/* In-place lower Cholesky factor of a packed block; -1 if not positive definite. */
 static int qs_chol(double *L)
 {
     int i, j;
     for (j = 0; j < QS_NBLK; ++j) {
-        double *lj = L + j * QS_NBLK;
+        double *lj = QS_ROW(L, j);
         const double h = lj[j];
         double piv = h - qs_dot(lj, lj, j);
         if (!(h > 0.0) || !(piv > qs_piv_tol * h)) return -1;
         piv = sqrt(piv);
         lj[j] = piv;
         for (i = j + 1; i < QS_NBLK; ++i) {
-            double *li = L + i * QS_NBLK;
+            double *li = QS_ROW(L, i);
             li[j] = (li[j] - qs_dot(li, lj, j)) / piv;
         }
     }
@@ -71,11 +86,11 @@ static void qs_blk_solve(const double *L, double *v)
 {
     int i, k;
     for (i = 0; i < QS_NBLK; ++i) {
-        const double *li = L + i * QS_NBLK;
+        const double *li = QS_ROW(L, i);
         v[i] = (v[i] - qs_dot(li, v, i)) / li[i];
     }
     for (i = QS_NBLK - 1; i >= 0; --i) {
-        const double *li = L + i * QS_NBLK;
+        const double *li = QS_ROW(L, i);
         v[i] /= li[i];
         for (k = 0; k < i; ++k) v[k] -= li[k] * v[i];
     }
@@ -93,15 +108,11 @@ static int qs_block(QS const *q, int code, int side)
 /* v[NBLK] = Gam_i,k' J: a row's normal on one robot (zero from stage k on). */
 static void qs_row_side(const double *Gam, int i, int k, const double *J, double *v)
 {
-    int j, l, c;
+    int j, c;
     memset(v, 0, sizeof(double) * QS_NBLK);
     for (j = 0; j < k; ++j) {
         const double *G = Gam + QS_IG(i, k, j);
-        for (l = 0; l < QS_NX; ++l) {
-            const double f = J[l];
-            if (f == 0.0) continue;
-            for (c = 0; c < QS_NU; ++c) v[j * QS_NU + c] += f * G[l * QS_NU + c];
-        }
+        for (c = 0; c < QS_NU; ++c) v[j * QS_NU + c] = QS_ROW_GAMMA(J, G, c);
     }
 }
 
@@ -189,7 +200,7 @@ static double qs_load(QS *q, const double *L, const double *Gam, int code, int *
         blk[side] = qs_block(q, code, side);
         if (blk[side] < 0) continue;
         memcpy(wp, q->cp + side * QS_NBLK, sizeof(double) * QS_NBLK);
-        qs_blk_solve(L + (size_t)blk[side] * QS_NBLK * QS_NBLK, wp);
+        qs_blk_solve(L + (size_t)blk[side] * QS_HB, wp);
         s += qs_dot(q->cp + side * QS_NBLK, wp, QS_NBLK);
     }
     return s;
@@ -291,7 +302,7 @@ static void qs_newton(QS *q, const double *L, const double *g)
     for (i = 0; i < QS_M; ++i) {
         double *xi = q->x + i * QS_NBLK;
         for (l = 0; l < QS_NBLK; ++l) xi[l] = -g[i * QS_NBLK + l];
-        qs_blk_solve(L + (size_t)i * QS_NBLK * QS_NBLK, xi);
+        qs_blk_solve(L + (size_t)i * QS_HB, xi);
     }
 }
 
@@ -353,9 +364,20 @@ static int qs_eqp(QS *q, const double *L, const double *Gam, const double *g, co
     return MRS_OK;
 }
 
-/* Most violated inactive constraint (violation scaled by the normal's norm), or -1. */
-static int qs_most_violated(QS const *q, const double *b, const double *lb, const double *ub,
-                            double *excess)
+/* The norm of row r's normal (computed once, when first needed: anrm < 0 means not yet). */
+static double qs_row_norm(QS *q, const double *Gam, int r)
+{
+    if (q->anrm[r] < 0.0) {
+        qs_normal(q, Gam, 2 * QS_NV + r, q->cp);
+        q->anrm[r] = sqrt(qs_dot(q->cp, q->cp, 2 * QS_NBLK));
+    }
+    return q->anrm[r];
+}
+
+/* Most violated inactive constraint (violation scaled by the normal's norm), or -1. A row's
+ * norm is only needed once it exceeds b by more than feas_tol |b|. */
+static int qs_most_violated(QS *q, const double *Gam, const double *b, const double *lb,
+                            const double *ub, double *excess)
 {
     double best = 0.0;
     int i, p = -1;
@@ -373,9 +395,11 @@ static int qs_most_violated(QS const *q, const double *b, const double *lb, cons
         }
     }
     for (i = 0; i < q->nrow; ++i) {
-        const double nrm = q->anrm[i], e = q->ax[i] - b[i];
-        double v;
-        if (!(e > q->feas_tol * (nrm + fabs(b[i]))) || b[i] >= MRS_QP_INF) continue;
+        const double e = q->ax[i] - b[i];
+        double v, nrm;
+        if (!(e > q->feas_tol * fabs(b[i])) || b[i] >= MRS_QP_INF) continue;
+        nrm = qs_row_norm(q, Gam, i);
+        if (!(e > q->feas_tol * (nrm + fabs(b[i])))) continue;
         if (q->pos[2 * QS_NV + i] >= 0) continue;
         v = nrm > 0.0 ? e / nrm : HUGE_VAL;
         if (v > best) {
@@ -456,7 +480,7 @@ static int qs_gi(QS *q, const double *L, const double *Gam, const double *b, con
     qs_rows_times(q, Gam, q->x, NULL, 0.0);
     for (;;) {
         double excess = 0.0;
-        const int p = qs_most_violated(q, b, lb, ub, &excess);
+        const int p = qs_most_violated(q, Gam, b, lb, ub, &excess);
         int st;
         if (p < 0) {
             if (fresh) return MRS_OK;
@@ -491,23 +515,13 @@ static int QS_FN(factor)(QS *q, double *H)
     int i;
     q->factored = 0;
     q->nact = 0;
-    for (i = 0; i < QS_M * QS_NBLK * QS_NBLK; ++i)
+    for (i = 0; i < QS_M * QS_HB; ++i)
         if (!isfinite(H[i])) return MRS_QP_BAD_INPUT;
     for (i = 0; i < QS_M; ++i)
-        if (qs_chol(H + (size_t)i * QS_NBLK * QS_NBLK) != 0) return MRS_QP_NOT_CONVEX;
+        if (qs_chol(H + (size_t)i * QS_HB) != 0) return MRS_QP_NOT_CONVEX;
     for (i = 0; i < QS_CODES; ++i) q->pos[i] = -1;
     q->factored = 1;
     return MRS_OK;
-}
-
-/* The rows' norms, after the owner set them (nrow, ra, rb, rk, ja, jb). */
-static void QS_FN(rows_ready)(QS *q, const double *Gam)
-{
-    int r;
-    for (r = 0; r < q->nrow; ++r) {
-        qs_normal(q, Gam, 2 * QS_NV + r, q->cp);
-        q->anrm[r] = sqrt(qs_dot(q->cp, q->cp, 2 * QS_NBLK));
-    }
 }
 
 /* Adds working[0..nw) to the factorisation of the working set; codes out of range,
@@ -558,10 +572,10 @@ static double QS_FN(half_quad)(const double *L, const double *y)
     double s = 0.0;
     int i, j, l;
     for (i = 0; i < QS_M; ++i) {
-        const double *Li = L + (size_t)i * QS_NBLK * QS_NBLK, *yi = y + i * QS_NBLK;
+        const double *Li = L + (size_t)i * QS_HB, *yi = y + i * QS_NBLK;
         for (j = 0; j < QS_NBLK; ++j) {   /* (L'y)_j = sum_l>=j L[l][j] y_l */
             double t = 0.0;
-            for (l = j; l < QS_NBLK; ++l) t += Li[l * QS_NBLK + j] * yi[l];
+            for (l = j; l < QS_NBLK; ++l) t += QS_ROW(Li, l)[j] * yi[l];
             s += t * t;
         }
     }
@@ -571,3 +585,6 @@ static double QS_FN(half_quad)(const double *L, const double *y)
 #undef QS_NBLK
 #undef QS_NV
 #undef QS_CODES
+#undef QS_HB
+#undef QS_ROW
+#undef QS_ROW_GAMMA

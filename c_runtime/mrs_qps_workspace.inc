@@ -9,11 +9,11 @@
 #define MRS_QS_NV_ (MRS_QS_M * MRS_QS_NBLK_)
 
 struct MRS_QS_TYPE {
-    /* live rows (set by the owner, then mrs_qs_rows_ready) */
+    /* live rows (set by the owner; anrm[r] = -1 for a new row) */
     int nrow;
     int ra[MRS_QS_NR], rb[MRS_QS_NR], rk[MRS_QS_NR];
     double ja[MRS_QS_NR * MRS_QS_NX], jb[MRS_QS_NR * MRS_QS_NX];
-    double anrm[MRS_QS_NR];    /* Euclidean norm of each row's normal */
+    double anrm[MRS_QS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
     double ax[MRS_QS_NR];      /* row'x at the iterate */
     /* results */
     double x[MRS_QS_NV_];

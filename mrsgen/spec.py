@@ -155,6 +155,10 @@ class Solver(Strict):
     # the cap of the QP's active-set changes in one feedback (the worst sample's work); default:
     # 6.5e5 / (the QP's variables)^2, within 8..64 (a change costs about O(n^2))
     active_set_changes: Annotated[int, Field(ge=1, le=10000)] | None = None
+    # the NMPC's QP: "dense" (null-space, O(n^2) memory, fastest for small teams), "structured"
+    # (per-robot blocks, pruned collision rows; memory and work about linear in the team; hard
+    # collision rows only), "auto": structured from STRUCTURED_MIN_ROBOTS robots on (hard rows)
+    qp: Literal["auto", "dense", "structured"] = "auto"
 
 
 class Spec(Strict):
@@ -259,6 +263,10 @@ class _Semantics:
         self.sensors()
         self.controller()
         self.estimator()
+        col = self.spec.controller.collision
+        if self.spec.solver.qp == "structured" and col is not None and col.mode == "soft":
+            self.fail("solver.qp", "expected dense or auto with soft collision rows (the "
+                      "structured QP takes hard rows), found structured")
         if self.spec.steps < 1:
             self.fail("duration", f"expected at least one step of dt = {self.spec.dt}, found "
                       f"{self.spec.duration}")

@@ -99,6 +99,7 @@ if(FOUR_TURNING_INSTALL)
         four_turning_estimator_workspace.inc
         four_turning_mhe_workspace.inc
         four_turning_nmpc_workspace.inc
+        four_turning_qps_workspace.inc
         four_turning_station_workspace.inc
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/four_turning)
     # the imported target is four_turning, as in the source tree; four_turning::four_turning is its alias

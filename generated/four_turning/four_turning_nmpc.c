@@ -38,7 +38,23 @@
 #define MAX_ITERATIONS FOUR_TURNING_NMPC_MAX_ITERATIONS
 #define MAX_SOLVE_ITER FOUR_TURNING_NMPC_MAX_SOLVE_ITER
 #define MAX_QP_CAP FOUR_TURNING_NMPC_MAX_QP_CAP
+#define STRUCTURED FOUR_TURNING_NMPC_STRUCTURED
+#define NR FOUR_TURNING_NMPC_NR
+#define NW FOUR_TURNING_NMPC_NW
+#define PRUNE_ALLOWANCE 0.05
+#define NPOS 3
 
+typedef struct four_turning_nmpc_qs four_turning_nmpc_qs;
+#define QS four_turning_nmpc_qs
+#define QS_FN(name) qs_##name
+#define QS_M M
+#define QS_NX NX
+#define QS_NU NU
+#define QS_N N
+#define QS_NR NR
+#define QS_NW NW
+#define QS_IG(i, k, j) IG(i, k, j)
+#define QS_ROW_GAMMA(J, G, c) row_gamma(J, G, c)
 #include "four_turning_nmpc.inc"
 #include "four_turning_condense.inc"
 #include "four_turning_nmpc_converged.inc"

@@ -51,6 +51,9 @@ extern "C" {
 #define FOUR_TURNING_NMPC_NQ (FOUR_TURNING_NMPC_NV + FOUR_TURNING_NMPC_NS)   /* QP variables */
 #define FOUR_TURNING_NMPC_NB 4    /* QP Hessian blocks */
 #define FOUR_TURNING_NMPC_NCA (FOUR_TURNING_NMPC_NC > 0 ? FOUR_TURNING_NMPC_NC : 1)
+#define FOUR_TURNING_NMPC_STRUCTURED 1   /* QP: structured (four_turning_qps.inc: per-robot blocks, live rows only) */
+#define FOUR_TURNING_NMPC_NR FOUR_TURNING_NMPC_NCA    /* capacity of live (unpruned) collision rows */
+#define FOUR_TURNING_NMPC_NW 128    /* capacity of the QP's working set */
 
 /* The boxes of what a call is given (FOUR_TURNING_OUT_OF_RANGE outside, FOUR_TURNING_NOT_FINITE for NaN/inf): */
 #define FOUR_TURNING_NMPC_POSITION_BOX 155.0   /* m: a state's positions from their reference at its time
@@ -169,6 +172,18 @@ double four_turning_nmpc_feedback_time(four_turning_nmpc const *ws);
 #define FOUR_TURNING_WS_NCS FOUR_TURNING_NMPC_NCS
 #define FOUR_TURNING_WS_NS FOUR_TURNING_NMPC_NS
 #define FOUR_TURNING_WS_NB FOUR_TURNING_NMPC_NB
+#define FOUR_TURNING_WS_STRUCTURED FOUR_TURNING_NMPC_STRUCTURED
+#define FOUR_TURNING_QS_TYPE four_turning_nmpc_qs
+#define FOUR_TURNING_QS_M FOUR_TURNING_NMPC_M
+#define FOUR_TURNING_QS_NX FOUR_TURNING_NMPC_NX
+#define FOUR_TURNING_QS_NU FOUR_TURNING_NMPC_NU
+#define FOUR_TURNING_QS_N FOUR_TURNING_NMPC_N
+#define FOUR_TURNING_QS_NR FOUR_TURNING_NMPC_NR
+#define FOUR_TURNING_QS_NW FOUR_TURNING_NMPC_NW
+#include "four_turning_qps_workspace.inc"
+#define FOUR_TURNING_WS_QS struct four_turning_nmpc_qs
+#define FOUR_TURNING_WS_NR FOUR_TURNING_NMPC_NR
+#define FOUR_TURNING_WS_NW FOUR_TURNING_NMPC_NW
 #include "four_turning_nmpc_workspace.inc"
 
 #ifdef __cplusplus

@@ -32,7 +32,7 @@ static void apply_line_search(NMPC *ws, const double *x0)
     simulate_plan(ws, x0, ws->ubar, ws->xtry);
     v0 = violation(ws, ws->xtry, NULL);
     phi0 = lsq_cost(ws, ws->xtry, ws->ubar) + mu * v0;
-    for (l = 0; l < NV; ++l) dphi += 2.0 * ws->g[l] * ws->qp.x[l];
+    for (l = 0; l < NV; ++l) dphi += 2.0 * ws->g[l] * QP_X(ws)[l];
     dphi -= mu * v0;
     for (trial = 0; trial < 12; ++trial, alpha *= 0.5) {
         double phi;
@@ -41,7 +41,7 @@ static void apply_line_search(NMPC *ws, const double *x0)
             for (i = 0; i < M; ++i) {
                 for (l = 0; l < NU; ++l) {
                     const int c = k * MNU + i * NU + l;
-                    ws->utry[c] = clip(ws->ubar[c] + alpha * ws->qp.x[i * NBLK + k * NU + l],
+                    ws->utry[c] = clip(ws->ubar[c] + alpha * QP_X(ws)[i * NBLK + k * NU + l],
                                        u_min[i * NU + l], u_max[i * NU + l]);
                 }
             }

@@ -91,6 +91,7 @@ if(MHE_VS_EKF_INSTALL)
         mhe_vs_ekf_estimator_workspace.inc
         mhe_vs_ekf_mhe_workspace.inc
         mhe_vs_ekf_nmpc_workspace.inc
+        mhe_vs_ekf_qps_workspace.inc
         mhe_vs_ekf_station_workspace.inc
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mhe_vs_ekf)
     # the imported target is mhe_vs_ekf, as in the source tree; mhe_vs_ekf::mhe_vs_ekf is its alias

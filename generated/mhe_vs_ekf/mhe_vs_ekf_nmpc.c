@@ -38,6 +38,7 @@
 #define MAX_ITERATIONS MHE_VS_EKF_NMPC_MAX_ITERATIONS
 #define MAX_SOLVE_ITER MHE_VS_EKF_NMPC_MAX_SOLVE_ITER
 #define MAX_QP_CAP MHE_VS_EKF_NMPC_MAX_QP_CAP
+#define STRUCTURED MHE_VS_EKF_NMPC_STRUCTURED
 
 #include "mhe_vs_ekf_nmpc.inc"
 #include "mhe_vs_ekf_condense.inc"

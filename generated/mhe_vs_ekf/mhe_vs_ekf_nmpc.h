@@ -51,6 +51,7 @@ extern "C" {
 #define MHE_VS_EKF_NMPC_NQ (MHE_VS_EKF_NMPC_NV + MHE_VS_EKF_NMPC_NS)   /* QP variables */
 #define MHE_VS_EKF_NMPC_NB 3    /* QP Hessian blocks */
 #define MHE_VS_EKF_NMPC_NCA (MHE_VS_EKF_NMPC_NC > 0 ? MHE_VS_EKF_NMPC_NC : 1)
+#define MHE_VS_EKF_NMPC_STRUCTURED 0   /* QP: dense (mhe_vs_ekf_qp.h) */
 
 /* The boxes of what a call is given (MHE_VS_EKF_OUT_OF_RANGE outside, MHE_VS_EKF_NOT_FINITE for NaN/inf): */
 #define MHE_VS_EKF_NMPC_POSITION_BOX 180.0   /* m: a state's positions from their reference at its time
@@ -169,6 +170,7 @@ double mhe_vs_ekf_nmpc_feedback_time(mhe_vs_ekf_nmpc const *ws);
 #define MHE_VS_EKF_WS_NCS MHE_VS_EKF_NMPC_NCS
 #define MHE_VS_EKF_WS_NS MHE_VS_EKF_NMPC_NS
 #define MHE_VS_EKF_WS_NB MHE_VS_EKF_NMPC_NB
+#define MHE_VS_EKF_WS_STRUCTURED MHE_VS_EKF_NMPC_STRUCTURED
 #include "mhe_vs_ekf_nmpc_workspace.inc"
 
 #ifdef __cplusplus

@@ -83,6 +83,7 @@ if(PAPER_EXPERIMENT_INSTALL)
         paper_experiment_estimator_workspace.inc
         paper_experiment_mhe_workspace.inc
         paper_experiment_nmpc_workspace.inc
+        paper_experiment_qps_workspace.inc
         paper_experiment_station_workspace.inc
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/paper_experiment)
     # the imported target is paper_experiment, as in the source tree; paper_experiment::paper_experiment is its alias

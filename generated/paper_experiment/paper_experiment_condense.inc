@@ -5,6 +5,164 @@
  * stage: h(x_k) + J (Phi_k dx_0 + Gam_k du + c_k) <= s. Included by the NMPC's generated source
  * after paper_experiment_nmpc.inc (same parameters). */
 
+#if STRUCTURED
+/* How far the bound box can move each robot's linearised position at each stage:
+ * sum_j,c |Gam_k,j[pos, c]| max(|lb|, |ub|) of the speed c at stage j (m). */
+static void position_reach(NMPC *ws)
+{
+#if NCS > 0
+    int i, k, j, c, l;
+    for (i = 0; i < M; ++i) {
+        for (k = 1; k <= N; ++k) {
+            double s = 0.0;
+            for (j = 0; j < k; ++j) {
+                const double *G = ws->Gam + IG(i, k, j);
+                for (c = 0; c < NU; ++c) {
+                    const int v = i * NBLK + j * NU + c;
+                    const double box = fabs(ws->lb[v]) > fabs(ws->ub[v]) ? fabs(ws->lb[v]) : fabs(ws->ub[v]);
+                    double n2 = 0.0;
+                    for (l = 0; l < NPOS; ++l) n2 += G[position_state[l] * NU + c] * G[position_state[l] * NU + c];
+                    s += sqrt(n2) * box;
+                }
+            }
+            ws->pos_reach[i * N + k - 1] = s;
+        }
+    }
+#else
+    (void)ws;
+#endif
+}
+
+#if NCS > 0
+/* |position part| of a state vector. */
+static double position_norm(const double *x)
+{
+    double s = 0.0;
+    int l;
+    for (l = 0; l < NPOS; ++l) s += x[position_state[l]] * x[position_state[l]];
+    return sqrt(s);
+}
+
+/* 1 when row s of stage k may be violated for some controls in the box: its robots' plan
+ * positions are closer than rho + sqrt(rho^2 + d^2), rho bounding how far the row's linearised
+ * positions can move apart (the box's reach, the defects c_k, the fed-back state's move e).
+ * Farther, the linearisation of 1 - |p_a - p_b|^2 / d^2 <= 0 (the pair and observer functions
+ * of the spec) holds for every such move: the row can never be active. */
+static int row_in_reach(NMPC const *ws, int s, int k, const double *e)
+{
+    const int a = row_a[s], b = row_b[s];
+    const double d2 = row_distance[s] * row_distance[s] / ws->row_scale[s];
+    const double *xa = ws->xbar + k * MNX + a * NX;
+    double rho = ws->pos_reach[a * N + k - 1] + position_norm(ws->c + ID(a, k - 1)) + e[a];
+    double gap = 0.0;
+    int l;
+    if (b >= 0) {
+        rho += ws->pos_reach[b * N + k - 1] + position_norm(ws->c + ID(b, k - 1)) + e[b];
+        for (l = 0; l < NPOS; ++l) {
+            const double dl = xa[position_state[l]] - ws->xbar[k * MNX + b * NX + position_state[l]];
+            gap += dl * dl;
+        }
+    } else {
+        for (l = 0; l < NPOS; ++l) gap += xa[position_state[l]] * xa[position_state[l]];
+    }
+    return sqrt(gap) <= rho + sqrt(rho * rho + d2);
+}
+
+/* Row s of stage k made live (capacity permitting): gradients and b0 at dx0 = 0; its
+ * normal's norm and its minimum over the bound box are computed when needed. */
+static int add_row(NMPC *ws, int s, int k)
+{
+    QS *q = &ws->qs;
+    const int r = q->nrow, g = (k - 1) * NCS + s;
+    double h;
+    int l;
+    if (r >= NR) return PAPER_EXPERIMENT_QP_MAX_ITER;
+    h = constraint(s, ws->row_scale, ws->xbar + k * MNX, q->ja + r * NX, q->jb + r * NX);
+    q->ra[r] = row_a[s];
+    q->rb[r] = row_b[s];
+    q->rk[r] = k;
+    ws->b0[r] = -h;
+    for (l = 0; l < NX; ++l) {
+        ws->b0[r] -= q->ja[r * NX + l] * ws->c[ID(row_a[s], k - 1) + l];
+        if (row_b[s] >= 0) ws->b0[r] -= q->jb[r * NX + l] * ws->c[ID(row_b[s], k - 1) + l];
+    }
+    q->nrow = r + 1;
+    q->anrm[r] = -1.0;
+    ws->reach[r] = QP_INF;
+    ws->row_id[r] = g;
+    ws->row_live[g] = r;
+    return PAPER_EXPERIMENT_OK;
+}
+#endif
+
+/* Live row r's minimum over the bound box (computed once per preparation). */
+static double row_box_min(NMPC *ws, int r)
+{
+    if (ws->reach[r] >= QP_INF) {
+        double cp[2 * NBLK], m = 0.0;
+        int side, l;
+        qs_normal(&ws->qs, ws->Gam, 2 * NV + r, cp);
+        for (side = 0; side < 2; ++side) {
+            const int rob = side == 0 ? ws->qs.ra[r] : ws->qs.rb[r];
+            if (rob < 0) continue;
+            for (l = 0; l < ws->qs.rk[r] * NU; ++l) {
+                const double a = cp[side * NBLK + l];
+                m += a > 0.0 ? a * ws->lb[rob * NBLK + l] : a * ws->ub[rob * NBLK + l];
+            }
+        }
+        ws->reach[r] = m;
+    }
+    return ws->reach[r];
+}
+
+/* The live rows of the prepared plan: those in reach for a fed-back state within
+ * PRUNE_ALLOWANCE of the plan. PAPER_EXPERIMENT_QP_MAX_ITER when more than NR are. */
+static int live_rows(NMPC *ws)
+{
+#if NCS > 0
+    double e[M];
+    int i, k, s, status = PAPER_EXPERIMENT_OK;
+    position_reach(ws);
+    for (i = 0; i < M; ++i) e[i] = PRUNE_ALLOWANCE;
+    for (i = 0; i < ws->qs.nrow; ++i) ws->row_live[ws->row_id[i]] = -1;
+    ws->qs.nrow = 0;
+    for (k = 1; k <= N && status == PAPER_EXPERIMENT_OK; ++k)
+        for (s = 0; s < NCS && status == PAPER_EXPERIMENT_OK; ++s)
+            if (row_in_reach(ws, s, k, e)) status = add_row(ws, s, k);
+    return status;
+#else
+    ws->qs.nrow = 0;
+    return PAPER_EXPERIMENT_OK;
+#endif
+}
+
+/* At feedback: a robot whose linearised positions the fed-back state moved further than
+ * PRUNE_ALLOWANCE (ws->shift_dist) brings its pruned rows back in view; those now in reach are
+ * made live (a row beyond the capacity stays out: the preparation had room for the rows of a
+ * state within the allowance). */
+static void late_rows(NMPC *ws)
+{
+#if NCS > 0
+    double e[M];
+    int i, k, s, moved = 0;
+    for (i = 0; i < M; ++i) {
+        e[i] = ws->shift_dist[i] > PRUNE_ALLOWANCE ? ws->shift_dist[i] : PRUNE_ALLOWANCE;
+        moved |= ws->shift_dist[i] > PRUNE_ALLOWANCE;
+    }
+    if (!moved) return;
+    for (s = 0; s < NCS; ++s) {
+        const int b = row_b[s];
+        if (!(ws->shift_dist[row_a[s]] > PRUNE_ALLOWANCE || (b >= 0 && ws->shift_dist[b] > PRUNE_ALLOWANCE)))
+            continue;
+        for (k = 1; k <= N; ++k)
+            if (ws->row_live[(k - 1) * NCS + s] < 0 && row_in_reach(ws, s, k, e) && add_row(ws, s, k) != PAPER_EXPERIMENT_OK)
+                return;
+    }
+#else
+    (void)ws;
+#endif
+}
+#else
 /* Each collision row's minimum over the bound box, over the controls it depends on (its two
  * robots up to its stage; a soft row's slack has no upper bound): how far the controls can move
  * it, known before the state arrives. */
@@ -29,14 +187,22 @@ static void row_reach(NMPC *ws)
     (void)ws;
 #endif
 }
+#endif
 
 /* Linearisation, condensing of each robot, collision rows, bounds. */
 static int linearise_condense(NMPC *ws)
 {
     int i, k, j, l, r, s;
+#if STRUCTURED
+    int status;
+#endif
     for (i = 0; i < M; ++i) {
         double *A = ws->A, *B = ws->B;
+#if STRUCTURED
+        double *H = ws->H + (size_t)i * NBLK * (NBLK + 1) / 2;
+#else
         double *H = ws->H + (size_t)i * NBLK * NBLK;
+#endif
         double lam[NX], S[NX * NX], Lam[NX * NX];
         memset(lam, 0, sizeof(lam));
         memset(S, 0, sizeof(S));
@@ -146,8 +312,13 @@ static int linearise_condense(NMPC *ws)
                     }
                     for (a = 0; a < NU; ++a) {
                         for (bb = 0; bb < NU; ++bb) {
+#if STRUCTURED   /* lower triangle packed by rows: (jj NU + bb, j NU + a) */
+                            const int row = jj * NU + bb, col = j * NU + a;
+                            if (col <= row) H[(size_t)row * (row + 1) / 2 + col] = Hb[a * NU + bb];
+#else
                             H[(size_t)(j * NU + a) * NBLK + jj * NU + bb] = Hb[a * NU + bb];
                             H[(size_t)(jj * NU + bb) * NBLK + j * NU + a] = Hb[a * NU + bb];
+#endif
                         }
                     }
                 }
@@ -161,6 +332,13 @@ static int linearise_condense(NMPC *ws)
             ws->y[v] = 0.0;
         }
     }
+#if STRUCTURED
+    (void)r; (void)s;
+    if (!paper_experiment_all_finite(NQ, ws->g0)) return PAPER_EXPERIMENT_NOT_FINITE;
+    status = live_rows(ws);
+    if (status == PAPER_EXPERIMENT_OK && !paper_experiment_all_finite(ws->qs.nrow, ws->b0)) status = PAPER_EXPERIMENT_NOT_FINITE;
+    return status;
+#else
     /* collision rows: h(x_k) + J (Phi_k dx0 + Gam_k du + c_k) <= s */
     for (k = 1; k <= N; ++k) {
         for (s = 0; s < NCS; ++s) {
@@ -212,4 +390,5 @@ static int linearise_condense(NMPC *ws)
     row_reach(ws);
     (void)r; (void)s;
     return PAPER_EXPERIMENT_OK;
+#endif
 }

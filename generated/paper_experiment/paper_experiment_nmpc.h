@@ -51,6 +51,7 @@ extern "C" {
 #define PAPER_EXPERIMENT_NMPC_NQ (PAPER_EXPERIMENT_NMPC_NV + PAPER_EXPERIMENT_NMPC_NS)   /* QP variables */
 #define PAPER_EXPERIMENT_NMPC_NB 2    /* QP Hessian blocks */
 #define PAPER_EXPERIMENT_NMPC_NCA (PAPER_EXPERIMENT_NMPC_NC > 0 ? PAPER_EXPERIMENT_NMPC_NC : 1)
+#define PAPER_EXPERIMENT_NMPC_STRUCTURED 0   /* QP: dense (paper_experiment_qp.h) */
 
 /* The boxes of what a call is given (PAPER_EXPERIMENT_OUT_OF_RANGE outside, PAPER_EXPERIMENT_NOT_FINITE for NaN/inf): */
 #define PAPER_EXPERIMENT_NMPC_POSITION_BOX 132.0   /* m: a state's positions from their reference at its time
@@ -169,6 +170,7 @@ double paper_experiment_nmpc_feedback_time(paper_experiment_nmpc const *ws);
 #define PAPER_EXPERIMENT_WS_NCS PAPER_EXPERIMENT_NMPC_NCS
 #define PAPER_EXPERIMENT_WS_NS PAPER_EXPERIMENT_NMPC_NS
 #define PAPER_EXPERIMENT_WS_NB PAPER_EXPERIMENT_NMPC_NB
+#define PAPER_EXPERIMENT_WS_STRUCTURED PAPER_EXPERIMENT_NMPC_STRUCTURED
 #include "paper_experiment_nmpc_workspace.inc"
 
 #ifdef __cplusplus

@@ -91,6 +91,7 @@ if(PAPER_SIM_INSTALL)
         paper_sim_estimator_workspace.inc
         paper_sim_mhe_workspace.inc
         paper_sim_nmpc_workspace.inc
+        paper_sim_qps_workspace.inc
         paper_sim_station_workspace.inc
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/paper_sim)
     # the imported target is paper_sim, as in the source tree; paper_sim::paper_sim is its alias

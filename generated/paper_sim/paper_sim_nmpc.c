@@ -38,6 +38,7 @@
 #define MAX_ITERATIONS PAPER_SIM_NMPC_MAX_ITERATIONS
 #define MAX_SOLVE_ITER PAPER_SIM_NMPC_MAX_SOLVE_ITER
 #define MAX_QP_CAP PAPER_SIM_NMPC_MAX_QP_CAP
+#define STRUCTURED PAPER_SIM_NMPC_STRUCTURED
 
 #include "paper_sim_nmpc.inc"
 #include "paper_sim_condense.inc"

@@ -4,6 +4,8 @@
  *   PAPER_SIM_WS_N          horizon (stages);  PAPER_SIM_WS_NCS  collision rows per stage
  *   PAPER_SIM_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   PAPER_SIM_WS_NB         blocks of the QP Hessian
+ *   PAPER_SIM_WS_STRUCTURED 1: the structured QP (paper_sim_qps.inc), then also PAPER_SIM_WS_QS (its state's
+ *                     type), PAPER_SIM_WS_NR, PAPER_SIM_WS_NW (capacities of live rows and working set)
  * Included once by the generated header; the parameters are undefined at the end.
  * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
 #define PAPER_SIM_WS_MNX_ (PAPER_SIM_WS_M * PAPER_SIM_WS_NX)
@@ -13,6 +15,11 @@
 #define PAPER_SIM_WS_NQ_ (PAPER_SIM_WS_NV_ + PAPER_SIM_WS_NS)
 #define PAPER_SIM_WS_NCA_ (PAPER_SIM_WS_N * PAPER_SIM_WS_NCS > 0 ? PAPER_SIM_WS_N * PAPER_SIM_WS_NCS : 1)
 #define PAPER_SIM_WS_RS_ (PAPER_SIM_WS_M * PAPER_SIM_WS_N)   /* robot-stage blocks */
+#if PAPER_SIM_WS_STRUCTURED
+#define PAPER_SIM_WS_NWS_ PAPER_SIM_WS_NW   /* working set codes at most */
+#else
+#define PAPER_SIM_WS_NWS_ (2 * PAPER_SIM_WS_NQ_ + PAPER_SIM_WS_NCA_)
+#endif
 
 struct PAPER_SIM_WS_TYPE {
     int ready;                 /* READY_MAGIC once init ran */
@@ -33,19 +40,39 @@ struct PAPER_SIM_WS_TYPE {
     double A[PAPER_SIM_WS_RS_ * PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
     double B[PAPER_SIM_WS_RS_ * PAPER_SIM_WS_NX * PAPER_SIM_WS_NU];
     double d[PAPER_SIM_WS_RS_ * PAPER_SIM_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
-    double Gam[PAPER_SIM_WS_RS_ * PAPER_SIM_WS_N * PAPER_SIM_WS_NX * PAPER_SIM_WS_NU];  /* dx_k / du_j, k = 1..N, j < k */
+    double Gam[PAPER_SIM_WS_M * PAPER_SIM_WS_N * (PAPER_SIM_WS_N + 1) / 2 * PAPER_SIM_WS_NX * PAPER_SIM_WS_NU];  /* dx_k / du_j,
+                                                       * k = 1..N, j < k (packed) */
     double Phi[PAPER_SIM_WS_RS_ * PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];  /* dx_k / dx_0, k = 1..N */
     double c[PAPER_SIM_WS_RS_ * PAPER_SIM_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
+#if PAPER_SIM_WS_STRUCTURED
+    double H[PAPER_SIM_WS_M * PAPER_SIM_WS_NBLK_ * (PAPER_SIM_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
+#else
     double H[PAPER_SIM_WS_M * PAPER_SIM_WS_NBLK_ * PAPER_SIM_WS_NBLK_ + PAPER_SIM_WS_NS];
+#endif
     double g0[PAPER_SIM_WS_NQ_];          /* gradient at dx_0 = 0 */
     double Gx[PAPER_SIM_WS_NV_ * PAPER_SIM_WS_NX];  /* its change per dx_0 of the variable's robot */
+#if PAPER_SIM_WS_STRUCTURED
+    /* live collision rows (those the controls can bring within their distance), in the QP */
+    int row_live[PAPER_SIM_WS_NCA_];     /* row (k - 1)*NCS + s -> live index, or -1 (pruned) */
+    int row_id[PAPER_SIM_WS_NR];         /* live index -> row */
+    double b0[PAPER_SIM_WS_NR];
+    double b[PAPER_SIM_WS_NR];
+    double reach[PAPER_SIM_WS_NR];       /* each live row's minimum over the bound box */
+    double pos_reach[PAPER_SIM_WS_RS_];  /* m: how far the bound box moves a robot's position at k */
+    double pdx[PAPER_SIM_WS_RS_ * PAPER_SIM_WS_NX];   /* Phi_k dx_0 per robot and stage (feedback) */
+    double shift_dist[PAPER_SIM_WS_M];   /* m: max_k |position part of Phi_k dx_0| (feedback) */
+    int wlive[PAPER_SIM_WS_NW];          /* the warm working set in live codes */
+    PAPER_SIM_WS_QS qs;
+#else
     double Acon[PAPER_SIM_WS_NCA_ * PAPER_SIM_WS_NQ_];
     double b0[PAPER_SIM_WS_NCA_];
     double bxa[PAPER_SIM_WS_NCA_ * PAPER_SIM_WS_NX];  /* right-hand side change per dx_0 of robot a */
     double bxb[PAPER_SIM_WS_NCA_ * PAPER_SIM_WS_NX];  /* ... of robot b */
-    double g[PAPER_SIM_WS_NQ_];
     double b[PAPER_SIM_WS_NCA_];
+    double reach[PAPER_SIM_WS_NCA_];  /* each row's minimum over the bound box (keep_reachable) */
+#endif
+    double g[PAPER_SIM_WS_NQ_];
     double lb[PAPER_SIM_WS_NQ_];
     double ub[PAPER_SIM_WS_NQ_];
     double dx0[PAPER_SIM_WS_MNX_];
@@ -56,22 +83,23 @@ struct PAPER_SIM_WS_TYPE {
     double usave[PAPER_SIM_WS_N * PAPER_SIM_WS_MNU_];      /* best plan of solve() */
     double xsave[(PAPER_SIM_WS_N + 1) * PAPER_SIM_WS_MNX_];
     double ssave[PAPER_SIM_WS_NS + 1];
-    int wsave[2 * PAPER_SIM_WS_NQ_ + PAPER_SIM_WS_NCA_];
+    int wsave[PAPER_SIM_WS_NWS_];
     double ugood[PAPER_SIM_WS_N * PAPER_SIM_WS_MNU_];      /* the plan a call started from (guard_plan) */
     double xgood[(PAPER_SIM_WS_N + 1) * PAPER_SIM_WS_MNX_];
     double sgood[PAPER_SIM_WS_NS + 1];
-    int work[2 * PAPER_SIM_WS_NQ_ + PAPER_SIM_WS_NCA_];    /* working set for the next QP */
+    int work[PAPER_SIM_WS_NWS_];    /* working set for the next QP */
     int nwork;
     int bsz[PAPER_SIM_WS_NB];
     double row_scale[PAPER_SIM_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
-    double reach[PAPER_SIM_WS_NCA_];  /* each row's minimum over the bound box (keep_reachable) */
     int qp_cap;                /* active-set changes of one feedback, over its QPs */
     int use_plan;              /* the capped iterate was not safe: the shifted plan */
     int relaxations;           /* QPs solved with relaxed rows, since init */
     int capped;                /* feedbacks the cap ended, since init */
+#if !PAPER_SIM_WS_STRUCTURED
     paper_sim_qp qp;
     double qp_dwork[PAPER_SIM_QP_DWORK(PAPER_SIM_WS_NQ_, PAPER_SIM_WS_NCA_)];
     int qp_iwork[PAPER_SIM_QP_IWORK(PAPER_SIM_WS_NQ_, PAPER_SIM_WS_NCA_)];
+#endif
     /* results */
     int stats_valid;           /* cost and kkt belong to the current plan */
     int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
@@ -91,6 +119,7 @@ struct PAPER_SIM_WS_TYPE {
 #undef PAPER_SIM_WS_NQ_
 #undef PAPER_SIM_WS_NCA_
 #undef PAPER_SIM_WS_RS_
+#undef PAPER_SIM_WS_NWS_
 #undef PAPER_SIM_WS_TYPE
 #undef PAPER_SIM_WS_M
 #undef PAPER_SIM_WS_NX
@@ -100,3 +129,7 @@ struct PAPER_SIM_WS_TYPE {
 #undef PAPER_SIM_WS_NCS
 #undef PAPER_SIM_WS_NS
 #undef PAPER_SIM_WS_NB
+#undef PAPER_SIM_WS_STRUCTURED
+#undef PAPER_SIM_WS_QS
+#undef PAPER_SIM_WS_NR
+#undef PAPER_SIM_WS_NW

@@ -91,6 +91,7 @@ if(PAPER_SIM_CASE2_INSTALL)
         paper_sim_case2_estimator_workspace.inc
         paper_sim_case2_mhe_workspace.inc
         paper_sim_case2_nmpc_workspace.inc
+        paper_sim_case2_qps_workspace.inc
         paper_sim_case2_station_workspace.inc
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/paper_sim_case2)
     # the imported target is paper_sim_case2, as in the source tree; paper_sim_case2::paper_sim_case2 is its alias

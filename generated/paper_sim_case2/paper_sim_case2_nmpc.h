@@ -51,6 +51,7 @@ extern "C" {
 #define PAPER_SIM_CASE2_NMPC_NQ (PAPER_SIM_CASE2_NMPC_NV + PAPER_SIM_CASE2_NMPC_NS)   /* QP variables */
 #define PAPER_SIM_CASE2_NMPC_NB 3    /* QP Hessian blocks */
 #define PAPER_SIM_CASE2_NMPC_NCA (PAPER_SIM_CASE2_NMPC_NC > 0 ? PAPER_SIM_CASE2_NMPC_NC : 1)
+#define PAPER_SIM_CASE2_NMPC_STRUCTURED 0   /* QP: dense (paper_sim_case2_qp.h) */
 
 /* The boxes of what a call is given (PAPER_SIM_CASE2_OUT_OF_RANGE outside, PAPER_SIM_CASE2_NOT_FINITE for NaN/inf): */
 #define PAPER_SIM_CASE2_NMPC_POSITION_BOX 155.0   /* m: a state's positions from their reference at its time
@@ -169,6 +170,7 @@ double paper_sim_case2_nmpc_feedback_time(paper_sim_case2_nmpc const *ws);
 #define PAPER_SIM_CASE2_WS_NCS PAPER_SIM_CASE2_NMPC_NCS
 #define PAPER_SIM_CASE2_WS_NS PAPER_SIM_CASE2_NMPC_NS
 #define PAPER_SIM_CASE2_WS_NB PAPER_SIM_CASE2_NMPC_NB
+#define PAPER_SIM_CASE2_WS_STRUCTURED PAPER_SIM_CASE2_NMPC_STRUCTURED
 #include "paper_sim_case2_nmpc_workspace.inc"
 
 #ifdef __cplusplus

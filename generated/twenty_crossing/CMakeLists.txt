@@ -227,6 +227,7 @@ if(TWENTY_CROSSING_INSTALL)
         twenty_crossing_estimator_workspace.inc
         twenty_crossing_mhe_workspace.inc
         twenty_crossing_nmpc_workspace.inc
+        twenty_crossing_qps_workspace.inc
         twenty_crossing_station_workspace.inc
         DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/twenty_crossing)
     # the imported target is twenty_crossing, as in the source tree; twenty_crossing::twenty_crossing is its alias

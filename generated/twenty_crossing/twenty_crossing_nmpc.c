@@ -38,7 +38,23 @@
 #define MAX_ITERATIONS TWENTY_CROSSING_NMPC_MAX_ITERATIONS
 #define MAX_SOLVE_ITER TWENTY_CROSSING_NMPC_MAX_SOLVE_ITER
 #define MAX_QP_CAP TWENTY_CROSSING_NMPC_MAX_QP_CAP
+#define STRUCTURED TWENTY_CROSSING_NMPC_STRUCTURED
+#define NR TWENTY_CROSSING_NMPC_NR
+#define NW TWENTY_CROSSING_NMPC_NW
+#define PRUNE_ALLOWANCE 0.05
+#define NPOS 3
 
+typedef struct twenty_crossing_nmpc_qs twenty_crossing_nmpc_qs;
+#define QS twenty_crossing_nmpc_qs
+#define QS_FN(name) qs_##name
+#define QS_M M
+#define QS_NX NX
+#define QS_NU NU
+#define QS_N N
+#define QS_NR NR
+#define QS_NW NW
+#define QS_IG(i, k, j) IG(i, k, j)
+#define QS_ROW_GAMMA(J, G, c) row_gamma(J, G, c)
 #include "twenty_crossing_nmpc.inc"
 #include "twenty_crossing_condense.inc"
 #include "twenty_crossing_nmpc_converged.inc"

@@ -51,6 +51,9 @@ extern "C" {
 #define TWENTY_CROSSING_NMPC_NQ (TWENTY_CROSSING_NMPC_NV + TWENTY_CROSSING_NMPC_NS)   /* QP variables */
 #define TWENTY_CROSSING_NMPC_NB 20    /* QP Hessian blocks */
 #define TWENTY_CROSSING_NMPC_NCA (TWENTY_CROSSING_NMPC_NC > 0 ? TWENTY_CROSSING_NMPC_NC : 1)
+#define TWENTY_CROSSING_NMPC_STRUCTURED 1   /* QP: structured (twenty_crossing_qps.inc: per-robot blocks, live rows only) */
+#define TWENTY_CROSSING_NMPC_NR TWENTY_CROSSING_NMPC_NCA    /* capacity of live (unpruned) collision rows */
+#define TWENTY_CROSSING_NMPC_NW 128    /* capacity of the QP's working set */
 
 /* The boxes of what a call is given (TWENTY_CROSSING_OUT_OF_RANGE outside, TWENTY_CROSSING_NOT_FINITE for NaN/inf): */
 #define TWENTY_CROSSING_NMPC_POSITION_BOX 212.0   /* m: a state's positions from their reference at its time
@@ -169,6 +172,18 @@ double twenty_crossing_nmpc_feedback_time(twenty_crossing_nmpc const *ws);
 #define TWENTY_CROSSING_WS_NCS TWENTY_CROSSING_NMPC_NCS
 #define TWENTY_CROSSING_WS_NS TWENTY_CROSSING_NMPC_NS
 #define TWENTY_CROSSING_WS_NB TWENTY_CROSSING_NMPC_NB
+#define TWENTY_CROSSING_WS_STRUCTURED TWENTY_CROSSING_NMPC_STRUCTURED
+#define TWENTY_CROSSING_QS_TYPE twenty_crossing_nmpc_qs
+#define TWENTY_CROSSING_QS_M TWENTY_CROSSING_NMPC_M
+#define TWENTY_CROSSING_QS_NX TWENTY_CROSSING_NMPC_NX
+#define TWENTY_CROSSING_QS_NU TWENTY_CROSSING_NMPC_NU
+#define TWENTY_CROSSING_QS_N TWENTY_CROSSING_NMPC_N
+#define TWENTY_CROSSING_QS_NR TWENTY_CROSSING_NMPC_NR
+#define TWENTY_CROSSING_QS_NW TWENTY_CROSSING_NMPC_NW
+#include "twenty_crossing_qps_workspace.inc"
+#define TWENTY_CROSSING_WS_QS struct twenty_crossing_nmpc_qs
+#define TWENTY_CROSSING_WS_NR TWENTY_CROSSING_NMPC_NR
+#define TWENTY_CROSSING_WS_NW TWENTY_CROSSING_NMPC_NW
 #include "twenty_crossing_nmpc_workspace.inc"
 
 #ifdef __cplusplus

@@ -40,20 +40,25 @@ typedef struct shim_qs shim_qs;
 int shim_dims[7] = { SHIM_M, SHIM_NX, SHIM_NU, SHIM_N, SHIM_NR, SHIM_NW, GAM_LEN };
 
 static shim_qs qs;
-static double H[SHIM_M * NBLK * NBLK];
+static double H[SHIM_M * NBLK * (NBLK + 1) / 2];
 static double Gam[GAM_LEN];
 
 void shim_init(void) { qs_init(&qs); }
 
+/* h: the full blocks, row-major; H keeps their lower triangles packed by rows. */
 int shim_factor(const double *h)
 {
-    memcpy(H, h, sizeof(H));
+    int b, i, j, o = 0;
+    for (b = 0; b < SHIM_M; ++b)
+        for (i = 0; i < NBLK; ++i)
+            for (j = 0; j <= i; ++j) H[o++] = h[(b * NBLK + i) * NBLK + j];
     return qs_factor(&qs, H);
 }
 
 void shim_set(const double *gam, int nrow, const int *ra, const int *rb, const int *rk,
               const double *ja, const double *jb)
 {
+    int r;
     memcpy(Gam, gam, sizeof(Gam));
     qs.nrow = nrow;
     memcpy(qs.ra, ra, sizeof(int) * (size_t)nrow);
@@ -61,7 +66,7 @@ void shim_set(const double *gam, int nrow, const int *ra, const int *rb, const i
     memcpy(qs.rk, rk, sizeof(int) * (size_t)nrow);
     memcpy(qs.ja, ja, sizeof(double) * (size_t)nrow * SHIM_NX);
     memcpy(qs.jb, jb, sizeof(double) * (size_t)nrow * SHIM_NX);
-    qs_rows_ready(&qs, Gam);
+    for (r = 0; r < nrow; ++r) qs.anrm[r] = -1.0;   /* computed when needed */
 }
 
 int shim_warm(int nw, const int *codes) { return qs_warm(&qs, H, Gam, nw, codes); }

@@ -1,0 +1,48 @@
+/* The structured QP's state (four_turning_qps.inc), for the dimensions the including header defines:
+ *   FOUR_TURNING_QS_TYPE  the struct's tag;  FOUR_TURNING_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   FOUR_TURNING_QS_NR    capacity of live rows;  FOUR_TURNING_QS_NW  capacity of the working set
+ * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
+ * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b with
+ * dX = sum_j Gam_k,j x_j, the condensing's sensitivities. */
+#define FOUR_TURNING_QS_NBLK_ (FOUR_TURNING_QS_N * FOUR_TURNING_QS_NU)
+#define FOUR_TURNING_QS_NV_ (FOUR_TURNING_QS_M * FOUR_TURNING_QS_NBLK_)
+
+struct FOUR_TURNING_QS_TYPE {
+    /* live rows (set by the owner; anrm[r] = -1 for a new row) */
+    int nrow;
+    int ra[FOUR_TURNING_QS_NR], rb[FOUR_TURNING_QS_NR], rk[FOUR_TURNING_QS_NR];
+    double ja[FOUR_TURNING_QS_NR * FOUR_TURNING_QS_NX], jb[FOUR_TURNING_QS_NR * FOUR_TURNING_QS_NX];
+    double anrm[FOUR_TURNING_QS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
+    double ax[FOUR_TURNING_QS_NR];      /* row'x at the iterate */
+    /* results */
+    double x[FOUR_TURNING_QS_NV_];
+    double u[FOUR_TURNING_QS_NW];       /* multipliers by working position */
+    int active[FOUR_TURNING_QS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
+    int nact;
+    int iter;                  /* add/drop steps of the last solve */
+    /* settings */
+    int max_iter;
+    double feas_tol, dep_tol;
+    /* private */
+    int factored;
+    int pos[2 * FOUR_TURNING_QS_NV_ + FOUR_TURNING_QS_NR];      /* working position of a code, or -1 */
+    double L[FOUR_TURNING_QS_NW * FOUR_TURNING_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
+    double w[FOUR_TURNING_QS_NW * 2 * FOUR_TURNING_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
+    int wblk[FOUR_TURNING_QS_NW * 2];                  /* those blocks (-1: none) */
+    double cp[2 * FOUR_TURNING_QS_NBLK_], wp[2 * FOUR_TURNING_QS_NBLK_];   /* normal and H^-1 normal being added */
+    double v[FOUR_TURNING_QS_NW], r[FOUR_TURNING_QS_NW], y[FOUR_TURNING_QS_NW];      /* scratch of the working set */
+    double z[FOUR_TURNING_QS_NV_];                     /* primal step */
+    double dX[FOUR_TURNING_QS_M * FOUR_TURNING_QS_N * FOUR_TURNING_QS_NX];   /* state responses of x (or of the step) */
+    unsigned char touched[FOUR_TURNING_QS_M];          /* blocks a step changed */
+};
+
+#undef FOUR_TURNING_QS_NBLK_
+#undef FOUR_TURNING_QS_NV_
+#undef FOUR_TURNING_QS_TYPE
+#undef FOUR_TURNING_QS_M
+#undef FOUR_TURNING_QS_NX
+#undef FOUR_TURNING_QS_NU
+#undef FOUR_TURNING_QS_N
+#undef FOUR_TURNING_QS_NR
+#undef FOUR_TURNING_QS_NW

@@ -1,0 +1,48 @@
+/* The structured QP's state (mhe_vs_ekf_qps.inc), for the dimensions the including header defines:
+ *   MHE_VS_EKF_QS_TYPE  the struct's tag;  MHE_VS_EKF_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   MHE_VS_EKF_QS_NR    capacity of live rows;  MHE_VS_EKF_QS_NW  capacity of the working set
+ * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
+ * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b with
+ * dX = sum_j Gam_k,j x_j, the condensing's sensitivities. */
+#define MHE_VS_EKF_QS_NBLK_ (MHE_VS_EKF_QS_N * MHE_VS_EKF_QS_NU)
+#define MHE_VS_EKF_QS_NV_ (MHE_VS_EKF_QS_M * MHE_VS_EKF_QS_NBLK_)
+
+struct MHE_VS_EKF_QS_TYPE {
+    /* live rows (set by the owner; anrm[r] = -1 for a new row) */
+    int nrow;
+    int ra[MHE_VS_EKF_QS_NR], rb[MHE_VS_EKF_QS_NR], rk[MHE_VS_EKF_QS_NR];
+    double ja[MHE_VS_EKF_QS_NR * MHE_VS_EKF_QS_NX], jb[MHE_VS_EKF_QS_NR * MHE_VS_EKF_QS_NX];
+    double anrm[MHE_VS_EKF_QS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
+    double ax[MHE_VS_EKF_QS_NR];      /* row'x at the iterate */
+    /* results */
+    double x[MHE_VS_EKF_QS_NV_];
+    double u[MHE_VS_EKF_QS_NW];       /* multipliers by working position */
+    int active[MHE_VS_EKF_QS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
+    int nact;
+    int iter;                  /* add/drop steps of the last solve */
+    /* settings */
+    int max_iter;
+    double feas_tol, dep_tol;
+    /* private */
+    int factored;
+    int pos[2 * MHE_VS_EKF_QS_NV_ + MHE_VS_EKF_QS_NR];      /* working position of a code, or -1 */
+    double L[MHE_VS_EKF_QS_NW * MHE_VS_EKF_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
+    double w[MHE_VS_EKF_QS_NW * 2 * MHE_VS_EKF_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
+    int wblk[MHE_VS_EKF_QS_NW * 2];                  /* those blocks (-1: none) */
+    double cp[2 * MHE_VS_EKF_QS_NBLK_], wp[2 * MHE_VS_EKF_QS_NBLK_];   /* normal and H^-1 normal being added */
+    double v[MHE_VS_EKF_QS_NW], r[MHE_VS_EKF_QS_NW], y[MHE_VS_EKF_QS_NW];      /* scratch of the working set */
+    double z[MHE_VS_EKF_QS_NV_];                     /* primal step */
+    double dX[MHE_VS_EKF_QS_M * MHE_VS_EKF_QS_N * MHE_VS_EKF_QS_NX];   /* state responses of x (or of the step) */
+    unsigned char touched[MHE_VS_EKF_QS_M];          /* blocks a step changed */
+};
+
+#undef MHE_VS_EKF_QS_NBLK_
+#undef MHE_VS_EKF_QS_NV_
+#undef MHE_VS_EKF_QS_TYPE
+#undef MHE_VS_EKF_QS_M
+#undef MHE_VS_EKF_QS_NX
+#undef MHE_VS_EKF_QS_NU
+#undef MHE_VS_EKF_QS_N
+#undef MHE_VS_EKF_QS_NR
+#undef MHE_VS_EKF_QS_NW

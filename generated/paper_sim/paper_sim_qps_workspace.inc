@@ -1,0 +1,48 @@
+/* The structured QP's state (paper_sim_qps.inc), for the dimensions the including header defines:
+ *   PAPER_SIM_QS_TYPE  the struct's tag;  PAPER_SIM_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   PAPER_SIM_QS_NR    capacity of live rows;  PAPER_SIM_QS_NW  capacity of the working set
+ * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
+ * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b with
+ * dX = sum_j Gam_k,j x_j, the condensing's sensitivities. */
+#define PAPER_SIM_QS_NBLK_ (PAPER_SIM_QS_N * PAPER_SIM_QS_NU)
+#define PAPER_SIM_QS_NV_ (PAPER_SIM_QS_M * PAPER_SIM_QS_NBLK_)
+
+struct PAPER_SIM_QS_TYPE {
+    /* live rows (set by the owner; anrm[r] = -1 for a new row) */
+    int nrow;
+    int ra[PAPER_SIM_QS_NR], rb[PAPER_SIM_QS_NR], rk[PAPER_SIM_QS_NR];
+    double ja[PAPER_SIM_QS_NR * PAPER_SIM_QS_NX], jb[PAPER_SIM_QS_NR * PAPER_SIM_QS_NX];
+    double anrm[PAPER_SIM_QS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
+    double ax[PAPER_SIM_QS_NR];      /* row'x at the iterate */
+    /* results */
+    double x[PAPER_SIM_QS_NV_];
+    double u[PAPER_SIM_QS_NW];       /* multipliers by working position */
+    int active[PAPER_SIM_QS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
+    int nact;
+    int iter;                  /* add/drop steps of the last solve */
+    /* settings */
+    int max_iter;
+    double feas_tol, dep_tol;
+    /* private */
+    int factored;
+    int pos[2 * PAPER_SIM_QS_NV_ + PAPER_SIM_QS_NR];      /* working position of a code, or -1 */
+    double L[PAPER_SIM_QS_NW * PAPER_SIM_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
+    double w[PAPER_SIM_QS_NW * 2 * PAPER_SIM_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
+    int wblk[PAPER_SIM_QS_NW * 2];                  /* those blocks (-1: none) */
+    double cp[2 * PAPER_SIM_QS_NBLK_], wp[2 * PAPER_SIM_QS_NBLK_];   /* normal and H^-1 normal being added */
+    double v[PAPER_SIM_QS_NW], r[PAPER_SIM_QS_NW], y[PAPER_SIM_QS_NW];      /* scratch of the working set */
+    double z[PAPER_SIM_QS_NV_];                     /* primal step */
+    double dX[PAPER_SIM_QS_M * PAPER_SIM_QS_N * PAPER_SIM_QS_NX];   /* state responses of x (or of the step) */
+    unsigned char touched[PAPER_SIM_QS_M];          /* blocks a step changed */
+};
+
+#undef PAPER_SIM_QS_NBLK_
+#undef PAPER_SIM_QS_NV_
+#undef PAPER_SIM_QS_TYPE
+#undef PAPER_SIM_QS_M
+#undef PAPER_SIM_QS_NX
+#undef PAPER_SIM_QS_NU
+#undef PAPER_SIM_QS_N
+#undef PAPER_SIM_QS_NR
+#undef PAPER_SIM_QS_NW

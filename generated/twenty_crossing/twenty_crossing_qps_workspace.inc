@@ -1,0 +1,48 @@
+/* The structured QP's state (twenty_crossing_qps.inc), for the dimensions the including header defines:
+ *   TWENTY_CROSSING_QS_TYPE  the struct's tag;  TWENTY_CROSSING_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   TWENTY_CROSSING_QS_NR    capacity of live rows;  TWENTY_CROSSING_QS_NW  capacity of the working set
+ * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
+ * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b with
+ * dX = sum_j Gam_k,j x_j, the condensing's sensitivities. */
+#define TWENTY_CROSSING_QS_NBLK_ (TWENTY_CROSSING_QS_N * TWENTY_CROSSING_QS_NU)
+#define TWENTY_CROSSING_QS_NV_ (TWENTY_CROSSING_QS_M * TWENTY_CROSSING_QS_NBLK_)
+
+struct TWENTY_CROSSING_QS_TYPE {
+    /* live rows (set by the owner; anrm[r] = -1 for a new row) */
+    int nrow;
+    int ra[TWENTY_CROSSING_QS_NR], rb[TWENTY_CROSSING_QS_NR], rk[TWENTY_CROSSING_QS_NR];
+    double ja[TWENTY_CROSSING_QS_NR * TWENTY_CROSSING_QS_NX], jb[TWENTY_CROSSING_QS_NR * TWENTY_CROSSING_QS_NX];
+    double anrm[TWENTY_CROSSING_QS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
+    double ax[TWENTY_CROSSING_QS_NR];      /* row'x at the iterate */
+    /* results */
+    double x[TWENTY_CROSSING_QS_NV_];
+    double u[TWENTY_CROSSING_QS_NW];       /* multipliers by working position */
+    int active[TWENTY_CROSSING_QS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
+    int nact;
+    int iter;                  /* add/drop steps of the last solve */
+    /* settings */
+    int max_iter;
+    double feas_tol, dep_tol;
+    /* private */
+    int factored;
+    int pos[2 * TWENTY_CROSSING_QS_NV_ + TWENTY_CROSSING_QS_NR];      /* working position of a code, or -1 */
+    double L[TWENTY_CROSSING_QS_NW * TWENTY_CROSSING_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
+    double w[TWENTY_CROSSING_QS_NW * 2 * TWENTY_CROSSING_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
+    int wblk[TWENTY_CROSSING_QS_NW * 2];                  /* those blocks (-1: none) */
+    double cp[2 * TWENTY_CROSSING_QS_NBLK_], wp[2 * TWENTY_CROSSING_QS_NBLK_];   /* normal and H^-1 normal being added */
+    double v[TWENTY_CROSSING_QS_NW], r[TWENTY_CROSSING_QS_NW], y[TWENTY_CROSSING_QS_NW];      /* scratch of the working set */
+    double z[TWENTY_CROSSING_QS_NV_];                     /* primal step */
+    double dX[TWENTY_CROSSING_QS_M * TWENTY_CROSSING_QS_N * TWENTY_CROSSING_QS_NX];   /* state responses of x (or of the step) */
+    unsigned char touched[TWENTY_CROSSING_QS_M];          /* blocks a step changed */
+};
+
+#undef TWENTY_CROSSING_QS_NBLK_
+#undef TWENTY_CROSSING_QS_NV_
+#undef TWENTY_CROSSING_QS_TYPE
+#undef TWENTY_CROSSING_QS_M
+#undef TWENTY_CROSSING_QS_NX
+#undef TWENTY_CROSSING_QS_NU
+#undef TWENTY_CROSSING_QS_N
+#undef TWENTY_CROSSING_QS_NR
+#undef TWENTY_CROSSING_QS_NW
