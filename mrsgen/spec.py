@@ -155,9 +155,9 @@ class Solver(Strict):
     # the cap of the QP's active-set changes in one feedback (the worst sample's work); default:
     # 6.5e5 / (the QP's variables)^2, within 8..64 (a change costs about O(n^2))
     active_set_changes: Annotated[int, Field(ge=1, le=10000)] | None = None
-    # the NMPC's QP: "dense" (null-space, O(n^2) memory, fastest for small teams), "structured"
-    # (per-robot blocks, pruned collision rows; memory and work about linear in the team; hard
-    # collision rows only), "auto": structured from STRUCTURED_MIN_ROBOTS robots on (hard rows)
+    # the NMPC's QP: "structured" (per-robot blocks, pruned collision rows, never dense: memory
+    # and work about linear in the team; hard collision rows only), "dense" (null-space, O(n^2)
+    # memory, the one soft rows need), "auto": structured with hard rows, else dense
     qp: Literal["auto", "dense", "structured"] = "auto"
 
 

@@ -6,11 +6,11 @@
  * after four_turning_nmpc.inc (same parameters). */
 
 #if STRUCTURED
+#if NCS > 0
 /* How far the bound box can move each robot's linearised position at each stage:
  * sum_j,c |Gam_k,j[pos, c]| max(|lb|, |ub|) of the speed c at stage j (m). */
 static void position_reach(NMPC *ws)
 {
-#if NCS > 0
     int i, k, j, c, l;
     for (i = 0; i < M; ++i) {
         for (k = 1; k <= N; ++k) {
@@ -28,12 +28,8 @@ static void position_reach(NMPC *ws)
             ws->pos_reach[i * N + k - 1] = s;
         }
     }
-#else
-    (void)ws;
-#endif
 }
 
-#if NCS > 0
 /* |position part| of a state vector. */
 static double position_norm(const double *x)
 {

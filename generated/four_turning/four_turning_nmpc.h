@@ -154,6 +154,10 @@ int four_turning_nmpc_status(four_turning_nmpc const *ws);
 /* QP iterations and Gauss-Newton steps of the last feedback, iterate or solve. */
 int four_turning_nmpc_qp_iterations(four_turning_nmpc const *ws);
 int four_turning_nmpc_gn_iterations(four_turning_nmpc const *ws);
+/* Collision rows in the last prepared QP (FOUR_TURNING_NMPC_NC with the dense QP; the structured one
+ * leaves out the rows no control in the speed box can meet for a state within
+ * 0.05 m of the plan, and adds at feedback those a farther state brings in reach). */
+int four_turning_nmpc_live_rows(four_turning_nmpc const *ws);
 /* The working set for the next QP (codes as in four_turning_qp.h; codes may be NULL); returns its size. */
 int four_turning_nmpc_active_set(four_turning_nmpc const *ws, int *codes);
 /* Seconds spent in the last preparation and in the last feedback, iterate or solve. */

@@ -39,7 +39,22 @@
 #define MAX_SOLVE_ITER MHE_VS_EKF_NMPC_MAX_SOLVE_ITER
 #define MAX_QP_CAP MHE_VS_EKF_NMPC_MAX_QP_CAP
 #define STRUCTURED MHE_VS_EKF_NMPC_STRUCTURED
+#define NR MHE_VS_EKF_NMPC_NR
+#define NW MHE_VS_EKF_NMPC_NW
+#define PRUNE_ALLOWANCE 0.05
+#define NPOS 3
 
+typedef struct mhe_vs_ekf_nmpc_qs mhe_vs_ekf_nmpc_qs;
+#define QS mhe_vs_ekf_nmpc_qs
+#define QS_FN(name) qs_##name
+#define QS_M M
+#define QS_NX NX
+#define QS_NU NU
+#define QS_N N
+#define QS_NR NR
+#define QS_NW NW
+#define QS_IG(i, k, j) IG(i, k, j)
+#define QS_ROW_GAMMA(J, G, c) row_gamma(J, G, c)
 #include "mhe_vs_ekf_nmpc.inc"
 #include "mhe_vs_ekf_condense.inc"
 #include "mhe_vs_ekf_nmpc_converged.inc"

@@ -51,7 +51,9 @@ extern "C" {
 #define MHE_VS_EKF_NMPC_NQ (MHE_VS_EKF_NMPC_NV + MHE_VS_EKF_NMPC_NS)   /* QP variables */
 #define MHE_VS_EKF_NMPC_NB 3    /* QP Hessian blocks */
 #define MHE_VS_EKF_NMPC_NCA (MHE_VS_EKF_NMPC_NC > 0 ? MHE_VS_EKF_NMPC_NC : 1)
-#define MHE_VS_EKF_NMPC_STRUCTURED 0   /* QP: dense (mhe_vs_ekf_qp.h) */
+#define MHE_VS_EKF_NMPC_STRUCTURED 1   /* QP: structured (mhe_vs_ekf_qps.inc: per-robot blocks, live rows only) */
+#define MHE_VS_EKF_NMPC_NR MHE_VS_EKF_NMPC_NCA    /* capacity of live (unpruned) collision rows */
+#define MHE_VS_EKF_NMPC_NW 128    /* capacity of the QP's working set */
 
 /* The boxes of what a call is given (MHE_VS_EKF_OUT_OF_RANGE outside, MHE_VS_EKF_NOT_FINITE for NaN/inf): */
 #define MHE_VS_EKF_NMPC_POSITION_BOX 180.0   /* m: a state's positions from their reference at its time
@@ -152,6 +154,10 @@ int mhe_vs_ekf_nmpc_status(mhe_vs_ekf_nmpc const *ws);
 /* QP iterations and Gauss-Newton steps of the last feedback, iterate or solve. */
 int mhe_vs_ekf_nmpc_qp_iterations(mhe_vs_ekf_nmpc const *ws);
 int mhe_vs_ekf_nmpc_gn_iterations(mhe_vs_ekf_nmpc const *ws);
+/* Collision rows in the last prepared QP (MHE_VS_EKF_NMPC_NC with the dense QP; the structured one
+ * leaves out the rows no control in the speed box can meet for a state within
+ * 0.05 m of the plan, and adds at feedback those a farther state brings in reach). */
+int mhe_vs_ekf_nmpc_live_rows(mhe_vs_ekf_nmpc const *ws);
 /* The working set for the next QP (codes as in mhe_vs_ekf_qp.h; codes may be NULL); returns its size. */
 int mhe_vs_ekf_nmpc_active_set(mhe_vs_ekf_nmpc const *ws, int *codes);
 /* Seconds spent in the last preparation and in the last feedback, iterate or solve. */
@@ -171,6 +177,17 @@ double mhe_vs_ekf_nmpc_feedback_time(mhe_vs_ekf_nmpc const *ws);
 #define MHE_VS_EKF_WS_NS MHE_VS_EKF_NMPC_NS
 #define MHE_VS_EKF_WS_NB MHE_VS_EKF_NMPC_NB
 #define MHE_VS_EKF_WS_STRUCTURED MHE_VS_EKF_NMPC_STRUCTURED
+#define MHE_VS_EKF_QS_TYPE mhe_vs_ekf_nmpc_qs
+#define MHE_VS_EKF_QS_M MHE_VS_EKF_NMPC_M
+#define MHE_VS_EKF_QS_NX MHE_VS_EKF_NMPC_NX
+#define MHE_VS_EKF_QS_NU MHE_VS_EKF_NMPC_NU
+#define MHE_VS_EKF_QS_N MHE_VS_EKF_NMPC_N
+#define MHE_VS_EKF_QS_NR MHE_VS_EKF_NMPC_NR
+#define MHE_VS_EKF_QS_NW MHE_VS_EKF_NMPC_NW
+#include "mhe_vs_ekf_qps_workspace.inc"
+#define MHE_VS_EKF_WS_QS struct mhe_vs_ekf_nmpc_qs
+#define MHE_VS_EKF_WS_NR MHE_VS_EKF_NMPC_NR
+#define MHE_VS_EKF_WS_NW MHE_VS_EKF_NMPC_NW
 #include "mhe_vs_ekf_nmpc_workspace.inc"
 
 #ifdef __cplusplus

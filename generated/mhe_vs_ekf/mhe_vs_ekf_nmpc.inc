@@ -961,6 +961,14 @@ double NMPC_FN(kkt)(NMPC *ws)
 int NMPC_FN(status)(NMPC const *ws) { return ws ? ws->status : MHE_VS_EKF_NULL_ARGUMENT; }
 int NMPC_FN(qp_iterations)(NMPC const *ws) { return ws ? ws->qp_iterations : 0; }
 int NMPC_FN(gn_iterations)(NMPC const *ws) { return ws ? ws->gn_iterations : 0; }
+int NMPC_FN(live_rows)(NMPC const *ws)
+{
+#if STRUCTURED
+    return ws ? ws->qs.nrow : 0;
+#else
+    return ws ? NC : 0;
+#endif
+}
 double NMPC_FN(preparation_time)(NMPC const *ws) { return ws ? ws->preparation_time : NAN; }
 double NMPC_FN(feedback_time)(NMPC const *ws) { return ws ? ws->feedback_time : NAN; }
 

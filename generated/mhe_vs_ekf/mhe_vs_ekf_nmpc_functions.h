@@ -616,6 +616,7 @@ static const int row_kind[6] = { 0, 0, 0, 1, 1, 1 };  /* 0 pair, 1 observer */
 static const int row_a[6] = { 0, 0, 1, 0, 1, 2 };
 static const int row_b[6] = { 1, 2, 2, -1, -1, -1 };  /* -1: the observing robot */
 static const double row_distance[6] = { 0.45, 0.45, 0.45, 0.525, 0.525, 0.525 };  /* spec's, m */
+static const int position_state[3] = { 0, 1, 2 };  /* the rows' states */
 
 /* Robot i's discrete model with its Jacobians A = dx+/dx, B = dx+/du. */
 static void dynamics(int i, const double *x, const double *u, const double *xi, double *xn,

@@ -39,7 +39,22 @@
 #define MAX_SOLVE_ITER PAPER_EXPERIMENT_NMPC_MAX_SOLVE_ITER
 #define MAX_QP_CAP PAPER_EXPERIMENT_NMPC_MAX_QP_CAP
 #define STRUCTURED PAPER_EXPERIMENT_NMPC_STRUCTURED
+#define NR PAPER_EXPERIMENT_NMPC_NR
+#define NW PAPER_EXPERIMENT_NMPC_NW
+#define PRUNE_ALLOWANCE 0.05
+#define NPOS 2
 
+typedef struct paper_experiment_nmpc_qs paper_experiment_nmpc_qs;
+#define QS paper_experiment_nmpc_qs
+#define QS_FN(name) qs_##name
+#define QS_M M
+#define QS_NX NX
+#define QS_NU NU
+#define QS_N N
+#define QS_NR NR
+#define QS_NW NW
+#define QS_IG(i, k, j) IG(i, k, j)
+#define QS_ROW_GAMMA(J, G, c) row_gamma(J, G, c)
 #include "paper_experiment_nmpc.inc"
 #include "paper_experiment_condense.inc"
 #include "paper_experiment_nmpc_converged.inc"

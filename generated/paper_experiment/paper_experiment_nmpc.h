@@ -51,7 +51,9 @@ extern "C" {
 #define PAPER_EXPERIMENT_NMPC_NQ (PAPER_EXPERIMENT_NMPC_NV + PAPER_EXPERIMENT_NMPC_NS)   /* QP variables */
 #define PAPER_EXPERIMENT_NMPC_NB 2    /* QP Hessian blocks */
 #define PAPER_EXPERIMENT_NMPC_NCA (PAPER_EXPERIMENT_NMPC_NC > 0 ? PAPER_EXPERIMENT_NMPC_NC : 1)
-#define PAPER_EXPERIMENT_NMPC_STRUCTURED 0   /* QP: dense (paper_experiment_qp.h) */
+#define PAPER_EXPERIMENT_NMPC_STRUCTURED 1   /* QP: structured (paper_experiment_qps.inc: per-robot blocks, live rows only) */
+#define PAPER_EXPERIMENT_NMPC_NR PAPER_EXPERIMENT_NMPC_NCA    /* capacity of live (unpruned) collision rows */
+#define PAPER_EXPERIMENT_NMPC_NW 120    /* capacity of the QP's working set */
 
 /* The boxes of what a call is given (PAPER_EXPERIMENT_OUT_OF_RANGE outside, PAPER_EXPERIMENT_NOT_FINITE for NaN/inf): */
 #define PAPER_EXPERIMENT_NMPC_POSITION_BOX 132.0   /* m: a state's positions from their reference at its time
@@ -152,6 +154,10 @@ int paper_experiment_nmpc_status(paper_experiment_nmpc const *ws);
 /* QP iterations and Gauss-Newton steps of the last feedback, iterate or solve. */
 int paper_experiment_nmpc_qp_iterations(paper_experiment_nmpc const *ws);
 int paper_experiment_nmpc_gn_iterations(paper_experiment_nmpc const *ws);
+/* Collision rows in the last prepared QP (PAPER_EXPERIMENT_NMPC_NC with the dense QP; the structured one
+ * leaves out the rows no control in the speed box can meet for a state within
+ * 0.05 m of the plan, and adds at feedback those a farther state brings in reach). */
+int paper_experiment_nmpc_live_rows(paper_experiment_nmpc const *ws);
 /* The working set for the next QP (codes as in paper_experiment_qp.h; codes may be NULL); returns its size. */
 int paper_experiment_nmpc_active_set(paper_experiment_nmpc const *ws, int *codes);
 /* Seconds spent in the last preparation and in the last feedback, iterate or solve. */
@@ -171,6 +177,17 @@ double paper_experiment_nmpc_feedback_time(paper_experiment_nmpc const *ws);
 #define PAPER_EXPERIMENT_WS_NS PAPER_EXPERIMENT_NMPC_NS
 #define PAPER_EXPERIMENT_WS_NB PAPER_EXPERIMENT_NMPC_NB
 #define PAPER_EXPERIMENT_WS_STRUCTURED PAPER_EXPERIMENT_NMPC_STRUCTURED
+#define PAPER_EXPERIMENT_QS_TYPE paper_experiment_nmpc_qs
+#define PAPER_EXPERIMENT_QS_M PAPER_EXPERIMENT_NMPC_M
+#define PAPER_EXPERIMENT_QS_NX PAPER_EXPERIMENT_NMPC_NX
+#define PAPER_EXPERIMENT_QS_NU PAPER_EXPERIMENT_NMPC_NU
+#define PAPER_EXPERIMENT_QS_N PAPER_EXPERIMENT_NMPC_N
+#define PAPER_EXPERIMENT_QS_NR PAPER_EXPERIMENT_NMPC_NR
+#define PAPER_EXPERIMENT_QS_NW PAPER_EXPERIMENT_NMPC_NW
+#include "paper_experiment_qps_workspace.inc"
+#define PAPER_EXPERIMENT_WS_QS struct paper_experiment_nmpc_qs
+#define PAPER_EXPERIMENT_WS_NR PAPER_EXPERIMENT_NMPC_NR
+#define PAPER_EXPERIMENT_WS_NW PAPER_EXPERIMENT_NMPC_NW
 #include "paper_experiment_nmpc_workspace.inc"
 
 #ifdef __cplusplus

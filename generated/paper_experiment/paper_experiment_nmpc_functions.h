@@ -307,6 +307,7 @@ static const int row_kind[3] = { 0, 1, 1 };  /* 0 pair, 1 observer */
 static const int row_a[3] = { 0, 0, 1 };
 static const int row_b[3] = { 1, -1, -1 };  /* -1: the observing robot */
 static const double row_distance[3] = { 1.0, 0.8, 0.8 };  /* spec's, m */
+static const int position_state[2] = { 0, 1 };  /* the rows' states */
 
 /* Robot i's discrete model with its Jacobians A = dx+/dx, B = dx+/du. */
 static void dynamics(int i, const double *x, const double *u, const double *xi, double *xn,

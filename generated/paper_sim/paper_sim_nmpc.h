@@ -51,7 +51,9 @@ extern "C" {
 #define PAPER_SIM_NMPC_NQ (PAPER_SIM_NMPC_NV + PAPER_SIM_NMPC_NS)   /* QP variables */
 #define PAPER_SIM_NMPC_NB 3    /* QP Hessian blocks */
 #define PAPER_SIM_NMPC_NCA (PAPER_SIM_NMPC_NC > 0 ? PAPER_SIM_NMPC_NC : 1)
-#define PAPER_SIM_NMPC_STRUCTURED 0   /* QP: dense (paper_sim_qp.h) */
+#define PAPER_SIM_NMPC_STRUCTURED 1   /* QP: structured (paper_sim_qps.inc: per-robot blocks, live rows only) */
+#define PAPER_SIM_NMPC_NR PAPER_SIM_NMPC_NCA    /* capacity of live (unpruned) collision rows */
+#define PAPER_SIM_NMPC_NW 128    /* capacity of the QP's working set */
 
 /* The boxes of what a call is given (PAPER_SIM_OUT_OF_RANGE outside, PAPER_SIM_NOT_FINITE for NaN/inf): */
 #define PAPER_SIM_NMPC_POSITION_BOX 155.0   /* m: a state's positions from their reference at its time
@@ -152,6 +154,10 @@ int paper_sim_nmpc_status(paper_sim_nmpc const *ws);
 /* QP iterations and Gauss-Newton steps of the last feedback, iterate or solve. */
 int paper_sim_nmpc_qp_iterations(paper_sim_nmpc const *ws);
 int paper_sim_nmpc_gn_iterations(paper_sim_nmpc const *ws);
+/* Collision rows in the last prepared QP (PAPER_SIM_NMPC_NC with the dense QP; the structured one
+ * leaves out the rows no control in the speed box can meet for a state within
+ * 0.05 m of the plan, and adds at feedback those a farther state brings in reach). */
+int paper_sim_nmpc_live_rows(paper_sim_nmpc const *ws);
 /* The working set for the next QP (codes as in paper_sim_qp.h; codes may be NULL); returns its size. */
 int paper_sim_nmpc_active_set(paper_sim_nmpc const *ws, int *codes);
 /* Seconds spent in the last preparation and in the last feedback, iterate or solve. */
@@ -171,6 +177,17 @@ double paper_sim_nmpc_feedback_time(paper_sim_nmpc const *ws);
 #define PAPER_SIM_WS_NS PAPER_SIM_NMPC_NS
 #define PAPER_SIM_WS_NB PAPER_SIM_NMPC_NB
 #define PAPER_SIM_WS_STRUCTURED PAPER_SIM_NMPC_STRUCTURED
+#define PAPER_SIM_QS_TYPE paper_sim_nmpc_qs
+#define PAPER_SIM_QS_M PAPER_SIM_NMPC_M
+#define PAPER_SIM_QS_NX PAPER_SIM_NMPC_NX
+#define PAPER_SIM_QS_NU PAPER_SIM_NMPC_NU
+#define PAPER_SIM_QS_N PAPER_SIM_NMPC_N
+#define PAPER_SIM_QS_NR PAPER_SIM_NMPC_NR
+#define PAPER_SIM_QS_NW PAPER_SIM_NMPC_NW
+#include "paper_sim_qps_workspace.inc"
+#define PAPER_SIM_WS_QS struct paper_sim_nmpc_qs
+#define PAPER_SIM_WS_NR PAPER_SIM_NMPC_NR
+#define PAPER_SIM_WS_NW PAPER_SIM_NMPC_NW
 #include "paper_sim_nmpc_workspace.inc"
 
 #ifdef __cplusplus

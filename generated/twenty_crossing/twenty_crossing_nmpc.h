@@ -154,6 +154,10 @@ int twenty_crossing_nmpc_status(twenty_crossing_nmpc const *ws);
 /* QP iterations and Gauss-Newton steps of the last feedback, iterate or solve. */
 int twenty_crossing_nmpc_qp_iterations(twenty_crossing_nmpc const *ws);
 int twenty_crossing_nmpc_gn_iterations(twenty_crossing_nmpc const *ws);
+/* Collision rows in the last prepared QP (TWENTY_CROSSING_NMPC_NC with the dense QP; the structured one
+ * leaves out the rows no control in the speed box can meet for a state within
+ * 0.05 m of the plan, and adds at feedback those a farther state brings in reach). */
+int twenty_crossing_nmpc_live_rows(twenty_crossing_nmpc const *ws);
 /* The working set for the next QP (codes as in twenty_crossing_qp.h; codes may be NULL); returns its size. */
 int twenty_crossing_nmpc_active_set(twenty_crossing_nmpc const *ws, int *codes);
 /* Seconds spent in the last preparation and in the last feedback, iterate or solve. */

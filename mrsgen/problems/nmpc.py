@@ -50,9 +50,6 @@ MAX_ROW_MARGIN = 10.0
 #: the settings' ranges: Gauss-Newton steps per sample (as the spec's solver.iterations),
 #: steps of solve_to, the cap of a feedback's active-set changes
 MAX_ITERATIONS, MAX_SOLVE_ITER, MAX_QP_CAP = 100, 1000, 1_000_000
-#: solver.qp "auto": the structured QP from this many robots on (hard rows); below, the dense
-#: QP is faster (its O(n^2) memory is small there)
-STRUCTURED_MIN_ROBOTS = 4
 #: the structured QP's working set holds at most this many constraints (bounds and rows; the
 #: QP's variables if fewer): its Schur complement is WORKING_SET_MAX^2 doubles
 WORKING_SET_MAX = 128
@@ -295,7 +292,7 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
     rows = _team_rows(spec, len(models))
     soft = bool(col is not None and col.mode == "soft")
     nq = len(models) * ctrl.horizon * nu + (ctrl.horizon * len(rows) if soft else 0)
-    structured = _structured(spec.solver.qp, soft, len(models))
+    structured = spec.solver.qp == "structured" or (spec.solver.qp == "auto" and not soft)
     return NmpcProblem(
         prefix=prefix,
         robots=tuple(m.name for m in models),
@@ -328,10 +325,3 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         working_capacity=min(nq, WORKING_SET_MAX),
     )
 
-
-def _structured(choice: str, soft: bool, robots: int) -> bool:
-    """Which QP: the spec's choice; "auto" takes the structured one for teams of
-    STRUCTURED_MIN_ROBOTS and more. Soft rows (a slack per row) need the dense one."""
-    if soft:   # the spec refuses "structured" with soft rows
-        return False
-    return choice == "structured" or (choice == "auto" and robots >= STRUCTURED_MIN_ROBOTS)

@@ -140,6 +140,11 @@ class Nmpc(RtiTiming, CSolver):
         return int(self._fn("qp_iterations")(self._ws))
 
     @property
+    def live_rows(self) -> int:
+        """Collision rows in the last prepared QP (the structured QP prunes the others)."""
+        return int(self._fn("live_rows")(self._ws))
+
+    @property
     def gn_iterations(self) -> int:
         return int(self._fn("gn_iterations")(self._ws))
 
