@@ -46,7 +46,7 @@ struct MRS_WS_TYPE {
     double c[MRS_WS_RS_ * MRS_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if MRS_WS_STRUCTURED
-    double H[MRS_WS_M * MRS_WS_NBLK_ * (MRS_WS_NBLK_ + 1) / 2];   /* lower triangles, packed by columns */
+    double H[MRS_WS_M * MRS_WS_NBLK_ * (MRS_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
 #else
     double H[MRS_WS_M * MRS_WS_NBLK_ * MRS_WS_NBLK_ + MRS_WS_NS];
 #endif

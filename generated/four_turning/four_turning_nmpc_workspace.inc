@@ -46,7 +46,7 @@ struct FOUR_TURNING_WS_TYPE {
     double c[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if FOUR_TURNING_WS_STRUCTURED
-    double H[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NBLK_ * (FOUR_TURNING_WS_NBLK_ + 1) / 2];   /* lower triangles, packed by columns */
+    double H[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NBLK_ * (FOUR_TURNING_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
 #else
     double H[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NBLK_ * FOUR_TURNING_WS_NBLK_ + FOUR_TURNING_WS_NS];
 #endif

@@ -46,7 +46,7 @@ struct MHE_VS_EKF_WS_TYPE {
     double c[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if MHE_VS_EKF_WS_STRUCTURED
-    double H[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NBLK_ * (MHE_VS_EKF_WS_NBLK_ + 1) / 2];   /* lower triangles, packed by columns */
+    double H[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NBLK_ * (MHE_VS_EKF_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
 #else
     double H[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NBLK_ * MHE_VS_EKF_WS_NBLK_ + MHE_VS_EKF_WS_NS];
 #endif

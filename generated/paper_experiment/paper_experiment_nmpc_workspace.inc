@@ -46,7 +46,7 @@ struct PAPER_EXPERIMENT_WS_TYPE {
     double c[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if PAPER_EXPERIMENT_WS_STRUCTURED
-    double H[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NBLK_ * (PAPER_EXPERIMENT_WS_NBLK_ + 1) / 2];   /* lower triangles, packed by columns */
+    double H[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NBLK_ * (PAPER_EXPERIMENT_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
 #else
     double H[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NBLK_ * PAPER_EXPERIMENT_WS_NBLK_ + PAPER_EXPERIMENT_WS_NS];
 #endif

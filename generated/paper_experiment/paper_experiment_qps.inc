@@ -4,10 +4,9 @@
  *   subject to  lb <= x <= ub              (a bound with |value| >= PAPER_EXPERIMENT_QP_INF is absent)
  *               row_r'x <= b_r, r < nrow   (live collision rows; b >= PAPER_EXPERIMENT_QP_INF: absent)
  *
- * H is block-diagonal, one NBLK x NBLK block per robot, each its lower triangle packed by
- * columns (entry (i, j), j <= i, at QS_COL(j) + i - j: QS_HB doubles a block, columns contiguous
- * so that the factorisation and the solves run as vectorisable column updates); the
- * factorisation overwrites it with its lower Cholesky factor. A row acts on one or two robots
+ * H is block-diagonal, one NBLK x NBLK block per robot, each its lower triangle packed by rows
+ * (entry (i, j), j <= i, at i (i + 1) / 2 + j: QS_HB doubles a block); the factorisation
+ * overwrites it with its lower Cholesky factor. A row acts on one or two robots
  * at one stage through the state sensitivities: row'x = ja' dX_a,k + jb' dX_b,k with
  * dX_i,k = sum_j<k Gam_i,k,j x_i,j; it is never stored dense. With C_W the working set's
  * normals (bounds as unit normals) the Schur complement S = C_W H^-1 C_W' is kept as its
@@ -33,7 +32,7 @@
 #define QS_NV (QS_M * QS_NBLK)
 #define QS_CODES (2 * QS_NV + QS_NR)
 #define QS_HB (QS_NBLK * (QS_NBLK + 1) / 2)
-#define QS_COL(L, j) ((L) + (j) * QS_NBLK - (j) * ((j) - 1) / 2)   /* rows j..NBLK-1 of column j */
+#define QS_ROW(L, i) ((L) + (i) * ((i) + 1) / 2)
 
 #ifndef QS_ROW_GAMMA
 #define QS_ROW_GAMMA(J, G, c) qs_row_gamma(J, G, c)
@@ -63,49 +62,37 @@ static double qs_dot(const double *a, const double *b, int len)
 
 /* ---------------------------------------------------------------- blocks of H */
 
-/* In-place lower Cholesky factor of a packed block (left-looking: column j is updated by the
- * columns before it, two per pass); -1 if not positive definite. */
+/* In-place lower Cholesky factor of a packed block; -1 if not positive definite. */
 static int qs_chol(double *L)
 {
-    int i, j, k;
+    int i, j;
     for (j = 0; j < QS_NBLK; ++j) {
-        double *cj = QS_COL(L, j);
-        const double h = cj[0];
-        double piv;
-        const int len = QS_NBLK - j;
-        for (k = 0; k + 1 < j; k += 2) {
-            const double *c0 = QS_COL(L, k) + (j - k), *c1 = QS_COL(L, k + 1) + (j - k - 1);
-            const double f0 = c0[0], f1 = c1[0];
-            for (i = 0; i < len; ++i) cj[i] -= c0[i] * f0 + c1[i] * f1;
-        }
-        for (; k < j; ++k) {
-            const double *c0 = QS_COL(L, k) + (j - k);
-            const double f0 = c0[0];
-            for (i = 0; i < len; ++i) cj[i] -= c0[i] * f0;
-        }
-        piv = cj[0];
+        double *lj = QS_ROW(L, j);
+        const double h = lj[j];
+        double piv = h - qs_dot(lj, lj, j);
         if (!(h > 0.0) || !(piv > qs_piv_tol * h)) return -1;
         piv = sqrt(piv);
-        cj[0] = piv;
-        piv = 1.0 / piv;
-        for (i = 1; i < len; ++i) cj[i] *= piv;
+        lj[j] = piv;
+        for (i = j + 1; i < QS_NBLK; ++i) {
+            double *li = QS_ROW(L, i);
+            li[j] = (li[j] - qs_dot(li, lj, j)) / piv;
+        }
     }
     return 0;
 }
 
-/* v <- H_b^-1 v with the block's factor L: forward by column updates, backward by dots. */
+/* v <- H_b^-1 v with the block's factor L (forward, then backward in axpy form). */
 static void qs_blk_solve(const double *L, double *v)
 {
-    int i, j;
-    for (j = 0; j < QS_NBLK; ++j) {
-        const double *cj = QS_COL(L, j);
-        const double y = v[j] / cj[0];
-        v[j] = y;
-        for (i = 1; i < QS_NBLK - j; ++i) v[j + i] -= cj[i] * y;
+    int i, k;
+    for (i = 0; i < QS_NBLK; ++i) {
+        const double *li = QS_ROW(L, i);
+        v[i] = (v[i] - qs_dot(li, v, i)) / li[i];
     }
-    for (j = QS_NBLK - 1; j >= 0; --j) {
-        const double *cj = QS_COL(L, j);
-        v[j] = (v[j] - qs_dot(cj + 1, v + j + 1, QS_NBLK - j - 1)) / cj[0];
+    for (i = QS_NBLK - 1; i >= 0; --i) {
+        const double *li = QS_ROW(L, i);
+        v[i] /= li[i];
+        for (k = 0; k < i; ++k) v[k] -= li[k] * v[i];
     }
 }
 
@@ -583,11 +570,12 @@ static int QS_FN(solve)(QS *q, const double *L, const double *Gam, const double 
 static double QS_FN(half_quad)(const double *L, const double *y)
 {
     double s = 0.0;
-    int i, j;
+    int i, j, l;
     for (i = 0; i < QS_M; ++i) {
         const double *Li = L + (size_t)i * QS_HB, *yi = y + i * QS_NBLK;
         for (j = 0; j < QS_NBLK; ++j) {   /* (L'y)_j = sum_l>=j L[l][j] y_l */
-            const double t = qs_dot(QS_COL(Li, j), yi + j, QS_NBLK - j);
+            double t = 0.0;
+            for (l = j; l < QS_NBLK; ++l) t += QS_ROW(Li, l)[j] * yi[l];
             s += t * t;
         }
     }
@@ -598,5 +586,5 @@ static double QS_FN(half_quad)(const double *L, const double *y)
 #undef QS_NV
 #undef QS_CODES
 #undef QS_HB
-#undef QS_COL
+#undef QS_ROW
 #undef QS_ROW_GAMMA

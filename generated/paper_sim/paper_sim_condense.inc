@@ -308,9 +308,9 @@ static int linearise_condense(NMPC *ws)
                     }
                     for (a = 0; a < NU; ++a) {
                         for (bb = 0; bb < NU; ++bb) {
-#if STRUCTURED   /* lower triangle packed by columns: (jj NU + bb, j NU + a) */
+#if STRUCTURED   /* lower triangle packed by rows: (jj NU + bb, j NU + a) */
                             const int row = jj * NU + bb, col = j * NU + a;
-                            if (col <= row) H[(size_t)col * NBLK - col * (col - 1) / 2 + row - col] = Hb[a * NU + bb];
+                            if (col <= row) H[(size_t)row * (row + 1) / 2 + col] = Hb[a * NU + bb];
 #else
                             H[(size_t)(j * NU + a) * NBLK + jj * NU + bb] = Hb[a * NU + bb];
                             H[(size_t)(jj * NU + bb) * NBLK + j * NU + a] = Hb[a * NU + bb];

@@ -46,7 +46,7 @@ struct PAPER_SIM_WS_TYPE {
     double c[PAPER_SIM_WS_RS_ * PAPER_SIM_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if PAPER_SIM_WS_STRUCTURED
-    double H[PAPER_SIM_WS_M * PAPER_SIM_WS_NBLK_ * (PAPER_SIM_WS_NBLK_ + 1) / 2];   /* lower triangles, packed by columns */
+    double H[PAPER_SIM_WS_M * PAPER_SIM_WS_NBLK_ * (PAPER_SIM_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
 #else
     double H[PAPER_SIM_WS_M * PAPER_SIM_WS_NBLK_ * PAPER_SIM_WS_NBLK_ + PAPER_SIM_WS_NS];
 #endif

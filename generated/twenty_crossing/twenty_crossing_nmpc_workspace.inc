@@ -46,7 +46,7 @@ struct TWENTY_CROSSING_WS_TYPE {
     double c[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if TWENTY_CROSSING_WS_STRUCTURED
-    double H[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NBLK_ * (TWENTY_CROSSING_WS_NBLK_ + 1) / 2];   /* lower triangles, packed by columns */
+    double H[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NBLK_ * (TWENTY_CROSSING_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
 #else
     double H[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NBLK_ * TWENTY_CROSSING_WS_NBLK_ + TWENTY_CROSSING_WS_NS];
 #endif

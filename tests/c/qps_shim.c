@@ -45,13 +45,13 @@ static double Gam[GAM_LEN];
 
 void shim_init(void) { qs_init(&qs); }
 
-/* h: the full blocks, row-major; H keeps their lower triangles packed by columns. */
+/* h: the full blocks, row-major; H keeps their lower triangles packed by rows. */
 int shim_factor(const double *h)
 {
     int b, i, j, o = 0;
     for (b = 0; b < SHIM_M; ++b)
-        for (j = 0; j < NBLK; ++j)
-            for (i = j; i < NBLK; ++i) H[o++] = h[(b * NBLK + i) * NBLK + j];
+        for (i = 0; i < NBLK; ++i)
+            for (j = 0; j <= i; ++j) H[o++] = h[(b * NBLK + i) * NBLK + j];
     return qs_factor(&qs, H);
 }
 
