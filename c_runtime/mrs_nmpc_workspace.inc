@@ -40,13 +40,15 @@ struct MRS_WS_TYPE {
     double A[MRS_WS_RS_ * MRS_WS_NX * MRS_WS_NX];
     double B[MRS_WS_RS_ * MRS_WS_NX * MRS_WS_NU];
     double d[MRS_WS_RS_ * MRS_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+#if !MRS_WS_STRUCTURED
     double Gam[MRS_WS_M * MRS_WS_N * (MRS_WS_N + 1) / 2 * MRS_WS_NX * MRS_WS_NU];  /* dx_k / du_j,
                                                        * k = 1..N, j < k (packed) */
+#endif
     double Phi[MRS_WS_RS_ * MRS_WS_NX * MRS_WS_NX];  /* dx_k / dx_0, k = 1..N */
     double c[MRS_WS_RS_ * MRS_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if MRS_WS_STRUCTURED
-    double H[MRS_WS_M * MRS_WS_NBLK_ * (MRS_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
+    double Wd[MRS_WS_RS_ * MRS_WS_NX];   /* state weights of stages 1..N (Gauss-Newton) */
 #else
     double H[MRS_WS_M * MRS_WS_NBLK_ * MRS_WS_NBLK_ + MRS_WS_NS];
 #endif

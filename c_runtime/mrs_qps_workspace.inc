@@ -3,8 +3,8 @@
  *   MRS_QS_NR    capacity of live rows;  MRS_QS_NW  capacity of the working set
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
  * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
- * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b with
- * dX = sum_j Gam_k,j x_j, the condensing's sensitivities. */
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
+ * robot's linearised states driven by its speeds (see mrs_qps.inc). */
 #define MRS_QS_NBLK_ (MRS_QS_N * MRS_QS_NU)
 #define MRS_QS_NV_ (MRS_QS_M * MRS_QS_NBLK_)
 
@@ -27,6 +27,8 @@ struct MRS_QS_TYPE {
     /* private */
     int factored;
     int pos[2 * MRS_QS_NV_ + MRS_QS_NR];      /* working position of a code, or -1 */
+    double lq[MRS_QS_M * MRS_QS_N * MRS_QS_NU * MRS_QS_NU];   /* Riccati: factors of R + B'PB */
+    double qux[MRS_QS_M * MRS_QS_N * MRS_QS_NU * MRS_QS_NX];  /* ... and B'PA, per robot, stage */
     double L[MRS_QS_NW * MRS_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
     double w[MRS_QS_NW * 2 * MRS_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
     int wblk[MRS_QS_NW * 2];                  /* those blocks (-1: none) */

@@ -1,8 +1,9 @@
 """Tests of the structured QP c_runtime/mrs_qps.inc (through tests/c/qps_shim.c, cffi): on random
-QPs of the condensed team's structure (block-diagonal H per robot, speed bounds, collision rows
-acting on one or two robots at one stage through state sensitivities Gam) it returns the dense
-solver's (mrs_qp.c) optimum, satisfies the KKT conditions, detects infeasibility, warm starts,
-and keeps to its iteration cap and working-set capacity."""
+QPs of the condensed team's structure (robots with random linear dynamics A_k, B_k, state and
+speed weights: H block-diagonal, Gamma' W Gamma + R per robot; speed bounds; collision rows on
+one or two robots at one stage) it returns the dense solver's (mrs_qp.c, given H and the rows
+formed densely here) optimum, satisfies the KKT conditions, detects infeasibility, warm starts,
+and keeps to its iteration cap."""
 
 from __future__ import annotations
 
@@ -21,11 +22,12 @@ INF = 1e20
 pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
 
 CDEF = """
-extern int shim_dims[7];
+extern int shim_dims[6];
 void shim_init(void);
-int shim_factor(const double *h);
-void shim_set(const double *gam, int nrow, const int *ra, const int *rb, const int *rk,
-              const double *ja, const double *jb);
+int shim_factor(const double *a, const double *b, const double *w, const double *r);
+void shim_set(int nrow, const int *ra, const int *rb, const int *rk, const double *ja,
+              const double *jb);
+void shim_block_solve(int i, double *v);
 int shim_warm(int nw, const int *codes);
 int shim_solve(const double *g, const double *b, const double *lb, const double *ub, int max_iter);
 double shim_half_quad(const double *y);
@@ -52,23 +54,30 @@ def shim(tmp_path_factory):
 
 
 class Team:
-    """A random QP of the team's structure and its dense form (A for mrs_qp)."""
+    """A random QP of the team's structure and its dense form (H, A for mrs_qp)."""
 
     def __init__(self, rng, dims, nrow, frac_rows=0.3, frac_bounds=0.15, single=0.3):
-        M, NX, NU, N, NR, NW, glen = dims
+        M, NX, NU, N, NR, NW = dims
         self.M, self.NX, self.NU, self.N = M, NX, NU, N
         nblk = N * NU
         n = M * nblk
         self.n, self.nblk = n, nblk
-        self.gam = rng.standard_normal(glen) * 0.5
-        blocks = []
-        for _ in range(M):
-            R = rng.standard_normal((nblk, nblk))
-            blocks.append(R @ R.T / nblk + (0.2 + rng.random()) * np.eye(nblk))
-        self.Hpacked = np.concatenate([b.ravel() for b in blocks])
+        self.Ad = np.array([[np.eye(NX) + 0.3 * rng.standard_normal((NX, NX)) for _ in range(N)]
+                            for _ in range(M)])
+        self.Bd = 0.5 * rng.standard_normal((M, N, NX, NU))
+        self.Wd = rng.uniform(0.0, 2.0, (M, N, NX)) * (rng.random((M, N, NX)) < 0.8)
+        self.R = rng.uniform(0.2, 1.5, NU)
+        self.Hpacked = None
         self.H = np.zeros((n, n))
-        for i, b in enumerate(blocks):
-            self.H[i * nblk:(i + 1) * nblk, i * nblk:(i + 1) * nblk] = b
+        self.gam = [[self.gamma_rows(i, k) for k in range(N + 1)] for i in range(M)]
+        for i in range(M):
+            blk = np.diag(np.tile(self.R, N))
+            for k in range(1, N + 1):
+                G = self.gam[i][k]
+                blk += G.T @ np.diag(self.Wd[i, k - 1]) @ G
+            self.H[i * nblk:(i + 1) * nblk, i * nblk:(i + 1) * nblk] = blk
+        self.Hpacked = np.concatenate([self.H[i * nblk:(i + 1) * nblk, i * nblk:(i + 1) * nblk]
+                                       .ravel() for i in range(M)])
         self.ra = rng.integers(0, M, nrow)
         self.rb = np.array([-1 if rng.random() < single else
                             int(rng.choice([j for j in range(M) if j != a])) for a in self.ra])
@@ -78,11 +87,8 @@ class Team:
         self.A = np.zeros((nrow, n))
         for r in range(nrow):
             for rob, J in ((self.ra[r], self.ja[r]), (self.rb[r], self.jb[r])):
-                if rob < 0:
-                    continue
-                for j in range(self.rk[r]):
-                    G = self.gamma(rob, self.rk[r], j)
-                    self.A[r, rob * nblk + j * NU:rob * nblk + (j + 1) * NU] += J @ G
+                if rob >= 0:
+                    self.A[r, rob * nblk:(rob + 1) * nblk] += J @ self.gam[rob][self.rk[r]]
         self.m = nrow
         self.g = 3.0 * rng.standard_normal(n)
         x0 = np.linalg.solve(self.H, -self.g)
@@ -100,10 +106,15 @@ class Team:
         self.lb[rng.random(n) < 0.2] = -INF
         self.ub[rng.random(n) < 0.2] = INF
 
-    def gamma(self, i, k, j):
-        N, NX, NU = self.N, self.NX, self.NU
-        off = (i * N * (N + 1) // 2 + (k - 1) * k // 2 + j) * NX * NU
-        return self.gam[off:off + NX * NU].reshape(NX, NU)
+    def gamma_rows(self, i, k):
+        """d x_k / d u of robot i (NX x N NU), by simulating the linear model."""
+        G = np.zeros((self.NX, self.nblk))
+        for j in range(k):
+            col = self.Bd[i, j]
+            for step in range(j + 1, k):
+                col = self.Ad[i, step] @ col
+            G[:, j * self.NU:(j + 1) * self.NU] = col
+        return G
 
 
 class Structured:
@@ -123,10 +134,11 @@ class Structured:
 
     def prepare(self, working=()):
         t = self.t
-        st = self.lib.shim_factor(self._d(t.Hpacked))
+        st = self.lib.shim_factor(self._d(t.Ad.ravel()), self._d(t.Bd.ravel()),
+                                  self._d(t.Wd.ravel()), self._d(t.R))
         if st != OK:
             return st
-        self.lib.shim_set(self._d(t.gam), t.m, self._i(t.ra), self._i(t.rb), self._i(t.rk),
+        self.lib.shim_set(t.m, self._i(t.ra), self._i(t.rb), self._i(t.rk),
                           self._d(t.ja.ravel()), self._d(t.jb.ravel()))
         return self.lib.shim_warm(len(working), self._i(working))
 
@@ -233,7 +245,7 @@ def test_iteration_cap(shim):
     assert s.prepare() == OK and s.solve(max_iter=needed) == OK
 
 
-def test_not_convex_and_half_quad(shim):
+def test_riccati_sweep_and_half_quad_are_the_condensed_hessian(shim):
     rng = np.random.default_rng(5)
     dims = list(shim[1].shim_dims)
     team = Team(rng, dims, nrow=4)
@@ -241,6 +253,12 @@ def test_not_convex_and_half_quad(shim):
     assert s.prepare() == OK
     y = rng.standard_normal(team.n)
     assert abs(s.lib.shim_half_quad(s._d(y)) - 0.5 * y @ team.H @ y) < 1e-9 * (1 + y @ team.H @ y)
-    team.Hpacked = team.Hpacked.copy()
-    team.Hpacked[0] = -1.0
+    nb = team.nblk
+    for i in range(team.M):
+        v = rng.standard_normal(nb)
+        out = v.copy()
+        s.lib.shim_block_solve(i, s.ffi.from_buffer("double[]", out))
+        ref = np.linalg.solve(team.H[i * nb:(i + 1) * nb, i * nb:(i + 1) * nb], v)
+        assert np.abs(out - ref).max() < 1e-10 * (1 + np.abs(ref).max())
+    team.R = -team.R   # R + B'PB not positive definite
     assert s.prepare() == 3   # MRS_QP_NOT_CONVEX

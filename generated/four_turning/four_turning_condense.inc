@@ -7,25 +7,31 @@
 
 #if STRUCTURED
 #if NCS > 0
-/* How far the bound box can move each robot's linearised position at each stage:
- * sum_j,c |Gam_k,j[pos, c]| max(|lb|, |ub|) of the speed c at stage j (m). */
+/* How far the bound box can move each robot's linearised position at each stage: a bound on
+ * each state's move, e_k+1 = |A_k| e_k + |B_k| box_k (box: the speeds' largest |change|),
+ * then the norm of its positions (m). */
 static void position_reach(NMPC *ws)
 {
-    int i, k, j, c, l;
+    int i, k, c, l, q;
     for (i = 0; i < M; ++i) {
-        for (k = 1; k <= N; ++k) {
-            double s = 0.0;
-            for (j = 0; j < k; ++j) {
-                const double *G = ws->Gam + IG(i, k, j);
-                for (c = 0; c < NU; ++c) {
-                    const int v = i * NBLK + j * NU + c;
-                    const double box = fabs(ws->lb[v]) > fabs(ws->ub[v]) ? fabs(ws->lb[v]) : fabs(ws->ub[v]);
-                    double n2 = 0.0;
-                    for (l = 0; l < NPOS; ++l) n2 += G[position_state[l] * NU + c] * G[position_state[l] * NU + c];
-                    s += sqrt(n2) * box;
-                }
+        double e[NX], en[NX];
+        for (l = 0; l < NX; ++l) e[l] = 0.0;
+        for (k = 0; k < N; ++k) {
+            const double *A = ws->A + IA(i, k), *B = ws->B + IB(i, k);
+            double box[NU], s2 = 0.0;
+            for (c = 0; c < NU; ++c) {
+                const int v = i * NBLK + k * NU + c;
+                box[c] = fabs(ws->lb[v]) > fabs(ws->ub[v]) ? fabs(ws->lb[v]) : fabs(ws->ub[v]);
             }
-            ws->pos_reach[i * N + k - 1] = s;
+            for (l = 0; l < NX; ++l) {
+                double w = 0.0;
+                for (q = 0; q < NX; ++q) w += fabs(A[l * NX + q]) * e[q];
+                for (c = 0; c < NU; ++c) w += fabs(B[l * NU + c]) * box[c];
+                en[l] = w;
+            }
+            memcpy(e, en, sizeof(e));
+            for (l = 0; l < NPOS; ++l) s2 += e[position_state[l]] * e[position_state[l]];
+            ws->pos_reach[i * N + k] = sqrt(s2);
         }
     }
 }
@@ -97,7 +103,8 @@ static double row_box_min(NMPC *ws, int r)
     if (ws->reach[r] >= QP_INF) {
         double cp[2 * NBLK], m = 0.0;
         int side, l;
-        qs_normal(&ws->qs, ws->Gam, 2 * NV + r, cp);
+        const qs_model md = qp_model(ws);
+        qs_normal(&ws->qs, &md, 2 * NV + r, cp);
         for (side = 0; side < 2; ++side) {
             const int rob = side == 0 ? ws->qs.ra[r] : ws->qs.rb[r];
             if (rob < 0) continue;
@@ -194,9 +201,7 @@ static int linearise_condense(NMPC *ws)
 #endif
     for (i = 0; i < M; ++i) {
         double *A = ws->A, *B = ws->B;
-#if STRUCTURED
-        double *H = ws->H + (size_t)i * NBLK * (NBLK + 1) / 2;
-#else
+#if !STRUCTURED   /* the structured QP works on A, B and the weights: no Gam, no H */
         double *H = ws->H + (size_t)i * NBLK * NBLK;
 #endif
         double lam[NX], S[NX * NX], Lam[NX * NX];
@@ -211,7 +216,7 @@ static int linearise_condense(NMPC *ws)
             for (l = 0; l < NX; ++l) ws->d[ID(i, k) + l] = xn[l] - xk1[l];
         }
         if (!four_turning_all_finite(N * NX, ws->d + ID(i, 0))) return FOUR_TURNING_NOT_FINITE;
-        /* forward: Phi_k, c_k, Gam_k,j for k = 1..N */
+        /* forward: Phi_k, c_k (and Gam_k,j for the dense QP) for k = 1..N */
         for (k = 1; k <= N; ++k) {
             const double *Ak = A + IA(i, k - 1);
             double *Phik = ws->Phi + ID(i, k - 1) * NX, *ck = ws->c + ID(i, k - 1);
@@ -227,17 +232,25 @@ static int linearise_condense(NMPC *ws)
                     for (m2 = 0; m2 < NX; ++m2) v += Ak[l * NX + m2] * cp[m2];
                     ck[l] = v;
                 }
+#if !STRUCTURED
                 for (j = 0; j < k - 1; ++j) {
                     mul_A_X(Ak, ws->Gam + IG(i, k - 1, j), ws->Gam + IG(i, k, j));
                 }
+#endif
             }
+#if !STRUCTURED
             memcpy(ws->Gam + IG(i, k, k - 1), B + IB(i, k - 1), sizeof(double) * NX * NU);
+#endif
         }
         /* backward: gradient (lam), its dx0 part (Lam) and S_k = W_k + A_k' S_k+1 A_k */
         for (k = N; k >= 1; --k) {
             double W[NX], e[NX], T[NX * NX];
             const double *ck = ws->c + ID(i, k - 1), *Phik = ws->Phi + ID(i, k - 1) * NX;
             stage_residual(ws, i, k, ws->xbar + k * MNX + i * NX, W, e);
+#if STRUCTURED
+            memcpy(ws->Wd + ID(i, k - 1), W, sizeof(W));
+            (void)T;
+#endif
             if (k == N) {
                 for (l = 0; l < NX; ++l) {
                     int m2;
@@ -264,6 +277,7 @@ static int linearise_condense(NMPC *ws)
                 }
                 memcpy(lam, ln, sizeof(lam));
                 memcpy(Lam, Ln, sizeof(Lam));
+#if !STRUCTURED
                 /* S = W + A' S A */
                 four_turning_mat_mul(NX, NX, NX, S, Ak, T);
                 for (l = 0; l < NX; ++l) {
@@ -275,12 +289,15 @@ static int linearise_condense(NMPC *ws)
                     }
                 }
                 memcpy(S, Ln, sizeof(S));
+#endif
             }
             /* stage j = k - 1: gradient, dx0 part, Hessian column j */
             {
                 const int jj = k - 1;
                 const double *Bj = B + IB(i, jj);
+#if !STRUCTURED
                 double Z[NX * NU], Zn[NX * NU];
+#endif
                 for (l = 0; l < NU; ++l) {
                     const int v = i * NBLK + jj * NU + l;
                     int q, m2;
@@ -293,6 +310,7 @@ static int linearise_condense(NMPC *ws)
                         ws->Gx[(size_t)v * NX + m2] = w;
                     }
                 }
+#if !STRUCTURED
                 /* Z = S_k B_j, H_jj = R + B_j' Z; then H_ij = B_i' A_i+1' ... A_j' Z */
                 four_turning_mat_mul(NX, NX, NU, S, Bj, Z);
                 for (j = jj; j >= 0; --j) {
@@ -308,19 +326,15 @@ static int linearise_condense(NMPC *ws)
                     }
                     for (a = 0; a < NU; ++a) {
                         for (bb = 0; bb < NU; ++bb) {
-#if STRUCTURED   /* lower triangle packed by rows: (jj NU + bb, j NU + a) */
-                            const int row = jj * NU + bb, col = j * NU + a;
-                            if (col <= row) H[(size_t)row * (row + 1) / 2 + col] = Hb[a * NU + bb];
-#else
                             H[(size_t)(j * NU + a) * NBLK + jj * NU + bb] = Hb[a * NU + bb];
                             H[(size_t)(jj * NU + bb) * NBLK + j * NU + a] = Hb[a * NU + bb];
-#endif
                         }
                     }
                 }
+#endif
             }
         }
-        /* a non-finite H fails its Cholesky factorisation */
+        /* a non-finite H (or model) fails the QP's factorisation */
         for (l = 0; l < NBLK; ++l) {
             const int v = i * NBLK + l, c = i * NU + l % NU;
             ws->lb[v] = u_min[c] - ws->ubar[(l / NU) * MNU + c];
@@ -329,7 +343,7 @@ static int linearise_condense(NMPC *ws)
         }
     }
 #if STRUCTURED
-    (void)r; (void)s;
+    (void)r; (void)s; (void)j;
     if (!four_turning_all_finite(NQ, ws->g0)) return FOUR_TURNING_NOT_FINITE;
     status = live_rows(ws);
     if (status == FOUR_TURNING_OK && !four_turning_all_finite(ws->qs.nrow, ws->b0)) status = FOUR_TURNING_NOT_FINITE;

@@ -53,8 +53,6 @@ typedef struct four_turning_nmpc_qs four_turning_nmpc_qs;
 #define QS_N N
 #define QS_NR NR
 #define QS_NW NW
-#define QS_IG(i, k, j) IG(i, k, j)
-#define QS_ROW_GAMMA(J, G, c) row_gamma(J, G, c)
 #include "four_turning_nmpc.inc"
 #include "four_turning_condense.inc"
 #include "four_turning_nmpc_converged.inc"

@@ -53,7 +53,7 @@ extern "C" {
 #define FOUR_TURNING_NMPC_NCA (FOUR_TURNING_NMPC_NC > 0 ? FOUR_TURNING_NMPC_NC : 1)
 #define FOUR_TURNING_NMPC_STRUCTURED 1   /* QP: structured (four_turning_qps.inc: per-robot blocks, live rows only) */
 #define FOUR_TURNING_NMPC_NR FOUR_TURNING_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define FOUR_TURNING_NMPC_NW 128    /* capacity of the QP's working set */
+#define FOUR_TURNING_NMPC_NW 224    /* capacity of the QP's working set */
 
 /* The boxes of what a call is given (FOUR_TURNING_OUT_OF_RANGE outside, FOUR_TURNING_NOT_FINITE for NaN/inf): */
 #define FOUR_TURNING_NMPC_POSITION_BOX 155.0   /* m: a state's positions from their reference at its time

@@ -728,45 +728,5 @@ static void observer_speeds(double t, double *xi)
     observer_speed_function(&t, xi, &te);
 }
 
-/* C = A X with X 4 x 3 (A's nonzeros only). */
-static void mul_A_X(const double *A, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 3; ++j) {
-        C[0 * 3 + j] = A[0] * X[0 * 3 + j] + A[1] * X[1 * 3 + j] + A[3] * X[3 * 3 + j];
-        C[1 * 3 + j] = A[4] * X[0 * 3 + j] + A[5] * X[1 * 3 + j] + A[7] * X[3 * 3 + j];
-        C[2 * 3 + j] = A[10] * X[2 * 3 + j];
-        C[3 * 3 + j] = A[15] * X[3 * 3 + j];
-    }
-}
-
-/* C = A' X with X 4 x 3. */
-static void mul_At_X(const double *A, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 3; ++j) {
-        C[0 * 3 + j] = A[0] * X[0 * 3 + j] + A[4] * X[1 * 3 + j];
-        C[1 * 3 + j] = A[1] * X[0 * 3 + j] + A[5] * X[1 * 3 + j];
-        C[2 * 3 + j] = A[10] * X[2 * 3 + j];
-        C[3 * 3 + j] = A[3] * X[0 * 3 + j] + A[7] * X[1 * 3 + j] + A[15] * X[3 * 3 + j];
-    }
-}
-
-/* C = B' X with X 4 x 3, C 3 x 3. */
-static void mul_Bt_X(const double *B, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 3; ++j) {
-        C[0 * 3 + j] = B[0] * X[0 * 3 + j] + B[3] * X[1 * 3 + j];
-        C[1 * 3 + j] = B[7] * X[2 * 3 + j];
-        C[2 * 3 + j] = B[11] * X[3 * 3 + j];
-    }
-}
-
-/* sum of J[q] G[q][a] over the states the collision rows depend on (0, 1, 2). */
-static double row_gamma(const double *J, const double *G, int a)
-{
-    return J[0] * G[0 * 3 + a] + J[1] * G[1 * 3 + a] + J[2] * G[2 * 3 + a];
-}
 
 #endif

@@ -40,13 +40,15 @@ struct FOUR_TURNING_WS_TYPE {
     double A[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
     double B[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NU];
     double d[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+#if !FOUR_TURNING_WS_STRUCTURED
     double Gam[FOUR_TURNING_WS_M * FOUR_TURNING_WS_N * (FOUR_TURNING_WS_N + 1) / 2 * FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NU];  /* dx_k / du_j,
                                                        * k = 1..N, j < k (packed) */
+#endif
     double Phi[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];  /* dx_k / dx_0, k = 1..N */
     double c[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if FOUR_TURNING_WS_STRUCTURED
-    double H[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NBLK_ * (FOUR_TURNING_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
+    double Wd[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX];   /* state weights of stages 1..N (Gauss-Newton) */
 #else
     double H[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NBLK_ * FOUR_TURNING_WS_NBLK_ + FOUR_TURNING_WS_NS];
 #endif

@@ -3,8 +3,8 @@
  *   FOUR_TURNING_QS_NR    capacity of live rows;  FOUR_TURNING_QS_NW  capacity of the working set
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
  * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
- * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b with
- * dX = sum_j Gam_k,j x_j, the condensing's sensitivities. */
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
+ * robot's linearised states driven by its speeds (see four_turning_qps.inc). */
 #define FOUR_TURNING_QS_NBLK_ (FOUR_TURNING_QS_N * FOUR_TURNING_QS_NU)
 #define FOUR_TURNING_QS_NV_ (FOUR_TURNING_QS_M * FOUR_TURNING_QS_NBLK_)
 
@@ -27,6 +27,8 @@ struct FOUR_TURNING_QS_TYPE {
     /* private */
     int factored;
     int pos[2 * FOUR_TURNING_QS_NV_ + FOUR_TURNING_QS_NR];      /* working position of a code, or -1 */
+    double lq[FOUR_TURNING_QS_M * FOUR_TURNING_QS_N * FOUR_TURNING_QS_NU * FOUR_TURNING_QS_NU];   /* Riccati: factors of R + B'PB */
+    double qux[FOUR_TURNING_QS_M * FOUR_TURNING_QS_N * FOUR_TURNING_QS_NU * FOUR_TURNING_QS_NX];  /* ... and B'PA, per robot, stage */
     double L[FOUR_TURNING_QS_NW * FOUR_TURNING_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
     double w[FOUR_TURNING_QS_NW * 2 * FOUR_TURNING_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
     int wblk[FOUR_TURNING_QS_NW * 2];                  /* those blocks (-1: none) */

@@ -53,8 +53,6 @@ typedef struct mhe_vs_ekf_nmpc_qs mhe_vs_ekf_nmpc_qs;
 #define QS_N N
 #define QS_NR NR
 #define QS_NW NW
-#define QS_IG(i, k, j) IG(i, k, j)
-#define QS_ROW_GAMMA(J, G, c) row_gamma(J, G, c)
 #include "mhe_vs_ekf_nmpc.inc"
 #include "mhe_vs_ekf_condense.inc"
 #include "mhe_vs_ekf_nmpc_converged.inc"

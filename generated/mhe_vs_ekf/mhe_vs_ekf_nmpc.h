@@ -53,7 +53,7 @@ extern "C" {
 #define MHE_VS_EKF_NMPC_NCA (MHE_VS_EKF_NMPC_NC > 0 ? MHE_VS_EKF_NMPC_NC : 1)
 #define MHE_VS_EKF_NMPC_STRUCTURED 1   /* QP: structured (mhe_vs_ekf_qps.inc: per-robot blocks, live rows only) */
 #define MHE_VS_EKF_NMPC_NR MHE_VS_EKF_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define MHE_VS_EKF_NMPC_NW 128    /* capacity of the QP's working set */
+#define MHE_VS_EKF_NMPC_NW 224    /* capacity of the QP's working set */
 
 /* The boxes of what a call is given (MHE_VS_EKF_OUT_OF_RANGE outside, MHE_VS_EKF_NOT_FINITE for NaN/inf): */
 #define MHE_VS_EKF_NMPC_POSITION_BOX 180.0   /* m: a state's positions from their reference at its time

@@ -51,6 +51,16 @@
 
 #if STRUCTURED
 #include "mhe_vs_ekf_qps.inc"
+/* The structured QP's view of the linearised robots: A, B, state and speed weights. */
+static qs_model qp_model(NMPC const *ws)
+{
+    qs_model md;
+    md.A = ws->A;
+    md.B = ws->B;
+    md.W = ws->Wd;
+    md.R = Rw;
+    return md;
+}
 #define QP_X(ws) ((ws)->qs.x)
 #define NLIVE(ws) ((ws)->qs.nrow)
 #else
@@ -322,13 +332,17 @@ static int warm_structured(NMPC *ws)
             ws->wlive[n++] = 2 * NQ + ws->row_live[c - 2 * NQ];
         }
     }
-    return qs_warm(&ws->qs, ws->H, ws->Gam, n, ws->wlive);
+    {
+        const qs_model md = qp_model(ws);
+        return qs_warm(&ws->qs, &md, n, ws->wlive);
+    }
 }
 
 static int prepare(NMPC *ws)
 {
+    const qs_model md = qp_model(ws);
     int status = linearise_condense(ws);
-    if (status == MHE_VS_EKF_OK) status = qs_factor(&ws->qs, ws->H);   /* H becomes its factor */
+    if (status == MHE_VS_EKF_OK) status = qs_factor(&ws->qs, &md);
     if (status == MHE_VS_EKF_OK) status = warm_structured(ws);
     ws->prepared = status + 1;
     return status;
@@ -457,7 +471,8 @@ static double kkt_residual(NMPC const *ws)
         if (lr != 0.0) {
             double cp[2 * NBLK];
             int side;
-            qs_normal(&ws->qs, ws->Gam, 2 * NV + r, cp);
+            const qs_model md = qp_model(ws);
+            qs_normal(&ws->qs, &md, 2 * NV + r, cp);
             for (side = 0; side < 2; ++side) {
                 const int rob = side == 0 ? ws->qs.ra[r] : ws->qs.rb[r];
                 if (rob < 0) continue;
@@ -591,14 +606,15 @@ static int keep_no_worse(NMPC *ws)
 }
 
 #if STRUCTURED
-/* The QP model's cost and summed collision-row violation at the point y (NV): H is factored,
- * the rows' values come from the state responses of y (the QP's row values are reused). */
+/* The QP model's cost and summed collision-row violation at the point y (NV), from the states
+ * y drives (the QP's row values are reused). */
 static void model_at(NMPC *ws, const double *y, double *cost, double *violation)
 {
-    double q = qs_half_quad(ws->H, y), v = 0.0;
+    const qs_model md = qp_model(ws);
+    double q = qs_half_quad(&ws->qs, &md, y), v = 0.0;
     int a, r;
     for (a = 0; a < NV; ++a) q += ws->g[a] * y[a];
-    qs_rows_times(&ws->qs, ws->Gam, y, NULL, 0.0);
+    qs_rows_times(&ws->qs, &md, y, NULL, 0.0);
     for (r = 0; r < ws->qs.nrow; ++r)
         if (ws->qs.ax[r] > ws->b[r]) v += ws->qs.ax[r] - ws->b[r];
     *cost = q;
@@ -647,8 +663,9 @@ static int iterate_is_safe(NMPC *ws)
 /* One QP with at most `cap` active-set changes. */
 static int qp_solve(NMPC *ws, int cap)
 {
+    const qs_model md = qp_model(ws);
     ws->qs.max_iter = cap;
-    return qs_solve(&ws->qs, ws->H, ws->Gam, ws->g, ws->b, ws->lb, ws->ub);
+    return qs_solve(&ws->qs, &md, ws->g, ws->b, ws->lb, ws->ub);
 }
 
 static int qp_iter(NMPC const *ws)

@@ -648,46 +648,5 @@ static void observer_speeds(double t, double *xi)
     observer_speed_function(&t, xi, &te);
 }
 
-/* C = A X with X 4 x 4 (A's nonzeros only). */
-static void mul_A_X(const double *A, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 4; ++j) {
-        C[0 * 4 + j] = A[0] * X[0 * 4 + j] + A[1] * X[1 * 4 + j] + A[3] * X[3 * 4 + j];
-        C[1 * 4 + j] = A[4] * X[0 * 4 + j] + A[5] * X[1 * 4 + j] + A[7] * X[3 * 4 + j];
-        C[2 * 4 + j] = A[10] * X[2 * 4 + j];
-        C[3 * 4 + j] = A[15] * X[3 * 4 + j];
-    }
-}
-
-/* C = A' X with X 4 x 4. */
-static void mul_At_X(const double *A, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 4; ++j) {
-        C[0 * 4 + j] = A[0] * X[0 * 4 + j] + A[4] * X[1 * 4 + j];
-        C[1 * 4 + j] = A[1] * X[0 * 4 + j] + A[5] * X[1 * 4 + j];
-        C[2 * 4 + j] = A[10] * X[2 * 4 + j];
-        C[3 * 4 + j] = A[3] * X[0 * 4 + j] + A[7] * X[1 * 4 + j] + A[15] * X[3 * 4 + j];
-    }
-}
-
-/* C = B' X with X 4 x 4, C 4 x 4. */
-static void mul_Bt_X(const double *B, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 4; ++j) {
-        C[0 * 4 + j] = B[0] * X[0 * 4 + j] + B[4] * X[1 * 4 + j];
-        C[1 * 4 + j] = B[1] * X[0 * 4 + j] + B[5] * X[1 * 4 + j];
-        C[2 * 4 + j] = B[10] * X[2 * 4 + j];
-        C[3 * 4 + j] = B[15] * X[3 * 4 + j];
-    }
-}
-
-/* sum of J[q] G[q][a] over the states the collision rows depend on (0, 1, 2). */
-static double row_gamma(const double *J, const double *G, int a)
-{
-    return J[0] * G[0 * 4 + a] + J[1] * G[1 * 4 + a] + J[2] * G[2 * 4 + a];
-}
 
 #endif

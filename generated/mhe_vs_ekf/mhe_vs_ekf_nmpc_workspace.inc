@@ -40,13 +40,15 @@ struct MHE_VS_EKF_WS_TYPE {
     double A[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
     double B[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NU];
     double d[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+#if !MHE_VS_EKF_WS_STRUCTURED
     double Gam[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_N * (MHE_VS_EKF_WS_N + 1) / 2 * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NU];  /* dx_k / du_j,
                                                        * k = 1..N, j < k (packed) */
+#endif
     double Phi[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];  /* dx_k / dx_0, k = 1..N */
     double c[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if MHE_VS_EKF_WS_STRUCTURED
-    double H[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NBLK_ * (MHE_VS_EKF_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
+    double Wd[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX];   /* state weights of stages 1..N (Gauss-Newton) */
 #else
     double H[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NBLK_ * MHE_VS_EKF_WS_NBLK_ + MHE_VS_EKF_WS_NS];
 #endif

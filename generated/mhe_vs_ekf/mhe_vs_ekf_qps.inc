@@ -4,16 +4,17 @@
  *   subject to  lb <= x <= ub              (a bound with |value| >= MHE_VS_EKF_QP_INF is absent)
  *               row_r'x <= b_r, r < nrow   (live collision rows; b >= MHE_VS_EKF_QP_INF: absent)
  *
- * H is block-diagonal, one NBLK x NBLK block per robot, each its lower triangle packed by rows
- * (entry (i, j), j <= i, at i (i + 1) / 2 + j: QS_HB doubles a block); the factorisation
- * overwrites it with its lower Cholesky factor. A row acts on one or two robots
- * at one stage through the state sensitivities: row'x = ja' dX_a,k + jb' dX_b,k with
- * dX_i,k = sum_j<k Gam_i,k,j x_i,j; it is never stored dense. With C_W the working set's
+ * x holds each robot's speed changes u_0..u_N-1; robot i's linearised states follow
+ * dX_k+1 = A_k dX_k + B_k u_k from dX_0 = 0, and H is block-diagonal: robot i's block is the
+ * Hessian of sum_k=1..N 0.5 dX_k' W_k dX_k + sum_k 0.5 u_k' R u_k (W_k, R diagonal), i.e. the
+ * condensed Gamma' W Gamma + R, never formed: H_i^-1 v is one Riccati sweep back and forth over
+ * the stages, O(N (NX + NU)^2), factored once per preparation in O(N (NX + NU)^3). A row acts on
+ * one or two robots at one stage: row'x = ja' dX_a,k + jb' dX_b,k; its normal on a robot is
+ * B_j' A_j+1' ... A_k-1' J, by a backward recursion, and row values come from forward state
+ * responses: nothing is O(N^2) per robot or O(n^2) over the team. With C_W the working set's
  * normals (bounds as unit normals) the Schur complement S = C_W H^-1 C_W' is kept as its
  * Cholesky factor, grown by one row per added constraint (O(nw^2 + nw NBLK)) and shrunk by
- * Givens rotations (O(nw^2)); per-block solves with H cost O(NBLK^2). Memory grows with the
- * team: O(M NBLK^2) for H, O(nrow) for the rows, O(NW (NW + NBLK)) for the working set.
- * Nothing is O(n^2) over the whole team.
+ * Givens rotations (O(nw^2)).
  *
  * Same problem, statuses, tolerances and multipliers as mhe_vs_ekf_qp.h (stationarity
  * H x + g - lam_lb + lam_ub + sum_r lam_r row_r = 0); the working set is capped at QS_NW
@@ -22,8 +23,8 @@
  * Included after the definitions of:
  *   QS            the state's type (mhe_vs_ekf_qps_workspace.inc);  QS_FN(name)  a function's name
  *   QS_M QS_NX QS_NU QS_N QS_NR QS_NW   robots, states, speeds, stages, row and set capacities
- *   QS_IG(i, k, j)  offset of Gam_i,k,j (NX x NU, row-major) for k = 1..N, j < k
- *   QS_ROW_GAMMA(J, G, c)  sum_l J[l] G[l][c] (optional: a kernel on the states J can touch)
+ * The model (qs_model): A[(i N + k) NX NX], B[(i N + k) NX NU] row-major for stage k = 0..N-1,
+ * W[(i N + k - 1) NX] the state weights of stage k = 1..N, R[NU] the speed weights.
  * Codes: [0,NV) lower bound of x[c], [NV,2NV) upper bound of x[c-NV], 2NV + r live row r. */
 #include <math.h>
 #include <string.h>
@@ -31,19 +32,14 @@
 #define QS_NBLK (QS_N * QS_NU)
 #define QS_NV (QS_M * QS_NBLK)
 #define QS_CODES (2 * QS_NV + QS_NR)
-#define QS_HB (QS_NBLK * (QS_NBLK + 1) / 2)
-#define QS_ROW(L, i) ((L) + (i) * ((i) + 1) / 2)
+#define QS_A(md, i, k) ((md)->A + (size_t)((i) * QS_N + (k)) * QS_NX * QS_NX)
+#define QS_B(md, i, k) ((md)->B + (size_t)((i) * QS_N + (k)) * QS_NX * QS_NU)
+#define QS_W(md, i, k) ((md)->W + (size_t)((i) * QS_N + (k) - 1) * QS_NX)
 
-#ifndef QS_ROW_GAMMA
-#define QS_ROW_GAMMA(J, G, c) qs_row_gamma(J, G, c)
-static double qs_row_gamma(const double *J, const double *G, int c)
-{
-    double s = 0.0;
-    int l;
-    for (l = 0; l < QS_NX; ++l) s += J[l] * G[l * QS_NU + c];
-    return s;
-}
-#endif
+typedef struct {
+    const double *A, *B, *W, *R;
+} qs_model;
+
 
 static const double qs_piv_tol = 1e-14;  /* relative Cholesky pivot below which H is not PD */
 static const double qs_blk_tol = 1e-12;  /* relative size of r_j below which j does not block */
@@ -60,39 +56,150 @@ static double qs_dot(const double *a, const double *b, int len)
     return s0 + s1;
 }
 
-/* ---------------------------------------------------------------- blocks of H */
+/* ---------------------------------------------------------------- blocks of H: Riccati */
 
-/* In-place lower Cholesky factor of a packed block; -1 if not positive definite. */
-static int qs_chol(double *L)
+/* In-place Cholesky factor of a small row-major SPD matrix (lower triangle); -1 if not PD. */
+static int qs_small_chol(double *S, int n)
 {
-    int i, j;
-    for (j = 0; j < QS_NBLK; ++j) {
-        double *lj = QS_ROW(L, j);
-        const double h = lj[j];
-        double piv = h - qs_dot(lj, lj, j);
-        if (!(h > 0.0) || !(piv > qs_piv_tol * h)) return -1;
-        piv = sqrt(piv);
-        lj[j] = piv;
-        for (i = j + 1; i < QS_NBLK; ++i) {
-            double *li = QS_ROW(L, i);
-            li[j] = (li[j] - qs_dot(li, lj, j)) / piv;
+    int i, j, k;
+    for (j = 0; j < n; ++j) {
+        double d = S[j * n + j];
+        const double h = d;
+        for (k = 0; k < j; ++k) d -= S[j * n + k] * S[j * n + k];
+        if (!(h > 0.0) || !(d > qs_piv_tol * h)) return -1;
+        d = sqrt(d);
+        S[j * n + j] = d;
+        for (i = j + 1; i < n; ++i) {
+            double t = S[i * n + j];
+            for (k = 0; k < j; ++k) t -= S[i * n + k] * S[j * n + k];
+            S[i * n + j] = t / d;
         }
     }
     return 0;
 }
 
-/* v <- H_b^-1 v with the block's factor L (forward, then backward in axpy form). */
-static void qs_blk_solve(const double *L, double *v)
+/* v <- S^-1 v with S's factor (lower, row-major NU x NU). */
+static void qs_small_solve(const double *L, double *v)
 {
     int i, k;
-    for (i = 0; i < QS_NBLK; ++i) {
-        const double *li = QS_ROW(L, i);
-        v[i] = (v[i] - qs_dot(li, v, i)) / li[i];
+    for (i = 0; i < QS_NU; ++i) {
+        double t = v[i];
+        for (k = 0; k < i; ++k) t -= L[i * QS_NU + k] * v[k];
+        v[i] = t / L[i * QS_NU + i];
     }
-    for (i = QS_NBLK - 1; i >= 0; --i) {
-        const double *li = QS_ROW(L, i);
-        v[i] /= li[i];
-        for (k = 0; k < i; ++k) v[k] -= li[k] * v[i];
+    for (i = QS_NU - 1; i >= 0; --i) {
+        double t = v[i];
+        for (k = i + 1; k < QS_NU; ++k) t -= L[k * QS_NU + i] * v[k];
+        v[i] = t / L[i * QS_NU + i];
+    }
+}
+
+/* Robot i's Riccati factors: P_N = W_N; Quu_k = R + B'P B (factored), Qux_k = B'P A,
+ * P_k = W_k + A'P A - Qux' Quu^-1 Qux (W_0 = 0: the first state is given). */
+static int qs_riccati(QS *q, const qs_model *md, int i)
+{
+    double P[QS_NX * QS_NX], PA[QS_NX * QS_NX], PB[QS_NX * QS_NU], Y[QS_NU * QS_NX];
+    int k, a, b, l;
+    const double *WN = QS_W(md, i, QS_N);
+    for (a = 0; a < QS_NX * QS_NX; ++a) P[a] = 0.0;
+    for (a = 0; a < QS_NX; ++a) P[a * QS_NX + a] = WN[a];
+    for (k = QS_N - 1; k >= 0; --k) {
+        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
+        double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
+        double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
+        for (a = 0; a < QS_NX; ++a) {
+            for (b = 0; b < QS_NX; ++b) {
+                double s = 0.0;
+                for (l = 0; l < QS_NX; ++l) s += P[a * QS_NX + l] * A[l * QS_NX + b];
+                PA[a * QS_NX + b] = s;
+            }
+            for (b = 0; b < QS_NU; ++b) {
+                double s = 0.0;
+                for (l = 0; l < QS_NX; ++l) s += P[a * QS_NX + l] * B[l * QS_NU + b];
+                PB[a * QS_NU + b] = s;
+            }
+        }
+        for (a = 0; a < QS_NU; ++a) {
+            for (b = 0; b < QS_NU; ++b) {
+                double s = a == b ? md->R[a] : 0.0;
+                for (l = 0; l < QS_NX; ++l) s += B[l * QS_NU + a] * PB[l * QS_NU + b];
+                Lq[a * QS_NU + b] = s;
+            }
+            for (b = 0; b < QS_NX; ++b) {
+                double s = 0.0;
+                for (l = 0; l < QS_NX; ++l) s += B[l * QS_NU + a] * PA[l * QS_NX + b];
+                Qux[a * QS_NX + b] = s;
+            }
+        }
+        if (qs_small_chol(Lq, QS_NU) != 0) return -1;
+        for (b = 0; b < QS_NX; ++b) {   /* Y = Quu^-1 Qux, column by column */
+            double col[QS_NU];
+            for (a = 0; a < QS_NU; ++a) col[a] = Qux[a * QS_NX + b];
+            qs_small_solve(Lq, col);
+            for (a = 0; a < QS_NU; ++a) Y[a * QS_NX + b] = col[a];
+        }
+        for (a = 0; a < QS_NX; ++a) {
+            for (b = 0; b < QS_NX; ++b) {
+                double s = (k >= 1 && a == b) ? QS_W(md, i, k)[a] : 0.0;
+                for (l = 0; l < QS_NX; ++l) s += A[l * QS_NX + a] * PA[l * QS_NX + b];
+                for (l = 0; l < QS_NU; ++l) s -= Qux[l * QS_NX + a] * Y[l * QS_NX + b];
+                P[a * QS_NX + b] = s;
+            }
+        }
+        for (a = 0; a < QS_NX; ++a)   /* keep P exactly symmetric */
+            for (b = 0; b < a; ++b) P[a * QS_NX + b] = P[b * QS_NX + a] = 0.5 * (P[a * QS_NX + b] + P[b * QS_NX + a]);
+    }
+    return 0;
+}
+
+/* v <- H_i^-1 v: backward s_N = 0, kff_k = Quu^-1 (v_k - B's), s_k = A's + Qux' kff_k; forward
+ * from dX_0 = 0: u_k = kff_k - Quu^-1 Qux dX_k, dX_k+1 = A dX_k + B u_k. */
+static void qs_blk_solve(QS const *q, const qs_model *md, int i, double *v)
+{
+    double s[QS_NX], t[QS_NX], x[QS_NX];
+    int k, a, l;
+    for (a = 0; a < QS_NX; ++a) s[a] = 0.0;
+    for (k = QS_N - 1; k >= 0; --k) {
+        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
+        const double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
+        const double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
+        double *vk = v + k * QS_NU;
+        for (a = 0; a < QS_NU; ++a) {
+            double w = vk[a];
+            for (l = 0; l < QS_NX; ++l) w -= B[l * QS_NU + a] * s[l];
+            vk[a] = w;
+        }
+        qs_small_solve(Lq, vk);   /* vk holds kff_k */
+        for (a = 0; a < QS_NX; ++a) {
+            double w = 0.0;
+            for (l = 0; l < QS_NX; ++l) w += A[l * QS_NX + a] * s[l];
+            for (l = 0; l < QS_NU; ++l) w += Qux[l * QS_NX + a] * vk[l];
+            t[a] = w;
+        }
+        memcpy(s, t, sizeof(s));
+    }
+    for (a = 0; a < QS_NX; ++a) x[a] = 0.0;
+    for (k = 0; k < QS_N; ++k) {
+        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
+        const double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
+        const double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
+        double *vk = v + k * QS_NU, c[QS_NU];
+        if (k > 0) {
+            for (a = 0; a < QS_NU; ++a) {
+                double w = 0.0;
+                for (l = 0; l < QS_NX; ++l) w += Qux[a * QS_NX + l] * x[l];
+                c[a] = w;
+            }
+            qs_small_solve(Lq, c);
+            for (a = 0; a < QS_NU; ++a) vk[a] -= c[a];
+        }
+        for (a = 0; a < QS_NX; ++a) {
+            double w = 0.0;
+            for (l = 0; l < QS_NX; ++l) w += A[a * QS_NX + l] * x[l];
+            for (l = 0; l < QS_NU; ++l) w += B[a * QS_NU + l] * vk[l];
+            t[a] = w;
+        }
+        memcpy(x, t, sizeof(x));
     }
 }
 
@@ -105,19 +212,33 @@ static int qs_block(QS const *q, int code, int side)
     return side == 0 ? q->ra[code - 2 * QS_NV] : q->rb[code - 2 * QS_NV];
 }
 
-/* v[NBLK] = Gam_i,k' J: a row's normal on one robot (zero from stage k on). */
-static void qs_row_side(const double *Gam, int i, int k, const double *J, double *v)
+/* v[NBLK] = the normal of J' dX_k on robot i's speeds: B_j' lam_j with lam_k-1 = J,
+ * lam_j-1 = A_j' lam_j (zero from stage k on). */
+static void qs_row_side(const qs_model *md, int i, int k, const double *J, double *v)
 {
-    int j, c;
+    double lam[QS_NX], t[QS_NX];
+    int j, a, l;
     memset(v, 0, sizeof(double) * QS_NBLK);
-    for (j = 0; j < k; ++j) {
-        const double *G = Gam + QS_IG(i, k, j);
-        for (c = 0; c < QS_NU; ++c) v[j * QS_NU + c] = QS_ROW_GAMMA(J, G, c);
+    memcpy(lam, J, sizeof(lam));
+    for (j = k - 1; j >= 0; --j) {
+        const double *A = QS_A(md, i, j), *B = QS_B(md, i, j);
+        for (a = 0; a < QS_NU; ++a) {
+            double w = 0.0;
+            for (l = 0; l < QS_NX; ++l) w += B[l * QS_NU + a] * lam[l];
+            v[j * QS_NU + a] = w;
+        }
+        if (j == 0) break;
+        for (a = 0; a < QS_NX; ++a) {
+            double w = 0.0;
+            for (l = 0; l < QS_NX; ++l) w += A[l * QS_NX + a] * lam[l];
+            t[a] = w;
+        }
+        memcpy(lam, t, sizeof(lam));
     }
 }
 
 /* The normal of a code (n'x <= beta form) on its blocks: cp[0..NBLK) on side 0, then side 1. */
-static void qs_normal(QS const *q, const double *Gam, int code, double *cp)
+static void qs_normal(QS const *q, const qs_model *md, int code, double *cp)
 {
     memset(cp, 0, sizeof(double) * 2 * QS_NBLK);
     if (code < 2 * QS_NV) {
@@ -125,36 +246,37 @@ static void qs_normal(QS const *q, const double *Gam, int code, double *cp)
         return;
     }
     code -= 2 * QS_NV;
-    qs_row_side(Gam, q->ra[code], q->rk[code], q->ja + code * QS_NX, cp);
-    if (q->rb[code] >= 0) qs_row_side(Gam, q->rb[code], q->rk[code], q->jb + code * QS_NX, cp + QS_NBLK);
+    qs_row_side(md, q->ra[code], q->rk[code], q->ja + code * QS_NX, cp);
+    if (q->rb[code] >= 0) qs_row_side(md, q->rb[code], q->rk[code], q->jb + code * QS_NX, cp + QS_NBLK);
 }
 
-/* dX of robot i: dX_k = sum_j<k Gam_k,j v_j for k = 1..N (stored at k - 1). */
-static void qs_response(const double *Gam, int i, const double *v, double *dX)
+/* dX of robot i for speeds v: dX_k+1 = A_k dX_k + B_k v_k from dX_0 = 0 (dX_k at k - 1). */
+static void qs_response(const qs_model *md, int i, const double *v, double *dX)
 {
-    int k, j, l, c;
-    for (k = 1; k <= QS_N; ++k) {
-        double *d = dX + (k - 1) * QS_NX;
-        for (l = 0; l < QS_NX; ++l) d[l] = 0.0;
-        for (j = 0; j < k; ++j) {
-            const double *G = Gam + QS_IG(i, k, j), *vj = v + j * QS_NU;
-            for (l = 0; l < QS_NX; ++l) {
-                double s = 0.0;
-                for (c = 0; c < QS_NU; ++c) s += G[l * QS_NU + c] * vj[c];
-                d[l] += s;
-            }
+    double x[QS_NX];
+    int k, a, l;
+    for (a = 0; a < QS_NX; ++a) x[a] = 0.0;
+    for (k = 0; k < QS_N; ++k) {
+        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k), *vk = v + k * QS_NU;
+        double *d = dX + k * QS_NX;
+        for (a = 0; a < QS_NX; ++a) {
+            double w = 0.0;
+            for (l = 0; l < QS_NX; ++l) w += A[a * QS_NX + l] * x[l];
+            for (l = 0; l < QS_NU; ++l) w += B[a * QS_NU + l] * vk[l];
+            d[a] = w;
         }
+        memcpy(x, d, sizeof(x));
     }
 }
 
 /* row_r'v for every row touching a robot marked in `mark`, from the state responses of v on
  * those robots, added to ax with factor t; with mark NULL every row, and ax is set to it. */
-static void qs_rows_times(QS *q, const double *Gam, const double *v, const unsigned char *mark,
+static void qs_rows_times(QS *q, const qs_model *md, const double *v, const unsigned char *mark,
                           double t)
 {
     int i, r, l;
     for (i = 0; i < QS_M; ++i)
-        if (!mark || mark[i]) qs_response(Gam, i, v + i * QS_NBLK, q->dX + i * QS_N * QS_NX);
+        if (!mark || mark[i]) qs_response(md, i, v + i * QS_NBLK, q->dX + i * QS_N * QS_NX);
     for (r = 0; r < q->nrow; ++r) {
         const int a = q->ra[r], b = q->rb[r], k = q->rk[r];
         const int ma = !mark || mark[a], mb = b >= 0 && (!mark || mark[b]);
@@ -190,17 +312,17 @@ static double qs_excess(QS const *q, int code, const double *b, const double *lb
 }
 
 /* cp and wp = H^-1 cp of a code, its blocks in blk; returns sigma = cp'wp. */
-static double qs_load(QS *q, const double *L, const double *Gam, int code, int *blk)
+static double qs_load(QS *q, const qs_model *md, int code, int *blk)
 {
     double s = 0.0;
     int side;
-    qs_normal(q, Gam, code, q->cp);
+    qs_normal(q, md, code, q->cp);
     for (side = 0; side < 2; ++side) {
         double *wp = q->wp + side * QS_NBLK;
         blk[side] = qs_block(q, code, side);
         if (blk[side] < 0) continue;
         memcpy(wp, q->cp + side * QS_NBLK, sizeof(double) * QS_NBLK);
-        qs_blk_solve(L + (size_t)blk[side] * QS_HB, wp);
+        qs_blk_solve(q, md, blk[side], wp);
         s += qs_dot(q->cp + side * QS_NBLK, wp, QS_NBLK);
     }
     return s;
@@ -296,13 +418,13 @@ static void qs_drop(QS *q, int k, double *v)
 /* ---------------------------------------------------------------- solve phases */
 
 /* Unconstrained minimiser x = -H^-1 g by blocks. */
-static void qs_newton(QS *q, const double *L, const double *g)
+static void qs_newton(QS *q, const qs_model *md, const double *g)
 {
     int i, l;
     for (i = 0; i < QS_M; ++i) {
         double *xi = q->x + i * QS_NBLK;
         for (l = 0; l < QS_NBLK; ++l) xi[l] = -g[i * QS_NBLK + l];
-        qs_blk_solve(L + (size_t)i * QS_HB, xi);
+        qs_blk_solve(q, md, i, xi);
     }
 }
 
@@ -339,13 +461,13 @@ static void qs_move(QS *q, const double *coef, int with_p, const int *pblk, doub
 
 /* Equality-constrained optimum on the working set from x0 = -H^-1 g: S u = C_W x0 - beta_W,
  * x = x0 - sum u_j w_j; drops the most negative multiplier until none is left. */
-static int qs_eqp(QS *q, const double *L, const double *Gam, const double *g, const double *b,
+static int qs_eqp(QS *q, const qs_model *md, const double *g, const double *b,
                   const double *lb, const double *ub)
 {
     double *bw = q->v;
     int k;
-    qs_newton(q, L, g);
-    qs_rows_times(q, Gam, q->x, NULL, 0.0);
+    qs_newton(q, md, g);
+    qs_rows_times(q, md, q->x, NULL, 0.0);
     for (k = 0; k < q->nact; ++k) bw[k] = qs_excess(q, q->active[k], b, lb, ub);
     for (;;) {
         int kmin = -1;
@@ -365,10 +487,10 @@ static int qs_eqp(QS *q, const double *L, const double *Gam, const double *g, co
 }
 
 /* The norm of row r's normal (computed once, when first needed: anrm < 0 means not yet). */
-static double qs_row_norm(QS *q, const double *Gam, int r)
+static double qs_row_norm(QS *q, const qs_model *md, int r)
 {
     if (q->anrm[r] < 0.0) {
-        qs_normal(q, Gam, 2 * QS_NV + r, q->cp);
+        qs_normal(q, md, 2 * QS_NV + r, q->cp);
         q->anrm[r] = sqrt(qs_dot(q->cp, q->cp, 2 * QS_NBLK));
     }
     return q->anrm[r];
@@ -376,21 +498,24 @@ static double qs_row_norm(QS *q, const double *Gam, int r)
 
 /* Most violated inactive constraint (violation scaled by the normal's norm), or -1. A row's
  * norm is only needed once it exceeds b by more than feas_tol |b|. */
-static int qs_most_violated(QS *q, const double *Gam, const double *b, const double *lb,
+static int qs_most_violated(QS *q, const qs_model *md, const double *b, const double *lb,
                             const double *ub, double *excess)
 {
     double best = 0.0;
     int i, p = -1;
-    for (i = 0; i < QS_NV; ++i) {
-        const double x = q->x[i];
-        if (lb && lb[i] - x > best && lb[i] - x > q->feas_tol * (1.0 + fabs(lb[i])) &&
-            fabs(lb[i]) < MHE_VS_EKF_QP_INF && q->pos[i] < 0) {
-            best = lb[i] - x;
+    for (i = 0; lb && i < QS_NV; ++i) {   /* lower bounds, upper bounds, rows: mhe_vs_ekf_qp's order */
+        const double e = lb[i] - q->x[i];
+        if (e > best && e > q->feas_tol * (1.0 + fabs(lb[i])) && fabs(lb[i]) < MHE_VS_EKF_QP_INF &&
+            q->pos[i] < 0) {
+            best = e;
             p = i;
         }
-        if (ub && x - ub[i] > best && x - ub[i] > q->feas_tol * (1.0 + fabs(ub[i])) &&
-            fabs(ub[i]) < MHE_VS_EKF_QP_INF && q->pos[QS_NV + i] < 0) {
-            best = x - ub[i];
+    }
+    for (i = 0; ub && i < QS_NV; ++i) {
+        const double e = q->x[i] - ub[i];
+        if (e > best && e > q->feas_tol * (1.0 + fabs(ub[i])) && fabs(ub[i]) < MHE_VS_EKF_QP_INF &&
+            q->pos[QS_NV + i] < 0) {
+            best = e;
             p = QS_NV + i;
         }
     }
@@ -398,7 +523,7 @@ static int qs_most_violated(QS *q, const double *Gam, const double *b, const dou
         const double e = q->ax[i] - b[i];
         double v, nrm;
         if (!(e > q->feas_tol * fabs(b[i])) || b[i] >= MHE_VS_EKF_QP_INF) continue;
-        nrm = qs_row_norm(q, Gam, i);
+        nrm = qs_row_norm(q, md, i);
         if (!(e > q->feas_tol * (nrm + fabs(b[i])))) continue;
         if (q->pos[2 * QS_NV + i] >= 0) continue;
         v = nrm > 0.0 ? e / nrm : HUGE_VAL;
@@ -430,10 +555,10 @@ static int qs_blocking(QS const *q, double *t1)
 
 /* GI step 2 for the violated constraint p (excess > 0): partial steps, each dropping the
  * blocking constraint, until a full step makes p active. */
-static int qs_add_step(QS *q, const double *L, const double *Gam, int p, double excess)
+static int qs_add_step(QS *q, const qs_model *md, int p, double excess)
 {
     int blk[2];
-    const double sigma = qs_load(q, L, Gam, p, blk);
+    const double sigma = qs_load(q, md, p, blk);
     double up = 0.0;
     qs_couplings(q, blk);
     for (;;) {
@@ -459,7 +584,7 @@ static int qs_add_step(QS *q, const double *L, const double *Gam, int p, double 
         up += t;
         if (!dep) {
             qs_move(q, q->r, 1, blk, t);
-            qs_rows_times(q, Gam, q->z, q->touched, t);
+            qs_rows_times(q, md, q->z, q->touched, t);
             excess -= t * delta2;
         }
         if (full) {
@@ -473,22 +598,22 @@ static int qs_add_step(QS *q, const double *L, const double *Gam, int p, double 
 
 /* GI step 1: add the most violated constraint until none is; row'x is recomputed from scratch
  * once at the end to confirm (the incremental update drifts by rounding). */
-static int qs_gi(QS *q, const double *L, const double *Gam, const double *b, const double *lb,
+static int qs_gi(QS *q, const qs_model *md, const double *b, const double *lb,
                  const double *ub)
 {
     int fresh = 1;
-    qs_rows_times(q, Gam, q->x, NULL, 0.0);
+    qs_rows_times(q, md, q->x, NULL, 0.0);
     for (;;) {
         double excess = 0.0;
-        const int p = qs_most_violated(q, Gam, b, lb, ub, &excess);
+        const int p = qs_most_violated(q, md, b, lb, ub, &excess);
         int st;
         if (p < 0) {
             if (fresh) return MHE_VS_EKF_OK;
-            qs_rows_times(q, Gam, q->x, NULL, 0.0);
+            qs_rows_times(q, md, q->x, NULL, 0.0);
             fresh = 1;
             continue;
         }
-        st = qs_add_step(q, L, Gam, p, excess);
+        st = qs_add_step(q, md, p, excess);
         if (st != MHE_VS_EKF_OK) return st;
         fresh = 0;
     }
@@ -508,17 +633,22 @@ static void QS_FN(init)(QS *q)
     q->dep_tol = 1e-10;
 }
 
-/* Cholesky factor of each block of H, in place; clears the working set.
- * MHE_VS_EKF_OK, MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT (not finite). */
-static int QS_FN(factor)(QS *q, double *H)
+/* Riccati factors of each robot's block of H; clears the working set.
+ * MHE_VS_EKF_OK, MHE_VS_EKF_QP_NOT_CONVEX (a pivot of R + B'PB below 1e-14 of its diagonal), MHE_VS_EKF_QP_BAD_INPUT
+ * (a model number not finite). */
+static int QS_FN(factor)(QS *q, const qs_model *md)
 {
     int i;
     q->factored = 0;
     q->nact = 0;
-    for (i = 0; i < QS_M * QS_HB; ++i)
-        if (!isfinite(H[i])) return MHE_VS_EKF_QP_BAD_INPUT;
+    for (i = 0; i < QS_M * QS_N * QS_NX * QS_NX; ++i)
+        if (!isfinite(md->A[i])) return MHE_VS_EKF_QP_BAD_INPUT;
+    for (i = 0; i < QS_M * QS_N * QS_NX * QS_NU; ++i)
+        if (!isfinite(md->B[i])) return MHE_VS_EKF_QP_BAD_INPUT;
+    for (i = 0; i < QS_M * QS_N * QS_NX; ++i)
+        if (!isfinite(md->W[i])) return MHE_VS_EKF_QP_BAD_INPUT;
     for (i = 0; i < QS_M; ++i)
-        if (qs_chol(H + (size_t)i * QS_HB) != 0) return MHE_VS_EKF_QP_NOT_CONVEX;
+        if (qs_riccati(q, md, i) != 0) return MHE_VS_EKF_QP_NOT_CONVEX;
     for (i = 0; i < QS_CODES; ++i) q->pos[i] = -1;
     q->factored = 1;
     return MHE_VS_EKF_OK;
@@ -527,7 +657,7 @@ static int QS_FN(factor)(QS *q, double *H)
 /* Adds working[0..nw) to the factorisation of the working set; codes out of range,
  * duplicate, contradictory or linearly dependent on those already added are skipped, and so
  * are those beyond the capacity QS_NW. MHE_VS_EKF_OK, MHE_VS_EKF_QP_BAD_INPUT (not factored). */
-static int QS_FN(warm)(QS *q, const double *L, const double *Gam, int nw, const int *working)
+static int QS_FN(warm)(QS *q, const qs_model *md, int nw, const int *working)
 {
     int k;
     if (!q->factored) return MHE_VS_EKF_QP_BAD_INPUT;
@@ -537,7 +667,7 @@ static int QS_FN(warm)(QS *q, const double *L, const double *Gam, int nw, const 
         double sigma, delta2;
         if (c < 0 || c >= 2 * QS_NV + q->nrow || q->pos[c] >= 0) continue;
         if (c < 2 * QS_NV && q->pos[c < QS_NV ? c + QS_NV : c - QS_NV] >= 0) continue;
-        sigma = qs_load(q, L, Gam, c, blk);
+        sigma = qs_load(q, md, c, blk);
         qs_couplings(q, blk);
         qs_fwd(q, q->v, q->y);
         delta2 = sigma - qs_dot(q->y, q->y, q->nact);
@@ -549,7 +679,7 @@ static int QS_FN(warm)(QS *q, const double *L, const double *Gam, int nw, const 
 /* Solves from the current working set (lb, ub may be NULL). With MHE_VS_EKF_OK x, u and active are
  * the solution; otherwise x is the last iterate and the working set stays consistent.
  * MHE_VS_EKF_OK, MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_MAX_ITER, MHE_VS_EKF_QP_BAD_INPUT (not factored, NaN data). */
-static int QS_FN(solve)(QS *q, const double *L, const double *Gam, const double *g,
+static int QS_FN(solve)(QS *q, const qs_model *md, const double *g,
                         const double *b, const double *lb, const double *ub)
 {
     int k, st;
@@ -561,23 +691,21 @@ static int QS_FN(solve)(QS *q, const double *L, const double *Gam, const double 
         if (isnan(b[k])) return MHE_VS_EKF_QP_BAD_INPUT;
     for (k = q->nact - 1; k >= 0; --k)
         if (!qs_present(q->active[k], b, lb, ub)) qs_drop(q, k, NULL);
-    st = qs_eqp(q, L, Gam, g, b, lb, ub);
-    if (st == MHE_VS_EKF_OK) st = qs_gi(q, L, Gam, b, lb, ub);
+    st = qs_eqp(q, md, g, b, lb, ub);
+    if (st == MHE_VS_EKF_OK) st = qs_gi(q, md, b, lb, ub);
     return st;
 }
 
-/* 0.5 y'Hy from the factor (H = L L'). */
-static double QS_FN(half_quad)(const double *L, const double *y)
+/* 0.5 y'Hy: the states y drives and the weights. */
+static double QS_FN(half_quad)(QS *q, const qs_model *md, const double *y)
 {
     double s = 0.0;
-    int i, j, l;
+    int i, k, a;
     for (i = 0; i < QS_M; ++i) {
-        const double *Li = L + (size_t)i * QS_HB, *yi = y + i * QS_NBLK;
-        for (j = 0; j < QS_NBLK; ++j) {   /* (L'y)_j = sum_l>=j L[l][j] y_l */
-            double t = 0.0;
-            for (l = j; l < QS_NBLK; ++l) t += QS_ROW(Li, l)[j] * yi[l];
-            s += t * t;
-        }
+        qs_response(md, i, y + i * QS_NBLK, q->dX);
+        for (k = 1; k <= QS_N; ++k)
+            for (a = 0; a < QS_NX; ++a) s += QS_W(md, i, k)[a] * q->dX[(k - 1) * QS_NX + a] * q->dX[(k - 1) * QS_NX + a];
+        for (k = 0; k < QS_NBLK; ++k) s += md->R[k % QS_NU] * y[i * QS_NBLK + k] * y[i * QS_NBLK + k];
     }
     return 0.5 * s;
 }
@@ -585,6 +713,6 @@ static double QS_FN(half_quad)(const double *L, const double *y)
 #undef QS_NBLK
 #undef QS_NV
 #undef QS_CODES
-#undef QS_HB
-#undef QS_ROW
-#undef QS_ROW_GAMMA
+#undef QS_A
+#undef QS_B
+#undef QS_W

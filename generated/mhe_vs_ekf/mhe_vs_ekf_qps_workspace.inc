@@ -3,8 +3,8 @@
  *   MHE_VS_EKF_QS_NR    capacity of live rows;  MHE_VS_EKF_QS_NW  capacity of the working set
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
  * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
- * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b with
- * dX = sum_j Gam_k,j x_j, the condensing's sensitivities. */
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
+ * robot's linearised states driven by its speeds (see mhe_vs_ekf_qps.inc). */
 #define MHE_VS_EKF_QS_NBLK_ (MHE_VS_EKF_QS_N * MHE_VS_EKF_QS_NU)
 #define MHE_VS_EKF_QS_NV_ (MHE_VS_EKF_QS_M * MHE_VS_EKF_QS_NBLK_)
 
@@ -27,6 +27,8 @@ struct MHE_VS_EKF_QS_TYPE {
     /* private */
     int factored;
     int pos[2 * MHE_VS_EKF_QS_NV_ + MHE_VS_EKF_QS_NR];      /* working position of a code, or -1 */
+    double lq[MHE_VS_EKF_QS_M * MHE_VS_EKF_QS_N * MHE_VS_EKF_QS_NU * MHE_VS_EKF_QS_NU];   /* Riccati: factors of R + B'PB */
+    double qux[MHE_VS_EKF_QS_M * MHE_VS_EKF_QS_N * MHE_VS_EKF_QS_NU * MHE_VS_EKF_QS_NX];  /* ... and B'PA, per robot, stage */
     double L[MHE_VS_EKF_QS_NW * MHE_VS_EKF_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
     double w[MHE_VS_EKF_QS_NW * 2 * MHE_VS_EKF_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
     int wblk[MHE_VS_EKF_QS_NW * 2];                  /* those blocks (-1: none) */

@@ -53,8 +53,6 @@ typedef struct paper_experiment_nmpc_qs paper_experiment_nmpc_qs;
 #define QS_N N
 #define QS_NR NR
 #define QS_NW NW
-#define QS_IG(i, k, j) IG(i, k, j)
-#define QS_ROW_GAMMA(J, G, c) row_gamma(J, G, c)
 #include "paper_experiment_nmpc.inc"
 #include "paper_experiment_condense.inc"
 #include "paper_experiment_nmpc_converged.inc"

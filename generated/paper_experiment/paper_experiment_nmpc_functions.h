@@ -337,42 +337,5 @@ static void observer_speeds(double t, double *xi)
     observer_speed_function(&t, xi, &te);
 }
 
-/* C = A X with X 3 x 2 (A's nonzeros only). */
-static void mul_A_X(const double *A, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 2; ++j) {
-        C[0 * 2 + j] = A[0] * X[0 * 2 + j] + A[1] * X[1 * 2 + j] + A[2] * X[2 * 2 + j];
-        C[1 * 2 + j] = A[3] * X[0 * 2 + j] + A[4] * X[1 * 2 + j] + A[5] * X[2 * 2 + j];
-        C[2 * 2 + j] = A[8] * X[2 * 2 + j];
-    }
-}
-
-/* C = A' X with X 3 x 2. */
-static void mul_At_X(const double *A, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 2; ++j) {
-        C[0 * 2 + j] = A[0] * X[0 * 2 + j] + A[3] * X[1 * 2 + j];
-        C[1 * 2 + j] = A[1] * X[0 * 2 + j] + A[4] * X[1 * 2 + j];
-        C[2 * 2 + j] = A[2] * X[0 * 2 + j] + A[5] * X[1 * 2 + j] + A[8] * X[2 * 2 + j];
-    }
-}
-
-/* C = B' X with X 3 x 2, C 2 x 2. */
-static void mul_Bt_X(const double *B, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 2; ++j) {
-        C[0 * 2 + j] = B[0] * X[0 * 2 + j] + B[2] * X[1 * 2 + j];
-        C[1 * 2 + j] = B[5] * X[2 * 2 + j];
-    }
-}
-
-/* sum of J[q] G[q][a] over the states the collision rows depend on (0, 1). */
-static double row_gamma(const double *J, const double *G, int a)
-{
-    return J[0] * G[0 * 2 + a] + J[1] * G[1 * 2 + a];
-}
 
 #endif

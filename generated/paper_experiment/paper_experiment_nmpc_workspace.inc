@@ -40,13 +40,15 @@ struct PAPER_EXPERIMENT_WS_TYPE {
     double A[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NX];
     double B[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NU];
     double d[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+#if !PAPER_EXPERIMENT_WS_STRUCTURED
     double Gam[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_N * (PAPER_EXPERIMENT_WS_N + 1) / 2 * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NU];  /* dx_k / du_j,
                                                        * k = 1..N, j < k (packed) */
+#endif
     double Phi[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NX];  /* dx_k / dx_0, k = 1..N */
     double c[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if PAPER_EXPERIMENT_WS_STRUCTURED
-    double H[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NBLK_ * (PAPER_EXPERIMENT_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
+    double Wd[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX];   /* state weights of stages 1..N (Gauss-Newton) */
 #else
     double H[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NBLK_ * PAPER_EXPERIMENT_WS_NBLK_ + PAPER_EXPERIMENT_WS_NS];
 #endif

@@ -53,7 +53,7 @@ extern "C" {
 #define PAPER_SIM_CASE2_NMPC_NCA (PAPER_SIM_CASE2_NMPC_NC > 0 ? PAPER_SIM_CASE2_NMPC_NC : 1)
 #define PAPER_SIM_CASE2_NMPC_STRUCTURED 1   /* QP: structured (paper_sim_case2_qps.inc: per-robot blocks, live rows only) */
 #define PAPER_SIM_CASE2_NMPC_NR PAPER_SIM_CASE2_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define PAPER_SIM_CASE2_NMPC_NW 128    /* capacity of the QP's working set */
+#define PAPER_SIM_CASE2_NMPC_NW 180    /* capacity of the QP's working set */
 
 /* The boxes of what a call is given (PAPER_SIM_CASE2_OUT_OF_RANGE outside, PAPER_SIM_CASE2_NOT_FINITE for NaN/inf): */
 #define PAPER_SIM_CASE2_NMPC_POSITION_BOX 155.0   /* m: a state's positions from their reference at its time

@@ -40,13 +40,15 @@ struct PAPER_SIM_CASE2_WS_TYPE {
     double A[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];
     double B[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NU];
     double d[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+#if !PAPER_SIM_CASE2_WS_STRUCTURED
     double Gam[PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_N * (PAPER_SIM_CASE2_WS_N + 1) / 2 * PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NU];  /* dx_k / du_j,
                                                        * k = 1..N, j < k (packed) */
+#endif
     double Phi[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];  /* dx_k / dx_0, k = 1..N */
     double c[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if PAPER_SIM_CASE2_WS_STRUCTURED
-    double H[PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_NBLK_ * (PAPER_SIM_CASE2_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
+    double Wd[PAPER_SIM_CASE2_WS_RS_ * PAPER_SIM_CASE2_WS_NX];   /* state weights of stages 1..N (Gauss-Newton) */
 #else
     double H[PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_NBLK_ * PAPER_SIM_CASE2_WS_NBLK_ + PAPER_SIM_CASE2_WS_NS];
 #endif

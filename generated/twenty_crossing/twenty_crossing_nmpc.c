@@ -53,8 +53,6 @@ typedef struct twenty_crossing_nmpc_qs twenty_crossing_nmpc_qs;
 #define QS_N N
 #define QS_NR NR
 #define QS_NW NW
-#define QS_IG(i, k, j) IG(i, k, j)
-#define QS_ROW_GAMMA(J, G, c) row_gamma(J, G, c)
 #include "twenty_crossing_nmpc.inc"
 #include "twenty_crossing_condense.inc"
 #include "twenty_crossing_nmpc_converged.inc"

@@ -53,7 +53,7 @@ extern "C" {
 #define TWENTY_CROSSING_NMPC_NCA (TWENTY_CROSSING_NMPC_NC > 0 ? TWENTY_CROSSING_NMPC_NC : 1)
 #define TWENTY_CROSSING_NMPC_STRUCTURED 1   /* QP: structured (twenty_crossing_qps.inc: per-robot blocks, live rows only) */
 #define TWENTY_CROSSING_NMPC_NR TWENTY_CROSSING_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define TWENTY_CROSSING_NMPC_NW 128    /* capacity of the QP's working set */
+#define TWENTY_CROSSING_NMPC_NW 224    /* capacity of the QP's working set */
 
 /* The boxes of what a call is given (TWENTY_CROSSING_OUT_OF_RANGE outside, TWENTY_CROSSING_NOT_FINITE for NaN/inf): */
 #define TWENTY_CROSSING_NMPC_POSITION_BOX 212.0   /* m: a state's positions from their reference at its time

@@ -40,13 +40,15 @@ struct TWENTY_CROSSING_WS_TYPE {
     double A[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];
     double B[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NU];
     double d[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX];              /* defects f(x_k, u_k) - x_k+1 */
+#if !TWENTY_CROSSING_WS_STRUCTURED
     double Gam[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_N * (TWENTY_CROSSING_WS_N + 1) / 2 * TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NU];  /* dx_k / du_j,
                                                        * k = 1..N, j < k (packed) */
+#endif
     double Phi[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];  /* dx_k / dx_0, k = 1..N */
     double c[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX];              /* propagated defects at k = 1..N */
     /* condensed QP */
 #if TWENTY_CROSSING_WS_STRUCTURED
-    double H[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NBLK_ * (TWENTY_CROSSING_WS_NBLK_ + 1) / 2];   /* lower triangles, packed */
+    double Wd[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX];   /* state weights of stages 1..N (Gauss-Newton) */
 #else
     double H[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NBLK_ * TWENTY_CROSSING_WS_NBLK_ + TWENTY_CROSSING_WS_NS];
 #endif

@@ -52,7 +52,7 @@ MAX_ROW_MARGIN = 10.0
 MAX_ITERATIONS, MAX_SOLVE_ITER, MAX_QP_CAP = 100, 1000, 1_000_000
 #: the structured QP's working set holds at most this many constraints (bounds and rows; the
 #: QP's variables if fewer): its Schur complement is WORKING_SET_MAX^2 doubles
-WORKING_SET_MAX = 128
+WORKING_SET_MAX = 224
 #: m: how far a fed-back state may move a robot's linearised positions from the prepared plan
 #: before the rows pruned at preparation are checked again (at feedback, for that robot's pairs)
 PRUNE_ALLOWANCE = 0.05

@@ -31,35 +31,32 @@ typedef struct shim_qs shim_qs;
 #define QS_N SHIM_N
 #define QS_NR SHIM_NR
 #define QS_NW SHIM_NW
-#define QS_IG(i, k, j) ((size_t)((i) * SHIM_N * (SHIM_N + 1) / 2 + ((k) - 1) * (k) / 2 + (j)) * SHIM_NX * SHIM_NU)
 #include "mrs_qps.inc"
 
-#define NBLK (SHIM_N * SHIM_NU)
-#define GAM_LEN (SHIM_M * SHIM_N * (SHIM_N + 1) / 2 * SHIM_NX * SHIM_NU)
+#define RS (SHIM_M * SHIM_N)
 
-int shim_dims[7] = { SHIM_M, SHIM_NX, SHIM_NU, SHIM_N, SHIM_NR, SHIM_NW, GAM_LEN };
+int shim_dims[6] = { SHIM_M, SHIM_NX, SHIM_NU, SHIM_N, SHIM_NR, SHIM_NW };
 
 static shim_qs qs;
-static double H[SHIM_M * NBLK * (NBLK + 1) / 2];
-static double Gam[GAM_LEN];
+static double A[RS * SHIM_NX * SHIM_NX], B[RS * SHIM_NX * SHIM_NU], W[RS * SHIM_NX], R[SHIM_NU];
+static const qs_model model = { A, B, W, R };
 
 void shim_init(void) { qs_init(&qs); }
 
-/* h: the full blocks, row-major; H keeps their lower triangles packed by rows. */
-int shim_factor(const double *h)
+/* The robots' model (layouts of mrs_qps.inc), then the Riccati factors. */
+int shim_factor(const double *a, const double *b, const double *w, const double *r)
 {
-    int b, i, j, o = 0;
-    for (b = 0; b < SHIM_M; ++b)
-        for (i = 0; i < NBLK; ++i)
-            for (j = 0; j <= i; ++j) H[o++] = h[(b * NBLK + i) * NBLK + j];
-    return qs_factor(&qs, H);
+    memcpy(A, a, sizeof(A));
+    memcpy(B, b, sizeof(B));
+    memcpy(W, w, sizeof(W));
+    memcpy(R, r, sizeof(R));
+    return qs_factor(&qs, &model);
 }
 
-void shim_set(const double *gam, int nrow, const int *ra, const int *rb, const int *rk,
-              const double *ja, const double *jb)
+void shim_set(int nrow, const int *ra, const int *rb, const int *rk, const double *ja,
+              const double *jb)
 {
     int r;
-    memcpy(Gam, gam, sizeof(Gam));
     qs.nrow = nrow;
     memcpy(qs.ra, ra, sizeof(int) * (size_t)nrow);
     memcpy(qs.rb, rb, sizeof(int) * (size_t)nrow);
@@ -69,15 +66,18 @@ void shim_set(const double *gam, int nrow, const int *ra, const int *rb, const i
     for (r = 0; r < nrow; ++r) qs.anrm[r] = -1.0;   /* computed when needed */
 }
 
-int shim_warm(int nw, const int *codes) { return qs_warm(&qs, H, Gam, nw, codes); }
+int shim_warm(int nw, const int *codes) { return qs_warm(&qs, &model, nw, codes); }
 
 int shim_solve(const double *g, const double *b, const double *lb, const double *ub, int max_iter)
 {
     qs.max_iter = max_iter;
-    return qs_solve(&qs, H, Gam, g, b, lb, ub);
+    return qs_solve(&qs, &model, g, b, lb, ub);
 }
 
-double shim_half_quad(const double *y) { return qs_half_quad(H, y); }
+double shim_half_quad(const double *y) { return qs_half_quad(&qs, &model, y); }
+
+/* H^-1 v for robot i (the Riccati sweep), in place. */
+void shim_block_solve(int i, double *v) { qs_blk_solve(&qs, &model, i, v); }
 
 int shim_result(double *x, double *u, int *active, int *iter)
 {
