@@ -53,7 +53,10 @@ extern "C" {
 #define MHE_VS_EKF_NMPC_NCA (MHE_VS_EKF_NMPC_NC > 0 ? MHE_VS_EKF_NMPC_NC : 1)
 #define MHE_VS_EKF_NMPC_STRUCTURED 1   /* QP: structured (mhe_vs_ekf_qps.inc: per-robot blocks, live rows only) */
 #define MHE_VS_EKF_NMPC_NR MHE_VS_EKF_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define MHE_VS_EKF_NMPC_NW 224    /* capacity of the QP's working set */
+#define MHE_VS_EKF_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows) */
+/* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
+ * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
 
 /* The boxes of what a call is given (MHE_VS_EKF_OUT_OF_RANGE outside, MHE_VS_EKF_NOT_FINITE for NaN/inf): */
 #define MHE_VS_EKF_NMPC_POSITION_BOX 180.0   /* m: a state's positions from their reference at its time
@@ -92,6 +95,7 @@ int mhe_vs_ekf_nmpc_preparation(mhe_vs_ekf_nmpc *ws);
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (MHE_VS_EKF_CAPPED: a safe answer, not a failure).
  * On a failed QP the plan is the shifted previous one (forward simulated from x0).
+ * A working set full at MHE_VS_EKF_NMPC_NW constraints ends the QP as the cap does (MHE_VS_EKF_CAPPED).
  * Refused (nothing changed, the preparation kept for a valid state): MHE_VS_EKF_NOT_INITIALIZED,
  * MHE_VS_EKF_NOT_PREPARED (or the failed preparation's status), MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (x0
  * outside the state box of the plan's reference at stage 0), MHE_VS_EKF_NULL_ARGUMENT.

@@ -12,7 +12,8 @@
  *                   cap: active-set changes of one feedback); CONVERGED_QP_MAX_ITER  of solve()
  *   dynamics(i, x, u, xi, xn, A, B), reference(i, t, xr, ur), observer_speeds(t, xi)
  *   pair_function(xa, xb, h, Ja, Jb), observer_function(xa, h, Ja)   (collision rows, spec
- *   distances), mul_A_X, mul_At_X, mul_Bt_X, row_gamma   (kernels on the Jacobians' nonzeros)
+ *   distances), mul_A_X, mul_At_X, mul_Bt_X, row_gamma   (kernels on the Jacobians' nonzeros,
+ *                   dense QP only)
  *   Qw Pw Rw u_min u_max block_size row_distance row_kind row_a row_b   the spec's numbers
  *   MAX_TIME POSITION_BOX HEADING_BOX MAX_ROW_MARGIN   the boxes of what a call is given (the
  *                   header documents them); MAX_ITERATIONS MAX_SOLVE_ITER MAX_QP_CAP   settings

@@ -53,7 +53,10 @@ extern "C" {
 #define PAPER_EXPERIMENT_NMPC_NCA (PAPER_EXPERIMENT_NMPC_NC > 0 ? PAPER_EXPERIMENT_NMPC_NC : 1)
 #define PAPER_EXPERIMENT_NMPC_STRUCTURED 1   /* QP: structured (paper_experiment_qps.inc: per-robot blocks, live rows only) */
 #define PAPER_EXPERIMENT_NMPC_NR PAPER_EXPERIMENT_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define PAPER_EXPERIMENT_NMPC_NW 120    /* capacity of the QP's working set */
+#define PAPER_EXPERIMENT_NMPC_NW 120    /* capacity of the QP's working set (bounds and rows) */
+/* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
+ * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
 
 /* The boxes of what a call is given (PAPER_EXPERIMENT_OUT_OF_RANGE outside, PAPER_EXPERIMENT_NOT_FINITE for NaN/inf): */
 #define PAPER_EXPERIMENT_NMPC_POSITION_BOX 132.0   /* m: a state's positions from their reference at its time
@@ -92,6 +95,7 @@ int paper_experiment_nmpc_preparation(paper_experiment_nmpc *ws);
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (PAPER_EXPERIMENT_CAPPED: a safe answer, not a failure).
  * On a failed QP the plan is the shifted previous one (forward simulated from x0).
+ * A working set full at PAPER_EXPERIMENT_NMPC_NW constraints ends the QP as the cap does (PAPER_EXPERIMENT_CAPPED).
  * Refused (nothing changed, the preparation kept for a valid state): PAPER_EXPERIMENT_NOT_INITIALIZED,
  * PAPER_EXPERIMENT_NOT_PREPARED (or the failed preparation's status), PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE (x0
  * outside the state box of the plan's reference at stage 0), PAPER_EXPERIMENT_NULL_ARGUMENT.

@@ -53,7 +53,10 @@ extern "C" {
 #define PAPER_SIM_NMPC_NCA (PAPER_SIM_NMPC_NC > 0 ? PAPER_SIM_NMPC_NC : 1)
 #define PAPER_SIM_NMPC_STRUCTURED 1   /* QP: structured (paper_sim_qps.inc: per-robot blocks, live rows only) */
 #define PAPER_SIM_NMPC_NR PAPER_SIM_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define PAPER_SIM_NMPC_NW 180    /* capacity of the QP's working set */
+#define PAPER_SIM_NMPC_NW 180    /* capacity of the QP's working set (bounds and rows) */
+/* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
+ * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
 
 /* The boxes of what a call is given (PAPER_SIM_OUT_OF_RANGE outside, PAPER_SIM_NOT_FINITE for NaN/inf): */
 #define PAPER_SIM_NMPC_POSITION_BOX 155.0   /* m: a state's positions from their reference at its time
@@ -92,6 +95,7 @@ int paper_sim_nmpc_preparation(paper_sim_nmpc *ws);
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (PAPER_SIM_CAPPED: a safe answer, not a failure).
  * On a failed QP the plan is the shifted previous one (forward simulated from x0).
+ * A working set full at PAPER_SIM_NMPC_NW constraints ends the QP as the cap does (PAPER_SIM_CAPPED).
  * Refused (nothing changed, the preparation kept for a valid state): PAPER_SIM_NOT_INITIALIZED,
  * PAPER_SIM_NOT_PREPARED (or the failed preparation's status), PAPER_SIM_NOT_FINITE, PAPER_SIM_OUT_OF_RANGE (x0
  * outside the state box of the plan's reference at stage 0), PAPER_SIM_NULL_ARGUMENT.

@@ -2,8 +2,10 @@
  * state sensitivities Phi_k = dx_k/dx_0, Gam_k,j = dx_k/du_j and propagated defects c_k; the
  * robot's block of the condensed Hessian, its gradient and the gradient's change with dx_0 follow
  * by one backward pass (S_k = W_k + A_k' S_k+1 A_k). The collision rows couple two robots at one
- * stage: h(x_k) + J (Phi_k dx_0 + Gam_k du + c_k) <= s. Included by the NMPC's generated source
- * after paper_sim_case2_nmpc.inc (same parameters). */
+ * stage: h(x_k) + J (Phi_k dx_0 + Gam_k du + c_k) <= s. With the structured QP (STRUCTURED) no
+ * Gam and no Hessian are formed (the QP works on A, B and the stage weights) and only the rows in
+ * reach are built (live_rows). Included by the NMPC's generated source after paper_sim_case2_nmpc.inc (same
+ * parameters). */
 
 #if STRUCTURED
 #if NCS > 0

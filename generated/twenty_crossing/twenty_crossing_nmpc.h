@@ -53,7 +53,10 @@ extern "C" {
 #define TWENTY_CROSSING_NMPC_NCA (TWENTY_CROSSING_NMPC_NC > 0 ? TWENTY_CROSSING_NMPC_NC : 1)
 #define TWENTY_CROSSING_NMPC_STRUCTURED 1   /* QP: structured (twenty_crossing_qps.inc: per-robot blocks, live rows only) */
 #define TWENTY_CROSSING_NMPC_NR TWENTY_CROSSING_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define TWENTY_CROSSING_NMPC_NW 224    /* capacity of the QP's working set */
+#define TWENTY_CROSSING_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows) */
+/* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
+ * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
 
 /* The boxes of what a call is given (TWENTY_CROSSING_OUT_OF_RANGE outside, TWENTY_CROSSING_NOT_FINITE for NaN/inf): */
 #define TWENTY_CROSSING_NMPC_POSITION_BOX 212.0   /* m: a state's positions from their reference at its time
@@ -92,6 +95,7 @@ int twenty_crossing_nmpc_preparation(twenty_crossing_nmpc *ws);
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (TWENTY_CROSSING_CAPPED: a safe answer, not a failure).
  * On a failed QP the plan is the shifted previous one (forward simulated from x0).
+ * A working set full at TWENTY_CROSSING_NMPC_NW constraints ends the QP as the cap does (TWENTY_CROSSING_CAPPED).
  * Refused (nothing changed, the preparation kept for a valid state): TWENTY_CROSSING_NOT_INITIALIZED,
  * TWENTY_CROSSING_NOT_PREPARED (or the failed preparation's status), TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE (x0
  * outside the state box of the plan's reference at stage 0), TWENTY_CROSSING_NULL_ARGUMENT.
