@@ -13,7 +13,17 @@ from pathlib import Path
 import cffi
 import numpy as np
 import pytest
-from test_c_runtime_qp import CC, INFEASIBLE, MAX_ITER, OK, STRICT, Qp, cdef_source, compile_lib
+from test_c_runtime_qp import (
+    CC,
+    INFEASIBLE,
+    MAX_ITER,
+    NOT_CONVEX,
+    OK,
+    STRICT,
+    Qp,
+    cdef_source,
+    compile_lib,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 SHIM = ROOT / "tests" / "c" / "qps_shim.c"
@@ -261,4 +271,4 @@ def test_riccati_sweep_and_half_quad_are_the_condensed_hessian(shim):
         ref = np.linalg.solve(team.H[i * nb:(i + 1) * nb, i * nb:(i + 1) * nb], v)
         assert np.abs(out - ref).max() < 1e-10 * (1 + np.abs(ref).max())
     team.R = -team.R   # R + B'PB not positive definite
-    assert s.prepare() == 3   # MRS_QP_NOT_CONVEX
+    assert s.prepare() == NOT_CONVEX

@@ -41,9 +41,9 @@ def test_closed_loop_plans_equal_the_dense_qp(packages):
 
 def test_rows_no_control_can_meet_are_pruned(packages):
     spec, pkg = packages["structured"]
-    nmpc = pkg.nmpc()
-    assert nmpc.initialize(initial_team_state(spec).reshape(-1), 0.0) == 0
-    assert nmpc.preparation() == 0
+    nmpc, ok = pkg.nmpc(), pkg.status.OK
+    assert nmpc.initialize(initial_team_state(spec).reshape(-1), 0.0) == ok
+    assert nmpc.preparation() == ok
     assert 0 < nmpc.live_rows < nmpc.problem.nc
     dense = packages["dense"][1].nmpc()
     assert dense.live_rows == dense.problem.nc
@@ -54,7 +54,9 @@ def jumped_plans(packages, jump):
     for kind, (spec, pkg) in packages.items():
         nmpc = pkg.nmpc()
         x = initial_team_state(spec).reshape(-1)
-        assert nmpc.initialize(x, 0.0) == 0 and nmpc.preparation() == 0
+        ok = pkg.status.OK
+        assert nmpc.initialize(x, 0.0) == ok
+        assert nmpc.preparation() == ok
         before = nmpc.live_rows
         y = x.copy()
         y[:2] += jump          # robot 0 jumps towards its neighbours

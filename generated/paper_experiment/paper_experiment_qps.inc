@@ -438,8 +438,9 @@ static void qs_move(QS *q, const double *coef, int with_p, const int *pblk, doub
         for (s = 0; s < 2; ++s) {
             const int b = q->wblk[2 * j + s];
             const double *w = q->w + (size_t)(2 * j + s) * QS_NBLK;
-            double *x = q->z + b * QS_NBLK;
+            double *x;
             if (b < 0) continue;
+            x = q->z + b * QS_NBLK;
             if (!q->touched[b]) memset(x, 0, sizeof(double) * QS_NBLK);
             q->touched[b] = 1;
             for (l = 0; l < QS_NBLK; ++l) x[l] += coef[j] * w[l];
@@ -447,8 +448,9 @@ static void qs_move(QS *q, const double *coef, int with_p, const int *pblk, doub
     }
     for (s = 0; with_p && s < 2; ++s) {
         const int b = pblk[s];
-        double *x = q->z + b * QS_NBLK;
+        double *x;
         if (b < 0) continue;
+        x = q->z + b * QS_NBLK;
         if (!q->touched[b]) memset(x, 0, sizeof(double) * QS_NBLK);
         q->touched[b] = 1;
         for (l = 0; l < QS_NBLK; ++l) x[l] -= q->wp[s * QS_NBLK + l];
