@@ -51,6 +51,12 @@ extern "C" {
 #define FOUR_TURNING_NMPC_NQ (FOUR_TURNING_NMPC_NV + FOUR_TURNING_NMPC_NS)   /* QP variables */
 #define FOUR_TURNING_NMPC_NB 4    /* QP Hessian blocks */
 #define FOUR_TURNING_NMPC_NCA (FOUR_TURNING_NMPC_NC > 0 ? FOUR_TURNING_NMPC_NC : 1)
+#define FOUR_TURNING_NMPC_STRUCTURED 1   /* QP: structured (four_turning_qps.inc: per-robot blocks, live rows only) */
+#define FOUR_TURNING_NMPC_NR FOUR_TURNING_NMPC_NCA    /* capacity of live (unpruned) collision rows */
+#define FOUR_TURNING_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows) */
+/* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
+ * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
 
 /* The boxes of what a call is given (FOUR_TURNING_OUT_OF_RANGE outside, FOUR_TURNING_NOT_FINITE for NaN/inf): */
 #define FOUR_TURNING_NMPC_POSITION_BOX 155.0   /* m: a state's positions from their reference at its time
@@ -89,6 +95,7 @@ int four_turning_nmpc_preparation(four_turning_nmpc *ws);
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (FOUR_TURNING_CAPPED: a safe answer, not a failure).
  * On a failed QP the plan is the shifted previous one (forward simulated from x0).
+ * A working set full at FOUR_TURNING_NMPC_NW constraints ends the QP as the cap does (FOUR_TURNING_CAPPED).
  * Refused (nothing changed, the preparation kept for a valid state): FOUR_TURNING_NOT_INITIALIZED,
  * FOUR_TURNING_NOT_PREPARED (or the failed preparation's status), FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE (x0
  * outside the state box of the plan's reference at stage 0), FOUR_TURNING_NULL_ARGUMENT.
@@ -151,6 +158,10 @@ int four_turning_nmpc_status(four_turning_nmpc const *ws);
 /* QP iterations and Gauss-Newton steps of the last feedback, iterate or solve. */
 int four_turning_nmpc_qp_iterations(four_turning_nmpc const *ws);
 int four_turning_nmpc_gn_iterations(four_turning_nmpc const *ws);
+/* Collision rows in the last prepared QP (FOUR_TURNING_NMPC_NC with the dense QP; the structured one
+ * leaves out the rows no control in the speed box can meet for a state within
+ * 0.05 m of the plan, and adds at feedback those a farther state brings in reach). */
+int four_turning_nmpc_live_rows(four_turning_nmpc const *ws);
 /* The working set for the next QP (codes as in four_turning_qp.h; codes may be NULL); returns its size. */
 int four_turning_nmpc_active_set(four_turning_nmpc const *ws, int *codes);
 /* Seconds spent in the last preparation and in the last feedback, iterate or solve. */
@@ -169,6 +180,18 @@ double four_turning_nmpc_feedback_time(four_turning_nmpc const *ws);
 #define FOUR_TURNING_WS_NCS FOUR_TURNING_NMPC_NCS
 #define FOUR_TURNING_WS_NS FOUR_TURNING_NMPC_NS
 #define FOUR_TURNING_WS_NB FOUR_TURNING_NMPC_NB
+#define FOUR_TURNING_WS_STRUCTURED FOUR_TURNING_NMPC_STRUCTURED
+#define FOUR_TURNING_QS_TYPE four_turning_nmpc_qs
+#define FOUR_TURNING_QS_M FOUR_TURNING_NMPC_M
+#define FOUR_TURNING_QS_NX FOUR_TURNING_NMPC_NX
+#define FOUR_TURNING_QS_NU FOUR_TURNING_NMPC_NU
+#define FOUR_TURNING_QS_N FOUR_TURNING_NMPC_N
+#define FOUR_TURNING_QS_NR FOUR_TURNING_NMPC_NR
+#define FOUR_TURNING_QS_NW FOUR_TURNING_NMPC_NW
+#include "four_turning_qps_workspace.inc"
+#define FOUR_TURNING_WS_QS struct four_turning_nmpc_qs
+#define FOUR_TURNING_WS_NR FOUR_TURNING_NMPC_NR
+#define FOUR_TURNING_WS_NW FOUR_TURNING_NMPC_NW
 #include "four_turning_nmpc_workspace.inc"
 
 #ifdef __cplusplus

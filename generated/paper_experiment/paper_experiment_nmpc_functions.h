@@ -307,6 +307,7 @@ static const int row_kind[3] = { 0, 1, 1 };  /* 0 pair, 1 observer */
 static const int row_a[3] = { 0, 0, 1 };
 static const int row_b[3] = { 1, -1, -1 };  /* -1: the observing robot */
 static const double row_distance[3] = { 1.0, 0.8, 0.8 };  /* spec's, m */
+static const int position_state[2] = { 0, 1 };  /* the rows' states */
 
 /* Robot i's discrete model with its Jacobians A = dx+/dx, B = dx+/du. */
 static void dynamics(int i, const double *x, const double *u, const double *xi, double *xn,
@@ -336,42 +337,5 @@ static void observer_speeds(double t, double *xi)
     observer_speed_function(&t, xi, &te);
 }
 
-/* C = A X with X 3 x 2 (A's nonzeros only). */
-static void mul_A_X(const double *A, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 2; ++j) {
-        C[0 * 2 + j] = A[0] * X[0 * 2 + j] + A[1] * X[1 * 2 + j] + A[2] * X[2 * 2 + j];
-        C[1 * 2 + j] = A[3] * X[0 * 2 + j] + A[4] * X[1 * 2 + j] + A[5] * X[2 * 2 + j];
-        C[2 * 2 + j] = A[8] * X[2 * 2 + j];
-    }
-}
-
-/* C = A' X with X 3 x 2. */
-static void mul_At_X(const double *A, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 2; ++j) {
-        C[0 * 2 + j] = A[0] * X[0 * 2 + j] + A[3] * X[1 * 2 + j];
-        C[1 * 2 + j] = A[1] * X[0 * 2 + j] + A[4] * X[1 * 2 + j];
-        C[2 * 2 + j] = A[2] * X[0 * 2 + j] + A[5] * X[1 * 2 + j] + A[8] * X[2 * 2 + j];
-    }
-}
-
-/* C = B' X with X 3 x 2, C 2 x 2. */
-static void mul_Bt_X(const double *B, const double *X, double *C)
-{
-    int j;
-    for (j = 0; j < 2; ++j) {
-        C[0 * 2 + j] = B[0] * X[0 * 2 + j] + B[2] * X[1 * 2 + j];
-        C[1 * 2 + j] = B[5] * X[2 * 2 + j];
-    }
-}
-
-/* sum of J[q] G[q][a] over the states the collision rows depend on (0, 1). */
-static double row_gamma(const double *J, const double *G, int a)
-{
-    return J[0] * G[0 * 2 + a] + J[1] * G[1 * 2 + a];
-}
 
 #endif

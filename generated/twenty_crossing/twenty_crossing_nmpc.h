@@ -51,6 +51,12 @@ extern "C" {
 #define TWENTY_CROSSING_NMPC_NQ (TWENTY_CROSSING_NMPC_NV + TWENTY_CROSSING_NMPC_NS)   /* QP variables */
 #define TWENTY_CROSSING_NMPC_NB 20    /* QP Hessian blocks */
 #define TWENTY_CROSSING_NMPC_NCA (TWENTY_CROSSING_NMPC_NC > 0 ? TWENTY_CROSSING_NMPC_NC : 1)
+#define TWENTY_CROSSING_NMPC_STRUCTURED 1   /* QP: structured (twenty_crossing_qps.inc: per-robot blocks, live rows only) */
+#define TWENTY_CROSSING_NMPC_NR TWENTY_CROSSING_NMPC_NCA    /* capacity of live (unpruned) collision rows */
+#define TWENTY_CROSSING_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows) */
+/* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
+ * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
 
 /* The boxes of what a call is given (TWENTY_CROSSING_OUT_OF_RANGE outside, TWENTY_CROSSING_NOT_FINITE for NaN/inf): */
 #define TWENTY_CROSSING_NMPC_POSITION_BOX 212.0   /* m: a state's positions from their reference at its time
@@ -89,6 +95,7 @@ int twenty_crossing_nmpc_preparation(twenty_crossing_nmpc *ws);
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (TWENTY_CROSSING_CAPPED: a safe answer, not a failure).
  * On a failed QP the plan is the shifted previous one (forward simulated from x0).
+ * A working set full at TWENTY_CROSSING_NMPC_NW constraints ends the QP as the cap does (TWENTY_CROSSING_CAPPED).
  * Refused (nothing changed, the preparation kept for a valid state): TWENTY_CROSSING_NOT_INITIALIZED,
  * TWENTY_CROSSING_NOT_PREPARED (or the failed preparation's status), TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE (x0
  * outside the state box of the plan's reference at stage 0), TWENTY_CROSSING_NULL_ARGUMENT.
@@ -151,6 +158,10 @@ int twenty_crossing_nmpc_status(twenty_crossing_nmpc const *ws);
 /* QP iterations and Gauss-Newton steps of the last feedback, iterate or solve. */
 int twenty_crossing_nmpc_qp_iterations(twenty_crossing_nmpc const *ws);
 int twenty_crossing_nmpc_gn_iterations(twenty_crossing_nmpc const *ws);
+/* Collision rows in the last prepared QP (TWENTY_CROSSING_NMPC_NC with the dense QP; the structured one
+ * leaves out the rows no control in the speed box can meet for a state within
+ * 0.05 m of the plan, and adds at feedback those a farther state brings in reach). */
+int twenty_crossing_nmpc_live_rows(twenty_crossing_nmpc const *ws);
 /* The working set for the next QP (codes as in twenty_crossing_qp.h; codes may be NULL); returns its size. */
 int twenty_crossing_nmpc_active_set(twenty_crossing_nmpc const *ws, int *codes);
 /* Seconds spent in the last preparation and in the last feedback, iterate or solve. */
@@ -169,6 +180,18 @@ double twenty_crossing_nmpc_feedback_time(twenty_crossing_nmpc const *ws);
 #define TWENTY_CROSSING_WS_NCS TWENTY_CROSSING_NMPC_NCS
 #define TWENTY_CROSSING_WS_NS TWENTY_CROSSING_NMPC_NS
 #define TWENTY_CROSSING_WS_NB TWENTY_CROSSING_NMPC_NB
+#define TWENTY_CROSSING_WS_STRUCTURED TWENTY_CROSSING_NMPC_STRUCTURED
+#define TWENTY_CROSSING_QS_TYPE twenty_crossing_nmpc_qs
+#define TWENTY_CROSSING_QS_M TWENTY_CROSSING_NMPC_M
+#define TWENTY_CROSSING_QS_NX TWENTY_CROSSING_NMPC_NX
+#define TWENTY_CROSSING_QS_NU TWENTY_CROSSING_NMPC_NU
+#define TWENTY_CROSSING_QS_N TWENTY_CROSSING_NMPC_N
+#define TWENTY_CROSSING_QS_NR TWENTY_CROSSING_NMPC_NR
+#define TWENTY_CROSSING_QS_NW TWENTY_CROSSING_NMPC_NW
+#include "twenty_crossing_qps_workspace.inc"
+#define TWENTY_CROSSING_WS_QS struct twenty_crossing_nmpc_qs
+#define TWENTY_CROSSING_WS_NR TWENTY_CROSSING_NMPC_NR
+#define TWENTY_CROSSING_WS_NW TWENTY_CROSSING_NMPC_NW
 #include "twenty_crossing_nmpc_workspace.inc"
 
 #ifdef __cplusplus
