@@ -53,6 +53,7 @@ static const double initial_sigma_default[NX] = {0.5, 1.0};
 static const int angle_row[NY] = {0, 1};
 static const double speed_box[NW] = {10.0, 10.0};
 static const double state_box[NX] = {100.0, 100.0};
+#define MIN_RANGE 0.01
 #define MAX_RANGE 50.0
 #define GATE_THRESHOLD 18.420680743952364 /* chi2 2 dof, 0.9999 */
 #define HOLD_SIGMA_FACTOR 3.0
@@ -79,6 +80,7 @@ void test_ekf_get(test_ekf const *e, double *x, double *P);
 double test_ekf_solve_time(test_ekf const *e);
 int test_ekf_gated(test_ekf const *e);
 int test_ekf_held(test_ekf const *e);
+int test_ekf_reacquired(test_ekf const *e);
 #include "mrs_ekf.inc"
 
 /* ---- the textbook Kalman filter */
@@ -259,12 +261,14 @@ static void test_errors(void)
     CHECK_INT(test_ekf_update(&e, NULL), MRS_OK); /* no measurement: nothing to do */
     CHECK(unchanged(&e, x, P));
     /* a filter that is certain and a noiseless measurement (set inside: the setters refuse
-     * them): S = 0 */
+     * them): S = 0, the update cannot be made; the filter starts again from the measurement */
     memcpy(e.x, x1, sizeof(x1));
     memset(e.P, 0, sizeof(e.P));
     memset(e.measurement_var, 0, sizeof(e.measurement_var));
-    CHECK_INT(test_ekf_update(&e, y), MRS_NOT_POSITIVE_DEFINITE);
-    CHECK(unchanged(&e, x1, zeroP));
+    CHECK_INT(test_ekf_update(&e, y), MRS_OK);
+    CHECK_INT(test_ekf_reacquired(&e), 1);
+    test_ekf_get(&e, x, P);
+    CHECK(!unchanged(&e, x1, zeroP) && ref_positive_definite(NX, P));
     /* the filter still works afterwards */
     CHECK_INT(test_ekf_set_noise(&e, odometry_sigma_default, measurement_sigma_default), MRS_OK);
     CHECK_INT(test_ekf_predict(&e, &u, &xi), MRS_OK);

@@ -51,6 +51,7 @@ static int mock_mhe_set_noise(mock_mhe *m, const double *odometry_sigma,
 /* The mock gates no measurement; odometry it is not given counts as held. */
 static int mock_mhe_gated(mock_mhe const *m) { (void)m; return 0; }
 static int mock_mhe_held(mock_mhe const *m) { return m->held; }
+static int mock_mhe_reacquired(mock_mhe const *m) { (void)m; return 0; }
 
 static int mock_mhe_start(mock_mhe *m, const double *y)
 {
@@ -169,6 +170,7 @@ static int mock_ekf_set_noise(mock_ekf *f, const double *odometry_sigma,
 /* The mock EKF gates a measurement of a negative range; it counts no held odometry. */
 static int mock_ekf_gated(mock_ekf const *f) { return f->gated; }
 static int mock_ekf_held(mock_ekf const *f) { (void)f; return 0; }
+static int mock_ekf_reacquired(mock_ekf const *f) { (void)f; return 0; }
 
 static int mock_ekf_start(mock_ekf *f, const double *y)
 {
@@ -233,6 +235,7 @@ int test_estimator_set_noise(test_estimator *e, const double *odometry_sigma,
                              const double *measurement_sigma);
 int test_estimator_gated(test_estimator const *e);
 int test_estimator_held(test_estimator const *e);
+int test_estimator_reacquired(test_estimator const *e);
 int test_estimator_start(test_estimator *e, const double *y);
 int test_estimator_feedback(test_estimator *e, const double *y, const double *u, const double *xi);
 int test_estimator_preparation(test_estimator *e);

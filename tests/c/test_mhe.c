@@ -122,6 +122,7 @@ double test_mhe_feedback_time(test_mhe const *e);
 #define DEFAULT_ITERATIONS 1
 #define TOLERANCE 1e-10
 #define STATE_BOUNDS 0
+#define MIN_RANGE 0.01
 #define MAX_RANGE 50.0
 #define GATE_THRESHOLD 0.0   /* no gate, quadratic loss: the exact Kalman / dense solutions */
 #define HOLD_SIGMA_FACTOR 3.0
