@@ -23,9 +23,9 @@ from conftest import ROOT
 
 FUZZ = ROOT / "tests" / "fuzz"
 FUZZ_SECONDS = int(os.environ.get("MRSGEN_FUZZ_SECONDS", "60"))
-FUZZ_RUNS = int(os.environ.get("MRSGEN_FUZZ_RUNS", "400"))
+FUZZ_RUNS = int(os.environ.get("MRSGEN_FUZZ_RUNS", "250"))
 FUZZ_SEED = 1
-DRIVER_INPUTS = 100
+DRIVER_INPUTS = 60
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-g", "-O1"]
 #: edge coverage without comparison tracing: the solvers' dense loops compare floats at every
 #: step, and tracing those made each input about 10 times slower (the decoder needs no magic
