@@ -33,9 +33,9 @@
  *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench four_turning.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core: a
- *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.474 ms, max 1.570
+ *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.131 ms, max 0.628
  *     ms;
- *   the NMPC's feedback median 0.0143 ms, max 0.306 ms; a robot's MHE step at most 0.0266 ms.
+ *   the NMPC's feedback median 0.0182 ms, max 0.123 ms; a robot's MHE step at most 0.0202 ms.
  */
 #ifndef FOUR_TURNING_STATION_H
 #define FOUR_TURNING_STATION_H

@@ -33,9 +33,9 @@
  *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench paper_experiment.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core:
- *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.099 ms, max 0.522
+ *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.033 ms, max 0.285
  *     ms;
- *   the NMPC's feedback median 0.0039 ms, max 0.054 ms; a robot's MHE step at most 0.0073 ms.
+ *   the NMPC's feedback median 0.0069 ms, max 0.045 ms; a robot's MHE step at most 0.0066 ms.
  */
 #ifndef PAPER_EXPERIMENT_STATION_H
 #define PAPER_EXPERIMENT_STATION_H

@@ -33,9 +33,9 @@
  *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench paper_sim.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core: a
- *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.174 ms, max 0.743
+ *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.058 ms, max 0.393
  *     ms;
- *   the NMPC's feedback median 0.0058 ms, max 0.103 ms; a robot's MHE step at most 0.0096 ms.
+ *   the NMPC's feedback median 0.0119 ms, max 0.139 ms; a robot's MHE step at most 0.0119 ms.
  */
 #ifndef PAPER_SIM_STATION_H
 #define PAPER_SIM_STATION_H

@@ -33,9 +33,9 @@
  *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench paper_sim_case2.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core:
- *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.186 ms, max 0.792
+ *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.068 ms, max 0.444
  *     ms;
- *   the NMPC's feedback median 0.0060 ms, max 0.109 ms; a robot's MHE step at most 0.0107 ms.
+ *   the NMPC's feedback median 0.0093 ms, max 0.101 ms; a robot's MHE step at most 0.0093 ms.
  */
 #ifndef PAPER_SIM_CASE2_STATION_H
 #define PAPER_SIM_CASE2_STATION_H
