@@ -71,16 +71,23 @@ int EKF_FN(measure)(const double *x, double *y)
     return FOUR_TURNING_OK;
 }
 
-/* A state nearer the observer than the sensor's floor: h's Jacobian breaks down there (1/r). */
-static int too_close(const double *x)
+/* A predicted measurement whose range is below the sensor's floor: h's Jacobian breaks down
+ * there (1/r). */
+static int below_floor(const double *h)
 {
-    double h[NY], H[NY * NX];
     int i;
-    ekf_measure(x, h, H);
     for (i = 0; i < NY; ++i) {
         if (!angle_row[i] && !(h[i] >= MIN_RANGE)) return 1;
     }
     return 0;
+}
+
+/* A state nearer the observer than the sensor's floor. */
+static int too_close(const double *x)
+{
+    double h[NY], H[NY * NX];
+    ekf_measure(x, h, H);
+    return below_floor(h);
 }
 
 /* The filter from x and P (checked by the caller); missing odometry is held at zero speeds. */
@@ -97,8 +104,9 @@ static void begin(EKF *e, const double *x, const double *P)
 static int acquire(EKF *e, const double *y)
 {
     double x[NX], P[NX * NX];
-    int i;
-    const int status = (ekf_initial_guess(y, x), four_turning_check_box(NX, x, state_box));
+    int i, status;
+    ekf_initial_guess(y, x);
+    status = four_turning_check_box(NX, x, state_box);
     if (status != FOUR_TURNING_OK) return status;
     memset(P, 0, sizeof(P));
     for (i = 0; i < NX; ++i) P[i * NX + i] = e->initial_var[i];
@@ -185,8 +193,8 @@ static int update(EKF *e, const double *y, int *gated)
     double h[NY], H[NY * NX], PHt[NX * NY], S[NY * NY], K[NY * NX], r[NY];
     double IKH[NX * NX], T[NX * NX], Pn[NX * NX], xn[NX];
     int i, j, l, status;
-    if (too_close(e->x)) return FOUR_TURNING_OUT_OF_RANGE;
     ekf_measure(e->x, h, H);
+    if (below_floor(h)) return FOUR_TURNING_OUT_OF_RANGE;
     if (!four_turning_all_finite(NY, h) || !four_turning_all_finite(NY * NX, H)) return FOUR_TURNING_NOT_FINITE;
     for (i = 0; i < NY; ++i) r[i] = angle_row[i] ? four_turning_wrap_angle(y[i] - h[i]) : y[i] - h[i];
     four_turning_mat_mul_nt(NX, NX, NY, e->P, H, PHt);
