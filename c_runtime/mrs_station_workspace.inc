@@ -1,7 +1,8 @@
 /* The station's own state (besides its robots' estimators and its NMPC), for the dimensions the
  * including header defines:
  *   MRS_WS_TYPE     the struct's tag
- *   MRS_WS_M, MRS_WS_NX, MRS_WS_NU   robots, states and speeds per robot
+ *   MRS_WS_M, MRS_WS_NX, MRS_WS_NU   robots, the team's states, the most speeds of a robot
+ *   MRS_WS_MNU      the NMPC's team controls (each robot's own speeds)
  *   MRS_WS_NCS      collision rows per stage
  * Included once by the station's generated header; the parameters are undefined at the end. */
 struct MRS_WS_TYPE {
@@ -15,6 +16,7 @@ struct MRS_WS_TYPE {
     double P[MRS_WS_M * MRS_WS_NX * MRS_WS_NX];  /* each robot's covariance */
     int has_covariance;        /* P belongs to x (estimators, or given with external states) */
     double u[MRS_WS_M * MRS_WS_NU];              /* the commands of the last step */
+    double un[MRS_WS_MNU];                       /* ... as the NMPC's team controls */
     double row_distance[MRS_WS_NCS + 1];         /* distances the collision rows keep */
     double plan[MRS_WS_M * MRS_WS_NX];           /* scratch: the plan's predicted state */
     /* settings */
@@ -39,4 +41,5 @@ struct MRS_WS_TYPE {
 #undef MRS_WS_M
 #undef MRS_WS_NX
 #undef MRS_WS_NU
+#undef MRS_WS_MNU
 #undef MRS_WS_NCS

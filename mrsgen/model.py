@@ -179,10 +179,105 @@ def team_models(spec: Spec) -> list[RobotModel]:
     return [robot_model(spec, r) for r in spec.observed]
 
 
+TEAM_STATES = ("x", "y", "z", "phi")
+
+
+@dataclass(frozen=True)
+class TeamLayout:
+    """How team arrays hold robots of different kinds: states in the team's state space (the
+    robots' states united, x y [z] phi: a ground robot's z is 0, the plane it drives in), speeds
+    and measurements each robot's own first, padded with zeros to the widest. A team of one kind
+    has no padding."""
+
+    states: tuple[str, ...]
+    slots: tuple[tuple[int, ...], ...]   # per robot: where its own states sit in the team's
+    nu: tuple[int, ...]
+    ny: tuple[int, ...]
+
+    @property
+    def nx(self) -> int:
+        return len(self.states)
+
+    @property
+    def nu_max(self) -> int:
+        return max(self.nu)
+
+    @property
+    def ny_max(self) -> int:
+        return max(self.ny)
+
+    @property
+    def heading(self) -> int:
+        return self.states.index("phi")
+
+    @property
+    def position(self) -> tuple[int, ...]:
+        return tuple(i for i, s in enumerate(self.states) if s != "phi")
+
+    def own(self, i: int, x_team: np.ndarray) -> np.ndarray:
+        """Robot i's own states from its team-space row (the last axis)."""
+        return np.asarray(x_team)[..., list(self.slots[i])]
+
+    def lift(self, i: int, x_own: np.ndarray) -> np.ndarray:
+        """Robot i's own states (last axis) into the team space, absent states 0."""
+        x_own = np.asarray(x_own, dtype=float)
+        out = np.zeros(x_own.shape[:-1] + (self.nx,))
+        out[..., list(self.slots[i])] = x_own
+        return out
+
+    def lift_covariance(self, i: int, P_own: np.ndarray) -> np.ndarray:
+        out = np.zeros((self.nx, self.nx))
+        out[np.ix_(self.slots[i], self.slots[i])] = P_own
+        return out
+
+
+
+def pad_rows(rows, width: int) -> np.ndarray:
+    """Per-robot vectors of their own lengths -> (M, width), zeros after each."""
+    out = np.zeros((len(rows), width))
+    for i, row in enumerate(rows):
+        row = np.asarray(row, dtype=float).ravel()
+        out[i, :row.size] = row
+    return out
+
+
+def team_layout(models: list[RobotModel]) -> TeamLayout:
+    present = {s for m in models for s in m.states}
+    states = tuple(s for s in TEAM_STATES if s in present)
+    return TeamLayout(states=states,
+                      slots=tuple(tuple(states.index(s) for s in m.states) for m in models),
+                      nu=tuple(m.nu for m in models), ny=tuple(m.ny for m in models))
+
+
+def spec_layout(spec: Spec) -> TeamLayout:
+    """The same from the spec alone (no CasADi model built)."""
+    present = {s for r in spec.observed for s in state_names(r.kind)}
+    states = tuple(s for s in TEAM_STATES if s in present)
+    return TeamLayout(
+        states=states,
+        slots=tuple(tuple(states.index(s) for s in state_names(r.kind)) for r in spec.observed),
+        nu=tuple(len(speed_names(r.kind, r.holonomic)) for r in spec.observed),
+        ny=tuple(len(measurement_names(r.kind)) for r in spec.observed))
+
+
+def lifted_discrete(model: RobotModel, layout: TeamLayout, i: int) -> ca.Function:
+    """Robot i's sampling step on its team-space state (its own speeds): the states it lacks
+    are carried unchanged (a ground robot's z stays 0)."""
+    x = ca.SX.sym("x", layout.nx)
+    u, xi = ca.SX.sym("u", model.nu), ca.SX.sym("xi", model.nxi)
+    own = ca.vertcat(*(x[j] for j in layout.slots[i]))
+    step = model.discrete(own, u, xi)
+    parts = [x[j] for j in range(layout.nx)]
+    for a, j in enumerate(layout.slots[i]):
+        parts[j] = step[a]
+    return ca.Function(f"step{i}", [x, u, xi], [ca.vertcat(*parts)])
+
+
 def initial_team_state(spec: Spec) -> np.ndarray:
-    """The spec's initial relative states, (M, nx)."""
-    return np.array([[r.initial[s] for s in state_names(r.kind)] for r in spec.observed],
-                    dtype=float)
+    """The spec's initial relative states in the team's state space, (M, nx)."""
+    layout = spec_layout(spec)
+    return np.array([layout.lift(i, [r.initial[s] for s in state_names(r.kind)])
+                     for i, r in enumerate(spec.observed)])
 
 
 def collision_pairs(m: int) -> list[tuple[int, int]]:

@@ -69,6 +69,10 @@ class Observed(Strict):
     initial: dict[str, float]
     reference: dict[str, Expression]
     limits: dict[str, tuple[float, float]] = Field(default_factory=dict)
+    # the robot's own NMPC weights (a list in its states' / speeds' order, or a mapping by
+    # name); none: the controller's
+    Q: list[NonNegative] | dict[str, NonNegative] | None = None
+    R: list[Positive] | dict[str, Positive] | None = None
 
 
 class NoiseCase(Strict):
@@ -147,8 +151,10 @@ class Collision(Strict):
 
 class Controller(Strict):
     horizon: Annotated[int, Field(ge=1, le=200)]
-    Q: list[NonNegative]
-    R: list[Positive]
+    # the team-wide weights: a list in the robots' state / speed order (a team of one kind), or
+    # a mapping by name (x, y, z, phi; vx, vy, vz, wz: each robot takes the names it has)
+    Q: list[NonNegative] | dict[str, NonNegative]
+    R: list[Positive] | dict[str, Positive]
     terminal_scale: NonNegative = 1.0
     collision: Collision | None = None
     # "reach": the paper's NLP plus a terminal cost that prices the turn the horizon cannot see
@@ -199,6 +205,26 @@ def speed_names(kind: str, holonomic: bool) -> tuple[str, ...]:
 
 def measurement_names(kind: str) -> tuple[str, ...]:
     return ("r", "theta", "alpha") if kind == "aerial" else ("r", "theta")
+
+
+def is_mixed(spec: Spec) -> bool:
+    """Robots of more than one kind or holonomy: each has its own speeds."""
+    return len({(r.kind, r.holonomic) for r in spec.observed}) > 1
+
+
+def robot_weights(spec: Spec, robot: Observed) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The robot's NMPC weights (Q over its states, R over its speeds): its own, else the
+    controller's. The spec's checks make sure they fit."""
+    ctrl = spec.controller
+    return (_weights(robot.Q if robot.Q is not None else ctrl.Q, state_names(robot.kind)),
+            _weights(robot.R if robot.R is not None else ctrl.R,
+                     speed_names(robot.kind, robot.holonomic)))
+
+
+def _weights(given: list | dict, names: tuple[str, ...]) -> tuple[float, ...]:
+    if isinstance(given, dict):
+        return tuple(float(given[n]) for n in names)
+    return tuple(float(w) for w in given)
 
 
 def load_spec(path: str | Path) -> Spec:
@@ -262,7 +288,7 @@ class _Semantics:
 
     def __init__(self, spec: Spec, source: str):
         self.spec, self.source = spec, source
-        self.kind = spec.observed[0].kind
+        self.kinds = {r.kind for r in spec.observed}
         self.observer_speeds = speed_names(spec.observer.kind, spec.observer.holonomic)
 
     def run(self) -> None:
@@ -328,15 +354,6 @@ class _Semantics:
                 self.fail(f"{where}.name", f"expected a unique robot name, found {robot.name!r} "
                           "twice")
             names.add(robot.name)
-            if robot.kind != self.kind:
-                self.fail(f"{where}.kind", "expected observed robots of one kind (all ground or "
-                          f"all aerial), found {robot.kind!r} after {self.kind!r}")
-            first = self.spec.observed[0]
-            if speed_names(robot.kind, robot.holonomic) != speed_names(first.kind, first.holonomic):
-                self.fail(f"{where}.holonomic", "expected every observed robot holonomic or none "
-                          "(the team NMPC has one block size: a mixed team is not supported "
-                          f"yet), found {str(robot.holonomic).lower()} for {robot.name} after "
-                          f"{str(first.holonomic).lower()} for {first.name}")
             if robot.kind == "ground" and self.spec.observer.kind == "aerial":
                 self.fail(f"{where}.kind", "expected 'aerial' (a ground robot seen from an aerial "
                           "observer is not modelled), found 'ground'")
@@ -359,38 +376,71 @@ class _Semantics:
         cases = [("sensors", sensors)] + [(f"noise_cases[{i}]", c)
                                           for i, c in enumerate(self.spec.noise_cases)]
         for where, case in cases:
-            if self.kind == "aerial" and case.elevation_sigma is None:
+            if "aerial" in self.kinds and case.elevation_sigma is None:
                 self.fail(f"{where}.elevation_sigma", "expected a positive number for aerial "
                           "robots, found nothing")
-            if self.kind == "ground" and case.elevation_sigma is not None:
+            if "aerial" not in self.kinds and case.elevation_sigma is not None:
                 self.fail(f"{where}.elevation_sigma", "expected no elevation for ground robots "
                           "(their measurement is range and bearing)")
 
     def controller(self) -> None:
-        ctrl, states = self.spec.controller, state_names(self.kind)
-        if len(ctrl.Q) != len(states):
-            self.fail("controller.Q", f"expected {len(states)} weights ({', '.join(states)}), "
-                      f"found {len(ctrl.Q)}")
-        if sum(ctrl.Q) <= 0:
-            self.fail("controller.Q", "expected at least one positive weight, found all zero")
-        speeds = speed_names(self.kind, self.spec.observed[0].holonomic)
-        if len(ctrl.R) != len(speeds):
-            self.fail("controller.R", f"expected one positive weight per speed "
-                      f"({', '.join(speeds)}), found {len(ctrl.R)}")
+        ctrl = self.spec.controller
+        for i, robot in enumerate(self.spec.observed):
+            states = state_names(robot.kind)
+            speeds = speed_names(robot.kind, robot.holonomic)
+            self.robot_weights(i, robot, "Q", states)
+            self.robot_weights(i, robot, "R", speeds)
+            q, _ = robot_weights(self.spec, robot)
+            if sum(q) <= 0:
+                where = f"observed[{i}].Q" if robot.Q is not None else "controller.Q"
+                self.fail(where, f"expected at least one positive weight for {robot.name}, "
+                          "found all zero")
+        col = ctrl.collision
+        if is_mixed(self.spec) and (self.spec.solver.qp == "dense" or
+                                    (col is not None and col.mode == "soft")):
+            where = "solver.qp" if self.spec.solver.qp == "dense" else "controller.collision.mode"
+            found = "dense" if where == "solver.qp" else "soft"
+            self.fail(where, "expected the structured QP with hard rows for a team of robots "
+                      "with different speeds (the dense QP's kernels take one speed layout), "
+                      f"found {found}")
+
+    def robot_weights(self, i: int, robot: Observed, key: str, names: tuple[str, ...]) -> None:
+        """The robot's Q or R (its own, else the controller's) fits its states or speeds."""
+        own = getattr(robot, key)
+        where = f"observed[{i}].{key}" if own is not None else f"controller.{key}"
+        given = own if own is not None else getattr(self.spec.controller, key)
+        if isinstance(given, dict):
+            allowed = names if own is not None else ("x", "y", "z", "phi") if key == "Q" \
+                else ("vx", "vy", "vz", "wz")
+            for name in given:
+                if name not in allowed:
+                    self.fail(f"{where}.{name}", f"expected one of {', '.join(allowed)}, "
+                              f"found {name!r}")
+            for name in names:
+                if name not in given:
+                    self.fail(f"{where}.{name}", f"expected a weight for {robot.name}'s "
+                              f"{name}, found nothing")
+            return
+        if len(given) != len(names):
+            other = "" if own is not None else \
+                f" (or a mapping by name, or observed[{i}].{key})"
+            self.fail(where, f"expected {len(names)} weights ({', '.join(names)}) for "
+                      f"{robot.name}{other}, found {len(given)}")
 
     def estimator(self) -> None:
         est = self.spec.estimator
-        self.keys("estimator.state_bounds", est.state_bounds, state_names(self.kind),
-                  required=False)
+        states = tuple(dict.fromkeys(n for r in self.spec.observed for n in state_names(r.kind)))
+        self.keys("estimator.state_bounds", est.state_bounds, states, required=False)
         self.intervals("estimator.state_bounds", est.state_bounds, around_zero=False)
         if est.weights != "explicit":
             return
-        measurements = measurement_names(self.kind)
-        if len(est.measurement_weights) != len(measurements):
-            self.fail("estimator.measurement_weights", f"expected {len(measurements)} weights "
-                      f"({', '.join(measurements)}), found {len(est.measurement_weights)}")
-        robot = self.spec.observed[0]
-        n = len(speed_names(robot.kind, robot.holonomic)) + len(self.observer_speeds)
-        if len(est.odometry_weights) != n:
-            self.fail("estimator.odometry_weights", f"expected {n} weights (the robot's speeds, "
-                      f"then the observer's), found {len(est.odometry_weights)}")
+        for i, robot in enumerate(self.spec.observed):
+            measurements = measurement_names(robot.kind)
+            if len(est.measurement_weights) != len(measurements):
+                self.fail("estimator.measurement_weights", f"expected {len(measurements)} "
+                          f"weights ({', '.join(measurements)}) for observed[{i}] "
+                          f"({robot.name}), found {len(est.measurement_weights)}")
+            n = len(speed_names(robot.kind, robot.holonomic)) + len(self.observer_speeds)
+            if len(est.odometry_weights) != n:
+                self.fail("estimator.odometry_weights", f"expected {n} weights ({robot.name}'s "
+                          f"speeds, then the observer's), found {len(est.odometry_weights)}")

@@ -6,7 +6,15 @@ import pytest
 from conftest import EXAMPLES
 
 from mrsgen.loop.plant import plant_step_function
-from mrsgen.model import observer_constraint, pair_constraint, team_models
+from mrsgen.model import (
+    initial_team_state,
+    lifted_discrete,
+    observer_constraint,
+    pair_constraint,
+    spec_layout,
+    team_layout,
+    team_models,
+)
 from mrsgen.spec import load_spec
 
 
@@ -83,3 +91,33 @@ def test_collision_constraints_are_safe_exactly_outside_the_radii():
     assert abs(float(pair_constraint(a, b, 0.225))) < 1e-14
     assert float(pair_constraint(a, ca.DM([0.3, 0, 0.5]), 0.225)) > 0
     assert float(observer_constraint(ca.DM([0.6, 0, 0]), 0.225, 0.3)) < 0
+
+
+def test_a_mixed_team_lives_in_the_united_state_space():
+    spec = load_spec(EXAMPLES / "mixed_team.yaml")
+    models = team_models(spec)
+    lay = team_layout(models)
+    assert lay.states == ("x", "y", "z", "phi") and lay.heading == 3
+    assert lay.slots == ((0, 1, 3), (0, 1, 3), (0, 1, 2, 3), (0, 1, 2, 3))
+    assert (lay.nu, lay.ny) == ((2, 3, 3, 4), (2, 2, 3, 3))
+    assert spec_layout(spec) == lay
+    x0 = initial_team_state(spec)
+    assert x0.shape == (4, 4) and x0[0].tolist() == [4.4, -0.4, 0.0, -1.57]
+    assert np.allclose(lay.own(0, x0[0]), [4.4, -0.4, -1.57])
+
+
+@pytest.mark.parametrize("i", range(4))
+def test_lifted_step_is_the_robots_own_step_and_keeps_what_it_lacks(i):
+    spec = load_spec(EXAMPLES / "mixed_team.yaml")
+    models = team_models(spec)
+    lay, m = team_layout(models), models[i]
+    rng = np.random.default_rng(i)
+    x = rng.normal(size=lay.nx)
+    u, xi = rng.normal(size=m.nu), rng.normal(size=m.nxi)
+    xs, us, xis = m.symbols()
+    own = np.array(ca.Function("f", [xs, us, xis], [m.discrete(xs, us, xis)])(
+        lay.own(i, x), u, xi)).ravel()
+    lifted = np.array(lifted_discrete(m, lay, i)(x, u, xi)).ravel()
+    assert np.allclose(lay.own(i, lifted), own, rtol=0, atol=1e-15)
+    lacking = [j for j in range(lay.nx) if j not in lay.slots[i]]
+    assert np.array_equal(lifted[lacking], x[lacking])

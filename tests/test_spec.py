@@ -7,7 +7,7 @@ from click.testing import CliRunner
 from conftest import EXAMPLES, SMALL_GROUND, write_spec
 
 from mrsgen.cli import main
-from mrsgen.spec import SpecError, load_spec, parse_spec
+from mrsgen.spec import SpecError, is_mixed, load_spec, parse_spec, robot_weights
 
 
 def mutate(path: str, value):
@@ -143,31 +143,71 @@ def test_error_names_source():
     assert str(err.value).startswith("team.yaml: ")
 
 
-def test_mixed_team_is_refused_at_the_robot(tmp_path):
-    data = copy.deepcopy(SMALL_GROUND)
+def _with_aerial(data: dict, **robot) -> dict:
+    """The small ground team plus an aerial robot B (its fields overridden by `robot`)."""
     other = copy.deepcopy(data["observed"][0])
     other.update(name="B", kind="aerial", initial={"x": 1, "y": -1, "z": 0, "phi": 0},
                  reference={"x": "1", "y": "1", "z": "1"},
-                 limits={"vx": [-1, 1], "vz": [-1, 1], "wz": [-1, 1]})
+                 limits={"vx": [-1, 1], "vz": [-1, 1], "wz": [-1, 1]}, **robot)
     data["observed"].append(other)
-    path = write_spec(tmp_path / "mixed.yaml", data)
+    data["sensors"]["elevation_sigma"] = 0.01
+    data["sensors"]["odometry_sigma"]["vz"] = 0.01
+    return data
+
+
+def test_mixed_team_gives_each_robot_its_own_weights(tmp_path):
+    spec = load_spec(EXAMPLES / "mixed_team.yaml")
+    kinds = {(r.kind, r.holonomic) for r in spec.observed}
+    assert kinds == {("ground", False), ("ground", True), ("aerial", False), ("aerial", True)}
+    by_name = {r.name: robot_weights(spec, r) for r in spec.observed}
+    assert by_name["G1"] == ((10.0, 10.0, 0.1), (25.0, 25.0))          # the controller's
+    assert by_name["G2"][1] == (20.0, 20.0, 10.0)                       # its own R
+    assert by_name["A2"][0] == (8.0, 8.0, 12.0, 0.1)                    # its own Q
+    assert by_name["A1"] == ((10.0, 10.0, 10.0, 0.1), (25.0, 25.0, 25.0))
+    assert is_mixed(spec) and not is_mixed(load_spec(EXAMPLES / "paper_sim.yaml"))
+
+
+def test_team_weights_that_fit_one_kind_name_the_robot_they_miss(tmp_path):
+    """A list of ground weights in a team with an aerial robot: the line names the weights,
+    the robot, and what would fit."""
+    path = write_spec(tmp_path / "mixed.yaml", _with_aerial(copy.deepcopy(SMALL_GROUND)))
     result = CliRunner().invoke(main, ["check", str(path)])
-    assert result.exit_code == 2
-    assert result.output.startswith(f"{path}: observed[1].kind: expected observed robots of one")
+    assert result.exit_code == 2 and len(result.output.splitlines()) == 1
+    assert result.output.startswith(f"{path}: controller.Q: expected 4 weights (x, y, z, phi) "
+                                    "for B (or a mapping by name, or observed[1].Q), found 3")
+    fixed = _with_aerial(copy.deepcopy(SMALL_GROUND), Q=[1, 1, 1, 0.1], R=[2, 2, 2])
+    spec = load_spec(write_spec(tmp_path / "fixed.yaml", fixed))
+    assert robot_weights(spec, spec.observed[1]) == ((1.0, 1.0, 1.0, 0.1), (2.0, 2.0, 2.0))
 
 
-def test_mixed_speed_sets_are_refused_at_the_robot_not_at_the_weights(tmp_path):
-    """A holonomic robot in a nonholonomic team: the line names the robot's field, not R."""
+@pytest.mark.parametrize("robot, where", [
+    ({"Q": {"x": 1, "y": 1, "z": 1, "phi": 1, "w": 1}}, "observed[1].Q.w"),
+    ({"Q": {"x": 1, "y": 1, "phi": 1}}, "observed[1].Q.z"),
+    ({"Q": [1, 1, 1, 1], "R": [1, 1]}, "observed[1].R"),
+    ({"Q": [0, 0, 0, 0], "R": [1, 1, 1]}, "observed[1].Q"),
+])
+def test_a_robots_own_weights_are_checked_against_its_states_and_speeds(tmp_path, robot, where):
+    path = write_spec(tmp_path / "mixed.yaml", _with_aerial(copy.deepcopy(SMALL_GROUND), **robot))
+    with pytest.raises(SpecError) as err:
+        load_spec(path)
+    assert err.value.path == where
+
+
+def test_mixed_speeds_need_the_structured_qp(tmp_path):
+    data = _with_aerial(copy.deepcopy(SMALL_GROUND), Q=[1, 1, 1, 0.1], R=[2, 2, 2])
+    data["controller"]["collision"]["mode"] = "soft"
+    with pytest.raises(SpecError) as err:
+        load_spec(write_spec(tmp_path / "soft.yaml", data))
+    assert err.value.path == "controller.collision.mode" and "structured" in str(err.value)
+
+
+def test_a_ground_robot_seen_from_an_aerial_observer_is_refused(tmp_path):
     data = copy.deepcopy(SMALL_GROUND)
-    other = copy.deepcopy(data["observed"][0])
-    other.update(name="B", holonomic=True, initial={"x": 1, "y": -1, "phi": 0},
-                 limits={"vx": [-1, 1], "vy": [-1, 1], "wz": [-1, 1]})
-    data["observed"].append(other)
-    path = write_spec(tmp_path / "mixed.yaml", data)
-    result = CliRunner().invoke(main, ["check", str(path)])
-    assert result.exit_code == 2
-    assert result.output.startswith(f"{path}: observed[1].holonomic: expected every observed")
-    assert "controller.R" not in result.output and len(result.output.splitlines()) == 1
+    data["observer"] = {"kind": "aerial", "speeds": {"vx": 0.1}}
+    data["sensors"]["observer_odometry_sigma"] = {"vx": 0.01, "vz": 0.01, "wz": 0.01}
+    with pytest.raises(SpecError) as err:
+        load_spec(write_spec(tmp_path / "s.yaml", data))
+    assert err.value.path == "observed[0].kind" and "not modelled" in str(err.value)
 
 
 def test_range_floor_must_be_below_the_range(tmp_path):

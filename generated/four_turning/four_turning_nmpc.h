@@ -22,7 +22,14 @@
  * and the void getters then do nothing, the others give NaN, 0 or FOUR_TURNING_NULL_ARGUMENT); any
  * other pointer may be NULL only where its call says so.
  *
- * Team vectors are robot-major (M*NX states, M*NU controls); plans stage-major. The algorithm:
+ * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
+ * in the team's state space (x, y, z, phi; a state a robot lacks, a ground robot's z, is 0); team controls (MNU) each
+ * robot's own speeds in turn:
+ *     A: vx, vz, wz at 0
+ *     B: vx, vz, wz at 3
+ *     C: vx, vz, wz at 6
+ *     D: vx, vz, wz at 9
+ * The algorithm:
  * four_turning_nmpc.inc (real time), four_turning_condense.inc, four_turning_nmpc_converged.inc (iterated mode). */
 #ifndef FOUR_TURNING_NMPC_H
 #define FOUR_TURNING_NMPC_H
@@ -38,13 +45,13 @@ extern "C" {
 
 #define FOUR_TURNING_NMPC_M 4      /* observed robots */
 #define FOUR_TURNING_NMPC_NX 4     /* states per robot: x, y, z, phi */
-#define FOUR_TURNING_NMPC_NU 3     /* speeds per robot: vx, vz, wz */
+#define FOUR_TURNING_NMPC_NU 3     /* speeds of a robot, at most (every robot: vx, vz, wz) */
 #define FOUR_TURNING_NMPC_NXI 3    /* observer speeds: vx, vz, wz */
 #define FOUR_TURNING_NMPC_N 25      /* horizon (stages) */
 #define FOUR_TURNING_NMPC_MNX (FOUR_TURNING_NMPC_M * FOUR_TURNING_NMPC_NX)   /* team state */
-#define FOUR_TURNING_NMPC_MNU (FOUR_TURNING_NMPC_M * FOUR_TURNING_NMPC_NU)   /* team controls */
-#define FOUR_TURNING_NMPC_NBLK (FOUR_TURNING_NMPC_N * FOUR_TURNING_NMPC_NU)  /* condensed variables of one robot */
-#define FOUR_TURNING_NMPC_NV (FOUR_TURNING_NMPC_M * FOUR_TURNING_NMPC_NBLK)  /* condensed control variables */
+#define FOUR_TURNING_NMPC_MNU 12   /* team controls */
+#define FOUR_TURNING_NMPC_NBLK (FOUR_TURNING_NMPC_N * FOUR_TURNING_NMPC_NU)  /* condensed variables of one robot, at most */
+#define FOUR_TURNING_NMPC_NV (FOUR_TURNING_NMPC_N * FOUR_TURNING_NMPC_MNU)  /* condensed control variables */
 #define FOUR_TURNING_NMPC_NCS 10    /* collision rows per stage */
 #define FOUR_TURNING_NMPC_NC (FOUR_TURNING_NMPC_N * FOUR_TURNING_NMPC_NCS)   /* collision rows, stages 1..N */
 #define FOUR_TURNING_NMPC_NS 0    /* slacks (hard constraints) */
@@ -175,6 +182,7 @@ double four_turning_nmpc_feedback_time(four_turning_nmpc const *ws);
 #define FOUR_TURNING_WS_M FOUR_TURNING_NMPC_M
 #define FOUR_TURNING_WS_NX FOUR_TURNING_NMPC_NX
 #define FOUR_TURNING_WS_NU FOUR_TURNING_NMPC_NU
+#define FOUR_TURNING_WS_MNU FOUR_TURNING_NMPC_MNU
 #define FOUR_TURNING_WS_NXI FOUR_TURNING_NMPC_NXI
 #define FOUR_TURNING_WS_N FOUR_TURNING_NMPC_N
 #define FOUR_TURNING_WS_NCS FOUR_TURNING_NMPC_NCS
@@ -185,6 +193,7 @@ double four_turning_nmpc_feedback_time(four_turning_nmpc const *ws);
 #define FOUR_TURNING_QS_M FOUR_TURNING_NMPC_M
 #define FOUR_TURNING_QS_NX FOUR_TURNING_NMPC_NX
 #define FOUR_TURNING_QS_NU FOUR_TURNING_NMPC_NU
+#define FOUR_TURNING_QS_NV FOUR_TURNING_NMPC_NV
 #define FOUR_TURNING_QS_N FOUR_TURNING_NMPC_N
 #define FOUR_TURNING_QS_NR FOUR_TURNING_NMPC_NR
 #define FOUR_TURNING_QS_NW FOUR_TURNING_NMPC_NW

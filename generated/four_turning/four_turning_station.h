@@ -55,9 +55,9 @@ extern "C" {
 #endif
 
 #define FOUR_TURNING_STATION_M 4     /* robots: A, B, C, D */
-#define FOUR_TURNING_STATION_NX 4    /* states per robot */
-#define FOUR_TURNING_STATION_NU 3    /* speeds per robot */
-#define FOUR_TURNING_STATION_NY 3    /* measurements per robot */
+#define FOUR_TURNING_STATION_NX 4    /* states per robot: the team's state space (a state a robot lacks is 0) */
+#define FOUR_TURNING_STATION_NU 3    /* speeds per robot, at most (robot i's own first, then zeros) */
+#define FOUR_TURNING_STATION_NY 3    /* measurements per robot, at most (robot i's own first) */
 #define FOUR_TURNING_STATION_NXI 3   /* observer speeds */
 #define FOUR_TURNING_STATION_NCS 10   /* collision rows per stage */
 
@@ -130,12 +130,22 @@ double four_turning_station_nmpc_preparation_time(four_turning_station const *st
 four_turning_nmpc *four_turning_station_nmpc(four_turning_station *st);
 /* cffi-end */
 
+/* Each robot's own sizes: its estimator's states NXR(i) and where its state l sits in the team's
+ * (STATE_SLOT), its speeds NUR(i) and their offset in the NMPC's team controls (UO), its
+ * measurements NYR(i). */
+#define FOUR_TURNING_STATION_NXR(i) FOUR_TURNING_STATION_NX
+#define FOUR_TURNING_STATION_STATE_SLOT(i, l) (l)
+#define FOUR_TURNING_STATION_NUR(i) FOUR_TURNING_STATION_NU
+#define FOUR_TURNING_STATION_UO(i) ((i) * FOUR_TURNING_STATION_NU)
+#define FOUR_TURNING_STATION_NYR(i) FOUR_TURNING_STATION_NY
+
 /* The workspace: the robots' estimators, the NMPC and the loop's own state (private fields,
  * laid out by four_turning_station_workspace.inc). */
 #define FOUR_TURNING_WS_TYPE four_turning_station_core
 #define FOUR_TURNING_WS_M FOUR_TURNING_STATION_M
 #define FOUR_TURNING_WS_NX FOUR_TURNING_STATION_NX
 #define FOUR_TURNING_WS_NU FOUR_TURNING_STATION_NU
+#define FOUR_TURNING_WS_MNU FOUR_TURNING_NMPC_MNU
 #define FOUR_TURNING_WS_NCS FOUR_TURNING_STATION_NCS
 #include "four_turning_station_workspace.inc"
 

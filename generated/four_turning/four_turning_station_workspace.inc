@@ -1,7 +1,8 @@
 /* The station's own state (besides its robots' estimators and its NMPC), for the dimensions the
  * including header defines:
  *   FOUR_TURNING_WS_TYPE     the struct's tag
- *   FOUR_TURNING_WS_M, FOUR_TURNING_WS_NX, FOUR_TURNING_WS_NU   robots, states and speeds per robot
+ *   FOUR_TURNING_WS_M, FOUR_TURNING_WS_NX, FOUR_TURNING_WS_NU   robots, the team's states, the most speeds of a robot
+ *   FOUR_TURNING_WS_MNU      the NMPC's team controls (each robot's own speeds)
  *   FOUR_TURNING_WS_NCS      collision rows per stage
  * Included once by the station's generated header; the parameters are undefined at the end. */
 struct FOUR_TURNING_WS_TYPE {
@@ -15,6 +16,7 @@ struct FOUR_TURNING_WS_TYPE {
     double P[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];  /* each robot's covariance */
     int has_covariance;        /* P belongs to x (estimators, or given with external states) */
     double u[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NU];              /* the commands of the last step */
+    double un[FOUR_TURNING_WS_MNU];                       /* ... as the NMPC's team controls */
     double row_distance[FOUR_TURNING_WS_NCS + 1];         /* distances the collision rows keep */
     double plan[FOUR_TURNING_WS_M * FOUR_TURNING_WS_NX];           /* scratch: the plan's predicted state */
     /* settings */
@@ -39,4 +41,5 @@ struct FOUR_TURNING_WS_TYPE {
 #undef FOUR_TURNING_WS_M
 #undef FOUR_TURNING_WS_NX
 #undef FOUR_TURNING_WS_NU
+#undef FOUR_TURNING_WS_MNU
 #undef FOUR_TURNING_WS_NCS

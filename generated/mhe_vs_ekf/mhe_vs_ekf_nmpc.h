@@ -22,7 +22,13 @@
  * and the void getters then do nothing, the others give NaN, 0 or MHE_VS_EKF_NULL_ARGUMENT); any
  * other pointer may be NULL only where its call says so.
  *
- * Team vectors are robot-major (M*NX states, M*NU controls); plans stage-major. The algorithm:
+ * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
+ * in the team's state space (x, y, z, phi; a state a robot lacks, a ground robot's z, is 0); team controls (MNU) each
+ * robot's own speeds in turn:
+ *     R1: vx, vy, vz, wz at 0
+ *     R2: vx, vy, vz, wz at 4
+ *     R3: vx, vy, vz, wz at 8
+ * The algorithm:
  * mhe_vs_ekf_nmpc.inc (real time), mhe_vs_ekf_condense.inc, mhe_vs_ekf_nmpc_converged.inc (iterated mode). */
 #ifndef MHE_VS_EKF_NMPC_H
 #define MHE_VS_EKF_NMPC_H
@@ -38,13 +44,13 @@ extern "C" {
 
 #define MHE_VS_EKF_NMPC_M 3      /* observed robots */
 #define MHE_VS_EKF_NMPC_NX 4     /* states per robot: x, y, z, phi */
-#define MHE_VS_EKF_NMPC_NU 4     /* speeds per robot: vx, vy, vz, wz */
+#define MHE_VS_EKF_NMPC_NU 4     /* speeds of a robot, at most (every robot: vx, vy, vz, wz) */
 #define MHE_VS_EKF_NMPC_NXI 3    /* observer speeds: vx, vy, wz */
 #define MHE_VS_EKF_NMPC_N 20      /* horizon (stages) */
 #define MHE_VS_EKF_NMPC_MNX (MHE_VS_EKF_NMPC_M * MHE_VS_EKF_NMPC_NX)   /* team state */
-#define MHE_VS_EKF_NMPC_MNU (MHE_VS_EKF_NMPC_M * MHE_VS_EKF_NMPC_NU)   /* team controls */
-#define MHE_VS_EKF_NMPC_NBLK (MHE_VS_EKF_NMPC_N * MHE_VS_EKF_NMPC_NU)  /* condensed variables of one robot */
-#define MHE_VS_EKF_NMPC_NV (MHE_VS_EKF_NMPC_M * MHE_VS_EKF_NMPC_NBLK)  /* condensed control variables */
+#define MHE_VS_EKF_NMPC_MNU 12   /* team controls */
+#define MHE_VS_EKF_NMPC_NBLK (MHE_VS_EKF_NMPC_N * MHE_VS_EKF_NMPC_NU)  /* condensed variables of one robot, at most */
+#define MHE_VS_EKF_NMPC_NV (MHE_VS_EKF_NMPC_N * MHE_VS_EKF_NMPC_MNU)  /* condensed control variables */
 #define MHE_VS_EKF_NMPC_NCS 6    /* collision rows per stage */
 #define MHE_VS_EKF_NMPC_NC (MHE_VS_EKF_NMPC_N * MHE_VS_EKF_NMPC_NCS)   /* collision rows, stages 1..N */
 #define MHE_VS_EKF_NMPC_NS 0    /* slacks (hard constraints) */
@@ -175,6 +181,7 @@ double mhe_vs_ekf_nmpc_feedback_time(mhe_vs_ekf_nmpc const *ws);
 #define MHE_VS_EKF_WS_M MHE_VS_EKF_NMPC_M
 #define MHE_VS_EKF_WS_NX MHE_VS_EKF_NMPC_NX
 #define MHE_VS_EKF_WS_NU MHE_VS_EKF_NMPC_NU
+#define MHE_VS_EKF_WS_MNU MHE_VS_EKF_NMPC_MNU
 #define MHE_VS_EKF_WS_NXI MHE_VS_EKF_NMPC_NXI
 #define MHE_VS_EKF_WS_N MHE_VS_EKF_NMPC_N
 #define MHE_VS_EKF_WS_NCS MHE_VS_EKF_NMPC_NCS
@@ -185,6 +192,7 @@ double mhe_vs_ekf_nmpc_feedback_time(mhe_vs_ekf_nmpc const *ws);
 #define MHE_VS_EKF_QS_M MHE_VS_EKF_NMPC_M
 #define MHE_VS_EKF_QS_NX MHE_VS_EKF_NMPC_NX
 #define MHE_VS_EKF_QS_NU MHE_VS_EKF_NMPC_NU
+#define MHE_VS_EKF_QS_NV MHE_VS_EKF_NMPC_NV
 #define MHE_VS_EKF_QS_N MHE_VS_EKF_NMPC_N
 #define MHE_VS_EKF_QS_NR MHE_VS_EKF_NMPC_NR
 #define MHE_VS_EKF_QS_NW MHE_VS_EKF_NMPC_NW

@@ -604,9 +604,10 @@ static void observer_function(const double *xa, double *h, double *Ja)
   Ja[2] = w[0];
 }
 
-static const double Qw[4] = { 10.0, 10.0, 10.0, 0.1 };
-static const double Pw[4] = { 50.0, 50.0, 50.0, 0.5 };
-static const double Rw[4] = { 25.0, 25.0, 25.0, 25.0 };
+/* weights: per robot, states (team space) and its own speeds */
+static const double Qw[12] = { 10.0, 10.0, 10.0, 0.1, 10.0, 10.0, 10.0, 0.1, 10.0, 10.0, 10.0, 0.1 };
+static const double Pw[12] = { 50.0, 50.0, 50.0, 0.5, 50.0, 50.0, 50.0, 0.5, 50.0, 50.0, 50.0, 0.5 };
+static const double Rw[12] = { 25.0, 25.0, 25.0, 25.0, 25.0, 25.0, 25.0, 25.0, 25.0, 25.0, 25.0, 25.0 };
 /* formulation "reach": per robot A, B, D, U of the turn's price (zeros: none) */
 static const double turn_factor[3][4] = { { 0.0, 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0, 0.0 }, { 0.0, 0.0, 0.0, 0.0 } };
 static const double u_min[12] = { -0.6, -0.6, -0.6, -0.7, -0.6, -0.6, -0.6, -0.7, -0.6, -0.6, -0.6, -0.7 };
@@ -618,7 +619,8 @@ static const int row_b[6] = { 1, 2, 2, -1, -1, -1 };  /* -1: the observing robot
 static const double row_distance[6] = { 0.45, 0.45, 0.45, 0.525, 0.525, 0.525 };  /* spec's, m */
 static const int position_state[3] = { 0, 1, 2 };  /* the rows' states */
 
-/* Robot i's discrete model with its Jacobians A = dx+/dx, B = dx+/du. */
+/* Robot i's discrete model on its team-space state x (its own speeds u) with its Jacobians
+ * A = dx+/dx (NX x NX), B = dx+/du (NX x its speeds), row-major. */
 static void dynamics(int i, const double *x, const double *u, const double *xi, double *xn,
                      double *A, double *B)
 {

@@ -52,9 +52,9 @@ extern "C" {
 #endif
 
 #define MHE_VS_EKF_STATION_M 3     /* robots: R1, R2, R3 */
-#define MHE_VS_EKF_STATION_NX 4    /* states per robot */
-#define MHE_VS_EKF_STATION_NU 4    /* speeds per robot */
-#define MHE_VS_EKF_STATION_NY 3    /* measurements per robot */
+#define MHE_VS_EKF_STATION_NX 4    /* states per robot: the team's state space (a state a robot lacks is 0) */
+#define MHE_VS_EKF_STATION_NU 4    /* speeds per robot, at most (robot i's own first, then zeros) */
+#define MHE_VS_EKF_STATION_NY 3    /* measurements per robot, at most (robot i's own first) */
 #define MHE_VS_EKF_STATION_NXI 3   /* observer speeds */
 #define MHE_VS_EKF_STATION_NCS 6   /* collision rows per stage */
 
@@ -127,12 +127,22 @@ double mhe_vs_ekf_station_nmpc_preparation_time(mhe_vs_ekf_station const *st);
 mhe_vs_ekf_nmpc *mhe_vs_ekf_station_nmpc(mhe_vs_ekf_station *st);
 /* cffi-end */
 
+/* Each robot's own sizes: its estimator's states NXR(i) and where its state l sits in the team's
+ * (STATE_SLOT), its speeds NUR(i) and their offset in the NMPC's team controls (UO), its
+ * measurements NYR(i). */
+#define MHE_VS_EKF_STATION_NXR(i) MHE_VS_EKF_STATION_NX
+#define MHE_VS_EKF_STATION_STATE_SLOT(i, l) (l)
+#define MHE_VS_EKF_STATION_NUR(i) MHE_VS_EKF_STATION_NU
+#define MHE_VS_EKF_STATION_UO(i) ((i) * MHE_VS_EKF_STATION_NU)
+#define MHE_VS_EKF_STATION_NYR(i) MHE_VS_EKF_STATION_NY
+
 /* The workspace: the robots' estimators, the NMPC and the loop's own state (private fields,
  * laid out by mhe_vs_ekf_station_workspace.inc). */
 #define MHE_VS_EKF_WS_TYPE mhe_vs_ekf_station_core
 #define MHE_VS_EKF_WS_M MHE_VS_EKF_STATION_M
 #define MHE_VS_EKF_WS_NX MHE_VS_EKF_STATION_NX
 #define MHE_VS_EKF_WS_NU MHE_VS_EKF_STATION_NU
+#define MHE_VS_EKF_WS_MNU MHE_VS_EKF_NMPC_MNU
 #define MHE_VS_EKF_WS_NCS MHE_VS_EKF_STATION_NCS
 #include "mhe_vs_ekf_station_workspace.inc"
 

@@ -1,7 +1,8 @@
 /* The station's own state (besides its robots' estimators and its NMPC), for the dimensions the
  * including header defines:
  *   MHE_VS_EKF_WS_TYPE     the struct's tag
- *   MHE_VS_EKF_WS_M, MHE_VS_EKF_WS_NX, MHE_VS_EKF_WS_NU   robots, states and speeds per robot
+ *   MHE_VS_EKF_WS_M, MHE_VS_EKF_WS_NX, MHE_VS_EKF_WS_NU   robots, the team's states, the most speeds of a robot
+ *   MHE_VS_EKF_WS_MNU      the NMPC's team controls (each robot's own speeds)
  *   MHE_VS_EKF_WS_NCS      collision rows per stage
  * Included once by the station's generated header; the parameters are undefined at the end. */
 struct MHE_VS_EKF_WS_TYPE {
@@ -15,6 +16,7 @@ struct MHE_VS_EKF_WS_TYPE {
     double P[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];  /* each robot's covariance */
     int has_covariance;        /* P belongs to x (estimators, or given with external states) */
     double u[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NU];              /* the commands of the last step */
+    double un[MHE_VS_EKF_WS_MNU];                       /* ... as the NMPC's team controls */
     double row_distance[MHE_VS_EKF_WS_NCS + 1];         /* distances the collision rows keep */
     double plan[MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX];           /* scratch: the plan's predicted state */
     /* settings */
@@ -39,4 +41,5 @@ struct MHE_VS_EKF_WS_TYPE {
 #undef MHE_VS_EKF_WS_M
 #undef MHE_VS_EKF_WS_NX
 #undef MHE_VS_EKF_WS_NU
+#undef MHE_VS_EKF_WS_MNU
 #undef MHE_VS_EKF_WS_NCS

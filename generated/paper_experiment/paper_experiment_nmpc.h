@@ -22,7 +22,12 @@
  * and the void getters then do nothing, the others give NaN, 0 or PAPER_EXPERIMENT_NULL_ARGUMENT); any
  * other pointer may be NULL only where its call says so.
  *
- * Team vectors are robot-major (M*NX states, M*NU controls); plans stage-major. The algorithm:
+ * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
+ * in the team's state space (x, y, phi; a state a robot lacks, a ground robot's z, is 0); team controls (MNU) each
+ * robot's own speeds in turn:
+ *     R1: vx, wz at 0
+ *     R2: vx, wz at 2
+ * The algorithm:
  * paper_experiment_nmpc.inc (real time), paper_experiment_condense.inc, paper_experiment_nmpc_converged.inc (iterated mode). */
 #ifndef PAPER_EXPERIMENT_NMPC_H
 #define PAPER_EXPERIMENT_NMPC_H
@@ -38,13 +43,13 @@ extern "C" {
 
 #define PAPER_EXPERIMENT_NMPC_M 2      /* observed robots */
 #define PAPER_EXPERIMENT_NMPC_NX 3     /* states per robot: x, y, phi */
-#define PAPER_EXPERIMENT_NMPC_NU 2     /* speeds per robot: vx, wz */
+#define PAPER_EXPERIMENT_NMPC_NU 2     /* speeds of a robot, at most (every robot: vx, wz) */
 #define PAPER_EXPERIMENT_NMPC_NXI 2    /* observer speeds: vx, wz */
 #define PAPER_EXPERIMENT_NMPC_N 30      /* horizon (stages) */
 #define PAPER_EXPERIMENT_NMPC_MNX (PAPER_EXPERIMENT_NMPC_M * PAPER_EXPERIMENT_NMPC_NX)   /* team state */
-#define PAPER_EXPERIMENT_NMPC_MNU (PAPER_EXPERIMENT_NMPC_M * PAPER_EXPERIMENT_NMPC_NU)   /* team controls */
-#define PAPER_EXPERIMENT_NMPC_NBLK (PAPER_EXPERIMENT_NMPC_N * PAPER_EXPERIMENT_NMPC_NU)  /* condensed variables of one robot */
-#define PAPER_EXPERIMENT_NMPC_NV (PAPER_EXPERIMENT_NMPC_M * PAPER_EXPERIMENT_NMPC_NBLK)  /* condensed control variables */
+#define PAPER_EXPERIMENT_NMPC_MNU 4   /* team controls */
+#define PAPER_EXPERIMENT_NMPC_NBLK (PAPER_EXPERIMENT_NMPC_N * PAPER_EXPERIMENT_NMPC_NU)  /* condensed variables of one robot, at most */
+#define PAPER_EXPERIMENT_NMPC_NV (PAPER_EXPERIMENT_NMPC_N * PAPER_EXPERIMENT_NMPC_MNU)  /* condensed control variables */
 #define PAPER_EXPERIMENT_NMPC_NCS 3    /* collision rows per stage */
 #define PAPER_EXPERIMENT_NMPC_NC (PAPER_EXPERIMENT_NMPC_N * PAPER_EXPERIMENT_NMPC_NCS)   /* collision rows, stages 1..N */
 #define PAPER_EXPERIMENT_NMPC_NS 0    /* slacks (hard constraints) */
@@ -175,6 +180,7 @@ double paper_experiment_nmpc_feedback_time(paper_experiment_nmpc const *ws);
 #define PAPER_EXPERIMENT_WS_M PAPER_EXPERIMENT_NMPC_M
 #define PAPER_EXPERIMENT_WS_NX PAPER_EXPERIMENT_NMPC_NX
 #define PAPER_EXPERIMENT_WS_NU PAPER_EXPERIMENT_NMPC_NU
+#define PAPER_EXPERIMENT_WS_MNU PAPER_EXPERIMENT_NMPC_MNU
 #define PAPER_EXPERIMENT_WS_NXI PAPER_EXPERIMENT_NMPC_NXI
 #define PAPER_EXPERIMENT_WS_N PAPER_EXPERIMENT_NMPC_N
 #define PAPER_EXPERIMENT_WS_NCS PAPER_EXPERIMENT_NMPC_NCS
@@ -185,6 +191,7 @@ double paper_experiment_nmpc_feedback_time(paper_experiment_nmpc const *ws);
 #define PAPER_EXPERIMENT_QS_M PAPER_EXPERIMENT_NMPC_M
 #define PAPER_EXPERIMENT_QS_NX PAPER_EXPERIMENT_NMPC_NX
 #define PAPER_EXPERIMENT_QS_NU PAPER_EXPERIMENT_NMPC_NU
+#define PAPER_EXPERIMENT_QS_NV PAPER_EXPERIMENT_NMPC_NV
 #define PAPER_EXPERIMENT_QS_N PAPER_EXPERIMENT_NMPC_N
 #define PAPER_EXPERIMENT_QS_NR PAPER_EXPERIMENT_NMPC_NR
 #define PAPER_EXPERIMENT_QS_NW PAPER_EXPERIMENT_NMPC_NW

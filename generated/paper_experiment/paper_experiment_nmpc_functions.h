@@ -295,9 +295,10 @@ static void observer_function(const double *xa, double *h, double *Ja)
   Ja[1] = w[0];
 }
 
-static const double Qw[3] = { 10.0, 10.0, 0.1 };
-static const double Pw[3] = { 50.0, 50.0, 0.5 };
-static const double Rw[2] = { 25.0, 25.0 };
+/* weights: per robot, states (team space) and its own speeds */
+static const double Qw[6] = { 10.0, 10.0, 0.1, 10.0, 10.0, 0.1 };
+static const double Pw[6] = { 50.0, 50.0, 0.5, 50.0, 50.0, 0.5 };
+static const double Rw[4] = { 25.0, 25.0, 25.0, 25.0 };
 /* formulation "reach": per robot A, B, D, U of the turn's price (zeros: none) */
 static const double turn_factor[2][4] = { { 175.0, 214.2857142857143, 58.30903790087464, 0.6 }, { 175.0, 214.2857142857143, 58.30903790087464, 0.6 } };
 static const double u_min[4] = { -0.25, -0.7, -0.25, -0.7 };
@@ -309,7 +310,8 @@ static const int row_b[3] = { 1, -1, -1 };  /* -1: the observing robot */
 static const double row_distance[3] = { 1.0, 0.8, 0.8 };  /* spec's, m */
 static const int position_state[2] = { 0, 1 };  /* the rows' states */
 
-/* Robot i's discrete model with its Jacobians A = dx+/dx, B = dx+/du. */
+/* Robot i's discrete model on its team-space state x (its own speeds u) with its Jacobians
+ * A = dx+/dx (NX x NX), B = dx+/du (NX x its speeds), row-major. */
 static void dynamics(int i, const double *x, const double *u, const double *xi, double *xn,
                      double *A, double *B)
 {

@@ -13,7 +13,8 @@
 #define NY PAPER_EXPERIMENT_STATION_NY
 #define NXI PAPER_EXPERIMENT_STATION_NXI
 #define MNX (M * NX)
-#define MNU (M * NU)
+#define MNU (M * NU)   /* the station's command and odometry arrays: robot i's at i * NU */
+#define NMPC_MNU PAPER_EXPERIMENT_NMPC_MNU   /* the NMPC's team controls: each robot's own */
 #define NCS PAPER_EXPERIMENT_STATION_NCS
 #define NPOS 2
 #define HEADING 2
@@ -27,6 +28,10 @@
 #define STARTUP_ITERATIONS 6
 
 static const int position[NPOS] = { 0, 1 };
+#define NXR(i) PAPER_EXPERIMENT_STATION_NXR(i)
+#define STATE_SLOT(i, l) PAPER_EXPERIMENT_STATION_STATE_SLOT(i, l)
+#define NUR(i) PAPER_EXPERIMENT_STATION_NUR(i)
+#define UO(i) PAPER_EXPERIMENT_STATION_UO(i)
 static const int row_a[NCS] = { 0, 0, 1 };
 static const int row_b[NCS] = { 1, -1, -1 };
 static const double row_distance0[NCS] = { 1.0, 0.8, 0.8 };

@@ -53,9 +53,9 @@ extern "C" {
 #endif
 
 #define PAPER_EXPERIMENT_STATION_M 2     /* robots: R1, R2 */
-#define PAPER_EXPERIMENT_STATION_NX 3    /* states per robot */
-#define PAPER_EXPERIMENT_STATION_NU 2    /* speeds per robot */
-#define PAPER_EXPERIMENT_STATION_NY 2    /* measurements per robot */
+#define PAPER_EXPERIMENT_STATION_NX 3    /* states per robot: the team's state space (a state a robot lacks is 0) */
+#define PAPER_EXPERIMENT_STATION_NU 2    /* speeds per robot, at most (robot i's own first, then zeros) */
+#define PAPER_EXPERIMENT_STATION_NY 2    /* measurements per robot, at most (robot i's own first) */
 #define PAPER_EXPERIMENT_STATION_NXI 2   /* observer speeds */
 #define PAPER_EXPERIMENT_STATION_NCS 3   /* collision rows per stage */
 
@@ -128,12 +128,22 @@ double paper_experiment_station_nmpc_preparation_time(paper_experiment_station c
 paper_experiment_nmpc *paper_experiment_station_nmpc(paper_experiment_station *st);
 /* cffi-end */
 
+/* Each robot's own sizes: its estimator's states NXR(i) and where its state l sits in the team's
+ * (STATE_SLOT), its speeds NUR(i) and their offset in the NMPC's team controls (UO), its
+ * measurements NYR(i). */
+#define PAPER_EXPERIMENT_STATION_NXR(i) PAPER_EXPERIMENT_STATION_NX
+#define PAPER_EXPERIMENT_STATION_STATE_SLOT(i, l) (l)
+#define PAPER_EXPERIMENT_STATION_NUR(i) PAPER_EXPERIMENT_STATION_NU
+#define PAPER_EXPERIMENT_STATION_UO(i) ((i) * PAPER_EXPERIMENT_STATION_NU)
+#define PAPER_EXPERIMENT_STATION_NYR(i) PAPER_EXPERIMENT_STATION_NY
+
 /* The workspace: the robots' estimators, the NMPC and the loop's own state (private fields,
  * laid out by paper_experiment_station_workspace.inc). */
 #define PAPER_EXPERIMENT_WS_TYPE paper_experiment_station_core
 #define PAPER_EXPERIMENT_WS_M PAPER_EXPERIMENT_STATION_M
 #define PAPER_EXPERIMENT_WS_NX PAPER_EXPERIMENT_STATION_NX
 #define PAPER_EXPERIMENT_WS_NU PAPER_EXPERIMENT_STATION_NU
+#define PAPER_EXPERIMENT_WS_MNU PAPER_EXPERIMENT_NMPC_MNU
 #define PAPER_EXPERIMENT_WS_NCS PAPER_EXPERIMENT_STATION_NCS
 #include "paper_experiment_station_workspace.inc"
 

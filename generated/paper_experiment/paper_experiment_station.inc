@@ -7,7 +7,11 @@
  *
  *   STATION        the workspace type;  STATION_FN(name)  the public name of a call
  *   NMPC_CALL(name)   the team NMPC's calls;  ROBOTS(X)  X(i, estimator prefix, member) per robot
- *   M NX NU NY     robots, states, speeds and measurements per robot;  MNX MNU  team sizes
+ *   M NX NU NY     robots, the team's states (the NMPC's state space), the most speeds and
+ *                  measurements of a robot: the strides of the station's arrays (robot i's own
+ *                  first);  MNX MNU  their team sizes;  NMPC_MNU  the NMPC's team controls
+ *   NXR(i) STATE_SLOT(i, l)   robot i's estimator's states and where state l sits in the team's
+ *   NUR(i) UO(i)   robot i's speeds and their offset in the NMPC's team controls
  *   NXI NCS NPOS   observer speeds, collision rows per stage, position states (position[NPOS])
  *   HEADING DT     heading index, sample time;  MAX_TIME  the largest |t| of a step (the NMPC's)
  *   row_a[NCS], row_b[NCS] (-1: the observer), row_distance0[NCS]   the rows and their distances
@@ -73,6 +77,31 @@ static void estimator_results(STATION const *st, int i, double *x, double *P, do
 #undef X
     default: break;
     }
+}
+
+/* Robot i's estimate and covariance in the team's state space (the states it lacks: 0). */
+static void team_estimate(STATION *st, int i, double *times)
+{
+    double x[NX], P[NX * NX];
+    double *xt = st->core.x + i * NX, *Pt = st->core.P + i * NX * NX;
+    int a, b;
+    estimator_results(st, i, x, P, times);
+    memset(xt, 0, sizeof(double) * NX);
+    memset(Pt, 0, sizeof(double) * NX * NX);
+    for (a = 0; a < NXR(i); ++a) {
+        xt[STATE_SLOT(i, a)] = x[a];
+        for (b = 0; b < NXR(i); ++b) Pt[STATE_SLOT(i, a) * NX + STATE_SLOT(i, b)] = P[a * NXR(i) + b];
+    }
+}
+
+/* The NMPC's team controls (each robot's own speeds in turn) into the station's (robot i's at
+ * i * NU, zeros after its own). */
+static void spread_controls(const double *un, double *u)
+{
+    int i, c;
+    memset(u, 0, sizeof(double) * MNU);
+    for (i = 0; i < M; ++i)
+        for (c = 0; c < NUR(i); ++c) u[i * NU + c] = un[UO(i) + c];
 }
 
 /* At most STARTUP_ROBOTS robots reduce their hypotheses in one sample (in team order; the others
@@ -168,7 +197,7 @@ static int estimate(STATION *st, const double *y, const int *y_valid, const doub
             st_i = estimator_feedback(st, i, yi, odometry ? u + i * NU : NULL,
                                       odometry ? xi + i * NXI : NULL);
         }
-        estimator_results(st, i, st->core.x + i * NX, st->core.P + i * NX * NX, times);
+        team_estimate(st, i, times);
         st->core.estimator_feedback_time[i] = times[0];
         st->core.estimator_status[i] = st_i;
         /* a robot still waiting for its first measurement has not failed */
@@ -212,9 +241,10 @@ static int replan(STATION *st, double t)
     return status;
 }
 
-/* The NMPC's feedback on the team's estimate at time t, the plan kept in step with time and
- * restarted on a heading jump; a failed QP leaves the shifted plan (its first controls). */
-static int control(STATION *st, double t, double *u)
+/* The NMPC's feedback on the team's estimate at time t (its team controls in u), the plan kept
+ * in step with time and restarted on a heading jump; a failed QP leaves the shifted plan (its
+ * first controls). */
+static int plan_controls(STATION *st, double t, double *u)
 {
     double drift;
     int status;
@@ -223,12 +253,12 @@ static int control(STATION *st, double t, double *u)
         return PAPER_EXPERIMENT_OK;
     }
     if (st->core.estimate != PAPER_EXPERIMENT_ESTIMATE_EXTERNAL && !all_started(st)) {
-        memset(u, 0, sizeof(double) * MNU);   /* stand still until every robot is estimated */
+        memset(u, 0, sizeof(double) * NMPC_MNU);   /* stand still until every robot is estimated */
         return PAPER_EXPERIMENT_NOT_STARTED;
     }
     if (!st->core.planned) {   /* the first plan's first controls: its QP starts next sample */
         status = replan(st, t);
-        if (status != PAPER_EXPERIMENT_OK) memset(u, 0, sizeof(double) * MNU);
+        if (status != PAPER_EXPERIMENT_OK) memset(u, 0, sizeof(double) * NMPC_MNU);
         else NMPC_CALL(get)(&st->nmpc, NULL, NULL, u);
         return status;
     }
@@ -244,6 +274,14 @@ static int control(STATION *st, double t, double *u)
     status = NMPC_CALL(iterate)(&st->nmpc, st->core.x);   /* one QP, or iterations from the spec */
     st->core.control_failures += status != PAPER_EXPERIMENT_OK && status != PAPER_EXPERIMENT_CAPPED;  /* capped: safe */
     NMPC_CALL(get)(&st->nmpc, NULL, NULL, u);   /* the plan's first controls, within the limits */
+    return status;
+}
+
+/* The commands of a sample, in the station's arrays. */
+static int control(STATION *st, double t, double *u)
+{
+    const int status = plan_controls(st, t, st->core.un);
+    spread_controls(st->core.un, u);
     return status;
 }
 

@@ -1,7 +1,8 @@
 /* The station's own state (besides its robots' estimators and its NMPC), for the dimensions the
  * including header defines:
  *   PAPER_EXPERIMENT_WS_TYPE     the struct's tag
- *   PAPER_EXPERIMENT_WS_M, PAPER_EXPERIMENT_WS_NX, PAPER_EXPERIMENT_WS_NU   robots, states and speeds per robot
+ *   PAPER_EXPERIMENT_WS_M, PAPER_EXPERIMENT_WS_NX, PAPER_EXPERIMENT_WS_NU   robots, the team's states, the most speeds of a robot
+ *   PAPER_EXPERIMENT_WS_MNU      the NMPC's team controls (each robot's own speeds)
  *   PAPER_EXPERIMENT_WS_NCS      collision rows per stage
  * Included once by the station's generated header; the parameters are undefined at the end. */
 struct PAPER_EXPERIMENT_WS_TYPE {
@@ -15,6 +16,7 @@ struct PAPER_EXPERIMENT_WS_TYPE {
     double P[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NX];  /* each robot's covariance */
     int has_covariance;        /* P belongs to x (estimators, or given with external states) */
     double u[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NU];              /* the commands of the last step */
+    double un[PAPER_EXPERIMENT_WS_MNU];                       /* ... as the NMPC's team controls */
     double row_distance[PAPER_EXPERIMENT_WS_NCS + 1];         /* distances the collision rows keep */
     double plan[PAPER_EXPERIMENT_WS_M * PAPER_EXPERIMENT_WS_NX];           /* scratch: the plan's predicted state */
     /* settings */
@@ -39,4 +41,5 @@ struct PAPER_EXPERIMENT_WS_TYPE {
 #undef PAPER_EXPERIMENT_WS_M
 #undef PAPER_EXPERIMENT_WS_NX
 #undef PAPER_EXPERIMENT_WS_NU
+#undef PAPER_EXPERIMENT_WS_MNU
 #undef PAPER_EXPERIMENT_WS_NCS

@@ -54,9 +54,9 @@ extern "C" {
 #endif
 
 #define PAPER_SIM_STATION_M 3     /* robots: R1, R2, R3 */
-#define PAPER_SIM_STATION_NX 4    /* states per robot */
-#define PAPER_SIM_STATION_NU 3    /* speeds per robot */
-#define PAPER_SIM_STATION_NY 3    /* measurements per robot */
+#define PAPER_SIM_STATION_NX 4    /* states per robot: the team's state space (a state a robot lacks is 0) */
+#define PAPER_SIM_STATION_NU 3    /* speeds per robot, at most (robot i's own first, then zeros) */
+#define PAPER_SIM_STATION_NY 3    /* measurements per robot, at most (robot i's own first) */
 #define PAPER_SIM_STATION_NXI 3   /* observer speeds */
 #define PAPER_SIM_STATION_NCS 6   /* collision rows per stage */
 
@@ -129,12 +129,22 @@ double paper_sim_station_nmpc_preparation_time(paper_sim_station const *st);
 paper_sim_nmpc *paper_sim_station_nmpc(paper_sim_station *st);
 /* cffi-end */
 
+/* Each robot's own sizes: its estimator's states NXR(i) and where its state l sits in the team's
+ * (STATE_SLOT), its speeds NUR(i) and their offset in the NMPC's team controls (UO), its
+ * measurements NYR(i). */
+#define PAPER_SIM_STATION_NXR(i) PAPER_SIM_STATION_NX
+#define PAPER_SIM_STATION_STATE_SLOT(i, l) (l)
+#define PAPER_SIM_STATION_NUR(i) PAPER_SIM_STATION_NU
+#define PAPER_SIM_STATION_UO(i) ((i) * PAPER_SIM_STATION_NU)
+#define PAPER_SIM_STATION_NYR(i) PAPER_SIM_STATION_NY
+
 /* The workspace: the robots' estimators, the NMPC and the loop's own state (private fields,
  * laid out by paper_sim_station_workspace.inc). */
 #define PAPER_SIM_WS_TYPE paper_sim_station_core
 #define PAPER_SIM_WS_M PAPER_SIM_STATION_M
 #define PAPER_SIM_WS_NX PAPER_SIM_STATION_NX
 #define PAPER_SIM_WS_NU PAPER_SIM_STATION_NU
+#define PAPER_SIM_WS_MNU PAPER_SIM_NMPC_MNU
 #define PAPER_SIM_WS_NCS PAPER_SIM_STATION_NCS
 #include "paper_sim_station_workspace.inc"
 

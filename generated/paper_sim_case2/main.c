@@ -55,6 +55,12 @@
 #define NXI PAPER_SIM_CASE2_STATION_NXI
 #define MNX (M * NX)
 #define MNU (M * NU)
+#define NMPC_MNU PAPER_SIM_CASE2_NMPC_MNU   /* the NMPC's team controls: each robot's own speeds */
+#define NXR(i) PAPER_SIM_CASE2_STATION_NXR(i)   /* robot i's own sizes (station.h) */
+#define STATE_SLOT(i, l) PAPER_SIM_CASE2_STATION_STATE_SLOT(i, l)
+#define NUR(i) PAPER_SIM_CASE2_STATION_NUR(i)
+#define UO(i) PAPER_SIM_CASE2_STATION_UO(i)
+#define NYR(i) PAPER_SIM_CASE2_STATION_NYR(i)
 #define STEPS 375          /* samples 0..STEPS: duration 75.0 s / dt */
 #define DT 0.2
 #define NPOS 3
@@ -183,9 +189,11 @@ static int draw_noise(noise_source *g, int k, double *ny, double *nu, double *nx
         }
         return 1;
     }
+    memset(ny, 0, sizeof(double) * M * NY);   /* a robot's row past its own sizes: nothing */
+    memset(nu, 0, sizeof(double) * MNU);
     for (i = 0; i < M; ++i) {
-        for (j = 0; j < NY; ++j) ny[i * NY + j] = measurement_sigma[i * NY + j] * normal(g);
-        for (j = 0; j < NU; ++j) nu[i * NU + j] = k > 0 ? speed_sigma[i * NU + j] * normal(g) : 0.0;
+        for (j = 0; j < NYR(i); ++j) ny[i * NY + j] = measurement_sigma[i * NY + j] * normal(g);
+        for (j = 0; j < NUR(i); ++j) nu[i * NU + j] = k > 0 ? speed_sigma[i * NU + j] * normal(g) : 0.0;
         for (j = 0; j < NXI; ++j) nxi[i * NXI + j] = k > 0 ? observer_sigma[i * NXI + j] * normal(g) : 0.0;
     }
     return 1;
@@ -202,13 +210,17 @@ static double wrap_turns(double a)
     return a;
 }
 
-/* What the observing robot measures of the true team x, with the noise n. */
+/* What the observing robot measures of the true team x, with the noise n (robot i's own
+ * measurements first in its row, zeros after). */
 static void sense(const double *x, const double *n, double *y)
 {
     int i, j;
+    memset(y, 0, sizeof(double) * M * NY);
     for (i = 0; i < M; ++i) {
-        measure[i](x + i * NX, y + i * NY);
-        for (j = 0; j < NY; ++j) {
+        double own[NX];
+        for (j = 0; j < NXR(i); ++j) own[j] = x[i * NX + STATE_SLOT(i, j)];
+        measure[i](own, y + i * NY);
+        for (j = 0; j < NYR(i); ++j) {
             y[i * NY + j] += n[i * NY + j];
             if (angle_row[i * NY + j]) y[i * NY + j] = wrap_turns(y[i * NY + j]);
         }
@@ -308,7 +320,7 @@ static int closed_loop(loop_memory *mem, int estimate, noise_source *noise, FILE
     paper_sim_case2_nmpc *nmpc = paper_sim_case2_station_nmpc(st);
     const int truth = estimate == PAPER_SIM_CASE2_ESTIMATE_EXTERNAL;
     double x[MNX], xn[MNX], xe[MNX], xr[MNX], u[MNU], xi[NXI], xi_last[NXI];
-    double y[M * NY], uo[MNU], xo[M * NXI], ny[M * NY], nu[MNU], nxi[M * NXI];
+    double y[M * NY], uo[MNU], xo[M * NXI], ny[M * NY], nu[MNU], nxi[M * NXI], un[NMPC_MNU];
     int i, j, k;
     memcpy(x, initial, sizeof(x));
     memset(u, 0, sizeof(u));
@@ -324,7 +336,7 @@ static int closed_loop(loop_memory *mem, int estimate, noise_source *noise, FILE
             if (!draw_noise(noise, k, ny, nu, nxi)) return 2;
             sense(x, ny, y);
             for (i = 0; i < M && k > 0; ++i) {
-                for (j = 0; j < NU; ++j) uo[i * NU + j] = u[i * NU + j] + nu[i * NU + j];
+                for (j = 0; j < NUR(i); ++j) uo[i * NU + j] = u[i * NU + j] + nu[i * NU + j];
                 for (j = 0; j < NXI; ++j) xo[i * NXI + j] = xi_last[j] + nxi[i * NXI + j];
             }
         }
@@ -347,7 +359,9 @@ static int closed_loop(loop_memory *mem, int estimate, noise_source *noise, FILE
         mem->times[M + 1][k] = paper_sim_case2_station_nmpc_preparation_time(st);
         mem->times[M + 2][k] = paper_sim_case2_station_step_time(st) + paper_sim_case2_station_prepare_time(st);
         mem->samples = k + 1;
-        if (paper_sim_case2_nmpc_simulate(nmpc, x, u, t, xn) != PAPER_SIM_CASE2_OK) {   /* the plant */
+        for (i = 0; i < M; ++i)   /* the commands as the NMPC's model takes them */
+            for (j = 0; j < NUR(i); ++j) un[UO(i) + j] = u[i * NU + j];
+        if (paper_sim_case2_nmpc_simulate(nmpc, x, un, t, xn) != PAPER_SIM_CASE2_OK) {   /* the plant */
             mem->plant_failed = 1;
             break;
         }

@@ -22,7 +22,13 @@
  * and the void getters then do nothing, the others give NaN, 0 or PAPER_SIM_CASE2_NULL_ARGUMENT); any
  * other pointer may be NULL only where its call says so.
  *
- * Team vectors are robot-major (M*NX states, M*NU controls); plans stage-major. The algorithm:
+ * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
+ * in the team's state space (x, y, z, phi; a state a robot lacks, a ground robot's z, is 0); team controls (MNU) each
+ * robot's own speeds in turn:
+ *     R1: vx, vz, wz at 0
+ *     R2: vx, vz, wz at 3
+ *     R3: vx, vz, wz at 6
+ * The algorithm:
  * paper_sim_case2_nmpc.inc (real time), paper_sim_case2_condense.inc, paper_sim_case2_nmpc_converged.inc (iterated mode). */
 #ifndef PAPER_SIM_CASE2_NMPC_H
 #define PAPER_SIM_CASE2_NMPC_H
@@ -38,13 +44,13 @@ extern "C" {
 
 #define PAPER_SIM_CASE2_NMPC_M 3      /* observed robots */
 #define PAPER_SIM_CASE2_NMPC_NX 4     /* states per robot: x, y, z, phi */
-#define PAPER_SIM_CASE2_NMPC_NU 3     /* speeds per robot: vx, vz, wz */
+#define PAPER_SIM_CASE2_NMPC_NU 3     /* speeds of a robot, at most (every robot: vx, vz, wz) */
 #define PAPER_SIM_CASE2_NMPC_NXI 3    /* observer speeds: vx, vz, wz */
 #define PAPER_SIM_CASE2_NMPC_N 20      /* horizon (stages) */
 #define PAPER_SIM_CASE2_NMPC_MNX (PAPER_SIM_CASE2_NMPC_M * PAPER_SIM_CASE2_NMPC_NX)   /* team state */
-#define PAPER_SIM_CASE2_NMPC_MNU (PAPER_SIM_CASE2_NMPC_M * PAPER_SIM_CASE2_NMPC_NU)   /* team controls */
-#define PAPER_SIM_CASE2_NMPC_NBLK (PAPER_SIM_CASE2_NMPC_N * PAPER_SIM_CASE2_NMPC_NU)  /* condensed variables of one robot */
-#define PAPER_SIM_CASE2_NMPC_NV (PAPER_SIM_CASE2_NMPC_M * PAPER_SIM_CASE2_NMPC_NBLK)  /* condensed control variables */
+#define PAPER_SIM_CASE2_NMPC_MNU 9   /* team controls */
+#define PAPER_SIM_CASE2_NMPC_NBLK (PAPER_SIM_CASE2_NMPC_N * PAPER_SIM_CASE2_NMPC_NU)  /* condensed variables of one robot, at most */
+#define PAPER_SIM_CASE2_NMPC_NV (PAPER_SIM_CASE2_NMPC_N * PAPER_SIM_CASE2_NMPC_MNU)  /* condensed control variables */
 #define PAPER_SIM_CASE2_NMPC_NCS 6    /* collision rows per stage */
 #define PAPER_SIM_CASE2_NMPC_NC (PAPER_SIM_CASE2_NMPC_N * PAPER_SIM_CASE2_NMPC_NCS)   /* collision rows, stages 1..N */
 #define PAPER_SIM_CASE2_NMPC_NS 0    /* slacks (hard constraints) */
@@ -175,6 +181,7 @@ double paper_sim_case2_nmpc_feedback_time(paper_sim_case2_nmpc const *ws);
 #define PAPER_SIM_CASE2_WS_M PAPER_SIM_CASE2_NMPC_M
 #define PAPER_SIM_CASE2_WS_NX PAPER_SIM_CASE2_NMPC_NX
 #define PAPER_SIM_CASE2_WS_NU PAPER_SIM_CASE2_NMPC_NU
+#define PAPER_SIM_CASE2_WS_MNU PAPER_SIM_CASE2_NMPC_MNU
 #define PAPER_SIM_CASE2_WS_NXI PAPER_SIM_CASE2_NMPC_NXI
 #define PAPER_SIM_CASE2_WS_N PAPER_SIM_CASE2_NMPC_N
 #define PAPER_SIM_CASE2_WS_NCS PAPER_SIM_CASE2_NMPC_NCS
@@ -185,6 +192,7 @@ double paper_sim_case2_nmpc_feedback_time(paper_sim_case2_nmpc const *ws);
 #define PAPER_SIM_CASE2_QS_M PAPER_SIM_CASE2_NMPC_M
 #define PAPER_SIM_CASE2_QS_NX PAPER_SIM_CASE2_NMPC_NX
 #define PAPER_SIM_CASE2_QS_NU PAPER_SIM_CASE2_NMPC_NU
+#define PAPER_SIM_CASE2_QS_NV PAPER_SIM_CASE2_NMPC_NV
 #define PAPER_SIM_CASE2_QS_N PAPER_SIM_CASE2_NMPC_N
 #define PAPER_SIM_CASE2_QS_NR PAPER_SIM_CASE2_NMPC_NR
 #define PAPER_SIM_CASE2_QS_NW PAPER_SIM_CASE2_NMPC_NW

@@ -22,7 +22,30 @@
  * and the void getters then do nothing, the others give NaN, 0 or TWENTY_CROSSING_NULL_ARGUMENT); any
  * other pointer may be NULL only where its call says so.
  *
- * Team vectors are robot-major (M*NX states, M*NU controls); plans stage-major. The algorithm:
+ * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
+ * in the team's state space (x, y, z, phi; a state a robot lacks, a ground robot's z, is 0); team controls (MNU) each
+ * robot's own speeds in turn:
+ *     R1: vx, vz, wz at 0
+ *     R2: vx, vz, wz at 3
+ *     R3: vx, vz, wz at 6
+ *     R4: vx, vz, wz at 9
+ *     R5: vx, vz, wz at 12
+ *     R6: vx, vz, wz at 15
+ *     R7: vx, vz, wz at 18
+ *     R8: vx, vz, wz at 21
+ *     R9: vx, vz, wz at 24
+ *     R10: vx, vz, wz at 27
+ *     R11: vx, vz, wz at 30
+ *     R12: vx, vz, wz at 33
+ *     R13: vx, vz, wz at 36
+ *     R14: vx, vz, wz at 39
+ *     R15: vx, vz, wz at 42
+ *     R16: vx, vz, wz at 45
+ *     R17: vx, vz, wz at 48
+ *     R18: vx, vz, wz at 51
+ *     R19: vx, vz, wz at 54
+ *     R20: vx, vz, wz at 57
+ * The algorithm:
  * twenty_crossing_nmpc.inc (real time), twenty_crossing_condense.inc, twenty_crossing_nmpc_converged.inc (iterated mode). */
 #ifndef TWENTY_CROSSING_NMPC_H
 #define TWENTY_CROSSING_NMPC_H
@@ -38,13 +61,13 @@ extern "C" {
 
 #define TWENTY_CROSSING_NMPC_M 20      /* observed robots */
 #define TWENTY_CROSSING_NMPC_NX 4     /* states per robot: x, y, z, phi */
-#define TWENTY_CROSSING_NMPC_NU 3     /* speeds per robot: vx, vz, wz */
+#define TWENTY_CROSSING_NMPC_NU 3     /* speeds of a robot, at most (every robot: vx, vz, wz) */
 #define TWENTY_CROSSING_NMPC_NXI 3    /* observer speeds: vx, vz, wz */
 #define TWENTY_CROSSING_NMPC_N 20      /* horizon (stages) */
 #define TWENTY_CROSSING_NMPC_MNX (TWENTY_CROSSING_NMPC_M * TWENTY_CROSSING_NMPC_NX)   /* team state */
-#define TWENTY_CROSSING_NMPC_MNU (TWENTY_CROSSING_NMPC_M * TWENTY_CROSSING_NMPC_NU)   /* team controls */
-#define TWENTY_CROSSING_NMPC_NBLK (TWENTY_CROSSING_NMPC_N * TWENTY_CROSSING_NMPC_NU)  /* condensed variables of one robot */
-#define TWENTY_CROSSING_NMPC_NV (TWENTY_CROSSING_NMPC_M * TWENTY_CROSSING_NMPC_NBLK)  /* condensed control variables */
+#define TWENTY_CROSSING_NMPC_MNU 60   /* team controls */
+#define TWENTY_CROSSING_NMPC_NBLK (TWENTY_CROSSING_NMPC_N * TWENTY_CROSSING_NMPC_NU)  /* condensed variables of one robot, at most */
+#define TWENTY_CROSSING_NMPC_NV (TWENTY_CROSSING_NMPC_N * TWENTY_CROSSING_NMPC_MNU)  /* condensed control variables */
 #define TWENTY_CROSSING_NMPC_NCS 210    /* collision rows per stage */
 #define TWENTY_CROSSING_NMPC_NC (TWENTY_CROSSING_NMPC_N * TWENTY_CROSSING_NMPC_NCS)   /* collision rows, stages 1..N */
 #define TWENTY_CROSSING_NMPC_NS 0    /* slacks (hard constraints) */
@@ -175,6 +198,7 @@ double twenty_crossing_nmpc_feedback_time(twenty_crossing_nmpc const *ws);
 #define TWENTY_CROSSING_WS_M TWENTY_CROSSING_NMPC_M
 #define TWENTY_CROSSING_WS_NX TWENTY_CROSSING_NMPC_NX
 #define TWENTY_CROSSING_WS_NU TWENTY_CROSSING_NMPC_NU
+#define TWENTY_CROSSING_WS_MNU TWENTY_CROSSING_NMPC_MNU
 #define TWENTY_CROSSING_WS_NXI TWENTY_CROSSING_NMPC_NXI
 #define TWENTY_CROSSING_WS_N TWENTY_CROSSING_NMPC_N
 #define TWENTY_CROSSING_WS_NCS TWENTY_CROSSING_NMPC_NCS
@@ -185,6 +209,7 @@ double twenty_crossing_nmpc_feedback_time(twenty_crossing_nmpc const *ws);
 #define TWENTY_CROSSING_QS_M TWENTY_CROSSING_NMPC_M
 #define TWENTY_CROSSING_QS_NX TWENTY_CROSSING_NMPC_NX
 #define TWENTY_CROSSING_QS_NU TWENTY_CROSSING_NMPC_NU
+#define TWENTY_CROSSING_QS_NV TWENTY_CROSSING_NMPC_NV
 #define TWENTY_CROSSING_QS_N TWENTY_CROSSING_NMPC_N
 #define TWENTY_CROSSING_QS_NR TWENTY_CROSSING_NMPC_NR
 #define TWENTY_CROSSING_QS_NW TWENTY_CROSSING_NMPC_NW

@@ -69,9 +69,9 @@ extern "C" {
 #endif
 
 #define TWENTY_CROSSING_STATION_M 20     /* robots: R1, R2, R3, R4, R5, R6, R7, R8, R9, R10, R11, R12, R13, R14, R15, R16, R17, R18, R19, R20 */
-#define TWENTY_CROSSING_STATION_NX 4    /* states per robot */
-#define TWENTY_CROSSING_STATION_NU 3    /* speeds per robot */
-#define TWENTY_CROSSING_STATION_NY 3    /* measurements per robot */
+#define TWENTY_CROSSING_STATION_NX 4    /* states per robot: the team's state space (a state a robot lacks is 0) */
+#define TWENTY_CROSSING_STATION_NU 3    /* speeds per robot, at most (robot i's own first, then zeros) */
+#define TWENTY_CROSSING_STATION_NY 3    /* measurements per robot, at most (robot i's own first) */
 #define TWENTY_CROSSING_STATION_NXI 3   /* observer speeds */
 #define TWENTY_CROSSING_STATION_NCS 210   /* collision rows per stage */
 
@@ -144,12 +144,22 @@ double twenty_crossing_station_nmpc_preparation_time(twenty_crossing_station con
 twenty_crossing_nmpc *twenty_crossing_station_nmpc(twenty_crossing_station *st);
 /* cffi-end */
 
+/* Each robot's own sizes: its estimator's states NXR(i) and where its state l sits in the team's
+ * (STATE_SLOT), its speeds NUR(i) and their offset in the NMPC's team controls (UO), its
+ * measurements NYR(i). */
+#define TWENTY_CROSSING_STATION_NXR(i) TWENTY_CROSSING_STATION_NX
+#define TWENTY_CROSSING_STATION_STATE_SLOT(i, l) (l)
+#define TWENTY_CROSSING_STATION_NUR(i) TWENTY_CROSSING_STATION_NU
+#define TWENTY_CROSSING_STATION_UO(i) ((i) * TWENTY_CROSSING_STATION_NU)
+#define TWENTY_CROSSING_STATION_NYR(i) TWENTY_CROSSING_STATION_NY
+
 /* The workspace: the robots' estimators, the NMPC and the loop's own state (private fields,
  * laid out by twenty_crossing_station_workspace.inc). */
 #define TWENTY_CROSSING_WS_TYPE twenty_crossing_station_core
 #define TWENTY_CROSSING_WS_M TWENTY_CROSSING_STATION_M
 #define TWENTY_CROSSING_WS_NX TWENTY_CROSSING_STATION_NX
 #define TWENTY_CROSSING_WS_NU TWENTY_CROSSING_STATION_NU
+#define TWENTY_CROSSING_WS_MNU TWENTY_CROSSING_NMPC_MNU
 #define TWENTY_CROSSING_WS_NCS TWENTY_CROSSING_STATION_NCS
 #include "twenty_crossing_station_workspace.inc"
 

@@ -1,7 +1,8 @@
 /* The station's own state (besides its robots' estimators and its NMPC), for the dimensions the
  * including header defines:
  *   TWENTY_CROSSING_WS_TYPE     the struct's tag
- *   TWENTY_CROSSING_WS_M, TWENTY_CROSSING_WS_NX, TWENTY_CROSSING_WS_NU   robots, states and speeds per robot
+ *   TWENTY_CROSSING_WS_M, TWENTY_CROSSING_WS_NX, TWENTY_CROSSING_WS_NU   robots, the team's states, the most speeds of a robot
+ *   TWENTY_CROSSING_WS_MNU      the NMPC's team controls (each robot's own speeds)
  *   TWENTY_CROSSING_WS_NCS      collision rows per stage
  * Included once by the station's generated header; the parameters are undefined at the end. */
 struct TWENTY_CROSSING_WS_TYPE {
@@ -15,6 +16,7 @@ struct TWENTY_CROSSING_WS_TYPE {
     double P[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];  /* each robot's covariance */
     int has_covariance;        /* P belongs to x (estimators, or given with external states) */
     double u[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NU];              /* the commands of the last step */
+    double un[TWENTY_CROSSING_WS_MNU];                       /* ... as the NMPC's team controls */
     double row_distance[TWENTY_CROSSING_WS_NCS + 1];         /* distances the collision rows keep */
     double plan[TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NX];           /* scratch: the plan's predicted state */
     /* settings */
@@ -39,4 +41,5 @@ struct TWENTY_CROSSING_WS_TYPE {
 #undef TWENTY_CROSSING_WS_M
 #undef TWENTY_CROSSING_WS_NX
 #undef TWENTY_CROSSING_WS_NU
+#undef TWENTY_CROSSING_WS_MNU
 #undef TWENTY_CROSSING_WS_NCS

@@ -8,7 +8,7 @@ from __future__ import annotations
 import numpy as np
 
 from ..loop import Log
-from ..model import team_models
+from ..model import spec_layout, team_layout, team_models
 from ..study.metrics import results
 
 LINK_KEYS = ("sent", "dropped", "received", "late", "ignored_silent", "refused", "undelivered")
@@ -16,10 +16,13 @@ LINK_KEYS = ("sent", "dropped", "received", "late", "ignored_silent", "refused",
 
 def field_log(spec, station: dict, robots: dict[str, dict]) -> Log:
     models = team_models(spec)
+    lay = team_layout(models)   # the robots' own states into the team's state space
     steps, dt = spec.steps, spec.dt
     t = np.arange(steps + 1) * dt
-    x_true = np.stack([np.asarray(robots[m.name]["x"], dtype=float) for m in models], axis=1)
-    x_ref = np.array([[np.array(m.reference(tk)[0]).ravel() for m in models] for tk in t])
+    x_true = np.stack([lay.lift(i, np.asarray(robots[m.name]["x"], dtype=float))
+                       for i, m in enumerate(models)], axis=1)
+    x_ref = np.array([[lay.lift(i, np.array(m.reference(tk)[0]).ravel())
+                       for i, m in enumerate(models)] for tk in t])
     log = Log(spec, spec.estimator.kind, "nmpc", "field", t, x_true=x_true,
               x_est=np.asarray(station["x_est"], dtype=float),
               P_est=np.asarray(station["P_est"], dtype=float), x_ref=x_ref,
@@ -78,7 +81,7 @@ def lost_robots(spec, station: dict, log: Log) -> dict[str, list[dict]]:
     and how close the other robots' true positions came to that position and to the lost
     robot's true position during the episode."""
     names = [r.name for r in spec.observed]
-    pos = [i for i, s in enumerate(team_models(spec)[0].states) if s != "phi"]
+    pos = list(spec_layout(spec).position)
     out: dict[str, list[dict]] = {}
     events = station["lost_events"]
     dt = spec.dt

@@ -131,15 +131,15 @@ def station_inputs(k: int, data: dict, models, lost: dict[str, bool], xi_newest=
     would make the estimate of a robot nothing measures wander): it is predicted standing
     where it was last known. At the first sample the odometry is zero (unused)."""
     M, m0 = len(models), models[0]
-    y = np.zeros((M, m0.ny))
+    y = np.zeros((M, max(m.ny for m in models)))   # each robot's own first (model.TeamLayout)
     y_valid = np.zeros(M, dtype=bool)
-    u = np.zeros((M, m0.nu))
+    u = np.zeros((M, max(m.nu for m in models)))
     xi = np.zeros((M, m0.nxi))
     odo_valid = np.ones(M, dtype=bool)
     for i, m in enumerate(models):
         msg = data.get(Y + m.name)
         if msg is not None:
-            y[i] = [msg.range, msg.bearing, msg.elevation][:m.ny]
+            y[i, :m.ny] = [msg.range, msg.bearing, msg.elevation][:m.ny]
             y_valid[i] = True
     if k == 0:
         return y, y_valid, u, xi, odo_valid
@@ -153,7 +153,7 @@ def station_inputs(k: int, data: dict, models, lost: dict[str, bool], xi_newest=
         if lost[m.name]:
             xi[i] = np.zeros(m0.nxi) if xi_planned is None else xi_planned
         elif msg is not None and observer is not None:
-            u[i] = topics.speeds(m.speeds, msg.twist.twist)
+            u[i, :m.nu] = topics.speeds(m.speeds, msg.twist.twist)
             xi[i] = observer
         else:
             odo_valid[i] = False
@@ -163,7 +163,7 @@ def station_inputs(k: int, data: dict, models, lost: dict[str, bool], xi_newest=
 def main(config_path: str) -> None:
     from pathlib import Path
 
-    from ..model import team_models
+    from ..model import team_layout, team_models
     from ..runtime.package import Package
     from ..spec import load_spec
     from .clock import TeamClock
@@ -176,7 +176,8 @@ def main(config_path: str) -> None:
     spec = load_spec(cfg["spec_path"])
     models = team_models(spec)
     names = [m.name for m in models]
-    M, nx = len(models), models[0].nx
+    layout = team_layout(models)
+    M, nx = len(models), layout.nx
     seed, dt, steps = int(cfg["seed"]), float(cfg["dt"]), int(cfg["steps"])
     window, timeout = float(cfg["window_s"]), float(cfg["timeout_s"])
     faults = LinkFaults(**cfg["faults"])
@@ -203,7 +204,7 @@ def main(config_path: str) -> None:
 
     x_est = np.zeros((steps + 1, M, nx))
     P_est = np.zeros((steps + 1, M, nx, nx))
-    u_log = np.zeros((steps, M, models[0].nu))
+    u_log = np.zeros((steps, M, layout.nu_max))
     est_status = np.zeros((steps + 1, M), dtype=int)
     ctrl_status = np.zeros(steps, dtype=int)
     times = {n: np.zeros(steps) for n in ("feedback", "preparation", "total")}
@@ -250,7 +251,7 @@ def main(config_path: str) -> None:
         if k < steps:
             u = station.step(t_k, y, y_valid, u_odo, xi_odo, odometry_valid=odo_valid)
             for i, m in enumerate(models):
-                links[i].send(topics.twist(m.speeds, u[i]), deadline=t_k + dt)
+                links[i].send(topics.twist(m.speeds, u[i][:m.nu]), deadline=t_k + dt)
             u_log[k] = u
         else:
             station.estimate(y, y_valid, u_odo, xi_odo, odometry_valid=odo_valid)

@@ -7,7 +7,7 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ..model import RobotModel
+from ..model import RobotModel, team_layout
 
 PLANT_SUBSTEPS = 10
 PLANTS = ("model", "exact")
@@ -30,10 +30,14 @@ def plant_step_function(model: RobotModel, plant: str = "exact") -> ca.Function:
 
 
 class TeamPlant:
-    """Every robot's plant, stepped together: x (M, nx), u (M, nu), xi (nxi)."""
+    """Every robot's plant, stepped together: x (M, nx) in the team's state space, u (M, nu) each
+    robot's own speeds first, xi (nxi)."""
 
     def __init__(self, models: list[RobotModel], plant: str = "model"):
         self._steps = [plant_step_function(m, plant) for m in models]
+        self._models, self._layout = models, team_layout(models)
 
     def step(self, x: np.ndarray, u: np.ndarray, xi: np.ndarray) -> np.ndarray:
-        return np.array([np.array(f(x[i], u[i], xi)).ravel() for i, f in enumerate(self._steps)])
+        lay = self._layout
+        return np.array([lay.lift(i, np.array(f(lay.own(i, x[i]), u[i][:m.nu], xi)).ravel())
+                         for i, (f, m) in enumerate(zip(self._steps, self._models, strict=True))])

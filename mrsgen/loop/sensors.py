@@ -17,7 +17,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from ..model import RobotModel
+from ..model import RobotModel, pad_rows, team_layout
 from ..problems.base import measurement_sigmas, odometry_sigmas
 from ..spec import Spec
 
@@ -72,12 +72,14 @@ class RobotSensors:
 class TeamSensors:
     """sample(x (M, nx), u (M, nu), xi) -> y (M, ny), u_odo (M, nu), xi_odo (M, nxi), drawn robot
     by robot (its measurement, then its odometry); without u, xi (the first sample) only y.
-    The noise of the last sample is kept in `last_noise` (y, u, xi; zero odometry noise at the
-    first sample)."""
+    Team arrays as model.TeamLayout: states in the team's space, a robot's own speeds and
+    measurements first in its row. The noise of the last sample is kept in `last_noise` (y, u,
+    xi; zero odometry noise at the first sample)."""
 
     def __init__(self, spec: Spec, models: list[RobotModel], rng: np.random.Generator,
                  measurement_sigma: tuple[float, ...] | None = None):
         self.robots = [RobotSensors(spec, m, rng, measurement_sigma) for m in models]
+        self.layout = team_layout(models)
         self.last_noise: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
 
     def draw(self, odometry: bool = True) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -92,18 +94,22 @@ class TeamSensors:
                 a, b = np.zeros(robot.model.nu), np.zeros(robot.model.nxi)
             nu.append(a)
             nxi.append(b)
-        return np.array(ny), np.array(nu), np.array(nxi)
+        lay = self.layout
+        return pad_rows(ny, lay.ny_max), pad_rows(nu, lay.nu_max), np.array(nxi)
 
     def apply(self, noise, x: np.ndarray, u: np.ndarray | None = None,
               xi: np.ndarray | None = None):
         """What the sensors report of the team x (and of the speeds u, xi applied over the last
         sample) with a sample's noise."""
         ny, nu, nxi = noise
-        y = np.array([r.measure(x[i], ny[i]) for i, r in enumerate(self.robots)])
+        lay = self.layout
+        y = pad_rows([r.measure(lay.own(i, x[i]), ny[i][:r.model.ny])
+                     for i, r in enumerate(self.robots)], lay.ny_max)
         if u is None:
             return y, None, None
-        odo = [r.odometry(u[i], xi, (nu[i], nxi[i])) for i, r in enumerate(self.robots)]
-        return y, np.array([o[0] for o in odo]), np.array([o[1] for o in odo])
+        odo = [r.odometry(u[i][:r.model.nu], xi, (nu[i][:r.model.nu], nxi[i]))
+               for i, r in enumerate(self.robots)]
+        return y, pad_rows([o[0] for o in odo], lay.nu_max), np.array([o[1] for o in odo])
 
     def sample(self, x: np.ndarray, u: np.ndarray | None = None, xi: np.ndarray | None = None):
         self.last_noise = self.draw(odometry=u is not None)

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..model import initial_team_state, team_models
+from ..model import initial_team_state, team_layout, team_models
 from ..spec import Spec
 from .faults import FaultInjector, Faults
 from .noise import Noise, write_noise
@@ -71,7 +71,8 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     from tqdm import tqdm
 
     models = team_models(spec)
-    M, nx, nu = len(models), models[0].nx, models[0].nu
+    layout = team_layout(models)
+    M, nx, nu, ny = len(models), layout.nx, layout.nu_max, layout.ny_max
     rng = np.random.default_rng(seed)
     sensors = TeamSensors(spec, models, rng, measurement_sigma)
     injector = FaultInjector(faults or Faults(), models, seed)
@@ -94,7 +95,7 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     ctrl_status = np.zeros(steps, dtype=int)
     u_odo, xi_odo = np.zeros((M, nu)), np.zeros((M, models[0].nxi))
     u, xi_prev = np.zeros((M, nu)), None
-    inputs = {"y": np.zeros((steps + 1, M, models[0].ny)),
+    inputs = {"y": np.zeros((steps + 1, M, ny)),
               "u_odometry": np.zeros((steps + 1, M, nu)),
               "xi_odometry": np.zeros((steps + 1, M, models[0].nxi)),
               "y_valid": np.ones((steps + 1, M), dtype=bool),
@@ -122,7 +123,8 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
             log.x_est[k] = x
         else:
             log.x_est[k], log.P_est[k] = station.estimates()
-        log.x_ref[k] = np.array([np.array(m.reference(t[k])[0]).ravel() for m in models])
+        log.x_ref[k] = np.array([layout.lift(i, np.array(m.reference(t[k])[0]).ravel())
+                                 for i, m in enumerate(models)])
         est_status[k] = [station.estimator_status(i) for i in range(M)]
         if k == steps:
             break

@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import casadi as ca
 import numpy as np
 
-from ..model import RobotModel
+from ..model import RobotModel, pad_rows
 from ..problems.base import odometry_sigmas
 from ..spec import Spec
 from .plant import plant_step_function
@@ -55,10 +55,14 @@ def open_loop(spec: Spec, model: RobotModel, x0: np.ndarray, rng: np.random.Gene
 
 def team_inputs(trajectories: list[Trajectory], k: int) -> tuple[np.ndarray, ...]:
     """What a station gets at sample k from the robots' runs: y (M, ny), u_odometry (M, nu),
-    xi_odometry (M, nxi) of the last sample (zeros at the first)."""
-    y = np.array([t.y[k] for t in trajectories])
+    xi_odometry (M, nxi) of the last sample (zeros at the first); each robot's own first in
+    its row, zeros after (model.TeamLayout)."""
+    ny = max(t.y.shape[1] for t in trajectories)
+    nu = max(t.u_odo.shape[1] for t in trajectories)
+    y = pad_rows([t.y[k] for t in trajectories], ny)
     if k == 0:
-        return (y, np.zeros((len(trajectories),) + trajectories[0].u_odo.shape[1:]),
+        return (y, np.zeros((len(trajectories), nu)),
                 np.zeros((len(trajectories),) + trajectories[0].xi_odo.shape[1:]))
-    return (y, np.array([t.u_odo[k - 1] for t in trajectories]),
+    return (y, pad_rows([t.u_odo[k - 1] for t in trajectories], nu),
             np.array([t.xi_odo[k - 1] for t in trajectories]))
+

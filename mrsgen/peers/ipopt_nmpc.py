@@ -11,36 +11,47 @@ from __future__ import annotations
 import casadi as ca
 import numpy as np
 
-from ..model import collision_pairs, observer_constraint, pair_constraint, team_models, wrap
+from ..model import (
+    collision_pairs,
+    lifted_discrete,
+    observer_constraint,
+    pair_constraint,
+    team_layout,
+    team_models,
+    wrap,
+)
 from ..problems.nmpc import SOFT_QUADRATIC, nmpc_problem, turn_price
 from ..spec import Spec, load_spec
 
 
 class IpoptNmpc:
+    """Team vectors as the generated NMPC's: states in the team's state space (M*nx), controls
+    each robot's own speeds in turn (mnu)."""
+
     def __init__(self, spec: Spec | str, tol: float = 1e-8, print_level: int = 0,
                  max_iter: int = 500):
         if not isinstance(spec, Spec):
             spec = load_spec(spec)
         self.spec, self.tol = spec, tol
         self.models = models = team_models(spec)
+        self.layout = layout = team_layout(models)
         m0 = models[0]
-        self.M, self.nx, self.nu, self.N = len(models), m0.nx, m0.nu, spec.controller.horizon
-        self.dt = spec.dt
-        M, nx, nu, N = self.M, self.nx, self.nu, self.N
-        col = spec.controller.collision
         ir = nmpc_problem(spec, models)
+        self.M, self.nx, self.mnu, self.N = len(models), layout.nx, ir.mnu, spec.controller.horizon
+        self.uo, self.nu_of = ir.u_offsets, ir.nu_of
+        self.dt = spec.dt
+        M, nx, mnu, N = self.M, self.nx, self.mnu, self.N
+        col = spec.controller.collision
         Q, P, R = np.array(ir.Q), np.array(ir.P), np.array(ir.R)
         self.soft = bool(col is not None and col.mode == "soft")
 
         X = ca.SX.sym("X", M * nx, N + 1)
-        U = ca.SX.sym("U", M * nu, N)
+        U = ca.SX.sym("U", mnu, N)
         x0 = ca.SX.sym("x0", M * nx)
         Xr = ca.SX.sym("Xr", M * nx, N + 1)
-        Ur = ca.SX.sym("Ur", M * nu, N)
+        Ur = ca.SX.sym("Ur", mnu, N)
         Xi = ca.SX.sym("Xi", m0.nxi, N)
-        xs, us, xis = m0.symbols()
-        steps = [ca.Function(f"f{i}", [xs, us, xis], [m.discrete(xs, us, xis)])
-                 for i, m in enumerate(models)]
+        steps = [lifted_discrete(m, layout, i) for i, m in enumerate(models)]
         J = 0
         g = [X[:, 0] - x0]
         lbg, ubg = [0.0] * (M * nx), [0.0] * (M * nx)
@@ -48,23 +59,24 @@ class IpoptNmpc:
         for k in range(N):
             for i in range(M):
                 xi_k = X[i * nx:(i + 1) * nx, k]
-                ui = U[i * nu:(i + 1) * nu, k]
-                eu = ui - Ur[i * nu:(i + 1) * nu, k]
-                J += ca.sum1(R * eu**2)
-                g.append(steps[i](xi_k, ui, Xi[:, k]) - X[i * nx:(i + 1) * nx, k + 1])
+                us = slice(self.uo[i], self.uo[i] + self.nu_of[i])
+                eu = U[us, k] - Ur[us, k]
+                J += ca.sum1(R[us] * eu**2)
+                g.append(steps[i](xi_k, U[us, k], Xi[:, k]) - X[i * nx:(i + 1) * nx, k + 1])
                 lbg += [0.0] * nx
                 ubg += [0.0] * nx
+        head = layout.heading
         for k in range(1, N + 1):
             W = P if k == N else Q
             for i in range(M):
                 e = X[i * nx:(i + 1) * nx, k] - Xr[i * nx:(i + 1) * nx, k]
-                e = ca.vertcat(*[wrap(e[j]) if j == m0.heading else e[j] for j in range(nx)])
-                J += ca.sum1(W * e**2)
+                e = ca.vertcat(*[wrap(e[j]) if j == head else e[j] for j in range(nx)])
+                J += ca.sum1(W[i * nx:(i + 1) * nx] * e**2)
                 if k == N and ir.turn_price[i][3] > 0:  # the turn's price c(v) |e|^3
-                    c = turn_price(ir.turn_price[i], Ur[i * nu + ir.forward_speed, N - 1])
-                    J += c * ca.fabs(e[m0.heading]) ** 3
+                    c = turn_price(ir.turn_price[i], Ur[self.uo[i] + ir.forward_speed, N - 1])
+                    J += c * ca.fabs(e[head]) ** 3
             if col is not None:
-                pos = list(m0.position)
+                pos = list(layout.position)
                 p = [X[i * nx:(i + 1) * nx, k][pos] for i in range(M)]
                 for a, b in collision_pairs(M):
                     hs.append(pair_constraint(p[a], p[b], col.robot_radius))
@@ -90,10 +102,12 @@ class IpoptNmpc:
                 "ipopt.max_iter": max_iter, "ipopt.sb": "yes"}
         self.solver = ca.nlpsol("nmpc_ipopt", "ipopt", nlp, opts)
         self.lbg, self.ubg = np.array(lbg), np.array(ubg)
-        lo = np.array([r.limits[n][0] for r in spec.observed for n in m0.speeds])
-        hi = np.array([r.limits[n][1] for r in spec.observed for n in m0.speeds])
+        lo = np.array([r.limits[n][0] for r, m in zip(spec.observed, models, strict=True)
+                       for n in m.speeds])
+        hi = np.array([r.limits[n][1] for r, m in zip(spec.observed, models, strict=True)
+                       for n in m.speeds])
         self.u_min, self.u_max = lo, hi
-        nX, nU = M * nx * (N + 1), M * nu * N
+        nX, nU = M * nx * (N + 1), mnu * N
         self.nX, self.nU = nX, nU
         self.lbx = np.concatenate([np.full(nX, -np.inf), np.tile(lo, N), np.zeros(self.ns)])
         self.ubx = np.concatenate([np.full(nX, np.inf), np.tile(hi, N), np.full(self.ns, np.inf)])
@@ -103,17 +117,17 @@ class IpoptNmpc:
         self.last_time_s = 0.0
 
     def horizon_data(self, t: float):
-        M, N, dt = self.M, self.N, self.dt
-        Xr = np.zeros((M * self.nx, N + 1))
-        Ur = np.zeros((M * self.nu, N))
+        M, N, dt, nx = self.M, self.N, self.dt, self.nx
+        Xr = np.zeros((M * nx, N + 1))
+        Ur = np.zeros((self.mnu, N))
         Xi = np.zeros((self.models[0].nxi, N))
         for k in range(N + 1):
             tk = t + k * dt
             for i, m in enumerate(self.models):
                 xr, ur = m.reference(tk)
-                Xr[i * self.nx:(i + 1) * self.nx, k] = np.array(xr).ravel()
+                Xr[i * nx:(i + 1) * nx, k] = self.layout.lift(i, np.array(xr).ravel())
                 if k < N:
-                    Ur[i * self.nu:(i + 1) * self.nu, k] = np.array(ur).ravel()
+                    Ur[self.uo[i]:self.uo[i] + self.nu_of[i], k] = np.array(ur).ravel()
             if k < N:
                 Xi[:, k] = np.array(self._obs(tk)).ravel()
         return Xr, Ur, Xi
@@ -124,11 +138,12 @@ class IpoptNmpc:
         U = np.clip(Ur, self.u_min[:, None], self.u_max[:, None])
         X = np.zeros((self.M * self.nx, self.N + 1))
         X[:, 0] = np.asarray(x_team, dtype=float).ravel()
-        nx, nu = self.nx, self.nu
+        nx = self.nx
         for k in range(self.N):
             for i in range(self.M):
+                us = slice(self.uo[i], self.uo[i] + self.nu_of[i])
                 X[i * nx:(i + 1) * nx, k + 1] = np.array(self._steps[i](
-                    X[i * nx:(i + 1) * nx, k], U[i * nu:(i + 1) * nu, k], Xi[:, k])).ravel()
+                    X[i * nx:(i + 1) * nx, k], U[us, k], Xi[:, k])).ravel()
         return X, U
 
     def solve(self, x_team, t: float, warm: bool = True, shift: int = 1) -> dict:
@@ -155,7 +170,7 @@ class IpoptNmpc:
         stats = self.solver.stats()
         w = np.array(sol["x"]).ravel()
         X = w[:self.nX].reshape((self.M * self.nx, self.N + 1), order="F")
-        U = w[self.nX:self.nX + self.nU].reshape((self.M * self.nu, self.N), order="F")
+        U = w[self.nX:self.nX + self.nU].reshape((self.mnu, self.N), order="F")
         S = w[self.nX + self.nU:]
         self._prev = (X, U, S)
         self.last_time_s = float(stats.get("t_wall_total", stats.get("t_wall_nmpc_ipopt", 0.0)))

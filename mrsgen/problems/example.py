@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from ..model import initial_team_state, team_models
+from ..model import initial_team_state, team_layout, team_models
 from ..spec import Spec
 from .base import measurement_sigmas, odometry_sigmas
 
@@ -47,14 +47,14 @@ class ExampleProblem:
 
 def example_problem(spec: Spec) -> ExampleProblem:
     models = team_models(spec)
-    m0 = models[0]
+    layout = team_layout(models)
     meas, speed, observer, mask = [], [], [], []
-    for m in models:
-        meas += measurement_sigmas(spec.sensors, m.kind)
+    for m in models:   # each robot's row: its own first, zeros after (the station's strides)
+        meas += _padded(measurement_sigmas(spec.sensors, m.kind), layout.ny_max)
         odo = odometry_sigmas(spec, m.speeds, m.observer_speeds)
-        speed += odo[:m.nu]
+        speed += _padded(odo[:m.nu], layout.nu_max)
         observer += odo[m.nu:]
-        mask += [int(i in m.angle_measurements) for i in range(m.ny)]
+        mask += _padded([int(i in m.angle_measurements) for i in range(m.ny)], layout.ny_max)
     col = spec.controller.collision
     steps = spec.steps
     end = steps * spec.dt
@@ -65,9 +65,13 @@ def example_problem(spec: Spec) -> ExampleProblem:
         initial=tuple(float(v) for v in initial_team_state(spec).ravel()),
         measurement_sigma=tuple(map(float, meas)), speed_sigma=tuple(map(float, speed)),
         observer_sigma=tuple(map(float, observer)), angle_mask=tuple(mask),
-        positions=tuple(m0.position), heading=m0.heading,
+        positions=layout.position, heading=layout.heading,
         skip_s=min(SKIP_S, end / 2), steady_s=end * 2 / 3,   # the last third
         pair_distance=2 * col.robot_radius if col else 0.0,
         observer_distance=col.robot_radius + col.observer_radius if col else 0.0,
         default_estimate=spec.estimator.kind,
     )
+
+
+def _padded(values, width: int) -> list:
+    return list(values) + [0] * (width - len(values))

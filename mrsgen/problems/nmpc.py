@@ -24,10 +24,12 @@ from ..model import (
     RobotModel,
     collision_pairs,
     initial_team_state,
+    lifted_discrete,
     observer_constraint,
     pair_constraint,
+    team_layout,
 )
-from ..spec import Spec
+from ..spec import Spec, robot_weights
 from .base import CFunction
 
 QP_INF = 1e20
@@ -72,20 +74,21 @@ class NmpcProblem:
     template: ClassVar[str] = "nmpc"
     prefix: str
     robots: tuple[str, ...]
-    states: tuple[str, ...]
-    speeds: tuple[str, ...]
+    states: tuple[str, ...]            # the team's state space (model.TeamLayout)
+    speeds: tuple[str, ...]            # the team's speeds united (each robot has some)
+    robot_speeds: tuple[tuple[str, ...], ...]   # each robot's own speeds
     observer_speeds: tuple[str, ...]
     M: int
     nx: int
-    nu: int
+    nu: int                            # the most speeds of a robot (the stride of B's slots)
     nxi: int
     N: int
     dt: float
-    Q: tuple[float, ...]
-    R: tuple[float, ...]
-    P: tuple[float, ...]
+    Q: tuple[float, ...]      # M*nx, robot-major (0 on a state a robot lacks)
+    R: tuple[float, ...]      # mnu: each robot's own speeds in turn
+    P: tuple[float, ...]      # M*nx
     heading: int
-    u_min: tuple[float, ...]  # M*nu, robot-major
+    u_min: tuple[float, ...]  # mnu
     u_max: tuple[float, ...]
     rows: tuple[NmpcRow, ...]  # the collision rows of one stage (stages 1..N repeat them)
     robot_radius: float
@@ -119,6 +122,24 @@ class NmpcProblem:
     max_qp_cap: ClassVar[int] = MAX_QP_CAP
 
     @property
+    def nu_of(self) -> tuple[int, ...]:
+        return tuple(len(s) for s in self.robot_speeds)
+
+    @property
+    def u_offsets(self) -> tuple[int, ...]:
+        """Where each robot's speeds start in a team control vector."""
+        return tuple(sum(self.nu_of[:i]) for i in range(self.M))
+
+    @property
+    def mnu(self) -> int:
+        return sum(self.nu_of)
+
+    @property
+    def uniform(self) -> bool:
+        """Every robot has the same speeds: the C indexes them by arithmetic, not by table."""
+        return len(set(self.robot_speeds)) == 1
+
+    @property
     def a_rows(self) -> tuple[tuple[int, ...], ...]:
         """Columns of the nonzeros of each row of A (for A X)."""
         return tuple(tuple(c for r, c in self.a_nonzeros if r == i) for i in range(self.nx))
@@ -145,7 +166,7 @@ class NmpcProblem:
     @property
     def nv(self) -> int:
         """Control variables of the condensed QP."""
-        return self.M * self.N * self.nu
+        return self.N * self.mnu
 
     @property
     def ns(self) -> int:
@@ -159,7 +180,7 @@ class NmpcProblem:
     @property
     def block_sizes(self) -> tuple[int, ...]:
         """The QP Hessian's blocks: one per robot, then one 1x1 block per slack."""
-        return (self.N * self.nu,) * self.M + (1,) * self.ns
+        return tuple(self.N * n for n in self.nu_of) + (1,) * self.ns
 
     @property
     def row_a(self) -> tuple[int, ...]:
@@ -204,18 +225,19 @@ def default_qp_cap(nq: int) -> int:
 def turn_prices(spec: Spec, models: list[RobotModel]) -> tuple[tuple[float, ...], ...]:
     """Per robot (A, B, D, U) of the turn's price c(v) = D v^2 / (U - v) + (A + B v) / pi^2
     (v: the reference's forward speed at stage N): A = R_w w_max / dt, B = R_v U / (w_max dt),
-    D = Q_p U / (3 dt w_max^3). Zeros for holonomic robots and formulation "paper"."""
+    D = Q_p U / (3 dt w_max^3), from the robot's own weights. Zeros for holonomic robots and
+    formulation "paper"."""
     ctrl = spec.controller
-    speeds = models[0].speeds
-    q_pos = sum(ctrl.Q[i] for i in models[0].position) / len(models[0].position)
-    r_v, r_w = ctrl.R[speeds.index("vx")], ctrl.R[speeds.index("wz")]
     prices = []
-    for robot in spec.observed:
+    for robot, model in zip(spec.observed, models, strict=True):
         w_max = max(abs(v) for v in robot.limits["wz"])
         u_max = robot.limits["vx"][1]
         if ctrl.formulation != "reach" or robot.holonomic or w_max <= 0 or u_max <= 0:
             prices.append((0.0, 0.0, 0.0, 0.0))
             continue
+        q, r = robot_weights(spec, robot)
+        q_pos = sum(q[i] for i in model.position) / len(model.position)
+        r_v, r_w = r[model.speeds.index("vx")], r[model.speeds.index("wz")]
         dt = spec.dt
         prices.append((r_w * w_max / dt, r_v * u_max / (w_max * dt),
                        q_pos * u_max / (3.0 * dt * w_max**3), u_max))
@@ -234,33 +256,35 @@ def position_box(spec: Spec, models: list[RobotModel]) -> float:
     """BOX_SCALE * the team's extent + BOX_MARGIN (m): the extent is the farthest position of
     the references at the samples of the spec's duration and of the initial states."""
     times = ca.DM(np.arange(spec.steps + 1) * spec.dt).T
-    pos = list(models[0].position)
-    extent = float(np.abs(initial_team_state(spec)[:, pos]).max())
+    extent = float(np.abs(initial_team_state(spec)[:, list(team_layout(models).position)]).max())
     for model in models:
         xr = np.array(model.reference.map(times.shape[1])(times)[0])
-        extent = max(extent, float(np.abs(xr[pos]).max()))
+        extent = max(extent, float(np.abs(xr[list(model.position)]).max()))
     return float(np.ceil(BOX_SCALE * extent + BOX_MARGIN))   # a round number for the header
 
 
 def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
     prefix = f"{spec.name}_nmpc"
+    layout = team_layout(models)
     m0 = models[0]
-    if any(m.states != m0.states or m.speeds != m0.speeds for m in models):
-        raise ValueError("the NMPC expects observed robots with the same states and speeds")
     ctrl, col = spec.controller, spec.controller.collision
-    nx, nu = m0.nx, m0.nu
-    u_min, u_max = [], []
-    for robot in spec.observed:
-        for name in m0.speeds:
+    nx = layout.nx
+    q, r, u_min, u_max = [], [], [], []
+    for i, (robot, model) in enumerate(zip(spec.observed, models, strict=True)):
+        q_own, r_own = robot_weights(spec, robot)
+        q += [float(w) for w in layout.lift(i, q_own)]
+        r += r_own
+        for name in model.speeds:
             lo, hi = robot.limits.get(name, (-QP_INF, QP_INF))
             u_min.append(float(lo))
             u_max.append(float(hi))
 
     functions = []
     a_nz, b_nz = set(), set()
-    x, u, xi = m0.symbols()
     for i, model in enumerate(models):
-        xn = model.discrete(x, u, xi)
+        step = lifted_discrete(model, layout, i)
+        x, u, xi = step.sx_in(0), step.sx_in(1), step.sx_in(2)
+        xn = step(x, u, xi)
         a_nz |= _nonzeros(ca.jacobian(xn, x))
         b_nz |= _nonzeros(ca.jacobian(xn, u))
         dyn = ca.Function(f"dyn{i}", [x, u, xi],
@@ -268,8 +292,11 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         functions.append(CFunction(f"robot_dynamics_{i}", dyn, ("x", "u", "xi"),
                                    ("xn", "A", "B")))
         xr, ur = model.reference(TIME)
+        xr_team = [ca.SX(0)] * nx
+        for a, j in enumerate(layout.slots[i]):
+            xr_team[j] = xr[a]
         # The time is echoed so the C function uses its argument even for constant references.
-        ref = ca.Function(f"ref{i}", [TIME], [xr, ur, TIME])
+        ref = ca.Function(f"ref{i}", [TIME], [ca.vertcat(*xr_team), ur, TIME])
         functions.append(CFunction(f"robot_reference_{i}", ref, ("t",),
                                    ("xr", "ur", "t_echo")))
     obs = ca.Function("xi", [TIME], [m0.observer_speed_function(TIME), TIME])
@@ -279,7 +306,7 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
     rp = col.observer_radius if col else 0.0
     if col is not None:
         xa, xb = ca.SX.sym("xa", nx), ca.SX.sym("xb", nx)
-        pos = list(m0.position)
+        pos = list(layout.position)
         hp = pair_constraint(xa[pos], xb[pos], rr)
         pair = ca.Function("pair", [xa, xb],
                            [hp, ca.jacobian(hp, xa), ca.jacobian(hp, xb)])
@@ -288,20 +315,23 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         obsc = ca.Function("obstacle", [xa], [ho, ca.jacobian(ho, xa)])
         functions.append(CFunction("observer_function", obsc, ("xa",), ("h", "Ja")))
 
-    q = tuple(float(w) for w in ctrl.Q)
     rows = _team_rows(spec, len(models))
     soft = bool(col is not None and col.mode == "soft")
-    nq = len(models) * ctrl.horizon * nu + (ctrl.horizon * len(rows) if soft else 0)
+    mnu = sum(m.nu for m in models)
+    nq = ctrl.horizon * mnu + (ctrl.horizon * len(rows) if soft else 0)
     structured = spec.solver.qp == "structured" or (spec.solver.qp == "auto" and not soft)
     return NmpcProblem(
         prefix=prefix,
         robots=tuple(m.name for m in models),
-        states=m0.states, speeds=m0.speeds, observer_speeds=m0.observer_speeds,
-        M=len(models), nx=nx, nu=nu, nxi=m0.nxi,
+        states=layout.states,
+        speeds=tuple(n for n in ("vx", "vy", "vz", "wz") if any(n in m.speeds for m in models)),
+        robot_speeds=tuple(m.speeds for m in models),
+        observer_speeds=m0.observer_speeds,
+        M=len(models), nx=nx, nu=max(m.nu for m in models), nxi=m0.nxi,
         N=ctrl.horizon, dt=float(spec.dt),
-        Q=q, R=tuple(float(w) for w in ctrl.R),
+        Q=tuple(q), R=tuple(r),
         P=tuple(ctrl.terminal_scale * w for w in q),
-        heading=m0.heading,
+        heading=layout.heading,
         u_min=tuple(u_min), u_max=tuple(u_max),
         rows=rows,
         robot_radius=float(rr), observer_radius=float(rp),
@@ -317,11 +347,10 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         turn_price=turn_prices(spec, models),
         forward_speed=m0.speeds.index("vx"),
         min_catch_up=MIN_CATCH_UP,
-        constraint_states=tuple(m0.position),
+        constraint_states=layout.position,
         position_box=position_box(spec, models),
         a_nonzeros=tuple(sorted(a_nz)), b_nonzeros=tuple(sorted(b_nz)),
         functions=tuple(functions),
         structured=structured,
         working_capacity=min(nq, WORKING_SET_MAX),
     )
-

@@ -10,7 +10,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import ClassVar
 
-from ..model import RobotModel
+from ..model import RobotModel, team_layout
 from ..spec import Spec
 from .estimator import EstimatorProblem
 from .nmpc import NmpcProblem
@@ -21,13 +21,18 @@ class StationProblem:
     template: ClassVar[str] = "station"
     prefix: str
     nmpc_prefix: str
+    uniform: bool                     # every robot has the team's states and speeds
     robots: tuple[str, ...]
     estimators: tuple[str, ...]       # the robots' estimator prefixes, in team order
     M: int
-    nx: int
-    nu: int
-    ny: int
+    nx: int                           # the team's state space (NMPC's)
+    nu: int                           # the most speeds of a robot: the stride of u arrays
+    ny: int                           # the most measurements of a robot: the stride of y
     nxi: int
+    state_slots: tuple[tuple[int, ...], ...]   # per robot: its estimator's states in the team's
+    nu_of: tuple[int, ...]            # each robot's speeds
+    u_offsets: tuple[int, ...]        # where the NMPC's team controls hold them
+    ny_of: tuple[int, ...]            # each robot's measurements
     heading: int
     dt: float
     positions: tuple[int, ...]        # state indices of the position (the collision rows')
@@ -46,13 +51,15 @@ class StationProblem:
 def station_problem(spec: Spec, models: list[RobotModel], estimators: list[EstimatorProblem],
                     nmpc: NmpcProblem) -> StationProblem:
     col = spec.controller.collision
-    m0 = models[0]
+    layout = team_layout(models)
     return StationProblem(
-        prefix=f"{spec.name}_station", nmpc_prefix=nmpc.prefix,
+        prefix=f"{spec.name}_station", nmpc_prefix=nmpc.prefix, uniform=nmpc.uniform,
         robots=tuple(m.name for m in models),
         estimators=tuple(e.prefix for e in estimators),
-        M=len(models), nx=m0.nx, nu=m0.nu, ny=m0.ny, nxi=m0.nxi, heading=m0.heading,
-        dt=float(spec.dt), positions=tuple(m0.position),
+        M=len(models), nx=layout.nx, nu=layout.nu_max, ny=layout.ny_max, nxi=models[0].nxi,
+        state_slots=layout.slots, nu_of=nmpc.nu_of, u_offsets=nmpc.u_offsets,
+        ny_of=layout.ny, heading=layout.heading,
+        dt=float(spec.dt), positions=layout.position,
         row_a=nmpc.row_a, row_b=nmpc.row_b, row_distances=nmpc.row_distances,
         margin_sigmas=float(col.margin_sigmas) if col else 0.0,
         max_margin=float(col.max_margin) if col else 0.0,

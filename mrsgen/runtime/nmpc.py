@@ -13,7 +13,8 @@ from .csolver import CSolver, RtiTiming
 
 
 class Nmpc(RtiTiming, CSolver):
-    """The generated team NMPC. Team vectors: robot-major (M*nx states, M*nu controls)."""
+    """The generated team NMPC. Team vectors: robot-major (M*nx states in the team's state space,
+    mnu controls: each robot's own speeds in turn)."""
 
     def __init__(self, package, prefix: str, iterations: int | None = None,
                  kkt_tolerance: float | None = None, qp_cap: int | None = None,
@@ -23,7 +24,7 @@ class Nmpc(RtiTiming, CSolver):
             self._fn("init")(self._ws)
         p = self.problem
         self.M, self.nx, self.nu, self.N = p.M, p.nx, p.nu, p.N
-        self.mnx, self.mnu = p.M * p.nx, p.M * p.nu
+        self.mnx, self.mnu = p.M * p.nx, p.mnu
         self.iterations = p.iterations if iterations is None else int(iterations)
         self.kkt_tolerance = p.kkt_tolerance if kkt_tolerance is None else float(kkt_tolerance)
         if inside is None or iterations is not None or kkt_tolerance is not None:

@@ -28,7 +28,7 @@ from ..loop.faults import FaultInjector, Faults, fault_keys
 from ..model import initial_team_state, team_models, wrap_angle
 from ..problems.base import measurement_sigmas
 from ..runtime import build
-from ..spec import Spec, load_spec
+from ..spec import Spec, SpecError, load_spec
 from .metrics import errors, nees_values
 from .workers import run_tasks
 
@@ -67,8 +67,13 @@ def run_estimators(station, inputs: list[tuple]) -> tuple[np.ndarray, ...]:
     return xs, Ps, failures
 
 
-def _case_sigmas(spec: Spec) -> list[tuple[float, ...]]:
-    kind = spec.observed[0].kind
+def _case_sigmas(spec: Spec, source: str) -> list[tuple[float, ...]]:
+    kinds = sorted({r.kind for r in spec.observed})
+    if len(kinds) > 1:
+        raise SpecError(source, "observed", "expected observed robots of one kind for compare "
+                        "(a noise case gives one sensor's sigmas), found "
+                        f"{' and '.join(kinds)}")
+    kind = kinds[0]
     cases = spec.noise_cases or [spec.sensors]
     return [measurement_sigmas(c, kind) for c in cases]
 
@@ -90,7 +95,7 @@ def _task(args) -> dict:
     spec, package = _PACKAGES[key]
     models = team_models(spec)
     rng = np.random.default_rng(_seed(seed, case, run))
-    x0 = initial_team_state(spec)
+    x0 = initial_team_state(spec)   # one kind: the team's states are each robot's
     trajectories = []
     for i, m in enumerate(models):
         x0[i, m.heading] = math.pi - 2 * math.pi * rng.random()  # uniform in (-pi, pi]
@@ -159,10 +164,10 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     t_start = time.perf_counter()
     spec_path = str(spec_path)
     spec = load_spec(spec_path)
+    sigmas = _case_sigmas(spec, spec_path)
     out_dir = Path(out_dir if out_dir is not None else Path("results") / spec.name)
     out_dir.mkdir(parents=True, exist_ok=True)
     package = build(spec)  # compile once; the workers load it
-    sigmas = _case_sigmas(spec)
     tasks = [(spec_path, c, r, seed, sigmas[c], str(package.directory), faults)
              for c in range(len(sigmas)) for r in range(runs)]
     workers = workers or max(1, min(len(tasks), os.cpu_count() or 1))

@@ -7,7 +7,7 @@ import itertools
 import numpy as np
 
 from ..loop import Log
-from ..model import wrap_angle
+from ..model import spec_layout, wrap_angle
 
 # Upper 95% quantiles of the chi-square distribution by degrees of freedom (standard tables).
 CHI2_95 = {1: 3.8415, 2: 5.9915, 3: 7.8147, 4: 9.4877, 5: 11.0705, 6: 12.5916}
@@ -15,9 +15,8 @@ SKIP_S = 5.0  # the estimation RMSE is taken after the first 5 s
 
 
 def _split(log: Log) -> tuple[list[int], int]:
-    states = log.spec.observed[0]
-    names = ("x", "y", "z", "phi") if states.kind == "aerial" else ("x", "y", "phi")
-    return [i for i, n in enumerate(names) if n != "phi"], names.index("phi")
+    layout = spec_layout(log.spec)
+    return list(layout.position), layout.heading
 
 
 def errors(a: np.ndarray, b: np.ndarray, pos: list[int], head: int) -> tuple[np.ndarray, ...]:
@@ -63,11 +62,15 @@ def nees_values(e: np.ndarray, P: np.ndarray) -> np.ndarray:
 
 
 def nees(log: Log) -> np.ndarray:
-    """Normalised estimation error squared per step and robot (heading error wrapped)."""
-    _, head = _split(log)
+    """Normalised estimation error squared per step and robot (heading error wrapped), each
+    robot over its own states."""
+    layout = spec_layout(log.spec)
     e = log.x_est - log.x_true
-    e[..., head] = wrap_angle(e[..., head])
-    return nees_values(e, log.P_est)
+    e[..., layout.heading] = wrap_angle(e[..., layout.heading])
+    out = np.zeros(e.shape[:2])
+    for i, slots in enumerate(layout.slots):
+        out[:, i] = nees_values(e[:, i][:, list(slots)], log.P_est[:, i][:, slots][:, :, slots])
+    return out
 
 
 def robot_metrics(log: Log) -> dict[str, dict[str, float]]:
@@ -79,7 +82,7 @@ def robot_metrics(log: Log) -> dict[str, dict[str, float]]:
     r_pos, r_head = errors(log.x_true, log.x_ref, pos, head)
     out = {}
     estimated = log.estimator != "truth"
-    bound = CHI2_95[log.x_true.shape[-1]]
+    slots = spec_layout(log.spec).slots
     n = nees(log) if estimated else None
     for i, robot in enumerate(log.spec.observed):
         m: dict[str, float] = {
@@ -92,7 +95,7 @@ def robot_metrics(log: Log) -> dict[str, dict[str, float]]:
                 "estimation_rmse_heading_rad": float(np.sqrt(np.mean(e_head[late, i] ** 2))),
                 "estimation_settle_s": max(settle_time(e_pos[:, i], t, dt),
                                            settle_time(e_head[:, i], t, dt)),
-                "nees_within_95_fraction": float(np.mean(n[1:, i] <= bound)),
+                "nees_within_95_fraction": float(np.mean(n[1:, i] <= CHI2_95[len(slots[i])])),
             })
         out[robot.name] = m
     return out

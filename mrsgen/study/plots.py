@@ -12,14 +12,14 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 
 from ..loop import Log  # noqa: E402
-from ..model import wrap_angle  # noqa: E402
+from ..model import spec_layout, wrap_angle  # noqa: E402
+from ..spec import speed_names  # noqa: E402
 from .metrics import CHI2_95, errors, nees  # noqa: E402
 
 
 def _indices(log: Log) -> tuple[list[str], list[int], int]:
-    kind = log.spec.observed[0].kind
-    names = ["x", "y", "z", "phi"] if kind == "aerial" else ["x", "y", "phi"]
-    return names, [i for i, n in enumerate(names) if n != "phi"], names.index("phi")
+    layout = spec_layout(log.spec)
+    return list(layout.states), list(layout.position), layout.heading
 
 
 def _save(fig, path: Path) -> Path:
@@ -94,14 +94,16 @@ def plot_tracking(log: Log, out: Path) -> Path:
 def plot_controls(log: Log, out: Path) -> Path:
     """Fig. 8-9: the controls sent, against their limits."""
     robots = log.spec.observed
-    names = list(robots[0].limits)
+    own = [speed_names(r.kind, r.holonomic) for r in robots]
+    names = [n for n in ("vx", "vy", "vz", "wz") if any(n in o for o in own)]
     fig, axes = plt.subplots(len(names), 1, figsize=(9, 2.4 * len(names)), sharex=True)
     axes = np.atleast_1d(axes)
     for j, name in enumerate(names):
         for i, r in enumerate(robots):
-            axes[j].step(log.t[:-1], log.u[:, i, j], where="post", label=r.name, lw=1)
-        lo, hi = robots[0].limits[name]
-        for v in (lo, hi):
+            if name in own[i]:
+                axes[j].step(log.t[:-1], log.u[:, i, own[i].index(name)], where="post",
+                             label=r.name, lw=1)
+        for v in sorted({x for r in robots if name in r.limits for x in r.limits[name]}):
             axes[j].axhline(v, color="k", ls="--", lw=0.8)
         axes[j].set(ylabel=name)
         _shade(axes[j], avoidance_spans(log))
@@ -160,7 +162,8 @@ def plot_nees(log: Log, out: Path) -> Path:
     fig, ax = plt.subplots(figsize=(9, 4))
     for i, r in enumerate(log.spec.observed):
         ax.semilogy(log.t[1:], n[1:, i], lw=1, label=r.name)
-    ax.axhline(CHI2_95[log.x_true.shape[-1]], color="k", ls="--", label="95% χ² bound")
+    for dof in sorted({len(s) for s in spec_layout(log.spec).slots}):
+        ax.axhline(CHI2_95[dof], color="k", ls="--", label=f"95% χ² bound ({dof} states)")
     ax.set(xlabel="t (s)", ylabel="NEES", title="normalised estimation error squared")
     ax.legend()
     return _save(fig, out / "nees.png")

@@ -1,0 +1,120 @@
+# The mixed_team package: the static library mixed_team (every solver and the station) and, built on
+# its own, the example program mixed_team_example (main.c). Needs only a C99 compiler and libm.
+#
+#   cmake -S . -B build && cmake --build build             the library and the example
+#   cmake --install build --prefix PREFIX                  headers, library, CMake package
+#
+# A robot program links it either way:
+#   add_subdirectory(path/to/mixed_team)                   or   find_package(mixed_team REQUIRED)
+#   target_link_libraries(robot PRIVATE mixed_team)        (mixed_team::mixed_team works too)
+cmake_minimum_required(VERSION 3.10)
+project(mixed_team VERSION 1.0 LANGUAGES C)
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+if(CMAKE_SOURCE_DIR STREQUAL CMAKE_CURRENT_SOURCE_DIR)
+    set(mixed_team_top_level ON)
+else()
+    set(mixed_team_top_level OFF)
+endif()
+option(MIXED_TEAM_BUILD_EXAMPLE "Build mixed_team_example (main.c)" ${mixed_team_top_level})
+option(MIXED_TEAM_INSTALL "Install the library, headers and CMake package" ${mixed_team_top_level})
+
+add_library(mixed_team STATIC
+    mixed_team_A1_ekf.c
+    mixed_team_A1_estimator.c
+    mixed_team_A1_mhe.c
+    mixed_team_A2_ekf.c
+    mixed_team_A2_estimator.c
+    mixed_team_A2_mhe.c
+    mixed_team_G1_ekf.c
+    mixed_team_G1_estimator.c
+    mixed_team_G1_mhe.c
+    mixed_team_G2_ekf.c
+    mixed_team_G2_estimator.c
+    mixed_team_G2_mhe.c
+    mixed_team_nmpc.c
+    mixed_team_qp.c
+    mixed_team_station.c
+    mixed_team_status.c
+    mixed_team_timer.c
+)
+add_library(mixed_team::mixed_team ALIAS mixed_team)
+# -std=c99, not gnu99: no floating-point contraction, the same arithmetic as the Makefile's build
+set_target_properties(mixed_team PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF
+                      POSITION_INDEPENDENT_CODE ON)
+target_include_directories(mixed_team PUBLIC
+    $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
+    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mixed_team>)
+find_library(MIXED_TEAM_MATH_LIBRARY m)
+if(MIXED_TEAM_MATH_LIBRARY)
+    target_link_libraries(mixed_team PUBLIC m)
+endif()
+
+if(MIXED_TEAM_BUILD_EXAMPLE)
+    add_executable(mixed_team_example main.c)
+    set_target_properties(mixed_team_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
+                          C_EXTENSIONS OFF)
+    target_link_libraries(mixed_team_example PRIVATE mixed_team)
+endif()
+
+if(MIXED_TEAM_INSTALL)
+    set(mixed_team_cmake_dir ${CMAKE_INSTALL_LIBDIR}/cmake/mixed_team)
+    install(TARGETS mixed_team EXPORT mixed_teamTargets
+            ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+            INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mixed_team)
+    install(FILES
+        mixed_team_A1_ekf.h
+        mixed_team_A1_ekf_functions.h
+        mixed_team_A1_estimator.h
+        mixed_team_A1_mhe.h
+        mixed_team_A1_mhe_functions.h
+        mixed_team_A2_ekf.h
+        mixed_team_A2_ekf_functions.h
+        mixed_team_A2_estimator.h
+        mixed_team_A2_mhe.h
+        mixed_team_A2_mhe_functions.h
+        mixed_team_G1_ekf.h
+        mixed_team_G1_ekf_functions.h
+        mixed_team_G1_estimator.h
+        mixed_team_G1_mhe.h
+        mixed_team_G1_mhe_functions.h
+        mixed_team_G2_ekf.h
+        mixed_team_G2_ekf_functions.h
+        mixed_team_G2_estimator.h
+        mixed_team_G2_mhe.h
+        mixed_team_G2_mhe_functions.h
+        mixed_team_gate.h
+        mixed_team_linalg.h
+        mixed_team_modes.h
+        mixed_team_nmpc.h
+        mixed_team_nmpc_functions.h
+        mixed_team_qp.h
+        mixed_team_station.h
+        mixed_team_status.h
+        mixed_team_timer.h
+        mixed_team_ekf_workspace.inc
+        mixed_team_estimator_workspace.inc
+        mixed_team_mhe_workspace.inc
+        mixed_team_nmpc_workspace.inc
+        mixed_team_qps_workspace.inc
+        mixed_team_station_workspace.inc
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/mixed_team)
+    # the imported target is mixed_team, as in the source tree; mixed_team::mixed_team is its alias
+    install(EXPORT mixed_teamTargets FILE mixed_teamTargets.cmake DESTINATION ${mixed_team_cmake_dir})
+    file(WRITE ${CMAKE_CURRENT_BINARY_DIR}/mixed_teamConfig.cmake
+"# find_package(mixed_team): the imported static library mixed_team (alias mixed_team::mixed_team).
+include(\"\${CMAKE_CURRENT_LIST_DIR}/mixed_teamTargets.cmake\")
+if(NOT TARGET mixed_team::mixed_team)
+    add_library(mixed_team::mixed_team INTERFACE IMPORTED)
+    set_target_properties(mixed_team::mixed_team PROPERTIES INTERFACE_LINK_LIBRARIES mixed_team)
+endif()
+")
+    write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mixed_teamConfigVersion.cmake
+                                     VERSION ${PROJECT_VERSION} COMPATIBILITY ExactVersion)
+    install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mixed_teamConfig.cmake
+                  ${CMAKE_CURRENT_BINARY_DIR}/mixed_teamConfigVersion.cmake
+            DESTINATION ${mixed_team_cmake_dir})
+endif()

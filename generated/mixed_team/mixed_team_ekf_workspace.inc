@@ -1,0 +1,25 @@
+/* The EKF's workspace struct, for the dimensions the including header defines:
+ *   MIXED_TEAM_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   MIXED_TEAM_WS_NX, MIXED_TEAM_WS_NY, MIXED_TEAM_WS_NW  states, measurements, odometry (robot's + observer's)
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+#include "mixed_team_gate.h"
+
+struct MIXED_TEAM_WS_TYPE {
+    double x[MIXED_TEAM_WS_NX];                  /* estimate */
+    double P[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];     /* its covariance, row-major */
+    double odometry_var[MIXED_TEAM_WS_NW];       /* odometry variances: robot speeds, then observer's */
+    double measurement_var[MIXED_TEAM_WS_NY];
+    double initial_var[MIXED_TEAM_WS_NX];        /* covariance the filter starts from (diagonal) */
+    double w_last[MIXED_TEAM_WS_NW];             /* the last odometry used: held when it goes missing */
+    int started;                           /* start() or set_state() succeeded */
+    int gated;                             /* measurements refused by the gate since init */
+    mixed_team_gate_state gate;                   /* the innovation gate's state across samples */
+    int held;                              /* predictions with held (missing) odometry */
+    int reacquired;                        /* updates that started again from the measurement */
+    double solve_time;                     /* seconds spent in the last call */
+};
+
+#undef MIXED_TEAM_WS_TYPE
+#undef MIXED_TEAM_WS_NX
+#undef MIXED_TEAM_WS_NY
+#undef MIXED_TEAM_WS_NW

@@ -1,0 +1,37 @@
+/* A robot's estimator workspace (its MHE hypotheses and its EKF), for the parameters the
+ * including header defines:
+ *   MIXED_TEAM_WS_TYPE        the struct's tag (a typedef of the same name must exist)
+ *   MIXED_TEAM_WS_MHE, MIXED_TEAM_WS_EKF  the robot's MHE and EKF workspace types
+ *   MIXED_TEAM_WS_NX          states;  MIXED_TEAM_WS_HYPOTHESES  heading hypotheses at the start
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+struct MIXED_TEAM_WS_TYPE {
+    MIXED_TEAM_WS_MHE mhe[MIXED_TEAM_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    MIXED_TEAM_WS_EKF ekf;
+    int kind;                  /* MIXED_TEAM_ESTIMATE_MHE or MIXED_TEAM_ESTIMATE_EKF */
+    int started;
+    int live;                  /* hypotheses solved side by side (1 after the reduction) */
+    int slot[MIXED_TEAM_WS_HYPOTHESES + 1];   /* the mhe[] of hypothesis h; slot[live] is the spare */
+    double heading[MIXED_TEAM_WS_HYPOTHESES]; /* the heading each live hypothesis started from */
+    int samples;               /* samples since the start */
+    int best;                  /* the hypothesis reported */
+    int status;                /* of the last call */
+    int reductions;            /* times the hypotheses were reduced to one */
+    int gated, held;           /* measurements gated, samples of held odometry, since init */
+    int reacquired;            /* feedbacks that started an MHE or the EKF again from y */
+    int phase;                 /* hypotheses, their convergence, restarts, a single MHE */
+    int task;                  /* the hypothesis converging, or the restart in work */
+    int task_iterations;       /* Gauss-Newton iterations spent on the current task */
+    int budget;                /* of those, at most this many a sample */
+    int reduction_iterations;  /* ... on the reduction in all */
+    int failed[MIXED_TEAM_WS_HYPOTHESES + 1];  /* a live hypothesis that failed (cost infinite) */
+    double cost;               /* the reported hypothesis' cost */
+    double x[MIXED_TEAM_WS_NX];       /* the estimate and its covariance */
+    double P[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
+    double feedback_time, preparation_time;   /* seconds spent in the last calls */
+};
+
+#undef MIXED_TEAM_WS_TYPE
+#undef MIXED_TEAM_WS_MHE
+#undef MIXED_TEAM_WS_EKF
+#undef MIXED_TEAM_WS_NX
+#undef MIXED_TEAM_WS_HYPOTHESES

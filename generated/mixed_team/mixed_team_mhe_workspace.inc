@@ -1,0 +1,85 @@
+/* The MHE's workspace struct, for the dimensions the including header defines:
+ *   MIXED_TEAM_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   MIXED_TEAM_WS_NX, MIXED_TEAM_WS_NY, MIXED_TEAM_WS_NW  states, measurements, speeds (robot's + observer's)
+ *   MIXED_TEAM_WS_NE         intervals of a full window (NE + 1 samples)
+ *   MIXED_TEAM_WS_STATE_BOUNDS  1 when some state is bounded (the held-state fields exist)
+ * Included once per robot by its generated header; the parameters are undefined at the end.
+ * The window holds the oldest sample first. */
+#include "mixed_team_gate.h"
+
+struct MIXED_TEAM_WS_TYPE {
+    int n;                                          /* samples in the window (1..NE+1) */
+    int started;
+    int prepared;                                   /* window advanced, awaiting feedback() */
+    int linearised;                                 /* its linearisation and forward pass current */
+    int samples;                                    /* samples seen since start() */
+    int iterations;                                 /* GN iterations per feedback (1 = RTI) */
+    int active_bounds;                              /* bounds active in the last solve */
+    int last_iterations;
+    double odometry_weight[MIXED_TEAM_WS_NW];             /* W (diagonal) */
+    double measurement_weight[MIXED_TEAM_WS_NY];          /* V (diagonal) */
+    double initial_var[MIXED_TEAM_WS_NX];                 /* the first arrival covariance A^-1 */
+    /* the window: iterate (linearisation point) and data */
+    double x[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];
+    double w[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];
+    double y[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NY];
+    int yvalid[MIXED_TEAM_WS_NE + 1];                      /* 0: no measurement at that sample */
+    int ygated[MIXED_TEAM_WS_NE + 1];                      /* 1: its measurement failed the gate */
+    double rw[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NY];           /* Huber IRLS weights (robust loss only) */
+    double odo[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];
+    int oheld[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];               /* 1: odometry missing, held (inflated) */
+    double odo_last[MIXED_TEAM_WS_NW];                    /* the last odometry: held when missing */
+    int gated, held, reacquired;                    /* counts since init */
+    mixed_team_gate_state gate;                            /* its state across samples */
+    /* the last good iterate and estimate: restored when a step fails or diverges */
+    double x_good[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];
+    double w_good[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];
+    double xq_good[MIXED_TEAM_WS_NX];
+    double Pq_good[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
+    /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
+    double xbar[MIXED_TEAM_WS_NX];
+    double P0[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
+    /* linearisation */
+    double F[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
+    double G[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NW];
+    double d[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NX];              /* f(x_k, w_k) - x_{k+1} */
+    double h[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NY];
+    double H[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NY * MIXED_TEAM_WS_NX];
+    /* stage-wise solve: filter means/covariances (of the GN step), smoother gains */
+    double qd[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];             /* W^-1 diagonal, 0 where a bound is fixed */
+    double m[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];              /* prior mean of the speed step */
+    int fixed[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];             /* -1 / +1: held at the lower / upper bound */
+#if MIXED_TEAM_WS_STATE_BOUNDS
+    int xfixed[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];        /* states: -1 / +1 held at a bound */
+    double Kb[MIXED_TEAM_WS_NX][MIXED_TEAM_WS_NX];             /* gains of the newest sample's held states */
+#endif
+    double xp[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];
+    double xf[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];
+    double Pp[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
+    double Pf[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
+    double C[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];  /* RTS gains of the states */
+    double L[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW * MIXED_TEAM_WS_NX];  /* RTS gains of the speeds */
+    double Lp[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX]; /* Cholesky factors of the predicted covariances */
+    double K[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NY];             /* Kalman gain of the newest sample */
+    double S[MIXED_TEAM_WS_NY * MIXED_TEAM_WS_NY];             /* its innovation covariance (Cholesky factor) */
+    double dx[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];
+    double dw[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];
+    double x_save[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];     /* iterated mode's line search */
+    double w_save[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];
+    double penalty;
+    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
+    double model_cost_head;                         /* innovation terms of all but the newest */
+    double model_cost;                              /* GN model cost at the step */
+    double step_norm;
+    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
+    double xq[MIXED_TEAM_WS_NX];
+    double Pq[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
+    double preparation_time, feedback_time;         /* seconds spent in the last calls */
+};
+
+#undef MIXED_TEAM_WS_TYPE
+#undef MIXED_TEAM_WS_NX
+#undef MIXED_TEAM_WS_NY
+#undef MIXED_TEAM_WS_NW
+#undef MIXED_TEAM_WS_NE
+#undef MIXED_TEAM_WS_STATE_BOUNDS

@@ -1,0 +1,50 @@
+/* The structured QP's state (mixed_team_qps.inc), for the dimensions the including header defines:
+ *   MIXED_TEAM_QS_TYPE  the struct's tag;  MIXED_TEAM_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   MIXED_TEAM_QS_NR    capacity of live rows;  MIXED_TEAM_QS_NW  capacity of the working set
+ * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
+ * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
+ * robot's linearised states driven by its speeds (see mixed_team_qps.inc). */
+#define MIXED_TEAM_QS_NBLK_ (MIXED_TEAM_QS_N * MIXED_TEAM_QS_NU)
+#define MIXED_TEAM_QS_NV_ (MIXED_TEAM_QS_M * MIXED_TEAM_QS_NBLK_)
+
+struct MIXED_TEAM_QS_TYPE {
+    /* live rows (set by the owner; anrm[r] = -1 for a new row) */
+    int nrow;
+    int ra[MIXED_TEAM_QS_NR], rb[MIXED_TEAM_QS_NR], rk[MIXED_TEAM_QS_NR];
+    double ja[MIXED_TEAM_QS_NR * MIXED_TEAM_QS_NX], jb[MIXED_TEAM_QS_NR * MIXED_TEAM_QS_NX];
+    double anrm[MIXED_TEAM_QS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
+    double ax[MIXED_TEAM_QS_NR];      /* row'x at the iterate */
+    /* results */
+    double x[MIXED_TEAM_QS_NV_];
+    double u[MIXED_TEAM_QS_NW];       /* multipliers by working position */
+    int active[MIXED_TEAM_QS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
+    int nact;
+    int iter;                  /* add/drop steps of the last solve */
+    /* settings */
+    int max_iter;
+    double feas_tol, dep_tol;
+    /* private */
+    int factored;
+    int pos[2 * MIXED_TEAM_QS_NV_ + MIXED_TEAM_QS_NR];      /* working position of a code, or -1 */
+    double lq[MIXED_TEAM_QS_M * MIXED_TEAM_QS_N * MIXED_TEAM_QS_NU * MIXED_TEAM_QS_NU];   /* Riccati: factors of R + B'PB */
+    double qux[MIXED_TEAM_QS_M * MIXED_TEAM_QS_N * MIXED_TEAM_QS_NU * MIXED_TEAM_QS_NX];  /* ... and B'PA, per robot, stage */
+    double L[MIXED_TEAM_QS_NW * MIXED_TEAM_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
+    double w[MIXED_TEAM_QS_NW * 2 * MIXED_TEAM_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
+    int wblk[MIXED_TEAM_QS_NW * 2];                  /* those blocks (-1: none) */
+    double cp[2 * MIXED_TEAM_QS_NBLK_], wp[2 * MIXED_TEAM_QS_NBLK_];   /* normal and H^-1 normal being added */
+    double v[MIXED_TEAM_QS_NW], r[MIXED_TEAM_QS_NW], y[MIXED_TEAM_QS_NW];      /* scratch of the working set */
+    double z[MIXED_TEAM_QS_NV_];                     /* primal step */
+    double dX[MIXED_TEAM_QS_M * MIXED_TEAM_QS_N * MIXED_TEAM_QS_NX];   /* state responses of x (or of the step) */
+    unsigned char touched[MIXED_TEAM_QS_M];          /* blocks a step changed */
+};
+
+#undef MIXED_TEAM_QS_NBLK_
+#undef MIXED_TEAM_QS_NV_
+#undef MIXED_TEAM_QS_TYPE
+#undef MIXED_TEAM_QS_M
+#undef MIXED_TEAM_QS_NX
+#undef MIXED_TEAM_QS_NU
+#undef MIXED_TEAM_QS_N
+#undef MIXED_TEAM_QS_NR
+#undef MIXED_TEAM_QS_NW

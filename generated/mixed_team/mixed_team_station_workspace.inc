@@ -1,0 +1,45 @@
+/* The station's own state (besides its robots' estimators and its NMPC), for the dimensions the
+ * including header defines:
+ *   MIXED_TEAM_WS_TYPE     the struct's tag
+ *   MIXED_TEAM_WS_M, MIXED_TEAM_WS_NX, MIXED_TEAM_WS_NU   robots, the team's states, the most speeds of a robot
+ *   MIXED_TEAM_WS_MNU      the NMPC's team controls (each robot's own speeds)
+ *   MIXED_TEAM_WS_NCS      collision rows per stage
+ * Included once by the station's generated header; the parameters are undefined at the end. */
+struct MIXED_TEAM_WS_TYPE {
+    int estimate;              /* MIXED_TEAM_ESTIMATE_* */
+    int control;               /* MIXED_TEAM_CONTROL_* */
+    int planned;               /* the NMPC has a plan */
+    int replan_pending;        /* a heading jumped: the prepare makes a new plan */
+    int stepped;               /* a step was made (at core.t): the next must be later */
+    double t;                  /* time of the last step */
+    double x[MIXED_TEAM_WS_M * MIXED_TEAM_WS_NX];              /* the team's estimate */
+    double P[MIXED_TEAM_WS_M * MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];  /* each robot's covariance */
+    int has_covariance;        /* P belongs to x (estimators, or given with external states) */
+    double u[MIXED_TEAM_WS_M * MIXED_TEAM_WS_NU];              /* the commands of the last step */
+    double un[MIXED_TEAM_WS_MNU];                       /* ... as the NMPC's team controls */
+    double row_distance[MIXED_TEAM_WS_NCS + 1];         /* distances the collision rows keep */
+    double plan[MIXED_TEAM_WS_M * MIXED_TEAM_WS_NX];           /* scratch: the plan's predicted state */
+    /* settings */
+    double margin_sigmas;      /* standard deviations of an estimated distance kept in addition */
+    double max_margin;         /* m, at most */
+    double replan_heading_jump;   /* rad: a heading this far from the plan's restarts it */
+    /* the last step's statuses and counters since init */
+    int estimator_status[MIXED_TEAM_WS_M];
+    int control_status;
+    int prepare_status;
+    int replans;
+    int control_failures;
+    int estimator_failures;
+    /* seconds spent: in the last step and prepare, and in their parts */
+    double step_time, prepare_time;
+    double estimator_feedback_time[MIXED_TEAM_WS_M], estimator_preparation_time[MIXED_TEAM_WS_M];
+    double control_time;       /* the NMPC's feedback, with any replan's initialise + preparation */
+    double nmpc_preparation_time;   /* shift, margins, preparation */
+};
+
+#undef MIXED_TEAM_WS_TYPE
+#undef MIXED_TEAM_WS_M
+#undef MIXED_TEAM_WS_NX
+#undef MIXED_TEAM_WS_NU
+#undef MIXED_TEAM_WS_MNU
+#undef MIXED_TEAM_WS_NCS
