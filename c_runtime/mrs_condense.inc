@@ -16,19 +16,20 @@ static void position_reach(NMPC *ws)
 {
     int i, k, c, l, q;
     for (i = 0; i < M; ++i) {
+        const int nu = NUR(i);
         double e[NX], en[NX];
         for (l = 0; l < NX; ++l) e[l] = 0.0;
         for (k = 0; k < N; ++k) {
             const double *A = ws->A + IA(i, k), *B = ws->B + IB(i, k);
             double box[NU], s2 = 0.0;
-            for (c = 0; c < NU; ++c) {
-                const int v = i * NBLK + k * NU + c;
+            for (c = 0; c < nu; ++c) {
+                const int v = VO(i) + k * nu + c;
                 box[c] = fabs(ws->lb[v]) > fabs(ws->ub[v]) ? fabs(ws->lb[v]) : fabs(ws->ub[v]);
             }
             for (l = 0; l < NX; ++l) {
                 double w = 0.0;
                 for (q = 0; q < NX; ++q) w += fabs(A[l * NX + q]) * e[q];
-                for (c = 0; c < NU; ++c) w += fabs(B[l * NU + c]) * box[c];
+                for (c = 0; c < nu; ++c) w += fabs(B[l * nu + c]) * box[c];
                 en[l] = w;
             }
             memcpy(e, en, sizeof(e));
@@ -110,9 +111,9 @@ static double row_box_min(NMPC *ws, int r)
         for (side = 0; side < 2; ++side) {
             const int rob = side == 0 ? ws->qs.ra[r] : ws->qs.rb[r];
             if (rob < 0) continue;
-            for (l = 0; l < ws->qs.rk[r] * NU; ++l) {
+            for (l = 0; l < ws->qs.rk[r] * NUR(rob); ++l) {   /* stages before the row's */
                 const double a = cp[side * NBLK + l];
-                m += a > 0.0 ? a * ws->lb[rob * NBLK + l] : a * ws->ub[rob * NBLK + l];
+                m += a > 0.0 ? a * ws->lb[VO(rob) + l] : a * ws->ub[VO(rob) + l];
             }
         }
         ws->reach[r] = m;
@@ -183,7 +184,7 @@ static void row_reach(NMPC *ws)
         int side, v;
         for (side = 0; side < 2; ++side) {
             if (robots[side] < 0) continue;
-            for (v = robots[side] * NBLK; v < robots[side] * NBLK + k * NU; ++v)
+            for (v = VO(robots[side]); v < VO(robots[side]) + k * NUR(robots[side]); ++v)
                 m += row[v] > 0.0 ? row[v] * ws->lb[v] : row[v] * ws->ub[v];
         }
         ws->reach[r] = SOFT ? -QP_INF : m;
@@ -202,9 +203,11 @@ static int linearise_condense(NMPC *ws)
     int status;
 #endif
     for (i = 0; i < M; ++i) {
+        const int nu = NUR(i);
         double *A = ws->A, *B = ws->B;
 #if !STRUCTURED   /* the structured QP works on A, B and the weights: no Gam, no H */
-        double *H = ws->H + (size_t)i * NBLK * NBLK;
+        const int nb = NBLKR(i);
+        double *H = ws->H + hess_offset(i);
 #endif
         double lam[NX], S[NX * NX], Lam[NX * NX];
         memset(lam, 0, sizeof(lam));
@@ -213,7 +216,7 @@ static int linearise_condense(NMPC *ws)
         for (k = 0; k < N; ++k) {
             double xn[NX];
             const double *xk1 = ws->xbar + (k + 1) * MNX + i * NX;
-            dynamics(i, ws->xbar + k * MNX + i * NX, ws->ubar + k * MNU + i * NU,
+            dynamics(i, ws->xbar + k * MNX + i * NX, ws->ubar + k * MNU + UO(i),
                      ws->xi + k * NXI, xn, A + IA(i, k), B + IB(i, k));
             for (l = 0; l < NX; ++l) ws->d[ID(i, k) + l] = xn[l] - xk1[l];
         }
@@ -236,12 +239,12 @@ static int linearise_condense(NMPC *ws)
                 }
 #if !STRUCTURED
                 for (j = 0; j < k - 1; ++j) {
-                    mul_A_X(Ak, ws->Gam + IG(i, k - 1, j), ws->Gam + IG(i, k, j));
+                    mul_A_X(i, Ak, ws->Gam + IG(i, k - 1, j), ws->Gam + IG(i, k, j));
                 }
 #endif
             }
 #if !STRUCTURED
-            memcpy(ws->Gam + IG(i, k, k - 1), B + IB(i, k - 1), sizeof(double) * NX * NU);
+            memcpy(ws->Gam + IG(i, k, k - 1), B + IB(i, k - 1), sizeof(double) * NX * nu);
 #endif
         }
         /* backward: gradient (lam), its dx0 part (Lam) and S_k = W_k + A_k' S_k+1 A_k */
@@ -300,36 +303,36 @@ static int linearise_condense(NMPC *ws)
 #if !STRUCTURED
                 double Z[NX * NU], Zn[NX * NU];
 #endif
-                for (l = 0; l < NU; ++l) {
-                    const int v = i * NBLK + jj * NU + l;
+                for (l = 0; l < nu; ++l) {
+                    const int v = VO(i) + jj * nu + l, c = jj * MNU + UO(i) + l;
                     int q, m2;
-                    double gv = Rw[l] * (ws->ubar[jj * MNU + i * NU + l] - ws->uref[jj * MNU + i * NU + l]);
-                    for (q = 0; q < NX; ++q) gv += Bj[q * NU + l] * lam[q];
+                    double gv = Rw[UO(i) + l] * (ws->ubar[c] - ws->uref[c]);
+                    for (q = 0; q < NX; ++q) gv += Bj[q * nu + l] * lam[q];
                     ws->g0[v] = gv;
                     for (m2 = 0; m2 < NX; ++m2) {
                         double w = 0.0;
-                        for (q = 0; q < NX; ++q) w += Bj[q * NU + l] * Lam[q * NX + m2];
+                        for (q = 0; q < NX; ++q) w += Bj[q * nu + l] * Lam[q * NX + m2];
                         ws->Gx[(size_t)v * NX + m2] = w;
                     }
                 }
 #if !STRUCTURED
                 /* Z = S_k B_j, H_jj = R + B_j' Z; then H_ij = B_i' A_i+1' ... A_j' Z */
-                mrs_mat_mul(NX, NX, NU, S, Bj, Z);
+                mrs_mat_mul(NX, NX, nu, S, Bj, Z);
                 for (j = jj; j >= 0; --j) {
                     double Hb[NU * NU];
                     int a, bb;
                     if (j < jj) {
-                        mul_At_X(A + IA(i, j + 1), Z, Zn);
-                        memcpy(Z, Zn, sizeof(Z));
+                        mul_At_X(i, A + IA(i, j + 1), Z, Zn);
+                        memcpy(Z, Zn, sizeof(double) * NX * nu);
                     }
-                    mul_Bt_X(B + IB(i, j), Z, Hb);
+                    mul_Bt_X(i, B + IB(i, j), Z, Hb);
                     if (j == jj) {
-                        for (a = 0; a < NU; ++a) Hb[a * NU + a] += Rw[a];
+                        for (a = 0; a < nu; ++a) Hb[a * nu + a] += Rw[UO(i) + a];
                     }
-                    for (a = 0; a < NU; ++a) {
-                        for (bb = 0; bb < NU; ++bb) {
-                            H[(size_t)(j * NU + a) * NBLK + jj * NU + bb] = Hb[a * NU + bb];
-                            H[(size_t)(jj * NU + bb) * NBLK + j * NU + a] = Hb[a * NU + bb];
+                    for (a = 0; a < nu; ++a) {
+                        for (bb = 0; bb < nu; ++bb) {
+                            H[(size_t)(j * nu + a) * nb + jj * nu + bb] = Hb[a * nu + bb];
+                            H[(size_t)(jj * nu + bb) * nb + j * nu + a] = Hb[a * nu + bb];
                         }
                     }
                 }
@@ -337,10 +340,10 @@ static int linearise_condense(NMPC *ws)
             }
         }
         /* a non-finite H (or model) fails the QP's factorisation */
-        for (l = 0; l < NBLK; ++l) {
-            const int v = i * NBLK + l, c = i * NU + l % NU;
-            ws->lb[v] = u_min[c] - ws->ubar[(l / NU) * MNU + c];
-            ws->ub[v] = u_max[c] - ws->ubar[(l / NU) * MNU + c];
+        for (l = 0; l < N * nu; ++l) {
+            const int v = VO(i) + l, c = UO(i) + l % nu;
+            ws->lb[v] = u_min[c] - ws->ubar[(l / nu) * MNU + c];
+            ws->ub[v] = u_max[c] - ws->ubar[(l / nu) * MNU + c];
             ws->y[v] = 0.0;
         }
     }
@@ -372,7 +375,7 @@ static int linearise_condense(NMPC *ws)
                     for (l = 0; l < NX; ++l) bx[l] = 0.0;
                     continue;
                 }
-                row = ws->Acon + (size_t)r * NQ + rob * NBLK;
+                row = ws->Acon + (size_t)r * NQ + VO(rob);
                 for (l = 0; l < NX; ++l) {
                     int q;
                     double w = 0.0;
@@ -383,8 +386,8 @@ static int linearise_condense(NMPC *ws)
                 for (j = 0; j < k; ++j) {
                     const double *G = ws->Gam + IG(rob, k, j);
                     int a;
-                    for (a = 0; a < NU; ++a) {
-                        row[j * NU + a] = row_gamma(J[side], G, a);
+                    for (a = 0; a < NUR(rob); ++a) {
+                        row[j * NUR(rob) + a] = row_gamma(rob, J[side], G, a);
                     }
                 }
             }

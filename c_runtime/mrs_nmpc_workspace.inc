@@ -1,17 +1,19 @@
 /* The team NMPC's workspace struct, for the dimensions the including header defines:
  *   MRS_WS_TYPE  the struct's tag (a typedef of the same name must exist)
- *   MRS_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   MRS_WS_M, _NX, _NU, _NXI  robots, states, most speeds of a robot, observer speeds
+ *   MRS_WS_MNU        the team's speeds (sum of the robots' own; team control vectors)
  *   MRS_WS_N          horizon (stages);  MRS_WS_NCS  collision rows per stage
  *   MRS_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   MRS_WS_NB         blocks of the QP Hessian
  *   MRS_WS_STRUCTURED 1: the structured QP (mrs_qps.inc), then also MRS_WS_QS (its state's
  *                     type), MRS_WS_NR, MRS_WS_NW (capacities of live rows and working set)
  * Included once by the generated header; the parameters are undefined at the end.
- * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major, in slots
+ * of the most speeds (B, Gam) so that a robot-stage's slot is found without a table. */
 #define MRS_WS_MNX_ (MRS_WS_M * MRS_WS_NX)
-#define MRS_WS_MNU_ (MRS_WS_M * MRS_WS_NU)
-#define MRS_WS_NBLK_ (MRS_WS_N * MRS_WS_NU)
-#define MRS_WS_NV_ (MRS_WS_M * MRS_WS_NBLK_)
+#define MRS_WS_MNU_ MRS_WS_MNU
+#define MRS_WS_NBLK_ (MRS_WS_N * MRS_WS_NU)   /* most condensed variables of a robot */
+#define MRS_WS_NV_ (MRS_WS_N * MRS_WS_MNU)
 #define MRS_WS_NQ_ (MRS_WS_NV_ + MRS_WS_NS)
 #define MRS_WS_NCA_ (MRS_WS_N * MRS_WS_NCS > 0 ? MRS_WS_N * MRS_WS_NCS : 1)
 #define MRS_WS_RS_ (MRS_WS_M * MRS_WS_N)   /* robot-stage blocks */
@@ -126,6 +128,7 @@ struct MRS_WS_TYPE {
 #undef MRS_WS_M
 #undef MRS_WS_NX
 #undef MRS_WS_NU
+#undef MRS_WS_MNU
 #undef MRS_WS_NXI
 #undef MRS_WS_N
 #undef MRS_WS_NCS

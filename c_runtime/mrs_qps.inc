@@ -22,19 +22,26 @@
  *
  * Included after the definitions of:
  *   QS            the state's type (mrs_qps_workspace.inc);  QS_FN(name)  a function's name
- *   QS_M QS_NX QS_NU QS_N QS_NR QS_NW   robots, states, speeds, stages, row and set capacities
- * The model (qs_model): A[(i N + k) NX NX], B[(i N + k) NX NU] row-major for stage k = 0..N-1,
- * W[(i N + k - 1) NX] the state weights of stage k = 1..N, R[NU] the speed weights.
+ *   QS_M QS_NX QS_NU QS_N QS_NR QS_NW   robots, states, most speeds of a robot, stages, row and
+ *                 set capacities
+ *   QS_NUR(i)     robot i's own speeds;  QS_VO(i)  its first variable;  QS_NBLKR(i) = N QS_NUR(i)
+ *   QS_NV         variables (sum of QS_NBLKR(i));  QS_BLOCK_OF(v)  (optional) the robot of
+ *                 variable v, e.g. v / (N QS_NU) when all robots have the same speeds (default:
+ *                 a search over QS_VO)
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j QS_NUR(i) + c.
+ * The model (qs_model): A[(i N + k) NX NX] row-major for stage k = 0..N-1; B in slots of
+ * NX QS_NU, robot i's at (i N + k) NX QS_NU, row-major NX x QS_NUR(i); W[(i N + k - 1) NX] the
+ * state weights of stage k = 1..N; R the speed weights, robot i's at QS_VO(i) / N.
  * Codes: [0,NV) lower bound of x[c], [NV,2NV) upper bound of x[c-NV], 2NV + r live row r. */
 #include <math.h>
 #include <string.h>
 
-#define QS_NBLK (QS_N * QS_NU)
-#define QS_NV (QS_M * QS_NBLK)
+#define QS_NBLK (QS_N * QS_NU)   /* most variables of a robot: the slots' stride */
 #define QS_CODES (2 * QS_NV + QS_NR)
 #define QS_A(md, i, k) ((md)->A + (size_t)((i) * QS_N + (k)) * QS_NX * QS_NX)
 #define QS_B(md, i, k) ((md)->B + (size_t)((i) * QS_N + (k)) * QS_NX * QS_NU)
 #define QS_W(md, i, k) ((md)->W + (size_t)((i) * QS_N + (k) - 1) * QS_NX)
+#define QS_R(md, i) ((md)->R + QS_VO(i) / QS_N)
 
 typedef struct {
     const double *A, *B, *W, *R;
@@ -78,19 +85,19 @@ static int qs_small_chol(double *S, int n)
     return 0;
 }
 
-/* v <- S^-1 v with S's factor (lower, row-major NU x NU). */
-static void qs_small_solve(const double *L, double *v)
+/* v <- S^-1 v with S's factor (lower, row-major n x n). */
+static void qs_small_solve(const double *L, int n, double *v)
 {
     int i, k;
-    for (i = 0; i < QS_NU; ++i) {
+    for (i = 0; i < n; ++i) {
         double t = v[i];
-        for (k = 0; k < i; ++k) t -= L[i * QS_NU + k] * v[k];
-        v[i] = t / L[i * QS_NU + i];
+        for (k = 0; k < i; ++k) t -= L[i * n + k] * v[k];
+        v[i] = t / L[i * n + i];
     }
-    for (i = QS_NU - 1; i >= 0; --i) {
+    for (i = n - 1; i >= 0; --i) {
         double t = v[i];
-        for (k = i + 1; k < QS_NU; ++k) t -= L[k * QS_NU + i] * v[k];
-        v[i] = t / L[i * QS_NU + i];
+        for (k = i + 1; k < n; ++k) t -= L[k * n + i] * v[k];
+        v[i] = t / L[i * n + i];
     }
 }
 
@@ -99,8 +106,9 @@ static void qs_small_solve(const double *L, double *v)
 static int qs_riccati(QS *q, const qs_model *md, int i)
 {
     double P[QS_NX * QS_NX], PA[QS_NX * QS_NX], PB[QS_NX * QS_NU], Y[QS_NU * QS_NX];
+    const int nu = QS_NUR(i);   /* B's rows, Quu's order: the robot's own speeds */
+    const double *WN = QS_W(md, i, QS_N), *R = QS_R(md, i);
     int k, a, b, l;
-    const double *WN = QS_W(md, i, QS_N);
     for (a = 0; a < QS_NX * QS_NX; ++a) P[a] = 0.0;
     for (a = 0; a < QS_NX; ++a) P[a * QS_NX + a] = WN[a];
     for (k = QS_N - 1; k >= 0; --k) {
@@ -113,36 +121,36 @@ static int qs_riccati(QS *q, const qs_model *md, int i)
                 for (l = 0; l < QS_NX; ++l) s += P[a * QS_NX + l] * A[l * QS_NX + b];
                 PA[a * QS_NX + b] = s;
             }
-            for (b = 0; b < QS_NU; ++b) {
+            for (b = 0; b < nu; ++b) {
                 double s = 0.0;
-                for (l = 0; l < QS_NX; ++l) s += P[a * QS_NX + l] * B[l * QS_NU + b];
-                PB[a * QS_NU + b] = s;
+                for (l = 0; l < QS_NX; ++l) s += P[a * QS_NX + l] * B[l * nu + b];
+                PB[a * nu + b] = s;
             }
         }
-        for (a = 0; a < QS_NU; ++a) {
-            for (b = 0; b < QS_NU; ++b) {
-                double s = a == b ? md->R[a] : 0.0;
-                for (l = 0; l < QS_NX; ++l) s += B[l * QS_NU + a] * PB[l * QS_NU + b];
-                Lq[a * QS_NU + b] = s;
+        for (a = 0; a < nu; ++a) {
+            for (b = 0; b < nu; ++b) {
+                double s = a == b ? R[a] : 0.0;
+                for (l = 0; l < QS_NX; ++l) s += B[l * nu + a] * PB[l * nu + b];
+                Lq[a * nu + b] = s;
             }
             for (b = 0; b < QS_NX; ++b) {
                 double s = 0.0;
-                for (l = 0; l < QS_NX; ++l) s += B[l * QS_NU + a] * PA[l * QS_NX + b];
+                for (l = 0; l < QS_NX; ++l) s += B[l * nu + a] * PA[l * QS_NX + b];
                 Qux[a * QS_NX + b] = s;
             }
         }
-        if (qs_small_chol(Lq, QS_NU) != 0) return -1;
+        if (qs_small_chol(Lq, nu) != 0) return -1;
         for (b = 0; b < QS_NX; ++b) {   /* Y = Quu^-1 Qux, column by column */
             double col[QS_NU];
-            for (a = 0; a < QS_NU; ++a) col[a] = Qux[a * QS_NX + b];
-            qs_small_solve(Lq, col);
-            for (a = 0; a < QS_NU; ++a) Y[a * QS_NX + b] = col[a];
+            for (a = 0; a < nu; ++a) col[a] = Qux[a * QS_NX + b];
+            qs_small_solve(Lq, nu, col);
+            for (a = 0; a < nu; ++a) Y[a * QS_NX + b] = col[a];
         }
         for (a = 0; a < QS_NX; ++a) {
             for (b = 0; b < QS_NX; ++b) {
                 double s = (k >= 1 && a == b) ? QS_W(md, i, k)[a] : 0.0;
                 for (l = 0; l < QS_NX; ++l) s += A[l * QS_NX + a] * PA[l * QS_NX + b];
-                for (l = 0; l < QS_NU; ++l) s -= Qux[l * QS_NX + a] * Y[l * QS_NX + b];
+                for (l = 0; l < nu; ++l) s -= Qux[l * QS_NX + a] * Y[l * QS_NX + b];
                 P[a * QS_NX + b] = s;
             }
         }
@@ -157,23 +165,24 @@ static int qs_riccati(QS *q, const qs_model *md, int i)
 static void qs_blk_solve(QS const *q, const qs_model *md, int i, double *v)
 {
     double s[QS_NX], t[QS_NX], x[QS_NX];
+    const int nu = QS_NUR(i);
     int k, a, l;
     for (a = 0; a < QS_NX; ++a) s[a] = 0.0;
     for (k = QS_N - 1; k >= 0; --k) {
         const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
         const double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
         const double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
-        double *vk = v + k * QS_NU;
-        for (a = 0; a < QS_NU; ++a) {
+        double *vk = v + k * nu;
+        for (a = 0; a < nu; ++a) {
             double w = vk[a];
-            for (l = 0; l < QS_NX; ++l) w -= B[l * QS_NU + a] * s[l];
+            for (l = 0; l < QS_NX; ++l) w -= B[l * nu + a] * s[l];
             vk[a] = w;
         }
-        qs_small_solve(Lq, vk);   /* vk holds kff_k */
+        qs_small_solve(Lq, nu, vk);   /* vk holds kff_k */
         for (a = 0; a < QS_NX; ++a) {
             double w = 0.0;
             for (l = 0; l < QS_NX; ++l) w += A[l * QS_NX + a] * s[l];
-            for (l = 0; l < QS_NU; ++l) w += Qux[l * QS_NX + a] * vk[l];
+            for (l = 0; l < nu; ++l) w += Qux[l * QS_NX + a] * vk[l];
             t[a] = w;
         }
         memcpy(s, t, sizeof(s));
@@ -183,20 +192,20 @@ static void qs_blk_solve(QS const *q, const qs_model *md, int i, double *v)
         const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
         const double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
         const double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
-        double *vk = v + k * QS_NU, c[QS_NU];
+        double *vk = v + k * nu, c[QS_NU];
         if (k > 0) {
-            for (a = 0; a < QS_NU; ++a) {
+            for (a = 0; a < nu; ++a) {
                 double w = 0.0;
                 for (l = 0; l < QS_NX; ++l) w += Qux[a * QS_NX + l] * x[l];
                 c[a] = w;
             }
-            qs_small_solve(Lq, c);
-            for (a = 0; a < QS_NU; ++a) vk[a] -= c[a];
+            qs_small_solve(Lq, nu, c);
+            for (a = 0; a < nu; ++a) vk[a] -= c[a];
         }
         for (a = 0; a < QS_NX; ++a) {
             double w = 0.0;
             for (l = 0; l < QS_NX; ++l) w += A[a * QS_NX + l] * x[l];
-            for (l = 0; l < QS_NU; ++l) w += B[a * QS_NU + l] * vk[l];
+            for (l = 0; l < nu; ++l) w += B[a * nu + l] * vk[l];
             t[a] = w;
         }
         memcpy(x, t, sizeof(x));
@@ -205,27 +214,39 @@ static void qs_blk_solve(QS const *q, const qs_model *md, int i, double *v)
 
 /* ---------------------------------------------------------------- rows */
 
+#ifndef QS_BLOCK_OF
+/* The robot of variable v: the last whose first variable is not beyond v. */
+static int qs_block_of(int v)
+{
+    int i = QS_M - 1;
+    while (i > 0 && QS_VO(i) > v) --i;
+    return i;
+}
+#define QS_BLOCK_OF(v) qs_block_of(v)
+#endif
+
 /* Block (robot) of side 0 or 1 of a code; -1 when it has none. */
 static int qs_block(QS const *q, int code, int side)
 {
-    if (code < 2 * QS_NV) return side == 0 ? (code % QS_NV) / QS_NBLK : -1;
+    if (code < 2 * QS_NV) return side == 0 ? QS_BLOCK_OF(code % QS_NV) : -1;
     return side == 0 ? q->ra[code - 2 * QS_NV] : q->rb[code - 2 * QS_NV];
 }
 
-/* v[NBLK] = the normal of J' dX_k on robot i's speeds: B_j' lam_j with lam_k-1 = J,
+/* v[NBLKR(i)] = the normal of J' dX_k on robot i's speeds: B_j' lam_j with lam_k-1 = J,
  * lam_j-1 = A_j' lam_j (zero from stage k on). */
 static void qs_row_side(const qs_model *md, int i, int k, const double *J, double *v)
 {
     double lam[QS_NX], t[QS_NX];
+    const int nu = QS_NUR(i);
     int j, a, l;
-    memset(v, 0, sizeof(double) * QS_NBLK);
+    memset(v, 0, sizeof(double) * (size_t)QS_NBLKR(i));
     memcpy(lam, J, sizeof(lam));
     for (j = k - 1; j >= 0; --j) {
         const double *A = QS_A(md, i, j), *B = QS_B(md, i, j);
-        for (a = 0; a < QS_NU; ++a) {
+        for (a = 0; a < nu; ++a) {
             double w = 0.0;
-            for (l = 0; l < QS_NX; ++l) w += B[l * QS_NU + a] * lam[l];
-            v[j * QS_NU + a] = w;
+            for (l = 0; l < QS_NX; ++l) w += B[l * nu + a] * lam[l];
+            v[j * nu + a] = w;
         }
         if (j == 0) break;
         for (a = 0; a < QS_NX; ++a) {
@@ -237,12 +258,14 @@ static void qs_row_side(const qs_model *md, int i, int k, const double *J, doubl
     }
 }
 
-/* The normal of a code (n'x <= beta form) on its blocks: cp[0..NBLK) on side 0, then side 1. */
+/* The normal of a code (n'x <= beta form) on its blocks: cp[0..NBLKR(a)) on side 0, then side
+ * 1 from cp + NBLK (slots of the most variables; the rest stays 0). */
 static void qs_normal(QS const *q, const qs_model *md, int code, double *cp)
 {
     memset(cp, 0, sizeof(double) * 2 * QS_NBLK);
     if (code < 2 * QS_NV) {
-        cp[(code % QS_NV) % QS_NBLK] = code < QS_NV ? -1.0 : 1.0;
+        const int v = code % QS_NV;
+        cp[v - QS_VO(QS_BLOCK_OF(v))] = code < QS_NV ? -1.0 : 1.0;
         return;
     }
     code -= 2 * QS_NV;
@@ -254,15 +277,16 @@ static void qs_normal(QS const *q, const qs_model *md, int code, double *cp)
 static void qs_response(const qs_model *md, int i, const double *v, double *dX)
 {
     double x[QS_NX];
+    const int nu = QS_NUR(i);
     int k, a, l;
     for (a = 0; a < QS_NX; ++a) x[a] = 0.0;
     for (k = 0; k < QS_N; ++k) {
-        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k), *vk = v + k * QS_NU;
+        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k), *vk = v + k * nu;
         double *d = dX + k * QS_NX;
         for (a = 0; a < QS_NX; ++a) {
             double w = 0.0;
             for (l = 0; l < QS_NX; ++l) w += A[a * QS_NX + l] * x[l];
-            for (l = 0; l < QS_NU; ++l) w += B[a * QS_NU + l] * vk[l];
+            for (l = 0; l < nu; ++l) w += B[a * nu + l] * vk[l];
             d[a] = w;
         }
         memcpy(x, d, sizeof(x));
@@ -276,7 +300,7 @@ static void qs_rows_times(QS *q, const qs_model *md, const double *v, const unsi
 {
     int i, r, l;
     for (i = 0; i < QS_M; ++i)
-        if (!mark || mark[i]) qs_response(md, i, v + i * QS_NBLK, q->dX + i * QS_N * QS_NX);
+        if (!mark || mark[i]) qs_response(md, i, v + QS_VO(i), q->dX + i * QS_N * QS_NX);
     for (r = 0; r < q->nrow; ++r) {
         const int a = q->ra[r], b = q->rb[r], k = q->rk[r];
         const int ma = !mark || mark[a], mb = b >= 0 && (!mark || mark[b]);
@@ -323,7 +347,7 @@ static double qs_load(QS *q, const qs_model *md, int code, int *blk)
         if (blk[side] < 0) continue;
         memcpy(wp, q->cp + side * QS_NBLK, sizeof(double) * QS_NBLK);
         qs_blk_solve(q, md, blk[side], wp);
-        s += qs_dot(q->cp + side * QS_NBLK, wp, QS_NBLK);
+        s += qs_dot(q->cp + side * QS_NBLK, wp, QS_NBLKR(blk[side]));
     }
     return s;
 }
@@ -338,7 +362,8 @@ static void qs_couplings(QS *q, const int *blk)
             if (blk[s] < 0) continue;
             for (t = 0; t < 2; ++t)
                 if (q->wblk[2 * j + t] == blk[s])
-                    sum += qs_dot(q->cp + s * QS_NBLK, q->w + (size_t)(2 * j + t) * QS_NBLK, QS_NBLK);
+                    sum += qs_dot(q->cp + s * QS_NBLK, q->w + (size_t)(2 * j + t) * QS_NBLK,
+                                  QS_NBLKR(blk[s]));
         }
         q->v[j] = sum;
     }
@@ -422,8 +447,8 @@ static void qs_newton(QS *q, const qs_model *md, const double *g)
 {
     int i, l;
     for (i = 0; i < QS_M; ++i) {
-        double *xi = q->x + i * QS_NBLK;
-        for (l = 0; l < QS_NBLK; ++l) xi[l] = -g[i * QS_NBLK + l];
+        double *xi = q->x + QS_VO(i);
+        for (l = 0; l < QS_NBLKR(i); ++l) xi[l] = -g[QS_VO(i) + l];
         qs_blk_solve(q, md, i, xi);
     }
 }
@@ -440,24 +465,24 @@ static void qs_move(QS *q, const double *coef, int with_p, const int *pblk, doub
             const double *w = q->w + (size_t)(2 * j + s) * QS_NBLK;
             double *x;
             if (b < 0) continue;
-            x = q->z + b * QS_NBLK;
-            if (!q->touched[b]) memset(x, 0, sizeof(double) * QS_NBLK);
+            x = q->z + QS_VO(b);
+            if (!q->touched[b]) memset(x, 0, sizeof(double) * (size_t)QS_NBLKR(b));
             q->touched[b] = 1;
-            for (l = 0; l < QS_NBLK; ++l) x[l] += coef[j] * w[l];
+            for (l = 0; l < QS_NBLKR(b); ++l) x[l] += coef[j] * w[l];
         }
     }
     for (s = 0; with_p && s < 2; ++s) {
         const int b = pblk[s];
         double *x;
         if (b < 0) continue;
-        x = q->z + b * QS_NBLK;
-        if (!q->touched[b]) memset(x, 0, sizeof(double) * QS_NBLK);
+        x = q->z + QS_VO(b);
+        if (!q->touched[b]) memset(x, 0, sizeof(double) * (size_t)QS_NBLKR(b));
         q->touched[b] = 1;
-        for (l = 0; l < QS_NBLK; ++l) x[l] -= q->wp[s * QS_NBLK + l];
+        for (l = 0; l < QS_NBLKR(b); ++l) x[l] -= q->wp[s * QS_NBLK + l];
     }
     for (j = 0; j < QS_M; ++j) {
         if (!q->touched[j]) continue;
-        for (l = 0; l < QS_NBLK; ++l) q->x[j * QS_NBLK + l] += t * q->z[j * QS_NBLK + l];
+        for (l = 0; l < QS_NBLKR(j); ++l) q->x[QS_VO(j) + l] += t * q->z[QS_VO(j) + l];
     }
 }
 
@@ -640,13 +665,15 @@ static void QS_FN(init)(QS *q)
  * (a model number not finite). */
 static int QS_FN(factor)(QS *q, const qs_model *md)
 {
-    int i;
+    int i, k, l;
     q->factored = 0;
     q->nact = 0;
     for (i = 0; i < QS_M * QS_N * QS_NX * QS_NX; ++i)
         if (!isfinite(md->A[i])) return MRS_QP_BAD_INPUT;
-    for (i = 0; i < QS_M * QS_N * QS_NX * QS_NU; ++i)
-        if (!isfinite(md->B[i])) return MRS_QP_BAD_INPUT;
+    for (i = 0; i < QS_M; ++i)   /* robot i's part of each slot of B */
+        for (k = 0; k < QS_N; ++k)
+            for (l = 0; l < QS_NX * QS_NUR(i); ++l)
+                if (!isfinite(QS_B(md, i, k)[l])) return MRS_QP_BAD_INPUT;
     for (i = 0; i < QS_M * QS_N * QS_NX; ++i)
         if (!isfinite(md->W[i])) return MRS_QP_BAD_INPUT;
     for (i = 0; i < QS_M; ++i)
@@ -704,16 +731,16 @@ static double QS_FN(half_quad)(QS *q, const qs_model *md, const double *y)
     double s = 0.0;
     int i, k, a;
     for (i = 0; i < QS_M; ++i) {
-        qs_response(md, i, y + i * QS_NBLK, q->dX);
+        const double *yi = y + QS_VO(i), *R = QS_R(md, i);
+        qs_response(md, i, yi, q->dX);
         for (k = 1; k <= QS_N; ++k)
             for (a = 0; a < QS_NX; ++a) s += QS_W(md, i, k)[a] * q->dX[(k - 1) * QS_NX + a] * q->dX[(k - 1) * QS_NX + a];
-        for (k = 0; k < QS_NBLK; ++k) s += md->R[k % QS_NU] * y[i * QS_NBLK + k] * y[i * QS_NBLK + k];
+        for (k = 0; k < QS_NBLKR(i); ++k) s += R[k % QS_NUR(i)] * yi[k] * yi[k];
     }
     return 0.5 * s;
 }
 
 #undef QS_NBLK
-#undef QS_NV
 #undef QS_CODES
 #undef QS_A
 #undef QS_B

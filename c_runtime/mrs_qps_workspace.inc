@@ -1,12 +1,14 @@
 /* The structured QP's state (mrs_qps.inc), for the dimensions the including header defines:
- *   MRS_QS_TYPE  the struct's tag;  MRS_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   MRS_QS_TYPE  the struct's tag;  MRS_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
+ *                of a robot, stages;  MRS_QS_NV  variables (the robots' own speeds times N)
  *   MRS_QS_NR    capacity of live rows;  MRS_QS_NW  capacity of the working set
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
- * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
- * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
- * robot's linearised states driven by its speeds (see mrs_qps.inc). */
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (mrs_qps.inc); robot-stage
+ * slots (lq, qux) and the normals' slots (w, cp, wp) have the strides of the most speeds. A live
+ * row r acts on robot ra[r] (and rb[r] >= 0) through the states of stage rk[r]:
+ * row'x = ja' dX_a + jb' dX_b, dX the robot's linearised states driven by its speeds. */
 #define MRS_QS_NBLK_ (MRS_QS_N * MRS_QS_NU)
-#define MRS_QS_NV_ (MRS_QS_M * MRS_QS_NBLK_)
+#define MRS_QS_NV_ MRS_QS_NV
 
 struct MRS_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
@@ -45,6 +47,7 @@ struct MRS_QS_TYPE {
 #undef MRS_QS_M
 #undef MRS_QS_NX
 #undef MRS_QS_NU
+#undef MRS_QS_NV
 #undef MRS_QS_N
 #undef MRS_QS_NR
 #undef MRS_QS_NW

@@ -39,10 +39,10 @@ static void apply_line_search(NMPC *ws, const double *x0)
         int k, i;
         for (k = 0; k < N; ++k) {
             for (i = 0; i < M; ++i) {
-                for (l = 0; l < NU; ++l) {
-                    const int c = k * MNU + i * NU + l;
-                    ws->utry[c] = clip(ws->ubar[c] + alpha * QP_X(ws)[i * NBLK + k * NU + l],
-                                       u_min[i * NU + l], u_max[i * NU + l]);
+                for (l = 0; l < NUR(i); ++l) {
+                    const int c = k * MNU + UO(i) + l;
+                    ws->utry[c] = clip(ws->ubar[c] + alpha * QP_X(ws)[VO(i) + k * NUR(i) + l],
+                                       u_min[UO(i) + l], u_max[UO(i) + l]);
                 }
             }
         }

@@ -1,17 +1,19 @@
 /* The team NMPC's workspace struct, for the dimensions the including header defines:
  *   FOUR_TURNING_WS_TYPE  the struct's tag (a typedef of the same name must exist)
- *   FOUR_TURNING_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   FOUR_TURNING_WS_M, _NX, _NU, _NXI  robots, states, most speeds of a robot, observer speeds
+ *   FOUR_TURNING_WS_MNU        the team's speeds (sum of the robots' own; team control vectors)
  *   FOUR_TURNING_WS_N          horizon (stages);  FOUR_TURNING_WS_NCS  collision rows per stage
  *   FOUR_TURNING_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   FOUR_TURNING_WS_NB         blocks of the QP Hessian
  *   FOUR_TURNING_WS_STRUCTURED 1: the structured QP (four_turning_qps.inc), then also FOUR_TURNING_WS_QS (its state's
  *                     type), FOUR_TURNING_WS_NR, FOUR_TURNING_WS_NW (capacities of live rows and working set)
  * Included once by the generated header; the parameters are undefined at the end.
- * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major, in slots
+ * of the most speeds (B, Gam) so that a robot-stage's slot is found without a table. */
 #define FOUR_TURNING_WS_MNX_ (FOUR_TURNING_WS_M * FOUR_TURNING_WS_NX)
-#define FOUR_TURNING_WS_MNU_ (FOUR_TURNING_WS_M * FOUR_TURNING_WS_NU)
-#define FOUR_TURNING_WS_NBLK_ (FOUR_TURNING_WS_N * FOUR_TURNING_WS_NU)
-#define FOUR_TURNING_WS_NV_ (FOUR_TURNING_WS_M * FOUR_TURNING_WS_NBLK_)
+#define FOUR_TURNING_WS_MNU_ FOUR_TURNING_WS_MNU
+#define FOUR_TURNING_WS_NBLK_ (FOUR_TURNING_WS_N * FOUR_TURNING_WS_NU)   /* most condensed variables of a robot */
+#define FOUR_TURNING_WS_NV_ (FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU)
 #define FOUR_TURNING_WS_NQ_ (FOUR_TURNING_WS_NV_ + FOUR_TURNING_WS_NS)
 #define FOUR_TURNING_WS_NCA_ (FOUR_TURNING_WS_N * FOUR_TURNING_WS_NCS > 0 ? FOUR_TURNING_WS_N * FOUR_TURNING_WS_NCS : 1)
 #define FOUR_TURNING_WS_RS_ (FOUR_TURNING_WS_M * FOUR_TURNING_WS_N)   /* robot-stage blocks */
@@ -126,6 +128,7 @@ struct FOUR_TURNING_WS_TYPE {
 #undef FOUR_TURNING_WS_M
 #undef FOUR_TURNING_WS_NX
 #undef FOUR_TURNING_WS_NU
+#undef FOUR_TURNING_WS_MNU
 #undef FOUR_TURNING_WS_NXI
 #undef FOUR_TURNING_WS_N
 #undef FOUR_TURNING_WS_NCS

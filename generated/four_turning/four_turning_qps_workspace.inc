@@ -1,12 +1,14 @@
 /* The structured QP's state (four_turning_qps.inc), for the dimensions the including header defines:
- *   FOUR_TURNING_QS_TYPE  the struct's tag;  FOUR_TURNING_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   FOUR_TURNING_QS_TYPE  the struct's tag;  FOUR_TURNING_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
+ *                of a robot, stages;  FOUR_TURNING_QS_NV  variables (the robots' own speeds times N)
  *   FOUR_TURNING_QS_NR    capacity of live rows;  FOUR_TURNING_QS_NW  capacity of the working set
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
- * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
- * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
- * robot's linearised states driven by its speeds (see four_turning_qps.inc). */
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (four_turning_qps.inc); robot-stage
+ * slots (lq, qux) and the normals' slots (w, cp, wp) have the strides of the most speeds. A live
+ * row r acts on robot ra[r] (and rb[r] >= 0) through the states of stage rk[r]:
+ * row'x = ja' dX_a + jb' dX_b, dX the robot's linearised states driven by its speeds. */
 #define FOUR_TURNING_QS_NBLK_ (FOUR_TURNING_QS_N * FOUR_TURNING_QS_NU)
-#define FOUR_TURNING_QS_NV_ (FOUR_TURNING_QS_M * FOUR_TURNING_QS_NBLK_)
+#define FOUR_TURNING_QS_NV_ FOUR_TURNING_QS_NV
 
 struct FOUR_TURNING_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
@@ -45,6 +47,7 @@ struct FOUR_TURNING_QS_TYPE {
 #undef FOUR_TURNING_QS_M
 #undef FOUR_TURNING_QS_NX
 #undef FOUR_TURNING_QS_NU
+#undef FOUR_TURNING_QS_NV
 #undef FOUR_TURNING_QS_N
 #undef FOUR_TURNING_QS_NR
 #undef FOUR_TURNING_QS_NW

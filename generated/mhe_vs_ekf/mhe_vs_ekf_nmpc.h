@@ -175,6 +175,7 @@ double mhe_vs_ekf_nmpc_feedback_time(mhe_vs_ekf_nmpc const *ws);
 #define MHE_VS_EKF_WS_M MHE_VS_EKF_NMPC_M
 #define MHE_VS_EKF_WS_NX MHE_VS_EKF_NMPC_NX
 #define MHE_VS_EKF_WS_NU MHE_VS_EKF_NMPC_NU
+#define MHE_VS_EKF_WS_MNU MHE_VS_EKF_NMPC_MNU
 #define MHE_VS_EKF_WS_NXI MHE_VS_EKF_NMPC_NXI
 #define MHE_VS_EKF_WS_N MHE_VS_EKF_NMPC_N
 #define MHE_VS_EKF_WS_NCS MHE_VS_EKF_NMPC_NCS
@@ -185,6 +186,7 @@ double mhe_vs_ekf_nmpc_feedback_time(mhe_vs_ekf_nmpc const *ws);
 #define MHE_VS_EKF_QS_M MHE_VS_EKF_NMPC_M
 #define MHE_VS_EKF_QS_NX MHE_VS_EKF_NMPC_NX
 #define MHE_VS_EKF_QS_NU MHE_VS_EKF_NMPC_NU
+#define MHE_VS_EKF_QS_NV MHE_VS_EKF_NMPC_NV
 #define MHE_VS_EKF_QS_N MHE_VS_EKF_NMPC_N
 #define MHE_VS_EKF_QS_NR MHE_VS_EKF_NMPC_NR
 #define MHE_VS_EKF_QS_NW MHE_VS_EKF_NMPC_NW

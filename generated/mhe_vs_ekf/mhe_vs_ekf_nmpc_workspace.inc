@@ -1,17 +1,19 @@
 /* The team NMPC's workspace struct, for the dimensions the including header defines:
  *   MHE_VS_EKF_WS_TYPE  the struct's tag (a typedef of the same name must exist)
- *   MHE_VS_EKF_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   MHE_VS_EKF_WS_M, _NX, _NU, _NXI  robots, states, most speeds of a robot, observer speeds
+ *   MHE_VS_EKF_WS_MNU        the team's speeds (sum of the robots' own; team control vectors)
  *   MHE_VS_EKF_WS_N          horizon (stages);  MHE_VS_EKF_WS_NCS  collision rows per stage
  *   MHE_VS_EKF_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   MHE_VS_EKF_WS_NB         blocks of the QP Hessian
  *   MHE_VS_EKF_WS_STRUCTURED 1: the structured QP (mhe_vs_ekf_qps.inc), then also MHE_VS_EKF_WS_QS (its state's
  *                     type), MHE_VS_EKF_WS_NR, MHE_VS_EKF_WS_NW (capacities of live rows and working set)
  * Included once by the generated header; the parameters are undefined at the end.
- * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major, in slots
+ * of the most speeds (B, Gam) so that a robot-stage's slot is found without a table. */
 #define MHE_VS_EKF_WS_MNX_ (MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NX)
-#define MHE_VS_EKF_WS_MNU_ (MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NU)
-#define MHE_VS_EKF_WS_NBLK_ (MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_NU)
-#define MHE_VS_EKF_WS_NV_ (MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_NBLK_)
+#define MHE_VS_EKF_WS_MNU_ MHE_VS_EKF_WS_MNU
+#define MHE_VS_EKF_WS_NBLK_ (MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_NU)   /* most condensed variables of a robot */
+#define MHE_VS_EKF_WS_NV_ (MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU)
 #define MHE_VS_EKF_WS_NQ_ (MHE_VS_EKF_WS_NV_ + MHE_VS_EKF_WS_NS)
 #define MHE_VS_EKF_WS_NCA_ (MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_NCS > 0 ? MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_NCS : 1)
 #define MHE_VS_EKF_WS_RS_ (MHE_VS_EKF_WS_M * MHE_VS_EKF_WS_N)   /* robot-stage blocks */
@@ -126,6 +128,7 @@ struct MHE_VS_EKF_WS_TYPE {
 #undef MHE_VS_EKF_WS_M
 #undef MHE_VS_EKF_WS_NX
 #undef MHE_VS_EKF_WS_NU
+#undef MHE_VS_EKF_WS_MNU
 #undef MHE_VS_EKF_WS_NXI
 #undef MHE_VS_EKF_WS_N
 #undef MHE_VS_EKF_WS_NCS

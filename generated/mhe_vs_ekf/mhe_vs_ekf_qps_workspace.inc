@@ -1,12 +1,14 @@
 /* The structured QP's state (mhe_vs_ekf_qps.inc), for the dimensions the including header defines:
- *   MHE_VS_EKF_QS_TYPE  the struct's tag;  MHE_VS_EKF_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   MHE_VS_EKF_QS_TYPE  the struct's tag;  MHE_VS_EKF_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
+ *                of a robot, stages;  MHE_VS_EKF_QS_NV  variables (the robots' own speeds times N)
  *   MHE_VS_EKF_QS_NR    capacity of live rows;  MHE_VS_EKF_QS_NW  capacity of the working set
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
- * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
- * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
- * robot's linearised states driven by its speeds (see mhe_vs_ekf_qps.inc). */
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (mhe_vs_ekf_qps.inc); robot-stage
+ * slots (lq, qux) and the normals' slots (w, cp, wp) have the strides of the most speeds. A live
+ * row r acts on robot ra[r] (and rb[r] >= 0) through the states of stage rk[r]:
+ * row'x = ja' dX_a + jb' dX_b, dX the robot's linearised states driven by its speeds. */
 #define MHE_VS_EKF_QS_NBLK_ (MHE_VS_EKF_QS_N * MHE_VS_EKF_QS_NU)
-#define MHE_VS_EKF_QS_NV_ (MHE_VS_EKF_QS_M * MHE_VS_EKF_QS_NBLK_)
+#define MHE_VS_EKF_QS_NV_ MHE_VS_EKF_QS_NV
 
 struct MHE_VS_EKF_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
@@ -45,6 +47,7 @@ struct MHE_VS_EKF_QS_TYPE {
 #undef MHE_VS_EKF_QS_M
 #undef MHE_VS_EKF_QS_NX
 #undef MHE_VS_EKF_QS_NU
+#undef MHE_VS_EKF_QS_NV
 #undef MHE_VS_EKF_QS_N
 #undef MHE_VS_EKF_QS_NR
 #undef MHE_VS_EKF_QS_NW

@@ -295,9 +295,9 @@ static void observer_function(const double *xa, double *h, double *Ja)
   Ja[1] = w[0];
 }
 
-static const double Qw[3] = { 10.0, 10.0, 0.1 };
-static const double Pw[3] = { 50.0, 50.0, 0.5 };
-static const double Rw[2] = { 25.0, 25.0 };
+static const double Qw[6] = { 10.0, 10.0, 0.1, 10.0, 10.0, 0.1 };
+static const double Pw[6] = { 50.0, 50.0, 0.5, 50.0, 50.0, 0.5 };
+static const double Rw[4] = { 25.0, 25.0, 25.0, 25.0 };
 /* formulation "reach": per robot A, B, D, U of the turn's price (zeros: none) */
 static const double turn_factor[2][4] = { { 175.0, 214.2857142857143, 58.30903790087464, 0.6 }, { 175.0, 214.2857142857143, 58.30903790087464, 0.6 } };
 static const double u_min[4] = { -0.25, -0.7, -0.25, -0.7 };

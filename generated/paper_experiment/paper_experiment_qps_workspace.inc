@@ -1,12 +1,14 @@
 /* The structured QP's state (paper_experiment_qps.inc), for the dimensions the including header defines:
- *   PAPER_EXPERIMENT_QS_TYPE  the struct's tag;  PAPER_EXPERIMENT_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   PAPER_EXPERIMENT_QS_TYPE  the struct's tag;  PAPER_EXPERIMENT_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
+ *                of a robot, stages;  PAPER_EXPERIMENT_QS_NV  variables (the robots' own speeds times N)
  *   PAPER_EXPERIMENT_QS_NR    capacity of live rows;  PAPER_EXPERIMENT_QS_NW  capacity of the working set
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
- * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
- * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
- * robot's linearised states driven by its speeds (see paper_experiment_qps.inc). */
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (paper_experiment_qps.inc); robot-stage
+ * slots (lq, qux) and the normals' slots (w, cp, wp) have the strides of the most speeds. A live
+ * row r acts on robot ra[r] (and rb[r] >= 0) through the states of stage rk[r]:
+ * row'x = ja' dX_a + jb' dX_b, dX the robot's linearised states driven by its speeds. */
 #define PAPER_EXPERIMENT_QS_NBLK_ (PAPER_EXPERIMENT_QS_N * PAPER_EXPERIMENT_QS_NU)
-#define PAPER_EXPERIMENT_QS_NV_ (PAPER_EXPERIMENT_QS_M * PAPER_EXPERIMENT_QS_NBLK_)
+#define PAPER_EXPERIMENT_QS_NV_ PAPER_EXPERIMENT_QS_NV
 
 struct PAPER_EXPERIMENT_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
@@ -45,6 +47,7 @@ struct PAPER_EXPERIMENT_QS_TYPE {
 #undef PAPER_EXPERIMENT_QS_M
 #undef PAPER_EXPERIMENT_QS_NX
 #undef PAPER_EXPERIMENT_QS_NU
+#undef PAPER_EXPERIMENT_QS_NV
 #undef PAPER_EXPERIMENT_QS_N
 #undef PAPER_EXPERIMENT_QS_NR
 #undef PAPER_EXPERIMENT_QS_NW

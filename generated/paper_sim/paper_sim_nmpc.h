@@ -175,6 +175,7 @@ double paper_sim_nmpc_feedback_time(paper_sim_nmpc const *ws);
 #define PAPER_SIM_WS_M PAPER_SIM_NMPC_M
 #define PAPER_SIM_WS_NX PAPER_SIM_NMPC_NX
 #define PAPER_SIM_WS_NU PAPER_SIM_NMPC_NU
+#define PAPER_SIM_WS_MNU PAPER_SIM_NMPC_MNU
 #define PAPER_SIM_WS_NXI PAPER_SIM_NMPC_NXI
 #define PAPER_SIM_WS_N PAPER_SIM_NMPC_N
 #define PAPER_SIM_WS_NCS PAPER_SIM_NMPC_NCS
@@ -185,6 +186,7 @@ double paper_sim_nmpc_feedback_time(paper_sim_nmpc const *ws);
 #define PAPER_SIM_QS_M PAPER_SIM_NMPC_M
 #define PAPER_SIM_QS_NX PAPER_SIM_NMPC_NX
 #define PAPER_SIM_QS_NU PAPER_SIM_NMPC_NU
+#define PAPER_SIM_QS_NV PAPER_SIM_NMPC_NV
 #define PAPER_SIM_QS_N PAPER_SIM_NMPC_N
 #define PAPER_SIM_QS_NR PAPER_SIM_NMPC_NR
 #define PAPER_SIM_QS_NW PAPER_SIM_NMPC_NW

@@ -466,9 +466,9 @@ static void observer_function(const double *xa, double *h, double *Ja)
   Ja[2] = w[0];
 }
 
-static const double Qw[4] = { 10.0, 10.0, 10.0, 0.1 };
-static const double Pw[4] = { 50.0, 50.0, 50.0, 0.5 };
-static const double Rw[3] = { 25.0, 25.0, 25.0 };
+static const double Qw[12] = { 10.0, 10.0, 10.0, 0.1, 10.0, 10.0, 10.0, 0.1, 10.0, 10.0, 10.0, 0.1 };
+static const double Pw[12] = { 50.0, 50.0, 50.0, 0.5, 50.0, 50.0, 50.0, 0.5, 50.0, 50.0, 50.0, 0.5 };
+static const double Rw[9] = { 25.0, 25.0, 25.0, 25.0, 25.0, 25.0, 25.0, 25.0, 25.0 };
 /* formulation "reach": per robot A, B, D, U of the turn's price (zeros: none) */
 static const double turn_factor[3][4] = { { 87.5, 107.14285714285715, 29.15451895043732, 0.6 }, { 87.5, 107.14285714285715, 29.15451895043732, 0.6 }, { 87.5, 107.14285714285715, 29.15451895043732, 0.6 } };
 static const double u_min[9] = { -0.25, -0.25, -0.7, -0.25, -0.25, -0.7, -0.25, -0.25, -0.7 };

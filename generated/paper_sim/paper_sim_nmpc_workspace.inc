@@ -1,17 +1,19 @@
 /* The team NMPC's workspace struct, for the dimensions the including header defines:
  *   PAPER_SIM_WS_TYPE  the struct's tag (a typedef of the same name must exist)
- *   PAPER_SIM_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   PAPER_SIM_WS_M, _NX, _NU, _NXI  robots, states, most speeds of a robot, observer speeds
+ *   PAPER_SIM_WS_MNU        the team's speeds (sum of the robots' own; team control vectors)
  *   PAPER_SIM_WS_N          horizon (stages);  PAPER_SIM_WS_NCS  collision rows per stage
  *   PAPER_SIM_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   PAPER_SIM_WS_NB         blocks of the QP Hessian
  *   PAPER_SIM_WS_STRUCTURED 1: the structured QP (paper_sim_qps.inc), then also PAPER_SIM_WS_QS (its state's
  *                     type), PAPER_SIM_WS_NR, PAPER_SIM_WS_NW (capacities of live rows and working set)
  * Included once by the generated header; the parameters are undefined at the end.
- * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major, in slots
+ * of the most speeds (B, Gam) so that a robot-stage's slot is found without a table. */
 #define PAPER_SIM_WS_MNX_ (PAPER_SIM_WS_M * PAPER_SIM_WS_NX)
-#define PAPER_SIM_WS_MNU_ (PAPER_SIM_WS_M * PAPER_SIM_WS_NU)
-#define PAPER_SIM_WS_NBLK_ (PAPER_SIM_WS_N * PAPER_SIM_WS_NU)
-#define PAPER_SIM_WS_NV_ (PAPER_SIM_WS_M * PAPER_SIM_WS_NBLK_)
+#define PAPER_SIM_WS_MNU_ PAPER_SIM_WS_MNU
+#define PAPER_SIM_WS_NBLK_ (PAPER_SIM_WS_N * PAPER_SIM_WS_NU)   /* most condensed variables of a robot */
+#define PAPER_SIM_WS_NV_ (PAPER_SIM_WS_N * PAPER_SIM_WS_MNU)
 #define PAPER_SIM_WS_NQ_ (PAPER_SIM_WS_NV_ + PAPER_SIM_WS_NS)
 #define PAPER_SIM_WS_NCA_ (PAPER_SIM_WS_N * PAPER_SIM_WS_NCS > 0 ? PAPER_SIM_WS_N * PAPER_SIM_WS_NCS : 1)
 #define PAPER_SIM_WS_RS_ (PAPER_SIM_WS_M * PAPER_SIM_WS_N)   /* robot-stage blocks */
@@ -126,6 +128,7 @@ struct PAPER_SIM_WS_TYPE {
 #undef PAPER_SIM_WS_M
 #undef PAPER_SIM_WS_NX
 #undef PAPER_SIM_WS_NU
+#undef PAPER_SIM_WS_MNU
 #undef PAPER_SIM_WS_NXI
 #undef PAPER_SIM_WS_N
 #undef PAPER_SIM_WS_NCS

@@ -3,8 +3,11 @@
  * warm-started from the shifted previous solution. Instantiated by the generated source:
  *
  *   NMPC            the workspace type;  NMPC_FN(name)  the public name of a call
- *   M NX NU NXI N   robots, states and speeds per robot, observer speeds, stages
- *   MNX MNU NBLK NV team state, team controls, condensed variables of one robot and of all
+ *   M NX NU NXI N   robots, states per robot, most speeds of a robot, observer speeds, stages
+ *   NUR(i) UO(i)    robot i's own speeds and their offset in a team control vector
+ *   VO(i) NBLKR(i)  robot i's first condensed variable (N UO(i)) and their count (N NUR(i))
+ *   MNX MNU NBLK NV team state, team controls (sum of NUR(i)), most condensed variables of a
+ *                   robot (N NU: local arrays only), condensed variables of all (N MNU)
  *   NCS NC NS NQ NB collision rows per stage and in all, slacks, QP variables, Hessian blocks
  *   HEADING DT      heading index, sample time;  SOFT SOFT_WEIGHT SOFT_QUAD  soft-row settings
  *   FORWARD_SPEED MIN_CATCH_UP turn_factor[M][4]   the turn's price (formulation "reach")
@@ -12,9 +15,11 @@
  *                   cap: active-set changes of one feedback); CONVERGED_QP_MAX_ITER  of solve()
  *   dynamics(i, x, u, xi, xn, A, B), reference(i, t, xr, ur), observer_speeds(t, xi)
  *   pair_function(xa, xb, h, Ja, Jb), observer_function(xa, h, Ja)   (collision rows, spec
- *   distances), mul_A_X, mul_At_X, mul_Bt_X, row_gamma   (kernels on the Jacobians' nonzeros,
- *                   dense QP only)
- *   Qw Pw Rw u_min u_max block_size row_distance row_kind row_a row_b   the spec's numbers
+ *   distances), mul_A_X, mul_At_X, mul_Bt_X, row_gamma   (kernels on the Jacobians' nonzeros
+ *                   of robot i, their first argument; dense QP only)
+ *   Qw Pw[M NX]     state and terminal weights, robot i's at i NX;  Rw u_min u_max[MNU]  speed
+ *                   weights and limits, robot i's at UO(i)
+ *   block_size row_distance row_kind row_a row_b   the spec's numbers
  *   MAX_TIME POSITION_BOX HEADING_BOX MAX_ROW_MARGIN   the boxes of what a call is given (the
  *                   header documents them); MAX_ITERATIONS MAX_SOLVE_ITER MAX_QP_CAP   settings
  *   STRUCTURED      1: the structured QP (paper_sim_case2_qps.inc, its QS_* parameters defined), rows pruned
@@ -25,9 +30,13 @@
  * a plan outside twice the state box (or not finite) restores the plan it started from
  * (PAPER_SIM_CASE2_DIVERGED), so no call leaves a poisoned plan behind.
  *
- * QP variables: du of robot i, stage j, speed c at i*NBLK + j*NU + c (one Hessian block per
- * robot), then (soft mode) one slack per collision row (absolute value, >= 0). Collision row
- * (k - 1)*NCS + s is constraint s of stage k = 1..N.
+ * Team control vectors (N x MNU): robot i's speed c of stage k at k MNU + UO(i) + c. The
+ * linearisation's slots have the most speeds' size (B of robot i, stage k at IB(i, k), row-major
+ * NX x NUR(i) from the slot's start; Gam alike), so no slot needs a table.
+ * QP variables: du of robot i, stage j, speed c at VO(i) + j*NUR(i) + c (one Hessian block per
+ * robot, packed: robot i's NBLKR(i)^2 at hess_offset(i)), then (soft mode) one slack per
+ * collision row (absolute value, >= 0). Collision row (k - 1)*NCS + s is constraint s of stage
+ * k = 1..N.
  *
  * This file is the real-time path: initialize, preparation, feedback, shift. The converged mode
  * (iterate, solve) is in paper_sim_case2_nmpc_converged.inc, included after paper_sim_case2_condense.inc. */
@@ -75,6 +84,26 @@ static double clip(double v, double lo, double hi)
 {
     return v < lo ? lo : (v > hi ? hi : v);
 }
+
+/* The robot of QP variable v < NV: the last whose first variable is not beyond v. */
+static int robot_of(int v)
+{
+    int i = M - 1;
+    while (i > 0 && VO(i) > v) --i;
+    return i;
+}
+
+#if !STRUCTURED
+/* Offset of robot i's Hessian block in H (blocks packed, robot i's NBLKR(i) x NBLKR(i));
+ * hess_offset(M): the slacks' diagonal. */
+static size_t hess_offset(int i)
+{
+    size_t o = 0;
+    int j;
+    for (j = 0; j < i; ++j) o += (size_t)NBLKR(j) * NBLKR(j);
+    return o;
+}
+#endif
 
 /* Constraint s of a stage at the team state x: value h and gradients Ja, Jb (robots a, b).
  * The emitted functions use the spec's distances d0; a row kept at distance d instead is
@@ -157,7 +186,7 @@ static int usable(NMPC const *ws, int planned)
 static double turn_price(NMPC const *ws, int i)
 {
     const double *f = turn_factor[i];   /* A, B, D, U */
-    const double v = ws->uref[(N - 1) * MNU + i * NU + FORWARD_SPEED];
+    const double v = ws->uref[(N - 1) * MNU + UO(i) + FORWARD_SPEED];
     const double catch_up = f[3] - v > MIN_CATCH_UP * f[3] ? f[3] - v : MIN_CATCH_UP * f[3];
     if (!(f[3] > 0.0)) return 0.0;
     return f[2] * v * v / catch_up + (f[0] + f[1] * v) / (PAPER_SIM_CASE2_PI * PAPER_SIM_CASE2_PI);
@@ -169,7 +198,7 @@ static double turn_price(NMPC const *ws, int i)
 static void stage_residual(NMPC const *ws, int i, int k, const double *x, double *W, double *e)
 {
     state_error(x, ws->xref + k * MNX + i * NX, e);
-    memcpy(W, k == N ? Pw : Qw, sizeof(double) * NX);
+    memcpy(W, (k == N ? Pw : Qw) + i * NX, sizeof(double) * NX);
     if (k == N) {
         const double c = turn_price(ws, i), a = fabs(e[HEADING]);
         if (c > 0.0) {
@@ -189,7 +218,7 @@ static void horizon_data(NMPC *ws)
         double ur[NU];
         for (i = 0; i < M; ++i) {
             reference(i, tk, ws->xref + k * MNX + i * NX, ur);
-            if (k < N) memcpy(ws->uref + k * MNU + i * NU, ur, sizeof(ur));
+            if (k < N) memcpy(ws->uref + k * MNU + UO(i), ur, sizeof(double) * NUR(i));
         }
         if (k < N) observer_speeds(tk, ws->xi + k * NXI);
     }
@@ -203,7 +232,7 @@ static void simulate_plan(NMPC const *ws, const double *x0, const double *u, dou
     memcpy(x, x0, sizeof(double) * MNX);
     for (k = 0; k < N; ++k) {
         for (i = 0; i < M; ++i) {
-            dynamics(i, x + k * MNX + i * NX, u + k * MNU + i * NU, ws->xi + k * NXI,
+            dynamics(i, x + k * MNX + i * NX, u + k * MNU + UO(i), ws->xi + k * NXI,
                      x + (k + 1) * MNX + i * NX, A, B);
         }
     }
@@ -232,7 +261,7 @@ void NMPC_FN(init)(NMPC *ws)
 #if SOFT && !STRUCTURED
     for (i = 0; i < NC; ++i) {
         ws->Acon[(size_t)i * NQ + NV + i] = -1.0;
-        ws->H[M * NBLK * NBLK + i] = SOFT_QUAD;
+        ws->H[hess_offset(M) + i] = SOFT_QUAD;
     }
 #endif
     ws->kkt = QP_INF;
@@ -432,8 +461,8 @@ static void qp_data(NMPC *ws, const double *x0)
     }
     for (i = 0; i < M; ++i) {
         const double *dx = ws->dx0 + i * NX;
-        for (l = 0; l < NBLK; ++l) {
-            const int v = i * NBLK + l;
+        for (l = 0; l < NBLKR(i); ++l) {
+            const int v = VO(i) + l;
             const double *G = ws->Gx + (size_t)v * NX;
             double w = ws->g0[v];
             int q;
@@ -483,7 +512,7 @@ static double kkt_residual(NMPC const *ws)
             for (side = 0; side < 2; ++side) {
                 const int rob = side == 0 ? ws->qs.ra[r] : ws->qs.rb[r];
                 if (rob < 0) continue;
-                for (l = 0; l < NBLK; ++l) st[rob * NBLK + l] += cp[side * NBLK + l] * lr;
+                for (l = 0; l < NBLKR(rob); ++l) st[VO(rob) + l] += cp[side * NBLK + l] * lr;
             }
         }
         if (viol > res) res = viol;
@@ -526,14 +555,15 @@ static double lsq_cost(NMPC const *ws, const double *x, const double *u)
     for (k = 0; k <= N; ++k) {
         for (i = 0; i < M; ++i) {
             if (k < N) {
-                for (l = 0; l < NU; ++l) {
-                    const double e = u[k * MNU + i * NU + l] - ws->uref[k * MNU + i * NU + l];
-                    J += Rw[l] * e * e;
+                for (l = 0; l < NUR(i); ++l) {
+                    const int c = k * MNU + UO(i) + l;
+                    const double e = u[c] - ws->uref[c];
+                    J += Rw[UO(i) + l] * e * e;
                 }
             }
             if (k > 0) {
                 double e[NX];
-                const double *W = k == N ? Pw : Qw;
+                const double *W = (k == N ? Pw : Qw) + i * NX;
                 state_error(x + k * MNX + i * NX, ws->xref + k * MNX + i * NX, e);
                 for (l = 0; l < NX; ++l) J += W[l] * e[l] * e[l];
                 if (k == N) J += turn_price(ws, i) * fabs(e[HEADING]) * e[HEADING] * e[HEADING];
@@ -634,14 +664,15 @@ static void model_at(NMPC const *ws, const double *y, double *cost, double *viol
     double q = 0.0, v = 0.0;
     int i, r, a, c;
     for (i = 0; i < M; ++i) {
-        const double *H = ws->H + (size_t)i * NBLK * NBLK, *yi = y + i * NBLK;
-        for (a = 0; a < NBLK; ++a) {
+        const int nb = NBLKR(i);
+        const double *H = ws->H + hess_offset(i), *yi = y + VO(i);
+        for (a = 0; a < nb; ++a) {
             double hy = 0.0;
-            for (c = 0; c < NBLK; ++c) hy += H[(size_t)a * NBLK + c] * yi[c];
-            q += yi[a] * (0.5 * hy + ws->g[i * NBLK + a]);
+            for (c = 0; c < nb; ++c) hy += H[(size_t)a * nb + c] * yi[c];
+            q += yi[a] * (0.5 * hy + ws->g[VO(i) + a]);
         }
     }
-    for (a = NV; a < NQ; ++a) q += y[a] * (0.5 * ws->H[M * NBLK * NBLK + a - NV] * y[a] + ws->g[a]);
+    for (a = NV; a < NQ; ++a) q += y[a] * (0.5 * ws->H[hess_offset(M) + a - NV] * y[a] + ws->g[a]);
     for (r = 0; r < NC; ++r) {
         const double *row = ws->Acon + (size_t)r * NQ;
         double ay = 0.0;
@@ -758,6 +789,7 @@ static void apply_linear(NMPC *ws, const double *x0)
 {
     int i, k, l;
     for (i = 0; i < M; ++i) {
+        const int nu = NUR(i);
         double dx[NX], dn[NX];
         memcpy(dx, ws->dx0 + i * NX, sizeof(dx));
         for (l = 0; l < NX; ++l) {  /* x0, its heading the turn nearest the plan's (qp_data) */
@@ -765,16 +797,16 @@ static void apply_linear(NMPC *ws, const double *x0)
             *x = dx[l] == x0[i * NX + l] - *x ? x0[i * NX + l] : *x + dx[l];
         }
         for (k = 0; k < N; ++k) {
-            const double *A = ws->A + IA(i, k), *B = ws->B + IB(i, k), *du = QP_X(ws) + i * NBLK + k * NU;
-            double *u = ws->ubar + k * MNU + i * NU;
+            const double *A = ws->A + IA(i, k), *B = ws->B + IB(i, k), *du = QP_X(ws) + VO(i) + k * nu;
+            double *u = ws->ubar + k * MNU + UO(i);
             for (l = 0; l < NX; ++l) {
                 int q;
                 double w = ws->d[ID(i, k) + l];
                 for (q = 0; q < NX; ++q) w += A[l * NX + q] * dx[q];
-                for (q = 0; q < NU; ++q) w += B[l * NU + q] * du[q];
+                for (q = 0; q < nu; ++q) w += B[l * nu + q] * du[q];
                 dn[l] = w;
             }
-            for (l = 0; l < NU; ++l) u[l] = clip(u[l] + du[l], u_min[i * NU + l], u_max[i * NU + l]);
+            for (l = 0; l < nu; ++l) u[l] = clip(u[l] + du[l], u_min[UO(i) + l], u_max[UO(i) + l]);
             memcpy(dx, dn, sizeof(dx));
             for (l = 0; l < NX; ++l) ws->xbar[(k + 1) * MNX + i * NX + l] += dx[l];
         }
@@ -858,12 +890,16 @@ int NMPC_FN(feedback)(NMPC *ws, const double *x0)
     return ws->status;
 }
 
-/* Stage index of a working-set code moved one stage earlier, or -1 when it leaves the horizon. */
+/* A working-set code moved one stage earlier, or -1 when it leaves the horizon (a bound of
+ * robot i's stage 0: the first NUR(i) of its variables). */
 static int shifted_code(int code)
 {
     if (code < 2 * NQ) {
         const int v = code % NQ, base = code - v;
-        if (v < NV) return (v % NBLK) < NU ? -1 : base + v - NU;
+        if (v < NV) {
+            const int i = robot_of(v);
+            return v - VO(i) < NUR(i) ? -1 : base + v - NUR(i);
+        }
         return (v - NV) < NCS ? -1 : base + v - NCS;
     }
     return (code - 2 * NQ) < NCS ? -1 : code - NCS;
@@ -886,10 +922,10 @@ int NMPC_FN(shift)(NMPC *ws)
     observer_speeds(ws->t + (N - 1) * DT, xi);
     memcpy(ws->xi + (N - 1) * NXI, xi, sizeof(xi));
     for (i = 0; i < M; ++i) {
-        double *u = ws->ubar + (N - 1) * MNU + i * NU;
+        double *u = ws->ubar + (N - 1) * MNU + UO(i);
         reference(i, ws->t + (N - 1) * DT, xr, ur);
-        memcpy(ws->uref + (N - 1) * MNU + i * NU, ur, sizeof(ur));
-        for (l = 0; l < NU; ++l) u[l] = clip(ur[l], u_min[i * NU + l], u_max[i * NU + l]);
+        memcpy(ws->uref + (N - 1) * MNU + UO(i), ur, sizeof(double) * NUR(i));
+        for (l = 0; l < NUR(i); ++l) u[l] = clip(ur[l], u_min[UO(i) + l], u_max[UO(i) + l]);
         dynamics(i, ws->xbar + (N - 1) * MNX + i * NX, u, xi, ws->xbar + N * MNX + i * NX, A, B);
         reference(i, ws->t + N * DT, ws->xref + N * MNX + i * NX, ur);
     }
@@ -909,7 +945,7 @@ int NMPC_FN(shift)(NMPC *ws)
 void NMPC_FN(get)(NMPC const *ws, double *u, double *x, double *u0)
 {
     if (!ws) return;
-    if (u) memcpy(u, ws->ubar, sizeof(ws->ubar));
+    if (u) memcpy(u, ws->ubar, sizeof(double) * N * MNU);
     if (x) memcpy(x, ws->xbar, sizeof(ws->xbar));
     if (u0) memcpy(u0, ws->ubar, sizeof(double) * MNU);
 }
@@ -931,7 +967,7 @@ void NMPC_FN(get_reference)(NMPC const *ws, double *xr, double *ur)
             double x[NX], u[NU];
             reference(i, ws->t + k * DT, x, u);
             if (xr) memcpy(xr + k * MNX + i * NX, x, sizeof(x));
-            if (ur && k < N) memcpy(ur + k * MNU + i * NU, u, sizeof(u));
+            if (ur && k < N) memcpy(ur + k * MNU + UO(i), u, sizeof(double) * NUR(i));
         }
     }
 }
@@ -944,7 +980,7 @@ void NMPC_FN(reference_at)(NMPC const *ws, double t, double *xr, double *ur)
         double x[NX], u[NU];
         reference(i, t, x, u);
         if (xr) memcpy(xr + i * NX, x, sizeof(x));
-        if (ur) memcpy(ur + i * NU, u, sizeof(u));
+        if (ur) memcpy(ur + UO(i), u, sizeof(double) * NUR(i));
     }
 }
 
@@ -964,7 +1000,7 @@ int NMPC_FN(simulate)(NMPC const *ws, const double *x, const double *u, double t
     if (status == PAPER_SIM_CASE2_OK && !paper_sim_case2_all_finite(MNU, u)) status = PAPER_SIM_CASE2_NOT_FINITE;
     if (status != PAPER_SIM_CASE2_OK) return status;
     observer_speeds(t, xi);
-    for (i = 0; i < M; ++i) dynamics(i, x + i * NX, u + i * NU, xi, next + i * NX, A, B);
+    for (i = 0; i < M; ++i) dynamics(i, x + i * NX, u + UO(i), xi, next + i * NX, A, B);
     if (!paper_sim_case2_all_finite(MNX, next)) return PAPER_SIM_CASE2_NOT_FINITE;   /* xn untouched */
     memcpy(xn, next, sizeof(next));
     return PAPER_SIM_CASE2_OK;

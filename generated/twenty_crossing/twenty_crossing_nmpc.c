@@ -14,6 +14,10 @@
 #define MNX TWENTY_CROSSING_NMPC_MNX
 #define MNU TWENTY_CROSSING_NMPC_MNU
 #define NBLK TWENTY_CROSSING_NMPC_NBLK
+#define NUR(i) NU
+#define UO(i) ((i) * NU)
+#define VO(i) ((i) * NBLK)
+#define NBLKR(i) NBLK
 #define NV TWENTY_CROSSING_NMPC_NV
 #define NCS TWENTY_CROSSING_NMPC_NCS
 #define NC TWENTY_CROSSING_NMPC_NC
@@ -50,6 +54,11 @@ typedef struct twenty_crossing_nmpc_qs twenty_crossing_nmpc_qs;
 #define QS_M M
 #define QS_NX NX
 #define QS_NU NU
+#define QS_NUR(i) NU
+#define QS_VO(i) ((i) * NBLK)
+#define QS_NBLKR(i) NBLK
+#define QS_NV NV
+#define QS_BLOCK_OF(v) ((v) / NBLK)
 #define QS_N N
 #define QS_NR NR
 #define QS_NW NW

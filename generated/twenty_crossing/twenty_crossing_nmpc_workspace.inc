@@ -1,17 +1,19 @@
 /* The team NMPC's workspace struct, for the dimensions the including header defines:
  *   TWENTY_CROSSING_WS_TYPE  the struct's tag (a typedef of the same name must exist)
- *   TWENTY_CROSSING_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   TWENTY_CROSSING_WS_M, _NX, _NU, _NXI  robots, states, most speeds of a robot, observer speeds
+ *   TWENTY_CROSSING_WS_MNU        the team's speeds (sum of the robots' own; team control vectors)
  *   TWENTY_CROSSING_WS_N          horizon (stages);  TWENTY_CROSSING_WS_NCS  collision rows per stage
  *   TWENTY_CROSSING_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   TWENTY_CROSSING_WS_NB         blocks of the QP Hessian
  *   TWENTY_CROSSING_WS_STRUCTURED 1: the structured QP (twenty_crossing_qps.inc), then also TWENTY_CROSSING_WS_QS (its state's
  *                     type), TWENTY_CROSSING_WS_NR, TWENTY_CROSSING_WS_NW (capacities of live rows and working set)
  * Included once by the generated header; the parameters are undefined at the end.
- * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major, in slots
+ * of the most speeds (B, Gam) so that a robot-stage's slot is found without a table. */
 #define TWENTY_CROSSING_WS_MNX_ (TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NX)
-#define TWENTY_CROSSING_WS_MNU_ (TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NU)
-#define TWENTY_CROSSING_WS_NBLK_ (TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_NU)
-#define TWENTY_CROSSING_WS_NV_ (TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_NBLK_)
+#define TWENTY_CROSSING_WS_MNU_ TWENTY_CROSSING_WS_MNU
+#define TWENTY_CROSSING_WS_NBLK_ (TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_NU)   /* most condensed variables of a robot */
+#define TWENTY_CROSSING_WS_NV_ (TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU)
 #define TWENTY_CROSSING_WS_NQ_ (TWENTY_CROSSING_WS_NV_ + TWENTY_CROSSING_WS_NS)
 #define TWENTY_CROSSING_WS_NCA_ (TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_NCS > 0 ? TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_NCS : 1)
 #define TWENTY_CROSSING_WS_RS_ (TWENTY_CROSSING_WS_M * TWENTY_CROSSING_WS_N)   /* robot-stage blocks */
@@ -126,6 +128,7 @@ struct TWENTY_CROSSING_WS_TYPE {
 #undef TWENTY_CROSSING_WS_M
 #undef TWENTY_CROSSING_WS_NX
 #undef TWENTY_CROSSING_WS_NU
+#undef TWENTY_CROSSING_WS_MNU
 #undef TWENTY_CROSSING_WS_NXI
 #undef TWENTY_CROSSING_WS_N
 #undef TWENTY_CROSSING_WS_NCS

@@ -1,12 +1,14 @@
 /* The structured QP's state (twenty_crossing_qps.inc), for the dimensions the including header defines:
- *   TWENTY_CROSSING_QS_TYPE  the struct's tag;  TWENTY_CROSSING_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   TWENTY_CROSSING_QS_TYPE  the struct's tag;  TWENTY_CROSSING_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
+ *                of a robot, stages;  TWENTY_CROSSING_QS_NV  variables (the robots' own speeds times N)
  *   TWENTY_CROSSING_QS_NR    capacity of live rows;  TWENTY_CROSSING_QS_NW  capacity of the working set
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
- * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
- * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
- * robot's linearised states driven by its speeds (see twenty_crossing_qps.inc). */
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (twenty_crossing_qps.inc); robot-stage
+ * slots (lq, qux) and the normals' slots (w, cp, wp) have the strides of the most speeds. A live
+ * row r acts on robot ra[r] (and rb[r] >= 0) through the states of stage rk[r]:
+ * row'x = ja' dX_a + jb' dX_b, dX the robot's linearised states driven by its speeds. */
 #define TWENTY_CROSSING_QS_NBLK_ (TWENTY_CROSSING_QS_N * TWENTY_CROSSING_QS_NU)
-#define TWENTY_CROSSING_QS_NV_ (TWENTY_CROSSING_QS_M * TWENTY_CROSSING_QS_NBLK_)
+#define TWENTY_CROSSING_QS_NV_ TWENTY_CROSSING_QS_NV
 
 struct TWENTY_CROSSING_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
@@ -45,6 +47,7 @@ struct TWENTY_CROSSING_QS_TYPE {
 #undef TWENTY_CROSSING_QS_M
 #undef TWENTY_CROSSING_QS_NX
 #undef TWENTY_CROSSING_QS_NU
+#undef TWENTY_CROSSING_QS_NV
 #undef TWENTY_CROSSING_QS_N
 #undef TWENTY_CROSSING_QS_NR
 #undef TWENTY_CROSSING_QS_NW

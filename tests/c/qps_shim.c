@@ -1,6 +1,7 @@
 /* The structured QP (c_runtime/mrs_qps.inc) instantiated for a small team, with plain entry
  * points for tests/test_c_runtime_qps.py (cffi): M = 4 robots, NX = 3 states, NU = 2 speeds,
- * N = 5 stages, room for 48 rows and a working set of 48. */
+ * N = 5 stages, room for 48 rows and a working set of 48. Every robot has the same speeds, the
+ * same weights R (given once). */
 #include <string.h>
 
 #include "mrs_qp.h"
@@ -17,6 +18,7 @@
 #define MRS_QS_M SHIM_M
 #define MRS_QS_NX SHIM_NX
 #define MRS_QS_NU SHIM_NU
+#define MRS_QS_NV (SHIM_M * SHIM_N * SHIM_NU)
 #define MRS_QS_N SHIM_N
 #define MRS_QS_NR SHIM_NR
 #define MRS_QS_NW SHIM_NW
@@ -28,6 +30,10 @@ typedef struct shim_qs shim_qs;
 #define QS_M SHIM_M
 #define QS_NX SHIM_NX
 #define QS_NU SHIM_NU
+#define QS_NUR(i) SHIM_NU
+#define QS_VO(i) ((i) * SHIM_N * SHIM_NU)
+#define QS_NBLKR(i) (SHIM_N * SHIM_NU)
+#define QS_NV (SHIM_M * SHIM_N * SHIM_NU)
 #define QS_N SHIM_N
 #define QS_NR SHIM_NR
 #define QS_NW SHIM_NW
@@ -38,7 +44,8 @@ typedef struct shim_qs shim_qs;
 int shim_dims[6] = { SHIM_M, SHIM_NX, SHIM_NU, SHIM_N, SHIM_NR, SHIM_NW };
 
 static shim_qs qs;
-static double A[RS * SHIM_NX * SHIM_NX], B[RS * SHIM_NX * SHIM_NU], W[RS * SHIM_NX], R[SHIM_NU];
+static double A[RS * SHIM_NX * SHIM_NX], B[RS * SHIM_NX * SHIM_NU], W[RS * SHIM_NX],
+              R[SHIM_M * SHIM_NU];
 static const qs_model model = { A, B, W, R };
 
 void shim_init(void) { qs_init(&qs); }
@@ -46,10 +53,11 @@ void shim_init(void) { qs_init(&qs); }
 /* The robots' model (layouts of mrs_qps.inc), then the Riccati factors. */
 int shim_factor(const double *a, const double *b, const double *w, const double *r)
 {
+    int i;
     memcpy(A, a, sizeof(A));
     memcpy(B, b, sizeof(B));
     memcpy(W, w, sizeof(W));
-    memcpy(R, r, sizeof(R));
+    for (i = 0; i < SHIM_M; ++i) memcpy(R + i * SHIM_NU, r, sizeof(double) * SHIM_NU);
     return qs_factor(&qs, &model);
 }
 

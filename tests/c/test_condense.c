@@ -30,6 +30,10 @@
 #define MNX (M * NX)
 #define MNU (M * NU)
 #define NBLK (N * NU)
+#define NUR(i) NU
+#define UO(i) ((i) * NU)
+#define VO(i) ((i) * NBLK)
+#define NBLKR(i) NBLK
 #define NV (M * NBLK)
 #define NCS 1
 #define NC (N * NCS)
@@ -102,36 +106,40 @@ static void observer_function(const double *xa, double *h, double *Ja)
     Ja[1] = 0.0;
 }
 
-static void mul_A_X(const double *A, const double *X, double *C)
+static void mul_A_X(int i, const double *A, const double *X, double *C)
 {
+    (void)i;
     ref_mul(NX, NX, NU, A, X, C);
 }
 
-static void mul_At_X(const double *A, const double *X, double *C)
+static void mul_At_X(int i, const double *A, const double *X, double *C)
 {
     double At[NX * NX];
+    (void)i;
     ref_transpose(NX, NX, A, At);
     ref_mul(NX, NX, NU, At, X, C);
 }
 
-static void mul_Bt_X(const double *B, const double *X, double *C)
+static void mul_Bt_X(int i, const double *B, const double *X, double *C)
 {
     double Bt[NU * NX];
+    (void)i;
     ref_transpose(NX, NU, B, Bt);
     ref_mul(NU, NX, NU, Bt, X, C);
 }
 
-static double row_gamma(const double *J, const double *G, int a)
+static double row_gamma(int i, const double *J, const double *G, int a)
 {
     int q;
     double s = 0.0;
+    (void)i;
     for (q = 0; q < NX; ++q) s += J[q] * G[q * NU + a];
     return s;
 }
 
-static const double Qw[NX] = {10.0, 1.0};
-static const double Pw[NX] = {50.0, 5.0};
-static const double Rw[NU] = {2.0};
+static const double Qw[M * NX] = {10.0, 1.0, 10.0, 1.0};
+static const double Pw[M * NX] = {50.0, 5.0, 50.0, 5.0};
+static const double Rw[MNU] = {2.0, 2.0};
 static const double turn_factor[M][4] = {{0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}};  /* paper */
 static const double u_min[MNU] = {-100.0, -100.0};
 static const double u_max[MNU] = {100.0, 100.0};
@@ -148,6 +156,7 @@ typedef struct test_nmpc test_nmpc;
 #define MRS_WS_M M
 #define MRS_WS_NX NX
 #define MRS_WS_NU NU
+#define MRS_WS_MNU MNU
 #define MRS_WS_NXI NXI
 #define MRS_WS_N N
 #define MRS_WS_NCS NCS
