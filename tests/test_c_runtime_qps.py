@@ -3,7 +3,8 @@ QPs of the condensed team's structure (robots with random linear dynamics A_k, B
 speed weights: H block-diagonal, Gamma' W Gamma + R per robot; speed bounds; collision rows on
 one or two robots at one stage) it returns the dense solver's (mrs_qp.c, given H and the rows
 formed densely here) optimum, satisfies the KKT conditions, detects infeasibility, warm starts,
-and keeps to its iteration cap."""
+and keeps to its iteration cap; for a team whose robots have the same number of speeds and for
+one whose robots have their own (the shim built with SHIM_OWN_SPEEDS)."""
 
 from __future__ import annotations
 
@@ -33,6 +34,7 @@ pytestmark = pytest.mark.skipif(CC is None, reason="no C compiler")
 
 CDEF = """
 extern int shim_dims[6];
+extern int shim_nur[4];
 void shim_init(void);
 int shim_factor(const double *a, const double *b, const double *w, const double *r);
 void shim_set(int nrow, const int *ra, const int *rb, const int *rk, const double *ja,
@@ -53,14 +55,23 @@ def qplib(tmp_path_factory):
     return ffi, ffi.dlopen(str(compile_lib(tmp_path_factory.mktemp("qp"), ["-O2"])))
 
 
-@pytest.fixture(scope="session")
-def shim(tmp_path_factory):
+@pytest.fixture(scope="session", params=["same_speeds", "own_speeds"])
+def shim(tmp_path_factory, request):
     so = tmp_path_factory.mktemp("qps") / "libqps.so"
-    subprocess.run([CC, *STRICT, "-O2", f"-I{ROOT / 'c_runtime'}", "-shared", "-fPIC",
+    own = ["-DSHIM_OWN_SPEEDS"] if request.param == "own_speeds" else []
+    subprocess.run([CC, *STRICT, "-O2", *own, f"-I{ROOT / 'c_runtime'}", "-shared", "-fPIC",
                     str(SHIM), "-o", str(so), "-lm"], check=True, capture_output=True, text=True)
     ffi = cffi.FFI()
     ffi.cdef(CDEF)
     return ffi, ffi.dlopen(str(so))
+
+
+class Dims(list):
+    """The shim's M, NX, NU (the most), N, NR, NW, and each robot's own speeds (nur)."""
+
+    def __init__(self, shim):
+        super().__init__(shim[1].shim_dims)
+        self.nur = list(shim[1].shim_nur)
 
 
 class Team:
@@ -69,25 +80,33 @@ class Team:
     def __init__(self, rng, dims, nrow, frac_rows=0.3, frac_bounds=0.15, single=0.3):
         M, NX, NU, N, NR, NW = dims
         self.M, self.NX, self.NU, self.N = M, NX, NU, N
-        nblk = N * NU
-        n = M * nblk
-        self.n, self.nblk = n, nblk
+        self.nur = list(dims.nur)
+        self.bsz = [N * nu for nu in self.nur]                 # variables of each robot
+        self.vo = [int(v) for v in np.cumsum([0] + self.bsz[:-1])]   # their first
+        n = sum(self.bsz)
+        self.n = n
         self.Ad = np.array([[np.eye(NX) + 0.3 * rng.standard_normal((NX, NX)) for _ in range(N)]
                             for _ in range(M)])
-        self.Bd = 0.5 * rng.standard_normal((M, N, NX, NU))
+        Bfull = 0.5 * rng.standard_normal((M, N, NX, NU))
+        self.Bd = [Bfull[i, :, :, :nu] for i, nu in enumerate(self.nur)]
+        self.Bslots = np.zeros((M, N, NX * NU))   # mrs_qps.inc's B: robot i's NX x nur[i] first
+        for i, nu in enumerate(self.nur):
+            self.Bslots[i, :, :NX * nu] = self.Bd[i].reshape(N, NX * nu)
         self.Wd = rng.uniform(0.0, 2.0, (M, N, NX)) * (rng.random((M, N, NX)) < 0.8)
-        self.R = rng.uniform(0.2, 1.5, NU)
-        self.Hpacked = None
+        R = rng.uniform(0.2, 1.5, NU)
+        self.Rr = [R] * M if len(set(self.nur)) == 1 else \
+            [rng.uniform(0.2, 1.5, nu) for nu in self.nur]
+        self.R = np.concatenate(self.Rr)           # robot after robot (the model's R)
         self.H = np.zeros((n, n))
         self.gam = [[self.gamma_rows(i, k) for k in range(N + 1)] for i in range(M)]
         for i in range(M):
-            blk = np.diag(np.tile(self.R, N))
+            blk = np.diag(np.tile(self.Rr[i], N))
             for k in range(1, N + 1):
                 G = self.gam[i][k]
                 blk += G.T @ np.diag(self.Wd[i, k - 1]) @ G
-            self.H[i * nblk:(i + 1) * nblk, i * nblk:(i + 1) * nblk] = blk
-        self.Hpacked = np.concatenate([self.H[i * nblk:(i + 1) * nblk, i * nblk:(i + 1) * nblk]
-                                       .ravel() for i in range(M)])
+            self.H[self.block(i), self.block(i)] = blk
+        self.Hpacked = np.concatenate([self.H[self.block(i), self.block(i)].ravel()
+                                       for i in range(M)])
         self.ra = rng.integers(0, M, nrow)
         self.rb = np.array([-1 if rng.random() < single else
                             int(rng.choice([j for j in range(M) if j != a])) for a in self.ra])
@@ -98,7 +117,7 @@ class Team:
         for r in range(nrow):
             for rob, J in ((self.ra[r], self.ja[r]), (self.rb[r], self.jb[r])):
                 if rob >= 0:
-                    self.A[r, rob * nblk:(rob + 1) * nblk] += J @ self.gam[rob][self.rk[r]]
+                    self.A[r, self.block(rob)] += J @ self.gam[rob][self.rk[r]]
         self.m = nrow
         self.g = 3.0 * rng.standard_normal(n)
         x0 = np.linalg.solve(self.H, -self.g)
@@ -116,14 +135,19 @@ class Team:
         self.lb[rng.random(n) < 0.2] = -INF
         self.ub[rng.random(n) < 0.2] = INF
 
+    def block(self, i):
+        """Robot i's variables."""
+        return slice(self.vo[i], self.vo[i] + self.bsz[i])
+
     def gamma_rows(self, i, k):
-        """d x_k / d u of robot i (NX x N NU), by simulating the linear model."""
-        G = np.zeros((self.NX, self.nblk))
+        """d x_k / d u of robot i (NX x N nur[i]), by simulating the linear model."""
+        nu = self.nur[i]
+        G = np.zeros((self.NX, self.bsz[i]))
         for j in range(k):
-            col = self.Bd[i, j]
+            col = self.Bd[i][j]
             for step in range(j + 1, k):
                 col = self.Ad[i, step] @ col
-            G[:, j * self.NU:(j + 1) * self.NU] = col
+            G[:, j * nu:(j + 1) * nu] = col
         return G
 
 
@@ -144,7 +168,7 @@ class Structured:
 
     def prepare(self, working=()):
         t = self.t
-        st = self.lib.shim_factor(self._d(t.Ad.ravel()), self._d(t.Bd.ravel()),
+        st = self.lib.shim_factor(self._d(t.Ad.ravel()), self._d(t.Bslots.ravel()),
                                   self._d(t.Wd.ravel()), self._d(t.R))
         if st != OK:
             return st
@@ -171,7 +195,7 @@ class Structured:
 
 
 def dense(qplib, team):
-    qp = Qp(qplib, [team.nblk] * team.M, team.m)
+    qp = Qp(qplib, team.bsz, team.m)
     st = qp.run(team)
     return st, qp
 
@@ -194,7 +218,7 @@ def kkt(team, x, lam, tol):
 @pytest.mark.parametrize("seed", range(40))
 def test_equals_the_dense_solver_and_kkt(shim, qplib, seed):
     rng = np.random.default_rng(seed)
-    dims = list(shim[1].shim_dims)
+    dims = Dims(shim)
     team = Team(rng, dims, nrow=int(rng.integers(1, dims[4] + 1)))
     s = Structured(shim, team)
     assert s.prepare() == OK
@@ -210,7 +234,7 @@ def test_equals_the_dense_solver_and_kkt(shim, qplib, seed):
 @pytest.mark.parametrize("seed", range(10))
 def test_warm_start_from_the_solution_takes_no_step(shim, seed):
     rng = np.random.default_rng(100 + seed)
-    dims = list(shim[1].shim_dims)
+    dims = Dims(shim)
     team = Team(rng, dims, nrow=dims[4])
     s = Structured(shim, team)
     assert s.prepare() == OK and s.solve() == OK
@@ -227,7 +251,7 @@ def test_warm_start_from_the_solution_takes_no_step(shim, seed):
 
 def test_infeasible_rows_are_detected(shim, qplib):
     rng = np.random.default_rng(7)
-    dims = list(shim[1].shim_dims)
+    dims = Dims(shim)
     team = Team(rng, dims, nrow=2)
     # two opposite rows on the same robot and stage that no x satisfies
     team.ra[:] = 0
@@ -244,7 +268,7 @@ def test_infeasible_rows_are_detected(shim, qplib):
 
 def test_iteration_cap(shim):
     rng = np.random.default_rng(3)
-    dims = list(shim[1].shim_dims)
+    dims = Dims(shim)
     team = Team(rng, dims, nrow=dims[4], frac_rows=0.6, frac_bounds=0.4)
     s = Structured(shim, team)
     assert s.prepare() == OK and s.solve() == OK
@@ -257,18 +281,17 @@ def test_iteration_cap(shim):
 
 def test_riccati_sweep_and_half_quad_are_the_condensed_hessian(shim):
     rng = np.random.default_rng(5)
-    dims = list(shim[1].shim_dims)
+    dims = Dims(shim)
     team = Team(rng, dims, nrow=4)
     s = Structured(shim, team)
     assert s.prepare() == OK
     y = rng.standard_normal(team.n)
     assert abs(s.lib.shim_half_quad(s._d(y)) - 0.5 * y @ team.H @ y) < 1e-9 * (1 + y @ team.H @ y)
-    nb = team.nblk
     for i in range(team.M):
-        v = rng.standard_normal(nb)
+        v = rng.standard_normal(team.bsz[i])
         out = v.copy()
         s.lib.shim_block_solve(i, s.ffi.from_buffer("double[]", out))
-        ref = np.linalg.solve(team.H[i * nb:(i + 1) * nb, i * nb:(i + 1) * nb], v)
+        ref = np.linalg.solve(team.H[team.block(i), team.block(i)], v)
         assert np.abs(out - ref).max() < 1e-10 * (1 + np.abs(ref).max())
     team.R = -team.R   # R + B'PB not positive definite
     assert s.prepare() == NOT_CONVEX

@@ -1,7 +1,8 @@
 /* The structured QP (c_runtime/mrs_qps.inc) instantiated for a small team, with plain entry
- * points for tests/test_c_runtime_qps.py (cffi): M = 4 robots, NX = 3 states, NU = 2 speeds,
- * N = 5 stages, room for 48 rows and a working set of 48. Every robot has the same speeds, the
- * same weights R (given once). */
+ * points for tests/test_c_runtime_qps.py (cffi): M = 4 robots, NX = 3 states, N = 5 stages,
+ * room for 48 rows and a working set of 48. Every robot has NU = 2 speeds; built with
+ * -DSHIM_OWN_SPEEDS the robots have 2, 1, 3 and 2 (NU = 3 the most), and the robot of a
+ * variable is found by mrs_qps.inc's own search instead of the uniform division. */
 #include <string.h>
 
 #include "mrs_qp.h"
@@ -9,16 +10,31 @@
 
 #define SHIM_M 4
 #define SHIM_NX 3
-#define SHIM_NU 2
 #define SHIM_N 5
 #define SHIM_NR 48
 #define SHIM_NW 48
+#ifdef SHIM_OWN_SPEEDS
+#define SHIM_NU 3
+#define SHIM_MNU 8
+int shim_nur[SHIM_M] = { 2, 1, 3, 2 };
+static const int shim_uo[SHIM_M] = { 0, 2, 3, 6 };
+#define QS_NUR(i) shim_nur[i]
+#define QS_VO(i) (SHIM_N * shim_uo[i])
+#else
+#define SHIM_NU 2
+#define SHIM_MNU (SHIM_M * SHIM_NU)
+int shim_nur[SHIM_M] = { SHIM_NU, SHIM_NU, SHIM_NU, SHIM_NU };
+#define QS_NUR(i) SHIM_NU
+#define QS_VO(i) ((i) * SHIM_N * SHIM_NU)
+#define QS_BLOCK_OF(v) ((v) / (SHIM_N * SHIM_NU))
+#endif
+#define SHIM_NV (SHIM_N * SHIM_MNU)
 
 #define MRS_QS_TYPE shim_qs
 #define MRS_QS_M SHIM_M
 #define MRS_QS_NX SHIM_NX
 #define MRS_QS_NU SHIM_NU
-#define MRS_QS_NV (SHIM_M * SHIM_N * SHIM_NU)
+#define MRS_QS_NV SHIM_NV
 #define MRS_QS_N SHIM_N
 #define MRS_QS_NR SHIM_NR
 #define MRS_QS_NW SHIM_NW
@@ -30,10 +46,8 @@ typedef struct shim_qs shim_qs;
 #define QS_M SHIM_M
 #define QS_NX SHIM_NX
 #define QS_NU SHIM_NU
-#define QS_NUR(i) SHIM_NU
-#define QS_VO(i) ((i) * SHIM_N * SHIM_NU)
-#define QS_NBLKR(i) (SHIM_N * SHIM_NU)
-#define QS_NV (SHIM_M * SHIM_N * SHIM_NU)
+#define QS_NBLKR(i) (SHIM_N * QS_NUR(i))
+#define QS_NV SHIM_NV
 #define QS_N SHIM_N
 #define QS_NR SHIM_NR
 #define QS_NW SHIM_NW
@@ -45,19 +59,19 @@ int shim_dims[6] = { SHIM_M, SHIM_NX, SHIM_NU, SHIM_N, SHIM_NR, SHIM_NW };
 
 static shim_qs qs;
 static double A[RS * SHIM_NX * SHIM_NX], B[RS * SHIM_NX * SHIM_NU], W[RS * SHIM_NX],
-              R[SHIM_M * SHIM_NU];
+              R[SHIM_MNU];
 static const qs_model model = { A, B, W, R };
 
 void shim_init(void) { qs_init(&qs); }
 
-/* The robots' model (layouts of mrs_qps.inc), then the Riccati factors. */
+/* The robots' model (layouts of mrs_qps.inc: B in slots of NX x NU, R robot after robot), then
+ * the Riccati factors. */
 int shim_factor(const double *a, const double *b, const double *w, const double *r)
 {
-    int i;
     memcpy(A, a, sizeof(A));
     memcpy(B, b, sizeof(B));
     memcpy(W, w, sizeof(W));
-    for (i = 0; i < SHIM_M; ++i) memcpy(R + i * SHIM_NU, r, sizeof(double) * SHIM_NU);
+    memcpy(R, r, sizeof(R));
     return qs_factor(&qs, &model);
 }
 
