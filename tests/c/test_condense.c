@@ -13,7 +13,9 @@
  *   - call-order and argument errors: every refused call leaves the workspace byte for byte
  *     as it was, and the next valid call succeeds;
  *   - a model that blows up in a preparation: the feedback returns MRS_DIVERGED with the plan it
- *     started from, and the loop goes on once the model is sane again. */
+ *     started from, and the loop goes on once the model is sane again.
+ * Each robot has one speed; built with CONDENSE_OWN_SPEEDS (test_condense_own_speeds.c) robot 1
+ * has a second one (NU = 2 the most, MNU = 3) and the robots' weights differ. */
 #include <math.h>
 #include <string.h>
 
@@ -24,17 +26,25 @@
 
 #define M 2
 #define NX 2
-#define NU 1
 #define NXI 1
 #define N 4
 #define MNX (M * NX)
+#ifdef CONDENSE_OWN_SPEEDS
+#define NU 2
+#define MNU 3
+static const int nur_[M] = {1, 2}, uo_[M] = {0, 1};
+#define NUR(i) nur_[i]
+#define UO(i) uo_[i]
+#else
+#define NU 1
 #define MNU (M * NU)
-#define NBLK (N * NU)
 #define NUR(i) NU
 #define UO(i) ((i) * NU)
-#define VO(i) ((i) * NBLK)
-#define NBLKR(i) NBLK
-#define NV (M * NBLK)
+#endif
+#define NBLK (N * NU)
+#define VO(i) (N * UO(i))
+#define NBLKR(i) (N * NUR(i))
+#define NV (N * MNU)
 #define NCS 1
 #define NC (N * NCS)
 #define NS 0
@@ -62,29 +72,46 @@
 /* ---- the model (hand-written) */
 
 static double GAP = -100.0;  /* the pair row: p_b - p_a >= GAP */
+#ifdef CONDENSE_OWN_SPEEDS
+#define BINDING_GAP 2.1   /* robot 1's second speed moves it apart cheaply: a wider gap binds */
+#else
+#define BINDING_GAP 1.85
+#endif
 static double BLOW = 1.0;    /* the model's next state scaled by it (a model that blows up) */
 
-/* robot 0: damped speed, u accelerates it; robot 1: double integrator */
+/* robot 0: damped speed, u accelerates it; robot 1: double integrator (B row-major NX x NUR(i);
+ * its second speed, when it has one, moves the position directly) */
 static const double Am[M][NX * NX] = {{1.0, DT, 0.0, 0.9}, {1.0, DT, 0.0, 1.0}};
+#ifdef CONDENSE_OWN_SPEEDS
+static const double Bm[M][NX * NU] = {{0.0, DT}, {0.5 * DT * DT, 0.7 * DT, DT, 0.0}};
+#else
 static const double Bm[M][NX * NU] = {{0.0, DT}, {0.5 * DT * DT, DT}};
+#endif
 
 static void dynamics(int i, const double *x, const double *u, const double *xi, double *xn,
                      double *A, double *B)
 {
     const double *a = Am[i], *b = Bm[i];
-    xn[0] = a[0] * x[0] + a[1] * x[1] + b[0] * u[0] - DT * xi[0];
-    xn[1] = a[2] * x[0] + a[3] * x[1] + b[1] * u[0];
+    int c;
+    xn[0] = a[0] * x[0] + a[1] * x[1] - DT * xi[0];
+    xn[1] = a[2] * x[0] + a[3] * x[1];
+    for (c = 0; c < NUR(i); ++c) {
+        xn[0] += b[c] * u[c];
+        xn[1] += b[NUR(i) + c] * u[c];
+    }
     xn[0] *= BLOW;
     xn[1] *= BLOW;
     memcpy(A, a, sizeof(Am[i]));
-    memcpy(B, b, sizeof(Bm[i]));
+    memcpy(B, b, sizeof(double) * NX * NUR(i));
 }
 
 static void reference(int i, double t, double *xr, double *ur)
 {
+    int c;
     xr[0] = 0.5 * t + 1.5 * i + 0.1 * sin(t);
     xr[1] = 0.5 + 0.1 * cos(t);
     ur[0] = 0.05 * (1 + i);
+    for (c = 1; c < NUR(i); ++c) ur[c] = -0.02 * c;
 }
 
 static void observer_speeds(double t, double *xi)
@@ -106,10 +133,11 @@ static void observer_function(const double *xa, double *h, double *Ja)
     Ja[1] = 0.0;
 }
 
+/* The kernels on robot i's Jacobians: X and C NX x NUR(i) (B'X: NUR(i) x NUR(i)). */
 static void mul_A_X(int i, const double *A, const double *X, double *C)
 {
-    (void)i;
-    ref_mul(NX, NX, NU, A, X, C);
+    (void)i;   /* unused when every robot has the same speeds */
+    ref_mul(NX, NX, NUR(i), A, X, C);
 }
 
 static void mul_At_X(int i, const double *A, const double *X, double *C)
@@ -117,15 +145,15 @@ static void mul_At_X(int i, const double *A, const double *X, double *C)
     double At[NX * NX];
     (void)i;
     ref_transpose(NX, NX, A, At);
-    ref_mul(NX, NX, NU, At, X, C);
+    ref_mul(NX, NX, NUR(i), At, X, C);
 }
 
 static void mul_Bt_X(int i, const double *B, const double *X, double *C)
 {
     double Bt[NU * NX];
     (void)i;
-    ref_transpose(NX, NU, B, Bt);
-    ref_mul(NU, NX, NU, Bt, X, C);
+    ref_transpose(NX, NUR(i), B, Bt);
+    ref_mul(NUR(i), NX, NUR(i), Bt, X, C);
 }
 
 static double row_gamma(int i, const double *J, const double *G, int a)
@@ -133,17 +161,26 @@ static double row_gamma(int i, const double *J, const double *G, int a)
     int q;
     double s = 0.0;
     (void)i;
-    for (q = 0; q < NX; ++q) s += J[q] * G[q * NU + a];
+    for (q = 0; q < NX; ++q) s += J[q] * G[q * NUR(i) + a];
     return s;
 }
 
+#ifdef CONDENSE_OWN_SPEEDS
+static const double Qw[M * NX] = {10.0, 1.0, 7.0, 2.0};
+static const double Pw[M * NX] = {50.0, 5.0, 35.0, 8.0};
+static const double Rw[MNU] = {2.0, 3.0, 1.5};
+static const double u_min[MNU] = {-100.0, -100.0, -100.0};
+static const double u_max[MNU] = {100.0, 100.0, 100.0};
+static const int block_size[NB] = {N * 1, N * 2};
+#else
 static const double Qw[M * NX] = {10.0, 1.0, 10.0, 1.0};
 static const double Pw[M * NX] = {50.0, 5.0, 50.0, 5.0};
 static const double Rw[MNU] = {2.0, 2.0};
-static const double turn_factor[M][4] = {{0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}};  /* paper */
 static const double u_min[MNU] = {-100.0, -100.0};
 static const double u_max[MNU] = {100.0, 100.0};
 static const int block_size[NB] = {NBLK, NBLK};
+#endif
+static const double turn_factor[M][4] = {{0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}};  /* paper */
 static const int row_kind[NCS] = {0};
 static const int row_a[NCS] = {0};
 static const int row_b[NCS] = {1};
@@ -200,7 +237,7 @@ double test_nmpc_feedback_time(test_nmpc const *ws);
 
 /* ---- brute-force dense condensing */
 
-/* Robot i's states X (N+1 x NX) from x0 under its controls U (N x NU), plan time t. */
+/* Robot i's states X (N+1 x NX) from x0 under its controls U (N x NUR(i)), plan time t. */
 static void simulate_robot(int i, double t, const double *x0, const double *U, double *X)
 {
     double A[NX * NX], B[NX * NU], xi[NXI];
@@ -208,30 +245,33 @@ static void simulate_robot(int i, double t, const double *x0, const double *U, d
     memcpy(X, x0, sizeof(double) * NX);
     for (k = 0; k < N; ++k) {
         observer_speeds(t + k * DT, xi);
-        dynamics(i, X + k * NX, U + k * NU, xi, X + (k + 1) * NX, A, B);
+        dynamics(i, X + k * NX, U + k * NUR(i), xi, X + (k + 1) * NX, A, B);
     }
 }
 
-typedef struct {
+typedef struct {                     /* robot i's, its nb = NBLKR(i) controls */
+    int nb;
     double X[(N + 1) * NX];          /* states of the plan */
-    double Gam[(N + 1) * NX * NBLK]; /* dX_k / dU: stage k, state l, control j */
+    double Gam[(N + 1) * NX * NBLK]; /* dX_k / dU: stage k, state l, control j (row stride nb) */
     double Phi[(N + 1) * NX * NX];   /* dX_k / dx0 */
-    double H[NBLK * NBLK];           /* Gam' W Gam + R */
+    double H[NBLK * NBLK];           /* Gam' W Gam + R (nb x nb) */
     double g[NBLK];                  /* gradient of the half cost at (x0, U) */
     double Gx[NBLK * NX];            /* its change per x0 */
 } dense;
 
 static void condense_robot(int i, double t, const double *x0, const double *U, dense *d)
 {
+    const int nb = NBLKR(i), nu = NUR(i);
     double Up[NBLK], xp[NX], Xp[(N + 1) * NX], xr[NX], ur[NU];
     int j, k, l, a, b;
+    d->nb = nb;
     simulate_robot(i, t, x0, U, d->X);
-    for (j = 0; j < NBLK; ++j) {
-        memcpy(Up, U, sizeof(Up));
+    for (j = 0; j < nb; ++j) {
+        memcpy(Up, U, sizeof(double) * nb);
         Up[j] += 1.0;
         simulate_robot(i, t, x0, Up, Xp);
         for (k = 0; k <= N; ++k) {
-            for (l = 0; l < NX; ++l) d->Gam[(k * NX + l) * NBLK + j] = Xp[k * NX + l] - d->X[k * NX + l];
+            for (l = 0; l < NX; ++l) d->Gam[(k * NX + l) * nb + j] = Xp[k * NX + l] - d->X[k * NX + l];
         }
     }
     for (j = 0; j < NX; ++j) {
@@ -247,32 +287,41 @@ static void condense_robot(int i, double t, const double *x0, const double *U, d
     memset(d->Gx, 0, sizeof(d->Gx));
     for (k = 0; k < N; ++k) {
         reference(i, t + k * DT, xr, ur);
-        for (a = 0; a < NU; ++a) {
-            d->H[(k * NU + a) * NBLK + k * NU + a] += Rw[a];
-            d->g[k * NU + a] += Rw[a] * (U[k * NU + a] - ur[a]);
+        for (a = 0; a < nu; ++a) {
+            d->H[(k * nu + a) * nb + k * nu + a] += Rw[UO(i) + a];
+            d->g[k * nu + a] += Rw[UO(i) + a] * (U[k * nu + a] - ur[a]);
         }
     }
     for (k = 1; k <= N; ++k) {
-        const double *W = k == N ? Pw : Qw;
+        const double *W = (k == N ? Pw : Qw) + i * NX;
         reference(i, t + k * DT, xr, ur);
         for (l = 0; l < NX; ++l) {
             const double e = d->X[k * NX + l] - xr[l];
-            for (a = 0; a < NBLK; ++a) {
-                const double ga = d->Gam[(k * NX + l) * NBLK + a];
+            for (a = 0; a < nb; ++a) {
+                const double ga = d->Gam[(k * NX + l) * nb + a];
                 d->g[a] += ga * W[l] * e;
-                for (b = 0; b < NBLK; ++b) d->H[a * NBLK + b] += ga * W[l] * d->Gam[(k * NX + l) * NBLK + b];
+                for (b = 0; b < nb; ++b) d->H[a * nb + b] += ga * W[l] * d->Gam[(k * NX + l) * nb + b];
                 for (b = 0; b < NX; ++b) d->Gx[a * NX + b] += ga * W[l] * d->Phi[(k * NX + l) * NX + b];
             }
         }
     }
 }
 
-/* The team's plan controls of robot i (N x NU) from a stage-major team vector. */
+/* The team's plan controls of robot i (N x NUR(i)) from a stage-major team vector. */
 static void robot_controls(const double *u, int i, double *U)
 {
     int k, a;
     for (k = 0; k < N; ++k) {
-        for (a = 0; a < NU; ++a) U[k * NU + a] = u[k * MNU + i * NU + a];
+        for (a = 0; a < NUR(i); ++a) U[k * NUR(i) + a] = u[k * MNU + UO(i) + a];
+    }
+}
+
+/* The inverse: robot i's controls U (N x NUR(i)) into the team vector u. */
+static void set_robot_controls(double *u, int i, const double *U)
+{
+    int k, a;
+    for (k = 0; k < N; ++k) {
+        for (a = 0; a < NUR(i); ++a) u[k * MNU + UO(i) + a] = U[k * NUR(i) + a];
     }
 }
 
@@ -295,10 +344,8 @@ static void condense_team(double t, const double *x0, const double *u, team_qp *
         const int r = k - 1;
         const dense *a = &qp->r[row_a[0]], *b = &qp->r[row_b[0]];
         qp->b[r] = -(GAP + a->X[k * NX] - b->X[k * NX]);
-        for (j = 0; j < NBLK; ++j) {
-            qp->A[r * NQ + row_a[0] * NBLK + j] += a->Gam[(k * NX + 0) * NBLK + j];
-            qp->A[r * NQ + row_b[0] * NBLK + j] -= b->Gam[(k * NX + 0) * NBLK + j];
-        }
+        for (j = 0; j < a->nb; ++j) qp->A[r * NQ + VO(row_a[0]) + j] += a->Gam[(k * NX + 0) * a->nb + j];
+        for (j = 0; j < b->nb; ++j) qp->A[r * NQ + VO(row_b[0]) + j] -= b->Gam[(k * NX + 0) * b->nb + j];
     }
 }
 
@@ -307,9 +354,9 @@ static void unconstrained_step(const dense *d, double *du)
 {
     double H[NBLK * NBLK];
     int j;
-    memcpy(H, d->H, sizeof(H));
-    for (j = 0; j < NBLK; ++j) du[j] = -d->g[j];
-    CHECK(ref_solve(NBLK, 1, H, du));
+    memcpy(H, d->H, sizeof(double) * d->nb * d->nb);
+    for (j = 0; j < d->nb; ++j) du[j] = -d->g[j];
+    CHECK(ref_solve(d->nb, 1, H, du));
 }
 
 /* The test's cost of a team plan (the runtime's lsq cost: weights times squared errors). */
@@ -320,11 +367,14 @@ static double plan_cost_of(double t, const double *x, const double *u)
     for (k = 0; k <= N; ++k) {
         for (i = 0; i < M; ++i) {
             reference(i, t + k * DT, xr, ur);
-            if (k < N) J += Rw[0] * (u[k * MNU + i] - ur[0]) * (u[k * MNU + i] - ur[0]);
+            for (l = 0; k < N && l < NUR(i); ++l) {
+                const double e = u[k * MNU + UO(i) + l] - ur[l];
+                J += Rw[UO(i) + l] * e * e;
+            }
             if (k > 0) {
                 for (l = 0; l < NX; ++l) {
                     const double e = x[k * MNX + i * NX + l] - xr[l];
-                    J += (k == N ? Pw : Qw)[l] * e * e;
+                    J += (k == N ? Pw : Qw)[i * NX + l] * e * e;
                 }
             }
         }
@@ -344,16 +394,17 @@ static void check_condensed(test_nmpc *ws, double t)
         const dense *d = &bf.r[i];
         char what[64];
         snprintf(what, sizeof(what), "H block of robot %d", i);
-        CHECK_ARRAY_NEAR(NBLK * NBLK, ws->H + i * NBLK * NBLK, d->H, 1e-10, what);
+        CHECK_ARRAY_NEAR(d->nb * d->nb, ws->H + hess_offset(i), d->H, 1e-10, what);
         snprintf(what, sizeof(what), "g0 of robot %d", i);
-        CHECK_ARRAY_NEAR(NBLK, ws->g0 + i * NBLK, d->g, 1e-10, what);
+        CHECK_ARRAY_NEAR(d->nb, ws->g0 + VO(i), d->g, 1e-10, what);
         snprintf(what, sizeof(what), "Gx of robot %d", i);
-        CHECK_ARRAY_NEAR(NBLK * NX, ws->Gx + i * NBLK * NX, d->Gx, 1e-10, what);
+        CHECK_ARRAY_NEAR(d->nb * NX, ws->Gx + VO(i) * NX, d->Gx, 1e-10, what);
         snprintf(what, sizeof(what), "Phi of robot %d", i);
         CHECK_ARRAY_NEAR(N * NX * NX, ws->Phi + ID(i, 0) * NX, d->Phi + NX * NX, 1e-12, what);
-        for (l = 0; l < NBLK; ++l) {
-            CHECK_NEAR(ws->lb[i * NBLK + l], u_min[i] - ws->ubar[l * MNU + i], 1e-15);
-            CHECK_NEAR(ws->ub[i * NBLK + l], u_max[i] - ws->ubar[l * MNU + i], 1e-15);
+        for (l = 0; l < d->nb; ++l) {   /* stage l / NUR(i), speed l % NUR(i) */
+            const int c = UO(i) + l % NUR(i), s = (l / NUR(i)) * MNU + c;
+            CHECK_NEAR(ws->lb[VO(i) + l], u_min[c] - ws->ubar[s], 1e-15);
+            CHECK_NEAR(ws->ub[VO(i) + l], u_max[c] - ws->ubar[s], 1e-15);
         }
     }
     CHECK_ARRAY_NEAR(NC * NQ, ws->Acon, bf.A, 1e-12, "collision rows");
@@ -397,7 +448,7 @@ static void test_unconstrained(void)
         for (i = 0; i < M; ++i) {
             double xr[NX], ur[NU];
             reference(i, t + k * DT, xr, ur);
-            CHECK_NEAR(ws.ubar[k * MNU + i], ur[0], 0.0);
+            CHECK_ARRAY_NEAR(NUR(i), ws.ubar + k * MNU + UO(i), ur, 0.0, "initial controls");
         }
     }
     for (i = 0; i < M; ++i) {
@@ -419,8 +470,9 @@ static void test_unconstrained(void)
     for (i = 0; i < M; ++i) {
         double du[NBLK], U[NBLK], X[(N + 1) * NX];
         unconstrained_step(&bf.r[i], du);
-        for (k = 0; k < N; ++k) want_u[k * MNU + i] = ubefore[k * MNU + i] + du[k];
-        robot_controls(want_u, i, U);
+        robot_controls(ubefore, i, U);
+        for (l = 0; l < NBLKR(i); ++l) U[l] += du[l];
+        set_robot_controls(want_u, i, U);
         simulate_robot(i, t, xmeas + i * NX, U, X);
         for (k = 0; k <= N; ++k) memcpy(want_x + k * MNX + i * NX, X + k * NX, sizeof(double) * NX);
     }
@@ -458,7 +510,7 @@ static void test_unconstrained(void)
         CHECK_ARRAY_NEAR((N - 1) * MNU, u, ubefore + MNU, 0.0, "controls after the shift");
         for (i = 0; i < M; ++i) {
             reference(i, t + DT + (N - 1) * DT, xr, ur);
-            CHECK_NEAR(u[(N - 1) * MNU + i], ur[0], 0.0);
+            CHECK_ARRAY_NEAR(NUR(i), u + (N - 1) * MNU + UO(i), ur, 0.0, "new last control");
         }
         CHECK_INT(test_nmpc_plan_state(&ws, -1, xs), MRS_BAD_ARGUMENT);
         CHECK_INT(test_nmpc_plan_state(&ws, N + 1, xs), MRS_BAD_ARGUMENT);
@@ -475,8 +527,8 @@ static void test_constrained(void)
     const double x0[MNX] = {0.0, 0.6, 2.0, 0.3};
     double ubefore[N * MNU], u[N * MNU], du[NQ], st[NQ], ax[NC], u2[N * MNU];
     team_qp bf;
-    int i, k, r, v, active = 0;
-    GAP = 1.85;  /* the references keep 1.5 apart: the row binds */
+    int i, r, v, active = 0;
+    GAP = BINDING_GAP;  /* the references keep 1.5 apart: the row binds */
     test_nmpc_init(&ws);
     CHECK_INT(test_nmpc_initialize(&ws, x0, t), MRS_OK);
     perturb_plan(&ws);
@@ -486,16 +538,20 @@ static void test_constrained(void)
     CHECK_INT(test_nmpc_feedback(&ws, x0), MRS_OK);
     test_nmpc_get(&ws, u, NULL, NULL);
     for (i = 0; i < M; ++i) {
-        for (k = 0; k < N; ++k) du[i * NBLK + k] = u[k * MNU + i] - ubefore[k * MNU + i];
+        double U[NBLK], U0[NBLK];
+        robot_controls(u, i, U);
+        robot_controls(ubefore, i, U0);
+        for (v = 0; v < NBLKR(i); ++v) du[VO(i) + v] = U[v] - U0[v];
     }
     /* KKT of the dense QP at x0: H du + g + A' lam = 0, A du <= b, lam >= 0, lam (A du - b) = 0 */
     condense_team(t, x0, ubefore, &bf);
     for (i = 0; i < M; ++i) {
-        for (v = 0; v < NBLK; ++v) {
+        const int nb = bf.r[i].nb;
+        for (v = 0; v < nb; ++v) {
             double s = bf.r[i].g[v];
             int w;
-            for (w = 0; w < NBLK; ++w) s += bf.r[i].H[v * NBLK + w] * du[i * NBLK + w];
-            st[i * NBLK + v] = s;
+            for (w = 0; w < nb; ++w) s += bf.r[i].H[v * nb + w] * du[VO(i) + w];
+            st[VO(i) + v] = s;
         }
     }
     for (r = 0; r < NC; ++r) {
@@ -520,7 +576,7 @@ static void test_constrained(void)
         double dall[NQ];
         for (i = 0; i < M; ++i) {
             unconstrained_step(&bf.r[i], dfree);
-            memcpy(dall + i * NBLK, dfree, sizeof(dfree));
+            memcpy(dall + VO(i), dfree, sizeof(double) * bf.r[i].nb);
         }
         for (r = 0; r < NC; ++r) {
             double s = -bf.b[r];
@@ -673,5 +729,9 @@ int main(void)
     test_constrained();
     test_errors();
     test_diverged();
+#ifdef CONDENSE_OWN_SPEEDS
+    return check_report("test_condense_own_speeds");
+#else
     return check_report("test_condense");
+#endif
 }
