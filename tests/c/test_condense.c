@@ -15,7 +15,10 @@
  *   - a model that blows up in a preparation: the feedback returns MRS_DIVERGED with the plan it
  *     started from, and the loop goes on once the model is sane again.
  * Each robot has one speed; built with CONDENSE_OWN_SPEEDS (test_condense_own_speeds.c) robot 1
- * has a second one (NU = 2 the most, MNU = 3) and the robots' weights differ. */
+ * has a second one (NU = 2 the most, MNU = 3) and the robots' weights differ. With
+ * CONDENSE_STRUCTURED (test_condense_structured.c) the QP is mrs_qps.inc's: its Hessian is
+ * checked through 0.5 y'Hy and its rows through their normals, every row kept live (the toy's
+ * linear row is no distance row the pruning could reason about). */
 #include <math.h>
 #include <string.h>
 
@@ -23,6 +26,10 @@
 #include "mrs_qp.h"
 #include "mrs_status.h"
 #include "refmath.h"
+
+#ifndef CONDENSE_NAME
+#define CONDENSE_NAME "test_condense"
+#endif
 
 #define M 2
 #define NX 2
@@ -133,6 +140,7 @@ static void observer_function(const double *xa, double *h, double *Ja)
     Ja[1] = 0.0;
 }
 
+#ifndef CONDENSE_STRUCTURED   /* the dense QP's condensing only */
 /* The kernels on robot i's Jacobians: X and C NX x NUR(i) (B'X: NUR(i) x NUR(i)). */
 static void mul_A_X(int i, const double *A, const double *X, double *C)
 {
@@ -164,6 +172,7 @@ static double row_gamma(int i, const double *J, const double *G, int a)
     for (q = 0; q < NX; ++q) s += J[q] * G[q * NUR(i) + a];
     return s;
 }
+#endif
 
 #ifdef CONDENSE_OWN_SPEEDS
 static const double Qw[M * NX] = {10.0, 1.0, 7.0, 2.0};
@@ -181,6 +190,16 @@ static const double u_max[MNU] = {100.0, 100.0};
 static const int block_size[NB] = {NBLK, NBLK};
 #endif
 static const double turn_factor[M][4] = {{0.0, 0.0, 0.0, 0.0}, {0.0, 0.0, 0.0, 0.0}};  /* paper */
+#ifdef CONDENSE_STRUCTURED
+#define STRUCTURED 1
+#define NR NC
+#define NW (NV + NC)
+#define PRUNE_ALLOWANCE 1e3   /* every row in reach: live */
+#define NPOS 1
+static const int position_state[NPOS] = {0};
+#else
+#define STRUCTURED 0
+#endif
 static const int row_kind[NCS] = {0};
 static const int row_a[NCS] = {0};
 static const int row_b[NCS] = {1};
@@ -199,6 +218,36 @@ typedef struct test_nmpc test_nmpc;
 #define MRS_WS_NCS NCS
 #define MRS_WS_NS NS
 #define MRS_WS_NB NB
+#if STRUCTURED
+typedef struct test_qs test_qs;
+#define MRS_QS_TYPE test_qs
+#define MRS_QS_M M
+#define MRS_QS_NX NX
+#define MRS_QS_NU NU
+#define MRS_QS_NV NV
+#define MRS_QS_N N
+#define MRS_QS_NR NR
+#define MRS_QS_NW NW
+#include "mrs_qps_workspace.inc"
+#define MRS_WS_STRUCTURED 1
+#define MRS_WS_QS struct test_qs
+#define MRS_WS_NR NR
+#define MRS_WS_NW NW
+#define QS test_qs
+#define QS_FN(name) qs_##name
+#define QS_M M
+#define QS_NX NX
+#define QS_NU NU
+#define QS_NUR(i) NUR(i)
+#define QS_VO(i) VO(i)
+#define QS_NBLKR(i) NBLKR(i)
+#define QS_NV NV
+#define QS_N N
+#define QS_NR NR
+#define QS_NW NW
+#else
+#define MRS_WS_STRUCTURED 0
+#endif
 #include "mrs_nmpc_workspace.inc"
 
 size_t test_nmpc_sizeof(void);
@@ -393,8 +442,10 @@ static void check_condensed(test_nmpc *ws, double t)
     for (i = 0; i < M; ++i) {
         const dense *d = &bf.r[i];
         char what[64];
+#if !STRUCTURED
         snprintf(what, sizeof(what), "H block of robot %d", i);
         CHECK_ARRAY_NEAR(d->nb * d->nb, ws->H + hess_offset(i), d->H, 1e-10, what);
+#endif
         snprintf(what, sizeof(what), "g0 of robot %d", i);
         CHECK_ARRAY_NEAR(d->nb, ws->g0 + VO(i), d->g, 1e-10, what);
         snprintf(what, sizeof(what), "Gx of robot %d", i);
@@ -407,6 +458,32 @@ static void check_condensed(test_nmpc *ws, double t)
             CHECK_NEAR(ws->ub[VO(i) + l], u_max[c] - ws->ubar[s], 1e-15);
         }
     }
+#if STRUCTURED
+    {
+        const qs_model md = qp_model(ws);
+        double y[NV], hy = 0.0, cp[2 * NBLK], row[NQ];
+        int v, w;
+        /* the Hessian by 0.5 y'Hy (the Riccati factors are the QP's view of it) */
+        for (v = 0; v < NV; ++v) y[v] = ref_rand();
+        for (i = 0; i < M; ++i) {
+            const dense *d = &bf.r[i];
+            for (v = 0; v < d->nb; ++v)
+                for (w = 0; w < d->nb; ++w) hy += y[VO(i) + v] * d->H[v * d->nb + w] * y[VO(i) + w];
+        }
+        CHECK_NEAR(qs_half_quad(&ws->qs, &md, y), 0.5 * hy, 1e-10 * (1.0 + hy));
+        /* every row live, its normal on its robots and its b0 the brute force's */
+        CHECK_INT(ws->qs.nrow, NC);
+        for (r = 0; r < ws->qs.nrow; ++r) {
+            const int g = ws->row_id[r], a = ws->qs.ra[r], b = ws->qs.rb[r];
+            qs_normal(&ws->qs, &md, 2 * NV + r, cp);
+            memset(row, 0, sizeof(row));
+            for (v = 0; v < NBLKR(a); ++v) row[VO(a) + v] += cp[v];
+            for (v = 0; b >= 0 && v < NBLKR(b); ++v) row[VO(b) + v] += cp[NBLK + v];
+            CHECK_ARRAY_NEAR(NQ, row, bf.A + g * NQ, 1e-12, "collision row's normal");
+            CHECK_NEAR(ws->b0[r], bf.b[g], 1e-10);
+        }
+    }
+#else
     CHECK_ARRAY_NEAR(NC * NQ, ws->Acon, bf.A, 1e-12, "collision rows");
     CHECK_ARRAY_NEAR(NC, ws->b0, bf.b, 1e-10, "collision right-hand sides");
     for (r = 0; r < NC; ++r) {
@@ -419,6 +496,7 @@ static void check_condensed(test_nmpc *ws, double t)
         CHECK_ARRAY_NEAR(NX, ws->bxa + r * NX, bxa, 1e-12, "row change per dx0 of robot a");
         CHECK_ARRAY_NEAR(NX, ws->bxb + r * NX, bxb, 1e-12, "row change per dx0 of robot b");
     }
+#endif
 }
 
 /* A plan away from the simulated one: controls changed, states with defects. */
@@ -729,9 +807,5 @@ int main(void)
     test_constrained();
     test_errors();
     test_diverged();
-#ifdef CONDENSE_OWN_SPEEDS
-    return check_report("test_condense_own_speeds");
-#else
-    return check_report("test_condense");
-#endif
+    return check_report(CONDENSE_NAME);
 }
