@@ -745,3 +745,4 @@ static double QS_FN(half_quad)(QS *q, const qs_model *md, const double *y)
 #undef QS_A
 #undef QS_B
 #undef QS_W
+#undef QS_R
