@@ -2,7 +2,7 @@
 given recorded; the EKF with the reference speeds, the results.json figures."""
 
 import numpy as np
-from conftest import write_spec
+from conftest import EXAMPLES, write_spec
 
 from mrsgen.loop import simulate
 from mrsgen.loop.sensors import TeamSensors
@@ -128,3 +128,30 @@ def test_outliers_are_gated_and_missing_odometry_held(tmp_path, small_spec_data)
     assert sum(faults["held"].values()) == held == faults["odometry_dropouts"] - int(
         np.sum(~log.inputs["odometry_valid"][0]))
     assert results(log)["estimator_failures"] == 0
+
+
+def test_a_mixed_team_closes_the_loop_collision_free_with_the_mhe():
+    """examples/mixed_team.yaml: ground nonholonomic and holonomic, aerial nonholonomic and
+    holonomic robots, each with its own speeds, crossing paths, one started facing away."""
+    spec = load_spec(EXAMPLES / "mixed_team.yaml")
+    package = build(spec)
+    log = simulate(spec, package, estimator="mhe", seed=0)
+    r = results(log)
+    col = spec.controller.collision
+    assert r["solver_failures"] == 0 and r["estimator_failures"] == 0
+    assert r["min_pair_distance_m"] >= 2 * col.robot_radius - 1e-3
+    assert r["min_observer_distance_m"] >= col.robot_radius + col.observer_radius - 1e-3
+    pos = [0, 1, 2]
+    close = np.linalg.norm(log.x_true[-1][:, pos] - log.x_ref[-1][:, pos], axis=-1)
+    assert np.all(close < 0.15), close   # every robot on its path, G1 from facing away
+    # the pair rows were needed: some pair came within reach of its distance
+    assert r["min_pair_distance_m"] < 2 * col.robot_radius + 0.1
+    for name, m in r["robots"].items():
+        assert m["estimation_rmse_position_m"] < 0.1, name
+    # each robot's speeds within its own limits, the ground robots' z stays 0
+    for i, robot in enumerate(spec.observed):
+        for j, s in enumerate(package.problems[f"{spec.name}_nmpc"].robot_speeds[i]):
+            lo, hi = robot.limits[s]
+            assert lo - 1e-9 <= log.u[:, i, j].min() and log.u[:, i, j].max() <= hi + 1e-9
+        if robot.kind == "ground":
+            assert np.all(log.x_true[:, i, 2] == 0.0)

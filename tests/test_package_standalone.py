@@ -274,3 +274,23 @@ def test_cmake_build_install_and_consumers(package, python_runs, tmp_path):
         assert str(prefix / "include" / NAME) in built.stdout   # the installed headers
         assert str(source) not in built.stdout
         assert run([found / "build" / "robot"]).stdout == "robot: ok, 2 robots\n"
+
+
+def test_main_c_runs_a_mixed_team_as_the_python_loop(tmp_path):
+    """generated/mixed_team (robots with their own states, speeds and measurements) on the noise
+    simulate drew: the same true and estimated states and commands from C alone."""
+    name = "mixed_team"
+    out = tmp_path / name
+    shutil.copytree(ROOT / "generated" / name, out)
+    run(["make", "-s", "-j2", f"CFLAGS={STRICT}"], cwd=out)
+    spec = load_spec(EXAMPLES / f"{name}.yaml")
+    noise = tmp_path / "mixed.noise"
+    log = simulate(spec, build(spec), estimator="mhe", seed=2, record_noise=noise)
+    result, rows = closed_loop(out / f"{name}_example", tmp_path, "--mhe", "--noise", noise)
+    assert result.returncode == 0, result.stdout + result.stderr
+    M, nx = log.x_true.shape[1:]
+    x_true, x_est = states(rows, M, nx)
+    np.testing.assert_allclose(x_true, log.x_true, rtol=0, atol=AGREEMENT)
+    np.testing.assert_allclose(x_est, log.x_est, rtol=0, atol=AGREEMENT)
+    u = rows[:-1, 2 + 2 * M * nx:].reshape(log.u.shape)
+    np.testing.assert_allclose(u, log.u, rtol=0, atol=AGREEMENT)

@@ -6,7 +6,9 @@ from pathlib import Path
 
 import numpy as np
 import pytest
+from conftest import small_mixed, write_spec
 
+from mrsgen.model import initial_team_state
 from mrsgen.peers.ipopt_nmpc import IpoptNmpc
 from mrsgen.runtime import build
 from mrsgen.spec import load_spec
@@ -25,27 +27,30 @@ def _variant(tmp_path, name, *replacements):
     return load_spec(path)
 
 
-def _initial(spec, states):
-    return np.array([[r.initial[n] for n in states] for r in spec.observed]).reshape(-1)
-
-
-@pytest.mark.parametrize("variant", ["experiment", "sim_rk4", "sim_soft"])
+@pytest.mark.parametrize("variant", ["experiment", "sim_rk4", "sim_soft", "mixed", "trio"])
 def test_same_nlp_as_generated_solver(tmp_path, variant):
+    """The converged NMPC equals IPOPT on the same NLP (mixed: each robot its own speeds)."""
     if variant == "experiment":
         spec = load_spec(EXAMPLES / "paper_experiment.yaml")
     elif variant == "sim_rk4":
         spec = _variant(tmp_path, "paper_sim.yaml", ("integrator: euler", "integrator: rk4"))
-    else:
+    elif variant == "sim_soft":
         spec = _variant(tmp_path, "paper_sim.yaml", ("mode: hard", "mode: soft"))
+    elif variant == "mixed":
+        spec = load_spec(EXAMPLES / "mixed_team.yaml")
+    else:
+        spec = load_spec(write_spec(tmp_path / "trio.yaml", small_mixed()))
     solver = build(spec).nmpc()
-    x0 = _initial(spec, solver.problem.states)
+    x0 = initial_team_state(spec).reshape(-1)
     res = solver.solve(x0, 0.0, max_iter=300, tol=1e-10)
     assert res["status"] == solver.status_codes.OK and res["kkt"] < 1e-8
     peer = IpoptNmpc(spec, tol=1e-12)
     ref = peer.solve(x0, 0.0, warm=False)
     assert ref["success"]
     assert abs(res["cost"] - ref["cost"]) < 1e-6 * max(1.0, ref["cost"])
+    assert res["u"].shape == ref["u"].shape == (spec.controller.horizon, solver.mnu)
     assert np.abs(res["u"] - ref["u"]).max() < 1e-5
+    assert np.abs(res["x"] - ref["x"]).max() < 1e-5
     # warm start from the shifted solution converges too
     again = peer.solve(x0, 0.0, warm=True, shift=1)
     assert again["success"]

@@ -8,7 +8,7 @@ import subprocess
 
 import numpy as np
 import pytest
-from conftest import SMALL_GROUND, write_spec
+from conftest import SMALL_GROUND, small_mixed, write_spec
 
 from mrsgen.codegen import generate, write_package
 from mrsgen.codegen.compiler import FAST_FLAGS, STRICT_FLAGS
@@ -60,28 +60,39 @@ def cffi_replay(package, kind: str, inputs: dict, steps: int) -> list[list[float
     return rows
 
 
-@pytest.mark.parametrize("kind", ["mhe", "ekf"])
-def test_the_station_from_c_alone_equals_the_station_through_cffi(duo, tmp_path, kind):
-    spec, package = duo
+@pytest.fixture(scope="module")
+def trio(tmp_path_factory):
+    """Our own mixed team: ground nonholonomic, ground holonomic and aerial robots."""
+    path = write_spec(tmp_path_factory.mktemp("trio") / "trio.yaml", small_mixed())
+    spec = load_spec(path)
+    return spec, build(spec)
+
+
+@pytest.mark.parametrize("team, kind", [("duo", "mhe"), ("duo", "ekf"), ("trio", "mhe")])
+def test_the_station_from_c_alone_equals_the_station_through_cffi(request, tmp_path, team,
+                                                                    kind):
+    spec, package = request.getfixturevalue(team)
     log = simulate(spec, package, estimator=kind, seed=4)
     steps = spec.steps
-    work = tmp_path / "duo"
-    write_package(generate(spec, "duo.yaml"), work)
+    work = tmp_path / team
+    write_package(generate(spec, f"{team}.yaml"), work)
     cflags = " ".join(STRICT_FLAGS + FAST_FLAGS)  # the flags of the library cffi loads
     result = subprocess.run(["make", "-s", f"CFLAGS={cflags}"], cwd=work,
                             env={"PATH": "/usr/bin:/bin"}, capture_output=True, text=True)
     assert result.returncode == 0, result.stderr
     replay_file(tmp_path / "inputs.txt", kind, log.inputs, steps)
-    run = subprocess.run(["./duo_example", "--replay", str(tmp_path / "inputs.txt")],
+    run = subprocess.run([f"./{team}_example", "--replay", str(tmp_path / "inputs.txt")],
                          cwd=work, capture_output=True, text=True, timeout=120)
     assert run.returncode == 0, run.stderr
     from_c = [[float(v) for v in line.split()] for line in run.stdout.splitlines()]
     through_cffi = cffi_replay(package, kind, log.inputs, steps)
     assert len(from_c) == steps
     assert from_c == through_cffi  # bit for bit (%.17g round-trips)
-    # and the simulation itself commanded the same
-    np.testing.assert_array_equal(np.array([r[3:3 + 4] for r in from_c]).reshape(-1, 2, 2),
-                                  log.u[:steps])
+    # and the simulation itself commanded the same (the station's rows: robot i's own speeds
+    # first, zeros after)
+    M, nu = log.u.shape[1:]
+    np.testing.assert_array_equal(
+        np.array([r[M + 1:M + 1 + M * nu] for r in from_c]).reshape(-1, M, nu), log.u[:steps])
 
 
 def test_margins_follow_the_covariances(duo):

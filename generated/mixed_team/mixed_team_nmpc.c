@@ -14,6 +14,10 @@
 #define MNX MIXED_TEAM_NMPC_MNX
 #define MNU MIXED_TEAM_NMPC_MNU
 #define NBLK MIXED_TEAM_NMPC_NBLK
+#define NUR(i) (nu_of[i])
+#define UO(i) (u_offset[i])
+#define VO(i) (N * u_offset[i])
+#define NBLKR(i) (N * nu_of[i])
 #define NV MIXED_TEAM_NMPC_NV
 #define NCS MIXED_TEAM_NMPC_NCS
 #define NC MIXED_TEAM_NMPC_NC
@@ -50,6 +54,10 @@ typedef struct mixed_team_nmpc_qs mixed_team_nmpc_qs;
 #define QS_M M
 #define QS_NX NX
 #define QS_NU NU
+#define QS_NUR(i) NUR(i)
+#define QS_VO(i) VO(i)
+#define QS_NBLKR(i) NBLKR(i)
+#define QS_NV NV
 #define QS_N N
 #define QS_NR NR
 #define QS_NW NW

@@ -1,17 +1,19 @@
 /* The team NMPC's workspace struct, for the dimensions the including header defines:
  *   MIXED_TEAM_WS_TYPE  the struct's tag (a typedef of the same name must exist)
- *   MIXED_TEAM_WS_M, _NX, _NU, _NXI  robots, states and speeds per robot, observer speeds
+ *   MIXED_TEAM_WS_M, _NX, _NU, _NXI  robots, states, most speeds of a robot, observer speeds
+ *   MIXED_TEAM_WS_MNU        the team's speeds (sum of the robots' own; team control vectors)
  *   MIXED_TEAM_WS_N          horizon (stages);  MIXED_TEAM_WS_NCS  collision rows per stage
  *   MIXED_TEAM_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   MIXED_TEAM_WS_NB         blocks of the QP Hessian
  *   MIXED_TEAM_WS_STRUCTURED 1: the structured QP (mixed_team_qps.inc), then also MIXED_TEAM_WS_QS (its state's
  *                     type), MIXED_TEAM_WS_NR, MIXED_TEAM_WS_NW (capacities of live rows and working set)
  * Included once by the generated header; the parameters are undefined at the end.
- * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major. */
+ * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major, in slots
+ * of the most speeds (B, Gam) so that a robot-stage's slot is found without a table. */
 #define MIXED_TEAM_WS_MNX_ (MIXED_TEAM_WS_M * MIXED_TEAM_WS_NX)
-#define MIXED_TEAM_WS_MNU_ (MIXED_TEAM_WS_M * MIXED_TEAM_WS_NU)
-#define MIXED_TEAM_WS_NBLK_ (MIXED_TEAM_WS_N * MIXED_TEAM_WS_NU)
-#define MIXED_TEAM_WS_NV_ (MIXED_TEAM_WS_M * MIXED_TEAM_WS_NBLK_)
+#define MIXED_TEAM_WS_MNU_ MIXED_TEAM_WS_MNU
+#define MIXED_TEAM_WS_NBLK_ (MIXED_TEAM_WS_N * MIXED_TEAM_WS_NU)   /* most condensed variables of a robot */
+#define MIXED_TEAM_WS_NV_ (MIXED_TEAM_WS_N * MIXED_TEAM_WS_MNU)
 #define MIXED_TEAM_WS_NQ_ (MIXED_TEAM_WS_NV_ + MIXED_TEAM_WS_NS)
 #define MIXED_TEAM_WS_NCA_ (MIXED_TEAM_WS_N * MIXED_TEAM_WS_NCS > 0 ? MIXED_TEAM_WS_N * MIXED_TEAM_WS_NCS : 1)
 #define MIXED_TEAM_WS_RS_ (MIXED_TEAM_WS_M * MIXED_TEAM_WS_N)   /* robot-stage blocks */
@@ -126,6 +128,7 @@ struct MIXED_TEAM_WS_TYPE {
 #undef MIXED_TEAM_WS_M
 #undef MIXED_TEAM_WS_NX
 #undef MIXED_TEAM_WS_NU
+#undef MIXED_TEAM_WS_MNU
 #undef MIXED_TEAM_WS_NXI
 #undef MIXED_TEAM_WS_N
 #undef MIXED_TEAM_WS_NCS

@@ -1,12 +1,14 @@
 /* The structured QP's state (mixed_team_qps.inc), for the dimensions the including header defines:
- *   MIXED_TEAM_QS_TYPE  the struct's tag;  MIXED_TEAM_QS_M, _NX, _NU, _N  blocks (robots), states, speeds, stages
+ *   MIXED_TEAM_QS_TYPE  the struct's tag;  MIXED_TEAM_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
+ *                of a robot, stages;  MIXED_TEAM_QS_NV  variables (the robots' own speeds times N)
  *   MIXED_TEAM_QS_NR    capacity of live rows;  MIXED_TEAM_QS_NW  capacity of the working set
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
- * Variables: robot i, stage j, speed c at i*N*NU + j*NU + c. A live row r acts on robot ra[r]
- * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
- * robot's linearised states driven by its speeds (see mixed_team_qps.inc). */
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (mixed_team_qps.inc); robot-stage
+ * slots (lq, qux) and the normals' slots (w, cp, wp) have the strides of the most speeds. A live
+ * row r acts on robot ra[r] (and rb[r] >= 0) through the states of stage rk[r]:
+ * row'x = ja' dX_a + jb' dX_b, dX the robot's linearised states driven by its speeds. */
 #define MIXED_TEAM_QS_NBLK_ (MIXED_TEAM_QS_N * MIXED_TEAM_QS_NU)
-#define MIXED_TEAM_QS_NV_ (MIXED_TEAM_QS_M * MIXED_TEAM_QS_NBLK_)
+#define MIXED_TEAM_QS_NV_ MIXED_TEAM_QS_NV
 
 struct MIXED_TEAM_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
@@ -45,6 +47,7 @@ struct MIXED_TEAM_QS_TYPE {
 #undef MIXED_TEAM_QS_M
 #undef MIXED_TEAM_QS_NX
 #undef MIXED_TEAM_QS_NU
+#undef MIXED_TEAM_QS_NV
 #undef MIXED_TEAM_QS_N
 #undef MIXED_TEAM_QS_NR
 #undef MIXED_TEAM_QS_NW
