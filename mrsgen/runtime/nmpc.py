@@ -105,6 +105,13 @@ class Nmpc(RtiTiming, CSolver):
         self._fn("reference_at")(self._ws, float(t), cx, cu)
         return x, u
 
+    def pack(self, u_rows) -> np.ndarray:
+        """(M, nu) rows, each robot's own speeds first (the station's commands) -> the NMPC's
+        team controls (mnu)."""
+        rows = np.asarray(u_rows, dtype=float).reshape(self.M, -1)
+        p = self.problem
+        return np.concatenate([rows[i, :n] for i, n in enumerate(p.nu_of)])
+
     def simulate(self, x_team, u_team, t: float) -> np.ndarray:
         """One step of the team model (the plant of a simulation with the solver's model)."""
         cx, _a = self._vec(x_team, self.mnx)

@@ -52,7 +52,7 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) 
                     qp_iter.append(solver.qp_iterations)
                 station.prepare()
                 last_prep = station.nmpc_preparation_time
-                x = solver.simulate(x.reshape(-1), u.reshape(-1), t).reshape(x.shape)
+                x = solver.simulate(x.reshape(-1), solver.pack(u), t).reshape(x.shape)
             failures += station.control_failures if rep == 0 else 0
             if best_prep is None:
                 best_prep, best_fb = np.array(preps), np.array(fbs)

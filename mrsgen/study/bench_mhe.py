@@ -17,7 +17,7 @@ import math
 import numpy as np
 
 from ..loop import open_loop
-from ..model import initial_team_state, team_models
+from ..model import initial_team_state, spec_layout, team_models
 from ..peers.ipopt_mhe import IpoptMhe
 from ..problems.base import measurement_sigmas
 from ..runtime import build
@@ -35,12 +35,12 @@ def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
     if not isinstance(spec, Spec):
         spec = load_spec(spec)
     package = build(spec)
-    sigma = measurement_sigmas(spec.sensors, spec.observed[0].kind)
     out = {"mhe": {}, "peers": {"ipopt_mhe": {}}, "config": {
         "spec": spec.name, "horizon": spec.estimator.horizon, "runs": runs,
         "iterations": spec.estimator.iterations, "ipopt_stride": ipopt_stride,
         "repeats": repeats, "steps_per_run": spec.steps}}
     models = team_models(spec)
+    layout = spec_layout(spec)
     x0 = initial_team_state(spec)
     all_mhe, all_ipopt = [], []
     with one_core() as cpu:
@@ -52,14 +52,16 @@ def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
             V = np.array(p.measurement_weight)
             W = np.array(p.odometry_weight)
             prep_s, fb_s, ip_s = [], [], []
+            sigma = measurement_sigmas(spec.sensors, model.kind)
+            x0_i = layout.own(i, x0[i])   # the robot's own states
             for run in range(runs):
                 rng = np.random.default_rng(np.random.SeedSequence([seed, run, len(prep_s)]))
-                traj = open_loop(spec, model, x0[i], rng, sigma)
+                traj = open_loop(spec, model, x0_i, rng, sigma)
                 best_prep = best_fb = None
                 for rep in range(repeats):
                     mhe = Mhe(package, prefix)
                     mhe.start(traj.y[0])
-                    mhe.set_heading(x0[i, model.heading])
+                    mhe.set_heading(x0_i[model.heading])
                     preps, fbs = [], []
                     for k in range(1, traj.y.shape[0]):
                         mhe.preparation()

@@ -67,7 +67,7 @@ def run_estimators(station, inputs: list[tuple]) -> tuple[np.ndarray, ...]:
     return xs, Ps, failures
 
 
-def _case_sigmas(spec: Spec, source: str) -> list[tuple[float, ...]]:
+def _case_sigmas(spec: Spec, source: str = "<spec>") -> list[tuple[float, ...]]:
     kinds = sorted({r.kind for r in spec.observed})
     if len(kinds) > 1:
         raise SpecError(source, "observed", "expected observed robots of one kind for compare "
