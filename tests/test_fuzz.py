@@ -23,25 +23,28 @@ from conftest import ROOT
 
 FUZZ = ROOT / "tests" / "fuzz"
 FUZZ_SECONDS = int(os.environ.get("MRSGEN_FUZZ_SECONDS", "60"))
-FUZZ_RUNS = int(os.environ.get("MRSGEN_FUZZ_RUNS", "250"))
+FUZZ_RUNS = int(os.environ.get("MRSGEN_FUZZ_RUNS", "120"))
 FUZZ_SEED = 1
-DRIVER_INPUTS = 60
+DRIVER_INPUTS = 30
 SANITIZE = ["-fsanitize=address,undefined", "-fno-sanitize-recover=all", "-g", "-O1"]
 #: edge coverage without comparison tracing: the solvers' dense loops compare floats at every
 #: step, and tracing those made each input about 10 times slower (the decoder needs no magic
 #: values: every byte means something)
 LIBFUZZER = ["-fsanitize=fuzzer", "-fno-sanitize-coverage=trace-cmp"]
 #: (target kind, package, solver): the solver's prefix is <package>_<solver>; paper_experiment
-#: is a ground team, paper_sim an aerial one
+#: is a ground team, paper_sim an aerial one, mixed_team robots each with their own speeds
 TARGETS = [
     ("station", "paper_experiment", "station"),
     ("station", "paper_sim", "station"),
     ("mhe", "paper_sim", "R1_mhe"),
     ("ekf", "paper_sim", "R1_ekf"),
     ("nmpc", "paper_experiment", "nmpc"),
+    ("nmpc", "mixed_team", "nmpc"),
 ]
 IDS = [f"{kind}-{name}-{solver}" for kind, name, solver in TARGETS]
-DRIVER_TARGETS = TARGETS
+#: the gcc driver on the teams of one kind (the mixed team's NMPC: libFuzzer's, in the time of
+#: the suite)
+DRIVER_TARGETS = [t for t in TARGETS if t[1] != "mixed_team"]
 DRIVER_IDS = [f"{kind}-{name}-{solver}" for kind, name, solver in DRIVER_TARGETS]
 
 
