@@ -15,6 +15,7 @@ import threading
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 import yaml
 from click.testing import CliRunner
@@ -268,3 +269,16 @@ def test_no_process_is_left(spec_path, tmp_path, how):
     for cmd in kids.values():  # a killed command could not remove its work directory
         config = Path(next(a for a in cmd.split() if a.endswith("config.json")))
         shutil.rmtree(config.parent, ignore_errors=True)
+
+
+def test_a_mixed_team_runs_over_the_network(tmp_path):
+    """Our own trio (ground nonholonomic, ground holonomic, aerial): each robot process moves
+    its own states and speeds, the station maps them into the team's arrays."""
+    from conftest import small_mixed
+
+    path = tmp_path / "trio.yaml"
+    path.write_text(yaml.safe_dump(small_mixed(), sort_keys=False))
+    result, log, _ = run(path)
+    assert_collision_free(result, load_spec(path))
+    assert log.x_true.shape[1:] == (3, 4) and np.all(log.x_true[:, :2, 2] == 0.0)
+    assert result["robots"]["C"]["estimation_rmse_position_m"] < 0.15

@@ -23,8 +23,8 @@
  * other pointer may be NULL only where its call says so.
  *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
- * in the team's state space (x, y, z, phi; a state a robot lacks, a ground robot's z, is 0); team controls (MNU) each
- * robot's own speeds in turn:
+ * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
+ * robot's z, is 0); team controls (MNU) each robot's own speeds in turn:
  *     A: vx, vz, wz at 0
  *     B: vx, vz, wz at 3
  *     C: vx, vz, wz at 6

@@ -23,8 +23,8 @@
  * other pointer may be NULL only where its call says so.
  *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
- * in the team's state space (x, y, z, phi; a state a robot lacks, a ground robot's z, is 0); team controls (MNU) each
- * robot's own speeds in turn:
+ * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
+ * robot's z, is 0); team controls (MNU) each robot's own speeds in turn:
  *     G1: vx, wz at 0
  *     G2: vx, vy, wz at 2
  *     A1: vx, vz, wz at 5

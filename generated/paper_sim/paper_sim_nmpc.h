@@ -23,8 +23,8 @@
  * other pointer may be NULL only where its call says so.
  *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
- * in the team's state space (x, y, z, phi; a state a robot lacks, a ground robot's z, is 0); team controls (MNU) each
- * robot's own speeds in turn:
+ * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
+ * robot's z, is 0); team controls (MNU) each robot's own speeds in turn:
  *     R1: vx, vz, wz at 0
  *     R2: vx, vz, wz at 3
  *     R3: vx, vz, wz at 6

@@ -126,7 +126,7 @@ def main(config_path: str, name: str) -> None:
     from cyclonedds.sub import DataReader  # noqa: F401  (the DDS library loads here)
 
     from ..loop.sensors import RobotSensors
-    from ..model import initial_team_state, team_models
+    from ..model import initial_team_state, spec_layout, team_models
     from ..spec import load_spec
     from . import topics
     from .clock import TeamClock
@@ -145,7 +145,8 @@ def main(config_path: str, name: str) -> None:
     seed, dt, steps = int(cfg["seed"]), float(cfg["dt"]), int(cfg["steps"])
     rng = np.random.default_rng([seed, ROBOT_STREAM, i])
     sigma = RobotSensors(spec, model, rng).speed_sigma
-    body = RobotBody(model, initial_team_state(spec)[i], lower, upper, cfg["timeout_s"])
+    x0 = spec_layout(spec).own(i, initial_team_state(spec)[i])   # the robot's own states
+    body = RobotBody(model, x0, lower, upper, cfg["timeout_s"])
     reckoning = DeadReckoning(model.speeds)
     silent_at = float(cfg["silent"].get(name, math.inf))
     faults = LinkFaults(**cfg["faults"])
