@@ -242,22 +242,23 @@ def pad_rows(rows, width: int) -> np.ndarray:
 
 
 def team_layout(models: list[RobotModel]) -> TeamLayout:
-    present = {s for m in models for s in m.states}
-    states = tuple(s for s in TEAM_STATES if s in present)
-    return TeamLayout(states=states,
-                      slots=tuple(tuple(states.index(s) for s in m.states) for m in models),
-                      nu=tuple(m.nu for m in models), ny=tuple(m.ny for m in models))
+    return _layout([m.states for m in models], [m.nu for m in models], [m.ny for m in models])
 
 
 def spec_layout(spec: Spec) -> TeamLayout:
     """The same from the spec alone (no CasADi model built)."""
-    present = {s for r in spec.observed for s in state_names(r.kind)}
+    robots = spec.observed
+    return _layout([state_names(r.kind) for r in robots],
+                   [len(speed_names(r.kind, r.holonomic)) for r in robots],
+                   [len(measurement_names(r.kind)) for r in robots])
+
+
+def _layout(own_states: list[tuple[str, ...]], nu: list[int], ny: list[int]) -> TeamLayout:
+    present = {s for states in own_states for s in states}
     states = tuple(s for s in TEAM_STATES if s in present)
-    return TeamLayout(
-        states=states,
-        slots=tuple(tuple(states.index(s) for s in state_names(r.kind)) for r in spec.observed),
-        nu=tuple(len(speed_names(r.kind, r.holonomic)) for r in spec.observed),
-        ny=tuple(len(measurement_names(r.kind)) for r in spec.observed))
+    return TeamLayout(states=states,
+                      slots=tuple(tuple(states.index(s) for s in own) for own in own_states),
+                      nu=tuple(nu), ny=tuple(ny))
 
 
 def lifted_discrete(model: RobotModel, layout: TeamLayout, i: int) -> ca.Function:
