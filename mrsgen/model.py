@@ -225,11 +225,6 @@ class TeamLayout:
         out[..., list(self.slots[i])] = x_own
         return out
 
-    def lift_covariance(self, i: int, P_own: np.ndarray) -> np.ndarray:
-        out = np.zeros((self.nx, self.nx))
-        out[np.ix_(self.slots[i], self.slots[i])] = P_own
-        return out
-
 
 
 def pad_rows(rows, width: int) -> np.ndarray:

@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..model import team_layout
 from ..problems.base import measurement_sigmas, odometry_sigmas
 from . import topics
 
@@ -130,10 +131,10 @@ def station_inputs(k: int, data: dict, models, lost: dict[str, bool], xi_newest=
     observer's planned speeds over the last sample (xi_planned, the spec's; its noisy odometry
     would make the estimate of a robot nothing measures wander): it is predicted standing
     where it was last known. At the first sample the odometry is zero (unused)."""
-    M, m0 = len(models), models[0]
-    y = np.zeros((M, max(m.ny for m in models)))   # each robot's own first (model.TeamLayout)
+    M, m0, layout = len(models), models[0], team_layout(models)
+    y = np.zeros((M, layout.ny_max))   # each robot's own first (model.TeamLayout)
     y_valid = np.zeros(M, dtype=bool)
-    u = np.zeros((M, max(m.nu for m in models)))
+    u = np.zeros((M, layout.nu_max))
     xi = np.zeros((M, m0.nxi))
     odo_valid = np.ones(M, dtype=bool)
     for i, m in enumerate(models):
@@ -163,7 +164,7 @@ def station_inputs(k: int, data: dict, models, lost: dict[str, bool], xi_newest=
 def main(config_path: str) -> None:
     from pathlib import Path
 
-    from ..model import team_layout, team_models
+    from ..model import team_models
     from ..runtime.package import Package
     from ..spec import load_spec
     from .clock import TeamClock

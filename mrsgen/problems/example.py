@@ -10,7 +10,7 @@ import math
 from dataclasses import dataclass
 from typing import ClassVar
 
-from ..model import initial_team_state, team_layout, team_models
+from ..model import initial_team_state, pad_rows, team_layout, team_models
 from ..spec import Spec
 from .base import measurement_sigmas, odometry_sigmas
 
@@ -48,13 +48,13 @@ class ExampleProblem:
 def example_problem(spec: Spec) -> ExampleProblem:
     models = team_models(spec)
     layout = team_layout(models)
-    meas, speed, observer, mask = [], [], [], []
-    for m in models:   # each robot's row: its own first, zeros after (the station's strides)
-        meas += _padded(measurement_sigmas(spec.sensors, m.kind), layout.ny_max)
-        odo = odometry_sigmas(spec, m.speeds, m.observer_speeds)
-        speed += _padded(odo[:m.nu], layout.nu_max)
-        observer += odo[m.nu:]
-        mask += _padded([int(i in m.angle_measurements) for i in range(m.ny)], layout.ny_max)
+    # each robot's row: its own first, zeros after (the station's strides)
+    odo = [odometry_sigmas(spec, m.speeds, m.observer_speeds) for m in models]
+    meas = pad_rows([measurement_sigmas(spec.sensors, m.kind) for m in models], layout.ny_max)
+    speed = pad_rows([o[:m.nu] for o, m in zip(odo, models, strict=True)], layout.nu_max)
+    observer = [v for o, m in zip(odo, models, strict=True) for v in o[m.nu:]]
+    mask = pad_rows([[i in m.angle_measurements for i in range(m.ny)] for m in models],
+                    layout.ny_max)
     col = spec.controller.collision
     steps = spec.steps
     end = steps * spec.dt
@@ -63,8 +63,9 @@ def example_problem(spec: Spec) -> ExampleProblem:
         ekf_prefixes=tuple(f"{spec.name}_{m.name}_ekf" for m in models),
         steps=steps, dt=float(spec.dt), duration=float(spec.duration),
         initial=tuple(float(v) for v in initial_team_state(spec).ravel()),
-        measurement_sigma=tuple(map(float, meas)), speed_sigma=tuple(map(float, speed)),
-        observer_sigma=tuple(map(float, observer)), angle_mask=tuple(mask),
+        measurement_sigma=tuple(map(float, meas.ravel())),
+        speed_sigma=tuple(map(float, speed.ravel())),
+        observer_sigma=tuple(map(float, observer)), angle_mask=tuple(map(int, mask.ravel())),
         positions=layout.position, heading=layout.heading,
         skip_s=min(SKIP_S, end / 2), steady_s=end * 2 / 3,   # the last third
         pair_distance=2 * col.robot_radius if col else 0.0,
@@ -72,6 +73,3 @@ def example_problem(spec: Spec) -> ExampleProblem:
         default_estimate=spec.estimator.kind,
     )
 
-
-def _padded(values, width: int) -> list:
-    return list(values) + [0] * (width - len(values))
