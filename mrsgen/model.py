@@ -14,14 +14,20 @@ import casadi as ca
 import numpy as np
 
 from .expressions import parse_time_expression
-from .spec import Observed, Spec, measurement_names, speed_names, state_names
-
-FULL_SPEEDS = ("vx", "vy", "vz", "wz")
+from .spec import (
+    ALL_SPEEDS,
+    ALL_STATES,
+    Observed,
+    Spec,
+    measurement_names,
+    speed_names,
+    state_names,
+)
 
 
 def _full(names: tuple[str, ...], values: ca.SX) -> dict[str, ca.SX]:
     """Named speeds -> all four (vx, vy, vz, wz), the ones a robot lacks being zero."""
-    full = {n: ca.SX(0) for n in FULL_SPEEDS}
+    full = {n: ca.SX(0) for n in ALL_SPEEDS}
     for i, n in enumerate(names):
         full[n] = values[i]
     return full
@@ -179,7 +185,6 @@ def team_models(spec: Spec) -> list[RobotModel]:
     return [robot_model(spec, r) for r in spec.observed]
 
 
-TEAM_STATES = ("x", "y", "z", "phi")
 
 
 @dataclass(frozen=True)
@@ -250,7 +255,7 @@ def spec_layout(spec: Spec) -> TeamLayout:
 
 def _layout(own_states: list[tuple[str, ...]], nu: list[int], ny: list[int]) -> TeamLayout:
     present = {s for states in own_states for s in states}
-    states = tuple(s for s in TEAM_STATES if s in present)
+    states = tuple(s for s in ALL_STATES if s in present)
     return TeamLayout(states=states,
                       slots=tuple(tuple(states.index(s) for s in own) for own in own_states),
                       nu=tuple(nu), ny=tuple(ny))

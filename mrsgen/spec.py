@@ -193,13 +193,18 @@ class Spec(Strict):
         return int(round(self.duration / self.dt))
 
 
+#: every state and speed a robot can have, in the order every list of them follows
+ALL_STATES = ("x", "y", "z", "phi")
+ALL_SPEEDS = ("vx", "vy", "vz", "wz")
+
+
 def state_names(kind: str) -> tuple[str, ...]:
-    return ("x", "y", "z", "phi") if kind == "aerial" else ("x", "y", "phi")
+    return ALL_STATES if kind == "aerial" else ("x", "y", "phi")
 
 
 def speed_names(kind: str, holonomic: bool) -> tuple[str, ...]:
     """The speeds a robot commands: nonholonomic ones have no lateral speed vy (eq. 1-3)."""
-    names = ("vx", "vy", "vz", "wz") if kind == "aerial" else ("vx", "vy", "wz")
+    names = ALL_SPEEDS if kind == "aerial" else ("vx", "vy", "wz")
     return names if holonomic else tuple(n for n in names if n != "vy")
 
 
@@ -410,8 +415,7 @@ class _Semantics:
         where = f"observed[{i}].{key}" if own is not None else f"controller.{key}"
         given = own if own is not None else getattr(self.spec.controller, key)
         if isinstance(given, dict):
-            allowed = names if own is not None else ("x", "y", "z", "phi") if key == "Q" \
-                else ("vx", "vy", "vz", "wz")
+            allowed = names if own is not None else ALL_STATES if key == "Q" else ALL_SPEEDS
             for name in given:
                 if name not in allowed:
                     self.fail(f"{where}.{name}", f"expected one of {', '.join(allowed)}, "

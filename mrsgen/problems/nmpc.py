@@ -29,7 +29,7 @@ from ..model import (
     pair_constraint,
     team_layout,
 )
-from ..spec import Spec, robot_weights
+from ..spec import ALL_SPEEDS, Spec, robot_weights
 from .base import CFunction
 
 QP_INF = 1e20
@@ -324,7 +324,7 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         prefix=prefix,
         robots=tuple(m.name for m in models),
         states=layout.states,
-        speeds=tuple(n for n in ("vx", "vy", "vz", "wz") if any(n in m.speeds for m in models)),
+        speeds=tuple(n for n in ALL_SPEEDS if any(n in m.speeds for m in models)),
         robot_speeds=tuple(m.speeds for m in models),
         observer_speeds=m0.observer_speeds,
         M=len(models), nx=nx, nu=max(m.nu for m in models), nxi=m0.nxi,

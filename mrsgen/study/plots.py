@@ -13,7 +13,7 @@ import numpy as np  # noqa: E402
 
 from ..loop import Log  # noqa: E402
 from ..model import spec_layout, wrap_angle  # noqa: E402
-from ..spec import speed_names  # noqa: E402
+from ..spec import ALL_SPEEDS, speed_names  # noqa: E402
 from .metrics import CHI2_95, errors, nees  # noqa: E402
 
 
@@ -95,7 +95,7 @@ def plot_controls(log: Log, out: Path) -> Path:
     """Fig. 8-9: the controls sent, against their limits."""
     robots = log.spec.observed
     own = [speed_names(r.kind, r.holonomic) for r in robots]
-    names = [n for n in ("vx", "vy", "vz", "wz") if any(n in o for o in own)]
+    names = [n for n in ALL_SPEEDS if any(n in o for o in own)]
     fig, axes = plt.subplots(len(names), 1, figsize=(9, 2.4 * len(names)), sharex=True)
     axes = np.atleast_1d(axes)
     for j, name in enumerate(names):
