@@ -35,7 +35,8 @@ struct MRS_WS_TYPE {
     double ubar[MRS_WS_N * MRS_WS_MNU_];
     double sbar[MRS_WS_NS + 1];       /* slacks (soft mode) */
     /* data of the horizon */
-    double xref[(MRS_WS_N + 1) * MRS_WS_MNX_];
+    double xref[(MRS_WS_N + 1) * MRS_WS_MNX_];   /* headings continuous along the horizon */
+    double hweight[(MRS_WS_N + 1) * MRS_WS_M];    /* the share of each heading weight kept */
     double uref[MRS_WS_N * MRS_WS_MNU_];
     double xi[MRS_WS_N * MRS_WS_NXI];
     /* linearisation, per robot: [robot][stage] */

@@ -66,10 +66,36 @@ def check(spec_path: str) -> None:
     """Validate SPEC and print a short summary."""
     spec = load_spec(spec_path)
     click.echo(summary(spec))
+    for line in stall_warnings(spec):
+        click.echo(f"warning: {line}")
+
+
+def stall_warnings(spec: Spec) -> list[str]:
+    """One line per robot whose path's heading is undefined somewhere within the run (and the
+    horizon after it): where its reference's world speed falls below controller.stall_speed
+    (a holonomic robot with a heading of its own, reference.phi, has none)."""
+    from .model import reference_stalls, team_models
+
+    until = spec.duration + spec.controller.horizon * spec.dt
+    v0 = spec.controller.stall_speed
+    lines = []
+    for robot, model in zip(spec.observed, team_models(spec), strict=True):
+        stalls = [] if "phi" in robot.reference else reference_stalls(model, until, v0,
+                                                                        spec.dt / 4)
+        if not stalls:
+            continue
+        worst = min(stalls, key=lambda s: s.min_speed)
+        others = ", ".join(f"{s.at_s:.1f}" for s in stalls if s is not worst)
+        advice = ("it does not follow the tangent there (reference.phi gives it a heading of "
+                  "its own)" if robot.holonomic else "it turns there at its limit at most")
+        lines.append(worst.line(v0) + (f"; also at t = {others} s" if others else "")
+                     + f"; {advice}")
+    return lines
 
 
 def summary(spec: Spec) -> str:
     from .model import team_models
+    from .problems.nmpc import sample_budget
 
     models = team_models(spec)
     m0 = models[0]
@@ -88,6 +114,9 @@ def summary(spec: Spec) -> str:
                  + (f"collision {col.mode} (rc {col.robot_radius}, rp {col.observer_radius})"
                     if col else "no collision constraints"))
     lines.append(f"  solver: {spec.solver.integrator}, iterations {spec.solver.iterations}")
+    budget = sample_budget(spec, models)
+    lines.append(f"  budget: {budget.seconds * 1e3:.3g} ms a sample ({spec.solver.budget:g} of "
+                 f"dt), the QP at most {budget.qp_changes} active-set changes a feedback")
     return "\n".join(lines)
 
 

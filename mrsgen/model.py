@@ -49,6 +49,7 @@ class RobotModel:
 
     name: str
     kind: str
+    holonomic: bool
     states: tuple[str, ...]
     speeds: tuple[str, ...]
     observer_speeds: tuple[str, ...]
@@ -57,6 +58,10 @@ class RobotModel:
     integrator: str
     reference_exprs: tuple[ca.SX, ...]  # x(t), y(t)[, z(t)] as expressions of T
     observer_exprs: tuple[ca.SX, ...]  # observer speeds as expressions of T
+    heading_expr: ca.SX | None = None  # phi(t) of a holonomic robot; None: its path's tangent
+    stall_speed: float = 0.0           # m/s: a holonomic robot's tangent heading fades out
+                                       # below it (0: never)
+    turn_limit: float = 0.0            # rad/s: the tangent's rate saturates there (0: never)
 
     @property
     def nx(self) -> int:
@@ -137,22 +142,74 @@ class RobotModel:
         return ca.vertcat(*(wrap(e[i]) if i in self.angle_measurements else e[i]
                             for i in range(self.ny)))
 
-    @cached_property
-    def reference(self) -> ca.Function:
-        """t -> (reference state, reference speeds), from the path and the frame's motion."""
-        t = TIME
+    def _path_velocity(self) -> tuple[ca.SX, ca.SX, ca.SX, dict[str, ca.SX]]:
+        """The reference path (xr, yr, zr) and the observer's speeds w."""
         xr, yr = self.reference_exprs[0], self.reference_exprs[1]
         zr = self.reference_exprs[2] if self.kind == "aerial" else ca.SX(0)
-        w = _full(self.observer_speeds, ca.vertcat(*self.observer_exprs))
-        cx = ca.jacobian(xr, t) + w["vx"] - yr * w["wz"]
-        cy = ca.jacobian(yr, t) + w["vy"] + xr * w["wz"]
-        phir = ca.atan2(cy, cx)
-        speeds = {"vx": ca.sqrt(cx**2 + cy**2), "vy": ca.SX(0),
-                  "vz": ca.jacobian(zr, t) + w["vz"], "wz": ca.jacobian(phir, t) + w["wz"]}
+        return xr, yr, zr, _full(self.observer_speeds, ca.vertcat(*self.observer_exprs))
+
+    def world_velocity(self) -> tuple[ca.SX, ca.SX]:
+        """(cx, cy): the reference's planar velocity in the world, in the observer's axes
+        (cx = dxr/dt + vbx - yr wbz, cy = dyr/dt + vby + xr wbz): its tangent is the heading."""
+        t = TIME
+        xr, yr, _, w = self._path_velocity()
+        return (ca.jacobian(xr, t) + w["vx"] - yr * w["wz"],
+                ca.jacobian(yr, t) + w["vy"] + xr * w["wz"])
+
+    def _tangent_fade(self, speed2: ca.SX) -> ca.SX:
+        """A holonomic robot's share of its tangent heading's weight: |c|^4 / (|c|^4 + v0^4),
+        1 where the path moves, 0 where it stalls (v0 the stall speed): it need not face its
+        motion, and the tangent's direction is undefined at a stall. 1 for other robots."""
+        v4 = self.stall_speed ** 4
+        if not self.holonomic or self.heading_expr is not None or v4 == 0:
+            return ca.SX(1)
+        return speed2**2 / (speed2**2 + v4)
+
+    def _saturated(self, rate: ca.SX) -> ca.SX:
+        """The tangent's rate, smoothly saturated at the robot's turn limit w:
+        rate / (1 + (rate / w)^4)^(1/4) (within 1.5 % of it up to w / 2): where the path
+        stalls the tangent turns faster than any robot can, and a reference asking for it
+        makes a robot spin."""
+        w = self.turn_limit
+        return rate / (1 + (rate / w) ** 4) ** 0.25 if w > 0 else rate
+
+    @cached_property
+    def reference(self) -> ca.Function:
+        """t -> (reference state, reference speeds), from the path and the frame's motion.
+
+        The heading is the path's tangent atan2(cy, cx) (or a holonomic robot's own phi(t));
+        the speeds: |c| forward (a holonomic robot with its own heading: c in its axes), vz
+        the path's climb, wz the heading's rate. Where the path stalls the tangent's rate is
+        bounded by the robot's turn limit (and a holonomic robot's fades out with its weight,
+        heading_weight), so no robot spins."""
+        t = TIME
+        xr, yr, zr, w = self._path_velocity()
+        cx, cy = self.world_velocity()
+        speeds = {"vz": ca.jacobian(zr, t) + w["vz"]}
+        if self.heading_expr is not None:
+            phir = self.heading_expr
+            cos, sin = ca.cos(phir), ca.sin(phir)
+            speeds.update(vx=cx * cos + cy * sin, vy=cy * cos - cx * sin,
+                          wz=ca.jacobian(phir, t) + w["wz"])
+        else:
+            phir = ca.atan2(cy, cx)
+            speed2 = cx**2 + cy**2
+            turn = (cx * ca.jacobian(cy, t) - cy * ca.jacobian(cx, t)) / speed2
+            speeds.update(vx=ca.sqrt(speed2), vy=ca.SX(0),
+                          wz=self._tangent_fade(speed2) * self._saturated(turn) + w["wz"])
         state = {"x": xr, "y": yr, "z": zr, "phi": phir}
         return ca.Function(f"{self.name}_reference", [t],
                            [ca.vertcat(*(state[n] for n in self.states)),
                             ca.vertcat(*(speeds[n] for n in self.speeds))])
+
+    @cached_property
+    def heading_weight(self) -> ca.Function:
+        """t -> the share of the heading's weight the reference keeps: a holonomic robot does
+        not follow its path's tangent through a stall (the tangent's fade); a nonholonomic one
+        must face its motion (1), and so must a heading of the robot's own."""
+        cx, cy = self.world_velocity()
+        return ca.Function(f"{self.name}_heading_weight", [TIME],
+                           [self._tangent_fade(cx**2 + cy**2)])
 
     @cached_property
     def observer_speed_function(self) -> ca.Function:
@@ -162,13 +219,51 @@ class RobotModel:
 TIME = ca.SX.sym("t")
 
 
+@dataclass(frozen=True)
+class Stall:
+    """A span where a robot's reference hardly moves in the world: its tangent heading is not
+    defined there (it swings as fast as the speed is small)."""
+
+    robot: str
+    start_s: float
+    end_s: float
+    min_speed: float   # m/s
+    at_s: float        # when the speed is least
+
+    def line(self, stall_speed: float) -> str:
+        return (f"{self.robot}: its reference's speed in the world falls to {self.min_speed:.3g} "
+                f"m/s at t = {self.at_s:.1f} s (below {stall_speed:g} m/s from "
+                f"{self.start_s:.1f} to {self.end_s:.1f} s): its path's heading is undefined "
+                "there")
+
+
+def reference_stalls(model: RobotModel, until: float, stall_speed: float,
+                     step: float) -> list[Stall]:
+    """The spans of [0, until] where the robot's reference's world speed |c| is below the
+    stall speed (sampled every `step` s)."""
+    cx, cy = model.world_velocity()
+    t = np.arange(0.0, until + step / 2, step)
+    speed = np.array(ca.Function("speed", [TIME], [ca.sqrt(cx**2 + cy**2)])
+                     .map(t.size)(ca.DM(t).T)).ravel()
+    slow = np.concatenate(([False], speed < stall_speed, [False]))
+    edges = np.flatnonzero(np.diff(slow.astype(int)))
+    stalls = []
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        k = a + int(np.argmin(speed[a:b]))
+        stalls.append(Stall(model.name, float(t[a]), float(t[b - 1]), float(speed[k]),
+                            float(t[k])))
+    return stalls
+
+
 def robot_model(spec: Spec, robot: Observed) -> RobotModel:
     obs = spec.observer
     xi_names = speed_names(obs.kind, obs.holonomic)
+    reach = spec.controller.formulation == "reach"   # "paper": the paper's reference exactly
     axes = ("x", "y", "z") if robot.kind == "aerial" else ("x", "y")
     return RobotModel(
         name=robot.name,
         kind=robot.kind,
+        holonomic=robot.holonomic,
         states=state_names(robot.kind),
         speeds=speed_names(robot.kind, robot.holonomic),
         observer_speeds=xi_names,
@@ -178,6 +273,10 @@ def robot_model(spec: Spec, robot: Observed) -> RobotModel:
         reference_exprs=tuple(parse_time_expression(robot.reference[a], TIME) for a in axes),
         observer_exprs=tuple(parse_time_expression(obs.speeds.get(n, 0.0), TIME)
                              for n in xi_names),
+        heading_expr=(parse_time_expression(robot.reference["phi"], TIME)
+                      if "phi" in robot.reference else None),
+        stall_speed=spec.controller.stall_speed if reach else 0.0,
+        turn_limit=max(abs(w) for w in robot.limits["wz"]) if reach else 0.0,
     )
 
 

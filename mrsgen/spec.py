@@ -160,6 +160,9 @@ class Controller(Strict):
     # "reach": the paper's NLP plus a terminal cost that prices the turn the horizon cannot see
     # (a robot facing away from its path turns instead of driving backwards); "paper": eq. 7-12
     formulation: Literal["reach", "paper"] = "reach"
+    # m/s: where a reference's speed in the world falls below this, its heading (the tangent's)
+    # is not defined: its weight and turn rate fade out (formulation reach; `check` warns)
+    stall_speed: Positive = 0.05
 
 
 class Solver(Strict):
@@ -167,9 +170,14 @@ class Solver(Strict):
     iterations: Annotated[int, Field(ge=1, le=100)] = 1
     kkt_tolerance: Positive = 1e-4
     replan_heading_jump: NonNegative = 0.5  # rad; 0: never restart the NMPC plan
-    # the cap of the QP's active-set changes in one feedback (the worst sample's work); default:
-    # 6.5e5 / (the QP's variables)^2, within 8..64 (a change costs about O(n^2))
-    active_set_changes: Annotated[int, Field(ge=1, le=10000)] | None = None
+    # the share of the sample time dt the station's work of a sample may take (the rest is the
+    # robot's: sensing, network, drivers, margin): its deadline is the budget (problems/budget.py)
+    budget: Annotated[float, Field(gt=0.0, le=0.2)] = 0.1
+    # flop/s the robot's computer sustains on the solvers' kernels: turns the budget into counts
+    # (default: the x86-64 machines measured here; `mrsgen bench` measures the machine it runs on)
+    flop_rate: Annotated[float, Field(ge=1e6, le=1e13)] = 5e9
+    # the cap of the QP's active-set changes in one feedback; default: from the budget
+    active_set_changes: Annotated[int, Field(ge=1, le=1_000_000)] | None = None
     # the NMPC's QP: "structured" (per-robot blocks, pruned collision rows, never dense: memory
     # and work about linear in the team; hard collision rows only), "dense" (null-space, O(n^2)
     # memory, the one soft rows need), "auto": structured with hard rows, else dense
@@ -364,7 +372,12 @@ class _Semantics:
                           "observer is not modelled), found 'ground'")
             self.keys(f"{where}.initial", robot.initial, state_names(robot.kind), required=True)
             axes = ("x", "y", "z") if robot.kind == "aerial" else ("x", "y")
-            self.keys(f"{where}.reference", robot.reference, axes, required=True)
+            path = f"{where}.reference"
+            if "phi" in robot.reference and not robot.holonomic:
+                self.fail(f"{path}.phi", "expected no heading reference for a nonholonomic "
+                          "robot (it faces along its path), found one")
+            self.keys(path, {k: v for k, v in robot.reference.items() if k != "phi"}, axes,
+                      required=True)
             for key, value in robot.reference.items():
                 self.expression(f"{where}.reference.{key}", value)
             speeds = speed_names(robot.kind, robot.holonomic)

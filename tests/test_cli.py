@@ -50,3 +50,26 @@ def test_every_command_refuses_a_bad_spec_in_one_line(tmp_path, small_spec_data)
         assert result.exit_code == 2, (args, result.output)
         assert result.output.strip() == f"{spec}: dt: expected greater than 0, found -1"
         assert not out.exists()
+
+
+def test_check_warns_where_a_path_stalls_and_still_succeeds():
+    from conftest import EXAMPLES
+
+    result = CliRunner().invoke(main, ["check", str(EXAMPLES / "turning_observer.yaml")])
+    assert result.exit_code == 0, result.output
+    warnings = [line for line in result.output.splitlines() if line.startswith("warning:")]
+    assert [w.split()[1] for w in warnings] == ["H:", "N:"]   # one line per robot
+    assert "t = 27.0 s" in warnings[0] and "58.4" in warnings[0]
+    assert "t = 14.6 s" in warnings[1] and "reference.phi" in warnings[0]
+    quiet = CliRunner().invoke(main, ["check", str(EXAMPLES / "paper_sim.yaml")])
+    assert quiet.exit_code == 0 and "warning" not in quiet.output
+
+
+def test_a_heading_of_its_own_is_only_for_a_holonomic_robot(tmp_path, small_spec_data):
+    small_spec_data["observed"][0]["reference"]["phi"] = "0.2"
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    result = CliRunner().invoke(main, ["check", str(spec)])
+    assert result.exit_code == 2
+    assert result.output.strip().splitlines() == [
+        f"{spec}: observed[0].reference.phi: expected no heading reference for a nonholonomic "
+        "robot (it faces along its path), found one"]

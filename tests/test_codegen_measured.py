@@ -18,7 +18,9 @@ def _stats(median, top):
 
 RESULT = {"total_ms": _stats(0.25, 0.875), "nmpc": {"feedback_ms": _stats(0.006, 0.125),
                                                     "step_ms": _stats(0.12, 0.4)},
-          "mhe": {"A": {"step_ms": _stats(0.007, 0.0125)}}}
+          "mhe": {"A": {"step_ms": _stats(0.007, 0.0125)}},
+          "budget_ms": 10.0, "budget": {"measured_flop_rate": 4.2e9},
+          "quality": {"worst_tracking_m": 0.031, "capped_samples": 0, "solver_failures": 0}}
 
 
 def _header(spec_path):
@@ -45,6 +47,8 @@ def test_a_record_is_quoted_while_the_spec_is_unchanged(tmp_path, small_spec_dat
     assert "`mrsgen bench tiny.yaml --runs 20 --record`" in header
     assert "median 0.250 ms, max 0.875 ms" in header and "max 0.125 ms" in header
     assert "at most 0.0125 ms" in header
+    assert "the budget 10 ms: the worst sample took 8.8 % of it" in header
+    assert "4.2e+09 flop/s" in header and "worst steady tracking 0.031 m, 0 capped" in header
     spec.write_text(spec.read_text() + "\n# changed\n")  # another spec: the record is not its own
     header = _header(spec).replace("\n *     ", " ")
     assert "0.875" not in header and "not measured for this spec yet" in header

@@ -1,21 +1,25 @@
 """The CasADi models against the paper's equations written out in numpy."""
 
+import copy
+
 import casadi as ca
 import numpy as np
 import pytest
-from conftest import EXAMPLES
+from conftest import EXAMPLES, SMALL_GROUND
 
 from mrsgen.loop.plant import plant_step_function
 from mrsgen.model import (
+    TIME,
     initial_team_state,
     lifted_discrete,
     observer_constraint,
     pair_constraint,
+    reference_stalls,
     spec_layout,
     team_layout,
     team_models,
 )
-from mrsgen.spec import load_spec
+from mrsgen.spec import Spec, load_spec
 
 
 def paper_step(x, u, xi, dt):
@@ -121,3 +125,64 @@ def test_lifted_step_is_the_robots_own_step_and_keeps_what_it_lacks(i):
     assert np.allclose(lay.own(i, lifted), own, rtol=0, atol=1e-15)
     lacking = [j for j in range(lay.nx) if j not in lay.slots[i]]
     assert np.array_equal(lifted[lacking], x[lacking])
+
+
+# ---- references that stall in the world, and a heading of a robot's own
+
+def _turning_observer_models():
+    spec = load_spec(EXAMPLES / "turning_observer.yaml")
+    return spec, {m.name: m for m in team_models(spec)}
+
+
+def test_stalls_are_found_where_the_world_speed_falls():
+    spec, models = _turning_observer_models()
+    until = spec.duration + spec.controller.horizon * spec.dt
+    stalls = reference_stalls(models["N"], until, 0.05, spec.dt / 4)
+    assert [round(s.at_s) for s in stalls] == [15, 46]
+    assert all(0.025 < s.min_speed < 0.035 and s.start_s < s.at_s < s.end_s for s in stalls)
+    assert reference_stalls(models["G3"], until, 0.05, spec.dt / 4) == []
+
+
+def test_the_tangent_turns_no_faster_than_the_robot_can_at_a_stall():
+    """four_turning's D: at t = 37 s its path's world speed falls to 0.012 m/s and the tangent
+    turns far faster than the 0.7 rad/s limit; the reference's turn rate (minus the observer's)
+    stays within it, and within 1.5 % of the tangent's rate where that is below half the limit.
+    The paper's formulation keeps the tangent's rate."""
+    spec = load_spec(EXAMPLES / "four_turning.yaml")
+    d = team_models(spec)[3]
+    cx, cy = d.world_velocity()
+    tangent = ca.Function("rate", [TIME], [ca.jacobian(ca.atan2(cy, cx), TIME)])
+    worst, ordinary = 0.0, 0.0
+    for t in np.arange(34.0, 40.0, 0.01):
+        rate = float(tangent(t))
+        wz = float(d.reference(t)[1][2]) - float(d.observer_speed_function(t)[2])
+        worst = max(worst, abs(rate))
+        assert abs(wz) <= 0.7 + 1e-12
+        if abs(rate) < 0.35:
+            ordinary = max(ordinary, abs(wz - rate) / max(abs(rate), 1e-9))
+    assert worst > 2.0 and ordinary < 0.015
+    paper = team_models(Spec.model_validate(
+        {**spec.model_dump(), "controller": {**spec.controller.model_dump(),
+                                             "formulation": "paper"}}))[3]
+    t = 37.0
+    assert float(paper.reference(t)[1][2]) - float(paper.observer_speed_function(t)[2]) == \
+        pytest.approx(float(tangent(t)))
+
+
+def test_a_holonomic_robot_takes_a_heading_of_its_own():
+    """reference.phi: that heading, its rate (plus the observer's) as wz, and the path's world
+    velocity in the robot's own axes as vx, vy."""
+    data = copy.deepcopy(SMALL_GROUND)
+    robot = data["observed"][0]
+    robot.update(holonomic=True, limits={"vx": [-0.5, 0.5], "vy": [-0.5, 0.5], "wz": [-1, 1]})
+    robot["reference"]["phi"] = "0.3*sin(0.5*t)"
+    data["sensors"]["odometry_sigma"]["vy"] = 0.01
+    m = team_models(Spec.model_validate(data))[0]
+    c = ca.Function("c", [TIME], [ca.vertcat(*m.world_velocity())])
+    for t in (0.0, 1.3, 4.0):
+        x, u = (np.array(v).ravel() for v in m.reference(t))
+        phi = 0.3 * np.sin(0.5 * t)
+        assert x[2] == pytest.approx(phi)
+        rot = np.array([[np.cos(phi), -np.sin(phi)], [np.sin(phi), np.cos(phi)]])
+        np.testing.assert_allclose(rot @ u[:2], np.array(c(t)).ravel(), atol=1e-12)
+        assert u[2] == pytest.approx(0.15 * np.cos(0.5 * t) + 0.05)

@@ -48,7 +48,10 @@ def turn_price(v, dt=0.2):
 
 class IndependentNlp:
     """Problem S case 1 (observer xi = [0.1, 0, 0]) as a multiple-shooting NLP for IPOPT;
-    reach=True adds the turn's price at the last stage."""
+    reach=True adds the turn's price at the last stage and saturates the tangent's rate in the
+    reference at the 0.7 rad/s turn limit (rate / (1 + (rate / 0.7)^4)^(1/4)). The heading
+    errors are measured from the reference headings made continuous over the horizon, moved by
+    the whole turns between x0's headings and the first ones (a plan pays for the long way)."""
 
     def __init__(self, N=20, dt=0.2, reach=False):
         self.N, self.dt, self.M = N, dt, 3
@@ -59,8 +62,11 @@ class IndependentNlp:
             cx = ca.jacobian(xr, t) + vb
             cy = ca.jacobian(yr, t)
             phir = ca.atan2(cy, cx)
+            rate = ca.jacobian(phir, t)
+            if reach:
+                rate = rate / (1 + (rate / 0.7) ** 4) ** 0.25
             state = ca.vertcat(xr, yr, zr, phir)
-            speeds = ca.vertcat(ca.sqrt(cx**2 + cy**2), ca.jacobian(zr, t), ca.jacobian(phir, t))
+            speeds = ca.vertcat(ca.sqrt(cx**2 + cy**2), ca.jacobian(zr, t), rate)
             refs.append(ca.Function("ref", [t], [state, speeds]))
         self.refs = refs
 
@@ -91,7 +97,6 @@ class IndependentNlp:
             W = P if k == N else Q
             for i in range(3):
                 e = X[4 * i:4 * i + 4, k] - Xr[4 * i:4 * i + 4, k]
-                e = ca.vertcat(e[:3], ca.atan2(ca.sin(e[3]), ca.cos(e[3])))
                 J += ca.dot(W * e, e)
                 if reach and k == N:
                     J += turn_price(Ur[3 * i, N - 1], dt) * ca.fabs(e[3]) ** 3
@@ -125,6 +130,9 @@ class IndependentNlp:
                 Xr[4 * i:4 * i + 4, k] = np.array(xr).ravel()
                 if k < N:
                     Ur[3 * i:3 * i + 3, k] = np.array(ur).ravel()
+        for i in range(3):   # headings continuous, on the branch of x0's
+            h = np.unwrap(Xr[4 * i + 3])
+            Xr[4 * i + 3] = h + 2 * np.pi * np.round((x0[4 * i + 3] - h[0]) / (2 * np.pi))
         # initial guess: reference speeds (clipped), the states they produce from x0
         U0 = np.clip(Ur, self.lo[:, None], self.hi[:, None]) if U_init is None else U_init.T
         X0 = np.zeros((12, N + 1))
@@ -394,6 +402,78 @@ def test_any_start_heading_reaches_the_path(tmp_path, formulation):
         assert max(worst) <= 0.1, worst
     else:
         assert max(worst) > 0.5, worst
+
+
+@pytest.fixture(scope="module")
+def lone_pkgs(tmp_path_factory):
+    """One ground nonholonomic robot (NC = 10), in both formulations."""
+    out = {}
+    for formulation in ("reach", "paper"):
+        data = copy.deepcopy(SMALL_GROUND)
+        data.update(name=f"lone_{formulation}", dt=0.2)
+        data["controller"].update(formulation=formulation)
+        out[formulation] = build(write_spec(tmp_path_factory.mktemp(formulation) / "lone.yaml",
+                                            data))
+    return out
+
+
+def _on_path_facing_away(pkg, t=0.0):
+    xr, _ = pkg.nmpc().reference_at(t)
+    x = xr.copy()
+    x[2] += np.pi
+    return x
+
+
+def test_a_robot_facing_away_starts_with_a_turn(lone_pkgs):
+    """initialize prices the turn in place against the reference speeds on the problem's own
+    cost: on its path but facing away, the robot turns first (formulation reach); the paper's
+    NLP starts from the reference speeds as before."""
+    pkg = lone_pkgs["reach"]
+    s = pkg.nmpc()
+    assert s.initialize(_on_path_facing_away(pkg), 0.0) == pkg.status.OK
+    vx, wz = s.controls[0]
+    assert vx == 0.0 and abs(wz) == pytest.approx(0.7)
+    paper = lone_pkgs["paper"]
+    s = paper.nmpc()
+    s.initialize(_on_path_facing_away(paper), 0.0)
+    _, ur = s.reference_at(0.0)
+    np.testing.assert_allclose(s.controls[0], np.clip(ur, [-0.25, -0.7], [0.6, 0.7]))
+
+
+def test_a_plan_that_defers_its_turn_is_restarted_with_one(lone_pkgs):
+    """A plan made for a robot facing its path, fed a state facing away (an estimate that
+    settled in the other basin), drives it backwards and defers the turn to the horizon's tail
+    each sample; restart_turns replaces it by a turn in place, once, and drops the working set."""
+    pkg = lone_pkgs["reach"]
+    s = pkg.nmpc()
+    xr, _ = s.reference_at(0.0)
+    assert s.initialize(xr, 0.0) == pkg.status.OK
+    assert s.restart_turns() == 0                 # facing its path: nothing to restart
+    s.preparation()
+    s.feedback(_on_path_facing_away(pkg))
+    s.shift()
+    assert s.restart_turns() == 1
+    vx, wz = s.controls[0]
+    assert vx == 0.0 and abs(wz) == pytest.approx(0.7)
+    assert s.active_set.size == 0
+    assert s.restart_turns() == 0                 # the turn is the plan now
+    assert s.preparation() == pkg.status.OK
+
+
+def test_a_heading_is_an_angle_and_a_plan_pays_for_the_long_way_round(lone_pkgs):
+    """Whole turns of the state's heading change nothing (the errors are measured on its
+    branch); a heading error is measured continuously along the plan, so the converged plan
+    from 0.1 rad off turns back by 0.1 rad, not on around by 2 pi - 0.1."""
+    pkg = lone_pkgs["reach"]
+    xr, _ = pkg.nmpc().reference_at(1.0)
+    x = xr.copy()
+    x[2] += 0.1
+    a = pkg.nmpc().solve(x, 1.0)
+    x[2] += 6 * np.pi
+    b = pkg.nmpc().solve(x, 1.0)
+    np.testing.assert_allclose(b["u"], a["u"], atol=1e-9)
+    np.testing.assert_allclose(b["x"][:, 2] - 6 * np.pi, a["x"][:, 2], atol=1e-9)
+    assert np.all(np.abs(a["x"][:, 2] - xr[2]) < 0.2)   # it never turned the long way
 
 
 # ---------------------------------------------------------------- 3. soft mode and failures

@@ -138,7 +138,8 @@ def test_a_heading_jump_restarts_the_plan_and_time_keeps_it_in_step(duo):
     nmpc = station.nmpc
     u0 = nmpc.controls[0]  # after the shift: stage 1 of the plan made from `jumped`
     assert nmpc.time == pytest.approx(4 * spec.dt)
-    assert abs(nmpc.states[0].reshape(2, 3)[1, 2] - jumped[1, 2]) < 0.7 * spec.dt + 1e-9
+    turn = 0.7 + 0.05   # B's turn limit and the observer's own turn rate
+    assert abs(nmpc.states[0].reshape(2, 3)[1, 2] - jumped[1, 2]) < turn * spec.dt + 1e-9
     assert np.all(np.isfinite(u0))
     # a missed sample: the plan starts again at the new time (not counted as a replan)
     station.step_with_states(6 * spec.dt, jumped)
@@ -257,3 +258,72 @@ def test_a_bad_time_is_refused_with_nothing_changed_and_missing_data_is_held(duo
     assert station.estimator_failures == 0
     x, _ = station.estimates()
     assert np.all(np.isfinite(x))
+
+
+@pytest.fixture(scope="module")
+def four_small(tmp_path_factory):
+    """four_turning's four aerial robots for 20 s with NC = 25 (a QP of 300 variables): the
+    team the former fixed cap (8 changes a feedback, 6.5e5 / 300^2) left capped for a run."""
+    import yaml
+    from conftest import EXAMPLES
+
+    data = yaml.safe_load((EXAMPLES / "four_turning.yaml").read_text())
+    data.update(name="four_small", duration=20.0)
+    data["estimator"]["horizon"] = 10
+    path = write_spec(tmp_path_factory.mktemp("four") / "four_small.yaml", data)
+    return load_spec(path), build(path)
+
+
+def _longest_run(flags) -> int:
+    best = run = 0
+    for f in flags:
+        run = run + 1 if f else 0
+        best = max(best, run)
+    return best
+
+
+def test_the_budget_lets_the_qp_finish_where_a_fixed_cap_left_it_capped(four_small,
+                                                                         monkeypatch):
+    """With the former cap of 8 changes the QP stays capped for the whole run and the robots
+    drift; with the budget's (hundreds of changes in a 20 ms budget) it is capped on at most 5
+    samples in a row. The station's counters agree with its statuses."""
+    spec, pkg = four_small
+    made = pkg.station
+
+    def capped_station(**options):
+        station = made(**options)
+        station.nmpc.set_options(qp_cap=8)
+        return station
+
+    monkeypatch.setattr(pkg, "station", capped_station)
+    before = simulate(spec, pkg, estimator="mhe", seed=2)
+    monkeypatch.setattr(pkg, "station", made)
+    after = simulate(spec, pkg, estimator="mhe", seed=2)
+    for log in (before, after):
+        capped = log.controller_status == pkg.status.CAPPED
+        assert log.capped_samples == int(capped.sum())
+        assert log.longest_capped_run == _longest_run(capped)
+    assert before.longest_capped_run >= 20
+    assert after.longest_capped_run <= 5
+    drift = np.linalg.norm(before.x_true[-1, :, :3] - before.x_ref[-1, :, :3], axis=-1)
+    kept = np.linalg.norm(after.x_true[-1, :, :3] - after.x_ref[-1, :, :3], axis=-1)
+    assert drift.max() > 1.0 and kept.max() < 0.3
+
+
+def test_a_holonomic_robot_tracks_a_heading_of_its_own(tmp_path):
+    """reference.phi on a holonomic robot: it turns as told while it tracks its path."""
+    from mrsgen.study.metrics import results
+
+    data = copy.deepcopy(SMALL_GROUND)
+    data.update(name="own_heading", duration=12.0)
+    robot = data["observed"][0]
+    robot.update(holonomic=True, limits={"vx": [-0.5, 0.5], "vy": [-0.5, 0.5], "wz": [-1, 1]})
+    robot["reference"]["phi"] = "1.5 + 0.5*sin(0.3*t)"
+    data["sensors"]["odometry_sigma"]["vy"] = 0.01
+    data["controller"].update(Q=[10, 10, 10], R=[25, 25, 25])   # the heading matters here
+    spec = load_spec(write_spec(tmp_path / "own.yaml", data))
+    log = simulate(spec, build(spec), estimator="truth")
+    r = results(log)["robots"]["A"]
+    t = log.t[-20:]
+    np.testing.assert_allclose(log.x_ref[-20:, 0, 2], 1.5 + 0.5 * np.sin(0.3 * t), atol=1e-12)
+    assert r["heading_error_steady_rad"] < 0.05 and r["tracking_error_steady_m"] < 0.05

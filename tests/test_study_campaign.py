@@ -19,7 +19,8 @@ from mrsgen.study import campaign as campaign_module
 from mrsgen.study.campaign import RUN_KEYS, campaign, start_headings, summarise
 
 SUMMARY_KEYS = {"runs", "tracking_over_0_12", "worst_tracking_m", "min_pair_distance_m",
-                "min_observer_distance_m", "solver_failures", "max_sample_ms"}
+                "min_observer_distance_m", "solver_failures", "max_sample_ms",
+                "capped_samples", "longest_capped_run", "lost_robots"}
 TIMING = {"max_sample_ms"}
 
 
@@ -61,7 +62,8 @@ def test_files_keys_and_counts(two_ways):
     assert SUMMARY_KEYS <= set(saved["summary"])
     for run in saved["runs"]:
         assert set(RUN_KEYS) <= set(run)
-        assert run["min_pair_distance_m"] > 0 and run["solver_failures"] >= 0
+        assert run["min_pair_distance_m"] > 0 and run["solver_failures"] == 0
+        assert run["capped_samples"] == 0 and run["lost_robots"] == 0
     assert [r["seed"] for r in saved["runs"]] == [0, 0, 1, 1]
     assert [r["heading"] for r in saved["runs"]] == pytest.approx([0.0, math.pi] * 2)
     assert saved["estimator"] == "ekf" and saved["headings"] == 2 and saved["seeds"] == 2
@@ -85,6 +87,16 @@ def test_same_seeds_give_the_same_numbers_with_any_number_of_workers(two_ways):
 def test_the_summary_is_computed_from_the_runs(two_ways):
     report, _ = two_ways[2]
     assert report["summary"] == summarise(report["runs"])
+
+
+def test_the_summary_sums_capped_samples_keeps_the_longest_run_and_counts_lost_runs():
+    base = {"worst_tracking_m": 0.05, "min_pair_distance_m": 0.5, "min_observer_distance_m": 1.0,
+            "solver_failures": 0, "max_sample_ms": 0.3}
+    runs = [{**base, "capped_samples": 3, "longest_capped_run": 2, "lost_robots": 0},
+            {**base, "capped_samples": 7, "longest_capped_run": 5, "lost_robots": 2},
+            {**base, "capped_samples": 0, "longest_capped_run": 0, "lost_robots": 1}]
+    s = summarise(runs)
+    assert (s["capped_samples"], s["longest_capped_run"], s["lost_robots"]) == (10, 5, 2)
 
 
 def test_headings_replace_only_the_start_heading(pair_spec, tmp_path, monkeypatch):

@@ -43,6 +43,9 @@ def bench_record(result: dict, spec_path: str | Path, runs: int) -> dict:
         "nmpc_feedback_ms": {k: result["nmpc"]["feedback_ms"][k] for k in ("median", "max")},
         "nmpc_step_ms": {k: result["nmpc"]["step_ms"][k] for k in ("median", "max")},
         "mhe_step_ms_max": max((r["step_ms"]["max"] for r in mhe.values()), default=None),
+        "budget_ms": result["budget_ms"],
+        "measured_flop_rate": result["budget"]["measured_flop_rate"],
+        "quality": result["quality"],
     }
 
 
@@ -67,10 +70,20 @@ def measured_lines(spec_path: str | Path) -> tuple[str, ...]:
         return (f"not measured for this spec yet: `mrsgen bench {name} --record` writes the "
                 "figures that the next build quotes here.",)
     t, f, mhe = record["total_ms"], record["nmpc_feedback_ms"], record["mhe_step_ms_max"]
-    return (
+    lines = (
         f"`{record['command']}` on {record['machine']}, one core: a whole sample (every "
         f"estimator, the NMPC's preparation and feedback) median {t['median']:.3f} ms, "
         f"max {t['max']:.3f} ms;",
         f"the NMPC's feedback median {f['median']:.4f} ms, max {f['max']:.3f} ms"
         + (f"; a robot's MHE step at most {mhe:.4f} ms." if mhe is not None else "."),
+    )
+    if "budget_ms" not in record:
+        return lines
+    rate, q = record["measured_flop_rate"], record["quality"]
+    return lines + (
+        f"the budget {record['budget_ms']:.3g} ms: the worst sample took "
+        f"{100 * t['max'] / record['budget_ms']:.1f} % of it; the QP's measured rate "
+        + (f"{rate:.3g} flop/s;" if rate else "not measured (too few active-set changes);"),
+        f"the same runs: worst steady tracking {q['worst_tracking_m']:.3f} m, "
+        f"{q['capped_samples']} capped samples, {q['solver_failures']} solver failures.",
     )

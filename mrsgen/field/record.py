@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..loop import Log
+from ..loop import COUNTS, Log
 from ..model import spec_layout, team_layout, team_models
 from ..study.metrics import results
 
@@ -30,10 +30,8 @@ def field_log(spec, station: dict, robots: dict[str, dict]) -> Log:
     log.timing_s = {k: np.asarray(v, dtype=float) for k, v in station["timing_s"].items()}
     log.estimator_status = np.asarray(station["estimator_status"], dtype=int)
     log.controller_status = np.asarray(station["controller_status"], dtype=int)
-    log.controller_failures = int(station["controller_failures"])
-    log.estimator_failures = int(station["estimator_failures"])
-    log.controller_relaxations = int(station["controller_relaxations"])
-    log.controller_replans = int(station["controller_replans"])
+    for key in COUNTS:
+        setattr(log, key, int(station[key]))
     y_valid = np.asarray(station["y_valid"], dtype=bool)
     odo_valid = np.asarray(station["odometry_valid"], dtype=bool)
     names = [m.name for m in models]

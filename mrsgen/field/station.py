@@ -23,6 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..loop import station_counts
 from ..model import team_layout
 from ..problems.base import measurement_sigmas, odometry_sigmas
 from . import topics
@@ -285,10 +286,7 @@ def main(config_path: str) -> None:
         "started_s": started.tolist(), "sent_s": sent.tolist(), "finished_s": finished.tolist(),
         "y_valid": y_valid_log.tolist(), "odometry_valid": odo_valid_log.tolist(),
         "deadline_misses": misses,
-        "controller_failures": station.control_failures,
-        "estimator_failures": station.estimator_failures,
-        "controller_relaxations": station.nmpc.relaxations,
-        "controller_replans": station.replans,
+        **station_counts(station),
         "gated": {n: c[0] for n, c in zip(names, counts, strict=True)},
         "held": {n: c[1] for n, c in zip(names, counts, strict=True)},
         "reacquired": {n: c[2] for n, c in zip(names, counts, strict=True)},

@@ -47,6 +47,11 @@ class Log:
     #: failed estimator calls (a robot waiting for its first measurement has not failed)
     estimator_failures: int = 0
     controller_replans: int = 0
+    #: robots' plans replaced by a turn in place (facing away from their path)
+    turn_restarts: int = 0
+    #: samples whose NMPC feedback the budget's cap ended, and the longest run of them
+    capped_samples: int = 0
+    longest_capped_run: int = 0
     #: what the station was given per sample: y (steps+1, M, ny), u_odometry (steps+1, M, nu),
     #: xi_odometry (steps+1, M, nxi); zero odometry at the first sample (the estimators start);
     #: y_valid, odometry_valid (steps+1, M)
@@ -57,6 +62,22 @@ class Log:
     #: the sensors' noise of every sample (None with the true states): what
     #: simulate(record_noise=...) writes for the example program's --noise
     noise: Noise | None = None
+
+
+#: the station's counters since init, as Log fields (simulate and the field station record them)
+COUNTS = ("controller_failures", "estimator_failures", "controller_relaxations",
+          "controller_replans", "turn_restarts", "capped_samples", "longest_capped_run")
+
+
+def station_counts(station) -> dict[str, int]:
+    """The station's counters since init, by Log field name."""
+    return {"controller_failures": station.control_failures,
+            "estimator_failures": station.estimator_failures,
+            "controller_relaxations": station.nmpc.relaxations,
+            "controller_replans": station.replans,
+            "turn_restarts": station.turn_restarts,
+            "capped_samples": station.capped_samples,
+            "longest_capped_run": station.longest_capped_run}
 
 
 def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "nmpc",
@@ -140,10 +161,8 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
         xi_prev = xi
     log.timing_s, log.inputs = times, inputs
     log.estimator_status, log.controller_status = est_status, ctrl_status
-    log.controller_failures = station.control_failures
-    log.estimator_failures = station.estimator_failures
-    log.controller_relaxations = station.nmpc.relaxations if controller == "nmpc" else 0
-    log.controller_replans = station.replans
+    for key, value in station_counts(station).items():
+        setattr(log, key, value)
     log.faults = dict(injector.counts)
     if drawn:
         log.noise = Noise(*(np.array([d[j] for d in drawn]) for j in range(3)))

@@ -1,9 +1,11 @@
 """The team NMPC as a CasADi + IPOPT NLP: the peer the generated solver is benchmarked against.
 
 The same problem as problems/nmpc.py (multiple shooting with the spec's integrator, LSQ cost with
-the heading error wrapped and, in formulation "reach", the turn's price at the last stage, control
-bounds, collision constraints at stages 1..N, hard or soft), with the IR's weights, solved to
-convergence by IPOPT, warm-started from the previous solution shifted one stage.
+the heading errors on the branch of the first state's (the references' headings continuous along
+the horizon, whole turns of x0 against its reference taken off), each heading weight times the
+share its reference keeps and, in formulation "reach", the turn's price at the last stage (times
+the same share), control bounds, collision constraints at stages 1..N, hard or soft), with the
+IR's weights, solved to convergence by IPOPT, warm-started from the previous solution shifted.
 """
 
 from __future__ import annotations
@@ -18,10 +20,22 @@ from ..model import (
     pair_constraint,
     team_layout,
     team_models,
-    wrap,
+    wrap_angle,
 )
 from ..problems.nmpc import SOFT_QUADRATIC, nmpc_problem, turn_price
 from ..spec import Spec, load_spec
+
+
+def heading_targets(reference: np.ndarray, heading0: float) -> np.ndarray:
+    """A robot's reference headings over the horizon as the errors are measured from them: made
+    continuous (no jump of 2 pi between stages) and moved by the whole turns between the first
+    state's heading and the first reference (the generated NMPC's unwrap_reference and
+    heading_branch)."""
+    out = np.array(reference, dtype=float)
+    for k in range(1, out.size):
+        out[k] = out[k - 1] + wrap_angle(out[k] - out[k - 1])
+    d = heading0 - out[0]
+    return out + (d - wrap_angle(d))
 
 
 class IpoptNmpc:
@@ -51,6 +65,7 @@ class IpoptNmpc:
         Xr = ca.SX.sym("Xr", M * nx, N + 1)
         Ur = ca.SX.sym("Ur", mnu, N)
         Xi = ca.SX.sym("Xi", m0.nxi, N)
+        Hw = ca.SX.sym("Hw", M, N + 1)
         steps = [lifted_discrete(m, layout, i) for i, m in enumerate(models)]
         J = 0
         g = [X[:, 0] - x0]
@@ -70,11 +85,11 @@ class IpoptNmpc:
             W = P if k == N else Q
             for i in range(M):
                 e = X[i * nx:(i + 1) * nx, k] - Xr[i * nx:(i + 1) * nx, k]
-                e = ca.vertcat(*[wrap(e[j]) if j == head else e[j] for j in range(nx)])
-                J += ca.sum1(W[i * nx:(i + 1) * nx] * e**2)
+                share = ca.vertcat(*[Hw[i, k] if j == head else 1 for j in range(nx)])
+                J += ca.sum1(W[i * nx:(i + 1) * nx] * share * e**2)
                 if k == N and ir.turn_price[i][3] > 0:  # the turn's price c(v) |e|^3
                     c = turn_price(ir.turn_price[i], Ur[self.uo[i] + ir.forward_speed, N - 1])
-                    J += c * ca.fabs(e[head]) ** 3
+                    J += Hw[i, N] * c * ca.fabs(e[head]) ** 3
             if col is not None:
                 pos = list(layout.position)
                 p = [X[i * nx:(i + 1) * nx, k][pos] for i in range(M)]
@@ -96,7 +111,7 @@ class IpoptNmpc:
             ubg += [0.0] * len(hs)
         self.nh = len(hs)
         nlp = {"x": ca.vertcat(*w), "f": J, "g": ca.vertcat(*g),
-               "p": ca.vertcat(x0, ca.vec(Xr), ca.vec(Ur), ca.vec(Xi))}
+               "p": ca.vertcat(x0, ca.vec(Xr), ca.vec(Ur), ca.vec(Xi), ca.vec(Hw))}
         opts = {"ipopt.print_level": print_level, "print_time": False, "record_time": True,
                 "ipopt.tol": tol,
                 "ipopt.max_iter": max_iter, "ipopt.sb": "yes"}
@@ -116,25 +131,35 @@ class IpoptNmpc:
         self._prev = None
         self.last_time_s = 0.0
 
-    def horizon_data(self, t: float):
+    def horizon_data(self, t: float, x_team=None):
+        """References, speeds, observer speeds and heading-weight shares of the horizon at t;
+        with x_team the reference headings are those the errors are measured from (continuous
+        along the horizon, on the branch of x_team's headings)."""
         M, N, dt, nx = self.M, self.N, self.dt, self.nx
         Xr = np.zeros((M * nx, N + 1))
         Ur = np.zeros((self.mnu, N))
         Xi = np.zeros((self.models[0].nxi, N))
+        Hw = np.zeros((M, N + 1))
         for k in range(N + 1):
             tk = t + k * dt
             for i, m in enumerate(self.models):
                 xr, ur = m.reference(tk)
                 Xr[i * nx:(i + 1) * nx, k] = self.layout.lift(i, np.array(xr).ravel())
+                Hw[i, k] = float(m.heading_weight(tk))
                 if k < N:
                     Ur[self.uo[i]:self.uo[i] + self.nu_of[i], k] = np.array(ur).ravel()
             if k < N:
                 Xi[:, k] = np.array(self._obs(tk)).ravel()
-        return Xr, Ur, Xi
+        if x_team is not None:
+            x0 = np.asarray(x_team, dtype=float).ravel()
+            for i in range(M):
+                row = i * nx + self.layout.heading
+                Xr[row] = heading_targets(Xr[row], x0[row])
+        return Xr, Ur, Xi, Hw
 
     def initial_guess(self, x_team, t: float):
         """Reference speeds (clipped) and the states they produce from x_team."""
-        Xr, Ur, Xi = self.horizon_data(t)
+        Xr, Ur, Xi, _ = self.horizon_data(t)
         U = np.clip(Ur, self.u_min[:, None], self.u_max[:, None])
         X = np.zeros((self.M * self.nx, self.N + 1))
         X[:, 0] = np.asarray(x_team, dtype=float).ravel()
@@ -150,7 +175,7 @@ class IpoptNmpc:
         """Solve from x_team at time t; warm: start from the previous solution moved `shift`
         stages (its last stage repeated), else from reference speeds + forward simulation."""
         x_team = np.asarray(x_team, dtype=float).ravel()
-        Xr, Ur, Xi = self.horizon_data(t)
+        Xr, Ur, Xi, Hw = self.horizon_data(t, x_team)
         if warm and self._prev is not None:
             X, U, S = self._prev
             n = min(max(int(shift), 0), self.N)
@@ -165,7 +190,7 @@ class IpoptNmpc:
             S = np.zeros(self.ns)
         w0 = np.concatenate([X.ravel(order="F"), U.ravel(order="F"), S])
         p = np.concatenate([x_team, Xr.ravel(order="F"), Ur.ravel(order="F"),
-                            Xi.ravel(order="F")])
+                            Xi.ravel(order="F"), Hw.ravel(order="F")])
         sol = self.solver(x0=w0, p=p, lbx=self.lbx, ubx=self.ubx, lbg=self.lbg, ubg=self.ubg)
         stats = self.solver.stats()
         w = np.array(sol["x"]).ravel()

@@ -31,10 +31,9 @@ from ..model import (
 )
 from ..spec import ALL_SPEEDS, Spec, robot_weights
 from .base import CFunction
+from .budget import MAX_QP_CHANGES, Budget, QpSize, qp_budget
 
 QP_INF = 1e20
-#: the default cap of a feedback's active-set changes: QP_CAP_WORK / nq^2 within these bounds
-QP_CAP_WORK, QP_CAP_MIN, QP_CAP_MAX = 6.5e5, 8, 64
 #: the turn's price: the catch-up speed is at least this share of the speed limit (a reference
 #: faster than the robot can never be caught up with; the price stays finite)
 MIN_CATCH_UP = 0.1
@@ -51,7 +50,7 @@ MAX_TIME = 1e9
 MAX_ROW_MARGIN = 10.0
 #: the settings' ranges: Gauss-Newton steps per sample (as the spec's solver.iterations),
 #: steps of solve_to, the cap of a feedback's active-set changes
-MAX_ITERATIONS, MAX_SOLVE_ITER, MAX_QP_CAP = 100, 1000, 1_000_000
+MAX_ITERATIONS, MAX_SOLVE_ITER = 100, 1000
 #: the structured QP's working set holds at most this many constraints (bounds and rows; the
 #: QP's variables if fewer): its Schur complement is WORKING_SET_MAX^2 doubles
 WORKING_SET_MAX = 224
@@ -98,12 +97,13 @@ class NmpcProblem:
     soft_quadratic: float
     iterations: int
     kkt_tolerance: float
-    qp_cap: int                        # active-set changes of one RTI feedback (over its QPs)
+    budget: Budget                     # the sample's budget and the feedback QP's cap from it
     converged_qp_max_iter: int         # ... of one QP of the converged mode (solve, iterate)
     integrator: str
     formulation: str                   # "reach" or "paper"
     turn_price: tuple[tuple[float, ...], ...]  # per robot (A, B, D, U): c(v) below (zeros: none)
     forward_speed: int                 # index of vx among the speeds (the reference's speed v)
+    observer_turn: int                 # index of wz among the observer's speeds
     min_catch_up: float                # the turn's price: catch-up speed >= this share of U
     constraint_states: tuple[int, ...]  # states the collision constraints depend on
     position_box: float                # m: a given position this far from its reference at most
@@ -119,7 +119,12 @@ class NmpcProblem:
     max_row_margin: ClassVar[float] = MAX_ROW_MARGIN
     max_iterations: ClassVar[int] = MAX_ITERATIONS
     max_solve_iter: ClassVar[int] = MAX_SOLVE_ITER
-    max_qp_cap: ClassVar[int] = MAX_QP_CAP
+    max_qp_cap: ClassVar[int] = MAX_QP_CHANGES
+
+    @property
+    def qp_cap(self) -> int:
+        """Active-set changes of one RTI feedback (over its QPs): the budget's."""
+        return self.budget.qp_changes
 
     @property
     def nu_of(self) -> tuple[int, ...]:
@@ -215,11 +220,23 @@ def _team_rows(spec: Spec, m: int) -> tuple[NmpcRow, ...]:
     return tuple(rows)
 
 
-def default_qp_cap(nq: int) -> int:
-    """Active-set changes of one feedback by default: one change of the dense QP costs about
-    O(nq^2) (measured 4-12 us at nq = 180 in closed loops), so about 6.5e5 / nq^2 changes keep
-    a feedback's worst case near 0.2 ms (Problem S: 20)."""
-    return int(max(QP_CAP_MIN, min(QP_CAP_MAX, QP_CAP_WORK // nq**2)))
+def qp_size(spec: Spec, models: list[RobotModel]) -> QpSize:
+    """What one active-set change of the spec's team QP works on."""
+    ctrl, col = spec.controller, spec.controller.collision
+    rows = len(_team_rows(spec, len(models)))
+    soft = bool(col is not None and col.mode == "soft")
+    nu = max(m.nu for m in models)
+    nq = ctrl.horizon * sum(m.nu for m in models) + (ctrl.horizon * rows if soft else 0)
+    structured = spec.solver.qp == "structured" or (spec.solver.qp == "auto" and not soft)
+    return QpSize(structured=structured, nq=nq, n_rows=rows * ctrl.horizon,
+                  n_stages=ctrl.horizon, nx=team_layout(models).nx, nu=nu,
+                  block=ctrl.horizon * nu, working=min(nq, WORKING_SET_MAX))
+
+
+def sample_budget(spec: Spec, models: list[RobotModel]) -> Budget:
+    """The spec's per-sample budget and the NMPC feedback's QP cap from it."""
+    return qp_budget(spec.solver.budget, float(spec.dt), spec.solver.flop_rate,
+                     qp_size(spec, models), spec.solver.active_set_changes)
 
 
 def turn_prices(spec: Spec, models: list[RobotModel]) -> tuple[tuple[float, ...], ...]:
@@ -299,6 +316,8 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         ref = ca.Function(f"ref{i}", [TIME], [ca.vertcat(*xr_team), ur, TIME])
         functions.append(CFunction(f"robot_reference_{i}", ref, ("t",),
                                    ("xr", "ur", "t_echo")))
+        hw = ca.Function(f"hw{i}", [TIME], [model.heading_weight(TIME), TIME])
+        functions.append(CFunction(f"robot_heading_weight_{i}", hw, ("t",), ("share", "t_echo")))
     obs = ca.Function("xi", [TIME], [m0.observer_speed_function(TIME), TIME])
     functions.append(CFunction("observer_speed_function", obs, ("t",), ("xi", "t_echo")))
 
@@ -317,9 +336,7 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
 
     rows = _team_rows(spec, len(models))
     soft = bool(col is not None and col.mode == "soft")
-    mnu = sum(m.nu for m in models)
-    nq = ctrl.horizon * mnu + (ctrl.horizon * len(rows) if soft else 0)
-    structured = spec.solver.qp == "structured" or (spec.solver.qp == "auto" and not soft)
+    size = qp_size(spec, models)
     return NmpcProblem(
         prefix=prefix,
         robots=tuple(m.name for m in models),
@@ -340,17 +357,18 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         soft_quadratic=SOFT_QUADRATIC,
         iterations=spec.solver.iterations,
         kkt_tolerance=float(spec.solver.kkt_tolerance),
-        qp_cap=spec.solver.active_set_changes or default_qp_cap(nq),
-        converged_qp_max_iter=max(100, 4 * nq),
+        budget=sample_budget(spec, models),
+        converged_qp_max_iter=max(100, 4 * size.nq),
         integrator=spec.solver.integrator,
         formulation=ctrl.formulation,
         turn_price=turn_prices(spec, models),
         forward_speed=m0.speeds.index("vx"),
+        observer_turn=m0.observer_speeds.index("wz"),
         min_catch_up=MIN_CATCH_UP,
         constraint_states=layout.position,
         position_box=position_box(spec, models),
         a_nonzeros=tuple(sorted(a_nz)), b_nonzeros=tuple(sorted(b_nz)),
         functions=tuple(functions),
-        structured=structured,
-        working_capacity=min(nq, WORKING_SET_MAX),
+        structured=size.structured,
+        working_capacity=size.working,
     )

@@ -79,7 +79,7 @@ def work_bound(estimator: EstimatorProblem, nmpc: NmpcProblem,
     e = estimator
     hypotheses = len(e.hypothesis_headings)
     stages = nmpc.N
-    return (
+    return nmpc.budget.lines() + (
         f"NMPC preparation: {stages} stages linearised and condensed, the QP factorised and the "
         f"last feedback's working set re-added (at most {nmpc.nq} bounds and "
         f"{len(nmpc.row_a) * stages} collision rows), plus one new plan's initialisation after a "

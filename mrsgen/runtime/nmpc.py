@@ -60,6 +60,13 @@ class Nmpc(RtiTiming, CSolver):
     def shift(self) -> int:
         return int(self._shift(self._ws))
 
+    def restart_turns(self) -> int:
+        """Robots whose plan (facing away from their path) was replaced by a turn, between
+        shift and preparation."""
+        count = self._ffi.new("int *")
+        self._checked("restart_turns", count)
+        return int(count[0])
+
     def set_time(self, t: float) -> int:
         """The plan's time moved to t (a resync); preparation must follow."""
         return int(self._fn("set_time")(self._ws, float(t)))

@@ -16,9 +16,11 @@ import numpy as np
 
 from ..loop import simulate
 from ..model import initial_team_state
+from ..problems.budget import measured_flop_rate
 from ..runtime import build
 from ..spec import Spec, load_spec
 from .bench_mhe import bench_mhe
+from .metrics import results
 from .timing import one_core, summary_ms
 
 
@@ -32,7 +34,7 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) 
     loop is deterministic, so with repeats > 1 each run is repeated and the fastest repeat of
     every step is kept (against the noise of a shared machine)."""
     pkg = package or build(spec)
-    prep, feedback, states, failures, qp_iter = [], [], [], 0, []
+    prep, feedback, states, failures, qp_iter, working = [], [], [], 0, [], []
     for _ in range(max(1, runs)):
         best_prep = best_fb = None
         for rep in range(max(1, repeats)):
@@ -50,6 +52,7 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) 
                 preps.append(last_prep + station.control_time - solver.feedback_time)
                 if rep == 0:
                     qp_iter.append(solver.qp_iterations)
+                    working.append(solver.active_set.size)
                 station.prepare()
                 last_prep = station.nmpc_preparation_time
                 x = solver.simulate(x.reshape(-1), solver.pack(u), t).reshape(x.shape)
@@ -63,7 +66,8 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) 
     prep, feedback = np.array(prep), np.array(feedback)
     return {"preparation_s": prep, "feedback_s": feedback, "step_s": prep + feedback,
             "states": states[:spec.steps], "failures": failures,
-            "qp_iterations": np.array(qp_iter)}
+            "qp_iterations": np.array(qp_iter), "working_set": np.array(working),
+            "budget": pkg.problems[f"{spec.name}_nmpc"].budget}
 
 
 def bench_nmpc(spec: Spec | str | Path, runs: int = 1, ipopt_states: int = 25,
@@ -80,6 +84,9 @@ def bench_nmpc(spec: Spec | str | Path, runs: int = 1, ipopt_states: int = 25,
 
 def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool, repeats: int) -> dict:
     loop = nmpc_closed_loop(spec, runs, repeats=repeats)
+    budget = loop["budget"]
+    rate = measured_flop_rate(budget.size, loop["feedback_s"], loop["qp_iterations"],
+                              loop["working_set"])
     out = {
         "spec": spec.name,
         "steps": int(spec.steps),
@@ -92,6 +99,11 @@ def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool, repeats: 
                  "qp_iterations": {"median": float(np.median(loop["qp_iterations"])),
                                    "max": int(loop["qp_iterations"].max())},
                  "failures": int(loop["failures"])},
+        "budget": {"fraction": budget.fraction, "budget_ms": budget.seconds * 1e3,
+                   "qp_changes": budget.qp_changes, "change_flops": budget.change_flops,
+                   "flop_rate": budget.flop_rate, "measured_flop_rate": rate,
+                   "qp_ms_at_measured_rate": (budget.qp_changes * budget.change_flops / rate
+                                              * 1e3 if rate else None)},
         "peers": {},
         "speedup_vs_ipopt": None,
     }
@@ -139,22 +151,26 @@ def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs
         spec = load_spec(spec)
     nmpc = bench_nmpc(spec, runs=solver_runs, repeats=repeats)
     result = {"spec": spec.name, "source": str(spec_path) if spec_path else None,
+              "budget_ms": nmpc["budget"]["budget_ms"], "budget": nmpc["budget"],
               "nmpc": nmpc["nmpc"], "peers": dict(nmpc["peers"]),
               "speedup_vs_ipopt": nmpc["speedup_vs_ipopt"],
               "details": {"nmpc": {k: v for k, v in nmpc.items()
-                                   if k not in ("nmpc", "peers", "speedup_vs_ipopt")}}}
+                                   if k not in ("nmpc", "peers", "speedup_vs_ipopt",
+                                                "budget")}}}
     if spec.estimator.kind == "mhe":
         mhe = bench_mhe(spec, runs=solver_runs, repeats=repeats)
         result["mhe"] = mhe["mhe"]
         result["peers"]["ipopt_mhe"] = mhe["peers"]["ipopt_mhe"]
         result["speedup_vs_ipopt_mhe"] = mhe["speedup_vs_ipopt_mhe"]
         result["details"]["mhe"] = mhe.get("config", {})
-    result["total_ms"], single = total_per_sample(spec, runs, total_repeats)
+    result["total_ms"], single, quality = total_per_sample(spec, runs, total_repeats)
+    result["quality"] = quality
     result["details"]["total"] = {"runs": int(max(1, runs)), "seeds": list(range(max(1, runs))),
                                   "estimator": spec.estimator.kind, "repeats": total_repeats,
                                   "samples": int(max(1, runs) * spec.steps),
                                   "figure": "each sample's fastest of the repeats",
                                   "single_pass_ms": single}
+    result["budget"]["within_budget"] = bool(result["total_ms"]["max"] <= result["budget_ms"])
     result["workspace_bytes"] = workspace_bytes(build(spec))
     return result
 
@@ -166,7 +182,7 @@ def workspace_bytes(package) -> dict[str, int]:
             for prefix in package.problems}
 
 
-def total_per_sample(spec: Spec, runs: int = 5, repeats: int = 3) -> tuple[dict, dict]:
+def total_per_sample(spec: Spec, runs: int = 5, repeats: int = 3) -> tuple[dict, dict, dict]:
     """C-measured time per sample of Algorithm 1 with the spec's estimator in the loop: the
     station's step and prepare over `runs` seeded noisy closed loops (seeds 0..runs-1), on one
     core: the samples a robot would run, start-up and avoidance included.
@@ -174,14 +190,36 @@ def total_per_sample(spec: Spec, runs: int = 5, repeats: int = 3) -> tuple[dict,
     Each seeded loop is deterministic, so it is run `repeats` times (every seed once, then again,
     so that one loop's repeats lie apart in time) and every sample's fastest repeat is the
     figure: the solver's work, without the shared machine's interruptions. The
-    first pass alone is returned too (its spikes include the machine's)."""
+    first pass alone is returned too (its spikes include the machine's), and the quality of the
+    loops (run_quality)."""
     package = build(spec)
     seeds = range(max(1, runs))
     passes: list[list[np.ndarray]] = [[] for _ in seeds]
+    logs = []
     with one_core():
-        for _ in range(max(1, repeats)):  # repeats apart in time: a slow spell spoils one
+        for rep in range(max(1, repeats)):  # repeats apart in time: a slow spell spoils one
             for run in seeds:
-                passes[run].append(simulate(spec, package, estimator=spec.estimator.kind,
-                                            seed=run).timing_s["total"])
+                log = simulate(spec, package, estimator=spec.estimator.kind, seed=run)
+                passes[run].append(log.timing_s["total"])
+                if rep == 0:
+                    logs.append(log)
     best = [np.min(p, axis=0) for p in passes]
-    return summary_ms(np.concatenate(best)), summary_ms(np.concatenate([p[0] for p in passes]))
+    return (summary_ms(np.concatenate(best)), summary_ms(np.concatenate([p[0] for p in passes])),
+            run_quality(logs))
+
+
+def run_quality(logs: list) -> dict:
+    """The quality of the closed loops a time was measured on (principle 6: never one without
+    the other): the worst steady tracking, the closest distances, capped samples and failures."""
+    figures = [results(log) for log in logs]
+    return {
+        "worst_tracking_m": max(r["tracking_error_steady_m"] for f in figures
+                                for r in f["robots"].values()),
+        "min_pair_distance_m": min((f["min_pair_distance_m"] for f in figures
+                                    if f["min_pair_distance_m"] is not None), default=None),
+        "min_observer_distance_m": min(f["min_observer_distance_m"] for f in figures),
+        "capped_samples": sum(f["capped_samples"] for f in figures),
+        "longest_capped_run": max(f["longest_capped_run"] for f in figures),
+        "solver_failures": sum(f["solver_failures"] for f in figures),
+        "estimator_failures": sum(f["estimator_failures"] for f in figures),
+    }

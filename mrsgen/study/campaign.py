@@ -27,13 +27,14 @@ from ..loop.faults import Faults
 from ..model import initial_team_state, team_models
 from ..runtime import build
 from ..spec import Spec, load_spec
-from .metrics import results
+from .metrics import LOST_S, results
 from .workers import run_tasks
 
 TRACKING_LIMIT_M = 0.12  # a run whose worst steady tracking error exceeds this is counted
 RUN_KEYS = ("seed", "heading", "worst_tracking_m", "min_pair_distance_m",
             "min_observer_distance_m", "solver_failures", "max_sample_ms",
-            "estimator_failures", "constraint_relaxations")
+            "estimator_failures", "constraint_relaxations", "capped_samples",
+            "longest_capped_run", "lost_robots")
 
 
 def start_headings(count: int) -> list[float]:
@@ -62,6 +63,9 @@ def run_figures(result: dict, seed: int, heading: float | None) -> dict:
         "max_sample_ms": float(result["timing_ms"]["total"]["max"]),
         "estimator_failures": int(result["estimator_failures"]),
         "constraint_relaxations": int(result["constraint_relaxations"]),
+        "capped_samples": int(result["capped_samples"]),
+        "longest_capped_run": int(result["longest_capped_run"]),
+        "lost_robots": sum(1 for r in result["robots"].values() if r["off_path_s"] > LOST_S),
     }
 
 
@@ -78,7 +82,8 @@ def _worst(values: list, pick) -> float | None:
 
 def summarise(runs: list[dict]) -> dict:
     """The campaign's summary of its runs: the count, how many tracked worse than 0.12 m (NaN
-    counts as worse), the worst of each figure and the total solver failures."""
+    counts as worse), the worst of each figure, the total failures and capped samples, the
+    longest capped run and the runs that lost a robot (off its path for more than LOST_S)."""
     return {
         "runs": len(runs),
         "tracking_over_0_12": sum(1 for r in runs
@@ -90,6 +95,10 @@ def summarise(runs: list[dict]) -> dict:
         "max_sample_ms": _worst([r["max_sample_ms"] for r in runs], max),
         "estimator_failures": sum(int(r.get("estimator_failures", 0)) for r in runs),
         "constraint_relaxations": sum(int(r.get("constraint_relaxations", 0)) for r in runs),
+        "capped_samples": sum(int(r.get("capped_samples", 0)) for r in runs),
+        "longest_capped_run": max((int(r.get("longest_capped_run", 0)) for r in runs),
+                                  default=0),
+        "lost_robots": sum(1 for r in runs if r.get("lost_robots", 0) > 0),
     }
 
 

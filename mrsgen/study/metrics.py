@@ -12,6 +12,12 @@ from ..model import spec_layout, wrap_angle
 # Upper 95% quantiles of the chi-square distribution by degrees of freedom (standard tables).
 CHI2_95 = {1: 3.8415, 2: 5.9915, 3: 7.8147, 4: 9.4877, 5: 11.0705, 6: 12.5916}
 SKIP_S = 5.0  # the estimation RMSE is taken after the first 5 s
+#: a robot is off its path farther than this from its reference position; off it for longer
+#: than LOST_S outside the collision-avoidance spans, it is lost
+OFF_PATH_M, LOST_S = 0.5, 10.0
+#: an avoidance span: a robot within AVOID_M of another's (or the observer's) collision distance,
+#: and AVOID_AFTER_S after (the detour and its way back)
+AVOID_M, AVOID_AFTER_S = 0.5, 5.0
 
 
 def _split(log: Log) -> tuple[list[int], int]:
@@ -73,6 +79,45 @@ def nees(log: Log) -> np.ndarray:
     return out
 
 
+def longest_run(flags: np.ndarray) -> int:
+    """The longest run of consecutive true values."""
+    best = run = 0
+    for f in np.asarray(flags, dtype=bool):
+        run = run + 1 if f else 0
+        best = max(best, run)
+    return best
+
+
+def avoidance_spans(log: Log) -> np.ndarray:
+    """(steps + 1, M): the samples of each robot's collision-avoidance spans (true states)."""
+    pos, _ = _split(log)
+    p = log.x_true[..., pos]
+    M, dt = p.shape[1], log.spec.dt
+    col = log.spec.controller.collision
+    near = np.zeros(p.shape[:2], dtype=bool)
+    if col is None:
+        return near
+    near |= np.linalg.norm(p, axis=-1) < col.robot_radius + col.observer_radius + AVOID_M
+    for a, b in itertools.combinations(range(M), 2):
+        close = np.linalg.norm(p[:, a] - p[:, b], axis=-1) < 2 * col.robot_radius + AVOID_M
+        near[:, a] |= close
+        near[:, b] |= close
+    after = int(round(AVOID_AFTER_S / dt))
+    spans = near.copy()
+    for k in range(1, after + 1):
+        spans[k:] |= near[:-k]
+    return spans
+
+
+def off_path_s(log: Log) -> np.ndarray:
+    """Per robot: the longest time it was more than OFF_PATH_M from its reference position
+    outside its collision-avoidance spans (s)."""
+    pos, head = _split(log)
+    r_pos, _ = errors(log.x_true, log.x_ref, pos, head)
+    off = (r_pos > OFF_PATH_M) & ~avoidance_spans(log)
+    return np.array([longest_run(off[:, i]) for i in range(off.shape[1])]) * log.spec.dt
+
+
 def robot_metrics(log: Log) -> dict[str, dict[str, float]]:
     pos, head = _split(log)
     t, dt = log.t, log.spec.dt
@@ -84,10 +129,12 @@ def robot_metrics(log: Log) -> dict[str, dict[str, float]]:
     estimated = log.estimator != "truth"
     slots = spec_layout(log.spec).slots
     n = nees(log) if estimated else None
+    off = off_path_s(log)
     for i, robot in enumerate(log.spec.observed):
         m: dict[str, float] = {
             "tracking_error_steady_m": float(r_pos[steady, i].mean()),
             "heading_error_steady_rad": float(r_head[steady, i].mean()),
+            "off_path_s": float(off[i]),
         }
         if estimated:
             m.update({
@@ -140,7 +187,10 @@ def results(log: Log) -> dict:
         "solver_failures": int(log.controller_failures),
         "constraint_relaxations": int(log.controller_relaxations),
         "controller_replans": int(log.controller_replans),
+        "turn_restarts": int(log.turn_restarts),
         "estimator_failures": int(log.estimator_failures),
+        "capped_samples": int(log.capped_samples),
+        "longest_capped_run": int(log.longest_capped_run),
         "faults": dict(log.faults),
         "timing_ms": timing,
     }

@@ -20,6 +20,17 @@ def bench_table(result: dict) -> str:
         for name in ("preparation_ms", "feedback_ms", "step_ms"):
             lines.append(row(f"MHE {robot}", name[:-3], phases[name]))
     lines.append(row("total", "per sample", result["total_ms"]))
+    b, q = result.get("budget"), result.get("quality")
+    if b:
+        rate = b["measured_flop_rate"]
+        lines.append(f"budget {b['budget_ms']:.3g} ms a sample ({b['fraction']:g} of dt): "
+                     f"{'within' if b.get('within_budget') else 'EXCEEDED'}; the QP's cap "
+                     f"{b['qp_changes']} changes at {b['flop_rate']:.3g} flop/s (measured here: "
+                     + (f"{rate:.3g})" if rate else "too few changes to tell)"))
+    if q:
+        lines.append(f"the same runs: worst steady tracking {q['worst_tracking_m']:.3f} m, "
+                     f"capped samples {q['capped_samples']} (longest run "
+                     f"{q['longest_capped_run']}), solver failures {q['solver_failures']}")
     lines += ["", "peers (same NLP, same process):", head]
     lines.append(row("IPOPT", "NMPC step", result["peers"]["ipopt"]["step_ms"]))
     if "ipopt_mhe" in result["peers"]:

@@ -67,6 +67,8 @@ static const int nur_[M] = {1, 2}, uo_[M] = {0, 1};
 #define DEFAULT_QP_CAP 100
 #define CONVERGED_QP_MAX_ITER 100
 #define FORWARD_SPEED 0
+#define TURN_SPEED(i) (NUR(i) - 1)   /* unused: no robot here has a turn's price */
+#define OBSERVER_TURN 0
 #define MIN_CATCH_UP 0.1
 #define MAX_TIME 1e9
 #define POSITION_BOX 50.0
@@ -119,6 +121,14 @@ static void reference(int i, double t, double *xr, double *ur)
     xr[1] = 0.5 + 0.1 * cos(t);
     ur[0] = 0.05 * (1 + i);
     for (c = 1; c < NUR(i); ++c) ur[c] = -0.02 * c;
+}
+
+/* The heading's weight is the model's own everywhere (no reference stalls). */
+static double heading_weight(int i, double t)
+{
+    (void)i;
+    (void)t;
+    return 1.0;
 }
 
 static void observer_speeds(double t, double *xi)
