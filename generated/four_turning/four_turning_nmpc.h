@@ -22,6 +22,11 @@
  * and the void getters then do nothing, the others give NaN, 0 or FOUR_TURNING_NULL_ARGUMENT); any
  * other pointer may be NULL only where its call says so.
  *
+ * The work of a feedback is bounded by the sample's budget:
+ *   budget: 0.1 of the 200 ms sample (solver.budget) = 20 ms of work a sample;
+ *   the NMPC feedback's QP: at most 353 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.41e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.99 ms at that rate.
+ *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
  * robot's z, is 0); team controls (MNU) each robot's own speeds in turn:
@@ -84,11 +89,13 @@ size_t four_turning_nmpc_sizeof(void);
 void four_turning_nmpc_init(four_turning_nmpc *ws);
 /* Gauss-Newton steps per sample (1..FOUR_TURNING_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..FOUR_TURNING_NMPC_MAX_QP_CAP; the spec's 8).
+ * (0: unchanged; 1..FOUR_TURNING_NMPC_MAX_QP_CAP; the spec's 353).
  * Returns FOUR_TURNING_OK, FOUR_TURNING_BAD_ARGUMENT, FOUR_TURNING_NOT_INITIALIZED (no init), FOUR_TURNING_NULL_ARGUMENT. */
 int four_turning_nmpc_set_options(four_turning_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
- * the states they produce by forward simulation. Clears the working set.
+ * the states they produce by forward simulation; a robot whose turn has a price and that faces
+ * away from its reference takes a turn in place first instead, when that costs less. Clears
+ * the working set.
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE (x0 outside the state box of the
  * reference at t, |t| > FOUR_TURNING_NMPC_MAX_TIME), FOUR_TURNING_NOT_INITIALIZED (no init), FOUR_TURNING_NULL_ARGUMENT. */
 int four_turning_nmpc_initialize(four_turning_nmpc *ws, const double *x0, double t);
@@ -96,8 +103,8 @@ int four_turning_nmpc_initialize(four_turning_nmpc *ws, const double *x0, double
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_QP_NOT_CONVEX, FOUR_TURNING_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), FOUR_TURNING_NOT_INITIALIZED, FOUR_TURNING_NULL_ARGUMENT. */
 int four_turning_nmpc_preparation(four_turning_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 8 active-set changes
- * (spec solver.active_set_changes) over at most two QPs: rows no control can meet are kept as
+/* The new team state x0 -> the plan moved along the QP's solution. At most 353 active-set changes
+ * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (FOUR_TURNING_CAPPED: a safe answer, not a failure).
@@ -133,6 +140,12 @@ int four_turning_nmpc_set_row_distances(four_turning_nmpc *ws, const double *d);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int four_turning_nmpc_relaxations(four_turning_nmpc const *ws);
 int four_turning_nmpc_capped(four_turning_nmpc const *ws);
+/* Restarts the plan of each robot whose turn has a price (nonholonomic, formulation reach) and
+ * whose plan starts or ends more than pi/2 off its reference heading, when a turn in place towards the
+ * reference (then the reference speeds) costs less on the plan's own cost; *restarted gets
+ * their count (with any, the working set is dropped). Between shift and preparation.
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_INITIALIZED, FOUR_TURNING_NULL_ARGUMENT (nothing changed). */
+int four_turning_nmpc_restart_turns(four_turning_nmpc *ws, int *restarted);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt.
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_INITIALIZED, FOUR_TURNING_NULL_ARGUMENT. */
 int four_turning_nmpc_shift(four_turning_nmpc *ws);

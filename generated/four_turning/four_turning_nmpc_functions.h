@@ -83,7 +83,7 @@ static void robot_dynamics_0(const double *x, const double *u, const double *xi,
 /* ref0: (t[1]) -> (xr[4], ur[3], t_echo[1]) */
 static void robot_reference_0(const double *t, double *xr, double *ur, double *t_echo)
 {
-  double w[13];
+  double w[14];
   w[0] = 4.0;
   w[1] = 1.5;
   w[2] = 0.22;
@@ -119,30 +119,27 @@ static void robot_reference_0(const double *t, double *xr, double *ur, double *t
   w[6] = (w[10]*w[10]);
   w[11] = (w[8]*w[8]);
   w[6] = (w[6]+w[11]);
-  w[6] = sqrt(w[6]);
-  ur[0] = w[6];
-  w[6] = 0.0;
-  ur[1] = w[6];
-  w[6] = (w[8]*w[8]);
-  w[11] = (w[10]*w[10]);
-  w[6] = (w[6]+w[11]);
-  w[10] = (w[10]/w[6]);
+  w[11] = sqrt(w[6]);
+  ur[0] = w[11];
+  w[11] = 0.0;
+  ur[1] = w[11];
   w[11] = cos(w[4]);
   w[11] = (w[9]*w[11]);
   w[11] = (w[5]*w[11]);
   w[12] = 0.008;
-  w[7] = cos(w[7]);
-  w[12] = (w[12]*w[7]);
-  w[0] = (w[0]*w[12]);
+  w[13] = cos(w[7]);
+  w[13] = (w[12]*w[13]);
+  w[0] = (w[0]*w[13]);
   w[11] = (w[11]+w[0]);
   w[0] = 0.0726;
-  w[7] = cos(w[2]);
-  w[7] = (w[0]*w[7]);
-  w[11] = (w[11]-w[7]);
+  w[13] = cos(w[2]);
+  w[13] = (w[0]*w[13]);
+  w[11] = (w[11]-w[13]);
   w[10] = (w[10]*w[11]);
-  w[8] = (w[8]/w[6]);
   w[4] = sin(w[4]);
   w[0] = (w[0]*w[4]);
+  w[7] = cos(w[7]);
+  w[12] = (w[12]*w[7]);
   w[1] = (w[1]*w[12]);
   w[2] = sin(w[2]);
   w[9] = (w[9]*w[2]);
@@ -151,9 +148,29 @@ static void robot_reference_0(const double *t, double *xr, double *ur, double *t
   w[0] = (w[0]+w[1]);
   w[8] = (w[8]*w[0]);
   w[10] = (w[10]+w[8]);
+  w[10] = (w[10]/w[6]);
+  w[6] = 1.0;
+  w[8] = 0.7;
+  w[8] = (w[10]/w[8]);
+  w[8] = (w[8]*w[8]);
+  w[8] = (w[8]*w[8]);
+  w[6] = (w[6]+w[8]);
+  w[8] = 0.25;
+  w[6] = pow(w[6],w[8]);
+  w[10] = (w[10]/w[6]);
   w[10] = (w[10]+w[5]);
   ur[2] = w[10];
   t_echo[0] = w[3];
+}
+
+/* hw0: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_0(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn1: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -227,7 +244,7 @@ static void robot_dynamics_1(const double *x, const double *u, const double *xi,
 /* ref1: (t[1]) -> (xr[4], ur[3], t_echo[1]) */
 static void robot_reference_1(const double *t, double *xr, double *ur, double *t_echo)
 {
-  double w[13];
+  double w[14];
   w[0] = 2.0;
   w[1] = 1.5;
   w[2] = 0.13;
@@ -265,30 +282,27 @@ static void robot_reference_1(const double *t, double *xr, double *ur, double *t
   w[6] = (w[10]*w[10]);
   w[11] = (w[8]*w[8]);
   w[6] = (w[6]+w[11]);
-  w[6] = sqrt(w[6]);
-  ur[0] = w[6];
-  w[6] = 0.0;
-  ur[1] = w[6];
-  w[6] = (w[8]*w[8]);
-  w[11] = (w[10]*w[10]);
-  w[6] = (w[6]+w[11]);
-  w[10] = (w[10]/w[6]);
+  w[11] = sqrt(w[6]);
+  ur[0] = w[11];
+  w[11] = 0.0;
+  ur[1] = w[11];
   w[11] = cos(w[4]);
   w[11] = (w[9]*w[11]);
   w[11] = (w[1]*w[11]);
   w[12] = 0.008;
-  w[7] = cos(w[7]);
-  w[12] = (w[12]*w[7]);
-  w[0] = (w[0]*w[12]);
+  w[13] = cos(w[7]);
+  w[13] = (w[12]*w[13]);
+  w[0] = (w[0]*w[13]);
   w[11] = (w[11]+w[0]);
   w[0] = 0.02535;
-  w[7] = cos(w[2]);
-  w[7] = (w[0]*w[7]);
-  w[11] = (w[11]-w[7]);
+  w[13] = cos(w[2]);
+  w[13] = (w[0]*w[13]);
+  w[11] = (w[11]-w[13]);
   w[10] = (w[10]*w[11]);
-  w[8] = (w[8]/w[6]);
   w[4] = sin(w[4]);
   w[0] = (w[0]*w[4]);
+  w[7] = cos(w[7]);
+  w[12] = (w[12]*w[7]);
   w[5] = (w[5]*w[12]);
   w[2] = sin(w[2]);
   w[9] = (w[9]*w[2]);
@@ -297,9 +311,29 @@ static void robot_reference_1(const double *t, double *xr, double *ur, double *t
   w[0] = (w[0]+w[5]);
   w[8] = (w[8]*w[0]);
   w[10] = (w[10]+w[8]);
+  w[10] = (w[10]/w[6]);
+  w[6] = 1.0;
+  w[8] = 0.7;
+  w[8] = (w[10]/w[8]);
+  w[8] = (w[8]*w[8]);
+  w[8] = (w[8]*w[8]);
+  w[6] = (w[6]+w[8]);
+  w[8] = 0.25;
+  w[6] = pow(w[6],w[8]);
+  w[10] = (w[10]/w[6]);
   w[10] = (w[10]+w[1]);
   ur[2] = w[10];
   t_echo[0] = w[3];
+}
+
+/* hw1: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_1(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn2: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -373,7 +407,7 @@ static void robot_dynamics_2(const double *x, const double *u, const double *xi,
 /* ref2: (t[1]) -> (xr[4], ur[3], t_echo[1]) */
 static void robot_reference_2(const double *t, double *xr, double *ur, double *t_echo)
 {
-  double w[13];
+  double w[14];
   w[0] = 2.0;
   w[1] = 1.5;
   w[2] = 0.14;
@@ -410,30 +444,27 @@ static void robot_reference_2(const double *t, double *xr, double *ur, double *t
   w[6] = (w[10]*w[10]);
   w[11] = (w[8]*w[8]);
   w[6] = (w[6]+w[11]);
-  w[6] = sqrt(w[6]);
-  ur[0] = w[6];
-  w[6] = 0.0;
-  ur[1] = w[6];
-  w[6] = (w[8]*w[8]);
-  w[11] = (w[10]*w[10]);
-  w[6] = (w[6]+w[11]);
-  w[10] = (w[10]/w[6]);
+  w[11] = sqrt(w[6]);
+  ur[0] = w[11];
+  w[11] = 0.0;
+  ur[1] = w[11];
   w[11] = cos(w[4]);
   w[11] = (w[9]*w[11]);
   w[11] = (w[5]*w[11]);
   w[12] = 0.008;
-  w[7] = cos(w[7]);
-  w[12] = (w[12]*w[7]);
-  w[0] = (w[0]*w[12]);
+  w[13] = cos(w[7]);
+  w[13] = (w[12]*w[13]);
+  w[0] = (w[0]*w[13]);
   w[11] = (w[11]+w[0]);
   w[0] = 0.029400000000000006;
-  w[7] = cos(w[2]);
-  w[7] = (w[0]*w[7]);
-  w[11] = (w[11]-w[7]);
+  w[13] = cos(w[2]);
+  w[13] = (w[0]*w[13]);
+  w[11] = (w[11]-w[13]);
   w[10] = (w[10]*w[11]);
-  w[8] = (w[8]/w[6]);
   w[4] = sin(w[4]);
   w[0] = (w[0]*w[4]);
+  w[7] = cos(w[7]);
+  w[12] = (w[12]*w[7]);
   w[1] = (w[1]*w[12]);
   w[2] = sin(w[2]);
   w[9] = (w[9]*w[2]);
@@ -442,9 +473,29 @@ static void robot_reference_2(const double *t, double *xr, double *ur, double *t
   w[0] = (w[0]+w[1]);
   w[8] = (w[8]*w[0]);
   w[10] = (w[10]+w[8]);
+  w[10] = (w[10]/w[6]);
+  w[6] = 1.0;
+  w[8] = 0.7;
+  w[8] = (w[10]/w[8]);
+  w[8] = (w[8]*w[8]);
+  w[8] = (w[8]*w[8]);
+  w[6] = (w[6]+w[8]);
+  w[8] = 0.25;
+  w[6] = pow(w[6],w[8]);
+  w[10] = (w[10]/w[6]);
   w[10] = (w[10]+w[5]);
   ur[2] = w[10];
   t_echo[0] = w[3];
+}
+
+/* hw2: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_2(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn3: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -518,7 +569,7 @@ static void robot_dynamics_3(const double *x, const double *u, const double *xi,
 /* ref3: (t[1]) -> (xr[4], ur[3], t_echo[1]) */
 static void robot_reference_3(const double *t, double *xr, double *ur, double *t_echo)
 {
-  double w[13];
+  double w[14];
   w[0] = 3.5;
   w[1] = 1.2;
   w[2] = 0.18;
@@ -556,41 +607,58 @@ static void robot_reference_3(const double *t, double *xr, double *ur, double *t
   w[10] = (w[8]*w[8]);
   w[11] = (w[6]*w[6]);
   w[10] = (w[10]+w[11]);
-  w[10] = sqrt(w[10]);
-  ur[0] = w[10];
-  w[10] = 0.0;
-  ur[1] = w[10];
-  w[10] = (w[6]*w[6]);
-  w[11] = (w[8]*w[8]);
-  w[10] = (w[10]+w[11]);
-  w[8] = (w[8]/w[10]);
+  w[11] = sqrt(w[10]);
+  ur[0] = w[11];
+  w[11] = 0.0;
+  ur[1] = w[11];
   w[11] = 0.008;
-  w[9] = cos(w[9]);
-  w[11] = (w[11]*w[9]);
-  w[0] = (w[0]*w[11]);
-  w[9] = sin(w[4]);
-  w[9] = (w[1]*w[9]);
-  w[9] = (w[7]*w[9]);
-  w[0] = (w[0]-w[9]);
-  w[9] = 0.03888;
-  w[12] = sin(w[2]);
-  w[12] = (w[9]*w[12]);
+  w[12] = cos(w[9]);
+  w[12] = (w[11]*w[12]);
+  w[0] = (w[0]*w[12]);
+  w[12] = sin(w[4]);
+  w[12] = (w[1]*w[12]);
+  w[12] = (w[7]*w[12]);
   w[0] = (w[0]-w[12]);
+  w[12] = 0.03888;
+  w[13] = sin(w[2]);
+  w[13] = (w[12]*w[13]);
+  w[0] = (w[0]-w[13]);
   w[8] = (w[8]*w[0]);
-  w[6] = (w[6]/w[10]);
   w[4] = cos(w[4]);
-  w[9] = (w[9]*w[4]);
+  w[12] = (w[12]*w[4]);
   w[2] = cos(w[2]);
   w[1] = (w[1]*w[2]);
   w[1] = (w[7]*w[1]);
+  w[9] = cos(w[9]);
+  w[11] = (w[11]*w[9]);
   w[5] = (w[5]*w[11]);
   w[1] = (w[1]+w[5]);
-  w[9] = (w[9]+w[1]);
-  w[6] = (w[6]*w[9]);
+  w[12] = (w[12]+w[1]);
+  w[6] = (w[6]*w[12]);
   w[8] = (w[8]+w[6]);
+  w[8] = (w[8]/w[10]);
+  w[10] = 1.0;
+  w[6] = 0.7;
+  w[6] = (w[8]/w[6]);
+  w[6] = (w[6]*w[6]);
+  w[6] = (w[6]*w[6]);
+  w[10] = (w[10]+w[6]);
+  w[6] = 0.25;
+  w[10] = pow(w[10],w[6]);
+  w[8] = (w[8]/w[10]);
   w[8] = (w[8]+w[7]);
   ur[2] = w[8];
   t_echo[0] = w[3];
+}
+
+/* hw3: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_3(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* xi: (t[1]) -> (xi[3], t_echo[1]) */
@@ -722,6 +790,21 @@ static void reference(int i, double t, double *xr, double *ur)
     case 3: robot_reference_3(&t, xr, ur, &te); break;
     default: break;
     }
+}
+
+/* The share of robot i's heading weight its reference keeps at time t (the path's tangent
+ * fades out where the path stalls). */
+static double heading_weight(int i, double t)
+{
+    double w = 1.0, te;
+    switch (i) {
+    case 0: robot_heading_weight_0(&t, &w, &te); break;
+    case 1: robot_heading_weight_1(&t, &w, &te); break;
+    case 2: robot_heading_weight_2(&t, &w, &te); break;
+    case 3: robot_heading_weight_3(&t, &w, &te); break;
+    default: break;
+    }
+    return w;
 }
 
 static void observer_speeds(double t, double *xi)

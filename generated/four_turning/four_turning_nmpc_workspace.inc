@@ -35,7 +35,8 @@ struct FOUR_TURNING_WS_TYPE {
     double ubar[FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU_];
     double sbar[FOUR_TURNING_WS_NS + 1];       /* slacks (soft mode) */
     /* data of the horizon */
-    double xref[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];
+    double xref[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];   /* headings continuous along the horizon */
+    double hweight[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_M];    /* the share of each heading weight kept */
     double uref[FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU_];
     double xi[FOUR_TURNING_WS_N * FOUR_TURNING_WS_NXI];
     /* linearisation, per robot: [robot][stage] */

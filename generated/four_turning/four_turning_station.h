@@ -22,11 +22,14 @@
  * The algorithm: four_turning_station.inc.
  *
  * The work of one sample (step + prepare) is bounded, whatever the data:
+ *   budget: 0.1 of the 200 ms sample (solver.budget) = 20 ms of work a sample;
+ *   the NMPC feedback's QP: at most 353 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.41e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.99 ms at that rate.
  *   NMPC preparation: 25 stages linearised and condensed, the QP factorised and the last feedback's
  *     working set re-added (at most 300 bounds and 250 collision rows), plus one new plan's
  *     initialisation after a heading jump;
- *   NMPC feedback: at most 8 active-set changes over at most 2 QPs of 300 variables (each change one
- *     O(n^2) factor update);
+ *   NMPC feedback: at most 353 active-set changes over at most 2 QPs of 300 variables (each change
+ *     one O(n^2) factor update);
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 21 samples, then
  *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
  *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
@@ -109,8 +112,15 @@ int four_turning_station_control_status(four_turning_station const *st);
 int four_turning_station_prepare_status(four_turning_station const *st);
 /* Since init: plans restarted on a heading jump, failed NMPC feedbacks, failed estimator calls. */
 int four_turning_station_replans(four_turning_station const *st);
+/* Since init: robots' plans replaced by a turn in place (facing away from their path, their
+ * plan deferring the turn: four_turning_nmpc_restart_turns, in each prepare). */
+int four_turning_station_turn_restarts(four_turning_station const *st);
 int four_turning_station_control_failures(four_turning_station const *st);
 int four_turning_station_estimator_failures(four_turning_station const *st);
+/* Since init: samples whose NMPC feedback was ended by the budget's cap (FOUR_TURNING_CAPPED: a safe
+ * answer; the QP resumes from its working set next sample), and the longest run of them. */
+int four_turning_station_capped_samples(four_turning_station const *st);
+int four_turning_station_longest_capped_run(four_turning_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int four_turning_station_reduction_iterations(four_turning_station const *st, int robot);

@@ -22,6 +22,11 @@
  * and the void getters then do nothing, the others give NaN, 0 or MHE_VS_EKF_NULL_ARGUMENT); any
  * other pointer may be NULL only where its call says so.
  *
+ * The work of a feedback is bounded by the sample's budget:
+ *   budget: 0.1 of the 100 ms sample (solver.budget) = 10 ms of work a sample;
+ *   the NMPC feedback's QP: at most 175 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.43e+05 flops at 5e+09 flop/s (solver.flop_rate)): 5 ms at that rate.
+ *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
  * robot's z, is 0); team controls (MNU) each robot's own speeds in turn:
@@ -83,11 +88,13 @@ size_t mhe_vs_ekf_nmpc_sizeof(void);
 void mhe_vs_ekf_nmpc_init(mhe_vs_ekf_nmpc *ws);
 /* Gauss-Newton steps per sample (1..MHE_VS_EKF_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..MHE_VS_EKF_NMPC_MAX_QP_CAP; the spec's 11).
+ * (0: unchanged; 1..MHE_VS_EKF_NMPC_MAX_QP_CAP; the spec's 175).
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT, MHE_VS_EKF_NOT_INITIALIZED (no init), MHE_VS_EKF_NULL_ARGUMENT. */
 int mhe_vs_ekf_nmpc_set_options(mhe_vs_ekf_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
- * the states they produce by forward simulation. Clears the working set.
+ * the states they produce by forward simulation; a robot whose turn has a price and that faces
+ * away from its reference takes a turn in place first instead, when that costs less. Clears
+ * the working set.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (x0 outside the state box of the
  * reference at t, |t| > MHE_VS_EKF_NMPC_MAX_TIME), MHE_VS_EKF_NOT_INITIALIZED (no init), MHE_VS_EKF_NULL_ARGUMENT. */
 int mhe_vs_ekf_nmpc_initialize(mhe_vs_ekf_nmpc *ws, const double *x0, double t);
@@ -95,8 +102,8 @@ int mhe_vs_ekf_nmpc_initialize(mhe_vs_ekf_nmpc *ws, const double *x0, double t);
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), MHE_VS_EKF_NOT_INITIALIZED, MHE_VS_EKF_NULL_ARGUMENT. */
 int mhe_vs_ekf_nmpc_preparation(mhe_vs_ekf_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 11 active-set changes
- * (spec solver.active_set_changes) over at most two QPs: rows no control can meet are kept as
+/* The new team state x0 -> the plan moved along the QP's solution. At most 175 active-set changes
+ * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (MHE_VS_EKF_CAPPED: a safe answer, not a failure).
@@ -132,6 +139,12 @@ int mhe_vs_ekf_nmpc_set_row_distances(mhe_vs_ekf_nmpc *ws, const double *d);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int mhe_vs_ekf_nmpc_relaxations(mhe_vs_ekf_nmpc const *ws);
 int mhe_vs_ekf_nmpc_capped(mhe_vs_ekf_nmpc const *ws);
+/* Restarts the plan of each robot whose turn has a price (nonholonomic, formulation reach) and
+ * whose plan starts or ends more than pi/2 off its reference heading, when a turn in place towards the
+ * reference (then the reference speeds) costs less on the plan's own cost; *restarted gets
+ * their count (with any, the working set is dropped). Between shift and preparation.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_INITIALIZED, MHE_VS_EKF_NULL_ARGUMENT (nothing changed). */
+int mhe_vs_ekf_nmpc_restart_turns(mhe_vs_ekf_nmpc *ws, int *restarted);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt.
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_INITIALIZED, MHE_VS_EKF_NULL_ARGUMENT. */
 int mhe_vs_ekf_nmpc_shift(mhe_vs_ekf_nmpc *ws);

@@ -11,6 +11,7 @@
  *   NCS NC NS NQ NB collision rows per stage and in all, slacks, QP variables, Hessian blocks
  *   HEADING DT      heading index, sample time;  SOFT SOFT_WEIGHT SOFT_QUAD  soft-row settings
  *   FORWARD_SPEED MIN_CATCH_UP turn_factor[M][4]   the turn's price (formulation "reach")
+ *   TURN_SPEED(i) OBSERVER_TURN   the turn rate wz among robot i's speeds and the observer's
  *   DEFAULT_ITERATIONS DEFAULT_KKT_TOLERANCE DEFAULT_QP_CAP   the spec's solver settings (the
  *                   cap: active-set changes of one feedback); CONVERGED_QP_MAX_ITER  of solve()
  *   dynamics(i, x, u, xi, xn, A, B), reference(i, t, xr, ur), observer_speeds(t, xi)
@@ -52,6 +53,9 @@
 #define PLAN_BOX_FACTOR 2.0  /* a plan may stray twice as far from its reference as a state given
                               * (the motion of a horizon from the box's edge stays inside) */
 #define READY_MAGIC 0x4e4d5043   /* set by init: a zeroed or garbage workspace is refused */
+#define TURN_ALIGNED 0.3     /* rad: the turn candidate drives on once its heading is this close */
+#define TURN_RESTART (0.5 * MHE_VS_EKF_PI)   /* rad: a plan starting or ending this far off its
+                                       * reference heading is priced against a turn */
 
 /* index helpers: robot i, stage k */
 #define IA(i, k) ((size_t)((i) * N + (k)) * NX * NX)
@@ -130,12 +134,35 @@ static double constraint(int s, const double *scale, const double *x, double *Ja
     return h;
 }
 
-/* State residual x - xr with the heading wrapped. */
-static void state_error(const double *x, const double *xr, double *e)
+/* The reference headings of the horizon are continuous (xref: no jump of 2 pi between stages,
+ * unwrap_reference); a plan's heading errors are measured on the branch of its stage-0 heading:
+ * the whole turns between the plan's first heading phi0 of robot i and its reference there.
+ * So a plan that turns the long way round is charged for it (a wrapped error would price it as
+ * the short one, and the real-time iteration would switch between the two every sample). */
+static double heading_branch(NMPC const *ws, int i, double phi0)
 {
+    const double d = phi0 - ws->xref[i * NX + HEADING];
+    return d - mhe_vs_ekf_wrap_angle(d);
+}
+
+/* Robot i's state residual at stage k, x - xr, its heading on the branch of phi0. */
+static void stage_error(NMPC const *ws, int i, int k, const double *x, double phi0, double *e)
+{
+    const double *xr = ws->xref + k * MNX + i * NX;
     int l;
     for (l = 0; l < NX; ++l) e[l] = x[l] - xr[l];
-    e[HEADING] = mhe_vs_ekf_wrap_angle(e[HEADING]);
+    e[HEADING] -= heading_branch(ws, i, phi0);
+}
+
+/* Stage k's reference headings moved by whole turns to within pi of stage k - 1's. */
+static void unwrap_reference(NMPC *ws, int k)
+{
+    int i;
+    for (i = 0; i < M; ++i) {
+        double *h = ws->xref + k * MNX + i * NX + HEADING;
+        const double before = h[-MNX];
+        *h = before + mhe_vs_ekf_wrap_angle(*h - before);
+    }
 }
 
 /* ---- the checks of what a call is given (shared by the calls that take the same thing) */
@@ -181,24 +208,33 @@ static int usable(NMPC const *ws, int planned)
 }
 
 /* The turn's price c at the last stage (formulation "reach", else 0), from the reference's
- * forward speed v there: c = D v^2 / (U - v) + (A + B v) / pi^2; the terminal cost gains c |e|^3
- * for a heading error e (see problems/nmpc.py for the model). */
+ * forward speed v there: c = D v^2 / (U - v) + (A + B v) / pi^2, times the share of the
+ * heading's weight the reference keeps there; the terminal cost gains c |e|^3 for a heading
+ * error e (see problems/nmpc.py for the model). */
 static double turn_price(NMPC const *ws, int i)
 {
     const double *f = turn_factor[i];   /* A, B, D, U */
     const double v = ws->uref[(N - 1) * MNU + UO(i) + FORWARD_SPEED];
     const double catch_up = f[3] - v > MIN_CATCH_UP * f[3] ? f[3] - v : MIN_CATCH_UP * f[3];
     if (!(f[3] > 0.0)) return 0.0;
-    return f[2] * v * v / catch_up + (f[0] + f[1] * v) / (MHE_VS_EKF_PI * MHE_VS_EKF_PI);
+    return ws->hweight[N * M + i] * (f[2] * v * v / catch_up + (f[0] + f[1] * v) / (MHE_VS_EKF_PI * MHE_VS_EKF_PI));
+}
+
+/* Robot i's state weights at stage k: Q (P at N), the heading's share of it as its reference
+ * keeps (heading_weight). */
+static void stage_weights(NMPC const *ws, int i, int k, double *W)
+{
+    memcpy(W, (k == N ? Pw : Qw) + i * NX, sizeof(double) * NX);
+    W[HEADING] *= ws->hweight[k * M + i];
 }
 
 /* Robot i's weights W and residual e at stage k as the Gauss-Newton model sees them: Q (P at N)
- * and x - xr with the heading wrapped; at N the turn's price joins the heading's term, its
- * Gauss-Newton form: weight P + 2.25 c |e| and residual (P e + 1.5 c e |e|) / weight. */
+ * and x - xr (stage_error, on the plan's branch); at N the turn's price joins the heading's
+ * term, its Gauss-Newton form: weight P + 2.25 c |e| and residual (P e + 1.5 c e |e|) / weight. */
 static void stage_residual(NMPC const *ws, int i, int k, const double *x, double *W, double *e)
 {
-    state_error(x, ws->xref + k * MNX + i * NX, e);
-    memcpy(W, (k == N ? Pw : Qw) + i * NX, sizeof(double) * NX);
+    stage_error(ws, i, k, x, ws->xbar[i * NX + HEADING], e);
+    stage_weights(ws, i, k, W);
     if (k == N) {
         const double c = turn_price(ws, i), a = fabs(e[HEADING]);
         if (c > 0.0) {
@@ -207,6 +243,39 @@ static void stage_residual(NMPC const *ws, int i, int k, const double *x, double
             W[HEADING] = w;
         }
     }
+}
+
+/* Robot i's part of the nonlinear cost of a plan (x: (N+1) x MNX, u: N x MNU). */
+static double robot_cost(NMPC const *ws, int i, const double *x, const double *u)
+{
+    double J = 0.0;
+    int k, l;
+    for (k = 0; k <= N; ++k) {
+        if (k < N) {
+            for (l = 0; l < NUR(i); ++l) {
+                const int c = k * MNU + UO(i) + l;
+                const double e = u[c] - ws->uref[c];
+                J += Rw[UO(i) + l] * e * e;
+            }
+        }
+        if (k > 0) {
+            double e[NX], W[NX];
+            stage_weights(ws, i, k, W);
+            stage_error(ws, i, k, x + k * MNX + i * NX, x[i * NX + HEADING], e);
+            for (l = 0; l < NX; ++l) J += W[l] * e[l] * e[l];
+            if (k == N) J += turn_price(ws, i) * fabs(e[HEADING]) * e[HEADING] * e[HEADING];
+        }
+    }
+    return J;
+}
+
+/* Nonlinear cost of a plan without its slacks. */
+static double lsq_cost(NMPC const *ws, const double *x, const double *u)
+{
+    double J = 0.0;
+    int i;
+    for (i = 0; i < M; ++i) J += robot_cost(ws, i, x, u);
+    return J;
 }
 
 /* References and observer speeds of the horizon at the plan's time. */
@@ -218,9 +287,11 @@ static void horizon_data(NMPC *ws)
         double ur[NU];
         for (i = 0; i < M; ++i) {
             reference(i, tk, ws->xref + k * MNX + i * NX, ur);
+            ws->hweight[k * M + i] = heading_weight(i, tk);
             if (k < N) memcpy(ws->uref + k * MNU + UO(i), ur, sizeof(double) * NUR(i));
         }
         if (k < N) observer_speeds(tk, ws->xi + k * NXI);
+        if (k > 0) unwrap_reference(ws, k);
     }
 }
 
@@ -236,6 +307,108 @@ static void simulate_plan(NMPC const *ws, const double *x0, const double *u, dou
                      x + (k + 1) * MNX + i * NX, A, B);
         }
     }
+}
+
+/* ---- start-up candidates: a plan for a robot that faces away from its path
+ *
+ * The real-time iteration improves the plan it is given: a robot whose plan drives backwards
+ * along its path stays in that basin (with an estimator in the loop the first plan is made on
+ * a heading that is still wrong). A plan is therefore made from candidates priced on the
+ * problem's own cost (robot_cost): the reference speeds, and for a robot whose turn has a
+ * price (nonholonomic, formulation "reach") a turn in place towards its reference heading
+ * first. initialize takes each robot's cheaper one; restart_turns prices the turn against a
+ * plan that ends facing away. */
+
+/* 1 when robot i's turn has a price: the turn candidate is for it. */
+static int has_turn_price(int i)
+{
+    return turn_factor[i][3] > 0.0;
+}
+
+/* Robot i's plan by candidate c from its state at stage 0 of x (its slots of u and x written):
+ * 0: the reference speeds within the limits; 1: a turn in place (no forward speed, the turn rate
+ * that brings the heading to the next stage's reference, within the limit) while the heading is
+ * more than TURN_ALIGNED from it, then the reference speeds. */
+static void candidate_plan(NMPC const *ws, int i, int c, double *u, double *x)
+{
+    double A[NX * NX], B[NX * NU];
+    int k, l;
+    for (k = 0; k < N; ++k) {
+        const double *xk = x + k * MNX + i * NX;
+        double *uk = u + k * MNU + UO(i);
+        memcpy(uk, ws->uref + k * MNU + UO(i), sizeof(double) * NUR(i));
+        if (c == 1) {
+            const double e = xk[HEADING] - ws->xref[(k + 1) * MNX + i * NX + HEADING]
+                             - heading_branch(ws, i, x[i * NX + HEADING]);
+            if (fabs(e) > TURN_ALIGNED) {
+                uk[FORWARD_SPEED] = 0.0;
+                uk[TURN_SPEED(i)] = ws->xi[k * NXI + OBSERVER_TURN] - e / DT;
+            }
+        }
+        for (l = 0; l < NUR(i); ++l) uk[l] = clip(uk[l], u_min[UO(i) + l], u_max[UO(i) + l]);
+        dynamics(i, xk, uk, ws->xi + k * NXI, x + (k + 1) * MNX + i * NX, A, B);
+    }
+}
+
+/* 1 when robot i's controls are the same in the plans u and v (a restart would change
+ * nothing). */
+static int same_robot_controls(int i, const double *u, const double *v)
+{
+    int k, l;
+    for (k = 0; k < N; ++k) {
+        for (l = 0; l < NUR(i); ++l)
+            if (u[k * MNU + UO(i) + l] != v[k * MNU + UO(i) + l]) return 0;
+    }
+    return 1;
+}
+
+/* Robot i's slots of a plan copied from (u, x) into (ud, xd). */
+static void copy_robot_plan(int i, const double *u, const double *x, double *ud, double *xd)
+{
+    int k;
+    for (k = 0; k <= N; ++k) {
+        memcpy(xd + k * MNX + i * NX, x + k * MNX + i * NX, sizeof(double) * NX);
+        if (k < N) memcpy(ud + k * MNU + UO(i), u + k * MNU + UO(i), sizeof(double) * NUR(i));
+    }
+}
+
+/* How far robot i's states in x violate its collision rows at stages 1..N (the sum of their
+ * positive values), the other robots at their plan's states: the price ignores the rows, so a
+ * candidate may not violate them more than the plan it replaces. */
+static double row_violation(NMPC const *ws, int i, const double *x)
+{
+    double v = 0.0;
+#if NCS > 0
+    double team[MNX], Ja[NX], Jb[NX];
+    int k, r;
+    for (k = 1; k <= N; ++k) {
+        memcpy(team, ws->xbar + k * MNX, sizeof(team));
+        memcpy(team + i * NX, x + k * MNX + i * NX, sizeof(double) * NX);
+        for (r = 0; r < NCS; ++r) {
+            if (row_a[r] == i || row_b[r] == i) {
+                const double h = constraint(r, ws->row_scale, team, Ja, Jb);
+                if (h > 0.0) v += h;
+            }
+        }
+    }
+#else
+    (void)ws; (void)i; (void)x;
+#endif
+    return v;
+}
+
+/* Robot i's turn candidate from its plan's first state (in the scratch plan xtry, utry) and its
+ * cost; HUGE_VAL for a robot without one, whose heading is already aligned, or whose turn
+ * violates its collision rows more than its plan. */
+static double turn_candidate(NMPC *ws, int i)
+{
+    const double e = mhe_vs_ekf_wrap_angle(ws->xbar[i * NX + HEADING] - ws->xref[i * NX + HEADING]);
+    if (!has_turn_price(i) || fabs(e) <= TURN_ALIGNED) return HUGE_VAL;
+    memcpy(ws->xtry + i * NX, ws->xbar + i * NX, sizeof(double) * NX);
+    candidate_plan(ws, i, 1, ws->utry, ws->xtry);
+    if (row_violation(ws, i, ws->xtry) > row_violation(ws, i, ws->xbar) * (1.0 + 1e-12) + 1e-12)
+        return HUGE_VAL;
+    return robot_cost(ws, i, ws->xtry, ws->utry);
 }
 
 size_t NMPC_FN(sizeof)(void)
@@ -327,17 +500,19 @@ int NMPC_FN(set_time)(NMPC *ws, double t)
 
 int NMPC_FN(initialize)(NMPC *ws, const double *x0, double t)
 {
-    int k, l, status = usable(ws, 0);
+    int i, status = usable(ws, 0);
     if (status == MHE_VS_EKF_OK && !x0) status = MHE_VS_EKF_NULL_ARGUMENT;
     if (status == MHE_VS_EKF_OK) status = state_at_check(x0, t);
     if (status != MHE_VS_EKF_OK) return status;
     ws->initialized = 1;
     ws->t = t;
     horizon_data(ws);
-    for (k = 0; k < N; ++k) {
-        for (l = 0; l < MNU; ++l) ws->ubar[k * MNU + l] = clip(ws->uref[k * MNU + l], u_min[l], u_max[l]);
+    memcpy(ws->xbar, x0, sizeof(double) * MNX);
+    for (i = 0; i < M; ++i) candidate_plan(ws, i, 0, ws->ubar, ws->xbar);
+    for (i = 0; i < M; ++i) {   /* each robot the cheaper of its candidates */
+        if (turn_candidate(ws, i) < robot_cost(ws, i, ws->xbar, ws->ubar))
+            copy_robot_plan(i, ws->utry, ws->xtry, ws->ubar, ws->xbar);
     }
-    simulate_plan(ws, x0, ws->ubar, ws->xbar);
     memset(ws->sbar, 0, sizeof(ws->sbar));
     ws->nwork = 0;
     ws->prepared = 0;
@@ -545,32 +720,6 @@ static double kkt_residual(NMPC const *ws)
         if (fabs(ws->d[l]) > res) res = fabs(ws->d[l]);
     }
     return res;
-}
-
-/* Nonlinear cost of a plan (x: (N+1) x MNX, u: N x MNU) without its slacks. */
-static double lsq_cost(NMPC const *ws, const double *x, const double *u)
-{
-    double J = 0.0;
-    int i, k, l;
-    for (k = 0; k <= N; ++k) {
-        for (i = 0; i < M; ++i) {
-            if (k < N) {
-                for (l = 0; l < NUR(i); ++l) {
-                    const int c = k * MNU + UO(i) + l;
-                    const double e = u[c] - ws->uref[c];
-                    J += Rw[UO(i) + l] * e * e;
-                }
-            }
-            if (k > 0) {
-                double e[NX];
-                const double *W = (k == N ? Pw : Qw) + i * NX;
-                state_error(x + k * MNX + i * NX, ws->xref + k * MNX + i * NX, e);
-                for (l = 0; l < NX; ++l) J += W[l] * e[l] * e[l];
-                if (k == N) J += turn_price(ws, i) * fabs(e[HEADING]) * e[HEADING] * e[HEADING];
-            }
-        }
-    }
-    return J;
 }
 
 static double plan_cost(NMPC const *ws)
@@ -916,6 +1065,7 @@ int NMPC_FN(shift)(NMPC *ws)
     memmove(ws->xbar, ws->xbar + MNX, sizeof(double) * N * MNX);
     memmove(ws->ubar, ws->ubar + MNU, sizeof(double) * (N - 1) * MNU);
     memmove(ws->xref, ws->xref + MNX, sizeof(double) * N * MNX);
+    memmove(ws->hweight, ws->hweight + M, sizeof(double) * N * M);
     memmove(ws->uref, ws->uref + MNU, sizeof(double) * (N - 1) * MNU);
     memmove(ws->xi, ws->xi + NXI, sizeof(double) * (N - 1) * NXI);
     ws->t += DT;
@@ -928,7 +1078,9 @@ int NMPC_FN(shift)(NMPC *ws)
         for (l = 0; l < NUR(i); ++l) u[l] = clip(ur[l], u_min[UO(i) + l], u_max[UO(i) + l]);
         dynamics(i, ws->xbar + (N - 1) * MNX + i * NX, u, xi, ws->xbar + N * MNX + i * NX, A, B);
         reference(i, ws->t + N * DT, ws->xref + N * MNX + i * NX, ur);
+        ws->hweight[N * M + i] = heading_weight(i, ws->t + N * DT);
     }
+    unwrap_reference(ws, N);
 #if SOFT
     memmove(ws->sbar, ws->sbar + NCS, sizeof(double) * (size_t)(NS - NCS));
     for (l = NS - NCS; l < NS; ++l) ws->sbar[l] = 0.0;
@@ -939,6 +1091,37 @@ int NMPC_FN(shift)(NMPC *ws)
     }
     ws->nwork = n;
     ws->prepared = 0;
+    return MHE_VS_EKF_OK;
+}
+
+int NMPC_FN(restart_turns)(NMPC *ws, int *restarted)
+{
+    int i, n = 0;
+    const int status = usable(ws, 1);
+    if (status != MHE_VS_EKF_OK) return status;
+    if (!restarted) return MHE_VS_EKF_NULL_ARGUMENT;
+    for (i = 0; i < M; ++i) {   /* facing away now or at the horizon's end */
+        const int h = i * NX + HEADING;
+        const double e0 = fabs(mhe_vs_ekf_wrap_angle(ws->xbar[h] - ws->xref[h]));
+        const double eN = fabs(ws->xbar[N * MNX + h] - ws->xref[N * MNX + h]
+                               - heading_branch(ws, i, ws->xbar[h]));
+        double cost;
+        if (!has_turn_price(i) || (e0 <= TURN_RESTART && eN <= TURN_RESTART)) continue;
+        /* a plan that starts facing away and defers its turn to the horizon's tail defers it
+         * again next sample: it is charged the turn at its present heading error */
+        cost = robot_cost(ws, i, ws->xbar, ws->ubar);
+        if (e0 > TURN_RESTART && e0 > eN) cost += turn_price(ws, i) * (e0 * e0 * e0 - eN * eN * eN);
+        if (turn_candidate(ws, i) < cost && !same_robot_controls(i, ws->utry, ws->ubar)) {
+            copy_robot_plan(i, ws->utry, ws->xtry, ws->ubar, ws->xbar);
+            ++n;
+        }
+    }
+    if (n > 0) {   /* the working set belonged to the plans replaced */
+        ws->nwork = 0;
+        ws->prepared = 0;
+        ws->stats_valid = 0;
+    }
+    *restarted = n;
     return MHE_VS_EKF_OK;
 }
 

@@ -35,7 +35,8 @@ struct MHE_VS_EKF_WS_TYPE {
     double ubar[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU_];
     double sbar[MHE_VS_EKF_WS_NS + 1];       /* slacks (soft mode) */
     /* data of the horizon */
-    double xref[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];
+    double xref[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];   /* headings continuous along the horizon */
+    double hweight[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_M];    /* the share of each heading weight kept */
     double uref[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU_];
     double xi[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_NXI];
     /* linearisation, per robot: [robot][stage] */

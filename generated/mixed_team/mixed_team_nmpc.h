@@ -22,6 +22,11 @@
  * and the void getters then do nothing, the others give NaN, 0 or MIXED_TEAM_NULL_ARGUMENT); any
  * other pointer may be NULL only where its call says so.
  *
+ * The work of a feedback is bounded by the sample's budget:
+ *   budget: 0.1 of the 200 ms sample (solver.budget) = 20 ms of work a sample;
+ *   the NMPC feedback's QP: at most 348 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.43e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.98 ms at that rate.
+ *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
  * robot's z, is 0); team controls (MNU) each robot's own speeds in turn:
@@ -84,11 +89,13 @@ size_t mixed_team_nmpc_sizeof(void);
 void mixed_team_nmpc_init(mixed_team_nmpc *ws);
 /* Gauss-Newton steps per sample (1..MIXED_TEAM_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..MIXED_TEAM_NMPC_MAX_QP_CAP; the spec's 11).
+ * (0: unchanged; 1..MIXED_TEAM_NMPC_MAX_QP_CAP; the spec's 348).
  * Returns MIXED_TEAM_OK, MIXED_TEAM_BAD_ARGUMENT, MIXED_TEAM_NOT_INITIALIZED (no init), MIXED_TEAM_NULL_ARGUMENT. */
 int mixed_team_nmpc_set_options(mixed_team_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
- * the states they produce by forward simulation. Clears the working set.
+ * the states they produce by forward simulation; a robot whose turn has a price and that faces
+ * away from its reference takes a turn in place first instead, when that costs less. Clears
+ * the working set.
  * Returns MIXED_TEAM_OK, MIXED_TEAM_NOT_FINITE, MIXED_TEAM_OUT_OF_RANGE (x0 outside the state box of the
  * reference at t, |t| > MIXED_TEAM_NMPC_MAX_TIME), MIXED_TEAM_NOT_INITIALIZED (no init), MIXED_TEAM_NULL_ARGUMENT. */
 int mixed_team_nmpc_initialize(mixed_team_nmpc *ws, const double *x0, double t);
@@ -96,8 +103,8 @@ int mixed_team_nmpc_initialize(mixed_team_nmpc *ws, const double *x0, double t);
  * Returns MIXED_TEAM_OK, MIXED_TEAM_NOT_FINITE, MIXED_TEAM_QP_NOT_CONVEX, MIXED_TEAM_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), MIXED_TEAM_NOT_INITIALIZED, MIXED_TEAM_NULL_ARGUMENT. */
 int mixed_team_nmpc_preparation(mixed_team_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 11 active-set changes
- * (spec solver.active_set_changes) over at most two QPs: rows no control can meet are kept as
+/* The new team state x0 -> the plan moved along the QP's solution. At most 348 active-set changes
+ * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (MIXED_TEAM_CAPPED: a safe answer, not a failure).
@@ -133,6 +140,12 @@ int mixed_team_nmpc_set_row_distances(mixed_team_nmpc *ws, const double *d);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int mixed_team_nmpc_relaxations(mixed_team_nmpc const *ws);
 int mixed_team_nmpc_capped(mixed_team_nmpc const *ws);
+/* Restarts the plan of each robot whose turn has a price (nonholonomic, formulation reach) and
+ * whose plan starts or ends more than pi/2 off its reference heading, when a turn in place towards the
+ * reference (then the reference speeds) costs less on the plan's own cost; *restarted gets
+ * their count (with any, the working set is dropped). Between shift and preparation.
+ * Returns MIXED_TEAM_OK, MIXED_TEAM_NOT_INITIALIZED, MIXED_TEAM_NULL_ARGUMENT (nothing changed). */
+int mixed_team_nmpc_restart_turns(mixed_team_nmpc *ws, int *restarted);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt.
  * Returns MIXED_TEAM_OK, MIXED_TEAM_NOT_INITIALIZED, MIXED_TEAM_NULL_ARGUMENT. */
 int mixed_team_nmpc_shift(mixed_team_nmpc *ws);

@@ -104,23 +104,38 @@ static void robot_reference_0(const double *t, double *xr, double *ur, double *t
   w[5] = (w[1]*w[1]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[1]*w[1]);
-  w[5] = (w[5]+w[6]);
-  w[1] = (w[1]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
   w[6] = 0.048;
   w[2] = sin(w[2]);
   w[2] = (w[6]*w[2]);
   w[1] = (w[1]*w[2]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[1] = (w[1]+w[0]);
+  w[1] = (w[1]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[1]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[1] = (w[1]/w[5]);
   ur[1] = w[1];
   t_echo[0] = w[3];
+}
+
+/* hw0: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_0(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn1: (x[4], u[3], xi[2]) -> (xn[4], A[4x4], B[4x3]) */
@@ -202,7 +217,7 @@ static void robot_dynamics_1(const double *x, const double *u, const double *xi,
 /* ref1: (t[1]) -> (xr[4], ur[3], t_echo[1]) */
 static void robot_reference_1(const double *t, double *xr, double *ur, double *t_echo)
 {
-  double w[8];
+  double w[9];
   w[0] = 3.0;
   w[1] = 1.5;
   w[2] = 0.15;
@@ -230,25 +245,63 @@ static void robot_reference_1(const double *t, double *xr, double *ur, double *t
   w[6] = (w[5]*w[5]);
   w[7] = (w[4]*w[4]);
   w[6] = (w[6]+w[7]);
-  w[6] = sqrt(w[6]);
-  ur[0] = w[6];
+  w[7] = sqrt(w[6]);
+  ur[0] = w[7];
   ur[1] = w[1];
-  w[1] = (w[4]*w[4]);
-  w[6] = (w[5]*w[5]);
-  w[1] = (w[1]+w[6]);
-  w[4] = (w[4]/w[1]);
-  w[6] = 0.033749999999999995;
+  w[1] = (w[6]*w[6]);
+  w[7] = (w[6]*w[6]);
+  w[8] = 6.250000000000001e-06;
+  w[7] = (w[7]+w[8]);
+  w[1] = (w[1]/w[7]);
+  w[7] = 0.033749999999999995;
   w[2] = sin(w[2]);
-  w[6] = (w[6]*w[2]);
-  w[4] = (w[4]*w[6]);
-  w[5] = (w[5]/w[1]);
-  w[1] = 0.13499999999999998;
+  w[7] = (w[7]*w[2]);
+  w[4] = (w[4]*w[7]);
+  w[7] = 0.13499999999999998;
   w[0] = sin(w[0]);
-  w[1] = (w[1]*w[0]);
-  w[5] = (w[5]*w[1]);
+  w[7] = (w[7]*w[0]);
+  w[5] = (w[5]*w[7]);
   w[4] = (w[4]-w[5]);
-  ur[2] = w[4];
+  w[4] = (w[4]/w[6]);
+  w[6] = 1.0;
+  w[5] = 0.7;
+  w[5] = (w[4]/w[5]);
+  w[5] = (w[5]*w[5]);
+  w[5] = (w[5]*w[5]);
+  w[6] = (w[6]+w[5]);
+  w[5] = 0.25;
+  w[6] = pow(w[6],w[5]);
+  w[4] = (w[4]/w[6]);
+  w[1] = (w[1]*w[4]);
+  ur[2] = w[1];
   t_echo[0] = w[3];
+}
+
+/* hw1: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_1(const double *t, double *share, double *t_echo)
+{
+  double w[4];
+  w[0] = 0.22499999999999998;
+  w[1] = 0.15;
+  w[2] = t[0];
+  w[1] = (w[1]*w[2]);
+  w[1] = cos(w[1]);
+  w[0] = (w[0]*w[1]);
+  w[0] = (w[0]*w[0]);
+  w[1] = 0.44999999999999996;
+  w[3] = 0.3;
+  w[3] = (w[3]*w[2]);
+  w[3] = cos(w[3]);
+  w[1] = (w[1]*w[3]);
+  w[1] = (w[1]*w[1]);
+  w[0] = (w[0]+w[1]);
+  w[1] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[3] = 6.250000000000001e-06;
+  w[0] = (w[0]+w[3]);
+  w[1] = (w[1]/w[0]);
+  share[0] = w[1];
+  t_echo[0] = w[2];
 }
 
 /* dyn2: (x[4], u[3], xi[2]) -> (xn[4], A[4x4], B[4x3]) */
@@ -348,27 +401,42 @@ static void robot_reference_2(const double *t, double *xr, double *ur, double *t
   w[5] = (w[1]*w[1]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[1]*w[1]);
-  w[5] = (w[5]+w[6]);
-  w[1] = (w[1]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = -0.048;
   w[2] = sin(w[2]);
   w[6] = (w[6]*w[2]);
   w[1] = (w[1]*w[6]);
-  w[0] = (w[0]/w[5]);
-  w[5] = 0.048;
+  w[6] = 0.048;
   w[4] = cos(w[4]);
-  w[5] = (w[5]*w[4]);
-  w[0] = (w[0]*w[5]);
+  w[6] = (w[6]*w[4]);
+  w[0] = (w[0]*w[6]);
   w[1] = (w[1]+w[0]);
+  w[1] = (w[1]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[1]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[1] = (w[1]/w[5]);
   w[1] = (-w[1]);
   ur[2] = w[1];
   t_echo[0] = w[3];
+}
+
+/* hw2: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_2(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn3: (x[4], u[4], xi[2]) -> (xn[4], A[4x4], B[4x4]) */
@@ -454,7 +522,7 @@ static void robot_dynamics_3(const double *x, const double *u, const double *xi,
 /* ref3: (t[1]) -> (xr[4], ur[4], t_echo[1]) */
 static void robot_reference_3(const double *t, double *xr, double *ur, double *t_echo)
 {
-  double w[7];
+  double w[9];
   w[0] = 1.5;
   w[1] = 0.8;
   w[2] = 0.1;
@@ -482,26 +550,62 @@ static void robot_reference_3(const double *t, double *xr, double *ur, double *t
   w[5] = (w[1]*w[1]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  ur[2] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[1]*w[1]);
-  w[5] = (w[5]+w[6]);
-  w[1] = (w[1]/w[5]);
-  w[6] = 0.008000000000000002;
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
+  ur[2] = w[6];
+  w[6] = (w[5]*w[5]);
+  w[7] = (w[5]*w[5]);
+  w[8] = 6.250000000000001e-06;
+  w[7] = (w[7]+w[8]);
+  w[6] = (w[6]/w[7]);
+  w[7] = 0.008000000000000002;
   w[2] = sin(w[2]);
-  w[2] = (w[6]*w[2]);
+  w[2] = (w[7]*w[2]);
   w[1] = (w[1]*w[2]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
-  w[6] = (w[6]*w[4]);
-  w[0] = (w[0]*w[6]);
+  w[7] = (w[7]*w[4]);
+  w[0] = (w[0]*w[7]);
   w[1] = (w[1]+w[0]);
-  ur[3] = w[1];
+  w[1] = (w[1]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[1]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[1] = (w[1]/w[5]);
+  w[6] = (w[6]*w[1]);
+  ur[3] = w[6];
   t_echo[0] = w[3];
+}
+
+/* hw3: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_3(const double *t, double *share, double *t_echo)
+{
+  double w[4];
+  w[0] = 0.08000000000000002;
+  w[1] = 0.1;
+  w[2] = t[0];
+  w[3] = (w[1]*w[2]);
+  w[3] = sin(w[3]);
+  w[3] = (w[0]*w[3]);
+  w[3] = (w[3]*w[3]);
+  w[1] = (w[1]*w[2]);
+  w[1] = cos(w[1]);
+  w[0] = (w[0]*w[1]);
+  w[0] = (w[0]*w[0]);
+  w[3] = (w[3]+w[0]);
+  w[0] = (w[3]*w[3]);
+  w[3] = (w[3]*w[3]);
+  w[1] = 6.250000000000001e-06;
+  w[3] = (w[3]+w[1]);
+  w[0] = (w[0]/w[3]);
+  share[0] = w[0];
+  t_echo[0] = w[2];
 }
 
 /* xi: (t[1]) -> (xi[2], t_echo[1]) */
@@ -630,6 +734,21 @@ static void reference(int i, double t, double *xr, double *ur)
     case 3: robot_reference_3(&t, xr, ur, &te); break;
     default: break;
     }
+}
+
+/* The share of robot i's heading weight its reference keeps at time t (the path's tangent
+ * fades out where the path stalls). */
+static double heading_weight(int i, double t)
+{
+    double w = 1.0, te;
+    switch (i) {
+    case 0: robot_heading_weight_0(&t, &w, &te); break;
+    case 1: robot_heading_weight_1(&t, &w, &te); break;
+    case 2: robot_heading_weight_2(&t, &w, &te); break;
+    case 3: robot_heading_weight_3(&t, &w, &te); break;
+    default: break;
+    }
+    return w;
 }
 
 static void observer_speeds(double t, double *xi)

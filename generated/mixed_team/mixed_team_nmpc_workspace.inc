@@ -35,7 +35,8 @@ struct MIXED_TEAM_WS_TYPE {
     double ubar[MIXED_TEAM_WS_N * MIXED_TEAM_WS_MNU_];
     double sbar[MIXED_TEAM_WS_NS + 1];       /* slacks (soft mode) */
     /* data of the horizon */
-    double xref[(MIXED_TEAM_WS_N + 1) * MIXED_TEAM_WS_MNX_];
+    double xref[(MIXED_TEAM_WS_N + 1) * MIXED_TEAM_WS_MNX_];   /* headings continuous along the horizon */
+    double hweight[(MIXED_TEAM_WS_N + 1) * MIXED_TEAM_WS_M];    /* the share of each heading weight kept */
     double uref[MIXED_TEAM_WS_N * MIXED_TEAM_WS_MNU_];
     double xi[MIXED_TEAM_WS_N * MIXED_TEAM_WS_NXI];
     /* linearisation, per robot: [robot][stage] */

@@ -22,6 +22,11 @@
  * and the void getters then do nothing, the others give NaN, 0 or PAPER_EXPERIMENT_NULL_ARGUMENT); any
  * other pointer may be NULL only where its call says so.
  *
+ * The work of a feedback is bounded by the sample's budget:
+ *   budget: 0.1 of the 100 ms sample (solver.budget) = 10 ms of work a sample;
+ *   the NMPC feedback's QP: at most 532 active-set changes (0.5 of the budget over one change's
+ *     bound, 4.7e+04 flops at 5e+09 flop/s (solver.flop_rate)): 5 ms at that rate.
+ *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, phi; a state a robot lacks, a ground
  * robot's z, is 0); team controls (MNU) each robot's own speeds in turn:
@@ -82,11 +87,13 @@ size_t paper_experiment_nmpc_sizeof(void);
 void paper_experiment_nmpc_init(paper_experiment_nmpc *ws);
 /* Gauss-Newton steps per sample (1..PAPER_EXPERIMENT_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..PAPER_EXPERIMENT_NMPC_MAX_QP_CAP; the spec's 45).
+ * (0: unchanged; 1..PAPER_EXPERIMENT_NMPC_MAX_QP_CAP; the spec's 532).
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_BAD_ARGUMENT, PAPER_EXPERIMENT_NOT_INITIALIZED (no init), PAPER_EXPERIMENT_NULL_ARGUMENT. */
 int paper_experiment_nmpc_set_options(paper_experiment_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
- * the states they produce by forward simulation. Clears the working set.
+ * the states they produce by forward simulation; a robot whose turn has a price and that faces
+ * away from its reference takes a turn in place first instead, when that costs less. Clears
+ * the working set.
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE (x0 outside the state box of the
  * reference at t, |t| > PAPER_EXPERIMENT_NMPC_MAX_TIME), PAPER_EXPERIMENT_NOT_INITIALIZED (no init), PAPER_EXPERIMENT_NULL_ARGUMENT. */
 int paper_experiment_nmpc_initialize(paper_experiment_nmpc *ws, const double *x0, double t);
@@ -94,8 +101,8 @@ int paper_experiment_nmpc_initialize(paper_experiment_nmpc *ws, const double *x0
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_QP_NOT_CONVEX, PAPER_EXPERIMENT_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), PAPER_EXPERIMENT_NOT_INITIALIZED, PAPER_EXPERIMENT_NULL_ARGUMENT. */
 int paper_experiment_nmpc_preparation(paper_experiment_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 45 active-set changes
- * (spec solver.active_set_changes) over at most two QPs: rows no control can meet are kept as
+/* The new team state x0 -> the plan moved along the QP's solution. At most 532 active-set changes
+ * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (PAPER_EXPERIMENT_CAPPED: a safe answer, not a failure).
@@ -131,6 +138,12 @@ int paper_experiment_nmpc_set_row_distances(paper_experiment_nmpc *ws, const dou
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int paper_experiment_nmpc_relaxations(paper_experiment_nmpc const *ws);
 int paper_experiment_nmpc_capped(paper_experiment_nmpc const *ws);
+/* Restarts the plan of each robot whose turn has a price (nonholonomic, formulation reach) and
+ * whose plan starts or ends more than pi/2 off its reference heading, when a turn in place towards the
+ * reference (then the reference speeds) costs less on the plan's own cost; *restarted gets
+ * their count (with any, the working set is dropped). Between shift and preparation.
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_INITIALIZED, PAPER_EXPERIMENT_NULL_ARGUMENT (nothing changed). */
+int paper_experiment_nmpc_restart_turns(paper_experiment_nmpc *ws, int *restarted);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt.
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NOT_INITIALIZED, PAPER_EXPERIMENT_NULL_ARGUMENT. */
 int paper_experiment_nmpc_shift(paper_experiment_nmpc *ws);

@@ -35,7 +35,8 @@ struct PAPER_EXPERIMENT_WS_TYPE {
     double ubar[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_MNU_];
     double sbar[PAPER_EXPERIMENT_WS_NS + 1];       /* slacks (soft mode) */
     /* data of the horizon */
-    double xref[(PAPER_EXPERIMENT_WS_N + 1) * PAPER_EXPERIMENT_WS_MNX_];
+    double xref[(PAPER_EXPERIMENT_WS_N + 1) * PAPER_EXPERIMENT_WS_MNX_];   /* headings continuous along the horizon */
+    double hweight[(PAPER_EXPERIMENT_WS_N + 1) * PAPER_EXPERIMENT_WS_M];    /* the share of each heading weight kept */
     double uref[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_MNU_];
     double xi[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_NXI];
     /* linearisation, per robot: [robot][stage] */

@@ -233,6 +233,15 @@ static int heading_jumped(STATION *st)
     return 0;
 }
 
+/* Capped samples and their longest run: a capped QP is a fault to repair on the next samples
+ * (it resumes from its working set), and a run of them is what a user must see. */
+static void count_capped(STATION *st, int capped)
+{
+    st->core.capped_samples += capped;
+    st->core.capped_run = capped ? st->core.capped_run + 1 : 0;
+    if (st->core.capped_run > st->core.longest_capped_run) st->core.longest_capped_run = st->core.capped_run;
+}
+
 static int replan(STATION *st, double t)
 {
     const int status = NMPC_CALL(initialize)(&st->nmpc, st->core.x, t);
@@ -273,6 +282,7 @@ static int plan_controls(STATION *st, double t, double *u)
     }
     status = NMPC_CALL(iterate)(&st->nmpc, st->core.x);   /* one QP, or iterations from the spec */
     st->core.control_failures += status != PAPER_EXPERIMENT_OK && status != PAPER_EXPERIMENT_CAPPED;  /* capped: safe */
+    count_capped(st, status == PAPER_EXPERIMENT_CAPPED);
     NMPC_CALL(get)(&st->nmpc, NULL, NULL, u);   /* the plan's first controls, within the limits */
     return status;
 }
@@ -418,6 +428,11 @@ int STATION_FN(prepare)(STATION *st)
             ++st->core.replans;
         }
         NMPC_CALL(shift)(&st->nmpc);
+        {   /* a robot whose plan ends facing away from its path: a turn, if it costs less */
+            int restarted = 0;
+            NMPC_CALL(restart_turns)(&st->nmpc, &restarted);
+            st->core.turn_restarts += restarted;
+        }
         if (st->core.has_covariance && st->core.margin_sigmas > 0.0 && NCS > 0) {
             row_distances(st, st->core.row_distance);
             NMPC_CALL(set_row_distances)(&st->nmpc, st->core.row_distance);
@@ -452,8 +467,11 @@ int STATION_FN(estimator_status)(STATION const *st, int robot)
 int STATION_FN(control_status)(STATION const *st) { return st->core.control_status; }
 int STATION_FN(prepare_status)(STATION const *st) { return st->core.prepare_status; }
 int STATION_FN(replans)(STATION const *st) { return st->core.replans; }
+int STATION_FN(turn_restarts)(STATION const *st) { return st->core.turn_restarts; }
 int STATION_FN(control_failures)(STATION const *st) { return st->core.control_failures; }
 int STATION_FN(estimator_failures)(STATION const *st) { return st->core.estimator_failures; }
+int STATION_FN(capped_samples)(STATION const *st) { return st->core.capped_samples; }
+int STATION_FN(longest_capped_run)(STATION const *st) { return st->core.longest_capped_run; }
 double STATION_FN(step_time)(STATION const *st) { return st->core.step_time; }
 double STATION_FN(prepare_time)(STATION const *st) { return st->core.prepare_time; }
 double STATION_FN(control_time)(STATION const *st) { return st->core.control_time; }

@@ -28,8 +28,12 @@ struct PAPER_EXPERIMENT_WS_TYPE {
     int control_status;
     int prepare_status;
     int replans;
+    int turn_restarts;         /* robots' plans replaced by a turn (restart_turns) */
     int control_failures;
     int estimator_failures;
+    int capped_samples;        /* samples whose NMPC feedback the budget's cap ended */
+    int capped_run;            /* ... in a row, up to the last step */
+    int longest_capped_run;
     /* seconds spent: in the last step and prepare, and in their parts */
     double step_time, prepare_time;
     double estimator_feedback_time[PAPER_EXPERIMENT_WS_M], estimator_preparation_time[PAPER_EXPERIMENT_WS_M];

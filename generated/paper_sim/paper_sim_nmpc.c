@@ -26,6 +26,8 @@
 #define NB PAPER_SIM_NMPC_NB
 #define HEADING 3
 #define FORWARD_SPEED 0
+#define TURN_SPEED(i) (NUR(i) - 1)   /* wz: every robot's last speed */
+#define OBSERVER_TURN 2
 #define MIN_CATCH_UP 0.1
 #define DT 0.2
 #define SOFT 0
@@ -33,7 +35,7 @@
 #define SOFT_QUAD 0.01
 #define DEFAULT_ITERATIONS 1
 #define DEFAULT_KKT_TOLERANCE 0.0001
-#define DEFAULT_QP_CAP 20
+#define DEFAULT_QP_CAP 545
 #define CONVERGED_QP_MAX_ITER 720
 #define MAX_TIME PAPER_SIM_NMPC_MAX_TIME
 #define POSITION_BOX PAPER_SIM_NMPC_POSITION_BOX

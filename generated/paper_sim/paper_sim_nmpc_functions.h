@@ -112,26 +112,41 @@ static void robot_reference_0(const double *t, double *xr, double *ur, double *t
   w[5] = (w[1]*w[1]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[1]*w[1]);
-  w[5] = (w[5]+w[6]);
-  w[1] = (w[1]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.0726;
   w[2] = cos(w[2]);
   w[2] = (w[6]*w[2]);
   w[1] = (w[1]*w[2]);
-  w[0] = (w[0]/w[5]);
   w[4] = sin(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[1] = (w[1]+w[0]);
+  w[1] = (w[1]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[1]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[1] = (w[1]/w[5]);
   w[1] = (-w[1]);
   ur[2] = w[1];
   t_echo[0] = w[3];
+}
+
+/* hw0: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_0(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn1: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -236,26 +251,41 @@ static void robot_reference_1(const double *t, double *xr, double *ur, double *t
   w[5] = (w[0]*w[0]);
   w[6] = (w[1]*w[1]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[1]*w[1]);
-  w[6] = (w[0]*w[0]);
-  w[5] = (w[5]+w[6]);
-  w[0] = (w[0]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.02535;
   w[2] = cos(w[2]);
   w[2] = (w[6]*w[2]);
   w[0] = (w[0]*w[2]);
-  w[1] = (w[1]/w[5]);
   w[4] = sin(w[4]);
   w[6] = (w[6]*w[4]);
   w[1] = (w[1]*w[6]);
   w[0] = (w[0]+w[1]);
+  w[0] = (w[0]/w[5]);
+  w[5] = 1.0;
+  w[1] = 0.7;
+  w[1] = (w[0]/w[1]);
+  w[1] = (w[1]*w[1]);
+  w[1] = (w[1]*w[1]);
+  w[5] = (w[5]+w[1]);
+  w[1] = 0.25;
+  w[5] = pow(w[5],w[1]);
+  w[0] = (w[0]/w[5]);
   w[0] = (-w[0]);
   ur[2] = w[0];
   t_echo[0] = w[3];
+}
+
+/* hw1: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_1(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn2: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -359,26 +389,41 @@ static void robot_reference_2(const double *t, double *xr, double *ur, double *t
   w[5] = (w[0]*w[0]);
   w[6] = (w[1]*w[1]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[1]*w[1]);
-  w[6] = (w[0]*w[0]);
-  w[5] = (w[5]+w[6]);
-  w[0] = (w[0]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.029400000000000006;
   w[2] = cos(w[2]);
   w[2] = (w[6]*w[2]);
   w[0] = (w[0]*w[2]);
-  w[1] = (w[1]/w[5]);
   w[4] = sin(w[4]);
   w[6] = (w[6]*w[4]);
   w[1] = (w[1]*w[6]);
   w[0] = (w[0]+w[1]);
+  w[0] = (w[0]/w[5]);
+  w[5] = 1.0;
+  w[1] = 0.7;
+  w[1] = (w[0]/w[1]);
+  w[1] = (w[1]*w[1]);
+  w[1] = (w[1]*w[1]);
+  w[5] = (w[5]+w[1]);
+  w[1] = 0.25;
+  w[5] = pow(w[5],w[1]);
+  w[0] = (w[0]/w[5]);
   w[0] = (-w[0]);
   ur[2] = w[0];
   t_echo[0] = w[3];
+}
+
+/* hw2: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_2(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* xi: (t[1]) -> (xi[3], t_echo[1]) */
@@ -504,6 +549,20 @@ static void reference(int i, double t, double *xr, double *ur)
     case 2: robot_reference_2(&t, xr, ur, &te); break;
     default: break;
     }
+}
+
+/* The share of robot i's heading weight its reference keeps at time t (the path's tangent
+ * fades out where the path stalls). */
+static double heading_weight(int i, double t)
+{
+    double w = 1.0, te;
+    switch (i) {
+    case 0: robot_heading_weight_0(&t, &w, &te); break;
+    case 1: robot_heading_weight_1(&t, &w, &te); break;
+    case 2: robot_heading_weight_2(&t, &w, &te); break;
+    default: break;
+    }
+    return w;
 }
 
 static void observer_speeds(double t, double *xi)

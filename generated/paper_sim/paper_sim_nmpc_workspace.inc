@@ -35,7 +35,8 @@ struct PAPER_SIM_WS_TYPE {
     double ubar[PAPER_SIM_WS_N * PAPER_SIM_WS_MNU_];
     double sbar[PAPER_SIM_WS_NS + 1];       /* slacks (soft mode) */
     /* data of the horizon */
-    double xref[(PAPER_SIM_WS_N + 1) * PAPER_SIM_WS_MNX_];
+    double xref[(PAPER_SIM_WS_N + 1) * PAPER_SIM_WS_MNX_];   /* headings continuous along the horizon */
+    double hweight[(PAPER_SIM_WS_N + 1) * PAPER_SIM_WS_M];    /* the share of each heading weight kept */
     double uref[PAPER_SIM_WS_N * PAPER_SIM_WS_MNU_];
     double xi[PAPER_SIM_WS_N * PAPER_SIM_WS_NXI];
     /* linearisation, per robot: [robot][stage] */

@@ -22,10 +22,13 @@
  * The algorithm: paper_sim_station.inc.
  *
  * The work of one sample (step + prepare) is bounded, whatever the data:
+ *   budget: 0.1 of the 200 ms sample (solver.budget) = 20 ms of work a sample;
+ *   the NMPC feedback's QP: at most 545 active-set changes (0.5 of the budget over one change's
+ *     bound, 9.16e+04 flops at 5e+09 flop/s (solver.flop_rate)): 9.99 ms at that rate.
  *   NMPC preparation: 20 stages linearised and condensed, the QP factorised and the last feedback's
  *     working set re-added (at most 180 bounds and 120 collision rows), plus one new plan's
  *     initialisation after a heading jump;
- *   NMPC feedback: at most 20 active-set changes over at most 2 QPs of 180 variables (each change
+ *   NMPC feedback: at most 545 active-set changes over at most 2 QPs of 180 variables (each change
  *     one O(n^2) factor update);
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 21 samples, then
  *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
@@ -108,8 +111,15 @@ int paper_sim_station_control_status(paper_sim_station const *st);
 int paper_sim_station_prepare_status(paper_sim_station const *st);
 /* Since init: plans restarted on a heading jump, failed NMPC feedbacks, failed estimator calls. */
 int paper_sim_station_replans(paper_sim_station const *st);
+/* Since init: robots' plans replaced by a turn in place (facing away from their path, their
+ * plan deferring the turn: paper_sim_nmpc_restart_turns, in each prepare). */
+int paper_sim_station_turn_restarts(paper_sim_station const *st);
 int paper_sim_station_control_failures(paper_sim_station const *st);
 int paper_sim_station_estimator_failures(paper_sim_station const *st);
+/* Since init: samples whose NMPC feedback was ended by the budget's cap (PAPER_SIM_CAPPED: a safe
+ * answer; the QP resumes from its working set next sample), and the longest run of them. */
+int paper_sim_station_capped_samples(paper_sim_station const *st);
+int paper_sim_station_longest_capped_run(paper_sim_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int paper_sim_station_reduction_iterations(paper_sim_station const *st, int robot);

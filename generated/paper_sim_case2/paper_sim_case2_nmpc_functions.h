@@ -117,14 +117,10 @@ static void robot_reference_0(const double *t, double *xr, double *ur, double *t
   w[7] = (w[6]*w[6]);
   w[5] = (w[0]*w[0]);
   w[7] = (w[7]+w[5]);
-  w[7] = sqrt(w[7]);
-  ur[0] = w[7];
-  w[7] = 0.0;
-  ur[1] = w[7];
-  w[7] = (w[0]*w[0]);
-  w[5] = (w[6]*w[6]);
-  w[7] = (w[7]+w[5]);
-  w[6] = (w[6]/w[7]);
+  w[5] = sqrt(w[7]);
+  ur[0] = w[5];
+  w[5] = 0.0;
+  ur[1] = w[5];
   w[5] = -0.015000000000000003;
   w[8] = cos(w[4]);
   w[8] = (w[5]*w[8]);
@@ -133,7 +129,6 @@ static void robot_reference_0(const double *t, double *xr, double *ur, double *t
   w[10] = (w[9]*w[10]);
   w[8] = (w[8]-w[10]);
   w[6] = (w[6]*w[8]);
-  w[0] = (w[0]/w[7]);
   w[2] = sin(w[2]);
   w[5] = (w[5]*w[2]);
   w[4] = sin(w[4]);
@@ -141,9 +136,29 @@ static void robot_reference_0(const double *t, double *xr, double *ur, double *t
   w[5] = (w[5]-w[9]);
   w[0] = (w[0]*w[5]);
   w[6] = (w[6]-w[0]);
+  w[6] = (w[6]/w[7]);
+  w[7] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[6]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[7] = (w[7]+w[0]);
+  w[0] = 0.25;
+  w[7] = pow(w[7],w[0]);
+  w[6] = (w[6]/w[7]);
   w[6] = (w[6]+w[1]);
   ur[2] = w[6];
   t_echo[0] = w[3];
+}
+
+/* hw0: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_0(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn1: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -251,14 +266,10 @@ static void robot_reference_1(const double *t, double *xr, double *ur, double *t
   w[5] = (w[7]*w[7]);
   w[2] = (w[0]*w[0]);
   w[5] = (w[5]+w[2]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[2] = (w[7]*w[7]);
-  w[5] = (w[5]+w[2]);
-  w[7] = (w[7]/w[5]);
+  w[2] = sqrt(w[5]);
+  ur[0] = w[2];
+  w[2] = 0.0;
+  ur[1] = w[2];
   w[2] = -0.0075000000000000015;
   w[8] = cos(w[4]);
   w[8] = (w[2]*w[8]);
@@ -267,7 +278,6 @@ static void robot_reference_1(const double *t, double *xr, double *ur, double *t
   w[10] = (w[9]*w[10]);
   w[8] = (w[8]-w[10]);
   w[7] = (w[7]*w[8]);
-  w[0] = (w[0]/w[5]);
   w[6] = sin(w[6]);
   w[2] = (w[2]*w[6]);
   w[4] = sin(w[4]);
@@ -275,9 +285,29 @@ static void robot_reference_1(const double *t, double *xr, double *ur, double *t
   w[2] = (w[2]-w[9]);
   w[0] = (w[0]*w[2]);
   w[7] = (w[7]-w[0]);
+  w[7] = (w[7]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[7]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[7] = (w[7]/w[5]);
   w[7] = (w[7]+w[1]);
   ur[2] = w[7];
   t_echo[0] = w[3];
+}
+
+/* hw1: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_1(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn2: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -385,14 +415,10 @@ static void robot_reference_2(const double *t, double *xr, double *ur, double *t
   w[1] = (w[6]*w[6]);
   w[7] = (w[0]*w[0]);
   w[1] = (w[1]+w[7]);
-  w[1] = sqrt(w[1]);
-  ur[0] = w[1];
-  w[1] = 0.0;
-  ur[1] = w[1];
-  w[1] = (w[0]*w[0]);
-  w[7] = (w[6]*w[6]);
-  w[1] = (w[1]+w[7]);
-  w[6] = (w[6]/w[1]);
+  w[7] = sqrt(w[1]);
+  ur[0] = w[7];
+  w[7] = 0.0;
+  ur[1] = w[7];
   w[7] = -0.009;
   w[8] = cos(w[4]);
   w[8] = (w[7]*w[8]);
@@ -401,7 +427,6 @@ static void robot_reference_2(const double *t, double *xr, double *ur, double *t
   w[10] = (w[9]*w[10]);
   w[8] = (w[8]-w[10]);
   w[6] = (w[6]*w[8]);
-  w[0] = (w[0]/w[1]);
   w[2] = sin(w[2]);
   w[7] = (w[7]*w[2]);
   w[4] = sin(w[4]);
@@ -409,9 +434,29 @@ static void robot_reference_2(const double *t, double *xr, double *ur, double *t
   w[7] = (w[7]-w[9]);
   w[0] = (w[0]*w[7]);
   w[6] = (w[6]-w[0]);
+  w[6] = (w[6]/w[1]);
+  w[1] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[6]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[1] = (w[1]+w[0]);
+  w[0] = 0.25;
+  w[1] = pow(w[1],w[0]);
+  w[6] = (w[6]/w[1]);
   w[6] = (w[6]+w[5]);
   ur[2] = w[6];
   t_echo[0] = w[3];
+}
+
+/* hw2: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_2(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* xi: (t[1]) -> (xi[3], t_echo[1]) */
@@ -538,6 +583,20 @@ static void reference(int i, double t, double *xr, double *ur)
     case 2: robot_reference_2(&t, xr, ur, &te); break;
     default: break;
     }
+}
+
+/* The share of robot i's heading weight its reference keeps at time t (the path's tangent
+ * fades out where the path stalls). */
+static double heading_weight(int i, double t)
+{
+    double w = 1.0, te;
+    switch (i) {
+    case 0: robot_heading_weight_0(&t, &w, &te); break;
+    case 1: robot_heading_weight_1(&t, &w, &te); break;
+    case 2: robot_heading_weight_2(&t, &w, &te); break;
+    default: break;
+    }
+    return w;
 }
 
 static void observer_speeds(double t, double *xi)

@@ -22,6 +22,11 @@
  * and the void getters then do nothing, the others give NaN, 0 or TWENTY_CROSSING_NULL_ARGUMENT); any
  * other pointer may be NULL only where its call says so.
  *
+ * The work of a feedback is bounded by the sample's budget:
+ *   budget: 0.1 of the 100 ms sample (solver.budget) = 10 ms of work a sample;
+ *   the NMPC feedback's QP: at most 149 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.67e+05 flops at 5e+09 flop/s (solver.flop_rate)): 4.98 ms at that rate.
+ *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
  * robot's z, is 0); team controls (MNU) each robot's own speeds in turn:
@@ -100,11 +105,13 @@ size_t twenty_crossing_nmpc_sizeof(void);
 void twenty_crossing_nmpc_init(twenty_crossing_nmpc *ws);
 /* Gauss-Newton steps per sample (1..TWENTY_CROSSING_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..TWENTY_CROSSING_NMPC_MAX_QP_CAP; the spec's 8).
+ * (0: unchanged; 1..TWENTY_CROSSING_NMPC_MAX_QP_CAP; the spec's 149).
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_BAD_ARGUMENT, TWENTY_CROSSING_NOT_INITIALIZED (no init), TWENTY_CROSSING_NULL_ARGUMENT. */
 int twenty_crossing_nmpc_set_options(twenty_crossing_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
- * the states they produce by forward simulation. Clears the working set.
+ * the states they produce by forward simulation; a robot whose turn has a price and that faces
+ * away from its reference takes a turn in place first instead, when that costs less. Clears
+ * the working set.
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE (x0 outside the state box of the
  * reference at t, |t| > TWENTY_CROSSING_NMPC_MAX_TIME), TWENTY_CROSSING_NOT_INITIALIZED (no init), TWENTY_CROSSING_NULL_ARGUMENT. */
 int twenty_crossing_nmpc_initialize(twenty_crossing_nmpc *ws, const double *x0, double t);
@@ -112,8 +119,8 @@ int twenty_crossing_nmpc_initialize(twenty_crossing_nmpc *ws, const double *x0, 
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_QP_NOT_CONVEX, TWENTY_CROSSING_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), TWENTY_CROSSING_NOT_INITIALIZED, TWENTY_CROSSING_NULL_ARGUMENT. */
 int twenty_crossing_nmpc_preparation(twenty_crossing_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 8 active-set changes
- * (spec solver.active_set_changes) over at most two QPs: rows no control can meet are kept as
+/* The new team state x0 -> the plan moved along the QP's solution. At most 149 active-set changes
+ * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
  * violation and cost, else it is the shifted plan (TWENTY_CROSSING_CAPPED: a safe answer, not a failure).
@@ -149,6 +156,12 @@ int twenty_crossing_nmpc_set_row_distances(twenty_crossing_nmpc *ws, const doubl
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int twenty_crossing_nmpc_relaxations(twenty_crossing_nmpc const *ws);
 int twenty_crossing_nmpc_capped(twenty_crossing_nmpc const *ws);
+/* Restarts the plan of each robot whose turn has a price (nonholonomic, formulation reach) and
+ * whose plan starts or ends more than pi/2 off its reference heading, when a turn in place towards the
+ * reference (then the reference speeds) costs less on the plan's own cost; *restarted gets
+ * their count (with any, the working set is dropped). Between shift and preparation.
+ * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NOT_INITIALIZED, TWENTY_CROSSING_NULL_ARGUMENT (nothing changed). */
+int twenty_crossing_nmpc_restart_turns(twenty_crossing_nmpc *ws, int *restarted);
 /* Moves the plan one stage (the last one gets the reference speeds), advances time by dt.
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NOT_INITIALIZED, TWENTY_CROSSING_NULL_ARGUMENT. */
 int twenty_crossing_nmpc_shift(twenty_crossing_nmpc *ws);

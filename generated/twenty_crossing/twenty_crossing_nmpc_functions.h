@@ -106,25 +106,40 @@ static void robot_reference_0(const double *t, double *xr, double *ur, double *t
   w[5] = (w[1]*w[1]);
   w[6] = (w[4]*w[4]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[4]*w[4]);
-  w[6] = (w[1]*w[1]);
-  w[5] = (w[5]+w[6]);
-  w[1] = (w[1]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[0] = sin(w[0]);
   w[0] = (w[6]*w[0]);
   w[1] = (w[1]*w[0]);
-  w[4] = (w[4]/w[5]);
   w[3] = cos(w[3]);
   w[6] = (w[6]*w[3]);
   w[4] = (w[4]*w[6]);
   w[1] = (w[1]+w[4]);
+  w[1] = (w[1]/w[5]);
+  w[5] = 1.0;
+  w[4] = 0.7;
+  w[4] = (w[1]/w[4]);
+  w[4] = (w[4]*w[4]);
+  w[4] = (w[4]*w[4]);
+  w[5] = (w[5]+w[4]);
+  w[4] = 0.25;
+  w[5] = pow(w[5],w[4]);
+  w[1] = (w[1]/w[5]);
   ur[2] = w[1];
   t_echo[0] = w[2];
+}
+
+/* hw0: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_0(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn1: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -226,25 +241,40 @@ static void robot_reference_1(const double *t, double *xr, double *ur, double *t
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw1: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_1(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn2: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -346,25 +376,40 @@ static void robot_reference_2(const double *t, double *xr, double *ur, double *t
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw2: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_2(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn3: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -466,25 +511,40 @@ static void robot_reference_3(const double *t, double *xr, double *ur, double *t
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw3: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_3(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn4: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -586,25 +646,40 @@ static void robot_reference_4(const double *t, double *xr, double *ur, double *t
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw4: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_4(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn5: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -706,25 +781,40 @@ static void robot_reference_5(const double *t, double *xr, double *ur, double *t
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw5: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_5(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn6: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -826,25 +916,40 @@ static void robot_reference_6(const double *t, double *xr, double *ur, double *t
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw6: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_6(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn7: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -946,25 +1051,40 @@ static void robot_reference_7(const double *t, double *xr, double *ur, double *t
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw7: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_7(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn8: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -1066,25 +1186,40 @@ static void robot_reference_8(const double *t, double *xr, double *ur, double *t
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw8: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_8(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn9: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -1186,25 +1321,40 @@ static void robot_reference_9(const double *t, double *xr, double *ur, double *t
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw9: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_9(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn10: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -1304,25 +1454,40 @@ static void robot_reference_10(const double *t, double *xr, double *ur, double *
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw10: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_10(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn11: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -1424,25 +1589,40 @@ static void robot_reference_11(const double *t, double *xr, double *ur, double *
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw11: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_11(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn12: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -1544,25 +1724,40 @@ static void robot_reference_12(const double *t, double *xr, double *ur, double *
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw12: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_12(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn13: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -1664,25 +1859,40 @@ static void robot_reference_13(const double *t, double *xr, double *ur, double *
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw13: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_13(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn14: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -1784,25 +1994,40 @@ static void robot_reference_14(const double *t, double *xr, double *ur, double *
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw14: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_14(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn15: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -1904,25 +2129,40 @@ static void robot_reference_15(const double *t, double *xr, double *ur, double *
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw15: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_15(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn16: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -2024,25 +2264,40 @@ static void robot_reference_16(const double *t, double *xr, double *ur, double *
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw16: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_16(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn17: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -2144,25 +2399,40 @@ static void robot_reference_17(const double *t, double *xr, double *ur, double *
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw17: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_17(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn18: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -2264,25 +2534,40 @@ static void robot_reference_18(const double *t, double *xr, double *ur, double *
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw18: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_18(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* dyn19: (x[4], u[3], xi[3]) -> (xn[4], A[4x4], B[4x3]) */
@@ -2384,25 +2669,40 @@ static void robot_reference_19(const double *t, double *xr, double *ur, double *
   w[5] = (w[2]*w[2]);
   w[6] = (w[0]*w[0]);
   w[5] = (w[5]+w[6]);
-  w[5] = sqrt(w[5]);
-  ur[0] = w[5];
-  w[5] = 0.0;
-  ur[1] = w[5];
-  w[5] = (w[0]*w[0]);
-  w[6] = (w[2]*w[2]);
-  w[5] = (w[5]+w[6]);
-  w[2] = (w[2]/w[5]);
+  w[6] = sqrt(w[5]);
+  ur[0] = w[6];
+  w[6] = 0.0;
+  ur[1] = w[6];
   w[6] = 0.04000000000000001;
   w[1] = sin(w[1]);
   w[1] = (w[6]*w[1]);
   w[2] = (w[2]*w[1]);
-  w[0] = (w[0]/w[5]);
   w[4] = cos(w[4]);
   w[6] = (w[6]*w[4]);
   w[0] = (w[0]*w[6]);
   w[2] = (w[2]+w[0]);
+  w[2] = (w[2]/w[5]);
+  w[5] = 1.0;
+  w[0] = 0.7;
+  w[0] = (w[2]/w[0]);
+  w[0] = (w[0]*w[0]);
+  w[0] = (w[0]*w[0]);
+  w[5] = (w[5]+w[0]);
+  w[0] = 0.25;
+  w[5] = pow(w[5],w[0]);
+  w[2] = (w[2]/w[5]);
   ur[2] = w[2];
   t_echo[0] = w[3];
+}
+
+/* hw19: (t[1]) -> (share[1], t_echo[1]) */
+static void robot_heading_weight_19(const double *t, double *share, double *t_echo)
+{
+  double w[1];
+  w[0] = 1.0;
+  share[0] = w[0];
+  w[0] = t[0];
+  t_echo[0] = w[0];
 }
 
 /* xi: (t[1]) -> (xi[3], t_echo[1]) */
@@ -2561,6 +2861,37 @@ static void reference(int i, double t, double *xr, double *ur)
     case 19: robot_reference_19(&t, xr, ur, &te); break;
     default: break;
     }
+}
+
+/* The share of robot i's heading weight its reference keeps at time t (the path's tangent
+ * fades out where the path stalls). */
+static double heading_weight(int i, double t)
+{
+    double w = 1.0, te;
+    switch (i) {
+    case 0: robot_heading_weight_0(&t, &w, &te); break;
+    case 1: robot_heading_weight_1(&t, &w, &te); break;
+    case 2: robot_heading_weight_2(&t, &w, &te); break;
+    case 3: robot_heading_weight_3(&t, &w, &te); break;
+    case 4: robot_heading_weight_4(&t, &w, &te); break;
+    case 5: robot_heading_weight_5(&t, &w, &te); break;
+    case 6: robot_heading_weight_6(&t, &w, &te); break;
+    case 7: robot_heading_weight_7(&t, &w, &te); break;
+    case 8: robot_heading_weight_8(&t, &w, &te); break;
+    case 9: robot_heading_weight_9(&t, &w, &te); break;
+    case 10: robot_heading_weight_10(&t, &w, &te); break;
+    case 11: robot_heading_weight_11(&t, &w, &te); break;
+    case 12: robot_heading_weight_12(&t, &w, &te); break;
+    case 13: robot_heading_weight_13(&t, &w, &te); break;
+    case 14: robot_heading_weight_14(&t, &w, &te); break;
+    case 15: robot_heading_weight_15(&t, &w, &te); break;
+    case 16: robot_heading_weight_16(&t, &w, &te); break;
+    case 17: robot_heading_weight_17(&t, &w, &te); break;
+    case 18: robot_heading_weight_18(&t, &w, &te); break;
+    case 19: robot_heading_weight_19(&t, &w, &te); break;
+    default: break;
+    }
+    return w;
 }
 
 static void observer_speeds(double t, double *xi)

@@ -35,7 +35,8 @@ struct TWENTY_CROSSING_WS_TYPE {
     double ubar[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU_];
     double sbar[TWENTY_CROSSING_WS_NS + 1];       /* slacks (soft mode) */
     /* data of the horizon */
-    double xref[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_MNX_];
+    double xref[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_MNX_];   /* headings continuous along the horizon */
+    double hweight[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_M];    /* the share of each heading weight kept */
     double uref[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU_];
     double xi[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_NXI];
     /* linearisation, per robot: [robot][stage] */

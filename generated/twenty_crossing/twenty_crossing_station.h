@@ -22,10 +22,13 @@
  * The algorithm: twenty_crossing_station.inc.
  *
  * The work of one sample (step + prepare) is bounded, whatever the data:
+ *   budget: 0.1 of the 100 ms sample (solver.budget) = 10 ms of work a sample;
+ *   the NMPC feedback's QP: at most 149 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.67e+05 flops at 5e+09 flop/s (solver.flop_rate)): 4.98 ms at that rate.
  *   NMPC preparation: 20 stages linearised and condensed, the QP factorised and the last feedback's
  *     working set re-added (at most 1200 bounds and 4200 collision rows), plus one new plan's
  *     initialisation after a heading jump;
- *   NMPC feedback: at most 8 active-set changes over at most 2 QPs of 1200 variables (each change
+ *   NMPC feedback: at most 149 active-set changes over at most 2 QPs of 1200 variables (each change
  *     one O(n^2) factor update);
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 11 samples, then
  *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
@@ -123,8 +126,15 @@ int twenty_crossing_station_control_status(twenty_crossing_station const *st);
 int twenty_crossing_station_prepare_status(twenty_crossing_station const *st);
 /* Since init: plans restarted on a heading jump, failed NMPC feedbacks, failed estimator calls. */
 int twenty_crossing_station_replans(twenty_crossing_station const *st);
+/* Since init: robots' plans replaced by a turn in place (facing away from their path, their
+ * plan deferring the turn: twenty_crossing_nmpc_restart_turns, in each prepare). */
+int twenty_crossing_station_turn_restarts(twenty_crossing_station const *st);
 int twenty_crossing_station_control_failures(twenty_crossing_station const *st);
 int twenty_crossing_station_estimator_failures(twenty_crossing_station const *st);
+/* Since init: samples whose NMPC feedback was ended by the budget's cap (TWENTY_CROSSING_CAPPED: a safe
+ * answer; the QP resumes from its working set next sample), and the longest run of them. */
+int twenty_crossing_station_capped_samples(twenty_crossing_station const *st);
+int twenty_crossing_station_longest_capped_run(twenty_crossing_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int twenty_crossing_station_reduction_iterations(twenty_crossing_station const *st, int robot);

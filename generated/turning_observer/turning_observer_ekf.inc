@@ -1,0 +1,305 @@
+/* The extended Kalman filter of one robot, instantiated by the robot's generated source:
+ *
+ *   EKF           the workspace type;  EKF_FN(name)  the public name of a call
+ *   NX NU NY NW   states, robot speeds, measurements, odometry (NW = NU + observer speeds)
+ *   MIN_RANGE, MAX_RANGE   a range outside [MIN_RANGE, MAX_RANGE] is refused
+ *   GATE_THRESHOLD     chi-square quantile of the innovation gate (0: no gate)
+ *   HOLD_SIGMA_FACTOR  missing odometry: the last sample's held, its sigmas times this
+ *   ekf_step(x, u, xi, xn, F, G)     the discrete model and its Jacobians (F: NX x NX,
+ *                                    G: NX x NW with respect to [u; xi])
+ *   ekf_measure(x, h, H)             the measurement and its Jacobian (NY x NX)
+ *   ekf_initial_guess(y, x)          eq. 14: the pose from one measurement
+ *   odometry_sigma_default[NW], measurement_sigma_default[NY], initial_sigma_default[NX],
+ *   angle_row[NY]                    the spec's noise; 1 where a measurement is an angle
+ *   speed_box[NW], state_box[NX]     the physical boxes of odometry and states
+ *
+ * Covariance form, Joseph update, wrapped angle residuals. Every call checks its arguments
+ * before it changes anything and computes into locals: a refused or failed call leaves the
+ * filter as it was (its last good state). */
+#include <string.h>
+
+#include "turning_observer_linalg.h"
+#include "turning_observer_timer.h"
+
+size_t EKF_FN(sizeof)(void)
+{
+    return sizeof(EKF);
+}
+
+/* Variances from sigmas (checked by the caller). */
+static void set_variances(EKF *e, const double *odometry_sigma, const double *measurement_sigma)
+{
+    int i;
+    for (i = 0; i < NW; ++i) e->odometry_var[i] = odometry_sigma[i] * odometry_sigma[i];
+    for (i = 0; i < NY; ++i) e->measurement_var[i] = measurement_sigma[i] * measurement_sigma[i];
+}
+
+void EKF_FN(init)(EKF *e)
+{
+    int i;
+    if (!e) return;
+    memset(e, 0, sizeof(*e));
+    set_variances(e, odometry_sigma_default, measurement_sigma_default);
+    for (i = 0; i < NX; ++i) {
+        e->initial_var[i] = initial_sigma_default[i] * initial_sigma_default[i];
+        e->P[i * NX + i] = e->initial_var[i];
+    }
+}
+
+int EKF_FN(set_noise)(EKF *e, const double *odometry_sigma, const double *measurement_sigma)
+{
+    int status;
+    double box[NY];
+    if (!e || !odometry_sigma || !measurement_sigma) return TURNING_OBSERVER_NULL_ARGUMENT;
+    turning_observer_measurement_box(NY, angle_row, MAX_RANGE, box);
+    status = turning_observer_check_sigmas(NW, odometry_sigma, speed_box);
+    if (status == TURNING_OBSERVER_OK) status = turning_observer_check_sigmas(NY, measurement_sigma, box);
+    if (status == TURNING_OBSERVER_OK) set_variances(e, odometry_sigma, measurement_sigma);
+    return status;
+}
+
+int EKF_FN(measure)(const double *x, double *y)
+{
+    double H[NY * NX], h[NY];
+    int status;
+    if (!x || !y) return TURNING_OBSERVER_NULL_ARGUMENT;
+    status = turning_observer_check_box(NX, x, state_box);  /* beyond it h(x) may overflow */
+    if (status != TURNING_OBSERVER_OK) return status;
+    ekf_measure(x, h, H);
+    if (!turning_observer_all_finite(NY, h)) return TURNING_OBSERVER_NOT_FINITE;
+    memcpy(y, h, sizeof(h));
+    return TURNING_OBSERVER_OK;
+}
+
+/* A predicted measurement whose range is below the sensor's floor: h's Jacobian breaks down
+ * there (1/r). */
+static int below_floor(const double *h)
+{
+    int i;
+    for (i = 0; i < NY; ++i) {
+        if (!angle_row[i] && !(h[i] >= MIN_RANGE)) return 1;
+    }
+    return 0;
+}
+
+/* A state nearer the observer than the sensor's floor. */
+static int too_close(const double *x)
+{
+    double h[NY], H[NY * NX];
+    ekf_measure(x, h, H);
+    return below_floor(h);
+}
+
+/* The filter from x and P (checked by the caller); missing odometry is held at zero speeds. */
+static void begin(EKF *e, const double *x, const double *P)
+{
+    memcpy(e->x, x, sizeof(e->x));
+    memcpy(e->P, P, sizeof(e->P));
+    memset(e->w_last, 0, sizeof(e->w_last));
+    memset(&e->gate, 0, sizeof(e->gate));
+    e->started = 1;
+}
+
+/* The pose of one (checked) measurement (eq. 14) with the initial covariance. */
+static int acquire(EKF *e, const double *y)
+{
+    double x[NX], P[NX * NX];
+    int i, status;
+    ekf_initial_guess(y, x);
+    status = turning_observer_check_box(NX, x, state_box);
+    if (status != TURNING_OBSERVER_OK) return status;
+    memset(P, 0, sizeof(P));
+    for (i = 0; i < NX; ++i) P[i * NX + i] = e->initial_var[i];
+    begin(e, x, P);
+    return TURNING_OBSERVER_OK;
+}
+
+int EKF_FN(start)(EKF *e, const double *y)
+{
+    int status;
+    if (!e || !y) return TURNING_OBSERVER_NULL_ARGUMENT;
+    status = turning_observer_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);
+    return status == TURNING_OBSERVER_OK ? acquire(e, y) : status;
+}
+
+int EKF_FN(set_state)(EKF *e, const double *x, const double *P)
+{
+    double L[NX * NX];
+    int status;
+    if (!e || !x || !P) return TURNING_OBSERVER_NULL_ARGUMENT;
+    status = turning_observer_check_box(NX, x, state_box);
+    if (status == TURNING_OBSERVER_OK && too_close(x)) status = TURNING_OBSERVER_OUT_OF_RANGE;
+    if (status == TURNING_OBSERVER_OK) status = turning_observer_check_state_covariance(NX, P, state_box, L);
+    if (status == TURNING_OBSERVER_OK) begin(e, x, P);
+    return status;
+}
+
+/* The odometry w = [u; xi] and its variances; a NULL part is held at the last sample's values
+ * with its variances inflated (*held 1). TURNING_OBSERVER_NOT_FINITE, TURNING_OBSERVER_OUT_OF_RANGE for a given part
+ * outside speed_box. */
+static int odometry(const EKF *e, const double *u, const double *xi, double *w, double *var,
+                    int *held)
+{
+    const double inflate = HOLD_SIGMA_FACTOR * HOLD_SIGMA_FACTOR;
+    int flags[NW], i;
+    const int status = turning_observer_held_odometry(NU, NW, e->w_last, u, xi, speed_box, w, flags);
+    *held = 0;
+    for (i = 0; i < NW; ++i) {
+        var[i] = flags[i] ? e->odometry_var[i] * inflate : e->odometry_var[i];
+        *held |= flags[i];
+    }
+    return status;
+}
+
+/* A result the filter may keep: the estimate inside its box, not nearer than the sensor's floor,
+ * the covariance positive definite (the Joseph form is in exact arithmetic; with a Jacobian of
+ * 1e100 its rounding is not). */
+static int sane(const double *x, const double *P)
+{
+    double L[NX * NX];
+    return turning_observer_check_box(NX, x, state_box) == TURNING_OBSERVER_OK && !too_close(x) &&
+           turning_observer_check_covariance(NX, P, L) == TURNING_OBSERVER_OK;
+}
+
+/* x+ = f(x, u, xi), P+ = F P F' + G W G' with W the odometry covariance (diagonal). */
+static int predict(EKF *e, const double *w, const double *var)
+{
+    double xn[NX], F[NX * NX], G[NX * NW], FP[NX * NX], GW[NX * NW], Pn[NX * NX];
+    ekf_step(e->x, w, w + NU, xn, F, G);
+    turning_observer_propagate_covariance(NX, NW, F, e->P, G, var, FP, GW, Pn);
+    turning_observer_cap_covariance(NX, Pn, state_box);
+    if (!sane(xn, Pn)) return TURNING_OBSERVER_DIVERGED;
+    memcpy(e->x, xn, sizeof(xn));
+    memcpy(e->P, Pn, sizeof(Pn));
+    return TURNING_OBSERVER_OK;
+}
+
+/* After a prediction that left the box: the state kept, its covariance the initial one, so
+ * that the next measurement, not a confidence the filter can no longer justify, moves it. */
+static void distrust(EKF *e)
+{
+    int i;
+    memset(e->P, 0, sizeof(e->P));
+    for (i = 0; i < NX; ++i) e->P[i * NX + i] = e->initial_var[i];
+}
+
+/* K = P H' S^-1 with S = H P H' + V; x += K r; Joseph form P = (I - K H) P (I - K H)' + K V K',
+ * symmetric and positive semi-definite by construction. A residual outside the chi-square gate
+ * on S is not used (*gated 1). TURNING_OBSERVER_NOT_FINITE when h(x) cannot be linearised at the estimate
+ * (a robot on the observer's vertical axis), TURNING_OBSERVER_NOT_POSITIVE_DEFINITE, TURNING_OBSERVER_DIVERGED when the
+ * result leaves the box: the estimate cannot use this measurement. */
+static int update(EKF *e, const double *y, int *gated)
+{
+    double h[NY], H[NY * NX], PHt[NX * NY], S[NY * NY], K[NY * NX], r[NY];
+    double IKH[NX * NX], T[NX * NX], Pn[NX * NX], xn[NX];
+    int i, j, l, status;
+    ekf_measure(e->x, h, H);
+    if (below_floor(h)) return TURNING_OBSERVER_OUT_OF_RANGE;
+    if (!turning_observer_all_finite(NY, h) || !turning_observer_all_finite(NY * NX, H)) return TURNING_OBSERVER_NOT_FINITE;
+    for (i = 0; i < NY; ++i) r[i] = angle_row[i] ? turning_observer_wrap_angle(y[i] - h[i]) : y[i] - h[i];
+    turning_observer_mat_mul_nt(NX, NX, NY, e->P, H, PHt);
+    turning_observer_mat_mul(NY, NX, NY, H, PHt, S);
+    for (i = 0; i < NY; ++i) S[i * NY + i] += e->measurement_var[i];
+    status = turning_observer_cholesky(NY, S);
+    if (status != TURNING_OBSERVER_OK) return status;
+    *gated = turning_observer_gate(&e->gate, NY, S, r, GATE_THRESHOLD);
+    if (*gated) return TURNING_OBSERVER_OK;
+    for (i = 0; i < NX; ++i) {          /* K' = S^-1 H P */
+        for (j = 0; j < NY; ++j) K[j * NX + i] = PHt[i * NY + j];
+    }
+    turning_observer_cholesky_solve(NY, NX, S, K);
+    for (i = 0; i < NX; ++i) {
+        xn[i] = e->x[i];
+        for (j = 0; j < NY; ++j) xn[i] += K[j * NX + i] * r[j];
+    }
+    for (i = 0; i < NX; ++i) {          /* I - K H */
+        for (j = 0; j < NX; ++j) {
+            double s = 0.0;
+            for (l = 0; l < NY; ++l) s += K[l * NX + i] * H[l * NX + j];
+            IKH[i * NX + j] = (i == j ? 1.0 : 0.0) - s;
+        }
+    }
+    turning_observer_mat_mul(NX, NX, NX, IKH, e->P, T);
+    turning_observer_mat_mul_nt(NX, NX, NX, T, IKH, Pn);
+    for (i = 0; i < NX; ++i) {
+        for (j = 0; j < NX; ++j) {
+            double s = 0.0;
+            for (l = 0; l < NY; ++l) s += K[l * NX + i] * e->measurement_var[l] * K[l * NX + j];
+            Pn[i * NX + j] += s;
+        }
+    }
+    turning_observer_symmetrize(NX, Pn);
+    if (!sane(xn, Pn)) return TURNING_OBSERVER_DIVERGED;
+    memcpy(e->x, xn, sizeof(xn));
+    memcpy(e->P, Pn, sizeof(Pn));
+    return TURNING_OBSERVER_OK;
+}
+
+int EKF_FN(predict)(EKF *e, const double *u, const double *xi)
+{
+    double w[NW], var[NW], t0;
+    int held, status;
+    if (!e) return TURNING_OBSERVER_NULL_ARGUMENT;
+    if (!e->started) return TURNING_OBSERVER_NOT_STARTED;
+    status = odometry(e, u, xi, w, var, &held);
+    if (status != TURNING_OBSERVER_OK) return status;
+    t0 = turning_observer_seconds();
+    status = predict(e, w, var);
+    if (status == TURNING_OBSERVER_OK) {
+        memcpy(e->w_last, w, sizeof(w));
+        e->held += held;
+    } else {
+        distrust(e);
+    }
+    e->solve_time = turning_observer_seconds() - t0;
+    return status;
+}
+
+int EKF_FN(update)(EKF *e, const double *y)
+{
+    double t0;
+    int gated = 0, status;
+    if (!e) return TURNING_OBSERVER_NULL_ARGUMENT;
+    if (!e->started) return TURNING_OBSERVER_NOT_STARTED;
+    if (!y) return TURNING_OBSERVER_OK; /* no measurement this sample */
+    status = turning_observer_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);
+    if (status != TURNING_OBSERVER_OK) return status;
+    t0 = turning_observer_seconds();
+    status = update(e, y, &gated);
+    if (status != TURNING_OBSERVER_OK) {
+        /* an estimate that cannot take a valid measurement (far off, on a singularity of h,
+         * a covariance gone bad) is given up: the filter starts again from the measurement */
+        status = acquire(e, y);
+        e->reacquired += status == TURNING_OBSERVER_OK;
+    }
+    e->gated += gated;
+    e->solve_time = turning_observer_seconds() - t0;
+    return status;
+}
+
+void EKF_FN(get)(EKF const *e, double *x, double *P)
+{
+    if (!e) return;
+    if (x) memcpy(x, e->x, sizeof(e->x));
+    if (P) memcpy(P, e->P, sizeof(e->P));
+}
+
+double EKF_FN(solve_time)(EKF const *e)
+{
+    return e ? e->solve_time : 0.0;
+}
+
+int EKF_FN(gated)(EKF const *e)
+{
+    return e ? e->gated : 0;
+}
+
+int EKF_FN(held)(EKF const *e)
+{
+    return e ? e->held : 0;
+}
+
+int EKF_FN(reacquired)(EKF const *e)
+{
+    return e ? e->reacquired : 0;
+}

@@ -1,0 +1,25 @@
+/* The EKF's workspace struct, for the dimensions the including header defines:
+ *   TURNING_OBSERVER_WS_TYPE  the struct's tag (a typedef of the same name must exist)
+ *   TURNING_OBSERVER_WS_NX, TURNING_OBSERVER_WS_NY, TURNING_OBSERVER_WS_NW  states, measurements, odometry (robot's + observer's)
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+#include "turning_observer_gate.h"
+
+struct TURNING_OBSERVER_WS_TYPE {
+    double x[TURNING_OBSERVER_WS_NX];                  /* estimate */
+    double P[TURNING_OBSERVER_WS_NX * TURNING_OBSERVER_WS_NX];     /* its covariance, row-major */
+    double odometry_var[TURNING_OBSERVER_WS_NW];       /* odometry variances: robot speeds, then observer's */
+    double measurement_var[TURNING_OBSERVER_WS_NY];
+    double initial_var[TURNING_OBSERVER_WS_NX];        /* covariance the filter starts from (diagonal) */
+    double w_last[TURNING_OBSERVER_WS_NW];             /* the last odometry used: held when it goes missing */
+    int started;                           /* start() or set_state() succeeded */
+    int gated;                             /* measurements refused by the gate since init */
+    turning_observer_gate_state gate;                   /* the innovation gate's state across samples */
+    int held;                              /* predictions with held (missing) odometry */
+    int reacquired;                        /* updates that started again from the measurement */
+    double solve_time;                     /* seconds spent in the last call */
+};
+
+#undef TURNING_OBSERVER_WS_TYPE
+#undef TURNING_OBSERVER_WS_NX
+#undef TURNING_OBSERVER_WS_NY
+#undef TURNING_OBSERVER_WS_NW

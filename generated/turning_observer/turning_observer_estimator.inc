@@ -1,0 +1,387 @@
+/* A robot's estimator as the station runs it: its MHE with heading hypotheses, or its EKF.
+ * Instantiated by the robot's generated source:
+ *
+ *   ESTIMATOR      the workspace type;  ESTIMATOR_FN(name)  the public name of a call
+ *   MHE            the robot's MHE workspace type;  MHE_CALL(name), EKF_CALL(name)  its calls
+ *   NX             states;  HEADING  index of the heading in the state
+ *   HYPOTHESES     initial headings solved side by side (hypothesis_heading[HYPOTHESES])
+ *   KEEP_UNTIL     samples after which only the best hypothesis is kept
+ *   RESTARTS       turned restarts of the best hypothesis at the reduction (< 2: none)
+ *   REFINE_ITERATIONS, REFINE_TOLERANCE   Gauss-Newton iterations of one hypothesis' or one
+ *                  restart's convergence at the reduction, and its step tolerance
+ *   STARTUP_ITERATIONS   of those, at most this many a sample (the reduction's bounded work;
+ *                  set_startup_budget changes it: a station gives it to a few robots at once)
+ *   FLAT_HEADING_SIGMA   heading sigma of the arrival prior when hypotheses compete
+ *   DEFAULT_KIND   TURNING_OBSERVER_ESTIMATE_MHE or TURNING_OBSERVER_ESTIMATE_EKF (the spec's)
+ *
+ * The heading is not measured and the MHE's cost is not convex in it: while the window fills,
+ * one MHE per initial heading runs, the lowest cost is reported and the covariance is that of
+ * the Gaussian mixture of the hypotheses (honest while they disagree). At KEEP_UNTIL samples
+ * every hypothesis is iterated to convergence and the best one is restarted with its heading
+ * trajectory turned by RESTARTS offsets over the circle, each iterated to convergence; the
+ * lowest cost is kept as the only MHE. Two basins 0.5-1 rad apart are common while the motion is
+ * short, and a real-time iteration started early can settle in the wrong one. */
+#include <math.h>
+#include <string.h>
+
+#include "turning_observer_linalg.h"
+#include "turning_observer_modes.h"
+#include "turning_observer_timer.h"
+
+/* The MHE's phases: hypotheses side by side, their convergence, restarts of the best, one MHE. */
+enum { PHASE_HYPOTHESES, PHASE_CONVERGE, PHASE_RESTARTS, PHASE_SINGLE };
+
+size_t ESTIMATOR_FN(sizeof)(void)
+{
+    return sizeof(ESTIMATOR);
+}
+
+void ESTIMATOR_FN(init)(ESTIMATOR *e)
+{
+    int h;
+    memset(e, 0, sizeof(*e));
+    for (h = 0; h <= HYPOTHESES; ++h) {
+        MHE_CALL(init)(&e->mhe[h]);
+        e->slot[h] = h;
+    }
+    EKF_CALL(init)(&e->ekf);
+    e->kind = DEFAULT_KIND;
+    e->budget = STARTUP_ITERATIONS;
+    e->live = HYPOTHESES;
+    for (h = 0; h < HYPOTHESES; ++h) e->heading[h] = hypothesis_heading[h];
+    for (h = 0; h < NX; ++h) e->P[h * NX + h] = 1.0;
+}
+
+int ESTIMATOR_FN(set_kind)(ESTIMATOR *e, int kind)
+{
+    if (kind != TURNING_OBSERVER_ESTIMATE_MHE && kind != TURNING_OBSERVER_ESTIMATE_EKF) return TURNING_OBSERVER_BAD_ARGUMENT;
+    e->kind = kind;
+    e->started = 0;
+    return TURNING_OBSERVER_OK;
+}
+
+/* The EKF checks the sigmas as every MHE does: refused by it, nothing has changed. */
+int ESTIMATOR_FN(set_noise)(ESTIMATOR *e, const double *odometry_sigma, const double *measurement_sigma)
+{
+    int h, status = EKF_CALL(set_noise)(&e->ekf, odometry_sigma, measurement_sigma);
+    for (h = 0; h <= HYPOTHESES && status == TURNING_OBSERVER_OK; ++h) {
+        status = MHE_CALL(set_noise)(&e->mhe[h], odometry_sigma, measurement_sigma);
+    }
+    return status;
+}
+
+static MHE *hypothesis(ESTIMATOR *e, int h)
+{
+    return &e->mhe[e->slot[h]];
+}
+
+/* The arrival prior carries no heading information while hypotheses compete (each would be
+ * pulled to its own arbitrary mean and their costs would not compare). */
+static void flatten_heading_prior(MHE *m)
+{
+    double xbar[NX], P0[NX * NX];
+    int j;
+    MHE_CALL(get_window)(m, NULL, NULL, xbar, P0);
+    for (j = 0; j < NX; ++j) P0[HEADING * NX + j] = P0[j * NX + HEADING] = 0.0;
+    P0[HEADING * NX + HEADING] = FLAT_HEADING_SIGMA * FLAT_HEADING_SIGMA;
+    MHE_CALL(set_prior)(m, xbar, P0);
+}
+
+static void publish(ESTIMATOR *e)
+{
+    if (e->kind == TURNING_OBSERVER_ESTIMATE_EKF) EKF_CALL(get)(&e->ekf, e->x, e->P);
+    else MHE_CALL(get)(hypothesis(e, e->best), e->x, e->P);
+}
+
+static int start(ESTIMATOR *e, const double *y)
+{
+    int h, status = TURNING_OBSERVER_OK;
+    if (e->kind == TURNING_OBSERVER_ESTIMATE_EKF) return EKF_CALL(start)(&e->ekf, y);
+    e->live = HYPOTHESES;
+    e->phase = PHASE_HYPOTHESES;
+    for (h = 0; h <= HYPOTHESES; ++h) {
+        e->slot[h] = h;
+        e->failed[h] = 0;
+    }
+    for (h = 0; h < HYPOTHESES; ++h) e->heading[h] = hypothesis_heading[h];
+    for (h = 0; h < e->live; ++h) {
+        MHE *m = hypothesis(e, h);
+        const int st = MHE_CALL(start)(m, y);
+        MHE_CALL(set_heading)(m, e->heading[h]);
+        if (e->live > 1) flatten_heading_prior(m);
+        if (status == TURNING_OBSERVER_OK) status = st;
+    }
+    return status;
+}
+
+/* Eq. 14 from the first measurement (every hypothesis at its heading). Returns TURNING_OBSERVER_OK,
+ * TURNING_OBSERVER_NOT_FINITE, TURNING_OBSERVER_NOT_POSITIVE_DEFINITE. */
+int ESTIMATOR_FN(start)(ESTIMATOR *e, const double *y)
+{
+    const double t0 = turning_observer_seconds();
+    e->status = start(e, y);
+    e->started = e->status == TURNING_OBSERVER_OK; /* a failed start is tried again with the next measurement */
+    e->samples = 1;
+    e->best = 0;
+    publish(e);
+    e->feedback_time = turning_observer_seconds() - t0;
+    e->preparation_time = 0.0;
+    return e->status;
+}
+
+/* Covariance of the hypotheses as a Gaussian sum around the reported one: weights
+ * exp(-(J_h - J_min) / 2), the spread of their estimates (heading wrapped) added to their own
+ * covariances. */
+static void mixture_covariance(ESTIMATOR *e, const double *cost)
+{
+    double w[HYPOTHESES + 1], sum = 0.0, lowest = HUGE_VAL;
+    int h, i, j;
+    for (h = 0; h < e->live; ++h) {
+        if (cost[h] < lowest) lowest = cost[h];
+    }
+    for (h = 0; h < e->live; ++h) {
+        w[h] = cost[h] < HUGE_VAL ? exp(-0.5 * (cost[h] - lowest)) : 0.0;
+        sum += w[h];
+    }
+    memset(e->P, 0, sizeof(e->P));
+    for (h = 0; h < e->live; ++h) {
+        double x[NX], P[NX * NX], d[NX];
+        const double wh = w[h] / sum;
+        if (wh < 1e-12) continue;
+        MHE_CALL(get)(hypothesis(e, h), x, P);
+        for (i = 0; i < NX; ++i) d[i] = x[i] - e->x[i];
+        d[HEADING] = turning_observer_wrap_angle(d[HEADING]);
+        for (i = 0; i < NX; ++i) {
+            for (j = 0; j < NX; ++j) e->P[i * NX + j] += wh * (P[i * NX + j] + d[i] * d[j]);
+        }
+    }
+    turning_observer_symmetrize(NX, e->P);
+}
+
+/* The heading offset of restart r: RESTARTS offsets over the circle, -pi first. */
+static double restart_delta(int r)
+{
+    return (double)r * ((TURNING_OBSERVER_PI - (-TURNING_OBSERVER_PI)) / RESTARTS) + (-TURNING_OBSERVER_PI);
+}
+
+static double usable_cost(MHE const *m, int status)
+{
+    return status == TURNING_OBSERVER_OK || status == TURNING_OBSERVER_NOT_CONVERGED ? MHE_CALL(cost)(m) : HUGE_VAL;
+}
+
+static int lowest(const double *cost, int n)
+{
+    int h, best = 0;
+    for (h = 1; h < n; ++h) {
+        if (cost[h] < cost[best]) best = h;
+    }
+    return best;
+}
+
+/* Up to `budget` Gauss-Newton iterations of the current reduction task on m (its total capped
+ * at REFINE_ITERATIONS); 1 when the task is done (converged, failed or its iterations spent). */
+static int work_on(ESTIMATOR *e, MHE *m, int *budget, int *status)
+{
+    int n = REFINE_ITERATIONS - e->task_iterations, used;
+    if (n > *budget) n = *budget;
+    *status = MHE_CALL(iterate)(m, n, REFINE_TOLERANCE);
+    used = MHE_CALL(last_iterations)(m);
+    if (used < 1) used = 1;
+    *budget -= used;
+    e->task_iterations += used;
+    e->reduction_iterations += used;
+    return *status != TURNING_OBSERVER_NOT_CONVERGED || e->task_iterations >= REFINE_ITERATIONS;
+}
+
+/* The first phase's end: the hypothesis of lowest cost is kept (slot 0), the others are spares. */
+static void keep_best(ESTIMATOR *e)
+{
+    double cost[HYPOTHESES] = {0.0};  /* one hypothesis: gcc cannot see live >= 1 */
+    int h, r, keep;
+    for (h = 0; h < e->live; ++h) {
+        cost[h] = e->failed[h] ? HUGE_VAL : MHE_CALL(cost)(hypothesis(e, h));
+    }
+    h = lowest(cost, e->live);
+    keep = e->slot[h];
+    e->heading[0] = e->heading[h];
+    e->failed[0] = !(cost[h] < HUGE_VAL);
+    for (h = 0, r = 1; h <= HYPOTHESES; ++h) {
+        if (h != keep) e->slot[r++] = h;
+    }
+    e->slot[0] = keep;
+    e->live = 1;
+    e->phase = PHASE_RESTARTS;
+    e->task = 0;
+}
+
+/* Begins the next restart (a turned copy of the kept hypothesis in slot 1); 0 when none is left. */
+static int next_restart(ESTIMATOR *e)
+{
+    while (e->task < RESTARTS && fabs(restart_delta(e->task)) < 1e-12) ++e->task;
+    if (RESTARTS < 2 || e->task >= RESTARTS) return 0;
+    memcpy(hypothesis(e, 1), hypothesis(e, 0), sizeof(MHE));
+    MHE_CALL(rotate_heading)(hypothesis(e, 1), restart_delta(e->task));
+    e->failed[1] = e->failed[0];
+    e->live = 2;
+    e->task_iterations = 0;
+    return 1;
+}
+
+/* The restart's end: the turned copy (slot 1) replaces the kept one when its cost is lower. */
+static void judge_restart(ESTIMATOR *e, int status)
+{
+    const double c = e->failed[1] ? HUGE_VAL : usable_cost(hypothesis(e, 1), status);
+    const double kept = e->failed[0] ? HUGE_VAL : MHE_CALL(cost)(hypothesis(e, 0));
+    if (c < kept - 1e-9) {
+        const int t = e->slot[0];
+        e->slot[0] = e->slot[1];
+        e->slot[1] = t;
+        e->failed[0] = 0;
+        e->heading[0] += restart_delta(e->task);
+    }
+    e->live = 1;
+    ++e->task;
+}
+
+/* The reduction to one hypothesis, STARTUP_ITERATIONS Gauss-Newton iterations a sample (the
+ * live hypotheses keep taking every sample's data meanwhile): each hypothesis iterated to
+ * convergence, the lowest cost kept, then restarted from turned headings one at a time, each
+ * restart kept when it ends with a lower cost. */
+static void reduction_work(ESTIMATOR *e)
+{
+    int budget = e->budget, status = TURNING_OBSERVER_OK;
+    while (budget > 0 && e->phase != PHASE_SINGLE) {
+        if (e->phase == PHASE_CONVERGE) {
+            if (!e->failed[e->task] && !work_on(e, hypothesis(e, e->task), &budget, &status))
+                continue;
+            e->failed[e->task] |= status != TURNING_OBSERVER_OK && status != TURNING_OBSERVER_NOT_CONVERGED;
+            e->task_iterations = 0;
+            status = TURNING_OBSERVER_OK;
+            if (++e->task == e->live) keep_best(e);
+        } else if (e->live == 1) {
+            if (!next_restart(e)) {
+                e->phase = PHASE_SINGLE;
+                ++e->reductions;
+            }
+        } else if (work_on(e, hypothesis(e, 1), &budget, &status)) {
+            judge_restart(e, status);
+        }
+    }
+}
+
+static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const double *xi)
+{
+    MHE *first = hypothesis(e, 0);  /* every hypothesis takes the same data: count it once */
+    const int gated = MHE_CALL(gated)(first), held = MHE_CALL(held)(first);
+    double cost[HYPOTHESES + 1];
+    int status[HYPOTHESES + 1], h, best;
+    for (h = 0; h < e->live; ++h) {
+        const int reacquired = MHE_CALL(reacquired)(hypothesis(e, h));
+        status[h] = MHE_CALL(feedback)(hypothesis(e, h), y, u, xi);
+        e->reacquired += MHE_CALL(reacquired)(hypothesis(e, h)) - reacquired;
+        /* while the hypotheses compete a failure counts for this sample; later for good */
+        e->failed[h] = (e->phase != PHASE_HYPOTHESES && e->failed[h]) || status[h] != TURNING_OBSERVER_OK;
+    }
+    e->gated += MHE_CALL(gated)(first) - gated;
+    e->held += MHE_CALL(held)(first) - held;
+    ++e->samples;
+    if (e->phase == PHASE_HYPOTHESES && e->samples >= KEEP_UNTIL && (e->live > 1 || RESTARTS > 1)) {
+        e->phase = PHASE_CONVERGE;
+        e->task = e->task_iterations = 0;
+    }
+    if (e->phase == PHASE_CONVERGE || e->phase == PHASE_RESTARTS) reduction_work(e);
+    for (h = 0; h < e->live; ++h) {   /* the hypotheses as they are now */
+        cost[h] = e->failed[h] ? HUGE_VAL : MHE_CALL(cost)(hypothesis(e, h));
+    }
+    best = lowest(cost, e->live);
+    e->best = cost[best] < HUGE_VAL ? best : 0;
+    e->status = cost[best] < HUGE_VAL ? TURNING_OBSERVER_OK : status[0];
+    e->cost = cost[e->best];
+    publish(e);
+    if (e->live > 1) mixture_covariance(e, cost);
+    return e->status;
+}
+
+static int ekf_feedback(ESTIMATOR *e, const double *y, const double *u, const double *xi)
+{
+    const int gated = EKF_CALL(gated)(&e->ekf), held = EKF_CALL(held)(&e->ekf);
+    const int reacquired = EKF_CALL(reacquired)(&e->ekf);
+    int status = EKF_CALL(predict)(&e->ekf, u, xi);
+    if (y) {
+        const int st = EKF_CALL(update)(&e->ekf, y);
+        if (status == TURNING_OBSERVER_OK) status = st;
+    }
+    e->gated += EKF_CALL(gated)(&e->ekf) - gated;
+    e->held += EKF_CALL(held)(&e->ekf) - held;
+    e->reacquired += EKF_CALL(reacquired)(&e->ekf) - reacquired;
+    e->status = status;
+    ++e->samples;
+    publish(e);
+    return status;
+}
+
+/* The new measurement y (NULL: none) and the odometry u, xi of the last sample. Returns TURNING_OBSERVER_OK,
+ * TURNING_OBSERVER_NOT_STARTED, TURNING_OBSERVER_NOT_PREPARED, TURNING_OBSERVER_NOT_FINITE, TURNING_OBSERVER_NOT_POSITIVE_DEFINITE. */
+int ESTIMATOR_FN(feedback)(ESTIMATOR *e, const double *y, const double *u, const double *xi)
+{
+    const double t0 = turning_observer_seconds();
+    int status;
+    if (!e->started) {
+        status = TURNING_OBSERVER_NOT_STARTED;
+    } else if (e->kind == TURNING_OBSERVER_ESTIMATE_EKF) {
+        status = ekf_feedback(e, y, u, xi);
+    } else {
+        status = mhe_feedback(e, y, u, xi);
+    }
+    e->feedback_time = turning_observer_seconds() - t0;
+    return status;
+}
+
+/* Before the next sample's data: every live hypothesis' preparation (the EKF has none). Returns
+ * the reported hypothesis' status. */
+int ESTIMATOR_FN(preparation)(ESTIMATOR *e)
+{
+    const double t0 = turning_observer_seconds();
+    int h, status = TURNING_OBSERVER_OK;
+    if (!e->started) {
+        status = TURNING_OBSERVER_NOT_STARTED;
+    } else if (e->kind == TURNING_OBSERVER_ESTIMATE_MHE) {
+        for (h = 0; h < e->live; ++h) {
+            const int st = MHE_CALL(preparation)(hypothesis(e, h));
+            if (h == e->best) status = st;
+        }
+    }
+    if (e->status == TURNING_OBSERVER_OK) e->status = status;
+    e->preparation_time = turning_observer_seconds() - t0;
+    return status;
+}
+
+void ESTIMATOR_FN(get)(ESTIMATOR const *e, double *x, double *P)
+{
+    if (x) memcpy(x, e->x, sizeof(e->x));
+    if (P) memcpy(P, e->P, sizeof(e->P));
+}
+
+int ESTIMATOR_FN(status)(ESTIMATOR const *e) { return e->status; }
+int ESTIMATOR_FN(started)(ESTIMATOR const *e) { return e->started; }
+int ESTIMATOR_FN(hypotheses)(ESTIMATOR const *e) { return e->kind == TURNING_OBSERVER_ESTIMATE_MHE ? e->live : 1; }
+int ESTIMATOR_FN(reductions)(ESTIMATOR const *e) { return e->reductions; }
+int ESTIMATOR_FN(gated)(ESTIMATOR const *e) { return e->gated; }
+int ESTIMATOR_FN(held)(ESTIMATOR const *e) { return e->held; }
+int ESTIMATOR_FN(reacquired)(ESTIMATOR const *e) { return e->reacquired; }
+
+int ESTIMATOR_FN(set_startup_budget)(ESTIMATOR *e, int iterations)
+{
+    if (iterations < 0) return TURNING_OBSERVER_BAD_ARGUMENT;
+    e->budget = iterations;
+    return TURNING_OBSERVER_OK;
+}
+
+int ESTIMATOR_FN(reducing)(ESTIMATOR const *e)
+{
+    return e->started && e->kind == TURNING_OBSERVER_ESTIMATE_MHE && e->phase != PHASE_SINGLE;
+}
+int ESTIMATOR_FN(reduction_iterations)(ESTIMATOR const *e) { return e->reduction_iterations; }
+double ESTIMATOR_FN(cost)(ESTIMATOR const *e) { return e->cost; }
+double ESTIMATOR_FN(feedback_time)(ESTIMATOR const *e) { return e->feedback_time; }
+double ESTIMATOR_FN(preparation_time)(ESTIMATOR const *e) { return e->preparation_time; }

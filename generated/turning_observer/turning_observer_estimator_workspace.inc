@@ -1,0 +1,37 @@
+/* A robot's estimator workspace (its MHE hypotheses and its EKF), for the parameters the
+ * including header defines:
+ *   TURNING_OBSERVER_WS_TYPE        the struct's tag (a typedef of the same name must exist)
+ *   TURNING_OBSERVER_WS_MHE, TURNING_OBSERVER_WS_EKF  the robot's MHE and EKF workspace types
+ *   TURNING_OBSERVER_WS_NX          states;  TURNING_OBSERVER_WS_HYPOTHESES  heading hypotheses at the start
+ * Included once per robot by its generated header; the parameters are undefined at the end. */
+struct TURNING_OBSERVER_WS_TYPE {
+    TURNING_OBSERVER_WS_MHE mhe[TURNING_OBSERVER_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    TURNING_OBSERVER_WS_EKF ekf;
+    int kind;                  /* TURNING_OBSERVER_ESTIMATE_MHE or TURNING_OBSERVER_ESTIMATE_EKF */
+    int started;
+    int live;                  /* hypotheses solved side by side (1 after the reduction) */
+    int slot[TURNING_OBSERVER_WS_HYPOTHESES + 1];   /* the mhe[] of hypothesis h; slot[live] is the spare */
+    double heading[TURNING_OBSERVER_WS_HYPOTHESES]; /* the heading each live hypothesis started from */
+    int samples;               /* samples since the start */
+    int best;                  /* the hypothesis reported */
+    int status;                /* of the last call */
+    int reductions;            /* times the hypotheses were reduced to one */
+    int gated, held;           /* measurements gated, samples of held odometry, since init */
+    int reacquired;            /* feedbacks that started an MHE or the EKF again from y */
+    int phase;                 /* hypotheses, their convergence, restarts, a single MHE */
+    int task;                  /* the hypothesis converging, or the restart in work */
+    int task_iterations;       /* Gauss-Newton iterations spent on the current task */
+    int budget;                /* of those, at most this many a sample */
+    int reduction_iterations;  /* ... on the reduction in all */
+    int failed[TURNING_OBSERVER_WS_HYPOTHESES + 1];  /* a live hypothesis that failed (cost infinite) */
+    double cost;               /* the reported hypothesis' cost */
+    double x[TURNING_OBSERVER_WS_NX];       /* the estimate and its covariance */
+    double P[TURNING_OBSERVER_WS_NX * TURNING_OBSERVER_WS_NX];
+    double feedback_time, preparation_time;   /* seconds spent in the last calls */
+};
+
+#undef TURNING_OBSERVER_WS_TYPE
+#undef TURNING_OBSERVER_WS_MHE
+#undef TURNING_OBSERVER_WS_EKF
+#undef TURNING_OBSERVER_WS_NX
+#undef TURNING_OBSERVER_WS_HYPOTHESES

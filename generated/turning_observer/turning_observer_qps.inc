@@ -1,0 +1,748 @@
+/* Structured dual active-set QP (Goldfarb-Idnani, range-space form) of the condensed team NMPC:
+ *
+ *   minimize    0.5 x'Hx + g'x
+ *   subject to  lb <= x <= ub              (a bound with |value| >= TURNING_OBSERVER_QP_INF is absent)
+ *               row_r'x <= b_r, r < nrow   (live collision rows; b >= TURNING_OBSERVER_QP_INF: absent)
+ *
+ * x holds each robot's speed changes u_0..u_N-1; robot i's linearised states follow
+ * dX_k+1 = A_k dX_k + B_k u_k from dX_0 = 0, and H is block-diagonal: robot i's block is the
+ * Hessian of sum_k=1..N 0.5 dX_k' W_k dX_k + sum_k 0.5 u_k' R u_k (W_k, R diagonal), i.e. the
+ * condensed Gamma' W Gamma + R, never formed: H_i^-1 v is one Riccati sweep back and forth over
+ * the stages, O(N (NX + NU)^2), factored once per preparation in O(N (NX + NU)^3). A row acts on
+ * one or two robots at one stage: row'x = ja' dX_a,k + jb' dX_b,k; its normal on a robot is
+ * B_j' A_j+1' ... A_k-1' J, by a backward recursion, and row values come from forward state
+ * responses: nothing is O(N^2) per robot or O(n^2) over the team. With C_W the working set's
+ * normals (bounds as unit normals) the Schur complement S = C_W H^-1 C_W' is kept as its
+ * Cholesky factor, grown by one row per added constraint (O(nw^2 + nw NBLK)) and shrunk by
+ * Givens rotations (O(nw^2)).
+ *
+ * Same problem, statuses, tolerances and multipliers as turning_observer_qp.h (stationarity
+ * H x + g - lam_lb + lam_ub + sum_r lam_r row_r = 0); the working set is capped at QS_NW
+ * constraints: adding one more ends the solve like its iteration cap (TURNING_OBSERVER_QP_MAX_ITER).
+ *
+ * Included after the definitions of:
+ *   QS            the state's type (turning_observer_qps_workspace.inc);  QS_FN(name)  a function's name
+ *   QS_M QS_NX QS_NU QS_N QS_NR QS_NW   robots, states, most speeds of a robot, stages, row and
+ *                 set capacities
+ *   QS_NUR(i)     robot i's own speeds;  QS_VO(i)  its first variable;  QS_NBLKR(i) = N QS_NUR(i)
+ *   QS_NV         variables (sum of QS_NBLKR(i));  QS_BLOCK_OF(v)  (optional) the robot of
+ *                 variable v, e.g. v / (N QS_NU) when all robots have the same speeds (default:
+ *                 a search over QS_VO)
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j QS_NUR(i) + c.
+ * The model (qs_model): A[(i N + k) NX NX] row-major for stage k = 0..N-1; B in slots of
+ * NX QS_NU, robot i's at (i N + k) NX QS_NU, row-major NX x QS_NUR(i); W[(i N + k - 1) NX] the
+ * state weights of stage k = 1..N; R the speed weights, robot i's at QS_VO(i) / N.
+ * Codes: [0,NV) lower bound of x[c], [NV,2NV) upper bound of x[c-NV], 2NV + r live row r. */
+#include <math.h>
+#include <string.h>
+
+#define QS_NBLK (QS_N * QS_NU)   /* most variables of a robot: the slots' stride */
+#define QS_CODES (2 * QS_NV + QS_NR)
+#define QS_A(md, i, k) ((md)->A + (size_t)((i) * QS_N + (k)) * QS_NX * QS_NX)
+#define QS_B(md, i, k) ((md)->B + (size_t)((i) * QS_N + (k)) * QS_NX * QS_NU)
+#define QS_W(md, i, k) ((md)->W + (size_t)((i) * QS_N + (k) - 1) * QS_NX)
+#define QS_R(md, i) ((md)->R + QS_VO(i) / QS_N)
+
+typedef struct {
+    const double *A, *B, *W, *R;
+} qs_model;
+
+
+static const double qs_piv_tol = 1e-14;  /* relative Cholesky pivot below which H is not PD */
+static const double qs_blk_tol = 1e-12;  /* relative size of r_j below which j does not block */
+
+static double qs_dot(const double *a, const double *b, int len)
+{
+    double s0 = 0.0, s1 = 0.0;
+    int i;
+    for (i = 0; i + 1 < len; i += 2) {
+        s0 += a[i] * b[i];
+        s1 += a[i + 1] * b[i + 1];
+    }
+    if (i < len) s0 += a[i] * b[i];
+    return s0 + s1;
+}
+
+/* ---------------------------------------------------------------- blocks of H: Riccati */
+
+/* In-place Cholesky factor of a small row-major SPD matrix (lower triangle); -1 if not PD. */
+static int qs_small_chol(double *S, int n)
+{
+    int i, j, k;
+    for (j = 0; j < n; ++j) {
+        double d = S[j * n + j];
+        const double h = d;
+        for (k = 0; k < j; ++k) d -= S[j * n + k] * S[j * n + k];
+        if (!(h > 0.0) || !(d > qs_piv_tol * h)) return -1;
+        d = sqrt(d);
+        S[j * n + j] = d;
+        for (i = j + 1; i < n; ++i) {
+            double t = S[i * n + j];
+            for (k = 0; k < j; ++k) t -= S[i * n + k] * S[j * n + k];
+            S[i * n + j] = t / d;
+        }
+    }
+    return 0;
+}
+
+/* v <- S^-1 v with S's factor (lower, row-major n x n). */
+static void qs_small_solve(const double *L, int n, double *v)
+{
+    int i, k;
+    for (i = 0; i < n; ++i) {
+        double t = v[i];
+        for (k = 0; k < i; ++k) t -= L[i * n + k] * v[k];
+        v[i] = t / L[i * n + i];
+    }
+    for (i = n - 1; i >= 0; --i) {
+        double t = v[i];
+        for (k = i + 1; k < n; ++k) t -= L[k * n + i] * v[k];
+        v[i] = t / L[i * n + i];
+    }
+}
+
+/* Robot i's Riccati factors: P_N = W_N; Quu_k = R + B'P B (factored), Qux_k = B'P A,
+ * P_k = W_k + A'P A - Qux' Quu^-1 Qux (W_0 = 0: the first state is given). */
+static int qs_riccati(QS *q, const qs_model *md, int i)
+{
+    double P[QS_NX * QS_NX], PA[QS_NX * QS_NX], PB[QS_NX * QS_NU], Y[QS_NU * QS_NX];
+    const int nu = QS_NUR(i);   /* B's rows, Quu's order: the robot's own speeds */
+    const double *WN = QS_W(md, i, QS_N), *R = QS_R(md, i);
+    int k, a, b, l;
+    for (a = 0; a < QS_NX * QS_NX; ++a) P[a] = 0.0;
+    for (a = 0; a < QS_NX; ++a) P[a * QS_NX + a] = WN[a];
+    for (k = QS_N - 1; k >= 0; --k) {
+        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
+        double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
+        double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
+        for (a = 0; a < QS_NX; ++a) {
+            for (b = 0; b < QS_NX; ++b) {
+                double s = 0.0;
+                for (l = 0; l < QS_NX; ++l) s += P[a * QS_NX + l] * A[l * QS_NX + b];
+                PA[a * QS_NX + b] = s;
+            }
+            for (b = 0; b < nu; ++b) {
+                double s = 0.0;
+                for (l = 0; l < QS_NX; ++l) s += P[a * QS_NX + l] * B[l * nu + b];
+                PB[a * nu + b] = s;
+            }
+        }
+        for (a = 0; a < nu; ++a) {
+            for (b = 0; b < nu; ++b) {
+                double s = a == b ? R[a] : 0.0;
+                for (l = 0; l < QS_NX; ++l) s += B[l * nu + a] * PB[l * nu + b];
+                Lq[a * nu + b] = s;
+            }
+            for (b = 0; b < QS_NX; ++b) {
+                double s = 0.0;
+                for (l = 0; l < QS_NX; ++l) s += B[l * nu + a] * PA[l * QS_NX + b];
+                Qux[a * QS_NX + b] = s;
+            }
+        }
+        if (qs_small_chol(Lq, nu) != 0) return -1;
+        for (b = 0; b < QS_NX; ++b) {   /* Y = Quu^-1 Qux, column by column */
+            double col[QS_NU];
+            for (a = 0; a < nu; ++a) col[a] = Qux[a * QS_NX + b];
+            qs_small_solve(Lq, nu, col);
+            for (a = 0; a < nu; ++a) Y[a * QS_NX + b] = col[a];
+        }
+        for (a = 0; a < QS_NX; ++a) {
+            for (b = 0; b < QS_NX; ++b) {
+                double s = (k >= 1 && a == b) ? QS_W(md, i, k)[a] : 0.0;
+                for (l = 0; l < QS_NX; ++l) s += A[l * QS_NX + a] * PA[l * QS_NX + b];
+                for (l = 0; l < nu; ++l) s -= Qux[l * QS_NX + a] * Y[l * QS_NX + b];
+                P[a * QS_NX + b] = s;
+            }
+        }
+        for (a = 0; a < QS_NX; ++a)   /* keep P exactly symmetric */
+            for (b = 0; b < a; ++b) P[a * QS_NX + b] = P[b * QS_NX + a] = 0.5 * (P[a * QS_NX + b] + P[b * QS_NX + a]);
+    }
+    return 0;
+}
+
+/* v <- H_i^-1 v: backward s_N = 0, kff_k = Quu^-1 (v_k - B's), s_k = A's + Qux' kff_k; forward
+ * from dX_0 = 0: u_k = kff_k - Quu^-1 Qux dX_k, dX_k+1 = A dX_k + B u_k. */
+static void qs_blk_solve(QS const *q, const qs_model *md, int i, double *v)
+{
+    double s[QS_NX], t[QS_NX], x[QS_NX];
+    const int nu = QS_NUR(i);
+    int k, a, l;
+    for (a = 0; a < QS_NX; ++a) s[a] = 0.0;
+    for (k = QS_N - 1; k >= 0; --k) {
+        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
+        const double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
+        const double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
+        double *vk = v + k * nu;
+        for (a = 0; a < nu; ++a) {
+            double w = vk[a];
+            for (l = 0; l < QS_NX; ++l) w -= B[l * nu + a] * s[l];
+            vk[a] = w;
+        }
+        qs_small_solve(Lq, nu, vk);   /* vk holds kff_k */
+        for (a = 0; a < QS_NX; ++a) {
+            double w = 0.0;
+            for (l = 0; l < QS_NX; ++l) w += A[l * QS_NX + a] * s[l];
+            for (l = 0; l < nu; ++l) w += Qux[l * QS_NX + a] * vk[l];
+            t[a] = w;
+        }
+        memcpy(s, t, sizeof(s));
+    }
+    for (a = 0; a < QS_NX; ++a) x[a] = 0.0;
+    for (k = 0; k < QS_N; ++k) {
+        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
+        const double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
+        const double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
+        double *vk = v + k * nu, c[QS_NU];
+        if (k > 0) {
+            for (a = 0; a < nu; ++a) {
+                double w = 0.0;
+                for (l = 0; l < QS_NX; ++l) w += Qux[a * QS_NX + l] * x[l];
+                c[a] = w;
+            }
+            qs_small_solve(Lq, nu, c);
+            for (a = 0; a < nu; ++a) vk[a] -= c[a];
+        }
+        for (a = 0; a < QS_NX; ++a) {
+            double w = 0.0;
+            for (l = 0; l < QS_NX; ++l) w += A[a * QS_NX + l] * x[l];
+            for (l = 0; l < nu; ++l) w += B[a * nu + l] * vk[l];
+            t[a] = w;
+        }
+        memcpy(x, t, sizeof(x));
+    }
+}
+
+/* ---------------------------------------------------------------- rows */
+
+#ifndef QS_BLOCK_OF
+/* The robot of variable v: the last whose first variable is not beyond v. */
+static int qs_block_of(int v)
+{
+    int i = QS_M - 1;
+    while (i > 0 && QS_VO(i) > v) --i;
+    return i;
+}
+#define QS_BLOCK_OF(v) qs_block_of(v)
+#endif
+
+/* Block (robot) of side 0 or 1 of a code; -1 when it has none. */
+static int qs_block(QS const *q, int code, int side)
+{
+    if (code < 2 * QS_NV) return side == 0 ? QS_BLOCK_OF(code % QS_NV) : -1;
+    return side == 0 ? q->ra[code - 2 * QS_NV] : q->rb[code - 2 * QS_NV];
+}
+
+/* v[NBLKR(i)] = the normal of J' dX_k on robot i's speeds: B_j' lam_j with lam_k-1 = J,
+ * lam_j-1 = A_j' lam_j (zero from stage k on). */
+static void qs_row_side(const qs_model *md, int i, int k, const double *J, double *v)
+{
+    double lam[QS_NX], t[QS_NX];
+    const int nu = QS_NUR(i);
+    int j, a, l;
+    memset(v, 0, sizeof(double) * (size_t)QS_NBLKR(i));
+    memcpy(lam, J, sizeof(lam));
+    for (j = k - 1; j >= 0; --j) {
+        const double *A = QS_A(md, i, j), *B = QS_B(md, i, j);
+        for (a = 0; a < nu; ++a) {
+            double w = 0.0;
+            for (l = 0; l < QS_NX; ++l) w += B[l * nu + a] * lam[l];
+            v[j * nu + a] = w;
+        }
+        if (j == 0) break;
+        for (a = 0; a < QS_NX; ++a) {
+            double w = 0.0;
+            for (l = 0; l < QS_NX; ++l) w += A[l * QS_NX + a] * lam[l];
+            t[a] = w;
+        }
+        memcpy(lam, t, sizeof(lam));
+    }
+}
+
+/* The normal of a code (n'x <= beta form) on its blocks: cp[0..NBLKR(a)) on side 0, then side
+ * 1 from cp + NBLK (slots of the most variables; the rest stays 0). */
+static void qs_normal(QS const *q, const qs_model *md, int code, double *cp)
+{
+    memset(cp, 0, sizeof(double) * 2 * QS_NBLK);
+    if (code < 2 * QS_NV) {
+        const int v = code % QS_NV;
+        cp[v - QS_VO(QS_BLOCK_OF(v))] = code < QS_NV ? -1.0 : 1.0;
+        return;
+    }
+    code -= 2 * QS_NV;
+    qs_row_side(md, q->ra[code], q->rk[code], q->ja + code * QS_NX, cp);
+    if (q->rb[code] >= 0) qs_row_side(md, q->rb[code], q->rk[code], q->jb + code * QS_NX, cp + QS_NBLK);
+}
+
+/* dX of robot i for speeds v: dX_k+1 = A_k dX_k + B_k v_k from dX_0 = 0 (dX_k at k - 1). */
+static void qs_response(const qs_model *md, int i, const double *v, double *dX)
+{
+    double x[QS_NX];
+    const int nu = QS_NUR(i);
+    int k, a, l;
+    for (a = 0; a < QS_NX; ++a) x[a] = 0.0;
+    for (k = 0; k < QS_N; ++k) {
+        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k), *vk = v + k * nu;
+        double *d = dX + k * QS_NX;
+        for (a = 0; a < QS_NX; ++a) {
+            double w = 0.0;
+            for (l = 0; l < QS_NX; ++l) w += A[a * QS_NX + l] * x[l];
+            for (l = 0; l < nu; ++l) w += B[a * nu + l] * vk[l];
+            d[a] = w;
+        }
+        memcpy(x, d, sizeof(x));
+    }
+}
+
+/* row_r'v for every row touching a robot marked in `mark`, from the state responses of v on
+ * those robots, added to ax with factor t; with mark NULL every row, and ax is set to it. */
+static void qs_rows_times(QS *q, const qs_model *md, const double *v, const unsigned char *mark,
+                          double t)
+{
+    int i, r, l;
+    for (i = 0; i < QS_M; ++i)
+        if (!mark || mark[i]) qs_response(md, i, v + QS_VO(i), q->dX + i * QS_N * QS_NX);
+    for (r = 0; r < q->nrow; ++r) {
+        const int a = q->ra[r], b = q->rb[r], k = q->rk[r];
+        const int ma = !mark || mark[a], mb = b >= 0 && (!mark || mark[b]);
+        double s = 0.0;
+        if (!ma && !mb) continue;
+        if (ma) {
+            const double *d = q->dX + (a * QS_N + k - 1) * QS_NX, *J = q->ja + r * QS_NX;
+            for (l = 0; l < QS_NX; ++l) s += J[l] * d[l];
+        }
+        if (mb) {
+            const double *d = q->dX + (b * QS_N + k - 1) * QS_NX, *J = q->jb + r * QS_NX;
+            for (l = 0; l < QS_NX; ++l) s += J[l] * d[l];
+        }
+        q->ax[r] = mark ? q->ax[r] + t * s : s;
+    }
+}
+
+/* ---------------------------------------------------------------- the working set's factor */
+
+static int qs_present(int code, const double *b, const double *lb, const double *ub)
+{
+    if (code < QS_NV) return lb != NULL && fabs(lb[code]) < TURNING_OBSERVER_QP_INF;
+    if (code < 2 * QS_NV) return ub != NULL && fabs(ub[code - QS_NV]) < TURNING_OBSERVER_QP_INF;
+    return b[code - 2 * QS_NV] < TURNING_OBSERVER_QP_INF;
+}
+
+/* n'x - beta of a code at q->x (rows through q->ax): > 0 when violated. */
+static double qs_excess(QS const *q, int code, const double *b, const double *lb, const double *ub)
+{
+    if (code < QS_NV) return lb[code] - q->x[code];
+    if (code < 2 * QS_NV) return q->x[code - QS_NV] - ub[code - QS_NV];
+    return q->ax[code - 2 * QS_NV] - b[code - 2 * QS_NV];
+}
+
+/* cp and wp = H^-1 cp of a code, its blocks in blk; returns sigma = cp'wp. */
+static double qs_load(QS *q, const qs_model *md, int code, int *blk)
+{
+    double s = 0.0;
+    int side;
+    qs_normal(q, md, code, q->cp);
+    for (side = 0; side < 2; ++side) {
+        double *wp = q->wp + side * QS_NBLK;
+        blk[side] = qs_block(q, code, side);
+        if (blk[side] < 0) continue;
+        memcpy(wp, q->cp + side * QS_NBLK, sizeof(double) * QS_NBLK);
+        qs_blk_solve(q, md, blk[side], wp);
+        s += qs_dot(q->cp + side * QS_NBLK, wp, QS_NBLKR(blk[side]));
+    }
+    return s;
+}
+
+/* v_j = c_j' H^-1 c_p = cp' w_j for every working slot j. */
+static void qs_couplings(QS *q, const int *blk)
+{
+    int j, s, t;
+    for (j = 0; j < q->nact; ++j) {
+        double sum = 0.0;
+        for (s = 0; s < 2; ++s) {
+            if (blk[s] < 0) continue;
+            for (t = 0; t < 2; ++t)
+                if (q->wblk[2 * j + t] == blk[s])
+                    sum += qs_dot(q->cp + s * QS_NBLK, q->w + (size_t)(2 * j + t) * QS_NBLK,
+                                  QS_NBLKR(blk[s]));
+        }
+        q->v[j] = sum;
+    }
+}
+
+/* y = L^-1 v (forward substitution with the working set's factor). */
+static void qs_fwd(QS const *q, const double *v, double *y)
+{
+    int i;
+    for (i = 0; i < q->nact; ++i) {
+        const double *li = q->L + i * QS_NW;
+        y[i] = (v[i] - qs_dot(li, y, i)) / li[i];
+    }
+}
+
+/* x = L^-T y in place. */
+static void qs_bwd(QS const *q, double *y)
+{
+    int i, k;
+    for (i = q->nact - 1; i >= 0; --i) {
+        const double *li = q->L + i * QS_NW;
+        y[i] /= li[i];
+        for (k = 0; k < i; ++k) y[k] -= li[k] * y[i];
+    }
+}
+
+/* Appends a code whose wp, blocks and l = L^-1 v are at hand, with pivot delta and
+ * multiplier u0. */
+static void qs_append(QS *q, int code, const int *blk, const double *l, double delta, double u0)
+{
+    const int p = q->nact;
+    double *lp = q->L + p * QS_NW;
+    memcpy(lp, l, sizeof(double) * p);
+    lp[p] = delta;
+    memcpy(q->w + (size_t)2 * p * QS_NBLK, q->wp, sizeof(double) * 2 * QS_NBLK);
+    q->wblk[2 * p] = blk[0];
+    q->wblk[2 * p + 1] = blk[1];
+    q->active[p] = code;
+    q->pos[code] = p;
+    q->u[p] = u0;
+    q->nact = p + 1;
+}
+
+/* Removes working position k: its row of L goes, Givens rotations on column pairs restore the
+ * lower triangle; v (if given) loses entry k. */
+static void qs_drop(QS *q, int k, double *v)
+{
+    const int n = q->nact;
+    int j, i;
+    q->pos[q->active[k]] = -1;
+    for (j = k; j + 1 < n; ++j) {
+        q->active[j] = q->active[j + 1];
+        q->u[j] = q->u[j + 1];
+        q->pos[q->active[j]] = j;
+        q->wblk[2 * j] = q->wblk[2 * j + 2];
+        q->wblk[2 * j + 1] = q->wblk[2 * j + 3];
+        memcpy(q->L + j * QS_NW, q->L + (j + 1) * QS_NW, sizeof(double) * (size_t)(j + 2));
+        if (v) v[j] = v[j + 1];
+    }
+    if (k + 1 < n)
+        memmove(q->w + (size_t)2 * k * QS_NBLK, q->w + (size_t)2 * (k + 1) * QS_NBLK,
+                sizeof(double) * 2 * QS_NBLK * (size_t)(n - 1 - k));
+    for (j = k; j + 1 < n; ++j) {   /* zero L[j][j+1] against L[j][j] */
+        double *lj = q->L + j * QS_NW;
+        const double a = lj[j], b = lj[j + 1], h = sqrt(a * a + b * b), c = a / h, s = b / h;
+        for (i = j; i + 1 < n; ++i) {
+            double *li = q->L + i * QS_NW;
+            const double x0 = li[j], x1 = li[j + 1];
+            li[j] = c * x0 + s * x1;
+            li[j + 1] = c * x1 - s * x0;
+        }
+        lj[j + 1] = 0.0;
+    }
+    q->nact = n - 1;
+}
+
+/* ---------------------------------------------------------------- solve phases */
+
+/* Unconstrained minimiser x = -H^-1 g by blocks. */
+static void qs_newton(QS *q, const qs_model *md, const double *g)
+{
+    int i, l;
+    for (i = 0; i < QS_M; ++i) {
+        double *xi = q->x + QS_VO(i);
+        for (l = 0; l < QS_NBLKR(i); ++l) xi[l] = -g[QS_VO(i) + l];
+        qs_blk_solve(q, md, i, xi);
+    }
+}
+
+/* x += t sum_j coef_j w_j (and t times wp when with_p) on the slots' blocks; marks them. */
+static void qs_move(QS *q, const double *coef, int with_p, const int *pblk, double t)
+{
+    int j, s, l;
+    memset(q->touched, 0, sizeof(q->touched));
+    for (j = 0; j < q->nact; ++j) {
+        if (coef[j] == 0.0) continue;
+        for (s = 0; s < 2; ++s) {
+            const int b = q->wblk[2 * j + s];
+            const double *w = q->w + (size_t)(2 * j + s) * QS_NBLK;
+            double *x;
+            if (b < 0) continue;
+            x = q->z + QS_VO(b);
+            if (!q->touched[b]) memset(x, 0, sizeof(double) * (size_t)QS_NBLKR(b));
+            q->touched[b] = 1;
+            for (l = 0; l < QS_NBLKR(b); ++l) x[l] += coef[j] * w[l];
+        }
+    }
+    for (s = 0; with_p && s < 2; ++s) {
+        const int b = pblk[s];
+        double *x;
+        if (b < 0) continue;
+        x = q->z + QS_VO(b);
+        if (!q->touched[b]) memset(x, 0, sizeof(double) * (size_t)QS_NBLKR(b));
+        q->touched[b] = 1;
+        for (l = 0; l < QS_NBLKR(b); ++l) x[l] -= q->wp[s * QS_NBLK + l];
+    }
+    for (j = 0; j < QS_M; ++j) {
+        if (!q->touched[j]) continue;
+        for (l = 0; l < QS_NBLKR(j); ++l) q->x[QS_VO(j) + l] += t * q->z[QS_VO(j) + l];
+    }
+}
+
+/* Equality-constrained optimum on the working set from x0 = -H^-1 g: S u = C_W x0 - beta_W,
+ * x = x0 - sum u_j w_j; drops the most negative multiplier until none is left. */
+static int qs_eqp(QS *q, const qs_model *md, const double *g, const double *b,
+                  const double *lb, const double *ub)
+{
+    double *bw = q->v;
+    int k;
+    qs_newton(q, md, g);
+    qs_rows_times(q, md, q->x, NULL, 0.0);
+    for (k = 0; k < q->nact; ++k) bw[k] = qs_excess(q, q->active[k], b, lb, ub);
+    for (;;) {
+        int kmin = -1;
+        qs_fwd(q, bw, q->y);
+        memcpy(q->u, q->y, sizeof(double) * q->nact);
+        qs_bwd(q, q->u);
+        for (k = 0; k < q->nact; ++k)
+            if (q->u[k] < 0.0 && (kmin < 0 || q->u[k] < q->u[kmin])) kmin = k;
+        if (kmin < 0) break;
+        if (q->iter >= q->max_iter) return TURNING_OBSERVER_QP_MAX_ITER;
+        ++q->iter;
+        qs_drop(q, kmin, bw);
+    }
+    for (k = 0; k < q->nact; ++k) q->r[k] = -q->u[k];
+    qs_move(q, q->r, 0, NULL, 1.0);
+    return TURNING_OBSERVER_OK;
+}
+
+/* The norm of row r's normal (computed once, when first needed: anrm < 0 means not yet). */
+static double qs_row_norm(QS *q, const qs_model *md, int r)
+{
+    if (q->anrm[r] < 0.0) {
+        qs_normal(q, md, 2 * QS_NV + r, q->cp);
+        q->anrm[r] = sqrt(qs_dot(q->cp, q->cp, 2 * QS_NBLK));
+    }
+    return q->anrm[r];
+}
+
+/* Most violated inactive constraint (violation scaled by the normal's norm), or -1. A row's
+ * norm is only needed once it exceeds b by more than feas_tol |b|. */
+static int qs_most_violated(QS *q, const qs_model *md, const double *b, const double *lb,
+                            const double *ub, double *excess)
+{
+    double best = 0.0;
+    int i, p = -1;
+    for (i = 0; lb && i < QS_NV; ++i) {   /* lower bounds, upper bounds, rows: turning_observer_qp's order */
+        const double e = lb[i] - q->x[i];
+        if (e > best && e > q->feas_tol * (1.0 + fabs(lb[i])) && fabs(lb[i]) < TURNING_OBSERVER_QP_INF &&
+            q->pos[i] < 0) {
+            best = e;
+            p = i;
+        }
+    }
+    for (i = 0; ub && i < QS_NV; ++i) {
+        const double e = q->x[i] - ub[i];
+        if (e > best && e > q->feas_tol * (1.0 + fabs(ub[i])) && fabs(ub[i]) < TURNING_OBSERVER_QP_INF &&
+            q->pos[QS_NV + i] < 0) {
+            best = e;
+            p = QS_NV + i;
+        }
+    }
+    for (i = 0; i < q->nrow; ++i) {
+        const double e = q->ax[i] - b[i];
+        double v, nrm;
+        if (!(e > q->feas_tol * fabs(b[i])) || b[i] >= TURNING_OBSERVER_QP_INF) continue;
+        nrm = qs_row_norm(q, md, i);
+        if (!(e > q->feas_tol * (nrm + fabs(b[i])))) continue;
+        if (q->pos[2 * QS_NV + i] >= 0) continue;
+        v = nrm > 0.0 ? e / nrm : HUGE_VAL;
+        if (v > best) {
+            best = v;
+            p = 2 * QS_NV + i;
+        }
+    }
+    if (p >= 0) *excess = qs_excess(q, p, b, lb, ub);
+    return p;
+}
+
+/* Blocking working constraint of the dual step r (smallest u_k / r_k over r_k > 0), or -1. */
+static int qs_blocking(QS const *q, double *t1)
+{
+    double rmax = 0.0;
+    int k, kb = -1;
+    for (k = 0; k < q->nact; ++k)
+        if (fabs(q->r[k]) > rmax) rmax = fabs(q->r[k]);
+    for (k = 0; k < q->nact; ++k) {
+        if (!(q->r[k] > qs_blk_tol * rmax)) continue;
+        if (kb < 0 || q->u[k] / q->r[k] < *t1) {
+            kb = k;
+            *t1 = q->u[k] / q->r[k];
+        }
+    }
+    return kb;
+}
+
+/* GI step 2 for the violated constraint p (excess > 0): partial steps, each dropping the
+ * blocking constraint, until a full step makes p active. */
+static int qs_add_step(QS *q, const qs_model *md, int p, double excess)
+{
+    int blk[2];
+    const double sigma = qs_load(q, md, p, blk);
+    double up = 0.0;
+    qs_couplings(q, blk);
+    for (;;) {
+        double t1 = 0.0, t, delta2;
+        int kb, k, full, dep;
+        qs_fwd(q, q->v, q->y);
+        delta2 = sigma - qs_dot(q->y, q->y, q->nact);
+        dep = !(delta2 > q->dep_tol * q->dep_tol * sigma);
+        memcpy(q->r, q->y, sizeof(double) * q->nact);
+        qs_bwd(q, q->r);
+        kb = qs_blocking(q, &t1);
+        if (dep && kb < 0) return TURNING_OBSERVER_QP_INFEASIBLE;
+        if (q->iter >= q->max_iter) return TURNING_OBSERVER_QP_MAX_ITER;
+        ++q->iter;
+        t = dep ? t1 : excess / delta2;
+        full = !dep && (kb < 0 || t <= t1);
+        if (!full) t = t1;
+        if (full && q->nact == QS_NW) return TURNING_OBSERVER_QP_MAX_ITER;   /* the working set is full */
+        for (k = 0; k < q->nact; ++k) {
+            q->u[k] -= t * q->r[k];
+            if (q->u[k] < 0.0) q->u[k] = 0.0;
+        }
+        up += t;
+        if (!dep) {
+            qs_move(q, q->r, 1, blk, t);
+            qs_rows_times(q, md, q->z, q->touched, t);
+            excess -= t * delta2;
+        }
+        if (full) {
+            qs_append(q, p, blk, q->y, sqrt(delta2), up);
+            return TURNING_OBSERVER_OK;
+        }
+        q->u[kb] = 0.0;
+        qs_drop(q, kb, q->v);
+    }
+}
+
+/* GI step 1: add the most violated constraint until none is; row'x is recomputed from scratch
+ * once at the end to confirm (the incremental update drifts by rounding). */
+static int qs_gi(QS *q, const qs_model *md, const double *b, const double *lb,
+                 const double *ub)
+{
+    int fresh = 1;
+    qs_rows_times(q, md, q->x, NULL, 0.0);
+    for (;;) {
+        double excess = 0.0;
+        const int p = qs_most_violated(q, md, b, lb, ub, &excess);
+        int st;
+        if (p < 0) {
+            if (fresh) return TURNING_OBSERVER_OK;
+            qs_rows_times(q, md, q->x, NULL, 0.0);
+            fresh = 1;
+            continue;
+        }
+        st = qs_add_step(q, md, p, excess);
+        if (st != TURNING_OBSERVER_OK) return st;
+        fresh = 0;
+    }
+}
+
+/* ---------------------------------------------------------------- entry points */
+
+/* Settings as turning_observer_qp_init's; no rows, not factored. */
+static void QS_FN(init)(QS *q)
+{
+    q->nrow = 0;
+    q->nact = 0;
+    q->iter = 0;
+    q->factored = 0;
+    q->max_iter = 10 * (QS_NV + QS_NR);
+    q->feas_tol = 1e-9;
+    q->dep_tol = 1e-10;
+}
+
+/* Riccati factors of each robot's block of H; clears the working set.
+ * TURNING_OBSERVER_OK, TURNING_OBSERVER_QP_NOT_CONVEX (a pivot of R + B'PB below 1e-14 of its diagonal), TURNING_OBSERVER_QP_BAD_INPUT
+ * (a model number not finite). */
+static int QS_FN(factor)(QS *q, const qs_model *md)
+{
+    int i, k, l;
+    q->factored = 0;
+    q->nact = 0;
+    for (i = 0; i < QS_M * QS_N * QS_NX * QS_NX; ++i)
+        if (!isfinite(md->A[i])) return TURNING_OBSERVER_QP_BAD_INPUT;
+    for (i = 0; i < QS_M; ++i)   /* robot i's part of each slot of B */
+        for (k = 0; k < QS_N; ++k)
+            for (l = 0; l < QS_NX * QS_NUR(i); ++l)
+                if (!isfinite(QS_B(md, i, k)[l])) return TURNING_OBSERVER_QP_BAD_INPUT;
+    for (i = 0; i < QS_M * QS_N * QS_NX; ++i)
+        if (!isfinite(md->W[i])) return TURNING_OBSERVER_QP_BAD_INPUT;
+    for (i = 0; i < QS_M; ++i)
+        if (qs_riccati(q, md, i) != 0) return TURNING_OBSERVER_QP_NOT_CONVEX;
+    for (i = 0; i < QS_CODES; ++i) q->pos[i] = -1;
+    q->factored = 1;
+    return TURNING_OBSERVER_OK;
+}
+
+/* Adds working[0..nw) to the factorisation of the working set; codes out of range,
+ * duplicate, contradictory or linearly dependent on those already added are skipped, and so
+ * are those beyond the capacity QS_NW. TURNING_OBSERVER_OK, TURNING_OBSERVER_QP_BAD_INPUT (not factored). */
+static int QS_FN(warm)(QS *q, const qs_model *md, int nw, const int *working)
+{
+    int k;
+    if (!q->factored) return TURNING_OBSERVER_QP_BAD_INPUT;
+    for (k = 0; k < nw && q->nact < QS_NW; ++k) {
+        const int c = working[k];
+        int blk[2];
+        double sigma, delta2;
+        if (c < 0 || c >= 2 * QS_NV + q->nrow || q->pos[c] >= 0) continue;
+        if (c < 2 * QS_NV && q->pos[c < QS_NV ? c + QS_NV : c - QS_NV] >= 0) continue;
+        sigma = qs_load(q, md, c, blk);
+        qs_couplings(q, blk);
+        qs_fwd(q, q->v, q->y);
+        delta2 = sigma - qs_dot(q->y, q->y, q->nact);
+        if (delta2 > q->dep_tol * q->dep_tol * sigma) qs_append(q, c, blk, q->y, sqrt(delta2), 0.0);
+    }
+    return TURNING_OBSERVER_OK;
+}
+
+/* Solves from the current working set (lb, ub may be NULL). With TURNING_OBSERVER_OK x, u and active are
+ * the solution; otherwise x is the last iterate and the working set stays consistent.
+ * TURNING_OBSERVER_OK, TURNING_OBSERVER_QP_INFEASIBLE, TURNING_OBSERVER_QP_MAX_ITER, TURNING_OBSERVER_QP_BAD_INPUT (not factored, NaN data). */
+static int QS_FN(solve)(QS *q, const qs_model *md, const double *g,
+                        const double *b, const double *lb, const double *ub)
+{
+    int k, st;
+    q->iter = 0;
+    if (!q->factored) return TURNING_OBSERVER_QP_BAD_INPUT;
+    for (k = 0; k < QS_NV; ++k)
+        if (!isfinite(g[k]) || (lb && isnan(lb[k])) || (ub && isnan(ub[k]))) return TURNING_OBSERVER_QP_BAD_INPUT;
+    for (k = 0; k < q->nrow; ++k)
+        if (isnan(b[k])) return TURNING_OBSERVER_QP_BAD_INPUT;
+    for (k = q->nact - 1; k >= 0; --k)
+        if (!qs_present(q->active[k], b, lb, ub)) qs_drop(q, k, NULL);
+    st = qs_eqp(q, md, g, b, lb, ub);
+    if (st == TURNING_OBSERVER_OK) st = qs_gi(q, md, b, lb, ub);
+    return st;
+}
+
+/* 0.5 y'Hy: the states y drives and the weights. */
+static double QS_FN(half_quad)(QS *q, const qs_model *md, const double *y)
+{
+    double s = 0.0;
+    int i, k, a;
+    for (i = 0; i < QS_M; ++i) {
+        const double *yi = y + QS_VO(i), *R = QS_R(md, i);
+        qs_response(md, i, yi, q->dX);
+        for (k = 1; k <= QS_N; ++k)
+            for (a = 0; a < QS_NX; ++a) s += QS_W(md, i, k)[a] * q->dX[(k - 1) * QS_NX + a] * q->dX[(k - 1) * QS_NX + a];
+        for (k = 0; k < QS_NBLKR(i); ++k) s += R[k % QS_NUR(i)] * yi[k] * yi[k];
+    }
+    return 0.5 * s;
+}
+
+#undef QS_NBLK
+#undef QS_CODES
+#undef QS_A
+#undef QS_B
+#undef QS_W
+#undef QS_R

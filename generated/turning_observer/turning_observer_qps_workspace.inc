@@ -1,0 +1,53 @@
+/* The structured QP's state (turning_observer_qps.inc), for the dimensions the including header defines:
+ *   TURNING_OBSERVER_QS_TYPE  the struct's tag;  TURNING_OBSERVER_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
+ *                of a robot, stages;  TURNING_OBSERVER_QS_NV  variables (the robots' own speeds times N)
+ *   TURNING_OBSERVER_QS_NR    capacity of live rows;  TURNING_OBSERVER_QS_NW  capacity of the working set
+ * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (turning_observer_qps.inc); robot-stage
+ * slots (lq, qux) and the normals' slots (w, cp, wp) have the strides of the most speeds. A live
+ * row r acts on robot ra[r] (and rb[r] >= 0) through the states of stage rk[r]:
+ * row'x = ja' dX_a + jb' dX_b, dX the robot's linearised states driven by its speeds. */
+#define TURNING_OBSERVER_QS_NBLK_ (TURNING_OBSERVER_QS_N * TURNING_OBSERVER_QS_NU)
+#define TURNING_OBSERVER_QS_NV_ TURNING_OBSERVER_QS_NV
+
+struct TURNING_OBSERVER_QS_TYPE {
+    /* live rows (set by the owner; anrm[r] = -1 for a new row) */
+    int nrow;
+    int ra[TURNING_OBSERVER_QS_NR], rb[TURNING_OBSERVER_QS_NR], rk[TURNING_OBSERVER_QS_NR];
+    double ja[TURNING_OBSERVER_QS_NR * TURNING_OBSERVER_QS_NX], jb[TURNING_OBSERVER_QS_NR * TURNING_OBSERVER_QS_NX];
+    double anrm[TURNING_OBSERVER_QS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
+    double ax[TURNING_OBSERVER_QS_NR];      /* row'x at the iterate */
+    /* results */
+    double x[TURNING_OBSERVER_QS_NV_];
+    double u[TURNING_OBSERVER_QS_NW];       /* multipliers by working position */
+    int active[TURNING_OBSERVER_QS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
+    int nact;
+    int iter;                  /* add/drop steps of the last solve */
+    /* settings */
+    int max_iter;
+    double feas_tol, dep_tol;
+    /* private */
+    int factored;
+    int pos[2 * TURNING_OBSERVER_QS_NV_ + TURNING_OBSERVER_QS_NR];      /* working position of a code, or -1 */
+    double lq[TURNING_OBSERVER_QS_M * TURNING_OBSERVER_QS_N * TURNING_OBSERVER_QS_NU * TURNING_OBSERVER_QS_NU];   /* Riccati: factors of R + B'PB */
+    double qux[TURNING_OBSERVER_QS_M * TURNING_OBSERVER_QS_N * TURNING_OBSERVER_QS_NU * TURNING_OBSERVER_QS_NX];  /* ... and B'PA, per robot, stage */
+    double L[TURNING_OBSERVER_QS_NW * TURNING_OBSERVER_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
+    double w[TURNING_OBSERVER_QS_NW * 2 * TURNING_OBSERVER_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
+    int wblk[TURNING_OBSERVER_QS_NW * 2];                  /* those blocks (-1: none) */
+    double cp[2 * TURNING_OBSERVER_QS_NBLK_], wp[2 * TURNING_OBSERVER_QS_NBLK_];   /* normal and H^-1 normal being added */
+    double v[TURNING_OBSERVER_QS_NW], r[TURNING_OBSERVER_QS_NW], y[TURNING_OBSERVER_QS_NW];      /* scratch of the working set */
+    double z[TURNING_OBSERVER_QS_NV_];                     /* primal step */
+    double dX[TURNING_OBSERVER_QS_M * TURNING_OBSERVER_QS_N * TURNING_OBSERVER_QS_NX];   /* state responses of x (or of the step) */
+    unsigned char touched[TURNING_OBSERVER_QS_M];          /* blocks a step changed */
+};
+
+#undef TURNING_OBSERVER_QS_NBLK_
+#undef TURNING_OBSERVER_QS_NV_
+#undef TURNING_OBSERVER_QS_TYPE
+#undef TURNING_OBSERVER_QS_M
+#undef TURNING_OBSERVER_QS_NX
+#undef TURNING_OBSERVER_QS_NU
+#undef TURNING_OBSERVER_QS_NV
+#undef TURNING_OBSERVER_QS_N
+#undef TURNING_OBSERVER_QS_NR
+#undef TURNING_OBSERVER_QS_NW

@@ -1,0 +1,49 @@
+/* The station's own state (besides its robots' estimators and its NMPC), for the dimensions the
+ * including header defines:
+ *   TURNING_OBSERVER_WS_TYPE     the struct's tag
+ *   TURNING_OBSERVER_WS_M, TURNING_OBSERVER_WS_NX, TURNING_OBSERVER_WS_NU   robots, the team's states, the most speeds of a robot
+ *   TURNING_OBSERVER_WS_MNU      the NMPC's team controls (each robot's own speeds)
+ *   TURNING_OBSERVER_WS_NCS      collision rows per stage
+ * Included once by the station's generated header; the parameters are undefined at the end. */
+struct TURNING_OBSERVER_WS_TYPE {
+    int estimate;              /* TURNING_OBSERVER_ESTIMATE_* */
+    int control;               /* TURNING_OBSERVER_CONTROL_* */
+    int planned;               /* the NMPC has a plan */
+    int replan_pending;        /* a heading jumped: the prepare makes a new plan */
+    int stepped;               /* a step was made (at core.t): the next must be later */
+    double t;                  /* time of the last step */
+    double x[TURNING_OBSERVER_WS_M * TURNING_OBSERVER_WS_NX];              /* the team's estimate */
+    double P[TURNING_OBSERVER_WS_M * TURNING_OBSERVER_WS_NX * TURNING_OBSERVER_WS_NX];  /* each robot's covariance */
+    int has_covariance;        /* P belongs to x (estimators, or given with external states) */
+    double u[TURNING_OBSERVER_WS_M * TURNING_OBSERVER_WS_NU];              /* the commands of the last step */
+    double un[TURNING_OBSERVER_WS_MNU];                       /* ... as the NMPC's team controls */
+    double row_distance[TURNING_OBSERVER_WS_NCS + 1];         /* distances the collision rows keep */
+    double plan[TURNING_OBSERVER_WS_M * TURNING_OBSERVER_WS_NX];           /* scratch: the plan's predicted state */
+    /* settings */
+    double margin_sigmas;      /* standard deviations of an estimated distance kept in addition */
+    double max_margin;         /* m, at most */
+    double replan_heading_jump;   /* rad: a heading this far from the plan's restarts it */
+    /* the last step's statuses and counters since init */
+    int estimator_status[TURNING_OBSERVER_WS_M];
+    int control_status;
+    int prepare_status;
+    int replans;
+    int turn_restarts;         /* robots' plans replaced by a turn (restart_turns) */
+    int control_failures;
+    int estimator_failures;
+    int capped_samples;        /* samples whose NMPC feedback the budget's cap ended */
+    int capped_run;            /* ... in a row, up to the last step */
+    int longest_capped_run;
+    /* seconds spent: in the last step and prepare, and in their parts */
+    double step_time, prepare_time;
+    double estimator_feedback_time[TURNING_OBSERVER_WS_M], estimator_preparation_time[TURNING_OBSERVER_WS_M];
+    double control_time;       /* the NMPC's feedback, with any replan's initialise + preparation */
+    double nmpc_preparation_time;   /* shift, margins, preparation */
+};
+
+#undef TURNING_OBSERVER_WS_TYPE
+#undef TURNING_OBSERVER_WS_M
+#undef TURNING_OBSERVER_WS_NX
+#undef TURNING_OBSERVER_WS_NU
+#undef TURNING_OBSERVER_WS_MNU
+#undef TURNING_OBSERVER_WS_NCS
