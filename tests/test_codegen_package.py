@@ -28,8 +28,8 @@ def test_same_spec_gives_identical_files(tmp_path):
     path = str(EXAMPLES / "paper_sim.yaml")
     write_package(generate(spec, path), a)
     write_package(generate(load_spec(path), path), b)
-    names = sorted(p.name for p in a.iterdir())
-    assert names == sorted(p.name for p in b.iterdir())
+    names = sorted(p.relative_to(a).as_posix() for p in a.rglob("*") if p.is_file())
+    assert names == sorted(p.relative_to(b).as_posix() for p in b.rglob("*") if p.is_file())
     for n in names:
         assert (a / n).read_bytes() == (b / n).read_bytes(), n
 
@@ -129,9 +129,11 @@ def test_generated_directory_is_up_to_date(example):
     files = generate(spec, f"examples/{example}.yaml")
     committed = ROOT / "generated" / spec.name
     assert committed.is_dir(), "run `make regen`"
-    present = {p.name for p in committed.iterdir() if p.is_file() and p.suffix in
-               (".c", ".h", ".inc", ".txt", ".md", "") and not p.name.endswith((".o", ".a"))
-               and not p.name.endswith("_example")}
+    present = {p.relative_to(committed).as_posix() for p in committed.rglob("*")
+               if p.is_file() and p.suffix in (".c", ".h", ".inc", ".txt", ".md", ".ld",
+                                               ".cmake", "")
+               and not p.name.endswith((".o", ".a", "_example"))
+               and p.relative_to(committed).parts[0] != "build"}
     assert present == set(files), "generated/ is stale: run `make regen`"
     for name, text in files.items():
         assert (committed / name).read_text() == text, f"{name} is stale: run `make regen`"

@@ -3,6 +3,9 @@
 #
 #   cmake -S . -B build && cmake --build build             the library and the example
 #   cmake --install build --prefix PREFIX                  headers, library, CMake package
+#   cmake -S . -B build-TARGET -DCMAKE_TOOLCHAIN_FILE=cmake/TARGET.cmake   another target:
+#       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
+#   -DFOUR_TURNING_TIMER=hosted|systick|external       the solvers' clock (four_turning_timer.h)
 #
 # A robot program links it either way:
 #   add_subdirectory(path/to/four_turning)                   or   find_package(four_turning REQUIRED)
@@ -48,12 +51,46 @@ target_include_directories(four_turning PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/four_turning>)
 find_library(FOUR_TURNING_MATH_LIBRARY m)
-if(FOUR_TURNING_MATH_LIBRARY)
+if(FOUR_TURNING_MATH_LIBRARY OR CMAKE_CROSSCOMPILING)
     target_link_libraries(four_turning PUBLIC m)
 endif()
 
+# the target: a toolchain file of cmake/ names it (MRSGEN_TARGET) and its machine flags, which
+# every object and link of the library's users must share (the CPU and its float ABI)
+if(MRSGEN_MACHINE_FLAGS)
+    target_compile_options(four_turning PUBLIC ${MRSGEN_MACHINE_FLAGS})
+    target_link_libraries(four_turning PUBLIC ${MRSGEN_MACHINE_FLAGS})
+endif()
+if(MRSGEN_TARGET MATCHES "^cortex-m")
+    set(four_turning_bare_metal ON)
+    set(four_turning_default_timer systick)
+else()
+    set(four_turning_bare_metal OFF)
+    set(four_turning_default_timer hosted)
+endif()
+set(FOUR_TURNING_TIMER ${four_turning_default_timer} CACHE STRING
+    "The solvers' clock (four_turning_timer.h): hosted, systick or external")
+if(FOUR_TURNING_TIMER STREQUAL "systick")
+    set_source_files_properties(four_turning_timer.c PROPERTIES COMPILE_DEFINITIONS FOUR_TURNING_TIMER_SYSTICK)
+elseif(FOUR_TURNING_TIMER STREQUAL "external")
+    set_source_files_properties(four_turning_timer.c PROPERTIES COMPILE_DEFINITIONS FOUR_TURNING_TIMER_EXTERNAL)
+elseif(NOT FOUR_TURNING_TIMER STREQUAL "hosted")
+    message(FATAL_ERROR "FOUR_TURNING_TIMER=${FOUR_TURNING_TIMER}: expected hosted, systick or external")
+endif()
+
 if(FOUR_TURNING_BUILD_EXAMPLE)
-    add_executable(four_turning_example main.c)
+    if(four_turning_bare_metal)
+        # the board's start-up, console and linker script (board/): four_turning_example.elf
+        set(four_turning_linker_script ${CMAKE_CURRENT_SOURCE_DIR}/board/${MRSGEN_TARGET}.ld)
+        add_executable(four_turning_example main.c board/board_cortexm.c board/board_semihosting.c board/board_format.c)
+        target_compile_definitions(four_turning_example PRIVATE FOUR_TURNING_EXAMPLE_BARE_METAL)
+        set_target_properties(four_turning_example PROPERTIES SUFFIX .elf
+                              LINK_DEPENDS ${four_turning_linker_script})
+        target_link_libraries(four_turning_example PRIVATE "-nostartfiles" "-Wl,--gc-sections"
+                              "-T${four_turning_linker_script}")
+    else()
+        add_executable(four_turning_example main.c)
+    endif()
     set_target_properties(four_turning_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(four_turning_example PRIVATE four_turning)

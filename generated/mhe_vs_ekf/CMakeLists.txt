@@ -3,6 +3,9 @@
 #
 #   cmake -S . -B build && cmake --build build             the library and the example
 #   cmake --install build --prefix PREFIX                  headers, library, CMake package
+#   cmake -S . -B build-TARGET -DCMAKE_TOOLCHAIN_FILE=cmake/TARGET.cmake   another target:
+#       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
+#   -DMHE_VS_EKF_TIMER=hosted|systick|external       the solvers' clock (mhe_vs_ekf_timer.h)
 #
 # A robot program links it either way:
 #   add_subdirectory(path/to/mhe_vs_ekf)                   or   find_package(mhe_vs_ekf REQUIRED)
@@ -45,12 +48,46 @@ target_include_directories(mhe_vs_ekf PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mhe_vs_ekf>)
 find_library(MHE_VS_EKF_MATH_LIBRARY m)
-if(MHE_VS_EKF_MATH_LIBRARY)
+if(MHE_VS_EKF_MATH_LIBRARY OR CMAKE_CROSSCOMPILING)
     target_link_libraries(mhe_vs_ekf PUBLIC m)
 endif()
 
+# the target: a toolchain file of cmake/ names it (MRSGEN_TARGET) and its machine flags, which
+# every object and link of the library's users must share (the CPU and its float ABI)
+if(MRSGEN_MACHINE_FLAGS)
+    target_compile_options(mhe_vs_ekf PUBLIC ${MRSGEN_MACHINE_FLAGS})
+    target_link_libraries(mhe_vs_ekf PUBLIC ${MRSGEN_MACHINE_FLAGS})
+endif()
+if(MRSGEN_TARGET MATCHES "^cortex-m")
+    set(mhe_vs_ekf_bare_metal ON)
+    set(mhe_vs_ekf_default_timer systick)
+else()
+    set(mhe_vs_ekf_bare_metal OFF)
+    set(mhe_vs_ekf_default_timer hosted)
+endif()
+set(MHE_VS_EKF_TIMER ${mhe_vs_ekf_default_timer} CACHE STRING
+    "The solvers' clock (mhe_vs_ekf_timer.h): hosted, systick or external")
+if(MHE_VS_EKF_TIMER STREQUAL "systick")
+    set_source_files_properties(mhe_vs_ekf_timer.c PROPERTIES COMPILE_DEFINITIONS MHE_VS_EKF_TIMER_SYSTICK)
+elseif(MHE_VS_EKF_TIMER STREQUAL "external")
+    set_source_files_properties(mhe_vs_ekf_timer.c PROPERTIES COMPILE_DEFINITIONS MHE_VS_EKF_TIMER_EXTERNAL)
+elseif(NOT MHE_VS_EKF_TIMER STREQUAL "hosted")
+    message(FATAL_ERROR "MHE_VS_EKF_TIMER=${MHE_VS_EKF_TIMER}: expected hosted, systick or external")
+endif()
+
 if(MHE_VS_EKF_BUILD_EXAMPLE)
-    add_executable(mhe_vs_ekf_example main.c)
+    if(mhe_vs_ekf_bare_metal)
+        # the board's start-up, console and linker script (board/): mhe_vs_ekf_example.elf
+        set(mhe_vs_ekf_linker_script ${CMAKE_CURRENT_SOURCE_DIR}/board/${MRSGEN_TARGET}.ld)
+        add_executable(mhe_vs_ekf_example main.c board/board_cortexm.c board/board_semihosting.c board/board_format.c)
+        target_compile_definitions(mhe_vs_ekf_example PRIVATE MHE_VS_EKF_EXAMPLE_BARE_METAL)
+        set_target_properties(mhe_vs_ekf_example PROPERTIES SUFFIX .elf
+                              LINK_DEPENDS ${mhe_vs_ekf_linker_script})
+        target_link_libraries(mhe_vs_ekf_example PRIVATE "-nostartfiles" "-Wl,--gc-sections"
+                              "-T${mhe_vs_ekf_linker_script}")
+    else()
+        add_executable(mhe_vs_ekf_example main.c)
+    endif()
     set_target_properties(mhe_vs_ekf_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(mhe_vs_ekf_example PRIVATE mhe_vs_ekf)

@@ -3,6 +3,9 @@
 #
 #   cmake -S . -B build && cmake --build build             the library and the example
 #   cmake --install build --prefix PREFIX                  headers, library, CMake package
+#   cmake -S . -B build-TARGET -DCMAKE_TOOLCHAIN_FILE=cmake/TARGET.cmake   another target:
+#       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
+#   -DMIXED_TEAM_TIMER=hosted|systick|external       the solvers' clock (mixed_team_timer.h)
 #
 # A robot program links it either way:
 #   add_subdirectory(path/to/mixed_team)                   or   find_package(mixed_team REQUIRED)
@@ -48,12 +51,46 @@ target_include_directories(mixed_team PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/mixed_team>)
 find_library(MIXED_TEAM_MATH_LIBRARY m)
-if(MIXED_TEAM_MATH_LIBRARY)
+if(MIXED_TEAM_MATH_LIBRARY OR CMAKE_CROSSCOMPILING)
     target_link_libraries(mixed_team PUBLIC m)
 endif()
 
+# the target: a toolchain file of cmake/ names it (MRSGEN_TARGET) and its machine flags, which
+# every object and link of the library's users must share (the CPU and its float ABI)
+if(MRSGEN_MACHINE_FLAGS)
+    target_compile_options(mixed_team PUBLIC ${MRSGEN_MACHINE_FLAGS})
+    target_link_libraries(mixed_team PUBLIC ${MRSGEN_MACHINE_FLAGS})
+endif()
+if(MRSGEN_TARGET MATCHES "^cortex-m")
+    set(mixed_team_bare_metal ON)
+    set(mixed_team_default_timer systick)
+else()
+    set(mixed_team_bare_metal OFF)
+    set(mixed_team_default_timer hosted)
+endif()
+set(MIXED_TEAM_TIMER ${mixed_team_default_timer} CACHE STRING
+    "The solvers' clock (mixed_team_timer.h): hosted, systick or external")
+if(MIXED_TEAM_TIMER STREQUAL "systick")
+    set_source_files_properties(mixed_team_timer.c PROPERTIES COMPILE_DEFINITIONS MIXED_TEAM_TIMER_SYSTICK)
+elseif(MIXED_TEAM_TIMER STREQUAL "external")
+    set_source_files_properties(mixed_team_timer.c PROPERTIES COMPILE_DEFINITIONS MIXED_TEAM_TIMER_EXTERNAL)
+elseif(NOT MIXED_TEAM_TIMER STREQUAL "hosted")
+    message(FATAL_ERROR "MIXED_TEAM_TIMER=${MIXED_TEAM_TIMER}: expected hosted, systick or external")
+endif()
+
 if(MIXED_TEAM_BUILD_EXAMPLE)
-    add_executable(mixed_team_example main.c)
+    if(mixed_team_bare_metal)
+        # the board's start-up, console and linker script (board/): mixed_team_example.elf
+        set(mixed_team_linker_script ${CMAKE_CURRENT_SOURCE_DIR}/board/${MRSGEN_TARGET}.ld)
+        add_executable(mixed_team_example main.c board/board_cortexm.c board/board_semihosting.c board/board_format.c)
+        target_compile_definitions(mixed_team_example PRIVATE MIXED_TEAM_EXAMPLE_BARE_METAL)
+        set_target_properties(mixed_team_example PROPERTIES SUFFIX .elf
+                              LINK_DEPENDS ${mixed_team_linker_script})
+        target_link_libraries(mixed_team_example PRIVATE "-nostartfiles" "-Wl,--gc-sections"
+                              "-T${mixed_team_linker_script}")
+    else()
+        add_executable(mixed_team_example main.c)
+    endif()
     set_target_properties(mixed_team_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(mixed_team_example PRIVATE mixed_team)

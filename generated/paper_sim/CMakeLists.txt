@@ -3,6 +3,9 @@
 #
 #   cmake -S . -B build && cmake --build build             the library and the example
 #   cmake --install build --prefix PREFIX                  headers, library, CMake package
+#   cmake -S . -B build-TARGET -DCMAKE_TOOLCHAIN_FILE=cmake/TARGET.cmake   another target:
+#       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
+#   -DPAPER_SIM_TIMER=hosted|systick|external       the solvers' clock (paper_sim_timer.h)
 #
 # A robot program links it either way:
 #   add_subdirectory(path/to/paper_sim)                   or   find_package(paper_sim REQUIRED)
@@ -45,12 +48,46 @@ target_include_directories(paper_sim PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/paper_sim>)
 find_library(PAPER_SIM_MATH_LIBRARY m)
-if(PAPER_SIM_MATH_LIBRARY)
+if(PAPER_SIM_MATH_LIBRARY OR CMAKE_CROSSCOMPILING)
     target_link_libraries(paper_sim PUBLIC m)
 endif()
 
+# the target: a toolchain file of cmake/ names it (MRSGEN_TARGET) and its machine flags, which
+# every object and link of the library's users must share (the CPU and its float ABI)
+if(MRSGEN_MACHINE_FLAGS)
+    target_compile_options(paper_sim PUBLIC ${MRSGEN_MACHINE_FLAGS})
+    target_link_libraries(paper_sim PUBLIC ${MRSGEN_MACHINE_FLAGS})
+endif()
+if(MRSGEN_TARGET MATCHES "^cortex-m")
+    set(paper_sim_bare_metal ON)
+    set(paper_sim_default_timer systick)
+else()
+    set(paper_sim_bare_metal OFF)
+    set(paper_sim_default_timer hosted)
+endif()
+set(PAPER_SIM_TIMER ${paper_sim_default_timer} CACHE STRING
+    "The solvers' clock (paper_sim_timer.h): hosted, systick or external")
+if(PAPER_SIM_TIMER STREQUAL "systick")
+    set_source_files_properties(paper_sim_timer.c PROPERTIES COMPILE_DEFINITIONS PAPER_SIM_TIMER_SYSTICK)
+elseif(PAPER_SIM_TIMER STREQUAL "external")
+    set_source_files_properties(paper_sim_timer.c PROPERTIES COMPILE_DEFINITIONS PAPER_SIM_TIMER_EXTERNAL)
+elseif(NOT PAPER_SIM_TIMER STREQUAL "hosted")
+    message(FATAL_ERROR "PAPER_SIM_TIMER=${PAPER_SIM_TIMER}: expected hosted, systick or external")
+endif()
+
 if(PAPER_SIM_BUILD_EXAMPLE)
-    add_executable(paper_sim_example main.c)
+    if(paper_sim_bare_metal)
+        # the board's start-up, console and linker script (board/): paper_sim_example.elf
+        set(paper_sim_linker_script ${CMAKE_CURRENT_SOURCE_DIR}/board/${MRSGEN_TARGET}.ld)
+        add_executable(paper_sim_example main.c board/board_cortexm.c board/board_semihosting.c board/board_format.c)
+        target_compile_definitions(paper_sim_example PRIVATE PAPER_SIM_EXAMPLE_BARE_METAL)
+        set_target_properties(paper_sim_example PROPERTIES SUFFIX .elf
+                              LINK_DEPENDS ${paper_sim_linker_script})
+        target_link_libraries(paper_sim_example PRIVATE "-nostartfiles" "-Wl,--gc-sections"
+                              "-T${paper_sim_linker_script}")
+    else()
+        add_executable(paper_sim_example main.c)
+    endif()
     set_target_properties(paper_sim_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(paper_sim_example PRIVATE paper_sim)

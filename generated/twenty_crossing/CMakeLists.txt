@@ -3,6 +3,9 @@
 #
 #   cmake -S . -B build && cmake --build build             the library and the example
 #   cmake --install build --prefix PREFIX                  headers, library, CMake package
+#   cmake -S . -B build-TARGET -DCMAKE_TOOLCHAIN_FILE=cmake/TARGET.cmake   another target:
+#       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
+#   -DTWENTY_CROSSING_TIMER=hosted|systick|external       the solvers' clock (twenty_crossing_timer.h)
 #
 # A robot program links it either way:
 #   add_subdirectory(path/to/twenty_crossing)                   or   find_package(twenty_crossing REQUIRED)
@@ -96,12 +99,46 @@ target_include_directories(twenty_crossing PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/twenty_crossing>)
 find_library(TWENTY_CROSSING_MATH_LIBRARY m)
-if(TWENTY_CROSSING_MATH_LIBRARY)
+if(TWENTY_CROSSING_MATH_LIBRARY OR CMAKE_CROSSCOMPILING)
     target_link_libraries(twenty_crossing PUBLIC m)
 endif()
 
+# the target: a toolchain file of cmake/ names it (MRSGEN_TARGET) and its machine flags, which
+# every object and link of the library's users must share (the CPU and its float ABI)
+if(MRSGEN_MACHINE_FLAGS)
+    target_compile_options(twenty_crossing PUBLIC ${MRSGEN_MACHINE_FLAGS})
+    target_link_libraries(twenty_crossing PUBLIC ${MRSGEN_MACHINE_FLAGS})
+endif()
+if(MRSGEN_TARGET MATCHES "^cortex-m")
+    set(twenty_crossing_bare_metal ON)
+    set(twenty_crossing_default_timer systick)
+else()
+    set(twenty_crossing_bare_metal OFF)
+    set(twenty_crossing_default_timer hosted)
+endif()
+set(TWENTY_CROSSING_TIMER ${twenty_crossing_default_timer} CACHE STRING
+    "The solvers' clock (twenty_crossing_timer.h): hosted, systick or external")
+if(TWENTY_CROSSING_TIMER STREQUAL "systick")
+    set_source_files_properties(twenty_crossing_timer.c PROPERTIES COMPILE_DEFINITIONS TWENTY_CROSSING_TIMER_SYSTICK)
+elseif(TWENTY_CROSSING_TIMER STREQUAL "external")
+    set_source_files_properties(twenty_crossing_timer.c PROPERTIES COMPILE_DEFINITIONS TWENTY_CROSSING_TIMER_EXTERNAL)
+elseif(NOT TWENTY_CROSSING_TIMER STREQUAL "hosted")
+    message(FATAL_ERROR "TWENTY_CROSSING_TIMER=${TWENTY_CROSSING_TIMER}: expected hosted, systick or external")
+endif()
+
 if(TWENTY_CROSSING_BUILD_EXAMPLE)
-    add_executable(twenty_crossing_example main.c)
+    if(twenty_crossing_bare_metal)
+        # the board's start-up, console and linker script (board/): twenty_crossing_example.elf
+        set(twenty_crossing_linker_script ${CMAKE_CURRENT_SOURCE_DIR}/board/${MRSGEN_TARGET}.ld)
+        add_executable(twenty_crossing_example main.c board/board_cortexm.c board/board_semihosting.c board/board_format.c)
+        target_compile_definitions(twenty_crossing_example PRIVATE TWENTY_CROSSING_EXAMPLE_BARE_METAL)
+        set_target_properties(twenty_crossing_example PROPERTIES SUFFIX .elf
+                              LINK_DEPENDS ${twenty_crossing_linker_script})
+        target_link_libraries(twenty_crossing_example PRIVATE "-nostartfiles" "-Wl,--gc-sections"
+                              "-T${twenty_crossing_linker_script}")
+    else()
+        add_executable(twenty_crossing_example main.c)
+    endif()
     set_target_properties(twenty_crossing_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(twenty_crossing_example PRIVATE twenty_crossing)

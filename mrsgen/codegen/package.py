@@ -7,10 +7,12 @@ from __future__ import annotations
 import os
 import shutil
 import tempfile
+from collections.abc import Callable
 from pathlib import Path
 
 RUNTIME_PREFIX = "mrs_"
 RUNTIME_SUFFIXES = (".c", ".h", ".inc")
+BOARD_DIR = "board"
 
 
 def resource_dir(name: str) -> Path:
@@ -33,14 +35,28 @@ def runtime_files(prefix: str) -> dict[str, str]:
     return out
 
 
-def write_package(files: dict[str, str], out_dir: Path) -> list[Path]:
-    """Replace out_dir by exactly these files; a failure leaves the old directory as it was."""
+def board_files() -> dict[str, str]:
+    """c_runtime/board/ as board/: the bare-metal example's start-up, console and formatting
+    (linked into the example program only, never into the library; copied as they are)."""
+    return {f"{BOARD_DIR}/{p.name}": p.read_text(encoding="utf-8")
+            for p in sorted((resource_dir("c_runtime") / BOARD_DIR).glob("*"))
+            if p.suffix in (".c", ".h")}
+
+
+def write_package(files: dict[str, str], out_dir: Path,
+                  before: Callable[[Path], None] | None = None) -> list[Path]:
+    """Replace out_dir by exactly these files; a failure leaves the old directory as it was.
+    `before(staging_dir)` runs on the complete new package before it takes out_dir's place (a
+    build: what it makes moves in with the package, and if it fails nothing moves)."""
     out_dir = Path(out_dir)
     out_dir.parent.mkdir(parents=True, exist_ok=True)
     tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.", dir=out_dir.parent))
     try:
         for name, text in sorted(files.items()):
+            (tmp / name).parent.mkdir(parents=True, exist_ok=True)
             (tmp / name).write_text(text, encoding="utf-8")
+        if before is not None:
+            before(tmp)
         if out_dir.exists():
             old = out_dir.with_name(f".{out_dir.name}.old")
             shutil.rmtree(old, ignore_errors=True)

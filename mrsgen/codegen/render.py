@@ -13,7 +13,8 @@ from ..problems.example import example_problem
 from ..spec import Spec
 from .cfunctions import c_double, emit_function
 from .measured import measured_lines
-from .package import resource_dir, runtime_files
+from .package import board_files, resource_dir, runtime_files
+from .targets import BARE_METAL_LINK, BOARD_SOURCES, DEFAULT_CFLAGS, TARGETS, compile_flags
 
 #: the files each solver's template may render, by suffix of the solver's prefix
 SOLVER_FILES = (".h", ".c", "_functions.h")
@@ -36,6 +37,7 @@ def _environment() -> jinja2.Environment:
     env.filters["cfunction"] = lambda f: emit_function(f.function, f.c_name, list(f.args),
                                                       list(f.results))
     env.globals["P_of"] = lambda p: p.prefix.upper()
+    env.globals["compile_flags"] = compile_flags
     env.globals["zip"] = zip
     return env
 
@@ -59,8 +61,18 @@ def generate(spec: Spec, source: str = "spec") -> dict[str, str]:
     headers = sorted(n for n in files if n.endswith(".h"))
     # what an install puts beside the headers: the workspace layouts they include
     installed = headers + sorted(n for n in files if n.endswith("_workspace.inc"))
+    targets = list(TARGETS.values())
     ctx = {**common, "problems": problems, "sources": sources, "headers": headers,
-           "installed_headers": installed, "name": spec.name, "ex": example_problem(spec)}
+           "installed_headers": installed, "name": spec.name, "ex": example_problem(spec),
+           "targets": targets, "board_sources": BOARD_SOURCES,
+           "bare_metal_link": BARE_METAL_LINK, "default_cflags": DEFAULT_CFLAGS}
     for name, template in PACKAGE_FILES:
         files[name] = env.get_template(template).render(ctx)
+    files.update(board_files())
+    for t in targets:   # per target: its linker script (a board), its CMake toolchain file
+        if t.bare_metal:
+            files[f"board/{t.name}.ld"] = env.get_template("board.ld.j2").render({**ctx, "t": t})
+        if t.cross:
+            files[f"cmake/{t.name}.cmake"] = env.get_template("toolchain.cmake.j2").render(
+                {**ctx, "t": t, "flags": compile_flags(t)})
     return files

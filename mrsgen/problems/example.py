@@ -36,8 +36,7 @@ class ExampleProblem:
     angle_mask: tuple[int, ...]             # M x NY: 1 where a measurement is an angle
     positions: tuple[int, ...]              # state indices of the position
     heading: int                            # state index of the heading
-    skip_s: float                           # estimation figures from this time on
-    steady_s: float                         # tracking figures from this time on
+    skip_limit_s: float                     # estimation figures from min(this, end / 2) on
     pair_distance: float                    # 2 rc (0 without collision rows)
     observer_distance: float                # rc + rp
     default_estimate: str                   # "mhe" or "ekf": the spec's estimator
@@ -57,7 +56,6 @@ def example_problem(spec: Spec) -> ExampleProblem:
                     layout.ny_max)
     col = spec.controller.collision
     steps = spec.steps
-    end = steps * spec.dt
     return ExampleProblem(
         name=spec.name, robots=tuple(m.name for m in models),
         ekf_prefixes=tuple(f"{spec.name}_{m.name}_ekf" for m in models),
@@ -67,7 +65,7 @@ def example_problem(spec: Spec) -> ExampleProblem:
         speed_sigma=tuple(map(float, speed.ravel())),
         observer_sigma=tuple(map(float, observer)), angle_mask=tuple(map(int, mask.ravel())),
         positions=layout.position, heading=layout.heading,
-        skip_s=min(SKIP_S, end / 2), steady_s=end * 2 / 3,   # the last third
+        skip_limit_s=SKIP_S,   # main.c: from min(SKIP_S, end / 2), tracking over the last third
         pair_distance=2 * col.robot_radius if col else 0.0,
         observer_distance=col.robot_radius + col.observer_radius if col else 0.0,
         default_estimate=spec.estimator.kind,
