@@ -95,25 +95,61 @@ def summary(spec: Spec) -> str:
 @SPEC_ARG
 @click.option("-o", "--out", "out_dir", type=click.Path(file_okay=False),
               help="Output directory (default generated/<spec name>).")
+@click.option("--target", "target_name", default=None, metavar="TARGET",
+              help="Build lib<name>.a and the example program for TARGET with the package's "
+              "Makefile: host, aarch64-linux, cortex-m7 or cortex-m4f (Debian's cross "
+              "compilers; the boards are QEMU's mps2-an500 and mps2-an386). Without it: the "
+              "shared library Python loads.")
 @_one_line_errors
-def build(spec_path: str, out_dir: str | None) -> None:
+def build(spec_path: str, out_dir: str | None, target_name: str | None) -> None:
     """Write the C package of SPEC and compile it."""
     from tqdm import tqdm
 
     from .codegen import build_shared, generate, write_package
+    from .codegen.targets import TargetError, missing_tools, target
 
+    t = None
+    if target_name is not None:
+        try:
+            t = target(target_name)
+        except TargetError as err:
+            click.echo(f"mrsgen build: {err}", err=True)
+            sys.exit(2)
     spec = load_spec(spec_path)
-    target = Path(out_dir) if out_dir else Path("generated") / spec.name
+    destination = Path(out_dir) if out_dir else Path("generated") / spec.name
+    if t is not None:
+        _build_for_target(spec, spec_path, destination, t, missing_tools(t))
+        return
     with tqdm(total=3, desc=f"build {spec.name}", unit="stage", leave=False) as bar:
         files = generate(spec, spec_path)
         bar.update()
-        written = write_package(files, target)
+        written = write_package(files, destination)
         bar.update()
-        library = build_shared(target, spec.name)
+        library = build_shared(destination, spec.name)
         bar.update()
     for path in written:
         click.echo(f"wrote {path}")
     click.echo(f"compiled {library}")
+
+
+def _build_for_target(spec: Spec, spec_path: str, destination: Path, t, missing: str | None
+                      ) -> None:
+    """The package written and built for t, or (tools missing, a failed build) nothing."""
+    from .codegen import generate, write_package
+    from .codegen.compiler import build_target
+
+    if missing:
+        click.echo(f"mrsgen build: {missing}", err=True)
+        sys.exit(1)
+    written = write_package(generate(spec, spec_path), destination,
+                            before=lambda staging: build_target(staging, t))
+    for path in written:
+        click.echo(f"wrote {path}")
+    library = destination / ("" if t.name == "host" else f"build/{t.name}") / f"lib{spec.name}.a"
+    example = destination / t.example(spec.name)
+    click.echo(f"built {library} and {example} for {t.name}")
+    if t.name != "host":
+        click.echo(f"run: {' '.join(t.run_command(str(example)))}")
 
 
 @main.command()

@@ -50,3 +50,47 @@ def test_every_command_refuses_a_bad_spec_in_one_line(tmp_path, small_spec_data)
         assert result.exit_code == 2, (args, result.output)
         assert result.output.strip() == f"{spec}: dt: expected greater than 0, found -1"
         assert not out.exists()
+
+
+def test_build_for_a_target_builds_the_library_and_the_example(tmp_path, small_spec_data):
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    out = tmp_path / "gen"
+    result = CliRunner().invoke(main, ["build", str(spec), "--target", "host", "-o", str(out)])
+    assert result.exit_code == 0, result.output
+    assert f"built {out / 'libtiny.a'} and {out / 'tiny_example'} for host" in result.output
+    run = subprocess.run([str(out / "tiny_example"), "--steps", "5"], capture_output=True,
+                         text=True)
+    assert run.returncode == 0 and "closed loop of 5 samples" in run.stdout, run.stdout
+
+
+def test_build_refuses_an_unknown_target_in_one_line(tmp_path, small_spec_data):
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    out = tmp_path / "gen"
+    result = CliRunner().invoke(main, ["build", str(spec), "--target", "cortex-m9", "-o",
+                                       str(out)])
+    assert result.exit_code == 2
+    assert result.output.strip() == ("mrsgen build: --target: expected one of host, "
+                                     "aarch64-linux, cortex-m7, cortex-m4f, found 'cortex-m9'")
+    assert not out.exists()
+
+
+def test_build_for_a_target_without_its_compiler_names_the_package(tmp_path, small_spec_data):
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    out = tmp_path / "gen"
+    result = CliRunner().invoke(main, ["build", str(spec), "--target", "cortex-m7", "-o",
+                                       str(out)], env={"PATH": str(tmp_path / "no-tools")})
+    assert result.exit_code == 1
+    assert result.output.strip() == ("mrsgen build: target cortex-m7 needs arm-none-eabi-gcc: "
+                                     "apt-get install gcc-arm-none-eabi libnewlib-arm-none-eabi")
+    assert not out.exists()
+
+
+def test_a_failed_target_build_leaves_nothing_written(tmp_path, small_spec_data):
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    out = tmp_path / "gen"
+    result = CliRunner().invoke(main, ["build", str(spec), "--target", "host", "-o", str(out)],
+                                env={"CC": "false"})   # the package's Makefile takes $CC
+    assert result.exit_code == 1, result.output
+    assert result.output.startswith("mrsgen: make TARGET=host failed") and "\n" == \
+        result.output[-1] and result.output.count("\n") == 1
+    assert not out.exists() and not list(tmp_path.glob(".gen*"))

@@ -1,4 +1,5 @@
-"""The system C compiler: a generated package -> a shared library, cached by a content hash."""
+"""The C compilers: a generated package -> the shared library Python loads (the system cc, cached by
+a content hash), or its library and example program for a target (its Makefile, cross compilers)."""
 
 from __future__ import annotations
 
@@ -8,6 +9,8 @@ import shutil
 import subprocess
 import tempfile
 from pathlib import Path
+
+from .targets import Target
 
 STRICT_FLAGS = ("-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror")
 FAST_FLAGS = ("-O3", "-march=native")
@@ -70,3 +73,14 @@ def compile_object(source: Path, out: Path, flags: tuple[str, ...] = ("-O2",)) -
     result = subprocess.run(cmd, capture_output=True, text=True)
     if result.returncode != 0:
         raise CompileError(f"cc failed on {source}:\n{result.stderr.strip()}")
+
+
+def build_target(package_dir: Path, t: Target, what: str = "all", jobs: int = 2) -> None:
+    """`make TARGET=<t> what` in the package: its own Makefile, as a user without Python builds
+    (all: the library and the example program; lib: the library alone)."""
+    cmd = ["make", "-s", f"-j{jobs}", f"TARGET={t.name}", what]
+    result = subprocess.run(cmd, cwd=package_dir, capture_output=True, text=True)
+    if result.returncode != 0:
+        lines = result.stderr.strip().splitlines() or ["(no message)"]
+        first = next((line for line in lines if "error" in line), lines[0])
+        raise CompileError(f"make TARGET={t.name} failed: {first}\n{result.stderr.strip()}")
