@@ -259,13 +259,16 @@ def compare(spec_path: str, runs: int, workers: int, scheduler: str | None, seed
               help="Seeded noisy closed loops timed for the total per sample.")
 @click.option("--record", is_flag=True,
               help="Also write SPEC's .bench.json beside it: the worst case its headers quote.")
+@click.option("--footprint", "footprint_only", is_flag=True,
+              help="Only the footprint: code and RAM of the library with one station on every "
+              "target (with --record, kept in the record beside the timing).")
 @click.option("--sweep", "sweeps", multiple=True, metavar="NAME=V1,V2,...",
               help="Time the NMPC against robots=... or horizon=... (the other at its default); "
                    "teams from SPEC's robots, or generated with crossing paths without SPEC.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False),
               help="Sweep results directory (default results/sweep).")
 @_one_line_errors
-def bench(spec_path: str | None, as_json: bool, runs: int, record: bool,
+def bench(spec_path: str | None, as_json: bool, runs: int, record: bool, footprint_only: bool,
           sweeps: tuple[str, ...], out_dir: str | None) -> None:
     """Timing table of the generated solvers (measured inside C) against CasADi+IPOPT; with
     --sweep, the NMPC's cost against the team size and the horizon."""
@@ -278,6 +281,9 @@ def bench(spec_path: str | None, as_json: bool, runs: int, record: bool,
     if spec_path is None:
         raise click.UsageError("bench needs SPEC (or --sweep)")
     spec = load_spec(spec_path)
+    if footprint_only:
+        _bench_footprint(spec, spec_path, as_json, record)
+        return
     result = run_bench(spec, spec_path, runs=runs)
     click.echo(json.dumps(result, indent=1) if as_json else bench_table(result))
     if record:
@@ -286,6 +292,21 @@ def bench(spec_path: str | None, as_json: bool, runs: int, record: bool,
         path = write_record(bench_record(result, spec_path, runs), spec_path)
         click.echo(f"record: {path} (quoted by the headers of the next build)", err=as_json)
 
+
+
+def _bench_footprint(spec: Spec, spec_path: str, as_json: bool, record: bool) -> None:
+    from .study.footprint import footprint
+    from .study.tables import footprint_table
+
+    result = footprint(spec, spec_path)
+    click.echo(json.dumps({"footprint": result}, indent=1) if as_json
+               else footprint_table(result))
+    if record:
+        from .codegen.measured import footprint_record, write_record
+
+        path = write_record(footprint_record(result, spec_path), spec_path)
+        click.echo(f"record: {path} (the package README of the next build states it)",
+                   err=as_json)
 
 
 def _bench_sweep(spec_path: str | None, sweeps: tuple[str, ...], out_dir: str | None,

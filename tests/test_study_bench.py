@@ -41,6 +41,9 @@ def test_bench_json_has_every_table(tmp_path, small_spec_data):
     assert all(isinstance(n, int) and n > 0 for n in sizes.values())
     assert sizes["tiny_station"] > sizes["tiny_nmpc"]
     assert sizes["tiny_A_mhe"] > sizes["tiny_A_ekf"]
+    # the footprint on every target (tests/test_study_footprint.py holds its figures)
+    assert set(data["footprint"]) == {"host", "aarch64-linux", "cortex-m7", "cortex-m4f"}
+    assert data["footprint"]["host"]["ram_bytes"] >= sizes["tiny_station"]
 
 
 def test_bench_table_is_readable(tmp_path, small_spec_data):
@@ -49,7 +52,7 @@ def test_bench_table_is_readable(tmp_path, small_spec_data):
     result = CliRunner().invoke(main, ["bench", str(spec)])
     assert result.exit_code == 0, result.output
     for word in ("NMPC", "preparation", "feedback", "IPOPT", "speedup", "total", "p99.9",
-                 "workspace", "tiny_station"):
+                 "workspace", "tiny_station", "footprint", "cortex-m7"):
         assert word in result.output
 
 

@@ -1,6 +1,7 @@
 """The measured worst case a generated header quotes: `mrsgen bench SPEC --record` writes it
 beside the spec (<spec>.bench.json, with the spec's hash); a package generated from that spec
-quotes it while the spec is unchanged."""
+quotes it while the spec is unchanged. The record also holds the package's footprint per target
+(code and RAM, mrsgen.study.footprint), which the package's README states."""
 
 from __future__ import annotations
 
@@ -43,7 +44,15 @@ def bench_record(result: dict, spec_path: str | Path, runs: int) -> dict:
         "nmpc_feedback_ms": {k: result["nmpc"]["feedback_ms"][k] for k in ("median", "max")},
         "nmpc_step_ms": {k: result["nmpc"]["step_ms"][k] for k in ("median", "max")},
         "mhe_step_ms_max": max((r["step_ms"]["max"] for r in mhe.values()), default=None),
+        **({"footprint": result["footprint"]} if "footprint" in result else {}),
     }
+
+
+def footprint_record(footprint: dict, spec_path: str | Path) -> dict:
+    """The record of spec_path with this footprint: its timing kept when the record is the
+    spec's (`mrsgen bench SPEC --footprint --record` measures the footprint alone)."""
+    record = fresh_record(spec_path) or {"spec_sha256": spec_digest(spec_path)}
+    return {**record, "footprint": footprint}
 
 
 def write_record(record: dict, spec_path: str | Path) -> Path:
@@ -52,18 +61,30 @@ def write_record(record: dict, spec_path: str | Path) -> Path:
     return path
 
 
+def fresh_record(spec_path: str | Path) -> dict | None:
+    """The record beside spec_path when it was made from this very spec, else None."""
+    if not Path(spec_path).is_file():
+        return None
+    try:
+        record = json.loads(record_path(spec_path).read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return record if record.get("spec_sha256") == spec_digest(spec_path) else None
+
+
+def recorded_footprint(spec_path: str | Path) -> dict | None:
+    """{TARGET: {"code_bytes", "ram_bytes"}} of the spec's fresh record, if it has one."""
+    record = fresh_record(spec_path)
+    return record.get("footprint") if record else None
+
+
 def measured_lines(spec_path: str | Path) -> tuple[str, ...]:
     """The header's lines on the measured time: the record's, or how to make one."""
-    path = record_path(spec_path)
     name = Path(spec_path).name
     if not Path(spec_path).is_file():
         return ("not measured: generated from a spec without a file.",)
-    try:
-        record = json.loads(path.read_text(encoding="utf-8"))
-        fresh = record.get("spec_sha256") == spec_digest(spec_path)
-    except (OSError, ValueError):
-        record, fresh = None, False
-    if not fresh:
+    record = fresh_record(spec_path)
+    if record is None or "total_ms" not in record:
         return (f"not measured for this spec yet: `mrsgen bench {name} --record` writes the "
                 "figures that the next build quotes here.",)
     t, f, mhe = record["total_ms"], record["nmpc_feedback_ms"], record["mhe_step_ms_max"]

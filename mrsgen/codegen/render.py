@@ -12,7 +12,7 @@ from ..problems import package_problems
 from ..problems.example import example_problem
 from ..spec import Spec
 from .cfunctions import c_double, emit_function
-from .measured import measured_lines
+from .measured import measured_lines, recorded_footprint
 from .package import board_files, resource_dir, runtime_files
 from .targets import BARE_METAL_LINK, BOARD_SOURCES, DEFAULT_CFLAGS, TARGETS, compile_flags
 
@@ -47,7 +47,7 @@ def generate(spec: Spec, source: str = "spec") -> dict[str, str]:
     env = _environment()
     rt = f"{spec.name}_"
     common = {"source": Path(source).name, "rt": rt, "RT": rt.upper(), "spec": spec,
-              "measured": measured_lines(source)}
+              "measured": measured_lines(source), "footprint": recorded_footprint(source)}
     files = runtime_files(rt)
     problems = package_problems(spec)
     templates = set(env.list_templates())

@@ -6,6 +6,7 @@ replan's work included); and CasADi + IPOPT (mrsgen.peers.ipopt_nmpc, the same N
 states along that loop, warm started from its previous solution shifted. total_per_sample: the
 station's step and prepare in seeded noisy closed loops with the spec's estimator.
 workspace_bytes: the size of every solver's workspace struct, from the compiled library.
+footprint: the package's code and RAM on every target (study.footprint).
 """
 
 from __future__ import annotations
@@ -19,6 +20,7 @@ from ..model import initial_team_state
 from ..runtime import build
 from ..spec import Spec, load_spec
 from .bench_mhe import bench_mhe
+from .footprint import footprint
 from .timing import one_core, summary_ms
 
 
@@ -128,7 +130,8 @@ def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs
     the MHE of each robot (study.bench_mhe), each against CasADi+IPOPT in the same process,
     the total per sample of Algorithm 1 (estimators plus NMPC) over `runs` seeded noisy closed
     loops (the loop a robot runs: its tail is what misses a deadline), and the workspace size
-    of every solver (the memory a robot must set aside).
+    of every solver (the memory a robot must set aside) and the package's footprint (code and
+    RAM of the library with one station) on every target.
 
     The solvers' own benchmarks take `solver_runs` runs of `repeats` repeats: the NMPC's
     true-state loop is deterministic, so more runs of it would only repeat the same samples.
@@ -156,6 +159,7 @@ def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs
                                   "figure": "each sample's fastest of the repeats",
                                   "single_pass_ms": single}
     result["workspace_bytes"] = workspace_bytes(build(spec))
+    result["footprint"] = footprint(spec, spec_path or "spec")
     return result
 
 

@@ -33,6 +33,20 @@ def bench_table(result: dict) -> str:
         width = max(len(prefix) for prefix in result["workspace_bytes"])
         lines += [f"  {prefix:<{width}}{size:>12,d}"
                   for prefix, size in result["workspace_bytes"].items()]
+    if result.get("footprint"):
+        lines += ["", footprint_table(result["footprint"])]
+    return "\n".join(lines)
+
+
+def footprint_table(footprint: dict) -> str:
+    """The package's code (text + rodata) and RAM (data + bss, one station) per target."""
+    lines = ["footprint (the library and one station's workspace, bytes):",
+             f"  {'target':<16}{'code':>12}{'RAM':>12}"]
+    for target, f in footprint.items():
+        if f["code_bytes"] is None:
+            lines.append(f"  {target:<16}  not measured: {f['missing']}")
+        else:
+            lines.append(f"  {target:<16}{f['code_bytes']:>12,d}{f['ram_bytes']:>12,d}")
     return "\n".join(lines)
 
 
