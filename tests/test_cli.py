@@ -61,6 +61,8 @@ def test_build_for_a_target_builds_the_library_and_the_example(tmp_path, small_s
     run = subprocess.run([str(out / "tiny_example"), "--steps", "5"], capture_output=True,
                          text=True)
     assert run.returncode == 0 and "closed loop of 5 samples" in run.stdout, run.stdout
+    # the figures' windows from the run's end (0.5 s), as simulate takes them from its log
+    assert "tracking over t >= 0.333333 s, estimation over t >= 0.25 s" in run.stdout
 
 
 def test_build_refuses_an_unknown_target_in_one_line(tmp_path, small_spec_data):

@@ -25,7 +25,7 @@ from mrsgen.study.emulate import run_example
 
 NAME = "paper_experiment"
 AGREEMENT = 1e-6
-M4F_STEPS = 200   # doubles in software: about 16 M instructions a sample
+M4F_STEPS = 200   # doubles in software: about 14x the Cortex-M7's instructions a sample
 
 
 def needs(target: str):
