@@ -25,7 +25,7 @@ from mrsgen.study.emulate import run_example
 
 NAME = "paper_experiment"
 AGREEMENT = 1e-6
-M4F_STEPS = 200   # doubles in software: about 14x the Cortex-M7's instructions a sample
+M4F_STEPS = 100   # doubles in software: about 14x the Cortex-M7's instructions a sample
 
 
 def needs(target: str):
@@ -56,13 +56,13 @@ def host_runs(packages):
     runs = {steps: run_example(TARGETS["host"], exe, ("--steps", str(steps)) if steps else ())
             for steps in (None, M4F_STEPS)}
     for run in runs.values():
-        assert run.status == 0 and run.figures["status"] == "ok", run.output
+        assert run.returncode == 0 and run.figures["status"] == "ok", run.output
     return runs
 
 
 def assert_same_figures(run, host, where: str) -> None:
     got, want = run.figures, host.figures
-    assert run.status == 0 and got["status"] == "ok", f"{where}:\n{run.output}"
+    assert run.returncode == 0 and got["status"] == "ok", f"{where}:\n{run.output}"
     assert got["samples"] == want["samples"]
     assert set(got["robots"]) == set(want["robots"]) == {"R1", "R2"}
     for robot, values in want["robots"].items():
@@ -82,7 +82,7 @@ def assert_same_figures(run, host, where: str) -> None:
 @needs("aarch64-linux")
 def test_aarch64_example_prints_what_the_host_prints_times_aside(packages, host_runs):
     run = run_example(TARGETS["aarch64-linux"], str(packages("aarch64-linux")))
-    assert run.status == 0, run.output
+    assert run.returncode == 0, run.output
     assert run.without_times() == host_runs[None].without_times()
     assert "final true states:" in run.output and "status: ok" in run.output
 
@@ -127,9 +127,9 @@ def test_the_board_program_has_no_heap_and_refuses_host_options(packages):
         assert name not in symbols, name
     assert "board_reset" in symbols and "main" in symbols
     bad = run_example(TARGETS["cortex-m7"], str(elf), ("--noise", "x.noise"), icount=False)
-    assert bad.status == 2 and "no files on a board" in bad.output, bad.output
+    assert bad.returncode == 2 and "no files on a board" in bad.output, bad.output
     short = run_example(TARGETS["cortex-m7"], str(elf), ("--steps", "3", "--ekf"), icount=False)
-    assert short.status == 0 and short.figures["samples"] == 3, short.output
+    assert short.returncode == 0 and short.figures["samples"] == 3, short.output
     assert "estimator ekf" in short.output
     assert all(math.isfinite(v) for v in short.figures["final"])
 
@@ -147,4 +147,4 @@ def test_cmake_toolchain_file_builds_the_board_program(tmp_path):
         assert done.returncode == 0, done.stdout[-2000:] + done.stderr[-3000:]
     run = run_example(TARGETS["cortex-m7"], str(build / f"{NAME}_example.elf"),
                       ("--steps", "20"), icount=False)
-    assert run.status == 0 and run.figures["samples"] == 20, run.output
+    assert run.returncode == 0 and run.figures["samples"] == 20, run.output

@@ -548,6 +548,7 @@ def test_generated_c_strict_and_allocation_free(tmp_path, variant):
     spec = load_spec(path)
     files = generate(spec, str(path))
     for name, text in files.items():
+        (tmp_path / name).parent.mkdir(parents=True, exist_ok=True)   # board/, cmake/
         (tmp_path / name).write_text(text)
     prefix = f"{spec.name}_nmpc"
     src = tmp_path / f"{prefix}.c"

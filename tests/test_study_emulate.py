@@ -54,5 +54,5 @@ def test_run_example_on_the_host(tmp_path, small_spec_data):
     write_package(generate(spec, "tiny.yaml"), out)
     build_target(out, TARGETS["host"])
     run = run_example(TARGETS["host"], str(out / "tiny_example"), ("--steps", "10", "--truth"))
-    assert run.status == 0 and run.figures["samples"] == 10 and not run.icount
+    assert run.returncode == 0 and run.figures["samples"] == 10 and not run.icount
     assert run.figures["robots"]["A"][2] != run.figures["robots"]["A"][2]   # '-': NaN

@@ -108,7 +108,5 @@ def build(spec: Spec | str | Path, out_dir: Path | None = None,
 def _same_files(directory: Path, files: dict[str, str]) -> bool:
     if not directory.is_dir():
         return False
-    present = {p.name for p in directory.iterdir() if p.is_file()}
-    if not set(files) <= present:
-        return False
-    return all((directory / n).read_text(encoding="utf-8") == t for n, t in files.items())
+    return all((directory / n).is_file() and (directory / n).read_text(encoding="utf-8") == t
+               for n, t in files.items())   # names may hold a folder (board/, cmake/)

@@ -27,7 +27,7 @@ class ExampleRun:
 
     target: str
     command: list[str]
-    status: int
+    returncode: int                 # the program's exit status (QEMU passes a board's on)
     output: str
     wall_s: float
     icount: bool = False

@@ -5,16 +5,20 @@ The library is built by the package's own Makefile (`make TARGET=... lib`, the f
 gets), the workspace is a tiny object holding one `<name>_station`, and the sections are read
 with the target's `size -A`. Every object of the library counts (all a robot program may call);
 libm and the compiler's runtime (the Cortex-M4F's software doubles) come on top. A target whose
-tools are missing is reported as null, with what to install.
+tools are missing is reported as null, with what to install. A measurement is kept in the cache
+(mrsgen.codegen.cache_root()) under the hash of the library's sources, the Makefile, the
+compiler's version and the flags: the same code on the same compiler is measured once.
 """
 
 from __future__ import annotations
 
+import hashlib
+import json
 import subprocess
 import tempfile
 from pathlib import Path
 
-from ..codegen import generate, write_package
+from ..codegen import cache_root, generate, write_package
 from ..codegen.compiler import CompileError, build_target
 from ..codegen.targets import DEFAULT_CFLAGS, TARGETS, Target, compile_flags, missing_tools
 from ..spec import Spec
@@ -49,6 +53,27 @@ def measure(package_dir: Path, t: Target, name: str) -> dict:
     missing = missing_tools(t)
     if missing:
         return {"code_bytes": None, "ram_bytes": None, "missing": missing}
+    cached = cache_root() / "footprint" / f"{_key(package_dir, t)}.json"
+    if cached.is_file():
+        return json.loads(cached.read_text(encoding="utf-8"))
+    result = _measure(package_dir, t, name)
+    cached.parent.mkdir(parents=True, exist_ok=True)
+    cached.write_text(json.dumps(result), encoding="utf-8")
+    return result
+
+
+def _key(package_dir: Path, t: Target) -> str:
+    """What the measurement depends on: the library's sources, the Makefile, the compiler."""
+    version = subprocess.run([t.cc, "--version"], capture_output=True, text=True).stdout
+    h = hashlib.sha256(" ".join((t.name, version.split("\n")[0], *DEFAULT_CFLAGS,
+                                 *compile_flags(t))).encode())
+    for path in sorted(package_dir.iterdir()):
+        if path.suffix in (".c", ".h", ".inc") and path.name != "main.c" or path.name == "Makefile":
+            h.update(path.name.encode() + b"\0" + path.read_bytes() + b"\0")
+    return h.hexdigest()[:24]
+
+
+def _measure(package_dir: Path, t: Target, name: str) -> dict:
     build_target(package_dir, t, "lib")
     prefix = "" if t.name == "host" else f"build/{t.name}/"
     station = package_dir / f"{prefix}{name}_footprint_station.o"
