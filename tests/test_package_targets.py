@@ -25,6 +25,7 @@ from mrsgen.study.emulate import run_example
 
 NAME = "paper_experiment"
 AGREEMENT = 1e-6
+STRICT = ("-std=c99", "-Wall", "-Wextra", "-pedantic", "-Werror", "-O2")
 M4F_STEPS = 100   # doubles in software: about 14x the Cortex-M7's instructions a sample
 
 
@@ -42,7 +43,7 @@ def packages(tmp_path_factory):
         if target not in built:
             out = tmp_path_factory.mktemp(target) / NAME
             shutil.copytree(ROOT / "generated" / NAME, out)
-            build_target(out, TARGETS[target])
+            build_target(out, TARGETS[target], cflags=STRICT)   # warning-free for every target
             built[target] = out / TARGETS[target].example(NAME)
         return built[target]
 

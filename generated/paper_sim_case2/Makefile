@@ -97,7 +97,14 @@ $(OBJ)%.o: %.c
 	@mkdir -p $(dir $@)
 	$(CC) $(CFLAGS) $(MACHINE) -c $< -o $@
 
-$(OBJ)paper_sim_case2_timer.o: MACHINE += $(TIMER_FLAGS_$(TIMER))
+# the clock is chosen when paper_sim_case2_timer.c is compiled: another TIMER compiles it again
+TIMER_STAMP = build/$(TARGET)/timer-$(TIMER)
+$(OBJ)paper_sim_case2_timer.o: paper_sim_case2_timer.c $(TIMER_STAMP)
+	@mkdir -p $(dir $@)
+	$(CC) $(CFLAGS) $(MACHINE) $(TIMER_FLAGS_$(TIMER)) -c $< -o $@
+
+$(TIMER_STAMP):
+	@mkdir -p $(dir $@) && rm -f build/$(TARGET)/timer-* && touch $@
 
 $(EXAMPLE): $(EXAMPLE_SOURCES) $(LIBRARY) $(LINKER_SCRIPT)
 	$(CC) $(CFLAGS) $(MACHINE) $(EXAMPLE_FLAGS) $(EXAMPLE_SOURCES) $(LIBRARY) $(EXAMPLE_LINK) -lm -o $@

@@ -75,10 +75,14 @@ def compile_object(source: Path, out: Path, flags: tuple[str, ...] = ("-O2",)) -
         raise CompileError(f"cc failed on {source}:\n{result.stderr.strip()}")
 
 
-def build_target(package_dir: Path, t: Target, what: str = "all", jobs: int = 2) -> None:
+def build_target(package_dir: Path, t: Target, what: str = "all", jobs: int = 2,
+                 cflags: tuple[str, ...] | None = None) -> None:
     """`make TARGET=<t> what` in the package: its own Makefile, as a user without Python builds
-    (all: the library and the example program; lib: the library alone)."""
+    (all: the library and the example program; lib: the library alone), with its CFLAGS or
+    these (the target's machine flags are added either way)."""
     cmd = ["make", "-s", f"-j{jobs}", f"TARGET={t.name}", what]
+    if cflags is not None:
+        cmd.append(f"CFLAGS={' '.join(cflags)}")
     result = subprocess.run(cmd, cwd=package_dir, capture_output=True, text=True)
     if result.returncode != 0:
         lines = result.stderr.strip().splitlines() or ["(no message)"]
