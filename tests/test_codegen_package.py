@@ -149,13 +149,15 @@ def test_installed_package_finds_templates_and_runtime(tmp_path):
     code = ("import mrsgen.codegen as c, sys; from mrsgen.codegen.package import resource_dir;"
             "from mrsgen.spec import load_spec;"
             f"files = c.generate(load_spec(r'{EXAMPLES / 'paper_sim.yaml'}'));"
-            "print(resource_dir('templates')); print(len(files))")
+            "print(resource_dir('templates')); print(len(files));"
+            "print('board/board_format.c' in files and 'board/cortex-m7.ld' in files)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"},
                          cwd=tmp_path)
     assert out.returncode == 0, out.stderr
-    where, count = out.stdout.split()
+    where, count, board = out.stdout.split()
     assert where.startswith(str(target)) and int(count) > 5
+    assert board == "True"   # c_runtime/board/ and the targets' templates are installed too
 
 
 def test_every_header_starts_with_its_usage_block(package_dir):
