@@ -28,8 +28,8 @@ def test_same_spec_gives_identical_files(tmp_path):
     path = str(EXAMPLES / "paper_sim.yaml")
     write_package(generate(spec, path), a)
     write_package(generate(load_spec(path), path), b)
-    names = sorted(p.name for p in a.iterdir())
-    assert names == sorted(p.name for p in b.iterdir())
+    names = sorted(p.relative_to(a).as_posix() for p in a.rglob("*") if p.is_file())
+    assert names == sorted(p.relative_to(b).as_posix() for p in b.rglob("*") if p.is_file())
     for n in names:
         assert (a / n).read_bytes() == (b / n).read_bytes(), n
 
@@ -129,9 +129,11 @@ def test_generated_directory_is_up_to_date(example):
     files = generate(spec, f"examples/{example}.yaml")
     committed = ROOT / "generated" / spec.name
     assert committed.is_dir(), "run `make regen`"
-    present = {p.name for p in committed.iterdir() if p.is_file() and p.suffix in
-               (".c", ".h", ".inc", ".txt", ".md", "") and not p.name.endswith((".o", ".a"))
-               and not p.name.endswith("_example")}
+    present = {p.relative_to(committed).as_posix() for p in committed.rglob("*")
+               if p.is_file() and p.suffix in (".c", ".h", ".inc", ".txt", ".md", ".ld",
+                                               ".cmake", "")
+               and not p.name.endswith((".o", ".a", "_example"))
+               and p.relative_to(committed).parts[0] != "build"}
     assert present == set(files), "generated/ is stale: run `make regen`"
     for name, text in files.items():
         assert (committed / name).read_text() == text, f"{name} is stale: run `make regen`"
@@ -147,13 +149,15 @@ def test_installed_package_finds_templates_and_runtime(tmp_path):
     code = ("import mrsgen.codegen as c, sys; from mrsgen.codegen.package import resource_dir;"
             "from mrsgen.spec import load_spec;"
             f"files = c.generate(load_spec(r'{EXAMPLES / 'paper_sim.yaml'}'));"
-            "print(resource_dir('templates')); print(len(files))")
+            "print(resource_dir('templates')); print(len(files));"
+            "print('board/board_format.c' in files and 'board/cortex-m7.ld' in files)")
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True,
                          env={"PYTHONPATH": str(target), "PATH": "/usr/bin:/bin"},
                          cwd=tmp_path)
     assert out.returncode == 0, out.stderr
-    where, count = out.stdout.split()
+    where, count, board = out.stdout.split()
     assert where.startswith(str(target)) and int(count) > 5
+    assert board == "True"   # c_runtime/board/ and the targets' templates are installed too
 
 
 def test_every_header_starts_with_its_usage_block(package_dir):

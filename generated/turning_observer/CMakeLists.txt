@@ -3,6 +3,9 @@
 #
 #   cmake -S . -B build && cmake --build build             the library and the example
 #   cmake --install build --prefix PREFIX                  headers, library, CMake package
+#   cmake -S . -B build-TARGET -DCMAKE_TOOLCHAIN_FILE=cmake/TARGET.cmake   another target:
+#       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
+#   -DTURNING_OBSERVER_TIMER=hosted|systick|external       the solvers' clock (turning_observer_timer.h)
 #
 # A robot program links it either way:
 #   add_subdirectory(path/to/turning_observer)                   or   find_package(turning_observer REQUIRED)
@@ -51,12 +54,46 @@ target_include_directories(turning_observer PUBLIC
     $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}>
     $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/turning_observer>)
 find_library(TURNING_OBSERVER_MATH_LIBRARY m)
-if(TURNING_OBSERVER_MATH_LIBRARY)
+if(TURNING_OBSERVER_MATH_LIBRARY OR CMAKE_CROSSCOMPILING)
     target_link_libraries(turning_observer PUBLIC m)
 endif()
 
+# the target: a toolchain file of cmake/ names it (MRSGEN_TARGET) and its machine flags, which
+# every object and link of the library's users must share (the CPU and its float ABI)
+if(MRSGEN_MACHINE_FLAGS)
+    target_compile_options(turning_observer PUBLIC ${MRSGEN_MACHINE_FLAGS})
+    target_link_libraries(turning_observer PUBLIC ${MRSGEN_MACHINE_FLAGS})
+endif()
+if(MRSGEN_TARGET MATCHES "^cortex-m")
+    set(turning_observer_bare_metal ON)
+    set(turning_observer_default_timer systick)
+else()
+    set(turning_observer_bare_metal OFF)
+    set(turning_observer_default_timer hosted)
+endif()
+set(TURNING_OBSERVER_TIMER ${turning_observer_default_timer} CACHE STRING
+    "The solvers' clock (turning_observer_timer.h): hosted, systick or external")
+if(TURNING_OBSERVER_TIMER STREQUAL "systick")
+    set_source_files_properties(turning_observer_timer.c PROPERTIES COMPILE_DEFINITIONS TURNING_OBSERVER_TIMER_SYSTICK)
+elseif(TURNING_OBSERVER_TIMER STREQUAL "external")
+    set_source_files_properties(turning_observer_timer.c PROPERTIES COMPILE_DEFINITIONS TURNING_OBSERVER_TIMER_EXTERNAL)
+elseif(NOT TURNING_OBSERVER_TIMER STREQUAL "hosted")
+    message(FATAL_ERROR "TURNING_OBSERVER_TIMER=${TURNING_OBSERVER_TIMER}: expected hosted, systick or external")
+endif()
+
 if(TURNING_OBSERVER_BUILD_EXAMPLE)
-    add_executable(turning_observer_example main.c)
+    if(turning_observer_bare_metal)
+        # the board's start-up, console and linker script (board/): turning_observer_example.elf
+        set(turning_observer_linker_script ${CMAKE_CURRENT_SOURCE_DIR}/board/${MRSGEN_TARGET}.ld)
+        add_executable(turning_observer_example main.c board/board_cortexm.c board/board_semihosting.c board/board_format.c)
+        target_compile_definitions(turning_observer_example PRIVATE TURNING_OBSERVER_EXAMPLE_BARE_METAL)
+        set_target_properties(turning_observer_example PROPERTIES SUFFIX .elf
+                              LINK_DEPENDS ${turning_observer_linker_script})
+        target_link_libraries(turning_observer_example PRIVATE "-nostartfiles" "-Wl,--gc-sections"
+                              "-T${turning_observer_linker_script}")
+    else()
+        add_executable(turning_observer_example main.c)
+    endif()
     set_target_properties(turning_observer_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(turning_observer_example PRIVATE turning_observer)
