@@ -35,10 +35,11 @@
  *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
  *     (the others wait in team order).
  * Measured:
- *   `mrsgen bench paper_experiment.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core:
- *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.033 ms, max 0.285
- *     ms;
- *   the NMPC's feedback median 0.0069 ms, max 0.045 ms; a robot's MHE step at most 0.0066 ms.
+ *   `mrsgen bench paper_experiment.yaml --runs 20 --record` on AMD EPYC, one core: a whole sample
+ *     (every estimator, the NMPC's preparation and feedback) median 0.030 ms, max 0.271 ms;
+ *   the NMPC's feedback median 0.0064 ms, max 0.044 ms; a robot's MHE step at most 0.0064 ms.
+ *   the budget 10 ms: the worst sample took 2.7 % of it; the QP's measured rate 1.54e+09 flop/s;
+ *   the same runs: worst steady tracking 0.026 m, 0 capped samples, 0 solver failures.
  */
 #ifndef PAPER_EXPERIMENT_STATION_H
 #define PAPER_EXPERIMENT_STATION_H

@@ -35,10 +35,11 @@
  *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
  *     (the others wait in team order).
  * Measured:
- *   `mrsgen bench paper_sim.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core: a
- *     whole sample (every estimator, the NMPC's preparation and feedback) median 0.058 ms, max 0.393
- *     ms;
- *   the NMPC's feedback median 0.0119 ms, max 0.139 ms; a robot's MHE step at most 0.0119 ms.
+ *   `mrsgen bench paper_sim.yaml --runs 20 --record` on AMD EPYC, one core: a whole sample (every
+ *     estimator, the NMPC's preparation and feedback) median 0.061 ms, max 0.484 ms;
+ *   the NMPC's feedback median 0.0085 ms, max 0.143 ms; a robot's MHE step at most 0.0090 ms.
+ *   the budget 20 ms: the worst sample took 2.4 % of it; the QP's measured rate 4.2e+09 flop/s;
+ *   the same runs: worst steady tracking 0.101 m, 0 capped samples, 0 solver failures.
  */
 #ifndef PAPER_SIM_STATION_H
 #define PAPER_SIM_STATION_H

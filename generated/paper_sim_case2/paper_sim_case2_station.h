@@ -35,10 +35,11 @@
  *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
  *     (the others wait in team order).
  * Measured:
- *   `mrsgen bench paper_sim_case2.yaml --runs 20 --record` on Intel(R) Xeon(R) Processor, one core:
- *     a whole sample (every estimator, the NMPC's preparation and feedback) median 0.068 ms, max 0.444
- *     ms;
- *   the NMPC's feedback median 0.0093 ms, max 0.101 ms; a robot's MHE step at most 0.0093 ms.
+ *   `mrsgen bench paper_sim_case2.yaml --runs 20 --record` on AMD EPYC, one core: a whole sample
+ *     (every estimator, the NMPC's preparation and feedback) median 0.074 ms, max 0.554 ms;
+ *   the NMPC's feedback median 0.0102 ms, max 0.255 ms; a robot's MHE step at most 0.0108 ms.
+ *   the budget 20 ms: the worst sample took 2.8 % of it; the QP's measured rate 3.94e+09 flop/s;
+ *   the same runs: worst steady tracking 0.097 m, 0 capped samples, 0 solver failures.
  */
 #ifndef PAPER_SIM_CASE2_STATION_H
 #define PAPER_SIM_CASE2_STATION_H
