@@ -5,6 +5,7 @@
 #include "mrs_gate.h"
 
 struct MRS_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     double x[MRS_WS_NX];                  /* estimate */
     double P[MRS_WS_NX * MRS_WS_NX];     /* its covariance, row-major */
     double odometry_var[MRS_WS_NW];       /* odometry variances: robot speeds, then observer's */

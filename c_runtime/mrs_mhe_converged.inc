@@ -155,6 +155,7 @@ int MHE_FN(iterate)(MHE *e, int max_iter, double tol)
     double t0;
     int status;
     if (!e) return MRS_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return MRS_NOT_INITIALIZED;
     if (!e->started) return MRS_NOT_STARTED;
     if (e->prepared) return MRS_NOT_PREPARED; /* the newest sample has no data yet */
     if (max_iter < 1 || max_iter > MAX_ITERATIONS || !(tol > 0.0 && tol - tol == 0.0))

@@ -16,6 +16,7 @@ const char *mrs_status_string(int status)
     case MRS_NOT_STARTED: return "estimator not started";
     case MRS_NOT_INITIALIZED: return "controller not initialised";
     case MRS_CAPPED: return "stopped at the iteration cap (best safe answer)";
+    case MRS_DEGRADED: return "degraded: an uncertain robot stands still (safe answer)";
     case MRS_BAD_ARGUMENT: return "argument out of range";
     case MRS_NULL_ARGUMENT: return "NULL argument not allowed";
     case MRS_OUT_OF_RANGE: return "value outside its physical range";

@@ -146,7 +146,7 @@ class Collision(Strict):
     mode: Literal["hard", "soft"] = "hard"
     soft_weight: Positive = 1000.0
     margin_sigmas: NonNegative = 4.0  # extra distance kept per std. dev. of an estimated one
-    max_margin: NonNegative = 0.3     # m, cap of that margin
+    max_margin: NonNegative = 0.3     # m: a robot that needs more is held still (degraded)
 
 
 class Controller(Strict):

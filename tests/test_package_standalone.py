@@ -202,14 +202,15 @@ def test_main_c_exits_non_zero_when_a_solver_fails_or_the_input_is_bad(package, 
     exe = package / f"{NAME}_example"
     lines = runs["mhe"][1].read_text().splitlines()
     values = lines[100].split()
-    values[1] = "nan"   # robot R1's range noise at sample 99: its estimator refuses it
+    values[1] = "1e6"   # robot R1's range noise at sample 99: a range beyond the sensor
     lines[100] = " ".join(values)
     broken = tmp_path / "broken.noise"
     broken.write_text("\n".join(lines) + "\n")
     result = subprocess.run([str(exe), "--noise", str(broken)], env=ENV, capture_output=True,
                             text=True, timeout=120)
-    assert result.returncode == 1, result.stdout + result.stderr
-    assert "status: FAILED" in result.stdout and "estimator failures 1" in result.stdout
+    # a missing measurement to its estimator (its odometry still taken), not a failure
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "status: ok" in result.stdout and "estimator failures 0" in result.stdout
     short = tmp_path / "short.noise"
     short.write_text("\n".join(lines[:50]) + "\n")
     for args in (["--noise", short], ["--noise", tmp_path / "none"], ["--bogus"],

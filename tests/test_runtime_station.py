@@ -96,22 +96,38 @@ def test_the_station_from_c_alone_equals_the_station_through_cffi(request, tmp_p
 
 
 def test_margins_follow_the_covariances(duo):
-    """Row distances = the spec's + min(margin_sigmas * sigma along the line, max_margin)."""
+    """Row distances = the spec's + margin_sigmas * sigma along the line (never capped below
+    what the covariances need); a robot whose own part exceeds max_margin is held still
+    (DEGRADED: its plan stands, the others keep its whole margin), and released below 0.8 of it."""
     spec, package = duo
     station = package.station(estimate="external")
     col = spec.controller.collision
     x = np.array([[1.0, 1.5, 0.0], [2.0, -0.5, 0.3]])
-    P = np.array([np.diag([0.01, 0.04, 0.1]), np.diag([0.02, 0.01, 0.1])])
-    station.step_with_states(0.0, x, P)
+
+    def expected(P):
+        d = x[0, :2] - x[1, :2]
+        n = d / np.linalg.norm(d)
+        pair = 2 * col.robot_radius + col.margin_sigmas * np.sqrt(
+            n @ P[0, :2, :2] @ n + n @ P[1, :2, :2] @ n)
+        own = [col.margin_sigmas * np.sqrt(xi[:2] @ p[:2, :2] @ xi[:2] / (xi[:2] @ xi[:2]))
+               for xi, p in zip(x, P, strict=True)]
+        return [pair, *(col.robot_radius + col.observer_radius + m for m in own)]
+
+    wide = np.array([np.diag([0.01, 0.04, 0.1]), np.diag([0.02, 0.01, 0.1])])   # 4 sigma > 0.3
+    station.step_with_states(0.0, x, wide)
     station.prepare()
-    d = x[0, :2] - x[1, :2]
-    n = d / np.linalg.norm(d)
-    sigma = np.sqrt(n @ P[0, :2, :2] @ n + n @ P[1, :2, :2] @ n)
-    pair = 2 * col.robot_radius + min(col.margin_sigmas * sigma, col.max_margin)
-    observer = [col.robot_radius + col.observer_radius
-                + min(col.margin_sigmas * np.sqrt(p[:2, :2].diagonal() @ (xi[:2] / np.linalg.norm(
-                    xi[:2])) ** 2), col.max_margin) for xi, p in zip(x, P, strict=True)]
-    np.testing.assert_allclose(station.row_distances, [pair, *observer], rtol=1e-12)
+    np.testing.assert_allclose(station.row_distances, expected(wide), rtol=1e-12)
+    assert [station.held_still(i) for i in range(2)] == [True, True]
+    station.step_with_states(spec.dt, x, wide)
+    assert station.control_status == package.status.DEGRADED
+    np.testing.assert_allclose(station.nmpc.controls[:, :], 0.0)   # both plans stand still
+    narrow = wide / 100.0                                             # 4 sigma < 0.24
+    station.prepare()
+    station.step_with_states(2 * spec.dt, x, narrow)
+    station.prepare()
+    assert [station.held_still(i) for i in range(2)] == [False, False]
+    np.testing.assert_allclose(station.row_distances, expected(narrow), rtol=1e-12)
+    assert station.degraded_samples == 2 and station.still_samples(0) == 2   # samples 1 and 2
     # without covariances (true states): the spec's distances stay
     plain = package.station(estimate="external")
     plain.step_with_states(0.0, x)
@@ -327,3 +343,29 @@ def test_a_holonomic_robot_tracks_a_heading_of_its_own(tmp_path):
     t = log.t[-20:]
     np.testing.assert_allclose(log.x_ref[-20:, 0, 2], 1.5 + 0.5 * np.sin(0.3 * t), atol=1e-12)
     assert r["heading_error_steady_rad"] < 0.05 and r["tracking_error_steady_m"] < 0.05
+
+
+def test_no_nan_under_an_ok_status_when_a_hypothesis_reduction_meets_bad_data(duo):
+    """A 100 m range (beyond the sensor), a NaN bearing and an implausible jump, right when the
+    MHE reduces its heading hypotheses: each is a missing measurement (counted as gated), the
+    odometry is still taken, and every estimate and covariance published is finite."""
+    spec, package = duo
+    keep = package.problems["duo_A_estimator"].keep_until
+    steps = keep + 12
+    log = simulate(spec, package, estimator="mhe", seed=3)
+    inputs = {k: v.copy() for k, v in log.inputs.items()}
+    inputs["y"][keep - 1, 0, 0] = 100.0
+    inputs["y"][keep, 0, 1] = np.nan
+    inputs["y"][keep + 1, 0, 0] += 5.0
+    station = package.station(estimate="mhe")
+    ok = {package.status.OK, package.status.CAPPED, package.status.DEGRADED}
+    for k in range(steps):
+        station.step(k * spec.dt, inputs["y"][k], None, inputs["u_odometry"][k],
+                     inputs["xi_odometry"][k])
+        x, P = station.estimates()
+        if station.last_status in ok:
+            assert np.all(np.isfinite(x)) and np.all(np.isfinite(P)), k
+        station.prepare()
+    assert station.data_counts(0)[0] >= 3        # the three refused as gated
+    assert station.estimator_failures == 0
+    assert np.linalg.norm(x[0, :2] - log.x_true[steps - 1, 0, :2]) < 0.3

@@ -43,15 +43,25 @@ int four_turning_A_estimator_set_kind(four_turning_A_estimator *e, int kind);
  * Returns FOUR_TURNING_OK; refused with nothing changed: FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE,
  * FOUR_TURNING_BAD_ARGUMENT. */
 int four_turning_A_estimator_set_noise(four_turning_A_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14 from the first measurement; a failed start leaves the estimator not started.
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE,
- * FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
+/* Eq. 14 from the first measurement; a failed start leaves the estimator not started, a refused
+ * measurement (NULL, not finite, outside its box) changes nothing (a running estimator goes on).
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_INITIALIZED (no init), FOUR_TURNING_NOT_FINITE,
+ * FOUR_TURNING_OUT_OF_RANGE, FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
 int four_turning_A_estimator_start(four_turning_A_estimator *e, const double *y);
 /* The new measurement y (NULL: none this sample) and the odometry u (robot) and xi (observer)
  * measured over the last sample; the estimate is then ready (on a failure: the prediction).
- * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE,
- * FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
+ * Each part is checked on its own first: a measurement with a component not finite or outside
+ * its box, or farther from the last one taken than the robot and the observer can move apart
+ * since (plus 5.0 sigmas of their positions), is missing and counted as gated; odometry
+ * outside its box is missing (held). A result that is not finite is not published (the last
+ * estimate kept, FOUR_TURNING_DIVERGED).
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_INITIALIZED, FOUR_TURNING_NOT_STARTED (nothing
+ * changed), FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_DIVERGED. */
 int four_turning_A_estimator_feedback(four_turning_A_estimator *e, const double *y, const double *u, const double *xi);
+/* The robot's speeds u (its own) to hold when its odometry is missing next: what it was last
+ * commanded. Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_INITIALIZED, FOUR_TURNING_NOT_FINITE,
+ * FOUR_TURNING_OUT_OF_RANGE (nothing changed). */
+int four_turning_A_estimator_set_hold(four_turning_A_estimator *e, const double *u);
 /* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 6;
  * 0 pauses it: the hypotheses go on side by side). Returns FOUR_TURNING_OK, FOUR_TURNING_BAD_ARGUMENT (< 0). */
 int four_turning_A_estimator_set_startup_budget(four_turning_A_estimator *e, int iterations);
@@ -87,6 +97,7 @@ double four_turning_A_estimator_preparation_time(four_turning_A_estimator const 
 #define FOUR_TURNING_WS_EKF four_turning_A_ekf
 #define FOUR_TURNING_WS_NX FOUR_TURNING_A_ESTIMATOR_NX
 #define FOUR_TURNING_WS_HYPOTHESES FOUR_TURNING_A_ESTIMATOR_HYPOTHESES
+#define FOUR_TURNING_WS_NXI 3
 #include "four_turning_estimator_workspace.inc"
 
 #ifdef __cplusplus

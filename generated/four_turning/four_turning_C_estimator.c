@@ -17,7 +17,21 @@
 #define STARTUP_ITERATIONS 6
 #define FLAT_HEADING_SIGMA 100.0
 #define DEFAULT_KIND FOUR_TURNING_ESTIMATE_MHE
+#define NY 3
+#define NU 3
+#define NXI 3
+#define NW (NU + NXI)
+#define DT 0.2
+#define MIN_RANGE 0.01
+#define MAX_RANGE 50.0
+#define ROBOT_SPEED 0.848528137423857
+#define SPEED_SIGMA 0.01414213562373095
+#define RANGE_SIGMA 0.0167
+#define ANGLE_SIGMA 0.0175
+#define JUMP_SIGMAS 5.0
 
 static const double hypothesis_heading[HYPOTHESES] = { 0.0, 1.5707963267948966, 3.141592653589793, -1.5707963267948966 };
+static const int angle_row[NY] = { 0, 1, 1 };
+static const double speed_box[NW] = { 6.0, 6.0, 7.0, 250.0, 250.0, 15.707963267948966 };
 
 #include "four_turning_estimator.inc"

@@ -60,9 +60,14 @@ int four_turning_D_ekf_start(four_turning_D_ekf *e, const double *y);
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE (x outside the
  * state box), FOUR_TURNING_BAD_ARGUMENT (P not symmetric), FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
 int four_turning_D_ekf_set_state(four_turning_D_ekf *e, const double *x, const double *P);
+/* The robot's speeds u (NU) to hold when its odometry is missing next (what the station last
+ * commanded it). Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE
+ * (nothing changed). */
+int four_turning_D_ekf_set_hold(four_turning_D_ekf *e, const double *u);
 /* Prediction over one sample with the measured speeds u (robot) and xi (observer). u or xi NULL:
- * missing odometry, the last sample's values are held with their sigmas times
- * 3.0 (counted by held()).
+ * missing odometry, the last sample's values are held (the robot's: set_hold's if given since)
+ * with their sigmas times 3.0, a robot speed's at least hold_sigma (counted by
+ * held()).
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_FINITE,
  * FOUR_TURNING_OUT_OF_RANGE (a speed outside the speed box), FOUR_TURNING_DIVERGED (the prediction left the
  * state box or is not finite: the last good state is kept, its covariance reset to the initial

@@ -5,6 +5,7 @@
 #include "four_turning_gate.h"
 
 struct FOUR_TURNING_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     double x[FOUR_TURNING_WS_NX];                  /* estimate */
     double P[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];     /* its covariance, row-major */
     double odometry_var[FOUR_TURNING_WS_NW];       /* odometry variances: robot speeds, then observer's */

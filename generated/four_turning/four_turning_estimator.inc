@@ -31,15 +31,26 @@
 /* The MHE's phases: hypotheses side by side, their convergence, restarts of the best, one MHE. */
 enum { PHASE_HYPOTHESES, PHASE_CONVERGE, PHASE_RESTARTS, PHASE_SINGLE };
 
+#define READY_MAGIC 0x45535431   /* set by init: a zeroed or garbage workspace is refused */
+
 size_t ESTIMATOR_FN(sizeof)(void)
 {
     return sizeof(ESTIMATOR);
 }
 
+/* The workspace went through init: FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_INITIALIZED. */
+static int usable(ESTIMATOR const *e)
+{
+    if (!e) return FOUR_TURNING_NULL_ARGUMENT;
+    return e->ready == READY_MAGIC ? FOUR_TURNING_OK : FOUR_TURNING_NOT_INITIALIZED;
+}
+
 void ESTIMATOR_FN(init)(ESTIMATOR *e)
 {
     int h;
+    if (!e) return;
     memset(e, 0, sizeof(*e));
+    e->ready = READY_MAGIC;
     for (h = 0; h <= HYPOTHESES; ++h) {
         MHE_CALL(init)(&e->mhe[h]);
         e->slot[h] = h;
@@ -54,6 +65,8 @@ void ESTIMATOR_FN(init)(ESTIMATOR *e)
 
 int ESTIMATOR_FN(set_kind)(ESTIMATOR *e, int kind)
 {
+    const int status = usable(e);
+    if (status != FOUR_TURNING_OK) return status;
     if (kind != FOUR_TURNING_ESTIMATE_MHE && kind != FOUR_TURNING_ESTIMATE_EKF) return FOUR_TURNING_BAD_ARGUMENT;
     e->kind = kind;
     e->started = 0;
@@ -63,7 +76,9 @@ int ESTIMATOR_FN(set_kind)(ESTIMATOR *e, int kind)
 /* The EKF checks the sigmas as every MHE does: refused by it, nothing has changed. */
 int ESTIMATOR_FN(set_noise)(ESTIMATOR *e, const double *odometry_sigma, const double *measurement_sigma)
 {
-    int h, status = EKF_CALL(set_noise)(&e->ekf, odometry_sigma, measurement_sigma);
+    int h, status = usable(e);
+    if (status != FOUR_TURNING_OK) return status;
+    status = EKF_CALL(set_noise)(&e->ekf, odometry_sigma, measurement_sigma);
     for (h = 0; h <= HYPOTHESES && status == FOUR_TURNING_OK; ++h) {
         status = MHE_CALL(set_noise)(&e->mhe[h], odometry_sigma, measurement_sigma);
     }
@@ -114,11 +129,87 @@ static int start(ESTIMATOR *e, const double *y)
     return status;
 }
 
+/* ---- what the station gives, checked part by part before an MHE or the EKF sees it */
+
+/* Where a measurement puts the robot (eq. 14's position). */
+static void measured_position(const double *y, double *p)
+{
+    const double r = y[0], bearing = y[1], elevation = NY > 2 ? y[NY - 1] : 0.0;
+    p[0] = r * cos(elevation) * cos(bearing);
+    p[1] = r * cos(elevation) * sin(bearing);
+    p[2] = r * sin(elevation);
+}
+
+static void remember(ESTIMATOR *e, const double *y)
+{
+    measured_position(y, e->last_position);
+    e->last_range = y[0];
+    e->travel = 0.0;
+}
+
+/* The norm of the linear speeds among the first n of v (the last one is the turn rate wz). */
+static double linear_speed(const double *v, int n)
+{
+    double s = 0.0;
+    int i;
+    for (i = 0; i + 1 < n; ++i) s += v[i] * v[i];
+    return sqrt(s);
+}
+
+/* The most robot and observer can have moved apart over the last sample: the robot's measured
+ * speed plus JUMP_SIGMAS of its odometry noise (its speed limits when its odometry is missing),
+ * the observer's speed and its turn at the last range. */
+static double sample_travel(ESTIMATOR const *e, const double *u)
+{
+    const double robot = u ? linear_speed(u, NU) + JUMP_SIGMAS * SPEED_SIGMA : ROBOT_SPEED;
+    return DT * (robot + linear_speed(e->xi_last, NXI) + fabs(e->xi_last[NXI - 1]) * e->last_range);
+}
+
+/* 1 when y could follow the measurement last taken: its position no farther from that one's
+ * than robot and observer moved apart since (by their odometry: sample_travel), plus
+ * JUMP_SIGMAS of the two positions' noise. A run of consistent outliers (a multipath bias of
+ * metres) is refused for as long as the robot could not have got there, whatever the gate
+ * does: the estimate keeps to its odometry, and its covariance grows. */
+static int plausible(ESTIMATOR const *e, const double *y)
+{
+    double p[3], d2 = 0.0, reach;
+    int i;
+    measured_position(y, p);
+    for (i = 0; i < 3; ++i) d2 += (p[i] - e->last_position[i]) * (p[i] - e->last_position[i]);
+    reach = e->travel + JUMP_SIGMAS * (2.0 * RANGE_SIGMA + (y[0] + e->last_range) * ANGLE_SIGMA);
+    return d2 <= reach * reach;
+}
+
+/* The sample's data as the estimators take them: a measurement with a component not finite or
+ * outside its box, or implausible, is missing (counted as gated: one bad component costs the
+ * measurement, not the sample's odometry); odometry outside its box is missing (held). */
+static void screen_inputs(ESTIMATOR *e, const double **y, const double **u, const double **xi)
+{
+    if (*u && four_turning_check_box(NU, *u, speed_box) != FOUR_TURNING_OK) *u = NULL;
+    if (*xi && four_turning_check_box(NXI, *xi, speed_box + NU) != FOUR_TURNING_OK) *xi = NULL;
+    if (*xi) memcpy(e->xi_last, *xi, sizeof(e->xi_last));
+    e->travel += sample_travel(e, *u);
+    if (!*y) return;
+    if (four_turning_check_measurement(NY, *y, angle_row, MIN_RANGE, MAX_RANGE) != FOUR_TURNING_OK ||
+        !plausible(e, *y)) {
+        *y = NULL;
+        ++e->gated;
+        return;
+    }
+    remember(e, *y);
+}
+
 /* Eq. 14 from the first measurement (every hypothesis at its heading). Returns FOUR_TURNING_OK,
- * FOUR_TURNING_NOT_FINITE, FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
+ * FOUR_TURNING_NOT_FINITE, FOUR_TURNING_NOT_POSITIVE_DEFINITE. A refused measurement changes nothing: a running
+ * estimator goes on. */
 int ESTIMATOR_FN(start)(ESTIMATOR *e, const double *y)
 {
     const double t0 = four_turning_seconds();
+    int status = usable(e);
+    if (status == FOUR_TURNING_OK && !y) status = FOUR_TURNING_NULL_ARGUMENT;
+    if (status == FOUR_TURNING_OK) status = four_turning_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);
+    if (status != FOUR_TURNING_OK) return status;
+    remember(e, y);
     e->status = start(e, y);
     e->started = e->status == FOUR_TURNING_OK; /* a failed start is tried again with the next measurement */
     e->samples = 1;
@@ -143,6 +234,7 @@ static void mixture_covariance(ESTIMATOR *e, const double *cost)
         w[h] = cost[h] < HUGE_VAL ? exp(-0.5 * (cost[h] - lowest)) : 0.0;
         sum += w[h];
     }
+    if (!(sum > 0.0)) return;   /* no usable hypothesis: the reported one's own covariance */
     memset(e->P, 0, sizeof(e->P));
     for (h = 0; h < e->live; ++h) {
         double x[NX], P[NX * NX], d[NX];
@@ -320,21 +412,42 @@ static int ekf_feedback(ESTIMATOR *e, const double *y, const double *u, const do
     return status;
 }
 
-/* The new measurement y (NULL: none) and the odometry u, xi of the last sample. Returns FOUR_TURNING_OK,
- * FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_NOT_POSITIVE_DEFINITE. */
+/* An estimate the station may plan with: finite, its covariance finite. A call that would
+ * publish another keeps the last one with its status FOUR_TURNING_DIVERGED (never NaN under OK). */
+static int published_sane(ESTIMATOR *e, int status)
+{
+    if (four_turning_all_finite(NX, e->x) && four_turning_all_finite(NX * NX, e->P)) return status;
+    memcpy(e->x, e->x_kept, sizeof(e->x));
+    memcpy(e->P, e->P_kept, sizeof(e->P));
+    return FOUR_TURNING_DIVERGED;
+}
+
+/* The new measurement y (NULL: none) and the odometry u, xi of the last sample (screened:
+ * screen_inputs). Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_INITIALIZED, FOUR_TURNING_NOT_STARTED (nothing
+ * changed), FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_DIVERGED. */
 int ESTIMATOR_FN(feedback)(ESTIMATOR *e, const double *y, const double *u, const double *xi)
 {
     const double t0 = four_turning_seconds();
-    int status;
-    if (!e->started) {
-        status = FOUR_TURNING_NOT_STARTED;
-    } else if (e->kind == FOUR_TURNING_ESTIMATE_EKF) {
-        status = ekf_feedback(e, y, u, xi);
-    } else {
-        status = mhe_feedback(e, y, u, xi);
-    }
+    int status = usable(e);
+    if (status != FOUR_TURNING_OK) return status;
+    if (!e->started) return FOUR_TURNING_NOT_STARTED;
+    memcpy(e->x_kept, e->x, sizeof(e->x));
+    memcpy(e->P_kept, e->P, sizeof(e->P));
+    screen_inputs(e, &y, &u, &xi);
+    status = e->kind == FOUR_TURNING_ESTIMATE_EKF ? ekf_feedback(e, y, u, xi) : mhe_feedback(e, y, u, xi);
+    e->status = published_sane(e, status);
     e->feedback_time = four_turning_seconds() - t0;
-    return status;
+    return e->status;
+}
+
+int ESTIMATOR_FN(set_hold)(ESTIMATOR *e, const double *u)
+{
+    int h, status = usable(e);
+    if (status == FOUR_TURNING_OK && !u) status = FOUR_TURNING_NULL_ARGUMENT;
+    if (status == FOUR_TURNING_OK) status = four_turning_check_box(NU, u, speed_box);
+    if (status != FOUR_TURNING_OK) return status;
+    for (h = 0; h <= HYPOTHESES; ++h) MHE_CALL(set_hold)(&e->mhe[h], u);
+    return EKF_CALL(set_hold)(&e->ekf, u);
 }
 
 /* Before the next sample's data: every live hypothesis' preparation (the EKF has none). Returns
@@ -342,10 +455,10 @@ int ESTIMATOR_FN(feedback)(ESTIMATOR *e, const double *y, const double *u, const
 int ESTIMATOR_FN(preparation)(ESTIMATOR *e)
 {
     const double t0 = four_turning_seconds();
-    int h, status = FOUR_TURNING_OK;
-    if (!e->started) {
-        status = FOUR_TURNING_NOT_STARTED;
-    } else if (e->kind == FOUR_TURNING_ESTIMATE_MHE) {
+    int h, status = usable(e);
+    if (status != FOUR_TURNING_OK) return status;
+    if (!e->started) return FOUR_TURNING_NOT_STARTED;
+    if (e->kind == FOUR_TURNING_ESTIMATE_MHE) {
         for (h = 0; h < e->live; ++h) {
             const int st = MHE_CALL(preparation)(hypothesis(e, h));
             if (h == e->best) status = st;
@@ -358,20 +471,27 @@ int ESTIMATOR_FN(preparation)(ESTIMATOR *e)
 
 void ESTIMATOR_FN(get)(ESTIMATOR const *e, double *x, double *P)
 {
+    if (!e) return;
     if (x) memcpy(x, e->x, sizeof(e->x));
     if (P) memcpy(P, e->P, sizeof(e->P));
 }
 
-int ESTIMATOR_FN(status)(ESTIMATOR const *e) { return e->status; }
-int ESTIMATOR_FN(started)(ESTIMATOR const *e) { return e->started; }
-int ESTIMATOR_FN(hypotheses)(ESTIMATOR const *e) { return e->kind == FOUR_TURNING_ESTIMATE_MHE ? e->live : 1; }
-int ESTIMATOR_FN(reductions)(ESTIMATOR const *e) { return e->reductions; }
-int ESTIMATOR_FN(gated)(ESTIMATOR const *e) { return e->gated; }
-int ESTIMATOR_FN(held)(ESTIMATOR const *e) { return e->held; }
-int ESTIMATOR_FN(reacquired)(ESTIMATOR const *e) { return e->reacquired; }
+/* Getters: a NULL workspace gives FOUR_TURNING_NULL_ARGUMENT (status), 0 (counts) or NaN (numbers). */
+int ESTIMATOR_FN(status)(ESTIMATOR const *e) { return e ? e->status : FOUR_TURNING_NULL_ARGUMENT; }
+int ESTIMATOR_FN(started)(ESTIMATOR const *e) { return e ? e->started : 0; }
+int ESTIMATOR_FN(hypotheses)(ESTIMATOR const *e)
+{
+    return e ? (e->kind == FOUR_TURNING_ESTIMATE_MHE ? e->live : 1) : 0;
+}
+int ESTIMATOR_FN(reductions)(ESTIMATOR const *e) { return e ? e->reductions : 0; }
+int ESTIMATOR_FN(gated)(ESTIMATOR const *e) { return e ? e->gated : 0; }
+int ESTIMATOR_FN(held)(ESTIMATOR const *e) { return e ? e->held : 0; }
+int ESTIMATOR_FN(reacquired)(ESTIMATOR const *e) { return e ? e->reacquired : 0; }
 
 int ESTIMATOR_FN(set_startup_budget)(ESTIMATOR *e, int iterations)
 {
+    const int status = usable(e);
+    if (status != FOUR_TURNING_OK) return status;
     if (iterations < 0) return FOUR_TURNING_BAD_ARGUMENT;
     e->budget = iterations;
     return FOUR_TURNING_OK;
@@ -379,9 +499,9 @@ int ESTIMATOR_FN(set_startup_budget)(ESTIMATOR *e, int iterations)
 
 int ESTIMATOR_FN(reducing)(ESTIMATOR const *e)
 {
-    return e->started && e->kind == FOUR_TURNING_ESTIMATE_MHE && e->phase != PHASE_SINGLE;
+    return e && e->started && e->kind == FOUR_TURNING_ESTIMATE_MHE && e->phase != PHASE_SINGLE;
 }
-int ESTIMATOR_FN(reduction_iterations)(ESTIMATOR const *e) { return e->reduction_iterations; }
-double ESTIMATOR_FN(cost)(ESTIMATOR const *e) { return e->cost; }
-double ESTIMATOR_FN(feedback_time)(ESTIMATOR const *e) { return e->feedback_time; }
-double ESTIMATOR_FN(preparation_time)(ESTIMATOR const *e) { return e->preparation_time; }
+int ESTIMATOR_FN(reduction_iterations)(ESTIMATOR const *e) { return e ? e->reduction_iterations : 0; }
+double ESTIMATOR_FN(cost)(ESTIMATOR const *e) { return e ? e->cost : NAN; }
+double ESTIMATOR_FN(feedback_time)(ESTIMATOR const *e) { return e ? e->feedback_time : NAN; }
+double ESTIMATOR_FN(preparation_time)(ESTIMATOR const *e) { return e ? e->preparation_time : NAN; }

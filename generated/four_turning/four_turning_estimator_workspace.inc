@@ -3,10 +3,12 @@
  *   FOUR_TURNING_WS_TYPE        the struct's tag (a typedef of the same name must exist)
  *   FOUR_TURNING_WS_MHE, FOUR_TURNING_WS_EKF  the robot's MHE and EKF workspace types
  *   FOUR_TURNING_WS_NX          states;  FOUR_TURNING_WS_HYPOTHESES  heading hypotheses at the start
+ *   FOUR_TURNING_WS_NXI         observer speeds
  * Included once per robot by its generated header; the parameters are undefined at the end. */
 struct FOUR_TURNING_WS_TYPE {
     FOUR_TURNING_WS_MHE mhe[FOUR_TURNING_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
     FOUR_TURNING_WS_EKF ekf;
+    int ready;                 /* READY_MAGIC once init ran: a zeroed workspace is refused */
     int kind;                  /* FOUR_TURNING_ESTIMATE_MHE or FOUR_TURNING_ESTIMATE_EKF */
     int started;
     int live;                  /* hypotheses solved side by side (1 after the reduction) */
@@ -27,7 +29,13 @@ struct FOUR_TURNING_WS_TYPE {
     double cost;               /* the reported hypothesis' cost */
     double x[FOUR_TURNING_WS_NX];       /* the estimate and its covariance */
     double P[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
+    double x_kept[FOUR_TURNING_WS_NX], P_kept[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];   /* the last published */
     double feedback_time, preparation_time;   /* seconds spent in the last calls */
+    /* the measurement last taken, to tell a plausible one from a jump (plausible()) */
+    double last_position[3];   /* its position (eq. 14) */
+    double last_range;
+    double travel;             /* m: the most robot and observer moved apart since it */
+    double xi_last[FOUR_TURNING_WS_NXI];   /* the observer's odometry of the last sample given */
 };
 
 #undef FOUR_TURNING_WS_TYPE
@@ -35,3 +43,4 @@ struct FOUR_TURNING_WS_TYPE {
 #undef FOUR_TURNING_WS_EKF
 #undef FOUR_TURNING_WS_NX
 #undef FOUR_TURNING_WS_HYPOTHESES
+#undef FOUR_TURNING_WS_NXI

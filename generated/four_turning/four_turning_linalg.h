@@ -176,6 +176,13 @@ static inline int four_turning_held_odometry(int nu, int nw, const double *last,
     return four_turning_check_box(nw, w, box);
 }
 
+/* The variance of a held (missing) speed: its own inflated by factor^2, at least floor^2. */
+static inline double four_turning_held_variance(double var, double factor, double floor)
+{
+    const double v = var * factor * factor;
+    return v > floor * floor ? v : floor * floor;
+}
+
 /* A sigma below this fraction of its box is refused: its weight would overflow the solvers. */
 #define FOUR_TURNING_SIGMA_FLOOR 1e-9
 

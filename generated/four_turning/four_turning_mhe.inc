@@ -16,7 +16,8 @@
  *   MIN_RANGE, MAX_RANGE, speed_box[NW], state_box[NX]   the boxes inputs and the window are checked against
  *   GATE_THRESHOLD  chi-square quantile of the innovation gate (0: no gate)
  *   ROBUST, HUBER   1: Huber loss on the measurements beyond HUBER sigmas (IRLS weights rw)
- *   HOLD_SIGMA_FACTOR  missing odometry: the last sample's held, its sigmas times this
+ *   HOLD_SIGMA_FACTOR  missing odometry: the last sample's held (the robot's: set_hold's), its
+ *                  sigmas times this, a robot's speed's at least hold_sigma[NW]
  *   MAX_ITERATIONS  the most Gauss-Newton iterations one call may be asked for
  *
  * Window at sample q: samples q-NE..q. Decision variables: the states of the window and, per
@@ -51,6 +52,8 @@
 #include "four_turning_linalg.h"
 #include "four_turning_timer.h"
 
+#define READY_MAGIC 0x4d484531   /* set by init: a zeroed or garbage workspace is refused */
+
 #define START_ITERATIONS 20
 #define MAX_BOUND_PASSES 6
 #define LINE_SEARCH_STEPS 12
@@ -70,6 +73,7 @@ void MHE_FN(init)(MHE *e)
     int i;
     if (!e) return;
     memset(e, 0, sizeof(*e));
+    e->ready = READY_MAGIC;
     memcpy(e->odometry_weight, odometry_weight_default, sizeof(e->odometry_weight));
     memcpy(e->measurement_weight, measurement_weight_default, sizeof(e->measurement_weight));
     for (i = 0; i < NX; ++i) e->initial_var[i] = initial_sigma_default[i] * initial_sigma_default[i];
@@ -84,6 +88,7 @@ static int check_pair(const MHE *e, const double *odometry, const double *measur
     double box[NY];
     int status;
     if (!e || !odometry || !measurement) return FOUR_TURNING_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return FOUR_TURNING_NOT_INITIALIZED;
     four_turning_measurement_box(NY, angle_row, MAX_RANGE, box);
     status = weights ? four_turning_check_weights(NW, odometry, speed_box)
                      : four_turning_check_sigmas(NW, odometry, speed_box);
@@ -123,16 +128,23 @@ int MHE_FN(set_weights)(MHE *e, const double *odometry_weight, const double *mea
 int MHE_FN(set_iterations)(MHE *e, int iterations)
 {
     if (!e) return FOUR_TURNING_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return FOUR_TURNING_NOT_INITIALIZED;
     if (iterations < 1 || iterations > MAX_ITERATIONS) return FOUR_TURNING_BAD_ARGUMENT;
     e->iterations = iterations;
     return FOUR_TURNING_OK;
 }
 
-/* W of speed i over interval k: held (missing) odometry weighs HOLD_SIGMA_FACTOR^2 less. */
+/* W of speed i over interval k: held (missing) odometry weighs HOLD_SIGMA_FACTOR^2 less, and
+ * with inverse-variance weights no more than its sigma floor allows (four_turning_held_variance). */
 static double odo_weight(const MHE *e, int k, int i)
 {
     const double w = e->odometry_weight[i];
-    return e->oheld[k][i] ? w / (HOLD_SIGMA_FACTOR * HOLD_SIGMA_FACTOR) : w;
+    if (!e->oheld[k][i]) return w;
+#if WEIGHT_POWER == 2
+    return 1.0 / four_turning_held_variance(1.0 / w, HOLD_SIGMA_FACTOR, hold_sigma[i]);
+#else
+    return w / (HOLD_SIGMA_FACTOR * HOLD_SIGMA_FACTOR);
+#endif
 }
 
 /* V of row i at sample k, times its Huber IRLS weight under the robust loss. */
@@ -753,6 +765,7 @@ int MHE_FN(start)(MHE *e, const double *y)
 {
     int status;
     if (!e || !y) return FOUR_TURNING_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return FOUR_TURNING_NOT_INITIALIZED;
     status = four_turning_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);
     return status == FOUR_TURNING_OK ? acquire(e, y) : status;
 }
@@ -761,6 +774,7 @@ int MHE_FN(start)(MHE *e, const double *y)
 static int check_heading(const MHE *e, double phi)
 {
     if (!e) return FOUR_TURNING_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return FOUR_TURNING_NOT_INITIALIZED;
     if (!e->started) return FOUR_TURNING_NOT_STARTED;
     if (!(phi - phi == 0.0)) return FOUR_TURNING_NOT_FINITE;
     return FOUR_TURNING_OK;
@@ -797,6 +811,7 @@ int MHE_FN(set_prior)(MHE *e, const double *xbar, const double *P0)
     double L[NX * NX];
     int status;
     if (!e || !xbar || !P0) return FOUR_TURNING_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return FOUR_TURNING_NOT_INITIALIZED;
     if (!e->started) return FOUR_TURNING_NOT_STARTED;
     status = four_turning_check_box(NX, xbar, state_box);
     if (status == FOUR_TURNING_OK) status = four_turning_check_state_covariance(NX, P0, state_box, L);
@@ -874,6 +889,7 @@ int MHE_FN(preparation)(MHE *e)
     double fx[NX], t0;
     int k, status = FOUR_TURNING_OK;
     if (!e) return FOUR_TURNING_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return FOUR_TURNING_NOT_INITIALIZED;
     if (!e->started) return FOUR_TURNING_NOT_STARTED;
     t0 = four_turning_seconds();
     if (!e->prepared) { /* advance the window once per sample; a repeated call only relinearises */
@@ -975,11 +991,22 @@ static int take(MHE *e, const double *y, const double *w, const int *held)
     return status;
 }
 
+int MHE_FN(set_hold)(MHE *e, const double *u)
+{
+    int status;
+    if (!e || !u) return FOUR_TURNING_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return FOUR_TURNING_NOT_INITIALIZED;
+    status = four_turning_check_box(NU, u, speed_box);
+    if (status == FOUR_TURNING_OK) memcpy(e->odo_last, u, sizeof(double) * NU);
+    return status;
+}
+
 int MHE_FN(feedback)(MHE *e, const double *y, const double *u, const double *xi)
 {
     double w[NW], t0;
     int held[NW], status;
     if (!e) return FOUR_TURNING_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return FOUR_TURNING_NOT_INITIALIZED;
     if (!e->started) return FOUR_TURNING_NOT_STARTED;
     if (!e->prepared) return FOUR_TURNING_NOT_PREPARED;
     if (y && (status = four_turning_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE)) != FOUR_TURNING_OK) return status;

@@ -137,6 +137,13 @@ int four_turning_nmpc_set_time(four_turning_nmpc *ws, double t);
  * d may be NULL only without collision rows. Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_FINITE,
  * FOUR_TURNING_OUT_OF_RANGE, FOUR_TURNING_NOT_INITIALIZED (no init), FOUR_TURNING_NULL_ARGUMENT (nothing changed). */
 int four_turning_nmpc_set_row_distances(four_turning_nmpc *ws, const double *d);
+/* Holds robot (0..M-1) still (still 1: its speeds' limits 0, its plan standing still from its
+ * plan's first state, the working set dropped) or gives it back its limits (0); preparation
+ * must follow. For a robot the data cannot locate: the rows then see where it stays.
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_BAD_ARGUMENT, FOUR_TURNING_NOT_INITIALIZED (no init), FOUR_TURNING_NULL_ARGUMENT. */
+int four_turning_nmpc_set_still(four_turning_nmpc *ws, int robot, int still);
+/* 1 when robot is held still (0 for a NULL ws or no such robot). */
+int four_turning_nmpc_still(four_turning_nmpc const *ws, int robot);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int four_turning_nmpc_relaxations(four_turning_nmpc const *ws);
 int four_turning_nmpc_capped(four_turning_nmpc const *ws);

@@ -96,6 +96,8 @@ struct FOUR_TURNING_WS_TYPE {
     int nwork;
     int bsz[FOUR_TURNING_WS_NB];
     double row_scale[FOUR_TURNING_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
+    double u_lo[FOUR_TURNING_WS_MNU_], u_hi[FOUR_TURNING_WS_MNU_];   /* the speed limits in force (the spec's; 0 for
+                                                    * a robot held still, set_still) */
     int qp_cap;                /* active-set changes of one feedback, over its QPs */
     int use_plan;              /* the capped iterate was not safe: the shifted plan */
     int relaxations;           /* QPs solved with relaxed rows, since init */

@@ -86,7 +86,7 @@ int four_turning_station_set_noise(four_turning_station *st, int robot, const do
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
  * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns FOUR_TURNING_OK, FOUR_TURNING_CAPPED,
+ * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns FOUR_TURNING_OK, FOUR_TURNING_CAPPED, FOUR_TURNING_DEGRADED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE,
  * FOUR_TURNING_DIVERGED, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_QP_INFEASIBLE, FOUR_TURNING_QP_MAX_ITER,
@@ -121,6 +121,15 @@ int four_turning_station_estimator_failures(four_turning_station const *st);
 /* Since init: samples whose NMPC feedback was ended by the budget's cap (FOUR_TURNING_CAPPED: a safe
  * answer; the QP resumes from its working set next sample), and the longest run of them. */
 int four_turning_station_capped_samples(four_turning_station const *st);
+/* Degraded mode: a robot whose own collision margin (margin_sigmas of its deviation along its
+ * rows) exceeds max_margin (0.3 m), or whose covariance is not finite, is held still
+ * (its speeds 0; the others' rows keep its whole margin, up to FOUR_TURNING_NMPC_MAX_ROW_MARGIN)
+ * until it needs less than 0.8 of max_margin; a step with one returns FOUR_TURNING_DEGRADED (a safe
+ * answer, not a failure). Since init: degraded samples, robot's samples held still; robot held
+ * still now (1). */
+int four_turning_station_degraded_samples(four_turning_station const *st);
+int four_turning_station_still_samples(four_turning_station const *st, int robot);
+int four_turning_station_held_still(four_turning_station const *st, int robot);
 int four_turning_station_longest_capped_run(four_turning_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */

@@ -119,6 +119,17 @@ static void share_startup_budget(STATION *st)
 #undef X
 }
 
+/* The speeds robot i was commanded: what its estimator holds when its odometry is missing. */
+static void estimator_set_hold(STATION *st, int i, const double *u)
+{
+    switch (i) {
+#define X(index, E, member) case index: E##_set_hold(&st->member, u); break;
+    ROBOTS(X)
+#undef X
+    default: break;
+    }
+}
+
 static int estimator_set_kind(STATION *st, int i, int kind)
 {
     switch (i) {
@@ -136,10 +147,21 @@ size_t STATION_FN(sizeof)(void)
     return sizeof(STATION);
 }
 
+#define READY_MAGIC 0x53544e31   /* set by init: a zeroed or garbage workspace is refused */
+
+/* The workspace went through init: FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_INITIALIZED. */
+static int usable(STATION const *st)
+{
+    if (!st) return FOUR_TURNING_NULL_ARGUMENT;
+    return st->core.ready == READY_MAGIC ? FOUR_TURNING_OK : FOUR_TURNING_NOT_INITIALIZED;
+}
+
 void STATION_FN(init)(STATION *st)
 {
     int i;
+    if (!st) return;
     memset(&st->core, 0, sizeof(st->core));
+    st->core.ready = READY_MAGIC;
 #define X(index, E, member) E##_init(&st->member);
     ROBOTS(X)
 #undef X
@@ -155,10 +177,16 @@ void STATION_FN(init)(STATION *st)
 int STATION_FN(set_modes)(STATION *st, int estimate, int control)
 {
     int i;
+    const int status = usable(st);
+    if (status != FOUR_TURNING_OK) return status;
     if (estimate != FOUR_TURNING_ESTIMATE_MHE && estimate != FOUR_TURNING_ESTIMATE_EKF && estimate != FOUR_TURNING_ESTIMATE_EXTERNAL)
         return FOUR_TURNING_BAD_ARGUMENT;
     if (control != FOUR_TURNING_CONTROL_NMPC && control != FOUR_TURNING_CONTROL_REFERENCE) return FOUR_TURNING_BAD_ARGUMENT;
     for (i = 0; i < M && estimate != FOUR_TURNING_ESTIMATE_EXTERNAL; ++i) estimator_set_kind(st, i, estimate);
+    for (i = 0; i < M; ++i) {   /* the estimators start again: no robot is held still */
+        st->core.still[i] = 0;
+        NMPC_CALL(set_still)(&st->nmpc, i, 0);
+    }
     st->core.estimate = estimate;
     st->core.control = control;
     st->core.planned = 0;
@@ -167,7 +195,8 @@ int STATION_FN(set_modes)(STATION *st, int estimate, int control)
 
 int STATION_FN(set_noise)(STATION *st, int robot, const double *odometry_sigma, const double *measurement_sigma)
 {
-    if (!st) return FOUR_TURNING_NULL_ARGUMENT;
+    const int status = usable(st);
+    if (status != FOUR_TURNING_OK) return status;
     switch (robot) {
 #define X(index, E, member) case index: return E##_set_noise(&st->member, odometry_sigma, measurement_sigma);
     ROBOTS(X)
@@ -242,6 +271,18 @@ static void count_capped(STATION *st, int capped)
     if (st->core.capped_run > st->core.longest_capped_run) st->core.longest_capped_run = st->core.capped_run;
 }
 
+/* Robots held still this sample, counted; 1 when any is (the sample is degraded). */
+static int count_still(STATION *st)
+{
+    int i, any = 0;
+    for (i = 0; i < M; ++i) {
+        st->core.still_samples[i] += st->core.still[i];
+        any |= st->core.still[i];
+    }
+    st->core.degraded_samples += any;
+    return any;
+}
+
 static int replan(STATION *st, double t)
 {
     const int status = NMPC_CALL(initialize)(&st->nmpc, st->core.x, t);
@@ -283,6 +324,7 @@ static int plan_controls(STATION *st, double t, double *u)
     status = NMPC_CALL(iterate)(&st->nmpc, st->core.x);   /* one QP, or iterations from the spec */
     st->core.control_failures += status != FOUR_TURNING_OK && status != FOUR_TURNING_CAPPED;  /* capped: safe */
     count_capped(st, status == FOUR_TURNING_CAPPED);
+    if (FOUR_TURNING_SUCCEEDED(status) && count_still(st)) status = FOUR_TURNING_DEGRADED;
     NMPC_CALL(get)(&st->nmpc, NULL, NULL, u);   /* the plan's first controls, within the limits */
     return status;
 }
@@ -304,6 +346,9 @@ static int finish_step(STATION *st, double t, double *u, double t0)
     st->core.control_status = control(st, t, st->core.u);
     st->core.control_time = four_turning_seconds() - c0;
     memcpy(u, st->core.u, sizeof(st->core.u));
+    if (st->core.estimate != FOUR_TURNING_ESTIMATE_EXTERNAL) {
+        for (i = 0; i < M; ++i) estimator_set_hold(st, i, st->core.u + i * NU);
+    }
     for (i = 0; i < M && status == FOUR_TURNING_OK; ++i) status = st->core.estimator_status[i];
     if (status == FOUR_TURNING_OK) status = st->core.control_status;
     st->core.step_time = four_turning_seconds() - t0;
@@ -324,8 +369,8 @@ int STATION_FN(estimate)(STATION *st, const double *y, const int *y_valid, const
                          const double *xi_odometry, const int *odometry_valid)
 {
     const double t0 = four_turning_seconds();
-    int status;
-    if (!st) return FOUR_TURNING_NULL_ARGUMENT;
+    int status = usable(st);
+    if (status != FOUR_TURNING_OK) return status;
     if (st->core.estimate == FOUR_TURNING_ESTIMATE_EXTERNAL) return FOUR_TURNING_BAD_ARGUMENT;
     status = estimate(st, y, y_valid, u_odometry, xi_odometry, odometry_valid);
     st->core.step_time = four_turning_seconds() - t0;
@@ -336,8 +381,9 @@ int STATION_FN(step)(STATION *st, double t, const double *y, const int *y_valid,
                      const double *xi_odometry, const int *odometry_valid, double *u)
 {
     const double t0 = four_turning_seconds();
-    int status;
-    if (!st || !u) return FOUR_TURNING_NULL_ARGUMENT;
+    int status = usable(st);
+    if (status == FOUR_TURNING_OK && !u) status = FOUR_TURNING_NULL_ARGUMENT;
+    if (status != FOUR_TURNING_OK) return status;
     if (st->core.estimate == FOUR_TURNING_ESTIMATE_EXTERNAL) return FOUR_TURNING_BAD_ARGUMENT;
     status = check_time(st, t);
     if (status != FOUR_TURNING_OK) return status;
@@ -348,8 +394,9 @@ int STATION_FN(step)(STATION *st, double t, const double *y, const int *y_valid,
 int STATION_FN(step_with_states)(STATION *st, double t, const double *x, const double *P, double *u)
 {
     const double t0 = four_turning_seconds();
-    int i, status;
-    if (!st || !x || !u) return FOUR_TURNING_NULL_ARGUMENT;
+    int i, status = usable(st);
+    if (status == FOUR_TURNING_OK && (!x || !u)) status = FOUR_TURNING_NULL_ARGUMENT;
+    if (status != FOUR_TURNING_OK) return status;
     if (st->core.estimate != FOUR_TURNING_ESTIMATE_EXTERNAL) return FOUR_TURNING_BAD_ARGUMENT;
     status = check_time(st, t);
     if (status != FOUR_TURNING_OK) return status;
@@ -363,8 +410,10 @@ int STATION_FN(step_with_states)(STATION *st, double t, const double *x, const d
 /* ---- between samples */
 
 /* The distance each collision row keeps: the spec's plus margin_sigmas standard deviations of
- * the estimated distance (along the line between the two robots, the estimates independent),
- * at most max_margin. */
+ * the estimated distance (along the line between the two robots, the estimates independent), up
+ * to the NMPC's MAX_ROW_MARGIN (a covariance that is not finite: all of it, never none). Each
+ * robot's own part of it is its need: a robot that needs more than max_margin cannot be located
+ * well enough to plan with (held_still). */
 static double along(const double *P, const double *d)
 {
     double v = 0.0;
@@ -377,34 +426,62 @@ static double along(const double *P, const double *d)
     return v;
 }
 
+static double sigmas_of(STATION const *st, double var)
+{
+    if (!isfinite(var)) return HUGE_VAL;
+    return st->core.margin_sigmas * sqrt(var > 0.0 ? var : 0.0);
+}
+
 static void row_distances(STATION *st, double *dist)
 {
+    int i;
+    for (i = 0; i < M; ++i) st->core.need[i] = 0.0;
 #if NCS > 0
-    int r, j;
-    for (r = 0; r < NCS; ++r) {
-        const int a = row_a[r], b = row_b[r];
-        double d[NPOS], n = 0.0, var, margin;
-        for (j = 0; j < NPOS; ++j) {
-            d[j] = st->core.x[a * NX + position[j]] - (b >= 0 ? st->core.x[b * NX + position[j]] : 0.0);
-            n += d[j] * d[j];
+    {
+        int r, j;
+        for (r = 0; r < NCS; ++r) {
+            const int a = row_a[r], b = row_b[r];
+            double d[NPOS], n = 0.0, va, vb = 0.0, margin;
+            for (j = 0; j < NPOS; ++j) {
+                d[j] = st->core.x[a * NX + position[j]] - (b >= 0 ? st->core.x[b * NX + position[j]] : 0.0);
+                n += d[j] * d[j];
+            }
+            n = sqrt(n);
+            for (j = 0; j < NPOS; ++j) d[j] /= n > 1e-9 ? n : 1e-9;
+            va = along(st->core.P + a * NX * NX, d);
+            if (b >= 0) vb = along(st->core.P + b * NX * NX, d);
+            margin = sigmas_of(st, va + vb);
+            dist[r] = row_distance0[r] + (margin < MAX_ROW_MARGIN ? margin : MAX_ROW_MARGIN);
+            if (sigmas_of(st, va) > st->core.need[a]) st->core.need[a] = sigmas_of(st, va);
+            if (b >= 0 && sigmas_of(st, vb) > st->core.need[b]) st->core.need[b] = sigmas_of(st, vb);
         }
-        n = sqrt(n);
-        for (j = 0; j < NPOS; ++j) d[j] /= n > 1e-9 ? n : 1e-9;
-        var = along(st->core.P + a * NX * NX, d);
-        if (b >= 0) var += along(st->core.P + b * NX * NX, d);
-        margin = st->core.margin_sigmas * sqrt(var > 0.0 ? var : 0.0);
-        dist[r] = row_distance0[r] + (margin < st->core.max_margin ? margin : st->core.max_margin);
     }
 #else
-    (void)st;
     (void)dist;
 #endif
+}
+
+/* A robot whose own margin exceeds max_margin is held still (its speeds' limits 0 in the
+ * NMPC, so its plan and the others' rows see where it stays) until it needs less than
+ * STILL_RELEASE of max_margin again: the data cannot locate it well enough to move it. */
+#define STILL_RELEASE 0.8
+static void hold_uncertain(STATION *st)
+{
+    int i;
+    for (i = 0; i < M; ++i) {
+        const double need = st->core.need[i];
+        const int still = st->core.still[i] ? !(need < STILL_RELEASE * st->core.max_margin)
+                                           : !(need <= st->core.max_margin);
+        if (still != st->core.still[i]) NMPC_CALL(set_still)(&st->nmpc, i, still);
+        st->core.still[i] = still;
+    }
 }
 
 int STATION_FN(prepare)(STATION *st)
 {
     const double t0 = four_turning_seconds();
-    int i, status = FOUR_TURNING_OK;
+    int i, status = usable(st);
+    if (status != FOUR_TURNING_OK) return status;
     for (i = 0; i < M; ++i) {
         double times[2];
         if (st->core.estimate != FOUR_TURNING_ESTIMATE_EXTERNAL && estimator_started(st, i)) {
@@ -436,6 +513,7 @@ int STATION_FN(prepare)(STATION *st)
         if (st->core.has_covariance && st->core.margin_sigmas > 0.0 && NCS > 0) {
             row_distances(st, st->core.row_distance);
             NMPC_CALL(set_row_distances)(&st->nmpc, st->core.row_distance);
+            hold_uncertain(st);
         }
         st_n = NMPC_CALL(preparation)(&st->nmpc);
         if (status == FOUR_TURNING_OK) status = st_n;
@@ -446,45 +524,59 @@ int STATION_FN(prepare)(STATION *st)
     return status;
 }
 
-/* ---- results */
+/* ---- results (a NULL station: nothing written; getters give FOUR_TURNING_NULL_ARGUMENT, 0 or NaN) */
 
 void STATION_FN(get_estimate)(STATION const *st, double *x, double *P)
 {
+    if (!st) return;
     if (x) memcpy(x, st->core.x, sizeof(st->core.x));
     if (P) memcpy(P, st->core.P, sizeof(st->core.P));
 }
 
 void STATION_FN(get_row_distances)(STATION const *st, double *d)
 {
+    if (!st || !d) return;
     memcpy(d, st->core.row_distance, sizeof(double) * NCS);
 }
 
 int STATION_FN(estimator_status)(STATION const *st, int robot)
 {
+    if (!st) return FOUR_TURNING_NULL_ARGUMENT;
     return robot >= 0 && robot < M ? st->core.estimator_status[robot] : FOUR_TURNING_BAD_ARGUMENT;
 }
 
-int STATION_FN(control_status)(STATION const *st) { return st->core.control_status; }
-int STATION_FN(prepare_status)(STATION const *st) { return st->core.prepare_status; }
-int STATION_FN(replans)(STATION const *st) { return st->core.replans; }
-int STATION_FN(turn_restarts)(STATION const *st) { return st->core.turn_restarts; }
-int STATION_FN(control_failures)(STATION const *st) { return st->core.control_failures; }
-int STATION_FN(estimator_failures)(STATION const *st) { return st->core.estimator_failures; }
-int STATION_FN(capped_samples)(STATION const *st) { return st->core.capped_samples; }
-int STATION_FN(longest_capped_run)(STATION const *st) { return st->core.longest_capped_run; }
-double STATION_FN(step_time)(STATION const *st) { return st->core.step_time; }
-double STATION_FN(prepare_time)(STATION const *st) { return st->core.prepare_time; }
-double STATION_FN(control_time)(STATION const *st) { return st->core.control_time; }
-double STATION_FN(nmpc_preparation_time)(STATION const *st) { return st->core.nmpc_preparation_time; }
+int STATION_FN(control_status)(STATION const *st) { return st ? st->core.control_status : FOUR_TURNING_NULL_ARGUMENT; }
+int STATION_FN(prepare_status)(STATION const *st) { return st ? st->core.prepare_status : FOUR_TURNING_NULL_ARGUMENT; }
+int STATION_FN(replans)(STATION const *st) { return st ? st->core.replans : 0; }
+int STATION_FN(turn_restarts)(STATION const *st) { return st ? st->core.turn_restarts : 0; }
+int STATION_FN(control_failures)(STATION const *st) { return st ? st->core.control_failures : 0; }
+int STATION_FN(estimator_failures)(STATION const *st) { return st ? st->core.estimator_failures : 0; }
+int STATION_FN(degraded_samples)(STATION const *st) { return st ? st->core.degraded_samples : 0; }
+int STATION_FN(still_samples)(STATION const *st, int robot)
+{
+    return st && robot >= 0 && robot < M ? st->core.still_samples[robot] : 0;
+}
+int STATION_FN(held_still)(STATION const *st, int robot)
+{
+    return st && robot >= 0 && robot < M ? st->core.still[robot] : 0;
+}
+int STATION_FN(capped_samples)(STATION const *st) { return st ? st->core.capped_samples : 0; }
+int STATION_FN(longest_capped_run)(STATION const *st) { return st ? st->core.longest_capped_run : 0; }
+double STATION_FN(step_time)(STATION const *st) { return st ? st->core.step_time : NAN; }
+double STATION_FN(prepare_time)(STATION const *st) { return st ? st->core.prepare_time : NAN; }
+double STATION_FN(control_time)(STATION const *st) { return st ? st->core.control_time : NAN; }
+double STATION_FN(nmpc_preparation_time)(STATION const *st) { return st ? st->core.nmpc_preparation_time : NAN; }
 
 double STATION_FN(estimator_time)(STATION const *st, int robot)
 {
+    if (!st) return NAN;
     if (robot < 0 || robot >= M) return 0.0;
     return st->core.estimator_feedback_time[robot] + st->core.estimator_preparation_time[robot];
 }
 
 int STATION_FN(reduction_iterations)(STATION const *st, int robot)
-{
+{    if (!st) return 0;
+
     switch (robot) {
 #define X(index, E, member) case index: return E##_reduction_iterations(&st->member);
     ROBOTS(X)
@@ -507,5 +599,6 @@ int STATION_FN(data_counts)(STATION const *st, int robot, int *gated, int *held,
 
 NMPC *STATION_FN(nmpc)(STATION *st)
 {
+    if (!st) return NULL;
     return &st->nmpc;
 }

@@ -16,6 +16,7 @@ const char *four_turning_status_string(int status)
     case FOUR_TURNING_NOT_STARTED: return "estimator not started";
     case FOUR_TURNING_NOT_INITIALIZED: return "controller not initialised";
     case FOUR_TURNING_CAPPED: return "stopped at the iteration cap (best safe answer)";
+    case FOUR_TURNING_DEGRADED: return "degraded: an uncertain robot stands still (safe answer)";
     case FOUR_TURNING_BAD_ARGUMENT: return "argument out of range";
     case FOUR_TURNING_NULL_ARGUMENT: return "NULL argument not allowed";
     case FOUR_TURNING_OUT_OF_RANGE: return "value outside its physical range";

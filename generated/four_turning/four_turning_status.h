@@ -34,6 +34,8 @@ enum four_turning_status {
     FOUR_TURNING_NOT_INITIALIZED = 24,       /* a controller used before its initialise */
     FOUR_TURNING_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
                                      * safe one found (not a failure) */
+    FOUR_TURNING_DEGRADED = 25,              /* the data cannot bound a robot's error: it stands still and
+                                     * the others keep its whole margin (not a failure) */
     /* arguments */
     FOUR_TURNING_BAD_ARGUMENT = 30,          /* an argument out of its documented range */
     FOUR_TURNING_NULL_ARGUMENT = 31,         /* a NULL pointer where the header does not allow one */
@@ -43,6 +45,10 @@ enum four_turning_status {
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *four_turning_status_string(int status);
 /* cffi-end */
+
+/* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */
+#define FOUR_TURNING_SUCCEEDED(status) \
+    ((status) == FOUR_TURNING_OK || (status) == FOUR_TURNING_CAPPED || (status) == FOUR_TURNING_DEGRADED)
 
 #ifdef __cplusplus
 }

@@ -545,7 +545,7 @@ static int replay(four_turning_station *station, const char *path)
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
         i = four_turning_station_step(station, t, y, flags, uo, xo, NULL, u);
-        failed |= i != FOUR_TURNING_OK && i != FOUR_TURNING_CAPPED;
+        failed |= !FOUR_TURNING_SUCCEEDED(i);
         four_turning_station_get_estimate(station, x, P);
         for (i = 0; i < M; ++i) say("%d ", four_turning_station_estimator_status(station, i));
         say("%d", four_turning_station_control_status(station));

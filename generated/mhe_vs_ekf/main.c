@@ -545,7 +545,7 @@ static int replay(mhe_vs_ekf_station *station, const char *path)
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
         i = mhe_vs_ekf_station_step(station, t, y, flags, uo, xo, NULL, u);
-        failed |= i != MHE_VS_EKF_OK && i != MHE_VS_EKF_CAPPED;
+        failed |= !MHE_VS_EKF_SUCCEEDED(i);
         mhe_vs_ekf_station_get_estimate(station, x, P);
         for (i = 0; i < M; ++i) say("%d ", mhe_vs_ekf_station_estimator_status(station, i));
         say("%d", mhe_vs_ekf_station_control_status(station));

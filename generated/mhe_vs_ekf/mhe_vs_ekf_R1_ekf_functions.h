@@ -184,6 +184,7 @@ static const double measurement_sigma_default[3] = { 0.0167, 0.0175, 0.0175 };
 static const double initial_sigma_default[4] = { 0.1, 0.1, 0.1, 1.8137993642342178 };
 static const int angle_row[3] = { 0, 1, 1 };
 static const double speed_box[7] = { 6.0, 6.0, 6.0, 7.0, 500.0, 500.0, 31.41592653589793 };
+static const double hold_sigma[7] = { 0.06, 0.06, 0.06, 0.06999999999999999, 0.0, 0.0, 0.0 };
 static const double state_box[4] = { 100.0, 100.0, 100.0, 1000000.0 };
 
 #endif

@@ -60,9 +60,14 @@ int mhe_vs_ekf_R3_ekf_start(mhe_vs_ekf_R3_ekf *e, const double *y);
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE (x outside the
  * state box), MHE_VS_EKF_BAD_ARGUMENT (P not symmetric), MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
 int mhe_vs_ekf_R3_ekf_set_state(mhe_vs_ekf_R3_ekf *e, const double *x, const double *P);
+/* The robot's speeds u (NU) to hold when its odometry is missing next (what the station last
+ * commanded it). Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE
+ * (nothing changed). */
+int mhe_vs_ekf_R3_ekf_set_hold(mhe_vs_ekf_R3_ekf *e, const double *u);
 /* Prediction over one sample with the measured speeds u (robot) and xi (observer). u or xi NULL:
- * missing odometry, the last sample's values are held with their sigmas times
- * 3.0 (counted by held()).
+ * missing odometry, the last sample's values are held (the robot's: set_hold's if given since)
+ * with their sigmas times 3.0, a robot speed's at least hold_sigma (counted by
+ * held()).
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_FINITE,
  * MHE_VS_EKF_OUT_OF_RANGE (a speed outside the speed box), MHE_VS_EKF_DIVERGED (the prediction left the
  * state box or is not finite: the last good state is kept, its covariance reset to the initial

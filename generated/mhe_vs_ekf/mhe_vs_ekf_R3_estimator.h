@@ -43,15 +43,25 @@ int mhe_vs_ekf_R3_estimator_set_kind(mhe_vs_ekf_R3_estimator *e, int kind);
  * Returns MHE_VS_EKF_OK; refused with nothing changed: MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE,
  * MHE_VS_EKF_BAD_ARGUMENT. */
 int mhe_vs_ekf_R3_estimator_set_noise(mhe_vs_ekf_R3_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14 from the first measurement; a failed start leaves the estimator not started.
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE,
- * MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
+/* Eq. 14 from the first measurement; a failed start leaves the estimator not started, a refused
+ * measurement (NULL, not finite, outside its box) changes nothing (a running estimator goes on).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_INITIALIZED (no init), MHE_VS_EKF_NOT_FINITE,
+ * MHE_VS_EKF_OUT_OF_RANGE, MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
 int mhe_vs_ekf_R3_estimator_start(mhe_vs_ekf_R3_estimator *e, const double *y);
 /* The new measurement y (NULL: none this sample) and the odometry u (robot) and xi (observer)
  * measured over the last sample; the estimate is then ready (on a failure: the prediction).
- * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE,
- * MHE_VS_EKF_NOT_POSITIVE_DEFINITE. */
+ * Each part is checked on its own first: a measurement with a component not finite or outside
+ * its box, or farther from the last one taken than the robot and the observer can move apart
+ * since (plus 5.0 sigmas of their positions), is missing and counted as gated; odometry
+ * outside its box is missing (held). A result that is not finite is not published (the last
+ * estimate kept, MHE_VS_EKF_DIVERGED).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_INITIALIZED, MHE_VS_EKF_NOT_STARTED (nothing
+ * changed), MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_DIVERGED. */
 int mhe_vs_ekf_R3_estimator_feedback(mhe_vs_ekf_R3_estimator *e, const double *y, const double *u, const double *xi);
+/* The robot's speeds u (its own) to hold when its odometry is missing next: what it was last
+ * commanded. Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_INITIALIZED, MHE_VS_EKF_NOT_FINITE,
+ * MHE_VS_EKF_OUT_OF_RANGE (nothing changed). */
+int mhe_vs_ekf_R3_estimator_set_hold(mhe_vs_ekf_R3_estimator *e, const double *u);
 /* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 6;
  * 0 pauses it: the hypotheses go on side by side). Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT (< 0). */
 int mhe_vs_ekf_R3_estimator_set_startup_budget(mhe_vs_ekf_R3_estimator *e, int iterations);
@@ -87,6 +97,7 @@ double mhe_vs_ekf_R3_estimator_preparation_time(mhe_vs_ekf_R3_estimator const *e
 #define MHE_VS_EKF_WS_EKF mhe_vs_ekf_R3_ekf
 #define MHE_VS_EKF_WS_NX MHE_VS_EKF_R3_ESTIMATOR_NX
 #define MHE_VS_EKF_WS_HYPOTHESES MHE_VS_EKF_R3_ESTIMATOR_HYPOTHESES
+#define MHE_VS_EKF_WS_NXI 3
 #include "mhe_vs_ekf_estimator_workspace.inc"
 
 #ifdef __cplusplus

@@ -5,6 +5,7 @@
 #include "mhe_vs_ekf_gate.h"
 
 struct MHE_VS_EKF_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     double x[MHE_VS_EKF_WS_NX];                  /* estimate */
     double P[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];     /* its covariance, row-major */
     double odometry_var[MHE_VS_EKF_WS_NW];       /* odometry variances: robot speeds, then observer's */

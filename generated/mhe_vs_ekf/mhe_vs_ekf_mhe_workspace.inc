@@ -8,6 +8,7 @@
 #include "mhe_vs_ekf_gate.h"
 
 struct MHE_VS_EKF_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     int n;                                          /* samples in the window (1..NE+1) */
     int started;
     int prepared;                                   /* window advanced, awaiting feedback() */

@@ -136,6 +136,13 @@ int mhe_vs_ekf_nmpc_set_time(mhe_vs_ekf_nmpc *ws, double t);
  * d may be NULL only without collision rows. Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE,
  * MHE_VS_EKF_OUT_OF_RANGE, MHE_VS_EKF_NOT_INITIALIZED (no init), MHE_VS_EKF_NULL_ARGUMENT (nothing changed). */
 int mhe_vs_ekf_nmpc_set_row_distances(mhe_vs_ekf_nmpc *ws, const double *d);
+/* Holds robot (0..M-1) still (still 1: its speeds' limits 0, its plan standing still from its
+ * plan's first state, the working set dropped) or gives it back its limits (0); preparation
+ * must follow. For a robot the data cannot locate: the rows then see where it stays.
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT, MHE_VS_EKF_NOT_INITIALIZED (no init), MHE_VS_EKF_NULL_ARGUMENT. */
+int mhe_vs_ekf_nmpc_set_still(mhe_vs_ekf_nmpc *ws, int robot, int still);
+/* 1 when robot is held still (0 for a NULL ws or no such robot). */
+int mhe_vs_ekf_nmpc_still(mhe_vs_ekf_nmpc const *ws, int robot);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int mhe_vs_ekf_nmpc_relaxations(mhe_vs_ekf_nmpc const *ws);
 int mhe_vs_ekf_nmpc_capped(mhe_vs_ekf_nmpc const *ws);

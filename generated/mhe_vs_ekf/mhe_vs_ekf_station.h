@@ -82,7 +82,7 @@ int mhe_vs_ekf_station_set_noise(mhe_vs_ekf_station *st, int robot, const double
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
  * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns MHE_VS_EKF_OK, MHE_VS_EKF_CAPPED,
+ * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns MHE_VS_EKF_OK, MHE_VS_EKF_CAPPED, MHE_VS_EKF_DEGRADED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE,
  * MHE_VS_EKF_DIVERGED, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_MAX_ITER,
@@ -117,6 +117,15 @@ int mhe_vs_ekf_station_estimator_failures(mhe_vs_ekf_station const *st);
 /* Since init: samples whose NMPC feedback was ended by the budget's cap (MHE_VS_EKF_CAPPED: a safe
  * answer; the QP resumes from its working set next sample), and the longest run of them. */
 int mhe_vs_ekf_station_capped_samples(mhe_vs_ekf_station const *st);
+/* Degraded mode: a robot whose own collision margin (margin_sigmas of its deviation along its
+ * rows) exceeds max_margin (0.3 m), or whose covariance is not finite, is held still
+ * (its speeds 0; the others' rows keep its whole margin, up to MHE_VS_EKF_NMPC_MAX_ROW_MARGIN)
+ * until it needs less than 0.8 of max_margin; a step with one returns MHE_VS_EKF_DEGRADED (a safe
+ * answer, not a failure). Since init: degraded samples, robot's samples held still; robot held
+ * still now (1). */
+int mhe_vs_ekf_station_degraded_samples(mhe_vs_ekf_station const *st);
+int mhe_vs_ekf_station_still_samples(mhe_vs_ekf_station const *st, int robot);
+int mhe_vs_ekf_station_held_still(mhe_vs_ekf_station const *st, int robot);
 int mhe_vs_ekf_station_longest_capped_run(mhe_vs_ekf_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */

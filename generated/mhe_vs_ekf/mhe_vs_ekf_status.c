@@ -16,6 +16,7 @@ const char *mhe_vs_ekf_status_string(int status)
     case MHE_VS_EKF_NOT_STARTED: return "estimator not started";
     case MHE_VS_EKF_NOT_INITIALIZED: return "controller not initialised";
     case MHE_VS_EKF_CAPPED: return "stopped at the iteration cap (best safe answer)";
+    case MHE_VS_EKF_DEGRADED: return "degraded: an uncertain robot stands still (safe answer)";
     case MHE_VS_EKF_BAD_ARGUMENT: return "argument out of range";
     case MHE_VS_EKF_NULL_ARGUMENT: return "NULL argument not allowed";
     case MHE_VS_EKF_OUT_OF_RANGE: return "value outside its physical range";

@@ -34,6 +34,8 @@ enum mhe_vs_ekf_status {
     MHE_VS_EKF_NOT_INITIALIZED = 24,       /* a controller used before its initialise */
     MHE_VS_EKF_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
                                      * safe one found (not a failure) */
+    MHE_VS_EKF_DEGRADED = 25,              /* the data cannot bound a robot's error: it stands still and
+                                     * the others keep its whole margin (not a failure) */
     /* arguments */
     MHE_VS_EKF_BAD_ARGUMENT = 30,          /* an argument out of its documented range */
     MHE_VS_EKF_NULL_ARGUMENT = 31,         /* a NULL pointer where the header does not allow one */
@@ -43,6 +45,10 @@ enum mhe_vs_ekf_status {
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *mhe_vs_ekf_status_string(int status);
 /* cffi-end */
+
+/* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */
+#define MHE_VS_EKF_SUCCEEDED(status) \
+    ((status) == MHE_VS_EKF_OK || (status) == MHE_VS_EKF_CAPPED || (status) == MHE_VS_EKF_DEGRADED)
 
 #ifdef __cplusplus
 }

@@ -545,7 +545,7 @@ static int replay(mixed_team_station *station, const char *path)
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
         i = mixed_team_station_step(station, t, y, flags, uo, xo, NULL, u);
-        failed |= i != MIXED_TEAM_OK && i != MIXED_TEAM_CAPPED;
+        failed |= !MIXED_TEAM_SUCCEEDED(i);
         mixed_team_station_get_estimate(station, x, P);
         for (i = 0; i < M; ++i) say("%d ", mixed_team_station_estimator_status(station, i));
         say("%d", mixed_team_station_control_status(station));

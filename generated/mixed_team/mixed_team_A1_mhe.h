@@ -85,10 +85,15 @@ int mixed_team_A1_mhe_set_prior(mixed_team_A1_mhe *e, const double *xbar, const 
  * window has advanced, feedback may follow). The arrival covariance's variances are capped at
  * the state box's. */
 int mixed_team_A1_mhe_preparation(mixed_team_A1_mhe *e);
+/* The robot's speeds u (NU) to hold when its odometry is missing next (what the station last
+ * commanded it): a robot without odometry does what it was told, as far as anyone knows.
+ * Returns MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_NOT_FINITE, MIXED_TEAM_OUT_OF_RANGE (nothing changed). */
+int mixed_team_A1_mhe_set_hold(mixed_team_A1_mhe *e, const double *u);
 /* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
- * measured over the last sample (either NULL: missing, the last sample's values held with their
- * sigmas times 3.0, counted by held()): the GN step(s); the estimate of x_q
- * and its covariance are then ready.
+ * measured over the last sample (either NULL: missing, the last sample's values held, the
+ * robot's set_hold's if given since, with their sigmas times 3.0, a robot speed's
+ * at least hold_sigma, counted by held()): the GN step(s); the estimate of x_q and its
+ * covariance are then ready.
  * A measurement whose innovation nu' S^-1 nu on the filter's prediction exceeds
  * 40.12999908240042 (the chi-square quantile of gate_probability) is treated as missing
  * (counted by gated(); its cost counts as that threshold); after MIXED_TEAM_GATE_PATIENCE gated in a

@@ -60,9 +60,14 @@ int mixed_team_G1_ekf_start(mixed_team_G1_ekf *e, const double *y);
  * Returns MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_NOT_FINITE, MIXED_TEAM_OUT_OF_RANGE (x outside the
  * state box), MIXED_TEAM_BAD_ARGUMENT (P not symmetric), MIXED_TEAM_NOT_POSITIVE_DEFINITE. */
 int mixed_team_G1_ekf_set_state(mixed_team_G1_ekf *e, const double *x, const double *P);
+/* The robot's speeds u (NU) to hold when its odometry is missing next (what the station last
+ * commanded it). Returns MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_NOT_FINITE, MIXED_TEAM_OUT_OF_RANGE
+ * (nothing changed). */
+int mixed_team_G1_ekf_set_hold(mixed_team_G1_ekf *e, const double *u);
 /* Prediction over one sample with the measured speeds u (robot) and xi (observer). u or xi NULL:
- * missing odometry, the last sample's values are held with their sigmas times
- * 3.0 (counted by held()).
+ * missing odometry, the last sample's values are held (the robot's: set_hold's if given since)
+ * with their sigmas times 3.0, a robot speed's at least hold_sigma (counted by
+ * held()).
  * Returns MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_NOT_STARTED, MIXED_TEAM_NOT_FINITE,
  * MIXED_TEAM_OUT_OF_RANGE (a speed outside the speed box), MIXED_TEAM_DIVERGED (the prediction left the
  * state box or is not finite: the last good state is kept, its covariance reset to the initial

@@ -43,15 +43,25 @@ int mixed_team_G1_estimator_set_kind(mixed_team_G1_estimator *e, int kind);
  * Returns MIXED_TEAM_OK; refused with nothing changed: MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_NOT_FINITE,
  * MIXED_TEAM_BAD_ARGUMENT. */
 int mixed_team_G1_estimator_set_noise(mixed_team_G1_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14 from the first measurement; a failed start leaves the estimator not started.
- * Returns MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_NOT_FINITE, MIXED_TEAM_OUT_OF_RANGE,
- * MIXED_TEAM_NOT_POSITIVE_DEFINITE. */
+/* Eq. 14 from the first measurement; a failed start leaves the estimator not started, a refused
+ * measurement (NULL, not finite, outside its box) changes nothing (a running estimator goes on).
+ * Returns MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_NOT_INITIALIZED (no init), MIXED_TEAM_NOT_FINITE,
+ * MIXED_TEAM_OUT_OF_RANGE, MIXED_TEAM_NOT_POSITIVE_DEFINITE. */
 int mixed_team_G1_estimator_start(mixed_team_G1_estimator *e, const double *y);
 /* The new measurement y (NULL: none this sample) and the odometry u (robot) and xi (observer)
  * measured over the last sample; the estimate is then ready (on a failure: the prediction).
- * Returns MIXED_TEAM_OK, MIXED_TEAM_NOT_STARTED, MIXED_TEAM_NOT_PREPARED, MIXED_TEAM_NOT_FINITE,
- * MIXED_TEAM_NOT_POSITIVE_DEFINITE. */
+ * Each part is checked on its own first: a measurement with a component not finite or outside
+ * its box, or farther from the last one taken than the robot and the observer can move apart
+ * since (plus 5.0 sigmas of their positions), is missing and counted as gated; odometry
+ * outside its box is missing (held). A result that is not finite is not published (the last
+ * estimate kept, MIXED_TEAM_DIVERGED).
+ * Returns MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_NOT_INITIALIZED, MIXED_TEAM_NOT_STARTED (nothing
+ * changed), MIXED_TEAM_NOT_PREPARED, MIXED_TEAM_NOT_FINITE, MIXED_TEAM_NOT_POSITIVE_DEFINITE, MIXED_TEAM_DIVERGED. */
 int mixed_team_G1_estimator_feedback(mixed_team_G1_estimator *e, const double *y, const double *u, const double *xi);
+/* The robot's speeds u (its own) to hold when its odometry is missing next: what it was last
+ * commanded. Returns MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_NOT_INITIALIZED, MIXED_TEAM_NOT_FINITE,
+ * MIXED_TEAM_OUT_OF_RANGE (nothing changed). */
+int mixed_team_G1_estimator_set_hold(mixed_team_G1_estimator *e, const double *u);
 /* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 6;
  * 0 pauses it: the hypotheses go on side by side). Returns MIXED_TEAM_OK, MIXED_TEAM_BAD_ARGUMENT (< 0). */
 int mixed_team_G1_estimator_set_startup_budget(mixed_team_G1_estimator *e, int iterations);
@@ -87,6 +97,7 @@ double mixed_team_G1_estimator_preparation_time(mixed_team_G1_estimator const *e
 #define MIXED_TEAM_WS_EKF mixed_team_G1_ekf
 #define MIXED_TEAM_WS_NX MIXED_TEAM_G1_ESTIMATOR_NX
 #define MIXED_TEAM_WS_HYPOTHESES MIXED_TEAM_G1_ESTIMATOR_HYPOTHESES
+#define MIXED_TEAM_WS_NXI 2
 #include "mixed_team_estimator_workspace.inc"
 
 #ifdef __cplusplus

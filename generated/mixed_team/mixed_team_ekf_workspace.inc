@@ -5,6 +5,7 @@
 #include "mixed_team_gate.h"
 
 struct MIXED_TEAM_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     double x[MIXED_TEAM_WS_NX];                  /* estimate */
     double P[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];     /* its covariance, row-major */
     double odometry_var[MIXED_TEAM_WS_NW];       /* odometry variances: robot speeds, then observer's */

@@ -8,6 +8,7 @@
 #include "mixed_team_gate.h"
 
 struct MIXED_TEAM_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     int n;                                          /* samples in the window (1..NE+1) */
     int started;
     int prepared;                                   /* window advanced, awaiting feedback() */

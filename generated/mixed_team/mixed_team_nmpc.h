@@ -137,6 +137,13 @@ int mixed_team_nmpc_set_time(mixed_team_nmpc *ws, double t);
  * d may be NULL only without collision rows. Returns MIXED_TEAM_OK, MIXED_TEAM_NOT_FINITE,
  * MIXED_TEAM_OUT_OF_RANGE, MIXED_TEAM_NOT_INITIALIZED (no init), MIXED_TEAM_NULL_ARGUMENT (nothing changed). */
 int mixed_team_nmpc_set_row_distances(mixed_team_nmpc *ws, const double *d);
+/* Holds robot (0..M-1) still (still 1: its speeds' limits 0, its plan standing still from its
+ * plan's first state, the working set dropped) or gives it back its limits (0); preparation
+ * must follow. For a robot the data cannot locate: the rows then see where it stays.
+ * Returns MIXED_TEAM_OK, MIXED_TEAM_BAD_ARGUMENT, MIXED_TEAM_NOT_INITIALIZED (no init), MIXED_TEAM_NULL_ARGUMENT. */
+int mixed_team_nmpc_set_still(mixed_team_nmpc *ws, int robot, int still);
+/* 1 when robot is held still (0 for a NULL ws or no such robot). */
+int mixed_team_nmpc_still(mixed_team_nmpc const *ws, int robot);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int mixed_team_nmpc_relaxations(mixed_team_nmpc const *ws);
 int mixed_team_nmpc_capped(mixed_team_nmpc const *ws);

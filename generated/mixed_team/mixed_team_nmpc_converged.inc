@@ -42,7 +42,7 @@ static void apply_line_search(NMPC *ws, const double *x0)
                 for (l = 0; l < NUR(i); ++l) {
                     const int c = k * MNU + UO(i) + l;
                     ws->utry[c] = clip(ws->ubar[c] + alpha * QP_X(ws)[VO(i) + k * NUR(i) + l],
-                                       u_min[UO(i) + l], u_max[UO(i) + l]);
+                                       ws->u_lo[UO(i) + l], ws->u_hi[UO(i) + l]);
                 }
             }
         }
@@ -139,7 +139,7 @@ int NMPC_FN(solve_to)(NMPC *ws, const double *x0, double t, int max_iter, double
          * (robots on the boundary of a constraint): start again from standing still, which
          * keeps the robots' distances when the observer only moves. */
         int l;
-        for (l = 0; l < N * MNU; ++l) ws->ubar[l] = clip(0.0, u_min[l % MNU], u_max[l % MNU]);
+        for (l = 0; l < N * MNU; ++l) ws->ubar[l] = clip(0.0, ws->u_lo[l % MNU], ws->u_hi[l % MNU]);
         simulate_plan(ws, x0, ws->ubar, ws->xbar);
         ws->nwork = 0;
         prepare(ws);
@@ -159,7 +159,7 @@ int NMPC_FN(solve_to)(NMPC *ws, const double *x0, double t, int max_iter, double
         memcpy(ws->wsave, ws->work, sizeof(ws->wsave));
         for (l = 0; l < N * MNU; ++l) {
             const double kick = 0.02 * (double)((l * 37) % 11 - 5) / 5.0;
-            ws->ubar[l] = clip(ws->ubar[l] + kick, u_min[l % MNU], u_max[l % MNU]);
+            ws->ubar[l] = clip(ws->ubar[l] + kick, ws->u_lo[l % MNU], ws->u_hi[l % MNU]);
         }
         simulate_plan(ws, x0, ws->ubar, ws->xbar);
         ws->nwork = 0;

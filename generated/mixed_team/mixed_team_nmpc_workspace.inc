@@ -96,6 +96,8 @@ struct MIXED_TEAM_WS_TYPE {
     int nwork;
     int bsz[MIXED_TEAM_WS_NB];
     double row_scale[MIXED_TEAM_WS_NCS + 1];   /* (spec distance / distance kept)^2 per stage row */
+    double u_lo[MIXED_TEAM_WS_MNU_], u_hi[MIXED_TEAM_WS_MNU_];   /* the speed limits in force (the spec's; 0 for
+                                                    * a robot held still, set_still) */
     int qp_cap;                /* active-set changes of one feedback, over its QPs */
     int use_plan;              /* the capped iterate was not safe: the shifted plan */
     int relaxations;           /* QPs solved with relaxed rows, since init */

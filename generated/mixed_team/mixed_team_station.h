@@ -83,7 +83,7 @@ int mixed_team_station_set_noise(mixed_team_station *st, int robot, const double
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
  * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns MIXED_TEAM_OK, MIXED_TEAM_CAPPED,
+ * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns MIXED_TEAM_OK, MIXED_TEAM_CAPPED, MIXED_TEAM_DEGRADED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * MIXED_TEAM_NOT_STARTED, MIXED_TEAM_NOT_PREPARED, MIXED_TEAM_NOT_FINITE, MIXED_TEAM_OUT_OF_RANGE,
  * MIXED_TEAM_DIVERGED, MIXED_TEAM_NOT_POSITIVE_DEFINITE, MIXED_TEAM_QP_INFEASIBLE, MIXED_TEAM_QP_MAX_ITER,
@@ -118,6 +118,15 @@ int mixed_team_station_estimator_failures(mixed_team_station const *st);
 /* Since init: samples whose NMPC feedback was ended by the budget's cap (MIXED_TEAM_CAPPED: a safe
  * answer; the QP resumes from its working set next sample), and the longest run of them. */
 int mixed_team_station_capped_samples(mixed_team_station const *st);
+/* Degraded mode: a robot whose own collision margin (margin_sigmas of its deviation along its
+ * rows) exceeds max_margin (0.3 m), or whose covariance is not finite, is held still
+ * (its speeds 0; the others' rows keep its whole margin, up to MIXED_TEAM_NMPC_MAX_ROW_MARGIN)
+ * until it needs less than 0.8 of max_margin; a step with one returns MIXED_TEAM_DEGRADED (a safe
+ * answer, not a failure). Since init: degraded samples, robot's samples held still; robot held
+ * still now (1). */
+int mixed_team_station_degraded_samples(mixed_team_station const *st);
+int mixed_team_station_still_samples(mixed_team_station const *st, int robot);
+int mixed_team_station_held_still(mixed_team_station const *st, int robot);
 int mixed_team_station_longest_capped_run(mixed_team_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */

@@ -6,6 +6,7 @@
  *   MIXED_TEAM_WS_NCS      collision rows per stage
  * Included once by the station's generated header; the parameters are undefined at the end. */
 struct MIXED_TEAM_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     int estimate;              /* MIXED_TEAM_ESTIMATE_* */
     int control;               /* MIXED_TEAM_CONTROL_* */
     int planned;               /* the NMPC has a plan */
@@ -19,9 +20,12 @@ struct MIXED_TEAM_WS_TYPE {
     double un[MIXED_TEAM_WS_MNU];                       /* ... as the NMPC's team controls */
     double row_distance[MIXED_TEAM_WS_NCS + 1];         /* distances the collision rows keep */
     double plan[MIXED_TEAM_WS_M * MIXED_TEAM_WS_NX];           /* scratch: the plan's predicted state */
+    double need[MIXED_TEAM_WS_M];     /* each robot's own margin: margin_sigmas of its deviation along
+                                * its rows (infinite for a covariance that is not finite) */
+    int still[MIXED_TEAM_WS_M];       /* held still: its margin is more than max_margin (degraded) */
     /* settings */
     double margin_sigmas;      /* standard deviations of an estimated distance kept in addition */
-    double max_margin;         /* m, at most */
+    double max_margin;         /* m: a robot that needs more is held still (degraded) */
     double replan_heading_jump;   /* rad: a heading this far from the plan's restarts it */
     /* the last step's statuses and counters since init */
     int estimator_status[MIXED_TEAM_WS_M];
@@ -31,6 +35,8 @@ struct MIXED_TEAM_WS_TYPE {
     int turn_restarts;         /* robots' plans replaced by a turn (restart_turns) */
     int control_failures;
     int estimator_failures;
+    int degraded_samples;      /* samples with some robot held still */
+    int still_samples[MIXED_TEAM_WS_M];   /* ... per robot */
     int capped_samples;        /* samples whose NMPC feedback the budget's cap ended */
     int capped_run;            /* ... in a row, up to the last step */
     int longest_capped_run;

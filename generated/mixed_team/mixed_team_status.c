@@ -16,6 +16,7 @@ const char *mixed_team_status_string(int status)
     case MIXED_TEAM_NOT_STARTED: return "estimator not started";
     case MIXED_TEAM_NOT_INITIALIZED: return "controller not initialised";
     case MIXED_TEAM_CAPPED: return "stopped at the iteration cap (best safe answer)";
+    case MIXED_TEAM_DEGRADED: return "degraded: an uncertain robot stands still (safe answer)";
     case MIXED_TEAM_BAD_ARGUMENT: return "argument out of range";
     case MIXED_TEAM_NULL_ARGUMENT: return "NULL argument not allowed";
     case MIXED_TEAM_OUT_OF_RANGE: return "value outside its physical range";

@@ -34,6 +34,8 @@ enum mixed_team_status {
     MIXED_TEAM_NOT_INITIALIZED = 24,       /* a controller used before its initialise */
     MIXED_TEAM_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
                                      * safe one found (not a failure) */
+    MIXED_TEAM_DEGRADED = 25,              /* the data cannot bound a robot's error: it stands still and
+                                     * the others keep its whole margin (not a failure) */
     /* arguments */
     MIXED_TEAM_BAD_ARGUMENT = 30,          /* an argument out of its documented range */
     MIXED_TEAM_NULL_ARGUMENT = 31,         /* a NULL pointer where the header does not allow one */
@@ -43,6 +45,10 @@ enum mixed_team_status {
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *mixed_team_status_string(int status);
 /* cffi-end */
+
+/* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */
+#define MIXED_TEAM_SUCCEEDED(status) \
+    ((status) == MIXED_TEAM_OK || (status) == MIXED_TEAM_CAPPED || (status) == MIXED_TEAM_DEGRADED)
 
 #ifdef __cplusplus
 }

@@ -545,7 +545,7 @@ static int replay(paper_experiment_station *station, const char *path)
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
         i = paper_experiment_station_step(station, t, y, flags, uo, xo, NULL, u);
-        failed |= i != PAPER_EXPERIMENT_OK && i != PAPER_EXPERIMENT_CAPPED;
+        failed |= !PAPER_EXPERIMENT_SUCCEEDED(i);
         paper_experiment_station_get_estimate(station, x, P);
         for (i = 0; i < M; ++i) say("%d ", paper_experiment_station_estimator_status(station, i));
         say("%d", paper_experiment_station_control_status(station));

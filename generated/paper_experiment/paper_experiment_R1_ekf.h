@@ -60,9 +60,14 @@ int paper_experiment_R1_ekf_start(paper_experiment_R1_ekf *e, const double *y);
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE (x outside the
  * state box), PAPER_EXPERIMENT_BAD_ARGUMENT (P not symmetric), PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE. */
 int paper_experiment_R1_ekf_set_state(paper_experiment_R1_ekf *e, const double *x, const double *P);
+/* The robot's speeds u (NU) to hold when its odometry is missing next (what the station last
+ * commanded it). Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE
+ * (nothing changed). */
+int paper_experiment_R1_ekf_set_hold(paper_experiment_R1_ekf *e, const double *u);
 /* Prediction over one sample with the measured speeds u (robot) and xi (observer). u or xi NULL:
- * missing odometry, the last sample's values are held with their sigmas times
- * 3.0 (counted by held()).
+ * missing odometry, the last sample's values are held (the robot's: set_hold's if given since)
+ * with their sigmas times 3.0, a robot speed's at least hold_sigma (counted by
+ * held()).
  * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_STARTED, PAPER_EXPERIMENT_NOT_FINITE,
  * PAPER_EXPERIMENT_OUT_OF_RANGE (a speed outside the speed box), PAPER_EXPERIMENT_DIVERGED (the prediction left the
  * state box or is not finite: the last good state is kept, its covariance reset to the initial

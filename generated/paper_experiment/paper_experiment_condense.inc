@@ -342,8 +342,8 @@ static int linearise_condense(NMPC *ws)
         /* a non-finite H (or model) fails the QP's factorisation */
         for (l = 0; l < N * nu; ++l) {
             const int v = VO(i) + l, c = UO(i) + l % nu;
-            ws->lb[v] = u_min[c] - ws->ubar[(l / nu) * MNU + c];
-            ws->ub[v] = u_max[c] - ws->ubar[(l / nu) * MNU + c];
+            ws->lb[v] = ws->u_lo[c] - ws->ubar[(l / nu) * MNU + c];
+            ws->ub[v] = ws->u_hi[c] - ws->ubar[(l / nu) * MNU + c];
             ws->y[v] = 0.0;
         }
     }

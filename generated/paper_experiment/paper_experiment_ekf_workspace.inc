@@ -5,6 +5,7 @@
 #include "paper_experiment_gate.h"
 
 struct PAPER_EXPERIMENT_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     double x[PAPER_EXPERIMENT_WS_NX];                  /* estimate */
     double P[PAPER_EXPERIMENT_WS_NX * PAPER_EXPERIMENT_WS_NX];     /* its covariance, row-major */
     double odometry_var[PAPER_EXPERIMENT_WS_NW];       /* odometry variances: robot speeds, then observer's */

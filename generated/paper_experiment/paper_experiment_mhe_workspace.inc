@@ -8,6 +8,7 @@
 #include "paper_experiment_gate.h"
 
 struct PAPER_EXPERIMENT_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     int n;                                          /* samples in the window (1..NE+1) */
     int started;
     int prepared;                                   /* window advanced, awaiting feedback() */

@@ -345,7 +345,7 @@ static void candidate_plan(NMPC const *ws, int i, int c, double *u, double *x)
                 uk[TURN_SPEED(i)] = ws->xi[k * NXI + OBSERVER_TURN] - e / DT;
             }
         }
-        for (l = 0; l < NUR(i); ++l) uk[l] = clip(uk[l], u_min[UO(i) + l], u_max[UO(i) + l]);
+        for (l = 0; l < NUR(i); ++l) uk[l] = clip(uk[l], ws->u_lo[UO(i) + l], ws->u_hi[UO(i) + l]);
         dynamics(i, xk, uk, ws->xi + k * NXI, x + (k + 1) * MNX + i * NX, A, B);
     }
 }
@@ -424,6 +424,8 @@ void NMPC_FN(init)(NMPC *ws)
     ws->ready = READY_MAGIC;
     for (i = 0; i < NB; ++i) ws->bsz[i] = block_size[i];
     for (i = 0; i < NCS; ++i) ws->row_scale[i] = 1.0;
+    memcpy(ws->u_lo, u_min, sizeof(ws->u_lo));
+    memcpy(ws->u_hi, u_max, sizeof(ws->u_hi));
 #if STRUCTURED
     qs_init(&ws->qs);
     for (i = 0; i < NCS * N; ++i) ws->row_live[i] = -1;
@@ -475,6 +477,34 @@ int NMPC_FN(set_row_distances)(NMPC *ws, const double *d)
     for (s = 0; s < NCS; ++s) ws->row_scale[s] = row_distance[s] * row_distance[s] / (d[s] * d[s]);
     ws->prepared = 0;
     return PAPER_EXPERIMENT_OK;
+}
+
+int NMPC_FN(set_still)(NMPC *ws, int robot, int still)
+{
+    int l, status = usable(ws, 0);
+    if (status != PAPER_EXPERIMENT_OK) return status;
+    if (robot < 0 || robot >= M) return PAPER_EXPERIMENT_BAD_ARGUMENT;
+    for (l = 0; l < NUR(robot); ++l) {
+        const int c = UO(robot) + l;
+        ws->u_lo[c] = still ? 0.0 : u_min[c];
+        ws->u_hi[c] = still ? 0.0 : u_max[c];
+    }
+    if (still && ws->initialized) {   /* the plan holds it still from now: the rows see it so */
+        candidate_plan(ws, robot, 0, ws->ubar, ws->xbar);
+        ws->nwork = 0;
+        ws->stats_valid = 0;
+    }
+    ws->prepared = 0;
+    return PAPER_EXPERIMENT_OK;
+}
+
+int NMPC_FN(still)(NMPC const *ws, int robot)
+{
+    int l;
+    if (!ws || robot < 0 || robot >= M) return 0;
+    for (l = 0; l < NUR(robot); ++l)
+        if (ws->u_lo[UO(robot) + l] != 0.0 || ws->u_hi[UO(robot) + l] != 0.0) return 0;
+    return 1;
 }
 
 int NMPC_FN(relaxations)(NMPC const *ws)
@@ -955,7 +985,7 @@ static void apply_linear(NMPC *ws, const double *x0)
                 for (q = 0; q < nu; ++q) w += B[l * nu + q] * du[q];
                 dn[l] = w;
             }
-            for (l = 0; l < nu; ++l) u[l] = clip(u[l] + du[l], u_min[UO(i) + l], u_max[UO(i) + l]);
+            for (l = 0; l < nu; ++l) u[l] = clip(u[l] + du[l], ws->u_lo[UO(i) + l], ws->u_hi[UO(i) + l]);
             memcpy(dx, dn, sizeof(dx));
             for (l = 0; l < NX; ++l) ws->xbar[(k + 1) * MNX + i * NX + l] += dx[l];
         }
@@ -1075,7 +1105,7 @@ int NMPC_FN(shift)(NMPC *ws)
         double *u = ws->ubar + (N - 1) * MNU + UO(i);
         reference(i, ws->t + (N - 1) * DT, xr, ur);
         memcpy(ws->uref + (N - 1) * MNU + UO(i), ur, sizeof(double) * NUR(i));
-        for (l = 0; l < NUR(i); ++l) u[l] = clip(ur[l], u_min[UO(i) + l], u_max[UO(i) + l]);
+        for (l = 0; l < NUR(i); ++l) u[l] = clip(ur[l], ws->u_lo[UO(i) + l], ws->u_hi[UO(i) + l]);
         dynamics(i, ws->xbar + (N - 1) * MNX + i * NX, u, xi, ws->xbar + N * MNX + i * NX, A, B);
         reference(i, ws->t + N * DT, ws->xref + N * MNX + i * NX, ur);
         ws->hweight[N * M + i] = heading_weight(i, ws->t + N * DT);

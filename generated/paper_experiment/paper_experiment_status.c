@@ -16,6 +16,7 @@ const char *paper_experiment_status_string(int status)
     case PAPER_EXPERIMENT_NOT_STARTED: return "estimator not started";
     case PAPER_EXPERIMENT_NOT_INITIALIZED: return "controller not initialised";
     case PAPER_EXPERIMENT_CAPPED: return "stopped at the iteration cap (best safe answer)";
+    case PAPER_EXPERIMENT_DEGRADED: return "degraded: an uncertain robot stands still (safe answer)";
     case PAPER_EXPERIMENT_BAD_ARGUMENT: return "argument out of range";
     case PAPER_EXPERIMENT_NULL_ARGUMENT: return "NULL argument not allowed";
     case PAPER_EXPERIMENT_OUT_OF_RANGE: return "value outside its physical range";

@@ -34,6 +34,8 @@ enum paper_experiment_status {
     PAPER_EXPERIMENT_NOT_INITIALIZED = 24,       /* a controller used before its initialise */
     PAPER_EXPERIMENT_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
                                      * safe one found (not a failure) */
+    PAPER_EXPERIMENT_DEGRADED = 25,              /* the data cannot bound a robot's error: it stands still and
+                                     * the others keep its whole margin (not a failure) */
     /* arguments */
     PAPER_EXPERIMENT_BAD_ARGUMENT = 30,          /* an argument out of its documented range */
     PAPER_EXPERIMENT_NULL_ARGUMENT = 31,         /* a NULL pointer where the header does not allow one */
@@ -43,6 +45,10 @@ enum paper_experiment_status {
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *paper_experiment_status_string(int status);
 /* cffi-end */
+
+/* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */
+#define PAPER_EXPERIMENT_SUCCEEDED(status) \
+    ((status) == PAPER_EXPERIMENT_OK || (status) == PAPER_EXPERIMENT_CAPPED || (status) == PAPER_EXPERIMENT_DEGRADED)
 
 #ifdef __cplusplus
 }

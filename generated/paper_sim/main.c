@@ -545,7 +545,7 @@ static int replay(paper_sim_station *station, const char *path)
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
         i = paper_sim_station_step(station, t, y, flags, uo, xo, NULL, u);
-        failed |= i != PAPER_SIM_OK && i != PAPER_SIM_CAPPED;
+        failed |= !PAPER_SIM_SUCCEEDED(i);
         paper_sim_station_get_estimate(station, x, P);
         for (i = 0; i < M; ++i) say("%d ", paper_sim_station_estimator_status(station, i));
         say("%d", paper_sim_station_control_status(station));

@@ -4,7 +4,8 @@
  *   NX NU NY NW   states, robot speeds, measurements, odometry (NW = NU + observer speeds)
  *   MIN_RANGE, MAX_RANGE   a range outside [MIN_RANGE, MAX_RANGE] is refused
  *   GATE_THRESHOLD     chi-square quantile of the innovation gate (0: no gate)
- *   HOLD_SIGMA_FACTOR  missing odometry: the last sample's held, its sigmas times this
+ *   HOLD_SIGMA_FACTOR  missing odometry: the last sample's held (the robot's: set_hold's), its
+ *                  sigmas times this, a robot's speed's at least hold_sigma[NW]
  *   ekf_step(x, u, xi, xn, F, G)     the discrete model and its Jacobians (F: NX x NX,
  *                                    G: NX x NW with respect to [u; xi])
  *   ekf_measure(x, h, H)             the measurement and its Jacobian (NY x NX)
@@ -20,6 +21,8 @@
 
 #include "paper_sim_linalg.h"
 #include "paper_sim_timer.h"
+
+#define READY_MAGIC 0x454b4631   /* set by init: a zeroed or garbage workspace is refused */
 
 size_t EKF_FN(sizeof)(void)
 {
@@ -39,6 +42,7 @@ void EKF_FN(init)(EKF *e)
     int i;
     if (!e) return;
     memset(e, 0, sizeof(*e));
+    e->ready = READY_MAGIC;
     set_variances(e, odometry_sigma_default, measurement_sigma_default);
     for (i = 0; i < NX; ++i) {
         e->initial_var[i] = initial_sigma_default[i] * initial_sigma_default[i];
@@ -51,6 +55,7 @@ int EKF_FN(set_noise)(EKF *e, const double *odometry_sigma, const double *measur
     int status;
     double box[NY];
     if (!e || !odometry_sigma || !measurement_sigma) return PAPER_SIM_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return PAPER_SIM_NOT_INITIALIZED;
     paper_sim_measurement_box(NY, angle_row, MAX_RANGE, box);
     status = paper_sim_check_sigmas(NW, odometry_sigma, speed_box);
     if (status == PAPER_SIM_OK) status = paper_sim_check_sigmas(NY, measurement_sigma, box);
@@ -118,6 +123,7 @@ int EKF_FN(start)(EKF *e, const double *y)
 {
     int status;
     if (!e || !y) return PAPER_SIM_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return PAPER_SIM_NOT_INITIALIZED;
     status = paper_sim_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);
     return status == PAPER_SIM_OK ? acquire(e, y) : status;
 }
@@ -127,6 +133,7 @@ int EKF_FN(set_state)(EKF *e, const double *x, const double *P)
     double L[NX * NX];
     int status;
     if (!e || !x || !P) return PAPER_SIM_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return PAPER_SIM_NOT_INITIALIZED;
     status = paper_sim_check_box(NX, x, state_box);
     if (status == PAPER_SIM_OK && too_close(x)) status = PAPER_SIM_OUT_OF_RANGE;
     if (status == PAPER_SIM_OK) status = paper_sim_check_state_covariance(NX, P, state_box, L);
@@ -140,12 +147,12 @@ int EKF_FN(set_state)(EKF *e, const double *x, const double *P)
 static int odometry(const EKF *e, const double *u, const double *xi, double *w, double *var,
                     int *held)
 {
-    const double inflate = HOLD_SIGMA_FACTOR * HOLD_SIGMA_FACTOR;
     int flags[NW], i;
     const int status = paper_sim_held_odometry(NU, NW, e->w_last, u, xi, speed_box, w, flags);
     *held = 0;
     for (i = 0; i < NW; ++i) {
-        var[i] = flags[i] ? e->odometry_var[i] * inflate : e->odometry_var[i];
+        var[i] = flags[i] ? paper_sim_held_variance(e->odometry_var[i], HOLD_SIGMA_FACTOR, hold_sigma[i])
+                          : e->odometry_var[i];
         *held |= flags[i];
     }
     return status;
@@ -235,11 +242,22 @@ static int update(EKF *e, const double *y, int *gated)
     return PAPER_SIM_OK;
 }
 
+int EKF_FN(set_hold)(EKF *e, const double *u)
+{
+    int status;
+    if (!e || !u) return PAPER_SIM_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return PAPER_SIM_NOT_INITIALIZED;
+    status = paper_sim_check_box(NU, u, speed_box);
+    if (status == PAPER_SIM_OK) memcpy(e->w_last, u, sizeof(double) * NU);
+    return status;
+}
+
 int EKF_FN(predict)(EKF *e, const double *u, const double *xi)
 {
     double w[NW], var[NW], t0;
     int held, status;
     if (!e) return PAPER_SIM_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return PAPER_SIM_NOT_INITIALIZED;
     if (!e->started) return PAPER_SIM_NOT_STARTED;
     status = odometry(e, u, xi, w, var, &held);
     if (status != PAPER_SIM_OK) return status;
@@ -260,6 +278,7 @@ int EKF_FN(update)(EKF *e, const double *y)
     double t0;
     int gated = 0, status;
     if (!e) return PAPER_SIM_NULL_ARGUMENT;
+    if (e->ready != READY_MAGIC) return PAPER_SIM_NOT_INITIALIZED;
     if (!e->started) return PAPER_SIM_NOT_STARTED;
     if (!y) return PAPER_SIM_OK; /* no measurement this sample */
     status = paper_sim_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);

@@ -5,6 +5,7 @@
 #include "paper_sim_gate.h"
 
 struct PAPER_SIM_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     double x[PAPER_SIM_WS_NX];                  /* estimate */
     double P[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];     /* its covariance, row-major */
     double odometry_var[PAPER_SIM_WS_NW];       /* odometry variances: robot speeds, then observer's */

@@ -136,6 +136,13 @@ int paper_sim_nmpc_set_time(paper_sim_nmpc *ws, double t);
  * d may be NULL only without collision rows. Returns PAPER_SIM_OK, PAPER_SIM_NOT_FINITE,
  * PAPER_SIM_OUT_OF_RANGE, PAPER_SIM_NOT_INITIALIZED (no init), PAPER_SIM_NULL_ARGUMENT (nothing changed). */
 int paper_sim_nmpc_set_row_distances(paper_sim_nmpc *ws, const double *d);
+/* Holds robot (0..M-1) still (still 1: its speeds' limits 0, its plan standing still from its
+ * plan's first state, the working set dropped) or gives it back its limits (0); preparation
+ * must follow. For a robot the data cannot locate: the rows then see where it stays.
+ * Returns PAPER_SIM_OK, PAPER_SIM_BAD_ARGUMENT, PAPER_SIM_NOT_INITIALIZED (no init), PAPER_SIM_NULL_ARGUMENT. */
+int paper_sim_nmpc_set_still(paper_sim_nmpc *ws, int robot, int still);
+/* 1 when robot is held still (0 for a NULL ws or no such robot). */
+int paper_sim_nmpc_still(paper_sim_nmpc const *ws, int robot);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int paper_sim_nmpc_relaxations(paper_sim_nmpc const *ws);
 int paper_sim_nmpc_capped(paper_sim_nmpc const *ws);

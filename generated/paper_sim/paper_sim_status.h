@@ -34,6 +34,8 @@ enum paper_sim_status {
     PAPER_SIM_NOT_INITIALIZED = 24,       /* a controller used before its initialise */
     PAPER_SIM_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
                                      * safe one found (not a failure) */
+    PAPER_SIM_DEGRADED = 25,              /* the data cannot bound a robot's error: it stands still and
+                                     * the others keep its whole margin (not a failure) */
     /* arguments */
     PAPER_SIM_BAD_ARGUMENT = 30,          /* an argument out of its documented range */
     PAPER_SIM_NULL_ARGUMENT = 31,         /* a NULL pointer where the header does not allow one */
@@ -43,6 +45,10 @@ enum paper_sim_status {
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *paper_sim_status_string(int status);
 /* cffi-end */
+
+/* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */
+#define PAPER_SIM_SUCCEEDED(status) \
+    ((status) == PAPER_SIM_OK || (status) == PAPER_SIM_CAPPED || (status) == PAPER_SIM_DEGRADED)
 
 #ifdef __cplusplus
 }

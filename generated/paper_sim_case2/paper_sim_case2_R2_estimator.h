@@ -43,15 +43,25 @@ int paper_sim_case2_R2_estimator_set_kind(paper_sim_case2_R2_estimator *e, int k
  * Returns PAPER_SIM_CASE2_OK; refused with nothing changed: PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE,
  * PAPER_SIM_CASE2_BAD_ARGUMENT. */
 int paper_sim_case2_R2_estimator_set_noise(paper_sim_case2_R2_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14 from the first measurement; a failed start leaves the estimator not started.
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE,
- * PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE. */
+/* Eq. 14 from the first measurement; a failed start leaves the estimator not started, a refused
+ * measurement (NULL, not finite, outside its box) changes nothing (a running estimator goes on).
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_INITIALIZED (no init), PAPER_SIM_CASE2_NOT_FINITE,
+ * PAPER_SIM_CASE2_OUT_OF_RANGE, PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE. */
 int paper_sim_case2_R2_estimator_start(paper_sim_case2_R2_estimator *e, const double *y);
 /* The new measurement y (NULL: none this sample) and the odometry u (robot) and xi (observer)
  * measured over the last sample; the estimate is then ready (on a failure: the prediction).
- * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_STARTED, PAPER_SIM_CASE2_NOT_PREPARED, PAPER_SIM_CASE2_NOT_FINITE,
- * PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE. */
+ * Each part is checked on its own first: a measurement with a component not finite or outside
+ * its box, or farther from the last one taken than the robot and the observer can move apart
+ * since (plus 5.0 sigmas of their positions), is missing and counted as gated; odometry
+ * outside its box is missing (held). A result that is not finite is not published (the last
+ * estimate kept, PAPER_SIM_CASE2_DIVERGED).
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_INITIALIZED, PAPER_SIM_CASE2_NOT_STARTED (nothing
+ * changed), PAPER_SIM_CASE2_NOT_PREPARED, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE, PAPER_SIM_CASE2_DIVERGED. */
 int paper_sim_case2_R2_estimator_feedback(paper_sim_case2_R2_estimator *e, const double *y, const double *u, const double *xi);
+/* The robot's speeds u (its own) to hold when its odometry is missing next: what it was last
+ * commanded. Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_INITIALIZED, PAPER_SIM_CASE2_NOT_FINITE,
+ * PAPER_SIM_CASE2_OUT_OF_RANGE (nothing changed). */
+int paper_sim_case2_R2_estimator_set_hold(paper_sim_case2_R2_estimator *e, const double *u);
 /* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 6;
  * 0 pauses it: the hypotheses go on side by side). Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_BAD_ARGUMENT (< 0). */
 int paper_sim_case2_R2_estimator_set_startup_budget(paper_sim_case2_R2_estimator *e, int iterations);
@@ -87,6 +97,7 @@ double paper_sim_case2_R2_estimator_preparation_time(paper_sim_case2_R2_estimato
 #define PAPER_SIM_CASE2_WS_EKF paper_sim_case2_R2_ekf
 #define PAPER_SIM_CASE2_WS_NX PAPER_SIM_CASE2_R2_ESTIMATOR_NX
 #define PAPER_SIM_CASE2_WS_HYPOTHESES PAPER_SIM_CASE2_R2_ESTIMATOR_HYPOTHESES
+#define PAPER_SIM_CASE2_WS_NXI 3
 #include "paper_sim_case2_estimator_workspace.inc"
 
 #ifdef __cplusplus

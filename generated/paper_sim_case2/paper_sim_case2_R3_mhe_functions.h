@@ -174,6 +174,7 @@ static const double w_upper[6] = { 0.715, 0.715, 1.1019, 1e+20, 1e+20, 1e+20 };
 static const int bounded[6] = { 1, 1, 1, 0, 0, 0 };
 static const int angle_row[3] = { 0, 1, 1 };
 static const double speed_box[6] = { 6.0, 6.0, 7.0, 250.0, 250.0, 15.707963267948966 };
+static const double hold_sigma[6] = { 0.06, 0.06, 0.06999999999999999, 0.0, 0.0, 0.0 };
 static const double state_box[4] = { 100.0, 100.0, 100.0, 1000000.0 };
 
 #endif

@@ -3,10 +3,12 @@
  *   PAPER_SIM_CASE2_WS_TYPE        the struct's tag (a typedef of the same name must exist)
  *   PAPER_SIM_CASE2_WS_MHE, PAPER_SIM_CASE2_WS_EKF  the robot's MHE and EKF workspace types
  *   PAPER_SIM_CASE2_WS_NX          states;  PAPER_SIM_CASE2_WS_HYPOTHESES  heading hypotheses at the start
+ *   PAPER_SIM_CASE2_WS_NXI         observer speeds
  * Included once per robot by its generated header; the parameters are undefined at the end. */
 struct PAPER_SIM_CASE2_WS_TYPE {
     PAPER_SIM_CASE2_WS_MHE mhe[PAPER_SIM_CASE2_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
     PAPER_SIM_CASE2_WS_EKF ekf;
+    int ready;                 /* READY_MAGIC once init ran: a zeroed workspace is refused */
     int kind;                  /* PAPER_SIM_CASE2_ESTIMATE_MHE or PAPER_SIM_CASE2_ESTIMATE_EKF */
     int started;
     int live;                  /* hypotheses solved side by side (1 after the reduction) */
@@ -27,7 +29,13 @@ struct PAPER_SIM_CASE2_WS_TYPE {
     double cost;               /* the reported hypothesis' cost */
     double x[PAPER_SIM_CASE2_WS_NX];       /* the estimate and its covariance */
     double P[PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];
+    double x_kept[PAPER_SIM_CASE2_WS_NX], P_kept[PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];   /* the last published */
     double feedback_time, preparation_time;   /* seconds spent in the last calls */
+    /* the measurement last taken, to tell a plausible one from a jump (plausible()) */
+    double last_position[3];   /* its position (eq. 14) */
+    double last_range;
+    double travel;             /* m: the most robot and observer moved apart since it */
+    double xi_last[PAPER_SIM_CASE2_WS_NXI];   /* the observer's odometry of the last sample given */
 };
 
 #undef PAPER_SIM_CASE2_WS_TYPE
@@ -35,3 +43,4 @@ struct PAPER_SIM_CASE2_WS_TYPE {
 #undef PAPER_SIM_CASE2_WS_EKF
 #undef PAPER_SIM_CASE2_WS_NX
 #undef PAPER_SIM_CASE2_WS_HYPOTHESES
+#undef PAPER_SIM_CASE2_WS_NXI

@@ -8,6 +8,7 @@
 #include "paper_sim_case2_gate.h"
 
 struct PAPER_SIM_CASE2_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     int n;                                          /* samples in the window (1..NE+1) */
     int started;
     int prepared;                                   /* window advanced, awaiting feedback() */

@@ -85,7 +85,7 @@ int paper_sim_case2_station_set_noise(paper_sim_case2_station *st, int robot, co
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
  * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_CAPPED,
+ * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_CAPPED, PAPER_SIM_CASE2_DEGRADED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * PAPER_SIM_CASE2_NOT_STARTED, PAPER_SIM_CASE2_NOT_PREPARED, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE,
  * PAPER_SIM_CASE2_DIVERGED, PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE, PAPER_SIM_CASE2_QP_INFEASIBLE, PAPER_SIM_CASE2_QP_MAX_ITER,
@@ -120,6 +120,15 @@ int paper_sim_case2_station_estimator_failures(paper_sim_case2_station const *st
 /* Since init: samples whose NMPC feedback was ended by the budget's cap (PAPER_SIM_CASE2_CAPPED: a safe
  * answer; the QP resumes from its working set next sample), and the longest run of them. */
 int paper_sim_case2_station_capped_samples(paper_sim_case2_station const *st);
+/* Degraded mode: a robot whose own collision margin (margin_sigmas of its deviation along its
+ * rows) exceeds max_margin (0.3 m), or whose covariance is not finite, is held still
+ * (its speeds 0; the others' rows keep its whole margin, up to PAPER_SIM_CASE2_NMPC_MAX_ROW_MARGIN)
+ * until it needs less than 0.8 of max_margin; a step with one returns PAPER_SIM_CASE2_DEGRADED (a safe
+ * answer, not a failure). Since init: degraded samples, robot's samples held still; robot held
+ * still now (1). */
+int paper_sim_case2_station_degraded_samples(paper_sim_case2_station const *st);
+int paper_sim_case2_station_still_samples(paper_sim_case2_station const *st, int robot);
+int paper_sim_case2_station_held_still(paper_sim_case2_station const *st, int robot);
 int paper_sim_case2_station_longest_capped_run(paper_sim_case2_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */

@@ -545,7 +545,7 @@ static int replay(turning_observer_station *station, const char *path)
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
         i = turning_observer_station_step(station, t, y, flags, uo, xo, NULL, u);
-        failed |= i != TURNING_OBSERVER_OK && i != TURNING_OBSERVER_CAPPED;
+        failed |= !TURNING_OBSERVER_SUCCEEDED(i);
         turning_observer_station_get_estimate(station, x, P);
         for (i = 0; i < M; ++i) say("%d ", turning_observer_station_estimator_status(station, i));
         say("%d", turning_observer_station_control_status(station));

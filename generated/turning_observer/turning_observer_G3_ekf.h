@@ -60,9 +60,14 @@ int turning_observer_G3_ekf_start(turning_observer_G3_ekf *e, const double *y);
  * Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NULL_ARGUMENT, TURNING_OBSERVER_NOT_FINITE, TURNING_OBSERVER_OUT_OF_RANGE (x outside the
  * state box), TURNING_OBSERVER_BAD_ARGUMENT (P not symmetric), TURNING_OBSERVER_NOT_POSITIVE_DEFINITE. */
 int turning_observer_G3_ekf_set_state(turning_observer_G3_ekf *e, const double *x, const double *P);
+/* The robot's speeds u (NU) to hold when its odometry is missing next (what the station last
+ * commanded it). Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NULL_ARGUMENT, TURNING_OBSERVER_NOT_FINITE, TURNING_OBSERVER_OUT_OF_RANGE
+ * (nothing changed). */
+int turning_observer_G3_ekf_set_hold(turning_observer_G3_ekf *e, const double *u);
 /* Prediction over one sample with the measured speeds u (robot) and xi (observer). u or xi NULL:
- * missing odometry, the last sample's values are held with their sigmas times
- * 3.0 (counted by held()).
+ * missing odometry, the last sample's values are held (the robot's: set_hold's if given since)
+ * with their sigmas times 3.0, a robot speed's at least hold_sigma (counted by
+ * held()).
  * Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NULL_ARGUMENT, TURNING_OBSERVER_NOT_STARTED, TURNING_OBSERVER_NOT_FINITE,
  * TURNING_OBSERVER_OUT_OF_RANGE (a speed outside the speed box), TURNING_OBSERVER_DIVERGED (the prediction left the
  * state box or is not finite: the last good state is kept, its covariance reset to the initial

@@ -43,15 +43,25 @@ int turning_observer_H_estimator_set_kind(turning_observer_H_estimator *e, int k
  * Returns TURNING_OBSERVER_OK; refused with nothing changed: TURNING_OBSERVER_NULL_ARGUMENT, TURNING_OBSERVER_NOT_FINITE,
  * TURNING_OBSERVER_BAD_ARGUMENT. */
 int turning_observer_H_estimator_set_noise(turning_observer_H_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14 from the first measurement; a failed start leaves the estimator not started.
- * Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NULL_ARGUMENT, TURNING_OBSERVER_NOT_FINITE, TURNING_OBSERVER_OUT_OF_RANGE,
- * TURNING_OBSERVER_NOT_POSITIVE_DEFINITE. */
+/* Eq. 14 from the first measurement; a failed start leaves the estimator not started, a refused
+ * measurement (NULL, not finite, outside its box) changes nothing (a running estimator goes on).
+ * Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NULL_ARGUMENT, TURNING_OBSERVER_NOT_INITIALIZED (no init), TURNING_OBSERVER_NOT_FINITE,
+ * TURNING_OBSERVER_OUT_OF_RANGE, TURNING_OBSERVER_NOT_POSITIVE_DEFINITE. */
 int turning_observer_H_estimator_start(turning_observer_H_estimator *e, const double *y);
 /* The new measurement y (NULL: none this sample) and the odometry u (robot) and xi (observer)
  * measured over the last sample; the estimate is then ready (on a failure: the prediction).
- * Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NOT_STARTED, TURNING_OBSERVER_NOT_PREPARED, TURNING_OBSERVER_NOT_FINITE,
- * TURNING_OBSERVER_NOT_POSITIVE_DEFINITE. */
+ * Each part is checked on its own first: a measurement with a component not finite or outside
+ * its box, or farther from the last one taken than the robot and the observer can move apart
+ * since (plus 5.0 sigmas of their positions), is missing and counted as gated; odometry
+ * outside its box is missing (held). A result that is not finite is not published (the last
+ * estimate kept, TURNING_OBSERVER_DIVERGED).
+ * Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NULL_ARGUMENT, TURNING_OBSERVER_NOT_INITIALIZED, TURNING_OBSERVER_NOT_STARTED (nothing
+ * changed), TURNING_OBSERVER_NOT_PREPARED, TURNING_OBSERVER_NOT_FINITE, TURNING_OBSERVER_NOT_POSITIVE_DEFINITE, TURNING_OBSERVER_DIVERGED. */
 int turning_observer_H_estimator_feedback(turning_observer_H_estimator *e, const double *y, const double *u, const double *xi);
+/* The robot's speeds u (its own) to hold when its odometry is missing next: what it was last
+ * commanded. Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NULL_ARGUMENT, TURNING_OBSERVER_NOT_INITIALIZED, TURNING_OBSERVER_NOT_FINITE,
+ * TURNING_OBSERVER_OUT_OF_RANGE (nothing changed). */
+int turning_observer_H_estimator_set_hold(turning_observer_H_estimator *e, const double *u);
 /* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 6;
  * 0 pauses it: the hypotheses go on side by side). Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_BAD_ARGUMENT (< 0). */
 int turning_observer_H_estimator_set_startup_budget(turning_observer_H_estimator *e, int iterations);
@@ -87,6 +97,7 @@ double turning_observer_H_estimator_preparation_time(turning_observer_H_estimato
 #define TURNING_OBSERVER_WS_EKF turning_observer_H_ekf
 #define TURNING_OBSERVER_WS_NX TURNING_OBSERVER_H_ESTIMATOR_NX
 #define TURNING_OBSERVER_WS_HYPOTHESES TURNING_OBSERVER_H_ESTIMATOR_HYPOTHESES
+#define TURNING_OBSERVER_WS_NXI 2
 #include "turning_observer_estimator_workspace.inc"
 
 #ifdef __cplusplus

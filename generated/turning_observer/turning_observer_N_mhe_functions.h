@@ -132,6 +132,7 @@ static const double w_upper[4] = { 0.715, 1.1019, 1e+20, 1e+20 };
 static const int bounded[4] = { 1, 1, 0, 0 };
 static const int angle_row[2] = { 0, 1 };
 static const double speed_box[4] = { 6.0, 7.0, 250.0, 15.707963267948966 };
+static const double hold_sigma[4] = { 0.06, 0.06999999999999999, 0.0, 0.0 };
 static const double state_box[3] = { 100.0, 100.0, 1000000.0 };
 
 #endif

@@ -5,6 +5,7 @@
 #include "turning_observer_gate.h"
 
 struct TURNING_OBSERVER_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     double x[TURNING_OBSERVER_WS_NX];                  /* estimate */
     double P[TURNING_OBSERVER_WS_NX * TURNING_OBSERVER_WS_NX];     /* its covariance, row-major */
     double odometry_var[TURNING_OBSERVER_WS_NW];       /* odometry variances: robot speeds, then observer's */

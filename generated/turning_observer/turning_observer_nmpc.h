@@ -138,6 +138,13 @@ int turning_observer_nmpc_set_time(turning_observer_nmpc *ws, double t);
  * d may be NULL only without collision rows. Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NOT_FINITE,
  * TURNING_OBSERVER_OUT_OF_RANGE, TURNING_OBSERVER_NOT_INITIALIZED (no init), TURNING_OBSERVER_NULL_ARGUMENT (nothing changed). */
 int turning_observer_nmpc_set_row_distances(turning_observer_nmpc *ws, const double *d);
+/* Holds robot (0..M-1) still (still 1: its speeds' limits 0, its plan standing still from its
+ * plan's first state, the working set dropped) or gives it back its limits (0); preparation
+ * must follow. For a robot the data cannot locate: the rows then see where it stays.
+ * Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_BAD_ARGUMENT, TURNING_OBSERVER_NOT_INITIALIZED (no init), TURNING_OBSERVER_NULL_ARGUMENT. */
+int turning_observer_nmpc_set_still(turning_observer_nmpc *ws, int robot, int still);
+/* 1 when robot is held still (0 for a NULL ws or no such robot). */
+int turning_observer_nmpc_still(turning_observer_nmpc const *ws, int robot);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int turning_observer_nmpc_relaxations(turning_observer_nmpc const *ws);
 int turning_observer_nmpc_capped(turning_observer_nmpc const *ws);

@@ -84,7 +84,7 @@ int turning_observer_station_set_noise(turning_observer_station *st, int robot, 
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
  * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_CAPPED,
+ * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_CAPPED, TURNING_OBSERVER_DEGRADED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * TURNING_OBSERVER_NOT_STARTED, TURNING_OBSERVER_NOT_PREPARED, TURNING_OBSERVER_NOT_FINITE, TURNING_OBSERVER_OUT_OF_RANGE,
  * TURNING_OBSERVER_DIVERGED, TURNING_OBSERVER_NOT_POSITIVE_DEFINITE, TURNING_OBSERVER_QP_INFEASIBLE, TURNING_OBSERVER_QP_MAX_ITER,
@@ -119,6 +119,15 @@ int turning_observer_station_estimator_failures(turning_observer_station const *
 /* Since init: samples whose NMPC feedback was ended by the budget's cap (TURNING_OBSERVER_CAPPED: a safe
  * answer; the QP resumes from its working set next sample), and the longest run of them. */
 int turning_observer_station_capped_samples(turning_observer_station const *st);
+/* Degraded mode: a robot whose own collision margin (margin_sigmas of its deviation along its
+ * rows) exceeds max_margin (0.3 m), or whose covariance is not finite, is held still
+ * (its speeds 0; the others' rows keep its whole margin, up to TURNING_OBSERVER_NMPC_MAX_ROW_MARGIN)
+ * until it needs less than 0.8 of max_margin; a step with one returns TURNING_OBSERVER_DEGRADED (a safe
+ * answer, not a failure). Since init: degraded samples, robot's samples held still; robot held
+ * still now (1). */
+int turning_observer_station_degraded_samples(turning_observer_station const *st);
+int turning_observer_station_still_samples(turning_observer_station const *st, int robot);
+int turning_observer_station_held_still(turning_observer_station const *st, int robot);
 int turning_observer_station_longest_capped_run(turning_observer_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */

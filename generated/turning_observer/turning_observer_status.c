@@ -16,6 +16,7 @@ const char *turning_observer_status_string(int status)
     case TURNING_OBSERVER_NOT_STARTED: return "estimator not started";
     case TURNING_OBSERVER_NOT_INITIALIZED: return "controller not initialised";
     case TURNING_OBSERVER_CAPPED: return "stopped at the iteration cap (best safe answer)";
+    case TURNING_OBSERVER_DEGRADED: return "degraded: an uncertain robot stands still (safe answer)";
     case TURNING_OBSERVER_BAD_ARGUMENT: return "argument out of range";
     case TURNING_OBSERVER_NULL_ARGUMENT: return "NULL argument not allowed";
     case TURNING_OBSERVER_OUT_OF_RANGE: return "value outside its physical range";

@@ -34,6 +34,8 @@ enum turning_observer_status {
     TURNING_OBSERVER_NOT_INITIALIZED = 24,       /* a controller used before its initialise */
     TURNING_OBSERVER_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
                                      * safe one found (not a failure) */
+    TURNING_OBSERVER_DEGRADED = 25,              /* the data cannot bound a robot's error: it stands still and
+                                     * the others keep its whole margin (not a failure) */
     /* arguments */
     TURNING_OBSERVER_BAD_ARGUMENT = 30,          /* an argument out of its documented range */
     TURNING_OBSERVER_NULL_ARGUMENT = 31,         /* a NULL pointer where the header does not allow one */
@@ -43,6 +45,10 @@ enum turning_observer_status {
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *turning_observer_status_string(int status);
 /* cffi-end */
+
+/* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */
+#define TURNING_OBSERVER_SUCCEEDED(status) \
+    ((status) == TURNING_OBSERVER_OK || (status) == TURNING_OBSERVER_CAPPED || (status) == TURNING_OBSERVER_DEGRADED)
 
 #ifdef __cplusplus
 }

@@ -545,7 +545,7 @@ static int replay(twenty_crossing_station *station, const char *path)
         }
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
         i = twenty_crossing_station_step(station, t, y, flags, uo, xo, NULL, u);
-        failed |= i != TWENTY_CROSSING_OK && i != TWENTY_CROSSING_CAPPED;
+        failed |= !TWENTY_CROSSING_SUCCEEDED(i);
         twenty_crossing_station_get_estimate(station, x, P);
         for (i = 0; i < M; ++i) say("%d ", twenty_crossing_station_estimator_status(station, i));
         say("%d", twenty_crossing_station_control_status(station));

@@ -85,10 +85,15 @@ int twenty_crossing_R11_mhe_set_prior(twenty_crossing_R11_mhe *e, const double *
  * window has advanced, feedback may follow). The arrival covariance's variances are capped at
  * the state box's. */
 int twenty_crossing_R11_mhe_preparation(twenty_crossing_R11_mhe *e);
+/* The robot's speeds u (NU) to hold when its odometry is missing next (what the station last
+ * commanded it): a robot without odometry does what it was told, as far as anyone knows.
+ * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE (nothing changed). */
+int twenty_crossing_R11_mhe_set_hold(twenty_crossing_R11_mhe *e, const double *u);
 /* The newest measurement y (NULL: none this sample) and the odometry u (robot), xi (observer)
- * measured over the last sample (either NULL: missing, the last sample's values held with their
- * sigmas times 3.0, counted by held()): the GN step(s); the estimate of x_q
- * and its covariance are then ready.
+ * measured over the last sample (either NULL: missing, the last sample's values held, the
+ * robot's set_hold's if given since, with their sigmas times 3.0, a robot speed's
+ * at least hold_sigma, counted by held()): the GN step(s); the estimate of x_q and its
+ * covariance are then ready.
  * A measurement whose innovation nu' S^-1 nu on the filter's prediction exceeds
  * 40.12999908240042 (the chi-square quantile of gate_probability) is treated as missing
  * (counted by gated(); its cost counts as that threshold); after TWENTY_CROSSING_GATE_PATIENCE gated in a

@@ -60,9 +60,14 @@ int twenty_crossing_R12_ekf_start(twenty_crossing_R12_ekf *e, const double *y);
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE (x outside the
  * state box), TWENTY_CROSSING_BAD_ARGUMENT (P not symmetric), TWENTY_CROSSING_NOT_POSITIVE_DEFINITE. */
 int twenty_crossing_R12_ekf_set_state(twenty_crossing_R12_ekf *e, const double *x, const double *P);
+/* The robot's speeds u (NU) to hold when its odometry is missing next (what the station last
+ * commanded it). Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE
+ * (nothing changed). */
+int twenty_crossing_R12_ekf_set_hold(twenty_crossing_R12_ekf *e, const double *u);
 /* Prediction over one sample with the measured speeds u (robot) and xi (observer). u or xi NULL:
- * missing odometry, the last sample's values are held with their sigmas times
- * 3.0 (counted by held()).
+ * missing odometry, the last sample's values are held (the robot's: set_hold's if given since)
+ * with their sigmas times 3.0, a robot speed's at least hold_sigma (counted by
+ * held()).
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_STARTED, TWENTY_CROSSING_NOT_FINITE,
  * TWENTY_CROSSING_OUT_OF_RANGE (a speed outside the speed box), TWENTY_CROSSING_DIVERGED (the prediction left the
  * state box or is not finite: the last good state is kept, its covariance reset to the initial

@@ -43,15 +43,25 @@ int twenty_crossing_R16_estimator_set_kind(twenty_crossing_R16_estimator *e, int
  * Returns TWENTY_CROSSING_OK; refused with nothing changed: TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE,
  * TWENTY_CROSSING_BAD_ARGUMENT. */
 int twenty_crossing_R16_estimator_set_noise(twenty_crossing_R16_estimator *e, const double *odometry_sigma, const double *measurement_sigma);
-/* Eq. 14 from the first measurement; a failed start leaves the estimator not started.
- * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE,
- * TWENTY_CROSSING_NOT_POSITIVE_DEFINITE. */
+/* Eq. 14 from the first measurement; a failed start leaves the estimator not started, a refused
+ * measurement (NULL, not finite, outside its box) changes nothing (a running estimator goes on).
+ * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_INITIALIZED (no init), TWENTY_CROSSING_NOT_FINITE,
+ * TWENTY_CROSSING_OUT_OF_RANGE, TWENTY_CROSSING_NOT_POSITIVE_DEFINITE. */
 int twenty_crossing_R16_estimator_start(twenty_crossing_R16_estimator *e, const double *y);
 /* The new measurement y (NULL: none this sample) and the odometry u (robot) and xi (observer)
  * measured over the last sample; the estimate is then ready (on a failure: the prediction).
- * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NOT_STARTED, TWENTY_CROSSING_NOT_PREPARED, TWENTY_CROSSING_NOT_FINITE,
- * TWENTY_CROSSING_NOT_POSITIVE_DEFINITE. */
+ * Each part is checked on its own first: a measurement with a component not finite or outside
+ * its box, or farther from the last one taken than the robot and the observer can move apart
+ * since (plus 5.0 sigmas of their positions), is missing and counted as gated; odometry
+ * outside its box is missing (held). A result that is not finite is not published (the last
+ * estimate kept, TWENTY_CROSSING_DIVERGED).
+ * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_INITIALIZED, TWENTY_CROSSING_NOT_STARTED (nothing
+ * changed), TWENTY_CROSSING_NOT_PREPARED, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_NOT_POSITIVE_DEFINITE, TWENTY_CROSSING_DIVERGED. */
 int twenty_crossing_R16_estimator_feedback(twenty_crossing_R16_estimator *e, const double *y, const double *u, const double *xi);
+/* The robot's speeds u (its own) to hold when its odometry is missing next: what it was last
+ * commanded. Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_INITIALIZED, TWENTY_CROSSING_NOT_FINITE,
+ * TWENTY_CROSSING_OUT_OF_RANGE (nothing changed). */
+int twenty_crossing_R16_estimator_set_hold(twenty_crossing_R16_estimator *e, const double *u);
 /* The reduction's Gauss-Newton iterations a sample, from the next feedback on (the spec's 6;
  * 0 pauses it: the hypotheses go on side by side). Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_BAD_ARGUMENT (< 0). */
 int twenty_crossing_R16_estimator_set_startup_budget(twenty_crossing_R16_estimator *e, int iterations);
@@ -87,6 +97,7 @@ double twenty_crossing_R16_estimator_preparation_time(twenty_crossing_R16_estima
 #define TWENTY_CROSSING_WS_EKF twenty_crossing_R16_ekf
 #define TWENTY_CROSSING_WS_NX TWENTY_CROSSING_R16_ESTIMATOR_NX
 #define TWENTY_CROSSING_WS_HYPOTHESES TWENTY_CROSSING_R16_ESTIMATOR_HYPOTHESES
+#define TWENTY_CROSSING_WS_NXI 3
 #include "twenty_crossing_estimator_workspace.inc"
 
 #ifdef __cplusplus

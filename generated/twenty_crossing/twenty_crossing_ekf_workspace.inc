@@ -5,6 +5,7 @@
 #include "twenty_crossing_gate.h"
 
 struct TWENTY_CROSSING_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     double x[TWENTY_CROSSING_WS_NX];                  /* estimate */
     double P[TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];     /* its covariance, row-major */
     double odometry_var[TWENTY_CROSSING_WS_NW];       /* odometry variances: robot speeds, then observer's */

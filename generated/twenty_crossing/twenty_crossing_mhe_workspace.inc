@@ -8,6 +8,7 @@
 #include "twenty_crossing_gate.h"
 
 struct TWENTY_CROSSING_WS_TYPE {
+    int ready;                 /* READY_MAGIC once init ran */
     int n;                                          /* samples in the window (1..NE+1) */
     int started;
     int prepared;                                   /* window advanced, awaiting feedback() */

@@ -153,6 +153,13 @@ int twenty_crossing_nmpc_set_time(twenty_crossing_nmpc *ws, double t);
  * d may be NULL only without collision rows. Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NOT_FINITE,
  * TWENTY_CROSSING_OUT_OF_RANGE, TWENTY_CROSSING_NOT_INITIALIZED (no init), TWENTY_CROSSING_NULL_ARGUMENT (nothing changed). */
 int twenty_crossing_nmpc_set_row_distances(twenty_crossing_nmpc *ws, const double *d);
+/* Holds robot (0..M-1) still (still 1: its speeds' limits 0, its plan standing still from its
+ * plan's first state, the working set dropped) or gives it back its limits (0); preparation
+ * must follow. For a robot the data cannot locate: the rows then see where it stays.
+ * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_BAD_ARGUMENT, TWENTY_CROSSING_NOT_INITIALIZED (no init), TWENTY_CROSSING_NULL_ARGUMENT. */
+int twenty_crossing_nmpc_set_still(twenty_crossing_nmpc *ws, int robot, int still);
+/* 1 when robot is held still (0 for a NULL ws or no such robot). */
+int twenty_crossing_nmpc_still(twenty_crossing_nmpc const *ws, int robot);
 /* Since init: QPs solved with relaxed rows; feedbacks the cap ended. */
 int twenty_crossing_nmpc_relaxations(twenty_crossing_nmpc const *ws);
 int twenty_crossing_nmpc_capped(twenty_crossing_nmpc const *ws);

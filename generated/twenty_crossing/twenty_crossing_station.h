@@ -99,7 +99,7 @@ int twenty_crossing_station_set_noise(twenty_crossing_station *st, int robot, co
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
  * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_CAPPED,
+ * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_CAPPED, TWENTY_CROSSING_DEGRADED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * TWENTY_CROSSING_NOT_STARTED, TWENTY_CROSSING_NOT_PREPARED, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE,
  * TWENTY_CROSSING_DIVERGED, TWENTY_CROSSING_NOT_POSITIVE_DEFINITE, TWENTY_CROSSING_QP_INFEASIBLE, TWENTY_CROSSING_QP_MAX_ITER,
@@ -134,6 +134,15 @@ int twenty_crossing_station_estimator_failures(twenty_crossing_station const *st
 /* Since init: samples whose NMPC feedback was ended by the budget's cap (TWENTY_CROSSING_CAPPED: a safe
  * answer; the QP resumes from its working set next sample), and the longest run of them. */
 int twenty_crossing_station_capped_samples(twenty_crossing_station const *st);
+/* Degraded mode: a robot whose own collision margin (margin_sigmas of its deviation along its
+ * rows) exceeds max_margin (0.3 m), or whose covariance is not finite, is held still
+ * (its speeds 0; the others' rows keep its whole margin, up to TWENTY_CROSSING_NMPC_MAX_ROW_MARGIN)
+ * until it needs less than 0.8 of max_margin; a step with one returns TWENTY_CROSSING_DEGRADED (a safe
+ * answer, not a failure). Since init: degraded samples, robot's samples held still; robot held
+ * still now (1). */
+int twenty_crossing_station_degraded_samples(twenty_crossing_station const *st);
+int twenty_crossing_station_still_samples(twenty_crossing_station const *st, int robot);
+int twenty_crossing_station_held_still(twenty_crossing_station const *st, int robot);
 int twenty_crossing_station_longest_capped_run(twenty_crossing_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */

@@ -16,6 +16,7 @@ const char *twenty_crossing_status_string(int status)
     case TWENTY_CROSSING_NOT_STARTED: return "estimator not started";
     case TWENTY_CROSSING_NOT_INITIALIZED: return "controller not initialised";
     case TWENTY_CROSSING_CAPPED: return "stopped at the iteration cap (best safe answer)";
+    case TWENTY_CROSSING_DEGRADED: return "degraded: an uncertain robot stands still (safe answer)";
     case TWENTY_CROSSING_BAD_ARGUMENT: return "argument out of range";
     case TWENTY_CROSSING_NULL_ARGUMENT: return "NULL argument not allowed";
     case TWENTY_CROSSING_OUT_OF_RANGE: return "value outside its physical range";

@@ -34,6 +34,8 @@ enum twenty_crossing_status {
     TWENTY_CROSSING_NOT_INITIALIZED = 24,       /* a controller used before its initialise */
     TWENTY_CROSSING_CAPPED = 23,                /* the iteration cap ended a solve: the answer is the best
                                      * safe one found (not a failure) */
+    TWENTY_CROSSING_DEGRADED = 25,              /* the data cannot bound a robot's error: it stands still and
+                                     * the others keep its whole margin (not a failure) */
     /* arguments */
     TWENTY_CROSSING_BAD_ARGUMENT = 30,          /* an argument out of its documented range */
     TWENTY_CROSSING_NULL_ARGUMENT = 31,         /* a NULL pointer where the header does not allow one */
@@ -43,6 +45,10 @@ enum twenty_crossing_status {
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *twenty_crossing_status_string(int status);
 /* cffi-end */
+
+/* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */
+#define TWENTY_CROSSING_SUCCEEDED(status) \
+    ((status) == TWENTY_CROSSING_OK || (status) == TWENTY_CROSSING_CAPPED || (status) == TWENTY_CROSSING_DEGRADED)
 
 #ifdef __cplusplus
 }

@@ -32,6 +32,7 @@ def field_log(spec, station: dict, robots: dict[str, dict]) -> Log:
     log.controller_status = np.asarray(station["controller_status"], dtype=int)
     for key in COUNTS:
         setattr(log, key, int(station[key]))
+    log.still_samples = dict(station["still_samples"])
     y_valid = np.asarray(station["y_valid"], dtype=bool)
     odo_valid = np.asarray(station["odometry_valid"], dtype=bool)
     names = [m.name for m in models]

@@ -23,7 +23,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..loop import station_counts
+from ..loop import station_counts, still_samples
 from ..model import team_layout
 from ..problems.base import measurement_sigmas, odometry_sigmas
 from . import topics
@@ -287,6 +287,7 @@ def main(config_path: str) -> None:
         "y_valid": y_valid_log.tolist(), "odometry_valid": odo_valid_log.tolist(),
         "deadline_misses": misses,
         **station_counts(station),
+        "still_samples": still_samples(station, names),
         "gated": {n: c[0] for n, c in zip(names, counts, strict=True)},
         "held": {n: c[1] for n, c in zip(names, counts, strict=True)},
         "reacquired": {n: c[2] for n, c in zip(names, counts, strict=True)},

@@ -52,6 +52,9 @@ class Log:
     #: samples whose NMPC feedback the budget's cap ended, and the longest run of them
     capped_samples: int = 0
     longest_capped_run: int = 0
+    #: samples with some robot held still (degraded: the data could not locate it), and per robot
+    degraded_samples: int = 0
+    still_samples: dict = field(default_factory=dict)
     #: what the station was given per sample: y (steps+1, M, ny), u_odometry (steps+1, M, nu),
     #: xi_odometry (steps+1, M, nxi); zero odometry at the first sample (the estimators start);
     #: y_valid, odometry_valid (steps+1, M)
@@ -66,7 +69,8 @@ class Log:
 
 #: the station's counters since init, as Log fields (simulate and the field station record them)
 COUNTS = ("controller_failures", "estimator_failures", "controller_relaxations",
-          "controller_replans", "turn_restarts", "capped_samples", "longest_capped_run")
+          "controller_replans", "turn_restarts", "capped_samples", "longest_capped_run",
+          "degraded_samples")
 
 
 def station_counts(station) -> dict[str, int]:
@@ -77,7 +81,13 @@ def station_counts(station) -> dict[str, int]:
             "controller_replans": station.replans,
             "turn_restarts": station.turn_restarts,
             "capped_samples": station.capped_samples,
-            "longest_capped_run": station.longest_capped_run}
+            "longest_capped_run": station.longest_capped_run,
+            "degraded_samples": station.degraded_samples}
+
+
+def still_samples(station, names) -> dict[str, int]:
+    """Per robot, the samples the station held it still (degraded), since init."""
+    return {name: station.still_samples(i) for i, name in enumerate(names)}
 
 
 def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "nmpc",
@@ -163,6 +173,7 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     log.estimator_status, log.controller_status = est_status, ctrl_status
     for key, value in station_counts(station).items():
         setattr(log, key, value)
+    log.still_samples = still_samples(station, [m.name for m in models])
     log.faults = dict(injector.counts)
     if drawn:
         log.noise = Noise(*(np.array([d[j] for d in drawn]) for j in range(3)))

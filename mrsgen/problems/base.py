@@ -20,8 +20,12 @@ ODOMETRY_SPEED_FACTOR = 10.0
 # accumulated turn, it only catches a blown-up estimate.
 POSITION_BOX_FACTOR = 2.0
 HEADING_BOX = 1e6
-# Missing odometry (NULL) is held at the last sample's values with the sigmas multiplied by this.
+# Missing odometry (NULL) is held at the last sample's values (a robot's: the speeds the station
+# last commanded it, set_hold) with the sigmas multiplied by this, and a robot's speed at least
+# HOLD_LIMIT_SHARE of its limit: what it does without its odometry is not measured, only
+# commanded, and a robot tracks its commands within a share of its range.
 HOLD_SIGMA_FACTOR = 3.0
+HOLD_LIMIT_SHARE = 0.1
 
 
 @dataclass(frozen=True)
@@ -59,6 +63,7 @@ class RobotEstimator:
     state_box: tuple[float, ...]           # |state| above these: refused or diverged
     gate_threshold: float                  # chi2 quantile of the gate (0: no gate)
     hold_sigma_factor: float               # missing odometry: held, sigmas times this
+    hold_sigma: tuple[float, ...]          # ... and at least these (robot's speeds; observer 0)
 
     @property
     def nw(self) -> int:
@@ -88,7 +93,17 @@ def robot_estimator_fields(spec, model, prefix: str) -> dict:
                         for s in model.states),
         gate_threshold=gate_threshold(spec.estimator.gate_probability, model.ny),
         hold_sigma_factor=HOLD_SIGMA_FACTOR,
+        hold_sigma=hold_sigmas(spec, model),
     )
+
+
+def hold_sigmas(spec, model) -> tuple[float, ...]:
+    """The least sigma of a held (missing) speed: HOLD_LIMIT_SHARE of the robot's limit
+    magnitude; none (0) for the observer's, which has no limits in the spec."""
+    robot = next(r for r in spec.observed if r.name == model.name)
+    return (tuple(HOLD_LIMIT_SHARE * max(abs(lo), abs(hi))
+                  for lo, hi in (robot.limits[n] for n in model.speeds))
+            + (0.0,) * model.nxi)
 
 
 def speed_box(spec, model) -> tuple[float, ...]:

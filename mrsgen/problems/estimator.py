@@ -14,6 +14,7 @@ from typing import ClassVar
 
 from ..model import RobotModel
 from ..spec import Spec
+from .base import robot_estimator_fields
 
 #: turned restarts of the best hypothesis at the reduction
 RESTARTS = 4
@@ -22,6 +23,9 @@ REFINE_ITERATIONS = 30
 REFINE_TOLERANCE = 1e-6
 #: heading sigma of the arrival prior while hypotheses compete: effectively flat
 FLAT_HEADING_SIGMA = 100.0
+#: a measurement farther from the last one taken than the robot and the observer can move apart
+#: since, plus this many sigmas of the two measurements' positions, is implausible (refused)
+JUMP_SIGMAS = 5.0
 
 
 @dataclass(frozen=True)
@@ -41,6 +45,24 @@ class EstimatorProblem:
     refine_tolerance: float
     startup_iterations: int           # of the reduction's, at most this many a sample
     flat_heading_sigma: float
+    # what the station's data are checked against before the MHE or EKF sees them
+    ny: int
+    nu: int
+    nxi: int
+    dt: float
+    angle_mask: tuple[int, ...]       # 1 where a measurement row is an angle
+    min_range: float
+    max_range: float
+    speed_box: tuple[float, ...]      # |odometry| beyond: not odometry (robot's, observer's)
+    robot_speed: float                # m/s: the most the robot's linear speeds reach together
+    speed_sigma: float                # m/s: the odometry noise of those speeds together
+    range_sigma: float
+    angle_sigma: float                # the largest of the angles' sigmas
+    jump_sigmas: float
+
+    @property
+    def nw(self) -> int:
+        return self.nu + self.nxi
 
 
 def hypothesis_headings(count: int) -> tuple[float, ...]:
@@ -51,6 +73,10 @@ def hypothesis_headings(count: int) -> tuple[float, ...]:
 def estimator_problem(spec: Spec, model: RobotModel) -> EstimatorProblem:
     est = spec.estimator
     base = f"{spec.name}_{model.name}"
+    shared = robot_estimator_fields(spec, model, base)
+    robot = next(r for r in spec.observed if r.name == model.name)
+    linear = [max(abs(v) for v in robot.limits[n]) for n in model.speeds if n != "wz"]
+    sigma = shared["measurement_sigma"]
     return EstimatorProblem(
         prefix=f"{base}_estimator", robot=model.name,
         mhe_prefix=f"{base}_mhe", ekf_prefix=f"{base}_ekf",
@@ -61,4 +87,11 @@ def estimator_problem(spec: Spec, model: RobotModel) -> EstimatorProblem:
         restarts=RESTARTS, refine_iterations=REFINE_ITERATIONS,
         refine_tolerance=REFINE_TOLERANCE, startup_iterations=est.startup_iterations,
         flat_heading_sigma=FLAT_HEADING_SIGMA,
+        ny=model.ny, nu=model.nu, nxi=model.nxi, dt=float(spec.dt),
+        angle_mask=tuple(int(i in model.angle_measurements) for i in range(model.ny)),
+        min_range=shared["min_range"], max_range=shared["max_range"],
+        speed_box=shared["speed_box"], robot_speed=math.hypot(*linear),
+        speed_sigma=math.hypot(*(shared["odometry_sigma"][i] for i, n in enumerate(model.speeds)
+                                 if n != "wz")),
+        range_sigma=sigma[0], angle_sigma=max(sigma[1:]), jump_sigmas=JUMP_SIGMAS,
     )

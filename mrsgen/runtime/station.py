@@ -139,6 +139,14 @@ class Station(CSolver):
     control_failures = property(lambda self: self._int("control_failures"))
     estimator_failures = property(lambda self: self._int("estimator_failures"))
     capped_samples = property(lambda self: self._int("capped_samples"))
+    degraded_samples = property(lambda self: self._int("degraded_samples"))
+
+    def still_samples(self, robot: int) -> int:
+        """Samples robot was held still (degraded: its margin beyond max_margin), since init."""
+        return int(self._fn("still_samples")(self._ws, int(robot)))
+
+    def held_still(self, robot: int) -> bool:
+        return bool(self._fn("held_still")(self._ws, int(robot)))
     longest_capped_run = property(lambda self: self._int("longest_capped_run"))
     step_time = property(lambda self: self._seconds("step_time"))
     prepare_time = property(lambda self: self._seconds("prepare_time"))

@@ -191,6 +191,8 @@ def results(log: Log) -> dict:
         "estimator_failures": int(log.estimator_failures),
         "capped_samples": int(log.capped_samples),
         "longest_capped_run": int(log.longest_capped_run),
+        "degraded": {"samples": int(log.degraded_samples),
+                     "robots": {k: int(v) for k, v in log.still_samples.items() if v}},
         "faults": dict(log.faults),
         "timing_ms": timing,
     }

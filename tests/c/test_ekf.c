@@ -52,6 +52,7 @@ static const double measurement_sigma_default[NY] = {0.05, 0.1};
 static const double initial_sigma_default[NX] = {0.5, 1.0};
 static const int angle_row[NY] = {0, 1};
 static const double speed_box[NW] = {10.0, 10.0};
+static const double hold_sigma[NW] = {0.0, 0.0};   /* no floor: held sigmas HOLD_SIGMA_FACTOR times */
 static const double state_box[NX] = {100.0, 100.0};
 #define MIN_RANGE 0.01
 #define MAX_RANGE 50.0

@@ -120,6 +120,13 @@ static int mock_mhe_feedback(mock_mhe *m, const double *y, const double *u, cons
     return MRS_OK;
 }
 
+static int mock_mhe_set_hold(mock_mhe *m, const double *u)
+{
+    (void)m;
+    (void)u;
+    return MRS_OK;
+}
+
 static int mock_mhe_iterate(mock_mhe *m, int max_iter, double tol)
 {
     (void)max_iter;
@@ -152,7 +159,7 @@ static void mock_mhe_get(mock_mhe const *m, double *x, double *P)
 
 typedef struct {
     double x[NX], P[NX * NX];
-    double odometry_sigma0;
+    double odometry_sigma0, hold;
     int predicts, updates, gated;
 } mock_ekf;
 
@@ -184,11 +191,17 @@ static int mock_ekf_start(mock_ekf *f, const double *y)
     return MRS_OK;
 }
 
+/* Missing odometry (NULL) is held at set_hold's value (the observer's at 0). */
+static int mock_ekf_set_hold(mock_ekf *f, const double *u)
+{
+    f->hold = u[0];
+    return MRS_OK;
+}
+
 static int mock_ekf_predict(mock_ekf *f, const double *u, const double *xi)
 {
     ++f->predicts;
-    if (!mrs_all_finite(1, u) || !mrs_all_finite(1, xi)) return MRS_NOT_FINITE;
-    f->x[1] += u[0] - xi[0];
+    f->x[1] += (u ? u[0] : f->hold) - (xi ? xi[0] : 0.0);
     return MRS_OK;
 }
 
@@ -219,6 +232,22 @@ static void mock_ekf_get(mock_ekf const *f, double *x, double *P)
 #define DEFAULT_KIND MRS_ESTIMATE_MHE
 
 static const double hypothesis_heading[HYPOTHESES] = {2.9, -3.1};  /* across +-pi */
+/* what the station's data are screened against: y = (range, bearing), one robot speed (u[0]
+ * counts as the turn rate: no linear speed), one observer speed */
+#define NY 2
+#define NU 1
+#define NXI 1
+#define NW (NU + NXI)
+#define DT 1.0
+#define MIN_RANGE 0.01
+#define MAX_RANGE 50.0
+#define ROBOT_SPEED 1.0
+#define SPEED_SIGMA 0.5
+#define RANGE_SIGMA 0.1
+#define ANGLE_SIGMA 0.05
+#define JUMP_SIGMAS 5.0
+static const int angle_row[NY] = {0, 1};
+static const double speed_box[NW] = {10.0, 10.0};
 
 typedef struct test_estimator test_estimator;
 #define MRS_WS_TYPE test_estimator
@@ -226,6 +255,7 @@ typedef struct test_estimator test_estimator;
 #define MRS_WS_EKF mock_ekf
 #define MRS_WS_NX NX
 #define MRS_WS_HYPOTHESES HYPOTHESES
+#define MRS_WS_NXI NXI
 #include "mrs_estimator_workspace.inc"
 
 size_t test_estimator_sizeof(void);
@@ -239,6 +269,7 @@ int test_estimator_reacquired(test_estimator const *e);
 int test_estimator_start(test_estimator *e, const double *y);
 int test_estimator_feedback(test_estimator *e, const double *y, const double *u, const double *xi);
 int test_estimator_preparation(test_estimator *e);
+int test_estimator_set_hold(test_estimator *e, const double *u);
 void test_estimator_get(test_estimator const *e, double *x, double *P);
 int test_estimator_status(test_estimator const *e);
 int test_estimator_started(test_estimator const *e);
@@ -410,12 +441,31 @@ static void test_ekf_mode(void)
     CHECK_INT(test_estimator_feedback(&e, NULL, &u, &xi), MRS_OK);  /* no measurement */
     CHECK_INT(e.ekf.predicts, 2);
     CHECK_INT(e.ekf.updates, 1);
-    CHECK_INT(test_estimator_feedback(&e, ybad, &u, &xi), MRS_NOT_POSITIVE_DEFINITE);
+    /* a range outside its box is no measurement: counted as gated, the odometry still taken */
+    CHECK_INT(test_estimator_feedback(&e, ybad, &u, &xi), MRS_OK);
     CHECK_INT(test_estimator_gated(&e), 1);
-    CHECK_INT(test_estimator_status(&e), MRS_NOT_POSITIVE_DEFINITE);
+    CHECK_INT(e.ekf.predicts, 3);
+    CHECK_INT(e.ekf.updates, 1);
     test_estimator_get(&e, xs, NULL);
-    CHECK_INT(test_estimator_feedback(&e, y, &nan, &xi), MRS_NOT_FINITE);
-    CHECK_INT(test_estimator_status(&e), MRS_NOT_FINITE);
+    CHECK_NEAR(xs[1], 2.2 + 2 * 0.2, 1e-15);
+    /* odometry that is not finite is missing: the speed commanded last (set_hold) is held */
+    {
+        const double commanded = 0.4;
+        CHECK_INT(test_estimator_set_hold(&e, &commanded), MRS_OK);
+        CHECK_INT(test_estimator_set_hold(&e, &nan), MRS_NOT_FINITE);
+    }
+    CHECK_INT(test_estimator_feedback(&e, y, &nan, &xi), MRS_OK);
+    CHECK_INT(test_estimator_status(&e), MRS_OK);
+    test_estimator_get(&e, x, NULL);
+    CHECK_NEAR(x[1], xs[1] + 0.4 - 0.05, 1e-15);
+    /* a measurement far beyond what robot and observer could have moved since the last one
+     * taken (a multipath bias) is refused: gated, not taken */
+    {
+        const double jump[2] = {40.0, 2.0};
+        CHECK_INT(test_estimator_feedback(&e, jump, &u, &xi), MRS_OK);
+        CHECK_INT(test_estimator_gated(&e), 2);
+        CHECK_INT(e.ekf.updates, 2);
+    }
     /* back to the MHE: it must start again */
     CHECK_INT(test_estimator_set_kind(&e, MRS_ESTIMATE_MHE), MRS_OK);
     CHECK_INT(test_estimator_started(&e), 0);

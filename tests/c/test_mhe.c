@@ -77,6 +77,7 @@ static const double w_upper[NW] = {1e20, 1e20};
 static const int bounded[NW] = {0, 0};
 static const int angle_row[NY] = {0, 1};  /* row 0 a range (positive), row 1 an angle */
 static const double speed_box[NW] = {10.0, 10.0};
+static const double hold_sigma[NW] = {0.0, 0.0};   /* no floor: held sigmas HOLD_SIGMA_FACTOR times */
 static const double state_box[NX] = {100.0, 100.0};
 
 /* ---- the instantiation (what a generated robot header and source do) */

@@ -92,7 +92,7 @@ static int hostile_step(WORKSPACE *st, fuzz_input *in)
         return status;
     }
     if (took_time(t, status)) t_now = t;
-    if (status == STATUS(OK) || status == STATUS(CAPPED)) check_outputs(st, u);
+    if (SUCCEEDED(status)) check_outputs(st, u);
     return status;
 }
 
@@ -113,7 +113,7 @@ static int hostile_step_with_states(WORKSPACE *st, fuzz_input *in)
     status = FN(step_with_states)(st, t, x, Pp, u);
     TRACE(") -> %d\n", status);
     if (took_time(t, status)) t_now = t;
-    if (status == STATUS(OK) || status == STATUS(CAPPED)) {
+    if (SUCCEEDED(status)) {
         for (i = 0; i < M * NU; ++i) check(isfinite(u[i]) && fabs(u[i]) <= MAX_COMMAND, "command (external)");
     }
     return status;
@@ -131,7 +131,7 @@ static void recovery(WORKSPACE *st)
         prepared = FN(prepare)(st);
     }
     TRACE("recovery: last step(t=%.17g) -> %d, prepare -> %d\n", t_now, status, prepared);
-    check_status(status == STATUS(OK) || status == STATUS(CAPPED), "no recovery on valid data", status);
+    check_status(SUCCEEDED(status), "no recovery on valid data", status);
     check_outputs(st, u);
 }
 

@@ -37,6 +37,7 @@
 #define DIM(name) FUZZ_CAT(SOLVER_UP, FUZZ_CAT(_, name))
 #define STATUS(name) FUZZ_CAT(RT_UP, FUZZ_CAT(_, name))
 #define RT(name) FUZZ_CAT(RT_UP, FUZZ_CAT(_, name))
+#define SUCCEEDED(status) STATUS(SUCCEEDED)(status)
 #define WORKSPACE SOLVER
 #define FUZZ_NAME FUZZ_STR(SOLVER)
 #define FUZZ_FUNCTIONS FUZZ_STR(FUZZ_CAT(SOLVER, _functions.h))
