@@ -202,7 +202,8 @@ def test_main_c_exits_non_zero_when_a_solver_fails_or_the_input_is_bad(package, 
     exe = package / f"{NAME}_example"
     lines = runs["mhe"][1].read_text().splitlines()
     values = lines[100].split()
-    values[1] = "nan"   # robot R1's range noise at sample 99: its estimator refuses it
+    values[1] = "1e6"   # robot R1's range noise at sample 99: a range its estimator refuses
+                        # (a NaN there is a malformed file: tests/test_codegen_example.py)
     lines[100] = " ".join(values)
     broken = tmp_path / "broken.noise"
     broken.write_text("\n".join(lines) + "\n")

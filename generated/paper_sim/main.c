@@ -15,12 +15,21 @@
  *     estimator, the NMPC's feedback and preparation and the whole sample, measured inside C with
  *     paper_sim_seconds) and the figures `mrsgen simulate` reports (tracking, estimation, closest
  *     distances). Exit status 0; 1 when a solver failed (an NMPC feedback, an estimator call, a
- *     preparation or the plant); 2 on a bad command line or noise file.
+ *     preparation or the plant); 2 on a bad command line or input file (below).
  *   ./paper_sim_example --replay FILE
  *     The station on recorded inputs: each line of FILE "t y[M*NY] y_valid[M] u_odometry[M*NU]
  *     xi_odometry[M*NXI]" after a first line "estimate mhe|ekf"; prints per sample the statuses
  *     (M estimators, control), the commands, the estimates and their covariances, as %.17g
- *     (exact round trip).
+ *     (exact round trip). A sample the station refuses (its step changes nothing: t not finite,
+ *     too large or not after the last step's) prints nothing (a line on stderr says so) and its
+ *     prepare is not called; the exit status is then 1, as for a failed step.
+ *
+ * Input files are read strictly, a line at a time: every line holds exactly its values,
+ * separated by spaces or tabs; a value is a whole token strtod reads (a --noise value finite, a
+ * y_valid 0 or 1; a --replay value may be nan or inf, what a recorder writes, but not out of a
+ * double's range, like 1e999). Anything else stops the program before the line is used, with
+ * one line "FILE:LINE:COLUMN: expected ..., found ..." and exit status 2. Option values are
+ * checked too (--seed a whole number in [0, 2^64 - 1], --steps in [1, STEPS]): exit status 2.
  *
  * The loop, as `mrsgen simulate` runs it (plant "model"): samples k = 0..STEPS at t = k DT. The
  * sensors measure the true team: robot i's h(x_i) (paper_sim_R1_ekf_measure, ...) plus noise,
@@ -49,6 +58,7 @@
  * counts instructions, one a nanosecond: the table's milliseconds are millions of instructions.
  *
  * Plain C99: no heap, no VLAs, no globals but const tables; all the memory in one static struct. */
+#include <errno.h>
 #include <math.h>
 #include <stdarg.h>
 #include <stdint.h>
@@ -139,6 +149,123 @@ static void text(char *buffer, size_t size, const char *format, ...)
     va_end(ap);
 }
 
+#if HOSTED
+/* ---- input files, read strictly: a line at a time, each value where the format puts it */
+
+#define REPLAY_VALUES (1 + M * NY + M + MNU + M * NXI)   /* a --replay line's values */
+#define NOISE_VALUES (1 + M * NY + MNU + M * NXI)        /* a --noise line's values */
+#define LINE_CHARS (64 * REPLAY_VALUES + 64)            /* the longest line read */
+
+typedef struct {
+    const char *path;
+    int number;                 /* the line's number in its file, from 1 */
+    int at, column;             /* the next character to read; the last word's column, from 1 */
+    char text[LINE_CHARS + 1];
+} text_line;
+
+enum value_kind { ANY_NUMBER, FINITE_NUMBER, FLAG };
+
+static int blank(char c)
+{
+    return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
+}
+
+/* One line of f into l, without its end: 1; 0 at the end of the file (l empty); -1 (said why)
+ * for a line too long or holding a NUL character. */
+static int read_line(FILE *f, text_line *l)
+{
+    int c, n = 0;
+    ++l->number;
+    l->at = 0;
+    while ((c = getc(f)) != EOF && c != '\n') {
+        if (c == '\0' || n == LINE_CHARS) {
+            complain("%s:%d:%d: expected %s, found %s\n", l->path, l->number, n + 1,
+                     c == '\0' ? "text" : "a shorter line", c == '\0' ? "a NUL character" : "more characters");
+            return -1;
+        }
+        l->text[n++] = (char)c;
+    }
+    l->text[n] = '\0';
+    return c != EOF || n > 0;
+}
+
+/* The line's next word (NUL-terminated in place), its column in l->column; NULL at the end of
+ * the line (l->column then just past its last character). */
+static char *next_word(text_line *l)
+{
+    char *w;
+    while (blank(l->text[l->at])) ++l->at;
+    l->column = l->at + 1;
+    if (l->text[l->at] == '\0') return NULL;
+    w = l->text + l->at;
+    while (l->text[l->at] != '\0' && !blank(l->text[l->at])) ++l->at;
+    if (l->text[l->at] != '\0') l->text[l->at++] = '\0';
+    return w;
+}
+
+/* The one line of a refusal: where, what was expected, the word found (NULL: the line's end). */
+static void refuse(const text_line *l, const char *expected, const char *word)
+{
+    if (word) complain("%s:%d:%d: expected %s, found '%.40s'\n", l->path, l->number, l->column, expected, word);
+    else complain("%s:%d:%d: expected %s, found the end of the line\n", l->path, l->number, l->column, expected);
+}
+
+/* The line's next n values into v, the line's values *index + 1.. of count: a whole word strtod
+ * reads, within a double's range (1e999 is not); FINITE_NUMBER: no NaN or infinity; FLAG: 0 or
+ * 1. 0 when one is refused (said why). */
+static int read_values(text_line *l, const char *field, double *v, int n, int *index, int count,
+                       enum value_kind kind)
+{
+    int i;
+    for (i = 0; i < n; ++i) {
+        char expected[96], *end = NULL, *w = next_word(l);
+        int ok = w != NULL, overflow = 0;
+        ++*index;
+        if (ok) {
+            errno = 0;
+            v[i] = strtod(w, &end);
+            overflow = errno == ERANGE && isinf(v[i]);
+            ok = end != w && *end == '\0' && !overflow && (kind == ANY_NUMBER || isfinite(v[i]))
+                 && (kind != FLAG || v[i] == 0.0 || v[i] == 1.0);
+        }
+        if (!ok) {
+            text(expected, sizeof(expected), "%s (%s, value %d of %d)",
+                 kind == FLAG ? "0 or 1" : kind == FINITE_NUMBER ? "a finite number"
+                 : overflow ? "a number within a double's range" : "a number", field, *index, count);
+            refuse(l, expected, w);
+            return 0;
+        }
+    }
+    return 1;
+}
+
+/* Nothing left on the line after its count values; 0 (said why) otherwise. */
+static int line_end(text_line *l, int count)
+{
+    char expected[64], *w = next_word(l);
+    if (!w) return 1;
+    text(expected, sizeof(expected), "the end of the line after its %d values", count);
+    refuse(l, expected, w);
+    return 0;
+}
+
+/* The next word of a first line: want itself, or (want NULL) a whole number in [lo, hi]. */
+static int header_word(text_line *l, const char *want, long lo, long hi, const char *expected)
+{
+    char *end = NULL, *w = next_word(l);
+    long v = 0;
+    int ok = w != NULL;
+    if (ok && want) ok = strcmp(w, want) == 0;
+    else if (ok) {
+        errno = 0;
+        v = strtol(w, &end, 10);
+        ok = w[0] >= '0' && w[0] <= '9' && *end == '\0' && errno == 0 && v >= lo && v <= hi;
+    }
+    if (!ok) refuse(l, expected, w);
+    return ok;
+}
+#endif
+
 /* ---- the noise: xoshiro256** seeded by splitmix64, normals by Box-Muller, or a file */
 
 typedef struct {
@@ -148,6 +275,7 @@ typedef struct {
 #if HOSTED
     FILE *file;            /* not NULL: the noise is read from it */
     const char *path;
+    text_line line;
 #endif
 } noise_source;
 
@@ -203,33 +331,30 @@ static double normal(noise_source *g)
 }
 
 #if HOSTED
-static int read_values(FILE *f, double *v, int n)
-{
-    int i;
-    for (i = 0; i < n; ++i) {
-        if (fscanf(f, "%lf", v + i) != 1) return 0;
-    }
-    return 1;
-}
-
-/* The noise file's first line; 0 when it does not fit this package. */
+/* The noise file's first line; 0 (said why) when it does not fit this package. */
 static int open_noise(noise_source *g, const char *path)
 {
-    char magic[32], name[64];
-    int dims[5], samples, ok;
-    g->path = path;
+    const long dims[4] = { M, NY, NU, NXI };
+    char expected[160];
+    int ok, d;
+    g->path = g->line.path = path;
+    g->line.number = 0;
     g->file = fopen(path, "r");
     if (!g->file) {
         complain("%s: cannot open\n", path);
         return 0;
     }
-    ok = fscanf(g->file, "%31s %63s %d %d %d %d %d", magic, name, dims, dims + 1, dims + 2,
-                dims + 3, &samples) == 7
-         && strcmp(magic, "mrsgen-noise") == 0 && strcmp(name, "paper_sim") == 0
-         && dims[0] == M && dims[1] == NY && dims[2] == NU && dims[3] == NXI && samples > STEPS;
+    text(expected, sizeof(expected), "a first line 'mrsgen-noise paper_sim %d %d %d %d SAMPLES' with SAMPLES >= %d",
+         M, NY, NU, NXI, STEPS + 1);
+    ok = read_line(g->file, &g->line) >= 0 && header_word(&g->line, "mrsgen-noise", 0, 0, expected)
+         && header_word(&g->line, "paper_sim", 0, 0, expected);
+    for (d = 0; d < 4 && ok; ++d) ok = header_word(&g->line, NULL, dims[d], dims[d], expected);
+    ok = ok && header_word(&g->line, NULL, STEPS + 1, 2147483647L, expected);
+    if (ok && next_word(&g->line)) {
+        refuse(&g->line, expected, g->line.text + g->line.column - 1);
+        ok = 0;
+    }
     if (!ok) {
-        complain("%s: expected a first line 'mrsgen-noise paper_sim %d %d %d %d SAMPLES' with SAMPLES >= %d\n",
-                 path, M, NY, NU, NXI, STEPS + 1);
         fclose(g->file);
         g->file = NULL;
     }
@@ -242,14 +367,21 @@ static int draw_noise(noise_source *g, int k, double *ny, double *nu, double *nx
 {
     int i, j;
 #if HOSTED
-    if (g->file) {
+    if (g->file) {   /* the line "k n_y n_u n_xi" */
         double index;
-        if (fscanf(g->file, "%lf", &index) != 1 || index != k || !read_values(g->file, ny, M * NY)
-            || !read_values(g->file, nu, MNU) || !read_values(g->file, nxi, M * NXI)) {
-            complain("%s: sample %d is missing or short\n", g->path, k);
+        int got = read_line(g->file, &g->line), at = 0;
+        if (got == 0) complain("%s:%d: expected sample %d's line, found the end of the file\n", g->path, g->line.number, k);
+        if (got <= 0 || !read_values(&g->line, "k", &index, 1, &at, NOISE_VALUES, FINITE_NUMBER)) return 0;
+        if (index != k) {
+            char expected[48];
+            text(expected, sizeof(expected), "the sample's number %d (k)", k);
+            refuse(&g->line, expected, g->line.text + g->line.column - 1);
             return 0;
         }
-        return 1;
+        return read_values(&g->line, "n_y", ny, M * NY, &at, NOISE_VALUES, FINITE_NUMBER)
+               && read_values(&g->line, "n_u", nu, MNU, &at, NOISE_VALUES, FINITE_NUMBER)
+               && read_values(&g->line, "n_xi", nxi, M * NXI, &at, NOISE_VALUES, FINITE_NUMBER)
+               && line_end(&g->line, NOISE_VALUES);
     }
 #endif
     memset(ny, 0, sizeof(double) * M * NY);   /* a robot's row past its own sizes: nothing */
@@ -519,33 +651,60 @@ static int run(loop_memory *m, int estimate, noise_source *noise, FILE *log, con
 #if HOSTED
 /* ---- the station on recorded inputs */
 
+/* One sample line "t y y_valid u_odometry xi_odometry" of a replay; 0 (said why) when it is not. */
+static int read_sample(text_line *l, double *t, double *y, double *valid, double *uo, double *xo)
+{
+    int at = 0;
+    return read_values(l, "t", t, 1, &at, REPLAY_VALUES, ANY_NUMBER)
+           && read_values(l, "y", y, M * NY, &at, REPLAY_VALUES, ANY_NUMBER)
+           && read_values(l, "y_valid", valid, M, &at, REPLAY_VALUES, FLAG)
+           && read_values(l, "u_odometry", uo, MNU, &at, REPLAY_VALUES, ANY_NUMBER)
+           && read_values(l, "xi_odometry", xo, M * NXI, &at, REPLAY_VALUES, ANY_NUMBER)
+           && line_end(l, REPLAY_VALUES);
+}
+
 static int replay(paper_sim_station *station, const char *path)
 {
+    static const char first[] = "a first line 'estimate mhe' or 'estimate ekf'";
     double t, y[M * NY], valid[M], uo[MNU], xo[M * NXI], u[MNU], x[MNX], P[MNX * NX];
-    int flags[M], i, failed = 0;
-    char kind[16];
+    int flags[M], i, status, got, mhe = 0, failed = 0;
+    char *kind;
+    text_line line;
     FILE *f = fopen(path, "r");
     if (!f) {
         complain("%s: cannot open\n", path);
         return 2;
     }
-    if (fscanf(f, "estimate %15s", kind) != 1 || (strcmp(kind, "mhe") && strcmp(kind, "ekf"))) {
-        complain("%s: expected a first line 'estimate mhe' or 'estimate ekf'\n", path);
+    line.path = path;
+    line.number = 0;
+    got = read_line(f, &line) >= 0 && header_word(&line, "estimate", 0, 0, first);
+    if (got) {
+        kind = next_word(&line);
+        mhe = kind && strcmp(kind, "mhe") == 0;
+        got = mhe || (kind && strcmp(kind, "ekf") == 0);
+        if (!got) refuse(&line, first, kind);
+    }
+    if (got && (kind = next_word(&line)) != NULL) {
+        refuse(&line, first, kind);
+        got = 0;
+    }
+    if (!got) {
         fclose(f);
         return 2;
     }
     paper_sim_station_init(station);
-    paper_sim_station_set_modes(station, strcmp(kind, "mhe") ? PAPER_SIM_ESTIMATE_EKF : PAPER_SIM_ESTIMATE_MHE, PAPER_SIM_CONTROL_NMPC);
-    while (fscanf(f, "%lf", &t) == 1) {
-        if (!read_values(f, y, M * NY) || !read_values(f, valid, M) || !read_values(f, uo, MNU)
-            || !read_values(f, xo, M * NXI)) {
-            complain("%s: a sample line is short\n", path);
-            fclose(f);
-            return 2;
-        }
+    paper_sim_station_set_modes(station, mhe ? PAPER_SIM_ESTIMATE_MHE : PAPER_SIM_ESTIMATE_EKF, PAPER_SIM_CONTROL_NMPC);
+    while ((got = read_line(f, &line)) > 0) {
+        if (!read_sample(&line, &t, y, valid, uo, xo)) break;
         for (i = 0; i < M; ++i) flags[i] = valid[i] != 0.0;
-        i = paper_sim_station_step(station, t, y, flags, uo, xo, NULL, u);
-        failed |= i != PAPER_SIM_OK && i != PAPER_SIM_CAPPED;
+        for (i = 0; i < MNU; ++i) u[i] = NAN;
+        status = paper_sim_station_step(station, t, y, flags, uo, xo, NULL, u);
+        failed |= status != PAPER_SIM_OK && status != PAPER_SIM_CAPPED;
+        if (isnan(u[0])) {   /* u unwritten: the step was refused and changed nothing (station.h) */
+            complain("%s:%d: the station refused the sample (%s): nothing printed for it\n", path,
+                     line.number, paper_sim_status_string(status));
+            continue;
+        }
         paper_sim_station_get_estimate(station, x, P);
         for (i = 0; i < M; ++i) say("%d ", paper_sim_station_estimator_status(station, i));
         say("%d", paper_sim_station_control_status(station));
@@ -556,7 +715,7 @@ static int replay(paper_sim_station *station, const char *path)
         paper_sim_station_prepare(station);
     }
     fclose(f);
-    return failed;
+    return got != 0 ? 2 : failed;
 }
 #endif
 
@@ -571,14 +730,20 @@ static int usage(const char *program)
     return 2;
 }
 
-/* A whole number in [lo, hi] from text; 0 when it is not one. */
+/* A whole number in [lo, hi] from an option's text (digits only: no sign; one that overflows
+ * is refused, not saturated); 0 when it is not one (said why). */
 static int whole_number(const char *text, unsigned long long lo, unsigned long long hi,
                         unsigned long long *value)
 {
-    char *end;
-    if (text[0] < '0' || text[0] > '9') return 0;
-    *value = strtoull(text, &end, 10);
-    return *end == '\0' && *value >= lo && *value <= hi;
+    char *end = NULL;
+    int ok = text[0] >= '0' && text[0] <= '9';
+    if (ok) {
+        errno = 0;
+        *value = strtoull(text, &end, 10);
+        ok = *end == '\0' && errno == 0 && *value >= lo && *value <= hi;
+    }
+    if (!ok) complain("expected a whole number in [%llu, %llu], found '%.40s'\n", lo, hi, text);
+    return ok;
 }
 
 int main(int argc, char **argv)
