@@ -106,8 +106,39 @@ def test_faults_reach_the_station_and_are_counted(tmp_path, small_spec_data):
     log = run(spec, 3, faults=Faults(dropouts=0.3))
     missing = int(np.sum(~log.inputs["y_valid"]))
     assert missing > 0 and results(log)["faults"]["dropouts"] == missing
-    injected = {"outliers": 0, "dropouts": 0, "odometry_dropouts": 0}
+    injected = {"outliers": 0, "dropouts": 0, "odometry_dropouts": 0, "odometry_gap": None,
+                "measurement_gap": None, "bias_burst": None}
     assert {k: results(clean)["faults"][k] for k in injected} == injected
+    assert not np.array_equal(log.x_est, clean.x_est) and np.all(np.isfinite(log.x_est))
+
+
+def test_gaps_and_a_burst_reach_the_station_as_recorded(tmp_path, small_spec_data):
+    """--odometry-gap, --measurement-gap, --bias-burst in a run: the station is given exactly
+    the samples results.json records (its valid flags, the biased ranges), the held odometry
+    is counted, and until the first of them the run is the clean one, bit for bit."""
+    from mrsgen.loop.faults import Faults
+
+    small_spec_data["duration"] = 4.0   # 40 samples, the start-up 21
+    spec = load_spec(write_spec(tmp_path / "s.yaml", small_spec_data))
+    clean = run(spec, 3)
+    log = run(spec, 3, faults=Faults(odometry_gap=0.5, measurement_gap=0.3, bias_burst=4))
+    f = results(log)["faults"]
+    gap, meas, burst = f["odometry_gap"], f["measurement_gap"], f["bias_burst"]
+    assert (gap["robot"], gap["samples"], meas["robots"], meas["samples"]) == ("A", 5, ["A"], 3)
+    k_gap, k_burst = round(gap["start_s"] / spec.dt), round(burst["start_s"] / spec.dt)
+    assert meas["start_s"] == gap["start_s"] and k_gap >= 21 and k_burst >= 21
+    missing_odo = np.flatnonzero(~log.inputs["odometry_valid"][:, 0])
+    missing_y = np.flatnonzero(~log.inputs["y_valid"][:, 0])
+    assert list(missing_odo) == list(range(k_gap, k_gap + 5)) and f["held"]["A"] == 5
+    assert list(missing_y) == list(range(k_gap, k_gap + 3))
+    off = log.inputs["y"][:, 0, 0] - clean.inputs["y"][:, 0, 0]
+    first = min(k_gap, k_burst)
+    np.testing.assert_array_equal(log.x_est[:first], clean.x_est[:first])
+    np.testing.assert_array_equal(log.inputs["y"][:first], clean.inputs["y"][:first])
+    # the reference speeds move the robots as in the clean run: only the burst's ranges differ
+    np.testing.assert_array_equal(log.x_true, clean.x_true)
+    assert np.flatnonzero(off).tolist() == list(range(k_burst, k_burst + 4))
+    np.testing.assert_allclose(off[k_burst:k_burst + 4], burst["bias_m"], rtol=0, atol=1e-12)
     assert not np.array_equal(log.x_est, clean.x_est) and np.all(np.isfinite(log.x_est))
 
 

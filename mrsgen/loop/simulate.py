@@ -56,8 +56,9 @@ class Log:
     #: xi_odometry (steps+1, M, nxi); zero odometry at the first sample (the estimators start);
     #: y_valid, odometry_valid (steps+1, M)
     inputs: dict[str, np.ndarray] = field(default_factory=dict)
-    #: the faults injected (outliers, dropouts, odometry_dropouts) and, per robot, what the
-    #: estimators gated, held and reacquired (started again from a measurement)
+    #: the faults injected (the counts outliers, dropouts, odometry_dropouts; the episodes
+    #: odometry_gap, measurement_gap, bias_burst or None: loop.faults.Faults) and, per robot,
+    #: what the estimators gated, held and reacquired (started again from a measurement)
     faults: dict = field(default_factory=dict)
     #: the sensors' noise of every sample (None with the true states): what
     #: simulate(record_noise=...) writes for the example program's --noise
@@ -96,12 +97,14 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     M, nx, nu, ny = len(models), layout.nx, layout.nu_max, layout.ny_max
     rng = np.random.default_rng(seed)
     sensors = TeamSensors(spec, models, rng, measurement_sigma)
-    injector = FaultInjector(faults or Faults(), models, seed)
+    injector = FaultInjector(faults or Faults(), models, seed, spec)
     team = TeamPlant(models, plant)
     xi_fn = models[0].observer_speed_function
     truth = estimator == "truth"
     if record_noise is not None and truth:
         raise ValueError("record_noise: with the true states the sensors draw no noise")
+    if truth and faults is not None and faults.any:
+        raise ValueError("faults: with the true states there are no sensors to fault")
     station = package.station(estimate="external" if truth else estimator, control=controller)
     steps, dt = spec.steps, spec.dt
     x = initial_team_state(spec) if x0 is None else np.array(x0, dtype=float)
@@ -163,7 +166,7 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     log.estimator_status, log.controller_status = est_status, ctrl_status
     for key, value in station_counts(station).items():
         setattr(log, key, value)
-    log.faults = dict(injector.counts)
+    log.faults = {**injector.counts, **injector.records()}
     if drawn:
         log.noise = Noise(*(np.array([d[j] for d in drawn]) for j in range(3)))
         if record_noise is not None:
