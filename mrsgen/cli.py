@@ -32,25 +32,58 @@ def _one_line_errors(fn):
 
 
 SPEC_ARG = click.argument("spec_path", metavar="SPEC", type=click.Path(dir_okay=False))
-PROBABILITY = click.FloatRange(0.0, 1.0)
+
+
+class FiniteRange(click.FloatRange):
+    """A float range of finite numbers (click's FloatRange lets NaN through, and inf where
+    the range is open)."""
+
+    def convert(self, value, param, ctx):
+        import math
+
+        number = super().convert(value, param, ctx)
+        if not math.isfinite(number):
+            self.fail(f"{value!r} is not a finite number.", param, ctx)
+        return number
+
+
+PROBABILITY = FiniteRange(0.0, 1.0)
+SECONDS = FiniteRange(min=0.0)
 
 
 def fault_options(fn):
-    """--outliers, --dropouts, --odometry-dropouts: faults injected into the estimators' inputs
-    (per robot and sample, seeded with the run)."""
-    for name, what in (("odometry-dropouts", "robot odometry samples missing"),
-                       ("dropouts", "measurements missing"),
-                       ("outliers", "measurements replaced by a gross error (range 0.5-3 m or "
-                        "an angle 0.3-1.5 rad off)")):
-        fn = click.option(f"--{name}", type=PROBABILITY, default=0.0, show_default=True,
-                          help=f"Fraction of {what}.")(fn)
+    """The faults injected into the estimators' inputs, seeded with the run (loop.faults.Faults):
+    per robot and sample --outliers, --dropouts, --odometry-dropouts; once a run, after the
+    start-up, --odometry-gap, --measurement-gap, --bias-burst."""
+    for name, kind, what in (
+            ("bias-burst", click.IntRange(min=0), "N consecutive range readings of one robot "
+             "off by the same 2-5 m (seeded robot, amount, sign and start; 0: none)."),
+            ("measurement-gap", SECONDS, "Every robot's measurements missing for S seconds "
+             "from a seeded time after the start-up (0: none)."),
+            ("odometry-gap", SECONDS, "One robot's odometry missing for S seconds from a "
+             "seeded time after the start-up (the robot seeded; with --measurement-gap the "
+             "same start; 0: none)."),
+            ("odometry-dropouts", PROBABILITY, "Fraction of robot odometry samples missing."),
+            ("dropouts", PROBABILITY, "Fraction of measurements missing."),
+            ("outliers", PROBABILITY, "Fraction of measurements replaced by a gross error "
+             "(range 0.5-3 m or an angle 0.3-1.5 rad off).")):
+        fn = click.option(f"--{name}", type=kind, default=0, show_default=True, help=what)(fn)
     return fn
 
 
-def _faults(outliers: float, dropouts: float, odometry_dropouts: float):
-    from .loop.faults import Faults
+def _faults(spec: Spec, estimator: str = "spec", **values):
+    """The Faults of the options, checked against the spec's run (a gap that does not fit is a
+    bad value of its option: exit 2, nothing written)."""
+    from .loop.faults import FaultError, Faults, check_faults
 
-    return Faults(outliers=outliers, dropouts=dropouts, odometry_dropouts=odometry_dropouts)
+    try:
+        faults = Faults(**values)
+        check_faults(faults, spec)
+    except FaultError as err:
+        raise click.BadParameter(err.message, param_hint=f"'{err.option}'") from None
+    if faults.any and estimator == "truth":
+        raise click.UsageError("the fault options need sensors: --estimator truth has none")
+    return faults
 
 
 @click.group()
@@ -210,21 +243,21 @@ def _build_for_target(spec: Spec, spec_path: str, destination: Path, t, missing:
 def simulate(ctx: click.Context, spec_path: str, out_dir: str | None, seed: int,
              seeds: int | None, headings: int | None, workers: int | None,
              scheduler: str | None, estimator: str, controller: str, plant: str,
-             outliers: float, dropouts: float, odometry_dropouts: float) -> None:
+             **fault_values) -> None:
     """Run Algorithm 1 on SPEC; write results.json and plots (or, with --seeds/--headings, a
     campaign of runs)."""
-    faults = _faults(outliers, dropouts, odometry_dropouts)
     if seeds is not None or headings is not None:
         if ctx.get_parameter_source("seed") is not click.core.ParameterSource.DEFAULT:
             raise click.UsageError("--seed is for one run; a campaign runs seeds 0..N-1")
         _campaign(spec_path, out_dir, seeds or 1, headings, workers, estimator, controller,
-                  plant, faults, scheduler)
+                  plant, fault_values, scheduler)
         return
     if scheduler:
         raise click.UsageError("--scheduler is for a campaign (--seeds or --headings)")
     from .study.closed_loop import run_closed_loop
 
     spec = load_spec(spec_path)
+    faults = _faults(spec, estimator, **fault_values)
     out = Path(out_dir) if out_dir else Path("results") / spec.name
     name = spec.estimator.kind if estimator == "spec" else estimator
     result, plots = run_closed_loop(spec, name, controller, seed=seed, plant=plant, out=out,
@@ -238,10 +271,11 @@ def simulate(ctx: click.Context, spec_path: str, out_dir: str | None, seed: int,
 
 def _campaign(spec_path: str, out_dir: str | None, seeds: int, headings: int | None,
               workers: int | None, estimator: str, controller: str, plant: str,
-              faults, scheduler: str | None) -> None:
+              fault_values: dict, scheduler: str | None) -> None:
     from .study.campaign import campaign
 
     spec = load_spec(spec_path)  # a bad spec stops here, before anything is written
+    faults = _faults(spec, estimator, **fault_values)
     out = Path(out_dir) if out_dir else Path("results") / f"{spec.name}_campaign"
     report = campaign(spec_path, seeds, headings=headings, workers=workers,
                       estimator=estimator, controller=controller, plant=plant, out_dir=out,
@@ -265,17 +299,16 @@ def _campaign(spec_path: str, out_dir: str | None, seeds: int, headings: int | N
 @fault_options
 @_one_line_errors
 def compare(spec_path: str, runs: int, workers: int, scheduler: str | None, seed: int,
-            out_dir: str | None, outliers: float, dropouts: float,
-            odometry_dropouts: float) -> None:
+            out_dir: str | None, **fault_values) -> None:
     """Monte-Carlo study of MHE against EKF over the spec's noise cases."""
     from .study.compare import compare as run_compare
     from .study.tables import compare_table
 
     spec = load_spec(spec_path)
+    faults = _faults(spec, **fault_values)
     out = Path(out_dir) if out_dir else Path("results") / f"{spec.name}_compare"
     result = run_compare(spec_path, runs=runs, workers=workers, seed=seed, out_dir=out,
-                         faults=_faults(outliers, dropouts, odometry_dropouts),
-                         scheduler=scheduler)
+                         faults=faults, scheduler=scheduler)
     click.echo(compare_table(result))
     for name in ("compare.json", "compare.csv", "compare.png"):
         click.echo(f"results: {out / name}")

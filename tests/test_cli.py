@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import pytest
 from click.testing import CliRunner
 from conftest import write_spec
 
@@ -119,3 +120,43 @@ def test_a_failed_target_build_leaves_nothing_written(tmp_path, small_spec_data)
     assert result.output.startswith("mrsgen: make TARGET=host failed") and "\n" == \
         result.output[-1] and result.output.count("\n") == 1
     assert not out.exists() and not list(tmp_path.glob(".gen*"))
+
+
+def test_simulate_injects_gaps_and_bursts(tmp_path, small_spec_data):
+    small_spec_data["duration"] = 4.0   # 40 samples, the start-up 21
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    out = tmp_path / "res"
+    result = CliRunner().invoke(main, ["simulate", str(spec), "--out", str(out), "--estimator",
+                                       "ekf", "--controller", "reference", "--odometry-gap",
+                                       "0.5", "--measurement-gap", "0.2", "--bias-burst", "3"])
+    assert result.exit_code == 0, result.output
+    faults = json.loads((out / "results.json").read_text())["faults"]
+    assert faults["odometry_gap"]["samples"] == 5 and faults["odometry_gap"]["robot"] == "A"
+    assert faults["measurement_gap"]["samples"] == 2
+    assert faults["bias_burst"]["samples"] == 3 and 2.0 <= abs(faults["bias_burst"]["bias_m"])
+
+
+@pytest.mark.parametrize("command", ["simulate", "campaign", "compare"])
+@pytest.mark.parametrize("option, value", [
+    ("--odometry-gap", "nan"), ("--measurement-gap", "-1"), ("--bias-burst", "2.5"),
+    ("--odometry-gap", "2.5"),   # 4 s less the start-up (2.1 s) leaves 1.9 s
+    ("--bias-burst", "20"), ("--outliers", "nan")])
+def test_bad_fault_values_are_refused_in_one_line(tmp_path, small_spec_data, command, option,
+                                                  value):
+    small_spec_data["duration"] = 4.0
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    out = tmp_path / "out"
+    args = {"simulate": ["simulate"], "campaign": ["simulate", "--seeds", "2"],
+            "compare": ["compare"]}[command]
+    result = CliRunner().invoke(main, [*args, str(spec), "--out", str(out), option, value])
+    assert result.exit_code == 2, result.output
+    errors = [line for line in result.output.splitlines() if line.startswith("Error:")]
+    assert len(errors) == 1 and option in errors[0] and value in errors[0], result.output
+    assert "Traceback" not in result.output and not out.exists()
+
+
+def test_faults_need_sensors(tmp_path, small_spec_data):
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    result = CliRunner().invoke(main, ["simulate", str(spec), "--estimator", "truth",
+                                       "--dropouts", "0.1", "--out", str(tmp_path / "o")])
+    assert result.exit_code == 2 and "--estimator truth" in result.output

@@ -11,6 +11,7 @@ import math
 
 import numpy as np
 import pytest
+import yaml
 from click.testing import CliRunner
 from conftest import SMALL_GROUND, write_spec
 
@@ -190,3 +191,29 @@ def test_cli_refuses_a_seed_with_a_campaign(pair_spec, tmp_path):
                                        "3", "--out", str(tmp_path / "camp")])
     assert result.exit_code == 2 and "--seed" in result.output
     assert not (tmp_path / "camp").exists()
+
+
+def test_a_campaign_runs_the_faults_and_lists_them(pair_spec, tmp_path):
+    """--odometry-gap and --bias-burst in a campaign: the report lists the options, each run
+    its episodes (a seed's headings get the same ones), the CSV holds them as JSON; no fault:
+    every run's faults are {}."""
+    from mrsgen.loop.faults import Faults
+
+    data = yaml.safe_load(pair_spec.read_text())
+    data["duration"] = 3.5   # 35 samples, the start-up 21
+    spec = write_spec(tmp_path / "pair.yaml", data)
+    faults = Faults(odometry_gap=0.4, bias_burst=3)
+    report = campaign(spec, 2, headings=2, workers=1, estimator="ekf", out_dir=tmp_path / "c",
+                      progress=False, faults=faults)
+    assert report["faults"] == faults.options()
+    episodes = [r["faults"] for r in report["runs"]]
+    assert all(set(e) == {"odometry_gap", "bias_burst"} for e in episodes)
+    assert all(e["odometry_gap"]["samples"] == 4 and e["bias_burst"]["samples"] == 3
+               for e in episodes)
+    assert episodes[0] == episodes[1] and episodes[2] == episodes[3]   # by seed, not heading
+    with open(tmp_path / "c" / "campaign.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    assert [json.loads(r["faults"]) for r in rows] == episodes
+    clean = campaign(spec, 1, workers=1, estimator="ekf", out_dir=tmp_path / "d",
+                     progress=False)
+    assert clean["runs"][0]["faults"] == {} and clean["faults"] == Faults().options()

@@ -116,3 +116,27 @@ def test_full_study_of_problem_m(tmp_path):
         assert case["mhe"]["heading_success"] >= 0.9, case["case"]
         steps = "position_steps_to_1_5x_final"
         assert case["mhe"][steps] < case["ekf"][steps], case["case"]
+
+
+def test_compare_injects_the_episodes_and_lists_them(tmp_path):
+    """`compare --odometry-gap --bias-burst` on a tiny team: compare.json lists the options
+    and, per case, each run's episodes (both estimators got the same data)."""
+    from click.testing import CliRunner
+    from conftest import SMALL_GROUND
+
+    from mrsgen.cli import main
+
+    data = {**SMALL_GROUND, "duration": 4.0}   # 40 samples, the start-up 21
+    path = write_spec(tmp_path / "tiny.yaml", data)
+    out = tmp_path / "cmp"
+    result = CliRunner().invoke(main, ["compare", str(path), "--runs", "2", "--workers", "1",
+                                       "--out", str(out), "--odometry-gap", "0.5",
+                                       "--bias-burst", "4"])
+    assert result.exit_code == 0, result.output
+    report = json.loads((out / "compare.json").read_text())
+    assert report["faults"]["odometry_gap"] == 0.5 and report["faults"]["bias_burst"] == 4
+    (case,) = report["cases"]
+    assert [g["run"] for g in case["faults"]["odometry_gap"]] == [0, 1]
+    assert all(g["samples"] == 5 and g["robot"] == "A" for g in case["faults"]["odometry_gap"])
+    assert [b["samples"] for b in case["faults"]["bias_burst"]] == [4, 4]
+    assert case["faults"]["measurement_gap"] == [] and case["faults"]["outliers"] == 0

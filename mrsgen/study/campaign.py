@@ -7,8 +7,9 @@ per heading h_j = -pi + 2 pi (j + 1) / K, every robot started at its spec positi
 h_j. Runs go to worker processes (the package is compiled once, each worker loads it once).
 Per run: the worst steady tracking error over the robots, the closest distances, the failure
 counts and the slowest sample (C-measured; with several workers sharing the CPUs this is an
-upper figure, `mrsgen bench` times one core). Everything but the timing is the same for any
-number of workers.
+upper figure, `mrsgen bench` times one core), and the faults it was given (loop.faults: every
+run of a seed gets the same ones; the report lists the options, each run its episodes).
+Everything but the timing is the same for any number of workers.
 """
 
 from __future__ import annotations
@@ -23,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ..loop import simulate
-from ..loop.faults import Faults
+from ..loop.faults import COUNTED, EPISODES, Faults, check_faults
 from ..model import initial_team_state, team_models
 from ..runtime import build
 from ..spec import Spec, load_spec
@@ -34,7 +35,7 @@ TRACKING_LIMIT_M = 0.12  # a run whose worst steady tracking error exceeds this 
 RUN_KEYS = ("seed", "heading", "worst_tracking_m", "min_pair_distance_m",
             "min_observer_distance_m", "solver_failures", "max_sample_ms",
             "estimator_failures", "constraint_relaxations", "capped_samples",
-            "longest_capped_run", "lost_robots")
+            "longest_capped_run", "lost_robots", "faults")
 
 
 def start_headings(count: int) -> list[float]:
@@ -66,7 +67,14 @@ def run_figures(result: dict, seed: int, heading: float | None) -> dict:
         "capped_samples": int(result["capped_samples"]),
         "longest_capped_run": int(result["longest_capped_run"]),
         "lost_robots": sum(1 for r in result["robots"].values() if r["off_path_s"] > LOST_S),
+        "faults": run_faults(result["faults"]),
     }
+
+
+def run_faults(faults: dict) -> dict:
+    """The faults a run was given: its episodes (loop.faults: robot, start_s, samples) and
+    its non-zero counts; {} for a clean run."""
+    return {key: faults[key] for key in (*COUNTED, *EPISODES) if faults.get(key)}
 
 
 def _worst(values: list, pick) -> float | None:
@@ -135,6 +143,10 @@ def campaign(spec_path: str | Path, seeds: int, headings: int | None = None,
     spec_path = str(spec_path)
     spec = load_spec(spec_path)
     estimator = spec.estimator.kind if estimator == "spec" else estimator
+    faults = faults or Faults()
+    check_faults(faults, spec)   # before anything runs or is written
+    if faults.any and estimator == "truth":
+        raise ValueError("faults: with the true states there are no sensors to fault")
     out_dir = Path(out_dir if out_dir is not None else Path("results") / f"{spec.name}_campaign")
     package = build(spec)  # compile once in the parent; the workers load it
     heads = start_headings(headings) if headings else [None]
@@ -149,6 +161,7 @@ def campaign(spec_path: str | Path, seeds: int, headings: int | None = None,
         "spec": spec.name, "source": spec_path, "estimator": estimator,
         "controller": controller, "plant": plant, "seeds": seeds, "headings": headings,
         "steps": spec.steps, "dt": spec.dt, "workers": workers,
+        "faults": faults.options(),
         "scheduler": scheduler,
         "tracking_limit_m": TRACKING_LIMIT_M,
         "runs": runs, "summary": summarise(runs),
@@ -162,13 +175,15 @@ def campaign(spec_path: str | Path, seeds: int, headings: int | None = None,
 
 
 def write_csv(path: Path, runs: list[dict]) -> None:
-    """One row per run, the run objects' keys as columns (None: an empty cell)."""
+    """One row per run, the run objects' keys as columns (None: an empty cell; a run's faults
+    as JSON)."""
     keys = list(RUN_KEYS) + [k for k in (runs[0] if runs else {}) if k not in RUN_KEYS]
     with open(path, "w", newline="", encoding="utf-8") as f:
         w = csv.DictWriter(f, fieldnames=keys)
         w.writeheader()
         for r in runs:
-            w.writerow({k: "" if r.get(k) is None else r[k] for k in keys})
+            w.writerow({k: "" if r.get(k) is None else json.dumps(r[k])
+                        if isinstance(r[k], (dict, list)) else r[k] for k in keys})
 
 
 def _label(run: dict) -> str:

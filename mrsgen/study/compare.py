@@ -24,7 +24,7 @@ from pathlib import Path
 import numpy as np
 
 from ..loop import Trajectory, open_loop, team_inputs
-from ..loop.faults import FaultInjector, Faults, fault_keys
+from ..loop.faults import EPISODES, FaultInjector, Faults, check_faults, fault_keys
 from ..model import initial_team_state, team_models, wrap_angle
 from ..problems.base import measurement_sigmas
 from ..runtime import build
@@ -100,9 +100,10 @@ def _task(args) -> dict:
     for i, m in enumerate(models):
         x0[i, m.heading] = math.pi - 2 * math.pi * rng.random()  # uniform in (-pi, pi]
         trajectories.append(open_loop(spec, m, x0[i], rng, sigma))
-    injector = FaultInjector(faults or Faults(), models, (seed, case, run))
+    injector = FaultInjector(faults or Faults(), models, (seed, case, run), spec)
     inputs = station_inputs(trajectories, injector)
-    out = {"case": case, "run": run, "faults": injector.counts, "robots": [
+    out = {"case": case, "run": run, "faults": {**injector.counts, **injector.records()},
+           "robots": [
         {"robot": m.name, "heading0": float(x0[i, m.heading])} for i, m in enumerate(models)]}
     for name in ESTIMATORS:
         station = package.station(estimate=name)
@@ -165,6 +166,8 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     spec_path = str(spec_path)
     spec = load_spec(spec_path)
     sigmas = _case_sigmas(spec, spec_path)
+    faults = faults or Faults()
+    check_faults(faults, spec)   # before anything is written
     out_dir = Path(out_dir if out_dir is not None else Path("results") / spec.name)
     out_dir.mkdir(parents=True, exist_ok=True)
     package = build(spec)  # compile once; the workers load it
@@ -178,8 +181,11 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     for c, sigma in enumerate(sigmas):
         robots = [rob for r in results if r["case"] == c for rob in r["robots"]]
         entry = {"case": c + 1, "measurement_sigma": list(sigma), "trajectories": len(robots),
-                 "faults": {key: sum(r["faults"][key] for r in results if r["case"] == c)
-                            for key in fault_keys()}}
+                 "faults": {**{key: sum(r["faults"][key] for r in results if r["case"] == c)
+                               for key in fault_keys()},
+                            **{key: [{"run": r["run"], **r["faults"][key]} for r in results
+                                     if r["case"] == c and r["faults"][key]]
+                               for key in EPISODES}}}
         for name in ESTIMATORS:
             e_pos = np.array([rob[name]["position_error"] for rob in robots])
             e_head = np.array([rob[name]["heading_error"] for rob in robots])
@@ -195,6 +201,7 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
         "mhe": {"horizon": spec.estimator.horizon, "weights": spec.estimator.weights,
                 "heading_hypotheses": spec.estimator.heading_hypotheses,
                 "iterations": spec.estimator.iterations},
+        "faults": faults.options(),
         "cases": cases,
         "elapsed_s": time.perf_counter() - t_start,
     }
