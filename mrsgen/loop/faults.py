@@ -264,7 +264,8 @@ class FaultInjector:
                 continue
             where = ({"robots": [m.name for m in self.models]} if e.robot is None
                      else {"robot": self.models[e.robot].name})
-            out[name] = {**where, "start_s": e.start * self.dt, "samples": self.applied[name]}
+            out[name] = {**where, "start_s": round(e.start * self.dt, 9),
+                         "samples": self.applied[name]}
             if name == "bias_burst":
                 out[name]["bias_m"] = self._bias
         return out
