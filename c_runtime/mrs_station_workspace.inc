@@ -47,3 +47,31 @@ struct MRS_WS_TYPE {
 #undef MRS_WS_NU
 #undef MRS_WS_MNU
 #undef MRS_WS_NCS
+
+/* The lost-robot policy's state (mrs_station_lost.inc), for the dimensions the including header
+ * defines: MRS_WS_LOST_TYPE the struct's tag; MRS_WS_LOST_M robots, MRS_WS_LOST_NU the most
+ * speeds of a robot, MRS_WS_LOST_NY the most measurements, MRS_WS_LOST_NXI observer speeds. */
+struct MRS_WS_LOST_TYPE {
+    int lost_after;            /* samples unheard before a robot is lost (0: never) */
+    int heard[MRS_WS_LOST_M];  /* last_heard holds a stamp (or the first step's time) */
+    double last_heard[MRS_WS_LOST_M];   /* team s: the newest stamp heard from each robot */
+    int lost[MRS_WS_LOST_M];
+    int episodes[MRS_WS_LOST_M];        /* losses since init */
+    double changed_at[MRS_WS_LOST_M];   /* the step at which it was last lost or found */
+    /* the noise each robot's estimator assumes when not lost (own speeds, then the observer's) */
+    double odometry_sigma[MRS_WS_LOST_M][MRS_WS_LOST_NU + MRS_WS_LOST_NXI];
+    double measurement_sigma[MRS_WS_LOST_M][MRS_WS_LOST_NY];
+    int has_observer;          /* the newest observer odometry, of any age */
+    double observer_t;
+    double observer[MRS_WS_LOST_NXI];
+    /* the odometry rows of a sample when something stands in */
+    double u[MRS_WS_LOST_M * MRS_WS_LOST_NU];
+    double xi[MRS_WS_LOST_M * MRS_WS_LOST_NXI];
+    int valid[MRS_WS_LOST_M];
+};
+
+#undef MRS_WS_LOST_TYPE
+#undef MRS_WS_LOST_M
+#undef MRS_WS_LOST_NU
+#undef MRS_WS_LOST_NY
+#undef MRS_WS_LOST_NXI

@@ -1,5 +1,6 @@
-"""The station process's policy on what the network brings: data filed by sample, late data
-counted and not used, missing data told to the C station, lost robots."""
+"""The Python station process's network side: data filed by sample, late data counted and not
+used, what a sample waits for, the C station's inputs, its lost robots read as events (the
+policy itself is the C's: tests/test_runtime_station_lost.py)."""
 
 import numpy as np
 import pytest
@@ -12,11 +13,10 @@ from mrsgen.field import topics  # noqa: E402
 from mrsgen.field.station import (  # noqa: E402
     XI,
     Inbox,
-    LostWatch,
+    LostEvents,
     U,
     Y,
     expected_keys,
-    lost_speed_sigmas,
     station_inputs,
 )
 from mrsgen.model import team_models  # noqa: E402
@@ -57,51 +57,41 @@ def test_the_inbox_files_by_sample_and_counts_what_is_late():
     assert box.take(2) == {"a": None, "b": None} and box.take(3)["a"] == "a3"
 
 
-def test_a_robot_not_heard_for_the_timeout_is_lost_then_found():
-    watch = LostWatch(["A", "B"], timeout=0.5)
-    assert watch.update(0.4, {"A": 0.4, "B": 0.0}) == ([], [])
-    assert watch.update(0.5, {"A": 0.5, "B": 0.0}) == (["B"], [])
-    assert watch.lost == {"A": False, "B": True}
-    assert watch.update(0.6, {"A": 0.6, "B": 0.0}) == ([], [])
-    assert watch.update(0.7, {"A": 0.7, "B": 0.7}) == ([], ["B"])
-    assert watch.events == [{"robot": "B", "lost_at_s": 0.5, "last_heard_s": 0.0},
-                            {"robot": "B", "found_at_s": 0.7}]
+class FakeStation:
+    def __init__(self):
+        self.states = [{"lost": False, "last_heard_s": 0.0, "changed_at_s": 0.0, "episodes": 0}]
+
+    def lost(self, i):
+        return self.states[i]
+
+
+def test_the_c_stations_lost_robots_are_read_as_events():
+    station, events = FakeStation(), LostEvents(["A"])
+    events.update(station, [[1.0, 2.0, 0.0]])
+    assert events.events == [] and events.lost == [False]
+    station.states[0] = {"lost": True, "last_heard_s": 0.4, "changed_at_s": 0.9, "episodes": 1}
+    events.update(station, [[1.0, 2.0, 0.5]])
+    events.update(station, [[1.5, 2.0, 0.5]])
+    station.states[0] = {"lost": False, "last_heard_s": 1.2, "changed_at_s": 1.2, "episodes": 1}
+    events.update(station, [[1.0, 2.0, 0.0]])
+    assert events.events == [
+        {"robot": "A", "lost_at_s": 0.9, "last_heard_s": 0.4, "last_known": [1.0, 2.0, 0.5]},
+        {"robot": "A", "found_at_s": 1.2}]
 
 
 def test_what_a_sample_waits_for():
-    lost = {"A": False, "B": True}
+    lost = [False, True]
     assert expected_keys(0, ["A", "B"], lost) == [Y + "A"]
     assert expected_keys(3, ["A", "B"], lost) == [Y + "A", U + "A", XI]
 
 
 def test_the_inputs_of_a_sample(pair):
     spec, models = pair
-    lost = {"A": False, "B": False}
     data = {Y + "A": rb(0.5, 2.0, 0.1), Y + "B": None, U + "A": odo(0.5, [0.3, 0.1]),
             U + "B": odo(0.5, [0.2, -0.1]), XI: odo(0.5, [0.05, 0.01])}
-    y, y_valid, u, xi, valid = station_inputs(5, data, models, lost)
+    y, y_valid, u, valid = station_inputs(data, models)
     assert y[0] == pytest.approx([2.0, 0.1]) and list(y_valid) == [True, False]
-    assert u == pytest.approx(np.array([[0.3, 0.1], [0.2, -0.1]]))
-    assert xi == pytest.approx(np.array([[0.05, 0.01]] * 2)) and valid.all()
+    assert u == pytest.approx(np.array([[0.3, 0.1], [0.2, -0.1]])) and valid.all()
     # a robot's own odometry missing: its row is held (invalid)
-    y, y_valid, u, xi, valid = station_inputs(5, {**data, U + "B": None}, models, lost)
-    assert list(valid) == [True, False]
-    # the observer's missing: the newest that came serves
-    newest = odo(0.3, [0.04, 0.0])
-    _, _, _, xi, valid = station_inputs(5, {**data, XI: None}, models, lost, newest)
-    assert xi[0] == pytest.approx([0.04, 0.0]) and valid.all()
-    _, _, _, _, valid = station_inputs(5, {**data, XI: None}, models, lost, None)
-    assert not valid.any()
-    # a lost robot stands still, moved only by the observer's planned speeds
-    lost = {"A": False, "B": True}
-    _, _, u, xi, valid = station_inputs(5, data, models, lost, None, np.array([0.1, 0.0]))
-    assert u[1] == pytest.approx([0.0, 0.0]) and xi[1] == pytest.approx([0.1, 0.0])
-    assert xi[0] == pytest.approx([0.05, 0.01]) and valid.all()
-    # the first sample: no odometry yet
-    y, y_valid, u, xi, valid = station_inputs(0, {Y + "A": rb(0, 1, 0)}, models, lost)
-    assert not u.any() and not xi.any() and valid.all() and list(y_valid) == [True, False]
-
-
-def test_a_lost_robot_is_assumed_to_stand_still_with_its_whole_speed_range(pair):
-    spec, _ = pair
-    assert lost_speed_sigmas(spec.observed[0]) == pytest.approx([0.3, 0.35])
+    y, y_valid, u, valid = station_inputs({**data, U + "B": None}, models)
+    assert list(valid) == [True, False] and not u[1].any()

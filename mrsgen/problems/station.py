@@ -11,9 +11,22 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..model import RobotModel, team_layout
-from ..spec import Spec
+from ..spec import Spec, speed_names
+from .base import measurement_sigmas, odometry_sigmas
 from .estimator import EstimatorProblem
 from .nmpc import NmpcProblem
+
+#: samples with nothing heard from a robot before the station reports it lost: the cmd_vel
+#: watchdog of the field's robots, which then stop (a robot base's usual timeout at 10 Hz)
+LOST_AFTER = 5
+
+
+def lost_speed_sigmas(robot) -> tuple[float, ...]:
+    """What a lost robot's estimator assumes of its speeds: zero, with a standard deviation of
+    half the largest speed its limits allow, so that its covariance, and with it the collision
+    margin the others keep from it, grows to the spec's max_margin within a few samples."""
+    return tuple(max(abs(robot.limits[s][0]), abs(robot.limits[s][1]), 2e-3) / 2
+                 for s in speed_names(robot.kind, robot.holonomic))
 
 
 @dataclass(frozen=True)
@@ -46,6 +59,11 @@ class StationProblem:
     startup_robots: int               # robots reducing their hypotheses in one sample
     startup_iterations: int           # each one's Gauss-Newton iterations a sample
     work_bound: tuple[str, ...]       # the worst sample's work, in iterations (header lines)
+    # the lost-robot policy (c_runtime/mrs_station_lost.inc)
+    odometry_sigmas: tuple[tuple[float, ...], ...]     # per robot: own speeds, the observer's
+    measurement_sigmas: tuple[tuple[float, ...], ...]
+    lost_speed_sigmas: tuple[tuple[float, ...], ...]   # a lost robot's speeds' noise
+    lost_after: int = LOST_AFTER
 
 
 def station_problem(spec: Spec, models: list[RobotModel], estimators: list[EstimatorProblem],
@@ -69,6 +87,10 @@ def station_problem(spec: Spec, models: list[RobotModel], estimators: list[Estim
         startup_iterations=spec.estimator.startup_iterations,
         work_bound=work_bound(estimators[0], nmpc, min(spec.estimator.startup_robots,
                                                           len(models))),
+        odometry_sigmas=tuple(odometry_sigmas(spec, m.speeds, m.observer_speeds)
+                              for m in models),
+        measurement_sigmas=tuple(measurement_sigmas(spec.sensors, m.kind) for m in models),
+        lost_speed_sigmas=tuple(lost_speed_sigmas(r) for r in spec.observed),
     )
 
 

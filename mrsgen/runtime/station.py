@@ -48,6 +48,30 @@ class Station(CSolver):
         meas, _b = self._vec(measurement_sigma, self.ny)
         self._checked("set_noise", int(robot), odo, meas)
 
+    # --- the lost-robot policy (c_runtime/mrs_station_lost.inc)
+    def heard(self, robot: int, t: float) -> None:
+        """A message of robot stamped t came (late ones too)."""
+        self._checked("heard", int(robot), float(t))
+
+    def observer_odometry(self, t: float, xi) -> None:
+        """The observer's odometry stamped t came: the newest stands in for a missing one
+        (step with xi_odometry None)."""
+        v, _keep = self._vec(xi, self.nxi)
+        self._checked("observer_odometry", float(t), v)
+
+    def set_lost_after(self, samples: int) -> None:
+        self._checked("set_lost_after", int(samples))
+
+    def lost(self, robot: int) -> dict:
+        """Robot as of the last step: {"lost", "last_heard_s" (None: nothing yet),
+        "changed_at_s" (last lost or found), "episodes"}."""
+        flag, episodes = self._ffi.new("int *"), self._ffi.new("int *")
+        heard, changed = self._ffi.new("double *"), self._ffi.new("double *")
+        self._checked("lost", int(robot), flag, heard, changed, episodes)
+        return {"lost": bool(flag[0]),
+                "last_heard_s": None if np.isnan(heard[0]) else float(heard[0]),
+                "changed_at_s": float(changed[0]), "episodes": int(episodes[0])}
+
     @staticmethod
     def _flags(flags, out, M: int) -> None:
         valid = np.ones(M, dtype=bool) if flags is None else np.asarray(flags, bool)
@@ -59,8 +83,12 @@ class Station(CSolver):
         self._flags(y_valid, self._valid, self.M)
         self._flags(odometry_valid, self._odo_valid, self.M)
         self._uo[:] = np.asarray(u_odometry, dtype=float).reshape(-1)
+        if xi_odometry is None:   # the newest given to observer_odometry stands in
+            self._xo_arg = self._ffi.NULL
+            return
         xi = np.asarray(xi_odometry, dtype=float)
         self._xo[:] = (np.tile(xi, self.M) if xi.size == self.nxi else xi).reshape(-1)
+        self._xo_arg = self._cxo
 
     # --- one sample
     def step(self, t: float, y, y_valid, u_odometry, xi_odometry,
@@ -71,7 +99,7 @@ class Station(CSolver):
         the status is in `last_status`."""
         self._inputs(y, y_valid, u_odometry, xi_odometry, odometry_valid)
         self.last_status = int(self._fn("step")(self._ws, float(t), self._cy, self._valid,
-                                                self._cuo, self._cxo, self._odo_valid,
+                                                self._cuo, self._xo_arg, self._odo_valid,
                                                 self._cu))
         return self._u.reshape(self.M, self.nu).copy()
 
@@ -90,7 +118,7 @@ class Station(CSolver):
         """Only the estimators' part of a step."""
         self._inputs(y, y_valid, u_odometry, xi_odometry, odometry_valid)
         self.last_status = int(self._fn("estimate")(self._ws, self._cy, self._valid, self._cuo,
-                                                    self._cxo, self._odo_valid))
+                                                    self._xo_arg, self._odo_valid))
         return self.last_status
 
     def prepare(self) -> int:
