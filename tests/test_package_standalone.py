@@ -223,6 +223,26 @@ def test_main_c_exits_non_zero_when_a_solver_fails_or_the_input_is_bad(package, 
                           timeout=120).returncode == 2
 
 
+def test_main_c_silences_a_robot_and_its_station_reports_it_lost(package, python_runs,
+                                                                  tmp_path):
+    """--silent R2@20: from 20 s on R2 answers nothing and stands still; the station (its C
+    policy) reports it lost 5 samples after it was last heard, R1 keeps 2 rc from it."""
+    spec, _ = python_runs
+    exe = package / f"{NAME}_example"
+    result, rows = closed_loop(exe, tmp_path, "--steps", 300, "--silent", "R2@20")
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "robot R2 lost 1 time(s), last heard 19.9 s, lost since 20.4 s" in result.stdout
+    assert "robot R1 lost" not in result.stdout
+    M, nu = 2, 2
+    u = rows[:, 2 + 2 * M * 3:].reshape(-1, M, nu)
+    assert not u[200:, 1].any() and u[199:, 0].any()
+    assert figures(result.stdout)["pair"] >= 2 * spec.controller.collision.robot_radius
+    for bad in ("R9@2", "R2", "R2@-1", "R2@x"):
+        out = subprocess.run([str(exe), "--silent", bad], env=ENV, capture_output=True,
+                             text=True, timeout=60)
+        assert out.returncode == 2 and "usage" in out.stderr, bad
+
+
 def test_a_robot_program_links_it_with_cc_alone(package, tmp_path):
     (tmp_path / "robot.c").write_text(ROBOT_PROGRAM)
     run(["cc", *STRICT.split(), "-I", package, tmp_path / "robot.c", package / f"lib{NAME}.a",

@@ -85,8 +85,9 @@ int four_turning_station_set_noise(four_turning_station *st, int robot, const do
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
- * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns FOUR_TURNING_OK, FOUR_TURNING_CAPPED,
+ * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry NULL:
+ * all missing; xi_odometry NULL: the newest given to _observer_odometry, or all missing; a lost
+ * robot's row: see _heard) -> the commands u (M x NU). Returns FOUR_TURNING_OK, FOUR_TURNING_CAPPED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * FOUR_TURNING_NOT_STARTED, FOUR_TURNING_NOT_PREPARED, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_OUT_OF_RANGE,
  * FOUR_TURNING_DIVERGED, FOUR_TURNING_NOT_POSITIVE_DEFINITE, FOUR_TURNING_QP_INFEASIBLE, FOUR_TURNING_QP_MAX_ITER,
@@ -137,6 +138,23 @@ double four_turning_station_prepare_time(four_turning_station const *st);
 double four_turning_station_estimator_time(four_turning_station const *st, int robot);
 double four_turning_station_control_time(four_turning_station const *st);
 double four_turning_station_nmpc_preparation_time(four_turning_station const *st);
+/* The lost-robot policy (four_turning_station_lost.inc). A robot is heard by its valid measurement or
+ * odometry in a step, or by any message of it (late ones too) told here at its stamp t; unheard
+ * for 5 samples (_set_lost_after: samples, 0 never), it is lost: its estimator is told it
+ * stands still (zero speeds and the observer's planned speeds, with speed sigmas of half its
+ * limits, so the margins kept from it grow), until it is heard again (found).
+ * Returns FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_BAD_ARGUMENT (no such robot, samples < 0),
+ * FOUR_TURNING_NOT_FINITE (nothing changed). */
+int four_turning_station_heard(four_turning_station *st, int robot, double t);
+int four_turning_station_set_lost_after(four_turning_station *st, int samples);
+/* The observer's odometry (NXI speeds over the sample stamped t), whenever it comes: the newest
+ * of any age is every robot's observer row in a step given xi_odometry NULL. Returns
+ * FOUR_TURNING_OK (an older one is ignored), FOUR_TURNING_NULL_ARGUMENT, FOUR_TURNING_NOT_FINITE. */
+int four_turning_station_observer_odometry(four_turning_station *st, double t, const double *xi);
+/* Robot's state as of the last step: lost (1/0), the newest stamp heard (NaN: none), the
+ * step it was last lost or found at, its losses since init; any output may be NULL. Returns
+ * FOUR_TURNING_OK, FOUR_TURNING_NULL_ARGUMENT (st), FOUR_TURNING_BAD_ARGUMENT (no such robot). */
+int four_turning_station_lost(four_turning_station const *st, int robot, int *lost, double *last_heard, double *changed_at, int *episodes);
 /* The station's NMPC, for its details (qp_iterations, cost, plan, ...). */
 four_turning_nmpc *four_turning_station_nmpc(four_turning_station *st);
 /* cffi-end */
@@ -158,6 +176,11 @@ four_turning_nmpc *four_turning_station_nmpc(four_turning_station *st);
 #define FOUR_TURNING_WS_NU FOUR_TURNING_STATION_NU
 #define FOUR_TURNING_WS_MNU FOUR_TURNING_NMPC_MNU
 #define FOUR_TURNING_WS_NCS FOUR_TURNING_STATION_NCS
+#define FOUR_TURNING_WS_LOST_TYPE four_turning_station_lost
+#define FOUR_TURNING_WS_LOST_M FOUR_TURNING_STATION_M
+#define FOUR_TURNING_WS_LOST_NU FOUR_TURNING_STATION_NU
+#define FOUR_TURNING_WS_LOST_NY FOUR_TURNING_STATION_NY
+#define FOUR_TURNING_WS_LOST_NXI FOUR_TURNING_STATION_NXI
 #include "four_turning_station_workspace.inc"
 
 struct four_turning_station {
@@ -167,6 +190,7 @@ struct four_turning_station {
     four_turning_C_estimator C_estimator;
     four_turning_D_estimator D_estimator;
     four_turning_nmpc nmpc;
+    struct four_turning_station_lost lost;   /* the lost-robot policy's state */
 };
 
 #ifdef __cplusplus

@@ -47,3 +47,31 @@ struct FOUR_TURNING_WS_TYPE {
 #undef FOUR_TURNING_WS_NU
 #undef FOUR_TURNING_WS_MNU
 #undef FOUR_TURNING_WS_NCS
+
+/* The lost-robot policy's state (four_turning_station_lost.inc), for the dimensions the including header
+ * defines: FOUR_TURNING_WS_LOST_TYPE the struct's tag; FOUR_TURNING_WS_LOST_M robots, FOUR_TURNING_WS_LOST_NU the most
+ * speeds of a robot, FOUR_TURNING_WS_LOST_NY the most measurements, FOUR_TURNING_WS_LOST_NXI observer speeds. */
+struct FOUR_TURNING_WS_LOST_TYPE {
+    int lost_after;            /* samples unheard before a robot is lost (0: never) */
+    int heard[FOUR_TURNING_WS_LOST_M];  /* last_heard holds a stamp (or the first step's time) */
+    double last_heard[FOUR_TURNING_WS_LOST_M];   /* team s: the newest stamp heard from each robot */
+    int lost[FOUR_TURNING_WS_LOST_M];
+    int episodes[FOUR_TURNING_WS_LOST_M];        /* losses since init */
+    double changed_at[FOUR_TURNING_WS_LOST_M];   /* the step at which it was last lost or found */
+    /* the noise each robot's estimator assumes when not lost (own speeds, then the observer's) */
+    double odometry_sigma[FOUR_TURNING_WS_LOST_M][FOUR_TURNING_WS_LOST_NU + FOUR_TURNING_WS_LOST_NXI];
+    double measurement_sigma[FOUR_TURNING_WS_LOST_M][FOUR_TURNING_WS_LOST_NY];
+    int has_observer;          /* the newest observer odometry, of any age */
+    double observer_t;
+    double observer[FOUR_TURNING_WS_LOST_NXI];
+    /* the odometry rows of a sample when something stands in */
+    double u[FOUR_TURNING_WS_LOST_M * FOUR_TURNING_WS_LOST_NU];
+    double xi[FOUR_TURNING_WS_LOST_M * FOUR_TURNING_WS_LOST_NXI];
+    int valid[FOUR_TURNING_WS_LOST_M];
+};
+
+#undef FOUR_TURNING_WS_LOST_TYPE
+#undef FOUR_TURNING_WS_LOST_M
+#undef FOUR_TURNING_WS_LOST_NU
+#undef FOUR_TURNING_WS_LOST_NY
+#undef FOUR_TURNING_WS_LOST_NXI

@@ -11,6 +11,9 @@
  *       --noise FILE   the sensors' noise read from FILE instead (format below): with the noise
  *                      `mrsgen simulate` drew (mrsgen.loop.noise writes it), the run is Python's
  *       --log FILE     one line per sample: "k t x_true[M*NX] x_est[M*NX] u[M*NU]" (%.17g)
+ *       --silent ROBOT@T   (repeatable) from T s on the robot answers nothing: no measurement, no
+ *                      odometry, and it stands still (its link is gone); the station's lost-robot
+ *                      policy reports it lost (four_turning_station_lost) and keeps clear of it
  *     It prints the timing table (median, p99 and max in ms over the samples, of each robot's
  *     estimator, the NMPC's feedback and preparation and the whole sample, measured inside C with
  *     four_turning_seconds) and the figures `mrsgen simulate` reports (tracking, estimation, closest
@@ -365,6 +368,7 @@ typedef struct {
     double final_x[MNX];               /* the true team after the last sample */
     figures fig;
     int steps;                         /* samples 0..steps are run */
+    double silent_from[M];             /* --silent: robot i answers nothing from this time on */
     int prepare_failures, plant_failed, samples;
 } loop_memory;
 
@@ -401,6 +405,8 @@ static int closed_loop(loop_memory *mem, int estimate, noise_source *noise, FILE
     four_turning_station_set_modes(st, estimate, FOUR_TURNING_CONTROL_NMPC);
     for (k = 0; k <= mem->steps; ++k) {
         const double t = k * DT;
+        int heard[M];                  /* --silent: 0 from the robot's time on */
+        for (i = 0; i < M; ++i) heard[i] = t < mem->silent_from[i];
         four_turning_nmpc_observer_speeds_at(nmpc, t, xi);
         if (!truth) {
             if (!draw_noise(noise, k, ny, nu, nxi)) return 2;
@@ -412,10 +418,12 @@ static int closed_loop(loop_memory *mem, int estimate, noise_source *noise, FILE
         }
         if (k < mem->steps) {
             if (truth) four_turning_station_step_with_states(st, t, x, NULL, u);
-            else four_turning_station_step(st, t, y, NULL, uo, xo, NULL, u);
+            else four_turning_station_step(st, t, y, heard, uo, xo, heard, u);
         } else if (!truth) {
-            four_turning_station_estimate(st, y, NULL, uo, xo, NULL);   /* the last sample: estimated only */
+            four_turning_station_estimate(st, y, heard, uo, xo, heard);   /* the last sample: estimated only */
         }
+        for (i = 0; i < M; ++i)   /* a silent robot stands still */
+            if (!heard[i]) memset(u + i * NU, 0, sizeof(double) * NU);
         if (truth) memcpy(xe, x, sizeof(xe));
         else four_turning_station_get_estimate(st, xe, NULL);
         four_turning_nmpc_reference_at(nmpc, t, xr, NULL);
@@ -485,7 +493,7 @@ static void print_figures(const loop_memory *mem, int truth)
 
 static int run(loop_memory *m, int estimate, noise_source *noise, FILE *log, const char *noise_name)
 {
-    int failures, status;
+    int failures, status, i;
     const int truth = estimate == FOUR_TURNING_ESTIMATE_EXTERNAL;
     const double end = m->steps * DT;
     memset(&m->fig, 0, sizeof(m->fig));
@@ -512,6 +520,13 @@ static int run(loop_memory *m, int estimate, noise_source *noise, FILE *log, con
         (unsigned long)board_static_bytes(), (unsigned long)sizeof(m->station),
         (unsigned long)board_stack_used(), (unsigned long)board_stack_size());
 #endif
+    for (i = 0; i < M; ++i) {   /* --silent: what the station made of it */
+        int lost = 0, episodes = 0;
+        double heard = 0.0, since = 0.0;
+        four_turning_station_lost(&m->station, i, &lost, &heard, &since, &episodes);
+        if (episodes) say("robot %s lost %d time(s), last heard %.6g s, %s %.6g s\n", robot_name[i],
+                          episodes, heard, lost ? "lost since" : "found at", since);
+    }
     say("status: %s\n", failures ? "FAILED" : "ok");
     return failures ? 1 : 0;
 }
@@ -564,9 +579,9 @@ static int usage(const char *program)
 {
 #if HOSTED
     complain("usage: %s [--mhe | --ekf | --truth] [--seed N] [--steps N] [--noise FILE] [--log FILE]\n"
-             "       %s --replay FILE\n", program, program);
+             "       [--silent ROBOT@T]...\n       %s --replay FILE\n", program, program);
 #else
-    complain("usage: %s [--mhe | --ekf | --truth] [--seed N] [--steps N]   (no files on a board)\n", program);
+    complain("usage: %s [--mhe | --ekf | --truth] [--seed N] [--steps N] [--silent ROBOT@T]...   (no files on a board)\n", program);
 #endif
     return 2;
 }
@@ -581,6 +596,25 @@ static int whole_number(const char *text, unsigned long long lo, unsigned long l
     return *end == '\0' && *value >= lo && *value <= hi;
 }
 
+/* --silent ROBOT@T: the robot's silence from T (finite, >= 0) on; 0 when the text is not one. */
+static int silence(const char *text, double *silent_from)
+{
+    const char *at = strchr(text, '@');
+    char *end;
+    double t;
+    int i;
+    if (!at) return 0;
+    t = strtod(at + 1, &end);
+    if (end == at + 1 || *end != '\0' || !(t >= 0.0) || !(t < HUGE_VAL)) return 0;
+    for (i = 0; i < M; ++i) {
+        if (strlen(robot_name[i]) == (size_t)(at - text) && strncmp(robot_name[i], text, (size_t)(at - text)) == 0) {
+            silent_from[i] = t;
+            return 1;
+        }
+    }
+    return 0;
+}
+
 int main(int argc, char **argv)
 {
     static loop_memory mem;   /* all the memory (large): static storage, not the stack */
@@ -593,8 +627,11 @@ int main(int argc, char **argv)
     const char *noise_path = NULL, *log_path = NULL;
     if (argc == 3 && strcmp(argv[1], "--replay") == 0) return replay(&mem.station, argv[2]);
 #endif
+    for (a = 0; a < M; ++a) mem.silent_from[a] = HUGE_VAL;
     for (a = 1; a < argc; ++a) {
-        if (strcmp(argv[a], "--mhe") == 0) estimate = FOUR_TURNING_ESTIMATE_MHE;
+        if (strcmp(argv[a], "--silent") == 0 && a + 1 < argc) {
+            if (!silence(argv[++a], mem.silent_from)) return usage(argv[0]);
+        } else if (strcmp(argv[a], "--mhe") == 0) estimate = FOUR_TURNING_ESTIMATE_MHE;
         else if (strcmp(argv[a], "--ekf") == 0) estimate = FOUR_TURNING_ESTIMATE_EKF;
         else if (strcmp(argv[a], "--truth") == 0) estimate = FOUR_TURNING_ESTIMATE_EXTERNAL;
         else if (strcmp(argv[a], "--seed") == 0 && a + 1 < argc) {

@@ -81,8 +81,9 @@ int mhe_vs_ekf_station_set_noise(mhe_vs_ekf_station *st, int robot, const double
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
- * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns MHE_VS_EKF_OK, MHE_VS_EKF_CAPPED,
+ * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry NULL:
+ * all missing; xi_odometry NULL: the newest given to _observer_odometry, or all missing; a lost
+ * robot's row: see _heard) -> the commands u (M x NU). Returns MHE_VS_EKF_OK, MHE_VS_EKF_CAPPED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * MHE_VS_EKF_NOT_STARTED, MHE_VS_EKF_NOT_PREPARED, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_OUT_OF_RANGE,
  * MHE_VS_EKF_DIVERGED, MHE_VS_EKF_NOT_POSITIVE_DEFINITE, MHE_VS_EKF_QP_INFEASIBLE, MHE_VS_EKF_QP_MAX_ITER,
@@ -133,6 +134,23 @@ double mhe_vs_ekf_station_prepare_time(mhe_vs_ekf_station const *st);
 double mhe_vs_ekf_station_estimator_time(mhe_vs_ekf_station const *st, int robot);
 double mhe_vs_ekf_station_control_time(mhe_vs_ekf_station const *st);
 double mhe_vs_ekf_station_nmpc_preparation_time(mhe_vs_ekf_station const *st);
+/* The lost-robot policy (mhe_vs_ekf_station_lost.inc). A robot is heard by its valid measurement or
+ * odometry in a step, or by any message of it (late ones too) told here at its stamp t; unheard
+ * for 5 samples (_set_lost_after: samples, 0 never), it is lost: its estimator is told it
+ * stands still (zero speeds and the observer's planned speeds, with speed sigmas of half its
+ * limits, so the margins kept from it grow), until it is heard again (found).
+ * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_BAD_ARGUMENT (no such robot, samples < 0),
+ * MHE_VS_EKF_NOT_FINITE (nothing changed). */
+int mhe_vs_ekf_station_heard(mhe_vs_ekf_station *st, int robot, double t);
+int mhe_vs_ekf_station_set_lost_after(mhe_vs_ekf_station *st, int samples);
+/* The observer's odometry (NXI speeds over the sample stamped t), whenever it comes: the newest
+ * of any age is every robot's observer row in a step given xi_odometry NULL. Returns
+ * MHE_VS_EKF_OK (an older one is ignored), MHE_VS_EKF_NULL_ARGUMENT, MHE_VS_EKF_NOT_FINITE. */
+int mhe_vs_ekf_station_observer_odometry(mhe_vs_ekf_station *st, double t, const double *xi);
+/* Robot's state as of the last step: lost (1/0), the newest stamp heard (NaN: none), the
+ * step it was last lost or found at, its losses since init; any output may be NULL. Returns
+ * MHE_VS_EKF_OK, MHE_VS_EKF_NULL_ARGUMENT (st), MHE_VS_EKF_BAD_ARGUMENT (no such robot). */
+int mhe_vs_ekf_station_lost(mhe_vs_ekf_station const *st, int robot, int *lost, double *last_heard, double *changed_at, int *episodes);
 /* The station's NMPC, for its details (qp_iterations, cost, plan, ...). */
 mhe_vs_ekf_nmpc *mhe_vs_ekf_station_nmpc(mhe_vs_ekf_station *st);
 /* cffi-end */
@@ -154,6 +172,11 @@ mhe_vs_ekf_nmpc *mhe_vs_ekf_station_nmpc(mhe_vs_ekf_station *st);
 #define MHE_VS_EKF_WS_NU MHE_VS_EKF_STATION_NU
 #define MHE_VS_EKF_WS_MNU MHE_VS_EKF_NMPC_MNU
 #define MHE_VS_EKF_WS_NCS MHE_VS_EKF_STATION_NCS
+#define MHE_VS_EKF_WS_LOST_TYPE mhe_vs_ekf_station_lost
+#define MHE_VS_EKF_WS_LOST_M MHE_VS_EKF_STATION_M
+#define MHE_VS_EKF_WS_LOST_NU MHE_VS_EKF_STATION_NU
+#define MHE_VS_EKF_WS_LOST_NY MHE_VS_EKF_STATION_NY
+#define MHE_VS_EKF_WS_LOST_NXI MHE_VS_EKF_STATION_NXI
 #include "mhe_vs_ekf_station_workspace.inc"
 
 struct mhe_vs_ekf_station {
@@ -162,6 +185,7 @@ struct mhe_vs_ekf_station {
     mhe_vs_ekf_R2_estimator R2_estimator;
     mhe_vs_ekf_R3_estimator R3_estimator;
     mhe_vs_ekf_nmpc nmpc;
+    struct mhe_vs_ekf_station_lost lost;   /* the lost-robot policy's state */
 };
 
 #ifdef __cplusplus

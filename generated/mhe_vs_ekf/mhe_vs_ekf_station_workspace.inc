@@ -47,3 +47,31 @@ struct MHE_VS_EKF_WS_TYPE {
 #undef MHE_VS_EKF_WS_NU
 #undef MHE_VS_EKF_WS_MNU
 #undef MHE_VS_EKF_WS_NCS
+
+/* The lost-robot policy's state (mhe_vs_ekf_station_lost.inc), for the dimensions the including header
+ * defines: MHE_VS_EKF_WS_LOST_TYPE the struct's tag; MHE_VS_EKF_WS_LOST_M robots, MHE_VS_EKF_WS_LOST_NU the most
+ * speeds of a robot, MHE_VS_EKF_WS_LOST_NY the most measurements, MHE_VS_EKF_WS_LOST_NXI observer speeds. */
+struct MHE_VS_EKF_WS_LOST_TYPE {
+    int lost_after;            /* samples unheard before a robot is lost (0: never) */
+    int heard[MHE_VS_EKF_WS_LOST_M];  /* last_heard holds a stamp (or the first step's time) */
+    double last_heard[MHE_VS_EKF_WS_LOST_M];   /* team s: the newest stamp heard from each robot */
+    int lost[MHE_VS_EKF_WS_LOST_M];
+    int episodes[MHE_VS_EKF_WS_LOST_M];        /* losses since init */
+    double changed_at[MHE_VS_EKF_WS_LOST_M];   /* the step at which it was last lost or found */
+    /* the noise each robot's estimator assumes when not lost (own speeds, then the observer's) */
+    double odometry_sigma[MHE_VS_EKF_WS_LOST_M][MHE_VS_EKF_WS_LOST_NU + MHE_VS_EKF_WS_LOST_NXI];
+    double measurement_sigma[MHE_VS_EKF_WS_LOST_M][MHE_VS_EKF_WS_LOST_NY];
+    int has_observer;          /* the newest observer odometry, of any age */
+    double observer_t;
+    double observer[MHE_VS_EKF_WS_LOST_NXI];
+    /* the odometry rows of a sample when something stands in */
+    double u[MHE_VS_EKF_WS_LOST_M * MHE_VS_EKF_WS_LOST_NU];
+    double xi[MHE_VS_EKF_WS_LOST_M * MHE_VS_EKF_WS_LOST_NXI];
+    int valid[MHE_VS_EKF_WS_LOST_M];
+};
+
+#undef MHE_VS_EKF_WS_LOST_TYPE
+#undef MHE_VS_EKF_WS_LOST_M
+#undef MHE_VS_EKF_WS_LOST_NU
+#undef MHE_VS_EKF_WS_LOST_NY
+#undef MHE_VS_EKF_WS_LOST_NXI

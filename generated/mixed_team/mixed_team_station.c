@@ -32,8 +32,16 @@ static const int position[NPOS] = { 0, 1, 2 };
 #define STATE_SLOT(i, l) MIXED_TEAM_STATION_STATE_SLOT(i, l)
 #define NUR(i) MIXED_TEAM_STATION_NUR(i)
 #define UO(i) MIXED_TEAM_STATION_UO(i)
+#define NYR(i) MIXED_TEAM_STATION_NYR(i)
 static const int row_a[NCS] = { 0, 0, 0, 1, 1, 2, 0, 1, 2, 3 };
 static const int row_b[NCS] = { 1, 2, 3, 2, 3, 3, -1, -1, -1, -1 };
 static const double row_distance0[NCS] = { 0.45, 0.45, 0.45, 0.45, 0.45, 0.45, 0.525, 0.525, 0.525, 0.525 };
 
+/* the lost-robot policy's numbers: robot-major, each robot's own first and zeros after */
+#define LOST_AFTER 5
+static const double lost_speed_sigma[M][NU] = { { 0.3, 0.35, 0.0, 0.0 }, { 0.25, 0.25, 0.35, 0.0 }, { 0.3, 0.3, 0.35, 0.0 }, { 0.2, 0.2, 0.15, 0.35 } };
+static const double spec_odometry_sigma[M][NU + NXI] = { { 0.01, 0.0873, 0.01, 0.0873, 0.0, 0.0 }, { 0.01, 0.01, 0.0873, 0.01, 0.0873, 0.0 }, { 0.01, 0.01, 0.0873, 0.01, 0.0873, 0.0 }, { 0.01, 0.01, 0.01, 0.0873, 0.01, 0.0873 } };
+static const double spec_measurement_sigma[M][NY] = { { 0.0167, 0.0175, 0.0 }, { 0.0167, 0.0175, 0.0 }, { 0.0167, 0.0175, 0.0175 }, { 0.0167, 0.0175, 0.0175 } };
+
+#include "mixed_team_station_lost.inc"
 #include "mixed_team_station.inc"

@@ -82,8 +82,9 @@ int mixed_team_station_set_noise(mixed_team_station *st, int robot, const double
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
- * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns MIXED_TEAM_OK, MIXED_TEAM_CAPPED,
+ * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry NULL:
+ * all missing; xi_odometry NULL: the newest given to _observer_odometry, or all missing; a lost
+ * robot's row: see _heard) -> the commands u (M x NU). Returns MIXED_TEAM_OK, MIXED_TEAM_CAPPED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * MIXED_TEAM_NOT_STARTED, MIXED_TEAM_NOT_PREPARED, MIXED_TEAM_NOT_FINITE, MIXED_TEAM_OUT_OF_RANGE,
  * MIXED_TEAM_DIVERGED, MIXED_TEAM_NOT_POSITIVE_DEFINITE, MIXED_TEAM_QP_INFEASIBLE, MIXED_TEAM_QP_MAX_ITER,
@@ -134,6 +135,23 @@ double mixed_team_station_prepare_time(mixed_team_station const *st);
 double mixed_team_station_estimator_time(mixed_team_station const *st, int robot);
 double mixed_team_station_control_time(mixed_team_station const *st);
 double mixed_team_station_nmpc_preparation_time(mixed_team_station const *st);
+/* The lost-robot policy (mixed_team_station_lost.inc). A robot is heard by its valid measurement or
+ * odometry in a step, or by any message of it (late ones too) told here at its stamp t; unheard
+ * for 5 samples (_set_lost_after: samples, 0 never), it is lost: its estimator is told it
+ * stands still (zero speeds and the observer's planned speeds, with speed sigmas of half its
+ * limits, so the margins kept from it grow), until it is heard again (found).
+ * Returns MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_BAD_ARGUMENT (no such robot, samples < 0),
+ * MIXED_TEAM_NOT_FINITE (nothing changed). */
+int mixed_team_station_heard(mixed_team_station *st, int robot, double t);
+int mixed_team_station_set_lost_after(mixed_team_station *st, int samples);
+/* The observer's odometry (NXI speeds over the sample stamped t), whenever it comes: the newest
+ * of any age is every robot's observer row in a step given xi_odometry NULL. Returns
+ * MIXED_TEAM_OK (an older one is ignored), MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_NOT_FINITE. */
+int mixed_team_station_observer_odometry(mixed_team_station *st, double t, const double *xi);
+/* Robot's state as of the last step: lost (1/0), the newest stamp heard (NaN: none), the
+ * step it was last lost or found at, its losses since init; any output may be NULL. Returns
+ * MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT (st), MIXED_TEAM_BAD_ARGUMENT (no such robot). */
+int mixed_team_station_lost(mixed_team_station const *st, int robot, int *lost, double *last_heard, double *changed_at, int *episodes);
 /* The station's NMPC, for its details (qp_iterations, cost, plan, ...). */
 mixed_team_nmpc *mixed_team_station_nmpc(mixed_team_station *st);
 /* cffi-end */
@@ -160,6 +178,11 @@ static const int mixed_team_station_ny_of[4] = { 2, 2, 3, 3 };
 #define MIXED_TEAM_WS_NU MIXED_TEAM_STATION_NU
 #define MIXED_TEAM_WS_MNU MIXED_TEAM_NMPC_MNU
 #define MIXED_TEAM_WS_NCS MIXED_TEAM_STATION_NCS
+#define MIXED_TEAM_WS_LOST_TYPE mixed_team_station_lost
+#define MIXED_TEAM_WS_LOST_M MIXED_TEAM_STATION_M
+#define MIXED_TEAM_WS_LOST_NU MIXED_TEAM_STATION_NU
+#define MIXED_TEAM_WS_LOST_NY MIXED_TEAM_STATION_NY
+#define MIXED_TEAM_WS_LOST_NXI MIXED_TEAM_STATION_NXI
 #include "mixed_team_station_workspace.inc"
 
 struct mixed_team_station {
@@ -169,6 +192,7 @@ struct mixed_team_station {
     mixed_team_A1_estimator A1_estimator;
     mixed_team_A2_estimator A2_estimator;
     mixed_team_nmpc nmpc;
+    struct mixed_team_station_lost lost;   /* the lost-robot policy's state */
 };
 
 #ifdef __cplusplus

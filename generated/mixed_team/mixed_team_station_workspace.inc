@@ -47,3 +47,31 @@ struct MIXED_TEAM_WS_TYPE {
 #undef MIXED_TEAM_WS_NU
 #undef MIXED_TEAM_WS_MNU
 #undef MIXED_TEAM_WS_NCS
+
+/* The lost-robot policy's state (mixed_team_station_lost.inc), for the dimensions the including header
+ * defines: MIXED_TEAM_WS_LOST_TYPE the struct's tag; MIXED_TEAM_WS_LOST_M robots, MIXED_TEAM_WS_LOST_NU the most
+ * speeds of a robot, MIXED_TEAM_WS_LOST_NY the most measurements, MIXED_TEAM_WS_LOST_NXI observer speeds. */
+struct MIXED_TEAM_WS_LOST_TYPE {
+    int lost_after;            /* samples unheard before a robot is lost (0: never) */
+    int heard[MIXED_TEAM_WS_LOST_M];  /* last_heard holds a stamp (or the first step's time) */
+    double last_heard[MIXED_TEAM_WS_LOST_M];   /* team s: the newest stamp heard from each robot */
+    int lost[MIXED_TEAM_WS_LOST_M];
+    int episodes[MIXED_TEAM_WS_LOST_M];        /* losses since init */
+    double changed_at[MIXED_TEAM_WS_LOST_M];   /* the step at which it was last lost or found */
+    /* the noise each robot's estimator assumes when not lost (own speeds, then the observer's) */
+    double odometry_sigma[MIXED_TEAM_WS_LOST_M][MIXED_TEAM_WS_LOST_NU + MIXED_TEAM_WS_LOST_NXI];
+    double measurement_sigma[MIXED_TEAM_WS_LOST_M][MIXED_TEAM_WS_LOST_NY];
+    int has_observer;          /* the newest observer odometry, of any age */
+    double observer_t;
+    double observer[MIXED_TEAM_WS_LOST_NXI];
+    /* the odometry rows of a sample when something stands in */
+    double u[MIXED_TEAM_WS_LOST_M * MIXED_TEAM_WS_LOST_NU];
+    double xi[MIXED_TEAM_WS_LOST_M * MIXED_TEAM_WS_LOST_NXI];
+    int valid[MIXED_TEAM_WS_LOST_M];
+};
+
+#undef MIXED_TEAM_WS_LOST_TYPE
+#undef MIXED_TEAM_WS_LOST_M
+#undef MIXED_TEAM_WS_LOST_NU
+#undef MIXED_TEAM_WS_LOST_NY
+#undef MIXED_TEAM_WS_LOST_NXI

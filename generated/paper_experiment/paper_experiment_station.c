@@ -32,8 +32,16 @@ static const int position[NPOS] = { 0, 1 };
 #define STATE_SLOT(i, l) PAPER_EXPERIMENT_STATION_STATE_SLOT(i, l)
 #define NUR(i) PAPER_EXPERIMENT_STATION_NUR(i)
 #define UO(i) PAPER_EXPERIMENT_STATION_UO(i)
+#define NYR(i) PAPER_EXPERIMENT_STATION_NYR(i)
 static const int row_a[NCS] = { 0, 0, 1 };
 static const int row_b[NCS] = { 1, -1, -1 };
 static const double row_distance0[NCS] = { 1.0, 0.8, 0.8 };
 
+/* the lost-robot policy's numbers: robot-major, each robot's own first and zeros after */
+#define LOST_AFTER 5
+static const double lost_speed_sigma[M][NU] = { { 0.3, 0.35 }, { 0.3, 0.35 } };
+static const double spec_odometry_sigma[M][NU + NXI] = { { 0.01, 0.0873, 0.01, 0.0873 }, { 0.01, 0.0873, 0.01, 0.0873 } };
+static const double spec_measurement_sigma[M][NY] = { { 0.0167, 0.0175 }, { 0.0167, 0.0175 } };
+
+#include "paper_experiment_station_lost.inc"
 #include "paper_experiment_station.inc"

@@ -83,8 +83,9 @@ int paper_experiment_station_set_noise(paper_experiment_station *st, int robot, 
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
- * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_CAPPED,
+ * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry NULL:
+ * all missing; xi_odometry NULL: the newest given to _observer_odometry, or all missing; a lost
+ * robot's row: see _heard) -> the commands u (M x NU). Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_CAPPED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * PAPER_EXPERIMENT_NOT_STARTED, PAPER_EXPERIMENT_NOT_PREPARED, PAPER_EXPERIMENT_NOT_FINITE, PAPER_EXPERIMENT_OUT_OF_RANGE,
  * PAPER_EXPERIMENT_DIVERGED, PAPER_EXPERIMENT_NOT_POSITIVE_DEFINITE, PAPER_EXPERIMENT_QP_INFEASIBLE, PAPER_EXPERIMENT_QP_MAX_ITER,
@@ -135,6 +136,23 @@ double paper_experiment_station_prepare_time(paper_experiment_station const *st)
 double paper_experiment_station_estimator_time(paper_experiment_station const *st, int robot);
 double paper_experiment_station_control_time(paper_experiment_station const *st);
 double paper_experiment_station_nmpc_preparation_time(paper_experiment_station const *st);
+/* The lost-robot policy (paper_experiment_station_lost.inc). A robot is heard by its valid measurement or
+ * odometry in a step, or by any message of it (late ones too) told here at its stamp t; unheard
+ * for 5 samples (_set_lost_after: samples, 0 never), it is lost: its estimator is told it
+ * stands still (zero speeds and the observer's planned speeds, with speed sigmas of half its
+ * limits, so the margins kept from it grow), until it is heard again (found).
+ * Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_BAD_ARGUMENT (no such robot, samples < 0),
+ * PAPER_EXPERIMENT_NOT_FINITE (nothing changed). */
+int paper_experiment_station_heard(paper_experiment_station *st, int robot, double t);
+int paper_experiment_station_set_lost_after(paper_experiment_station *st, int samples);
+/* The observer's odometry (NXI speeds over the sample stamped t), whenever it comes: the newest
+ * of any age is every robot's observer row in a step given xi_odometry NULL. Returns
+ * PAPER_EXPERIMENT_OK (an older one is ignored), PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_NOT_FINITE. */
+int paper_experiment_station_observer_odometry(paper_experiment_station *st, double t, const double *xi);
+/* Robot's state as of the last step: lost (1/0), the newest stamp heard (NaN: none), the
+ * step it was last lost or found at, its losses since init; any output may be NULL. Returns
+ * PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT (st), PAPER_EXPERIMENT_BAD_ARGUMENT (no such robot). */
+int paper_experiment_station_lost(paper_experiment_station const *st, int robot, int *lost, double *last_heard, double *changed_at, int *episodes);
 /* The station's NMPC, for its details (qp_iterations, cost, plan, ...). */
 paper_experiment_nmpc *paper_experiment_station_nmpc(paper_experiment_station *st);
 /* cffi-end */
@@ -156,6 +174,11 @@ paper_experiment_nmpc *paper_experiment_station_nmpc(paper_experiment_station *s
 #define PAPER_EXPERIMENT_WS_NU PAPER_EXPERIMENT_STATION_NU
 #define PAPER_EXPERIMENT_WS_MNU PAPER_EXPERIMENT_NMPC_MNU
 #define PAPER_EXPERIMENT_WS_NCS PAPER_EXPERIMENT_STATION_NCS
+#define PAPER_EXPERIMENT_WS_LOST_TYPE paper_experiment_station_lost
+#define PAPER_EXPERIMENT_WS_LOST_M PAPER_EXPERIMENT_STATION_M
+#define PAPER_EXPERIMENT_WS_LOST_NU PAPER_EXPERIMENT_STATION_NU
+#define PAPER_EXPERIMENT_WS_LOST_NY PAPER_EXPERIMENT_STATION_NY
+#define PAPER_EXPERIMENT_WS_LOST_NXI PAPER_EXPERIMENT_STATION_NXI
 #include "paper_experiment_station_workspace.inc"
 
 struct paper_experiment_station {
@@ -163,6 +186,7 @@ struct paper_experiment_station {
     paper_experiment_R1_estimator R1_estimator;
     paper_experiment_R2_estimator R2_estimator;
     paper_experiment_nmpc nmpc;
+    struct paper_experiment_station_lost lost;   /* the lost-robot policy's state */
 };
 
 #ifdef __cplusplus

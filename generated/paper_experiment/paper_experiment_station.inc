@@ -143,6 +143,7 @@ void STATION_FN(init)(STATION *st)
 #define X(index, E, member) E##_init(&st->member);
     ROBOTS(X)
 #undef X
+    lost_init(st);   /* paper_experiment_station_lost.inc */
     NMPC_CALL(init)(&st->nmpc);
     st->core.estimate = DEFAULT_ESTIMATE;
     st->core.control = PAPER_EXPERIMENT_CONTROL_NMPC;
@@ -168,12 +169,7 @@ int STATION_FN(set_modes)(STATION *st, int estimate, int control)
 int STATION_FN(set_noise)(STATION *st, int robot, const double *odometry_sigma, const double *measurement_sigma)
 {
     if (!st) return PAPER_EXPERIMENT_NULL_ARGUMENT;
-    switch (robot) {
-#define X(index, E, member) case index: return E##_set_noise(&st->member, odometry_sigma, measurement_sigma);
-    ROBOTS(X)
-#undef X
-    default: return PAPER_EXPERIMENT_BAD_ARGUMENT;
-    }
+    return lost_set_noise(st, robot, odometry_sigma, measurement_sigma);   /* paper_experiment_station_lost.inc */
 }
 
 /* ---- one sample */
@@ -327,6 +323,8 @@ int STATION_FN(estimate)(STATION *st, const double *y, const int *y_valid, const
     int status;
     if (!st) return PAPER_EXPERIMENT_NULL_ARGUMENT;
     if (st->core.estimate == PAPER_EXPERIMENT_ESTIMATE_EXTERNAL) return PAPER_EXPERIMENT_BAD_ARGUMENT;
+    lost_inputs(st, st->core.stepped ? st->core.t + DT : 0.0, y, y_valid, &u_odometry, &xi_odometry,
+                &odometry_valid);   /* paper_experiment_station_lost.inc: the sample after the last step */
     status = estimate(st, y, y_valid, u_odometry, xi_odometry, odometry_valid);
     st->core.step_time = paper_experiment_seconds() - t0;
     return status;
@@ -341,6 +339,7 @@ int STATION_FN(step)(STATION *st, double t, const double *y, const int *y_valid,
     if (st->core.estimate == PAPER_EXPERIMENT_ESTIMATE_EXTERNAL) return PAPER_EXPERIMENT_BAD_ARGUMENT;
     status = check_time(st, t);
     if (status != PAPER_EXPERIMENT_OK) return status;
+    lost_inputs(st, t, y, y_valid, &u_odometry, &xi_odometry, &odometry_valid);   /* paper_experiment_station_lost.inc */
     estimate(st, y, y_valid, u_odometry, xi_odometry, odometry_valid);
     return finish_step(st, t, u, t0);
 }

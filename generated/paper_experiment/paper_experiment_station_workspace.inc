@@ -47,3 +47,31 @@ struct PAPER_EXPERIMENT_WS_TYPE {
 #undef PAPER_EXPERIMENT_WS_NU
 #undef PAPER_EXPERIMENT_WS_MNU
 #undef PAPER_EXPERIMENT_WS_NCS
+
+/* The lost-robot policy's state (paper_experiment_station_lost.inc), for the dimensions the including header
+ * defines: PAPER_EXPERIMENT_WS_LOST_TYPE the struct's tag; PAPER_EXPERIMENT_WS_LOST_M robots, PAPER_EXPERIMENT_WS_LOST_NU the most
+ * speeds of a robot, PAPER_EXPERIMENT_WS_LOST_NY the most measurements, PAPER_EXPERIMENT_WS_LOST_NXI observer speeds. */
+struct PAPER_EXPERIMENT_WS_LOST_TYPE {
+    int lost_after;            /* samples unheard before a robot is lost (0: never) */
+    int heard[PAPER_EXPERIMENT_WS_LOST_M];  /* last_heard holds a stamp (or the first step's time) */
+    double last_heard[PAPER_EXPERIMENT_WS_LOST_M];   /* team s: the newest stamp heard from each robot */
+    int lost[PAPER_EXPERIMENT_WS_LOST_M];
+    int episodes[PAPER_EXPERIMENT_WS_LOST_M];        /* losses since init */
+    double changed_at[PAPER_EXPERIMENT_WS_LOST_M];   /* the step at which it was last lost or found */
+    /* the noise each robot's estimator assumes when not lost (own speeds, then the observer's) */
+    double odometry_sigma[PAPER_EXPERIMENT_WS_LOST_M][PAPER_EXPERIMENT_WS_LOST_NU + PAPER_EXPERIMENT_WS_LOST_NXI];
+    double measurement_sigma[PAPER_EXPERIMENT_WS_LOST_M][PAPER_EXPERIMENT_WS_LOST_NY];
+    int has_observer;          /* the newest observer odometry, of any age */
+    double observer_t;
+    double observer[PAPER_EXPERIMENT_WS_LOST_NXI];
+    /* the odometry rows of a sample when something stands in */
+    double u[PAPER_EXPERIMENT_WS_LOST_M * PAPER_EXPERIMENT_WS_LOST_NU];
+    double xi[PAPER_EXPERIMENT_WS_LOST_M * PAPER_EXPERIMENT_WS_LOST_NXI];
+    int valid[PAPER_EXPERIMENT_WS_LOST_M];
+};
+
+#undef PAPER_EXPERIMENT_WS_LOST_TYPE
+#undef PAPER_EXPERIMENT_WS_LOST_M
+#undef PAPER_EXPERIMENT_WS_LOST_NU
+#undef PAPER_EXPERIMENT_WS_LOST_NY
+#undef PAPER_EXPERIMENT_WS_LOST_NXI

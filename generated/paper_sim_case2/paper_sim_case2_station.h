@@ -84,8 +84,9 @@ int paper_sim_case2_station_set_noise(paper_sim_case2_station *st, int robot, co
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
- * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_CAPPED,
+ * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry NULL:
+ * all missing; xi_odometry NULL: the newest given to _observer_odometry, or all missing; a lost
+ * robot's row: see _heard) -> the commands u (M x NU). Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_CAPPED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * PAPER_SIM_CASE2_NOT_STARTED, PAPER_SIM_CASE2_NOT_PREPARED, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_OUT_OF_RANGE,
  * PAPER_SIM_CASE2_DIVERGED, PAPER_SIM_CASE2_NOT_POSITIVE_DEFINITE, PAPER_SIM_CASE2_QP_INFEASIBLE, PAPER_SIM_CASE2_QP_MAX_ITER,
@@ -136,6 +137,23 @@ double paper_sim_case2_station_prepare_time(paper_sim_case2_station const *st);
 double paper_sim_case2_station_estimator_time(paper_sim_case2_station const *st, int robot);
 double paper_sim_case2_station_control_time(paper_sim_case2_station const *st);
 double paper_sim_case2_station_nmpc_preparation_time(paper_sim_case2_station const *st);
+/* The lost-robot policy (paper_sim_case2_station_lost.inc). A robot is heard by its valid measurement or
+ * odometry in a step, or by any message of it (late ones too) told here at its stamp t; unheard
+ * for 5 samples (_set_lost_after: samples, 0 never), it is lost: its estimator is told it
+ * stands still (zero speeds and the observer's planned speeds, with speed sigmas of half its
+ * limits, so the margins kept from it grow), until it is heard again (found).
+ * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_BAD_ARGUMENT (no such robot, samples < 0),
+ * PAPER_SIM_CASE2_NOT_FINITE (nothing changed). */
+int paper_sim_case2_station_heard(paper_sim_case2_station *st, int robot, double t);
+int paper_sim_case2_station_set_lost_after(paper_sim_case2_station *st, int samples);
+/* The observer's odometry (NXI speeds over the sample stamped t), whenever it comes: the newest
+ * of any age is every robot's observer row in a step given xi_odometry NULL. Returns
+ * PAPER_SIM_CASE2_OK (an older one is ignored), PAPER_SIM_CASE2_NULL_ARGUMENT, PAPER_SIM_CASE2_NOT_FINITE. */
+int paper_sim_case2_station_observer_odometry(paper_sim_case2_station *st, double t, const double *xi);
+/* Robot's state as of the last step: lost (1/0), the newest stamp heard (NaN: none), the
+ * step it was last lost or found at, its losses since init; any output may be NULL. Returns
+ * PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NULL_ARGUMENT (st), PAPER_SIM_CASE2_BAD_ARGUMENT (no such robot). */
+int paper_sim_case2_station_lost(paper_sim_case2_station const *st, int robot, int *lost, double *last_heard, double *changed_at, int *episodes);
 /* The station's NMPC, for its details (qp_iterations, cost, plan, ...). */
 paper_sim_case2_nmpc *paper_sim_case2_station_nmpc(paper_sim_case2_station *st);
 /* cffi-end */
@@ -157,6 +175,11 @@ paper_sim_case2_nmpc *paper_sim_case2_station_nmpc(paper_sim_case2_station *st);
 #define PAPER_SIM_CASE2_WS_NU PAPER_SIM_CASE2_STATION_NU
 #define PAPER_SIM_CASE2_WS_MNU PAPER_SIM_CASE2_NMPC_MNU
 #define PAPER_SIM_CASE2_WS_NCS PAPER_SIM_CASE2_STATION_NCS
+#define PAPER_SIM_CASE2_WS_LOST_TYPE paper_sim_case2_station_lost
+#define PAPER_SIM_CASE2_WS_LOST_M PAPER_SIM_CASE2_STATION_M
+#define PAPER_SIM_CASE2_WS_LOST_NU PAPER_SIM_CASE2_STATION_NU
+#define PAPER_SIM_CASE2_WS_LOST_NY PAPER_SIM_CASE2_STATION_NY
+#define PAPER_SIM_CASE2_WS_LOST_NXI PAPER_SIM_CASE2_STATION_NXI
 #include "paper_sim_case2_station_workspace.inc"
 
 struct paper_sim_case2_station {
@@ -165,6 +188,7 @@ struct paper_sim_case2_station {
     paper_sim_case2_R2_estimator R2_estimator;
     paper_sim_case2_R3_estimator R3_estimator;
     paper_sim_case2_nmpc nmpc;
+    struct paper_sim_case2_station_lost lost;   /* the lost-robot policy's state */
 };
 
 #ifdef __cplusplus

@@ -83,8 +83,9 @@ int turning_observer_station_set_noise(turning_observer_station *st, int robot, 
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
- * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_CAPPED,
+ * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry NULL:
+ * all missing; xi_odometry NULL: the newest given to _observer_odometry, or all missing; a lost
+ * robot's row: see _heard) -> the commands u (M x NU). Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_CAPPED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * TURNING_OBSERVER_NOT_STARTED, TURNING_OBSERVER_NOT_PREPARED, TURNING_OBSERVER_NOT_FINITE, TURNING_OBSERVER_OUT_OF_RANGE,
  * TURNING_OBSERVER_DIVERGED, TURNING_OBSERVER_NOT_POSITIVE_DEFINITE, TURNING_OBSERVER_QP_INFEASIBLE, TURNING_OBSERVER_QP_MAX_ITER,
@@ -135,6 +136,23 @@ double turning_observer_station_prepare_time(turning_observer_station const *st)
 double turning_observer_station_estimator_time(turning_observer_station const *st, int robot);
 double turning_observer_station_control_time(turning_observer_station const *st);
 double turning_observer_station_nmpc_preparation_time(turning_observer_station const *st);
+/* The lost-robot policy (turning_observer_station_lost.inc). A robot is heard by its valid measurement or
+ * odometry in a step, or by any message of it (late ones too) told here at its stamp t; unheard
+ * for 5 samples (_set_lost_after: samples, 0 never), it is lost: its estimator is told it
+ * stands still (zero speeds and the observer's planned speeds, with speed sigmas of half its
+ * limits, so the margins kept from it grow), until it is heard again (found).
+ * Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NULL_ARGUMENT, TURNING_OBSERVER_BAD_ARGUMENT (no such robot, samples < 0),
+ * TURNING_OBSERVER_NOT_FINITE (nothing changed). */
+int turning_observer_station_heard(turning_observer_station *st, int robot, double t);
+int turning_observer_station_set_lost_after(turning_observer_station *st, int samples);
+/* The observer's odometry (NXI speeds over the sample stamped t), whenever it comes: the newest
+ * of any age is every robot's observer row in a step given xi_odometry NULL. Returns
+ * TURNING_OBSERVER_OK (an older one is ignored), TURNING_OBSERVER_NULL_ARGUMENT, TURNING_OBSERVER_NOT_FINITE. */
+int turning_observer_station_observer_odometry(turning_observer_station *st, double t, const double *xi);
+/* Robot's state as of the last step: lost (1/0), the newest stamp heard (NaN: none), the
+ * step it was last lost or found at, its losses since init; any output may be NULL. Returns
+ * TURNING_OBSERVER_OK, TURNING_OBSERVER_NULL_ARGUMENT (st), TURNING_OBSERVER_BAD_ARGUMENT (no such robot). */
+int turning_observer_station_lost(turning_observer_station const *st, int robot, int *lost, double *last_heard, double *changed_at, int *episodes);
 /* The station's NMPC, for its details (qp_iterations, cost, plan, ...). */
 turning_observer_nmpc *turning_observer_station_nmpc(turning_observer_station *st);
 /* cffi-end */
@@ -161,6 +179,11 @@ static const int turning_observer_station_ny_of[5] = { 2, 2, 3, 3, 2 };
 #define TURNING_OBSERVER_WS_NU TURNING_OBSERVER_STATION_NU
 #define TURNING_OBSERVER_WS_MNU TURNING_OBSERVER_NMPC_MNU
 #define TURNING_OBSERVER_WS_NCS TURNING_OBSERVER_STATION_NCS
+#define TURNING_OBSERVER_WS_LOST_TYPE turning_observer_station_lost
+#define TURNING_OBSERVER_WS_LOST_M TURNING_OBSERVER_STATION_M
+#define TURNING_OBSERVER_WS_LOST_NU TURNING_OBSERVER_STATION_NU
+#define TURNING_OBSERVER_WS_LOST_NY TURNING_OBSERVER_STATION_NY
+#define TURNING_OBSERVER_WS_LOST_NXI TURNING_OBSERVER_STATION_NXI
 #include "turning_observer_station_workspace.inc"
 
 struct turning_observer_station {
@@ -171,6 +194,7 @@ struct turning_observer_station {
     turning_observer_A2_estimator A2_estimator;
     turning_observer_G3_estimator G3_estimator;
     turning_observer_nmpc nmpc;
+    struct turning_observer_station_lost lost;   /* the lost-robot policy's state */
 };
 
 #ifdef __cplusplus

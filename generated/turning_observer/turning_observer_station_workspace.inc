@@ -47,3 +47,31 @@ struct TURNING_OBSERVER_WS_TYPE {
 #undef TURNING_OBSERVER_WS_NU
 #undef TURNING_OBSERVER_WS_MNU
 #undef TURNING_OBSERVER_WS_NCS
+
+/* The lost-robot policy's state (turning_observer_station_lost.inc), for the dimensions the including header
+ * defines: TURNING_OBSERVER_WS_LOST_TYPE the struct's tag; TURNING_OBSERVER_WS_LOST_M robots, TURNING_OBSERVER_WS_LOST_NU the most
+ * speeds of a robot, TURNING_OBSERVER_WS_LOST_NY the most measurements, TURNING_OBSERVER_WS_LOST_NXI observer speeds. */
+struct TURNING_OBSERVER_WS_LOST_TYPE {
+    int lost_after;            /* samples unheard before a robot is lost (0: never) */
+    int heard[TURNING_OBSERVER_WS_LOST_M];  /* last_heard holds a stamp (or the first step's time) */
+    double last_heard[TURNING_OBSERVER_WS_LOST_M];   /* team s: the newest stamp heard from each robot */
+    int lost[TURNING_OBSERVER_WS_LOST_M];
+    int episodes[TURNING_OBSERVER_WS_LOST_M];        /* losses since init */
+    double changed_at[TURNING_OBSERVER_WS_LOST_M];   /* the step at which it was last lost or found */
+    /* the noise each robot's estimator assumes when not lost (own speeds, then the observer's) */
+    double odometry_sigma[TURNING_OBSERVER_WS_LOST_M][TURNING_OBSERVER_WS_LOST_NU + TURNING_OBSERVER_WS_LOST_NXI];
+    double measurement_sigma[TURNING_OBSERVER_WS_LOST_M][TURNING_OBSERVER_WS_LOST_NY];
+    int has_observer;          /* the newest observer odometry, of any age */
+    double observer_t;
+    double observer[TURNING_OBSERVER_WS_LOST_NXI];
+    /* the odometry rows of a sample when something stands in */
+    double u[TURNING_OBSERVER_WS_LOST_M * TURNING_OBSERVER_WS_LOST_NU];
+    double xi[TURNING_OBSERVER_WS_LOST_M * TURNING_OBSERVER_WS_LOST_NXI];
+    int valid[TURNING_OBSERVER_WS_LOST_M];
+};
+
+#undef TURNING_OBSERVER_WS_LOST_TYPE
+#undef TURNING_OBSERVER_WS_LOST_M
+#undef TURNING_OBSERVER_WS_LOST_NU
+#undef TURNING_OBSERVER_WS_LOST_NY
+#undef TURNING_OBSERVER_WS_LOST_NXI

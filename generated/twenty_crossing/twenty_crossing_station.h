@@ -98,8 +98,9 @@ int twenty_crossing_station_set_noise(twenty_crossing_station *st, int robot, co
  * the robots (M x NU) and of the observer (M x NXI: row i as robot i's estimator uses it; the
  * same row M times with one odometer, rows of their own when each robot's measurements come on
  * their own clock) over the last sample (odometry_valid[i] 0: robot i's is missing, held from
- * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry or
- * xi_odometry NULL: all missing) -> the commands u (M x NU). Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_CAPPED,
+ * the last sample with its noise inflated; odometry_valid NULL: all valid; u_odometry NULL:
+ * all missing; xi_odometry NULL: the newest given to _observer_odometry, or all missing; a lost
+ * robot's row: see _heard) -> the commands u (M x NU). Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_CAPPED,
  * else the first failing part's status (each in _estimator_status and _control_status):
  * TWENTY_CROSSING_NOT_STARTED, TWENTY_CROSSING_NOT_PREPARED, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_OUT_OF_RANGE,
  * TWENTY_CROSSING_DIVERGED, TWENTY_CROSSING_NOT_POSITIVE_DEFINITE, TWENTY_CROSSING_QP_INFEASIBLE, TWENTY_CROSSING_QP_MAX_ITER,
@@ -150,6 +151,23 @@ double twenty_crossing_station_prepare_time(twenty_crossing_station const *st);
 double twenty_crossing_station_estimator_time(twenty_crossing_station const *st, int robot);
 double twenty_crossing_station_control_time(twenty_crossing_station const *st);
 double twenty_crossing_station_nmpc_preparation_time(twenty_crossing_station const *st);
+/* The lost-robot policy (twenty_crossing_station_lost.inc). A robot is heard by its valid measurement or
+ * odometry in a step, or by any message of it (late ones too) told here at its stamp t; unheard
+ * for 5 samples (_set_lost_after: samples, 0 never), it is lost: its estimator is told it
+ * stands still (zero speeds and the observer's planned speeds, with speed sigmas of half its
+ * limits, so the margins kept from it grow), until it is heard again (found).
+ * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_BAD_ARGUMENT (no such robot, samples < 0),
+ * TWENTY_CROSSING_NOT_FINITE (nothing changed). */
+int twenty_crossing_station_heard(twenty_crossing_station *st, int robot, double t);
+int twenty_crossing_station_set_lost_after(twenty_crossing_station *st, int samples);
+/* The observer's odometry (NXI speeds over the sample stamped t), whenever it comes: the newest
+ * of any age is every robot's observer row in a step given xi_odometry NULL. Returns
+ * TWENTY_CROSSING_OK (an older one is ignored), TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_NOT_FINITE. */
+int twenty_crossing_station_observer_odometry(twenty_crossing_station *st, double t, const double *xi);
+/* Robot's state as of the last step: lost (1/0), the newest stamp heard (NaN: none), the
+ * step it was last lost or found at, its losses since init; any output may be NULL. Returns
+ * TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT (st), TWENTY_CROSSING_BAD_ARGUMENT (no such robot). */
+int twenty_crossing_station_lost(twenty_crossing_station const *st, int robot, int *lost, double *last_heard, double *changed_at, int *episodes);
 /* The station's NMPC, for its details (qp_iterations, cost, plan, ...). */
 twenty_crossing_nmpc *twenty_crossing_station_nmpc(twenty_crossing_station *st);
 /* cffi-end */
@@ -171,6 +189,11 @@ twenty_crossing_nmpc *twenty_crossing_station_nmpc(twenty_crossing_station *st);
 #define TWENTY_CROSSING_WS_NU TWENTY_CROSSING_STATION_NU
 #define TWENTY_CROSSING_WS_MNU TWENTY_CROSSING_NMPC_MNU
 #define TWENTY_CROSSING_WS_NCS TWENTY_CROSSING_STATION_NCS
+#define TWENTY_CROSSING_WS_LOST_TYPE twenty_crossing_station_lost
+#define TWENTY_CROSSING_WS_LOST_M TWENTY_CROSSING_STATION_M
+#define TWENTY_CROSSING_WS_LOST_NU TWENTY_CROSSING_STATION_NU
+#define TWENTY_CROSSING_WS_LOST_NY TWENTY_CROSSING_STATION_NY
+#define TWENTY_CROSSING_WS_LOST_NXI TWENTY_CROSSING_STATION_NXI
 #include "twenty_crossing_station_workspace.inc"
 
 struct twenty_crossing_station {
@@ -196,6 +219,7 @@ struct twenty_crossing_station {
     twenty_crossing_R19_estimator R19_estimator;
     twenty_crossing_R20_estimator R20_estimator;
     twenty_crossing_nmpc nmpc;
+    struct twenty_crossing_station_lost lost;   /* the lost-robot policy's state */
 };
 
 #ifdef __cplusplus

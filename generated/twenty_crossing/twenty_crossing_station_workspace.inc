@@ -47,3 +47,31 @@ struct TWENTY_CROSSING_WS_TYPE {
 #undef TWENTY_CROSSING_WS_NU
 #undef TWENTY_CROSSING_WS_MNU
 #undef TWENTY_CROSSING_WS_NCS
+
+/* The lost-robot policy's state (twenty_crossing_station_lost.inc), for the dimensions the including header
+ * defines: TWENTY_CROSSING_WS_LOST_TYPE the struct's tag; TWENTY_CROSSING_WS_LOST_M robots, TWENTY_CROSSING_WS_LOST_NU the most
+ * speeds of a robot, TWENTY_CROSSING_WS_LOST_NY the most measurements, TWENTY_CROSSING_WS_LOST_NXI observer speeds. */
+struct TWENTY_CROSSING_WS_LOST_TYPE {
+    int lost_after;            /* samples unheard before a robot is lost (0: never) */
+    int heard[TWENTY_CROSSING_WS_LOST_M];  /* last_heard holds a stamp (or the first step's time) */
+    double last_heard[TWENTY_CROSSING_WS_LOST_M];   /* team s: the newest stamp heard from each robot */
+    int lost[TWENTY_CROSSING_WS_LOST_M];
+    int episodes[TWENTY_CROSSING_WS_LOST_M];        /* losses since init */
+    double changed_at[TWENTY_CROSSING_WS_LOST_M];   /* the step at which it was last lost or found */
+    /* the noise each robot's estimator assumes when not lost (own speeds, then the observer's) */
+    double odometry_sigma[TWENTY_CROSSING_WS_LOST_M][TWENTY_CROSSING_WS_LOST_NU + TWENTY_CROSSING_WS_LOST_NXI];
+    double measurement_sigma[TWENTY_CROSSING_WS_LOST_M][TWENTY_CROSSING_WS_LOST_NY];
+    int has_observer;          /* the newest observer odometry, of any age */
+    double observer_t;
+    double observer[TWENTY_CROSSING_WS_LOST_NXI];
+    /* the odometry rows of a sample when something stands in */
+    double u[TWENTY_CROSSING_WS_LOST_M * TWENTY_CROSSING_WS_LOST_NU];
+    double xi[TWENTY_CROSSING_WS_LOST_M * TWENTY_CROSSING_WS_LOST_NXI];
+    int valid[TWENTY_CROSSING_WS_LOST_M];
+};
+
+#undef TWENTY_CROSSING_WS_LOST_TYPE
+#undef TWENTY_CROSSING_WS_LOST_M
+#undef TWENTY_CROSSING_WS_LOST_NU
+#undef TWENTY_CROSSING_WS_LOST_NY
+#undef TWENTY_CROSSING_WS_LOST_NXI
