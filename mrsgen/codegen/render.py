@@ -10,6 +10,7 @@ import jinja2
 
 from ..problems import package_problems
 from ..problems.example import example_problem
+from ..problems.node import node_problem
 from ..spec import Spec
 from .cfunctions import c_double, emit_function
 from .measured import measured_lines, recorded_footprint
@@ -20,7 +21,8 @@ from .targets import BARE_METAL_LINK, BOARD_SOURCES, DEFAULT_CFLAGS, TARGETS, co
 SOLVER_FILES = (".h", ".c", "_functions.h")
 #: the package-level files and their templates
 PACKAGE_FILES = (("Makefile", "Makefile.j2"), ("CMakeLists.txt", "CMakeLists.txt.j2"),
-                 ("main.c", "main.c.j2"), ("README.md", "package_readme.md.j2"))
+                 ("main.c", "main.c.j2"), ("README.md", "package_readme.md.j2"),
+                 ("node/node.c", "node.c.j2"), ("node/ros2_msgs.idl", "ros2_msgs.idl.j2"))
 
 
 def _environment() -> jinja2.Environment:
@@ -64,6 +66,7 @@ def generate(spec: Spec, source: str = "spec") -> dict[str, str]:
     targets = list(TARGETS.values())
     ctx = {**common, "problems": problems, "sources": sources, "headers": headers,
            "installed_headers": installed, "name": spec.name, "ex": example_problem(spec),
+           "n": node_problem(spec),
            "targets": targets, "board_sources": BOARD_SOURCES,
            "bare_metal_link": BARE_METAL_LINK, "default_cflags": DEFAULT_CFLAGS}
     for name, template in PACKAGE_FILES:

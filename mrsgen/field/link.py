@@ -132,3 +132,50 @@ class Link:
 
     def counts(self) -> dict[str, int]:
         return {"sent": self.sent, "dropped": self.dropped, "late": self.late}
+
+
+class Inbound:
+    """The faults of a link injected where its messages arrive, for a sender that injects none
+    (the station's commands: the C node sends them as they are, and so, to be measured alike,
+    does the Python station). A message is lost with probability `loss`, else taken `delay +
+    U(-jitter, jitter)` (at least 0) after it arrived, never before the one that arrived before
+    it; `due(now)` gives the messages whose time has come, in order."""
+
+    def __init__(self, name: str, faults: LinkFaults, rng: np.random.Generator):
+        self.name, self.faults, self.rng = name, faults, rng
+        self._queue: list[tuple[float, int, object]] = []
+        self._seq = 0
+        self._last_due = -np.inf
+        self.arrived = self.dropped = self.late = 0
+
+    def arrive(self, msg, now: float, deadline: float | None = None) -> None:
+        """msg arrived at team time now; deadline: its delivery counts as late after it."""
+        self.arrived += 1
+        f = self.faults
+        if f.loss and self.rng.random() < f.loss:
+            self.dropped += 1
+            return
+        delay = f.delay_s
+        if f.jitter_s:
+            delay = max(0.0, delay + self.rng.uniform(-f.jitter_s, f.jitter_s))
+        due = max(now + delay, self._last_due)
+        self._last_due = due
+        if deadline is not None and due > deadline:
+            self.late += 1
+        heapq.heappush(self._queue, (due, self._seq, msg))
+        self._seq += 1
+
+    def next_due(self) -> float | None:
+        return self._queue[0][0] if self._queue else None
+
+    def due(self, now: float) -> list[tuple[float, object]]:
+        """(due time, message) of every message due by now, in order."""
+        out = []
+        while self._queue and self._queue[0][0] <= now:
+            due, _, msg = heapq.heappop(self._queue)
+            out.append((due, msg))
+        return out
+
+    @property
+    def waiting(self) -> int:
+        return len(self._queue)

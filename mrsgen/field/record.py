@@ -122,9 +122,10 @@ def collect(spec, options, config: dict, parts: dict[str, dict]) -> tuple[dict, 
         "speed": speed, "loss": options.loss, "delay_ms": options.delay_ms,
         "jitter_ms": options.jitter_ms, "silent": dict(options.silent),
         "window_ms": config["window_s"] * 1e3, "timeout_s": config["timeout_s"],
-        "domain": config["domain"],
+        "domain": config["domain"], "priority": config.get("priority", 0),
         "links": link_counts(parts),
         "station": {
+            "kind": options.station,   # "c": the package's node; "python": the Python process
             "samples": steps + 1,
             "deadline_misses": int(station["deadline_misses"]),
             # team time from a sample's instant to its commands' sending
@@ -133,6 +134,9 @@ def collect(spec, options, config: dict, parts: dict[str, dict]) -> tuple[dict, 
             "wait_ms": _stats_ms(started - t),
             # wall-clock time of a sample's work (take, C step, send, C prepare), Python included
             "work_wall_ms": _stats_ms((finished - started) / speed),
+            # wall-clock time from a sample's start (its last input, or its window's end) to
+            # its commands sent
+            "command_wall_ms": _stats_ms((sent[:steps] - started[:steps]) / speed),
         },
         "watchdog_stops": {name: int(p["watchdog_stops"]) for name, p in robots.items()},
     }

@@ -6,8 +6,9 @@ The body is the robot's pose relative to the observing robot, moved by the kinem
 with the command it holds and the observer's true speeds xi(t), integrated by RK4 (10 substeps
 over each interval between two events: a command's arrival, a sample, the watchdog; an
 interval is at most a sample). A command takes effect when it arrives (clipped to the robot's
-limits); the robot holds it until the next one, and after `timeout` (team s) without one it
-stops (a watchdog, as robot bases have on cmd_vel).
+limits; the link's loss, delay and jitter are injected here, as it arrives: link.Inbound); the
+robot holds it until the next one, and after `timeout` (team s) without one it stops (a
+watchdog, as robot bases have on cmd_vel).
 
 Every sample instant t_k = k dt it publishes its true pose and its odometry: the speeds it ran
 over the last sample (their mean) with the spec's odometry noise (seeded), and a pose dead-
@@ -130,7 +131,7 @@ def main(config_path: str, name: str) -> None:
     from ..spec import load_spec
     from . import topics
     from .clock import TeamClock
-    from .link import Courier, Link, LinkFaults, link_rng
+    from .link import Courier, Inbound, Link, LinkFaults, link_rng
     from .process import Child, wait_ns
 
     child = Child(config_path, "robot", name)
@@ -159,6 +160,8 @@ def main(config_path: str, name: str) -> None:
     courier = Courier() if faults.delays else None
     odom = Link(f"{name}/odom", odom_writer.write, faults, clock,
                 link_rng(seed, f"{name}/odom"), courier)
+    # the commands' faults are injected here, where they arrive (link.Inbound)
+    inbound = Inbound(f"{name}/cmd_vel", faults, link_rng(seed, f"{name}/cmd_vel"))
 
     frame, base = f"{name}/odom", f"{name}/base_link"
     x_log = np.full((steps + 1, model.nx), np.nan)
@@ -181,19 +184,10 @@ def main(config_path: str, name: str) -> None:
                                           pose))
             k += 1
 
-    clock.sleep_until(0.0)
-    while True:
-        now = clock.now()
-        publish_due(now)
-        if k > steps and now >= end:
-            break
-        child.check_parent()
-        until = min(k * dt, end) if k <= steps else end
-        waitset.wait(wait_ns(clock.wall_span(until - clock.now())))
-        for msg in commands.take(N=64):
-            if not isinstance(msg, topics.Twist):
-                continue
-            t = clock.now()
+    def apply_due(now: float) -> None:
+        """The commands whose time has come, each at its instant."""
+        nonlocal received, ignored, refused
+        for t, msg in inbound.due(now):
             publish_due(t)
             if t >= silent_at:
                 ignored += 1
@@ -201,6 +195,24 @@ def main(config_path: str, name: str) -> None:
             received += 1
             if not body.command(t, topics.speeds(model.speeds, msg)):
                 refused += 1
+
+    clock.sleep_until(0.0)
+    while True:
+        now = clock.now()
+        apply_due(now)
+        publish_due(now)
+        if k > steps and now >= end:
+            break
+        child.check_parent()
+        until = min(k * dt, end) if k <= steps else end
+        due = inbound.next_due()
+        if due is not None:
+            until = min(until, due)
+        waitset.wait(wait_ns(clock.wall_span(until - clock.now())))
+        for msg in commands.take(N=64):
+            if isinstance(msg, topics.Twist):
+                t = clock.now()   # a command is for the sample it was sent in
+                inbound.arrive(msg, t, deadline=(math.floor(t / dt + 1e-9) + 1) * dt)
     if courier is not None:
         courier.close()
     child.write_result({
@@ -208,6 +220,7 @@ def main(config_path: str, name: str) -> None:
         "links": {f"{name}/odom": {**odom.counts(),
                                     "undelivered": courier.undelivered if courier else 0},
                   f"{name}/cmd_vel": {"received": received, "ignored_silent": ignored,
-                                      "refused": refused}},
+                                      "refused": refused, "dropped": inbound.dropped,
+                                      "late": inbound.late, "undelivered": inbound.waiting}},
         "watchdog_stops": body.watchdog_stops,
     })

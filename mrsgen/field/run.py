@@ -33,6 +33,7 @@ READY_TIMEOUT_S = 180.0  # wall s for every process to load and find its DDS pee
 FINISH_GRACE_S = 30.0    # wall s past the run's end before it is declared stuck
 STOP_GRACE_S = 3.0       # wall s between SIGTERM and SIGKILL
 POLL_S = 0.05
+STATIONS = ("c", "python")
 
 
 class FieldError(RuntimeError):
@@ -43,8 +44,11 @@ class FieldError(RuntimeError):
 class FieldOptions:
     """speed: team time / wall time; loss, delay_ms, jitter_ms: the faults of every message
     (team ms); silent: robot -> team time it stops answering; window: the fraction of a sample
-    the station waits for its data; timeout_samples: a robot's command watchdog and the
-    station's lost timeout, in samples; domain: the DDS domain (default $ROS_DOMAIN_ID or 0)."""
+    the station waits for its data; station: "c" (the package's <name>_node, Cyclone DDS's C
+    library) or "python" (the Python station process); timeout_samples: a robot's command
+    watchdog and the station's lost timeout, in samples; domain: the DDS domain (default
+    $ROS_DOMAIN_ID or 0); priority: the station's real-time priority (SCHED_FIFO, as a robot's
+    control loop runs; 0: normal scheduling; refused without the privilege)."""
 
     speed: float = 1.0
     loss: float = 0.0
@@ -54,6 +58,8 @@ class FieldOptions:
     seed: int = 0
     window: float = 0.5
     timeout_samples: int = 5
+    station: str = "c"
+    priority: int = 20
     domain: int | None = None
 
     def link_faults(self) -> dict[str, float]:
@@ -79,6 +85,7 @@ def field_config(spec, spec_path: str | Path, package, options: FieldOptions,
         "domain": options.domain_id(), "faults": options.link_faults(),
         "silent": dict(options.silent), "dt": dt, "steps": steps, "window_s": window,
         "timeout_s": timeout, "timeout_samples": options.timeout_samples,
+        "priority": options.priority,
         "station_end_s": station_end,
         "sensor_end_s": steps * dt + worst + dt / 2, "robot_end_s": station_end + dt / 2,
         "work_dir": str(work_dir), "parent_pid": os.getpid(),
@@ -94,6 +101,7 @@ class Processes:
         self.children: list[tuple[str, subprocess.Popen]] = []
         self.pgid: int | None = None
         self._handlers: dict[int, object] = {}
+        self._ok: dict[int, tuple[int, ...]] = {}
 
     # --- lifetime
     def __enter__(self) -> Processes:
@@ -110,7 +118,9 @@ class Processes:
             signal.signal(sig, handler)
         self._handlers.clear()
 
-    def start(self, label: str, argv: list[str]) -> subprocess.Popen:
+    def start(self, label: str, argv: list[str], ok: tuple[int, ...] = (0,)) -> subprocess.Popen:
+        """Starts a child; `ok`: the exit statuses that are a good end (the C node ends with 1
+        when a solver failed: the run records it)."""
         log = open(self.work_dir / f"{label.replace(' ', '_')}.log", "wb")  # noqa: SIM115
         kwargs: dict = {"stdin": subprocess.PIPE, "stdout": subprocess.PIPE, "stderr": log,
                         "close_fds": True}
@@ -126,6 +136,7 @@ class Processes:
         if self.pgid is None:
             self.pgid = proc.pid
         self.children.append((label, proc))
+        self._ok[proc.pid] = ok
         return proc
 
     @property
@@ -220,7 +231,7 @@ class Processes:
                 rc = p.poll()
                 if rc is None:
                     running += 1
-                elif rc != 0:
+                elif rc not in self._ok.get(p.pid, (0,)):
                     raise self._failure(label, p, "failed")
             if not running:
                 return
@@ -261,6 +272,10 @@ def check_options(spec, options: FieldOptions) -> None:
                              f"{', '.join(names)})")
     if options.speed <= 0:
         raise FieldError(f"--speed must be > 0, got {options.speed}")
+    if options.station not in STATIONS:
+        raise FieldError(f"--station must be one of {', '.join(STATIONS)}, got {options.station!r}")
+    if not 0 <= options.priority <= 99:
+        raise FieldError(f"--priority must be in 0..99, got {options.priority}")
     if not 0 < options.window < 1:
         raise FieldError(f"the window must be a fraction of a sample in (0, 1), got "
                          f"{options.window}")
@@ -295,6 +310,14 @@ def run_team(spec_path: str | Path, options: FieldOptions, progress: bool = Fals
 def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: bool):
     from .record import collect
 
+    node = None
+    if options.station == "c":
+        from .node import NodeUnavailableError, build_node
+
+        try:
+            node = build_node(package.directory, spec.name)
+        except NodeUnavailableError as err:
+            raise FieldError(str(err)) from None
     config = field_config(spec, spec_path, package, options, work)
     config_path = work / "config.json"
     config_path.write_text(json.dumps(config, indent=1))
@@ -304,7 +327,13 @@ def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: 
         for r in spec.observed:
             procs.start(f"robot {r.name}", [*me, "robot", str(config_path), r.name])
         procs.start("sensor", [*me, "sensor", str(config_path)])
-        procs.start("station", [*me, "station", str(config_path)])
+        if node is None:
+            procs.start("station", [*me, "station", str(config_path)])
+        else:
+            from .node import node_argv
+
+            procs.start("station", node_argv(node, config, work / "station.record",
+                                             spec.estimator.kind), ok=(0, 1))
         procs.wait_ready()
         start = time.monotonic() + START_MARGIN_S
         procs.start_clocks(start)
@@ -321,7 +350,14 @@ def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: 
             if bar is not None:
                 bar.close()
     parts = {label: json.loads((work / f"{label.replace(' ', '_')}.json").read_text())
-             for label in labels}
+             for label in labels if node is None or label != "station"}
+    if node is not None:
+        from .node import read_record
+
+        try:
+            parts["station"] = read_record(work / "station.record", spec)
+        except (OSError, RuntimeError, ValueError) as err:
+            raise FieldError(f"the station node: {err}; every process was stopped") from None
     return collect(spec, options, config, parts)
 
 

@@ -128,6 +128,21 @@ class LostEvents:
                 self.events.append({"robot": name, "found_at_s": state["changed_at_s"]})
 
 
+def real_time(priority: int) -> None:
+    """The station's real-time priority (SCHED_FIFO), as the C node takes it (--priority):
+    refused without the privilege, it runs as it was started (one line in its log)."""
+    import os
+    import sys
+
+    if priority <= 0 or not hasattr(os, "sched_setscheduler"):
+        return
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except OSError as err:
+        print(f"station: priority {priority}: not allowed here ({err}); normal priority",
+              file=sys.stderr)
+
+
 def main(config_path: str) -> None:
     from pathlib import Path
 
@@ -135,19 +150,18 @@ def main(config_path: str) -> None:
     from ..runtime.package import Package
     from ..spec import load_spec
     from .clock import TeamClock
-    from .link import Courier, Link, LinkFaults, link_rng
     from .process import Child, wait_ns
 
     child = Child(config_path, "station")
     cfg = child.config
+    real_time(int(cfg.get("priority", 0)))
     spec = load_spec(cfg["spec_path"])
     models = team_models(spec)
     names = [m.name for m in models]
     layout = team_layout(models)
     M, nx = len(models), layout.nx
-    seed, dt, steps = int(cfg["seed"]), float(cfg["dt"]), int(cfg["steps"])
+    dt, steps = float(cfg["dt"]), int(cfg["steps"])
     window = float(cfg["window_s"])
-    faults = LinkFaults(**cfg["faults"])
     station = Package(spec, Path(cfg["package_dir"]), Path(cfg["library"])).station()
     station.set_lost_after(int(cfg["timeout_samples"]))
 
@@ -163,9 +177,7 @@ def main(config_path: str) -> None:
     inbox = Inbox(dt, list(readers))
     events = LostEvents(names)
     clock = TeamClock(child.ready_and_wait_start(), float(cfg["speed"]))
-    courier = Courier() if faults.delays else None
-    links = [Link(f"{n}/cmd_vel", w.write, faults, clock, link_rng(seed, f"{n}/cmd_vel"),
-                  courier) for n, w in zip(names, writers, strict=True)]
+    sent_commands = [0] * M   # their faults are injected where they arrive (the robots)
 
     x_est = np.zeros((steps + 1, M, nx))
     P_est = np.zeros((steps + 1, M, nx, nx))
@@ -212,7 +224,8 @@ def main(config_path: str) -> None:
         if k < steps:
             u = station.step(t_k, y, y_valid, u_odo, None, odometry_valid=odo_valid)
             for i, m in enumerate(models):
-                links[i].send(topics.twist(m.speeds, u[i][:m.nu]), deadline=t_k + dt)
+                writers[i].write(topics.twist(m.speeds, u[i][:m.nu]))
+                sent_commands[i] += 1
             u_log[k] = u
         else:
             station.estimate(y, y_valid, u_odo, None, odometry_valid=odo_valid)
@@ -235,8 +248,6 @@ def main(config_path: str) -> None:
             misses += 1
         child.check_parent()
     wait_until(float(cfg["station_end_s"]))
-    if courier is not None:
-        courier.close()
     counts = [station.data_counts(i) for i in range(M)]
     child.write_result({
         "x_est": x_est.tolist(), "P_est": P_est.tolist(), "u": u_log.tolist(),
@@ -251,11 +262,11 @@ def main(config_path: str) -> None:
         "held": {n: c[1] for n, c in zip(names, counts, strict=True)},
         "reacquired": {n: c[2] for n, c in zip(names, counts, strict=True)},
         "lost_events": events.events,
-        "links": {**{lk.name: {**lk.counts()} for lk in links},
+        "links": {**{f"{n}/cmd_vel": {"sent": c} for n, c in zip(names, sent_commands,
+                                                                   strict=True)},
                   **{_link_name(key, names): {"received": inbox.received[key],
                                               "late": inbox.late[key],
                                               "ages_s": inbox.ages[key]} for key in readers}},
-        "undelivered": courier.undelivered if courier else 0,
     })
 
 
