@@ -31,6 +31,39 @@ def _one_line_errors(fn):
     return run
 
 
+#: the optional dependencies: the module a command imports -> the extra that installs it
+EXTRAS = {"cyclonedds": "field", "rosbags": "bag", "distributed": "cluster"}
+
+
+def require(command: str, module: str) -> None:
+    """A missing optional dependency: one line naming the extra, exit status 2."""
+    import importlib
+
+    try:
+        importlib.import_module(module)
+    except ImportError:
+        click.echo(f"mrsgen {command}: needs {module}: pip install 'mrsgen[{EXTRAS[module]}]'",
+                   err=True)
+        sys.exit(2)
+
+
+def bag_option(fn):
+    return click.option("--bag", "bag_dir", type=click.Path(file_okay=False), default=None,
+                        help="Also write the run as a rosbag2 (MCAP) in this new directory "
+                        "(pip install 'mrsgen[bag]').")(fn)
+
+
+def _check_bag(command: str, bag_dir: str | None) -> Path | None:
+    if bag_dir is None:
+        return None
+    require(command, "rosbags")
+    if Path(bag_dir).exists():
+        click.echo(f"mrsgen {command}: --bag {bag_dir}: exists (a recording goes into a new "
+                   "directory)", err=True)
+        sys.exit(2)
+    return Path(bag_dir)
+
+
 SPEC_ARG = click.argument("spec_path", metavar="SPEC", type=click.Path(dir_okay=False))
 PROBABILITY = click.FloatRange(0.0, 1.0)
 
@@ -205,18 +238,24 @@ def _build_for_target(spec: Spec, spec_path: str, destination: Path, t, missing:
               show_default=True, help="The robots move by the spec's discrete model (as the "
               "paper's simulations), or by the kinematics integrated finely.")
 @fault_options
+@bag_option
 @click.pass_context
 @_one_line_errors
 def simulate(ctx: click.Context, spec_path: str, out_dir: str | None, seed: int,
              seeds: int | None, headings: int | None, workers: int | None,
              scheduler: str | None, estimator: str, controller: str, plant: str,
-             outliers: float, dropouts: float, odometry_dropouts: float) -> None:
+             outliers: float, dropouts: float, odometry_dropouts: float,
+             bag_dir: str | None) -> None:
     """Run Algorithm 1 on SPEC; write results.json and plots (or, with --seeds/--headings, a
     campaign of runs)."""
     faults = _faults(outliers, dropouts, odometry_dropouts)
     if seeds is not None or headings is not None:
         if ctx.get_parameter_source("seed") is not click.core.ParameterSource.DEFAULT:
             raise click.UsageError("--seed is for one run; a campaign runs seeds 0..N-1")
+        if bag_dir is not None:
+            raise click.UsageError("--bag is for one run")
+        if scheduler:
+            require("simulate", "distributed")
         _campaign(spec_path, out_dir, seeds or 1, headings, workers, estimator, controller,
                   plant, faults, scheduler)
         return
@@ -225,15 +264,18 @@ def simulate(ctx: click.Context, spec_path: str, out_dir: str | None, seed: int,
     from .study.closed_loop import run_closed_loop
 
     spec = load_spec(spec_path)
+    bag = _check_bag("simulate", bag_dir)
     out = Path(out_dir) if out_dir else Path("results") / spec.name
     name = spec.estimator.kind if estimator == "spec" else estimator
     result, plots = run_closed_loop(spec, name, controller, seed=seed, plant=plant, out=out,
-                                    faults=faults, progress=True)
+                                    faults=faults, progress=True, bag=bag)
     click.echo(json.dumps({k: result[k] for k in ("spec", "estimator", "controller",
                                                    "solver_failures")}))
     click.echo(f"results: {out / 'results.json'}")
     for p in plots:
         click.echo(f"plot: {p}")
+    if bag is not None:
+        click.echo(f"bag: {bag}")
 
 
 def _campaign(spec_path: str, out_dir: str | None, seeds: int, headings: int | None,
@@ -268,6 +310,8 @@ def compare(spec_path: str, runs: int, workers: int, scheduler: str | None, seed
             out_dir: str | None, outliers: float, dropouts: float,
             odometry_dropouts: float) -> None:
     """Monte-Carlo study of MHE against EKF over the spec's noise cases."""
+    if scheduler:
+        require("compare", "distributed")
     from .study.compare import compare as run_compare
     from .study.tables import compare_table
 
@@ -409,27 +453,46 @@ def _silent(ctx, param, values) -> dict[str, float]:
               help="Fraction of a sample the station waits for late data before it goes on.")
 @click.option("--domain", type=click.IntRange(0, 232), default=None,
               help="DDS domain (default $ROS_DOMAIN_ID or 0).")
+@click.option("--station", type=click.Choice(["c", "python"]), default="c", show_default=True,
+              help="The station: the package's C node (<name>_node, Cyclone DDS's C library) or "
+              "the Python process (the C station through cffi).")
+@click.option("--priority", type=click.IntRange(0, 99), default=20, show_default=True,
+              help="The station's real-time priority (SCHED_FIFO, as a robot's control loop "
+              "runs; 0: normal scheduling).")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False),
               help="Results directory (default results/<spec name>_field).")
+@bag_option
 @_one_line_errors
 def field(spec_path: str, speed: float, loss: float, delay_ms: float, jitter_ms: float,
           silent: dict[str, float], seed: int, window: float, domain: int | None,
-          out_dir: str | None) -> None:
+          station: str, priority: int, out_dir: str | None, bag_dir: str | None) -> None:
     """A networked team on this machine: a process per robot, the sensor, the station, over
     DDS (ROS 2 topics); writes results.json and plots."""
+    require("field", "cyclonedds")
     from .field import FieldError, FieldOptions, run_field
     from .field.run import check_options
 
     spec = load_spec(spec_path)
     out = Path(out_dir) if out_dir else Path("results") / f"{spec.name}_field"
     options = FieldOptions(speed=speed, loss=loss, delay_ms=delay_ms, jitter_ms=jitter_ms,
-                           silent=silent, seed=seed, window=window, domain=domain)
+                           silent=silent, seed=seed, window=window, domain=domain,
+                           station=station, priority=priority)
     try:
         check_options(spec, options)
     except FieldError as err:
         raise click.UsageError(str(err)) from None
+    bag = _check_bag("field", bag_dir)
+    if station == "c":
+        from .field.node import NodeUnavailableError, build_node
+        from .runtime import build as build_package
+
+        try:   # before any process starts: a missing C library is one line
+            build_node(build_package(spec).directory, spec.name)
+        except NodeUnavailableError as err:
+            click.echo(f"mrsgen field: {err}", err=True)
+            sys.exit(2)
     try:
-        result, plots = run_field(spec_path, options, out=out, progress=True)
+        result, plots = run_field(spec_path, options, out=out, progress=True, bag=bag)
     except FieldError as err:
         click.echo(f"mrsgen field: {err}", err=True)
         sys.exit(1)
@@ -445,6 +508,8 @@ def field(spec_path: str, speed: float, loss: float, delay_ms: float, jitter_ms:
     click.echo(f"results: {out / 'results.json'}")
     for p in plots:
         click.echo(f"plot: {p}")
+    if bag is not None:
+        click.echo(f"bag: {bag}")
 
 
 if __name__ == "__main__":

@@ -77,7 +77,8 @@ def field_children(pid: int) -> dict[int, str]:
             cmd = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode()
         except OSError:
             continue
-        if int(stat.rsplit(")", 1)[1].split()[1]) == pid and "mrsgen.field" in cmd:
+        field = "mrsgen.field" in cmd or "_node --" in cmd   # the Python processes, the C node
+        if int(stat.rsplit(")", 1)[1].split()[1]) == pid and field:
             out[int(entry.name)] = cmd
     return out
 
@@ -97,8 +98,8 @@ def run(spec_path, **options):
     pids: list[int] = []
     start = field_run.Processes.start
 
-    def recorded(self, label, argv):
-        proc = start(self, label, argv)
+    def recorded(self, label, argv, **kwargs):
+        proc = start(self, label, argv, **kwargs)
         pids.append(proc.pid)
         return proc
 
@@ -215,8 +216,8 @@ def test_a_robot_killed_mid_run_stops_the_run_and_nothing_is_left(spec_path):
     start, start_clocks = field_run.Processes.start, field_run.Processes.start_clocks
     failure: list[BaseException] = []
 
-    def recorded(self, label, argv):
-        proc = start(self, label, argv)
+    def recorded(self, label, argv, **kwargs):
+        proc = start(self, label, argv, **kwargs)
         pids[label] = proc.pid
         return proc
 
@@ -267,7 +268,8 @@ def test_no_process_is_left(spec_path, tmp_path, how):
         time.sleep(0.1)
     assert not [p for p in kids if alive(p)]
     for cmd in kids.values():  # a killed command could not remove its work directory
-        config = Path(next(a for a in cmd.split() if a.endswith("config.json")))
+        config = Path(next(a for a in cmd.split() if a.endswith(("config.json",
+                                                                  "station.record"))))
         shutil.rmtree(config.parent, ignore_errors=True)
 
 

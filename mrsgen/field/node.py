@@ -92,6 +92,7 @@ def read_record(path: Path, spec) -> dict:
     result = {
         "x_est": stack("x", (M, nx)).tolist(), "P_est": stack("P", (M, nx, nx)).tolist(),
         "u": stack("u", (M, nu), stepped).tolist(), "y": stack("y", (M, ny)).tolist(),
+        "plans": stack("plan", (spec.controller.horizon + 1, M * nx), stepped).tolist(),
         "estimator_status": [s["estimator_status"] for s in samples],
         "controller_status": [s["control_status"] for s in stepped],
         "timing_s": {"feedback": times[:, 0].tolist(), "preparation": times[:, 1].tolist(),

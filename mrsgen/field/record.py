@@ -35,7 +35,10 @@ def field_log(spec, station: dict, robots: dict[str, dict]) -> Log:
     y_valid = np.asarray(station["y_valid"], dtype=bool)
     odo_valid = np.asarray(station["odometry_valid"], dtype=bool)
     names = [m.name for m in models]
-    log.inputs = {"y_valid": y_valid, "odometry_valid": odo_valid}
+    log.inputs = {"y_valid": y_valid, "odometry_valid": odo_valid,
+                  "y": np.asarray(station["y"], dtype=float)}
+    plans = np.asarray(station["plans"], dtype=float)   # (steps, N + 1, M nx)
+    log.plans = np.swapaxes(plans.reshape(plans.shape[0], plans.shape[1], len(models), -1), 1, 2)
     log.faults = {"missing_measurements": dict(zip(names, map(int, (~y_valid).sum(0)),
                                                    strict=True)),
                   "invalid_odometry": dict(zip(names, map(int, (~odo_valid[1:]).sum(0)),

@@ -362,10 +362,10 @@ def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: 
 
 
 def run_field(spec_path: str | Path, options: FieldOptions, out: Path | None = None,
-              progress: bool = False) -> tuple[dict, list[Path]]:
+              progress: bool = False, bag: Path | None = None) -> tuple[dict, list[Path]]:
     """`mrsgen field`: runs the team, writes results.json and the plots in out (if given; the
-    processes' logs go to out/logs when the run fails); returns results.json's object and the
-    plots."""
+    processes' logs go to out/logs when the run fails) and the run's rosbag2 in bag (if given:
+    study.bag); returns results.json's object and the plots."""
     result, log = run_team(spec_path, options, progress,
                            logs=None if out is None else Path(out) / "logs")
     plots: list[Path] = []
@@ -376,6 +376,10 @@ def run_field(spec_path: str | Path, options: FieldOptions, out: Path | None = N
         out.mkdir(parents=True, exist_ok=True)
         (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
         plots = plot_run(log, out)
+    if bag is not None:
+        from ..study.bag import write_bag
+
+        write_bag(log, bag)
     return result, plots
 
 

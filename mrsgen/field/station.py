@@ -183,6 +183,7 @@ def main(config_path: str) -> None:
     P_est = np.zeros((steps + 1, M, nx, nx))
     u_log = np.zeros((steps, M, layout.nu_max))
     y_log = np.zeros((steps + 1, M, layout.ny_max))
+    plans = np.zeros((steps, spec.controller.horizon + 1, M * nx))
     est_status = np.zeros((steps + 1, M), dtype=int)
     ctrl_status = np.zeros(steps, dtype=int)
     times = {n: np.zeros(steps) for n in ("feedback", "preparation", "total")}
@@ -227,6 +228,7 @@ def main(config_path: str) -> None:
                 writers[i].write(topics.twist(m.speeds, u[i][:m.nu]))
                 sent_commands[i] += 1
             u_log[k] = u
+            plans[k] = station.nmpc.states
         else:
             station.estimate(y, y_valid, u_odo, None, odometry_valid=odo_valid)
         sent[k] = clock.now()
@@ -251,7 +253,7 @@ def main(config_path: str) -> None:
     counts = [station.data_counts(i) for i in range(M)]
     child.write_result({
         "x_est": x_est.tolist(), "P_est": P_est.tolist(), "u": u_log.tolist(),
-        "y": y_log.tolist(),
+        "y": y_log.tolist(), "plans": plans.tolist(),
         "estimator_status": est_status.tolist(), "controller_status": ctrl_status.tolist(),
         "timing_s": {key: v.tolist() for key, v in times.items()},
         "started_s": started.tolist(), "sent_s": sent.tolist(), "finished_s": finished.tolist(),

@@ -20,18 +20,17 @@ from dataclasses import dataclass, field
 import cyclonedds.idl.annotations as annotate
 from cyclonedds.core import Policy, Qos
 from cyclonedds.idl import IdlStruct
-from cyclonedds.idl.types import array, float64, int32, uint32
+from cyclonedds.idl.types import array, float64, int32, sequence, uint32
+
+from ..problems import node
 
 #: the namespace of the observing robot's topics (its odometry)
-OBSERVER = "observer"
-#: the .msg text of the measurement type, for a ROS 2 package `mrsgen_msgs`
-RANGE_BEARING_MSG = """\
-# The observing robot's measurement of one observed robot (eq. 4 of the paper).
-std_msgs/Header header   # stamp: when it was measured; frame_id: "observer"
-float64 range            # m
-float64 bearing          # rad, in (-pi, pi]
-float64 elevation        # rad (aerial robots; 0 for ground robots)
-"""
+OBSERVER = node.OBSERVER
+#: the .msg texts of the types of `mrsgen_msgs` (the C node's ros2_msgs.idl has them for DDS)
+RANGE_BEARING_MSG = node.RANGE_BEARING_MSG
+STATION_DIAGNOSTICS_MSG = node.STATION_DIAGNOSTICS_MSG
+#: the station node's diagnostics topic
+DIAGNOSTICS = node.DIAGNOSTICS_TOPIC
 
 
 def _z36() -> list[float]:
@@ -128,6 +127,45 @@ class RangeBearing(IdlStruct, typename="mrsgen_msgs::msg::dds_::RangeBearing_"):
     elevation: float64 = 0.0
 
 
+@dataclass
+@annotate.final
+class PoseStamped(IdlStruct, typename="geometry_msgs::msg::dds_::PoseStamped_"):
+    header: Header = field(default_factory=Header)
+    pose: Pose = field(default_factory=Pose)
+
+
+@dataclass
+@annotate.final
+class Path(IdlStruct, typename="nav_msgs::msg::dds_::Path_"):
+    """nav_msgs/msg/Path: the station node's plans (rt/<robot>/plan)."""
+
+    header: Header = field(default_factory=Header)
+    poses: sequence[PoseStamped] = field(default_factory=list)
+
+
+@dataclass
+@annotate.final
+class StationDiagnostics(IdlStruct, typename="mrsgen_msgs::msg::dds_::StationDiagnostics_"):
+    """mrsgen_msgs/msg/StationDiagnostics (STATION_DIAGNOSTICS_MSG)."""
+
+    header: Header = field(default_factory=Header)
+    sample: uint32 = 0
+    control_status: int32 = 0
+    prepare_status: int32 = 0
+    estimator_status: sequence[int32] = field(default_factory=list)
+    lost: sequence[bool] = field(default_factory=list)
+    replans: uint32 = 0
+    control_failures: uint32 = 0
+    estimator_failures: uint32 = 0
+    capped_samples: uint32 = 0
+    deadline_misses: uint32 = 0
+    step_ms: float64 = 0.0
+    prepare_ms: float64 = 0.0
+    work_ms: float64 = 0.0
+    latency_ms: float64 = 0.0
+    wait_ms: float64 = 0.0
+
+
 # --- names
 def cmd_vel(robot: str) -> str:
     """The station's speed commands to robot (geometry_msgs/msg/Twist)."""
@@ -142,6 +180,16 @@ def odom(robot: str) -> str:
 def range_bearing(robot: str) -> str:
     """The observing robot's measurement of robot (mrsgen_msgs/msg/RangeBearing)."""
     return f"rt/{robot}/range_bearing"
+
+
+def estimate(robot: str) -> str:
+    """The station node's estimate of robot (nav_msgs/msg/Odometry, with its covariance)."""
+    return f"rt/{robot}/estimate"
+
+
+def plan(robot: str) -> str:
+    """The station node's plan of robot (nav_msgs/msg/Path)."""
+    return f"rt/{robot}/plan"
 
 
 def ground_truth(robot: str) -> str:

@@ -62,6 +62,9 @@ class Log:
     #: the sensors' noise of every sample (None with the true states): what
     #: simulate(record_noise=...) writes for the example program's --noise
     noise: Noise | None = None
+    #: the NMPC's plan of every sample after its feedback: (steps, M, N + 1, nx), stage j at
+    #: t_k + j dt (a recording's nav_msgs/Path)
+    plans: np.ndarray | None = None
 
 
 #: the station's counters since init, as Log fields (simulate and the field station record them)
@@ -122,6 +125,7 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
               "y_valid": np.ones((steps + 1, M), dtype=bool),
               "odometry_valid": np.ones((steps + 1, M), dtype=bool)}
     drawn = [] if not truth else None
+    plans = np.zeros((steps, M, spec.controller.horizon + 1, nx))
     for k in tqdm(range(steps + 1), disable=not progress, desc=spec.name, unit="step"):
         xi = np.array(xi_fn(t[k])).ravel()
         if not truth:
@@ -157,9 +161,10 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
         times["total"][k] = station.step_time + station.prepare_time
         times["estimator"][k] = [0.0 if truth else station.estimator_time(i) for i in range(M)]
         log.u[k] = u
+        plans[k] = np.swapaxes(station.nmpc.states.reshape(-1, M, nx), 0, 1)
         x = team.step(x, u, xi)
         xi_prev = xi
-    log.timing_s, log.inputs = times, inputs
+    log.timing_s, log.inputs, log.plans = times, inputs, plans
     log.estimator_status, log.controller_status = est_status, ctrl_status
     for key, value in station_counts(station).items():
         setattr(log, key, value)

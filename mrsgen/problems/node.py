@@ -24,6 +24,35 @@ OBSERVER = "observer"
 DIAGNOSTICS_TOPIC = "rt/station/diagnostics"
 #: the fraction of a sample the station waits for its data (mrsgen field --window)
 WINDOW = 0.5
+#: the .msg texts of the package `mrsgen_msgs` (ros2_msgs.idl has the same types for DDS)
+RANGE_BEARING = "mrsgen_msgs/msg/RangeBearing"
+RANGE_BEARING_MSG = """\
+# The observing robot's measurement of one observed robot (eq. 4 of the paper).
+std_msgs/Header header   # stamp: when it was measured; frame_id: "observer"
+float64 range            # m
+float64 bearing          # rad, in (-pi, pi]
+float64 elevation        # rad (aerial robots; 0 for ground robots)
+"""
+STATION_DIAGNOSTICS = "mrsgen_msgs/msg/StationDiagnostics"
+STATION_DIAGNOSTICS_MSG = """\
+# The station after each sample (the station node publishes it on rt/station/diagnostics).
+std_msgs/Header header   # stamp: the sample's t_k (team time); frame_id: "observer"
+uint32 sample            # k
+int32 control_status     # the package's status codes (<name>_status.h)
+int32 prepare_status
+int32[] estimator_status # per robot, in team order
+bool[] lost              # per robot: true while the station holds it lost
+uint32 replans           # counts since the start
+uint32 control_failures
+uint32 estimator_failures
+uint32 capped_samples
+uint32 deadline_misses   # samples not done before the next one's time
+float64 step_ms          # the C step (estimators, NMPC feedback), measured inside C
+float64 prepare_ms       # the C prepare
+float64 work_ms          # wall ms from the sample's start to its prepare's end
+float64 latency_ms       # wall ms from the start (last input, or window end) to commands sent
+float64 wait_ms          # team ms from t_k to the sample's start
+"""
 
 
 @dataclass(frozen=True)

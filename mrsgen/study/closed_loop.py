@@ -15,8 +15,10 @@ from .plots import plot_run
 
 def run_closed_loop(spec: Spec, estimator: str, controller: str, *, seed: int = 0,
                     plant: str = "model", out: Path | None = None,
-                    faults: Faults | None = None,
-                    progress: bool = False) -> tuple[dict, list[Path]]:
+                    faults: Faults | None = None, progress: bool = False,
+                    bag: Path | None = None) -> tuple[dict, list[Path]]:
+    """`mrsgen simulate`: results.json and the plots in out (if given), the run's rosbag2 in
+    bag (if given: study.bag)."""
     package = build(spec)
     log = simulate(spec, package, estimator=estimator, controller=controller, seed=seed,
                    plant=plant, faults=faults, progress=progress)
@@ -28,4 +30,8 @@ def run_closed_loop(spec: Spec, estimator: str, controller: str, *, seed: int = 
         out.mkdir(parents=True, exist_ok=True)
         (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
         plots = plot_run(log, out)
+    if bag is not None:
+        from .bag import write_bag
+
+        write_bag(log, bag)
     return result, plots
