@@ -4,6 +4,7 @@ import json
 import subprocess
 import sys
 
+import pytest
 from click.testing import CliRunner
 from conftest import write_spec
 
@@ -119,3 +120,53 @@ def test_a_failed_target_build_leaves_nothing_written(tmp_path, small_spec_data)
     assert result.output.startswith("mrsgen: make TARGET=host failed") and "\n" == \
         result.output[-1] and result.output.count("\n") == 1
     assert not out.exists() and not list(tmp_path.glob(".gen*"))
+
+
+@pytest.mark.parametrize("module, extra, args", [
+    ("cyclonedds", "field", ["field", "SPEC"]),
+    ("rosbags", "bag", ["simulate", "SPEC", "--bag", "BAG"]),
+    ("rosbags", "bag", ["field", "SPEC", "--bag", "BAG"]),
+    ("distributed", "cluster", ["compare", "SPEC", "--scheduler", "tcp://127.0.0.1:9"]),
+    ("distributed", "cluster", ["simulate", "SPEC", "--seeds", "2", "--scheduler",
+                                "tcp://127.0.0.1:9"]),
+])
+def test_a_missing_extra_is_one_line_naming_it(tmp_path, small_spec_data, monkeypatch, module,
+                                               extra, args):
+    """The import hidden (as after `pip install mrsgen` without the extra): one line, exit 2,
+    nothing written."""
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    monkeypatch.setitem(sys.modules, module, None)
+    argv = [str(spec) if a == "SPEC" else str(tmp_path / "bag") if a == "BAG" else a
+            for a in args]
+    result = CliRunner().invoke(main, [*argv, "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2, result.output
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and f"pip install 'mrsgen[{extra}]'" in lines[0], result.output
+    assert "Traceback" not in result.output
+    assert not (tmp_path / "out").exists() and not (tmp_path / "bag").exists()
+
+
+def test_field_without_cyclone_dds_c_is_one_line(tmp_path, small_spec_data, monkeypatch):
+    pytest.importorskip("cyclonedds")
+    from mrsgen.field import node
+
+    def missing(*_):
+        raise node.NodeUnavailableError("tiny_node needs Eclipse Cyclone DDS's C library and "
+                                        "idlc (apt-get install cyclonedds-dev cyclonedds-tools)")
+
+    monkeypatch.setattr(node, "build_node", missing)
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    result = CliRunner().invoke(main, ["field", str(spec), "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2, result.output
+    lines = result.output.strip().splitlines()
+    assert len(lines) == 1 and "apt-get install cyclonedds-dev" in lines[0]
+
+
+def test_a_bag_directory_that_exists_is_refused(tmp_path, small_spec_data):
+    pytest.importorskip("rosbags")
+    spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
+    (tmp_path / "bag").mkdir()
+    result = CliRunner().invoke(main, ["simulate", str(spec), "--bag", str(tmp_path / "bag"),
+                                       "--out", str(tmp_path / "out")])
+    assert result.exit_code == 2 and "exists" in result.output
+    assert not (tmp_path / "out").exists()

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from mrsgen.field.clock import TeamClock
-from mrsgen.field.link import Courier, Link, LinkFaults, link_rng
+from mrsgen.field.link import Courier, Inbound, Link, LinkFaults, link_rng
 
 
 class Sink:
@@ -92,3 +92,28 @@ def test_the_team_clock():
     assert clock.now() >= 0.2
     with pytest.raises(ValueError):
         TeamClock(start, speed=0.0)
+
+
+def test_faults_where_messages_arrive_keep_order_and_count_the_late():
+    """The commands' faults, injected as they arrive (link.Inbound): seeded loss, delays in
+    order, a delivery after its deadline counted late, nothing due before its time."""
+    faults = LinkFaults(loss=0.2, delay_s=0.08, jitter_s=0.03)
+    inbound = Inbound("A/cmd_vel", faults, link_rng(4, "A/cmd_vel"))
+    for k in range(200):
+        inbound.arrive(k, now=0.1 * k + 0.01, deadline=0.1 * (k + 1))
+    assert inbound.next_due() is not None and inbound.due(0.0) == []
+    out = inbound.due(1e9)
+    assert inbound.waiting == 0 and inbound.arrived == 200
+    assert 20 < inbound.dropped < 60 and len(out) == 200 - inbound.dropped
+    dues = [d for d, _ in out]
+    assert dues == sorted(dues) and [m for _, m in out] == sorted(m for _, m in out)
+    assert all(d >= 0.1 * m + 0.01 + 0.05 - 1e-12 for d, m in out)   # at least delay - jitter
+    late = sum(d > 0.1 * (m + 1) for d, m in out)
+    assert late == inbound.late > 0
+    again = Inbound("A/cmd_vel", faults, link_rng(4, "A/cmd_vel"))
+    for k in range(200):
+        again.arrive(k, now=0.1 * k + 0.01)
+    assert [m for _, m in again.due(1e9)] == [m for _, m in out]
+    clean = Inbound("B/cmd_vel", LinkFaults(), link_rng(0, "B/cmd_vel"))
+    clean.arrive("u", now=2.0)
+    assert clean.due(2.0) == [(2.0, "u")] and clean.dropped == clean.late == 0

@@ -138,8 +138,9 @@ def test_a_clean_run_tracks_as_simulate_does(clean, spec_path):
         assert link["sent"] >= spec.steps and link["dropped"] == 0, name
         assert link["lost"] <= 0.01 * link["sent"], name  # best effort on loopback
     assert result["lost_robots"] == {}
-    assert f["station"]["samples"] == spec.steps + 1
+    assert f["station"]["samples"] == spec.steps + 1 and f["station"]["kind"] == "c"
     assert f["station"]["deadline_misses"] <= 0.05 * spec.steps
+    assert f["station"]["command_wall_ms"]["median"] <= f["station"]["work_wall_ms"]["median"]
     assert log.x_true.shape == log.x_est.shape == (spec.steps + 1, 2, 3)
 
 
@@ -160,8 +161,12 @@ def test_loss_and_jitter_stay_collision_free_and_near_the_clean_tracking(clean, 
     assert result["lost_robots"] == {}
 
 
-def test_a_silent_robot_is_reported_lost_and_the_other_keeps_clear(spec_path):
-    result, log, pids = run(spec_path, silent={"R2": 5.0})
+@pytest.mark.parametrize("station", ["c", "python"])
+def test_a_silent_robot_is_reported_lost_and_the_other_keeps_clear(spec_path, station):
+    """The decision is the C station's with either station process (the C node, or the Python
+    process through cffi)."""
+    result, log, pids = run(spec_path, silent={"R2": 5.0}, station=station)
+    assert result["field"]["station"]["kind"] == station
     assert not any(alive(p) for p in pids)
     spec = load_spec(spec_path)
     rc = spec.controller.collision.robot_radius
@@ -169,7 +174,7 @@ def test_a_silent_robot_is_reported_lost_and_the_other_keeps_clear(spec_path):
     assert list(result["lost_robots"]) == ["R2"]
     (episode,) = result["lost_robots"]["R2"]
     timeout = result["field"]["timeout_s"]
-    assert 5.0 <= episode["lost_at_s"] <= 5.0 + timeout + 3 * spec.dt
+    assert 5.0 <= episode["lost_at_s"] <= 5.0 + timeout + 3 * spec.dt   # within 1 s
     assert episode["found_at_s"] is None
     assert episode["others_min_distance_to_last_known_m"] >= 2 * rc - 1e-3
     assert episode["others_min_distance_m"] >= 2 * rc - 1e-3

@@ -51,7 +51,6 @@ def test_the_inbox_files_by_sample_and_counts_what_is_late():
     box.put("b", 0.0, "b0 late")
     assert box.late == {"a": 0, "b": 1} and box.received == {"a": 2, "b": 2}
     assert box.take(1) == {"a": "a1", "b": "b1"}
-    assert box.heard("b") == 1 and box.heard("a") == 1 and box.newest["b"] == (1, "b1")
     assert box.ages["a"] == pytest.approx([0.01, 0.03])
     box.put("a", 0.3, "a3")
     assert box.take(2) == {"a": None, "b": None} and box.take(3)["a"] == "a3"

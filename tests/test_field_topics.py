@@ -116,3 +116,65 @@ def test_best_effort_unacknowledged_and_xcdr1():
     assert q[Policy.Reliability] == Policy.Reliability.BestEffort
     assert q[Policy.Durability] == Policy.Durability.Volatile
     assert q[Policy.DataRepresentation].use_cdrv0_representation
+
+
+def rosbags_store():
+    pytest.importorskip("rosbags")
+    from rosbags.typesys import Stores, get_types_from_msg, get_typestore
+
+    store = get_typestore(Stores.ROS2_HUMBLE)
+    store.register(get_types_from_msg(topics.RANGE_BEARING_MSG, "mrsgen_msgs/msg/RangeBearing"))
+    store.register(get_types_from_msg(topics.STATION_DIAGNOSTICS_MSG,
+                                      "mrsgen_msgs/msg/StationDiagnostics"))
+    return store
+
+
+def as_rosbags(store, msg, msgtype: str):
+    """The same message as rosbags' type, field by field (its field definitions)."""
+    import numpy as np
+
+    dtypes = {"float64": np.float64, "int32": np.int32, "bool": np.bool_}
+    fields = {}
+    for name, (node, info) in store.fielddefs[msgtype][1]:
+        value = getattr(msg, name)
+        if node.name == "NAME":
+            fields[name] = as_rosbags(store, value, info)
+        elif node.name in ("ARRAY", "SEQUENCE") and info[0][0].name == "NAME":
+            fields[name] = [as_rosbags(store, v, info[0][1]) for v in value]
+        elif node.name in ("ARRAY", "SEQUENCE"):
+            fields[name] = np.array(value, dtype=dtypes[info[0][1][0]])
+        else:
+            fields[name] = value
+    return store.types[msgtype](**fields)
+
+
+def test_every_field_topics_bytes_are_rosbags_serialisation():
+    """The DDS payloads (the wheel's XCDR1, the C node's types are the same IDL) equal ROS 2's
+    CDR as `rosbags` (an independent implementation) writes it, for every message type."""
+    store = rosbags_store()
+    pose = topics.Pose(position=topics.Point(x=1.0, y=-2.0, z=0.5),
+                       orientation=topics.Quaternion(z=math.sin(0.3), w=math.cos(0.3)))
+    cases = [
+        (topics.twist(("vx", "vy", "wz"), [0.3, -0.1, 0.2]), "geometry_msgs/msg/Twist"),
+        (topics.odometry(3.5, "R1/odom", "R1/base_link", ("vx", "wz"), [0.4, 0.1],
+                         sigmas=[0.01, 0.1], pose=(1.0, 2.0, 0.0, 0.5)),
+         "nav_msgs/msg/Odometry"),
+        (topics.RangeBearing(header=topics.header(0.1, "observer"), range=2.0, bearing=-0.5,
+                             elevation=0.25), "mrsgen_msgs/msg/RangeBearing"),
+        (topics.PoseStamped(header=topics.header(1.2, "observer"), pose=pose),
+         "geometry_msgs/msg/PoseStamped"),
+        (topics.Path(header=topics.header(1.2, "observer"),
+                     poses=[topics.PoseStamped(header=topics.header(1.2 + 0.1 * j, "observer"),
+                                               pose=pose) for j in range(3)]),
+         "nav_msgs/msg/Path"),
+        (topics.StationDiagnostics(header=topics.header(2.0, "observer"), sample=20,
+                                   control_status=0, prepare_status=0,
+                                   estimator_status=[0, 12], lost=[False, True], replans=1,
+                                   control_failures=0, estimator_failures=2, capped_samples=3,
+                                   deadline_misses=0, step_ms=0.1, prepare_ms=0.05, work_ms=0.2,
+                                   latency_ms=0.12, wait_ms=3.0),
+         "mrsgen_msgs/msg/StationDiagnostics"),
+    ]
+    for msg, msgtype in cases:
+        theirs = store.serialize_cdr(as_rosbags(store, msg, msgtype), msgtype)
+        assert msg.serialize() == bytes(theirs), msgtype

@@ -38,8 +38,6 @@ class Inbox:
         self.received = dict.fromkeys(keys, 0)
         self.late = dict.fromkeys(keys, 0)
         self.ages: dict[str, list[float]] = {key: [] for key in keys}
-        #: the newest message of each source, late or not: (its sample, the message)
-        self.newest: dict[str, tuple[int, object]] = {}
         self.taken = -1
 
     def put(self, key: str, stamp: float, value, now: float | None = None) -> None:
@@ -48,8 +46,6 @@ class Inbox:
         if now is not None:
             self.ages[key].append(now - stamp)
         k = int(round(stamp / self.dt))
-        if key not in self.newest or k > self.newest[key][0]:
-            self.newest[key] = (k, value)
         if k <= self.taken:
             self.late[key] += 1
             return
@@ -57,10 +53,6 @@ class Inbox:
 
     def has(self, key: str, k: int) -> bool:
         return k in self.filed[key]
-
-    def heard(self, key: str) -> int:
-        """The newest sample any message of key was for (-1: none yet)."""
-        return self.newest[key][0] if key in self.newest else -1
 
     def take(self, k: int) -> dict[str, object]:
         """Sample k's messages (None where one has not come); earlier ones are dropped."""
