@@ -457,8 +457,9 @@ def _silent(ctx, param, values) -> dict[str, float]:
               help="The station: the package's C node (<name>_node, Cyclone DDS's C library) or "
               "the Python process (the C station through cffi).")
 @click.option("--priority", type=click.IntRange(0, 99), default=20, show_default=True,
-              help="The station's real-time priority (SCHED_FIFO, as a robot's control loop "
-              "runs; 0: normal scheduling).")
+              help="Real-time priority (SCHED_FIFO) of the station, as a robot's control loop "
+              "runs, and of the robot and sensor processes, as the physics they stand for; "
+              "0: normal scheduling.")
 @click.option("--out", "out_dir", type=click.Path(file_okay=False),
               help="Results directory (default results/<spec name>_field).")
 @bag_option

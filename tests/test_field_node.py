@@ -6,7 +6,6 @@ through cffi on the same inputs; its record read back as the Python station's re
 
 from __future__ import annotations
 
-import copy
 import itertools
 import os
 import shutil
@@ -18,7 +17,8 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from conftest import SMALL_GROUND, write_spec
+from conftest import write_spec
+from test_runtime_station import two_ground_robots
 
 pytest.importorskip("cyclonedds")
 
@@ -32,19 +32,10 @@ STRICT = "-Wall -Wextra -pedantic -Werror"
 _domains = itertools.count(160 + os.getpid() % 40)
 
 
-def duo() -> dict:
-    data = copy.deepcopy(SMALL_GROUND)
-    data.update(name="nodeduo", duration=3.0)
-    second = copy.deepcopy(data["observed"][0])
-    second.update(name="B", initial={"x": 2.5, "y": -1.0, "phi": 3.0},
-                  reference={"x": "2 + sin(0.2*t + 2)", "y": "-0.3 + cos(0.2*t + 2)"})
-    data["observed"].append(second)
-    return data
-
-
 @pytest.fixture(scope="module")
 def node(tmp_path_factory):
-    path = write_spec(tmp_path_factory.mktemp("node") / "nodeduo.yaml", duo())
+    """test_runtime_station's two ground robots (the same package: built once)."""
+    path = write_spec(tmp_path_factory.mktemp("node") / "duo.yaml", two_ground_robots())
     spec = load_spec(path)
     package = build(spec)
     try:
@@ -58,18 +49,18 @@ def test_the_package_cmake_builds_the_node_warning_free(node, tmp_path):
     spec, package, _ = node
     build_dir = tmp_path / "strict"
     for cmd in (["cmake", "-S", package.directory, "-B", build_dir, f"-DCMAKE_C_FLAGS={STRICT}",
-                 "-DNODEDUO_BUILD_EXAMPLE=OFF"],
-                ["cmake", "--build", build_dir, "--target", "nodeduo_node", "-j2"]):
+                 "-DDUO_BUILD_EXAMPLE=OFF"],
+                ["cmake", "--build", build_dir, "--target", "duo_node", "-j2"]):
         result = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
         assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
-    assert (build_dir / "nodeduo_node").exists()
+    assert (build_dir / "duo_node").exists()
     # without Cyclone DDS: one line, the rest of the package builds
     quiet = subprocess.run(["cmake", "-S", str(package.directory), "-B", str(tmp_path / "none"),
                             "-DCMAKE_DISABLE_FIND_PACKAGE_CycloneDDS=ON"],
                            capture_output=True, text=True)
     assert quiet.returncode == 0, quiet.stderr
-    lines = [ln for ln in quiet.stdout.splitlines() if "nodeduo_node" in ln]
-    assert lines == ["-- nodeduo_node not built: no Eclipse Cyclone DDS C library and idlc "
+    lines = [ln for ln in quiet.stdout.splitlines() if "duo_node" in ln]
+    assert lines == ["-- duo_node not built: no Eclipse Cyclone DDS C library and idlc "
                      "(apt-get install cyclonedds-dev cyclonedds-tools)"]
 
 
@@ -164,8 +155,8 @@ def test_python_reads_what_the_node_publishes_and_it_is_the_stations(node, tmp_p
     domain = next(_domains)
     peer = Peer(domain, ["A", "B"])
     record = tmp_path / "record.jsonl"
-    proc = subprocess.Popen([str(binary), "--handshake", "--domain", str(domain), "--steps",
-                             str(steps), "--speed", "1", "--record", str(record)],
+    proc = subprocess.Popen([str(binary), "--ekf", "--handshake", "--domain", str(domain),
+                             "--steps", str(steps), "--speed", "1", "--record", str(record)],
                             stdin=subprocess.PIPE, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
     try:

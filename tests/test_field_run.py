@@ -5,6 +5,7 @@ returns, also when one of them is killed, on Ctrl-C and when the command itself 
 
 The machine has two shared cores: timing-dependent bounds are generous."""
 
+import importlib.util
 import itertools
 import os
 import shutil
@@ -122,7 +123,7 @@ def clean(spec_path):
     return run(spec_path)
 
 
-def test_a_clean_run_tracks_as_simulate_does(clean, spec_path):
+def test_a_clean_run_tracks_as_simulate_does(clean, spec_path, tmp_path):
     result, log, pids = clean
     assert len(pids) == 4 and not any(alive(p) for p in pids)
     spec = load_spec(spec_path)
@@ -142,6 +143,15 @@ def test_a_clean_run_tracks_as_simulate_does(clean, spec_path):
     assert f["station"]["deadline_misses"] <= 0.05 * spec.steps
     assert f["station"]["command_wall_ms"]["median"] <= f["station"]["work_wall_ms"]["median"]
     assert log.x_true.shape == log.x_est.shape == (spec.steps + 1, 2, 3)
+    if importlib.util.find_spec("rosbags") is not None:   # field --bag: the run's rosbag2
+        from rosbags.rosbag2 import Reader
+
+        from mrsgen.study.bag import write_bag
+
+        with Reader(write_bag(log, tmp_path / "bag")) as reader:
+            counts = {c.topic: c.msgcount for c in reader.connections}
+        assert counts["/R1/plan"] == counts["/R2/cmd_vel"] == spec.steps
+        assert counts["/R2/range_bearing"] == int(log.inputs["y_valid"][:, 1].sum())
 
 
 def test_loss_and_jitter_stay_collision_free_and_near_the_clean_tracking(clean, spec_path):

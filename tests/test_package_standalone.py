@@ -237,7 +237,7 @@ def test_main_c_silences_a_robot_and_its_station_reports_it_lost(package, python
     u = rows[:, 2 + 2 * M * 3:].reshape(-1, M, nu)
     assert not u[200:, 1].any() and u[199:, 0].any()
     assert figures(result.stdout)["pair"] >= 2 * spec.controller.collision.robot_radius
-    for bad in ("R9@2", "R2", "R2@-1", "R2@x"):
+    for bad in ("R9@2", "R2", "R2@-1", "R2@x", "R2@.", "R2@1e3"):
         out = subprocess.run([str(exe), "--silent", bad], env=ENV, capture_output=True,
                              text=True, timeout=60)
         assert out.returncode == 2 and "usage" in out.stderr, bad

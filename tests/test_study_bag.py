@@ -26,10 +26,8 @@ from mrsgen.study.bag import BagError, observer_poses, typestore, write_bag  # n
 
 @pytest.fixture(scope="module")
 def run(tmp_path_factory):
-    data = copy.deepcopy(SMALL_GROUND)
-    data.update(name="bagged", duration=2.0)
-    data["estimator"] = {"kind": "mhe", "horizon": 6}
-    path = write_spec(tmp_path_factory.mktemp("bag") / "bagged.yaml", data)
+    data = copy.deepcopy(SMALL_GROUND)   # the package other tests build: built once
+    path = write_spec(tmp_path_factory.mktemp("bag") / "tiny.yaml", data)
     spec = load_spec(path)
     log = simulate(spec, build(spec), estimator="mhe", seed=1, faults=Faults(dropouts=0.2))
     bag = write_bag(log, tmp_path_factory.mktemp("out") / "run")

@@ -36,6 +36,7 @@ class Child:
         self.role, self.name = role, name
         self.parent = int(self.config["parent_pid"])
         _die_with_parent(self.parent)
+        real_time(int(self.config.get("priority", 0)), f"{role} {name}".strip())
         # the protocol pipe is a copy of stdout; stdout itself becomes stderr
         self._protocol = os.fdopen(os.dup(1), "w", buffering=1)
         os.dup2(2, 1)
@@ -117,6 +118,20 @@ def _die_with_parent(parent: int) -> None:
             pass
     if os.getppid() != parent:
         os._exit(3)
+
+
+def real_time(priority: int, who: str) -> None:
+    """Every field process at the real-time priority of the run (SCHED_FIFO): the station as a
+    robot's control loop runs (the C node takes it with --priority), the robots and the sensor
+    as the physics and the sensors they stand for, which other programs on this computer do not
+    delay. Refused without the privilege: one line in the process's log, normal scheduling."""
+    if priority <= 0 or not hasattr(os, "sched_setscheduler"):
+        return
+    try:
+        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
+    except OSError as err:
+        print(f"{who}: priority {priority} not allowed here ({err}); normal scheduling",
+              file=sys.stderr)
 
 
 def wait_ns(seconds: float) -> int:

@@ -47,8 +47,9 @@ class FieldOptions:
     the station waits for its data; station: "c" (the package's <name>_node, Cyclone DDS's C
     library) or "python" (the Python station process); timeout_samples: a robot's command
     watchdog and the station's lost timeout, in samples; domain: the DDS domain (default
-    $ROS_DOMAIN_ID or 0); priority: the station's real-time priority (SCHED_FIFO, as a robot's
-    control loop runs; 0: normal scheduling; refused without the privilege)."""
+    $ROS_DOMAIN_ID or 0); priority: the processes' real-time priority (SCHED_FIFO: the station
+    as a robot's control loop runs, the robots and the sensor as the physics they stand for;
+    0: normal scheduling; refused without the privilege)."""
 
     speed: float = 1.0
     loss: float = 0.0

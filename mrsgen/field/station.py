@@ -120,21 +120,6 @@ class LostEvents:
                 self.events.append({"robot": name, "found_at_s": state["changed_at_s"]})
 
 
-def real_time(priority: int) -> None:
-    """The station's real-time priority (SCHED_FIFO), as the C node takes it (--priority):
-    refused without the privilege, it runs as it was started (one line in its log)."""
-    import os
-    import sys
-
-    if priority <= 0 or not hasattr(os, "sched_setscheduler"):
-        return
-    try:
-        os.sched_setscheduler(0, os.SCHED_FIFO, os.sched_param(priority))
-    except OSError as err:
-        print(f"station: priority {priority}: not allowed here ({err}); normal priority",
-              file=sys.stderr)
-
-
 def main(config_path: str) -> None:
     from pathlib import Path
 
@@ -146,7 +131,6 @@ def main(config_path: str) -> None:
 
     child = Child(config_path, "station")
     cfg = child.config
-    real_time(int(cfg.get("priority", 0)))
     spec = load_spec(cfg["spec_path"])
     models = team_models(spec)
     names = [m.name for m in models]
