@@ -7,6 +7,8 @@
 #       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
 #   -DFOUR_TURNING_TIMER=hosted|systick|external       the solvers' clock (four_turning_timer.h)
 #
+#   four_turning_node, the station on DDS (node/node.c), is built too when Cyclone DDS's C library is found
+#
 # A robot program links it either way:
 #   add_subdirectory(path/to/four_turning)                   or   find_package(four_turning REQUIRED)
 #   target_link_libraries(robot PRIVATE four_turning)        (four_turning::four_turning works too)
@@ -94,6 +96,23 @@ if(FOUR_TURNING_BUILD_EXAMPLE)
     set_target_properties(four_turning_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(four_turning_example PRIVATE four_turning)
+endif()
+
+# four_turning_node (node/node.c): the station as a program on DDS with ROS 2's topics, built when Eclipse
+# Cyclone DDS's C library and its IDL compiler are found (Debian: cyclonedds-dev cyclonedds-tools)
+option(FOUR_TURNING_BUILD_NODE "Build four_turning_node when Cyclone DDS is found" ${four_turning_top_level})
+if(FOUR_TURNING_BUILD_NODE AND NOT four_turning_bare_metal)
+    find_package(CycloneDDS QUIET)
+    find_program(FOUR_TURNING_IDLC idlc)
+    if(CycloneDDS_FOUND AND FOUR_TURNING_IDLC)
+        # ros2_msgs.idl compiled by idlc: the types' CDR and their XTypes information are Cyclone's own
+        idlc_generate(TARGET four_turning_msgs FILES node/ros2_msgs.idl)
+        add_executable(four_turning_node node/node.c)
+        set_target_properties(four_turning_node PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+        target_link_libraries(four_turning_node PRIVATE four_turning four_turning_msgs CycloneDDS::ddsc)
+    else()
+        message(STATUS "four_turning_node not built: no Eclipse Cyclone DDS C library and idlc (apt-get install cyclonedds-dev cyclonedds-tools)")
+    endif()
 endif()
 
 if(FOUR_TURNING_INSTALL)

@@ -7,6 +7,8 @@
 #       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
 #   -DMHE_VS_EKF_TIMER=hosted|systick|external       the solvers' clock (mhe_vs_ekf_timer.h)
 #
+#   mhe_vs_ekf_node, the station on DDS (node/node.c), is built too when Cyclone DDS's C library is found
+#
 # A robot program links it either way:
 #   add_subdirectory(path/to/mhe_vs_ekf)                   or   find_package(mhe_vs_ekf REQUIRED)
 #   target_link_libraries(robot PRIVATE mhe_vs_ekf)        (mhe_vs_ekf::mhe_vs_ekf works too)
@@ -91,6 +93,23 @@ if(MHE_VS_EKF_BUILD_EXAMPLE)
     set_target_properties(mhe_vs_ekf_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(mhe_vs_ekf_example PRIVATE mhe_vs_ekf)
+endif()
+
+# mhe_vs_ekf_node (node/node.c): the station as a program on DDS with ROS 2's topics, built when Eclipse
+# Cyclone DDS's C library and its IDL compiler are found (Debian: cyclonedds-dev cyclonedds-tools)
+option(MHE_VS_EKF_BUILD_NODE "Build mhe_vs_ekf_node when Cyclone DDS is found" ${mhe_vs_ekf_top_level})
+if(MHE_VS_EKF_BUILD_NODE AND NOT mhe_vs_ekf_bare_metal)
+    find_package(CycloneDDS QUIET)
+    find_program(MHE_VS_EKF_IDLC idlc)
+    if(CycloneDDS_FOUND AND MHE_VS_EKF_IDLC)
+        # ros2_msgs.idl compiled by idlc: the types' CDR and their XTypes information are Cyclone's own
+        idlc_generate(TARGET mhe_vs_ekf_msgs FILES node/ros2_msgs.idl)
+        add_executable(mhe_vs_ekf_node node/node.c)
+        set_target_properties(mhe_vs_ekf_node PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+        target_link_libraries(mhe_vs_ekf_node PRIVATE mhe_vs_ekf mhe_vs_ekf_msgs CycloneDDS::ddsc)
+    else()
+        message(STATUS "mhe_vs_ekf_node not built: no Eclipse Cyclone DDS C library and idlc (apt-get install cyclonedds-dev cyclonedds-tools)")
+    endif()
 endif()
 
 if(MHE_VS_EKF_INSTALL)

@@ -7,6 +7,8 @@
 #       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
 #   -DMIXED_TEAM_TIMER=hosted|systick|external       the solvers' clock (mixed_team_timer.h)
 #
+#   mixed_team_node, the station on DDS (node/node.c), is built too when Cyclone DDS's C library is found
+#
 # A robot program links it either way:
 #   add_subdirectory(path/to/mixed_team)                   or   find_package(mixed_team REQUIRED)
 #   target_link_libraries(robot PRIVATE mixed_team)        (mixed_team::mixed_team works too)
@@ -94,6 +96,23 @@ if(MIXED_TEAM_BUILD_EXAMPLE)
     set_target_properties(mixed_team_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(mixed_team_example PRIVATE mixed_team)
+endif()
+
+# mixed_team_node (node/node.c): the station as a program on DDS with ROS 2's topics, built when Eclipse
+# Cyclone DDS's C library and its IDL compiler are found (Debian: cyclonedds-dev cyclonedds-tools)
+option(MIXED_TEAM_BUILD_NODE "Build mixed_team_node when Cyclone DDS is found" ${mixed_team_top_level})
+if(MIXED_TEAM_BUILD_NODE AND NOT mixed_team_bare_metal)
+    find_package(CycloneDDS QUIET)
+    find_program(MIXED_TEAM_IDLC idlc)
+    if(CycloneDDS_FOUND AND MIXED_TEAM_IDLC)
+        # ros2_msgs.idl compiled by idlc: the types' CDR and their XTypes information are Cyclone's own
+        idlc_generate(TARGET mixed_team_msgs FILES node/ros2_msgs.idl)
+        add_executable(mixed_team_node node/node.c)
+        set_target_properties(mixed_team_node PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+        target_link_libraries(mixed_team_node PRIVATE mixed_team mixed_team_msgs CycloneDDS::ddsc)
+    else()
+        message(STATUS "mixed_team_node not built: no Eclipse Cyclone DDS C library and idlc (apt-get install cyclonedds-dev cyclonedds-tools)")
+    endif()
 endif()
 
 if(MIXED_TEAM_INSTALL)

@@ -7,6 +7,8 @@
 #       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
 #   -DPAPER_EXPERIMENT_TIMER=hosted|systick|external       the solvers' clock (paper_experiment_timer.h)
 #
+#   paper_experiment_node, the station on DDS (node/node.c), is built too when Cyclone DDS's C library is found
+#
 # A robot program links it either way:
 #   add_subdirectory(path/to/paper_experiment)                   or   find_package(paper_experiment REQUIRED)
 #   target_link_libraries(robot PRIVATE paper_experiment)        (paper_experiment::paper_experiment works too)
@@ -88,6 +90,23 @@ if(PAPER_EXPERIMENT_BUILD_EXAMPLE)
     set_target_properties(paper_experiment_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(paper_experiment_example PRIVATE paper_experiment)
+endif()
+
+# paper_experiment_node (node/node.c): the station as a program on DDS with ROS 2's topics, built when Eclipse
+# Cyclone DDS's C library and its IDL compiler are found (Debian: cyclonedds-dev cyclonedds-tools)
+option(PAPER_EXPERIMENT_BUILD_NODE "Build paper_experiment_node when Cyclone DDS is found" ${paper_experiment_top_level})
+if(PAPER_EXPERIMENT_BUILD_NODE AND NOT paper_experiment_bare_metal)
+    find_package(CycloneDDS QUIET)
+    find_program(PAPER_EXPERIMENT_IDLC idlc)
+    if(CycloneDDS_FOUND AND PAPER_EXPERIMENT_IDLC)
+        # ros2_msgs.idl compiled by idlc: the types' CDR and their XTypes information are Cyclone's own
+        idlc_generate(TARGET paper_experiment_msgs FILES node/ros2_msgs.idl)
+        add_executable(paper_experiment_node node/node.c)
+        set_target_properties(paper_experiment_node PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+        target_link_libraries(paper_experiment_node PRIVATE paper_experiment paper_experiment_msgs CycloneDDS::ddsc)
+    else()
+        message(STATUS "paper_experiment_node not built: no Eclipse Cyclone DDS C library and idlc (apt-get install cyclonedds-dev cyclonedds-tools)")
+    endif()
 endif()
 
 if(PAPER_EXPERIMENT_INSTALL)

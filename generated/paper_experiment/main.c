@@ -596,16 +596,23 @@ static int whole_number(const char *text, unsigned long long lo, unsigned long l
     return *end == '\0' && *value >= lo && *value <= hi;
 }
 
-/* --silent ROBOT@T: the robot's silence from T (finite, >= 0) on; 0 when the text is not one. */
+/* --silent ROBOT@T: the robot's silence from T s on (digits, an optional fraction: no strtod,
+ * which would bring newlib's malloc onto a board); 0 when the text is not one. */
 static int silence(const char *text, double *silent_from)
 {
-    const char *at = strchr(text, '@');
-    char *end;
-    double t;
-    int i;
+    const char *at = strchr(text, '@'), *c;
+    double t = 0.0, scale = 0.0;
+    int i, digits = 0;
     if (!at) return 0;
-    t = strtod(at + 1, &end);
-    if (end == at + 1 || *end != '\0' || !(t >= 0.0) || !(t < HUGE_VAL)) return 0;
+    for (c = at + 1; *c; ++c) {
+        if (*c == '.' && scale == 0.0) scale = 1.0;
+        else if (*c >= '0' && *c <= '9') {
+            if (scale > 0.0) t += (*c - '0') * (scale /= 10.0);
+            else t = 10.0 * t + (*c - '0');
+            ++digits;
+        } else return 0;
+    }
+    if (!digits) return 0;
     for (i = 0; i < M; ++i) {
         if (strlen(robot_name[i]) == (size_t)(at - text) && strncmp(robot_name[i], text, (size_t)(at - text)) == 0) {
             silent_from[i] = t;

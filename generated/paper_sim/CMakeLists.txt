@@ -7,6 +7,8 @@
 #       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
 #   -DPAPER_SIM_TIMER=hosted|systick|external       the solvers' clock (paper_sim_timer.h)
 #
+#   paper_sim_node, the station on DDS (node/node.c), is built too when Cyclone DDS's C library is found
+#
 # A robot program links it either way:
 #   add_subdirectory(path/to/paper_sim)                   or   find_package(paper_sim REQUIRED)
 #   target_link_libraries(robot PRIVATE paper_sim)        (paper_sim::paper_sim works too)
@@ -91,6 +93,23 @@ if(PAPER_SIM_BUILD_EXAMPLE)
     set_target_properties(paper_sim_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(paper_sim_example PRIVATE paper_sim)
+endif()
+
+# paper_sim_node (node/node.c): the station as a program on DDS with ROS 2's topics, built when Eclipse
+# Cyclone DDS's C library and its IDL compiler are found (Debian: cyclonedds-dev cyclonedds-tools)
+option(PAPER_SIM_BUILD_NODE "Build paper_sim_node when Cyclone DDS is found" ${paper_sim_top_level})
+if(PAPER_SIM_BUILD_NODE AND NOT paper_sim_bare_metal)
+    find_package(CycloneDDS QUIET)
+    find_program(PAPER_SIM_IDLC idlc)
+    if(CycloneDDS_FOUND AND PAPER_SIM_IDLC)
+        # ros2_msgs.idl compiled by idlc: the types' CDR and their XTypes information are Cyclone's own
+        idlc_generate(TARGET paper_sim_msgs FILES node/ros2_msgs.idl)
+        add_executable(paper_sim_node node/node.c)
+        set_target_properties(paper_sim_node PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+        target_link_libraries(paper_sim_node PRIVATE paper_sim paper_sim_msgs CycloneDDS::ddsc)
+    else()
+        message(STATUS "paper_sim_node not built: no Eclipse Cyclone DDS C library and idlc (apt-get install cyclonedds-dev cyclonedds-tools)")
+    endif()
 endif()
 
 if(PAPER_SIM_INSTALL)

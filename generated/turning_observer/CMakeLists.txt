@@ -7,6 +7,8 @@
 #       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
 #   -DTURNING_OBSERVER_TIMER=hosted|systick|external       the solvers' clock (turning_observer_timer.h)
 #
+#   turning_observer_node, the station on DDS (node/node.c), is built too when Cyclone DDS's C library is found
+#
 # A robot program links it either way:
 #   add_subdirectory(path/to/turning_observer)                   or   find_package(turning_observer REQUIRED)
 #   target_link_libraries(robot PRIVATE turning_observer)        (turning_observer::turning_observer works too)
@@ -97,6 +99,23 @@ if(TURNING_OBSERVER_BUILD_EXAMPLE)
     set_target_properties(turning_observer_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(turning_observer_example PRIVATE turning_observer)
+endif()
+
+# turning_observer_node (node/node.c): the station as a program on DDS with ROS 2's topics, built when Eclipse
+# Cyclone DDS's C library and its IDL compiler are found (Debian: cyclonedds-dev cyclonedds-tools)
+option(TURNING_OBSERVER_BUILD_NODE "Build turning_observer_node when Cyclone DDS is found" ${turning_observer_top_level})
+if(TURNING_OBSERVER_BUILD_NODE AND NOT turning_observer_bare_metal)
+    find_package(CycloneDDS QUIET)
+    find_program(TURNING_OBSERVER_IDLC idlc)
+    if(CycloneDDS_FOUND AND TURNING_OBSERVER_IDLC)
+        # ros2_msgs.idl compiled by idlc: the types' CDR and their XTypes information are Cyclone's own
+        idlc_generate(TARGET turning_observer_msgs FILES node/ros2_msgs.idl)
+        add_executable(turning_observer_node node/node.c)
+        set_target_properties(turning_observer_node PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+        target_link_libraries(turning_observer_node PRIVATE turning_observer turning_observer_msgs CycloneDDS::ddsc)
+    else()
+        message(STATUS "turning_observer_node not built: no Eclipse Cyclone DDS C library and idlc (apt-get install cyclonedds-dev cyclonedds-tools)")
+    endif()
 endif()
 
 if(TURNING_OBSERVER_INSTALL)

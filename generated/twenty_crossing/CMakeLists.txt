@@ -7,6 +7,8 @@
 #       aarch64-linux, cortex-m7, cortex-m4f (cmake/: Debian's cross compilers)
 #   -DTWENTY_CROSSING_TIMER=hosted|systick|external       the solvers' clock (twenty_crossing_timer.h)
 #
+#   twenty_crossing_node, the station on DDS (node/node.c), is built too when Cyclone DDS's C library is found
+#
 # A robot program links it either way:
 #   add_subdirectory(path/to/twenty_crossing)                   or   find_package(twenty_crossing REQUIRED)
 #   target_link_libraries(robot PRIVATE twenty_crossing)        (twenty_crossing::twenty_crossing works too)
@@ -142,6 +144,23 @@ if(TWENTY_CROSSING_BUILD_EXAMPLE)
     set_target_properties(twenty_crossing_example PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON
                           C_EXTENSIONS OFF)
     target_link_libraries(twenty_crossing_example PRIVATE twenty_crossing)
+endif()
+
+# twenty_crossing_node (node/node.c): the station as a program on DDS with ROS 2's topics, built when Eclipse
+# Cyclone DDS's C library and its IDL compiler are found (Debian: cyclonedds-dev cyclonedds-tools)
+option(TWENTY_CROSSING_BUILD_NODE "Build twenty_crossing_node when Cyclone DDS is found" ${twenty_crossing_top_level})
+if(TWENTY_CROSSING_BUILD_NODE AND NOT twenty_crossing_bare_metal)
+    find_package(CycloneDDS QUIET)
+    find_program(TWENTY_CROSSING_IDLC idlc)
+    if(CycloneDDS_FOUND AND TWENTY_CROSSING_IDLC)
+        # ros2_msgs.idl compiled by idlc: the types' CDR and their XTypes information are Cyclone's own
+        idlc_generate(TARGET twenty_crossing_msgs FILES node/ros2_msgs.idl)
+        add_executable(twenty_crossing_node node/node.c)
+        set_target_properties(twenty_crossing_node PROPERTIES C_STANDARD 99 C_STANDARD_REQUIRED ON C_EXTENSIONS OFF)
+        target_link_libraries(twenty_crossing_node PRIVATE twenty_crossing twenty_crossing_msgs CycloneDDS::ddsc)
+    else()
+        message(STATUS "twenty_crossing_node not built: no Eclipse Cyclone DDS C library and idlc (apt-get install cyclonedds-dev cyclonedds-tools)")
+    endif()
 endif()
 
 if(TWENTY_CROSSING_INSTALL)
