@@ -130,7 +130,7 @@ def test_generated_directory_is_up_to_date(example):
     committed = ROOT / "generated" / spec.name
     assert committed.is_dir(), "run `make regen`"
     present = {p.relative_to(committed).as_posix() for p in committed.rglob("*")
-               if p.is_file() and p.suffix in (".c", ".h", ".inc", ".txt", ".md", ".ld",
+               if p.is_file() and p.suffix in (".c", ".h", ".inc", ".txt", ".md", ".ld", ".idl",
                                                ".cmake", "")
                and not p.name.endswith((".o", ".a", "_example"))
                and p.relative_to(committed).parts[0] != "build"}
