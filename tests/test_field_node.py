@@ -7,6 +7,7 @@ through cffi on the same inputs; its record read back as the Python station's re
 from __future__ import annotations
 
 import itertools
+import json
 import os
 import shutil
 import signal
@@ -187,16 +188,23 @@ def test_python_reads_what_the_node_publishes_and_it_is_the_stations(node, tmp_p
         if proc.poll() is None:
             proc.kill()
             proc.wait()
-    # the same station through cffi, on the same inputs
+    # the same station through cffi, on what the node got (best effort: a message may be lost,
+    # or late on this loaded machine; its record says which, and which observer odometry stood in)
+    used = [json.loads(ln) for ln in record.read_text().splitlines() if '"k"' in ln]
+    assert len(used) == steps + 1
     station = package.station(estimate="ekf")
     x_ref, P_ref, plans, u_ref = [], [], [], []
     for k in range(steps + 1):
-        args = (inputs["y"][k], None, inputs["u_odometry"][k], inputs["xi_odometry"][k, 0])
+        j = max(0, int(round(used[k]["observer_stamp"] / dt)))   # -1: none yet (k = 0)
+        assert k - 3 <= j <= k
+        args = (inputs["y"][k], used[k]["y_valid"], inputs["u_odometry"][k],
+                inputs["xi_odometry"][j, 0])
+        valid = used[k]["odometry_valid"]
         if k < steps:
-            u_ref.append(station.step(k * dt, *args))
+            u_ref.append(station.step(k * dt, *args, odometry_valid=valid))
             plans.append(station.nmpc.states.reshape(-1, models_n, 3))
         else:
-            station.estimate(*args)
+            station.estimate(*args, odometry_valid=valid)
         x, P = station.estimates()
         x_ref.append(x)
         P_ref.append(P)

@@ -240,6 +240,7 @@ typedef struct {
     paper_sim_case2_station station;                  /* the station: all its memory */
     source_box box[SOURCES];
     long taken;                                   /* the last sample taken */
+    double observer_stamp;                        /* the newest observer odometry's (-1: none) */
     arrival arrivals[ARRIVALS];
     int n_arrivals, arrivals_dropped;
     /* DDS */
@@ -315,7 +316,8 @@ static void drain(node *nd, const team_clock *c)
                 t = seconds(&m->header.stamp);
                 if (src == 2 * M) {
                     for (i = 0; i < NXI; ++i) v[i] = twist_get(&m->twist.twist, observer_slot[i]);
-                    paper_sim_case2_station_observer_odometry(&nd->station, t, v);
+                    if (paper_sim_case2_station_observer_odometry(&nd->station, t, v) == PAPER_SIM_CASE2_OK && t > nd->observer_stamp)
+                        nd->observer_stamp = t;
                     file_message(nd, c, src, t, v, NXI);
                 } else {
                     const int r = src / 2;
@@ -509,6 +511,7 @@ static void record_sample(FILE *f, node *nd, long k, int stepped, const double *
     values(f, "y", nd->y, M * NY);
     flags(f, "y_valid", nd->y_valid, M);
     flags(f, "odometry_valid", valid, M);
+    fprintf(f, ",\"observer_stamp\":%.17g", nd->observer_stamp);   /* the observer odometry the step used */
     values(f, "x", nd->x, M * NX);
     values(f, "P", nd->P, M * NX * NX);
     flags(f, "estimator_status", status, M);
@@ -715,6 +718,7 @@ int main(int argc, char **argv)
         for (j = 0; j < RING; ++j) nd->box[i].sample[j] = -1;
     }
     nd->taken = -1;
+    nd->observer_stamp = -1.0;
     if (!open_dds(nd, o.domain)) {
         if (record) fclose(record);
         return 1;
