@@ -46,15 +46,18 @@ def node(tmp_path_factory):
     return spec, package, binary
 
 
-def test_the_package_cmake_builds_the_node_warning_free(node, tmp_path):
-    spec, package, _ = node
-    build_dir = tmp_path / "strict"
-    for cmd in (["cmake", "-S", package.directory, "-B", build_dir, f"-DCMAKE_C_FLAGS={STRICT}",
-                 "-DDUO_BUILD_EXAMPLE=OFF"],
-                ["cmake", "--build", build_dir, "--target", "duo_node", "-j2"]):
-        result = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
-        assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
-    assert (build_dir / "duo_node").exists()
+def test_the_node_is_strict_c99_and_cmake_skips_it_without_cyclone_dds(node, tmp_path):
+    """node.c and idlc's types compile with -std=c99 -Wall -Wextra -pedantic -Werror against
+    the library the package's CMake built (not compiled again here)."""
+    spec, package, binary = node
+    build_dir = binary.parent
+    exe = tmp_path / "duo_node"
+    cmd = ["cc", "-std=c99", *STRICT.split(), "-O1", "-I", package.directory, "-I", build_dir,
+           package.directory / "node" / "node.c", build_dir / "ros2_msgs.c",
+           build_dir / "libduo.a", "-lddsc", "-lm", "-o", exe]
+    result = subprocess.run([str(c) for c in cmd], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr[-3000:]
+    assert exe.exists()
     # without Cyclone DDS: one line, the rest of the package builds
     quiet = subprocess.run(["cmake", "-S", str(package.directory), "-B", str(tmp_path / "none"),
                             "-DCMAKE_DISABLE_FIND_PACKAGE_CycloneDDS=ON"],

@@ -48,6 +48,14 @@ class LinkFaults:
     def worst_delay_s(self) -> float:
         return self.delay_s + self.jitter_s
 
+    def draw(self, rng: np.random.Generator) -> float | None:
+        """One message's fate: None when it is lost, else its delay (team s, at least 0)."""
+        if self.loss and rng.random() < self.loss:
+            return None
+        if not self.jitter_s:
+            return self.delay_s
+        return max(0.0, self.delay_s + rng.uniform(-self.jitter_s, self.jitter_s))
+
 
 class Courier:
     """A thread that writes delayed messages at their wall-clock instants."""
@@ -112,14 +120,11 @@ class Link:
         """Offers msg to the link: False when the link loses it. deadline (team s): the
         delivery counts as late after it."""
         self.sent += 1
-        f = self.faults
-        if f.loss and self.rng.random() < f.loss:
+        delay = self.faults.draw(self.rng)
+        if delay is None:
             self.dropped += 1
             return False
         now = self.clock.now()
-        delay = f.delay_s
-        if f.jitter_s:
-            delay = max(0.0, delay + self.rng.uniform(-f.jitter_s, f.jitter_s))
         due = max(now + delay, self._last_due)
         self._last_due = due
         if deadline is not None and due > deadline:
@@ -151,13 +156,10 @@ class Inbound:
     def arrive(self, msg, now: float, deadline: float | None = None) -> None:
         """msg arrived at team time now; deadline: its delivery counts as late after it."""
         self.arrived += 1
-        f = self.faults
-        if f.loss and self.rng.random() < f.loss:
+        delay = self.faults.draw(self.rng)
+        if delay is None:
             self.dropped += 1
             return
-        delay = f.delay_s
-        if f.jitter_s:
-            delay = max(0.0, delay + self.rng.uniform(-f.jitter_s, f.jitter_s))
         due = max(now + delay, self._last_due)
         self._last_due = due
         if deadline is not None and due > deadline:
