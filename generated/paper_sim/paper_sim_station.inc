@@ -147,15 +147,6 @@ size_t STATION_FN(sizeof)(void)
     return sizeof(STATION);
 }
 
-#define READY_MAGIC 0x53544e31   /* set by init: a zeroed or garbage workspace is refused */
-
-/* The workspace went through init: PAPER_SIM_OK, PAPER_SIM_NULL_ARGUMENT, PAPER_SIM_NOT_INITIALIZED. */
-static int usable(STATION const *st)
-{
-    if (!st) return PAPER_SIM_NULL_ARGUMENT;
-    return st->core.ready == READY_MAGIC ? PAPER_SIM_OK : PAPER_SIM_NOT_INITIALIZED;
-}
-
 void STATION_FN(init)(STATION *st)
 {
     int i;
@@ -165,6 +156,7 @@ void STATION_FN(init)(STATION *st)
 #define X(index, E, member) E##_init(&st->member);
     ROBOTS(X)
 #undef X
+    lost_init(st);   /* paper_sim_station_lost.inc */
     NMPC_CALL(init)(&st->nmpc);
     st->core.estimate = DEFAULT_ESTIMATE;
     st->core.control = PAPER_SIM_CONTROL_NMPC;
@@ -197,12 +189,7 @@ int STATION_FN(set_noise)(STATION *st, int robot, const double *odometry_sigma, 
 {
     const int status = usable(st);
     if (status != PAPER_SIM_OK) return status;
-    switch (robot) {
-#define X(index, E, member) case index: return E##_set_noise(&st->member, odometry_sigma, measurement_sigma);
-    ROBOTS(X)
-#undef X
-    default: return PAPER_SIM_BAD_ARGUMENT;
-    }
+    return lost_set_noise(st, robot, odometry_sigma, measurement_sigma);   /* paper_sim_station_lost.inc */
 }
 
 /* ---- one sample */
@@ -372,6 +359,8 @@ int STATION_FN(estimate)(STATION *st, const double *y, const int *y_valid, const
     int status = usable(st);
     if (status != PAPER_SIM_OK) return status;
     if (st->core.estimate == PAPER_SIM_ESTIMATE_EXTERNAL) return PAPER_SIM_BAD_ARGUMENT;
+    lost_inputs(st, st->core.stepped ? st->core.t + DT : 0.0, y, y_valid, &u_odometry, &xi_odometry,
+                &odometry_valid);   /* paper_sim_station_lost.inc: the sample after the last step */
     status = estimate(st, y, y_valid, u_odometry, xi_odometry, odometry_valid);
     st->core.step_time = paper_sim_seconds() - t0;
     return status;
@@ -387,6 +376,7 @@ int STATION_FN(step)(STATION *st, double t, const double *y, const int *y_valid,
     if (st->core.estimate == PAPER_SIM_ESTIMATE_EXTERNAL) return PAPER_SIM_BAD_ARGUMENT;
     status = check_time(st, t);
     if (status != PAPER_SIM_OK) return status;
+    lost_inputs(st, t, y, y_valid, &u_odometry, &xi_odometry, &odometry_valid);   /* paper_sim_station_lost.inc */
     estimate(st, y, y_valid, u_odometry, xi_odometry, odometry_valid);
     return finish_step(st, t, u, t0);
 }
