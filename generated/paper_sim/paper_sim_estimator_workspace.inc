@@ -32,9 +32,11 @@ struct PAPER_SIM_WS_TYPE {
     double x_kept[PAPER_SIM_WS_NX], P_kept[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];   /* the last published */
     double feedback_time, preparation_time;   /* seconds spent in the last calls */
     /* the measurement last taken, to tell a plausible one from a jump (plausible()) */
-    double last_position[3];   /* its position (eq. 14) */
+    double last_position[3];   /* its position (eq. 14), moved since with the observer's odometry */
     double last_range;
-    double travel;             /* m: the most robot and observer moved apart since it */
+    double travel;             /* m: the most the robot moved since it (its speeds' integral) */
+    double spread2;            /* m^2: the variance the linear speeds' noise added since it */
+    double turn_spread2;       /* m^2: across the line of sight, the observer's turn noise's */
     double xi_last[PAPER_SIM_WS_NXI];   /* the observer's odometry of the last sample given */
 };
 

@@ -145,6 +145,8 @@ static void remember(ESTIMATOR *e, const double *y)
     measured_position(y, e->last_position);
     e->last_range = y[0];
     e->travel = 0.0;
+    e->spread2 = 0.0;
+    e->turn_spread2 = 0.0;
 }
 
 /* The norm of the linear speeds among the first n of v (the last one is the turn rate wz). */
@@ -156,28 +158,55 @@ static double linear_speed(const double *v, int n)
     return sqrt(s);
 }
 
-/* The most robot and observer can have moved apart over the last sample: the robot's measured
- * speed plus JUMP_SIGMAS of its odometry noise (its speed limits when its odometry is missing),
- * the observer's speed and its turn at the last range. */
-static double sample_travel(ESTIMATOR const *e, const double *u)
+/* Over one sample of the observer's odometry xi: where the last measured position of a robot
+ * standing still now appears (the observer moved by xi's speeds and turned by its wz: eq. 1-3's
+ * observer terms), and what the robot's own speeds u (NULL: missing, its limits) and the
+ * odometry's noise let it move beyond that. The noise adds up as a random walk (sigma sqrt(k)),
+ * the speeds as a sum: a robot held still with a biased sensor keeps a tight gate. */
+static void follow_motion(ESTIMATOR *e, const double *u, const double *xi, int xi_given)
 {
-    const double robot = u ? linear_speed(u, NU) + JUMP_SIGMAS * SPEED_SIGMA : ROBOT_SPEED;
-    return DT * (robot + linear_speed(e->xi_last, NXI) + fabs(e->xi_last[NXI - 1]) * e->last_range);
+    double *p = e->last_position, v[3], c, s, x, y, r;
+    int a;
+    for (a = 0; a < 3; ++a) v[a] = observer_axis[a] >= 0 ? xi[observer_axis[a]] : 0.0;
+    c = cos(DT * xi[NXI - 1]);
+    s = sin(DT * xi[NXI - 1]);
+    x = p[0] - DT * v[0];
+    y = p[1] - DT * v[1];
+    p[0] = c * x + s * y;
+    p[1] = -s * x + c * y;
+    p[2] -= DT * v[2];
+    r = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
+    e->travel += DT * (u ? linear_speed(u, NU) : ROBOT_SPEED);
+    if (!xi_given) e->travel += DT * (linear_speed(xi, NXI) + fabs(xi[NXI - 1]) * r);
+    e->spread2 += DT * DT * ((u ? SPEED_SIGMA * SPEED_SIGMA : 0.0)
+                             + OBSERVER_SPEED_SIGMA * OBSERVER_SPEED_SIGMA);
+    e->turn_spread2 += DT * DT * OBSERVER_TURN_SIGMA * OBSERVER_TURN_SIGMA * r * r;
 }
 
-/* 1 when y could follow the measurement last taken: its position no farther from that one's
- * than robot and observer moved apart since (by their odometry: sample_travel), plus
- * JUMP_SIGMAS of the two positions' noise. A run of consistent outliers (a multipath bias of
- * metres) is refused for as long as the robot could not have got there, whatever the gate
- * does: the estimate keeps to its odometry, and its covariance grows. */
+/* 1 when y could follow the measurement last taken: its position within an ellipsoid around
+ * where that one now appears (follow_motion): as far as the robot could have moved, plus
+ * JUMP_SIGMAS of the noise since and of the two measurements, along the line of sight (the
+ * ranges' noise) and across it (the angles' and the observer's turn noise: a turn moves a far
+ * robot sideways, never in range). A run of consistent outliers (a multipath bias of metres in
+ * range) is refused for as long as the robot could not have got there, whatever the gate does:
+ * the estimate keeps to its odometry, and its covariance grows. */
 static int plausible(ESTIMATOR const *e, const double *y)
 {
-    double p[3], d2 = 0.0, reach;
+    const double *q = e->last_position;
+    const double sight = sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+    double p[3], d2 = 0.0, along = 0.0, along_reach, across_reach;
     int i;
     measured_position(y, p);
-    for (i = 0; i < 3; ++i) d2 += (p[i] - e->last_position[i]) * (p[i] - e->last_position[i]);
-    reach = e->travel + JUMP_SIGMAS * (2.0 * RANGE_SIGMA + (y[0] + e->last_range) * ANGLE_SIGMA);
-    return d2 <= reach * reach;
+    for (i = 0; i < 3; ++i) {
+        d2 += (p[i] - q[i]) * (p[i] - q[i]);
+        along += sight > 0.0 ? (p[i] - q[i]) * q[i] / sight : 0.0;
+    }
+    along_reach = e->travel + JUMP_SIGMAS * sqrt(e->spread2 + 2.0 * RANGE_SIGMA * RANGE_SIGMA);
+    across_reach = e->travel + JUMP_SIGMAS * sqrt(e->spread2 + e->turn_spread2
+                                                  + (y[0] * y[0] + e->last_range * e->last_range)
+                                                    * ANGLE_SIGMA * ANGLE_SIGMA);
+    return along * along / (along_reach * along_reach)
+           + (d2 - along * along) / (across_reach * across_reach) <= 1.0;
 }
 
 /* The sample's data as the estimators take them: a measurement with a component not finite or
@@ -188,7 +217,7 @@ static void screen_inputs(ESTIMATOR *e, const double **y, const double **u, cons
     if (*u && paper_sim_case2_check_box(NU, *u, speed_box) != PAPER_SIM_CASE2_OK) *u = NULL;
     if (*xi && paper_sim_case2_check_box(NXI, *xi, speed_box + NU) != PAPER_SIM_CASE2_OK) *xi = NULL;
     if (*xi) memcpy(e->xi_last, *xi, sizeof(e->xi_last));
-    e->travel += sample_travel(e, *u);
+    follow_motion(e, *u, e->xi_last, *xi != NULL);
     if (!*y) return;
     if (paper_sim_case2_check_measurement(NY, *y, angle_row, MIN_RANGE, MAX_RANGE) != PAPER_SIM_CASE2_OK ||
         !plausible(e, *y)) {

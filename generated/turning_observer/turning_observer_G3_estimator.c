@@ -29,9 +29,12 @@
 #define RANGE_SIGMA 0.0167
 #define ANGLE_SIGMA 0.0175
 #define JUMP_SIGMAS 5.0
+#define OBSERVER_SPEED_SIGMA 0.01
+#define OBSERVER_TURN_SIGMA 0.0873
 
 static const double hypothesis_heading[HYPOTHESES] = { 0.0, 1.5707963267948966, 3.141592653589793, -1.5707963267948966 };
 static const int angle_row[NY] = { 0, 1 };
 static const double speed_box[NW] = { 6.0, 7.0, 250.0, 15.707963267948966 };
+static const int observer_axis[3] = { 0, -1, -1 };   /* x, y, z in xi; -1: none */
 
 #include "turning_observer_estimator.inc"

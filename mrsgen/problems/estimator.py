@@ -59,6 +59,9 @@ class EstimatorProblem:
     range_sigma: float
     angle_sigma: float                # the largest of the angles' sigmas
     jump_sigmas: float
+    observer_axes: tuple[int, ...]    # where the observer's vx, vy, vz are in xi (-1: none)
+    observer_speed_sigma: float       # m/s: the observer odometry's linear noise together
+    observer_turn_sigma: float        # rad/s: its turn rate's
 
     @property
     def nw(self) -> int:
@@ -94,4 +97,15 @@ def estimator_problem(spec: Spec, model: RobotModel) -> EstimatorProblem:
         speed_sigma=math.hypot(*(shared["odometry_sigma"][i] for i, n in enumerate(model.speeds)
                                  if n != "wz")),
         range_sigma=sigma[0], angle_sigma=max(sigma[1:]), jump_sigmas=JUMP_SIGMAS,
+        **observer_motion(model, shared["odometry_sigma"][model.nu:]),
     )
+
+
+def observer_motion(model: RobotModel, sigma: tuple[float, ...]) -> dict:
+    """What the jump gate needs to move a measured position with the observer's odometry."""
+    names = model.observer_speeds
+    return dict(
+        observer_axes=tuple(names.index(n) if n in names else -1 for n in ("vx", "vy", "vz")),
+        observer_speed_sigma=math.hypot(*(s for n, s in zip(names, sigma, strict=True)
+                                          if n != "wz")),
+        observer_turn_sigma=sigma[names.index("wz")])
