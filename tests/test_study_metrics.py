@@ -46,3 +46,19 @@ def test_a_robot_off_its_path_far_from_the_others_is_lost(tmp_path):
     ref_near = ref.copy()
     ref_near[:, 1] = near[:, 1]
     assert off_path_s(_log(tmp_path, near, ref_near))[0] == 0.0
+
+
+def test_a_far_start_is_an_approach_until_its_least_time(tmp_path):
+    """A starts 6 m from its path (top speed 0.6 m/s: 10 s at least): reaching it in 11 s is
+    an approach (1 s counted); staying off it 12 s past its approach is lost."""
+    n = 300
+    ref = np.zeros((n + 1, 2, 3))
+    ref[:, 0, :2] = [3.0, 0.0]
+    ref[:, 1, :2] = [-3.0, 0.0]
+    true = ref.copy()
+    true[:111, 0, 1] = np.linspace(6.0, 0.0, 111)   # on its path after 11 s
+    off = off_path_s(_log(tmp_path, true, ref))
+    assert off[0] < 2.0 and off[1] == 0.0
+    stuck = true.copy()
+    stuck[:221, 0, 1] = 6.0                          # 22 s at its start
+    assert off_path_s(_log(tmp_path, stuck, ref))[0] > LOST_S

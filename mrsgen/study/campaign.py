@@ -35,7 +35,7 @@ TRACKING_LIMIT_M = 0.12  # a run whose worst steady tracking error exceeds this 
 RUN_KEYS = ("seed", "heading", "worst_tracking_m", "min_pair_distance_m",
             "min_observer_distance_m", "solver_failures", "max_sample_ms",
             "estimator_failures", "constraint_relaxations", "capped_samples",
-            "longest_capped_run", "lost_robots", "faults")
+            "longest_capped_run", "degraded_samples", "lost_robots", "faults")
 
 
 def start_headings(count: int) -> list[float]:
@@ -66,6 +66,7 @@ def run_figures(result: dict, seed: int, heading: float | None) -> dict:
         "constraint_relaxations": int(result["constraint_relaxations"]),
         "capped_samples": int(result["capped_samples"]),
         "longest_capped_run": int(result["longest_capped_run"]),
+        "degraded_samples": int(result["degraded"]["samples"]),
         "lost_robots": sum(1 for r in result["robots"].values() if r["off_path_s"] > LOST_S),
         "faults": run_faults(result["faults"]),
     }
@@ -91,7 +92,8 @@ def _worst(values: list, pick) -> float | None:
 def summarise(runs: list[dict]) -> dict:
     """The campaign's summary of its runs: the count, how many tracked worse than 0.12 m (NaN
     counts as worse), the worst of each figure, the total failures and capped samples, the
-    longest capped run and the runs that lost a robot (off its path for more than LOST_S)."""
+    longest capped run, the samples with a robot held still (degraded) and the runs that lost
+    a robot (off its path for more than LOST_S)."""
     return {
         "runs": len(runs),
         "tracking_over_0_12": sum(1 for r in runs
@@ -106,6 +108,7 @@ def summarise(runs: list[dict]) -> dict:
         "capped_samples": sum(int(r.get("capped_samples", 0)) for r in runs),
         "longest_capped_run": max((int(r.get("longest_capped_run", 0)) for r in runs),
                                   default=0),
+        "degraded_samples": sum(int(r.get("degraded_samples", 0)) for r in runs),
         "lost_robots": sum(1 for r in runs if r.get("lost_robots", 0) > 0),
     }
 

@@ -109,12 +109,22 @@ def avoidance_spans(log: Log) -> np.ndarray:
     return spans
 
 
+def approach_samples(log: Log, r_pos: np.ndarray) -> np.ndarray:
+    """Per robot: the samples it needs at least to reach its path from its start, its first
+    distance at its top linear speed (a far start is an approach, not a robot lost)."""
+    speeds = [np.linalg.norm([max(abs(v) for v in robot.limits[n]) for n in robot.limits
+                              if not n.startswith("w")]) for robot in log.spec.observed]
+    return np.ceil(r_pos[0] / np.maximum(speeds, 1e-9) / log.spec.dt).astype(int)
+
+
 def off_path_s(log: Log) -> np.ndarray:
     """Per robot: the longest time it was more than OFF_PATH_M from its reference position
-    outside its collision-avoidance spans (s)."""
+    outside its collision-avoidance spans and after the least time its approach takes (s)."""
     pos, head = _split(log)
     r_pos, _ = errors(log.x_true, log.x_ref, pos, head)
     off = (r_pos > OFF_PATH_M) & ~avoidance_spans(log)
+    for i, k in enumerate(approach_samples(log, r_pos)):
+        off[:k, i] = False
     return np.array([longest_run(off[:, i]) for i in range(off.shape[1])]) * log.spec.dt
 
 

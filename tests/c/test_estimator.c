@@ -246,8 +246,11 @@ static const double hypothesis_heading[HYPOTHESES] = {2.9, -3.1};  /* across +-p
 #define RANGE_SIGMA 0.1
 #define ANGLE_SIGMA 0.05
 #define JUMP_SIGMAS 5.0
+#define OBSERVER_SPEED_SIGMA 0.0
+#define OBSERVER_TURN_SIGMA 0.0
 static const int angle_row[NY] = {0, 1};
 static const double speed_box[NW] = {10.0, 10.0};
+static const int observer_axis[3] = {-1, -1, -1};   /* the observer only turns */
 
 typedef struct test_estimator test_estimator;
 #define MRS_WS_TYPE test_estimator
