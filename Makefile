@@ -21,8 +21,10 @@ demo: $(STAMP)
 	$(BIN)/mrsgen simulate $(DEMO_SPEC) --out $(DEMO_OUT)
 	@echo "results: $(DEMO_OUT)/results.json and $(DEMO_OUT)/*.png; C package: generated/paper_sim/"
 
+# the tests on every core, then those that keep real time (tests/conftest.py's TIMED) alone
 test: $(STAMP) lint
-	$(BIN)/pytest -q
+	$(BIN)/pytest -q -n auto --dist loadfile -m "not timed"
+	$(BIN)/pytest -q -m timed
 
 lint: $(STAMP)
 	$(BIN)/ruff check .

@@ -9,6 +9,15 @@ import yaml
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"
+#: test files whose processes keep real time (a team over DDS, deadlines): `make test` runs
+#: them alone after the others, which run on every core
+TIMED = ("test_field_",)
+
+
+def pytest_collection_modifyitems(items):
+    for item in items:
+        if item.path.name.startswith(TIMED):
+            item.add_marker(pytest.mark.timed)
 
 SMALL_GROUND = {
     "name": "tiny",

@@ -101,7 +101,11 @@ def build(spec: Spec | str | Path, out_dir: Path | None = None,
         out_dir = cache_root() / "packages" / f"{spec.name}-{digest}"
     out_dir = Path(out_dir)
     if not _same_files(out_dir, files):
-        write_package(files, out_dir)
+        try:
+            write_package(files, out_dir)
+        except OSError:   # another process wrote the same package in the meantime
+            if not _same_files(out_dir, files):
+                raise
     return Package(spec, out_dir, build_shared(out_dir, spec.name, flags))
 
 
