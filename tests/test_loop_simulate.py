@@ -186,3 +186,24 @@ def test_a_mixed_team_closes_the_loop_collision_free_with_the_mhe():
             assert lo - 1e-9 <= log.u[:, i, j].min() and log.u[:, i, j].max() <= hi + 1e-9
         if robot.kind == "ground":
             assert np.all(log.x_true[:, i, 2] == 0.0)
+
+
+def test_a_burst_of_biased_ranges_is_refused_whole_with_a_turning_observer(tmp_path,
+                                                                           small_spec_data):
+    """A 2-5 m range bias on 20 samples in a row, the observer moving and turning: the jump
+    gate refuses every one of them (the last measured position follows the observer's
+    odometry; its turn noise only widens the gate across the line of sight), so the estimate
+    never follows the bias."""
+    from mrsgen.loop.faults import Faults
+
+    small_spec_data["duration"] = 6.0
+    small_spec_data["observer"]["speeds"] = {"vx": 0.2, "wz": 0.3}
+    small_spec_data["estimator"] = {"kind": "mhe", "horizon": 10}
+    spec = load_spec(write_spec(tmp_path / "s.yaml", small_spec_data))
+    for seed in range(3):
+        log = run(spec, seed, faults=Faults(bias_burst=20))
+        f = results(log)["faults"]
+        k = round(f["bias_burst"]["start_s"] / spec.dt)
+        assert f["gated"]["A"] >= 20, (seed, f)
+        error = np.linalg.norm(log.x_est[k:k + 21, 0, :2] - log.x_true[k:k + 21, 0, :2], axis=1)
+        assert error.max() < 0.25 < 2.0 <= abs(f["bias_burst"]["bias_m"]), (seed, error.max())
