@@ -13,6 +13,7 @@ from conftest import SMALL_GROUND, small_mixed, write_spec
 from mrsgen.codegen import generate, write_package
 from mrsgen.codegen.compiler import FAST_FLAGS, STRICT_FLAGS
 from mrsgen.loop import simulate
+from mrsgen.problems.station import still_after
 from mrsgen.runtime import build
 from mrsgen.spec import load_spec
 
@@ -97,8 +98,9 @@ def test_the_station_from_c_alone_equals_the_station_through_cffi(request, tmp_p
 
 def test_margins_follow_the_covariances(duo):
     """Row distances = the spec's + margin_sigmas * sigma along the line (never capped below
-    what the covariances need); a robot whose own part exceeds max_margin is held still
-    (DEGRADED: its plan stands, the others keep its whole margin), and released below 0.8 of it."""
+    what the covariances need); a robot whose own part exceeds max_margin for STILL_AFTER_S is
+    held still (DEGRADED: its plan stands, the others keep its whole margin), and released below
+    0.8 of it."""
     spec, package = duo
     station = package.station(estimate="external")
     col = spec.controller.collision
@@ -114,20 +116,24 @@ def test_margins_follow_the_covariances(duo):
         return [pair, *(col.robot_radius + col.observer_radius + m for m in own)]
 
     wide = np.array([np.diag([0.01, 0.04, 0.1]), np.diag([0.02, 0.01, 0.1])])   # 4 sigma > 0.3
-    station.step_with_states(0.0, x, wide)
-    station.prepare()
-    np.testing.assert_allclose(station.row_distances, expected(wide), rtol=1e-12)
+    after = still_after(spec.dt)   # samples over max_margin before held
+    assert after > 1
+    for k in range(after):
+        assert not station.held_still(0), k    # a lossy link's missing samples pass
+        station.step_with_states(k * spec.dt, x, wide)
+        station.prepare()
+        np.testing.assert_allclose(station.row_distances, expected(wide), rtol=1e-12)
     assert [station.held_still(i) for i in range(2)] == [True, True]
-    station.step_with_states(spec.dt, x, wide)
+    station.step_with_states(after * spec.dt, x, wide)
     assert station.control_status == package.status.DEGRADED
     np.testing.assert_allclose(station.nmpc.controls[:, :], 0.0)   # both plans stand still
     narrow = wide / 100.0                                             # 4 sigma < 0.24
     station.prepare()
-    station.step_with_states(2 * spec.dt, x, narrow)
+    station.step_with_states((after + 1) * spec.dt, x, narrow)
     station.prepare()
     assert [station.held_still(i) for i in range(2)] == [False, False]
     np.testing.assert_allclose(station.row_distances, expected(narrow), rtol=1e-12)
-    assert station.degraded_samples == 2 and station.still_samples(0) == 2   # samples 1 and 2
+    assert station.degraded_samples == 2 and station.still_samples(0) == 2   # the last two
     # without covariances (true states): the spec's distances stay
     plain = package.station(estimate="external")
     plain.step_with_states(0.0, x)

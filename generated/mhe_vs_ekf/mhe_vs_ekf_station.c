@@ -22,6 +22,7 @@
 #define MAX_TIME MHE_VS_EKF_NMPC_MAX_TIME   /* |t| of a step: the NMPC's */
 #define MARGIN_SIGMAS 4.0
 #define MAX_MARGIN 0.3
+#define STILL_AFTER 5
 #define MAX_ROW_MARGIN MHE_VS_EKF_NMPC_MAX_ROW_MARGIN   /* the most a row may keep */
 #define REPLAN_HEADING_JUMP 0.5
 #define DEFAULT_ESTIMATE MHE_VS_EKF_ESTIMATE_MHE

@@ -16,6 +16,7 @@
  *   HEADING DT     heading index, sample time;  MAX_TIME  the largest |t| of a step (the NMPC's)
  *   row_a[NCS], row_b[NCS] (-1: the observer), row_distance0[NCS]   the rows and their distances
  *   MARGIN_SIGMAS MAX_MARGIN REPLAN_HEADING_JUMP DEFAULT_ESTIMATE   the spec's settings
+ *   STILL_AFTER             samples in a row over max_margin before a robot is held still
  *   STARTUP_ROBOTS STARTUP_ITERATIONS   robots reducing hypotheses at once, and their iterations
  */
 #include <math.h>
@@ -177,6 +178,7 @@ int STATION_FN(set_modes)(STATION *st, int estimate, int control)
     for (i = 0; i < M && estimate != MHE_VS_EKF_ESTIMATE_EXTERNAL; ++i) estimator_set_kind(st, i, estimate);
     for (i = 0; i < M; ++i) {   /* the estimators start again: no robot is held still */
         st->core.still[i] = 0;
+        st->core.over[i] = 0;
         NMPC_CALL(set_still)(&st->nmpc, i, 0);
     }
     st->core.estimate = estimate;
@@ -451,17 +453,22 @@ static void row_distances(STATION *st, double *dist)
 #endif
 }
 
-/* A robot whose own margin exceeds max_margin is held still (its speeds' limits 0 in the
- * NMPC, so its plan and the others' rows see where it stays) until it needs less than
- * STILL_RELEASE of max_margin again: the data cannot locate it well enough to move it. */
+/* A robot whose own margin has exceeded max_margin on STILL_AFTER samples in a row (or is not
+ * finite) is held still (its speeds' limits 0 in the NMPC, so its plan and the others' rows see where it stays)
+ * until it needs less than STILL_RELEASE of max_margin again: the data cannot locate it well
+ * enough to move it. The wait lets a lossy link's single missing samples pass (10 % loss
+ * held Problem E's robots still on 19 samples without it); its rows keep the whole margin
+ * meanwhile. */
 #define STILL_RELEASE 0.8
 static void hold_uncertain(STATION *st)
 {
     int i;
     for (i = 0; i < M; ++i) {
         const double need = st->core.need[i];
-        const int still = st->core.still[i] ? !(need < STILL_RELEASE * st->core.max_margin)
-                                           : !(need <= st->core.max_margin);
+        int still;
+        st->core.over[i] = need <= st->core.max_margin ? 0 : st->core.over[i] + 1;
+        still = st->core.still[i] ? !(need < STILL_RELEASE * st->core.max_margin)
+                                  : !(need < HUGE_VAL) || st->core.over[i] >= STILL_AFTER;
         if (still != st->core.still[i]) NMPC_CALL(set_still)(&st->nmpc, i, still);
         st->core.still[i] = still;
     }

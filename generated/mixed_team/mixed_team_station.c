@@ -22,6 +22,7 @@
 #define MAX_TIME MIXED_TEAM_NMPC_MAX_TIME   /* |t| of a step: the NMPC's */
 #define MARGIN_SIGMAS 4.0
 #define MAX_MARGIN 0.3
+#define STILL_AFTER 3
 #define MAX_ROW_MARGIN MIXED_TEAM_NMPC_MAX_ROW_MARGIN   /* the most a row may keep */
 #define REPLAN_HEADING_JUMP 0.5
 #define DEFAULT_ESTIMATE MIXED_TEAM_ESTIMATE_MHE

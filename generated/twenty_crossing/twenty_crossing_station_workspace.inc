@@ -23,6 +23,7 @@ struct TWENTY_CROSSING_WS_TYPE {
     double need[TWENTY_CROSSING_WS_M];     /* each robot's own margin: margin_sigmas of its deviation along
                                 * its rows (infinite for a covariance that is not finite) */
     int still[TWENTY_CROSSING_WS_M];       /* held still: its margin is more than max_margin (degraded) */
+    int over[TWENTY_CROSSING_WS_M];        /* samples in a row its margin has been more than max_margin */
     /* settings */
     double margin_sigmas;      /* standard deviations of an estimated distance kept in addition */
     double max_margin;         /* m: a robot that needs more is held still (degraded) */

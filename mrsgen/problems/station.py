@@ -7,6 +7,7 @@ covariance margins and the heading jump that restarts the plan.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -19,6 +20,14 @@ from .nmpc import NmpcProblem
 #: samples with nothing heard from a robot before the station reports it lost: the cmd_vel
 #: watchdog of the field's robots, which then stop (a robot base's usual timeout at 10 Hz)
 LOST_AFTER = 5
+#: a robot whose own collision margin has exceeded max_margin this long is held still
+#: (degraded): a lossy link's single missing samples pass, a gap of seconds does not
+STILL_AFTER_S = 0.5
+
+
+def still_after(dt: float) -> int:
+    """The samples in a row over max_margin before a robot is held still."""
+    return max(1, math.ceil(STILL_AFTER_S / dt - 1e-9))
 
 
 def lost_speed_sigmas(robot) -> tuple[float, ...]:
@@ -64,6 +73,7 @@ class StationProblem:
     measurement_sigmas: tuple[tuple[float, ...], ...]
     lost_speed_sigmas: tuple[tuple[float, ...], ...]   # a lost robot's speeds' noise
     lost_after: int = LOST_AFTER
+    still_after: int = 1              # samples over max_margin before a robot is held still
 
 
 def station_problem(spec: Spec, models: list[RobotModel], estimators: list[EstimatorProblem],
@@ -91,6 +101,7 @@ def station_problem(spec: Spec, models: list[RobotModel], estimators: list[Estim
                               for m in models),
         measurement_sigmas=tuple(measurement_sigmas(spec.sensors, m.kind) for m in models),
         lost_speed_sigmas=tuple(lost_speed_sigmas(r) for r in spec.observed),
+        still_after=still_after(spec.dt),
     )
 
 
