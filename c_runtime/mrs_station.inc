@@ -309,7 +309,7 @@ static int plan_controls(STATION *st, double t, double *u)
         st->core.replan_pending = 1;             /* made in the prepare: off the latency */
     }
     status = NMPC_CALL(iterate)(&st->nmpc, st->core.x);   /* one QP, or iterations from the spec */
-    st->core.control_failures += status != MRS_OK && status != MRS_CAPPED;  /* capped: safe */
+    st->core.control_failures += !MRS_SUCCEEDED(status);  /* capped: safe */
     count_capped(st, status == MRS_CAPPED);
     if (MRS_SUCCEEDED(status) && count_still(st)) status = MRS_DEGRADED;
     NMPC_CALL(get)(&st->nmpc, NULL, NULL, u);   /* the plan's first controls, within the limits */

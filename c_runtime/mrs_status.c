@@ -23,3 +23,8 @@ const char *mrs_status_string(int status)
     default: return "unknown status";
     }
 }
+
+int mrs_status_succeeded(int status)
+{
+    return MRS_SUCCEEDED(status);
+}

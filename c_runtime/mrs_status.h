@@ -2,10 +2,11 @@
  *
  * Usage:
  *     int status = mrs_station_step(&station, ...);
- *     if (status != MRS_OK) fprintf(stderr, "step: %s\n", mrs_status_string(status));
+ *     if (!MRS_SUCCEEDED(status)) fprintf(stderr, "step: %s\n", mrs_status_string(status));
  *
  * Every call returns one of these (0 = MRS_OK); each header lists, beside each call, the codes
- * it can return. A call that returns anything but MRS_OK says why in the code, never in
+ * it can return. MRS_CAPPED and MRS_DEGRADED are safe answers, not failures: test a result with
+ * MRS_SUCCEEDED, not against MRS_OK. A call that does not succeed says why in the code, never in
  * garbage outputs. */
 #ifndef MRS_STATUS_H
 #define MRS_STATUS_H
@@ -44,6 +45,8 @@ enum mrs_status {
 
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *mrs_status_string(int status);
+/* MRS_SUCCEEDED(status) as a function, for bindings that cannot expand a macro. */
+int mrs_status_succeeded(int status);
 /* cffi-end */
 
 /* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */

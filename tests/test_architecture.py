@@ -124,3 +124,27 @@ def test_no_status_number_outside_the_status_header():
             if constant.search(line) or any(p.search(c) for c in clauses for p in COMPARED):
                 found.append(f"{path.relative_to(ROOT)}:{i}: {line.strip()}")
     assert not found, "\n".join(found)
+
+
+#: a comparison that accepts OK and CAPPED one by one instead of asking <NAME>_SUCCEEDED
+SUCCESS_BY_HAND = re.compile(r"(?:[!=]=|\bin\b)[^;]*(?:\b|_)OK\b[^;]*(?:\b|_)CAPPED\b|"
+                             r"(?:[!=]=|\bin\b)[^;]*(?:\b|_)CAPPED\b[^;]*(?:\b|_)OK\b")
+#: the NMPC's QP back-ends, being split into their own files (issue 21): they move with it
+SUCCESS_PENDING = {"c_runtime/mrs_nmpc.inc"}
+
+
+def test_a_safe_answer_is_asked_of_succeeded():
+    """CAPPED and DEGRADED are successes that are not OK: C asks MRS_SUCCEEDED (SUCCEEDED in the
+    fuzz targets), Python `Statuses.succeeded`; no code line lists the successes itself."""
+    roots = [ROOT / "c_runtime", ROOT / "templates", ROOT / "tests", PACKAGE]
+    found = []
+    for path in sorted(p for r in roots for p in r.rglob("*") if p.is_file()):
+        rel = path.relative_to(ROOT).as_posix()
+        if path.suffix not in {".c", ".h", ".inc", ".j2", ".py"} or rel in SUCCESS_PENDING \
+                or rel in {"c_runtime/mrs_status.h", "tests/test_architecture.py"}:
+            continue
+        for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
+            code = line.split("#")[0] if path.suffix == ".py" else line
+            if not code.lstrip().startswith(("*", "/*")) and SUCCESS_BY_HAND.search(code):
+                found.append(f"{rel}:{i}: {line.strip()}")
+    assert not found, "\n".join(found)

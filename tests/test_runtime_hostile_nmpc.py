@@ -222,7 +222,7 @@ def _tracking_loop(raw, steps, hostile_at=()):
             raw.refused(c.NOT_FINITE, "set_time", NAN)
             raw.refused(c.OUT_OF_RANGE, "set_row_distances", raw.vec(np.full(p.nc_stage, 1e150))[0])
             raw.refused(c.OUT_OF_RANGE, "feedback", raw.vec(x + 1e6)[0])
-        assert s.feedback(x) in (c.OK, c.CAPPED)
+        assert c.succeeded(s.feedback(x))
         u = s.u0
         assert np.all(np.isfinite(u))
         x = s.simulate(x, u, t)
@@ -293,8 +293,7 @@ def test_random_hostile_call_sequence(raw):
         seen.add(status)
         if status in refusals:
             assert raw.bytes() == before, (name, status)
-        elif status in (c.OK, c.CAPPED) and name in ("initialize", "feedback", "iterate",
-                                                      "solve_to"):
+        elif c.succeeded(status) and name in ("initialize", "feedback", "iterate", "solve_to"):
             raw.plan_is_sane(factor=2.0)
         t = s.time if np.isfinite(s.time) else 0.0
         keep.clear()

@@ -269,7 +269,7 @@ def test_a_bad_time_is_refused_with_nothing_changed_and_missing_data_is_held(duo
         odometry, measured = [k % 2 == 0, True], [True, k % 5 > 0]
         station.step(k * spec.dt, inputs["y"][k], measured, inputs["u_odometry"][k],
                      inputs["xi_odometry"][k], odometry_valid=odometry)
-        assert station.last_status in (codes.OK, codes.CAPPED)
+        assert codes.succeeded(station.last_status)
         station.prepare()
     assert station.estimator_failures == 0
     x, _ = station.estimates()
@@ -358,12 +358,11 @@ def test_no_nan_under_an_ok_status_when_a_hypothesis_reduction_meets_bad_data(du
     inputs["y"][keep, 0, 1] = np.nan
     inputs["y"][keep + 1, 0, 0] += 5.0
     station = package.station(estimate="mhe")
-    ok = {package.status.OK, package.status.CAPPED, package.status.DEGRADED}
     for k in range(steps):
         station.step(k * spec.dt, inputs["y"][k], None, inputs["u_odometry"][k],
                      inputs["xi_odometry"][k])
         x, P = station.estimates()
-        if station.last_status in ok:
+        if package.status.succeeded(station.last_status):
             assert np.all(np.isfinite(x)) and np.all(np.isfinite(P)), k
         station.prepare()
     assert station.data_counts(0)[0] >= 3        # the three refused as gated

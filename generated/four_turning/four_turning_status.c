@@ -23,3 +23,8 @@ const char *four_turning_status_string(int status)
     default: return "unknown status";
     }
 }
+
+int four_turning_status_succeeded(int status)
+{
+    return FOUR_TURNING_SUCCEEDED(status);
+}

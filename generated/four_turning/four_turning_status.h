@@ -2,10 +2,11 @@
  *
  * Usage:
  *     int status = four_turning_station_step(&station, ...);
- *     if (status != FOUR_TURNING_OK) fprintf(stderr, "step: %s\n", four_turning_status_string(status));
+ *     if (!FOUR_TURNING_SUCCEEDED(status)) fprintf(stderr, "step: %s\n", four_turning_status_string(status));
  *
  * Every call returns one of these (0 = FOUR_TURNING_OK); each header lists, beside each call, the codes
- * it can return. A call that returns anything but FOUR_TURNING_OK says why in the code, never in
+ * it can return. FOUR_TURNING_CAPPED and FOUR_TURNING_DEGRADED are safe answers, not failures: test a result with
+ * FOUR_TURNING_SUCCEEDED, not against FOUR_TURNING_OK. A call that does not succeed says why in the code, never in
  * garbage outputs. */
 #ifndef FOUR_TURNING_STATUS_H
 #define FOUR_TURNING_STATUS_H
@@ -44,6 +45,8 @@ enum four_turning_status {
 
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *four_turning_status_string(int status);
+/* FOUR_TURNING_SUCCEEDED(status) as a function, for bindings that cannot expand a macro. */
+int four_turning_status_succeeded(int status);
 /* cffi-end */
 
 /* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */

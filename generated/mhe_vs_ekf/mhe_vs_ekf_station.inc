@@ -309,7 +309,7 @@ static int plan_controls(STATION *st, double t, double *u)
         st->core.replan_pending = 1;             /* made in the prepare: off the latency */
     }
     status = NMPC_CALL(iterate)(&st->nmpc, st->core.x);   /* one QP, or iterations from the spec */
-    st->core.control_failures += status != MHE_VS_EKF_OK && status != MHE_VS_EKF_CAPPED;  /* capped: safe */
+    st->core.control_failures += !MHE_VS_EKF_SUCCEEDED(status);  /* capped: safe */
     count_capped(st, status == MHE_VS_EKF_CAPPED);
     if (MHE_VS_EKF_SUCCEEDED(status) && count_still(st)) status = MHE_VS_EKF_DEGRADED;
     NMPC_CALL(get)(&st->nmpc, NULL, NULL, u);   /* the plan's first controls, within the limits */

@@ -23,3 +23,8 @@ const char *mhe_vs_ekf_status_string(int status)
     default: return "unknown status";
     }
 }
+
+int mhe_vs_ekf_status_succeeded(int status)
+{
+    return MHE_VS_EKF_SUCCEEDED(status);
+}

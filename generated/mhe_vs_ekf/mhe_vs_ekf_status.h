@@ -2,10 +2,11 @@
  *
  * Usage:
  *     int status = mhe_vs_ekf_station_step(&station, ...);
- *     if (status != MHE_VS_EKF_OK) fprintf(stderr, "step: %s\n", mhe_vs_ekf_status_string(status));
+ *     if (!MHE_VS_EKF_SUCCEEDED(status)) fprintf(stderr, "step: %s\n", mhe_vs_ekf_status_string(status));
  *
  * Every call returns one of these (0 = MHE_VS_EKF_OK); each header lists, beside each call, the codes
- * it can return. A call that returns anything but MHE_VS_EKF_OK says why in the code, never in
+ * it can return. MHE_VS_EKF_CAPPED and MHE_VS_EKF_DEGRADED are safe answers, not failures: test a result with
+ * MHE_VS_EKF_SUCCEEDED, not against MHE_VS_EKF_OK. A call that does not succeed says why in the code, never in
  * garbage outputs. */
 #ifndef MHE_VS_EKF_STATUS_H
 #define MHE_VS_EKF_STATUS_H
@@ -44,6 +45,8 @@ enum mhe_vs_ekf_status {
 
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *mhe_vs_ekf_status_string(int status);
+/* MHE_VS_EKF_SUCCEEDED(status) as a function, for bindings that cannot expand a macro. */
+int mhe_vs_ekf_status_succeeded(int status);
 /* cffi-end */
 
 /* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */

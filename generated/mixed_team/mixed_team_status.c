@@ -23,3 +23,8 @@ const char *mixed_team_status_string(int status)
     default: return "unknown status";
     }
 }
+
+int mixed_team_status_succeeded(int status)
+{
+    return MIXED_TEAM_SUCCEEDED(status);
+}

@@ -2,10 +2,11 @@
  *
  * Usage:
  *     int status = mixed_team_station_step(&station, ...);
- *     if (status != MIXED_TEAM_OK) fprintf(stderr, "step: %s\n", mixed_team_status_string(status));
+ *     if (!MIXED_TEAM_SUCCEEDED(status)) fprintf(stderr, "step: %s\n", mixed_team_status_string(status));
  *
  * Every call returns one of these (0 = MIXED_TEAM_OK); each header lists, beside each call, the codes
- * it can return. A call that returns anything but MIXED_TEAM_OK says why in the code, never in
+ * it can return. MIXED_TEAM_CAPPED and MIXED_TEAM_DEGRADED are safe answers, not failures: test a result with
+ * MIXED_TEAM_SUCCEEDED, not against MIXED_TEAM_OK. A call that does not succeed says why in the code, never in
  * garbage outputs. */
 #ifndef MIXED_TEAM_STATUS_H
 #define MIXED_TEAM_STATUS_H
@@ -44,6 +45,8 @@ enum mixed_team_status {
 
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *mixed_team_status_string(int status);
+/* MIXED_TEAM_SUCCEEDED(status) as a function, for bindings that cannot expand a macro. */
+int mixed_team_status_succeeded(int status);
 /* cffi-end */
 
 /* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */

@@ -23,3 +23,8 @@ const char *paper_experiment_status_string(int status)
     default: return "unknown status";
     }
 }
+
+int paper_experiment_status_succeeded(int status)
+{
+    return PAPER_EXPERIMENT_SUCCEEDED(status);
+}

@@ -2,10 +2,11 @@
  *
  * Usage:
  *     int status = paper_experiment_station_step(&station, ...);
- *     if (status != PAPER_EXPERIMENT_OK) fprintf(stderr, "step: %s\n", paper_experiment_status_string(status));
+ *     if (!PAPER_EXPERIMENT_SUCCEEDED(status)) fprintf(stderr, "step: %s\n", paper_experiment_status_string(status));
  *
  * Every call returns one of these (0 = PAPER_EXPERIMENT_OK); each header lists, beside each call, the codes
- * it can return. A call that returns anything but PAPER_EXPERIMENT_OK says why in the code, never in
+ * it can return. PAPER_EXPERIMENT_CAPPED and PAPER_EXPERIMENT_DEGRADED are safe answers, not failures: test a result with
+ * PAPER_EXPERIMENT_SUCCEEDED, not against PAPER_EXPERIMENT_OK. A call that does not succeed says why in the code, never in
  * garbage outputs. */
 #ifndef PAPER_EXPERIMENT_STATUS_H
 #define PAPER_EXPERIMENT_STATUS_H
@@ -44,6 +45,8 @@ enum paper_experiment_status {
 
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *paper_experiment_status_string(int status);
+/* PAPER_EXPERIMENT_SUCCEEDED(status) as a function, for bindings that cannot expand a macro. */
+int paper_experiment_status_succeeded(int status);
 /* cffi-end */
 
 /* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */

@@ -309,7 +309,7 @@ static int plan_controls(STATION *st, double t, double *u)
         st->core.replan_pending = 1;             /* made in the prepare: off the latency */
     }
     status = NMPC_CALL(iterate)(&st->nmpc, st->core.x);   /* one QP, or iterations from the spec */
-    st->core.control_failures += status != PAPER_SIM_OK && status != PAPER_SIM_CAPPED;  /* capped: safe */
+    st->core.control_failures += !PAPER_SIM_SUCCEEDED(status);  /* capped: safe */
     count_capped(st, status == PAPER_SIM_CAPPED);
     if (PAPER_SIM_SUCCEEDED(status) && count_still(st)) status = PAPER_SIM_DEGRADED;
     NMPC_CALL(get)(&st->nmpc, NULL, NULL, u);   /* the plan's first controls, within the limits */

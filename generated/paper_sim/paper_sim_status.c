@@ -23,3 +23,8 @@ const char *paper_sim_status_string(int status)
     default: return "unknown status";
     }
 }
+
+int paper_sim_status_succeeded(int status)
+{
+    return PAPER_SIM_SUCCEEDED(status);
+}

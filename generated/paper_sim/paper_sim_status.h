@@ -2,10 +2,11 @@
  *
  * Usage:
  *     int status = paper_sim_station_step(&station, ...);
- *     if (status != PAPER_SIM_OK) fprintf(stderr, "step: %s\n", paper_sim_status_string(status));
+ *     if (!PAPER_SIM_SUCCEEDED(status)) fprintf(stderr, "step: %s\n", paper_sim_status_string(status));
  *
  * Every call returns one of these (0 = PAPER_SIM_OK); each header lists, beside each call, the codes
- * it can return. A call that returns anything but PAPER_SIM_OK says why in the code, never in
+ * it can return. PAPER_SIM_CAPPED and PAPER_SIM_DEGRADED are safe answers, not failures: test a result with
+ * PAPER_SIM_SUCCEEDED, not against PAPER_SIM_OK. A call that does not succeed says why in the code, never in
  * garbage outputs. */
 #ifndef PAPER_SIM_STATUS_H
 #define PAPER_SIM_STATUS_H
@@ -44,6 +45,8 @@ enum paper_sim_status {
 
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *paper_sim_status_string(int status);
+/* PAPER_SIM_SUCCEEDED(status) as a function, for bindings that cannot expand a macro. */
+int paper_sim_status_succeeded(int status);
 /* cffi-end */
 
 /* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */

@@ -309,7 +309,7 @@ static int plan_controls(STATION *st, double t, double *u)
         st->core.replan_pending = 1;             /* made in the prepare: off the latency */
     }
     status = NMPC_CALL(iterate)(&st->nmpc, st->core.x);   /* one QP, or iterations from the spec */
-    st->core.control_failures += status != TURNING_OBSERVER_OK && status != TURNING_OBSERVER_CAPPED;  /* capped: safe */
+    st->core.control_failures += !TURNING_OBSERVER_SUCCEEDED(status);  /* capped: safe */
     count_capped(st, status == TURNING_OBSERVER_CAPPED);
     if (TURNING_OBSERVER_SUCCEEDED(status) && count_still(st)) status = TURNING_OBSERVER_DEGRADED;
     NMPC_CALL(get)(&st->nmpc, NULL, NULL, u);   /* the plan's first controls, within the limits */

@@ -23,3 +23,8 @@ const char *turning_observer_status_string(int status)
     default: return "unknown status";
     }
 }
+
+int turning_observer_status_succeeded(int status)
+{
+    return TURNING_OBSERVER_SUCCEEDED(status);
+}

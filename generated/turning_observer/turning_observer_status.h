@@ -2,10 +2,11 @@
  *
  * Usage:
  *     int status = turning_observer_station_step(&station, ...);
- *     if (status != TURNING_OBSERVER_OK) fprintf(stderr, "step: %s\n", turning_observer_status_string(status));
+ *     if (!TURNING_OBSERVER_SUCCEEDED(status)) fprintf(stderr, "step: %s\n", turning_observer_status_string(status));
  *
  * Every call returns one of these (0 = TURNING_OBSERVER_OK); each header lists, beside each call, the codes
- * it can return. A call that returns anything but TURNING_OBSERVER_OK says why in the code, never in
+ * it can return. TURNING_OBSERVER_CAPPED and TURNING_OBSERVER_DEGRADED are safe answers, not failures: test a result with
+ * TURNING_OBSERVER_SUCCEEDED, not against TURNING_OBSERVER_OK. A call that does not succeed says why in the code, never in
  * garbage outputs. */
 #ifndef TURNING_OBSERVER_STATUS_H
 #define TURNING_OBSERVER_STATUS_H
@@ -44,6 +45,8 @@ enum turning_observer_status {
 
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *turning_observer_status_string(int status);
+/* TURNING_OBSERVER_SUCCEEDED(status) as a function, for bindings that cannot expand a macro. */
+int turning_observer_status_succeeded(int status);
 /* cffi-end */
 
 /* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */

@@ -23,3 +23,8 @@ const char *twenty_crossing_status_string(int status)
     default: return "unknown status";
     }
 }
+
+int twenty_crossing_status_succeeded(int status)
+{
+    return TWENTY_CROSSING_SUCCEEDED(status);
+}

@@ -2,10 +2,11 @@
  *
  * Usage:
  *     int status = twenty_crossing_station_step(&station, ...);
- *     if (status != TWENTY_CROSSING_OK) fprintf(stderr, "step: %s\n", twenty_crossing_status_string(status));
+ *     if (!TWENTY_CROSSING_SUCCEEDED(status)) fprintf(stderr, "step: %s\n", twenty_crossing_status_string(status));
  *
  * Every call returns one of these (0 = TWENTY_CROSSING_OK); each header lists, beside each call, the codes
- * it can return. A call that returns anything but TWENTY_CROSSING_OK says why in the code, never in
+ * it can return. TWENTY_CROSSING_CAPPED and TWENTY_CROSSING_DEGRADED are safe answers, not failures: test a result with
+ * TWENTY_CROSSING_SUCCEEDED, not against TWENTY_CROSSING_OK. A call that does not succeed says why in the code, never in
  * garbage outputs. */
 #ifndef TWENTY_CROSSING_STATUS_H
 #define TWENTY_CROSSING_STATUS_H
@@ -44,6 +45,8 @@ enum twenty_crossing_status {
 
 /* A short English description of a status code ("unknown status" for any other number). */
 const char *twenty_crossing_status_string(int status);
+/* TWENTY_CROSSING_SUCCEEDED(status) as a function, for bindings that cannot expand a macro. */
+int twenty_crossing_status_succeeded(int status);
 /* cffi-end */
 
 /* 1 for the statuses whose answer may be used: OK, and the safe answers CAPPED and DEGRADED. */

@@ -52,9 +52,16 @@ class Statuses(Codes):
     def __init__(self, ffi, lib, header_block: str, name: str):
         super().__init__(lib, header_block, f"{name.upper()}_")
         self._string, self._ffi = getattr(lib, f"{name}_status_string"), ffi
+        self._succeeded = getattr(lib, f"{name}_status_succeeded")
 
     def name(self, code: int) -> str:
+        """The library's short English description of a status code."""
         return self._ffi.string(self._string(int(code))).decode()
+
+    def succeeded(self, code: int) -> bool:
+        """Whether the answer of a call may be used (OK, and the safe CAPPED and DEGRADED): the
+        C macro <NAME>_SUCCEEDED, from the library, so Python and C cannot disagree."""
+        return bool(self._succeeded(int(code)))
 
 
 class Package:

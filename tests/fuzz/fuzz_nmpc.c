@@ -9,12 +9,12 @@
  *   - before init no call that needs it returns OK, before a plan (initialize, solve) no call
  *     that needs one returns OK; a NULL the header does not allow is never OK; a refused call
  *     changes nothing (the plan, its time, the working set, the last status);
- *   - a call that plans and returns OK or CAPPED (solve/solve_to also NOT_CONVERGED: the plan is
+ *   - a call that plans and succeeds (SUCCEEDED: OK, CAPPED; solve/solve_to also NOT_CONVERGED: the plan is
  *     the last iterate) leaves a finite plan, controls within the limits (u0 the plan's first),
  *     states within twice the state box of their references (the header's bound of a plan that
  *     did not blow up) and a finite cost; initialize and shift a finite plan within the limits;
  *   - after any sequence, without init: initialize at the reference state (reference_at), then
- *     20 samples of feedback (OK or CAPPED), simulate, shift, preparation (OK), finite plans. */
+ *     20 samples of feedback (SUCCEEDED), simulate, shift, preparation (OK), finite plans. */
 #include "fuzz_target.h"
 #include FUZZ_FUNCTIONS   /* the spec's limits u_min, u_max and row distances */
 
@@ -230,8 +230,8 @@ static int op_feedback(fuzz_input *in, int iterated)
                         (status == STATUS(NOT_FINITE) && px && !fuzz_all_finite(px, MNX)),
                     "feedback/iterate refused but changed the plan", status);
     check_order(status, 1, "feedback/iterate before init/initialize");
-    if (!px) check_status(status != STATUS(OK) && status != STATUS(CAPPED), "feedback(x0 NULL) returned OK", status);
-    if (status == STATUS(OK) || status == STATUS(CAPPED)) check_plan("feedback/iterate: plan", 1);
+    if (!px) check_status(!SUCCEEDED(status), "feedback(x0 NULL) returned OK", status);
+    if (SUCCEEDED(status)) check_plan("feedback/iterate: plan", 1);
     return status;
 }
 
@@ -268,7 +268,7 @@ static void op_solve(fuzz_input *in, int to)
     if (to && (max_iter < 1 || max_iter > DIM(MAX_SOLVE_ITER) || !isfinite(tol) || !(tol > 0.0)))
         check_status(refused(status), "solve_to: bad max_iter/tol accepted", status);
     if (!refused(status)) planned = 1;
-    if (status == STATUS(OK) || status == STATUS(CAPPED) || status == STATUS(NOT_CONVERGED))
+    if (SUCCEEDED(status) || status == STATUS(NOT_CONVERGED))
         check_plan("solve/solve_to: plan", 1);
 }
 
@@ -329,7 +329,7 @@ static void op_valid_samples(fuzz_input *in)
     for (k = 0; k < count; ++k) {
         if (FN(plan_state)(&ws, 0, x) != STATUS(OK)) break;
         status = FN(feedback)(&ws, x);
-        if (status == STATUS(OK) || status == STATUS(CAPPED)) check_plan("feedback (valid): plan", 1);
+        if (SUCCEEDED(status)) check_plan("feedback (valid): plan", 1);
         FN(shift)(&ws);
         FN(preparation)(&ws);
     }
@@ -397,9 +397,9 @@ static void recovery(void)
     check_status(status == STATUS(OK), "recovery: preparation", status);
     for (k = 0; k < 20; ++k) {
         status = FN(feedback)(&ws, x);
-        if (fuzz_trace_on() && (k >= 18 || (status != STATUS(OK) && status != STATUS(CAPPED))))
+        if (fuzz_trace_on() && (k >= 18 || !SUCCEEDED(status)))
             TRACE("recovery %d: feedback -> %d\n", k, status);
-        check_status(status == STATUS(OK) || status == STATUS(CAPPED), "no recovery on valid data (feedback)", status);
+        check_status(SUCCEEDED(status), "no recovery on valid data (feedback)", status);
         check_plan("recovery: plan", 1);
         FN(get)(&ws, NULL, NULL, u0);
         status = FN(simulate)(&ws, x, u0, FN(time)(&ws), xn);

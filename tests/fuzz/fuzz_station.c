@@ -2,7 +2,7 @@
  *
  * Built against one generated package (fuzz_target.h): -DSOLVER=paper_sim_station
  * -DSOLVER_UP=PAPER_SIM_STATION -DRT_UP=PAPER_SIM -include paper_sim_station.h. Asserts (abort,
- * which libFuzzer and the driver report): a step that returns OK or CAPPED never gives a
+ * which libFuzzer and the driver report): a step that succeeds (OK, CAPPED, DEGRADED) never gives a
  * non-finite or absurd command or estimate, and after any sequence the station recovers on
  * valid data (every robot steadily measured, its odometry zero) without re-initialisation. */
 #include "fuzz_target.h"
