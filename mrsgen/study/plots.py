@@ -10,6 +10,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.lines import Line2D  # noqa: E402
 
 from ..loop import Log  # noqa: E402
 from ..model import spec_layout, wrap_angle  # noqa: E402
@@ -56,11 +57,17 @@ def _shade(ax, spans: list[tuple[float, float]]) -> None:
                    else None)
 
 
+def robot_colour(i: int) -> str:
+    """Robot i's colour in every figure and on every axis (the cycle restarts per axis and
+    skips robots without a speed, so colours are fixed by robot instead)."""
+    return f"C{i % 10}"
+
+
 def plot_paths(log: Log, out: Path) -> Path:
     """Fig. 3-4: true, estimated and reference paths in the observing robot's frame."""
     fig, ax = plt.subplots(figsize=(7, 6))
     for i, r in enumerate(log.spec.observed):
-        c = f"C{i}"
+        c = robot_colour(i)
         ax.plot(log.x_ref[:, i, 0], log.x_ref[:, i, 1], "--", color=c, lw=1, label=f"{r.name} ref")
         ax.plot(log.x_true[:, i, 0], log.x_true[:, i, 1], "-", color=c, lw=1.5,
                 label=f"{r.name} true")
@@ -83,33 +90,42 @@ def plot_tracking(log: Log, out: Path) -> Path:
     for ax in axes:
         _shade(ax, spans)
     for i, r in enumerate(log.spec.observed):
-        axes[0].plot(log.t, e_pos[:, i], label=r.name)
-        axes[1].plot(log.t, e_head[:, i], label=r.name)
+        axes[0].plot(log.t, e_pos[:, i], label=r.name, color=robot_colour(i))
+        axes[1].plot(log.t, e_head[:, i], label=r.name, color=robot_colour(i))
     axes[0].set(xlabel="t (s)", ylabel="position error (m)", title="tracking error")
     axes[1].set(xlabel="t (s)", ylabel="heading error (rad)", title="heading tracking error")
     axes[0].legend()
     return _save(fig, out / "tracking_errors.png")
 
 
-def plot_controls(log: Log, out: Path) -> Path:
-    """Fig. 8-9: the controls sent, against their limits."""
+def controls_figure(log: Log):
+    """Fig. 8-9: the controls sent, one axis per speed any robot has, against their limits;
+    one legend of every robot for all axes."""
     robots = log.spec.observed
     own = [speed_names(r.kind, r.holonomic) for r in robots]
     names = [n for n in ALL_SPEEDS if any(n in o for o in own)]
     fig, axes = plt.subplots(len(names), 1, figsize=(9, 2.4 * len(names)), sharex=True)
     axes = np.atleast_1d(axes)
+    spans = avoidance_spans(log)
     for j, name in enumerate(names):
         for i, r in enumerate(robots):
             if name in own[i]:
                 axes[j].step(log.t[:-1], log.u[:, i, own[i].index(name)], where="post",
-                             label=r.name, lw=1)
+                             label=r.name, lw=1, color=robot_colour(i))
         for v in sorted({x for r in robots if name in r.limits for x in r.limits[name]}):
             axes[j].axhline(v, color="k", ls="--", lw=0.8)
         axes[j].set(ylabel=name)
-        _shade(axes[j], avoidance_spans(log))
-    axes[0].legend(fontsize=8, ncol=len(robots))
+        _shade(axes[j], spans)
+    handles = [Line2D([], [], color=robot_colour(i), lw=1, label=r.name)
+               for i, r in enumerate(robots)]
+    axes[0].legend(handles=handles, fontsize=8, ncol=len(robots))
     axes[-1].set(xlabel="t (s)")
-    return _save(fig, out / "controls.png")
+    return fig
+
+
+def plot_controls(log: Log, out: Path) -> Path:
+    """Fig. 8-9: controls.png (controls_figure)."""
+    return _save(controls_figure(log), out / "controls.png")
 
 
 def plot_distances(log: Log, out: Path) -> Path:
@@ -161,7 +177,7 @@ def plot_nees(log: Log, out: Path) -> Path:
     n = nees(log)
     fig, ax = plt.subplots(figsize=(9, 4))
     for i, r in enumerate(log.spec.observed):
-        ax.semilogy(log.t[1:], n[1:, i], lw=1, label=r.name)
+        ax.semilogy(log.t[1:], n[1:, i], lw=1, label=r.name, color=robot_colour(i))
     for dof in sorted({len(s) for s in spec_layout(log.spec).slots}):
         ax.axhline(CHI2_95[dof], color="k", ls="--", label=f"95% χ² bound ({dof} states)")
     ax.set(xlabel="t (s)", ylabel="NEES", title="normalised estimation error squared")
