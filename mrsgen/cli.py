@@ -195,8 +195,10 @@ def summary(spec: Spec) -> str:
               "Makefile: host, aarch64-linux, cortex-m7 or cortex-m4f (Debian's cross "
               "compilers; the boards are QEMU's mps2-an500 and mps2-an386). Without it: the "
               "shared library Python loads.")
+@click.option("-v", "--verbose", is_flag=True,
+              help="Also a line per written file and the shared library Python loads.")
 @_one_line_errors
-def build(spec_path: str, out_dir: str | None, target_name: str | None) -> None:
+def build(spec_path: str, out_dir: str | None, target_name: str | None, verbose: bool) -> None:
     """Write the C package of SPEC and compile it."""
     from tqdm import tqdm
 
@@ -213,7 +215,7 @@ def build(spec_path: str, out_dir: str | None, target_name: str | None) -> None:
     spec = load_spec(spec_path)
     destination = Path(out_dir) if out_dir else Path("generated") / spec.name
     if t is not None:
-        _build_for_target(spec, spec_path, destination, t, missing_tools(t))
+        _build_for_target(spec, spec_path, destination, t, missing_tools(t), verbose)
         return
     with tqdm(total=3, desc=f"build {spec.name}", unit="stage", leave=False) as bar:
         files = generate(spec, spec_path)
@@ -222,13 +224,21 @@ def build(spec_path: str, out_dir: str | None, target_name: str | None) -> None:
         bar.update()
         library = build_shared(destination, spec.name)
         bar.update()
+    if verbose:
+        _echo_written(written)
+        click.echo(f"compiled {library}")
+    click.echo(f"{spec.name}: {len(written)} files in {destination}; link: make -C "
+               f"{destination} && cc -std=c99 -I {destination} robot.c "
+               f"{destination / f'lib{spec.name}.a'} -lm (CMake: {destination / 'README.md'})")
+
+
+def _echo_written(written: list[Path]) -> None:
     for path in written:
         click.echo(f"wrote {path}")
-    click.echo(f"compiled {library}")
 
 
-def _build_for_target(spec: Spec, spec_path: str, destination: Path, t, missing: str | None
-                      ) -> None:
+def _build_for_target(spec: Spec, spec_path: str, destination: Path, t, missing: str | None,
+                      verbose: bool) -> None:
     """The package written and built for t, or (tools missing, a failed build) nothing."""
     from .codegen import generate, write_package
     from .codegen.compiler import build_target
@@ -238,11 +248,12 @@ def _build_for_target(spec: Spec, spec_path: str, destination: Path, t, missing:
         sys.exit(1)
     written = write_package(generate(spec, spec_path), destination,
                             before=lambda staging: build_target(staging, t))
-    for path in written:
-        click.echo(f"wrote {path}")
+    if verbose:
+        _echo_written(written)
     library = destination / ("" if t.name == "host" else f"build/{t.name}") / f"lib{spec.name}.a"
     example = destination / t.example(spec.name)
-    click.echo(f"built {library} and {example} for {t.name}")
+    click.echo(f"built {library} and {example} for {t.name} ({len(written)} files in "
+               f"{destination}; link: -I {destination} {library} -lm)")
     if t.name != "host":
         click.echo(f"run: {' '.join(t.run_command(str(example)))}")
 

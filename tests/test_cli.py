@@ -12,14 +12,24 @@ from mrsgen.cli import main
 
 
 def test_build_writes_and_compiles(tmp_path, small_spec_data):
+    """One line says where the package is and how to link it; -v also lists every file."""
     spec = write_spec(tmp_path / "tiny.yaml", small_spec_data)
     out = tmp_path / "gen"
     result = CliRunner().invoke(main, ["build", str(spec), "-o", str(out)])
     assert result.exit_code == 0, result.output
-    assert f"wrote {out / 'tiny_A_ekf.c'}" in result.output and "compiled" in result.output
+    files = {p for p in out.rglob("*") if p.is_file()}
+    summary = (f"tiny: {len(files)} files in {out}; link: make -C {out} && cc -std=c99 -I {out} "
+               f"robot.c {out / 'libtiny.a'} -lm (CMake: {out / 'README.md'})")
+    assert result.stdout.splitlines() == [summary]
     for name in ("Makefile", "CMakeLists.txt", "main.c", "tiny_A_ekf.h", "tiny_linalg.h",
-                 "tiny_status.h", "tiny_ekf.inc"):
+                 "tiny_status.h", "tiny_ekf.inc", "README.md"):
         assert (out / name).exists(), name
+    result = CliRunner().invoke(main, ["build", str(spec), "-o", str(out), "--verbose"])
+    assert result.exit_code == 0, result.output
+    *wrote, compiled, last = result.stdout.splitlines()
+    assert set(wrote) == {f"wrote {p}" for p in files} and len(wrote) == len(files)
+    assert compiled.startswith("compiled ") and compiled.endswith("libtiny.so")
+    assert last == summary
 
 
 def test_simulate_with_the_ekf_and_reference_speeds(tmp_path, small_spec_data):
@@ -81,7 +91,9 @@ def test_build_for_a_target_builds_the_library_and_the_example(tmp_path, small_s
     out = tmp_path / "gen"
     result = CliRunner().invoke(main, ["build", str(spec), "--target", "host", "-o", str(out)])
     assert result.exit_code == 0, result.output
-    assert f"built {out / 'libtiny.a'} and {out / 'tiny_example'} for host" in result.output
+    [line] = result.stdout.splitlines()
+    assert line.startswith(f"built {out / 'libtiny.a'} and {out / 'tiny_example'} for host (")
+    assert line.endswith(f" files in {out}; link: -I {out} {out / 'libtiny.a'} -lm)")
     run = subprocess.run([str(out / "tiny_example"), "--steps", "5"], capture_output=True,
                          text=True)
     assert run.returncode == 0 and "closed loop of 5 samples" in run.stdout, run.stdout
