@@ -90,6 +90,27 @@ def test_the_summary_is_computed_from_the_runs(two_ways):
     assert report["summary"] == summarise(report["runs"])
 
 
+def test_each_row_is_the_run_of_its_seed_and_heading(pair_spec, two_ways):
+    """A campaign's row is the figures of one closed loop of that seed from that heading, run
+    here directly (the workers run the loop a user would; only the timing differs)."""
+    from mrsgen.loop import simulate
+    from mrsgen.runtime import build
+    from mrsgen.spec import load_spec
+    from mrsgen.study.campaign import run_figures, start_state
+    from mrsgen.study.metrics import results
+
+    report, _ = two_ways[2]
+    spec = load_spec(pair_spec)
+    package = build(spec)
+    rows = []
+    for seed, heading in ((0, 0.0), (0, math.pi), (1, 0.0), (1, math.pi)):
+        log = simulate(spec, package, estimator="ekf", seed=seed, x0=start_state(spec, heading))
+        rows.append(run_figures(results(log), seed, heading))
+    strip = [{k: v for k, v in r.items() if k not in TIMING} for r in rows]
+    assert strip == [{k: v for k, v in r.items() if k not in TIMING} for r in report["runs"]]
+    assert len({r["worst_tracking_m"] for r in rows}) == 4     # the four runs differ
+
+
 def test_the_summary_sums_capped_samples_keeps_the_longest_run_and_counts_lost_runs():
     base = {"worst_tracking_m": 0.05, "min_pair_distance_m": 0.5, "min_observer_distance_m": 1.0,
             "solver_failures": 0, "max_sample_ms": 0.3}

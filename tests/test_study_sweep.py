@@ -71,7 +71,10 @@ def test_cli_sweep_writes_csv_png_and_json(tmp_path, monkeypatch):
     for p in report["points"]:
         assert p["failures"] == 0 and 0 < p["median_ms"] <= p["p99_ms"] <= p["max_ms"]
         assert p["workspace_bytes"] > 0
-    assert report["exponent_horizon"] is not None
+    # the fits: in M only from M = 3 (none here), in N over the points at M = 3 (two: exact)
+    (_, _, n4, n6) = (p["median_ms"] for p in report["points"])
+    assert report["exponent_robots"] is None
+    assert report["exponent_horizon"] == pytest.approx(math.log(n6 / n4) / math.log(6 / 4))
     with open(out / "sweep.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert list(rows[0]) == list(sweep.COLUMNS) and len(rows) == 4
