@@ -25,7 +25,7 @@ pytest.importorskip("cyclonedds")
 
 from mrsgen.cli import main  # noqa: E402
 from mrsgen.field import FieldError, FieldOptions, run_team  # noqa: E402
-from mrsgen.field import run as field_run  # noqa: E402
+from mrsgen.field.supervisor import Processes  # noqa: E402
 from mrsgen.spec import load_spec  # noqa: E402
 from mrsgen.study.closed_loop import run_closed_loop  # noqa: E402
 
@@ -97,7 +97,7 @@ def spec_path(tmp_path_factory) -> Path:
 def run(spec_path, **options):
     """A field run; returns its results, its Log and the pids of the processes it started."""
     pids: list[int] = []
-    start = field_run.Processes.start
+    start = Processes.start
 
     def recorded(self, label, argv, **kwargs):
         proc = start(self, label, argv, **kwargs)
@@ -105,7 +105,7 @@ def run(spec_path, **options):
         return proc
 
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(field_run.Processes, "start", recorded)
+        mp.setattr(Processes, "start", recorded)
         result, log = run_team(spec_path, FieldOptions(speed=SPEED, domain=next_domain(),
                                                        **options))
     return result, log, pids
@@ -228,7 +228,7 @@ def wait_for_children(proc: subprocess.Popen, n: int, timeout: float = 90.0) -> 
 def test_a_robot_killed_mid_run_stops_the_run_and_nothing_is_left(spec_path):
     pids: dict[str, int] = {}
     running = threading.Event()
-    start, start_clocks = field_run.Processes.start, field_run.Processes.start_clocks
+    start, start_clocks = Processes.start, Processes.start_clocks
     failure: list[BaseException] = []
 
     def recorded(self, label, argv, **kwargs):
@@ -247,8 +247,8 @@ def test_a_robot_killed_mid_run_stops_the_run_and_nothing_is_left(spec_path):
             failure.append(err)
 
     with pytest.MonkeyPatch.context() as mp:
-        mp.setattr(field_run.Processes, "start", recorded)
-        mp.setattr(field_run.Processes, "start_clocks", clocks)
+        mp.setattr(Processes, "start", recorded)
+        mp.setattr(Processes, "start_clocks", clocks)
         thread = threading.Thread(target=field)
         thread.start()
         assert running.wait(120)

@@ -1,10 +1,10 @@
 """The child's side of a field process: its configuration, its tie to the parent (it dies with
-it), the handshake with run.py (`ready` on its protocol pipe once its DDS endpoints have matched
-their peers, then `start <t0>` on stdin: the monotonic instant of team time 0), its DDS
-participant and endpoints, and its result file.
+it), the handshake with the supervisor (field.supervisor: `ready` on its protocol pipe once its
+DDS endpoints have matched their peers, then `start <t0>` on stdin: the monotonic instant of
+team time 0), its DDS participant and endpoints, and its result file.
 
 A child's stdout is the protocol pipe only: anything else printed (by Python or by a C library)
-goes to its stderr, which run.py keeps in a log file."""
+goes to its stderr, which the supervisor keeps in its log file (supervisor.child_file)."""
 
 from __future__ import annotations
 
@@ -23,6 +23,7 @@ from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
 
 from . import topics
+from .supervisor import child_file
 
 PR_SET_PDEATHSIG = 1
 MATCH_TIMEOUT_S = 60.0
@@ -100,8 +101,7 @@ class Child:
             os._exit(3)
 
     def write_result(self, data: dict) -> None:
-        work = Path(self.config["work_dir"])
-        path = work / f"{self.role}{'_' + self.name if self.name else ''}.json"
+        path = child_file(self.config["work_dir"], f"{self.role} {self.name}".strip(), ".json")
         tmp = path.with_suffix(".tmp")
         tmp.write_text(json.dumps(data))
         os.replace(tmp, path)

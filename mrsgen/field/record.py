@@ -7,7 +7,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..loop import COUNTS, Log
+from ..loop import COUNTS, Log, plans_by_robot
 from ..model import spec_layout, team_layout, team_models
 from ..study.metrics import results
 
@@ -38,8 +38,7 @@ def field_log(spec, station: dict, robots: dict[str, dict]) -> Log:
     names = [m.name for m in models]
     log.inputs = {"y_valid": y_valid, "odometry_valid": odo_valid,
                   "y": np.asarray(station["y"], dtype=float)}
-    plans = np.asarray(station["plans"], dtype=float)   # (steps, N + 1, M nx)
-    log.plans = np.swapaxes(plans.reshape(plans.shape[0], plans.shape[1], len(models), -1), 1, 2)
+    log.plans = plans_by_robot(station["plans"], len(models))
     log.faults = {"missing_measurements": dict(zip(names, map(int, (~y_valid).sum(0)),
                                                    strict=True)),
                   "invalid_odometry": dict(zip(names, map(int, (~odo_valid[1:]).sum(0)),

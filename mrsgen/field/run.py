@@ -1,43 +1,26 @@
 """`mrsgen field`: a networked team on this machine. It builds the spec's package, starts a
 process per observed robot, the sensor process and the station process (`python -m
-mrsgen.field ...`), starts their clocks together, waits for the end, collects what each
-recorded and writes results.json and the plots as `simulate` does.
-
-Every process it starts has ended when it returns, whatever happens: the children live in a
-process group of their own, stopped together (SIGTERM, then SIGKILL after a grace) when the run
-ends, fails (a child that exits with an error stops the run), is interrupted (Ctrl-C, SIGTERM,
-SIGHUP) or when the interpreter exits (atexit); and each child dies with its parent (Linux's
-parent-death signal, and a check of its parent in its loop), so even a SIGKILL of this process
-leaves nothing behind."""
+mrsgen.field ...`) under one supervisor (field.supervisor: every process it starts has ended
+when it returns, whatever happens), starts their clocks together, waits for the end, collects
+what each recorded and writes results.json and the plots as `simulate` does."""
 
 from __future__ import annotations
 
-import atexit
 import json
 import os
-import selectors
 import shutil
-import signal
-import subprocess
 import sys
 import tempfile
-import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 
 from ..spec import load_spec
+from .supervisor import FieldError, Processes, child_file
 
 START_MARGIN_S = 0.3     # wall s between the start message and team time 0
-READY_TIMEOUT_S = 180.0  # wall s for every process to load and find its DDS peers
 FINISH_GRACE_S = 30.0    # wall s past the run's end before it is declared stuck
-STOP_GRACE_S = 3.0       # wall s between SIGTERM and SIGKILL
-POLL_S = 0.05
 STATIONS = ("c", "python")
-
-
-class FieldError(RuntimeError):
-    """A field run could not finish (a process failed, or did not start or end in time)."""
 
 
 @dataclass(frozen=True)
@@ -91,173 +74,6 @@ def field_config(spec, spec_path: str | Path, package, options: FieldOptions,
         "sensor_end_s": steps * dt + worst + dt / 2, "robot_end_s": station_end + dt / 2,
         "work_dir": str(work_dir), "parent_pid": os.getpid(),
     }
-
-
-class Processes:
-    """The children of a run, in one process group of their own; a context manager that stops
-    them all on the way out, whatever the way."""
-
-    def __init__(self, work_dir: Path):
-        self.work_dir = Path(work_dir)
-        self.children: list[tuple[str, subprocess.Popen]] = []
-        self.pgid: int | None = None
-        self._handlers: dict[int, object] = {}
-        self._ok: dict[int, tuple[int, ...]] = {}
-
-    # --- lifetime
-    def __enter__(self) -> Processes:
-        atexit.register(self.stop)
-        if threading.current_thread() is threading.main_thread():
-            for sig in (signal.SIGTERM, signal.SIGHUP):
-                self._handlers[sig] = signal.signal(sig, _raise_exit)
-        return self
-
-    def __exit__(self, *exc) -> None:
-        self.stop()
-        atexit.unregister(self.stop)
-        for sig, handler in self._handlers.items():
-            signal.signal(sig, handler)
-        self._handlers.clear()
-
-    def start(self, label: str, argv: list[str], ok: tuple[int, ...] = (0,)) -> subprocess.Popen:
-        """Starts a child; `ok`: the exit statuses that are a good end (the C node ends with 1
-        when a solver failed: the run records it)."""
-        log = open(self.work_dir / f"{label.replace(' ', '_')}.log", "wb")  # noqa: SIM115
-        kwargs: dict = {"stdin": subprocess.PIPE, "stdout": subprocess.PIPE, "stderr": log,
-                        "close_fds": True}
-        group = 0 if self.pgid is None else self.pgid
-        if sys.version_info >= (3, 11):
-            kwargs["process_group"] = group
-        else:  # pragma: no cover (Python 3.10)
-            kwargs["preexec_fn"] = lambda: os.setpgid(0, group)
-        try:
-            proc = subprocess.Popen(argv, **kwargs)
-        finally:
-            log.close()
-        if self.pgid is None:
-            self.pgid = proc.pid
-        self.children.append((label, proc))
-        self._ok[proc.pid] = ok
-        return proc
-
-    @property
-    def pids(self) -> list[int]:
-        return [p.pid for _, p in self.children]
-
-    def stop(self) -> None:
-        """Every child ended: SIGTERM to the group, SIGKILL after STOP_GRACE_S, all reaped."""
-        if not self.children:
-            return
-        alive = [p for _, p in self.children if p.poll() is None]
-        if alive:
-            self._signal_group(signal.SIGTERM)
-            deadline = time.monotonic() + STOP_GRACE_S
-            for p in alive:
-                try:
-                    p.wait(timeout=max(0.0, deadline - time.monotonic()))
-                except subprocess.TimeoutExpired:
-                    pass
-        self._signal_group(signal.SIGKILL)  # also any grandchild left in the group
-        for _, p in self.children:
-            try:
-                p.wait(timeout=STOP_GRACE_S)
-            except subprocess.TimeoutExpired:  # pragma: no cover
-                p.kill()
-                p.wait()
-            for pipe in (p.stdin, p.stdout):
-                if pipe is not None:
-                    try:
-                        pipe.close()
-                    except OSError:
-                        pass
-
-    def _signal_group(self, sig: int) -> None:
-        if self.pgid is None:
-            return
-        try:
-            os.killpg(self.pgid, sig)
-        except (ProcessLookupError, PermissionError):
-            for _, p in self.children:
-                if p.poll() is None:
-                    p.send_signal(sig)
-
-    # --- the run
-    def _failure(self, label: str, proc: subprocess.Popen, what: str) -> FieldError:
-        tail = _last_line(self.work_dir / f"{label.replace(' ', '_')}.log")
-        return FieldError(f"the {label} process {what} (status {proc.returncode})"
-                          + (f": {tail}" if tail else "")
-                          + f"; every process was stopped (logs: {self.work_dir})")
-
-    def wait_ready(self, timeout: float = READY_TIMEOUT_S) -> None:
-        """Until every child has said `ready`."""
-        sel = selectors.DefaultSelector()
-        for label, p in self.children:
-            sel.register(p.stdout, selectors.EVENT_READ, (label, p))
-        waiting = {label for label, _ in self.children}
-        deadline = time.monotonic() + timeout
-        try:
-            while waiting:
-                left = deadline - time.monotonic()
-                if left <= 0:
-                    raise FieldError(f"processes not ready after {timeout:.0f} s: "
-                                     f"{', '.join(sorted(waiting))}; every process was stopped")
-                for key, _ in sel.select(timeout=min(left, POLL_S * 4)):
-                    label, p = key.data
-                    line = p.stdout.readline()
-                    if line.strip() == b"ready":
-                        waiting.discard(label)
-                        sel.unregister(p.stdout)
-                    elif not line:
-                        p.wait(timeout=STOP_GRACE_S)
-                        raise self._failure(label, p, "ended before it was ready")
-                for label, p in self.children:
-                    if p.poll() is not None and label in waiting:
-                        raise self._failure(label, p, "ended before it was ready")
-        finally:
-            sel.close()
-
-    def start_clocks(self, start_wall: float) -> None:
-        for label, p in self.children:
-            try:
-                p.stdin.write(f"start {start_wall!r}\n".encode())
-                p.stdin.flush()
-            except OSError as err:
-                raise self._failure(label, p, f"could not be started ({err})") from err
-
-    def wait_done(self, deadline_wall: float, tick=None) -> None:
-        """Until every child has ended well; a child that fails stops the run."""
-        while True:
-            running = 0
-            for label, p in self.children:
-                rc = p.poll()
-                if rc is None:
-                    running += 1
-                elif rc not in self._ok.get(p.pid, (0,)):
-                    raise self._failure(label, p, "failed")
-            if not running:
-                return
-            if time.monotonic() > deadline_wall:
-                raise FieldError(f"the run did not end in time; every process was stopped "
-                                 f"(logs: {self.work_dir})")
-            if tick is not None:
-                tick()
-            time.sleep(POLL_S)
-
-
-class _Terminated(SystemExit):
-    pass
-
-
-def _raise_exit(signum, _frame) -> None:
-    raise _Terminated(128 + signum)
-
-
-def _last_line(path: Path) -> str:
-    try:
-        lines = [ln for ln in path.read_text(errors="replace").splitlines() if ln.strip()]
-    except OSError:
-        return ""
-    return lines[-1].strip()[:300] if lines else ""
 
 
 def check_options(spec, options: FieldOptions) -> None:
@@ -350,7 +166,7 @@ def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: 
         finally:
             if bar is not None:
                 bar.close()
-    parts = {label: json.loads((work / f"{label.replace(' ', '_')}.json").read_text())
+    parts = {label: json.loads(child_file(work, label, ".json").read_text())
              for label in labels if node is None or label != "station"}
     if node is not None:
         from .node import read_record

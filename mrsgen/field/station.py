@@ -21,7 +21,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..loop import station_counts, still_samples
+from ..loop import StationRecord, data_counts, station_counts, still_samples
 from ..model import team_layout
 from . import topics
 
@@ -135,7 +135,7 @@ def main(config_path: str) -> None:
     models = team_models(spec)
     names = [m.name for m in models]
     layout = team_layout(models)
-    M, nx = len(models), layout.nx
+    M = len(models)
     dt, steps = float(cfg["dt"]), int(cfg["steps"])
     window = float(cfg["window_s"])
     station = Package(spec, Path(cfg["package_dir"]), Path(cfg["library"])).station()
@@ -155,15 +155,8 @@ def main(config_path: str) -> None:
     clock = TeamClock(child.ready_and_wait_start(), float(cfg["speed"]))
     sent_commands = [0] * M   # their faults are injected where they arrive (the robots)
 
-    x_est = np.zeros((steps + 1, M, nx))
-    P_est = np.zeros((steps + 1, M, nx, nx))
-    u_log = np.zeros((steps, M, layout.nu_max))
+    record = StationRecord(steps, M, layout.nx, layout.nu_max, spec.controller.horizon)
     y_log = np.zeros((steps + 1, M, layout.ny_max))
-    plans = np.zeros((steps, spec.controller.horizon + 1, M * nx))
-    est_status = np.zeros((steps + 1, M), dtype=int)
-    ctrl_status = np.zeros(steps, dtype=int)
-    times = {n: np.zeros(steps) for n in ("feedback", "preparation", "total")}
-    times["estimator"] = np.zeros((steps, M))
     started, sent, finished = (np.zeros(steps + 1) for _ in range(3))
     y_valid_log = np.zeros((steps + 1, M), dtype=bool)
     odo_valid_log = np.zeros((steps + 1, M), dtype=bool)
@@ -198,48 +191,38 @@ def main(config_path: str) -> None:
                    all(inbox.has(key, k) for key in expected))
         started[k] = clock.now()
         y, y_valid, u_odo, odo_valid = station_inputs(inbox.take(k), models)
+        u = None
         if k < steps:
             u = station.step(t_k, y, y_valid, u_odo, None, odometry_valid=odo_valid)
             for i, m in enumerate(models):
                 writers[i].write(topics.twist(m.speeds, u[i][:m.nu]))
                 sent_commands[i] += 1
-            u_log[k] = u
-            plans[k] = station.nmpc.states
         else:
             station.estimate(y, y_valid, u_odo, None, odometry_valid=odo_valid)
         sent[k] = clock.now()
-        x_est[k], P_est[k] = station.estimates()
-        events.update(station, x_est[k])
+        record.stepped(k, station, u)
+        events.update(station, record.x_est[k])
         y_log[k], y_valid_log[k] = y, y_valid
         odo_valid_log[k] = odo_valid | np.array(events.lost)   # a lost robot's row stands in
-        est_status[k] = [station.estimator_status(i) for i in range(M)]
         if k < steps:
-            station.prepare()
-            est_status[k] = [station.estimator_status(i) for i in range(M)]
-            ctrl_status[k] = station.control_status
-            times["feedback"][k] = station.control_time
-            times["preparation"][k] = station.nmpc_preparation_time
-            times["total"][k] = station.step_time + station.prepare_time
-            times["estimator"][k] = [station.estimator_time(i) for i in range(M)]
+            record.prepare(k, station)
         finished[k] = clock.now()
         if k < steps and finished[k] > t_k + dt:
             misses += 1
         child.check_parent()
     wait_until(float(cfg["station_end_s"]))
-    counts = [station.data_counts(i) for i in range(M)]
     child.write_result({
-        "x_est": x_est.tolist(), "P_est": P_est.tolist(), "u": u_log.tolist(),
-        "y": y_log.tolist(), "plans": plans.tolist(),
-        "estimator_status": est_status.tolist(), "controller_status": ctrl_status.tolist(),
-        "timing_s": {key: v.tolist() for key, v in times.items()},
+        "x_est": record.x_est.tolist(), "P_est": record.P_est.tolist(), "u": record.u.tolist(),
+        "y": y_log.tolist(), "plans": record.plans.tolist(),
+        "estimator_status": record.estimator_status.tolist(),
+        "controller_status": record.controller_status.tolist(),
+        "timing_s": {key: v.tolist() for key, v in record.timing_s.items()},
         "started_s": started.tolist(), "sent_s": sent.tolist(), "finished_s": finished.tolist(),
         "y_valid": y_valid_log.tolist(), "odometry_valid": odo_valid_log.tolist(),
         "deadline_misses": misses,
         **station_counts(station),
         "still_samples": still_samples(station, names),
-        "gated": {n: c[0] for n, c in zip(names, counts, strict=True)},
-        "held": {n: c[1] for n, c in zip(names, counts, strict=True)},
-        "reacquired": {n: c[2] for n, c in zip(names, counts, strict=True)},
+        **data_counts(station, names),
         "lost_events": events.events,
         "links": {**{f"{n}/cmd_vel": {"sent": c} for n, c in zip(names, sent_commands,
                                                                    strict=True)},

@@ -4,18 +4,18 @@ station (estimators, NMPC and their policy) through cffi."""
 from .noise import Noise, draw_noise, read_noise, record_noise, write_noise
 from .plant import PLANTS, TeamPlant, plant_step_function
 from .sensors import TeamSensors
-from .simulate import (
-    CONTROLLERS,
+from .simulate import CONTROLLERS, ESTIMATORS, Log, simulate
+from .station_record import (
     COUNTS,
-    ESTIMATORS,
-    Log,
-    simulate,
+    StationRecord,
+    data_counts,
+    plans_by_robot,
     station_counts,
     still_samples,
 )
 from .trajectories import Trajectory, open_loop, team_inputs
 
-__all__ = ["CONTROLLERS", "COUNTS", "ESTIMATORS", "PLANTS", "Log", "Noise", "TeamPlant",
-           "TeamSensors", "Trajectory", "draw_noise", "open_loop", "plant_step_function",
-           "read_noise", "record_noise", "simulate", "station_counts", "still_samples",
-           "team_inputs", "write_noise"]
+__all__ = ["CONTROLLERS", "COUNTS", "ESTIMATORS", "PLANTS", "Log", "Noise", "StationRecord",
+           "TeamPlant", "TeamSensors", "Trajectory", "data_counts", "draw_noise", "open_loop",
+           "plans_by_robot", "plant_step_function", "read_noise", "record_noise", "simulate",
+           "station_counts", "still_samples", "team_inputs", "write_noise"]

@@ -20,6 +20,13 @@ from .faults import FaultInjector, Faults
 from .noise import Noise, write_noise
 from .plant import TeamPlant
 from .sensors import TeamSensors
+from .station_record import (
+    StationRecord,
+    data_counts,
+    plans_by_robot,
+    station_counts,
+    still_samples,
+)
 
 ESTIMATORS = ("truth", "ekf", "mhe")
 CONTROLLERS = ("nmpc", "reference")
@@ -71,29 +78,6 @@ class Log:
     plans: np.ndarray | None = None
 
 
-#: the station's counters since init, as Log fields (simulate and the field station record them)
-COUNTS = ("controller_failures", "estimator_failures", "controller_relaxations",
-          "controller_replans", "turn_restarts", "capped_samples", "longest_capped_run",
-          "degraded_samples")
-
-
-def station_counts(station) -> dict[str, int]:
-    """The station's counters since init, by Log field name."""
-    return {"controller_failures": station.control_failures,
-            "estimator_failures": station.estimator_failures,
-            "controller_relaxations": station.nmpc.relaxations,
-            "controller_replans": station.replans,
-            "turn_restarts": station.turn_restarts,
-            "capped_samples": station.capped_samples,
-            "longest_capped_run": station.longest_capped_run,
-            "degraded_samples": station.degraded_samples}
-
-
-def still_samples(station, names) -> dict[str, int]:
-    """Per robot, the samples the station held it still (degraded), since init."""
-    return {name: station.still_samples(i) for i, name in enumerate(names)}
-
-
 def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "nmpc",
              seed: int = 0, x0: np.ndarray | None = None,
              measurement_sigma: tuple[float, ...] | None = None, plant: str = "model",
@@ -122,14 +106,8 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     steps, dt = spec.steps, spec.dt
     x = initial_team_state(spec) if x0 is None else np.array(x0, dtype=float)
     t = np.arange(steps + 1) * dt
-    log = Log(spec, estimator, controller, plant, t,
-              x_true=np.zeros((steps + 1, M, nx)), x_est=np.zeros((steps + 1, M, nx)),
-              P_est=np.zeros((steps + 1, M, nx, nx)), x_ref=np.zeros((steps + 1, M, nx)),
-              u=np.zeros((steps, M, nu)))
-    times = {name: np.zeros(steps) for name in ("feedback", "preparation", "total")}
-    times["estimator"] = np.zeros((steps, M))
-    est_status = np.zeros((steps + 1, M), dtype=int)
-    ctrl_status = np.zeros(steps, dtype=int)
+    record = StationRecord(steps, M, nx, nu, spec.controller.horizon)
+    x_true, x_ref = np.zeros((steps + 1, M, nx)), np.zeros((steps + 1, M, nx))
     u_odo, xi_odo = np.zeros((M, nu)), np.zeros((M, models[0].nxi))
     u, xi_prev = np.zeros((M, nu)), None
     inputs = {"y": np.zeros((steps + 1, M, ny)),
@@ -138,7 +116,6 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
               "y_valid": np.ones((steps + 1, M), dtype=bool),
               "odometry_valid": np.ones((steps + 1, M), dtype=bool)}
     drawn = [] if not truth else None
-    plans = np.zeros((steps, M, spec.controller.horizon + 1, nx))
     for k in tqdm(range(steps + 1), disable=not progress, desc=spec.name, unit="step"):
         xi = np.array(xi_fn(t[k])).ravel()
         if not truth:
@@ -151,45 +128,35 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
             inputs["y"][k], inputs["u_odometry"][k], inputs["xi_odometry"][k] = y, u_odo, xi_odo
             inputs["y_valid"][k], inputs["odometry_valid"][k] = y_valid, odo_valid
         if truth:
-            u = station.step_with_states(t[k], x) if k < steps else u
+            u = station.step_with_states(t[k], x) if k < steps else None
         elif k < steps:
             u = station.step(t[k], y, y_valid, u_odo, xi_odo, odometry_valid=odo_valid)
         else:  # the last sample is only estimated
+            u = None
             station.estimate(y, y_valid, u_odo, xi_odo, odometry_valid=odo_valid)
-        log.x_true[k] = x
-        if truth:
-            log.x_est[k] = x
-        else:
-            log.x_est[k], log.P_est[k] = station.estimates()
-        log.x_ref[k] = np.array([layout.lift(i, np.array(m.reference(t[k])[0]).ravel())
-                                 for i, m in enumerate(models)])
-        est_status[k] = [station.estimator_status(i) for i in range(M)]
+        record.stepped(k, station, u, x if truth else None)
+        x_true[k] = x
+        x_ref[k] = np.array([layout.lift(i, np.array(m.reference(t[k])[0]).ravel())
+                             for i, m in enumerate(models)])
         if k == steps:
             break
-        station.prepare()
-        est_status[k] = [station.estimator_status(i) for i in range(M)]
-        ctrl_status[k] = station.control_status
-        times["feedback"][k] = station.control_time
-        times["preparation"][k] = station.nmpc_preparation_time
-        times["total"][k] = station.step_time + station.prepare_time
-        times["estimator"][k] = [0.0 if truth else station.estimator_time(i) for i in range(M)]
-        log.u[k] = u
-        plans[k] = np.swapaxes(station.nmpc.states.reshape(-1, M, nx), 0, 1)
+        record.prepare(k, station, estimated=not truth)
         x = team.step(x, u, xi)
         xi_prev = xi
-    log.timing_s, log.inputs, log.plans = times, inputs, plans
-    log.estimator_status, log.controller_status = est_status, ctrl_status
+    log = Log(spec, estimator, controller, plant, t, x_true=x_true, x_est=record.x_est,
+              P_est=record.P_est, x_ref=x_ref, u=record.u, timing_s=record.timing_s,
+              estimator_status=record.estimator_status,
+              controller_status=record.controller_status, inputs=inputs,
+              plans=plans_by_robot(record.plans, M))
     for key, value in station_counts(station).items():
         setattr(log, key, value)
-    log.still_samples = still_samples(station, [m.name for m in models])
+    names = [m.name for m in models]
+    log.still_samples = still_samples(station, names)
     log.faults = {**injector.counts, **injector.records()}
     if drawn:
         log.noise = Noise(*(np.array([d[j] for d in drawn]) for j in range(3)))
         if record_noise is not None:
             write_noise(record_noise, spec, log.noise)
     if not truth:
-        counts = {r.name: station.data_counts(i) for i, r in enumerate(spec.observed)}
-        log.faults["gated"] = {name: c[0] for name, c in counts.items()}
-        log.faults["held"] = {name: c[1] for name, c in counts.items()}
-        log.faults["reacquired"] = {name: c[2] for name, c in counts.items()}
+        log.faults.update(data_counts(station, names))
     return log

@@ -14,7 +14,8 @@ from ..model import initial_team_state, pad_rows, team_layout, team_models
 from ..spec import Spec
 from .base import measurement_sigmas, odometry_sigmas
 
-#: the estimation RMSE is taken from min(SKIP_S, duration / 2) on (as study.metrics.SKIP_S)
+#: the estimation RMSE is taken from min(SKIP_S, duration / 2) on: here for the example program,
+#: and study.metrics's figures of a run (which imports it)
 SKIP_S = 5.0
 #: the noise file main.c --noise reads starts with this word (mrsgen.loop.noise writes it)
 NOISE_MAGIC = "mrsgen-noise"

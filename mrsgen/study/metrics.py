@@ -8,10 +8,10 @@ import numpy as np
 
 from ..loop import Log
 from ..model import spec_layout, wrap_angle
+from ..problems.example import SKIP_S  # the example program takes its figures as these
 
 # Upper 95% quantiles of the chi-square distribution by degrees of freedom (standard tables).
 CHI2_95 = {1: 3.8415, 2: 5.9915, 3: 7.8147, 4: 9.4877, 5: 11.0705, 6: 12.5916}
-SKIP_S = 5.0  # the estimation RMSE is taken after the first 5 s
 #: a robot is off its path farther than this from its reference position; off it for longer
 #: than LOST_S outside the collision-avoidance spans, it is lost
 OFF_PATH_M, LOST_S = 0.5, 10.0
