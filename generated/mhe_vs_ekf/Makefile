@@ -106,7 +106,7 @@ $(OBJ)mhe_vs_ekf_timer.o: mhe_vs_ekf_timer.c $(TIMER_STAMP)
 $(TIMER_STAMP):
 	@mkdir -p $(dir $@) && rm -f build/$(TARGET)/timer-* && touch $@
 
-$(EXAMPLE): $(EXAMPLE_SOURCES) $(LIBRARY) $(LINKER_SCRIPT)
+$(EXAMPLE): $(EXAMPLE_SOURCES) mhe_vs_ekf_example.inc $(LIBRARY) $(LINKER_SCRIPT)
 	$(CC) $(CFLAGS) $(MACHINE) $(EXAMPLE_FLAGS) $(EXAMPLE_SOURCES) $(LIBRARY) $(EXAMPLE_LINK) -lm -o $@
 	@mkdir -p build && echo "$(TARGET) $(TIMER)" > $(STAMP)
 

@@ -283,6 +283,21 @@ static inline double mhe_vs_ekf_wrap_angle(double a)
     return a;
 }
 
+/* Up to this many turns mhe_vs_ekf_wrap_turns subtracts whole turns one at a time. */
+#define MHE_VS_EKF_WRAP_TURNS_MAX 8
+
+/* Angle to (-pi, pi] by whole turns, a turn at a time: exact where mhe_vs_ekf_wrap_angle rounds a + pi
+ * (a - 2 pi has no rounding for a within two turns), for what a sensor reports; the example
+ * program's sensors use it and loop/sensors.py does the same operations, so their measurements
+ * agree to the bit. Bounded: beyond MHE_VS_EKF_WRAP_TURNS_MAX turns, mhe_vs_ekf_wrap_angle; not finite: a. */
+static inline double mhe_vs_ekf_wrap_turns(double a)
+{
+    if (!(fabs(a) <= MHE_VS_EKF_WRAP_TURNS_MAX * MHE_VS_EKF_TWO_PI)) return isfinite(a) ? mhe_vs_ekf_wrap_angle(a) : a;
+    while (a > MHE_VS_EKF_PI) a -= MHE_VS_EKF_TWO_PI;
+    while (a <= -MHE_VS_EKF_PI) a += MHE_VS_EKF_TWO_PI;
+    return a;
+}
+
 #ifdef __cplusplus
 }
 #endif

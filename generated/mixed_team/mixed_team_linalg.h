@@ -283,6 +283,21 @@ static inline double mixed_team_wrap_angle(double a)
     return a;
 }
 
+/* Up to this many turns mixed_team_wrap_turns subtracts whole turns one at a time. */
+#define MIXED_TEAM_WRAP_TURNS_MAX 8
+
+/* Angle to (-pi, pi] by whole turns, a turn at a time: exact where mixed_team_wrap_angle rounds a + pi
+ * (a - 2 pi has no rounding for a within two turns), for what a sensor reports; the example
+ * program's sensors use it and loop/sensors.py does the same operations, so their measurements
+ * agree to the bit. Bounded: beyond MIXED_TEAM_WRAP_TURNS_MAX turns, mixed_team_wrap_angle; not finite: a. */
+static inline double mixed_team_wrap_turns(double a)
+{
+    if (!(fabs(a) <= MIXED_TEAM_WRAP_TURNS_MAX * MIXED_TEAM_TWO_PI)) return isfinite(a) ? mixed_team_wrap_angle(a) : a;
+    while (a > MIXED_TEAM_PI) a -= MIXED_TEAM_TWO_PI;
+    while (a <= -MIXED_TEAM_PI) a += MIXED_TEAM_TWO_PI;
+    return a;
+}
+
 #ifdef __cplusplus
 }
 #endif

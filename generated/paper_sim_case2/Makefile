@@ -106,7 +106,7 @@ $(OBJ)paper_sim_case2_timer.o: paper_sim_case2_timer.c $(TIMER_STAMP)
 $(TIMER_STAMP):
 	@mkdir -p $(dir $@) && rm -f build/$(TARGET)/timer-* && touch $@
 
-$(EXAMPLE): $(EXAMPLE_SOURCES) $(LIBRARY) $(LINKER_SCRIPT)
+$(EXAMPLE): $(EXAMPLE_SOURCES) paper_sim_case2_example.inc $(LIBRARY) $(LINKER_SCRIPT)
 	$(CC) $(CFLAGS) $(MACHINE) $(EXAMPLE_FLAGS) $(EXAMPLE_SOURCES) $(LIBRARY) $(EXAMPLE_LINK) -lm -o $@
 	@mkdir -p build && echo "$(TARGET) $(TIMER)" > $(STAMP)
 

@@ -283,6 +283,21 @@ static inline double paper_sim_case2_wrap_angle(double a)
     return a;
 }
 
+/* Up to this many turns paper_sim_case2_wrap_turns subtracts whole turns one at a time. */
+#define PAPER_SIM_CASE2_WRAP_TURNS_MAX 8
+
+/* Angle to (-pi, pi] by whole turns, a turn at a time: exact where paper_sim_case2_wrap_angle rounds a + pi
+ * (a - 2 pi has no rounding for a within two turns), for what a sensor reports; the example
+ * program's sensors use it and loop/sensors.py does the same operations, so their measurements
+ * agree to the bit. Bounded: beyond PAPER_SIM_CASE2_WRAP_TURNS_MAX turns, paper_sim_case2_wrap_angle; not finite: a. */
+static inline double paper_sim_case2_wrap_turns(double a)
+{
+    if (!(fabs(a) <= PAPER_SIM_CASE2_WRAP_TURNS_MAX * PAPER_SIM_CASE2_TWO_PI)) return isfinite(a) ? paper_sim_case2_wrap_angle(a) : a;
+    while (a > PAPER_SIM_CASE2_PI) a -= PAPER_SIM_CASE2_TWO_PI;
+    while (a <= -PAPER_SIM_CASE2_PI) a += PAPER_SIM_CASE2_TWO_PI;
+    return a;
+}
+
 #ifdef __cplusplus
 }
 #endif

@@ -283,6 +283,21 @@ static inline double twenty_crossing_wrap_angle(double a)
     return a;
 }
 
+/* Up to this many turns twenty_crossing_wrap_turns subtracts whole turns one at a time. */
+#define TWENTY_CROSSING_WRAP_TURNS_MAX 8
+
+/* Angle to (-pi, pi] by whole turns, a turn at a time: exact where twenty_crossing_wrap_angle rounds a + pi
+ * (a - 2 pi has no rounding for a within two turns), for what a sensor reports; the example
+ * program's sensors use it and loop/sensors.py does the same operations, so their measurements
+ * agree to the bit. Bounded: beyond TWENTY_CROSSING_WRAP_TURNS_MAX turns, twenty_crossing_wrap_angle; not finite: a. */
+static inline double twenty_crossing_wrap_turns(double a)
+{
+    if (!(fabs(a) <= TWENTY_CROSSING_WRAP_TURNS_MAX * TWENTY_CROSSING_TWO_PI)) return isfinite(a) ? twenty_crossing_wrap_angle(a) : a;
+    while (a > TWENTY_CROSSING_PI) a -= TWENTY_CROSSING_TWO_PI;
+    while (a <= -TWENTY_CROSSING_PI) a += TWENTY_CROSSING_TWO_PI;
+    return a;
+}
+
 #ifdef __cplusplus
 }
 #endif

@@ -21,13 +21,20 @@ from ..model import RobotModel, pad_rows, team_layout
 from ..problems.base import measurement_sigmas, odometry_sigmas
 from ..spec import Spec
 
+#: as mrs_linalg.h's MRS_WRAP_TURNS_MAX: up to this many turns a wrap subtracts whole turns
+WRAP_TURNS_MAX = 8
+
 
 def wrap_turns(angle: float) -> float:
-    """An angle into (-pi, pi] by whole turns: exact IEEE arithmetic, the same result in C (the
-    example program's wrap_turns) and in Python; numpy's arctan2(sin, cos) is not glibc's."""
+    """An angle into (-pi, pi] by whole turns: the C runtime's mrs_wrap_turns (mrs_linalg.h,
+    which the example program's sensors call) operation for operation, so that the two agree to
+    the bit; numpy's arctan2(sin, cos) is not glibc's."""
     a = float(angle)
     if not math.isfinite(a):
         return a
+    if abs(a) > WRAP_TURNS_MAX * 2.0 * math.pi:   # mrs_wrap_angle
+        a = math.fmod(a + math.pi, 2.0 * math.pi)
+        return (a + 2.0 * math.pi if a <= 0.0 else a) - math.pi
     while a > math.pi:
         a -= 2.0 * math.pi
     while a <= -math.pi:

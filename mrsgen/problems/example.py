@@ -6,7 +6,6 @@ the initial states, the sensors' noise, which measurements are angles and the fi
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -41,7 +40,6 @@ class ExampleProblem:
     pair_distance: float                    # 2 rc (0 without collision rows)
     observer_distance: float                # rc + rp
     default_estimate: str                   # "mhe" or "ekf": the spec's estimator
-    pi: float = math.pi                     # angles are wrapped by whole turns of this
     noise_magic: str = NOISE_MAGIC          # the first word of a noise file
 
 

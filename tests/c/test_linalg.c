@@ -156,6 +156,17 @@ static void test_wrap_angle(void)
     }
 }
 
+static void test_wrap_turns(void)
+{
+    CHECK(mrs_wrap_turns(3.5) == 3.5 - MRS_TWO_PI);       /* exact: no rounding of a + pi */
+    CHECK(mrs_wrap_turns(-3.5) == -3.5 + MRS_TWO_PI);
+    CHECK(mrs_wrap_turns(MRS_PI) == MRS_PI && mrs_wrap_turns(-MRS_PI) == MRS_PI);
+    CHECK(mrs_wrap_turns(1.25) == 1.25);
+    CHECK(mrs_wrap_turns(20.0) == 20.0 - MRS_TWO_PI - MRS_TWO_PI - MRS_TWO_PI);
+    CHECK_NEAR(mrs_wrap_turns(1e300), mrs_wrap_angle(1e300), 0.0);   /* bounded work */
+    CHECK(isinf(mrs_wrap_turns(HUGE_VAL)) && isnan(mrs_wrap_turns(NAN)));
+}
+
 static void test_all_finite(void)
 {
     double x[5] = {0.0, -1.0, 1e308, -1e-308, 3.0};
@@ -209,6 +220,7 @@ int main(void)
     test_mat_mul();
     test_symmetrize();
     test_wrap_angle();
+    test_wrap_turns();
     test_all_finite();
     test_status_strings();
     return check_report("test_linalg");
