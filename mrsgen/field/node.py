@@ -10,11 +10,15 @@ import json
 import shutil
 import subprocess
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..loop import COUNTS
 from ..model import team_layout, team_models
+
+if TYPE_CHECKING:
+    from ..spec import Spec
 
 INSTALL = "apt-get install cyclonedds-dev cyclonedds-tools"
 BUILD_DIR = "build-node"
@@ -66,7 +70,7 @@ def node_argv(binary: Path, config: dict, record: Path, estimator: str) -> list[
             "--record", str(record)]
 
 
-def read_record(path: Path, spec) -> dict:
+def read_record(path: Path, spec: Spec) -> dict:
     """The node's record as the Python station process's result (mrsgen.field.station)."""
     models = team_models(spec)
     names = [m.name for m in models]

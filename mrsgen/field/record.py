@@ -5,16 +5,21 @@ station's deadline misses and latency, what was missing, and the robots reported
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..loop import COUNTS, Log, plans_by_robot
 from ..model import spec_layout, team_layout, team_models
 from ..study.metrics import results
 
+if TYPE_CHECKING:
+    from ..spec import Spec
+
 LINK_KEYS = ("sent", "dropped", "received", "late", "ignored_silent", "refused", "undelivered")
 
 
-def field_log(spec, station: dict, robots: dict[str, dict]) -> Log:
+def field_log(spec: Spec, station: dict, robots: dict[str, dict]) -> Log:
     models = team_models(spec)
     lay = team_layout(models)   # the robots' own states into the team's state space
     steps, dt = spec.steps, spec.dt
@@ -76,7 +81,7 @@ def _stats_ms(values_s: np.ndarray) -> dict[str, float]:
             "max": float(ms.max())}
 
 
-def lost_robots(spec, station: dict, log: Log) -> dict[str, list[dict]]:
+def lost_robots(spec: Spec, station: dict, log: Log) -> dict[str, list[dict]]:
     """Each robot's lost episodes: when it was reported lost, when it was last heard, its last known
     position (the station's estimate when it was reported lost), when it was found (or None),
     and how close the other robots' true positions came to that position and to the lost
@@ -109,7 +114,7 @@ def lost_robots(spec, station: dict, log: Log) -> dict[str, list[dict]]:
     return out
 
 
-def collect(spec, options, config: dict, parts: dict[str, dict]) -> tuple[dict, Log]:
+def collect(spec: Spec, options, config: dict, parts: dict[str, dict]) -> tuple[dict, Log]:
     """results.json's object and the Log of a field run from its processes' records."""
     station = parts["station"]
     robots = {p["robot"]: p for label, p in parts.items() if label.startswith("robot ")}

@@ -14,9 +14,14 @@ import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from ..spec import load_spec
 from .supervisor import FieldError, Processes, child_file
+
+if TYPE_CHECKING:
+    from ..runtime.package import Package
+    from ..spec import Spec
 
 START_MARGIN_S = 0.3     # wall s between the start message and team time 0
 FINISH_GRACE_S = 30.0    # wall s past the run's end before it is declared stuck
@@ -56,7 +61,7 @@ class FieldOptions:
         return int(os.environ.get("ROS_DOMAIN_ID", "0") or 0)
 
 
-def field_config(spec, spec_path: str | Path, package, options: FieldOptions,
+def field_config(spec: Spec, spec_path: str | Path, package: Package, options: FieldOptions,
                  work_dir: Path) -> dict:
     """What every process is told: the spec, the package, the clock, the faults, the ends."""
     dt, steps = spec.dt, spec.steps
@@ -76,7 +81,7 @@ def field_config(spec, spec_path: str | Path, package, options: FieldOptions,
     }
 
 
-def check_options(spec, options: FieldOptions) -> None:
+def check_options(spec: Spec, options: FieldOptions) -> None:
     from .topics import OBSERVER
 
     names = [r.name for r in spec.observed]

@@ -19,11 +19,17 @@ and finds it when it is heard again. The process only stops waiting for a lost r
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from ..loop import StationRecord, data_counts, station_counts, still_samples
 from ..model import team_layout
 from . import topics
+
+if TYPE_CHECKING:
+    from ..model import RobotModel
+    from ..runtime.station import Station
 
 U, Y, XI = "u:", "y:", "xi"
 
@@ -73,7 +79,7 @@ def expected_keys(k: int, names: list[str], lost: list[bool]) -> list[str]:
     return keys
 
 
-def station_inputs(data: dict, models):
+def station_inputs(data: dict, models: list[RobotModel]):
     """The C station's inputs of a sample from its messages: y (M, ny), y_valid (M,),
     u_odometry (M, nu), odometry_valid (M,: the robot's own came). The observer's odometry is
     not among them: every observer message goes to the station as it comes
@@ -105,7 +111,7 @@ class LostEvents:
         self.lost = [False] * len(names)
         self.events: list[dict] = []
 
-    def update(self, station, x_est) -> None:
+    def update(self, station: Station, x_est: np.ndarray) -> None:
         """Reads the station after a step (x_est: its estimate then)."""
         for i, name in enumerate(self.names):
             state = station.lost(i)

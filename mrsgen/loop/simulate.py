@@ -11,6 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -27,6 +28,9 @@ from .station_record import (
     station_counts,
     still_samples,
 )
+
+if TYPE_CHECKING:
+    from ..runtime.package import Package
 
 ESTIMATORS = ("truth", "ekf", "mhe")
 CONTROLLERS = ("nmpc", "reference")
@@ -78,7 +82,7 @@ class Log:
     plans: np.ndarray | None = None
 
 
-def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "nmpc",
+def simulate(spec: Spec, package: Package, *, estimator: str = "mhe", controller: str = "nmpc",
              seed: int = 0, x0: np.ndarray | None = None,
              measurement_sigma: tuple[float, ...] | None = None, plant: str = "model",
              faults: Faults | None = None, progress: bool = False,

@@ -9,7 +9,12 @@ change them), the NMPC's status and the C-measured times of the sample.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from ..runtime.station import Station
 
 #: the station's counters since init, as Log fields (simulate and the field station record them)
 COUNTS = ("controller_failures", "estimator_failures", "controller_relaxations",
@@ -19,7 +24,7 @@ COUNTS = ("controller_failures", "estimator_failures", "controller_relaxations",
 DATA_COUNTS = ("gated", "held", "reacquired")
 
 
-def station_counts(station) -> dict[str, int]:
+def station_counts(station: Station) -> dict[str, int]:
     """The station's counters since init, by Log field name."""
     return {"controller_failures": station.control_failures,
             "estimator_failures": station.estimator_failures,
@@ -31,12 +36,12 @@ def station_counts(station) -> dict[str, int]:
             "degraded_samples": station.degraded_samples}
 
 
-def still_samples(station, names: list[str]) -> dict[str, int]:
+def still_samples(station: Station, names: list[str]) -> dict[str, int]:
     """Per robot, the samples the station held it still (degraded), since init."""
     return {name: station.still_samples(i) for i, name in enumerate(names)}
 
 
-def data_counts(station, names: list[str]) -> dict[str, dict[str, int]]:
+def data_counts(station: Station, names: list[str]) -> dict[str, dict[str, int]]:
     """{"gated", "held", "reacquired"}: per robot, its estimator's counts since init."""
     counts = [station.data_counts(i) for i in range(len(names))]
     return {key: {name: c[j] for name, c in zip(names, counts, strict=True)}
@@ -65,8 +70,8 @@ class StationRecord:
         self.timing_s = {name: np.zeros(steps) for name in ("feedback", "preparation", "total")}
         self.timing_s["estimator"] = np.zeros((steps, M))
 
-    def stepped(self, k: int, station, u: np.ndarray | None, x_true: np.ndarray | None = None
-                ) -> None:
+    def stepped(self, k: int, station: Station, u: np.ndarray | None,
+                x_true: np.ndarray | None = None) -> None:
         """After sample k's step (u: its commands; None at the last sample, only estimated).
         x_true: the states the station was given (it estimated nothing)."""
         if u is not None:
@@ -78,7 +83,7 @@ class StationRecord:
             self.x_est[k] = x_true
         self._estimators(k, station)
 
-    def prepare(self, k: int, station, estimated: bool = True) -> None:
+    def prepare(self, k: int, station: Station, estimated: bool = True) -> None:
         """Sample k's prepare, then what it reports (estimated False: no estimator ran, their
         times are 0)."""
         station.prepare()

@@ -6,8 +6,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import casadi as ca
+
+if TYPE_CHECKING:
+    from ..model import RobotModel
+    from ..spec import Spec
 
 # A measured robot speed beyond this multiple of the robot's own limit magnitude (per speed,
 # max(|lower|, |upper|)) is not odometry but a glitch: the estimators refuse it.
@@ -74,7 +79,7 @@ class RobotEstimator:
         return tuple(int(i in self.angle_rows) for i in range(self.ny))
 
 
-def robot_estimator_fields(spec, model, prefix: str) -> dict:
+def robot_estimator_fields(spec: Spec, model: RobotModel, prefix: str) -> dict:
     """The RobotEstimator fields of one robot's model, for a solver's constructor."""
     init = spec.estimator.initial
     return dict(
@@ -97,7 +102,7 @@ def robot_estimator_fields(spec, model, prefix: str) -> dict:
     )
 
 
-def hold_sigmas(spec, model) -> tuple[float, ...]:
+def hold_sigmas(spec: Spec, model: RobotModel) -> tuple[float, ...]:
     """The least sigma of a held (missing) speed: HOLD_LIMIT_SHARE of the robot's limit
     magnitude; none (0) for the observer's, which has no limits in the spec."""
     robot = next(r for r in spec.observed if r.name == model.name)
@@ -106,7 +111,7 @@ def hold_sigmas(spec, model) -> tuple[float, ...]:
             + (0.0,) * model.nxi)
 
 
-def speed_box(spec, model) -> tuple[float, ...]:
+def speed_box(spec: Spec, model: RobotModel) -> tuple[float, ...]:
     """The largest odometry magnitude the estimators accept: the robot's speeds, then the
     observer's (see ODOMETRY_SPEED_FACTOR)."""
     robot = next(r for r in spec.observed if r.name == model.name)
@@ -147,7 +152,7 @@ def chi2_quantile(probability: float, dof: int) -> float:
     return 0.5 * (lo + hi)
 
 
-def estimator_weights(spec, sigmas: tuple[float, ...], explicit: list[float] | None) -> tuple:
+def estimator_weights(spec: Spec, sigmas: tuple[float, ...], explicit: list[float] | None) -> tuple:
     """LSQ weights from noise: inverse variance (statistically consistent), the paper's inverse
     sigma, or the explicit numbers of the spec."""
     rule = spec.estimator.weights
@@ -163,7 +168,7 @@ def measurement_sigmas(sensors, kind: str) -> tuple[float, ...]:
     return sig + ((sensors.elevation_sigma,) if kind == "aerial" else ())
 
 
-def odometry_sigmas(spec, robot_speeds: tuple[str, ...],
+def odometry_sigmas(spec: Spec, robot_speeds: tuple[str, ...],
                     observer_speeds: tuple[str, ...]) -> tuple[float, ...]:
     """Odometry standard deviations: the observed robot's speeds, then the observer's."""
     s = spec.sensors

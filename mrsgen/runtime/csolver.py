@@ -70,11 +70,13 @@ class EstimatorCalls:
     Needs nx, nu, nxi, ny."""
 
     def set_noise(self, odometry_sigma, measurement_sigma) -> int:
+        """The noise it assumes from now on (odometry: the robot's speeds, then the observer's)."""
         odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
         meas, _b = self._vec(measurement_sigma, self.ny)
         return self._call("set_noise", odo, meas)
 
     def start(self, y) -> int:
+        """Starts the estimate from one measurement y (eq. 14: the heading is not measured)."""
         cy, _ = self._vec(y, self.ny)
         return self._call("start", cy)
 
@@ -84,12 +86,14 @@ class EstimatorCalls:
 
     @property
     def x(self) -> np.ndarray:
+        """The estimate (nx)."""
         cx, x = self._out(self.nx)
         self._fn("get")(self._ws, cx, self._ffi.NULL)
         return x
 
     @property
     def P(self) -> np.ndarray:
+        """Its covariance (nx, nx)."""
         cP, P = self._out(self.nx * self.nx)
         self._fn("get")(self._ws, self._ffi.NULL, cP)
         return P.reshape(self.nx, self.nx)
@@ -101,14 +105,17 @@ class DataCounts:
 
     @property
     def gated(self) -> int:
+        """Since init: measurements the innovation gate refused."""
         return int(self._fn("gated")(self._ws))
 
     @property
     def held(self) -> int:
+        """Since init: samples whose missing odometry was held."""
         return int(self._fn("held")(self._ws))
 
     @property
     def reacquired(self) -> int:
+        """Since init: calls that gave the estimate up and started it again from y."""
         return int(self._fn("reacquired")(self._ws))
 
 
@@ -117,8 +124,10 @@ class RtiTiming:
 
     @property
     def preparation_time(self) -> float:
+        """Seconds of the last preparation (measured inside C)."""
         return float(self._fn("preparation_time")(self._ws))
 
     @property
     def feedback_time(self) -> float:
+        """Seconds of the last feedback (measured inside C)."""
         return float(self._fn("feedback_time")(self._ws))

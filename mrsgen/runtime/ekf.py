@@ -15,6 +15,7 @@ class Ekf(EstimatorCalls, DataCounts, CSolver):
         self.nx, self.nu, self.nxi, self.ny = p.nx, p.nu, p.nxi, p.ny
 
     def set_state(self, x, P) -> int:
+        """The estimate x (nx) and its covariance P (nx, nx), checked against the boxes."""
         cx, _a = self._vec(x, self.nx)
         cP, _b = self._vec(P, self.nx * self.nx)
         return self._call("set_state", cx, cP)
@@ -32,4 +33,5 @@ class Ekf(EstimatorCalls, DataCounts, CSolver):
 
     @property
     def solve_time(self) -> float:
+        """Seconds of the last predict or update past its argument checks (measured inside C)."""
         return float(self._fn("solve_time")(self._ws))

@@ -33,32 +33,40 @@ class Estimator(EstimatorCalls, CSolver):
         return self._call("feedback", cy, cu, cxi)
 
     def preparation(self) -> int:
+        """Readies the next sample (off the latency); its status."""
         return self._call("preparation")
 
     @property
     def status(self) -> int:
+        """The status of the last call."""
         return self._call("status")
 
     @property
     def hypotheses(self) -> int:
+        """Heading hypotheses still solved (a restart in work is one)."""
         return self._call("hypotheses")
 
     @property
     def reductions(self) -> int:
+        """Reductions of the hypotheses done."""
         return self._call("reductions")
 
     @property
     def reduction_iterations(self) -> int:
+        """Their Gauss-Newton iterations, in all."""
         return self._call("reduction_iterations")
 
     @property
     def cost(self) -> float:
+        """The reported hypothesis' cost."""
         return float(self._fn("cost")(self._ws))
 
     @property
     def feedback_time(self) -> float:
+        """Seconds of the last start or feedback (measured inside C)."""
         return float(self._fn("feedback_time")(self._ws))
 
     @property
     def preparation_time(self) -> float:
+        """Seconds of the last preparation (measured inside C)."""
         return float(self._fn("preparation_time")(self._ws))

@@ -20,26 +20,32 @@ class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
 
     # configuration (each returns the C status)
     def set_weights(self, odometry_weight, measurement_weight) -> int:
+        """The W and V diagonals (robot's speeds then observer's; range, angles)."""
         odo, _a = self._vec(odometry_weight, self.nw)
         meas, _b = self._vec(measurement_weight, self.ny)
         return self._call("set_weights", odo, meas)
 
     def set_iterations(self, iterations: int) -> int:
+        """Gauss-Newton iterations per feedback (1: real-time iteration)."""
         return self._call("set_iterations", int(iterations))
 
     def set_heading(self, phi: float) -> int:
+        """The heading of the whole window and of the prior mean at phi (a hypothesis)."""
         return self._call("set_heading", float(phi))
 
     def rotate_heading(self, delta: float) -> int:
+        """The window's headings turned by delta (another basin), for iterate() to follow."""
         return self._call("rotate_heading", float(delta))
 
     def set_prior(self, xbar, P0) -> int:
+        """The arrival cost's prior: mean xbar (nx), covariance P0 (nx, nx)."""
         cx, _a = self._vec(xbar, self.nx)
         cP, _b = self._vec(P0, self.nx * self.nx)
         return self._call("set_prior", cx, cP)
 
     # the RTI cycle
     def preparation(self) -> int:
+        """Readies the next sample (off the latency); its status."""
         return self._call("preparation")
 
     def feedback(self, y, u, xi) -> int:
@@ -50,6 +56,7 @@ class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
         return self._call("feedback", cy, cu, cxi)
 
     def iterate(self, max_iter: int = 50, tol: float = 1e-10) -> int:
+        """Gauss-Newton on the current window until a step below tol, at most max_iter."""
         return self._call("iterate", int(max_iter), float(tol))
 
     # results
@@ -70,20 +77,25 @@ class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
 
     @property
     def cost(self) -> float:
+        """The objective at the current iterate."""
         return float(self._fn("cost")(self._ws))
 
     @property
     def model_cost(self) -> float:
+        """The Gauss-Newton model's cost at the last step."""
         return float(self._fn("model_cost")(self._ws))
 
     @property
     def n(self) -> int:
+        """Samples in the window."""
         return int(self._fn("window")(self._ws))
 
     @property
     def active_bounds(self) -> int:
+        """Bounds active in the last solve."""
         return int(self._fn("active_bounds")(self._ws))
 
     @property
     def last_iterations(self) -> int:
+        """Gauss-Newton iterations of the last call."""
         return int(self._fn("last_iterations")(self._ws))

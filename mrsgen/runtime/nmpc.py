@@ -45,10 +45,12 @@ class Nmpc(RtiTiming, CSolver):
 
     # --- the RTI phases
     def initialize(self, x_team, t: float) -> int:
+        """A new plan at t from the team state: the reference speeds and the states they produce."""
         self._set_x0(x_team)
         return int(self._fn("initialize")(self._ws, self._cx0, float(t)))
 
     def preparation(self) -> int:
+        """Linearises and condenses at the plan (off the latency); its status."""
         return int(self._prep(self._ws))
 
     def feedback(self, x_team) -> int:
@@ -58,6 +60,7 @@ class Nmpc(RtiTiming, CSolver):
         return int(fn(self._ws, self._cx0))
 
     def shift(self) -> int:
+        """Moves the plan one stage (the last gets the reference speeds), time by dt."""
         return int(self._shift(self._ws))
 
     def restart_turns(self) -> int:
@@ -84,22 +87,26 @@ class Nmpc(RtiTiming, CSolver):
     # --- results
     @property
     def u0(self) -> np.ndarray:
+        """The plan's first team controls (mnu), within the limits."""
         self._get(self._ws, self._ffi.NULL, self._ffi.NULL, self._cu0)
         return self._u0.copy()
 
     @property
     def controls(self) -> np.ndarray:
+        """The plan's controls (N, mnu)."""
         cu, u = self._out(self.N * self.mnu)
         self._get(self._ws, cu, self._ffi.NULL, self._ffi.NULL)
         return u.reshape(self.N, self.mnu)
 
     @property
     def states(self) -> np.ndarray:
+        """The plan's states (N + 1, M nx), stage j at time + j dt."""
         cx, x = self._out((self.N + 1) * self.mnx)
         self._get(self._ws, self._ffi.NULL, cx, self._ffi.NULL)
         return x.reshape(self.N + 1, self.mnx)
 
     def reference(self) -> tuple[np.ndarray, np.ndarray]:
+        """The reference over the horizon: states (N + 1, M nx), speeds (N, mnu)."""
         cx, x = self._out((self.N + 1) * self.mnx)
         cu, u = self._out(self.N * self.mnu)
         self._fn("get_reference")(self._ws, cx, cu)
@@ -129,6 +136,7 @@ class Nmpc(RtiTiming, CSolver):
 
     @property
     def active_set(self) -> np.ndarray:
+        """The working set for the next QP (codes as in mrs_qp.h)."""
         p = self.problem
         codes = self._ffi.new("int[]", 2 * p.nq + max(p.nc, 1))
         n = int(self._fn("active_set")(self._ws, codes))
@@ -136,22 +144,27 @@ class Nmpc(RtiTiming, CSolver):
 
     @property
     def time(self) -> float:
+        """Time of the plan's stage 0."""
         return float(self._fn("time")(self._ws))
 
     @property
     def cost(self) -> float:
+        """Cost of the plan."""
         return float(self._fn("cost")(self._ws))
 
     @property
     def kkt(self) -> float:
+        """KKT residual at the last linearisation with the last QP's multipliers."""
         return float(self._fn("kkt")(self._ws))
 
     @property
     def status(self) -> int:
+        """Status of the last feedback, iterate or solve that was not refused."""
         return int(self._fn("status")(self._ws))
 
     @property
     def qp_iterations(self) -> int:
+        """QP iterations of the last feedback, iterate or solve."""
         return int(self._fn("qp_iterations")(self._ws))
 
     @property
@@ -161,6 +174,7 @@ class Nmpc(RtiTiming, CSolver):
 
     @property
     def gn_iterations(self) -> int:
+        """Gauss-Newton steps of the last feedback, iterate or solve."""
         return int(self._fn("gn_iterations")(self._ws))
 
     @property

@@ -43,6 +43,7 @@ class Codes:
         return key in self._codes
 
     def items(self):
+        """(name, value) pairs of the enumerators."""
         return self._codes.items()
 
 
@@ -80,18 +81,23 @@ class Package:
         self.modes = Codes(self.lib, blocks[f"{name}_modes.h"][0], f"{name.upper()}_")
 
     def ekf(self, robot: str) -> Ekf:
+        """Robot's EKF, a workspace of its own."""
         return Ekf(self, f"{self.spec.name}_{robot}_ekf")
 
     def mhe(self, robot: str, **options) -> Mhe:
+        """Robot's MHE, a workspace of its own (options: runtime.mhe.Mhe's)."""
         return Mhe(self, f"{self.spec.name}_{robot}_mhe", **options)
 
     def estimator(self, robot: str, **options) -> Estimator:
+        """Robot's estimator as the station runs it (MHE with hypotheses, or EKF)."""
         return Estimator(self, robot, **options)
 
     def nmpc(self, **options) -> Nmpc:
+        """The team's NMPC, a workspace of its own (options: runtime.nmpc.Nmpc's)."""
         return Nmpc(self, f"{self.spec.name}_nmpc", **options)
 
     def station(self, **options) -> Station:
+        """The team station: every estimator and the NMPC (options: Station's)."""
         return Station(self, **options)
 
 

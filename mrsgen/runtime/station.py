@@ -44,6 +44,7 @@ class Station(CSolver):
         return arr, self._ffi.from_buffer("double[]", arr)
 
     def set_noise(self, robot: int, odometry_sigma, measurement_sigma) -> None:
+        """Robot's estimators assume this noise (odometry: its speeds, then the observer's)."""
         odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
         meas, _b = self._vec(measurement_sigma, self.ny)
         self._checked("set_noise", int(robot), odo, meas)
@@ -60,6 +61,7 @@ class Station(CSolver):
         self._checked("observer_odometry", float(t), v)
 
     def set_lost_after(self, samples: int) -> None:
+        """A robot unheard for this many samples is lost (0: never)."""
         self._checked("set_lost_after", int(samples))
 
     def lost(self, robot: int) -> dict:
@@ -122,6 +124,8 @@ class Station(CSolver):
         return self.last_status
 
     def prepare(self) -> int:
+        """Readies the next sample (off the latency); its status (OK or the first failing
+        part's)."""
         return self._call("prepare")
 
     # --- results
@@ -133,15 +137,18 @@ class Station(CSolver):
 
     @property
     def row_distances(self) -> np.ndarray:
+        """The distances the collision rows keep now, margins included."""
         n = len(self.problem.row_a)
         cd, d = self._out(max(n, 1))
         self._fn("get_row_distances")(self._ws, cd)
         return d[:n]
 
     def estimator_status(self, robot: int) -> int:
+        """The status of robot's estimator in the last step (and prepare)."""
         return int(self._fn("estimator_status")(self._ws, int(robot)))
 
     def reduction_iterations(self, robot: int) -> int:
+        """Since init: robot's Gauss-Newton iterations reducing its heading hypotheses."""
         return int(self._fn("reduction_iterations")(self._ws, int(robot)))
 
     def data_counts(self, robot: int) -> tuple[int, int, int]:
@@ -152,6 +159,7 @@ class Station(CSolver):
         return int(counts[0]), int(counts[1]), int(counts[2])
 
     def estimator_time(self, robot: int) -> float:
+        """Seconds of robot's estimator in the last step and prepare (measured inside C)."""
         return float(self._fn("estimator_time")(self._ws, int(robot)))
 
     def _int(self, name: str) -> int:
@@ -160,23 +168,37 @@ class Station(CSolver):
     def _seconds(self, name: str) -> float:
         return float(self._fn(name)(self._ws))
 
-    control_status = property(lambda self: self._int("control_status"))
-    prepare_status = property(lambda self: self._int("prepare_status"))
-    replans = property(lambda self: self._int("replans"))
-    turn_restarts = property(lambda self: self._int("turn_restarts"))
-    control_failures = property(lambda self: self._int("control_failures"))
-    estimator_failures = property(lambda self: self._int("estimator_failures"))
-    capped_samples = property(lambda self: self._int("capped_samples"))
-    degraded_samples = property(lambda self: self._int("degraded_samples"))
+    control_status = property(lambda self: self._int("control_status"),
+                              doc="The NMPC's status in the last step (CAPPED: a safe answer).")
+    prepare_status = property(lambda self: self._int("prepare_status"),
+                              doc="The last prepare's status.")
+    replans = property(lambda self: self._int("replans"),
+                       doc="Since init: plans restarted on a heading jump.")
+    turn_restarts = property(lambda self: self._int("turn_restarts"),
+                             doc="Since init: robots' plans replaced by a turn in place.")
+    control_failures = property(lambda self: self._int("control_failures"),
+                                doc="Since init: failed NMPC feedbacks (a capped one is not one).")
+    estimator_failures = property(lambda self: self._int("estimator_failures"),
+                                  doc="Since init: failed estimator calls.")
+    capped_samples = property(lambda self: self._int("capped_samples"),
+                              doc="Since init: samples whose NMPC feedback the budget's cap ended.")
+    degraded_samples = property(lambda self: self._int("degraded_samples"),
+                                doc="Since init: samples with some robot held still.")
 
     def still_samples(self, robot: int) -> int:
         """Samples robot was held still (degraded: its margin beyond max_margin), since init."""
         return int(self._fn("still_samples")(self._ws, int(robot)))
 
     def held_still(self, robot: int) -> bool:
+        """Robot is held still now (degraded)."""
         return bool(self._fn("held_still")(self._ws, int(robot)))
-    longest_capped_run = property(lambda self: self._int("longest_capped_run"))
-    step_time = property(lambda self: self._seconds("step_time"))
-    prepare_time = property(lambda self: self._seconds("prepare_time"))
-    control_time = property(lambda self: self._seconds("control_time"))
-    nmpc_preparation_time = property(lambda self: self._seconds("nmpc_preparation_time"))
+    longest_capped_run = property(lambda self: self._int("longest_capped_run"),
+                                  doc="Since init: the longest run of capped samples.")
+    step_time = property(lambda self: self._seconds("step_time"),
+                         doc="Seconds of the last step (measured inside C).")
+    prepare_time = property(lambda self: self._seconds("prepare_time"),
+                            doc="Seconds of the last prepare.")
+    control_time = property(lambda self: self._seconds("control_time"),
+                            doc="Seconds of the NMPC's part of the last step (a replan included).")
+    nmpc_preparation_time = property(lambda self: self._seconds("nmpc_preparation_time"),
+                                     doc="Seconds of the NMPC's part of the last prepare.")

@@ -17,11 +17,15 @@ from __future__ import annotations
 import math
 import shutil
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..model import team_layout, team_models
 from ..problems.node import OBSERVER, POSE_SLOT, RANGE_BEARING, RANGE_BEARING_MSG, TWIST_SLOT
+
+if TYPE_CHECKING:
+    from ..model import RobotModel
 
 EXTRA = "pip install 'mrsgen[bag]'"
 WORLD = "world"
@@ -51,7 +55,7 @@ def check_bag_dir(path: Path) -> None:
         raise BagError(f"--bag {path}: exists (a recording is written into a new directory)")
 
 
-def observer_poses(model, t: np.ndarray) -> np.ndarray:
+def observer_poses(model: RobotModel, t: np.ndarray) -> np.ndarray:
     """The observing robot's world pose (x, y, z, yaw) at the instants t, from rest at the
     origin, its speeds of t integrated by RK4 (10 substeps a sample)."""
     f = model.observer_speed_function

@@ -12,6 +12,7 @@ footprint: the package's code and RAM on every target (study.footprint).
 from __future__ import annotations
 
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -25,8 +26,12 @@ from .footprint import footprint
 from .metrics import results
 from .timing import one_core, summary_ms
 
+if TYPE_CHECKING:
+    from ..runtime.package import Package
 
-def nmpc_closed_loop(spec: Spec, runs: int = 1, package=None, repeats: int = 1) -> dict:
+
+def nmpc_closed_loop(spec: Spec, runs: int = 1, package: Package | None = None,
+                     repeats: int = 1) -> dict:
     """RTI closed loop(s) of the station with true state feedback; per-step C times and the
     visited states.
 
@@ -179,7 +184,7 @@ def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs
     return result
 
 
-def workspace_bytes(package) -> dict[str, int]:
+def workspace_bytes(package: Package) -> dict[str, int]:
     """sizeof of each solver's C workspace struct, by prefix, as the generated library reports
     it (`<prefix>_sizeof()`): what a robot's program must hold, e.g. statically."""
     return {prefix: int(getattr(package.lib, f"{prefix}_sizeof")())

@@ -13,6 +13,7 @@ core while timing, where the OS allows.
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
@@ -25,8 +26,11 @@ from ..runtime.mhe import Mhe
 from ..spec import Spec, load_spec
 from .timing import one_core, summary_ms
 
+if TYPE_CHECKING:
+    from pathlib import Path
 
-def bench_mhe(spec, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
+
+def bench_mhe(spec: Spec | str | Path, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
               repeats: int = 1) -> dict:
     """{"mhe": {robot: {step_ms, preparation_ms, feedback_ms}}, "peers": {"ipopt_mhe":
     {step_ms}}, "speedup_vs_ipopt_mhe": median IPOPT / median MHE step} (ms stats: median, avg,
