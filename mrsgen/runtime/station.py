@@ -12,6 +12,19 @@ ESTIMATES = ("mhe", "ekf", "external")
 CONTROLS = ("nmpc", "reference")
 
 
+class _Getter:
+    """A read-only attribute of the station: its C getter `<prefix>_<attribute name>(ws)`."""
+
+    def __init__(self, kind: type, doc: str):
+        self.kind, self.__doc__ = kind, doc
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, station, owner: type | None = None):
+        return self if station is None else self.kind(station._fn(self.name)(station._ws))
+
+
 class Station(CSolver):
     """estimate: "mhe", "ekf" or "external" (states given to step_with_states); None: the spec's.
     control: "nmpc" or "reference" (the reference speeds, no feedback)."""
@@ -162,28 +175,14 @@ class Station(CSolver):
         """Seconds of robot's estimator in the last step and prepare (measured inside C)."""
         return float(self._fn("estimator_time")(self._ws, int(robot)))
 
-    def _int(self, name: str) -> int:
-        return int(self._fn(name)(self._ws))
-
-    def _seconds(self, name: str) -> float:
-        return float(self._fn(name)(self._ws))
-
-    control_status = property(lambda self: self._int("control_status"),
-                              doc="The NMPC's status in the last step (CAPPED: a safe answer).")
-    prepare_status = property(lambda self: self._int("prepare_status"),
-                              doc="The last prepare's status.")
-    replans = property(lambda self: self._int("replans"),
-                       doc="Since init: plans restarted on a heading jump.")
-    turn_restarts = property(lambda self: self._int("turn_restarts"),
-                             doc="Since init: robots' plans replaced by a turn in place.")
-    control_failures = property(lambda self: self._int("control_failures"),
-                                doc="Since init: failed NMPC feedbacks (a capped one is not one).")
-    estimator_failures = property(lambda self: self._int("estimator_failures"),
-                                  doc="Since init: failed estimator calls.")
-    capped_samples = property(lambda self: self._int("capped_samples"),
-                              doc="Since init: samples whose NMPC feedback the budget's cap ended.")
-    degraded_samples = property(lambda self: self._int("degraded_samples"),
-                                doc="Since init: samples with some robot held still.")
+    control_status = _Getter(int, "The NMPC's status in the last step (CAPPED: a safe answer).")
+    prepare_status = _Getter(int, "The last prepare's status.")
+    replans = _Getter(int, "Since init: plans restarted on a heading jump.")
+    turn_restarts = _Getter(int, "Since init: robots' plans replaced by a turn in place.")
+    control_failures = _Getter(int, "Since init: failed NMPC feedbacks (a capped one is not one).")
+    estimator_failures = _Getter(int, "Since init: failed estimator calls.")
+    capped_samples = _Getter(int, "Since init: samples whose NMPC feedback the budget's cap ended.")
+    degraded_samples = _Getter(int, "Since init: samples with some robot held still.")
 
     def still_samples(self, robot: int) -> int:
         """Samples robot was held still (degraded: its margin beyond max_margin), since init."""
@@ -192,13 +191,9 @@ class Station(CSolver):
     def held_still(self, robot: int) -> bool:
         """Robot is held still now (degraded)."""
         return bool(self._fn("held_still")(self._ws, int(robot)))
-    longest_capped_run = property(lambda self: self._int("longest_capped_run"),
-                                  doc="Since init: the longest run of capped samples.")
-    step_time = property(lambda self: self._seconds("step_time"),
-                         doc="Seconds of the last step (measured inside C).")
-    prepare_time = property(lambda self: self._seconds("prepare_time"),
-                            doc="Seconds of the last prepare.")
-    control_time = property(lambda self: self._seconds("control_time"),
-                            doc="Seconds of the NMPC's part of the last step (a replan included).")
-    nmpc_preparation_time = property(lambda self: self._seconds("nmpc_preparation_time"),
-                                     doc="Seconds of the NMPC's part of the last prepare.")
+
+    longest_capped_run = _Getter(int, "Since init: the longest run of capped samples.")
+    step_time = _Getter(float, "Seconds of the last step (measured inside C).")
+    prepare_time = _Getter(float, "Seconds of the last prepare.")
+    control_time = _Getter(float, "Seconds of the NMPC's part of the last step (with a replan).")
+    nmpc_preparation_time = _Getter(float, "Seconds of the NMPC's part of the last prepare.")
