@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
 class SolverError(RuntimeError):
@@ -69,13 +70,13 @@ class EstimatorCalls:
     (C `get(ws, x, P)` fills either), the noise it assumes, the start from a measurement.
     Needs nx, nu, nxi, ny."""
 
-    def set_noise(self, odometry_sigma, measurement_sigma) -> int:
+    def set_noise(self, odometry_sigma: ArrayLike, measurement_sigma: ArrayLike) -> int:
         """The noise it assumes from now on (odometry: the robot's speeds, then the observer's)."""
         odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
         meas, _b = self._vec(measurement_sigma, self.ny)
         return self._call("set_noise", odo, meas)
 
-    def start(self, y) -> int:
+    def start(self, y: ArrayLike) -> int:
         """Starts the estimate from one measurement y (eq. 14: the heading is not measured)."""
         cy, _ = self._vec(y, self.ny)
         return self._call("start", cy)

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from numpy.typing import ArrayLike
+
 from .csolver import CSolver, DataCounts, EstimatorCalls
 
 
@@ -14,19 +16,19 @@ class Ekf(EstimatorCalls, DataCounts, CSolver):
         p = self.problem
         self.nx, self.nu, self.nxi, self.ny = p.nx, p.nu, p.nxi, p.ny
 
-    def set_state(self, x, P) -> int:
+    def set_state(self, x: ArrayLike, P: ArrayLike) -> int:
         """The estimate x (nx) and its covariance P (nx, nx), checked against the boxes."""
         cx, _a = self._vec(x, self.nx)
         cP, _b = self._vec(P, self.nx * self.nx)
         return self._call("set_state", cx, cP)
 
-    def predict(self, u, xi) -> int:
+    def predict(self, u: ArrayLike, xi: ArrayLike) -> int:
         """u or xi None: missing odometry (held, see the header)."""
         cu, _a = self._optional(u, self.nu)
         cxi, _b = self._optional(xi, self.nxi)
         return self._call("predict", cu, cxi)
 
-    def update(self, y) -> int:
+    def update(self, y: ArrayLike | None) -> int:
         """y None: no measurement this sample."""
         cy, _ = self._measurement(y)
         return self._call("update", cy)

@@ -3,6 +3,8 @@ from Python: a thin wrapper of `<spec>_<robot>_estimator`."""
 
 from __future__ import annotations
 
+from numpy.typing import ArrayLike
+
 from .csolver import CSolver, EstimatorCalls
 
 
@@ -25,7 +27,7 @@ class Estimator(EstimatorCalls, CSolver):
                            mhe.measurement_sigma if measurement_sigma is None
                            else measurement_sigma)
 
-    def feedback(self, y, u, xi) -> int:
+    def feedback(self, y: ArrayLike | None, u: ArrayLike, xi: ArrayLike) -> int:
         """y None: no measurement this sample."""
         cy, _a = self._measurement(y)
         cu, _b = self._vec(u, self.nu)

@@ -3,6 +3,8 @@ window. The heading hypotheses a robot's estimator runs are C (runtime.estimator
 
 from __future__ import annotations
 
+from numpy.typing import ArrayLike
+
 from .csolver import CSolver, DataCounts, EstimatorCalls, RtiTiming
 
 
@@ -19,7 +21,7 @@ class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
             self.set_iterations(iterations)
 
     # configuration (each returns the C status)
-    def set_weights(self, odometry_weight, measurement_weight) -> int:
+    def set_weights(self, odometry_weight: ArrayLike, measurement_weight: ArrayLike) -> int:
         """The W and V diagonals (robot's speeds then observer's; range, angles)."""
         odo, _a = self._vec(odometry_weight, self.nw)
         meas, _b = self._vec(measurement_weight, self.ny)
@@ -37,7 +39,7 @@ class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
         """The window's headings turned by delta (another basin), for iterate() to follow."""
         return self._call("rotate_heading", float(delta))
 
-    def set_prior(self, xbar, P0) -> int:
+    def set_prior(self, xbar: ArrayLike, P0: ArrayLike) -> int:
         """The arrival cost's prior: mean xbar (nx), covariance P0 (nx, nx)."""
         cx, _a = self._vec(xbar, self.nx)
         cP, _b = self._vec(P0, self.nx * self.nx)
@@ -48,7 +50,7 @@ class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
         """Readies the next sample (off the latency); its status."""
         return self._call("preparation")
 
-    def feedback(self, y, u, xi) -> int:
+    def feedback(self, y: ArrayLike | None, u: ArrayLike, xi: ArrayLike) -> int:
         """y None: no measurement this sample; u or xi None: missing odometry (held)."""
         cy, _a = self._measurement(y)
         cu, _b = self._optional(u, self.nu)

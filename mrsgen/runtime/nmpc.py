@@ -8,6 +8,7 @@ refusal (the C workspace is then unchanged)."""
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .csolver import CSolver, RtiTiming
 
@@ -44,7 +45,7 @@ class Nmpc(RtiTiming, CSolver):
         self._x0[:] = np.asarray(x_team, dtype=np.float64).reshape(-1)
 
     # --- the RTI phases
-    def initialize(self, x_team, t: float) -> int:
+    def initialize(self, x_team: ArrayLike, t: float) -> int:
         """A new plan at t from the team state: the reference speeds and the states they produce."""
         self._set_x0(x_team)
         return int(self._fn("initialize")(self._ws, self._cx0, float(t)))
@@ -53,7 +54,7 @@ class Nmpc(RtiTiming, CSolver):
         """Linearises and condenses at the plan (off the latency); its status."""
         return int(self._prep(self._ws))
 
-    def feedback(self, x_team) -> int:
+    def feedback(self, x_team: ArrayLike) -> int:
         """One QP (RTI) or, with iterations > 1, up to that many Gauss-Newton steps."""
         self._set_x0(x_team)
         fn = self._iterate if self.iterations > 1 else self._feedback
@@ -75,7 +76,8 @@ class Nmpc(RtiTiming, CSolver):
         return int(self._fn("set_time")(self._ws, float(t)))
 
     # --- iterated to convergence
-    def solve(self, x_team, t: float, max_iter: int = 200, tol: float | None = None) -> dict:
+    def solve(self, x_team: ArrayLike, t: float, max_iter: int = 200,
+              tol: float | None = None) -> dict:
         """Iterated to convergence from scratch (KKT residual < tol, default the spec's)."""
         self._set_x0(x_team)
         tol = self.kkt_tolerance if tol is None else float(tol)
@@ -119,14 +121,14 @@ class Nmpc(RtiTiming, CSolver):
         self._fn("reference_at")(self._ws, float(t), cx, cu)
         return x, u
 
-    def pack(self, u_rows) -> np.ndarray:
+    def pack(self, u_rows: ArrayLike) -> np.ndarray:
         """(M, nu) rows, each robot's own speeds first (the station's commands) -> the NMPC's
         team controls (mnu)."""
         rows = np.asarray(u_rows, dtype=float).reshape(self.M, -1)
         p = self.problem
         return np.concatenate([rows[i, :n] for i, n in enumerate(p.nu_of)])
 
-    def simulate(self, x_team, u_team, t: float) -> np.ndarray:
+    def simulate(self, x_team: ArrayLike, u_team: ArrayLike, t: float) -> np.ndarray:
         """One step of the team model (the plant of a simulation with the solver's model)."""
         cx, _a = self._vec(x_team, self.mnx)
         cu, _b = self._vec(u_team, self.mnu)

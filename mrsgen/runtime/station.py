@@ -4,6 +4,7 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .csolver import CSolver
 from .nmpc import Nmpc
@@ -56,7 +57,8 @@ class Station(CSolver):
         arr = np.zeros(n)
         return arr, self._ffi.from_buffer("double[]", arr)
 
-    def set_noise(self, robot: int, odometry_sigma, measurement_sigma) -> None:
+    def set_noise(self, robot: int, odometry_sigma: ArrayLike,
+                  measurement_sigma: ArrayLike) -> None:
         """Robot's estimators assume this noise (odometry: its speeds, then the observer's)."""
         odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
         meas, _b = self._vec(measurement_sigma, self.ny)
@@ -67,7 +69,7 @@ class Station(CSolver):
         """A message of robot stamped t came (late ones too)."""
         self._checked("heard", int(robot), float(t))
 
-    def observer_odometry(self, t: float, xi) -> None:
+    def observer_odometry(self, t: float, xi: ArrayLike) -> None:
         """The observer's odometry stamped t came: the newest stands in for a missing one
         (step with xi_odometry None)."""
         v, _keep = self._vec(xi, self.nxi)
@@ -106,8 +108,9 @@ class Station(CSolver):
         self._xo_arg = self._cxo
 
     # --- one sample
-    def step(self, t: float, y, y_valid, u_odometry, xi_odometry,
-             odometry_valid=None) -> np.ndarray:
+    def step(self, t: float, y: ArrayLike, y_valid: ArrayLike | None, u_odometry: ArrayLike,
+             xi_odometry: ArrayLike | None, odometry_valid: ArrayLike | None = None
+             ) -> np.ndarray:
         """Commands (M, nu) for the measurements y (M, ny; y_valid (M,) or None: all valid) and
         the odometry of the last sample (robots' (M, nu); the observer's (M, nxi) as each
         robot's estimator uses it, or (nxi,) for all; odometry_valid (M,) or None: all valid);
@@ -118,7 +121,7 @@ class Station(CSolver):
                                                 self._cu))
         return self._u.reshape(self.M, self.nu).copy()
 
-    def step_with_states(self, t: float, x, P=None) -> np.ndarray:
+    def step_with_states(self, t: float, x: ArrayLike, P: ArrayLike | None = None) -> np.ndarray:
         """Commands for given states (M, nx) and covariances (M, nx, nx) or None (no margins)."""
         self._x[:] = np.asarray(x, dtype=float).reshape(-1)
         cP = self._ffi.NULL
@@ -129,7 +132,8 @@ class Station(CSolver):
                                                             self._cu))
         return self._u.reshape(self.M, self.nu).copy()
 
-    def estimate(self, y, y_valid, u_odometry, xi_odometry, odometry_valid=None) -> int:
+    def estimate(self, y: ArrayLike, y_valid: ArrayLike | None, u_odometry: ArrayLike,
+                 xi_odometry: ArrayLike | None, odometry_valid: ArrayLike | None = None) -> int:
         """Only the estimators' part of a step."""
         self._inputs(y, y_valid, u_odometry, xi_odometry, odometry_valid)
         self.last_status = int(self._fn("estimate")(self._ws, self._cy, self._valid, self._cuo,
