@@ -6,7 +6,6 @@ the initial states, the sensors' noise, which measurements are angles and the fi
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import ClassVar
 
@@ -14,7 +13,8 @@ from ..model import initial_team_state, pad_rows, team_layout, team_models
 from ..spec import Spec
 from .base import measurement_sigmas, odometry_sigmas
 
-#: the estimation RMSE is taken from min(SKIP_S, duration / 2) on (as study.metrics.SKIP_S)
+#: the estimation RMSE is taken from min(SKIP_S, duration / 2) on: here for the example program,
+#: and study.metrics's figures of a run (which imports it)
 SKIP_S = 5.0
 #: the noise file main.c --noise reads starts with this word (mrsgen.loop.noise writes it)
 NOISE_MAGIC = "mrsgen-noise"
@@ -40,7 +40,6 @@ class ExampleProblem:
     pair_distance: float                    # 2 rc (0 without collision rows)
     observer_distance: float                # rc + rp
     default_estimate: str                   # "mhe" or "ekf": the spec's estimator
-    pi: float = math.pi                     # angles are wrapped by whole turns of this
     noise_magic: str = NOISE_MAGIC          # the first word of a noise file
 
 

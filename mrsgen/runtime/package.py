@@ -43,6 +43,7 @@ class Codes:
         return key in self._codes
 
     def items(self):
+        """(name, value) pairs of the enumerators."""
         return self._codes.items()
 
 
@@ -52,9 +53,16 @@ class Statuses(Codes):
     def __init__(self, ffi, lib, header_block: str, name: str):
         super().__init__(lib, header_block, f"{name.upper()}_")
         self._string, self._ffi = getattr(lib, f"{name}_status_string"), ffi
+        self._succeeded = getattr(lib, f"{name}_status_succeeded")
 
     def name(self, code: int) -> str:
+        """The library's short English description of a status code."""
         return self._ffi.string(self._string(int(code))).decode()
+
+    def succeeded(self, code: int) -> bool:
+        """Whether the answer of a call may be used (OK, and the safe CAPPED and DEGRADED): the
+        C macro <NAME>_SUCCEEDED, from the library, so Python and C cannot disagree."""
+        return bool(self._succeeded(int(code)))
 
 
 class Package:
@@ -73,18 +81,23 @@ class Package:
         self.modes = Codes(self.lib, blocks[f"{name}_modes.h"][0], f"{name.upper()}_")
 
     def ekf(self, robot: str) -> Ekf:
+        """Robot's EKF, a workspace of its own."""
         return Ekf(self, f"{self.spec.name}_{robot}_ekf")
 
     def mhe(self, robot: str, **options) -> Mhe:
+        """Robot's MHE, a workspace of its own (options: runtime.mhe.Mhe's)."""
         return Mhe(self, f"{self.spec.name}_{robot}_mhe", **options)
 
     def estimator(self, robot: str, **options) -> Estimator:
+        """Robot's estimator as the station runs it (MHE with hypotheses, or EKF)."""
         return Estimator(self, robot, **options)
 
     def nmpc(self, **options) -> Nmpc:
+        """The team's NMPC, a workspace of its own (options: runtime.nmpc.Nmpc's)."""
         return Nmpc(self, f"{self.spec.name}_nmpc", **options)
 
     def station(self, **options) -> Station:
+        """The team station: every estimator and the NMPC (options: Station's)."""
         return Station(self, **options)
 
 

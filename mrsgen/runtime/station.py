@@ -4,12 +4,26 @@
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from .csolver import CSolver
 from .nmpc import Nmpc
 
 ESTIMATES = ("mhe", "ekf", "external")
 CONTROLS = ("nmpc", "reference")
+
+
+class _Getter:
+    """A read-only attribute of the station: its C getter `<prefix>_<attribute name>(ws)`."""
+
+    def __init__(self, kind: type, doc: str):
+        self.kind, self.__doc__ = kind, doc
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self.name = name
+
+    def __get__(self, station, owner: type | None = None):
+        return self if station is None else self.kind(station._fn(self.name)(station._ws))
 
 
 class Station(CSolver):
@@ -43,7 +57,9 @@ class Station(CSolver):
         arr = np.zeros(n)
         return arr, self._ffi.from_buffer("double[]", arr)
 
-    def set_noise(self, robot: int, odometry_sigma, measurement_sigma) -> None:
+    def set_noise(self, robot: int, odometry_sigma: ArrayLike,
+                  measurement_sigma: ArrayLike) -> None:
+        """Robot's estimators assume this noise (odometry: its speeds, then the observer's)."""
         odo, _a = self._vec(odometry_sigma, self.nu + self.nxi)
         meas, _b = self._vec(measurement_sigma, self.ny)
         self._checked("set_noise", int(robot), odo, meas)
@@ -53,13 +69,14 @@ class Station(CSolver):
         """A message of robot stamped t came (late ones too)."""
         self._checked("heard", int(robot), float(t))
 
-    def observer_odometry(self, t: float, xi) -> None:
+    def observer_odometry(self, t: float, xi: ArrayLike) -> None:
         """The observer's odometry stamped t came: the newest stands in for a missing one
         (step with xi_odometry None)."""
         v, _keep = self._vec(xi, self.nxi)
         self._checked("observer_odometry", float(t), v)
 
     def set_lost_after(self, samples: int) -> None:
+        """A robot unheard for this many samples is lost (0: never)."""
         self._checked("set_lost_after", int(samples))
 
     def lost(self, robot: int) -> dict:
@@ -91,8 +108,9 @@ class Station(CSolver):
         self._xo_arg = self._cxo
 
     # --- one sample
-    def step(self, t: float, y, y_valid, u_odometry, xi_odometry,
-             odometry_valid=None) -> np.ndarray:
+    def step(self, t: float, y: ArrayLike, y_valid: ArrayLike | None, u_odometry: ArrayLike,
+             xi_odometry: ArrayLike | None, odometry_valid: ArrayLike | None = None
+             ) -> np.ndarray:
         """Commands (M, nu) for the measurements y (M, ny; y_valid (M,) or None: all valid) and
         the odometry of the last sample (robots' (M, nu); the observer's (M, nxi) as each
         robot's estimator uses it, or (nxi,) for all; odometry_valid (M,) or None: all valid);
@@ -103,7 +121,7 @@ class Station(CSolver):
                                                 self._cu))
         return self._u.reshape(self.M, self.nu).copy()
 
-    def step_with_states(self, t: float, x, P=None) -> np.ndarray:
+    def step_with_states(self, t: float, x: ArrayLike, P: ArrayLike | None = None) -> np.ndarray:
         """Commands for given states (M, nx) and covariances (M, nx, nx) or None (no margins)."""
         self._x[:] = np.asarray(x, dtype=float).reshape(-1)
         cP = self._ffi.NULL
@@ -114,7 +132,8 @@ class Station(CSolver):
                                                             self._cu))
         return self._u.reshape(self.M, self.nu).copy()
 
-    def estimate(self, y, y_valid, u_odometry, xi_odometry, odometry_valid=None) -> int:
+    def estimate(self, y: ArrayLike, y_valid: ArrayLike | None, u_odometry: ArrayLike,
+                 xi_odometry: ArrayLike | None, odometry_valid: ArrayLike | None = None) -> int:
         """Only the estimators' part of a step."""
         self._inputs(y, y_valid, u_odometry, xi_odometry, odometry_valid)
         self.last_status = int(self._fn("estimate")(self._ws, self._cy, self._valid, self._cuo,
@@ -122,6 +141,8 @@ class Station(CSolver):
         return self.last_status
 
     def prepare(self) -> int:
+        """Readies the next sample (off the latency); its status (OK or the first failing
+        part's)."""
         return self._call("prepare")
 
     # --- results
@@ -133,15 +154,18 @@ class Station(CSolver):
 
     @property
     def row_distances(self) -> np.ndarray:
+        """The distances the collision rows keep now, margins included."""
         n = len(self.problem.row_a)
         cd, d = self._out(max(n, 1))
         self._fn("get_row_distances")(self._ws, cd)
         return d[:n]
 
     def estimator_status(self, robot: int) -> int:
+        """The status of robot's estimator in the last step (and prepare)."""
         return int(self._fn("estimator_status")(self._ws, int(robot)))
 
     def reduction_iterations(self, robot: int) -> int:
+        """Since init: robot's Gauss-Newton iterations reducing its heading hypotheses."""
         return int(self._fn("reduction_iterations")(self._ws, int(robot)))
 
     def data_counts(self, robot: int) -> tuple[int, int, int]:
@@ -152,31 +176,28 @@ class Station(CSolver):
         return int(counts[0]), int(counts[1]), int(counts[2])
 
     def estimator_time(self, robot: int) -> float:
+        """Seconds of robot's estimator in the last step and prepare (measured inside C)."""
         return float(self._fn("estimator_time")(self._ws, int(robot)))
 
-    def _int(self, name: str) -> int:
-        return int(self._fn(name)(self._ws))
-
-    def _seconds(self, name: str) -> float:
-        return float(self._fn(name)(self._ws))
-
-    control_status = property(lambda self: self._int("control_status"))
-    prepare_status = property(lambda self: self._int("prepare_status"))
-    replans = property(lambda self: self._int("replans"))
-    turn_restarts = property(lambda self: self._int("turn_restarts"))
-    control_failures = property(lambda self: self._int("control_failures"))
-    estimator_failures = property(lambda self: self._int("estimator_failures"))
-    capped_samples = property(lambda self: self._int("capped_samples"))
-    degraded_samples = property(lambda self: self._int("degraded_samples"))
+    control_status = _Getter(int, "The NMPC's status in the last step (CAPPED: a safe answer).")
+    prepare_status = _Getter(int, "The last prepare's status.")
+    replans = _Getter(int, "Since init: plans restarted on a heading jump.")
+    turn_restarts = _Getter(int, "Since init: robots' plans replaced by a turn in place.")
+    control_failures = _Getter(int, "Since init: failed NMPC feedbacks (a capped one is not one).")
+    estimator_failures = _Getter(int, "Since init: failed estimator calls.")
+    capped_samples = _Getter(int, "Since init: samples whose NMPC feedback the budget's cap ended.")
+    degraded_samples = _Getter(int, "Since init: samples with some robot held still.")
 
     def still_samples(self, robot: int) -> int:
         """Samples robot was held still (degraded: its margin beyond max_margin), since init."""
         return int(self._fn("still_samples")(self._ws, int(robot)))
 
     def held_still(self, robot: int) -> bool:
+        """Robot is held still now (degraded)."""
         return bool(self._fn("held_still")(self._ws, int(robot)))
-    longest_capped_run = property(lambda self: self._int("longest_capped_run"))
-    step_time = property(lambda self: self._seconds("step_time"))
-    prepare_time = property(lambda self: self._seconds("prepare_time"))
-    control_time = property(lambda self: self._seconds("control_time"))
-    nmpc_preparation_time = property(lambda self: self._seconds("nmpc_preparation_time"))
+
+    longest_capped_run = _Getter(int, "Since init: the longest run of capped samples.")
+    step_time = _Getter(float, "Seconds of the last step (measured inside C).")
+    prepare_time = _Getter(float, "Seconds of the last prepare.")
+    control_time = _Getter(float, "Seconds of the NMPC's part of the last step (with a replan).")
+    nmpc_preparation_time = _Getter(float, "Seconds of the NMPC's part of the last prepare.")
