@@ -2,13 +2,22 @@
  *   MRS_QS_TYPE  the struct's tag;  MRS_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
  *                of a robot, stages;  MRS_QS_NV  variables (the robots' own speeds times N)
  *   MRS_QS_NR    capacity of live rows;  MRS_QS_NW  capacity of the working set
+ *   MRS_QS_NLQ   (optional) doubles of the Riccati factors (R + B'PB)^-1: N times the sum of the
+ *                robots' own speeds squared (default M N NU^2, robot i's at i N NU^2: QS_LQO)
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
- * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (mrs_qps.inc); robot-stage
- * slots (lq, qux) and the normals' slots (w, cp, wp) have the strides of the most speeds. A live
- * row r acts on robot ra[r] (and rb[r] >= 0) through the states of stage rk[r]:
- * row'x = ja' dX_a + jb' dX_b, dX the robot's linearised states driven by its speeds. */
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (mrs_qps.inc); the
+ * Riccati factors are each robot's own sizes (lq at QS_LQO(i), qux at NX QS_VO(i)), wp in
+ * slots of the most speeds. A live row r acts on robot ra[r]
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
+ * robot's linearised states driven by its speeds.
+ * Memory: the working set's Schur factor is its lower triangle only, NW (NW + 1) / 2 doubles;
+ * H^-1 of the working normals is never stored (the Riccati sweeps give it when needed), so
+ * nothing but L grows with NW faster than NW. */
 #define MRS_QS_NBLK_ (MRS_QS_N * MRS_QS_NU)
 #define MRS_QS_NV_ MRS_QS_NV
+#ifndef MRS_QS_NLQ
+#define MRS_QS_NLQ (MRS_QS_M * MRS_QS_N * MRS_QS_NU * MRS_QS_NU)
+#endif
 
 struct MRS_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
@@ -29,15 +38,18 @@ struct MRS_QS_TYPE {
     /* private */
     int factored;
     int pos[2 * MRS_QS_NV_ + MRS_QS_NR];      /* working position of a code, or -1 */
-    double lq[MRS_QS_M * MRS_QS_N * MRS_QS_NU * MRS_QS_NU];   /* Riccati: factors of R + B'PB */
-    double qux[MRS_QS_M * MRS_QS_N * MRS_QS_NU * MRS_QS_NX];  /* ... and B'PA, per robot, stage */
-    double L[MRS_QS_NW * MRS_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
-    double w[MRS_QS_NW * 2 * MRS_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
-    int wblk[MRS_QS_NW * 2];                  /* those blocks (-1: none) */
-    double cp[2 * MRS_QS_NBLK_], wp[2 * MRS_QS_NBLK_];   /* normal and H^-1 normal being added */
-    double v[MRS_QS_NW], r[MRS_QS_NW], y[MRS_QS_NW];      /* scratch of the working set */
+    double lq[MRS_QS_NLQ];                    /* Riccati, per robot, stage: (R + B'PB)^-1 */
+    double qux[MRS_QS_NV_ * MRS_QS_NX];       /* ... and K = (R + B'PB)^-1 B'PA */
+    double L[MRS_QS_NW * (MRS_QS_NW + 1) / 2];   /* Cholesky factor of C_W H^-1 C_W': its rows
+                                               * 0..i packed one after the other */
+    double wp[2 * MRS_QS_NBLK_];              /* H^-1 of the normal being added (on its one or
+                                               * two blocks); between steps a row's normal */
+    double v[MRS_QS_NW], r[MRS_QS_NW], y[MRS_QS_NW];      /* scratch of the working set (r and
+                                               * y also hold a drop's Givens rotations) */
     double z[MRS_QS_NV_];                     /* primal step */
-    double dX[MRS_QS_M * MRS_QS_N * MRS_QS_NX];   /* state responses of x (or of the step) */
+    double dX[MRS_QS_M * MRS_QS_N * MRS_QS_NX];   /* state responses (scratch: of x or a step;
+                                               * a step's row weights) */
+    double dXp[2 * MRS_QS_N * MRS_QS_NX];     /* ... of wp, on its one or two robots */
     unsigned char touched[MRS_QS_M];          /* blocks a step changed */
 };
 
@@ -51,3 +63,4 @@ struct MRS_QS_TYPE {
 #undef MRS_QS_N
 #undef MRS_QS_NR
 #undef MRS_QS_NW
+#undef MRS_QS_NLQ

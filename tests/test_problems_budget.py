@@ -18,6 +18,7 @@ from mrsgen.problems.budget import (
     measured_flop_rate,
     qp_budget,
 )
+from mrsgen.problems.nmpc import WORKING_SET_MAX, working_capacity
 from mrsgen.spec import SpecError, load_spec
 
 SIZE = QpSize(structured=True, nq=300, n_rows=250, n_stages=25, nx=4, nu=3, block=75,
@@ -91,3 +92,26 @@ def test_the_headers_state_the_budget_and_the_cap(tmp_path, small_spec_data):
         assert f"at most {nmpc.qp_cap} active-set changes" in text, header
     assert f"#define DEFAULT_QP_CAP {nmpc.qp_cap}" in files["tiny_nmpc.c"]
 
+
+
+def test_the_working_set_capacity_is_what_can_be_independent(tmp_path, small_spec_data):
+    """The structured QP's working set holds linearly independent constraints: no more than the
+    variables, than the bounds and rows there are, than WORKING_SET_MAX. The header states it,
+    and the bound of one change (the cap's) is taken at it."""
+    assert working_capacity(300, 40, 20) == 60
+    assert working_capacity(100, 100, 50) == 100
+    assert working_capacity(1200, 1200, 4200) == WORKING_SET_MAX
+    for name, nw in (("paper_experiment", 120), ("paper_sim", 180), ("four_turning", 224)):
+        spec = load_spec(EXAMPLES / f"{name}.yaml")
+        nmpc = next(p for p in package_problems(spec) if p.template == "nmpc")
+        assert nmpc.working_capacity == nmpc.budget.size.working == nw, name
+    # a turn rate without limit (a bound beyond the QP's infinity is none) and no rows
+    small_spec_data["observed"][0]["limits"]["wz"] = [-1e30, 1e30]
+    small_spec_data["controller"]["collision"] = None
+    spec = load_spec(write_spec(tmp_path / "tiny.yaml", small_spec_data))
+    nmpc = next(p for p in package_problems(spec) if p.template == "nmpc")
+    assert (nmpc.nv, nmpc.working_capacity) == (20, 10)
+    assert "#define TINY_NMPC_NW 10 " in generate(spec)["tiny_nmpc.h"]
+    size = nmpc.budget.size
+    assert change_flops(size) == change_flops(size, 10) < change_flops(
+        QpSize(**{**size.__dict__, "working": 20}))

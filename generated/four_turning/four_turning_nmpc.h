@@ -24,8 +24,8 @@
  *
  * The work of a feedback is bounded by the sample's budget:
  *   budget: 0.1 of the 200 ms sample (solver.budget) = 20 ms of work a sample;
- *   the NMPC feedback's QP: at most 353 active-set changes (0.5 of the budget over one change's
- *     bound, 1.41e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.99 ms at that rate.
+ *   the NMPC feedback's QP: at most 372 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.34e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.98 ms at that rate.
  *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
@@ -65,10 +65,15 @@ extern "C" {
 #define FOUR_TURNING_NMPC_NCA (FOUR_TURNING_NMPC_NC > 0 ? FOUR_TURNING_NMPC_NC : 1)
 #define FOUR_TURNING_NMPC_STRUCTURED 1   /* QP: structured (four_turning_qps.inc: per-robot blocks, live rows only) */
 #define FOUR_TURNING_NMPC_NR FOUR_TURNING_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define FOUR_TURNING_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows) */
+#define FOUR_TURNING_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows): its
+                          * constraints are independent, so at most the variables (300) and the
+                          * bounds and rows there are (300 + 250), and 224 at most;
+                          * a QP that needs more ends as the cap does (FOUR_TURNING_CAPPED) */
+#define FOUR_TURNING_NMPC_NLQ 900    /* Riccati factors of R + B'PB: each robot's own speeds squared, N stages */
 /* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
  * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
- * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw^2), nw <= NW. Memory:
+ * the working set's Schur factor, NW (NW + 1) / 2 doubles, and O(M N (NX+NU)^2 + NC NX). */
 
 /* The boxes of what a call is given (FOUR_TURNING_OUT_OF_RANGE outside, FOUR_TURNING_NOT_FINITE for NaN/inf): */
 #define FOUR_TURNING_NMPC_POSITION_BOX 155.0   /* m: a state's positions from their reference at its time
@@ -89,7 +94,7 @@ size_t four_turning_nmpc_sizeof(void);
 void four_turning_nmpc_init(four_turning_nmpc *ws);
 /* Gauss-Newton steps per sample (1..FOUR_TURNING_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..FOUR_TURNING_NMPC_MAX_QP_CAP; the spec's 353).
+ * (0: unchanged; 1..FOUR_TURNING_NMPC_MAX_QP_CAP; the spec's 372).
  * Returns FOUR_TURNING_OK, FOUR_TURNING_BAD_ARGUMENT, FOUR_TURNING_NOT_INITIALIZED (no init), FOUR_TURNING_NULL_ARGUMENT. */
 int four_turning_nmpc_set_options(four_turning_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
@@ -103,7 +108,7 @@ int four_turning_nmpc_initialize(four_turning_nmpc *ws, const double *x0, double
  * Returns FOUR_TURNING_OK, FOUR_TURNING_NOT_FINITE, FOUR_TURNING_QP_NOT_CONVEX, FOUR_TURNING_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), FOUR_TURNING_NOT_INITIALIZED, FOUR_TURNING_NULL_ARGUMENT. */
 int four_turning_nmpc_preparation(four_turning_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 353 active-set changes
+/* The new team state x0 -> the plan moved along the QP's solution. At most 372 active-set changes
  * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
@@ -210,6 +215,7 @@ double four_turning_nmpc_feedback_time(four_turning_nmpc const *ws);
 #define FOUR_TURNING_QS_N FOUR_TURNING_NMPC_N
 #define FOUR_TURNING_QS_NR FOUR_TURNING_NMPC_NR
 #define FOUR_TURNING_QS_NW FOUR_TURNING_NMPC_NW
+#define FOUR_TURNING_QS_NLQ FOUR_TURNING_NMPC_NLQ
 #include "four_turning_qps_workspace.inc"
 #define FOUR_TURNING_WS_QS struct four_turning_nmpc_qs
 #define FOUR_TURNING_WS_NR FOUR_TURNING_NMPC_NR

@@ -13,8 +13,11 @@
  * B_j' A_j+1' ... A_k-1' J, by a backward recursion, and row values come from forward state
  * responses: nothing is O(N^2) per robot or O(n^2) over the team. With C_W the working set's
  * normals (bounds as unit normals) the Schur complement S = C_W H^-1 C_W' is kept as its
- * Cholesky factor, grown by one row per added constraint (O(nw^2 + nw NBLK)) and shrunk by
- * Givens rotations (O(nw^2)).
+ * Cholesky factor (the lower triangle, packed), grown by one row per added constraint and
+ * shrunk by Givens rotations (O(nw^2)). H^-1 C_W' is never stored: a new normal's couplings
+ * C_W H^-1 c_p are C_W applied to H^-1 c_p (a bound reads it, a row the states it drives), and
+ * a step H^-1 C_W' r is one backward sweep gathering the rows' weights and one Riccati solve per
+ * robot it touches; so the memory that grows with the working set is its factor alone.
  *
  * Same problem, statuses, tolerances and multipliers as four_turning_qp.h (stationarity
  * H x + g - lam_lb + lam_ub + sum_r lam_r row_r = 0); the working set is capped at QS_NW
@@ -28,6 +31,11 @@
  *   QS_NV         variables (sum of QS_NBLKR(i));  QS_BLOCK_OF(v)  (optional) the robot of
  *                 variable v, e.g. v / (N QS_NU) when all robots have the same speeds (default:
  *                 a search over QS_VO)
+ *   QS_ASSERT(c)  (optional) checks an index against a capacity (default: nothing; the tests
+ *                 count what fails)
+ *   QS_LQO(i)     (optional, with FOUR_TURNING_QS_NLQ of the state) the first of robot i's Riccati
+ *                 factors in lq: N times the squares of the earlier robots' own speeds (default
+ *                 i N QS_NU^2: every robot in slots of the most speeds)
  * Variables: robot i, stage j, speed c at QS_VO(i) + j QS_NUR(i) + c.
  * The model (qs_model): A[(i N + k) NX NX] row-major for stage k = 0..N-1; B in slots of
  * NX QS_NU, robot i's at (i N + k) NX QS_NU, row-major NX x QS_NUR(i); W[(i N + k - 1) NX] the
@@ -42,6 +50,17 @@
 #define QS_B(md, i, k) ((md)->B + (size_t)((i) * QS_N + (k)) * QS_NX * QS_NU)
 #define QS_W(md, i, k) ((md)->W + (size_t)((i) * QS_N + (k) - 1) * QS_NX)
 #define QS_R(md, i) ((md)->R + QS_VO(i) / QS_N)
+#ifndef QS_LQO
+#define QS_LQO(i) ((i) * QS_N * QS_NU * QS_NU)
+#endif
+#ifndef QS_ASSERT
+#define QS_ASSERT(c) ((void)0)
+#endif
+/* Robot i's Riccati factors of stage k: (R + B'PB)^-1 (its own NUR(i) x NUR(i)) and K. */
+#define QS_LQ(q, i, k) ((q)->lq + (size_t)QS_LQO(i) + (size_t)(k) * QS_NUR(i) * QS_NUR(i))
+#define QS_QUX(q, i, k) ((q)->qux + (size_t)(QS_VO(i) + (k) * QS_NUR(i)) * QS_NX)
+/* Row i of the working set's Schur factor (i + 1 entries, rows packed one after the other). */
+#define QS_LROW(q, i) ((q)->L + (size_t)(i) * ((size_t)(i) + 1) / 2)
 
 typedef struct {
     const double *A, *B, *W, *R;
@@ -50,6 +69,7 @@ typedef struct {
 
 static const double qs_piv_tol = 1e-14;  /* relative Cholesky pivot below which H is not PD */
 static const double qs_blk_tol = 1e-12;  /* relative size of r_j below which j does not block */
+static const double qs_cancel_tol = 1e-13;   /* rounding of sigma - |y|^2, relative to sigma */
 
 static double qs_dot(const double *a, const double *b, int len)
 {
@@ -101,11 +121,12 @@ static void qs_small_solve(const double *L, int n, double *v)
     }
 }
 
-/* Robot i's Riccati factors: P_N = W_N; Quu_k = R + B'P B (factored), Qux_k = B'P A,
- * P_k = W_k + A'P A - Qux' Quu^-1 Qux (W_0 = 0: the first state is given). */
+/* Robot i's Riccati factors: P_N = W_N; Quu_k = R + B'P B, Qux_k = B'P A, kept as Quu^-1 (lq)
+ * and K = Quu^-1 Qux (qux), P_k = W_k + A'P A - Qux' K (W_0 = 0: the first state is given). */
 static int qs_riccati(QS *q, const qs_model *md, int i)
 {
-    double P[QS_NX * QS_NX], PA[QS_NX * QS_NX], PB[QS_NX * QS_NU], Y[QS_NU * QS_NX];
+    double P[QS_NX * QS_NX], PA[QS_NX * QS_NX], PB[QS_NX * QS_NU], Qux[QS_NU * QS_NX];
+    double Quu[QS_NU * QS_NU];
     const int nu = QS_NUR(i);   /* B's rows, Quu's order: the robot's own speeds */
     const double *WN = QS_W(md, i, QS_N), *R = QS_R(md, i);
     int k, a, b, l;
@@ -113,8 +134,8 @@ static int qs_riccati(QS *q, const qs_model *md, int i)
     for (a = 0; a < QS_NX; ++a) P[a * QS_NX + a] = WN[a];
     for (k = QS_N - 1; k >= 0; --k) {
         const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
-        double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
-        double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
+        double *Qi = QS_LQ(q, i, k);
+        double *K = QS_QUX(q, i, k);
         for (a = 0; a < QS_NX; ++a) {
             for (b = 0; b < QS_NX; ++b) {
                 double s = 0.0;
@@ -131,7 +152,7 @@ static int qs_riccati(QS *q, const qs_model *md, int i)
             for (b = 0; b < nu; ++b) {
                 double s = a == b ? R[a] : 0.0;
                 for (l = 0; l < QS_NX; ++l) s += B[l * nu + a] * PB[l * nu + b];
-                Lq[a * nu + b] = s;
+                Quu[a * nu + b] = s;
             }
             for (b = 0; b < QS_NX; ++b) {
                 double s = 0.0;
@@ -139,18 +160,26 @@ static int qs_riccati(QS *q, const qs_model *md, int i)
                 Qux[a * QS_NX + b] = s;
             }
         }
-        if (qs_small_chol(Lq, nu) != 0) return -1;
-        for (b = 0; b < QS_NX; ++b) {   /* Y = Quu^-1 Qux, column by column */
+        if (qs_small_chol(Quu, nu) != 0) return -1;
+        for (b = 0; b < QS_NX; ++b) {   /* K = Quu^-1 Qux, column by column */
             double col[QS_NU];
             for (a = 0; a < nu; ++a) col[a] = Qux[a * QS_NX + b];
-            qs_small_solve(Lq, nu, col);
-            for (a = 0; a < nu; ++a) Y[a * QS_NX + b] = col[a];
+            qs_small_solve(Quu, nu, col);
+            for (a = 0; a < nu; ++a) K[a * QS_NX + b] = col[a];
         }
+        for (b = 0; b < nu; ++b) {   /* Quu^-1, column by column, kept exactly symmetric */
+            double col[QS_NU];
+            for (a = 0; a < nu; ++a) col[a] = a == b ? 1.0 : 0.0;
+            qs_small_solve(Quu, nu, col);
+            for (a = 0; a < nu; ++a) Qi[a * nu + b] = col[a];
+        }
+        for (a = 0; a < nu; ++a)
+            for (b = 0; b < a; ++b) Qi[a * nu + b] = Qi[b * nu + a] = 0.5 * (Qi[a * nu + b] + Qi[b * nu + a]);
         for (a = 0; a < QS_NX; ++a) {
             for (b = 0; b < QS_NX; ++b) {
                 double s = (k >= 1 && a == b) ? QS_W(md, i, k)[a] : 0.0;
                 for (l = 0; l < QS_NX; ++l) s += A[l * QS_NX + a] * PA[l * QS_NX + b];
-                for (l = 0; l < nu; ++l) s -= Qux[l * QS_NX + a] * Y[l * QS_NX + b];
+                for (l = 0; l < nu; ++l) s -= Qux[l * QS_NX + a] * K[l * QS_NX + b];
                 P[a * QS_NX + b] = s;
             }
         }
@@ -160,56 +189,70 @@ static int qs_riccati(QS *q, const qs_model *md, int i)
     return 0;
 }
 
-/* v <- H_i^-1 v: backward s_N = 0, kff_k = Quu^-1 (v_k - B's), s_k = A's + Qux' kff_k; forward
- * from dX_0 = 0: u_k = kff_k - Quu^-1 Qux dX_k, dX_k+1 = A dX_k + B u_k. */
-static void qs_blk_solve(QS const *q, const qs_model *md, int i, double *v)
+/* v <- H_i^-1 (v + sum_k B_k' lam_k), lam_k = rw_k + A_k+1' lam_k+1 (the normal of the row
+ * weights rw[k NX] on the states of stage k + 1; rw NULL: none), by the Riccati factors.
+ * Backward with sg = s - lam (s the sweep's costate, s_N = 0: the rows' normal rides on it):
+ * sg -= rw_k, w = v_k - B'sg, kff_k = Quu^-1 w, sg = A'sg + K'w (K'w = Qux' kff); forward from
+ * dX_0 = 0: u_k = kff_k - K dX_k, dX_k+1 = A dX_k + B u_k. The data beyond stage top are zero
+ * (those stages are skipped: their kff and sg stay 0). dXo (if given) gets the states the
+ * result drives (dX_k+1 at k NX; it may be rw: rw is read before dXo is written). */
+static void qs_blk_sweep(QS const *q, const qs_model *md, int i, double *v, int top,
+                         const double *rw, double *dXo)
 {
-    double s[QS_NX], t[QS_NX], x[QS_NX];
+    double sg[QS_NX], t[QS_NX], x[QS_NX], w[QS_NU];
     const int nu = QS_NUR(i);
     int k, a, l;
-    for (a = 0; a < QS_NX; ++a) s[a] = 0.0;
-    for (k = QS_N - 1; k >= 0; --k) {
+    for (a = 0; a < QS_NX; ++a) sg[a] = 0.0;
+    for (k = top; k >= 0; --k) {
         const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
-        const double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
-        const double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
+        const double *Qi = QS_LQ(q, i, k), *K = QS_QUX(q, i, k);
         double *vk = v + k * nu;
+        if (rw)
+            for (l = 0; l < QS_NX; ++l) sg[l] -= rw[k * QS_NX + l];
         for (a = 0; a < nu; ++a) {
-            double w = vk[a];
-            for (l = 0; l < QS_NX; ++l) w -= B[l * nu + a] * s[l];
-            vk[a] = w;
+            double c = vk[a];
+            for (l = 0; l < QS_NX; ++l) c -= B[l * nu + a] * sg[l];
+            w[a] = c;
         }
-        qs_small_solve(Lq, nu, vk);   /* vk holds kff_k */
+        for (a = 0; a < nu; ++a) {   /* kff_k */
+            double c = 0.0;
+            for (l = 0; l < nu; ++l) c += Qi[a * nu + l] * w[l];
+            vk[a] = c;
+        }
         for (a = 0; a < QS_NX; ++a) {
-            double w = 0.0;
-            for (l = 0; l < QS_NX; ++l) w += A[l * QS_NX + a] * s[l];
-            for (l = 0; l < nu; ++l) w += Qux[l * QS_NX + a] * vk[l];
-            t[a] = w;
+            double c = 0.0;
+            for (l = 0; l < QS_NX; ++l) c += A[l * QS_NX + a] * sg[l];
+            for (l = 0; l < nu; ++l) c += K[l * QS_NX + a] * w[l];
+            t[a] = c;
         }
-        memcpy(s, t, sizeof(s));
+        memcpy(sg, t, sizeof(sg));
     }
     for (a = 0; a < QS_NX; ++a) x[a] = 0.0;
     for (k = 0; k < QS_N; ++k) {
-        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
-        const double *Lq = q->lq + (size_t)(i * QS_N + k) * QS_NU * QS_NU;
-        const double *Qux = q->qux + (size_t)(i * QS_N + k) * QS_NU * QS_NX;
-        double *vk = v + k * nu, c[QS_NU];
+        const double *A = QS_A(md, i, k), *B = QS_B(md, i, k), *K = QS_QUX(q, i, k);
+        double *vk = v + k * nu;
         if (k > 0) {
             for (a = 0; a < nu; ++a) {
-                double w = 0.0;
-                for (l = 0; l < QS_NX; ++l) w += Qux[a * QS_NX + l] * x[l];
-                c[a] = w;
+                double c = vk[a];
+                for (l = 0; l < QS_NX; ++l) c -= K[a * QS_NX + l] * x[l];
+                vk[a] = c;
             }
-            qs_small_solve(Lq, nu, c);
-            for (a = 0; a < nu; ++a) vk[a] -= c[a];
         }
         for (a = 0; a < QS_NX; ++a) {
-            double w = 0.0;
-            for (l = 0; l < QS_NX; ++l) w += A[a * QS_NX + l] * x[l];
-            for (l = 0; l < nu; ++l) w += B[a * nu + l] * vk[l];
-            t[a] = w;
+            double c = 0.0;
+            for (l = 0; l < QS_NX; ++l) c += A[a * QS_NX + l] * x[l];
+            for (l = 0; l < nu; ++l) c += B[a * nu + l] * vk[l];
+            t[a] = c;
         }
         memcpy(x, t, sizeof(x));
+        if (dXo) memcpy(dXo + k * QS_NX, x, sizeof(x));
     }
+}
+
+/* v <- H_i^-1 v. */
+static void qs_blk_solve(QS const *q, const qs_model *md, int i, double *v)
+{
+    qs_blk_sweep(q, md, i, v, QS_N - 1, NULL, NULL);
 }
 
 /* ---------------------------------------------------------------- rows */
@@ -294,13 +337,10 @@ static void qs_response(const qs_model *md, int i, const double *v, double *dX)
 }
 
 /* row_r'v for every row touching a robot marked in `mark`, from the state responses of v on
- * those robots, added to ax with factor t; with mark NULL every row, and ax is set to it. */
-static void qs_rows_times(QS *q, const qs_model *md, const double *v, const unsigned char *mark,
-                          double t)
+ * those robots in dX, added to ax with factor t; with mark NULL every row, and ax is set to it. */
+static void qs_rows_dot(QS *q, const unsigned char *mark, double t)
 {
-    int i, r, l;
-    for (i = 0; i < QS_M; ++i)
-        if (!mark || mark[i]) qs_response(md, i, v + QS_VO(i), q->dX + i * QS_N * QS_NX);
+    int r, l;
     for (r = 0; r < q->nrow; ++r) {
         const int a = q->ra[r], b = q->rb[r], k = q->rk[r];
         const int ma = !mark || mark[a], mb = b >= 0 && (!mark || mark[b]);
@@ -316,6 +356,16 @@ static void qs_rows_times(QS *q, const qs_model *md, const double *v, const unsi
         }
         q->ax[r] = mark ? q->ax[r] + t * s : s;
     }
+}
+
+/* The same from v: its state responses on the robots marked (all with mark NULL) first. */
+static void qs_rows_times(QS *q, const qs_model *md, const double *v, const unsigned char *mark,
+                          double t)
+{
+    int i;
+    for (i = 0; i < QS_M; ++i)
+        if (!mark || mark[i]) qs_response(md, i, v + QS_VO(i), q->dX + i * QS_N * QS_NX);
+    qs_rows_dot(q, mark, t);
 }
 
 /* ---------------------------------------------------------------- the working set's factor */
@@ -335,46 +385,87 @@ static double qs_excess(QS const *q, int code, const double *b, const double *lb
     return q->ax[code - 2 * QS_NV] - b[code - 2 * QS_NV];
 }
 
-/* cp and wp = H^-1 cp of a code, its blocks in blk; returns sigma = cp'wp. */
+/* wp = H^-1 c_p of a code on its blocks (blk; wp's slots) and the states it drives (dXp), one
+ * sweep a block: a bound's unit normal, a row's J at its stage; returns sigma = c_p' H^-1 c_p
+ * (the bound's entry of wp, the row's value at dXp). */
 static double qs_load(QS *q, const qs_model *md, int code, int *blk)
 {
     double s = 0.0;
-    int side;
-    qs_normal(q, md, code, q->cp);
+    int side, l;
+    memset(q->wp, 0, sizeof(q->wp));
     for (side = 0; side < 2; ++side) {
-        double *wp = q->wp + side * QS_NBLK;
-        blk[side] = qs_block(q, code, side);
-        if (blk[side] < 0) continue;
-        memcpy(wp, q->cp + side * QS_NBLK, sizeof(double) * QS_NBLK);
-        qs_blk_solve(q, md, blk[side], wp);
-        s += qs_dot(q->cp + side * QS_NBLK, wp, QS_NBLKR(blk[side]));
+        double *wp = q->wp + side * QS_NBLK, *d = q->dXp + side * QS_N * QS_NX;
+        const int b = qs_block(q, code, side);
+        blk[side] = b;
+        if (b < 0) continue;
+        if (code < 2 * QS_NV) {
+            const int e = code % QS_NV - QS_VO(b);
+            const double sign = code < QS_NV ? -1.0 : 1.0;
+            wp[e] = sign;
+            qs_blk_sweep(q, md, b, wp, e / QS_NUR(b), NULL, d);
+            s += sign * wp[e];
+        } else {
+            const int r = code - 2 * QS_NV, k = q->rk[r] - 1;
+            const double *J = (side == 0 ? q->ja : q->jb) + r * QS_NX;
+            memset(d, 0, sizeof(double) * QS_N * QS_NX);
+            memcpy(d + k * QS_NX, J, sizeof(double) * QS_NX);
+            qs_blk_sweep(q, md, b, wp, k, d, d);
+            for (l = 0; l < QS_NX; ++l) s += J[l] * d[k * QS_NX + l];
+        }
     }
     return s;
 }
 
-/* v_j = c_j' H^-1 c_p = cp' w_j for every working slot j. */
+/* v_j = c_j' H^-1 c_p = c_j' wp for every working slot j, wp on the blocks blk (qs_load): a
+ * bound reads wp, a row the states wp drives on its robots (dXp). */
 static void qs_couplings(QS *q, const int *blk)
 {
-    int j, s, t;
+    int j, s, l;
     for (j = 0; j < q->nact; ++j) {
+        const int c = q->active[j];
         double sum = 0.0;
-        for (s = 0; s < 2; ++s) {
-            if (blk[s] < 0) continue;
-            for (t = 0; t < 2; ++t)
-                if (q->wblk[2 * j + t] == blk[s])
-                    sum += qs_dot(q->cp + s * QS_NBLK, q->w + (size_t)(2 * j + t) * QS_NBLK,
-                                  QS_NBLKR(blk[s]));
+        if (c < 2 * QS_NV) {
+            const int v = c % QS_NV, b = QS_BLOCK_OF(v);
+            for (s = 0; s < 2; ++s)
+                if (blk[s] == b) sum += c < QS_NV ? -q->wp[s * QS_NBLK + v - QS_VO(b)]
+                                                  : q->wp[s * QS_NBLK + v - QS_VO(b)];
+        } else {
+            const int r = c - 2 * QS_NV, a = q->ra[r], b = q->rb[r];
+            const size_t k = (size_t)q->rk[r] - 1;
+            for (s = 0; s < 2; ++s) {
+                if (blk[s] < 0) continue;
+                const double *d = q->dXp + (s * QS_N + k) * QS_NX;
+                if (a == blk[s]) {
+                    const double *J = q->ja + r * QS_NX;
+                    for (l = 0; l < QS_NX; ++l) sum += J[l] * d[l];
+                }
+                if (b == blk[s]) {
+                    const double *J = q->jb + r * QS_NX;
+                    for (l = 0; l < QS_NX; ++l) sum += J[l] * d[l];
+                }
+            }
         }
         q->v[j] = sum;
     }
+}
+
+/* 1 when a normal of H^-1-metric size sigma is independent of the working set's: the square
+ * of its part outside their span, delta2 = sigma - |L^-1 v|^2, above dep_tol^2 sigma. That
+ * difference carries the rounding of sigma and |y|^2 (some ulps of sigma), so below
+ * qs_cancel_tol sigma it is taken as 0 (a normal the working set spans exactly, such as a row's
+ * opposite, must be found dependent). */
+static int qs_independent(QS const *q, double delta2, double sigma)
+{
+    return delta2 > (q->dep_tol * q->dep_tol + qs_cancel_tol) * sigma;
 }
 
 /* y = L^-1 v (forward substitution with the working set's factor). */
 static void qs_fwd(QS const *q, const double *v, double *y)
 {
     int i;
+    QS_ASSERT(q->nact <= QS_NW);
     for (i = 0; i < q->nact; ++i) {
-        const double *li = q->L + i * QS_NW;
+        const double *li = QS_LROW(q, i);
         y[i] = (v[i] - qs_dot(li, y, i)) / li[i];
     }
 }
@@ -384,58 +475,57 @@ static void qs_bwd(QS const *q, double *y)
 {
     int i, k;
     for (i = q->nact - 1; i >= 0; --i) {
-        const double *li = q->L + i * QS_NW;
+        const double *li = QS_LROW(q, i);
         y[i] /= li[i];
         for (k = 0; k < i; ++k) y[k] -= li[k] * y[i];
     }
 }
 
-/* Appends a code whose wp, blocks and l = L^-1 v are at hand, with pivot delta and
- * multiplier u0. */
-static void qs_append(QS *q, int code, const int *blk, const double *l, double delta, double u0)
+/* Appends a code whose l = L^-1 v is at hand, with pivot delta and multiplier u0. */
+static void qs_append(QS *q, int code, const double *l, double delta, double u0)
 {
     const int p = q->nact;
-    double *lp = q->L + p * QS_NW;
+    double *lp = QS_LROW(q, p);
+    QS_ASSERT(p < QS_NW);
     memcpy(lp, l, sizeof(double) * p);
     lp[p] = delta;
-    memcpy(q->w + (size_t)2 * p * QS_NBLK, q->wp, sizeof(double) * 2 * QS_NBLK);
-    q->wblk[2 * p] = blk[0];
-    q->wblk[2 * p + 1] = blk[1];
     q->active[p] = code;
     q->pos[code] = p;
     q->u[p] = u0;
     q->nact = p + 1;
 }
 
-/* Removes working position k: its row of L goes, Givens rotations on column pairs restore the
- * lower triangle; v (if given) loses entry k. */
+/* Removes working position k: its row of L goes and the rows below move up one, each turned
+ * by the Givens rotations on column pairs (j, j+1), j = k.., that restore the lower triangle
+ * (rotation j zeroes row j's entry j+1 against its entry j). Row by row: a moved row i gets
+ * rotations k..i in turn, row i's own last, then fits in the packed storage (its i + 1 entries
+ * where the row it replaces was). The rotations are kept in r (cosines) and y (sines): both
+ * are scratch here. v (if given) loses entry k. */
 static void qs_drop(QS *q, int k, double *v)
 {
     const int n = q->nact;
     int j, i;
+    QS_ASSERT(k >= 0 && k < n && n <= QS_NW);
     q->pos[q->active[k]] = -1;
     for (j = k; j + 1 < n; ++j) {
         q->active[j] = q->active[j + 1];
         q->u[j] = q->u[j + 1];
         q->pos[q->active[j]] = j;
-        q->wblk[2 * j] = q->wblk[2 * j + 2];
-        q->wblk[2 * j + 1] = q->wblk[2 * j + 3];
-        memcpy(q->L + j * QS_NW, q->L + (j + 1) * QS_NW, sizeof(double) * (size_t)(j + 2));
         if (v) v[j] = v[j + 1];
     }
-    if (k + 1 < n)
-        memmove(q->w + (size_t)2 * k * QS_NBLK, q->w + (size_t)2 * (k + 1) * QS_NBLK,
-                sizeof(double) * 2 * QS_NBLK * (size_t)(n - 1 - k));
-    for (j = k; j + 1 < n; ++j) {   /* zero L[j][j+1] against L[j][j] */
-        double *lj = q->L + j * QS_NW;
-        const double a = lj[j], b = lj[j + 1], h = sqrt(a * a + b * b), c = a / h, s = b / h;
-        for (i = j; i + 1 < n; ++i) {
-            double *li = q->L + i * QS_NW;
+    for (i = k; i + 1 < n; ++i) {
+        double *li = QS_LROW(q, i + 1);   /* the row that becomes row i: i + 2 entries */
+        for (j = k; j <= i; ++j) {
             const double x0 = li[j], x1 = li[j + 1];
-            li[j] = c * x0 + s * x1;
-            li[j + 1] = c * x1 - s * x0;
+            if (j == i) {   /* row i's own rotation */
+                const double h = sqrt(x0 * x0 + x1 * x1);
+                q->r[j] = x0 / h;
+                q->y[j] = x1 / h;
+            }
+            li[j] = q->r[j] * x0 + q->y[j] * x1;
+            li[j + 1] = q->r[j] * x1 - q->y[j] * x0;
         }
-        lj[j + 1] = 0.0;
+        memmove(QS_LROW(q, i), li, sizeof(double) * (size_t)(i + 1));   /* entry i + 1 is 0 */
     }
     q->nact = n - 1;
 }
@@ -453,36 +543,65 @@ static void qs_newton(QS *q, const qs_model *md, const double *g)
     }
 }
 
-/* x += t sum_j coef_j w_j (and t times wp when with_p) on the slots' blocks; marks them. */
-static void qs_move(QS *q, const double *coef, int with_p, const int *pblk, double t)
+/* Marks robot b touched by a step, its part of z and its row weights (in dX) zeroed. */
+static void qs_touch(QS *q, int b)
 {
-    int j, s, l;
+    QS_ASSERT(b >= 0 && b < QS_M);
+    if (q->touched[b]) return;
+    q->touched[b] = 1;
+    memset(q->z + QS_VO(b), 0, sizeof(double) * (size_t)QS_NBLKR(b));
+    memset(q->dX + b * QS_N * QS_NX, 0, sizeof(double) * QS_N * QS_NX);
+}
+
+/* x += t z with z = H^-1 sum_j coef_j c_j (minus wp on the blocks pblk when with_p) on the
+ * robots it touches (marked; z holds the step there, dX the states it drives). A robot's part
+ * of sum_j coef_j c_j is its bounds' unit normals and its rows' weighted J per stage (gathered
+ * in dX), H^-1 of it one sweep (qs_blk_sweep) from the last stage it touches. */
+static void qs_move(QS *q, const qs_model *md, const double *coef, int with_p, const int *pblk,
+                    double t)
+{
+    unsigned char has[QS_M];   /* 1: bounds, 2: rows (bits) of the robot in the sum */
+    int top[QS_M];             /* the last stage they touch */
+    int i, j, s, l;
     memset(q->touched, 0, sizeof(q->touched));
+    memset(has, 0, sizeof(has));
+    for (i = 0; i < QS_M; ++i) top[i] = -1;
     for (j = 0; j < q->nact; ++j) {
+        const int c = q->active[j];
         if (coef[j] == 0.0) continue;
-        for (s = 0; s < 2; ++s) {
-            const int b = q->wblk[2 * j + s];
-            const double *w = q->w + (size_t)(2 * j + s) * QS_NBLK;
-            double *x;
-            if (b < 0) continue;
-            x = q->z + QS_VO(b);
-            if (!q->touched[b]) memset(x, 0, sizeof(double) * (size_t)QS_NBLKR(b));
-            q->touched[b] = 1;
-            for (l = 0; l < QS_NBLKR(b); ++l) x[l] += coef[j] * w[l];
+        if (c < 2 * QS_NV) {
+            const int v = c % QS_NV, b = QS_BLOCK_OF(v), k = (v - QS_VO(b)) / QS_NUR(b);
+            qs_touch(q, b);
+            has[b] |= 1;
+            if (k > top[b]) top[b] = k;
+            q->z[v] += c < QS_NV ? -coef[j] : coef[j];
+        } else {
+            const int r = c - 2 * QS_NV, k = q->rk[r] - 1;
+            for (s = 0; s < 2; ++s) {
+                const int b = s == 0 ? q->ra[r] : q->rb[r];
+                const double *J = (s == 0 ? q->ja : q->jb) + r * QS_NX;
+                double *w;
+                if (b < 0) continue;
+                qs_touch(q, b);
+                has[b] |= 2;
+                if (k > top[b]) top[b] = k;
+                w = q->dX + (b * QS_N + k) * QS_NX;
+                for (l = 0; l < QS_NX; ++l) w[l] += coef[j] * J[l];
+            }
         }
     }
-    for (s = 0; with_p && s < 2; ++s) {
-        const int b = pblk[s];
-        double *x;
-        if (b < 0) continue;
-        x = q->z + QS_VO(b);
-        if (!q->touched[b]) memset(x, 0, sizeof(double) * (size_t)QS_NBLKR(b));
-        q->touched[b] = 1;
-        for (l = 0; l < QS_NBLKR(b); ++l) x[l] -= q->wp[s * QS_NBLK + l];
-    }
-    for (j = 0; j < QS_M; ++j) {
-        if (!q->touched[j]) continue;
-        for (l = 0; l < QS_NBLKR(j); ++l) q->x[QS_VO(j) + l] += t * q->z[QS_VO(j) + l];
+    for (s = 0; with_p && s < 2; ++s)
+        if (pblk[s] >= 0) qs_touch(q, pblk[s]);
+    for (i = 0; i < QS_M; ++i) {
+        double *zi = q->z + QS_VO(i), *dXi = q->dX + i * QS_N * QS_NX;
+        if (!q->touched[i]) continue;
+        if (has[i]) qs_blk_sweep(q, md, i, zi, top[i], (has[i] & 2) ? dXi : NULL, dXi);
+        for (s = 0; with_p && s < 2; ++s) {
+            if (pblk[s] != i) continue;
+            for (l = 0; l < QS_NBLKR(i); ++l) zi[l] -= q->wp[s * QS_NBLK + l];
+            for (l = 0; l < QS_N * QS_NX; ++l) dXi[l] -= q->dXp[s * QS_N * QS_NX + l];
+        }
+        for (l = 0; l < QS_NBLKR(i); ++l) q->x[QS_VO(i) + l] += t * zi[l];
     }
 }
 
@@ -509,16 +628,17 @@ static int qs_eqp(QS *q, const qs_model *md, const double *g, const double *b,
         qs_drop(q, kmin, bw);
     }
     for (k = 0; k < q->nact; ++k) q->r[k] = -q->u[k];
-    qs_move(q, q->r, 0, NULL, 1.0);
+    qs_move(q, md, q->r, 0, NULL, 1.0);
     return FOUR_TURNING_OK;
 }
 
-/* The norm of row r's normal (computed once, when first needed: anrm < 0 means not yet). */
+/* The norm of row r's normal (computed once, when first needed: anrm < 0 means not yet; wp,
+ * scratch between the steps, holds the normal). */
 static double qs_row_norm(QS *q, const qs_model *md, int r)
 {
     if (q->anrm[r] < 0.0) {
-        qs_normal(q, md, 2 * QS_NV + r, q->cp);
-        q->anrm[r] = sqrt(qs_dot(q->cp, q->cp, 2 * QS_NBLK));
+        qs_normal(q, md, 2 * QS_NV + r, q->wp);
+        q->anrm[r] = sqrt(qs_dot(q->wp, q->wp, 2 * QS_NBLK));
     }
     return q->anrm[r];
 }
@@ -593,7 +713,7 @@ static int qs_add_step(QS *q, const qs_model *md, int p, double excess)
         int kb, k, full, dep;
         qs_fwd(q, q->v, q->y);
         delta2 = sigma - qs_dot(q->y, q->y, q->nact);
-        dep = !(delta2 > q->dep_tol * q->dep_tol * sigma);
+        dep = !qs_independent(q, delta2, sigma);
         memcpy(q->r, q->y, sizeof(double) * q->nact);
         qs_bwd(q, q->r);
         kb = qs_blocking(q, &t1);
@@ -610,12 +730,12 @@ static int qs_add_step(QS *q, const qs_model *md, int p, double excess)
         }
         up += t;
         if (!dep) {
-            qs_move(q, q->r, 1, blk, t);
-            qs_rows_times(q, md, q->z, q->touched, t);
+            qs_move(q, md, q->r, 1, blk, t);
+            qs_rows_dot(q, q->touched, t);
             excess -= t * delta2;
         }
         if (full) {
-            qs_append(q, p, blk, q->y, sqrt(delta2), up);
+            qs_append(q, p, q->y, sqrt(delta2), up);
             return FOUR_TURNING_OK;
         }
         q->u[kb] = 0.0;
@@ -700,7 +820,7 @@ static int QS_FN(warm)(QS *q, const qs_model *md, int nw, const int *working)
         qs_couplings(q, blk);
         qs_fwd(q, q->v, q->y);
         delta2 = sigma - qs_dot(q->y, q->y, q->nact);
-        if (delta2 > q->dep_tol * q->dep_tol * sigma) qs_append(q, c, blk, q->y, sqrt(delta2), 0.0);
+        if (qs_independent(q, delta2, sigma)) qs_append(q, c, q->y, sqrt(delta2), 0.0);
     }
     return FOUR_TURNING_OK;
 }
@@ -746,3 +866,7 @@ static double QS_FN(half_quad)(QS *q, const qs_model *md, const double *y)
 #undef QS_B
 #undef QS_W
 #undef QS_R
+#undef QS_LQ
+#undef QS_QUX
+#undef QS_LROW
+#undef QS_ASSERT

@@ -24,8 +24,8 @@
  *
  * The work of a feedback is bounded by the sample's budget:
  *   budget: 0.1 of the 100 ms sample (solver.budget) = 10 ms of work a sample;
- *   the NMPC feedback's QP: at most 175 active-set changes (0.5 of the budget over one change's
- *     bound, 1.43e+05 flops at 5e+09 flop/s (solver.flop_rate)): 5 ms at that rate.
+ *   the NMPC feedback's QP: at most 193 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.29e+05 flops at 5e+09 flop/s (solver.flop_rate)): 4.99 ms at that rate.
  *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
@@ -64,10 +64,15 @@ extern "C" {
 #define MHE_VS_EKF_NMPC_NCA (MHE_VS_EKF_NMPC_NC > 0 ? MHE_VS_EKF_NMPC_NC : 1)
 #define MHE_VS_EKF_NMPC_STRUCTURED 1   /* QP: structured (mhe_vs_ekf_qps.inc: per-robot blocks, live rows only) */
 #define MHE_VS_EKF_NMPC_NR MHE_VS_EKF_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define MHE_VS_EKF_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows) */
+#define MHE_VS_EKF_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows): its
+                          * constraints are independent, so at most the variables (240) and the
+                          * bounds and rows there are (240 + 120), and 224 at most;
+                          * a QP that needs more ends as the cap does (MHE_VS_EKF_CAPPED) */
+#define MHE_VS_EKF_NMPC_NLQ 960    /* Riccati factors of R + B'PB: each robot's own speeds squared, N stages */
 /* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
  * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
- * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw^2), nw <= NW. Memory:
+ * the working set's Schur factor, NW (NW + 1) / 2 doubles, and O(M N (NX+NU)^2 + NC NX). */
 
 /* The boxes of what a call is given (MHE_VS_EKF_OUT_OF_RANGE outside, MHE_VS_EKF_NOT_FINITE for NaN/inf): */
 #define MHE_VS_EKF_NMPC_POSITION_BOX 180.0   /* m: a state's positions from their reference at its time
@@ -88,7 +93,7 @@ size_t mhe_vs_ekf_nmpc_sizeof(void);
 void mhe_vs_ekf_nmpc_init(mhe_vs_ekf_nmpc *ws);
 /* Gauss-Newton steps per sample (1..MHE_VS_EKF_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..MHE_VS_EKF_NMPC_MAX_QP_CAP; the spec's 175).
+ * (0: unchanged; 1..MHE_VS_EKF_NMPC_MAX_QP_CAP; the spec's 193).
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_BAD_ARGUMENT, MHE_VS_EKF_NOT_INITIALIZED (no init), MHE_VS_EKF_NULL_ARGUMENT. */
 int mhe_vs_ekf_nmpc_set_options(mhe_vs_ekf_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
@@ -102,7 +107,7 @@ int mhe_vs_ekf_nmpc_initialize(mhe_vs_ekf_nmpc *ws, const double *x0, double t);
  * Returns MHE_VS_EKF_OK, MHE_VS_EKF_NOT_FINITE, MHE_VS_EKF_QP_NOT_CONVEX, MHE_VS_EKF_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), MHE_VS_EKF_NOT_INITIALIZED, MHE_VS_EKF_NULL_ARGUMENT. */
 int mhe_vs_ekf_nmpc_preparation(mhe_vs_ekf_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 175 active-set changes
+/* The new team state x0 -> the plan moved along the QP's solution. At most 193 active-set changes
  * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
@@ -209,6 +214,7 @@ double mhe_vs_ekf_nmpc_feedback_time(mhe_vs_ekf_nmpc const *ws);
 #define MHE_VS_EKF_QS_N MHE_VS_EKF_NMPC_N
 #define MHE_VS_EKF_QS_NR MHE_VS_EKF_NMPC_NR
 #define MHE_VS_EKF_QS_NW MHE_VS_EKF_NMPC_NW
+#define MHE_VS_EKF_QS_NLQ MHE_VS_EKF_NMPC_NLQ
 #include "mhe_vs_ekf_qps_workspace.inc"
 #define MHE_VS_EKF_WS_QS struct mhe_vs_ekf_nmpc_qs
 #define MHE_VS_EKF_WS_NR MHE_VS_EKF_NMPC_NR

@@ -35,7 +35,7 @@
 #define SOFT_QUAD 0.01
 #define DEFAULT_ITERATIONS 1
 #define DEFAULT_KKT_TOLERANCE 0.0001
-#define DEFAULT_QP_CAP 348
+#define DEFAULT_QP_CAP 370
 #define CONVERGED_QP_MAX_ITER 960
 #define MAX_TIME MIXED_TEAM_NMPC_MAX_TIME
 #define POSITION_BOX MIXED_TEAM_NMPC_POSITION_BOX
@@ -60,6 +60,7 @@ typedef struct mixed_team_nmpc_qs mixed_team_nmpc_qs;
 #define QS_VO(i) VO(i)
 #define QS_NBLKR(i) NBLKR(i)
 #define QS_NV NV
+#define QS_LQO(i) (lq_offset[i])
 #define QS_N N
 #define QS_NR NR
 #define QS_NW NW

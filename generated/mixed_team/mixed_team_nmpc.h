@@ -24,8 +24,8 @@
  *
  * The work of a feedback is bounded by the sample's budget:
  *   budget: 0.1 of the 200 ms sample (solver.budget) = 20 ms of work a sample;
- *   the NMPC feedback's QP: at most 348 active-set changes (0.5 of the budget over one change's
- *     bound, 1.43e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.98 ms at that rate.
+ *   the NMPC feedback's QP: at most 370 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.35e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.99 ms at that rate.
  *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
@@ -65,10 +65,15 @@ extern "C" {
 #define MIXED_TEAM_NMPC_NCA (MIXED_TEAM_NMPC_NC > 0 ? MIXED_TEAM_NMPC_NC : 1)
 #define MIXED_TEAM_NMPC_STRUCTURED 1   /* QP: structured (mixed_team_qps.inc: per-robot blocks, live rows only) */
 #define MIXED_TEAM_NMPC_NR MIXED_TEAM_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define MIXED_TEAM_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows) */
+#define MIXED_TEAM_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows): its
+                          * constraints are independent, so at most the variables (240) and the
+                          * bounds and rows there are (240 + 200), and 224 at most;
+                          * a QP that needs more ends as the cap does (MIXED_TEAM_CAPPED) */
+#define MIXED_TEAM_NMPC_NLQ 760    /* Riccati factors of R + B'PB: each robot's own speeds squared, N stages */
 /* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
  * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
- * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw^2), nw <= NW. Memory:
+ * the working set's Schur factor, NW (NW + 1) / 2 doubles, and O(M N (NX+NU)^2 + NC NX). */
 
 /* The boxes of what a call is given (MIXED_TEAM_OUT_OF_RANGE outside, MIXED_TEAM_NOT_FINITE for NaN/inf): */
 #define MIXED_TEAM_NMPC_POSITION_BOX 145.0   /* m: a state's positions from their reference at its time
@@ -89,7 +94,7 @@ size_t mixed_team_nmpc_sizeof(void);
 void mixed_team_nmpc_init(mixed_team_nmpc *ws);
 /* Gauss-Newton steps per sample (1..MIXED_TEAM_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..MIXED_TEAM_NMPC_MAX_QP_CAP; the spec's 348).
+ * (0: unchanged; 1..MIXED_TEAM_NMPC_MAX_QP_CAP; the spec's 370).
  * Returns MIXED_TEAM_OK, MIXED_TEAM_BAD_ARGUMENT, MIXED_TEAM_NOT_INITIALIZED (no init), MIXED_TEAM_NULL_ARGUMENT. */
 int mixed_team_nmpc_set_options(mixed_team_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
@@ -103,7 +108,7 @@ int mixed_team_nmpc_initialize(mixed_team_nmpc *ws, const double *x0, double t);
  * Returns MIXED_TEAM_OK, MIXED_TEAM_NOT_FINITE, MIXED_TEAM_QP_NOT_CONVEX, MIXED_TEAM_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), MIXED_TEAM_NOT_INITIALIZED, MIXED_TEAM_NULL_ARGUMENT. */
 int mixed_team_nmpc_preparation(mixed_team_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 348 active-set changes
+/* The new team state x0 -> the plan moved along the QP's solution. At most 370 active-set changes
  * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
@@ -210,6 +215,7 @@ double mixed_team_nmpc_feedback_time(mixed_team_nmpc const *ws);
 #define MIXED_TEAM_QS_N MIXED_TEAM_NMPC_N
 #define MIXED_TEAM_QS_NR MIXED_TEAM_NMPC_NR
 #define MIXED_TEAM_QS_NW MIXED_TEAM_NMPC_NW
+#define MIXED_TEAM_QS_NLQ MIXED_TEAM_NMPC_NLQ
 #include "mixed_team_qps_workspace.inc"
 #define MIXED_TEAM_WS_QS struct mixed_team_nmpc_qs
 #define MIXED_TEAM_WS_NR MIXED_TEAM_NMPC_NR

@@ -702,6 +702,7 @@ static const double u_max[12] = { 0.6, 0.7, 0.5, 0.5, 0.7, 0.6, 0.6, 0.7, 0.4, 0
 /* each robot's speeds and where they start in a team control vector */
 static const int nu_of[4] = { 2, 3, 3, 4 };
 static const int u_offset[4] = { 0, 2, 5, 8 };
+static const int lq_offset[4] = { 0, 80, 260, 440 };  /* the QP's Riccati factors */
 static const int block_size[4] = { 40, 60, 60, 80 };
 static const int row_kind[10] = { 0, 0, 0, 0, 0, 0, 1, 1, 1, 1 };  /* 0 pair, 1 observer */
 static const int row_a[10] = { 0, 0, 0, 1, 1, 2, 0, 1, 2, 3 };

@@ -23,13 +23,13 @@
  *
  * The work of one sample (step + prepare) is bounded, whatever the data:
  *   budget: 0.1 of the 200 ms sample (solver.budget) = 20 ms of work a sample;
- *   the NMPC feedback's QP: at most 348 active-set changes (0.5 of the budget over one change's
- *     bound, 1.43e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.98 ms at that rate.
+ *   the NMPC feedback's QP: at most 370 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.35e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.99 ms at that rate.
  *   NMPC preparation: 20 stages linearised and condensed, the QP factorised and the last feedback's
- *     working set re-added (at most 240 bounds and 200 collision rows), plus one new plan's
- *     initialisation after a heading jump;
- *   NMPC feedback: at most 348 active-set changes over at most 2 QPs of 240 variables (each change
- *     one O(n^2) factor update);
+ *     working set re-added (at most 224 constraints, the QP's capacity, of its 240 bounds and 200
+ *     collision rows), plus one new plan's initialisation after a heading jump;
+ *   NMPC feedback: at most 370 active-set changes over at most 2 QPs of 240 variables (each change
+ *     O(nw^2) on the working set's factor, nw <= 224, and Riccati sweeps of the robots it touches);
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 21 samples, then
  *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
  *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample

@@ -24,8 +24,8 @@
  *
  * The work of a feedback is bounded by the sample's budget:
  *   budget: 0.1 of the 200 ms sample (solver.budget) = 20 ms of work a sample;
- *   the NMPC feedback's QP: at most 545 active-set changes (0.5 of the budget over one change's
- *     bound, 9.16e+04 flops at 5e+09 flop/s (solver.flop_rate)): 9.99 ms at that rate.
+ *   the NMPC feedback's QP: at most 573 active-set changes (0.5 of the budget over one change's
+ *     bound, 8.72e+04 flops at 5e+09 flop/s (solver.flop_rate)): 9.99 ms at that rate.
  *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
@@ -64,10 +64,15 @@ extern "C" {
 #define PAPER_SIM_CASE2_NMPC_NCA (PAPER_SIM_CASE2_NMPC_NC > 0 ? PAPER_SIM_CASE2_NMPC_NC : 1)
 #define PAPER_SIM_CASE2_NMPC_STRUCTURED 1   /* QP: structured (paper_sim_case2_qps.inc: per-robot blocks, live rows only) */
 #define PAPER_SIM_CASE2_NMPC_NR PAPER_SIM_CASE2_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define PAPER_SIM_CASE2_NMPC_NW 180    /* capacity of the QP's working set (bounds and rows) */
+#define PAPER_SIM_CASE2_NMPC_NW 180    /* capacity of the QP's working set (bounds and rows): its
+                          * constraints are independent, so at most the variables (180) and the
+                          * bounds and rows there are (180 + 120), and 224 at most;
+                          * a QP that needs more ends as the cap does (PAPER_SIM_CASE2_CAPPED) */
+#define PAPER_SIM_CASE2_NMPC_NLQ 540    /* Riccati factors of R + B'PB: each robot's own speeds squared, N stages */
 /* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
  * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
- * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw^2), nw <= NW. Memory:
+ * the working set's Schur factor, NW (NW + 1) / 2 doubles, and O(M N (NX+NU)^2 + NC NX). */
 
 /* The boxes of what a call is given (PAPER_SIM_CASE2_OUT_OF_RANGE outside, PAPER_SIM_CASE2_NOT_FINITE for NaN/inf): */
 #define PAPER_SIM_CASE2_NMPC_POSITION_BOX 155.0   /* m: a state's positions from their reference at its time
@@ -88,7 +93,7 @@ size_t paper_sim_case2_nmpc_sizeof(void);
 void paper_sim_case2_nmpc_init(paper_sim_case2_nmpc *ws);
 /* Gauss-Newton steps per sample (1..PAPER_SIM_CASE2_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..PAPER_SIM_CASE2_NMPC_MAX_QP_CAP; the spec's 545).
+ * (0: unchanged; 1..PAPER_SIM_CASE2_NMPC_MAX_QP_CAP; the spec's 573).
  * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_BAD_ARGUMENT, PAPER_SIM_CASE2_NOT_INITIALIZED (no init), PAPER_SIM_CASE2_NULL_ARGUMENT. */
 int paper_sim_case2_nmpc_set_options(paper_sim_case2_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
@@ -102,7 +107,7 @@ int paper_sim_case2_nmpc_initialize(paper_sim_case2_nmpc *ws, const double *x0, 
  * Returns PAPER_SIM_CASE2_OK, PAPER_SIM_CASE2_NOT_FINITE, PAPER_SIM_CASE2_QP_NOT_CONVEX, PAPER_SIM_CASE2_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), PAPER_SIM_CASE2_NOT_INITIALIZED, PAPER_SIM_CASE2_NULL_ARGUMENT. */
 int paper_sim_case2_nmpc_preparation(paper_sim_case2_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 545 active-set changes
+/* The new team state x0 -> the plan moved along the QP's solution. At most 573 active-set changes
  * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
@@ -209,6 +214,7 @@ double paper_sim_case2_nmpc_feedback_time(paper_sim_case2_nmpc const *ws);
 #define PAPER_SIM_CASE2_QS_N PAPER_SIM_CASE2_NMPC_N
 #define PAPER_SIM_CASE2_QS_NR PAPER_SIM_CASE2_NMPC_NR
 #define PAPER_SIM_CASE2_QS_NW PAPER_SIM_CASE2_NMPC_NW
+#define PAPER_SIM_CASE2_QS_NLQ PAPER_SIM_CASE2_NMPC_NLQ
 #include "paper_sim_case2_qps_workspace.inc"
 #define PAPER_SIM_CASE2_WS_QS struct paper_sim_case2_nmpc_qs
 #define PAPER_SIM_CASE2_WS_NR PAPER_SIM_CASE2_NMPC_NR

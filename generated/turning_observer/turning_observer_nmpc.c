@@ -35,7 +35,7 @@
 #define SOFT_QUAD 0.01
 #define DEFAULT_ITERATIONS 1
 #define DEFAULT_KKT_TOLERANCE 0.0001
-#define DEFAULT_QP_CAP 346
+#define DEFAULT_QP_CAP 354
 #define CONVERGED_QP_MAX_ITER 1120
 #define MAX_TIME TURNING_OBSERVER_NMPC_MAX_TIME
 #define POSITION_BOX TURNING_OBSERVER_NMPC_POSITION_BOX
@@ -60,6 +60,7 @@ typedef struct turning_observer_nmpc_qs turning_observer_nmpc_qs;
 #define QS_VO(i) VO(i)
 #define QS_NBLKR(i) NBLKR(i)
 #define QS_NV NV
+#define QS_LQO(i) (lq_offset[i])
 #define QS_N N
 #define QS_NR NR
 #define QS_NW NW

@@ -24,8 +24,8 @@
  *
  * The work of a feedback is bounded by the sample's budget:
  *   budget: 0.1 of the 200 ms sample (solver.budget) = 20 ms of work a sample;
- *   the NMPC feedback's QP: at most 346 active-set changes (0.5 of the budget over one change's
- *     bound, 1.44e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.98 ms at that rate.
+ *   the NMPC feedback's QP: at most 354 active-set changes (0.5 of the budget over one change's
+ *     bound, 1.41e+05 flops at 5e+09 flop/s (solver.flop_rate)): 9.98 ms at that rate.
  *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
@@ -66,10 +66,15 @@ extern "C" {
 #define TURNING_OBSERVER_NMPC_NCA (TURNING_OBSERVER_NMPC_NC > 0 ? TURNING_OBSERVER_NMPC_NC : 1)
 #define TURNING_OBSERVER_NMPC_STRUCTURED 1   /* QP: structured (turning_observer_qps.inc: per-robot blocks, live rows only) */
 #define TURNING_OBSERVER_NMPC_NR TURNING_OBSERVER_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define TURNING_OBSERVER_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows) */
+#define TURNING_OBSERVER_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows): its
+                          * constraints are independent, so at most the variables (280) and the
+                          * bounds and rows there are (280 + 300), and 224 at most;
+                          * a QP that needs more ends as the cap does (TURNING_OBSERVER_CAPPED) */
+#define TURNING_OBSERVER_NMPC_NLQ 840    /* Riccati factors of R + B'PB: each robot's own speeds squared, N stages */
 /* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
  * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
- * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw^2), nw <= NW. Memory:
+ * the working set's Schur factor, NW (NW + 1) / 2 doubles, and O(M N (NX+NU)^2 + NC NX). */
 
 /* The boxes of what a call is given (TURNING_OBSERVER_OUT_OF_RANGE outside, TURNING_OBSERVER_NOT_FINITE for NaN/inf): */
 #define TURNING_OBSERVER_NMPC_POSITION_BOX 133.0   /* m: a state's positions from their reference at its time
@@ -90,7 +95,7 @@ size_t turning_observer_nmpc_sizeof(void);
 void turning_observer_nmpc_init(turning_observer_nmpc *ws);
 /* Gauss-Newton steps per sample (1..TURNING_OBSERVER_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..TURNING_OBSERVER_NMPC_MAX_QP_CAP; the spec's 346).
+ * (0: unchanged; 1..TURNING_OBSERVER_NMPC_MAX_QP_CAP; the spec's 354).
  * Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_BAD_ARGUMENT, TURNING_OBSERVER_NOT_INITIALIZED (no init), TURNING_OBSERVER_NULL_ARGUMENT. */
 int turning_observer_nmpc_set_options(turning_observer_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
@@ -104,7 +109,7 @@ int turning_observer_nmpc_initialize(turning_observer_nmpc *ws, const double *x0
  * Returns TURNING_OBSERVER_OK, TURNING_OBSERVER_NOT_FINITE, TURNING_OBSERVER_QP_NOT_CONVEX, TURNING_OBSERVER_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), TURNING_OBSERVER_NOT_INITIALIZED, TURNING_OBSERVER_NULL_ARGUMENT. */
 int turning_observer_nmpc_preparation(turning_observer_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 346 active-set changes
+/* The new team state x0 -> the plan moved along the QP's solution. At most 354 active-set changes
  * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
@@ -211,6 +216,7 @@ double turning_observer_nmpc_feedback_time(turning_observer_nmpc const *ws);
 #define TURNING_OBSERVER_QS_N TURNING_OBSERVER_NMPC_N
 #define TURNING_OBSERVER_QS_NR TURNING_OBSERVER_NMPC_NR
 #define TURNING_OBSERVER_QS_NW TURNING_OBSERVER_NMPC_NW
+#define TURNING_OBSERVER_QS_NLQ TURNING_OBSERVER_NMPC_NLQ
 #include "turning_observer_qps_workspace.inc"
 #define TURNING_OBSERVER_WS_QS struct turning_observer_nmpc_qs
 #define TURNING_OBSERVER_WS_NR TURNING_OBSERVER_NMPC_NR

@@ -917,6 +917,7 @@ static const double u_max[14] = { 0.5, 0.5, 0.7, 0.6, 0.7, 0.6, 0.3, 0.7, 0.6, 0
 /* each robot's speeds and where they start in a team control vector */
 static const int nu_of[5] = { 3, 2, 3, 4, 2 };
 static const int u_offset[5] = { 0, 3, 5, 8, 12 };
+static const int lq_offset[5] = { 0, 180, 260, 440, 760 };  /* the QP's Riccati factors */
 static const int block_size[5] = { 60, 40, 60, 80, 40 };
 static const int row_kind[15] = { 0, 0, 0, 0, 0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 1 };  /* 0 pair, 1 observer */
 static const int row_a[15] = { 0, 0, 0, 0, 1, 1, 1, 2, 2, 3, 0, 1, 2, 3, 4 };

@@ -24,8 +24,8 @@
  *
  * The work of a feedback is bounded by the sample's budget:
  *   budget: 0.1 of the 100 ms sample (solver.budget) = 10 ms of work a sample;
- *   the NMPC feedback's QP: at most 149 active-set changes (0.5 of the budget over one change's
- *     bound, 1.67e+05 flops at 5e+09 flop/s (solver.flop_rate)): 4.98 ms at that rate.
+ *   the NMPC feedback's QP: at most 111 active-set changes (0.5 of the budget over one change's
+ *     bound, 2.24e+05 flops at 5e+09 flop/s (solver.flop_rate)): 4.98 ms at that rate.
  *
  * Team vectors are robot-major; plans stage-major. A team state (MNX) holds each robot's state
  * in the team's state space (x, y, z, phi; a state a robot lacks, a ground
@@ -81,10 +81,15 @@ extern "C" {
 #define TWENTY_CROSSING_NMPC_NCA (TWENTY_CROSSING_NMPC_NC > 0 ? TWENTY_CROSSING_NMPC_NC : 1)
 #define TWENTY_CROSSING_NMPC_STRUCTURED 1   /* QP: structured (twenty_crossing_qps.inc: per-robot blocks, live rows only) */
 #define TWENTY_CROSSING_NMPC_NR TWENTY_CROSSING_NMPC_NCA    /* capacity of live (unpruned) collision rows */
-#define TWENTY_CROSSING_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows) */
+#define TWENTY_CROSSING_NMPC_NW 224    /* capacity of the QP's working set (bounds and rows): its
+                          * constraints are independent, so at most the variables (1200) and the
+                          * bounds and rows there are (1200 + 4200), and 224 at most;
+                          * a QP that needs more ends as the cap does (TWENTY_CROSSING_CAPPED) */
+#define TWENTY_CROSSING_NMPC_NLQ 3600    /* Riccati factors of R + B'PB: each robot's own speeds squared, N stages */
 /* Work of the structured QP: a preparation factors each robot's Riccati recursion, O(M N (NX+NU)^3),
  * and looks at every (pair, stage) once, O(NC) (the rows in reach are then built, O(NX) each); an
- * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw (nw + N NU)), nw <= NW. */
+ * active-set change costs O(N (NX+NU)^2) per robot it touches plus O(nw^2), nw <= NW. Memory:
+ * the working set's Schur factor, NW (NW + 1) / 2 doubles, and O(M N (NX+NU)^2 + NC NX). */
 
 /* The boxes of what a call is given (TWENTY_CROSSING_OUT_OF_RANGE outside, TWENTY_CROSSING_NOT_FINITE for NaN/inf): */
 #define TWENTY_CROSSING_NMPC_POSITION_BOX 212.0   /* m: a state's positions from their reference at its time
@@ -105,7 +110,7 @@ size_t twenty_crossing_nmpc_sizeof(void);
 void twenty_crossing_nmpc_init(twenty_crossing_nmpc *ws);
 /* Gauss-Newton steps per sample (1..TWENTY_CROSSING_NMPC_MAX_ITERATIONS; 1 = RTI), the KKT tolerance of the
  * iterated mode (finite, > 0) and the cap of the QP's active-set changes in one feedback
- * (0: unchanged; 1..TWENTY_CROSSING_NMPC_MAX_QP_CAP; the spec's 149).
+ * (0: unchanged; 1..TWENTY_CROSSING_NMPC_MAX_QP_CAP; the spec's 111).
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_BAD_ARGUMENT, TWENTY_CROSSING_NOT_INITIALIZED (no init), TWENTY_CROSSING_NULL_ARGUMENT. */
 int twenty_crossing_nmpc_set_options(twenty_crossing_nmpc *ws, int iterations, double kkt_tolerance, int qp_cap);
 /* Plan from the team state x0 (M*NX) at time t: reference speeds (clipped to the limits) and
@@ -119,7 +124,7 @@ int twenty_crossing_nmpc_initialize(twenty_crossing_nmpc *ws, const double *x0, 
  * Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_QP_NOT_CONVEX, TWENTY_CROSSING_QP_BAD_INPUT (a feedback
  * then returns the same until the next preparation), TWENTY_CROSSING_NOT_INITIALIZED, TWENTY_CROSSING_NULL_ARGUMENT. */
 int twenty_crossing_nmpc_preparation(twenty_crossing_nmpc *ws);
-/* The new team state x0 -> the plan moved along the QP's solution. At most 149 active-set changes
+/* The new team state x0 -> the plan moved along the QP's solution. At most 111 active-set changes
  * over at most two QPs (the sample's budget, below): rows no control can meet are kept as
  * close as the controls bring them, rows that cannot be met together no worse than the plan. At
  * the cap the plan moves along the iterate when it is no worse than the shifted plan in
@@ -226,6 +231,7 @@ double twenty_crossing_nmpc_feedback_time(twenty_crossing_nmpc const *ws);
 #define TWENTY_CROSSING_QS_N TWENTY_CROSSING_NMPC_N
 #define TWENTY_CROSSING_QS_NR TWENTY_CROSSING_NMPC_NR
 #define TWENTY_CROSSING_QS_NW TWENTY_CROSSING_NMPC_NW
+#define TWENTY_CROSSING_QS_NLQ TWENTY_CROSSING_NMPC_NLQ
 #include "twenty_crossing_qps_workspace.inc"
 #define TWENTY_CROSSING_WS_QS struct twenty_crossing_nmpc_qs
 #define TWENTY_CROSSING_WS_NR TWENTY_CROSSING_NMPC_NR

@@ -2,13 +2,22 @@
  *   TWENTY_CROSSING_QS_TYPE  the struct's tag;  TWENTY_CROSSING_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
  *                of a robot, stages;  TWENTY_CROSSING_QS_NV  variables (the robots' own speeds times N)
  *   TWENTY_CROSSING_QS_NR    capacity of live rows;  TWENTY_CROSSING_QS_NW  capacity of the working set
+ *   TWENTY_CROSSING_QS_NLQ   (optional) doubles of the Riccati factors (R + B'PB)^-1: N times the sum of the
+ *                robots' own speeds squared (default M N NU^2, robot i's at i N NU^2: QS_LQO)
  * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
- * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (twenty_crossing_qps.inc); robot-stage
- * slots (lq, qux) and the normals' slots (w, cp, wp) have the strides of the most speeds. A live
- * row r acts on robot ra[r] (and rb[r] >= 0) through the states of stage rk[r]:
- * row'x = ja' dX_a + jb' dX_b, dX the robot's linearised states driven by its speeds. */
+ * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (twenty_crossing_qps.inc); the
+ * Riccati factors are each robot's own sizes (lq at QS_LQO(i), qux at NX QS_VO(i)), wp in
+ * slots of the most speeds. A live row r acts on robot ra[r]
+ * (and rb[r] >= 0) through the states of stage rk[r]: row'x = ja' dX_a + jb' dX_b, dX the
+ * robot's linearised states driven by its speeds.
+ * Memory: the working set's Schur factor is its lower triangle only, NW (NW + 1) / 2 doubles;
+ * H^-1 of the working normals is never stored (the Riccati sweeps give it when needed), so
+ * nothing but L grows with NW faster than NW. */
 #define TWENTY_CROSSING_QS_NBLK_ (TWENTY_CROSSING_QS_N * TWENTY_CROSSING_QS_NU)
 #define TWENTY_CROSSING_QS_NV_ TWENTY_CROSSING_QS_NV
+#ifndef TWENTY_CROSSING_QS_NLQ
+#define TWENTY_CROSSING_QS_NLQ (TWENTY_CROSSING_QS_M * TWENTY_CROSSING_QS_N * TWENTY_CROSSING_QS_NU * TWENTY_CROSSING_QS_NU)
+#endif
 
 struct TWENTY_CROSSING_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
@@ -29,15 +38,18 @@ struct TWENTY_CROSSING_QS_TYPE {
     /* private */
     int factored;
     int pos[2 * TWENTY_CROSSING_QS_NV_ + TWENTY_CROSSING_QS_NR];      /* working position of a code, or -1 */
-    double lq[TWENTY_CROSSING_QS_M * TWENTY_CROSSING_QS_N * TWENTY_CROSSING_QS_NU * TWENTY_CROSSING_QS_NU];   /* Riccati: factors of R + B'PB */
-    double qux[TWENTY_CROSSING_QS_M * TWENTY_CROSSING_QS_N * TWENTY_CROSSING_QS_NU * TWENTY_CROSSING_QS_NX];  /* ... and B'PA, per robot, stage */
-    double L[TWENTY_CROSSING_QS_NW * TWENTY_CROSSING_QS_NW];          /* Cholesky factor of C_W H^-1 C_W' (row-major) */
-    double w[TWENTY_CROSSING_QS_NW * 2 * TWENTY_CROSSING_QS_NBLK_];   /* H^-1 c_j on slot j's (one or two) blocks */
-    int wblk[TWENTY_CROSSING_QS_NW * 2];                  /* those blocks (-1: none) */
-    double cp[2 * TWENTY_CROSSING_QS_NBLK_], wp[2 * TWENTY_CROSSING_QS_NBLK_];   /* normal and H^-1 normal being added */
-    double v[TWENTY_CROSSING_QS_NW], r[TWENTY_CROSSING_QS_NW], y[TWENTY_CROSSING_QS_NW];      /* scratch of the working set */
+    double lq[TWENTY_CROSSING_QS_NLQ];                    /* Riccati, per robot, stage: (R + B'PB)^-1 */
+    double qux[TWENTY_CROSSING_QS_NV_ * TWENTY_CROSSING_QS_NX];       /* ... and K = (R + B'PB)^-1 B'PA */
+    double L[TWENTY_CROSSING_QS_NW * (TWENTY_CROSSING_QS_NW + 1) / 2];   /* Cholesky factor of C_W H^-1 C_W': its rows
+                                               * 0..i packed one after the other */
+    double wp[2 * TWENTY_CROSSING_QS_NBLK_];              /* H^-1 of the normal being added (on its one or
+                                               * two blocks); between steps a row's normal */
+    double v[TWENTY_CROSSING_QS_NW], r[TWENTY_CROSSING_QS_NW], y[TWENTY_CROSSING_QS_NW];      /* scratch of the working set (r and
+                                               * y also hold a drop's Givens rotations) */
     double z[TWENTY_CROSSING_QS_NV_];                     /* primal step */
-    double dX[TWENTY_CROSSING_QS_M * TWENTY_CROSSING_QS_N * TWENTY_CROSSING_QS_NX];   /* state responses of x (or of the step) */
+    double dX[TWENTY_CROSSING_QS_M * TWENTY_CROSSING_QS_N * TWENTY_CROSSING_QS_NX];   /* state responses (scratch: of x or a step;
+                                               * a step's row weights) */
+    double dXp[2 * TWENTY_CROSSING_QS_N * TWENTY_CROSSING_QS_NX];     /* ... of wp, on its one or two robots */
     unsigned char touched[TWENTY_CROSSING_QS_M];          /* blocks a step changed */
 };
 
@@ -51,3 +63,4 @@ struct TWENTY_CROSSING_QS_TYPE {
 #undef TWENTY_CROSSING_QS_N
 #undef TWENTY_CROSSING_QS_NR
 #undef TWENTY_CROSSING_QS_NW
+#undef TWENTY_CROSSING_QS_NLQ

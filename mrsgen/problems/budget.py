@@ -39,20 +39,23 @@ class QpSize:
     nu: int        # most speeds of a robot
     block: int     # most variables of a robot (N nu)
     working: int   # the structured QP's working-set capacity
+    robots: int = 1   # blocks of the Hessian (robots) a step may touch
 
 
 def change_flops(size: QpSize, working: int | None = None) -> float:
     """The floating-point operations of one active-set change with `working` constraints in the
     working set; by default a full one (the structured QP's capacity): an upper bound.
 
-    Structured (mrs_qps.inc): the constraint's normal and H^-1 applied to it (Riccati sweeps of
-    one or two robots, ~4 N (nx + nu)^2), its couplings with the working set (2 nw NBLK), the
-    Schur factor's row and the dual step (2 nw^2) and the scan of bounds and rows. Dense
-    (mrs_qp.c): the null-space update (~6 nq^2) and every row's value (2 nq rows)."""
+    Structured (mrs_qps.inc): one Riccati sweep (a robot's H^-1 of a normal and the states it
+    drives, ~4 N (nx + nu)^2) for each block of the new constraint (two for a pair row), its
+    couplings with the working set (2 nw nx), the Schur factor's row and the dual step
+    (2 nw^2), the step itself (a sweep for each robot it touches: all at most), the rows'
+    values and the scan of bounds and rows. Dense (mrs_qp.c): the null-space update (~6 nq^2)
+    and every row's value (2 nq rows)."""
     if size.structured:
         nw = size.working if working is None else min(working, size.working)
-        return float(4 * size.n_stages * (size.nx + size.nu) ** 2
-                     + 2 * nw * size.block + 2 * nw ** 2
+        sweep = 4 * size.n_stages * (size.nx + size.nu) ** 2
+        return float((2 + size.robots) * sweep + 2 * nw * size.nx + 2 * nw ** 2
                      + 2 * (size.nq + size.n_rows * size.nx))
     return float(6 * size.nq ** 2 + 2 * size.nq * size.n_rows)
 

@@ -51,8 +51,9 @@ MAX_ROW_MARGIN = 10.0
 #: the settings' ranges: Gauss-Newton steps per sample (as the spec's solver.iterations),
 #: steps of solve_to, the cap of a feedback's active-set changes
 MAX_ITERATIONS, MAX_SOLVE_ITER = 100, 1000
-#: the structured QP's working set holds at most this many constraints (bounds and rows; the
-#: QP's variables if fewer): its Schur complement is WORKING_SET_MAX^2 doubles
+#: the structured QP's working set holds at most this many constraints (bounds and rows; fewer
+#: when fewer can be independent, working_capacity): its Schur factor is the lower triangle of
+#: WORKING_SET_MAX^2 doubles
 WORKING_SET_MAX = 224
 #: m: how far a fed-back state may move a robot's linearised positions from the prepared plan
 #: before the rows pruned at preparation are checked again (at feedback, for that robot's pairs)
@@ -112,6 +113,7 @@ class NmpcProblem:
     functions: tuple[CFunction, ...]
     structured: bool = False          # the structured QP (mrs_qps.inc) instead of mrs_qp
     working_capacity: int = 1         # its working set's capacity
+    bounded_variables: int = 0        # QP variables with a finite limit (one bound each active)
     prune_allowance: float = PRUNE_ALLOWANCE
 
     heading_box: ClassVar[float] = HEADING_BOX
@@ -120,6 +122,7 @@ class NmpcProblem:
     max_iterations: ClassVar[int] = MAX_ITERATIONS
     max_solve_iter: ClassVar[int] = MAX_SOLVE_ITER
     max_qp_cap: ClassVar[int] = MAX_QP_CHANGES
+    working_set_max: ClassVar[int] = WORKING_SET_MAX
 
     @property
     def qp_cap(self) -> int:
@@ -188,6 +191,16 @@ class NmpcProblem:
         return tuple(self.N * n for n in self.nu_of) + (1,) * self.ns
 
     @property
+    def riccati_offsets(self) -> tuple[int, ...]:
+        """Where each robot's Riccati factors of R + B'PB start (its own speeds squared, N
+        stages: the structured QP's lq)."""
+        return tuple(self.N * sum(n * n for n in self.nu_of[:i]) for i in range(self.M))
+
+    @property
+    def riccati_size(self) -> int:
+        return self.N * sum(n * n for n in self.nu_of)
+
+    @property
     def row_a(self) -> tuple[int, ...]:
         return tuple(r.a for r in self.rows)
 
@@ -220,17 +233,35 @@ def _team_rows(spec: Spec, m: int) -> tuple[NmpcRow, ...]:
     return tuple(rows)
 
 
+def working_capacity(nv: int, bounded: int, n_rows: int) -> int:
+    """The structured QP's working set at most: its constraints are linearly independent, so no
+    more than the variables (nv), nor than the bounds that exist (bounded: variables with a
+    finite limit, one bound each at a time) and the rows, nor than WORKING_SET_MAX."""
+    return max(1, min(nv, bounded + n_rows, WORKING_SET_MAX))
+
+
+def bounded_variables(spec: Spec, models: list[RobotModel]) -> int:
+    """The QP's speed variables with a finite limit (at least one of the two)."""
+    return spec.controller.horizon * sum(
+        1 for robot, model in zip(spec.observed, models, strict=True) for name in model.speeds
+        if any(abs(v) < QP_INF for v in robot.limits.get(name, (-QP_INF, QP_INF))))
+
+
 def qp_size(spec: Spec, models: list[RobotModel]) -> QpSize:
     """What one active-set change of the spec's team QP works on."""
     ctrl, col = spec.controller, spec.controller.collision
     rows = len(_team_rows(spec, len(models)))
     soft = bool(col is not None and col.mode == "soft")
     nu = max(m.nu for m in models)
-    nq = ctrl.horizon * sum(m.nu for m in models) + (ctrl.horizon * rows if soft else 0)
+    nv = ctrl.horizon * sum(m.nu for m in models)
+    nq = nv + (ctrl.horizon * rows if soft else 0)
+    bounded = bounded_variables(spec, models)
     structured = spec.solver.qp == "structured" or (spec.solver.qp == "auto" and not soft)
     return QpSize(structured=structured, nq=nq, n_rows=rows * ctrl.horizon,
                   n_stages=ctrl.horizon, nx=team_layout(models).nx, nu=nu,
-                  block=ctrl.horizon * nu, working=min(nq, WORKING_SET_MAX))
+                  block=ctrl.horizon * nu,
+                  working=working_capacity(nv, bounded, rows * ctrl.horizon),
+                  robots=len(models))
 
 
 def sample_budget(spec: Spec, models: list[RobotModel]) -> Budget:
@@ -371,4 +402,5 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
         functions=tuple(functions),
         structured=size.structured,
         working_capacity=size.working,
+        bounded_variables=bounded_variables(spec, models),
     )

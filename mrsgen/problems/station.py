@@ -79,13 +79,21 @@ def work_bound(estimator: EstimatorProblem, nmpc: NmpcProblem,
     e = estimator
     hypotheses = len(e.hypothesis_headings)
     stages = nmpc.N
+    rows = len(nmpc.row_a) * stages
+    if nmpc.structured:
+        working = (f"at most {nmpc.working_capacity} constraints, the QP's capacity, of its "
+                   f"{nmpc.nq} bounds and {rows} collision rows")
+        change = ("each change O(nw^2) on the working set's factor, nw <= "
+                  f"{nmpc.working_capacity}, and Riccati sweeps of the robots it touches")
+    else:
+        working = f"at most {nmpc.nq} bounds and {rows} collision rows"
+        change = "each change one O(n^2) factor update"
     return nmpc.budget.lines() + (
         f"NMPC preparation: {stages} stages linearised and condensed, the QP factorised and the "
-        f"last feedback's working set re-added (at most {nmpc.nq} bounds and "
-        f"{len(nmpc.row_a) * stages} collision rows), plus one new plan's initialisation after a "
-        "heading jump;",
+        f"last feedback's working set re-added ({working}), plus one new plan's initialisation "
+        "after a heading jump;",
         f"NMPC feedback: at most {nmpc.qp_cap} active-set changes over at most 2 QPs of "
-        f"{nmpc.nq} variables (each change one O(n^2) factor update);",
+        f"{nmpc.nq} variables ({change});",
         f"each robot's MHE: {hypotheses} hypotheses' real-time iterations side by side for the "
         f"first {e.keep_until} samples, then at most {e.startup_iterations} Gauss-Newton "
         f"iterations a sample reducing them ({e.refine_iterations} at most per hypothesis and "
