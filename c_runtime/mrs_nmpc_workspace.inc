@@ -65,7 +65,6 @@ struct MRS_WS_TYPE {
     double b[MRS_WS_NR];
     double reach[MRS_WS_NR];       /* each live row's minimum over the bound box */
     double pos_reach[MRS_WS_RS_];  /* m: how far the bound box moves a robot's position at k */
-    double pdx[MRS_WS_RS_ * MRS_WS_NX];   /* Phi_k dx_0 per robot and stage (feedback) */
     double shift_dist[MRS_WS_M];   /* m: max_k |position part of Phi_k dx_0| (feedback) */
     int wlive[MRS_WS_NW];          /* the warm working set in live codes */
     MRS_WS_QS qs;
@@ -81,10 +80,26 @@ struct MRS_WS_TYPE {
     double lb[MRS_WS_NQ_];
     double ub[MRS_WS_NQ_];
     double dx0[MRS_WS_MNX_];
-    double lam[2 * MRS_WS_NQ_ + MRS_WS_NCA_];   /* multipliers of the last QP */
+#if MRS_WS_STRUCTURED
+    int lcode[MRS_WS_NW];      /* the last QP's working set (codes as work's, kept as work shifts) */
+    double lmul[MRS_WS_NW];    /* ... its multipliers */
+    int nlam;
+#else
+    double lam[2 * MRS_WS_NQ_ + MRS_WS_NCA_];   /* multipliers of the last QP, by code */
+#endif
     double y[MRS_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
-    double xtry[(MRS_WS_N + 1) * MRS_WS_MNX_];   /* line search trial */
-    double utry[MRS_WS_N * MRS_WS_MNU_];
+    /* scratch of phases that never overlap (mrs_nmpc.inc's TRIAL_X, TRIAL_U, PDX): a plan to
+     * try (a robot's turn candidate in initialize and restart_turns, the converged mode's line
+     * search), and a feedback's Phi_k dx_0 per robot and stage (the rows' right-hand sides) */
+    union {
+        struct {
+            double x[(MRS_WS_N + 1) * MRS_WS_MNX_];
+            double u[MRS_WS_N * MRS_WS_MNU_];
+        } trial;
+#if MRS_WS_STRUCTURED
+        double pdx[MRS_WS_RS_ * MRS_WS_NX];
+#endif
+    } scratch;
     double usave[MRS_WS_N * MRS_WS_MNU_];      /* best plan of solve() */
     double xsave[(MRS_WS_N + 1) * MRS_WS_MNX_];
     double ssave[MRS_WS_NS + 1];

@@ -26,12 +26,18 @@ static void apply_line_search(NMPC *ws, const double *x0)
 {
     double mu = SOFT ? SOFT_WEIGHT : 1.0, phi0, dphi = 0.0, alpha = 1.0, v0;
     int l, trial;
+#if STRUCTURED
+    for (l = 0; l < ws->nlam; ++l) {   /* the rows' multipliers */
+        if (ws->lcode[l] >= 2 * NQ && 4.0 * ws->lmul[l] > mu) mu = 4.0 * ws->lmul[l];
+    }
+#else
     for (l = 2 * NQ; l < 2 * NQ + NC; ++l) {
         if (4.0 * ws->lam[l] > mu) mu = 4.0 * ws->lam[l];
     }
-    simulate_plan(ws, x0, ws->ubar, ws->xtry);
-    v0 = violation(ws, ws->xtry, NULL);
-    phi0 = lsq_cost(ws, ws->xtry, ws->ubar) + mu * v0;
+#endif
+    simulate_plan(ws, x0, ws->ubar, TRIAL_X(ws));
+    v0 = violation(ws, TRIAL_X(ws), NULL);
+    phi0 = lsq_cost(ws, TRIAL_X(ws), ws->ubar) + mu * v0;
     for (l = 0; l < NV; ++l) dphi += 2.0 * ws->g[l] * QP_X(ws)[l];
     dphi -= mu * v0;
     for (trial = 0; trial < 12; ++trial, alpha *= 0.5) {
@@ -41,17 +47,17 @@ static void apply_line_search(NMPC *ws, const double *x0)
             for (i = 0; i < M; ++i) {
                 for (l = 0; l < NUR(i); ++l) {
                     const int c = k * MNU + UO(i) + l;
-                    ws->utry[c] = clip(ws->ubar[c] + alpha * QP_X(ws)[VO(i) + k * NUR(i) + l],
+                    TRIAL_U(ws)[c] = clip(ws->ubar[c] + alpha * QP_X(ws)[VO(i) + k * NUR(i) + l],
                                        u_min[UO(i) + l], u_max[UO(i) + l]);
                 }
             }
         }
-        simulate_plan(ws, x0, ws->utry, ws->xtry);
-        phi = lsq_cost(ws, ws->xtry, ws->utry) + mu * violation(ws, ws->xtry, NULL);
+        simulate_plan(ws, x0, TRIAL_U(ws), TRIAL_X(ws));
+        phi = lsq_cost(ws, TRIAL_X(ws), TRIAL_U(ws)) + mu * violation(ws, TRIAL_X(ws), NULL);
         if (phi <= phi0 + 1e-4 * alpha * (dphi < 0.0 ? dphi : 0.0)) break;
     }
-    memcpy(ws->ubar, ws->utry, sizeof(ws->ubar));
-    memcpy(ws->xbar, ws->xtry, sizeof(ws->xbar));
+    memcpy(ws->ubar, TRIAL_U(ws), sizeof(ws->ubar));
+    memcpy(ws->xbar, TRIAL_X(ws), sizeof(ws->xbar));
 #if SOFT
     violation(ws, ws->xbar, ws->sbar);
 #endif
@@ -108,9 +114,16 @@ int NMPC_FN(iterate)(NMPC *ws, const double *x0)
 static int pair_active(NMPC const *ws)
 {
     int r;
+#if STRUCTURED
+    for (r = 0; r < ws->nlam; ++r) {
+        const int c = ws->lcode[r] - 2 * NQ;
+        if (c >= 0 && row_kind[c % NCS] == 0 && ws->lmul[r] > 0.0) return 1;
+    }
+#else
     for (r = 0; r < NC; ++r) {
         if (row_kind[r % NCS] == 0 && ws->lam[2 * NQ + r] > 0.0) return 1;
     }
+#endif
     return 0;
 }
 

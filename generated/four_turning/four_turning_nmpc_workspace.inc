@@ -65,7 +65,6 @@ struct FOUR_TURNING_WS_TYPE {
     double b[FOUR_TURNING_WS_NR];
     double reach[FOUR_TURNING_WS_NR];       /* each live row's minimum over the bound box */
     double pos_reach[FOUR_TURNING_WS_RS_];  /* m: how far the bound box moves a robot's position at k */
-    double pdx[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX];   /* Phi_k dx_0 per robot and stage (feedback) */
     double shift_dist[FOUR_TURNING_WS_M];   /* m: max_k |position part of Phi_k dx_0| (feedback) */
     int wlive[FOUR_TURNING_WS_NW];          /* the warm working set in live codes */
     FOUR_TURNING_WS_QS qs;
@@ -81,10 +80,26 @@ struct FOUR_TURNING_WS_TYPE {
     double lb[FOUR_TURNING_WS_NQ_];
     double ub[FOUR_TURNING_WS_NQ_];
     double dx0[FOUR_TURNING_WS_MNX_];
-    double lam[2 * FOUR_TURNING_WS_NQ_ + FOUR_TURNING_WS_NCA_];   /* multipliers of the last QP */
+#if FOUR_TURNING_WS_STRUCTURED
+    int lcode[FOUR_TURNING_WS_NW];      /* the last QP's working set (codes as work's, kept as work shifts) */
+    double lmul[FOUR_TURNING_WS_NW];    /* ... its multipliers */
+    int nlam;
+#else
+    double lam[2 * FOUR_TURNING_WS_NQ_ + FOUR_TURNING_WS_NCA_];   /* multipliers of the last QP, by code */
+#endif
     double y[FOUR_TURNING_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
-    double xtry[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];   /* line search trial */
-    double utry[FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU_];
+    /* scratch of phases that never overlap (four_turning_nmpc.inc's TRIAL_X, TRIAL_U, PDX): a plan to
+     * try (a robot's turn candidate in initialize and restart_turns, the converged mode's line
+     * search), and a feedback's Phi_k dx_0 per robot and stage (the rows' right-hand sides) */
+    union {
+        struct {
+            double x[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];
+            double u[FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU_];
+        } trial;
+#if FOUR_TURNING_WS_STRUCTURED
+        double pdx[FOUR_TURNING_WS_RS_ * FOUR_TURNING_WS_NX];
+#endif
+    } scratch;
     double usave[FOUR_TURNING_WS_N * FOUR_TURNING_WS_MNU_];      /* best plan of solve() */
     double xsave[(FOUR_TURNING_WS_N + 1) * FOUR_TURNING_WS_MNX_];
     double ssave[FOUR_TURNING_WS_NS + 1];

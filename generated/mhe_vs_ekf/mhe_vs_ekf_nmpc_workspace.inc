@@ -65,7 +65,6 @@ struct MHE_VS_EKF_WS_TYPE {
     double b[MHE_VS_EKF_WS_NR];
     double reach[MHE_VS_EKF_WS_NR];       /* each live row's minimum over the bound box */
     double pos_reach[MHE_VS_EKF_WS_RS_];  /* m: how far the bound box moves a robot's position at k */
-    double pdx[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX];   /* Phi_k dx_0 per robot and stage (feedback) */
     double shift_dist[MHE_VS_EKF_WS_M];   /* m: max_k |position part of Phi_k dx_0| (feedback) */
     int wlive[MHE_VS_EKF_WS_NW];          /* the warm working set in live codes */
     MHE_VS_EKF_WS_QS qs;
@@ -81,10 +80,26 @@ struct MHE_VS_EKF_WS_TYPE {
     double lb[MHE_VS_EKF_WS_NQ_];
     double ub[MHE_VS_EKF_WS_NQ_];
     double dx0[MHE_VS_EKF_WS_MNX_];
-    double lam[2 * MHE_VS_EKF_WS_NQ_ + MHE_VS_EKF_WS_NCA_];   /* multipliers of the last QP */
+#if MHE_VS_EKF_WS_STRUCTURED
+    int lcode[MHE_VS_EKF_WS_NW];      /* the last QP's working set (codes as work's, kept as work shifts) */
+    double lmul[MHE_VS_EKF_WS_NW];    /* ... its multipliers */
+    int nlam;
+#else
+    double lam[2 * MHE_VS_EKF_WS_NQ_ + MHE_VS_EKF_WS_NCA_];   /* multipliers of the last QP, by code */
+#endif
     double y[MHE_VS_EKF_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
-    double xtry[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];   /* line search trial */
-    double utry[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU_];
+    /* scratch of phases that never overlap (mhe_vs_ekf_nmpc.inc's TRIAL_X, TRIAL_U, PDX): a plan to
+     * try (a robot's turn candidate in initialize and restart_turns, the converged mode's line
+     * search), and a feedback's Phi_k dx_0 per robot and stage (the rows' right-hand sides) */
+    union {
+        struct {
+            double x[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];
+            double u[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU_];
+        } trial;
+#if MHE_VS_EKF_WS_STRUCTURED
+        double pdx[MHE_VS_EKF_WS_RS_ * MHE_VS_EKF_WS_NX];
+#endif
+    } scratch;
     double usave[MHE_VS_EKF_WS_N * MHE_VS_EKF_WS_MNU_];      /* best plan of solve() */
     double xsave[(MHE_VS_EKF_WS_N + 1) * MHE_VS_EKF_WS_MNX_];
     double ssave[MHE_VS_EKF_WS_NS + 1];

@@ -62,6 +62,10 @@
 #define IB(i, k) ((size_t)((i) * N + (k)) * NX * NU)
 #define ID(i, k) ((size_t)((i) * N + (k)) * NX)
 #define IG(i, k, j) ((size_t)((i) * N * (N + 1) / 2 + ((k) - 1) * (k) / 2 + (j)) * NX * NU)
+/* the workspace's scratch (phases that never overlap): a trial plan, a feedback's Phi_k dx_0 */
+#define TRIAL_X(ws) ((ws)->scratch.trial.x)
+#define TRIAL_U(ws) ((ws)->scratch.trial.u)
+#define PDX(ws) ((ws)->scratch.pdx)
 
 #if STRUCTURED
 #include "mixed_team_qps.inc"
@@ -397,18 +401,18 @@ static double row_violation(NMPC const *ws, int i, const double *x)
     return v;
 }
 
-/* Robot i's turn candidate from its plan's first state (in the scratch plan xtry, utry) and its
- * cost; HUGE_VAL for a robot without one, whose heading is already aligned, or whose turn
- * violates its collision rows more than its plan. */
+/* Robot i's turn candidate from its plan's first state (in the trial plan: TRIAL_X, TRIAL_U)
+ * and its cost; HUGE_VAL for a robot without one, whose heading is already aligned, or whose
+ * turn violates its collision rows more than its plan. */
 static double turn_candidate(NMPC *ws, int i)
 {
     const double e = mixed_team_wrap_angle(ws->xbar[i * NX + HEADING] - ws->xref[i * NX + HEADING]);
     if (!has_turn_price(i) || fabs(e) <= TURN_ALIGNED) return HUGE_VAL;
-    memcpy(ws->xtry + i * NX, ws->xbar + i * NX, sizeof(double) * NX);
-    candidate_plan(ws, i, 1, ws->utry, ws->xtry);
-    if (row_violation(ws, i, ws->xtry) > row_violation(ws, i, ws->xbar) * (1.0 + 1e-12) + 1e-12)
+    memcpy(TRIAL_X(ws) + i * NX, ws->xbar + i * NX, sizeof(double) * NX);
+    candidate_plan(ws, i, 1, TRIAL_U(ws), TRIAL_X(ws));
+    if (row_violation(ws, i, TRIAL_X(ws)) > row_violation(ws, i, ws->xbar) * (1.0 + 1e-12) + 1e-12)
         return HUGE_VAL;
-    return robot_cost(ws, i, ws->xtry, ws->utry);
+    return robot_cost(ws, i, TRIAL_X(ws), TRIAL_U(ws));
 }
 
 size_t NMPC_FN(sizeof)(void)
@@ -511,7 +515,7 @@ int NMPC_FN(initialize)(NMPC *ws, const double *x0, double t)
     for (i = 0; i < M; ++i) candidate_plan(ws, i, 0, ws->ubar, ws->xbar);
     for (i = 0; i < M; ++i) {   /* each robot the cheaper of its candidates */
         if (turn_candidate(ws, i) < robot_cost(ws, i, ws->xbar, ws->ubar))
-            copy_robot_plan(i, ws->utry, ws->xtry, ws->ubar, ws->xbar);
+            copy_robot_plan(i, TRIAL_U(ws), TRIAL_X(ws), ws->ubar, ws->xbar);
     }
     memset(ws->sbar, 0, sizeof(ws->sbar));
     ws->nwork = 0;
@@ -595,7 +599,7 @@ static void shifted_rows(NMPC *ws)
         double far = 0.0;
         for (k = 1; k <= N; ++k) {
             const double *Phi = ws->Phi + ID(i, k - 1) * NX;
-            double *p = ws->pdx + ID(i, k - 1), s2 = 0.0;
+            double *p = PDX(ws) + ID(i, k - 1), s2 = 0.0;
             for (l = 0; l < NX; ++l) {
                 double w = 0.0;
                 for (q = 0; q < NX; ++q) w += Phi[l * NX + q] * ws->dx0[i * NX + q];
@@ -611,11 +615,11 @@ static void shifted_rows(NMPC *ws)
     late_rows(ws);
     for (r = 0; r < ws->qs.nrow; ++r) {
         const int a = ws->qs.ra[r], b = ws->qs.rb[r], k = ws->qs.rk[r];
-        const double *pa = ws->pdx + ID(a, k - 1), *ja = ws->qs.ja + r * NX;
+        const double *pa = PDX(ws) + ID(a, k - 1), *ja = ws->qs.ja + r * NX;
         double w = ws->b0[r];
         for (l = 0; l < NX; ++l) w -= ja[l] * pa[l];
         if (b >= 0) {
-            const double *pb = ws->pdx + ID(b, k - 1), *jb = ws->qs.jb + r * NX;
+            const double *pb = PDX(ws) + ID(b, k - 1), *jb = ws->qs.jb + r * NX;
             for (l = 0; l < NX; ++l) w -= jb[l] * pb[l];
         }
         ws->b[r] = w;
@@ -669,17 +673,34 @@ static void qp_data(NMPC *ws, const double *x0)
 
 /* KKT residual of the current linearisation at the QP point y with the stored multipliers:
  * stationarity, primal infeasibility (rows, bounds, defects) and complementarity (inf-norms). */
+#if STRUCTURED
+/* The multipliers are the last QP's working set's (lcode, lmul: codes as work's); the hard
+ * rows' QP point is y = 0, where a row's value is 0. */
 static double kkt_residual(NMPC const *ws)
 {
     double res = 0.0, st[NQ];
-    int v, r, l;
-    const double *lam = ws->lam;
-    for (v = 0; v < NQ; ++v) st[v] = ws->g[v] - lam[v] + lam[NQ + v];
-    for (v = NV; v < NQ; ++v) st[v] += SOFT_QUAD * ws->y[v];
-#if STRUCTURED
-    for (r = 0; r < ws->qs.nrow; ++r) {   /* hard rows: y = 0, the row's value is 0 */
-        const double lr = lam[2 * NQ + ws->row_id[r]], viol = -ws->b[r];
-        if (lr != 0.0) {
+    int v, r, k, l;
+    for (v = 0; v < NQ; ++v) st[v] = ws->g[v];
+    for (k = 0; k < ws->nlam; ++k) {   /* bounds: a variable has one active at most */
+        const int c = ws->lcode[k];
+        if (c < NQ) st[c] -= ws->lmul[k];
+        else if (c < 2 * NQ) st[c - NQ] += ws->lmul[k];
+    }
+    for (r = 0; r < ws->qs.nrow; ++r)
+        if (-ws->b[r] > res) res = -ws->b[r];
+    for (k = 0; k < ws->nlam; ++k) {
+        const int c = ws->lcode[k];
+        const double m = ws->lmul[k];
+        if (c < 2 * NQ) {
+            const int b = c % NQ;
+            const double gap = c < NQ ? ws->y[b] - ws->lb[b] : ws->ub[b] - ws->y[b];
+            if ((c < NQ ? ws->lb[b] > -QP_INF : ws->ub[b] < QP_INF) && fabs(m * gap) > res)
+                res = fabs(m * gap);
+            continue;
+        }
+        r = ws->row_live[c - 2 * NQ];   /* the row as the prepared QP has it (pruned: -1) */
+        if (r < 0) continue;
+        if (m != 0.0) {
             double cp[2 * NBLK];
             int side;
             const qs_model md = qp_model(ws);
@@ -687,13 +708,29 @@ static double kkt_residual(NMPC const *ws)
             for (side = 0; side < 2; ++side) {
                 const int rob = side == 0 ? ws->qs.ra[r] : ws->qs.rb[r];
                 if (rob < 0) continue;
-                for (l = 0; l < NBLKR(rob); ++l) st[VO(rob) + l] += cp[side * NBLK + l] * lr;
+                for (l = 0; l < NBLKR(rob); ++l) st[VO(rob) + l] += cp[side * NBLK + l] * m;
             }
         }
-        if (viol > res) res = viol;
-        if (fabs(lr * viol) > res) res = fabs(lr * viol);
+        if (fabs(m * ws->b[r]) > res) res = fabs(m * ws->b[r]);
     }
+    for (v = 0; v < NQ; ++v) {
+        if (fabs(st[v]) > res) res = fabs(st[v]);
+        if (ws->lb[v] - ws->y[v] > res) res = ws->lb[v] - ws->y[v];
+        if (ws->y[v] - ws->ub[v] > res) res = ws->y[v] - ws->ub[v];
+    }
+    for (l = 0; l < M * N * NX; ++l) {
+        if (fabs(ws->d[l]) > res) res = fabs(ws->d[l]);
+    }
+    return res;
+}
 #else
+static double kkt_residual(NMPC const *ws)
+{
+    double res = 0.0, st[NQ];
+    int v, r, l;
+    const double *lam = ws->lam;
+    for (v = 0; v < NQ; ++v) st[v] = ws->g[v] - lam[v] + lam[NQ + v];
+    for (v = NV; v < NQ; ++v) st[v] += SOFT_QUAD * ws->y[v];
     for (r = 0; r < NC; ++r) {
         const double lr = lam[2 * NQ + r];
         const double *a = ws->Acon + (size_t)r * NQ;
@@ -706,7 +743,6 @@ static double kkt_residual(NMPC const *ws)
         if (viol > res) res = viol;
         if (fabs(lr * viol) > res) res = fabs(lr * viol);
     }
-#endif
     for (v = 0; v < NQ; ++v) {
         if (fabs(st[v]) > res) res = fabs(st[v]);
         if (ws->lb[v] - ws->y[v] > res) res = ws->lb[v] - ws->y[v];
@@ -721,6 +757,7 @@ static double kkt_residual(NMPC const *ws)
     }
     return res;
 }
+#endif
 
 static double plan_cost(NMPC const *ws)
 {
@@ -864,14 +901,13 @@ static int qp_iter(NMPC const *ws)
 static void keep_working_set(NMPC *ws)
 {
     int k;
-    memset(ws->lam, 0, sizeof(ws->lam));
     for (k = 0; k < ws->qs.nact; ++k) {
         const int c = ws->qs.active[k];
         const int code = c < 2 * NV ? c : 2 * NQ + ws->row_id[c - 2 * NV];
-        ws->lam[code] = ws->qs.u[k] > 0.0 ? ws->qs.u[k] : 0.0;
-        ws->work[k] = code;
+        ws->lmul[k] = ws->qs.u[k] > 0.0 ? ws->qs.u[k] : 0.0;
+        ws->lcode[k] = ws->work[k] = code;
     }
-    ws->nwork = ws->qs.nact;
+    ws->nlam = ws->nwork = ws->qs.nact;
 }
 #else
 static int qp_solve(NMPC *ws, int cap)
@@ -1111,8 +1147,8 @@ int NMPC_FN(restart_turns)(NMPC *ws, int *restarted)
          * again next sample: it is charged the turn at its present heading error */
         cost = robot_cost(ws, i, ws->xbar, ws->ubar);
         if (e0 > TURN_RESTART && e0 > eN) cost += turn_price(ws, i) * (e0 * e0 * e0 - eN * eN * eN);
-        if (turn_candidate(ws, i) < cost && !same_robot_controls(i, ws->utry, ws->ubar)) {
-            copy_robot_plan(i, ws->utry, ws->xtry, ws->ubar, ws->xbar);
+        if (turn_candidate(ws, i) < cost && !same_robot_controls(i, TRIAL_U(ws), ws->ubar)) {
+            copy_robot_plan(i, TRIAL_U(ws), TRIAL_X(ws), ws->ubar, ws->xbar);
             ++n;
         }
     }

@@ -65,7 +65,6 @@ struct MIXED_TEAM_WS_TYPE {
     double b[MIXED_TEAM_WS_NR];
     double reach[MIXED_TEAM_WS_NR];       /* each live row's minimum over the bound box */
     double pos_reach[MIXED_TEAM_WS_RS_];  /* m: how far the bound box moves a robot's position at k */
-    double pdx[MIXED_TEAM_WS_RS_ * MIXED_TEAM_WS_NX];   /* Phi_k dx_0 per robot and stage (feedback) */
     double shift_dist[MIXED_TEAM_WS_M];   /* m: max_k |position part of Phi_k dx_0| (feedback) */
     int wlive[MIXED_TEAM_WS_NW];          /* the warm working set in live codes */
     MIXED_TEAM_WS_QS qs;
@@ -81,10 +80,26 @@ struct MIXED_TEAM_WS_TYPE {
     double lb[MIXED_TEAM_WS_NQ_];
     double ub[MIXED_TEAM_WS_NQ_];
     double dx0[MIXED_TEAM_WS_MNX_];
-    double lam[2 * MIXED_TEAM_WS_NQ_ + MIXED_TEAM_WS_NCA_];   /* multipliers of the last QP */
+#if MIXED_TEAM_WS_STRUCTURED
+    int lcode[MIXED_TEAM_WS_NW];      /* the last QP's working set (codes as work's, kept as work shifts) */
+    double lmul[MIXED_TEAM_WS_NW];    /* ... its multipliers */
+    int nlam;
+#else
+    double lam[2 * MIXED_TEAM_WS_NQ_ + MIXED_TEAM_WS_NCA_];   /* multipliers of the last QP, by code */
+#endif
     double y[MIXED_TEAM_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
-    double xtry[(MIXED_TEAM_WS_N + 1) * MIXED_TEAM_WS_MNX_];   /* line search trial */
-    double utry[MIXED_TEAM_WS_N * MIXED_TEAM_WS_MNU_];
+    /* scratch of phases that never overlap (mixed_team_nmpc.inc's TRIAL_X, TRIAL_U, PDX): a plan to
+     * try (a robot's turn candidate in initialize and restart_turns, the converged mode's line
+     * search), and a feedback's Phi_k dx_0 per robot and stage (the rows' right-hand sides) */
+    union {
+        struct {
+            double x[(MIXED_TEAM_WS_N + 1) * MIXED_TEAM_WS_MNX_];
+            double u[MIXED_TEAM_WS_N * MIXED_TEAM_WS_MNU_];
+        } trial;
+#if MIXED_TEAM_WS_STRUCTURED
+        double pdx[MIXED_TEAM_WS_RS_ * MIXED_TEAM_WS_NX];
+#endif
+    } scratch;
     double usave[MIXED_TEAM_WS_N * MIXED_TEAM_WS_MNU_];      /* best plan of solve() */
     double xsave[(MIXED_TEAM_WS_N + 1) * MIXED_TEAM_WS_MNX_];
     double ssave[MIXED_TEAM_WS_NS + 1];

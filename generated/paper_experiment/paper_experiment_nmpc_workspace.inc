@@ -65,7 +65,6 @@ struct PAPER_EXPERIMENT_WS_TYPE {
     double b[PAPER_EXPERIMENT_WS_NR];
     double reach[PAPER_EXPERIMENT_WS_NR];       /* each live row's minimum over the bound box */
     double pos_reach[PAPER_EXPERIMENT_WS_RS_];  /* m: how far the bound box moves a robot's position at k */
-    double pdx[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX];   /* Phi_k dx_0 per robot and stage (feedback) */
     double shift_dist[PAPER_EXPERIMENT_WS_M];   /* m: max_k |position part of Phi_k dx_0| (feedback) */
     int wlive[PAPER_EXPERIMENT_WS_NW];          /* the warm working set in live codes */
     PAPER_EXPERIMENT_WS_QS qs;
@@ -81,10 +80,26 @@ struct PAPER_EXPERIMENT_WS_TYPE {
     double lb[PAPER_EXPERIMENT_WS_NQ_];
     double ub[PAPER_EXPERIMENT_WS_NQ_];
     double dx0[PAPER_EXPERIMENT_WS_MNX_];
-    double lam[2 * PAPER_EXPERIMENT_WS_NQ_ + PAPER_EXPERIMENT_WS_NCA_];   /* multipliers of the last QP */
+#if PAPER_EXPERIMENT_WS_STRUCTURED
+    int lcode[PAPER_EXPERIMENT_WS_NW];      /* the last QP's working set (codes as work's, kept as work shifts) */
+    double lmul[PAPER_EXPERIMENT_WS_NW];    /* ... its multipliers */
+    int nlam;
+#else
+    double lam[2 * PAPER_EXPERIMENT_WS_NQ_ + PAPER_EXPERIMENT_WS_NCA_];   /* multipliers of the last QP, by code */
+#endif
     double y[PAPER_EXPERIMENT_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
-    double xtry[(PAPER_EXPERIMENT_WS_N + 1) * PAPER_EXPERIMENT_WS_MNX_];   /* line search trial */
-    double utry[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_MNU_];
+    /* scratch of phases that never overlap (paper_experiment_nmpc.inc's TRIAL_X, TRIAL_U, PDX): a plan to
+     * try (a robot's turn candidate in initialize and restart_turns, the converged mode's line
+     * search), and a feedback's Phi_k dx_0 per robot and stage (the rows' right-hand sides) */
+    union {
+        struct {
+            double x[(PAPER_EXPERIMENT_WS_N + 1) * PAPER_EXPERIMENT_WS_MNX_];
+            double u[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_MNU_];
+        } trial;
+#if PAPER_EXPERIMENT_WS_STRUCTURED
+        double pdx[PAPER_EXPERIMENT_WS_RS_ * PAPER_EXPERIMENT_WS_NX];
+#endif
+    } scratch;
     double usave[PAPER_EXPERIMENT_WS_N * PAPER_EXPERIMENT_WS_MNU_];      /* best plan of solve() */
     double xsave[(PAPER_EXPERIMENT_WS_N + 1) * PAPER_EXPERIMENT_WS_MNX_];
     double ssave[PAPER_EXPERIMENT_WS_NS + 1];

@@ -65,7 +65,6 @@ struct TURNING_OBSERVER_WS_TYPE {
     double b[TURNING_OBSERVER_WS_NR];
     double reach[TURNING_OBSERVER_WS_NR];       /* each live row's minimum over the bound box */
     double pos_reach[TURNING_OBSERVER_WS_RS_];  /* m: how far the bound box moves a robot's position at k */
-    double pdx[TURNING_OBSERVER_WS_RS_ * TURNING_OBSERVER_WS_NX];   /* Phi_k dx_0 per robot and stage (feedback) */
     double shift_dist[TURNING_OBSERVER_WS_M];   /* m: max_k |position part of Phi_k dx_0| (feedback) */
     int wlive[TURNING_OBSERVER_WS_NW];          /* the warm working set in live codes */
     TURNING_OBSERVER_WS_QS qs;
@@ -81,10 +80,26 @@ struct TURNING_OBSERVER_WS_TYPE {
     double lb[TURNING_OBSERVER_WS_NQ_];
     double ub[TURNING_OBSERVER_WS_NQ_];
     double dx0[TURNING_OBSERVER_WS_MNX_];
-    double lam[2 * TURNING_OBSERVER_WS_NQ_ + TURNING_OBSERVER_WS_NCA_];   /* multipliers of the last QP */
+#if TURNING_OBSERVER_WS_STRUCTURED
+    int lcode[TURNING_OBSERVER_WS_NW];      /* the last QP's working set (codes as work's, kept as work shifts) */
+    double lmul[TURNING_OBSERVER_WS_NW];    /* ... its multipliers */
+    int nlam;
+#else
+    double lam[2 * TURNING_OBSERVER_WS_NQ_ + TURNING_OBSERVER_WS_NCA_];   /* multipliers of the last QP, by code */
+#endif
     double y[TURNING_OBSERVER_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
-    double xtry[(TURNING_OBSERVER_WS_N + 1) * TURNING_OBSERVER_WS_MNX_];   /* line search trial */
-    double utry[TURNING_OBSERVER_WS_N * TURNING_OBSERVER_WS_MNU_];
+    /* scratch of phases that never overlap (turning_observer_nmpc.inc's TRIAL_X, TRIAL_U, PDX): a plan to
+     * try (a robot's turn candidate in initialize and restart_turns, the converged mode's line
+     * search), and a feedback's Phi_k dx_0 per robot and stage (the rows' right-hand sides) */
+    union {
+        struct {
+            double x[(TURNING_OBSERVER_WS_N + 1) * TURNING_OBSERVER_WS_MNX_];
+            double u[TURNING_OBSERVER_WS_N * TURNING_OBSERVER_WS_MNU_];
+        } trial;
+#if TURNING_OBSERVER_WS_STRUCTURED
+        double pdx[TURNING_OBSERVER_WS_RS_ * TURNING_OBSERVER_WS_NX];
+#endif
+    } scratch;
     double usave[TURNING_OBSERVER_WS_N * TURNING_OBSERVER_WS_MNU_];      /* best plan of solve() */
     double xsave[(TURNING_OBSERVER_WS_N + 1) * TURNING_OBSERVER_WS_MNX_];
     double ssave[TURNING_OBSERVER_WS_NS + 1];

@@ -65,7 +65,6 @@ struct TWENTY_CROSSING_WS_TYPE {
     double b[TWENTY_CROSSING_WS_NR];
     double reach[TWENTY_CROSSING_WS_NR];       /* each live row's minimum over the bound box */
     double pos_reach[TWENTY_CROSSING_WS_RS_];  /* m: how far the bound box moves a robot's position at k */
-    double pdx[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX];   /* Phi_k dx_0 per robot and stage (feedback) */
     double shift_dist[TWENTY_CROSSING_WS_M];   /* m: max_k |position part of Phi_k dx_0| (feedback) */
     int wlive[TWENTY_CROSSING_WS_NW];          /* the warm working set in live codes */
     TWENTY_CROSSING_WS_QS qs;
@@ -81,10 +80,26 @@ struct TWENTY_CROSSING_WS_TYPE {
     double lb[TWENTY_CROSSING_WS_NQ_];
     double ub[TWENTY_CROSSING_WS_NQ_];
     double dx0[TWENTY_CROSSING_WS_MNX_];
-    double lam[2 * TWENTY_CROSSING_WS_NQ_ + TWENTY_CROSSING_WS_NCA_];   /* multipliers of the last QP */
+#if TWENTY_CROSSING_WS_STRUCTURED
+    int lcode[TWENTY_CROSSING_WS_NW];      /* the last QP's working set (codes as work's, kept as work shifts) */
+    double lmul[TWENTY_CROSSING_WS_NW];    /* ... its multipliers */
+    int nlam;
+#else
+    double lam[2 * TWENTY_CROSSING_WS_NQ_ + TWENTY_CROSSING_WS_NCA_];   /* multipliers of the last QP, by code */
+#endif
     double y[TWENTY_CROSSING_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
-    double xtry[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_MNX_];   /* line search trial */
-    double utry[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU_];
+    /* scratch of phases that never overlap (twenty_crossing_nmpc.inc's TRIAL_X, TRIAL_U, PDX): a plan to
+     * try (a robot's turn candidate in initialize and restart_turns, the converged mode's line
+     * search), and a feedback's Phi_k dx_0 per robot and stage (the rows' right-hand sides) */
+    union {
+        struct {
+            double x[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_MNX_];
+            double u[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU_];
+        } trial;
+#if TWENTY_CROSSING_WS_STRUCTURED
+        double pdx[TWENTY_CROSSING_WS_RS_ * TWENTY_CROSSING_WS_NX];
+#endif
+    } scratch;
     double usave[TWENTY_CROSSING_WS_N * TWENTY_CROSSING_WS_MNU_];      /* best plan of solve() */
     double xsave[(TWENTY_CROSSING_WS_N + 1) * TWENTY_CROSSING_WS_MNX_];
     double ssave[TWENTY_CROSSING_WS_NS + 1];

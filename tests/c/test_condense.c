@@ -608,6 +608,20 @@ static void test_unconstrained(void)
     check_condensed(&ws, t + DT);
 }
 
+/* The last QP's multiplier of a constraint code (2 NQ + row for a collision row): by code
+ * with the dense QP, from the working set's multipliers with the structured one. */
+static double multiplier(const test_nmpc *ws, int code)
+{
+#ifdef CONDENSE_STRUCTURED
+    int k;
+    for (k = 0; k < ws->nlam; ++k)
+        if (ws->lcode[k] == code) return ws->lmul[k];
+    return 0.0;
+#else
+    return ws->lam[code];
+#endif
+}
+
 static void test_constrained(void)
 {
     static test_nmpc ws, ws2;
@@ -643,7 +657,7 @@ static void test_constrained(void)
         }
     }
     for (r = 0; r < NC; ++r) {
-        const double lam = ws.lam[2 * NQ + r];
+        const double lam = multiplier(&ws, 2 * NQ + r);
         ax[r] = 0.0;
         for (v = 0; v < NQ; ++v) {
             ax[r] += bf.A[r * NQ + v] * du[v];
@@ -654,7 +668,7 @@ static void test_constrained(void)
         CHECK(fabs(lam * (ax[r] - bf.b[r])) <= 1e-9);
         active += lam > 1e-6;
     }
-    for (v = 0; v < 2 * NQ; ++v) CHECK_NEAR(ws.lam[v], 0.0, 0.0);  /* bounds far away */
+    for (v = 0; v < 2 * NQ; ++v) CHECK_NEAR(multiplier(&ws, v), 0.0, 0.0);  /* bounds far away */
     for (v = 0; v < NQ; ++v) CHECK_NEAR(st[v], 0.0, 1e-9);
     CHECK(active >= 1);
     CHECK_INT(test_nmpc_active_set(&ws, NULL), active);
