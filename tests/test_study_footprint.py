@@ -42,6 +42,20 @@ def test_every_target_is_measured_or_says_what_to_install(measured):
         assert m4f["code_bytes"] > m7["code_bytes"]
 
 
+#: bytes of the team NMPC's workspace at most (sizeof from the compiled library), issue 20's
+#: "make the workspaces fit": Problem E's was 299,832 and Problem S's 540,400 with a square Schur
+#: factor and H^-1 of the working normals stored (NW x 2 N NU); now 125,112 and 235,360
+NMPC_BYTES_AT_MOST = {"paper_experiment": 128 * 1024, "paper_sim": 240 * 1024}
+
+
+def test_the_nmpc_workspaces_fit(paper_sim_package):
+    packages = {"paper_experiment": build(EXAMPLES / "paper_experiment.yaml"),
+                "paper_sim": paper_sim_package}
+    for name, package in packages.items():
+        size = int(getattr(package.lib, f"{name}_nmpc_sizeof")())
+        assert size <= NMPC_BYTES_AT_MOST[name], (name, size)
+
+
 def test_missing_tools_are_null_with_the_reason(tmp_path, monkeypatch, small_spec_data):
     monkeypatch.setenv("PATH", str(tmp_path / "no-tools"))
     result = footprint(load_spec(write_spec(tmp_path / "tiny.yaml", small_spec_data)))
