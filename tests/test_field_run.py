@@ -5,6 +5,7 @@ returns, also when one of them is killed, on Ctrl-C and when the command itself 
 
 The machine has two shared cores: timing-dependent bounds are generous."""
 
+import importlib.util
 import itertools
 import os
 import shutil
@@ -77,7 +78,8 @@ def field_children(pid: int) -> dict[int, str]:
             cmd = (entry / "cmdline").read_bytes().replace(b"\0", b" ").decode()
         except OSError:
             continue
-        if int(stat.rsplit(")", 1)[1].split()[1]) == pid and "mrsgen.field" in cmd:
+        field = "mrsgen.field" in cmd or "_node --" in cmd   # the Python processes, the C node
+        if int(stat.rsplit(")", 1)[1].split()[1]) == pid and field:
             out[int(entry.name)] = cmd
     return out
 
@@ -97,8 +99,8 @@ def run(spec_path, **options):
     pids: list[int] = []
     start = field_run.Processes.start
 
-    def recorded(self, label, argv):
-        proc = start(self, label, argv)
+    def recorded(self, label, argv, **kwargs):
+        proc = start(self, label, argv, **kwargs)
         pids.append(proc.pid)
         return proc
 
@@ -121,7 +123,7 @@ def clean(spec_path):
     return run(spec_path)
 
 
-def test_a_clean_run_tracks_as_simulate_does(clean, spec_path):
+def test_a_clean_run_tracks_as_simulate_does(clean, spec_path, tmp_path):
     result, log, pids = clean
     assert len(pids) == 4 and not any(alive(p) for p in pids)
     spec = load_spec(spec_path)
@@ -137,9 +139,19 @@ def test_a_clean_run_tracks_as_simulate_does(clean, spec_path):
         assert link["sent"] >= spec.steps and link["dropped"] == 0, name
         assert link["lost"] <= 0.01 * link["sent"], name  # best effort on loopback
     assert result["lost_robots"] == {}
-    assert f["station"]["samples"] == spec.steps + 1
+    assert f["station"]["samples"] == spec.steps + 1 and f["station"]["kind"] == "c"
     assert f["station"]["deadline_misses"] <= 0.05 * spec.steps
+    assert f["station"]["command_wall_ms"]["median"] <= f["station"]["work_wall_ms"]["median"]
     assert log.x_true.shape == log.x_est.shape == (spec.steps + 1, 2, 3)
+    if importlib.util.find_spec("rosbags") is not None:   # field --bag: the run's rosbag2
+        from rosbags.rosbag2 import Reader
+
+        from mrsgen.study.bag import write_bag
+
+        with Reader(write_bag(log, tmp_path / "bag")) as reader:
+            counts = {c.topic: c.msgcount for c in reader.connections}
+        assert counts["/R1/plan"] == counts["/R2/cmd_vel"] == spec.steps
+        assert counts["/R2/range_bearing"] == int(log.inputs["y_valid"][:, 1].sum())
 
 
 def test_loss_and_jitter_stay_collision_free_and_near_the_clean_tracking(clean, spec_path):
@@ -159,8 +171,12 @@ def test_loss_and_jitter_stay_collision_free_and_near_the_clean_tracking(clean, 
     assert result["lost_robots"] == {}
 
 
-def test_a_silent_robot_is_reported_lost_and_the_other_keeps_clear(spec_path):
-    result, log, pids = run(spec_path, silent={"R2": 5.0})
+@pytest.mark.parametrize("station", ["c", "python"])
+def test_a_silent_robot_is_reported_lost_and_the_other_keeps_clear(spec_path, station):
+    """The decision is the C station's with either station process (the C node, or the Python
+    process through cffi)."""
+    result, log, pids = run(spec_path, silent={"R2": 5.0}, station=station)
+    assert result["field"]["station"]["kind"] == station
     assert not any(alive(p) for p in pids)
     spec = load_spec(spec_path)
     rc = spec.controller.collision.robot_radius
@@ -168,7 +184,7 @@ def test_a_silent_robot_is_reported_lost_and_the_other_keeps_clear(spec_path):
     assert list(result["lost_robots"]) == ["R2"]
     (episode,) = result["lost_robots"]["R2"]
     timeout = result["field"]["timeout_s"]
-    assert 5.0 <= episode["lost_at_s"] <= 5.0 + timeout + 3 * spec.dt
+    assert 5.0 <= episode["lost_at_s"] <= 5.0 + timeout + 3 * spec.dt   # within 1 s
     assert episode["found_at_s"] is None
     assert episode["others_min_distance_to_last_known_m"] >= 2 * rc - 1e-3
     assert episode["others_min_distance_m"] >= 2 * rc - 1e-3
@@ -215,8 +231,8 @@ def test_a_robot_killed_mid_run_stops_the_run_and_nothing_is_left(spec_path):
     start, start_clocks = field_run.Processes.start, field_run.Processes.start_clocks
     failure: list[BaseException] = []
 
-    def recorded(self, label, argv):
-        proc = start(self, label, argv)
+    def recorded(self, label, argv, **kwargs):
+        proc = start(self, label, argv, **kwargs)
         pids[label] = proc.pid
         return proc
 
@@ -267,7 +283,8 @@ def test_no_process_is_left(spec_path, tmp_path, how):
         time.sleep(0.1)
     assert not [p for p in kids if alive(p)]
     for cmd in kids.values():  # a killed command could not remove its work directory
-        config = Path(next(a for a in cmd.split() if a.endswith("config.json")))
+        config = Path(next(a for a in cmd.split() if a.endswith(("config.json",
+                                                                  "station.record"))))
         shutil.rmtree(config.parent, ignore_errors=True)
 
 

@@ -32,10 +32,14 @@ def field_log(spec, station: dict, robots: dict[str, dict]) -> Log:
     log.controller_status = np.asarray(station["controller_status"], dtype=int)
     for key in COUNTS:
         setattr(log, key, int(station[key]))
+    log.still_samples = dict(station["still_samples"])
     y_valid = np.asarray(station["y_valid"], dtype=bool)
     odo_valid = np.asarray(station["odometry_valid"], dtype=bool)
     names = [m.name for m in models]
-    log.inputs = {"y_valid": y_valid, "odometry_valid": odo_valid}
+    log.inputs = {"y_valid": y_valid, "odometry_valid": odo_valid,
+                  "y": np.asarray(station["y"], dtype=float)}
+    plans = np.asarray(station["plans"], dtype=float)   # (steps, N + 1, M nx)
+    log.plans = np.swapaxes(plans.reshape(plans.shape[0], plans.shape[1], len(models), -1), 1, 2)
     log.faults = {"missing_measurements": dict(zip(names, map(int, (~y_valid).sum(0)),
                                                    strict=True)),
                   "invalid_odometry": dict(zip(names, map(int, (~odo_valid[1:]).sum(0)),
@@ -122,9 +126,10 @@ def collect(spec, options, config: dict, parts: dict[str, dict]) -> tuple[dict, 
         "speed": speed, "loss": options.loss, "delay_ms": options.delay_ms,
         "jitter_ms": options.jitter_ms, "silent": dict(options.silent),
         "window_ms": config["window_s"] * 1e3, "timeout_s": config["timeout_s"],
-        "domain": config["domain"],
+        "domain": config["domain"], "priority": config.get("priority", 0),
         "links": link_counts(parts),
         "station": {
+            "kind": options.station,   # "c": the package's node; "python": the Python process
             "samples": steps + 1,
             "deadline_misses": int(station["deadline_misses"]),
             # team time from a sample's instant to its commands' sending
@@ -133,6 +138,9 @@ def collect(spec, options, config: dict, parts: dict[str, dict]) -> tuple[dict, 
             "wait_ms": _stats_ms(started - t),
             # wall-clock time of a sample's work (take, C step, send, C prepare), Python included
             "work_wall_ms": _stats_ms((finished - started) / speed),
+            # wall-clock time from a sample's start (its last input, or its window's end) to
+            # its commands sent
+            "command_wall_ms": _stats_ms((sent[:steps] - started[:steps]) / speed),
         },
         "watchdog_stops": {name: int(p["watchdog_stops"]) for name, p in robots.items()},
     }

@@ -52,21 +52,29 @@ class Log:
     #: samples whose NMPC feedback the budget's cap ended, and the longest run of them
     capped_samples: int = 0
     longest_capped_run: int = 0
+    #: samples with some robot held still (degraded: the data could not locate it), and per robot
+    degraded_samples: int = 0
+    still_samples: dict = field(default_factory=dict)
     #: what the station was given per sample: y (steps+1, M, ny), u_odometry (steps+1, M, nu),
     #: xi_odometry (steps+1, M, nxi); zero odometry at the first sample (the estimators start);
     #: y_valid, odometry_valid (steps+1, M)
     inputs: dict[str, np.ndarray] = field(default_factory=dict)
-    #: the faults injected (outliers, dropouts, odometry_dropouts) and, per robot, what the
-    #: estimators gated, held and reacquired (started again from a measurement)
+    #: the faults injected (the counts outliers, dropouts, odometry_dropouts; the episodes
+    #: odometry_gap, measurement_gap, bias_burst or None: loop.faults.Faults) and, per robot,
+    #: what the estimators gated, held and reacquired (started again from a measurement)
     faults: dict = field(default_factory=dict)
     #: the sensors' noise of every sample (None with the true states): what
     #: simulate(record_noise=...) writes for the example program's --noise
     noise: Noise | None = None
+    #: the NMPC's plan of every sample after its feedback: (steps, M, N + 1, nx), stage j at
+    #: t_k + j dt (a recording's nav_msgs/Path)
+    plans: np.ndarray | None = None
 
 
 #: the station's counters since init, as Log fields (simulate and the field station record them)
 COUNTS = ("controller_failures", "estimator_failures", "controller_relaxations",
-          "controller_replans", "turn_restarts", "capped_samples", "longest_capped_run")
+          "controller_replans", "turn_restarts", "capped_samples", "longest_capped_run",
+          "degraded_samples")
 
 
 def station_counts(station) -> dict[str, int]:
@@ -77,7 +85,13 @@ def station_counts(station) -> dict[str, int]:
             "controller_replans": station.replans,
             "turn_restarts": station.turn_restarts,
             "capped_samples": station.capped_samples,
-            "longest_capped_run": station.longest_capped_run}
+            "longest_capped_run": station.longest_capped_run,
+            "degraded_samples": station.degraded_samples}
+
+
+def still_samples(station, names) -> dict[str, int]:
+    """Per robot, the samples the station held it still (degraded), since init."""
+    return {name: station.still_samples(i) for i, name in enumerate(names)}
 
 
 def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "nmpc",
@@ -96,12 +110,14 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
     M, nx, nu, ny = len(models), layout.nx, layout.nu_max, layout.ny_max
     rng = np.random.default_rng(seed)
     sensors = TeamSensors(spec, models, rng, measurement_sigma)
-    injector = FaultInjector(faults or Faults(), models, seed)
+    injector = FaultInjector(faults or Faults(), models, seed, spec)
     team = TeamPlant(models, plant)
     xi_fn = models[0].observer_speed_function
     truth = estimator == "truth"
     if record_noise is not None and truth:
         raise ValueError("record_noise: with the true states the sensors draw no noise")
+    if truth and faults is not None and faults.any:
+        raise ValueError("faults: with the true states there are no sensors to fault")
     station = package.station(estimate="external" if truth else estimator, control=controller)
     steps, dt = spec.steps, spec.dt
     x = initial_team_state(spec) if x0 is None else np.array(x0, dtype=float)
@@ -122,6 +138,7 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
               "y_valid": np.ones((steps + 1, M), dtype=bool),
               "odometry_valid": np.ones((steps + 1, M), dtype=bool)}
     drawn = [] if not truth else None
+    plans = np.zeros((steps, M, spec.controller.horizon + 1, nx))
     for k in tqdm(range(steps + 1), disable=not progress, desc=spec.name, unit="step"):
         xi = np.array(xi_fn(t[k])).ravel()
         if not truth:
@@ -157,13 +174,15 @@ def simulate(spec: Spec, package, *, estimator: str = "mhe", controller: str = "
         times["total"][k] = station.step_time + station.prepare_time
         times["estimator"][k] = [0.0 if truth else station.estimator_time(i) for i in range(M)]
         log.u[k] = u
+        plans[k] = np.swapaxes(station.nmpc.states.reshape(-1, M, nx), 0, 1)
         x = team.step(x, u, xi)
         xi_prev = xi
-    log.timing_s, log.inputs = times, inputs
+    log.timing_s, log.inputs, log.plans = times, inputs, plans
     log.estimator_status, log.controller_status = est_status, ctrl_status
     for key, value in station_counts(station).items():
         setattr(log, key, value)
-    log.faults = dict(injector.counts)
+    log.still_samples = still_samples(station, [m.name for m in models])
+    log.faults = {**injector.counts, **injector.records()}
     if drawn:
         log.noise = Noise(*(np.array([d[j] for d in drawn]) for j in range(3)))
         if record_noise is not None:
