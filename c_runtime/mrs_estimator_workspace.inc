@@ -5,8 +5,19 @@
  *   MRS_WS_NX          states;  MRS_WS_HYPOTHESES  heading hypotheses at the start
  *   MRS_WS_NXI         observer speeds
  * Included once per robot by its generated header; the parameters are undefined at the end. */
+#include <stddef.h>
+
+/* doubles that hold an MHE's fields before F: what lasts from one call to the next */
+#define MRS_WS_KEPT ((offsetof(MRS_WS_MHE, F) + sizeof(double) - 1) / sizeof(double))
+
 struct MRS_WS_TYPE {
-    MRS_WS_MHE mhe[MRS_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    /* One MHE per hypothesis and a spare for restarts, HYPOTHESES + 1, worked on one at a time:
+     * the resident one whole in mhe, the others' lasting state in kept[] (one call's scratch,
+     * the rest of an MHE, is shared; mhe_of) */
+    MRS_WS_MHE mhe;
+    double kept[MRS_WS_HYPOTHESES][MRS_WS_KEPT];
+    int resident;                        /* the MHE in mhe */
+    int home[MRS_WS_HYPOTHESES + 1];     /* the kept[] of each other one */
     MRS_WS_EKF ekf;
     int ready;                 /* READY_MAGIC once init ran: a zeroed workspace is refused */
     int kind;                  /* MRS_ESTIMATE_MHE or MRS_ESTIMATE_EKF */
@@ -44,3 +55,4 @@ struct MRS_WS_TYPE {
 #undef MRS_WS_NX
 #undef MRS_WS_HYPOTHESES
 #undef MRS_WS_NXI
+#undef MRS_WS_KEPT

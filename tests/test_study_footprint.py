@@ -40,6 +40,8 @@ def test_every_target_is_measured_or_says_what_to_install(measured):
         m7, m4f = result["cortex-m7"], result["cortex-m4f"]
         assert 60_000 < m7["code_bytes"] < 110_000
         assert m4f["code_bytes"] > m7["code_bytes"]
+        # issue 20: Problem E's station in 256 KB of RAM, its code in 256 KB
+        assert m7["ram_bytes"] <= 256 * 1024 and m7["code_bytes"] <= 256 * 1024, m7
 
 
 #: bytes of the team NMPC's workspace at most (sizeof from the compiled library), issue 20's
@@ -54,6 +56,26 @@ def test_the_nmpc_workspaces_fit(paper_sim_package):
     for name, package in packages.items():
         size = int(getattr(package.lib, f"{name}_nmpc_sizeof")())
         assert size <= NMPC_BYTES_AT_MOST[name], (name, size)
+
+
+#: issue 20's must-show: a station's workspace (its RAM but for a few bytes) fits a 256 KB part for
+#: Problem E and 512 KB for Problem S; they were 634,584 and 1,108,304 bytes (each heading
+#: hypothesis a whole MHE), now 254,024 and 442,992
+STATION_BYTES_AT_MOST = {"paper_experiment": 256 * 1024, "paper_sim": 512 * 1024}
+
+
+def test_the_station_workspaces_fit(paper_sim_package):
+    packages = {"paper_experiment": build(EXAMPLES / "paper_experiment.yaml"),
+                "paper_sim": paper_sim_package}
+    for name, package in packages.items():
+        lib = package.lib
+        size = int(getattr(lib, f"{name}_station_sizeof")())
+        assert size <= STATION_BYTES_AT_MOST[name], (name, size)
+        # the hypotheses (4 and a spare) share one MHE's scratch: an estimator holds one whole
+        # MHE and, of each other, what lasts from a call to the next (under a quarter of it)
+        mhe = int(getattr(lib, f"{name}_R1_mhe_sizeof")())
+        estimator = int(getattr(lib, f"{name}_R1_estimator_sizeof")())
+        assert mhe < estimator < mhe + 4 * (mhe // 4), (name, mhe, estimator)
 
 
 def test_missing_tools_are_null_with_the_reason(tmp_path, monkeypatch, small_spec_data):

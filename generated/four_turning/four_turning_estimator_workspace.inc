@@ -5,8 +5,19 @@
  *   FOUR_TURNING_WS_NX          states;  FOUR_TURNING_WS_HYPOTHESES  heading hypotheses at the start
  *   FOUR_TURNING_WS_NXI         observer speeds
  * Included once per robot by its generated header; the parameters are undefined at the end. */
+#include <stddef.h>
+
+/* doubles that hold an MHE's fields before F: what lasts from one call to the next */
+#define FOUR_TURNING_WS_KEPT ((offsetof(FOUR_TURNING_WS_MHE, F) + sizeof(double) - 1) / sizeof(double))
+
 struct FOUR_TURNING_WS_TYPE {
-    FOUR_TURNING_WS_MHE mhe[FOUR_TURNING_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    /* One MHE per hypothesis and a spare for restarts, HYPOTHESES + 1, worked on one at a time:
+     * the resident one whole in mhe, the others' lasting state in kept[] (one call's scratch,
+     * the rest of an MHE, is shared; mhe_of) */
+    FOUR_TURNING_WS_MHE mhe;
+    double kept[FOUR_TURNING_WS_HYPOTHESES][FOUR_TURNING_WS_KEPT];
+    int resident;                        /* the MHE in mhe */
+    int home[FOUR_TURNING_WS_HYPOTHESES + 1];     /* the kept[] of each other one */
     FOUR_TURNING_WS_EKF ekf;
     int ready;                 /* READY_MAGIC once init ran: a zeroed workspace is refused */
     int kind;                  /* FOUR_TURNING_ESTIMATE_MHE or FOUR_TURNING_ESTIMATE_EKF */
@@ -44,3 +55,4 @@ struct FOUR_TURNING_WS_TYPE {
 #undef FOUR_TURNING_WS_NX
 #undef FOUR_TURNING_WS_HYPOTHESES
 #undef FOUR_TURNING_WS_NXI
+#undef FOUR_TURNING_WS_KEPT

@@ -40,18 +40,33 @@ struct FOUR_TURNING_WS_TYPE {
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[FOUR_TURNING_WS_NX];
     double P0[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
-    /* linearisation */
+    double h[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NY];            /* h(x_k) of the last linearisation (the
+                                                      robust loss reweights from it) */
+    /* the active set of the bounds: an iteration starts from the last one's */
+    int fixed[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];             /* -1 / +1: held at the lower / upper bound */
+#if FOUR_TURNING_WS_STATE_BOUNDS
+    int xfixed[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];        /* states: -1 / +1 held at a bound */
+#endif
+    double penalty;
+    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
+    double model_cost_head;                         /* innovation terms of all but the newest */
+    double model_cost;                              /* GN model cost at the step */
+    double step_norm;
+    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
+    double xq[FOUR_TURNING_WS_NX];
+    double Pq[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
+    double preparation_time, feedback_time;         /* seconds spent in the last calls */
+    /* ---- From F on: scratch of one call (the linearisation, the stage-wise solve, the line
+     * search), current while `linearised` says so. An estimator keeps what precedes F for
+     * each heading hypothesis and shares the rest (four_turning_estimator_workspace.inc). */
     double F[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
     double G[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NW];
     double d[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NX];              /* f(x_k, w_k) - x_{k+1} */
-    double h[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NY];
     double H[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NY * FOUR_TURNING_WS_NX];
     /* stage-wise solve: filter means/covariances (of the GN step), smoother gains */
     double qd[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];             /* W^-1 diagonal, 0 where a bound is fixed */
     double m[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];              /* prior mean of the speed step */
-    int fixed[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];             /* -1 / +1: held at the lower / upper bound */
 #if FOUR_TURNING_WS_STATE_BOUNDS
-    int xfixed[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];        /* states: -1 / +1 held at a bound */
     double Kb[FOUR_TURNING_WS_NX][FOUR_TURNING_WS_NX];             /* gains of the newest sample's held states */
 #endif
     double xp[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];
@@ -67,15 +82,6 @@ struct FOUR_TURNING_WS_TYPE {
     double dw[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];
     double x_save[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];     /* iterated mode's line search */
     double w_save[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW];
-    double penalty;
-    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
-    double model_cost_head;                         /* innovation terms of all but the newest */
-    double model_cost;                              /* GN model cost at the step */
-    double step_norm;
-    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
-    double xq[FOUR_TURNING_WS_NX];
-    double Pq[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
-    double preparation_time, feedback_time;         /* seconds spent in the last calls */
 };
 
 #undef FOUR_TURNING_WS_TYPE

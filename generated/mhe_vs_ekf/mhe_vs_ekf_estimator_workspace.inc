@@ -5,8 +5,19 @@
  *   MHE_VS_EKF_WS_NX          states;  MHE_VS_EKF_WS_HYPOTHESES  heading hypotheses at the start
  *   MHE_VS_EKF_WS_NXI         observer speeds
  * Included once per robot by its generated header; the parameters are undefined at the end. */
+#include <stddef.h>
+
+/* doubles that hold an MHE's fields before F: what lasts from one call to the next */
+#define MHE_VS_EKF_WS_KEPT ((offsetof(MHE_VS_EKF_WS_MHE, F) + sizeof(double) - 1) / sizeof(double))
+
 struct MHE_VS_EKF_WS_TYPE {
-    MHE_VS_EKF_WS_MHE mhe[MHE_VS_EKF_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    /* One MHE per hypothesis and a spare for restarts, HYPOTHESES + 1, worked on one at a time:
+     * the resident one whole in mhe, the others' lasting state in kept[] (one call's scratch,
+     * the rest of an MHE, is shared; mhe_of) */
+    MHE_VS_EKF_WS_MHE mhe;
+    double kept[MHE_VS_EKF_WS_HYPOTHESES][MHE_VS_EKF_WS_KEPT];
+    int resident;                        /* the MHE in mhe */
+    int home[MHE_VS_EKF_WS_HYPOTHESES + 1];     /* the kept[] of each other one */
     MHE_VS_EKF_WS_EKF ekf;
     int ready;                 /* READY_MAGIC once init ran: a zeroed workspace is refused */
     int kind;                  /* MHE_VS_EKF_ESTIMATE_MHE or MHE_VS_EKF_ESTIMATE_EKF */
@@ -44,3 +55,4 @@ struct MHE_VS_EKF_WS_TYPE {
 #undef MHE_VS_EKF_WS_NX
 #undef MHE_VS_EKF_WS_HYPOTHESES
 #undef MHE_VS_EKF_WS_NXI
+#undef MHE_VS_EKF_WS_KEPT

@@ -40,18 +40,33 @@ struct MHE_VS_EKF_WS_TYPE {
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[MHE_VS_EKF_WS_NX];
     double P0[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
-    /* linearisation */
+    double h[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NY];            /* h(x_k) of the last linearisation (the
+                                                      robust loss reweights from it) */
+    /* the active set of the bounds: an iteration starts from the last one's */
+    int fixed[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];             /* -1 / +1: held at the lower / upper bound */
+#if MHE_VS_EKF_WS_STATE_BOUNDS
+    int xfixed[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX];        /* states: -1 / +1 held at a bound */
+#endif
+    double penalty;
+    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
+    double model_cost_head;                         /* innovation terms of all but the newest */
+    double model_cost;                              /* GN model cost at the step */
+    double step_norm;
+    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
+    double xq[MHE_VS_EKF_WS_NX];
+    double Pq[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
+    double preparation_time, feedback_time;         /* seconds spent in the last calls */
+    /* ---- From F on: scratch of one call (the linearisation, the stage-wise solve, the line
+     * search), current while `linearised` says so. An estimator keeps what precedes F for
+     * each heading hypothesis and shares the rest (mhe_vs_ekf_estimator_workspace.inc). */
     double F[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
     double G[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NW];
     double d[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NX];              /* f(x_k, w_k) - x_{k+1} */
-    double h[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NY];
     double H[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NY * MHE_VS_EKF_WS_NX];
     /* stage-wise solve: filter means/covariances (of the GN step), smoother gains */
     double qd[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];             /* W^-1 diagonal, 0 where a bound is fixed */
     double m[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];              /* prior mean of the speed step */
-    int fixed[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];             /* -1 / +1: held at the lower / upper bound */
 #if MHE_VS_EKF_WS_STATE_BOUNDS
-    int xfixed[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX];        /* states: -1 / +1 held at a bound */
     double Kb[MHE_VS_EKF_WS_NX][MHE_VS_EKF_WS_NX];             /* gains of the newest sample's held states */
 #endif
     double xp[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX];
@@ -67,15 +82,6 @@ struct MHE_VS_EKF_WS_TYPE {
     double dw[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];
     double x_save[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX];     /* iterated mode's line search */
     double w_save[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW];
-    double penalty;
-    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
-    double model_cost_head;                         /* innovation terms of all but the newest */
-    double model_cost;                              /* GN model cost at the step */
-    double step_norm;
-    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
-    double xq[MHE_VS_EKF_WS_NX];
-    double Pq[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
-    double preparation_time, feedback_time;         /* seconds spent in the last calls */
 };
 
 #undef MHE_VS_EKF_WS_TYPE

@@ -5,8 +5,19 @@
  *   MIXED_TEAM_WS_NX          states;  MIXED_TEAM_WS_HYPOTHESES  heading hypotheses at the start
  *   MIXED_TEAM_WS_NXI         observer speeds
  * Included once per robot by its generated header; the parameters are undefined at the end. */
+#include <stddef.h>
+
+/* doubles that hold an MHE's fields before F: what lasts from one call to the next */
+#define MIXED_TEAM_WS_KEPT ((offsetof(MIXED_TEAM_WS_MHE, F) + sizeof(double) - 1) / sizeof(double))
+
 struct MIXED_TEAM_WS_TYPE {
-    MIXED_TEAM_WS_MHE mhe[MIXED_TEAM_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    /* One MHE per hypothesis and a spare for restarts, HYPOTHESES + 1, worked on one at a time:
+     * the resident one whole in mhe, the others' lasting state in kept[] (one call's scratch,
+     * the rest of an MHE, is shared; mhe_of) */
+    MIXED_TEAM_WS_MHE mhe;
+    double kept[MIXED_TEAM_WS_HYPOTHESES][MIXED_TEAM_WS_KEPT];
+    int resident;                        /* the MHE in mhe */
+    int home[MIXED_TEAM_WS_HYPOTHESES + 1];     /* the kept[] of each other one */
     MIXED_TEAM_WS_EKF ekf;
     int ready;                 /* READY_MAGIC once init ran: a zeroed workspace is refused */
     int kind;                  /* MIXED_TEAM_ESTIMATE_MHE or MIXED_TEAM_ESTIMATE_EKF */
@@ -44,3 +55,4 @@ struct MIXED_TEAM_WS_TYPE {
 #undef MIXED_TEAM_WS_NX
 #undef MIXED_TEAM_WS_HYPOTHESES
 #undef MIXED_TEAM_WS_NXI
+#undef MIXED_TEAM_WS_KEPT

@@ -40,18 +40,33 @@ struct MIXED_TEAM_WS_TYPE {
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[MIXED_TEAM_WS_NX];
     double P0[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
-    /* linearisation */
+    double h[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NY];            /* h(x_k) of the last linearisation (the
+                                                      robust loss reweights from it) */
+    /* the active set of the bounds: an iteration starts from the last one's */
+    int fixed[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];             /* -1 / +1: held at the lower / upper bound */
+#if MIXED_TEAM_WS_STATE_BOUNDS
+    int xfixed[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];        /* states: -1 / +1 held at a bound */
+#endif
+    double penalty;
+    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
+    double model_cost_head;                         /* innovation terms of all but the newest */
+    double model_cost;                              /* GN model cost at the step */
+    double step_norm;
+    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
+    double xq[MIXED_TEAM_WS_NX];
+    double Pq[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
+    double preparation_time, feedback_time;         /* seconds spent in the last calls */
+    /* ---- From F on: scratch of one call (the linearisation, the stage-wise solve, the line
+     * search), current while `linearised` says so. An estimator keeps what precedes F for
+     * each heading hypothesis and shares the rest (mixed_team_estimator_workspace.inc). */
     double F[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
     double G[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NW];
     double d[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NX];              /* f(x_k, w_k) - x_{k+1} */
-    double h[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NY];
     double H[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NY * MIXED_TEAM_WS_NX];
     /* stage-wise solve: filter means/covariances (of the GN step), smoother gains */
     double qd[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];             /* W^-1 diagonal, 0 where a bound is fixed */
     double m[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];              /* prior mean of the speed step */
-    int fixed[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];             /* -1 / +1: held at the lower / upper bound */
 #if MIXED_TEAM_WS_STATE_BOUNDS
-    int xfixed[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];        /* states: -1 / +1 held at a bound */
     double Kb[MIXED_TEAM_WS_NX][MIXED_TEAM_WS_NX];             /* gains of the newest sample's held states */
 #endif
     double xp[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];
@@ -67,15 +82,6 @@ struct MIXED_TEAM_WS_TYPE {
     double dw[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];
     double x_save[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];     /* iterated mode's line search */
     double w_save[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW];
-    double penalty;
-    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
-    double model_cost_head;                         /* innovation terms of all but the newest */
-    double model_cost;                              /* GN model cost at the step */
-    double step_norm;
-    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
-    double xq[MIXED_TEAM_WS_NX];
-    double Pq[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
-    double preparation_time, feedback_time;         /* seconds spent in the last calls */
 };
 
 #undef MIXED_TEAM_WS_TYPE

@@ -22,6 +22,7 @@
  * lowest cost is kept as the only MHE. Two basins 0.5-1 rad apart are common while the motion is
  * short, and a real-time iteration started early can settle in the wrong one. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "paper_experiment_linalg.h"
@@ -32,6 +33,7 @@
 enum { PHASE_HYPOTHESES, PHASE_CONVERGE, PHASE_RESTARTS, PHASE_SINGLE };
 
 #define READY_MAGIC 0x45535431   /* set by init: a zeroed or garbage workspace is refused */
+#define KEPT_BYTES offsetof(MHE, F)   /* an MHE's lasting state (paper_experiment_mhe_workspace.inc) */
 
 size_t ESTIMATOR_FN(sizeof)(void)
 {
@@ -51,10 +53,13 @@ void ESTIMATOR_FN(init)(ESTIMATOR *e)
     if (!e) return;
     memset(e, 0, sizeof(*e));
     e->ready = READY_MAGIC;
+    MHE_CALL(init)(&e->mhe);
     for (h = 0; h <= HYPOTHESES; ++h) {
-        MHE_CALL(init)(&e->mhe[h]);
+        if (h < HYPOTHESES) memcpy(e->kept[h], &e->mhe, KEPT_BYTES);
+        e->home[h] = h;
         e->slot[h] = h;
     }
+    e->resident = HYPOTHESES;
     EKF_CALL(init)(&e->ekf);
     e->kind = DEFAULT_KIND;
     e->budget = STARTUP_ITERATIONS;
@@ -73,6 +78,34 @@ int ESTIMATOR_FN(set_kind)(ESTIMATOR *e, int kind)
     return PAPER_EXPERIMENT_OK;
 }
 
+/* Trades an MHE's lasting state for a kept one, a block at a time. */
+static void trade(MHE *m, double *kept)
+{
+    unsigned char *a = (unsigned char *)m, *b = (unsigned char *)kept, t[256];
+    size_t i;
+    for (i = 0; i < KEPT_BYTES; i += sizeof(t)) {
+        const size_t n = KEPT_BYTES - i < sizeof(t) ? KEPT_BYTES - i : sizeof(t);
+        memcpy(t, a + i, n);
+        memcpy(a + i, b + i, n);
+        memcpy(b + i, t, n);
+    }
+}
+
+/* MHE p made the resident one: it and the resident trade places. The scratch in mhe is
+ * another's, so p's next feedback linearises again (as its preparation did: the same
+ * numbers). */
+static MHE *mhe_of(ESTIMATOR *e, int p)
+{
+    if (e->resident != p) {
+        const int k = e->home[p];
+        trade(&e->mhe, e->kept[k]);
+        e->home[e->resident] = k;
+        e->mhe.linearised = 0;
+        e->resident = p;
+    }
+    return &e->mhe;
+}
+
 /* The EKF checks the sigmas as every MHE does: refused by it, nothing has changed. */
 int ESTIMATOR_FN(set_noise)(ESTIMATOR *e, const double *odometry_sigma, const double *measurement_sigma)
 {
@@ -80,14 +113,24 @@ int ESTIMATOR_FN(set_noise)(ESTIMATOR *e, const double *odometry_sigma, const do
     if (status != PAPER_EXPERIMENT_OK) return status;
     status = EKF_CALL(set_noise)(&e->ekf, odometry_sigma, measurement_sigma);
     for (h = 0; h <= HYPOTHESES && status == PAPER_EXPERIMENT_OK; ++h) {
-        status = MHE_CALL(set_noise)(&e->mhe[h], odometry_sigma, measurement_sigma);
+        status = MHE_CALL(set_noise)(mhe_of(e, h), odometry_sigma, measurement_sigma);
     }
     return status;
 }
 
 static MHE *hypothesis(ESTIMATOR *e, int h)
 {
-    return &e->mhe[e->slot[h]];
+    return mhe_of(e, e->slot[h]);
+}
+
+/* Hypothesis `to` becomes a copy of `from`, its scratch too (the resident MHE is the copy). */
+static void copy_hypothesis(ESTIMATOR *e, int to, int from)
+{
+    const MHE *m = hypothesis(e, from);   /* resident first: `to` is kept then */
+    const int k = e->home[e->slot[to]];
+    memcpy(e->kept[k], m, KEPT_BYTES);
+    e->home[e->slot[from]] = k;
+    e->resident = e->slot[to];
 }
 
 /* The arrival prior carries no heading information while hypotheses compete (each would be
@@ -311,7 +354,7 @@ static int next_restart(ESTIMATOR *e)
 {
     while (e->task < RESTARTS && fabs(restart_delta(e->task)) < 1e-12) ++e->task;
     if (RESTARTS < 2 || e->task >= RESTARTS) return 0;
-    memcpy(hypothesis(e, 1), hypothesis(e, 0), sizeof(MHE));
+    copy_hypothesis(e, 1, 0);
     MHE_CALL(rotate_heading)(hypothesis(e, 1), restart_delta(e->task));
     e->failed[1] = e->failed[0];
     e->live = 2;
@@ -363,8 +406,8 @@ static void reduction_work(ESTIMATOR *e)
 
 static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const double *xi)
 {
-    MHE *first = hypothesis(e, 0);  /* every hypothesis takes the same data: count it once */
-    const int gated = MHE_CALL(gated)(first), held = MHE_CALL(held)(first);
+    /* every hypothesis takes the same data: count it once, on the first */
+    const int gated = MHE_CALL(gated)(hypothesis(e, 0)), held = MHE_CALL(held)(hypothesis(e, 0));
     double cost[HYPOTHESES + 1];
     int status[HYPOTHESES + 1], h, best;
     for (h = 0; h < e->live; ++h) {
@@ -374,8 +417,8 @@ static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const do
         /* while the hypotheses compete a failure counts for this sample; later for good */
         e->failed[h] = (e->phase != PHASE_HYPOTHESES && e->failed[h]) || status[h] != PAPER_EXPERIMENT_OK;
     }
-    e->gated += MHE_CALL(gated)(first) - gated;
-    e->held += MHE_CALL(held)(first) - held;
+    e->gated += MHE_CALL(gated)(hypothesis(e, 0)) - gated;
+    e->held += MHE_CALL(held)(hypothesis(e, 0)) - held;
     ++e->samples;
     if (e->phase == PHASE_HYPOTHESES && e->samples >= KEEP_UNTIL && (e->live > 1 || RESTARTS > 1)) {
         e->phase = PHASE_CONVERGE;
@@ -446,7 +489,8 @@ int ESTIMATOR_FN(set_hold)(ESTIMATOR *e, const double *u)
     if (status == PAPER_EXPERIMENT_OK && !u) status = PAPER_EXPERIMENT_NULL_ARGUMENT;
     if (status == PAPER_EXPERIMENT_OK) status = paper_experiment_check_box(NU, u, speed_box);
     if (status != PAPER_EXPERIMENT_OK) return status;
-    for (h = 0; h <= HYPOTHESES; ++h) MHE_CALL(set_hold)(&e->mhe[h], u);
+    /* the live hypotheses (a spare takes its odometry with its start or as a copy) */
+    for (h = 0; h < e->live; ++h) MHE_CALL(set_hold)(hypothesis(e, h), u);
     return EKF_CALL(set_hold)(&e->ekf, u);
 }
 

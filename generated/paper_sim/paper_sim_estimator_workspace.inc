@@ -5,8 +5,19 @@
  *   PAPER_SIM_WS_NX          states;  PAPER_SIM_WS_HYPOTHESES  heading hypotheses at the start
  *   PAPER_SIM_WS_NXI         observer speeds
  * Included once per robot by its generated header; the parameters are undefined at the end. */
+#include <stddef.h>
+
+/* doubles that hold an MHE's fields before F: what lasts from one call to the next */
+#define PAPER_SIM_WS_KEPT ((offsetof(PAPER_SIM_WS_MHE, F) + sizeof(double) - 1) / sizeof(double))
+
 struct PAPER_SIM_WS_TYPE {
-    PAPER_SIM_WS_MHE mhe[PAPER_SIM_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    /* One MHE per hypothesis and a spare for restarts, HYPOTHESES + 1, worked on one at a time:
+     * the resident one whole in mhe, the others' lasting state in kept[] (one call's scratch,
+     * the rest of an MHE, is shared; mhe_of) */
+    PAPER_SIM_WS_MHE mhe;
+    double kept[PAPER_SIM_WS_HYPOTHESES][PAPER_SIM_WS_KEPT];
+    int resident;                        /* the MHE in mhe */
+    int home[PAPER_SIM_WS_HYPOTHESES + 1];     /* the kept[] of each other one */
     PAPER_SIM_WS_EKF ekf;
     int ready;                 /* READY_MAGIC once init ran: a zeroed workspace is refused */
     int kind;                  /* PAPER_SIM_ESTIMATE_MHE or PAPER_SIM_ESTIMATE_EKF */
@@ -44,3 +55,4 @@ struct PAPER_SIM_WS_TYPE {
 #undef PAPER_SIM_WS_NX
 #undef PAPER_SIM_WS_HYPOTHESES
 #undef PAPER_SIM_WS_NXI
+#undef PAPER_SIM_WS_KEPT

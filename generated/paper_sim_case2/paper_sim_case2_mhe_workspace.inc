@@ -40,18 +40,33 @@ struct PAPER_SIM_CASE2_WS_TYPE {
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[PAPER_SIM_CASE2_WS_NX];
     double P0[PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];
-    /* linearisation */
+    double h[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NY];            /* h(x_k) of the last linearisation (the
+                                                      robust loss reweights from it) */
+    /* the active set of the bounds: an iteration starts from the last one's */
+    int fixed[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];             /* -1 / +1: held at the lower / upper bound */
+#if PAPER_SIM_CASE2_WS_STATE_BOUNDS
+    int xfixed[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NX];        /* states: -1 / +1 held at a bound */
+#endif
+    double penalty;
+    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
+    double model_cost_head;                         /* innovation terms of all but the newest */
+    double model_cost;                              /* GN model cost at the step */
+    double step_norm;
+    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
+    double xq[PAPER_SIM_CASE2_WS_NX];
+    double Pq[PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];
+    double preparation_time, feedback_time;         /* seconds spent in the last calls */
+    /* ---- From F on: scratch of one call (the linearisation, the stage-wise solve, the line
+     * search), current while `linearised` says so. An estimator keeps what precedes F for
+     * each heading hypothesis and shares the rest (paper_sim_case2_estimator_workspace.inc). */
     double F[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];
     double G[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NW];
     double d[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NX];              /* f(x_k, w_k) - x_{k+1} */
-    double h[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NY];
     double H[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NY * PAPER_SIM_CASE2_WS_NX];
     /* stage-wise solve: filter means/covariances (of the GN step), smoother gains */
     double qd[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];             /* W^-1 diagonal, 0 where a bound is fixed */
     double m[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];              /* prior mean of the speed step */
-    int fixed[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];             /* -1 / +1: held at the lower / upper bound */
 #if PAPER_SIM_CASE2_WS_STATE_BOUNDS
-    int xfixed[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NX];        /* states: -1 / +1 held at a bound */
     double Kb[PAPER_SIM_CASE2_WS_NX][PAPER_SIM_CASE2_WS_NX];             /* gains of the newest sample's held states */
 #endif
     double xp[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NX];
@@ -67,15 +82,6 @@ struct PAPER_SIM_CASE2_WS_TYPE {
     double dw[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];
     double x_save[PAPER_SIM_CASE2_WS_NE + 1][PAPER_SIM_CASE2_WS_NX];     /* iterated mode's line search */
     double w_save[PAPER_SIM_CASE2_WS_NE][PAPER_SIM_CASE2_WS_NW];
-    double penalty;
-    double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
-    double model_cost_head;                         /* innovation terms of all but the newest */
-    double model_cost;                              /* GN model cost at the step */
-    double step_norm;
-    /* the result: x_q and its covariance (the GN system's inverse block at stage q) */
-    double xq[PAPER_SIM_CASE2_WS_NX];
-    double Pq[PAPER_SIM_CASE2_WS_NX * PAPER_SIM_CASE2_WS_NX];
-    double preparation_time, feedback_time;         /* seconds spent in the last calls */
 };
 
 #undef PAPER_SIM_CASE2_WS_TYPE

@@ -5,8 +5,19 @@
  *   TURNING_OBSERVER_WS_NX          states;  TURNING_OBSERVER_WS_HYPOTHESES  heading hypotheses at the start
  *   TURNING_OBSERVER_WS_NXI         observer speeds
  * Included once per robot by its generated header; the parameters are undefined at the end. */
+#include <stddef.h>
+
+/* doubles that hold an MHE's fields before F: what lasts from one call to the next */
+#define TURNING_OBSERVER_WS_KEPT ((offsetof(TURNING_OBSERVER_WS_MHE, F) + sizeof(double) - 1) / sizeof(double))
+
 struct TURNING_OBSERVER_WS_TYPE {
-    TURNING_OBSERVER_WS_MHE mhe[TURNING_OBSERVER_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    /* One MHE per hypothesis and a spare for restarts, HYPOTHESES + 1, worked on one at a time:
+     * the resident one whole in mhe, the others' lasting state in kept[] (one call's scratch,
+     * the rest of an MHE, is shared; mhe_of) */
+    TURNING_OBSERVER_WS_MHE mhe;
+    double kept[TURNING_OBSERVER_WS_HYPOTHESES][TURNING_OBSERVER_WS_KEPT];
+    int resident;                        /* the MHE in mhe */
+    int home[TURNING_OBSERVER_WS_HYPOTHESES + 1];     /* the kept[] of each other one */
     TURNING_OBSERVER_WS_EKF ekf;
     int ready;                 /* READY_MAGIC once init ran: a zeroed workspace is refused */
     int kind;                  /* TURNING_OBSERVER_ESTIMATE_MHE or TURNING_OBSERVER_ESTIMATE_EKF */
@@ -44,3 +55,4 @@ struct TURNING_OBSERVER_WS_TYPE {
 #undef TURNING_OBSERVER_WS_NX
 #undef TURNING_OBSERVER_WS_HYPOTHESES
 #undef TURNING_OBSERVER_WS_NXI
+#undef TURNING_OBSERVER_WS_KEPT

@@ -5,8 +5,19 @@
  *   TWENTY_CROSSING_WS_NX          states;  TWENTY_CROSSING_WS_HYPOTHESES  heading hypotheses at the start
  *   TWENTY_CROSSING_WS_NXI         observer speeds
  * Included once per robot by its generated header; the parameters are undefined at the end. */
+#include <stddef.h>
+
+/* doubles that hold an MHE's fields before F: what lasts from one call to the next */
+#define TWENTY_CROSSING_WS_KEPT ((offsetof(TWENTY_CROSSING_WS_MHE, F) + sizeof(double) - 1) / sizeof(double))
+
 struct TWENTY_CROSSING_WS_TYPE {
-    TWENTY_CROSSING_WS_MHE mhe[TWENTY_CROSSING_WS_HYPOTHESES + 1];  /* one MHE per hypothesis, and a spare for restarts */
+    /* One MHE per hypothesis and a spare for restarts, HYPOTHESES + 1, worked on one at a time:
+     * the resident one whole in mhe, the others' lasting state in kept[] (one call's scratch,
+     * the rest of an MHE, is shared; mhe_of) */
+    TWENTY_CROSSING_WS_MHE mhe;
+    double kept[TWENTY_CROSSING_WS_HYPOTHESES][TWENTY_CROSSING_WS_KEPT];
+    int resident;                        /* the MHE in mhe */
+    int home[TWENTY_CROSSING_WS_HYPOTHESES + 1];     /* the kept[] of each other one */
     TWENTY_CROSSING_WS_EKF ekf;
     int ready;                 /* READY_MAGIC once init ran: a zeroed workspace is refused */
     int kind;                  /* TWENTY_CROSSING_ESTIMATE_MHE or TWENTY_CROSSING_ESTIMATE_EKF */
@@ -44,3 +55,4 @@ struct TWENTY_CROSSING_WS_TYPE {
 #undef TWENTY_CROSSING_WS_NX
 #undef TWENTY_CROSSING_WS_HYPOTHESES
 #undef TWENTY_CROSSING_WS_NXI
+#undef TWENTY_CROSSING_WS_KEPT

@@ -29,6 +29,8 @@ typedef struct {
     double x[NX], P[NX * NX], xbar[NX], P0[NX * NX];
     double odometry_sigma0, measurement_sigma0;
     int started, prepared, feedbacks, preparations, iterations, held;
+    int linearised;   /* a real MHE's: the estimator clears it when it shares the scratch */
+    double F[1];      /* a real MHE's scratch starts at F: not kept per hypothesis */
 } mock_mhe;
 
 static double basin(double phi)
@@ -288,9 +290,18 @@ double test_estimator_preparation_time(test_estimator const *e);
 
 /* ---- the tests */
 
+/* MHE p (of HYPOTHESES + 1) as it is: the resident one, or a copy of what it keeps. */
+static const mock_mhe *mhe_state(const test_estimator *e, int p)
+{
+    static mock_mhe copy[HYPOTHESES + 1];
+    if (p == e->resident) return &e->mhe;
+    memcpy(&copy[p], e->kept[e->home[p]], KEPT_BYTES);
+    return &copy[p];
+}
+
 static const mock_mhe *live_mhe(const test_estimator *e, int h)
 {
-    return &e->mhe[e->slot[h]];
+    return mhe_state(e, e->slot[h]);
 }
 
 /* The reported estimate: the lowest-cost live hypothesis, covariance their Gaussian mixture. */
@@ -346,8 +357,8 @@ static void test_mhe_mode(void)
         CHECK_INT(test_estimator_set_noise(&e, zero, sig_m), MRS_BAD_ARGUMENT);
     }
     for (h = 0; h <= HYPOTHESES; ++h) {
-        CHECK_NEAR(e.mhe[h].odometry_sigma0, 0.3, 0.0);
-        CHECK_NEAR(e.mhe[h].measurement_sigma0, 0.05, 0.0);
+        CHECK_NEAR(mhe_state(&e, h)->odometry_sigma0, 0.3, 0.0);
+        CHECK_NEAR(mhe_state(&e, h)->measurement_sigma0, 0.05, 0.0);
     }
     CHECK_NEAR(e.ekf.odometry_sigma0, 0.3, 0.0);
 
@@ -370,7 +381,7 @@ static void test_mhe_mode(void)
         CHECK_NEAR(m->P0[0 * NX + 1], 0.2, 0.0);
         CHECK_NEAR(m->P0[1 * NX + 1], 2.0, 0.0);
     }
-    CHECK(!e.mhe[e.slot[HYPOTHESES]].started);  /* the spare */
+    CHECK(!mhe_state(&e, e.slot[HYPOTHESES])->started);  /* the spare */
     test_estimator_get(&e, x, NULL);
     CHECK_ARRAY_NEAR(NX, x, live_mhe(&e, 0)->x, 0.0, "estimate after start");
 
@@ -405,13 +416,13 @@ static void test_mhe_mode(void)
             CHECK_ARRAY_NEAR(NX, x, live_mhe(&e, 0)->x, 0.0, "estimate after the reduction");
             CHECK_ARRAY_NEAR(NX * NX, P, live_mhe(&e, 0)->P, 0.0, "covariance after the reduction");
             if (q + 1 == KEEP_UNTIL) {
-                for (h = 0; h <= HYPOTHESES; ++h) counts[h] = e.mhe[h].feedbacks;
+                for (h = 0; h <= HYPOTHESES; ++h) counts[h] = mhe_state(&e, h)->feedbacks;
             }
         }
     }
     /* only the kept hypothesis ran after the reduction */
     for (h = 0; h <= HYPOTHESES; ++h) {
-        CHECK_INT(e.mhe[h].feedbacks, counts[h] + (h == e.slot[0] ? 8 - (KEEP_UNTIL - 1) : 0));
+        CHECK_INT(mhe_state(&e, h)->feedbacks, counts[h] + (h == e.slot[0] ? 8 - (KEEP_UNTIL - 1) : 0));
     }
     CHECK(live_mhe(&e, 0)->iterations >= 1);
 }
@@ -430,7 +441,7 @@ static void test_ekf_mode(void)
     test_estimator_get(&e, x, NULL);
     CHECK_NEAR(x[HEADING], 0.7, 0.0);
     CHECK_INT(test_estimator_preparation(&e), MRS_OK);  /* nothing to prepare */
-    for (h = 0; h <= HYPOTHESES; ++h) preparations += e.mhe[h].preparations;
+    for (h = 0; h <= HYPOTHESES; ++h) preparations += mhe_state(&e, h)->preparations;
     CHECK_INT(preparations, 0);
     CHECK_INT(test_estimator_feedback(&e, y, &u, &xi), MRS_OK);
     CHECK_INT(e.ekf.predicts, 1);
