@@ -71,8 +71,10 @@ struct MRS_WS_TYPE {
 #endif
     double xp[MRS_WS_NE + 1][MRS_WS_NX];
     double xf[MRS_WS_NE + 1][MRS_WS_NX];
-    double Pp[MRS_WS_NE + 1][MRS_WS_NX * MRS_WS_NX];
-    double Pf[MRS_WS_NE + 1][MRS_WS_NX * MRS_WS_NX];
+    /* the predicted and filtered covariances of the sample the forward pass is at (each used
+     * there only), after it the newest sample's */
+    double Pp[MRS_WS_NX * MRS_WS_NX];
+    double Pf[MRS_WS_NX * MRS_WS_NX];
     double C[MRS_WS_NE][MRS_WS_NX * MRS_WS_NX];  /* RTS gains of the states */
     double L[MRS_WS_NE][MRS_WS_NW * MRS_WS_NX];  /* RTS gains of the speeds */
     double Lp[MRS_WS_NE][MRS_WS_NX * MRS_WS_NX]; /* Cholesky factors of the predicted covariances */

@@ -60,7 +60,7 @@ def test_the_nmpc_workspaces_fit(paper_sim_package):
 
 #: issue 20's must-show: a station's workspace (its RAM but for a few bytes) fits a 256 KB part for
 #: Problem E and 512 KB for Problem S; they were 634,584 and 1,108,304 bytes (each heading
-#: hypothesis a whole MHE), now 254,024 and 442,992
+#: hypothesis a whole MHE), now 245,384 and 427,632
 STATION_BYTES_AT_MOST = {"paper_experiment": 256 * 1024, "paper_sim": 512 * 1024}
 
 
@@ -72,10 +72,10 @@ def test_the_station_workspaces_fit(paper_sim_package):
         size = int(getattr(lib, f"{name}_station_sizeof")())
         assert size <= STATION_BYTES_AT_MOST[name], (name, size)
         # the hypotheses (4 and a spare) share one MHE's scratch: an estimator holds one whole
-        # MHE and, of each other, what lasts from a call to the next (under a quarter of it)
+        # MHE and, of each other, what lasts from a call to the next (under a third of it)
         mhe = int(getattr(lib, f"{name}_R1_mhe_sizeof")())
         estimator = int(getattr(lib, f"{name}_R1_estimator_sizeof")())
-        assert mhe < estimator < mhe + 4 * (mhe // 4), (name, mhe, estimator)
+        assert mhe < estimator < mhe + 4 * (mhe // 3), (name, mhe, estimator)
 
 
 def test_missing_tools_are_null_with_the_reason(tmp_path, monkeypatch, small_spec_data):

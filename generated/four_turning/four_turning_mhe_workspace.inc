@@ -71,8 +71,10 @@ struct FOUR_TURNING_WS_TYPE {
 #endif
     double xp[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];
     double xf[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX];
-    double Pp[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
-    double Pf[FOUR_TURNING_WS_NE + 1][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
+    /* the predicted and filtered covariances of the sample the forward pass is at (each used
+     * there only), after it the newest sample's */
+    double Pp[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
+    double Pf[FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];
     double C[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX];  /* RTS gains of the states */
     double L[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NW * FOUR_TURNING_WS_NX];  /* RTS gains of the speeds */
     double Lp[FOUR_TURNING_WS_NE][FOUR_TURNING_WS_NX * FOUR_TURNING_WS_NX]; /* Cholesky factors of the predicted covariances */

@@ -71,8 +71,10 @@ struct MHE_VS_EKF_WS_TYPE {
 #endif
     double xp[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX];
     double xf[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX];
-    double Pp[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
-    double Pf[MHE_VS_EKF_WS_NE + 1][MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
+    /* the predicted and filtered covariances of the sample the forward pass is at (each used
+     * there only), after it the newest sample's */
+    double Pp[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
+    double Pf[MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];
     double C[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX];  /* RTS gains of the states */
     double L[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NW * MHE_VS_EKF_WS_NX];  /* RTS gains of the speeds */
     double Lp[MHE_VS_EKF_WS_NE][MHE_VS_EKF_WS_NX * MHE_VS_EKF_WS_NX]; /* Cholesky factors of the predicted covariances */

@@ -71,8 +71,10 @@ struct MIXED_TEAM_WS_TYPE {
 #endif
     double xp[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];
     double xf[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX];
-    double Pp[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
-    double Pf[MIXED_TEAM_WS_NE + 1][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
+    /* the predicted and filtered covariances of the sample the forward pass is at (each used
+     * there only), after it the newest sample's */
+    double Pp[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
+    double Pf[MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];
     double C[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX];  /* RTS gains of the states */
     double L[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NW * MIXED_TEAM_WS_NX];  /* RTS gains of the speeds */
     double Lp[MIXED_TEAM_WS_NE][MIXED_TEAM_WS_NX * MIXED_TEAM_WS_NX]; /* Cholesky factors of the predicted covariances */

@@ -256,12 +256,12 @@ static int measurement_update(const MHE *e, int k, const double *P, const double
 static int covariance_update(MHE *e, int k, double *PHt, double *S, double *T)
 {
     if (!e->yvalid[k]) {
-        memcpy(e->Pf[k], e->Pp[k], sizeof(e->Pf[k]));
+        memcpy(e->Pf, e->Pp, sizeof(e->Pf));
         memset(T, 0, sizeof(double) * NY * NX);
         memset(PHt, 0, sizeof(double) * NX * NY);
         return PAPER_SIM_OK;
     }
-    return measurement_update(e, k, e->Pp[k], e->H[k], PHt, S, T, e->Pf[k]);
+    return measurement_update(e, k, e->Pp, e->H[k], PHt, S, T, e->Pf);
 }
 
 /* Kalman filter of the GN step over samples 0..n-1: covariances and gains everywhere, means up to
@@ -275,10 +275,10 @@ static int forward(MHE *e)
     int k, i, j;
     e->model_cost_head = 0.0;
     for (i = 0; i < NX; ++i) e->xp[0][i] = e->xbar[i] - e->x[0][i];
-    memcpy(e->Pp[0], e->P0, sizeof(e->P0));
+    memcpy(e->Pp, e->P0, sizeof(e->P0));
     for (k = 0; k < n; ++k) {
         const double *H = e->H[k];
-        double *Pf = e->Pf[k];
+        double *Pf = e->Pf;
         if (covariance_update(e, k, PHt, S, T) != PAPER_SIM_OK) return PAPER_SIM_NOT_POSITIVE_DEFINITE;
         if (k == n - 1) {
 #if STATE_BOUNDS
@@ -322,7 +322,7 @@ static int forward(MHE *e)
         Lp = e->Lp[k];
         {
             const double *F = e->F[k], *G = e->G[k];
-            double *Pn = e->Pp[k + 1];
+            double *Pn = e->Pp;   /* sample k's is used: sample k + 1's */
             paper_sim_propagate_covariance(NX, NW, F, Pf, G, e->qd[k], FP, GQ, Pn);
             memcpy(Lp, Pn, sizeof(e->Lp[k]));
             if (paper_sim_cholesky(NX, Lp) != PAPER_SIM_OK) return PAPER_SIM_NOT_POSITIVE_DEFINITE;
@@ -626,7 +626,7 @@ static void apply(MHE *e, double alpha, int land)
     }
     e->step_norm = alpha * norm;
     memcpy(e->xq, e->x[e->n - 1], sizeof(e->xq));
-    memcpy(e->Pq, e->Pf[e->n - 1], sizeof(e->Pq));
+    memcpy(e->Pq, e->Pf, sizeof(e->Pq));
 }
 
 /* The GN step of the real-time iteration, its heading part shortened to turn no heading by
@@ -922,7 +922,7 @@ int MHE_FN(preparation)(MHE *e)
         if (status == PAPER_SIM_OK) status = st;
         e->linearised = st == PAPER_SIM_OK;
         /* feedback's fallback: this prediction */
-        save_good(e, e->x[e->n - 1], st == PAPER_SIM_OK ? e->Pp[e->n - 1] : e->Pq);
+        save_good(e, e->x[e->n - 1], st == PAPER_SIM_OK ? e->Pp : e->Pq);
     }
     e->preparation_time = paper_sim_seconds() - t0;
     return status;

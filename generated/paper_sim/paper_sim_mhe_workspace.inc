@@ -71,8 +71,10 @@ struct PAPER_SIM_WS_TYPE {
 #endif
     double xp[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
     double xf[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
-    double Pp[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
-    double Pf[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    /* the predicted and filtered covariances of the sample the forward pass is at (each used
+     * there only), after it the newest sample's */
+    double Pp[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    double Pf[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
     double C[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];  /* RTS gains of the states */
     double L[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW * PAPER_SIM_WS_NX];  /* RTS gains of the speeds */
     double Lp[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX]; /* Cholesky factors of the predicted covariances */

@@ -71,8 +71,10 @@ struct TURNING_OBSERVER_WS_TYPE {
 #endif
     double xp[TURNING_OBSERVER_WS_NE + 1][TURNING_OBSERVER_WS_NX];
     double xf[TURNING_OBSERVER_WS_NE + 1][TURNING_OBSERVER_WS_NX];
-    double Pp[TURNING_OBSERVER_WS_NE + 1][TURNING_OBSERVER_WS_NX * TURNING_OBSERVER_WS_NX];
-    double Pf[TURNING_OBSERVER_WS_NE + 1][TURNING_OBSERVER_WS_NX * TURNING_OBSERVER_WS_NX];
+    /* the predicted and filtered covariances of the sample the forward pass is at (each used
+     * there only), after it the newest sample's */
+    double Pp[TURNING_OBSERVER_WS_NX * TURNING_OBSERVER_WS_NX];
+    double Pf[TURNING_OBSERVER_WS_NX * TURNING_OBSERVER_WS_NX];
     double C[TURNING_OBSERVER_WS_NE][TURNING_OBSERVER_WS_NX * TURNING_OBSERVER_WS_NX];  /* RTS gains of the states */
     double L[TURNING_OBSERVER_WS_NE][TURNING_OBSERVER_WS_NW * TURNING_OBSERVER_WS_NX];  /* RTS gains of the speeds */
     double Lp[TURNING_OBSERVER_WS_NE][TURNING_OBSERVER_WS_NX * TURNING_OBSERVER_WS_NX]; /* Cholesky factors of the predicted covariances */

@@ -71,8 +71,10 @@ struct TWENTY_CROSSING_WS_TYPE {
 #endif
     double xp[TWENTY_CROSSING_WS_NE + 1][TWENTY_CROSSING_WS_NX];
     double xf[TWENTY_CROSSING_WS_NE + 1][TWENTY_CROSSING_WS_NX];
-    double Pp[TWENTY_CROSSING_WS_NE + 1][TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];
-    double Pf[TWENTY_CROSSING_WS_NE + 1][TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];
+    /* the predicted and filtered covariances of the sample the forward pass is at (each used
+     * there only), after it the newest sample's */
+    double Pp[TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];
+    double Pf[TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];
     double C[TWENTY_CROSSING_WS_NE][TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX];  /* RTS gains of the states */
     double L[TWENTY_CROSSING_WS_NE][TWENTY_CROSSING_WS_NW * TWENTY_CROSSING_WS_NX];  /* RTS gains of the speeds */
     double Lp[TWENTY_CROSSING_WS_NE][TWENTY_CROSSING_WS_NX * TWENTY_CROSSING_WS_NX]; /* Cholesky factors of the predicted covariances */
