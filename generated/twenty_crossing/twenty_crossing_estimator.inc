@@ -503,7 +503,8 @@ int ESTIMATOR_FN(preparation)(ESTIMATOR *e)
     if (status != TWENTY_CROSSING_OK) return status;
     if (!e->started) return TWENTY_CROSSING_NOT_STARTED;
     if (e->kind == TWENTY_CROSSING_ESTIMATE_MHE) {
-        for (h = 0; h < e->live; ++h) {
+        /* the first last: it stays the resident one, its feedback (the first) linearised */
+        for (h = e->live - 1; h >= 0; --h) {
             const int st = MHE_CALL(preparation)(hypothesis(e, h));
             if (h == e->best) status = st;
         }
