@@ -23,22 +23,22 @@
  *
  * The work of one sample (step + prepare) is bounded, whatever the data:
  *   budget: 0.1 of the 100 ms sample (solver.budget) = 10 ms of work a sample;
- *   the NMPC feedback's QP: at most 532 active-set changes (0.5 of the budget over one change's
- *     bound, 4.7e+04 flops at 5e+09 flop/s (solver.flop_rate)): 5 ms at that rate.
+ *   the NMPC feedback's QP: at most 591 active-set changes (0.5 of the budget over one change's
+ *     bound, 4.23e+04 flops at 5e+09 flop/s (solver.flop_rate)): 5 ms at that rate.
  *   NMPC preparation: 30 stages linearised and condensed, the QP factorised and the last feedback's
- *     working set re-added (at most 120 bounds and 90 collision rows), plus one new plan's
- *     initialisation after a heading jump;
- *   NMPC feedback: at most 532 active-set changes over at most 2 QPs of 120 variables (each change
- *     one O(n^2) factor update);
+ *     working set re-added (at most 120 constraints, the QP's capacity, of its 120 bounds and 90
+ *     collision rows), plus one new plan's initialisation after a heading jump;
+ *   NMPC feedback: at most 591 active-set changes over at most 2 QPs of 120 variables (each change
+ *     O(nw^2) on the working set's factor, nw <= 120, and Riccati sweeps of the robots it touches);
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 31 samples, then
  *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
  *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
  *     (the others wait in team order).
  * Measured:
  *   `mrsgen bench paper_experiment.yaml --runs 20 --record` on AMD EPYC, one core: a whole sample
- *     (every estimator, the NMPC's preparation and feedback) median 0.030 ms, max 0.271 ms;
- *   the NMPC's feedback median 0.0064 ms, max 0.044 ms; a robot's MHE step at most 0.0064 ms.
- *   the budget 10 ms: the worst sample took 2.7 % of it; the QP's measured rate 1.54e+09 flop/s;
+ *     (every estimator, the NMPC's preparation and feedback) median 0.030 ms, max 0.351 ms;
+ *   the NMPC's feedback median 0.0037 ms, max 0.023 ms; a robot's MHE step at most 0.0090 ms.
+ *   the budget 10 ms: the worst sample took 3.5 % of it; the QP's measured rate 5.4e+09 flop/s;
  *   the same runs: worst steady tracking 0.026 m, 0 capped samples, 0 solver failures.
  */
 #ifndef PAPER_EXPERIMENT_STATION_H

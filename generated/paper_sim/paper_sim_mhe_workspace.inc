@@ -40,33 +40,13 @@ struct PAPER_SIM_WS_TYPE {
     /* arrival cost: prior mean and covariance (A^-1) of the window's first state */
     double xbar[PAPER_SIM_WS_NX];
     double P0[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
-    /* linearisation */
-    double F[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
-    double G[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NW];
-    double d[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX];              /* f(x_k, w_k) - x_{k+1} */
-    double h[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NY];
-    double H[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NY * PAPER_SIM_WS_NX];
-    /* stage-wise solve: filter means/covariances (of the GN step), smoother gains */
-    double qd[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];             /* W^-1 diagonal, 0 where a bound is fixed */
-    double m[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];              /* prior mean of the speed step */
+    double h[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NY];            /* h(x_k) of the last linearisation (the
+                                                      robust loss reweights from it) */
+    /* the active set of the bounds: an iteration starts from the last one's */
     int fixed[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];             /* -1 / +1: held at the lower / upper bound */
 #if PAPER_SIM_WS_STATE_BOUNDS
     int xfixed[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];        /* states: -1 / +1 held at a bound */
-    double Kb[PAPER_SIM_WS_NX][PAPER_SIM_WS_NX];             /* gains of the newest sample's held states */
 #endif
-    double xp[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
-    double xf[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
-    double Pp[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
-    double Pf[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
-    double C[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];  /* RTS gains of the states */
-    double L[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW * PAPER_SIM_WS_NX];  /* RTS gains of the speeds */
-    double Lp[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX]; /* Cholesky factors of the predicted covariances */
-    double K[PAPER_SIM_WS_NX * PAPER_SIM_WS_NY];             /* Kalman gain of the newest sample */
-    double S[PAPER_SIM_WS_NY * PAPER_SIM_WS_NY];             /* its innovation covariance (Cholesky factor) */
-    double dx[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
-    double dw[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];
-    double x_save[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];     /* iterated mode's line search */
-    double w_save[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];
     double penalty;
     double merit_here;   /* the merit at the iterate with this penalty (HUGE_VAL: not known) */
     double model_cost_head;                         /* innovation terms of all but the newest */
@@ -76,6 +56,34 @@ struct PAPER_SIM_WS_TYPE {
     double xq[PAPER_SIM_WS_NX];
     double Pq[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
     double preparation_time, feedback_time;         /* seconds spent in the last calls */
+    /* ---- From F on: scratch of one call (the linearisation, the stage-wise solve, the line
+     * search), current while `linearised` says so. An estimator keeps what precedes F for
+     * each heading hypothesis and shares the rest (paper_sim_estimator_workspace.inc). */
+    double F[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    double G[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NW];
+    double d[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX];              /* f(x_k, w_k) - x_{k+1} */
+    double H[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NY * PAPER_SIM_WS_NX];
+    /* stage-wise solve: filter means/covariances (of the GN step), smoother gains */
+    double qd[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];             /* W^-1 diagonal, 0 where a bound is fixed */
+    double m[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];              /* prior mean of the speed step */
+#if PAPER_SIM_WS_STATE_BOUNDS
+    double Kb[PAPER_SIM_WS_NX][PAPER_SIM_WS_NX];             /* gains of the newest sample's held states */
+#endif
+    double xp[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
+    double xf[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
+    /* the predicted and filtered covariances of the sample the forward pass is at (each used
+     * there only), after it the newest sample's */
+    double Pp[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    double Pf[PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];
+    double C[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX];  /* RTS gains of the states */
+    double L[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW * PAPER_SIM_WS_NX];  /* RTS gains of the speeds */
+    double Lp[PAPER_SIM_WS_NE][PAPER_SIM_WS_NX * PAPER_SIM_WS_NX]; /* Cholesky factors of the predicted covariances */
+    double K[PAPER_SIM_WS_NX * PAPER_SIM_WS_NY];             /* Kalman gain of the newest sample */
+    double S[PAPER_SIM_WS_NY * PAPER_SIM_WS_NY];             /* its innovation covariance (Cholesky factor) */
+    double dx[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];
+    double dw[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];
+    double x_save[PAPER_SIM_WS_NE + 1][PAPER_SIM_WS_NX];     /* iterated mode's line search */
+    double w_save[PAPER_SIM_WS_NE][PAPER_SIM_WS_NW];
 };
 
 #undef PAPER_SIM_WS_TYPE
