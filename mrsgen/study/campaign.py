@@ -35,7 +35,8 @@ TRACKING_LIMIT_M = 0.12  # a run whose worst steady tracking error exceeds this 
 RUN_KEYS = ("seed", "heading", "worst_tracking_m", "min_pair_distance_m",
             "min_observer_distance_m", "solver_failures", "max_sample_ms",
             "estimator_failures", "constraint_relaxations", "capped_samples",
-            "longest_capped_run", "lost_robots", "faults")
+            "longest_capped_run", "lost_robots", "estimation_rmse_position_m",
+            "estimation_rmse_heading_rad", "faults")
 
 
 def start_headings(count: int) -> list[float]:
@@ -67,8 +68,19 @@ def run_figures(result: dict, seed: int, heading: float | None) -> dict:
         "capped_samples": int(result["capped_samples"]),
         "longest_capped_run": int(result["longest_capped_run"]),
         "lost_robots": sum(1 for r in result["robots"].values() if r["off_path_s"] > LOST_S),
+        **estimation_figures(result),
         "faults": run_faults(result["faults"]),
     }
+
+
+def estimation_figures(result: dict) -> dict:
+    """A run's estimation RMSE (position, heading) over its robots' samples after the first
+    5 s (the root of the robots' mean squares); None with true state."""
+    robots = list(result["robots"].values())
+    keys = ("estimation_rmse_position_m", "estimation_rmse_heading_rad")
+    if not robots or keys[0] not in robots[0]:
+        return dict.fromkeys(keys)
+    return {k: float(np.sqrt(np.mean([r[k] ** 2 for r in robots]))) for k in keys}
 
 
 def run_faults(faults: dict) -> dict:
@@ -107,7 +119,15 @@ def summarise(runs: list[dict]) -> dict:
         "longest_capped_run": max((int(r.get("longest_capped_run", 0)) for r in runs),
                                   default=0),
         "lost_robots": sum(1 for r in runs if r.get("lost_robots", 0) > 0),
+        **{key: _rms([r.get(key) for r in runs]) for key in
+           ("estimation_rmse_position_m", "estimation_rmse_heading_rad")},
     }
+
+
+def _rms(values: list) -> float | None:
+    """The root mean square of the runs' figures that exist (the campaign's estimation RMSE)."""
+    present = [float(v) for v in values if v is not None]
+    return float(np.sqrt(np.mean(np.square(present)))) if present else None
 
 
 _PACKAGES: dict = {}
