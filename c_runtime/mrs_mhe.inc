@@ -1085,6 +1085,11 @@ int MHE_FN(last_iterations)(MHE const *e)
     return e ? e->last_iterations : 0;
 }
 
+double MHE_FN(step_norm)(MHE const *e)
+{
+    return e ? e->step_norm : 0.0;
+}
+
 double MHE_FN(preparation_time)(MHE const *e)
 {
     return e ? e->preparation_time : 0.0;

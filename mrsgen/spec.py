@@ -117,7 +117,13 @@ class Estimator(Strict):
     heading_hypotheses: Annotated[int, Field(ge=1, le=16)] = 4
     hypotheses_samples: Annotated[int, Field(ge=1)] | None = None  # default: horizon + 1
     state_bounds: dict[str, tuple[float, float]] = Field(default_factory=dict)
-    iterations: Annotated[int, Field(ge=1, le=50)] = 1
+    # Gauss-Newton iterations of the MHE a sample: a count (every hypothesis, every sample; 1: the
+    # real-time iteration), "budget" (one real-time iteration, then on a window not settled more
+    # until converged or the robot's share of solver.budget is spent) or "converged" (iterated
+    # to convergence every sample whatever it costs: the reference `compare` reports)
+    iterations: Annotated[int, Field(ge=1, le=50)] | Literal["budget", "converged"] = 1
+    # a window whose real-time step moved no state by more than this (m, rad) is settled
+    settled_step: Positive = 1e-3
     # Gauss-Newton iterations a sample each robot's MHE spends on reducing its heading
     # hypotheses (their convergence and restarts): the start-up's bounded work
     startup_iterations: Annotated[int, Field(ge=1, le=10000)] = 6

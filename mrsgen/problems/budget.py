@@ -103,6 +103,64 @@ def qp_budget(fraction: float, dt: float, flop_rate: float, size: QpSize,
                   size=size)
 
 
+#: the budget's share every robot's estimator together may spend on iterating a window that is
+#: not settled (the rest of the non-QP half: the hypotheses' real-time iterations and their
+#: reduction, the NMPC's preparation, the margins)
+ESTIMATOR_SHARE = 0.25
+#: the most Gauss-Newton iterations a sample a budget gives one robot's MHE (from a real-time
+#: iterate GN converges in a few; more only pays for windows that will not converge anyway)
+MAX_SAMPLE_ITERATIONS = 20
+
+
+def mhe_iteration_flops(nx: int, ny: int, nw: int, ne: int) -> float:
+    """An upper bound of one Gauss-Newton iteration of the stage-wise MHE (mrs_mhe.inc) over a
+    full window: per stage the measurement update (P H', H P H', the NY Cholesky and solves),
+    the prediction F P F' + G Q G', the NX Cholesky and the smoother gains' solves, the
+    backward pass; doubled for the linearisation and the iterated mode's line search."""
+    stage = (2 * nx * nx * ny + 2 * nx * ny * ny + ny ** 3 / 3 + 4 * nx * ny * ny
+             + 4 * nx ** 3 + 2 * nx * nx * nw + nx ** 3 / 3 + 2 * nx ** 3 + 2 * nx * nx * nw
+             + 2 * nx * (nx + nw))
+    return float(2 * (ne + 1) * stage)
+
+
+@dataclass(frozen=True)
+class EstimatorBudget:
+    """The iterations a sample one robot's MHE may spend, and where the count came from."""
+
+    mode: str                 # "count" (spec estimator.iterations), "budget" or "converged"
+    sample_iterations: int    # the single MHE's Gauss-Newton iterations a sample at most
+    iteration_flops: float    # one iteration's bound
+    robot_seconds: float      # the robot's share of the budget (budget mode)
+
+    def line(self, flop_rate: float) -> str:
+        """What the station's header states about it."""
+        it = self.sample_iterations
+        if self.mode == "budget":
+            return (f"each robot's estimator: {ESTIMATOR_SHARE:g} of the budget over the team = "
+                    f"{self.robot_seconds * 1e3:.3g} ms a robot: at most {it} Gauss-Newton "
+                    f"iterations a sample (one iteration's bound {self.iteration_flops:.3g} "
+                    f"flops: {it * self.iteration_flops / flop_rate * 1e3:.3g} ms at that "
+                    "rate; beyond the real-time one only while its window is not settled);")
+        if self.mode == "converged":
+            return (f"each robot's estimator: iterated to convergence, at most {it} Gauss-Newton "
+                    "iterations a sample (estimator.iterations: converged: no budget);")
+        return (f"each robot's estimator: {it} Gauss-Newton iteration(s) a sample per "
+                "hypothesis (estimator.iterations);")
+
+
+def estimator_budget(mode: int | str, fraction: float, dt: float, flop_rate: float,
+                     robots: int, iteration_flops: float, converged: int) -> EstimatorBudget:
+    """The single MHE's iterations a sample: the spec's count, the robot's share of the budget
+    (ESTIMATOR_SHARE over the team, at most MAX_SAMPLE_ITERATIONS), or `converged` (studies)."""
+    seconds = ESTIMATOR_SHARE * fraction * dt / robots
+    if mode == "budget":
+        count = max(1, min(MAX_SAMPLE_ITERATIONS, int(seconds * flop_rate // iteration_flops)))
+        return EstimatorBudget("budget", count, iteration_flops, seconds)
+    if mode == "converged":
+        return EstimatorBudget("converged", converged, iteration_flops, seconds)
+    return EstimatorBudget("count", int(mode), iteration_flops, seconds)
+
+
 #: a measured rate needs this many samples with active-set changes
 MIN_RATE_SAMPLES = 8
 

@@ -15,12 +15,16 @@ from typing import ClassVar
 from ..model import RobotModel
 from ..spec import Spec
 from .base import robot_estimator_fields
+from .budget import EstimatorBudget, estimator_budget, mhe_iteration_flops
 
 #: turned restarts of the best hypothesis at the reduction
 RESTARTS = 4
 #: Gauss-Newton iterations and step tolerance of the reduction's convergence runs
 REFINE_ITERATIONS = 30
 REFINE_TOLERANCE = 1e-6
+#: the converged mode's iterations a sample at most, and the step tolerance of both modes
+CONVERGED_ITERATIONS = 50
+CONVERGED_TOLERANCE = 1e-8
 #: heading sigma of the arrival prior while hypotheses compete: effectively flat
 FLAT_HEADING_SIGMA = 100.0
 #: a measurement farther from the last one taken than the robot and the observer can move apart
@@ -45,6 +49,10 @@ class EstimatorProblem:
     refine_tolerance: float
     startup_iterations: int           # of the reduction's, at most this many a sample
     flat_heading_sigma: float
+    budget: EstimatorBudget           # the single MHE's iterations a sample, and why
+    settled_step: float               # a real-time step below this: the window is settled
+    sample_tolerance: float           # the further iterations' step tolerance (converged)
+    sample_restarts: int              # 1: the converged mode's turned restarts every sample
     # what the station's data are checked against before the MHE or EKF sees them
     ny: int
     nu: int
@@ -63,6 +71,12 @@ class EstimatorProblem:
     @property
     def nw(self) -> int:
         return self.nu + self.nxi
+
+    @property
+    def sample_iterations(self) -> int:
+        """The single MHE's iterations a sample the estimator drives (a count is the MHE's own:
+        every hypothesis takes it in its feedback)."""
+        return 1 if self.budget.mode == "count" else self.budget.sample_iterations
 
 
 def hypothesis_headings(count: int) -> tuple[float, ...]:
@@ -87,6 +101,14 @@ def estimator_problem(spec: Spec, model: RobotModel) -> EstimatorProblem:
         restarts=RESTARTS, refine_iterations=REFINE_ITERATIONS,
         refine_tolerance=REFINE_TOLERANCE, startup_iterations=est.startup_iterations,
         flat_heading_sigma=FLAT_HEADING_SIGMA,
+        budget=estimator_budget(est.iterations, spec.solver.budget, float(spec.dt),
+                                spec.solver.flop_rate, len(spec.observed),
+                                mhe_iteration_flops(model.nx, model.ny, model.nu + model.nxi,
+                                                    est.horizon), CONVERGED_ITERATIONS),
+        settled_step=0.0 if est.iterations == "converged" else est.settled_step,
+        sample_tolerance=CONVERGED_TOLERANCE if est.iterations == "converged"
+        else REFINE_TOLERANCE,
+        sample_restarts=int(est.iterations == "converged"),
         ny=model.ny, nu=model.nu, nxi=model.nxi, dt=float(spec.dt),
         angle_mask=tuple(int(i in model.angle_measurements) for i in range(model.ny)),
         min_range=shared["min_range"], max_range=shared["max_range"],

@@ -122,7 +122,7 @@ def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
         measurement_weight=estimator_weights(spec, meas_sigma, est.measurement_weights),
         w_lower=lower, w_upper=upper,
         x_lower=x_lower, x_upper=x_upper,
-        iterations=est.iterations,
+        iterations=est.iterations if isinstance(est.iterations, int) else 1,
         tolerance=1e-10,
         huber=est.huber_threshold if est.robust_loss == "huber" else 0.0,
         max_iterations=MAX_ITERATIONS,

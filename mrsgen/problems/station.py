@@ -58,6 +58,7 @@ class StationProblem:
     default_estimate: str             # "mhe" or "ekf"
     startup_robots: int               # robots reducing their hypotheses in one sample
     startup_iterations: int           # each one's Gauss-Newton iterations a sample
+    sample_iterations: int            # the most a robot's single MHE iterates a sample
     work_bound: tuple[str, ...]       # the worst sample's work, in iterations (header lines)
     # the lost-robot policy (c_runtime/mrs_station_lost.inc)
     odometry_sigmas: tuple[tuple[float, ...], ...]     # per robot: own speeds, the observer's
@@ -85,6 +86,7 @@ def station_problem(spec: Spec, models: list[RobotModel], estimators: list[Estim
         default_estimate=spec.estimator.kind,
         startup_robots=min(spec.estimator.startup_robots, len(models)),
         startup_iterations=spec.estimator.startup_iterations,
+        sample_iterations=max(e.sample_iterations for e in estimators),
         work_bound=work_bound(estimators[0], nmpc, min(spec.estimator.startup_robots,
                                                           len(models))),
         odometry_sigmas=tuple(odometry_sigmas(spec, m.speeds, m.observer_speeds)
@@ -112,5 +114,6 @@ def work_bound(estimator: EstimatorProblem, nmpc: NmpcProblem,
         f"first {e.keep_until} samples, then at most {e.startup_iterations} Gauss-Newton "
         f"iterations a sample reducing them ({e.refine_iterations} at most per hypothesis and "
         f"per turned restart, {max(e.restarts - 1, 0)} restarts), then one real-time iteration; "
-        f"at most {startup_robots} robots reduce in one sample (the others wait in team order).",
+        f"at most {startup_robots} robots reduce in one sample (the others wait in team order);",
+        e.budget.line(nmpc.budget.flop_rate),
     )

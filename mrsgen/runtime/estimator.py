@@ -52,6 +52,10 @@ class Estimator(EstimatorCalls, CSolver):
         return self._call("reduction_iterations")
 
     @property
+    def sample_iterations(self) -> int:
+        return self._call("sample_iterations")
+
+    @property
     def cost(self) -> float:
         return float(self._fn("cost")(self._ws))
 

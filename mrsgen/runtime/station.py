@@ -144,6 +144,10 @@ class Station(CSolver):
     def reduction_iterations(self, robot: int) -> int:
         return int(self._fn("reduction_iterations")(self._ws, int(robot)))
 
+    def sample_iterations(self, robot: int) -> int:
+        """The robot's Gauss-Newton iterations beyond the real-time ones since init."""
+        return int(self._fn("sample_iterations")(self._ws, int(robot)))
+
     def data_counts(self, robot: int) -> tuple[int, int, int]:
         """(gated, held, reacquired) of robot's estimator since init: refused measurements,
         samples of held odometry, feedbacks that started the estimate again from y."""

@@ -10,6 +10,11 @@ spec.estimator.initial; the MHE's arrival prior too, plus its heading hypotheses
 over time (position, heading) per estimator and case, its time average, the steps each needs to
 come within 1.5x of its final error level, and the share of trajectories whose heading error is
 below 0.2 rad at 5 s and stays there.
+
+Beside them a third station estimates on the same data with the converged MHE (the spec's,
+`estimator.iterations: converged`: every sample iterated to convergence and restarted from
+turned headings, whatever it costs): each case reports how far the spec's MHE is from it
+(`gap_to_converged`: the MHE's average RMSE over the converged one's, minus 1).
 """
 
 from __future__ import annotations
@@ -37,6 +42,21 @@ HEADING_OK_FROM = 5.0   # s
 SETTLE_FACTOR = 1.5
 FINAL_SHARE = 0.25      # the final error level: mean RMSE over the last quarter of the run
 ESTIMATORS = ("mhe", "ekf")
+CONVERGED = "mhe_converged"   # the reference beside them
+STUDIED = (*ESTIMATORS, CONVERGED)
+
+
+def converged_spec(spec: Spec) -> Spec:
+    """The spec with its MHE iterated to convergence every sample (the reference); its own name,
+    so the two packages' symbols never meet in one process."""
+    est = spec.estimator.model_copy(update={"kind": "mhe", "iterations": "converged"})
+    return spec.model_copy(update={"name": f"{spec.name[:27]}_conv", "estimator": est})
+
+
+def gap(mhe: dict, converged: dict) -> dict:
+    """How far the MHE's average RMSE is from the converged one's (a share: 0.1 is 10 % worse)."""
+    return {f"{key}_rmse_avg": mhe[f"{key}_rmse_avg"] / converged[f"{key}_rmse_avg"] - 1.0
+            for key in ("position", "heading")}
 
 
 def station_inputs(trajectories: list[Trajectory], injector: FaultInjector) -> list[tuple]:
@@ -87,12 +107,13 @@ _PACKAGES: dict = {}
 
 def _task(args) -> dict:
     """One Monte-Carlo run of one noise case: the team, both estimators, same data."""
-    spec_path, case, run, seed, sigma, package_dir, faults = args
-    key = (spec_path, package_dir)
+    spec_path, case, run, seed, sigma, package_dir, converged_dir, faults = args
+    key = (spec_path, package_dir, converged_dir)
     if key not in _PACKAGES:  # once per worker process
         spec = load_spec(spec_path)
-        _PACKAGES[key] = (spec, build(spec, out_dir=package_dir))
-    spec, package = _PACKAGES[key]
+        _PACKAGES[key] = (spec, build(spec, out_dir=package_dir),
+                          build(converged_spec(spec), out_dir=converged_dir))
+    spec, package, converged = _PACKAGES[key]
     models = team_models(spec)
     rng = np.random.default_rng(_seed(seed, case, run))
     x0 = initial_team_state(spec)   # one kind: the team's states are each robot's
@@ -105,8 +126,9 @@ def _task(args) -> dict:
     out = {"case": case, "run": run, "faults": {**injector.counts, **injector.records()},
            "robots": [
         {"robot": m.name, "heading0": float(x0[i, m.heading])} for i, m in enumerate(models)]}
-    for name in ESTIMATORS:
-        station = package.station(estimate=name)
+    for name in STUDIED:
+        station = (converged.station(estimate="mhe") if name == CONVERGED
+                   else package.station(estimate=name))
         for i, m in enumerate(models):
             odo_sigma = package.problems[f"{spec.name}_{m.name}_mhe"].odometry_sigma
             station.set_noise(i, odo_sigma, sigma)
@@ -171,7 +193,9 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     out_dir = Path(out_dir if out_dir is not None else Path("results") / spec.name)
     out_dir.mkdir(parents=True, exist_ok=True)
     package = build(spec)  # compile once; the workers load it
-    tasks = [(spec_path, c, r, seed, sigmas[c], str(package.directory), faults)
+    reference = build(converged_spec(spec))
+    tasks = [(spec_path, c, r, seed, sigmas[c], str(package.directory),
+              str(reference.directory), faults)
              for c in range(len(sigmas)) for r in range(runs)]
     workers = workers or max(1, min(len(tasks), os.cpu_count() or 1))
     with tqdm(total=len(tasks), desc="compare", unit="run", disable=not progress) as bar:
@@ -186,13 +210,14 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
                             **{key: [{"run": r["run"], **r["faults"][key]} for r in results
                                      if r["case"] == c and r["faults"][key]]
                                for key in EPISODES}}}
-        for name in ESTIMATORS:
+        for name in STUDIED:
             e_pos = np.array([rob[name]["position_error"] for rob in robots])
             e_head = np.array([rob[name]["heading_error"] for rob in robots])
             nees = np.array([rob[name]["nees"] for rob in robots])
             entry[name] = summarise(e_pos, e_head, spec.dt)
             entry[name]["failures"] = int(sum(rob[name]["failures"] for rob in robots))
             entry[name]["nees_avg"] = float(np.mean(nees[:, 1:][np.isfinite(nees[:, 1:])]))
+        entry["gap_to_converged"] = gap(entry["mhe"], entry[CONVERGED])
         cases.append(entry)
     report = {
         "spec": spec.name, "runs": runs, "robots": len(spec.observed), "seed": seed,
@@ -200,7 +225,8 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
         "scheduler": scheduler,
         "mhe": {"horizon": spec.estimator.horizon, "weights": spec.estimator.weights,
                 "heading_hypotheses": spec.estimator.heading_hypotheses,
-                "iterations": spec.estimator.iterations},
+                "iterations": spec.estimator.iterations,
+                "sample_iterations": reference_iterations(package, spec)},
         "faults": faults.options(),
         "cases": cases,
         "elapsed_s": time.perf_counter() - t_start,
@@ -211,13 +237,19 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     return report
 
 
+def reference_iterations(package, spec: Spec) -> dict:
+    """The spec's MHE's Gauss-Newton iterations a sample at most, per robot."""
+    return {m.name: package.problems[f"{spec.name}_{m.name}_estimator"].sample_iterations
+            for m in team_models(spec)}
+
+
 def _write_csv(path: Path, report: dict) -> None:
     """Long format: case, estimator, step, t, position_rmse, heading_rmse."""
     with open(path, "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
         w.writerow(["case", "estimator", "step", "t", "position_rmse", "heading_rmse"])
         for c in report["cases"]:
-            for name in ESTIMATORS:
+            for name in STUDIED:
                 for k, (ep, eh) in enumerate(zip(c[name]["position_rmse"],
                                                  c[name]["heading_rmse"], strict=True)):
                     w.writerow([c["case"], name, k, f"{k * report['dt']:.6g}", f"{ep:.6g}",
@@ -234,7 +266,7 @@ def _plot(path: Path, report: dict) -> None:
     shown = cases[1] if len(cases) > 1 else cases[0]
     fig, ax = plt.subplots(2, 2, figsize=(10, 7))
     t = np.arange(len(shown["mhe"]["position_rmse"])) * report["dt"]
-    for name, style in (("mhe", "-"), ("ekf", "--")):
+    for name, style in (("mhe", "-"), ("ekf", "--"), (CONVERGED, ":")):
         ax[0, 0].plot(t, shown[name]["position_rmse"], style, label=name.upper())
         ax[0, 1].plot(t, shown[name]["heading_rmse"], style, label=name.upper())
     ax[0, 0].set(title=f"case {shown['case']}: position RMSE", xlabel="t [s]", ylabel="m",

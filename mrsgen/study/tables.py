@@ -63,14 +63,22 @@ def footprint_table(footprint: dict) -> str:
 
 def compare_table(result: dict) -> str:
     """Average RMSE per noise case and estimator, steps to 1.5x the final level, and the share
-    of trajectories whose heading is within 0.2 rad from 5 s to the end."""
+    of trajectories whose heading is within 0.2 rad from 5 s to the end; the converged MHE on
+    the same data (CONV) and how far the MHE is from it."""
     lines = [f"{result['spec']}: {result['runs']} runs x {result['robots']} robots per case",
              f"{'case':<6}{'est':<5}{'pos RMSE m':>11}{'head RMSE rad':>14}{'pos steps':>10}"
              f"{'head steps':>11}{'heading ok':>11}"]
     for case in result["cases"]:
-        for est in ("mhe", "ekf"):
+        for est in (e for e in ("mhe", "ekf", "mhe_converged") if e in case):
             c = case[est]
-            lines.append(f"{case['case']:<6}{est.upper():<5}{c['position_rmse_avg']:11.4f}"
+            label = "CONV" if est == "mhe_converged" else est.upper()
+            lines.append(f"{case['case']:<6}{label:<5}{c['position_rmse_avg']:11.4f}"
                          f"{c['heading_rmse_avg']:14.3f}{c['position_steps_to_1_5x_final']:10d}"
                          f"{c['heading_steps_to_1_5x_final']:11d}{c['heading_success']:11.2f}")
+    for case in result["cases"]:
+        if "gap_to_converged" in case:
+            g = case["gap_to_converged"]
+            lines.append(f"case {case['case']}: MHE - converged MHE: position "
+                         f"{100 * g['position_rmse_avg']:+.1f} %, heading "
+                         f"{100 * g['heading_rmse_avg']:+.1f} % (average RMSE)")
     return "\n".join(lines)
