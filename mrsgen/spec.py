@@ -122,6 +122,9 @@ class Estimator(Strict):
     # until converged or the robot's share of solver.budget is spent) or "converged" (iterated
     # to convergence every sample whatever it costs: the reference `compare` reports)
     iterations: Annotated[int, Field(ge=1, le=50)] | Literal["budget", "converged"] = 1
+    # the next arrival prior is centred on the window's smoothed state where that lies outside
+    # this probability's chi-square region of the filter's prediction (null: never)
+    arrival_smoothing_probability: Annotated[float, Field(gt=0.5, lt=1.0)] | None = 0.999
     # a window whose real-time step moved no state by more than this (m, rad) is settled
     settled_step: Positive = 1e-3
     # Gauss-Newton iterations a sample each robot's MHE spends on reducing its heading

@@ -41,14 +41,14 @@ def test_outputs_have_the_expected_keys(study):
     assert len(report["cases"]) == 3
     for case in report["cases"]:
         assert case["trajectories"] == 9
-        for name in ("mhe", "ekf"):
+        for name in ("mhe", "ekf", "mhe_converged"):
             assert SUMMARY_KEYS <= set(case[name])
             assert len(case[name]["position_rmse"]) == report["steps"] + 1
             assert case[name]["failures"] == 0
     with open(out / "compare.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     assert set(rows[0]) == {"case", "estimator", "step", "t", "position_rmse", "heading_rmse"}
-    assert len(rows) == 3 * 2 * (report["steps"] + 1)
+    assert len(rows) == 3 * 3 * (report["steps"] + 1)
     assert open(out / "compare.png", "rb").read(8) == b"\x89PNG\r\n\x1a\n"
 
 
@@ -59,6 +59,65 @@ def test_mhe_beats_the_ekf(study):
         assert case["mhe"]["heading_rmse_avg"] < case["ekf"]["heading_rmse_avg"]
     for case in report["cases"][:2]:
         assert case["mhe"]["heading_success"] >= 0.85
+
+
+def test_the_gap_to_the_converged_mhe_is_reported_and_small(study):
+    """Per case the MHE's distance to the converged MHE on the same data, as the ratio of their
+    average RMSEs: in compare.json and the table, and within 10 % (position) and 20 % (heading)."""
+    from mrsgen.study.tables import compare_table
+
+    report, out = study
+    saved = json.loads((out / "compare.json").read_text())
+    table = compare_table(saved)
+    for case in saved["cases"]:
+        g, mhe, ref = case["gap_to_converged"], case["mhe"], case["mhe_converged"]
+        assert g["position_rmse_avg"] == pytest.approx(
+            mhe["position_rmse_avg"] / ref["position_rmse_avg"] - 1.0)
+        assert g["position_rmse_avg"] <= 0.10 and g["heading_rmse_avg"] <= 0.20, case["case"]
+        assert f"case {case['case']}: MHE - converged MHE: position" in table
+        assert f"{case['case']:<6}CONV" in table
+
+
+def test_the_converged_reference_iterates_and_the_budget_keeps_its_cap(short_spec):
+    """Work counts on case 1's data: the converged station iterates beyond the real-time step on
+    most samples; the budget's at most its cap a sample, less than the converged one in all,
+    and neither while the hypotheses are solved side by side."""
+    from mrsgen.runtime import build
+    from mrsgen.spec import load_spec
+    from mrsgen.study import compare as cmp
+    from mrsgen.study.compare import converged_spec
+
+    spec = load_spec(short_spec)
+    sigma = cmp._case_sigmas(spec)[0]
+    budget = spec.model_copy(update={"name": "budget_short", "estimator":
+                                     spec.estimator.model_copy(update={"iterations": "budget"})})
+    models = cmp.team_models(spec)
+    rng = np.random.default_rng(3)
+    x0 = cmp.initial_team_state(spec)
+    trajectories = [cmp.open_loop(spec, m, x0[i], rng, sigma) for i, m in enumerate(models)]
+    inputs = cmp.station_inputs(trajectories, cmp.FaultInjector(cmp.Faults(), models, (0, 0, 0),
+                                                                spec))
+    counts = {}
+    for name, s in (("converged", converged_spec(spec)), ("budget", budget)):
+        package = build(s)
+        cap = package.problems[f"{s.name}_R1_estimator"].sample_iterations
+        station = package.station(estimate="mhe")
+        for i, m in enumerate(models):
+            station.set_noise(i, package.problems[f"{s.name}_{m.name}_mhe"].odometry_sigma, sigma)
+        per_sample = []
+        for y, y_valid, u_odo, xi_odo, odo_valid in inputs:
+            before = station.sample_iterations(0)
+            station.estimate(y, y_valid, u_odo, xi_odo, odometry_valid=odo_valid)
+            station.prepare()
+            per_sample.append(station.sample_iterations(0) - before)
+        counts[name] = (np.array(per_sample), cap)
+    keep = spec.estimator.horizon + 1        # hypotheses side by side until then
+    conv, _ = counts["converged"]
+    spent, cap = counts["budget"]
+    assert 1 < cap <= 20 and not spent[:keep].any() and not conv[:keep].any()
+    assert np.count_nonzero(conv[keep:]) > 0.5 * conv[keep:].size
+    assert spent.max() <= cap - 1
+    assert spent.sum() < conv.sum()
 
 
 def test_same_seed_same_numbers(short_spec, study, tmp_path):

@@ -22,7 +22,13 @@ import casadi as ca
 
 from ..model import RobotModel
 from ..spec import Spec
-from .base import CFunction, RobotEstimator, estimator_weights, robot_estimator_fields
+from .base import (
+    CFunction,
+    RobotEstimator,
+    estimator_weights,
+    gate_threshold,
+    robot_estimator_fields,
+)
 
 # Speed bounds are the robot's limits widened by this share of their range plus this many odometry
 # sigmas: odometry is noisy, and a bound meant for the controller must not bias the estimate.
@@ -53,6 +59,7 @@ class MheProblem(RobotEstimator):
     tolerance: float                       # step size that counts as converged
     huber: float                           # Huber threshold in sigmas (0: quadratic loss)
     max_iterations: int                    # iterate()'s cap (MAX_ITERATIONS)
+    arrival_threshold: float               # chi2 quantile: a smoothed arrival mean beyond (0: no)
     functions: tuple[CFunction, ...]
 
     @property
@@ -126,6 +133,7 @@ def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
         tolerance=1e-10,
         huber=est.huber_threshold if est.robust_loss == "huber" else 0.0,
         max_iterations=MAX_ITERATIONS,
+        arrival_threshold=gate_threshold(est.arrival_smoothing_probability, model.nx),
         functions=(
             CFunction("mhe_dynamics", dynamics, ("x", "v"), ("xn", "F", "G")),
             CFunction("mhe_measure", measure, ("x",), ("h", "H")),
