@@ -15,7 +15,14 @@ from typing import Annotated, Literal
 
 import casadi as ca
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from .expressions import ExpressionError, parse_time_expression
 
@@ -121,7 +128,7 @@ class Estimator(Strict):
     # real-time iteration), "budget" (one real-time iteration, then on a window not settled more
     # until converged or the robot's share of solver.budget is spent) or "converged" (iterated
     # to convergence every sample whatever it costs: the reference `compare` reports)
-    iterations: Annotated[int, Field(ge=1, le=50)] | Literal["budget", "converged"] = 1
+    iterations: int | Literal["budget", "converged"] = 1
     # the next arrival prior is centred on the window's smoothed state where that lies outside
     # this probability's chi-square region of the filter's prediction (null: never)
     arrival_smoothing_probability: Annotated[float, Field(gt=0.5, lt=1.0)] | None = 0.999
@@ -139,6 +146,13 @@ class Estimator(Strict):
     # huber_threshold sigmas, linear outside) or quadratic
     robust_loss: Literal["huber", "quadratic"] = "quadratic"
     huber_threshold: Positive = 3.0
+
+    @field_validator("iterations", mode="before")
+    @classmethod
+    def _iterations(cls, value):
+        if value in ("budget", "converged") or (type(value) is int and 1 <= value <= 50):
+            return value
+        raise ValueError(f"expected a count 1-50, 'budget' or 'converged', found {value!r}")
 
     @model_validator(mode="after")
     def _explicit_needs_weights(self) -> Estimator:

@@ -73,12 +73,14 @@ int four_turning_A_estimator_preparation(four_turning_A_estimator *e);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void four_turning_A_estimator_get(four_turning_A_estimator const *e, double *x, double *P);
 /* Status of the last call; 1 once started; hypotheses still solved (a restart in work is one);
- * reductions done and their Gauss-Newton iterations in all; the reported hypothesis' cost. */
+ * reductions done and their Gauss-Newton iterations in all; the single MHE's iterations beyond
+ * its real-time ones in all (windows not settled); the reported hypothesis' cost. */
 int four_turning_A_estimator_status(four_turning_A_estimator const *e);
 int four_turning_A_estimator_started(four_turning_A_estimator const *e);
 int four_turning_A_estimator_hypotheses(four_turning_A_estimator const *e);
 int four_turning_A_estimator_reductions(four_turning_A_estimator const *e);
 int four_turning_A_estimator_reduction_iterations(four_turning_A_estimator const *e);
+int four_turning_A_estimator_sample_iterations(four_turning_A_estimator const *e);
 /* Since init: measurements refused by the innovation gate, samples with held (missing) odometry,
  * feedbacks that gave an estimate up and started it again from the measurement. */
 int four_turning_A_estimator_gated(four_turning_A_estimator const *e);

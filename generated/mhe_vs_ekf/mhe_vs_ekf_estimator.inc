@@ -12,6 +12,10 @@
  *   STARTUP_ITERATIONS   of those, at most this many a sample (the reduction's bounded work;
  *                  set_startup_budget changes it: a station gives it to a few robots at once)
  *   FLAT_HEADING_SIGMA   heading sigma of the arrival prior when hypotheses compete
+ *   SAMPLE_ITERATIONS    Gauss-Newton iterations the single MHE may take a sample (1: the
+ *                  real-time iteration alone); beyond the first only while its window is not
+ *                  settled: the real-time step's largest component above SETTLED_STEP (0: always)
+ *   SAMPLE_TOLERANCE     the step size at which those iterations stop (converged)
  *   DEFAULT_KIND   MHE_VS_EKF_ESTIMATE_MHE or MHE_VS_EKF_ESTIMATE_EKF (the spec's)
  *
  * The heading is not measured and the MHE's cost is not convex in it: while the window fills,
@@ -20,7 +24,12 @@
  * every hypothesis is iterated to convergence and the best one is restarted with its heading
  * trajectory turned by RESTARTS offsets over the circle, each iterated to convergence; the
  * lowest cost is kept as the only MHE. Two basins 0.5-1 rad apart are common while the motion is
- * short, and a real-time iteration started early can settle in the wrong one. */
+ * short, and a real-time iteration started early can settle in the wrong one.
+ *
+ * The single MHE then takes one real-time iteration a sample; a window whose real-time step was
+ * large (new data far from the linearisation: a sample after the reduction, noisy sensors, a
+ * turn) is iterated on, up to SAMPLE_ITERATIONS in all (the spec's share of the budget), until
+ * converged. A settled window's step is small: it costs what the real-time iteration costs. */
 #include <math.h>
 #include <string.h>
 
@@ -361,6 +370,36 @@ static void reduction_work(ESTIMATOR *e)
     }
 }
 
+/* The single MHE's iterations beyond the real-time one, while its window is not settled. */
+static void settle(ESTIMATOR *e)
+{
+    MHE *m = hypothesis(e, 0);
+    if (SAMPLE_ITERATIONS < 2 || e->failed[0] || !(MHE_CALL(step_norm)(m) > SETTLED_STEP)) return;
+    /* a failure restores the real-time iteration's window and estimate (mhe_vs_ekf_mhe_converged.inc) */
+    (void)MHE_CALL(iterate)(m, SAMPLE_ITERATIONS - 1, SAMPLE_TOLERANCE);
+    e->sample_iterations += MHE_CALL(last_iterations)(m);
+#if SAMPLE_RESTARTS
+    {   /* every turned copy of the window converged too, the lowest cost kept */
+        int r;
+        for (r = 0; r < RESTARTS; ++r) {
+            MHE *c = hypothesis(e, 1);
+            if (fabs(restart_delta(r)) < 1e-12) continue;
+            memcpy(c, hypothesis(e, 0), sizeof(MHE));
+            if (MHE_CALL(rotate_heading)(c, restart_delta(r)) != MHE_VS_EKF_OK) continue;
+            {
+                const int st = MHE_CALL(iterate)(c, SAMPLE_ITERATIONS, SAMPLE_TOLERANCE);
+                e->sample_iterations += MHE_CALL(last_iterations)(c);
+                if (usable_cost(c, st) < MHE_CALL(cost)(hypothesis(e, 0)) - 1e-9) {
+                    const int t = e->slot[0];
+                    e->slot[0] = e->slot[1];
+                    e->slot[1] = t;
+                }
+            }
+        }
+    }
+#endif
+}
+
 static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const double *xi)
 {
     MHE *first = hypothesis(e, 0);  /* every hypothesis takes the same data: count it once */
@@ -382,6 +421,7 @@ static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const do
         e->task = e->task_iterations = 0;
     }
     if (e->phase == PHASE_CONVERGE || e->phase == PHASE_RESTARTS) reduction_work(e);
+    else if (e->phase == PHASE_SINGLE && status[0] == MHE_VS_EKF_OK) settle(e);
     for (h = 0; h < e->live; ++h) {   /* the hypotheses as they are now */
         cost[h] = e->failed[h] ? HUGE_VAL : MHE_CALL(cost)(hypothesis(e, h));
     }
@@ -502,6 +542,7 @@ int ESTIMATOR_FN(reducing)(ESTIMATOR const *e)
     return e && e->started && e->kind == MHE_VS_EKF_ESTIMATE_MHE && e->phase != PHASE_SINGLE;
 }
 int ESTIMATOR_FN(reduction_iterations)(ESTIMATOR const *e) { return e ? e->reduction_iterations : 0; }
+int ESTIMATOR_FN(sample_iterations)(ESTIMATOR const *e) { return e ? e->sample_iterations : 0; }
 double ESTIMATOR_FN(cost)(ESTIMATOR const *e) { return e ? e->cost : NAN; }
 double ESTIMATOR_FN(feedback_time)(ESTIMATOR const *e) { return e ? e->feedback_time : NAN; }
 double ESTIMATOR_FN(preparation_time)(ESTIMATOR const *e) { return e ? e->preparation_time : NAN; }

@@ -25,6 +25,7 @@ struct MHE_VS_EKF_WS_TYPE {
     int task_iterations;       /* Gauss-Newton iterations spent on the current task */
     int budget;                /* of those, at most this many a sample */
     int reduction_iterations;  /* ... on the reduction in all */
+    int sample_iterations;     /* the single MHE's beyond its real-time ones, in all */
     int failed[MHE_VS_EKF_WS_HYPOTHESES + 1];  /* a live hypothesis that failed (cost infinite) */
     double cost;               /* the reported hypothesis' cost */
     double x[MHE_VS_EKF_WS_NX];       /* the estimate and its covariance */

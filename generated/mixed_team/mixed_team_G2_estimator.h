@@ -73,12 +73,14 @@ int mixed_team_G2_estimator_preparation(mixed_team_G2_estimator *e);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void mixed_team_G2_estimator_get(mixed_team_G2_estimator const *e, double *x, double *P);
 /* Status of the last call; 1 once started; hypotheses still solved (a restart in work is one);
- * reductions done and their Gauss-Newton iterations in all; the reported hypothesis' cost. */
+ * reductions done and their Gauss-Newton iterations in all; the single MHE's iterations beyond
+ * its real-time ones in all (windows not settled); the reported hypothesis' cost. */
 int mixed_team_G2_estimator_status(mixed_team_G2_estimator const *e);
 int mixed_team_G2_estimator_started(mixed_team_G2_estimator const *e);
 int mixed_team_G2_estimator_hypotheses(mixed_team_G2_estimator const *e);
 int mixed_team_G2_estimator_reductions(mixed_team_G2_estimator const *e);
 int mixed_team_G2_estimator_reduction_iterations(mixed_team_G2_estimator const *e);
+int mixed_team_G2_estimator_sample_iterations(mixed_team_G2_estimator const *e);
 /* Since init: measurements refused by the innovation gate, samples with held (missing) odometry,
  * feedbacks that gave an estimate up and started it again from the measurement. */
 int mixed_team_G2_estimator_gated(mixed_team_G2_estimator const *e);

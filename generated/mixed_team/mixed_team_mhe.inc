@@ -19,6 +19,9 @@
  *   HOLD_SIGMA_FACTOR  missing odometry: the last sample's held (the robot's: set_hold's), its
  *                  sigmas times this, a robot's speed's at least hold_sigma[NW]
  *   MAX_ITERATIONS  the most Gauss-Newton iterations one call may be asked for
+ *   ARRIVAL_SMOOTHING, ARRIVAL_THRESHOLD  1 and a chi-square quantile: the next arrival
+ *                  prior's mean is the window's smoothed state where the filter's step lands
+ *                  farther from it (0: never)
  *
  * Window at sample q: samples q-NE..q. Decision variables: the states of the window and, per
  * interval, the robot's and the observer's speeds (measured by odometry). Cost:
@@ -829,8 +832,31 @@ static int prior_sane(const double *P)
     return mixed_team_check_state_covariance(NX, P, state_box, L) == MIXED_TEAM_OK;
 }
 
+/* Where the window's smoothed state x_1 lies outside the quantile ARRIVAL_THRESHOLD of the
+ * filter's prediction (xn, Pn), the window's data disagree with the prior it carried on (a
+ * heading settled in the wrong basin under noisy sensors, which no later window could leave):
+ * the next prior is centred on the smoothed state. Consistent data leave the EKF step's mean. */
+static void arrival_mean(MHE const *e, const double *Pn, double *xn)
+{
+#if ARRIVAL_SMOOTHING
+    double L[NX * NX], d[NX], z[NX], m2 = 0.0;
+    int i;
+    memcpy(L, Pn, sizeof(L));
+    if (e->n < 2 || mixed_team_cholesky(NX, L) != MIXED_TEAM_OK) return;
+    for (i = 0; i < NX; ++i) d[i] = e->x[1][i] - xn[i];
+    memcpy(z, d, sizeof(z));
+    mixed_team_cholesky_solve(NX, 1, L, z);
+    for (i = 0; i < NX; ++i) m2 += d[i] * z[i];
+    if (m2 > ARRIVAL_THRESHOLD) memcpy(xn, e->x[1], sizeof(double) * NX);
+#else
+    (void)e;
+    (void)Pn;
+    (void)xn;
+#endif
+}
+
 /* Arrival cost of the next window: an EKF step from the prior of sample 0 (update with y_0, predict
- * with the odometry over interval 0), linearised at the current solution. */
+ * with the odometry over interval 0), linearised at the current solution (its mean: arrival_mean). */
 static int arrival_update(MHE *e)
 {
     double h0[NY], H0[NY * NX], f0[NX], F0[NX * NX], G0[NX * NW];
@@ -866,6 +892,7 @@ static int arrival_update(MHE *e)
     mixed_team_propagate_covariance(NX, NW, F0, P00, G0, q, FP, GQ, Pn);
     mixed_team_cap_covariance(NX, Pn, state_box);
     if (mixed_team_check_box(NX, xn, state_box) != MIXED_TEAM_OK || !prior_sane(Pn)) return MIXED_TEAM_DIVERGED;
+    arrival_mean(e, Pn, xn);
     memcpy(e->xbar, xn, sizeof(xn));
     memcpy(e->P0, Pn, sizeof(Pn));
     return MIXED_TEAM_OK;
@@ -1083,6 +1110,11 @@ int MHE_FN(active_bounds)(MHE const *e)
 int MHE_FN(last_iterations)(MHE const *e)
 {
     return e ? e->last_iterations : 0;
+}
+
+double MHE_FN(step_norm)(MHE const *e)
+{
+    return e ? e->step_norm : 0.0;
 }
 
 double MHE_FN(preparation_time)(MHE const *e)

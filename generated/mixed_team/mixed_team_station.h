@@ -33,7 +33,9 @@
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 21 samples, then
  *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
  *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
- *     (the others wait in team order).
+ *     (the others wait in team order);
+ *   each robot's estimator: 1 Gauss-Newton iteration(s) a sample per hypothesis
+ *     (estimator.iterations);
  * Measured:
  *   not measured for this spec yet: `mrsgen bench mixed_team.yaml --record` writes the figures that
  *     the next build quotes here.
@@ -133,6 +135,9 @@ int mixed_team_station_longest_capped_run(mixed_team_station const *st);
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int mixed_team_station_reduction_iterations(mixed_team_station const *st, int robot);
+/* Since init: robot's Gauss-Newton iterations beyond the real-time one on windows not settled
+ * (at most 0 a sample). */
+int mixed_team_station_sample_iterations(mixed_team_station const *st, int robot);
 /* Since init: robot's measurements refused by its innovation gate, its samples with held
  * (missing) odometry, and its estimator's feedbacks that gave the estimate up and started it
  * again from the measurement. Returns MIXED_TEAM_OK, MIXED_TEAM_NULL_ARGUMENT, MIXED_TEAM_BAD_ARGUMENT (no

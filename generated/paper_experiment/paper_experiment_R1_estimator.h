@@ -73,12 +73,14 @@ int paper_experiment_R1_estimator_preparation(paper_experiment_R1_estimator *e);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void paper_experiment_R1_estimator_get(paper_experiment_R1_estimator const *e, double *x, double *P);
 /* Status of the last call; 1 once started; hypotheses still solved (a restart in work is one);
- * reductions done and their Gauss-Newton iterations in all; the reported hypothesis' cost. */
+ * reductions done and their Gauss-Newton iterations in all; the single MHE's iterations beyond
+ * its real-time ones in all (windows not settled); the reported hypothesis' cost. */
 int paper_experiment_R1_estimator_status(paper_experiment_R1_estimator const *e);
 int paper_experiment_R1_estimator_started(paper_experiment_R1_estimator const *e);
 int paper_experiment_R1_estimator_hypotheses(paper_experiment_R1_estimator const *e);
 int paper_experiment_R1_estimator_reductions(paper_experiment_R1_estimator const *e);
 int paper_experiment_R1_estimator_reduction_iterations(paper_experiment_R1_estimator const *e);
+int paper_experiment_R1_estimator_sample_iterations(paper_experiment_R1_estimator const *e);
 /* Since init: measurements refused by the innovation gate, samples with held (missing) odometry,
  * feedbacks that gave an estimate up and started it again from the measurement. */
 int paper_experiment_R1_estimator_gated(paper_experiment_R1_estimator const *e);

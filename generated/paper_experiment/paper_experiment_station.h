@@ -33,7 +33,9 @@
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 31 samples, then
  *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
  *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
- *     (the others wait in team order).
+ *     (the others wait in team order);
+ *   each robot's estimator: 1 Gauss-Newton iteration(s) a sample per hypothesis
+ *     (estimator.iterations);
  * Measured:
  *   `mrsgen bench paper_experiment.yaml --runs 20 --record` on AMD EPYC, one core: a whole sample
  *     (every estimator, the NMPC's preparation and feedback) median 0.030 ms, max 0.271 ms;
@@ -134,6 +136,9 @@ int paper_experiment_station_longest_capped_run(paper_experiment_station const *
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int paper_experiment_station_reduction_iterations(paper_experiment_station const *st, int robot);
+/* Since init: robot's Gauss-Newton iterations beyond the real-time one on windows not settled
+ * (at most 0 a sample). */
+int paper_experiment_station_sample_iterations(paper_experiment_station const *st, int robot);
 /* Since init: robot's measurements refused by its innovation gate, its samples with held
  * (missing) odometry, and its estimator's feedbacks that gave the estimate up and started it
  * again from the measurement. Returns PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_NULL_ARGUMENT, PAPER_EXPERIMENT_BAD_ARGUMENT (no

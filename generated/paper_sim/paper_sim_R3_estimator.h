@@ -73,12 +73,14 @@ int paper_sim_R3_estimator_preparation(paper_sim_R3_estimator *e);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void paper_sim_R3_estimator_get(paper_sim_R3_estimator const *e, double *x, double *P);
 /* Status of the last call; 1 once started; hypotheses still solved (a restart in work is one);
- * reductions done and their Gauss-Newton iterations in all; the reported hypothesis' cost. */
+ * reductions done and their Gauss-Newton iterations in all; the single MHE's iterations beyond
+ * its real-time ones in all (windows not settled); the reported hypothesis' cost. */
 int paper_sim_R3_estimator_status(paper_sim_R3_estimator const *e);
 int paper_sim_R3_estimator_started(paper_sim_R3_estimator const *e);
 int paper_sim_R3_estimator_hypotheses(paper_sim_R3_estimator const *e);
 int paper_sim_R3_estimator_reductions(paper_sim_R3_estimator const *e);
 int paper_sim_R3_estimator_reduction_iterations(paper_sim_R3_estimator const *e);
+int paper_sim_R3_estimator_sample_iterations(paper_sim_R3_estimator const *e);
 /* Since init: measurements refused by the innovation gate, samples with held (missing) odometry,
  * feedbacks that gave an estimate up and started it again from the measurement. */
 int paper_sim_R3_estimator_gated(paper_sim_R3_estimator const *e);

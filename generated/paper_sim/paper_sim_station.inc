@@ -575,6 +575,17 @@ int STATION_FN(reduction_iterations)(STATION const *st, int robot)
     }
 }
 
+int STATION_FN(sample_iterations)(STATION const *st, int robot)
+{
+    if (!st) return 0;
+    switch (robot) {
+#define X(index, E, member) case index: return E##_sample_iterations(&st->member);
+    ROBOTS(X)
+#undef X
+    default: return 0;
+    }
+}
+
 int STATION_FN(data_counts)(STATION const *st, int robot, int *gated, int *held, int *reacquired)
 {
     if (!st || !gated || !held || !reacquired) return PAPER_SIM_NULL_ARGUMENT;

@@ -73,12 +73,14 @@ int turning_observer_H_estimator_preparation(turning_observer_H_estimator *e);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void turning_observer_H_estimator_get(turning_observer_H_estimator const *e, double *x, double *P);
 /* Status of the last call; 1 once started; hypotheses still solved (a restart in work is one);
- * reductions done and their Gauss-Newton iterations in all; the reported hypothesis' cost. */
+ * reductions done and their Gauss-Newton iterations in all; the single MHE's iterations beyond
+ * its real-time ones in all (windows not settled); the reported hypothesis' cost. */
 int turning_observer_H_estimator_status(turning_observer_H_estimator const *e);
 int turning_observer_H_estimator_started(turning_observer_H_estimator const *e);
 int turning_observer_H_estimator_hypotheses(turning_observer_H_estimator const *e);
 int turning_observer_H_estimator_reductions(turning_observer_H_estimator const *e);
 int turning_observer_H_estimator_reduction_iterations(turning_observer_H_estimator const *e);
+int turning_observer_H_estimator_sample_iterations(turning_observer_H_estimator const *e);
 /* Since init: measurements refused by the innovation gate, samples with held (missing) odometry,
  * feedbacks that gave an estimate up and started it again from the measurement. */
 int turning_observer_H_estimator_gated(turning_observer_H_estimator const *e);

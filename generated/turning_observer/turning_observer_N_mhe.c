@@ -23,6 +23,8 @@
 #define HUBER 0.0
 #define ROBUST 0
 #define MAX_ITERATIONS 10000
+#define ARRIVAL_SMOOTHING 1
+#define ARRIVAL_THRESHOLD 16.2662361962386
 
 #include "turning_observer_mhe.inc"
 #include "turning_observer_mhe_converged.inc"

@@ -73,12 +73,14 @@ int twenty_crossing_R11_estimator_preparation(twenty_crossing_R11_estimator *e);
 /* The estimate (NX) and its covariance (NX x NX); either may be NULL. */
 void twenty_crossing_R11_estimator_get(twenty_crossing_R11_estimator const *e, double *x, double *P);
 /* Status of the last call; 1 once started; hypotheses still solved (a restart in work is one);
- * reductions done and their Gauss-Newton iterations in all; the reported hypothesis' cost. */
+ * reductions done and their Gauss-Newton iterations in all; the single MHE's iterations beyond
+ * its real-time ones in all (windows not settled); the reported hypothesis' cost. */
 int twenty_crossing_R11_estimator_status(twenty_crossing_R11_estimator const *e);
 int twenty_crossing_R11_estimator_started(twenty_crossing_R11_estimator const *e);
 int twenty_crossing_R11_estimator_hypotheses(twenty_crossing_R11_estimator const *e);
 int twenty_crossing_R11_estimator_reductions(twenty_crossing_R11_estimator const *e);
 int twenty_crossing_R11_estimator_reduction_iterations(twenty_crossing_R11_estimator const *e);
+int twenty_crossing_R11_estimator_sample_iterations(twenty_crossing_R11_estimator const *e);
 /* Since init: measurements refused by the innovation gate, samples with held (missing) odometry,
  * feedbacks that gave an estimate up and started it again from the measurement. */
 int twenty_crossing_R11_estimator_gated(twenty_crossing_R11_estimator const *e);

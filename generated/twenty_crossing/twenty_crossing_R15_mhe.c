@@ -23,6 +23,8 @@
 #define HUBER 0.0
 #define ROBUST 0
 #define MAX_ITERATIONS 10000
+#define ARRIVAL_SMOOTHING 1
+#define ARRIVAL_THRESHOLD 18.466826952903602
 
 #include "twenty_crossing_mhe.inc"
 #include "twenty_crossing_mhe_converged.inc"

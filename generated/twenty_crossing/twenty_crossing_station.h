@@ -33,7 +33,9 @@
  *   each robot's MHE: 4 hypotheses' real-time iterations side by side for the first 11 samples, then
  *     at most 6 Gauss-Newton iterations a sample reducing them (30 at most per hypothesis and per
  *     turned restart, 3 restarts), then one real-time iteration; at most 2 robots reduce in one sample
- *     (the others wait in team order).
+ *     (the others wait in team order);
+ *   each robot's estimator: 1 Gauss-Newton iteration(s) a sample per hypothesis
+ *     (estimator.iterations);
  * Measured:
  *   not measured for this spec yet: `mrsgen bench twenty_crossing.yaml --record` writes the figures
  *     that the next build quotes here.
@@ -149,6 +151,9 @@ int twenty_crossing_station_longest_capped_run(twenty_crossing_station const *st
 /* Since init: robot's Gauss-Newton iterations reducing its heading hypotheses (at most
  * 2 robots at 6 a sample). */
 int twenty_crossing_station_reduction_iterations(twenty_crossing_station const *st, int robot);
+/* Since init: robot's Gauss-Newton iterations beyond the real-time one on windows not settled
+ * (at most 0 a sample). */
+int twenty_crossing_station_sample_iterations(twenty_crossing_station const *st, int robot);
 /* Since init: robot's measurements refused by its innovation gate, its samples with held
  * (missing) odometry, and its estimator's feedbacks that gave the estimate up and started it
  * again from the measurement. Returns TWENTY_CROSSING_OK, TWENTY_CROSSING_NULL_ARGUMENT, TWENTY_CROSSING_BAD_ARGUMENT (no
