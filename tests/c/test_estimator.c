@@ -6,8 +6,9 @@
  * hypothesis with the heading prior flattened, the reported estimate is the lowest-cost
  * hypothesis' and its covariance the Gaussian mixture computed here, the reduction at
  * KEEP_UNTIL samples (both hypotheses start in the wrong basin, on either side of +-pi: only a
- * turned restart finds the true heading), and the EKF mode (predict, update unless y is NULL,
- * status passed on). */
+ * turned restart finds the true heading), the single MHE iterated beyond its feedback only on
+ * a sample whose step was not settled (the mock's step: the heading's move), and the EKF mode
+ * (predict, update unless y is NULL, status passed on). */
 #include <math.h>
 #include <string.h>
 
@@ -27,7 +28,7 @@
 
 typedef struct {
     double x[NX], P[NX * NX], xbar[NX], P0[NX * NX];
-    double odometry_sigma0, measurement_sigma0;
+    double odometry_sigma0, measurement_sigma0, step;
     int started, prepared, feedbacks, preparations, iterations, held;
 } mock_mhe;
 
@@ -115,7 +116,9 @@ static int mock_mhe_feedback(mock_mhe *m, const double *y, const double *u, cons
     if (y) m->x[0] = 0.5 * (m->x[0] + y[0]);
     if (u) m->x[1] += u[0];
     m->held += !u;
-    m->x[HEADING] += 0.5 * mrs_wrap_angle(basin(m->x[HEADING]) - m->x[HEADING]);
+    m->step = 0.5 * mrs_wrap_angle(basin(m->x[HEADING]) - m->x[HEADING]);
+    m->x[HEADING] += m->step;
+    m->step = fabs(m->step);
     m->P[HEADING * NX + HEADING] *= 0.8;
     return MRS_OK;
 }
@@ -142,6 +145,8 @@ static int mock_mhe_last_iterations(mock_mhe const *m)
     (void)m;
     return 1;   /* the mock's iterate converges at once */
 }
+
+static double mock_mhe_step_norm(mock_mhe const *m) { return m->step; }
 
 static double mock_mhe_cost(mock_mhe const *m)
 {
@@ -229,6 +234,10 @@ static void mock_ekf_get(mock_ekf const *f, double *x, double *P)
 #define REFINE_TOLERANCE 1e-9
 #define STARTUP_ITERATIONS 1000   /* the whole reduction within the sample that starts it */
 #define FLAT_HEADING_SIGMA 100.0
+#define SAMPLE_ITERATIONS 3
+#define SETTLED_STEP 1e-3
+#define SAMPLE_TOLERANCE 1e-9
+#define SAMPLE_RESTARTS 0
 #define DEFAULT_KIND MRS_ESTIMATE_MHE
 
 static const double hypothesis_heading[HYPOTHESES] = {2.9, -3.1};  /* across +-pi */
@@ -275,6 +284,7 @@ int test_estimator_status(test_estimator const *e);
 int test_estimator_started(test_estimator const *e);
 int test_estimator_hypotheses(test_estimator const *e);
 int test_estimator_reductions(test_estimator const *e);
+int test_estimator_sample_iterations(test_estimator const *e);
 double test_estimator_cost(test_estimator const *e);
 double test_estimator_feedback_time(test_estimator const *e);
 double test_estimator_preparation_time(test_estimator const *e);
@@ -416,6 +426,41 @@ static void test_mhe_mode(void)
     CHECK(live_mhe(&e, 0)->iterations >= 1);
 }
 
+/* After the reduction the kept MHE is at its basin's centre: a feedback's step is 0 (settled)
+ * and nothing more is spent; a window knocked off it takes a step above SETTLED_STEP and is
+ * iterated on in that sample only. */
+static void test_settle(void)
+{
+    static test_estimator e;
+    const double y[2] = {1.0, 2.0};
+    double u = 0.1, xi = 0.0;
+    int q, iterations;
+    test_estimator_init(&e);
+    CHECK_INT(test_estimator_start(&e, y), MRS_OK);
+    for (q = 1; q < KEEP_UNTIL; ++q) {
+        CHECK_INT(test_estimator_preparation(&e), MRS_OK);
+        CHECK_INT(test_estimator_feedback(&e, y, &u, &xi), MRS_OK);
+    }
+    CHECK_INT(test_estimator_hypotheses(&e), 1);
+    CHECK_INT(test_estimator_sample_iterations(&e), 0);  /* none while hypotheses compete */
+    iterations = live_mhe(&e, 0)->iterations;
+    for (q = 0; q < 3; ++q) {   /* settled: the feedback alone */
+        CHECK_INT(test_estimator_preparation(&e), MRS_OK);
+        CHECK_INT(test_estimator_feedback(&e, y, &u, &xi), MRS_OK);
+    }
+    CHECK_INT(test_estimator_sample_iterations(&e), 0);
+    CHECK_INT(live_mhe(&e, 0)->iterations, iterations);
+    e.mhe[e.slot[0]].x[HEADING] += 0.4;   /* knocked off: a step of 0.2 */
+    for (q = 0; q < 3; ++q) {
+        CHECK_INT(test_estimator_preparation(&e), MRS_OK);
+        CHECK_INT(test_estimator_feedback(&e, y, &u, &xi), MRS_OK);
+        CHECK_INT(test_estimator_sample_iterations(&e), 1);  /* in the first sample only */
+    }
+    CHECK_INT(live_mhe(&e, 0)->iterations, iterations + 1);
+    CHECK_NEAR(mrs_wrap_angle(live_mhe(&e, 0)->x[HEADING] - TRUE_HEADING), 0.0, 1e-12);
+    CHECK_INT(test_estimator_sample_iterations(NULL), 0);
+}
+
 static void test_ekf_mode(void)
 {
     static test_estimator e;
@@ -475,6 +520,7 @@ static void test_ekf_mode(void)
 int main(void)
 {
     test_mhe_mode();
+    test_settle();
     test_ekf_mode();
     return check_report("test_estimator");
 }
