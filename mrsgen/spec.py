@@ -132,8 +132,9 @@ class Estimator(Strict):
     # the next arrival prior is centred on the window's smoothed state where that lies outside
     # this probability's chi-square region of the filter's prediction (null: never)
     arrival_smoothing_probability: Annotated[float, Field(gt=0.5, lt=1.0)] | None = 0.999
-    # a window whose real-time step moved no state by more than this (m, rad) is settled
-    settled_step: Positive = 1e-3
+    # a window whose real-time step moved its newest state by no more than this many sigmas of
+    # its prediction is settled (budget: no further iterations that sample)
+    settled_sigmas: Positive = 3.0
     # Gauss-Newton iterations a sample each robot's MHE spends on reducing its heading
     # hypotheses (their convergence and restarts): the start-up's bounded work
     startup_iterations: Annotated[int, Field(ge=1, le=10000)] = 6

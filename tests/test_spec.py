@@ -54,7 +54,7 @@ BAD = [
     ("estimator.iterations", "fast", "estimator.iterations"),
     ("estimator.iterations", 0, "estimator.iterations"),
     ("estimator.iterations", 2.5, "estimator.iterations"),
-    ("estimator.settled_step", 0, "estimator.settled_step"),
+    ("estimator.settled_sigmas", 0, "estimator.settled_sigmas"),
     ("estimator.arrival_smoothing_probability", 1.0, "estimator.arrival_smoothing_probability"),
     ("estimator.weights", "explicit", "estimator"),
     ("controller.horizon", -3, "controller.horizon"),

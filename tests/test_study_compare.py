@@ -78,10 +78,11 @@ def test_the_gap_to_the_converged_mhe_is_reported_and_small(study):
         assert f"{case['case']:<6}CONV" in table
 
 
-def test_the_converged_reference_iterates_and_the_budget_keeps_its_cap(short_spec):
+def test_the_converged_reference_iterates_and_the_budget_spares_a_settled_robot(short_spec):
     """Work counts on case 1's data: the converged station iterates beyond the real-time step on
-    most samples; the budget's at most its cap a sample, less than the converged one in all,
-    and neither while the hypotheses are solved side by side."""
+    most samples; the budget's at most its cap a sample and, its window settled, on hardly any
+    (a settled robot costs what the real-time iteration costs); neither while the hypotheses
+    are solved side by side."""
     from mrsgen.runtime import build
     from mrsgen.spec import load_spec
     from mrsgen.study import compare as cmp
@@ -118,6 +119,7 @@ def test_the_converged_reference_iterates_and_the_budget_keeps_its_cap(short_spe
     assert np.count_nonzero(conv[keep:]) > 0.5 * conv[keep:].size
     assert spent.max() <= cap - 1
     assert spent.sum() < conv.sum()
+    assert np.count_nonzero(spent[keep:]) <= 0.05 * spent[keep:].size
 
 
 def test_same_seed_same_numbers(short_spec, study, tmp_path):

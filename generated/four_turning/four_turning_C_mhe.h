@@ -132,8 +132,9 @@ double four_turning_C_mhe_model_cost(four_turning_C_mhe const *e);
 int four_turning_C_mhe_window(four_turning_C_mhe const *e);
 int four_turning_C_mhe_active_bounds(four_turning_C_mhe const *e);
 int four_turning_C_mhe_last_iterations(four_turning_C_mhe const *e);
-/* The largest component of the last step taken (the estimator's test of a settled window). */
-double four_turning_C_mhe_step_norm(four_turning_C_mhe const *e);
+/* The newest state's last step in sigmas of its prediction, the largest component (the
+ * estimator's test of a settled window). */
+double four_turning_C_mhe_step_sigmas(four_turning_C_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double four_turning_C_mhe_preparation_time(four_turning_C_mhe const *e);
 double four_turning_C_mhe_feedback_time(four_turning_C_mhe const *e);

@@ -132,8 +132,9 @@ double mhe_vs_ekf_R2_mhe_model_cost(mhe_vs_ekf_R2_mhe const *e);
 int mhe_vs_ekf_R2_mhe_window(mhe_vs_ekf_R2_mhe const *e);
 int mhe_vs_ekf_R2_mhe_active_bounds(mhe_vs_ekf_R2_mhe const *e);
 int mhe_vs_ekf_R2_mhe_last_iterations(mhe_vs_ekf_R2_mhe const *e);
-/* The largest component of the last step taken (the estimator's test of a settled window). */
-double mhe_vs_ekf_R2_mhe_step_norm(mhe_vs_ekf_R2_mhe const *e);
+/* The newest state's last step in sigmas of its prediction, the largest component (the
+ * estimator's test of a settled window). */
+double mhe_vs_ekf_R2_mhe_step_sigmas(mhe_vs_ekf_R2_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double mhe_vs_ekf_R2_mhe_preparation_time(mhe_vs_ekf_R2_mhe const *e);
 double mhe_vs_ekf_R2_mhe_feedback_time(mhe_vs_ekf_R2_mhe const *e);

@@ -132,8 +132,9 @@ double mixed_team_A2_mhe_model_cost(mixed_team_A2_mhe const *e);
 int mixed_team_A2_mhe_window(mixed_team_A2_mhe const *e);
 int mixed_team_A2_mhe_active_bounds(mixed_team_A2_mhe const *e);
 int mixed_team_A2_mhe_last_iterations(mixed_team_A2_mhe const *e);
-/* The largest component of the last step taken (the estimator's test of a settled window). */
-double mixed_team_A2_mhe_step_norm(mixed_team_A2_mhe const *e);
+/* The newest state's last step in sigmas of its prediction, the largest component (the
+ * estimator's test of a settled window). */
+double mixed_team_A2_mhe_step_sigmas(mixed_team_A2_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double mixed_team_A2_mhe_preparation_time(mixed_team_A2_mhe const *e);
 double mixed_team_A2_mhe_feedback_time(mixed_team_A2_mhe const *e);

@@ -1112,9 +1112,19 @@ int MHE_FN(last_iterations)(MHE const *e)
     return e ? e->last_iterations : 0;
 }
 
-double MHE_FN(step_norm)(MHE const *e)
+/* The newest state's last step in sigmas of its prediction (the largest component): within a
+ * few, the step was the linear-Gaussian update of data the linearisation agreed with. */
+double MHE_FN(step_sigmas)(MHE const *e)
 {
-    return e ? e->step_norm : 0.0;
+    double top = 0.0;
+    int i;
+    if (!e || e->n < 1) return 0.0;
+    for (i = 0; i < NX; ++i) {
+        const double v = e->Pp[e->n - 1][i * NX + i];
+        const double z = v > 0.0 ? fabs(e->dx[e->n - 1][i]) / sqrt(v) : 0.0;
+        if (z > top) top = z;
+    }
+    return top;
 }
 
 double MHE_FN(preparation_time)(MHE const *e)

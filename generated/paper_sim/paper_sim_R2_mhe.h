@@ -132,8 +132,9 @@ double paper_sim_R2_mhe_model_cost(paper_sim_R2_mhe const *e);
 int paper_sim_R2_mhe_window(paper_sim_R2_mhe const *e);
 int paper_sim_R2_mhe_active_bounds(paper_sim_R2_mhe const *e);
 int paper_sim_R2_mhe_last_iterations(paper_sim_R2_mhe const *e);
-/* The largest component of the last step taken (the estimator's test of a settled window). */
-double paper_sim_R2_mhe_step_norm(paper_sim_R2_mhe const *e);
+/* The newest state's last step in sigmas of its prediction, the largest component (the
+ * estimator's test of a settled window). */
+double paper_sim_R2_mhe_step_sigmas(paper_sim_R2_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double paper_sim_R2_mhe_preparation_time(paper_sim_R2_mhe const *e);
 double paper_sim_R2_mhe_feedback_time(paper_sim_R2_mhe const *e);

@@ -132,8 +132,9 @@ double turning_observer_A1_mhe_model_cost(turning_observer_A1_mhe const *e);
 int turning_observer_A1_mhe_window(turning_observer_A1_mhe const *e);
 int turning_observer_A1_mhe_active_bounds(turning_observer_A1_mhe const *e);
 int turning_observer_A1_mhe_last_iterations(turning_observer_A1_mhe const *e);
-/* The largest component of the last step taken (the estimator's test of a settled window). */
-double turning_observer_A1_mhe_step_norm(turning_observer_A1_mhe const *e);
+/* The newest state's last step in sigmas of its prediction, the largest component (the
+ * estimator's test of a settled window). */
+double turning_observer_A1_mhe_step_sigmas(turning_observer_A1_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double turning_observer_A1_mhe_preparation_time(turning_observer_A1_mhe const *e);
 double turning_observer_A1_mhe_feedback_time(turning_observer_A1_mhe const *e);

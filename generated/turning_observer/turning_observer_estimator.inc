@@ -14,7 +14,8 @@
  *   FLAT_HEADING_SIGMA   heading sigma of the arrival prior when hypotheses compete
  *   SAMPLE_ITERATIONS    Gauss-Newton iterations the single MHE may take a sample (1: the
  *                  real-time iteration alone); beyond the first only while its window is not
- *                  settled: the real-time step's largest component above SETTLED_STEP (0: always)
+ *                  settled: the newest state's real-time step beyond SETTLED_SIGMAS sigmas of
+ *                  its prediction (0: always)
  *   SAMPLE_TOLERANCE     the step size at which those iterations stop (converged)
  *   DEFAULT_KIND   TURNING_OBSERVER_ESTIMATE_MHE or TURNING_OBSERVER_ESTIMATE_EKF (the spec's)
  *
@@ -374,7 +375,7 @@ static void reduction_work(ESTIMATOR *e)
 static void settle(ESTIMATOR *e)
 {
     MHE *m = hypothesis(e, 0);
-    if (SAMPLE_ITERATIONS < 2 || e->failed[0] || !(MHE_CALL(step_norm)(m) > SETTLED_STEP)) return;
+    if (SAMPLE_ITERATIONS < 2 || e->failed[0] || !(MHE_CALL(step_sigmas)(m) > SETTLED_SIGMAS)) return;
     /* a failure restores the real-time iteration's window and estimate (turning_observer_mhe_converged.inc) */
     (void)MHE_CALL(iterate)(m, SAMPLE_ITERATIONS - 1, SAMPLE_TOLERANCE);
     e->sample_iterations += MHE_CALL(last_iterations)(m);

@@ -132,8 +132,9 @@ double twenty_crossing_R3_mhe_model_cost(twenty_crossing_R3_mhe const *e);
 int twenty_crossing_R3_mhe_window(twenty_crossing_R3_mhe const *e);
 int twenty_crossing_R3_mhe_active_bounds(twenty_crossing_R3_mhe const *e);
 int twenty_crossing_R3_mhe_last_iterations(twenty_crossing_R3_mhe const *e);
-/* The largest component of the last step taken (the estimator's test of a settled window). */
-double twenty_crossing_R3_mhe_step_norm(twenty_crossing_R3_mhe const *e);
+/* The newest state's last step in sigmas of its prediction, the largest component (the
+ * estimator's test of a settled window). */
+double twenty_crossing_R3_mhe_step_sigmas(twenty_crossing_R3_mhe const *e);
 /* Seconds spent in the last preparation and in the last feedback or iterate. */
 double twenty_crossing_R3_mhe_preparation_time(twenty_crossing_R3_mhe const *e);
 double twenty_crossing_R3_mhe_feedback_time(twenty_crossing_R3_mhe const *e);

@@ -50,7 +50,7 @@ class EstimatorProblem:
     startup_iterations: int           # of the reduction's, at most this many a sample
     flat_heading_sigma: float
     budget: EstimatorBudget           # the single MHE's iterations a sample, and why
-    settled_step: float               # a real-time step below this: the window is settled
+    settled_sigmas: float             # a real-time step within these: the window is settled
     sample_tolerance: float           # the further iterations' step tolerance (converged)
     sample_restarts: int              # 1: the converged mode's turned restarts every sample
     # what the station's data are checked against before the MHE or EKF sees them
@@ -105,7 +105,7 @@ def estimator_problem(spec: Spec, model: RobotModel) -> EstimatorProblem:
                                 spec.solver.flop_rate, len(spec.observed),
                                 mhe_iteration_flops(model.nx, model.ny, model.nu + model.nxi,
                                                     est.horizon), CONVERGED_ITERATIONS),
-        settled_step=0.0 if est.iterations == "converged" else est.settled_step,
+        settled_sigmas=0.0 if est.iterations == "converged" else est.settled_sigmas,
         sample_tolerance=CONVERGED_TOLERANCE if est.iterations == "converged"
         else REFINE_TOLERANCE,
         sample_restarts=int(est.iterations == "converged"),

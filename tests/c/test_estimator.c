@@ -7,7 +7,8 @@
  * hypothesis' and its covariance the Gaussian mixture computed here, the reduction at
  * KEEP_UNTIL samples (both hypotheses start in the wrong basin, on either side of +-pi: only a
  * turned restart finds the true heading), the single MHE iterated beyond its feedback only on
- * a sample whose step was not settled (the mock's step: the heading's move), and the EKF mode
+ * a sample whose step was not settled (the mock's step: the heading's move over a sigma of 0.05),
+ * and the EKF mode
  * (predict, update unless y is NULL, status passed on). */
 #include <math.h>
 #include <string.h>
@@ -146,7 +147,7 @@ static int mock_mhe_last_iterations(mock_mhe const *m)
     return 1;   /* the mock's iterate converges at once */
 }
 
-static double mock_mhe_step_norm(mock_mhe const *m) { return m->step; }
+static double mock_mhe_step_sigmas(mock_mhe const *m) { return m->step / 0.05; }
 
 static double mock_mhe_cost(mock_mhe const *m)
 {
@@ -235,7 +236,7 @@ static void mock_ekf_get(mock_ekf const *f, double *x, double *P)
 #define STARTUP_ITERATIONS 1000   /* the whole reduction within the sample that starts it */
 #define FLAT_HEADING_SIGMA 100.0
 #define SAMPLE_ITERATIONS 3
-#define SETTLED_STEP 1e-3
+#define SETTLED_SIGMAS 3.0
 #define SAMPLE_TOLERANCE 1e-9
 #define SAMPLE_RESTARTS 0
 #define DEFAULT_KIND MRS_ESTIMATE_MHE
@@ -427,7 +428,7 @@ static void test_mhe_mode(void)
 }
 
 /* After the reduction the kept MHE is at its basin's centre: a feedback's step is 0 (settled)
- * and nothing more is spent; a window knocked off it takes a step above SETTLED_STEP and is
+ * and nothing more is spent; a window knocked off it takes a step above SETTLED_SIGMAS and is
  * iterated on in that sample only. */
 static void test_settle(void)
 {
@@ -450,7 +451,7 @@ static void test_settle(void)
     }
     CHECK_INT(test_estimator_sample_iterations(&e), 0);
     CHECK_INT(live_mhe(&e, 0)->iterations, iterations);
-    e.mhe[e.slot[0]].x[HEADING] += 0.4;   /* knocked off: a step of 0.2 */
+    e.mhe[e.slot[0]].x[HEADING] += 0.4;   /* knocked off: a step of 0.2, 4 sigmas */
     for (q = 0; q < 3; ++q) {
         CHECK_INT(test_estimator_preparation(&e), MRS_OK);
         CHECK_INT(test_estimator_feedback(&e, y, &u, &xi), MRS_OK);
