@@ -15,7 +15,14 @@ from typing import Annotated, Literal
 
 import casadi as ca
 import yaml
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Field,
+    ValidationError,
+    field_validator,
+    model_validator,
+)
 
 from .expressions import ExpressionError, parse_time_expression
 
@@ -117,7 +124,17 @@ class Estimator(Strict):
     heading_hypotheses: Annotated[int, Field(ge=1, le=16)] = 4
     hypotheses_samples: Annotated[int, Field(ge=1)] | None = None  # default: horizon + 1
     state_bounds: dict[str, tuple[float, float]] = Field(default_factory=dict)
-    iterations: Annotated[int, Field(ge=1, le=50)] = 1
+    # Gauss-Newton iterations of the MHE a sample: a count (every hypothesis, every sample; 1: the
+    # real-time iteration), "budget" (one real-time iteration, then on a window not settled more
+    # until converged or the robot's share of solver.budget is spent) or "converged" (iterated
+    # to convergence every sample whatever it costs: the reference `compare` reports)
+    iterations: int | Literal["budget", "converged"] = 1
+    # the next arrival prior is centred on the window's smoothed state where that lies outside
+    # this probability's chi-square region of the filter's prediction (null: never)
+    arrival_smoothing_probability: Annotated[float, Field(gt=0.5, lt=1.0)] | None = 0.999
+    # a window whose real-time step moved its newest state by no more than this many sigmas of
+    # its prediction is settled (budget: no further iterations that sample)
+    settled_sigmas: Positive = 3.0
     # Gauss-Newton iterations a sample each robot's MHE spends on reducing its heading
     # hypotheses (their convergence and restarts): the start-up's bounded work
     startup_iterations: Annotated[int, Field(ge=1, le=10000)] = 6
@@ -130,6 +147,13 @@ class Estimator(Strict):
     # huber_threshold sigmas, linear outside) or quadratic
     robust_loss: Literal["huber", "quadratic"] = "quadratic"
     huber_threshold: Positive = 3.0
+
+    @field_validator("iterations", mode="before")
+    @classmethod
+    def _iterations(cls, value):
+        if value in ("budget", "converged") or (type(value) is int and 1 <= value <= 50):
+            return value
+        raise ValueError(f"expected a count 1-50, 'budget' or 'converged', found {value!r}")
 
     @model_validator(mode="after")
     def _explicit_needs_weights(self) -> Estimator:
