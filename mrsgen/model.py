@@ -237,6 +237,20 @@ class Stall:
                 "there")
 
 
+def rk4_time_steps(rate, x, t, h: float, substeps: int):
+    """x(t + h) of dx/dt = rate(x, t) by `substeps` RK4 steps; numbers or CasADi expressions
+    alike (the field's robots and a recording's observer pose share it)."""
+    step = h / substeps
+    for _ in range(substeps):
+        k1 = rate(x, t)
+        k2 = rate(x + step / 2 * k1, t + step / 2)
+        k3 = rate(x + step / 2 * k2, t + step / 2)
+        k4 = rate(x + step * k3, t + step)
+        x = x + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+        t = t + step
+    return x
+
+
 def reference_stalls(model: RobotModel, until: float, stall_speed: float,
                      step: float) -> list[Stall]:
     """The spans of [0, until] where the robot's reference's world speed |c| is below the

@@ -22,7 +22,7 @@ import math
 import casadi as ca
 import numpy as np
 
-from ..model import RobotModel
+from ..model import RobotModel, rk4_time_steps
 from .topics import pose_tuple
 
 RK4_SUBSTEPS = 10
@@ -34,19 +34,11 @@ def flow_function(model: RobotModel, substeps: int = RK4_SUBSTEPS) -> ca.Functio
     stage, u held."""
     x, u, _ = model.symbols()
     t0, h = ca.SX.sym("t0"), ca.SX.sym("h")
-    step = h / substeps
 
     def rate(xk, t):
         return model.rate(xk, u, model.observer_speed_function(t))
 
-    xk, t = x, t0
-    for _ in range(substeps):
-        k1 = rate(xk, t)
-        k2 = rate(xk + step / 2 * k1, t + step / 2)
-        k3 = rate(xk + step / 2 * k2, t + step / 2)
-        k4 = rate(xk + step * k3, t + step)
-        xk = xk + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-        t = t + step
+    xk = rk4_time_steps(rate, x, t0, h, substeps)
     return ca.Function(f"{model.name}_flow", [x, u, t0, h], [xk])
 
 

@@ -21,7 +21,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from ..model import team_layout, team_models
+from ..model import rk4_time_steps, team_layout, team_models
 from ..problems.node import OBSERVER, POSE_SLOT, RANGE_BEARING, RANGE_BEARING_MSG, TWIST_SLOT
 
 if TYPE_CHECKING:
@@ -70,15 +70,7 @@ def observer_poses(model: RobotModel, t: np.ndarray) -> np.ndarray:
     out = np.zeros((t.size, 4))
     p = np.zeros(4)
     for k in range(1, t.size):
-        h = (t[k] - t[k - 1]) / RK4_SUBSTEPS
-        tau = t[k - 1]
-        for _ in range(RK4_SUBSTEPS):
-            k1 = rate(p, tau)
-            k2 = rate(p + h / 2 * k1, tau + h / 2)
-            k3 = rate(p + h / 2 * k2, tau + h / 2)
-            k4 = rate(p + h * k3, tau + h)
-            p = p + h / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-            tau += h
+        p = rk4_time_steps(rate, p, t[k - 1], t[k] - t[k - 1], RK4_SUBSTEPS)
         out[k] = p
     return out
 
