@@ -38,9 +38,9 @@
  *     (estimator.iterations);
  * Measured:
  *   `mrsgen bench four_turning.yaml --runs 20 --record` on AMD EPYC, one core: a whole sample (every
- *     estimator, the NMPC's preparation and feedback) median 0.113 ms, max 1.211 ms;
- *   the NMPC's feedback median 0.0147 ms, max 0.361 ms; a robot's MHE step at most 0.0082 ms.
- *   the budget 20 ms: the worst sample took 6.1 % of it; the QP's measured rate 5.16e+09 flop/s;
+ *     estimator, the NMPC's preparation and feedback) median 0.108 ms, max 1.086 ms;
+ *   the NMPC's feedback median 0.0095 ms, max 0.285 ms; a robot's MHE step at most 0.0106 ms.
+ *   the budget 20 ms: the worst sample took 5.4 % of it; the QP's measured rate 9.41e+09 flop/s;
  *   the same runs: worst steady tracking 0.152 m, 0 capped samples, 0 solver failures.
  */
 #ifndef FOUR_TURNING_STATION_H

@@ -38,9 +38,9 @@
  *     (estimator.iterations);
  * Measured:
  *   `mrsgen bench paper_experiment.yaml --runs 20 --record` on AMD EPYC, one core: a whole sample
- *     (every estimator, the NMPC's preparation and feedback) median 0.030 ms, max 0.351 ms;
- *   the NMPC's feedback median 0.0037 ms, max 0.023 ms; a robot's MHE step at most 0.0090 ms.
- *   the budget 10 ms: the worst sample took 3.5 % of it; the QP's measured rate 5.4e+09 flop/s;
+ *     (every estimator, the NMPC's preparation and feedback) median 0.032 ms, max 0.270 ms;
+ *   the NMPC's feedback median 0.0041 ms, max 0.026 ms; a robot's MHE step at most 0.0096 ms.
+ *   the budget 10 ms: the worst sample took 2.7 % of it; the QP's measured rate 4.81e+09 flop/s;
  *   the same runs: worst steady tracking 0.026 m, 0 capped samples, 0 solver failures.
  */
 #ifndef PAPER_EXPERIMENT_STATION_H

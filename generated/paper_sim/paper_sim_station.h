@@ -38,9 +38,9 @@
  *     (estimator.iterations);
  * Measured:
  *   `mrsgen bench paper_sim.yaml --runs 20 --record` on AMD EPYC, one core: a whole sample (every
- *     estimator, the NMPC's preparation and feedback) median 0.061 ms, max 0.593 ms;
- *   the NMPC's feedback median 0.0049 ms, max 0.099 ms; a robot's MHE step at most 0.0096 ms.
- *   the budget 20 ms: the worst sample took 3.0 % of it; the QP's measured rate 9.57e+09 flop/s;
+ *     estimator, the NMPC's preparation and feedback) median 0.058 ms, max 0.438 ms;
+ *   the NMPC's feedback median 0.0045 ms, max 0.087 ms; a robot's MHE step at most 0.0102 ms.
+ *   the budget 20 ms: the worst sample took 2.2 % of it; the QP's measured rate 1.09e+10 flop/s;
  *   the same runs: worst steady tracking 0.101 m, 0 capped samples, 0 solver failures.
  */
 #ifndef PAPER_SIM_STATION_H

@@ -38,9 +38,9 @@
  *     (estimator.iterations);
  * Measured:
  *   `mrsgen bench paper_sim_case2.yaml --runs 20 --record` on AMD EPYC, one core: a whole sample
- *     (every estimator, the NMPC's preparation and feedback) median 0.074 ms, max 0.554 ms;
- *   the NMPC's feedback median 0.0102 ms, max 0.255 ms; a robot's MHE step at most 0.0108 ms.
- *   the budget 20 ms: the worst sample took 2.8 % of it; the QP's measured rate 3.94e+09 flop/s;
+ *     (every estimator, the NMPC's preparation and feedback) median 0.061 ms, max 0.450 ms;
+ *   the NMPC's feedback median 0.0055 ms, max 0.153 ms; a robot's MHE step at most 0.0110 ms.
+ *   the budget 20 ms: the worst sample took 2.2 % of it; the QP's measured rate 1.04e+10 flop/s;
  *   the same runs: worst steady tracking 0.097 m, 0 capped samples, 0 solver failures.
  */
 #ifndef PAPER_SIM_CASE2_STATION_H
