@@ -49,6 +49,10 @@ struct MRS_WS_TYPE {
     double travel;             /* m: the most the robot moved since it (its speeds' integral) */
     double spread2;            /* m^2: the variance the linear speeds' noise added since it */
     double turn_spread2;       /* m^2: across the line of sight, the observer's turn noise's */
+    /* the sigmas the jump gate assumes: those set_noise was last given (init: the spec's) */
+    double speed_sigma;        /* m/s: the robot's linear speeds' odometry noise together */
+    double observer_speed_sigma, observer_turn_sigma;   /* m/s, rad/s: the observer's */
+    double range_sigma, angle_sigma;   /* the largest of the angles' */
     double xi_last[MRS_WS_NXI];   /* the observer's odometry of the last sample given */
 };
 

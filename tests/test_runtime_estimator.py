@@ -64,6 +64,35 @@ def robot_run(package, robot, seed, kind="mhe"):
     return model, x, xs, Ps, failures, errors(xs, x, list(model.position), model.heading)
 
 
+def test_the_jump_gate_takes_the_noise_it_is_told(compare_package):
+    """Noise case 3 (sigmas 9x the spec's range, 6x its angles), told by set_noise: the jump
+    gate refuses next to nothing (it refused three in four measurements while it kept the
+    spec's sigmas), and the estimate stays within its noise; then, told the spec's sigmas again,
+    a 2 m jump in range is refused."""
+    spec = compare_package.spec
+    for robot, seed in (("R1", 11), ("R2", 12), ("R3", 13)):
+        models, sigma, runs = team_run(compare_package, seed, 2)
+        i = [m.name for m in models].index(robot)
+        run, p = runs[i], compare_package.problems[f"{spec.name}_{robot}_mhe"]
+        told = compare_package.estimator(robot, odometry_sigma=p.odometry_sigma,
+                                         measurement_sigma=sigma)
+        xs, _, failures = run_estimator(told, run.y, run.u_odo, run.xi_odo)
+        e_pos, _ = errors(xs, run.x, list(models[i].position), models[i].heading)
+        assert failures == 0 and told.gated <= 0.02 * run.y.shape[0], robot
+        assert np.sqrt(np.mean(e_pos[run.y.shape[0] // 2:] ** 2)) < 0.5, robot
+    models, sigma, runs = team_run(compare_package, 14)   # case 2: the spec's own sigmas
+    est = compare_package.estimator("R1")   # the spec's sigmas
+    y, jump = runs[0].y, 2.0 * np.eye(runs[0].y.shape[1])[0]
+    assert est.start(y[0]) == est.status_codes.OK
+    for k in range(1, 40):
+        if k == 30:
+            assert est.gated == 0
+        est.preparation()
+        est.feedback(y[k] + (jump if k >= 30 else 0.0), runs[0].u_odo[k - 1],
+                     runs[0].xi_odo[k - 1])
+    assert est.gated == 10   # 10 samples: less than 2 m at the robot's top speed
+
+
 @pytest.mark.parametrize("robot,seed", [("R1", 1), ("R2", 2), ("R3", 3)])
 def test_nees_with_arrival_cost_updates(compare_package, robot, seed):
     """Seeded noise case 2 runs of Problem M: the MHE's covariance of x_q is consistent."""

@@ -63,7 +63,9 @@ def test_mhe_beats_the_ekf(study):
 
 def test_the_gap_to_the_converged_mhe_is_reported_and_small(study):
     """Per case the MHE's distance to the converged MHE on the same data, as the ratio of their
-    average RMSEs: in compare.json and the table, and within 10 % (position) and 20 % (heading)."""
+    average RMSEs: in compare.json and the table, and within 10 % (position) and 20 % (heading)
+    either way (a converged reference worse than the real-time MHE is a broken reference: its
+    restarts once turned the single window they meant to copy)."""
     from mrsgen.study.tables import compare_table
 
     report, out = study
@@ -73,7 +75,8 @@ def test_the_gap_to_the_converged_mhe_is_reported_and_small(study):
         g, mhe, ref = case["gap_to_converged"], case["mhe"], case["mhe_converged"]
         assert g["position_rmse_avg"] == pytest.approx(
             mhe["position_rmse_avg"] / ref["position_rmse_avg"] - 1.0)
-        assert g["position_rmse_avg"] <= 0.10 and g["heading_rmse_avg"] <= 0.20, case["case"]
+        assert abs(g["position_rmse_avg"]) <= 0.10, case["case"]
+        assert abs(g["heading_rmse_avg"]) <= 0.20, case["case"]
         assert f"case {case['case']}: MHE - converged MHE: position" in table
         assert f"{case['case']:<6}CONV" in table
 

@@ -63,13 +63,12 @@ class EstimatorProblem:
     max_range: float
     speed_box: tuple[float, ...]      # |odometry| beyond: not odometry (robot's, observer's)
     robot_speed: float                # m/s: the most the robot's linear speeds reach together
-    speed_sigma: float                # m/s: the odometry noise of those speeds together
-    range_sigma: float
-    angle_sigma: float                # the largest of the angles' sigmas
+    # the sigmas the jump gate starts with (set_noise replaces them, as it does the MHE's)
+    odometry_sigma: tuple[float, ...]       # the robot's speeds, then the observer's
+    measurement_sigma: tuple[float, ...]
+    robot_linear: tuple[int, ...]     # 1 where a robot speed is linear (not the turn rate)
     jump_sigmas: float
     observer_axes: tuple[int, ...]    # where the observer's vx, vy, vz are in xi (-1: none)
-    observer_speed_sigma: float       # m/s: the observer odometry's linear noise together
-    observer_turn_sigma: float        # rad/s: its turn rate's
 
     @property
     def nw(self) -> int:
@@ -116,18 +115,15 @@ def estimator_problem(spec: Spec, model: RobotModel) -> EstimatorProblem:
         angle_mask=tuple(int(i in model.angle_measurements) for i in range(model.ny)),
         min_range=shared["min_range"], max_range=shared["max_range"],
         speed_box=shared["speed_box"], robot_speed=math.hypot(*linear),
-        speed_sigma=math.hypot(*(shared["odometry_sigma"][i] for i, n in enumerate(model.speeds)
-                                 if n != "wz")),
-        range_sigma=sigma[0], angle_sigma=max(sigma[1:]), jump_sigmas=JUMP_SIGMAS,
-        **observer_motion(model, shared["odometry_sigma"][model.nu:]),
+        odometry_sigma=tuple(shared["odometry_sigma"]), measurement_sigma=tuple(sigma),
+        robot_linear=tuple(int(n != "wz") for n in model.speeds), jump_sigmas=JUMP_SIGMAS,
+        observer_axes=observer_axes(model),
     )
 
 
-def observer_motion(model: RobotModel, sigma: tuple[float, ...]) -> dict:
-    """What the jump gate needs to move a measured position with the observer's odometry."""
+def observer_axes(model: RobotModel) -> tuple[int, ...]:
+    """Where the observer's vx, vy, vz are in its odometry xi (-1: none); its wz is the last,
+    as in the robots' speeds (spec.speed_names): the jump gate moves a measured position with
+    them."""
     names = model.observer_speeds
-    return dict(
-        observer_axes=tuple(names.index(n) if n in names else -1 for n in ("vx", "vy", "vz")),
-        observer_speed_sigma=math.hypot(*(s for n, s in zip(names, sigma, strict=True)
-                                          if n != "wz")),
-        observer_turn_sigma=sigma[names.index("wz")])
+    return tuple(names.index(n) if n in names else -1 for n in ("vx", "vy", "vz"))

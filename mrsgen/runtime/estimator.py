@@ -5,10 +5,10 @@ from __future__ import annotations
 
 from numpy.typing import ArrayLike
 
-from .csolver import CSolver, EstimatorCalls
+from .csolver import CSolver, DataCounts, EstimatorCalls
 
 
-class Estimator(EstimatorCalls, CSolver):
+class Estimator(EstimatorCalls, DataCounts, CSolver):
     """kind: "mhe" or "ekf" (None: the spec's). Noise sigmas given replace the spec's."""
 
     def __init__(self, package, robot: str, kind: str | None = None,
