@@ -54,7 +54,7 @@
  *   NODE_DIAGNOSTICS_TOPIC         the diagnostics' DDS topic (a string)
  *   NODE_ROBOTS                    the robots' names, in team order (M strings)
  *   NODE_SPEED_SLOTS               per robot, each own speed's place in a Twist (0-2 linear x y z,
- *                                  3-5 angular x y z): M rows { ... } of NU, zeros after its own
+ *                                  3-5 angular x y z): M rows { ... } of at most NU (the rest 0)
  *   NODE_OBSERVER_SLOTS            the observer's speeds' places in a Twist (NXI, xi's order)
  *   NODE_STATE_SLOTS               each robot state's place in a pose (x y z, roll pitch yaw) (NX) */
 #if !defined(NODE_STEPS) || !defined(NODE_DT) || !defined(NODE_ESTIMATE) || !defined(NODE_LOST_AFTER) \

@@ -11,8 +11,9 @@
 #define NODE_OBSERVER "observer"
 #define NODE_DIAGNOSTICS_TOPIC "rt/station/diagnostics"
 
-/* The robots in team order, where each one's speeds sit in a Twist (its row: its own first,
- * zeros after), the observer's speeds and each state in a pose (problems/node.py). */
+/* The robots in team order, where each one's speeds sit in a Twist (a row each: its own speeds;
+ * C fills the rest of the row with zeros), the observer's speeds and each state in a pose
+ * (problems/node.py). */
 #define NODE_ROBOTS "A", "B", "C", "D"
 #define NODE_SPEED_SLOTS { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }
 #define NODE_OBSERVER_SLOTS 0, 2, 5

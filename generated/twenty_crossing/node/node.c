@@ -11,8 +11,9 @@
 #define NODE_OBSERVER "observer"
 #define NODE_DIAGNOSTICS_TOPIC "rt/station/diagnostics"
 
-/* The robots in team order, where each one's speeds sit in a Twist (its row: its own first,
- * zeros after), the observer's speeds and each state in a pose (problems/node.py). */
+/* The robots in team order, where each one's speeds sit in a Twist (a row each: its own speeds;
+ * C fills the rest of the row with zeros), the observer's speeds and each state in a pose
+ * (problems/node.py). */
 #define NODE_ROBOTS "R1", "R2", "R3", "R4", "R5", "R6", "R7", "R8", "R9", "R10", "R11", "R12", "R13", "R14", "R15", "R16", "R17", "R18", "R19", "R20"
 #define NODE_SPEED_SLOTS { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }, { 0, 2, 5 }
 #define NODE_OBSERVER_SLOTS 0, 2, 5
