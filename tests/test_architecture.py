@@ -148,3 +148,23 @@ def test_a_safe_answer_is_asked_of_succeeded():
             if not code.lstrip().startswith(("*", "/*")) and SUCCESS_BY_HAND.search(code):
                 found.append(f"{rel}:{i}: {line.strip()}")
     assert not found, "\n".join(found)
+
+
+#: the package's programs: their C is c_runtime's (compiled and tested where it lives, tests/c/),
+#: their templates render the spec's numbers and include it
+PROGRAM_TEMPLATES = {"main.c.j2": "example.inc", "node.c.j2": "node.inc"}
+C_BODY = re.compile(r"^\s*\{\s*$|\)\s*\{\s*$|^\s*(?:if|for|while|return)\b")
+
+
+def test_the_programs_templates_hold_no_c_code():
+    """main.c.j2 and node.c.j2 define numbers and tables, then include their runtime program:
+    no function body, statement or header include of their own."""
+    for template, program in PROGRAM_TEMPLATES.items():
+        text = (ROOT / "templates" / template).read_text(encoding="utf-8")
+        code = re.sub(r"/\*.*?\*/", "", text, flags=re.S)   # comments aside
+        bodies = [ln for ln in code.splitlines() if C_BODY.search(ln)]
+        assert not bodies, f"{template}: {len(bodies)} lines of C code, as {bodies[:3]}"
+        includes = re.findall(r'^#include "([^"]+)"', code, flags=re.M)
+        assert includes[-1] == "{{ rt }}" + program, (template, includes)
+        assert (ROOT / "c_runtime" / f"mrs_{program}").is_file()
+        assert (ROOT / "tests" / "c" / f"test_{program.split('.')[0]}.c").is_file()

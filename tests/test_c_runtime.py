@@ -127,7 +127,7 @@ def _check_run(exe: Path, kind: str) -> None:
 
 def test_programs_found():
     assert {"test_linalg.c", "test_ekf.c", "test_mhe.c", "test_condense.c",
-            "test_estimator.c"} <= set(PROGRAMS)
+            "test_estimator.c", "test_example.c", "test_node.c"} <= set(PROGRAMS)
 
 
 @pytest.mark.parametrize("program", PROGRAMS)
