@@ -28,6 +28,7 @@ test: $(STAMP) lint
 
 lint: $(STAMP)
 	$(BIN)/ruff check .
+	$(BIN)/mypy mrsgen
 
 regen: $(STAMP)
 	$(BIN)/python -m mrsgen.codegen.regen

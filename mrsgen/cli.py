@@ -6,6 +6,7 @@ import json
 import sys
 from functools import wraps
 from pathlib import Path
+from typing import Any
 
 import click
 
@@ -323,7 +324,7 @@ def simulate(ctx: click.Context, spec_path: str, out_dir: str | None, seed: int,
 
 def _campaign(spec_path: str, out_dir: str | None, seeds: int, headings: int | None,
               workers: int | None, estimator: str, controller: str, plant: str,
-              fault_values: dict, scheduler: str | None) -> None:
+              fault_values: dict[str, Any], scheduler: str | None) -> None:
     from .study.campaign import campaign
 
     spec = load_spec(spec_path)  # a bad spec stops here, before anything is written

@@ -9,10 +9,12 @@ from __future__ import annotations
 
 import ast
 import math
+from collections.abc import Callable
+from typing import cast
 
 import casadi as ca
 
-FUNCTIONS = {
+FUNCTIONS: dict[str, Callable[..., ca.SX]] = {
     "sin": ca.sin,
     "cos": ca.cos,
     "tan": ca.tan,
@@ -24,14 +26,15 @@ FUNCTIONS = {
 }
 ARITY = {name: (2 if name == "atan2" else 1) for name in FUNCTIONS}
 CONSTANTS = {"pi": math.pi}
-BINARY = {
+BINARY: dict[type[ast.operator], Callable[[ca.SX, ca.SX], ca.SX]] = {
     ast.Add: lambda a, b: a + b,
     ast.Sub: lambda a, b: a - b,
     ast.Mult: lambda a, b: a * b,
     ast.Div: lambda a, b: a / b,
     ast.Pow: lambda a, b: a**b,
 }
-UNARY = {ast.USub: lambda a: -a, ast.UAdd: lambda a: a}
+UNARY: dict[type[ast.unaryop], Callable[[ca.SX], ca.SX]] = {
+    ast.USub: lambda a: -a, ast.UAdd: lambda a: a}
 MAX_LENGTH = 500
 
 ALLOWED = "numbers, t, pi, + - * / **, parentheses and sin cos tan exp log sqrt atan2 abs"
@@ -61,7 +64,7 @@ def parse_time_expression(text: str | float | int, t: ca.SX) -> ca.SX:
 
 def _translate(node: ast.AST, t: ca.SX, text: str) -> ca.SX:
     if isinstance(node, ast.Constant) and type(node.value) in (int, float):
-        return ca.SX(float(node.value))
+        return ca.SX(float(cast(float, node.value)))
     if isinstance(node, ast.Name) and node.id == "t":
         return t
     if isinstance(node, ast.Name) and node.id in CONSTANTS:

@@ -7,11 +7,14 @@ holonomy; the team is a list of such models sharing the observer's speeds xi.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 from functools import cached_property
+from typing import Any, overload
 
 import casadi as ca
 import numpy as np
+import numpy.typing as npt
 
 from .expressions import parse_time_expression
 from .spec import (
@@ -38,7 +41,11 @@ def wrap(angle: ca.SX) -> ca.SX:
     return ca.atan2(ca.sin(angle), ca.cos(angle))
 
 
-def wrap_angle(angle):
+@overload
+def wrap_angle(angle: float) -> float: ...
+@overload
+def wrap_angle(angle: np.ndarray) -> np.ndarray: ...
+def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
     """The same on numbers and numpy arrays."""
     return np.arctan2(np.sin(angle), np.cos(angle))
 
@@ -237,9 +244,9 @@ class Stall:
                 "there")
 
 
-def rk4_time_steps(rate, x, t, h: float, substeps: int):
+def rk4_time_steps(rate: Callable[[Any, Any], Any], x: Any, t: Any, h: Any, substeps: int) -> Any:
     """x(t + h) of dx/dt = rate(x, t) by `substeps` RK4 steps; numbers or CasADi expressions
-    alike (the field's robots and a recording's observer pose share it)."""
+    alike (the field's robots and a recording's observer pose share it), hence the Any types."""
     step = h / substeps
     for _ in range(substeps):
         k1 = rate(x, t)
@@ -336,7 +343,7 @@ class TeamLayout:
         """Robot i's own states from its team-space row (the last axis)."""
         return np.asarray(x_team)[..., list(self.slots[i])]
 
-    def lift(self, i: int, x_own: np.ndarray) -> np.ndarray:
+    def lift(self, i: int, x_own: npt.ArrayLike) -> np.ndarray:
         """Robot i's own states (last axis) into the team space, absent states 0."""
         x_own = np.asarray(x_own, dtype=float)
         out = np.zeros(x_own.shape[:-1] + (self.nx,))
@@ -345,7 +352,7 @@ class TeamLayout:
 
 
 
-def pad_rows(rows, width: int) -> np.ndarray:
+def pad_rows(rows: Sequence[npt.ArrayLike], width: int) -> np.ndarray:
     """Per-robot vectors of their own lengths -> (M, width), zeros after each."""
     out = np.zeros((len(rows), width))
     for i, row in enumerate(rows):

@@ -10,6 +10,7 @@ from __future__ import annotations
 import keyword
 import math
 import re
+from collections.abc import Mapping
 from pathlib import Path
 from typing import Annotated, Literal
 
@@ -150,7 +151,7 @@ class Estimator(Strict):
 
     @field_validator("iterations", mode="before")
     @classmethod
-    def _iterations(cls, value):
+    def _iterations(cls, value: object) -> object:
         if value in ("budget", "converged") or (type(value) is int and 1 <= value <= 50):
             return value
         raise ValueError(f"expected a count 1-50, 'budget' or 'converged', found {value!r}")
@@ -258,7 +259,7 @@ def robot_weights(spec: Spec, robot: Observed) -> tuple[tuple[float, ...], tuple
                      speed_names(robot.kind, robot.holonomic)))
 
 
-def _weights(given: list | dict, names: tuple[str, ...]) -> tuple[float, ...]:
+def _weights(given: list[float] | dict[str, float], names: tuple[str, ...]) -> tuple[float, ...]:
     if isinstance(given, dict):
         return tuple(float(given[n]) for n in names)
     return tuple(float(w) for w in given)
@@ -353,7 +354,8 @@ class _Semantics:
         except ValueError as err:
             self.fail(path, str(err))
 
-    def keys(self, path: str, given: dict, allowed: tuple[str, ...], required: bool) -> None:
+    def keys(self, path: str, given: Mapping[str, object], allowed: tuple[str, ...],
+             required: bool) -> None:
         for key in given:
             if key not in allowed:
                 self.fail(f"{path}.{key}", f"expected one of {', '.join(allowed)}, found {key!r}")
@@ -367,7 +369,8 @@ class _Semantics:
         except ExpressionError as err:
             self.fail(path, str(err))
 
-    def intervals(self, path: str, bounds: dict, around_zero: bool) -> None:
+    def intervals(self, path: str, bounds: Mapping[str, tuple[float, float]],
+                  around_zero: bool) -> None:
         for key, (low, high) in bounds.items():
             if low >= high:
                 self.fail(f"{path}.{key}", f"expected lower < upper, found [{low}, {high}]")
@@ -475,6 +478,8 @@ class _Semantics:
         self.intervals("estimator.state_bounds", est.state_bounds, around_zero=False)
         if est.weights != "explicit":
             return
+        # _explicit_needs_weights has refused explicit weights without both lists
+        assert est.measurement_weights is not None and est.odometry_weights is not None
         for i, robot in enumerate(self.spec.observed):
             measurements = measurement_names(robot.kind)
             if len(est.measurement_weights) != len(measurements):

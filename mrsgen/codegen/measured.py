@@ -9,6 +9,7 @@ import hashlib
 import json
 import platform
 from pathlib import Path
+from typing import Any
 
 RECORD_SUFFIX = ".bench.json"
 
@@ -33,7 +34,7 @@ def machine_name() -> str:
     return platform.machine() or "unknown machine"
 
 
-def bench_record(result: dict, spec_path: str | Path, runs: int) -> dict:
+def bench_record(result: dict[str, Any], spec_path: str | Path, runs: int) -> dict[str, Any]:
     """The figures of a bench result that decide a robot's deadline."""
     mhe = result.get("mhe", {})
     return {
@@ -51,20 +52,20 @@ def bench_record(result: dict, spec_path: str | Path, runs: int) -> dict:
     }
 
 
-def footprint_record(footprint: dict, spec_path: str | Path) -> dict:
+def footprint_record(footprint: dict[str, Any], spec_path: str | Path) -> dict[str, Any]:
     """The record of spec_path with this footprint: its timing kept when the record is the
     spec's (`mrsgen bench SPEC --footprint --record` measures the footprint alone)."""
     record = fresh_record(spec_path) or {"spec_sha256": spec_digest(spec_path)}
     return {**record, "footprint": footprint}
 
 
-def write_record(record: dict, spec_path: str | Path) -> Path:
+def write_record(record: dict[str, Any], spec_path: str | Path) -> Path:
     path = record_path(spec_path)
     path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
     return path
 
 
-def fresh_record(spec_path: str | Path) -> dict | None:
+def fresh_record(spec_path: str | Path) -> dict[str, Any] | None:
     """The record beside spec_path when it was made from this very spec, else None."""
     if not Path(spec_path).is_file():
         return None
@@ -75,7 +76,7 @@ def fresh_record(spec_path: str | Path) -> dict | None:
     return record if record.get("spec_sha256") == spec_digest(spec_path) else None
 
 
-def recorded_footprint(spec_path: str | Path) -> dict | None:
+def recorded_footprint(spec_path: str | Path) -> dict[str, Any] | None:
     """{TARGET: {"code_bytes", "ram_bytes"}} of the spec's fresh record, if it has one."""
     record = fresh_record(spec_path)
     return record.get("footprint") if record else None

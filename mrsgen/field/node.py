@@ -10,7 +10,7 @@ import json
 import shutil
 import subprocess
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -59,7 +59,7 @@ def _tail(result: subprocess.CompletedProcess) -> str:
     return " | ".join(lines[-3:])[:500]
 
 
-def node_argv(binary: Path, config: dict, record: Path, estimator: str) -> list[str]:
+def node_argv(binary: Path, config: dict[str, Any], record: Path, estimator: str) -> list[str]:
     """The node's command line in a field run (the config run.py gives every process)."""
     return [str(binary), f"--{estimator}", "--handshake", "--domain", str(config["domain"]),
             "--speed", repr(float(config["speed"])),
@@ -70,7 +70,7 @@ def node_argv(binary: Path, config: dict, record: Path, estimator: str) -> list[
             "--record", str(record)]
 
 
-def read_record(path: Path, spec: Spec) -> dict:
+def read_record(path: Path, spec: Spec) -> dict[str, Any]:
     """The node's record as the Python station process's result (mrsgen.field.station)."""
     models = team_models(spec)
     names = [m.name for m in models]
@@ -122,7 +122,7 @@ def read_record(path: Path, spec: Spec) -> dict:
     return result
 
 
-def _event(line: dict) -> dict:
+def _event(line: dict) -> dict[str, Any]:
     if line["event"] == "lost":
         return {"robot": line["robot"], "lost_at_s": line["lost_at_s"],
                 "last_heard_s": line["last_heard_s"], "last_known": line["last_known"]}

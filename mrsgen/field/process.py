@@ -15,6 +15,7 @@ import signal
 import sys
 import time
 from pathlib import Path
+from typing import Any
 
 from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet
 from cyclonedds.domain import DomainParticipant
@@ -100,7 +101,7 @@ class Child:
         if os.getppid() != self.parent:
             os._exit(3)
 
-    def write_result(self, data: dict) -> None:
+    def write_result(self, data: dict[str, Any]) -> None:
         path = child_file(self.config["work_dir"], f"{self.role} {self.name}".strip(), ".json")
         tmp = path.with_suffix(".tmp")
         tmp.write_text(json.dumps(data))

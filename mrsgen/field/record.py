@@ -5,7 +5,7 @@ station's deadline misses and latency, what was missing, and the robots reported
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -19,7 +19,7 @@ if TYPE_CHECKING:
 LINK_KEYS = ("sent", "dropped", "received", "late", "ignored_silent", "refused", "undelivered")
 
 
-def field_log(spec: Spec, station: dict, robots: dict[str, dict]) -> Log:
+def field_log(spec: Spec, station: dict[str, Any], robots: dict[str, dict[str, Any]]) -> Log:
     models = team_models(spec)
     lay = team_layout(models)   # the robots' own states into the team's state space
     steps, dt = spec.steps, spec.dt
@@ -53,7 +53,7 @@ def field_log(spec: Spec, station: dict, robots: dict[str, dict]) -> Log:
     return log
 
 
-def link_counts(parts: dict[str, dict]) -> dict[str, dict[str, int]]:
+def link_counts(parts: dict[str, dict[str, Any]]) -> dict[str, dict[str, int]]:
     """Per link (`<robot>/cmd_vel`, `<robot>/odom`, `<robot>/range_bearing`, `observer/odom`):
     sent, dropped (by the injected loss), received, lost (sent and never received: dropped,
     lost on the way, ignored by a silent robot or still in flight at the end) and late
@@ -81,14 +81,14 @@ def _stats_ms(values_s: np.ndarray) -> dict[str, float]:
             "max": float(ms.max())}
 
 
-def lost_robots(spec: Spec, station: dict, log: Log) -> dict[str, list[dict]]:
+def lost_robots(spec: Spec, station: dict[str, Any], log: Log) -> dict[str, list[dict[str, Any]]]:
     """Each robot's lost episodes: when it was reported lost, when it was last heard, its last known
     position (the station's estimate when it was reported lost), when it was found (or None),
     and how close the other robots' true positions came to that position and to the lost
     robot's true position during the episode."""
     names = [r.name for r in spec.observed]
     pos = list(spec_layout(spec).position)
-    out: dict[str, list[dict]] = {}
+    out: dict[str, list[dict[str, Any]]] = {}
     events = station["lost_events"]
     dt = spec.dt
     for e in events:
@@ -114,7 +114,8 @@ def lost_robots(spec: Spec, station: dict, log: Log) -> dict[str, list[dict]]:
     return out
 
 
-def collect(spec: Spec, options, config: dict, parts: dict[str, dict]) -> tuple[dict, Log]:
+def collect(spec: Spec, options, config: dict[str, Any],
+            parts: dict[str, dict[str, Any]]) -> tuple[dict[str, Any], Log]:
     """results.json's object and the Log of a field run from its processes' records."""
     station = parts["station"]
     robots = {p["robot"]: p for label, p in parts.items() if label.startswith("robot ")}

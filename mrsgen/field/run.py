@@ -14,7 +14,7 @@ import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ..spec import load_spec
 from .supervisor import FieldError, Processes, child_file
@@ -62,7 +62,7 @@ class FieldOptions:
 
 
 def field_config(spec: Spec, spec_path: str | Path, package: Package, options: FieldOptions,
-                 work_dir: Path) -> dict:
+                 work_dir: Path) -> dict[str, Any]:
     """What every process is told: the spec, the package, the clock, the faults, the ends."""
     dt, steps = spec.dt, spec.steps
     window, timeout = options.window * dt, options.timeout_samples * dt
@@ -104,7 +104,7 @@ def check_options(spec: Spec, options: FieldOptions) -> None:
 
 
 def run_team(spec_path: str | Path, options: FieldOptions, progress: bool = False,
-             logs: Path | None = None) -> tuple[dict, object]:
+             logs: Path | None = None) -> tuple[dict[str, Any], object]:
     """Runs the networked team; returns results.json's object and the run's Log. The processes
     work in a temporary directory, removed on the way out; when the run fails, their logs are
     copied to `logs` first (if given)."""
@@ -184,7 +184,7 @@ def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: 
 
 
 def run_field(spec_path: str | Path, options: FieldOptions, out: Path | None = None,
-              progress: bool = False, bag: Path | None = None) -> tuple[dict, list[Path]]:
+              progress: bool = False, bag: Path | None = None) -> tuple[dict[str, Any], list[Path]]:
     """`mrsgen field`: runs the team, writes results.json and the plots in out (if given; the
     processes' logs go to out/logs when the run fails) and the run's rosbag2 in bag (if given:
     study.bag); returns results.json's object and the plots."""

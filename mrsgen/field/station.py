@@ -19,7 +19,7 @@ and finds it when it is heard again. The process only stops waiting for a lost r
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -79,7 +79,7 @@ def expected_keys(k: int, names: list[str], lost: list[bool]) -> list[str]:
     return keys
 
 
-def station_inputs(data: dict, models: list[RobotModel]):
+def station_inputs(data: dict[str, Any], models: list[RobotModel]):
     """The C station's inputs of a sample from its messages: y (M, ny), y_valid (M,),
     u_odometry (M, nu), odometry_valid (M,: the robot's own came). The observer's odometry is
     not among them: every observer message goes to the station as it comes
@@ -109,7 +109,7 @@ class LostEvents:
     def __init__(self, names: list[str]):
         self.names = names
         self.lost = [False] * len(names)
-        self.events: list[dict] = []
+        self.events: list[dict[str, Any]] = []
 
     def update(self, station: Station, x_est: np.ndarray) -> None:
         """Reads the station after a step (x_est: its estimate then)."""

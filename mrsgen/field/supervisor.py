@@ -19,6 +19,7 @@ import sys
 import threading
 import time
 from pathlib import Path
+from typing import Any
 
 READY_TIMEOUT_S = 180.0  # wall s for every process to load and find its DDS peers
 STOP_GRACE_S = 3.0       # wall s between SIGTERM and SIGKILL
@@ -65,8 +66,8 @@ class Processes:
         """Starts a child; `ok`: the exit statuses that are a good end (the C node ends with 1
         when a solver failed: the run records it)."""
         log = open(child_file(self.work_dir, label, ".log"), "wb")  # noqa: SIM115
-        kwargs: dict = {"stdin": subprocess.PIPE, "stdout": subprocess.PIPE, "stderr": log,
-                        "close_fds": True}
+        kwargs: dict[str, Any] = {"stdin": subprocess.PIPE, "stdout": subprocess.PIPE,
+                                  "stderr": log, "close_fds": True}
         group = 0 if self.pgid is None else self.pgid
         if sys.version_info >= (3, 11):
             kwargs["process_group"] = group

@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
@@ -111,7 +112,7 @@ class Faults:
     def any(self) -> bool:
         return bool(self.random or self.odometry_gap or self.measurement_gap or self.bias_burst)
 
-    def options(self) -> dict:
+    def options(self) -> dict[str, Any]:
         """The faults by name, as a report lists them."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
@@ -255,10 +256,10 @@ class FaultInjector:
         y[j] = max(y[j] + self._bias, MIN_RANGE_M)
         return y
 
-    def records(self) -> dict:
+    def records(self) -> dict[str, Any]:
         """results.json's entries of the episodes: per name {robot (or robots), start_s,
         samples (those applied), bias_m}; None where none was injected."""
-        out: dict = dict.fromkeys(EPISODES)
+        out: dict[str, Any] = dict.fromkeys(EPISODES)
         for name, e in self.episodes.items():
             if not self.applied[name]:
                 continue

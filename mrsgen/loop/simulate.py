@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -65,7 +65,7 @@ class Log:
     longest_capped_run: int = 0
     #: samples with some robot held still (degraded: the data could not locate it), and per robot
     degraded_samples: int = 0
-    still_samples: dict = field(default_factory=dict)
+    still_samples: dict[str, Any] = field(default_factory=dict)
     #: what the station was given per sample: y (steps+1, M, ny), u_odometry (steps+1, M, nu),
     #: xi_odometry (steps+1, M, nxi); zero odometry at the first sample (the estimators start);
     #: y_valid, odometry_valid (steps+1, M)
@@ -73,7 +73,7 @@ class Log:
     #: the faults injected (the counts outliers, dropouts, odometry_dropouts; the episodes
     #: odometry_gap, measurement_gap, bias_burst or None: loop.faults.Faults) and, per robot,
     #: what the estimators gated, held and reacquired (started again from a measurement)
-    faults: dict = field(default_factory=dict)
+    faults: dict[str, Any] = field(default_factory=dict)
     #: the sensors' noise of every sample (None with the true states): what
     #: simulate(record_noise=...) writes for the example program's --noise
     noise: Noise | None = None

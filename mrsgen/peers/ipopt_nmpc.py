@@ -10,6 +10,8 @@ IR's weights, solved to convergence by IPOPT, warm-started from the previous sol
 
 from __future__ import annotations
 
+from typing import Any
+
 import casadi as ca
 import numpy as np
 
@@ -171,7 +173,7 @@ class IpoptNmpc:
                     X[i * nx:(i + 1) * nx, k], U[us, k], Xi[:, k])).ravel()
         return X, U
 
-    def solve(self, x_team, t: float, warm: bool = True, shift: int = 1) -> dict:
+    def solve(self, x_team, t: float, warm: bool = True, shift: int = 1) -> dict[str, Any]:
         """Solve from x_team at time t; warm: start from the previous solution moved `shift`
         stages (its last stage repeated), else from reference speeds + forward simulation."""
         x_team = np.asarray(x_team, dtype=float).ravel()

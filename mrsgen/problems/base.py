@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import casadi as ca
 
@@ -79,7 +79,7 @@ class RobotEstimator:
         return tuple(int(i in self.angle_rows) for i in range(self.ny))
 
 
-def robot_estimator_fields(spec: Spec, model: RobotModel, prefix: str) -> dict:
+def robot_estimator_fields(spec: Spec, model: RobotModel, prefix: str) -> dict[str, Any]:
     """The RobotEstimator fields of one robot's model, for a solver's constructor."""
     init = spec.estimator.initial
     return dict(

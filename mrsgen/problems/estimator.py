@@ -10,7 +10,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 from ..model import RobotModel
 from ..spec import Spec
@@ -123,7 +123,7 @@ def estimator_problem(spec: Spec, model: RobotModel) -> EstimatorProblem:
     )
 
 
-def observer_motion(model: RobotModel, sigma: tuple[float, ...]) -> dict:
+def observer_motion(model: RobotModel, sigma: tuple[float, ...]) -> dict[str, Any]:
     """What the jump gate needs to move a measured position with the observer's odometry."""
     names = model.observer_speeds
     return dict(

@@ -3,6 +3,8 @@ window. The heading hypotheses a robot's estimator runs are C (runtime.estimator
 
 from __future__ import annotations
 
+from typing import Any
+
 from numpy.typing import ArrayLike
 
 from .csolver import CSolver, DataCounts, EstimatorCalls, RtiTiming
@@ -62,7 +64,7 @@ class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
         return self._call("iterate", int(max_iter), float(tol))
 
     # results
-    def window(self) -> dict:
+    def window(self) -> dict[str, Any]:
         """The current window: n samples, states (n, nx), speeds (n-1, nw), data, prior."""
         ns = self.ne + 1
         cx, x = self._out(ns * self.nx)

@@ -7,6 +7,8 @@ refusal (the C workspace is then unchanged)."""
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -77,7 +79,7 @@ class Nmpc(RtiTiming, CSolver):
 
     # --- iterated to convergence
     def solve(self, x_team: ArrayLike, t: float, max_iter: int = 200,
-              tol: float | None = None) -> dict:
+              tol: float | None = None) -> dict[str, Any]:
         """Iterated to convergence from scratch (KKT residual < tol, default the spec's)."""
         self._set_x0(x_team)
         tol = self.kkt_tolerance if tol is None else float(tol)

@@ -3,6 +3,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import ArrayLike
 
@@ -79,7 +81,7 @@ class Station(CSolver):
         """A robot unheard for this many samples is lost (0: never)."""
         self._checked("set_lost_after", int(samples))
 
-    def lost(self, robot: int) -> dict:
+    def lost(self, robot: int) -> dict[str, Any]:
         """Robot as of the last step: {"lost", "last_heard_s" (None: nothing yet),
         "changed_at_s" (last lost or found), "episodes"}."""
         flag, episodes = self._ffi.new("int *"), self._ffi.new("int *")

@@ -12,7 +12,7 @@ footprint: the package's code and RAM on every target (study.footprint).
 from __future__ import annotations
 
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -31,7 +31,7 @@ if TYPE_CHECKING:
 
 
 def nmpc_closed_loop(spec: Spec, runs: int = 1, package: Package | None = None,
-                     repeats: int = 1) -> dict:
+                     repeats: int = 1) -> dict[str, Any]:
     """RTI closed loop(s) of the station with true state feedback; per-step C times and the
     visited states.
 
@@ -78,7 +78,7 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package: Package | None = None,
 
 
 def bench_nmpc(spec: Spec | str | Path, runs: int = 1, ipopt_states: int = 25,
-               ipopt: bool = True, repeats: int = 1) -> dict:
+               ipopt: bool = True, repeats: int = 1) -> dict[str, Any]:
     """C-measured NMPC times per RTI step (preparation + feedback of one sample) and IPOPT's
     time on every k-th state of the same loop (k chosen to give `ipopt_states` states)."""
     if not isinstance(spec, Spec):
@@ -89,7 +89,8 @@ def bench_nmpc(spec: Spec | str | Path, runs: int = 1, ipopt_states: int = 25,
     return out
 
 
-def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool, repeats: int) -> dict:
+def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool,
+                repeats: int) -> dict[str, Any]:
     loop = nmpc_closed_loop(spec, runs, repeats=repeats)
     budget = loop["budget"]
     rate = measured_flop_rate(budget.size, loop["feedback_s"], loop["qp_iterations"],
@@ -142,7 +143,7 @@ def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool, repeats: 
 
 
 def run_bench(spec: Spec | str | Path, spec_path: str | Path | None = None, runs: int = 5,
-              repeats: int = 3, solver_runs: int = 1, total_repeats: int = 5) -> dict:
+              repeats: int = 3, solver_runs: int = 1, total_repeats: int = 5) -> dict[str, Any]:
     """Everything `mrsgen bench` reports: the NMPC and, when the spec's estimator is the MHE,
     the MHE of each robot (study.bench_mhe), each against CasADi+IPOPT in the same process,
     the total per sample of Algorithm 1 (estimators plus NMPC) over `runs` seeded noisy closed
@@ -191,7 +192,8 @@ def workspace_bytes(package: Package) -> dict[str, int]:
             for prefix in package.problems}
 
 
-def total_per_sample(spec: Spec, runs: int = 5, repeats: int = 3) -> tuple[dict, dict, dict]:
+def total_per_sample(spec: Spec, runs: int = 5,
+                     repeats: int = 3) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
     """C-measured time per sample of Algorithm 1 with the spec's estimator in the loop: the
     station's step and prepare over `runs` seeded noisy closed loops (seeds 0..runs-1), on one
     core: the samples a robot would run, start-up and avoidance included.
@@ -217,7 +219,7 @@ def total_per_sample(spec: Spec, runs: int = 5, repeats: int = 3) -> tuple[dict,
             run_quality(logs))
 
 
-def run_quality(logs: list) -> dict:
+def run_quality(logs: list) -> dict[str, Any]:
     """The quality of the closed loops a time was measured on (principle 6: never one without
     the other): the worst steady tracking, the closest distances, capped samples and failures."""
     figures = [results(log) for log in logs]

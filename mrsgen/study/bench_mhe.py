@@ -13,7 +13,7 @@ core while timing, where the OS allows.
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -31,7 +31,7 @@ if TYPE_CHECKING:
 
 
 def bench_mhe(spec: Spec | str | Path, runs: int = 1, ipopt_stride: int = 5, seed: int = 0,
-              repeats: int = 1) -> dict:
+              repeats: int = 1) -> dict[str, Any]:
     """{"mhe": {robot: {step_ms, preparation_ms, feedback_ms}}, "peers": {"ipopt_mhe":
     {step_ms}}, "speedup_vs_ipopt_mhe": median IPOPT / median MHE step} (ms stats: median, avg,
     p99, max). runs: open-loop runs per robot; repeats > 1 repeats each run's C timing and keeps

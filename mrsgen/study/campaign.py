@@ -20,6 +20,7 @@ import math
 import os
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -52,7 +53,7 @@ def start_state(spec: Spec, heading: float | None) -> np.ndarray:
     return x0
 
 
-def run_figures(result: dict, seed: int, heading: float | None) -> dict:
+def run_figures(result: dict[str, Any], seed: int, heading: float | None) -> dict[str, Any]:
     """The campaign's row of one run, from its results.json object (study.metrics.results)."""
     return {
         "seed": int(seed),
@@ -74,7 +75,7 @@ def run_figures(result: dict, seed: int, heading: float | None) -> dict:
     }
 
 
-def estimation_figures(result: dict) -> dict:
+def estimation_figures(result: dict) -> dict[str, Any]:
     """A run's estimation RMSE (position, heading) over its robots' samples after the first
     5 s (the root of the robots' mean squares); None with true state."""
     robots = list(result["robots"].values())
@@ -84,7 +85,7 @@ def estimation_figures(result: dict) -> dict:
     return {k: float(np.sqrt(np.mean([r[k] ** 2 for r in robots]))) for k in keys}
 
 
-def run_faults(faults: dict) -> dict:
+def run_faults(faults: dict) -> dict[str, Any]:
     """The faults a run was given: its episodes (loop.faults: robot, start_s, samples) and
     its non-zero counts; {} for a clean run."""
     return {key: faults[key] for key in (*COUNTED, *EPISODES) if faults.get(key)}
@@ -101,7 +102,7 @@ def _worst(values: list, pick) -> float | None:
     return pick(present)
 
 
-def summarise(runs: list[dict]) -> dict:
+def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
     """The campaign's summary of its runs: the count, how many tracked worse than 0.12 m (NaN
     counts as worse), the worst of each figure, the total failures and capped samples, the
     longest capped run, the samples with a robot held still (degraded) and the runs that lost
@@ -133,10 +134,10 @@ def _rms(values: list) -> float | None:
     return float(np.sqrt(np.mean(np.square(present)))) if present else None
 
 
-_PACKAGES: dict = {}
+_PACKAGES: dict[str, Any] = {}
 
 
-def _task(args: tuple) -> tuple[int, dict]:
+def _task(args: tuple) -> tuple[int, dict[str, Any]]:
     """One closed loop in a worker: the package is loaded once per process."""
     index, spec_path, package_dir, seed, heading, estimator, controller, plant, faults = args
     key = (spec_path, package_dir)
@@ -153,7 +154,7 @@ def campaign(spec_path: str | Path, seeds: int, headings: int | None = None,
              workers: int | None = None, estimator: str = "spec", controller: str = "nmpc",
              plant: str = "model", out_dir: str | Path | None = None,
              progress: bool = True, faults: Faults | None = None,
-             scheduler: str | None = None) -> dict:
+             scheduler: str | None = None) -> dict[str, Any]:
     """Closed loops of seeds 0..seeds-1 (times `headings` start headings when given); writes
     out_dir/campaign.json, campaign.csv and campaign.png and returns the JSON's object.
     estimator "spec" is the spec's; workers default to the CPUs (1: in this process)."""
@@ -197,7 +198,7 @@ def campaign(spec_path: str | Path, seeds: int, headings: int | None = None,
     return report
 
 
-def write_csv(path: Path, runs: list[dict]) -> None:
+def write_csv(path: Path, runs: list[dict[str, Any]]) -> None:
     """One row per run, the run objects' keys as columns (None: an empty cell; a run's faults
     as JSON)."""
     keys = list(RUN_KEYS) + [k for k in (runs[0] if runs else {}) if k not in RUN_KEYS]
@@ -209,11 +210,11 @@ def write_csv(path: Path, runs: list[dict]) -> None:
                         if isinstance(r[k], (dict, list)) else r[k] for k in keys})
 
 
-def _label(run: dict) -> str:
+def _label(run: dict[str, Any]) -> str:
     return str(run["seed"]) if run["heading"] is None else f"{run['seed']}/{run['heading']:.2f}"
 
 
-def plot(path: Path, report: dict, spec: Spec) -> Path:
+def plot(path: Path, report: dict[str, Any], spec: Spec) -> Path:
     """Per run: worst tracking (with the 0.12 m line), the closest distances (with 2 rc and
     rc + rp), the slowest sample."""
     import matplotlib

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 from ..loop import simulate
 from ..loop.faults import Faults
@@ -16,7 +17,7 @@ from .plots import plot_run
 def run_closed_loop(spec: Spec, estimator: str, controller: str, *, seed: int = 0,
                     plant: str = "model", out: Path | None = None,
                     faults: Faults | None = None, progress: bool = False,
-                    bag: Path | None = None) -> tuple[dict, list[Path]]:
+                    bag: Path | None = None) -> tuple[dict[str, Any], list[Path]]:
     """`mrsgen simulate`: results.json and the plots in out (if given), the run's rosbag2 in
     bag (if given: study.bag)."""
     package = build(spec)

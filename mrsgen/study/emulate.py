@@ -11,6 +11,7 @@ import re
 import subprocess
 import time
 from dataclasses import dataclass, field
+from typing import Any
 
 from ..codegen.targets import Target
 
@@ -31,7 +32,7 @@ class ExampleRun:
     output: str
     wall_s: float
     icount: bool = False
-    figures: dict = field(init=False)
+    figures: dict[str, Any] = field(init=False)
 
     def __post_init__(self) -> None:
         self.figures = figures(self.output)
@@ -51,12 +52,12 @@ class ExampleRun:
                 for part, ms in self.figures["times_ms"].items()}
 
 
-def figures(output: str) -> dict:
+def figures(output: str) -> dict[str, Any]:
     """The example's printed figures: per robot [tracking, heading, est. position, est.
     heading] (NaN for '-'), the closest pair and observer distances, the final true states,
     the timing table (ms), the samples run and the status line."""
-    out: dict = {"robots": {}, "times_ms": {}, "pair": None, "observer": None, "final": None,
-                 "samples": None, "status": None}
+    out: dict[str, Any] = {"robots": {}, "times_ms": {}, "pair": None, "observer": None,
+                           "final": None, "samples": None, "status": None}
     for line in output.splitlines():
         words = line.split()
         row = ROW.match(line)

@@ -17,6 +17,7 @@ import json
 import subprocess
 import tempfile
 from pathlib import Path
+from typing import Any
 
 from ..codegen import cache_root, generate, write_package
 from ..codegen.compiler import CompileError, build_target
@@ -47,7 +48,7 @@ def _summed(sizes: dict[str, int], prefixes: tuple[str, ...]) -> int:
                if any(k == p or k.startswith(p + ".") for p in prefixes))
 
 
-def measure(package_dir: Path, t: Target, name: str) -> dict:
+def measure(package_dir: Path, t: Target, name: str) -> dict[str, Any]:
     """{"code_bytes", "ram_bytes"} of the package in package_dir on target t; both None, with
     "missing" saying what to install, when its tools are not here."""
     missing = missing_tools(t)
@@ -73,7 +74,7 @@ def _key(package_dir: Path, t: Target) -> str:
     return h.hexdigest()[:24]
 
 
-def _measure(package_dir: Path, t: Target, name: str) -> dict:
+def _measure(package_dir: Path, t: Target, name: str) -> dict[str, Any]:
     build_target(package_dir, t, "lib")
     prefix = "" if t.name == "host" else f"build/{t.name}/"
     station = package_dir / f"{prefix}{name}_footprint_station.o"
@@ -88,7 +89,7 @@ def _measure(package_dir: Path, t: Target, name: str) -> dict:
 
 
 def footprint(spec: Spec, source: str | Path = "spec",
-              targets: tuple[str, ...] = tuple(TARGETS)) -> dict[str, dict]:
+              targets: tuple[str, ...] = tuple(TARGETS)) -> dict[str, dict[str, Any]]:
     """{TARGET: {"code_bytes", "ram_bytes"}} of the spec's package, built in a scratch copy."""
     with tempfile.TemporaryDirectory(prefix="mrsgen-footprint-") as tmp:
         package_dir = Path(tmp) / spec.name

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import itertools
+from typing import Any
 
 import numpy as np
 
@@ -169,7 +170,7 @@ def distances(log: Log) -> tuple[np.ndarray, np.ndarray]:
     return pair, np.linalg.norm(p, axis=-1).min(axis=1)
 
 
-def results(log: Log) -> dict:
+def results(log: Log) -> dict[str, Any]:
     """The results.json object of a run."""
     pair, observer = distances(log)
     tm = log.timing_s

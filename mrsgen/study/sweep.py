@@ -13,6 +13,7 @@ import copy
 import csv
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
@@ -34,7 +35,7 @@ TEN_HZ_MS = 100.0       # the sample time of a 10 Hz loop: the line on the plot
 COLUMNS = ("robots", "horizon", "median_ms", "p99_ms", "max_ms", "workspace_bytes", "failures")
 
 
-def generated_team(robots: int, horizon: int) -> dict:
+def generated_team(robots: int, horizon: int) -> dict[str, Any]:
     """A spec (as data) of `robots` aerial robots on crossing circles, seen by one observer."""
     ring = NEIGHBOUR_GAP_M / (2.0 * math.sin(math.pi / robots)) if robots > 1 else 0.0
     observed = []
@@ -72,7 +73,7 @@ def generated_team(robots: int, horizon: int) -> dict:
     }
 
 
-def team_from_spec(data: dict, robots: int, horizon: int) -> dict:
+def team_from_spec(data: dict[str, Any], robots: int, horizon: int) -> dict[str, Any]:
     """The spec's team cut or copied to `robots` robots, its controller horizon `horizon`."""
     data = copy.deepcopy(data)
     own = data["observed"]
@@ -112,7 +113,7 @@ def fit_exponent(x, y) -> float | None:
     return float(np.polyfit(np.log(x), np.log(y), 1)[0])
 
 
-def time_point(data: dict) -> dict:
+def time_point(data: dict) -> dict[str, Any]:
     """One sweep point: build the team's package, time its RTI closed loop on one core."""
     spec = parse_spec(yaml.safe_dump(data), data["name"])
     package = build(spec)
@@ -125,8 +126,8 @@ def time_point(data: dict) -> dict:
             "workspace_bytes": workspace_bytes(package)[nmpc], "failures": int(loop["failures"])}
 
 
-def run_sweep(sweeps: dict[str, list[int]], spec_data: dict | None = None,
-              progress: bool = True) -> dict:
+def run_sweep(sweeps: dict[str, list[int]], spec_data: dict[str, Any] | None = None,
+              progress: bool = True) -> dict[str, Any]:
     """Every point timed, and the exponents: in M from M = 3 at the default horizon, in N at
     M = 3."""
     from tqdm import tqdm
@@ -148,7 +149,7 @@ def run_sweep(sweeps: dict[str, list[int]], spec_data: dict | None = None,
             "team": "the spec's robots" if spec_data else "generated: crossing circles"}
 
 
-def write_csv(path: Path, points: list[dict]) -> Path:
+def write_csv(path: Path, points: list[dict[str, Any]]) -> Path:
     with open(path, "w", newline="", encoding="utf-8") as f:
         writer = csv.DictWriter(f, fieldnames=COLUMNS)
         writer.writeheader()
@@ -156,7 +157,7 @@ def write_csv(path: Path, points: list[dict]) -> Path:
     return path
 
 
-def plot(path: Path, report: dict, sample_ms: float = TEN_HZ_MS) -> Path:
+def plot(path: Path, report: dict[str, Any], sample_ms: float = TEN_HZ_MS) -> Path:
     """Log-log median and max against M and against N, the fits, the sample-time line."""
     import matplotlib
 

@@ -3,13 +3,15 @@ study (as its Fig. 2 in numbers)."""
 
 from __future__ import annotations
 
+from typing import Any
 
-def bench_table(result: dict) -> str:
+
+def bench_table(result: dict[str, Any]) -> str:
     """Text tables of run_bench's result (ms)."""
     head = (f"{'solver':<10}{'phase':<14}{'median':>9}{'avg':>9}{'p99':>9}{'p99.9':>9}"
             f"{'max':>9}")
 
-    def row(solver: str, phase: str, s: dict) -> str:
+    def row(solver: str, phase: str, s: dict[str, Any]) -> str:
         return (f"{solver:<10}{phase:<14}{s['median']:9.4f}{s['avg']:9.4f}{s['p99']:9.4f}"
                 f"{s.get('p999', float('nan')):9.4f}{s['max']:9.4f}")
 
@@ -49,7 +51,7 @@ def bench_table(result: dict) -> str:
     return "\n".join(lines)
 
 
-def footprint_table(footprint: dict) -> str:
+def footprint_table(footprint: dict[str, Any]) -> str:
     """The package's code (text + rodata) and RAM (data + bss, one station) per target."""
     lines = ["footprint (the library and one station's workspace, bytes):",
              f"  {'target':<16}{'code':>12}{'RAM':>12}"]
@@ -61,7 +63,7 @@ def footprint_table(footprint: dict) -> str:
     return "\n".join(lines)
 
 
-def compare_table(result: dict) -> str:
+def compare_table(result: dict[str, Any]) -> str:
     """Average RMSE per noise case and estimator, steps to 1.5x the final level, and the share
     of trajectories whose heading is within 0.2 rad from 5 s to the end; the converged MHE on
     the same data (CONV) and how far the MHE is from it."""

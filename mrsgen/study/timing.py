@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import os
 from contextlib import contextmanager
+from typing import Any
 
 import numpy as np
 
 
-def summary_ms(seconds) -> dict:
+def summary_ms(seconds) -> dict[str, Any]:
     """median, avg, p99, p999 (99.9th percentile), max of durations in seconds, in ms: the tail
     is what misses a deadline, so it is reported beside the median."""
     a = np.asarray(seconds, dtype=float) * 1e3
