@@ -81,6 +81,7 @@ class Target:
             return [program, *args]
         if not self.bare_metal:
             return ["qemu-aarch64", "-L", f"/usr/{self.cross.rstrip('-')}", program, *args]
+        assert self.board is not None   # a bare-metal target has its board
         cmd = ["qemu-system-arm", "-M", self.board.machine, "-nographic", "-semihosting",
                "-kernel", program]
         if icount:
@@ -161,8 +162,8 @@ def missing_tools(t: Target, run: bool = False) -> str | None:
         if found in ("", library):
             return f"target {t.name} needs the C library of {t.cc}: {install}"
     tools = [("make", "make"), (t.size_tool, "binutils" if not t.cross else t.packages[0])]
-    if run and t.runner():
-        tools.append((t.runner(), " ".join(t.runner_packages)))
+    if run and (runner := t.runner()):
+        tools.append((runner, " ".join(t.runner_packages)))
     for tool, package in tools:
         if shutil.which(tool) is None:
             return f"target {t.name} needs {tool}: apt-get install {package}"

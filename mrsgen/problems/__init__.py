@@ -8,14 +8,17 @@ from __future__ import annotations
 
 from ..model import team_models
 from ..spec import Spec
-from .ekf import ekf_problem
-from .estimator import estimator_problem
-from .mhe import mhe_problem
-from .nmpc import nmpc_problem
-from .station import station_problem
+from .ekf import EkfProblem, ekf_problem
+from .estimator import EstimatorProblem, estimator_problem
+from .mhe import MheProblem, mhe_problem
+from .nmpc import NmpcProblem, nmpc_problem
+from .station import StationProblem, station_problem
+
+#: the IR of one solver of a package
+Problem = EkfProblem | MheProblem | EstimatorProblem | NmpcProblem | StationProblem
 
 
-def package_problems(spec: Spec) -> list:
+def package_problems(spec: Spec) -> list[Problem]:
     """Every solver of a spec's package, in a fixed order: each robot's EKF, MHE and estimator
     (the station's policy over both), the team NMPC, the station."""
     models = team_models(spec)

@@ -12,7 +12,7 @@ import casadi as ca
 
 if TYPE_CHECKING:
     from ..model import RobotModel
-    from ..spec import Spec
+    from ..spec import NoiseCase, Sensors, Spec
 
 # A measured robot speed beyond this multiple of the robot's own limit magnitude (per speed,
 # max(|lower|, |upper|)) is not odometry but a glitch: the estimators refuse it.
@@ -152,20 +152,25 @@ def chi2_quantile(probability: float, dof: int) -> float:
     return 0.5 * (lo + hi)
 
 
-def estimator_weights(spec: Spec, sigmas: tuple[float, ...], explicit: list[float] | None) -> tuple:
+def estimator_weights(spec: Spec, sigmas: tuple[float, ...],
+                      explicit: list[float] | None) -> tuple[float, ...]:
     """LSQ weights from noise: inverse variance (statistically consistent), the paper's inverse
     sigma, or the explicit numbers of the spec."""
     rule = spec.estimator.weights
     if rule == "explicit":
+        assert explicit is not None   # the spec refuses explicit weights without the lists
         return tuple(float(w) for w in explicit)
     power = 2 if rule == "inverse_variance" else 1
     return tuple(1.0 / s**power for s in sigmas)
 
 
-def measurement_sigmas(sensors, kind: str) -> tuple[float, ...]:
+def measurement_sigmas(sensors: Sensors | NoiseCase, kind: str) -> tuple[float, ...]:
     """Range, bearing (and elevation) standard deviations of a sensor set or noise case."""
     sig = (sensors.range_sigma, sensors.bearing_sigma)
-    return sig + ((sensors.elevation_sigma,) if kind == "aerial" else ())
+    if kind != "aerial":
+        return sig
+    assert sensors.elevation_sigma is not None   # the spec requires it of aerial teams
+    return sig + (sensors.elevation_sigma,)
 
 
 def odometry_sigmas(spec: Spec, robot_speeds: tuple[str, ...],

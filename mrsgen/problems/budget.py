@@ -19,6 +19,7 @@ rate, so at that rate a capped feedback still ends within its share.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 #: the budget's share the NMPC feedback's QP may spend (the rest: estimators, preparation)
@@ -168,7 +169,8 @@ def estimator_budget(mode: int | str, fraction: float, dt: float, flop_rate: flo
 MIN_RATE_SAMPLES = 8
 
 
-def measured_flop_rate(size: QpSize, feedback_s, changes, working) -> float | None:
+def measured_flop_rate(size: QpSize, feedback_s: Sequence[float], changes: Sequence[int],
+                       working: Sequence[int]) -> float | None:
     """The rate (flop/s) a machine sustains on the QP, from a closed loop's feedbacks: their
     seconds against their changes' operations (changes x change_flops at the working set they
     reached), a least-squares line whose slope is seconds per flop (the intercept: the

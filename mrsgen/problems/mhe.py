@@ -83,7 +83,8 @@ class MheProblem(RobotEstimator):
 
 
 
-def speed_bounds(spec: Spec, model: RobotModel, sigmas: tuple[float, ...]):
+def speed_bounds(spec: Spec, model: RobotModel,
+                 sigmas: tuple[float, ...]) -> tuple[tuple[float, ...], tuple[float, ...]]:
     robot = next(r for r in spec.observed if r.name == model.name)
     lower, upper = [], []
     for i, name in enumerate(model.speeds):
@@ -96,7 +97,7 @@ def speed_bounds(spec: Spec, model: RobotModel, sigmas: tuple[float, ...]):
     return tuple(lower), tuple(upper)
 
 
-def state_bounds(spec: Spec, model: RobotModel):
+def state_bounds(spec: Spec, model: RobotModel) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """Per state (phi like any other component, no wrapping), +-NO_BOUND where none."""
     bounds = spec.estimator.state_bounds
     lower = tuple(float(bounds[s][0]) if s in bounds else -NO_BOUND for s in model.states)

@@ -14,7 +14,7 @@ horizon. Holonomic robots need no turn (c = 0).
 from __future__ import annotations
 
 from dataclasses import dataclass
-from typing import ClassVar
+from typing import Any, ClassVar
 
 import casadi as ca
 import numpy as np
@@ -292,7 +292,7 @@ def turn_prices(spec: Spec, models: list[RobotModel]) -> tuple[tuple[float, ...]
     return tuple(prices)
 
 
-def turn_price(factors: tuple[float, ...], v):
+def turn_price(factors: tuple[float, ...], v: Any) -> Any:
     """c(v) of one robot; works on numbers and CasADi expressions alike."""
     import casadi as ca
 
@@ -317,6 +317,7 @@ def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
     m0 = models[0]
     ctrl, col = spec.controller, spec.controller.collision
     nx = layout.nx
+    r: list[float]
     q, r, u_min, u_max = [], [], [], []
     for i, (robot, model) in enumerate(zip(spec.observed, models, strict=True)):
         q_own, r_own = robot_weights(spec, robot)

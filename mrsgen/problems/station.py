@@ -12,7 +12,7 @@ from dataclasses import dataclass
 from typing import ClassVar
 
 from ..model import RobotModel, team_layout
-from ..spec import Spec, speed_names
+from ..spec import Observed, Spec, speed_names
 from .base import measurement_sigmas, odometry_sigmas
 from .estimator import EstimatorProblem
 from .nmpc import NmpcProblem
@@ -30,7 +30,7 @@ def still_after(dt: float) -> int:
     return max(1, math.ceil(STILL_AFTER_S / dt - 1e-9))
 
 
-def lost_speed_sigmas(robot) -> tuple[float, ...]:
+def lost_speed_sigmas(robot: Observed) -> tuple[float, ...]:
     """What a lost robot's estimator assumes of its speeds: zero, with a standard deviation of
     half the largest speed its limits allow, so that its covariance, and with it the collision
     margin the others keep from it, grows to the spec's max_margin within a few samples."""

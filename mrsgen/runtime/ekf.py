@@ -4,13 +4,13 @@ from __future__ import annotations
 
 from numpy.typing import ArrayLike
 
-from .csolver import CSolver, DataCounts, EstimatorCalls
+from .csolver import CSolver, DataCounts, EstimatorCalls, SolverPackage
 
 
 class Ekf(EstimatorCalls, DataCounts, CSolver):
     """The generated EKF of one robot (one workspace)."""
 
-    def __init__(self, package, prefix: str):
+    def __init__(self, package: SolverPackage, prefix: str) -> None:
         super().__init__(package, prefix)
         self._fn("init")(self._ws)
         p = self.problem

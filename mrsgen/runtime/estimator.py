@@ -5,14 +5,15 @@ from __future__ import annotations
 
 from numpy.typing import ArrayLike
 
-from .csolver import CSolver, EstimatorCalls
+from .csolver import CSolver, EstimatorCalls, SolverPackage
 
 
 class Estimator(EstimatorCalls, CSolver):
     """kind: "mhe" or "ekf" (None: the spec's). Noise sigmas given replace the spec's."""
 
-    def __init__(self, package, robot: str, kind: str | None = None,
-                 odometry_sigma=None, measurement_sigma=None):
+    def __init__(self, package: SolverPackage, robot: str, kind: str | None = None,
+                 odometry_sigma: ArrayLike | None = None,
+                 measurement_sigma: ArrayLike | None = None) -> None:
         prefix = f"{package.spec.name}_{robot}_estimator"
         super().__init__(package, prefix)
         self._fn("init")(self._ws)

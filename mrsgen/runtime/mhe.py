@@ -7,13 +7,14 @@ from typing import Any
 
 from numpy.typing import ArrayLike
 
-from .csolver import CSolver, DataCounts, EstimatorCalls, RtiTiming
+from .csolver import CSolver, DataCounts, EstimatorCalls, RtiTiming, SolverPackage
 
 
 class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
     """The generated MHE of one robot (one workspace)."""
 
-    def __init__(self, package, prefix: str, iterations: int | None = None):
+    def __init__(self, package: SolverPackage, prefix: str,
+                 iterations: int | None = None) -> None:
         super().__init__(package, prefix)
         self._fn("init")(self._ws)
         p = self.problem

@@ -12,16 +12,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .csolver import CSolver, RtiTiming
+from .csolver import CSolver, RtiTiming, SolverPackage
 
 
 class Nmpc(RtiTiming, CSolver):
     """The generated team NMPC. Team vectors: robot-major (M*nx states in the team's state space,
     mnu controls: each robot's own speeds in turn)."""
 
-    def __init__(self, package, prefix: str, iterations: int | None = None,
+    def __init__(self, package: SolverPackage, prefix: str, iterations: int | None = None,
                  kkt_tolerance: float | None = None, qp_cap: int | None = None,
-                 inside: tuple | None = None):
+                 inside: tuple[Any, Any] | None = None) -> None:
         super().__init__(package, prefix, inside)
         if inside is None:
             self._fn("init")(self._ws)
@@ -33,9 +33,9 @@ class Nmpc(RtiTiming, CSolver):
         if inside is None or iterations is not None or kkt_tolerance is not None:
             self._checked("set_options", self.iterations, self.kkt_tolerance, int(qp_cap or 0))
         # buffers reused every call (no allocation per step)
-        self._x0 = np.zeros(self.mnx)
+        self._x0: np.ndarray = np.zeros(self.mnx)
         self._cx0 = self._ffi.from_buffer("double[]", self._x0)
-        self._u0 = np.zeros(self.mnu)
+        self._u0: np.ndarray = np.zeros(self.mnu)
         self._cu0 = self._ffi.from_buffer("double[]", self._u0)
         self._feedback = self._fn("feedback")
         self._iterate = self._fn("iterate")
@@ -43,7 +43,7 @@ class Nmpc(RtiTiming, CSolver):
         self._shift = self._fn("shift")
         self._get = self._fn("get")
 
-    def _set_x0(self, x_team) -> None:
+    def _set_x0(self, x_team: ArrayLike) -> None:
         self._x0[:] = np.asarray(x_team, dtype=np.float64).reshape(-1)
 
     # --- the RTI phases
@@ -201,7 +201,7 @@ class Nmpc(RtiTiming, CSolver):
         self._checked("set_options", iterations, kkt_tolerance, int(qp_cap or 0))
         self.iterations, self.kkt_tolerance = iterations, kkt_tolerance
 
-    def set_row_distances(self, d) -> None:
+    def set_row_distances(self, d: ArrayLike) -> None:
         """Distances each collision row of a stage keeps (pairs, then observer rows)."""
         cd, _ = self._vec(d, self.problem.nc_stage)
         self._checked("set_row_distances", cd)

@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import hashlib
 import re
+from collections.abc import ItemsView
 from pathlib import Path
+from typing import TYPE_CHECKING, Any, cast
 
 import cffi
 
@@ -30,11 +32,14 @@ class Codes:
     """The enumerators of one runtime header (status codes, modes) by name without the package
     prefix, with their values from the library: `codes.NOT_CONVERGED`, `codes["OK"]`."""
 
-    def __init__(self, lib, header_block: str, prefix: str):
+    def __init__(self, lib: Any, header_block: str, prefix: str) -> None:
         self._codes = {name[len(prefix):]: int(getattr(lib, name))
                        for name in ENUMERATOR.findall(header_block)}
         for key, value in self._codes.items():
             setattr(self, key, value)
+
+    if TYPE_CHECKING:
+        def __getattr__(self, name: str) -> int: ...   # the enumerators set in __init__
 
     def __getitem__(self, key: str) -> int:
         return self._codes[key]
@@ -42,7 +47,7 @@ class Codes:
     def __contains__(self, key: str) -> bool:
         return key in self._codes
 
-    def items(self):
+    def items(self) -> ItemsView[str, int]:
         """(name, value) pairs of the enumerators."""
         return self._codes.items()
 
@@ -50,14 +55,14 @@ class Codes:
 class Statuses(Codes):
     """The package's status codes (<name>_status.h), with their names."""
 
-    def __init__(self, ffi, lib, header_block: str, name: str):
+    def __init__(self, ffi: cffi.FFI, lib: Any, header_block: str, name: str) -> None:
         super().__init__(lib, header_block, f"{name.upper()}_")
         self._string, self._ffi = getattr(lib, f"{name}_status_string"), ffi
         self._succeeded = getattr(lib, f"{name}_status_succeeded")
 
     def name(self, code: int) -> str:
         """The library's short English description of a status code."""
-        return self._ffi.string(self._string(int(code))).decode()
+        return cast(bytes, self._ffi.string(self._string(int(code)))).decode()
 
     def succeeded(self, code: int) -> bool:
         """Whether the answer of a call may be used (OK, and the safe CAPPED and DEGRADED): the
@@ -68,9 +73,10 @@ class Statuses(Codes):
 class Package:
     """A compiled package of one spec, loaded into this process."""
 
-    def __init__(self, spec: Spec, directory: Path, library: Path):
+    def __init__(self, spec: Spec, directory: Path, library: Path) -> None:
         self.spec, self.directory, self.library = spec, Path(directory), Path(library)
-        self.problems = {p.prefix: p for p in package_problems(spec)}
+        # the IR of each workspace by prefix (its kind follows from the prefix)
+        self.problems: dict[str, Any] = {p.prefix: p for p in package_problems(spec)}
         self.ffi = cffi.FFI()
         blocks = {h.name: CDEF_BLOCK.findall(h.read_text(encoding="utf-8"))
                   for h in sorted(self.directory.glob("*.h"))}
@@ -84,19 +90,19 @@ class Package:
         """Robot's EKF, a workspace of its own."""
         return Ekf(self, f"{self.spec.name}_{robot}_ekf")
 
-    def mhe(self, robot: str, **options) -> Mhe:
+    def mhe(self, robot: str, **options: Any) -> Mhe:
         """Robot's MHE, a workspace of its own (options: runtime.mhe.Mhe's)."""
         return Mhe(self, f"{self.spec.name}_{robot}_mhe", **options)
 
-    def estimator(self, robot: str, **options) -> Estimator:
+    def estimator(self, robot: str, **options: Any) -> Estimator:
         """Robot's estimator as the station runs it (MHE with hypotheses, or EKF)."""
         return Estimator(self, robot, **options)
 
-    def nmpc(self, **options) -> Nmpc:
+    def nmpc(self, **options: Any) -> Nmpc:
         """The team's NMPC, a workspace of its own (options: runtime.nmpc.Nmpc's)."""
         return Nmpc(self, f"{self.spec.name}_nmpc", **options)
 
-    def station(self, **options) -> Station:
+    def station(self, **options: Any) -> Station:
         """The team station: every estimator and the NMPC (options: Station's)."""
         return Station(self, **options)
 

@@ -3,28 +3,35 @@
 
 from __future__ import annotations
 
-from typing import Any
+from collections.abc import Callable
+from typing import Any, Generic, TypeVar, overload
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .csolver import CSolver
+from .csolver import CSolver, SolverPackage
 from .nmpc import Nmpc
 
 ESTIMATES = ("mhe", "ekf", "external")
 CONTROLS = ("nmpc", "reference")
+_T = TypeVar("_T")
 
 
-class _Getter:
+class _Getter(Generic[_T]):
     """A read-only attribute of the station: its C getter `<prefix>_<attribute name>(ws)`."""
 
-    def __init__(self, kind: type, doc: str):
+    def __init__(self, kind: Callable[[Any], _T], doc: str):
         self.kind, self.__doc__ = kind, doc
 
     def __set_name__(self, owner: type, name: str) -> None:
         self.name = name
 
-    def __get__(self, station, owner: type | None = None):
+    @overload
+    def __get__(self, station: None, owner: type | None = None) -> _Getter[_T]: ...
+    @overload
+    def __get__(self, station: Station, owner: type | None = None) -> _T: ...
+    def __get__(self, station: Station | None,
+                owner: type | None = None) -> _Getter[_T] | _T:
         return self if station is None else self.kind(station._fn(self.name)(station._ws))
 
 
@@ -32,7 +39,8 @@ class Station(CSolver):
     """estimate: "mhe", "ekf" or "external" (states given to step_with_states); None: the spec's.
     control: "nmpc" or "reference" (the reference speeds, no feedback)."""
 
-    def __init__(self, package, estimate: str | None = None, control: str = "nmpc"):
+    def __init__(self, package: SolverPackage, estimate: str | None = None,
+                 control: str = "nmpc") -> None:
         super().__init__(package, f"{package.spec.name}_station")
         self._fn("init")(self._ws)
         p = self.problem
@@ -55,7 +63,7 @@ class Station(CSolver):
         self._P, self._cP = self._buffer(self.M * self.nx * self.nx)
         self.nmpc = Nmpc(package, p.nmpc_prefix, inside=(self, self._fn("nmpc")(self._ws)))
 
-    def _buffer(self, n: int):
+    def _buffer(self, n: int) -> tuple[np.ndarray, Any]:
         arr = np.zeros(n)
         return arr, self._ffi.from_buffer("double[]", arr)
 
@@ -92,12 +100,13 @@ class Station(CSolver):
                 "changed_at_s": float(changed[0]), "episodes": int(episodes[0])}
 
     @staticmethod
-    def _flags(flags, out, M: int) -> None:
+    def _flags(flags: ArrayLike | None, out: Any, M: int) -> None:
         valid = np.ones(M, dtype=bool) if flags is None else np.asarray(flags, bool)
         for i in range(M):
             out[i] = int(valid[i])
 
-    def _inputs(self, y, y_valid, u_odometry, xi_odometry, odometry_valid) -> None:
+    def _inputs(self, y: ArrayLike, y_valid: ArrayLike | None, u_odometry: ArrayLike,
+                xi_odometry: ArrayLike | None, odometry_valid: ArrayLike | None) -> None:
         self._y[:] = np.asarray(y, dtype=float).reshape(-1)
         self._flags(y_valid, self._valid, self.M)
         self._flags(odometry_valid, self._odo_valid, self.M)
