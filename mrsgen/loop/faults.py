@@ -231,6 +231,7 @@ class FaultInjector:
             elif name == "measurement_gap":
                 y_valid[:] = False
             else:
+                assert e.robot is not None   # a bias burst is drawn with its robot
                 y[e.robot] = self._biased(self.models[e.robot], y[e.robot], k == e.start)
         return y, y_valid, odometry_valid
 

@@ -13,6 +13,7 @@ the same arithmetic, so that with the noise recorded (`mrsgen.loop.noise`) it ru
 from __future__ import annotations
 
 import math
+from typing import overload
 
 import casadi as ca
 import numpy as np
@@ -20,6 +21,9 @@ import numpy as np
 from ..model import RobotModel, pad_rows, team_layout
 from ..problems.base import measurement_sigmas, odometry_sigmas
 from ..spec import Spec
+
+#: one sample's team arrays: measurements (M, ny), speeds (M, nu), the observer's (M, nxi)
+Drawn = tuple[np.ndarray, np.ndarray, np.ndarray]
 
 #: as mrs_linalg.h's MRS_WRAP_TURNS_MAX: up to this many turns a wrap subtracts whole turns
 WRAP_TURNS_MAX = 8
@@ -71,7 +75,8 @@ class RobotSensors:
         return y
 
     def odometry(self, u: np.ndarray, xi: np.ndarray,
-                 noise: tuple[np.ndarray, np.ndarray] | None = None):
+                 noise: tuple[np.ndarray, np.ndarray] | None = None
+                 ) -> tuple[np.ndarray, np.ndarray]:
         n_u, n_xi = self.odometry_noise() if noise is None else noise
         return u + n_u, xi + n_xi
 
@@ -104,8 +109,14 @@ class TeamSensors:
         lay = self.layout
         return pad_rows(ny, lay.ny_max), pad_rows(nu, lay.nu_max), np.array(nxi)
 
-    def apply(self, noise, x: np.ndarray, u: np.ndarray | None = None,
-              xi: np.ndarray | None = None):
+    @overload
+    def apply(self, noise: Drawn, x: np.ndarray, u: None = None,
+              xi: np.ndarray | None = None) -> tuple[np.ndarray, None, None]: ...
+    @overload
+    def apply(self, noise: Drawn, x: np.ndarray, u: np.ndarray,
+              xi: np.ndarray | None = None) -> Drawn: ...
+    def apply(self, noise: Drawn, x: np.ndarray, u: np.ndarray | None = None,
+              xi: np.ndarray | None = None) -> Drawn | tuple[np.ndarray, None, None]:
         """What the sensors report of the team x (and of the speeds u, xi applied over the last
         sample) with a sample's noise."""
         ny, nu, nxi = noise
@@ -114,10 +125,18 @@ class TeamSensors:
                      for i, r in enumerate(self.robots)], lay.ny_max)
         if u is None:
             return y, None, None
+        assert xi is not None   # speeds applied: the observer's too
         odo = [r.odometry(u[i][:r.model.nu], xi, (nu[i][:r.model.nu], nxi[i]))
                for i, r in enumerate(self.robots)]
         return y, pad_rows([o[0] for o in odo], lay.nu_max), np.array([o[1] for o in odo])
 
-    def sample(self, x: np.ndarray, u: np.ndarray | None = None, xi: np.ndarray | None = None):
+    @overload
+    def sample(self, x: np.ndarray, u: None = None,
+               xi: np.ndarray | None = None) -> tuple[np.ndarray, None, None]: ...
+    @overload
+    def sample(self, x: np.ndarray, u: np.ndarray, xi: np.ndarray | None = None) -> Drawn: ...
+    def sample(self, x: np.ndarray, u: np.ndarray | None = None,
+               xi: np.ndarray | None = None) -> Drawn | tuple[np.ndarray, None, None]:
+        """One sample's readings (and the speeds' odometry once u is given), its noise kept."""
         self.last_noise = self.draw(odometry=u is not None)
         return self.apply(self.last_noise, x, u, xi)

@@ -113,19 +113,22 @@ def simulate(spec: Spec, package: Package, *, estimator: str = "mhe", controller
     record = StationRecord(steps, M, nx, nu, spec.controller.horizon)
     x_true, x_ref = np.zeros((steps + 1, M, nx)), np.zeros((steps + 1, M, nx))
     u_odo, xi_odo = np.zeros((M, nu)), np.zeros((M, models[0].nxi))
+    u: np.ndarray | None
+    xi_prev: np.ndarray | None
     u, xi_prev = np.zeros((M, nu)), None
     inputs = {"y": np.zeros((steps + 1, M, ny)),
               "u_odometry": np.zeros((steps + 1, M, nu)),
               "xi_odometry": np.zeros((steps + 1, M, models[0].nxi)),
               "y_valid": np.ones((steps + 1, M), dtype=bool),
               "odometry_valid": np.ones((steps + 1, M), dtype=bool)}
-    drawn = [] if not truth else None
+    drawn: list[Any] = []   # each sample's noise (not drawn with true states)
     for k in tqdm(range(steps + 1), disable=not progress, desc=spec.name, unit="step"):
         xi = np.array(xi_fn(t[k])).ravel()
         if not truth:
             if k == 0:
                 y, _, _ = sensors.sample(x)
             else:
+                assert u is not None   # the last sample's commands (only the last has none)
                 y, u_odo, xi_odo = sensors.sample(x, u, xi_prev)
             drawn.append(sensors.last_noise)
             y, y_valid, odo_valid = injector.apply(y)
@@ -145,6 +148,7 @@ def simulate(spec: Spec, package: Package, *, estimator: str = "mhe", controller
         if k == steps:
             break
         record.prepare(k, station, estimated=not truth)
+        assert u is not None
         x = team.step(x, u, xi)
         xi_prev = xi
     log = Log(spec, estimator, controller, plant, t, x_true=x_true, x_est=record.x_est,

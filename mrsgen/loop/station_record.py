@@ -95,5 +95,5 @@ class StationRecord:
         self.timing_s["estimator"][k] = [station.estimator_time(i) if estimated else 0.0
                                          for i in range(self.M)]
 
-    def _estimators(self, k: int, station) -> None:
+    def _estimators(self, k: int, station: Station) -> None:
         self.estimator_status[k] = [station.estimator_status(i) for i in range(self.M)]

@@ -10,6 +10,7 @@ initial point.
 from __future__ import annotations
 
 import time
+from typing import Any
 
 import casadi as ca
 import numpy as np
@@ -60,7 +61,7 @@ class IpoptMhe:
             g.append(X[:, k + 1] - m.discrete(X[:, k], Wv[:nw - m.nxi, k], Wv[nw - m.nxi:, k]))
         z = ca.vertcat(ca.vec(X), ca.vec(Wv))
         par = ca.vertcat(xbar, ca.vec(A), ca.vec(Y), ca.vec(Od), vw, ww)
-        opts = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": self.tol,
+        opts: dict[str, Any] = {"ipopt.print_level": 0, "print_time": False, "ipopt.tol": self.tol,
                 "ipopt.sb": "yes"}
         opts.update(self.options)
         solver = ca.nlpsol("mhe", "ipopt", {"x": z, "f": J, "g": ca.vertcat(*g), "p": par}, opts)

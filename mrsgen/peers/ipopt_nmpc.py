@@ -14,6 +14,7 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..model import (
     collision_pairs,
@@ -45,7 +46,7 @@ class IpoptNmpc:
     each robot's own speeds in turn (mnu)."""
 
     def __init__(self, spec: Spec | str, tol: float = 1e-8, print_level: int = 0,
-                 max_iter: int = 500):
+                 max_iter: int = 500) -> None:
         if not isinstance(spec, Spec):
             spec = load_spec(spec)
         self.spec, self.tol = spec, tol
@@ -69,7 +70,7 @@ class IpoptNmpc:
         Xi = ca.SX.sym("Xi", m0.nxi, N)
         Hw = ca.SX.sym("Hw", M, N + 1)
         steps = [lifted_discrete(m, layout, i) for i, m in enumerate(models)]
-        J = 0
+        J: Any = 0   # the cost, a CasADi expression from its first term on
         g = [X[:, 0] - x0]
         lbg, ubg = [0.0] * (M * nx), [0.0] * (M * nx)
         hs = []
@@ -104,6 +105,7 @@ class IpoptNmpc:
         if hs:
             h = ca.vertcat(*hs)
             if self.soft:
+                assert col is not None   # soft rows are the collision section's
                 S = ca.SX.sym("S", len(hs))
                 w.append(S)
                 J += col.soft_weight * ca.sum1(S) + SOFT_QUADRATIC * ca.sum1(S**2)
@@ -114,9 +116,9 @@ class IpoptNmpc:
         self.nh = len(hs)
         nlp = {"x": ca.vertcat(*w), "f": J, "g": ca.vertcat(*g),
                "p": ca.vertcat(x0, ca.vec(Xr), ca.vec(Ur), ca.vec(Xi), ca.vec(Hw))}
-        opts = {"ipopt.print_level": print_level, "print_time": False, "record_time": True,
-                "ipopt.tol": tol,
-                "ipopt.max_iter": max_iter, "ipopt.sb": "yes"}
+        opts: dict[str, Any] = {"ipopt.print_level": print_level, "print_time": False,
+                                "record_time": True, "ipopt.tol": tol,
+                                "ipopt.max_iter": max_iter, "ipopt.sb": "yes"}
         self.solver = ca.nlpsol("nmpc_ipopt", "ipopt", nlp, opts)
         self.lbg, self.ubg = np.array(lbg), np.array(ubg)
         lo = np.array([r.limits[n][0] for r, m in zip(spec.observed, models, strict=True)
@@ -130,10 +132,11 @@ class IpoptNmpc:
         self.ubx = np.concatenate([np.full(nX, np.inf), np.tile(hi, N), np.full(self.ns, np.inf)])
         self._steps = steps
         self._obs = m0.observer_speed_function
-        self._prev = None
+        self._prev: tuple[np.ndarray, np.ndarray, np.ndarray] | None = None
         self.last_time_s = 0.0
 
-    def horizon_data(self, t: float, x_team=None):
+    def horizon_data(self, t: float, x_team: ArrayLike | None = None
+                     ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
         """References, speeds, observer speeds and heading-weight shares of the horizon at t;
         with x_team the reference headings are those the errors are measured from (continuous
         along the horizon, on the branch of x_team's headings)."""
@@ -159,7 +162,7 @@ class IpoptNmpc:
                 Xr[row] = heading_targets(Xr[row], x0[row])
         return Xr, Ur, Xi, Hw
 
-    def initial_guess(self, x_team, t: float):
+    def initial_guess(self, x_team: ArrayLike, t: float) -> tuple[np.ndarray, np.ndarray]:
         """Reference speeds (clipped) and the states they produce from x_team."""
         Xr, Ur, Xi, _ = self.horizon_data(t)
         U = np.clip(Ur, self.u_min[:, None], self.u_max[:, None])
@@ -173,7 +176,8 @@ class IpoptNmpc:
                     X[i * nx:(i + 1) * nx, k], U[us, k], Xi[:, k])).ravel()
         return X, U
 
-    def solve(self, x_team, t: float, warm: bool = True, shift: int = 1) -> dict[str, Any]:
+    def solve(self, x_team: ArrayLike, t: float, warm: bool = True,
+              shift: int = 1) -> dict[str, Any]:
         """Solve from x_team at time t; warm: start from the previous solution moved `shift`
         stages (its last stage repeated), else from reference speeds + forward simulation."""
         x_team = np.asarray(x_team, dtype=float).ravel()

@@ -25,6 +25,7 @@ import math
 import os
 import time
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 
@@ -94,7 +95,7 @@ def _case_sigmas(spec: Spec, source: str = "<spec>") -> list[tuple[float, ...]]:
                         "(a noise case gives one sensor's sigmas), found "
                         f"{' and '.join(kinds)}")
     kind = kinds[0]
-    cases = spec.noise_cases or [spec.sensors]
+    cases: list[Any] = spec.noise_cases or [spec.sensors]   # NoiseCase or Sensors
     return [measurement_sigmas(c, kind) for c in cases]
 
 
@@ -204,6 +205,7 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     cases = []
     for c, sigma in enumerate(sigmas):
         robots = [rob for r in results if r["case"] == c for rob in r["robots"]]
+        entry: dict[str, Any]
         entry = {"case": c + 1, "measurement_sigma": list(sigma), "trajectories": len(robots),
                  "faults": {**{key: sum(r["faults"][key] for r in results if r["case"] == c)
                                for key in fault_keys()},
