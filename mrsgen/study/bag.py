@@ -16,8 +16,9 @@ from __future__ import annotations
 
 import math
 import shutil
+from collections.abc import Iterable
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -25,7 +26,13 @@ from ..model import rk4_time_steps, team_layout, team_models
 from ..problems.node import OBSERVER, POSE_SLOT, RANGE_BEARING, RANGE_BEARING_MSG, TWIST_SLOT
 
 if TYPE_CHECKING:
+    from rosbags.typesys.store import Typestore
+
+    from ..loop import Log
     from ..model import RobotModel
+
+#: a message of the typestore (its classes are made at run time)
+Message = Any
 
 EXTRA = "pip install 'mrsgen[bag]'"
 WORLD = "world"
@@ -36,7 +43,7 @@ class BagError(RuntimeError):
     """The recording cannot be written (the directory exists, or rosbags is missing)."""
 
 
-def typestore():
+def typestore() -> Typestore:
     """ROS 2 Humble's types and mrsgen_msgs/msg/RangeBearing."""
     from rosbags.typesys import Stores, get_types_from_msg, get_typestore
 
@@ -61,7 +68,7 @@ def observer_poses(model: RobotModel, t: np.ndarray) -> np.ndarray:
     f = model.observer_speed_function
     names = model.observer_speeds
 
-    def rate(p, tau):
+    def rate(p: np.ndarray, tau: float) -> np.ndarray:
         s = dict(zip(names, np.array(f(tau)).ravel(), strict=True))
         c, sn = math.cos(p[3]), math.sin(p[3])
         vx, vy = s.get("vx", 0.0), s.get("vy", 0.0)
@@ -78,17 +85,17 @@ def observer_poses(model: RobotModel, t: np.ndarray) -> np.ndarray:
 class _Messages:
     """Builders of the typestore's message objects."""
 
-    def __init__(self, store, states: tuple[str, ...]):
+    def __init__(self, store: Typestore, states: tuple[str, ...]) -> None:
         self.t = store.types
         self.states = states
 
-    def header(self, t: float, frame: str):
+    def header(self, t: float, frame: str) -> Message:
         sec = math.floor(t)
         ns = min(int(round((t - sec) * 1e9)), 999_999_999)
         return self.t["std_msgs/msg/Header"](
             stamp=self.t["builtin_interfaces/msg/Time"](sec=int(sec), nanosec=ns), frame_id=frame)
 
-    def pose(self, x):
+    def pose(self, x: Iterable[float]) -> Message:
         p = [0.0] * 6
         for name, v in zip(self.states, x, strict=True):
             p[POSE_SLOT[name]] = float(v)
@@ -97,7 +104,7 @@ class _Messages:
             orientation=self.t["geometry_msgs/msg/Quaternion"](
                 x=0.0, y=0.0, z=math.sin(p[5] / 2), w=math.cos(p[5] / 2)))
 
-    def twist(self, speeds: tuple[str, ...], u):
+    def twist(self, speeds: tuple[str, ...], u: Iterable[float]) -> Message:
         v = [0.0] * 6
         for name, value in zip(speeds, u, strict=True):
             v[TWIST_SLOT[name]] = float(value)
@@ -105,7 +112,8 @@ class _Messages:
         return self.t["geometry_msgs/msg/Twist"](linear=vec(x=v[0], y=v[1], z=v[2]),
                                                   angular=vec(x=v[3], y=v[4], z=v[5]))
 
-    def odometry(self, t: float, child: str, x, P, speeds, u):
+    def odometry(self, t: float, child: str, x: Iterable[float], P: np.ndarray | None,
+                 speeds: tuple[str, ...], u: Iterable[float]) -> Message:
         cov = np.zeros(36)
         if P is not None:
             for a, sa in enumerate(self.states):
@@ -118,21 +126,21 @@ class _Messages:
             twist=self.t["geometry_msgs/msg/TwistWithCovariance"](twist=self.twist(speeds, u),
                                                                    covariance=np.zeros(36)))
 
-    def pose_stamped(self, t: float, x):
+    def pose_stamped(self, t: float, x: Iterable[float]) -> Message:
         return self.t["geometry_msgs/msg/PoseStamped"](header=self.header(t, OBSERVER),
                                                        pose=self.pose(x))
 
-    def path(self, t: float, dt: float, plan):
+    def path(self, t: float, dt: float, plan: np.ndarray) -> Message:
         return self.t["nav_msgs/msg/Path"](
             header=self.header(t, OBSERVER),
             poses=[self.pose_stamped(t + j * dt, x) for j, x in enumerate(plan)])
 
-    def range_bearing(self, t: float, y):
+    def range_bearing(self, t: float, y: Iterable[float]) -> Message:
         y = list(map(float, y)) + [0.0] * 3
         return self.t[RANGE_BEARING](header=self.header(t, OBSERVER), range=y[0], bearing=y[1],
                                      elevation=y[2])
 
-    def tf(self, t: float, pose):
+    def tf(self, t: float, pose: Iterable[float]) -> Message:
         x, y, z, yaw = map(float, pose)
         tr = self.t["geometry_msgs/msg/Transform"](
             translation=self.t["geometry_msgs/msg/Vector3"](x=x, y=y, z=z),
@@ -144,7 +152,7 @@ class _Messages:
                                                          transform=tr)])
 
 
-def write_bag(log, path: Path) -> Path:
+def write_bag(log: Log, path: Path) -> Path:
     """Writes the run's rosbag2 (MCAP) into the new directory path; returns it. A failure
     leaves nothing behind."""
     from rosbags.rosbag2 import StoragePlugin, Writer
@@ -162,9 +170,9 @@ def write_bag(log, path: Path) -> Path:
     world = observer_poses(models[0], log.t)
     try:
         with Writer(path, version=8, storage_plugin=StoragePlugin.MCAP) as writer:
-            conns = {}
+            conns: dict[str, Any] = {}
 
-            def write(topic: str, message, t: float) -> None:
+            def write(topic: str, message: Message, t: float) -> None:
                 if topic not in conns:
                     conns[topic] = writer.add_connection(topic, message.__msgtype__,
                                                          typestore=store)

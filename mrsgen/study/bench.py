@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
-from ..loop import simulate
+from ..loop import Log, simulate
 from ..model import initial_team_state
 from ..problems.budget import measured_flop_rate
 from ..runtime import build
@@ -41,8 +41,12 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package: Package | None = None,
     loop is deterministic, so with repeats > 1 each run is repeated and the fastest repeat of
     every step is kept (against the noise of a shared machine)."""
     pkg = package or build(spec)
+    prep: Any   # seconds per step: a list while the runs append, then an array
+    feedback: Any
     prep, feedback, states, failures, qp_iter, working = [], [], [], 0, [], []
     for _ in range(max(1, runs)):
+        best_prep: np.ndarray | None
+        best_fb: np.ndarray | None
         best_prep = best_fb = None
         for rep in range(max(1, repeats)):
             station = pkg.station(estimate="external")
@@ -67,7 +71,9 @@ def nmpc_closed_loop(spec: Spec, runs: int = 1, package: Package | None = None,
             if best_prep is None:
                 best_prep, best_fb = np.array(preps), np.array(fbs)
             else:
+                assert best_fb is not None
                 best_prep, best_fb = np.minimum(best_prep, preps), np.minimum(best_fb, fbs)
+        assert best_prep is not None and best_fb is not None   # repeats >= 1
         prep += list(best_prep)
         feedback += list(best_fb)
     prep, feedback = np.array(prep), np.array(feedback)
@@ -95,7 +101,7 @@ def _bench_nmpc(spec: Spec, runs: int, ipopt_states: int, ipopt: bool,
     budget = loop["budget"]
     rate = measured_flop_rate(budget.size, loop["feedback_s"], loop["qp_iterations"],
                               loop["working_set"])
-    out = {
+    out: dict[str, Any] = {
         "spec": spec.name,
         "steps": int(spec.steps),
         "runs": int(max(1, runs)),
@@ -219,7 +225,7 @@ def total_per_sample(spec: Spec, runs: int = 5,
             run_quality(logs))
 
 
-def run_quality(logs: list) -> dict[str, Any]:
+def run_quality(logs: list[Log]) -> dict[str, Any]:
     """The quality of the closed loops a time was measured on (principle 6: never one without
     the other): the worst steady tracking, the closest distances, capped samples and failures."""
     figures = [results(log) for log in logs]

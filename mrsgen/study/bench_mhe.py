@@ -39,6 +39,7 @@ def bench_mhe(spec: Spec | str | Path, runs: int = 1, ipopt_stride: int = 5, see
     if not isinstance(spec, Spec):
         spec = load_spec(spec)
     package = build(spec)
+    out: dict[str, Any]
     out = {"mhe": {}, "peers": {"ipopt_mhe": {}}, "config": {
         "spec": spec.name, "horizon": spec.estimator.horizon, "runs": runs,
         "iterations": spec.estimator.iterations, "ipopt_stride": ipopt_stride,
@@ -55,12 +56,15 @@ def bench_mhe(spec: Spec | str | Path, runs: int = 1, ipopt_stride: int = 5, see
             ipopt = IpoptMhe(spec, model.name)
             V = np.array(p.measurement_weight)
             W = np.array(p.odometry_weight)
+            prep_s: list[float]
             prep_s, fb_s, ip_s = [], [], []
             sigma = measurement_sigmas(spec.sensors, model.kind)
             x0_i = layout.own(i, x0[i])   # the robot's own states
             for run in range(runs):
                 rng = np.random.default_rng(np.random.SeedSequence([seed, run, len(prep_s)]))
                 traj = open_loop(spec, model, x0_i, rng, sigma)
+                best_prep: np.ndarray | None
+                best_fb: np.ndarray | None
                 best_prep = best_fb = None
                 for rep in range(repeats):
                     mhe = Mhe(package, prefix)
@@ -83,8 +87,10 @@ def bench_mhe(spec: Spec | str | Path, runs: int = 1, ipopt_stride: int = 5, see
                     if best_prep is None:
                         best_prep, best_fb = np.array(preps), np.array(fbs)
                     else:
+                        assert best_fb is not None
                         best_prep = np.minimum(best_prep, preps)
                         best_fb = np.minimum(best_fb, fbs)
+                assert best_prep is not None and best_fb is not None   # repeats >= 1
                 prep_s += list(best_prep)
                 fb_s += list(best_fb)
             step = np.array(prep_s) + np.array(fb_s)

@@ -19,8 +19,9 @@ import json
 import math
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -31,6 +32,9 @@ from ..runtime import build
 from ..spec import Spec, load_spec
 from .metrics import LOST_S, results
 from .workers import run_tasks
+
+if TYPE_CHECKING:
+    from ..runtime.package import Package
 
 TRACKING_LIMIT_M = 0.12  # a run whose worst steady tracking error exceeds this is counted
 RUN_KEYS = ("seed", "heading", "worst_tracking_m", "min_pair_distance_m",
@@ -75,7 +79,7 @@ def run_figures(result: dict[str, Any], seed: int, heading: float | None) -> dic
     }
 
 
-def estimation_figures(result: dict) -> dict[str, Any]:
+def estimation_figures(result: dict[str, Any]) -> dict[str, Any]:
     """A run's estimation RMSE (position, heading) over its robots' samples after the first
     5 s (the root of the robots' mean squares); None with true state."""
     robots = list(result["robots"].values())
@@ -85,13 +89,14 @@ def estimation_figures(result: dict) -> dict[str, Any]:
     return {k: float(np.sqrt(np.mean([r[k] ** 2 for r in robots]))) for k in keys}
 
 
-def run_faults(faults: dict) -> dict[str, Any]:
+def run_faults(faults: dict[str, Any]) -> dict[str, Any]:
     """The faults a run was given: its episodes (loop.faults: robot, start_s, samples) and
     its non-zero counts; {} for a clean run."""
     return {key: faults[key] for key in (*COUNTED, *EPISODES) if faults.get(key)}
 
 
-def _worst(values: list, pick) -> float | None:
+def _worst(values: list[Any],
+           pick: Callable[[list[float]], float]) -> float | None:
     """pick (max or min) of the values that exist; NaN if any is NaN (a broken run must not
     hide behind the others)."""
     present = [float(v) for v in values if v is not None]
@@ -128,16 +133,16 @@ def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
     }
 
 
-def _rms(values: list) -> float | None:
+def _rms(values: list[Any]) -> float | None:
     """The root mean square of the runs' figures that exist (the campaign's estimation RMSE)."""
     present = [float(v) for v in values if v is not None]
     return float(np.sqrt(np.mean(np.square(present)))) if present else None
 
 
-_PACKAGES: dict[str, Any] = {}
+_PACKAGES: dict[tuple[str, str], tuple[Spec, Package]] = {}
 
 
-def _task(args: tuple) -> tuple[int, dict[str, Any]]:
+def _task(args: tuple[Any, ...]) -> tuple[int, dict[str, Any]]:
     """One closed loop in a worker: the package is loaded once per process."""
     index, spec_path, package_dir, seed, heading, estimator, controller, plant, faults = args
     key = (spec_path, package_dir)

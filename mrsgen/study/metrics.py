@@ -148,6 +148,7 @@ def robot_metrics(log: Log) -> dict[str, dict[str, float]]:
             "off_path_s": float(off[i]),
         }
         if estimated:
+            assert n is not None
             m.update({
                 "estimation_rmse_position_m": float(np.sqrt(np.mean(e_pos[late, i] ** 2))),
                 "estimation_rmse_heading_rad": float(np.sqrt(np.mean(e_head[late, i] ** 2))),

@@ -10,6 +10,8 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
+from matplotlib.axes import Axes  # noqa: E402
+from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.lines import Line2D  # noqa: E402
 
 from ..loop import Log  # noqa: E402
@@ -23,7 +25,7 @@ def _indices(log: Log) -> tuple[list[str], list[int], int]:
     return list(layout.states), list(layout.position), layout.heading
 
 
-def _save(fig, path: Path) -> Path:
+def _save(fig: Figure, path: Path) -> Path:
     fig.tight_layout()
     fig.savefig(path, dpi=110)
     plt.close(fig)
@@ -51,7 +53,7 @@ def avoidance_spans(log: Log) -> list[tuple[float, float]]:
     return spans
 
 
-def _shade(ax, spans: list[tuple[float, float]]) -> None:
+def _shade(ax: Axes, spans: list[tuple[float, float]]) -> None:
     for i, (a, b) in enumerate(spans):
         ax.axvspan(a, b, color="0.85", lw=0, zorder=0, label="collision avoidance" if i == 0
                    else None)
@@ -98,7 +100,7 @@ def plot_tracking(log: Log, out: Path) -> Path:
     return _save(fig, out / "tracking_errors.png")
 
 
-def controls_figure(log: Log):
+def controls_figure(log: Log) -> Figure:
     """Fig. 8-9: the controls sent, one axis per speed any robot has, against their limits;
     one legend of every robot for all axes."""
     robots = log.spec.observed

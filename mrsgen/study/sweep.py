@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 import yaml
+from numpy.typing import ArrayLike
 
 from ..runtime import build
 from ..spec import parse_spec
@@ -105,7 +106,7 @@ def sweep_points(sweeps: dict[str, list[int]], default_horizon: int) -> list[tup
     return points
 
 
-def fit_exponent(x, y) -> float | None:
+def fit_exponent(x: ArrayLike, y: ArrayLike) -> float | None:
     """The exponent of a power law y ~ x^p fitted in least squares on log-log axes."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if x.size < 2 or np.ptp(x) == 0:
@@ -113,7 +114,7 @@ def fit_exponent(x, y) -> float | None:
     return float(np.polyfit(np.log(x), np.log(y), 1)[0])
 
 
-def time_point(data: dict) -> dict[str, Any]:
+def time_point(data: dict[str, Any]) -> dict[str, Any]:
     """One sweep point: build the team's package, time its RTI closed loop on one core."""
     spec = parse_spec(yaml.safe_dump(data), data["name"])
     package = build(spec)

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import os
+from collections.abc import Iterator
 from contextlib import contextmanager
 from typing import Any
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 
-def summary_ms(seconds) -> dict[str, Any]:
+def summary_ms(seconds: ArrayLike) -> dict[str, Any]:
     """median, avg, p99, p999 (99.9th percentile), max of durations in seconds, in ms: the tail
     is what misses a deadline, so it is reported beside the median."""
     a = np.asarray(seconds, dtype=float) * 1e3
@@ -21,7 +23,7 @@ def summary_ms(seconds) -> dict[str, Any]:
 
 
 @contextmanager
-def one_core():
+def one_core() -> Iterator[int | None]:
     """Pin this process to one CPU while timing (restored afterwards), where the OS allows."""
     if not hasattr(os, "sched_getaffinity"):
         yield None

@@ -6,21 +6,24 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from typing import Any
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from tqdm import tqdm
 
 
-def run_tasks(fn: Callable[[Any], Any], tasks: Sequence, workers: int = 1,
-              scheduler: str | None = None, bar=None) -> list:
+def run_tasks(fn: Callable[[Any], Any], tasks: Sequence[Any], workers: int = 1,
+              scheduler: str | None = None, bar: tqdm[Any] | None = None) -> list[Any]:
     """fn over tasks; `bar` (a tqdm) advances as each run ends."""
     if scheduler:
         return _on_cluster(fn, tasks, scheduler, bar)
     if workers <= 1 or len(tasks) <= 1:
-        results = []
+        results: list[Any] = []
         for task in tasks:
             results.append(fn(task))
             _advance(bar)
         return results
-    results: list = [None] * len(tasks)
+    results = [None] * len(tasks)
     with ProcessPoolExecutor(max_workers=workers) as pool:
         futures = {pool.submit(fn, task): i for i, task in enumerate(tasks)}
         for done in as_completed(futures):
@@ -29,7 +32,8 @@ def run_tasks(fn: Callable[[Any], Any], tasks: Sequence, workers: int = 1,
     return results
 
 
-def _on_cluster(fn: Callable, tasks: Sequence, scheduler: str, bar) -> list:
+def _on_cluster(fn: Callable[[Any], Any], tasks: Sequence[Any], scheduler: str,
+                bar: tqdm[Any] | None) -> list[Any]:
     """The runs as Dask futures on the cluster at `scheduler` (its workers must reach the
     package directory of the tasks, or build it from the spec)."""
     from distributed import Client
@@ -42,6 +46,6 @@ def _on_cluster(fn: Callable, tasks: Sequence, scheduler: str, bar) -> list:
         return client.gather(futures)
 
 
-def _advance(bar) -> None:
+def _advance(bar: tqdm[Any] | None) -> None:
     if bar is not None:
         bar.update()
