@@ -4,20 +4,29 @@ from __future__ import annotations
 
 import json
 import sys
+from collections.abc import Callable
 from functools import wraps
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any, ParamSpec, TypeVar
 
 import click
 
 from .spec import Spec, SpecError, load_spec
 
+if TYPE_CHECKING:
+    from .codegen.targets import Target
+    from .loop.faults import Faults
 
-def _one_line_errors(fn):
+_P = ParamSpec("_P")
+_R = TypeVar("_R")
+_F = TypeVar("_F", bound=Callable[..., Any])
+
+
+def _one_line_errors(fn: Callable[_P, _R]) -> Callable[_P, _R]:
     """Spec errors become one line and exit status 2; solver build errors exit 1. No tracebacks."""
 
     @wraps(fn)
-    def run(*args, **kwargs):
+    def run(*args: _P.args, **kwargs: _P.kwargs) -> _R:
         from .codegen import CompileError
 
         try:
@@ -48,7 +57,7 @@ def require(command: str, module: str) -> None:
         sys.exit(2)
 
 
-def bag_option(fn):
+def bag_option(fn: _F) -> _F:
     return click.option("--bag", "bag_dir", type=click.Path(file_okay=False), default=None,
                         help="Also write the run as a rosbag2 (MCAP) in this new directory "
                         "(pip install 'mrsgen[bag]').")(fn)
@@ -72,7 +81,8 @@ class FiniteRange(click.FloatRange):
     """A float range of finite numbers (click's FloatRange lets NaN through, and inf where
     the range is open)."""
 
-    def convert(self, value, param, ctx):
+    def convert(self, value: Any, param: click.Parameter | None,
+                ctx: click.Context | None) -> Any:
         import math
 
         number = super().convert(value, param, ctx)
@@ -85,7 +95,7 @@ PROBABILITY = FiniteRange(0.0, 1.0)
 SECONDS = FiniteRange(min=0.0)
 
 
-def fault_options(fn):
+def fault_options(fn: _F) -> _F:
     """The faults injected into the estimators' inputs, seeded with the run (loop.faults.Faults):
     per robot and sample --outliers, --dropouts, --odometry-dropouts; once a run, after the
     start-up, --odometry-gap, --measurement-gap, --bias-burst."""
@@ -105,7 +115,7 @@ def fault_options(fn):
     return fn
 
 
-def _faults(spec: Spec, estimator: str = "spec", **values):
+def _faults(spec: Spec, estimator: str = "spec", **values: Any) -> Faults:
     """The Faults of the options, checked against the spec's run (a gap that does not fit is a
     bad value of its option: exit 2, nothing written)."""
     from .loop.faults import FaultError, Faults, check_faults
@@ -238,7 +248,8 @@ def _echo_written(written: list[Path]) -> None:
         click.echo(f"wrote {path}")
 
 
-def _build_for_target(spec: Spec, spec_path: str, destination: Path, t, missing: str | None,
+def _build_for_target(spec: Spec, spec_path: str, destination: Path, t: Target,
+                      missing: str | None,
                       verbose: bool) -> None:
     """The package written and built for t, or (tools missing, a failed build) nothing."""
     from .codegen import generate, write_package
@@ -286,10 +297,10 @@ def _build_for_target(spec: Spec, spec_path: str, destination: Path, t, missing:
 @bag_option
 @click.pass_context
 @_one_line_errors
-def simulate(ctx: click.Context, spec_path: str, out_dir: str | None, seed: int,
+def simulate(ctx: click.Context, /, spec_path: str, out_dir: str | None, seed: int,
              seeds: int | None, headings: int | None, workers: int | None,
              scheduler: str | None, estimator: str, controller: str, plant: str,
-             bag_dir: str | None, **fault_values) -> None:
+             bag_dir: str | None, **fault_values: Any) -> None:
     """Run Algorithm 1 on SPEC; write results.json and plots (or, with --seeds/--headings, a
     campaign of runs)."""
     if seeds is not None or headings is not None:
@@ -352,7 +363,7 @@ def _campaign(spec_path: str, out_dir: str | None, seeds: int, headings: int | N
 @fault_options
 @_one_line_errors
 def compare(spec_path: str, runs: int, workers: int, scheduler: str | None, seed: int,
-            out_dir: str | None, **fault_values) -> None:
+            out_dir: str | None, **fault_values: Any) -> None:
     """Monte-Carlo study of MHE against EKF over the spec's noise cases."""
     if scheduler:
         require("compare", "distributed")
@@ -463,8 +474,9 @@ def _bench_sweep(spec_path: str | None, sweeps: tuple[str, ...], out_dir: str | 
         click.echo(f"results: {path}")
 
 
-def _silent(ctx, param, values) -> dict[str, float]:
-    out = {}
+def _silent(ctx: click.Context, param: click.Parameter,
+            values: tuple[str, ...]) -> dict[str, float]:
+    out: dict[str, float] = {}
     for value in values:
         robot, at, t = value.partition("@")
         try:
