@@ -8,6 +8,7 @@ Modules: `topics` (types, names, QoS), `clock` (team time), `link` (faults), `pr
 child's side: handshake, DDS endpoints, parent watch), `robot`, `sensor`, `station` (the three
 kinds of process), `run` (starts and stops them), `record` (results.json)."""
 
-from .run import FieldError, FieldOptions, run_field, run_team
+from .run import FieldOptions, run_field, run_team
+from .supervisor import FieldError
 
 __all__ = ["FieldError", "FieldOptions", "run_field", "run_team"]

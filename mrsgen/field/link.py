@@ -17,13 +17,17 @@ import heapq
 import threading
 import time
 import zlib
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
 from .clock import TeamClock
 
 LINK_STREAM = 0x11A4
+#: what puts a message on the network (a DataWriter's write); messages are DDS samples
+Write = Callable[[Any], object]
 
 
 @dataclass(frozen=True)
@@ -34,7 +38,7 @@ class LinkFaults:
     delay_s: float = 0.0
     jitter_s: float = 0.0
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         if not 0.0 <= self.loss <= 1.0:
             raise ValueError(f"loss must be in [0, 1], got {self.loss}")
         if self.delay_s < 0 or self.jitter_s < 0:
@@ -60,8 +64,8 @@ class LinkFaults:
 class Courier:
     """A thread that writes delayed messages at their wall-clock instants."""
 
-    def __init__(self):
-        self._heap: list[tuple[float, int, object, object]] = []
+    def __init__(self) -> None:
+        self._heap: list[tuple[float, int, Write, Any]] = []
         self._cv = threading.Condition()
         self._seq = 0
         self._closed = False
@@ -69,7 +73,7 @@ class Courier:
         self._thread = threading.Thread(target=self._run, name="courier", daemon=True)
         self._thread.start()
 
-    def post(self, wall_due: float, write, msg) -> None:
+    def post(self, wall_due: float, write: Write, msg: Any) -> None:
         with self._cv:
             heapq.heappush(self._heap, (wall_due, self._seq, write, msg))
             self._seq += 1
@@ -107,8 +111,8 @@ class Link:
     """The sending side of one topic, with its faults. `write(msg)` puts a message on the
     network (a DataWriter's write); `send` is what the process calls."""
 
-    def __init__(self, name: str, write, faults: LinkFaults, clock: TeamClock,
-                 rng: np.random.Generator, courier: Courier | None = None):
+    def __init__(self, name: str, write: Write, faults: LinkFaults, clock: TeamClock,
+                 rng: np.random.Generator, courier: Courier | None = None) -> None:
         if faults.delays and courier is None:
             raise ValueError(f"link {name}: a delayed link needs a courier")
         self.name, self._write, self.faults = name, write, faults
@@ -116,7 +120,7 @@ class Link:
         self.sent = self.dropped = self.late = 0
         self._last_due = -np.inf
 
-    def send(self, msg, deadline: float | None = None) -> bool:
+    def send(self, msg: Any, deadline: float | None = None) -> bool:
         """Offers msg to the link: False when the link loses it. deadline (team s): the
         delivery counts as late after it."""
         self.sent += 1
@@ -146,14 +150,14 @@ class Inbound:
     U(-jitter, jitter)` (at least 0) after it arrived, never before the one that arrived before
     it; `due(now)` gives the messages whose time has come, in order."""
 
-    def __init__(self, name: str, faults: LinkFaults, rng: np.random.Generator):
+    def __init__(self, name: str, faults: LinkFaults, rng: np.random.Generator) -> None:
         self.name, self.faults, self.rng = name, faults, rng
-        self._queue: list[tuple[float, int, object]] = []
+        self._queue: list[tuple[float, int, Any]] = []
         self._seq = 0
         self._last_due = -np.inf
         self.arrived = self.dropped = self.late = 0
 
-    def arrive(self, msg, now: float, deadline: float | None = None) -> None:
+    def arrive(self, msg: Any, now: float, deadline: float | None = None) -> None:
         """msg arrived at team time now; deadline: its delivery counts as late after it."""
         self.arrived += 1
         delay = self.faults.draw(self.rng)
@@ -170,7 +174,7 @@ class Inbound:
     def next_due(self) -> float | None:
         return self._queue[0][0] if self._queue else None
 
-    def due(self, now: float) -> list[tuple[float, object]]:
+    def due(self, now: float) -> list[tuple[float, Any]]:
         """(due time, message) of every message due by now, in order."""
         out = []
         while self._queue and self._queue[0][0] <= now:

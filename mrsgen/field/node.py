@@ -54,7 +54,7 @@ def build_node(package_dir: Path, name: str) -> Path:
     return binary
 
 
-def _tail(result: subprocess.CompletedProcess) -> str:
+def _tail(result: subprocess.CompletedProcess[str]) -> str:
     lines = [ln for ln in (result.stdout + result.stderr).splitlines() if ln.strip()]
     return " | ".join(lines[-3:])[:500]
 
@@ -83,7 +83,8 @@ def read_record(path: Path, spec: Spec) -> dict[str, Any]:
     if end is None or len(samples) != steps + 1:
         raise RuntimeError(f"the station node's record is incomplete ({len(samples)} of "
                            f"{steps + 1} samples{', no end' if end is None else ''})")
-    def stack(key, shape, rows=samples):
+    def stack(key: str, shape: tuple[int, ...], rows: list[dict[str, Any]] = samples
+              ) -> np.ndarray:
         return np.array([s[key] for s in rows], dtype=float).reshape((len(rows), *shape))
 
     stepped = samples[:steps]
@@ -122,7 +123,7 @@ def read_record(path: Path, spec: Spec) -> dict[str, Any]:
     return result
 
 
-def _event(line: dict) -> dict[str, Any]:
+def _event(line: dict[str, Any]) -> dict[str, Any]:
     if line["event"] == "lost":
         return {"robot": line["robot"], "lost_at_s": line["lost_at_s"],
                 "last_heard_s": line["last_heard_s"], "last_known": line["last_known"]}

@@ -15,10 +15,11 @@ import signal
 import sys
 import time
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 from cyclonedds.core import InstanceState, ReadCondition, SampleState, ViewState, WaitSet
 from cyclonedds.domain import DomainParticipant
+from cyclonedds.idl import IdlStruct
 from cyclonedds.pub import DataWriter
 from cyclonedds.sub import DataReader
 from cyclonedds.topic import Topic
@@ -28,12 +29,13 @@ from .supervisor import child_file
 
 PR_SET_PDEATHSIG = 1
 MATCH_TIMEOUT_S = 60.0
+_M = TypeVar("_M", bound=IdlStruct)
 
 
 class Child:
     """One field process as its main function sees it."""
 
-    def __init__(self, config_path: str, role: str, name: str = ""):
+    def __init__(self, config_path: str, role: str, name: str = "") -> None:
         self.config = json.loads(Path(config_path).read_text())
         self.role, self.name = role, name
         self.parent = int(self.config["parent_pid"])
@@ -44,27 +46,27 @@ class Child:
         os.dup2(2, 1)
         sys.stdout = sys.stderr
         self.participant = DomainParticipant(int(self.config["domain"]))
-        self._topics: dict[str, Topic] = {}
-        self._expected: list[tuple[object, int]] = []
+        self._topics: dict[str, Topic[Any]] = {}
+        self._expected: list[tuple[DataWriter[Any] | DataReader[Any], int]] = []
 
     # --- endpoints
-    def _topic(self, name: str, kind) -> Topic:
+    def _topic(self, name: str, kind: type[_M]) -> Topic[_M]:
         if name not in self._topics:
             self._topics[name] = Topic(self.participant, name, kind)
         return self._topics[name]
 
-    def writer(self, name: str, kind, readers: int = 1) -> DataWriter:
+    def writer(self, name: str, kind: type[_M], readers: int = 1) -> DataWriter[_M]:
         """A best-effort writer of topic name; the handshake waits for `readers` readers."""
         w = DataWriter(self.participant, self._topic(name, kind), qos=topics.qos())
         self._expected.append((w, readers))
         return w
 
-    def reader(self, name: str, kind, writers: int = 1) -> DataReader:
+    def reader(self, name: str, kind: type[_M], writers: int = 1) -> DataReader[_M]:
         r = DataReader(self.participant, self._topic(name, kind), qos=topics.qos())
         self._expected.append((r, writers))
         return r
 
-    def waitset(self, readers: list[DataReader]) -> WaitSet:
+    def waitset(self, readers: list[DataReader[Any]]) -> WaitSet:
         """A wait set that wakes when one of readers has data not yet taken."""
         ws = WaitSet(self.participant)
         for r in readers:

@@ -5,7 +5,8 @@ station's deadline misses and latency, what was missing, and the robots reported
 
 from __future__ import annotations
 
-from typing import TYPE_CHECKING, Any
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any, Protocol
 
 import numpy as np
 
@@ -15,6 +16,26 @@ from ..study.metrics import results
 
 if TYPE_CHECKING:
     from ..spec import Spec
+
+
+class RunOptions(Protocol):
+    """What the record needs of field.run.FieldOptions (named structurally: run imports this
+    module)."""
+
+    @property
+    def seed(self) -> int: ...
+    @property
+    def speed(self) -> float: ...
+    @property
+    def loss(self) -> float: ...
+    @property
+    def delay_ms(self) -> float: ...
+    @property
+    def jitter_ms(self) -> float: ...
+    @property
+    def silent(self) -> Mapping[str, float]: ...
+    @property
+    def station(self) -> str: ...
 
 LINK_KEYS = ("sent", "dropped", "received", "late", "ignored_silent", "refused", "undelivered")
 
@@ -60,7 +81,7 @@ def link_counts(parts: dict[str, dict[str, Any]]) -> dict[str, dict[str, int]]:
     (received after the sample it was for was taken; for cmd_vel, delivered after the end of
     the sample it was computed for); for the station's inputs, age_ms: how old (team ms) they
     were when the station got them (median, p99, max)."""
-    links: dict[str, dict[str, int]] = {}
+    links: dict[str, dict[str, Any]] = {}
     for part in parts.values():
         for name, counts in part.get("links", {}).items():
             merged = links.setdefault(name, dict.fromkeys(("sent", "dropped", "received",
@@ -114,7 +135,7 @@ def lost_robots(spec: Spec, station: dict[str, Any], log: Log) -> dict[str, list
     return out
 
 
-def collect(spec: Spec, options, config: dict[str, Any],
+def collect(spec: Spec, options: RunOptions, config: dict[str, Any],
             parts: dict[str, dict[str, Any]]) -> tuple[dict[str, Any], Log]:
     """results.json's object and the Log of a field run from its processes' records."""
     station = parts["station"]

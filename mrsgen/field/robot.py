@@ -18,9 +18,11 @@ and the commands it gets are ignored (its watchdog stops it)."""
 from __future__ import annotations
 
 import math
+from collections.abc import Iterable
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..model import RobotModel, rk4_time_steps
 from .topics import pose_tuple
@@ -35,7 +37,7 @@ def flow_function(model: RobotModel, substeps: int = RK4_SUBSTEPS) -> ca.Functio
     x, u, _ = model.symbols()
     t0, h = ca.SX.sym("t0"), ca.SX.sym("h")
 
-    def rate(xk, t):
+    def rate(xk: ca.SX, t: ca.SX) -> ca.SX:
         return model.rate(xk, u, model.observer_speed_function(t))
 
     xk = rk4_time_steps(rate, x, t0, h, substeps)
@@ -46,7 +48,8 @@ class RobotBody:
     """A robot's true state in team time: `command(t, u)` at a command's arrival, `advance(t)`
     to move it to t, `mean_speeds()` for its odometry. Times only go forward."""
 
-    def __init__(self, model: RobotModel, x0, lower, upper, timeout: float):
+    def __init__(self, model: RobotModel, x0: ArrayLike, lower: ArrayLike, upper: ArrayLike,
+                 timeout: float) -> None:
         self.model = model
         self._flow = flow_function(model)
         self.x = np.array(x0, dtype=float)
@@ -77,7 +80,7 @@ class RobotBody:
             self.watchdog_stops += 1
         self._integrate(t)
 
-    def command(self, t: float, u) -> bool:
+    def command(self, t: float, u: ArrayLike) -> bool:
         """A command arriving at t: held from t on. A command with a non-finite speed is
         ignored (False)."""
         u = np.asarray(u, dtype=float)
@@ -100,11 +103,11 @@ class RobotBody:
 class DeadReckoning:
     """A planar pose in the robot's own odom frame, integrated from its measured speeds."""
 
-    def __init__(self, speeds: tuple[str, ...]):
+    def __init__(self, speeds: tuple[str, ...]) -> None:
         self.speeds = speeds
         self.x = self.y = self.z = self.yaw = 0.0
 
-    def add(self, u, span: float) -> tuple[float, float, float, float]:
+    def add(self, u: Iterable[float], span: float) -> tuple[float, float, float, float]:
         s = dict(zip(self.speeds, (float(v) for v in u), strict=True))
         vx, vy, vz, wz = s.get("vx", 0.0), s.get("vy", 0.0), s.get("vz", 0.0), s["wz"]
         c, sn = math.cos(self.yaw), math.sin(self.yaw)

@@ -20,6 +20,9 @@ from ..spec import load_spec
 from .supervisor import FieldError, Processes, child_file
 
 if TYPE_CHECKING:
+    from tqdm import tqdm
+
+    from ..loop import Log
     from ..runtime.package import Package
     from ..spec import Spec
 
@@ -104,7 +107,7 @@ def check_options(spec: Spec, options: FieldOptions) -> None:
 
 
 def run_team(spec_path: str | Path, options: FieldOptions, progress: bool = False,
-             logs: Path | None = None) -> tuple[dict[str, Any], object]:
+             logs: Path | None = None) -> tuple[dict[str, Any], Log]:
     """Runs the networked team; returns results.json's object and the run's Log. The processes
     work in a temporary directory, removed on the way out; when the run fails, their logs are
     copied to `logs` first (if given)."""
@@ -129,7 +132,8 @@ def run_team(spec_path: str | Path, options: FieldOptions, progress: bool = Fals
         shutil.rmtree(work, ignore_errors=True)
 
 
-def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: bool):
+def _run(spec: Spec, spec_path: str | Path, package: Package, options: FieldOptions, work: Path,
+         progress: bool) -> tuple[dict[str, Any], Log]:
     from .record import collect
 
     node = None
@@ -162,7 +166,7 @@ def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: 
         bar = _progress(spec, progress)
         tick = None
         if bar is not None:
-            def tick():
+            def tick() -> None:
                 bar.n = min(spec.duration, max(0.0, (time.monotonic() - start) * options.speed))
                 bar.refresh()
         try:
@@ -205,7 +209,7 @@ def run_field(spec_path: str | Path, options: FieldOptions, out: Path | None = N
     return result, plots
 
 
-def _progress(spec, enabled: bool):
+def _progress(spec: Spec, enabled: bool) -> tqdm[Any] | None:
     if not enabled:
         return None
     from tqdm import tqdm

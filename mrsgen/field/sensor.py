@@ -11,10 +11,15 @@ T on is not measured from T on."""
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING, cast
 
 import numpy as np
 
 from ..model import RobotModel
+
+if TYPE_CHECKING:
+    from ..loop.sensors import RobotSensors
+    from .topics import Odometry, RangeBearing
 
 SENSOR_STREAM = 0x5E50
 SIMPSON = (1 / 6, 4 / 6, 1 / 6)
@@ -26,10 +31,11 @@ def mean_observer_speeds(model: RobotModel, t0: float, t1: float) -> np.ndarray:
     if t1 <= t0:
         return np.array(f(t0)).ravel()
     points = (t0, (t0 + t1) / 2, t1)
-    return sum(w * np.array(f(t)).ravel() for w, t in zip(SIMPSON, points, strict=True))
+    return cast(np.ndarray,   # three points: never sum()'s start 0
+                sum(w * np.array(f(t)).ravel() for w, t in zip(SIMPSON, points, strict=True)))
 
 
-def measurement(sensor, model: RobotModel, truth):
+def measurement(sensor: RobotSensors, model: RobotModel, truth: Odometry) -> RangeBearing:
     """The RangeBearing message of a robot's true pose (an Odometry message), with the noise
     of `sensor` (a loop.sensors.RobotSensors), stamped with the pose's instant."""
     from . import topics

@@ -19,6 +19,7 @@ and finds it when it is heard again. The process only stops waiting for a lost r
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -28,6 +29,8 @@ from ..model import team_layout
 from . import topics
 
 if TYPE_CHECKING:
+    from cyclonedds.sub import DataReader
+
     from ..model import RobotModel
     from ..runtime.station import Station
 
@@ -46,7 +49,7 @@ class Inbox:
         self.ages: dict[str, list[float]] = {key: [] for key in keys}
         self.taken = -1
 
-    def put(self, key: str, stamp: float, value, now: float | None = None) -> None:
+    def put(self, key: str, stamp: float, value: object, now: float | None = None) -> None:
         """A message stamped `stamp` (team s), received at `now` (its age is recorded)."""
         self.received[key] += 1
         if now is not None:
@@ -79,7 +82,8 @@ def expected_keys(k: int, names: list[str], lost: list[bool]) -> list[str]:
     return keys
 
 
-def station_inputs(data: dict[str, Any], models: list[RobotModel]):
+def station_inputs(data: dict[str, Any], models: list[RobotModel]
+                   ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
     """The C station's inputs of a sample from its messages: y (M, ny), y_valid (M,),
     u_odometry (M, nu), odometry_valid (M,: the robot's own came). The observer's odometry is
     not among them: every observer message goes to the station as it comes
@@ -147,7 +151,7 @@ def main(config_path: str) -> None:
     station = Package(spec, Path(cfg["package_dir"]), Path(cfg["library"])).station()
     station.set_lost_after(int(cfg["timeout_samples"]))
 
-    readers = {}
+    readers: dict[str, DataReader[Any]] = {}
     for n in names:
         readers[U + n] = child.reader(topics.odom(n), topics.Odometry)
         readers[Y + n] = child.reader(topics.range_bearing(n), topics.RangeBearing)
@@ -179,7 +183,7 @@ def main(config_path: str) -> None:
                 else:
                     station.heard(robot_of[key], stamp)
 
-    def wait_until(t: float, done=None) -> None:
+    def wait_until(t: float, done: Callable[..., bool] | None = None) -> None:
         drain()
         while not (done is not None and done()):
             left = t - clock.now()

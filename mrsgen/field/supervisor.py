@@ -18,8 +18,13 @@ import subprocess
 import sys
 import threading
 import time
+from collections.abc import Callable
 from pathlib import Path
+from types import FrameType
 from typing import Any
+
+#: what signal.signal takes and gives back
+_Handler = Callable[[int, FrameType | None], Any] | int | signal.Handlers | None
 
 READY_TIMEOUT_S = 180.0  # wall s for every process to load and find its DDS peers
 STOP_GRACE_S = 3.0       # wall s between SIGTERM and SIGKILL
@@ -40,11 +45,11 @@ class Processes:
     """The children of a run, in one process group of their own; a context manager that stops
     them all on the way out, whatever the way."""
 
-    def __init__(self, work_dir: Path):
+    def __init__(self, work_dir: Path) -> None:
         self.work_dir = Path(work_dir)
-        self.children: list[tuple[str, subprocess.Popen]] = []
+        self.children: list[tuple[str, subprocess.Popen[bytes]]] = []
         self.pgid: int | None = None
-        self._handlers: dict[int, object] = {}
+        self._handlers: dict[int, _Handler] = {}
         self._ok: dict[int, tuple[int, ...]] = {}
 
     # --- lifetime
@@ -55,14 +60,15 @@ class Processes:
                 self._handlers[sig] = signal.signal(sig, _raise_exit)
         return self
 
-    def __exit__(self, *exc) -> None:
+    def __exit__(self, *exc: object) -> None:
         self.stop()
         atexit.unregister(self.stop)
         for sig, handler in self._handlers.items():
             signal.signal(sig, handler)
         self._handlers.clear()
 
-    def start(self, label: str, argv: list[str], ok: tuple[int, ...] = (0,)) -> subprocess.Popen:
+    def start(self, label: str, argv: list[str],
+              ok: tuple[int, ...] = (0,)) -> subprocess.Popen[bytes]:
         """Starts a child; `ok`: the exit statuses that are a good end (the C node ends with 1
         when a solver failed: the run records it)."""
         log = open(child_file(self.work_dir, label, ".log"), "wb")  # noqa: SIM115
@@ -125,7 +131,7 @@ class Processes:
                     p.send_signal(sig)
 
     # --- the run
-    def _failure(self, label: str, proc: subprocess.Popen, what: str) -> FieldError:
+    def _failure(self, label: str, proc: subprocess.Popen[bytes], what: str) -> FieldError:
         tail = _last_line(child_file(self.work_dir, label, ".log"))
         return FieldError(f"the {label} process {what} (status {proc.returncode})"
                           + (f": {tail}" if tail else "")
@@ -135,6 +141,7 @@ class Processes:
         """Until every child has said `ready`."""
         sel = selectors.DefaultSelector()
         for label, p in self.children:
+            assert p.stdout is not None   # started with pipes
             sel.register(p.stdout, selectors.EVENT_READ, (label, p))
         waiting = {label for label, _ in self.children}
         deadline = time.monotonic() + timeout
@@ -161,13 +168,14 @@ class Processes:
 
     def start_clocks(self, start_wall: float) -> None:
         for label, p in self.children:
+            assert p.stdin is not None   # started with pipes
             try:
                 p.stdin.write(f"start {start_wall!r}\n".encode())
                 p.stdin.flush()
             except OSError as err:
                 raise self._failure(label, p, f"could not be started ({err})") from err
 
-    def wait_done(self, deadline_wall: float, tick=None) -> None:
+    def wait_done(self, deadline_wall: float, tick: Callable[[], None] | None = None) -> None:
         """Until every child has ended well; a child that fails stops the run."""
         while True:
             running = 0
@@ -191,7 +199,7 @@ class _Terminated(SystemExit):
     pass
 
 
-def _raise_exit(signum, _frame) -> None:
+def _raise_exit(signum: int, _frame: FrameType | None) -> None:
     raise _Terminated(128 + signum)
 
 

@@ -15,6 +15,7 @@ with use_sim_time): with `--speed X` team time runs X times faster than the wall
 
 
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass, field
 
 import cyclonedds.idl.annotations as annotate
@@ -94,7 +95,7 @@ class Pose(IdlStruct, typename="geometry_msgs::msg::dds_::Pose_"):
 @annotate.final
 class PoseWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::PoseWithCovariance_"):
     pose: Pose = field(default_factory=Pose)
-    covariance: array[float64, 36] = field(default_factory=_z36)
+    covariance: array[float64, 36] = field(default_factory=_z36)  # type: ignore[type-arg, valid-type, assignment]
 
 
 @dataclass
@@ -102,7 +103,7 @@ class PoseWithCovariance(IdlStruct, typename="geometry_msgs::msg::dds_::PoseWith
 class TwistWithCovariance(IdlStruct,
                           typename="geometry_msgs::msg::dds_::TwistWithCovariance_"):
     twist: Twist = field(default_factory=Twist)
-    covariance: array[float64, 36] = field(default_factory=_z36)
+    covariance: array[float64, 36] = field(default_factory=_z36)  # type: ignore[type-arg, valid-type, assignment]
 
 
 @dataclass
@@ -140,7 +141,7 @@ class Path(IdlStruct, typename="nav_msgs::msg::dds_::Path_"):
     """nav_msgs/msg/Path: the station node's plans (rt/<robot>/plan)."""
 
     header: Header = field(default_factory=Header)
-    poses: sequence[PoseStamped] = field(default_factory=list)
+    poses: sequence[PoseStamped] = field(default_factory=list)  # type: ignore[type-arg, assignment]
 
 
 @dataclass
@@ -152,8 +153,8 @@ class StationDiagnostics(IdlStruct, typename="mrsgen_msgs::msg::dds_::StationDia
     sample: uint32 = 0
     control_status: int32 = 0
     prepare_status: int32 = 0
-    estimator_status: sequence[int32] = field(default_factory=list)
-    lost: sequence[bool] = field(default_factory=list)
+    estimator_status: sequence[int32] = field(default_factory=list)  # type: ignore[type-arg, assignment]
+    lost: sequence[bool] = field(default_factory=list)  # type: ignore[type-arg, assignment]
     replans: uint32 = 0
     control_failures: uint32 = 0
     estimator_failures: uint32 = 0
@@ -237,7 +238,7 @@ def header(t: float, frame_id: str) -> Header:
 LINEAR = {"vx": "x", "vy": "y", "vz": "z"}
 
 
-def twist(names: tuple[str, ...], values) -> Twist:
+def twist(names: tuple[str, ...], values: Iterable[float]) -> Twist:
     msg = Twist()
     for n, v in zip(names, values, strict=True):
         if n == "wz":
@@ -256,8 +257,9 @@ def speeds(names: tuple[str, ...], msg: Twist) -> list[float]:
 TWIST_INDEX = {"vx": 0, "vy": 1, "vz": 2, "wz": 5}
 
 
-def odometry(t: float, frame: str, child: str, names: tuple[str, ...], values,
-             sigmas=None, pose: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)) -> Odometry:
+def odometry(t: float, frame: str, child: str, names: tuple[str, ...], values: Iterable[float],
+             sigmas: Iterable[float] | None = None,
+             pose: tuple[float, ...] = (0.0, 0.0, 0.0, 0.0)) -> Odometry:
     """An Odometry message: the speeds `values` (and their sigmas on the twist covariance's
     diagonal) and a planar pose (x, y, z, yaw)."""
     msg = Odometry(header=header(t, frame), child_frame_id=child)
@@ -267,7 +269,7 @@ def odometry(t: float, frame: str, child: str, names: tuple[str, ...], values,
         for n, s in zip(names, sigmas, strict=True):
             i = TWIST_INDEX[n]
             cov[7 * i] = float(s) ** 2
-        msg.twist.covariance = cov
+        msg.twist.covariance = cov  # type: ignore[assignment]
     x, y, z, yaw = pose
     msg.pose.pose.position = Point(x=float(x), y=float(y), z=float(z))
     msg.pose.pose.orientation = Quaternion(z=math.sin(yaw / 2), w=math.cos(yaw / 2))
@@ -283,7 +285,7 @@ def pose_of(msg: Odometry, states: tuple[str, ...]) -> list[float]:
     return [float(values[s]) for s in states]
 
 
-def pose_tuple(states: tuple[str, ...], x) -> tuple[float, float, float, float]:
+def pose_tuple(states: tuple[str, ...], x: Iterable[float]) -> tuple[float, float, float, float]:
     """(x, y, z, yaw) of a state vector."""
     s = dict(zip(states, (float(v) for v in x), strict=True))
     return s["x"], s["y"], s.get("z", 0.0), s["phi"]
