@@ -13,7 +13,7 @@ the same arithmetic, so that with the noise recorded (`mrsgen.loop.noise`) it ru
 from __future__ import annotations
 
 import math
-from typing import overload
+from typing import cast, overload
 
 import casadi as ca
 import numpy as np
@@ -69,7 +69,7 @@ class RobotSensors:
     def measure(self, x: np.ndarray, noise: np.ndarray | None = None) -> np.ndarray:
         """h(x) plus the noise (drawn now when not given), angles wrapped by whole turns."""
         noise = self.measurement_noise() if noise is None else noise
-        y = np.array(self._h(x)).ravel() + noise
+        y = cast(np.ndarray, np.array(self._h(x)).ravel() + noise)
         for i in self.model.angle_measurements:
             y[i] = wrap_turns(y[i])
         return y

@@ -10,7 +10,7 @@ IR's weights, solved to convergence by IPOPT, warm-started from the previous sol
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import casadi as ca
 import numpy as np
@@ -38,7 +38,7 @@ def heading_targets(reference: np.ndarray, heading0: float) -> np.ndarray:
     for k in range(1, out.size):
         out[k] = out[k - 1] + wrap_angle(out[k] - out[k - 1])
     d = heading0 - out[0]
-    return out + (d - wrap_angle(d))
+    return cast(np.ndarray, out + (d - wrap_angle(d)))
 
 
 class IpoptNmpc:

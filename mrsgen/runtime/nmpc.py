@@ -7,7 +7,7 @@ refusal (the C workspace is then unchanged)."""
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -93,7 +93,7 @@ class Nmpc(RtiTiming, CSolver):
     def u0(self) -> np.ndarray:
         """The plan's first team controls (mnu), within the limits."""
         self._get(self._ws, self._ffi.NULL, self._ffi.NULL, self._cu0)
-        return self._u0.copy()
+        return cast(np.ndarray, self._u0.copy())
 
     @property
     def controls(self) -> np.ndarray:

@@ -4,7 +4,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
-from typing import Any, Generic, TypeVar, overload
+from typing import Any, Generic, TypeVar, cast, overload
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -130,7 +130,7 @@ class Station(CSolver):
         self.last_status = int(self._fn("step")(self._ws, float(t), self._cy, self._valid,
                                                 self._cuo, self._xo_arg, self._odo_valid,
                                                 self._cu))
-        return self._u.reshape(self.M, self.nu).copy()
+        return cast(np.ndarray, self._u.reshape(self.M, self.nu).copy())
 
     def step_with_states(self, t: float, x: ArrayLike, P: ArrayLike | None = None) -> np.ndarray:
         """Commands for given states (M, nx) and covariances (M, nx, nx) or None (no margins)."""
@@ -141,7 +141,7 @@ class Station(CSolver):
             cP = self._cP
         self.last_status = int(self._fn("step_with_states")(self._ws, float(t), self._cx, cP,
                                                             self._cu))
-        return self._u.reshape(self.M, self.nu).copy()
+        return cast(np.ndarray, self._u.reshape(self.M, self.nu).copy())
 
     def estimate(self, y: ArrayLike, y_valid: ArrayLike | None, u_odometry: ArrayLike,
                  xi_odometry: ArrayLike | None, odometry_valid: ArrayLike | None = None) -> int:

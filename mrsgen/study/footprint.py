@@ -17,7 +17,7 @@ import json
 import subprocess
 import tempfile
 from pathlib import Path
-from typing import Any
+from typing import Any, cast
 
 from ..codegen import cache_root, generate, write_package
 from ..codegen.compiler import CompileError, build_target
@@ -56,7 +56,7 @@ def measure(package_dir: Path, t: Target, name: str) -> dict[str, Any]:
         return {"code_bytes": None, "ram_bytes": None, "missing": missing}
     cached = cache_root() / "footprint" / f"{_key(package_dir, t)}.json"
     if cached.is_file():
-        return json.loads(cached.read_text(encoding="utf-8"))
+        return cast(dict[str, Any], json.loads(cached.read_text(encoding="utf-8")))
     result = _measure(package_dir, t, name)
     cached.parent.mkdir(parents=True, exist_ok=True)
     cached.write_text(json.dumps(result), encoding="utf-8")

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import itertools
-from typing import Any
+from typing import Any, cast
 
 import numpy as np
 
@@ -104,7 +104,7 @@ def avoidance_spans(log: Log) -> np.ndarray:
         near[:, a] |= close
         near[:, b] |= close
     after = int(round(AVOID_AFTER_S / dt))
-    spans = near.copy()
+    spans = cast(np.ndarray, near.copy())
     for k in range(1, after + 1):
         spans[k:] |= near[:-k]
     return spans
@@ -115,7 +115,7 @@ def approach_samples(log: Log, r_pos: np.ndarray) -> np.ndarray:
     distance at its top linear speed (a far start is an approach, not a robot lost)."""
     speeds = [np.linalg.norm([max(abs(v) for v in robot.limits[n]) for n in robot.limits
                               if not n.startswith("w")]) for robot in log.spec.observed]
-    return np.ceil(r_pos[0] / np.maximum(speeds, 1e-9) / log.spec.dt).astype(int)
+    return cast(np.ndarray, np.ceil(r_pos[0] / np.maximum(speeds, 1e-9) / log.spec.dt).astype(int))
 
 
 def off_path_s(log: Log) -> np.ndarray:
@@ -126,7 +126,8 @@ def off_path_s(log: Log) -> np.ndarray:
     off = (r_pos > OFF_PATH_M) & ~avoidance_spans(log)
     for i, k in enumerate(approach_samples(log, r_pos)):
         off[:k, i] = False
-    return np.array([longest_run(off[:, i]) for i in range(off.shape[1])]) * log.spec.dt
+    return cast(np.ndarray,
+                np.array([longest_run(off[:, i]) for i in range(off.shape[1])]) * log.spec.dt)
 
 
 def robot_metrics(log: Log) -> dict[str, dict[str, float]]:

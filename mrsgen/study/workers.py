@@ -6,7 +6,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING, Any, cast
 
 if TYPE_CHECKING:
     from tqdm import tqdm
@@ -43,7 +43,7 @@ def _on_cluster(fn: Callable[[Any], Any], tasks: Sequence[Any], scheduler: str,
         futures = client.map(fn, list(tasks), pure=False)
         for _ in completed(futures):
             _advance(bar)
-        return client.gather(futures)
+        return cast(list[Any], client.gather(futures))
 
 
 def _advance(bar: tqdm[Any] | None) -> None:
