@@ -58,6 +58,7 @@ def require(command: str, module: str) -> None:
 
 
 def bag_option(fn: _F) -> _F:
+    """The --bag option of the commands that can record a run (one definition, one help text)."""
     return click.option("--bag", "bag_dir", type=click.Path(file_okay=False), default=None,
                         help="Also write the run as a rosbag2 (MCAP) in this new directory "
                         "(pip install 'mrsgen[bag]').")(fn)
@@ -83,6 +84,7 @@ class FiniteRange(click.FloatRange):
 
     def convert(self, value: Any, param: click.Parameter | None,
                 ctx: click.Context | None) -> Any:
+        """click's conversion, then refused unless finite."""
         import math
 
         number = super().convert(value, param, ctx)
@@ -171,6 +173,7 @@ def stall_warnings(spec: Spec) -> list[str]:
 
 
 def summary(spec: Spec) -> str:
+    """What `check` prints of a valid spec: the team, the solvers and the per-sample budget."""
     from .model import team_models
     from .problems.nmpc import sample_budget
 

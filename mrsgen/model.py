@@ -72,33 +72,41 @@ class RobotModel:
 
     @property
     def nx(self) -> int:
+        """States."""
         return len(self.states)
 
     @property
     def nu(self) -> int:
+        """Speeds."""
         return len(self.speeds)
 
     @property
     def nxi(self) -> int:
+        """The observer's speeds."""
         return len(self.observer_speeds)
 
     @property
     def ny(self) -> int:
+        """Measurements."""
         return len(self.measurements)
 
     @property
     def heading(self) -> int:
+        """The heading's index among the states."""
         return self.states.index("phi")
 
     @property
     def position(self) -> tuple[int, ...]:
+        """The position states' indices."""
         return tuple(i for i, s in enumerate(self.states) if s != "phi")
 
     @property
     def angle_measurements(self) -> tuple[int, ...]:
+        """The measurements that are angles (wrapped where compared)."""
         return tuple(i for i, m in enumerate(self.measurements) if m != "r")
 
     def symbols(self) -> tuple[ca.SX, ca.SX, ca.SX]:
+        """Fresh CasADi symbols x, u, xi of this robot's sizes."""
         return ca.SX.sym("x", self.nx), ca.SX.sym("u", self.nu), ca.SX.sym("xi", self.nxi)
 
     def rate(self, x: ca.SX, u: ca.SX, xi: ca.SX) -> ca.SX:
@@ -220,6 +228,7 @@ class RobotModel:
 
     @cached_property
     def observer_speed_function(self) -> ca.Function:
+        """The observer's speeds as a function of t (the spec's expressions)."""
         return ca.Function("observer_speeds", [TIME], [ca.vertcat(*self.observer_exprs)])
 
 
@@ -238,6 +247,7 @@ class Stall:
     at_s: float        # when the speed is least
 
     def line(self, stall_speed: float) -> str:
+        """The warning `check` prints for this stall."""
         return (f"{self.robot}: its reference's speed in the world falls to {self.min_speed:.3g} "
                 f"m/s at t = {self.at_s:.1f} s (below {stall_speed:g} m/s from "
                 f"{self.start_s:.1f} to {self.end_s:.1f} s): its path's heading is undefined "
@@ -277,6 +287,7 @@ def reference_stalls(model: RobotModel, until: float, stall_speed: float,
 
 
 def robot_model(spec: Spec, robot: Observed) -> RobotModel:
+    """The model of one observed robot of the spec, relative to the observer."""
     obs = spec.observer
     xi_names = speed_names(obs.kind, obs.holonomic)
     reach = spec.controller.formulation == "reach"   # "paper": the paper's reference exactly
@@ -302,6 +313,7 @@ def robot_model(spec: Spec, robot: Observed) -> RobotModel:
 
 
 def team_models(spec: Spec) -> list[RobotModel]:
+    """The models of the spec's observed robots, in the spec's order."""
     return [robot_model(spec, r) for r in spec.observed]
 
 
@@ -321,22 +333,27 @@ class TeamLayout:
 
     @property
     def nx(self) -> int:
+        """States."""
         return len(self.states)
 
     @property
     def nu_max(self) -> int:
+        """The most speeds a robot has: the width of the team's speed rows."""
         return max(self.nu)
 
     @property
     def ny_max(self) -> int:
+        """The most measurements a robot has: the width of the team's measurement rows."""
         return max(self.ny)
 
     @property
     def heading(self) -> int:
+        """The heading's index among the states."""
         return self.states.index("phi")
 
     @property
     def position(self) -> tuple[int, ...]:
+        """The position states' indices."""
         return tuple(i for i, s in enumerate(self.states) if s != "phi")
 
     def own(self, i: int, x_team: np.ndarray) -> np.ndarray:
@@ -362,6 +379,7 @@ def pad_rows(rows: Sequence[npt.ArrayLike], width: int) -> np.ndarray:
 
 
 def team_layout(models: list[RobotModel]) -> TeamLayout:
+    """The team's state space and row widths of these models."""
     return _layout([m.states for m in models], [m.nu for m in models], [m.ny for m in models])
 
 
@@ -402,6 +420,7 @@ def initial_team_state(spec: Spec) -> np.ndarray:
 
 
 def collision_pairs(m: int) -> list[tuple[int, int]]:
+    """Every pair (a, b), a < b, of m robots: the collision rows' order."""
     return [(a, b) for a in range(m) for b in range(a + 1, m)]
 
 

@@ -223,6 +223,7 @@ class Spec(Strict):
 
     @property
     def steps(self) -> int:
+        """Samples in the run (duration / dt)."""
         return int(round(self.duration / self.dt))
 
 
@@ -232,6 +233,7 @@ ALL_SPEEDS = ("vx", "vy", "vz", "wz")
 
 
 def state_names(kind: str) -> tuple[str, ...]:
+    """A robot kind's states, in the order every state vector follows."""
     return ALL_STATES if kind == "aerial" else ("x", "y", "phi")
 
 
@@ -242,6 +244,7 @@ def speed_names(kind: str, holonomic: bool) -> tuple[str, ...]:
 
 
 def measurement_names(kind: str) -> tuple[str, ...]:
+    """A robot kind's measurements: range, bearing (and elevation)."""
     return ("r", "theta", "alpha") if kind == "aerial" else ("r", "theta")
 
 
@@ -276,6 +279,7 @@ def load_spec(path: str | Path) -> Spec:
 
 
 def parse_spec(text: str, source: str = "<spec>") -> Spec:
+    """A Spec from YAML text; any error is one SpecError naming `source` and the field."""
     try:
         data = yaml.safe_load(text)
     except yaml.YAMLError as err:

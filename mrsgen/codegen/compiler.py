@@ -21,6 +21,7 @@ class CompileError(RuntimeError):
 
 
 def compiler() -> str:
+    """The C compiler ($CC or cc); a missing one is a CompileError, not a traceback."""
     cc = os.environ.get("CC", "cc")
     if shutil.which(cc) is None:
         raise CompileError(f"no C compiler: '{cc}' is not on PATH (set CC)")
@@ -28,6 +29,7 @@ def compiler() -> str:
 
 
 def cache_root() -> Path:
+    """Where built packages are cached ($MRSGEN_CACHE or ~/.cache/mrsgen)."""
     root = os.environ.get("MRSGEN_CACHE") or Path.home() / ".cache" / "mrsgen"
     return Path(root)
 
@@ -38,6 +40,7 @@ def library_sources(package_dir: Path) -> list[Path]:
 
 
 def content_hash(package_dir: Path, flags: tuple[str, ...]) -> str:
+    """The cache key of a build: the compiler, the flags and the package's C sources."""
     h = hashlib.sha256()
     h.update(" ".join((compiler(),) + flags).encode())
     for path in sorted(Path(package_dir).iterdir()):

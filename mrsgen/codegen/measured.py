@@ -15,10 +15,12 @@ RECORD_SUFFIX = ".bench.json"
 
 
 def spec_digest(spec_path: str | Path) -> str:
+    """The spec file's SHA-256: a record is only trusted for the very spec it was made from."""
     return hashlib.sha256(Path(spec_path).read_bytes()).hexdigest()
 
 
 def record_path(spec_path: str | Path) -> Path:
+    """The bench record beside a spec (<stem>.bench.json), which its header quotes."""
     path = Path(spec_path)
     return path.with_name(path.stem + RECORD_SUFFIX)
 
@@ -60,6 +62,7 @@ def footprint_record(footprint: dict[str, Any], spec_path: str | Path) -> dict[s
 
 
 def write_record(record: dict[str, Any], spec_path: str | Path) -> Path:
+    """Writes the record beside the spec (what the header quotes next time); returns its path."""
     path = record_path(spec_path)
     path.write_text(json.dumps(record, indent=1) + "\n", encoding="utf-8")
     return path

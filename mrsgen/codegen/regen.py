@@ -12,10 +12,12 @@ ROOT = Path(__file__).resolve().parents[2]
 
 
 def example_specs() -> list[Path]:
+    """The shipped examples, whose packages are committed under generated/."""
     return sorted((ROOT / "examples").glob("*.yaml"))
 
 
 def regenerate() -> list[Path]:
+    """Rewrites generated/<name>/ of every example (`make regen`); returns the directories."""
     out = []
     for path in example_specs():
         spec = load_spec(path)

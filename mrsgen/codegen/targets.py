@@ -58,14 +58,17 @@ class Target:
 
     @property
     def bare_metal(self) -> bool:
+        """A board target (newlib, QEMU system emulation) rather than a hosted one."""
         return self.board is not None
 
     @property
     def cc(self) -> str:
+        """The target's C compiler (the cross gcc, or the host's cc)."""
         return f"{self.cross}gcc" if self.cross else "cc"
 
     @property
     def size_tool(self) -> str:
+        """The binutils `size` that reads this target's objects (the footprint)."""
         return f"{self.cross}size"
 
     def example(self, name: str) -> str:
@@ -89,6 +92,7 @@ class Target:
         return cmd + (["-append", " ".join(args)] if args else [])
 
     def runner(self) -> str | None:
+        """The program that runs the target's binaries here (QEMU), None for the host."""
         return None if self.name == "host" else self.run_command("x")[0]
 
 

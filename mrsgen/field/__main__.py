@@ -9,6 +9,7 @@ import sys
 
 
 def main(argv: list[str]) -> None:
+    """A field child's entry point: `python -m mrsgen.field ROLE CONFIG [ROBOT]`."""
     if len(argv) < 2 or argv[0] not in ("robot", "sensor", "station"):
         raise SystemExit("usage: python -m mrsgen.field robot|sensor|station CONFIG [ROBOT]")
     role, config = argv[0], argv[1]

@@ -28,6 +28,7 @@ class TeamClock:
         return seconds / self.speed
 
     def sleep_until(self, t: float) -> None:
+        """Sleeps until team time t (returns at once when it has passed)."""
         delay = self.wall(t) - time.monotonic()
         if delay > 0:
             time.sleep(delay)

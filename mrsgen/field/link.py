@@ -46,10 +46,12 @@ class LinkFaults:
 
     @property
     def delays(self) -> bool:
+        """Whether messages can be late: a delayed link needs a Courier."""
         return self.delay_s > 0 or self.jitter_s > 0
 
     @property
     def worst_delay_s(self) -> float:
+        """The longest delay a message can get (team s)."""
         return self.delay_s + self.jitter_s
 
     def draw(self, rng: np.random.Generator) -> float | None:
@@ -74,6 +76,7 @@ class Courier:
         self._thread.start()
 
     def post(self, wall_due: float, write: Write, msg: Any) -> None:
+        """Queues msg for write(msg) at the wall-clock instant wall_due; returns at once."""
         with self._cv:
             heapq.heappush(self._heap, (wall_due, self._seq, write, msg))
             self._seq += 1
@@ -140,6 +143,7 @@ class Link:
         return True
 
     def counts(self) -> dict[str, int]:
+        """What the link did, for the run's record."""
         return {"sent": self.sent, "dropped": self.dropped, "late": self.late}
 
 
@@ -172,6 +176,7 @@ class Inbound:
         self._seq += 1
 
     def next_due(self) -> float | None:
+        """When the next message is due (team s), None with none waiting."""
         return self._queue[0][0] if self._queue else None
 
     def due(self, now: float) -> list[tuple[float, Any]]:
@@ -184,4 +189,5 @@ class Inbound:
 
     @property
     def waiting(self) -> int:
+        """Messages arrived but not yet due."""
         return len(self._queue)

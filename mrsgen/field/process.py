@@ -62,6 +62,7 @@ class Child:
         return w
 
     def reader(self, name: str, kind: type[_M], writers: int = 1) -> DataReader[_M]:
+        """A best-effort reader of topic name; the handshake waits for `writers` writers."""
         r = DataReader(self.participant, self._topic(name, kind), qos=topics.qos())
         self._expected.append((r, writers))
         return r
@@ -104,6 +105,7 @@ class Child:
             os._exit(3)
 
     def write_result(self, data: dict[str, Any]) -> None:
+        """The process's record for the parent, written whole or not at all (rename)."""
         path = child_file(self.config["work_dir"], f"{self.role} {self.name}".strip(), ".json")
         tmp = path.with_suffix(".tmp")
         tmp.write_text(json.dumps(data))

@@ -41,6 +41,8 @@ LINK_KEYS = ("sent", "dropped", "received", "late", "ignored_silent", "refused",
 
 
 def field_log(spec: Spec, station: dict[str, Any], robots: dict[str, dict[str, Any]]) -> Log:
+    """The field run as a loop.Log (the station's and robots' records), so the figures and
+    plots of a simulation apply to it unchanged."""
     models = team_models(spec)
     lay = team_layout(models)   # the robots' own states into the team's state space
     steps, dt = spec.steps, spec.dt

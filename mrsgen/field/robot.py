@@ -108,6 +108,7 @@ class DeadReckoning:
         self.x = self.y = self.z = self.yaw = 0.0
 
     def add(self, u: Iterable[float], span: float) -> tuple[float, float, float, float]:
+        """The odometry pose (x, y, z, yaw) after `span` s at the speeds u."""
         s = dict(zip(self.speeds, (float(v) for v in u), strict=True))
         vx, vy, vz, wz = s.get("vx", 0.0), s.get("vy", 0.0), s.get("vz", 0.0), s["wz"]
         c, sn = math.cos(self.yaw), math.sin(self.yaw)
@@ -119,6 +120,7 @@ class DeadReckoning:
 
 
 def main(config_path: str, name: str) -> None:
+    """The robot process: its body, its odometry and ground truth, the commands it takes."""
     from cyclonedds.sub import DataReader  # noqa: F401  (the DDS library loads here)
 
     from ..loop.sensors import RobotSensors

@@ -55,10 +55,12 @@ class FieldOptions:
     domain: int | None = None
 
     def link_faults(self) -> dict[str, float]:
+        """The options' link faults in the units field.link takes (s)."""
         return {"loss": self.loss, "delay_s": self.delay_ms / 1e3,
                 "jitter_s": self.jitter_ms / 1e3}
 
     def domain_id(self) -> int:
+        """The DDS domain: --domain, else ROS 2's ROS_DOMAIN_ID, else 0."""
         if self.domain is not None:
             return int(self.domain)
         return int(os.environ.get("ROS_DOMAIN_ID", "0") or 0)
@@ -85,6 +87,7 @@ def field_config(spec: Spec, spec_path: str | Path, package: Package, options: F
 
 
 def check_options(spec: Spec, options: FieldOptions) -> None:
+    """Refuses options that cannot make a run (one FieldError line) before any process starts."""
     from .topics import OBSERVER
 
     names = [r.name for r in spec.observed]

@@ -48,6 +48,8 @@ def measurement(sensor: RobotSensors, model: RobotModel, truth: Odometry) -> Ran
 
 
 def main(config_path: str) -> None:
+    """The sensor process: the observer's measurements of each robot's ground truth, and the
+    observer's odometry."""
     from ..loop.sensors import RobotSensors
     from ..model import team_models
     from ..spec import load_spec

@@ -61,6 +61,7 @@ class Inbox:
         self.filed[key][k] = value
 
     def has(self, key: str, k: int) -> bool:
+        """Whether sample k's message of key has come."""
         return k in self.filed[key]
 
     def take(self, k: int) -> dict[str, object]:
@@ -131,6 +132,7 @@ class LostEvents:
 
 
 def main(config_path: str) -> None:
+    """The Python station process: the generated station fed from DDS, sample by sample."""
     from pathlib import Path
 
     from ..model import team_models

@@ -91,6 +91,7 @@ class Processes:
 
     @property
     def pids(self) -> list[int]:
+        """The children's process ids."""
         return [p.pid for _, p in self.children]
 
     def stop(self) -> None:
@@ -167,6 +168,8 @@ class Processes:
             sel.close()
 
     def start_clocks(self, start_wall: float) -> None:
+        """Tells every child the wall-clock instant team time 0 starts; a child that cannot be
+        told fails the run."""
         for label, p in self.children:
             assert p.stdin is not None   # started with pipes
             try:

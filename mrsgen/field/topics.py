@@ -214,6 +214,7 @@ def topic_table(robots: list[str]) -> list[tuple[str, str, str, str]]:
 
 # --- quality of service: best effort (unacknowledged), as the paper's link
 def qos(depth: int = 16) -> Qos:
+    """Every topic's QoS: best effort, keep last, volatile, plain CDR (as rmw_cyclonedds)."""
     return Qos(Policy.Reliability.BestEffort, Policy.History.KeepLast(depth),
                Policy.Durability.Volatile,
                Policy.DataRepresentation(use_cdrv0_representation=True))
@@ -221,16 +222,19 @@ def qos(depth: int = 16) -> Qos:
 
 # --- stamps
 def stamp(t: float) -> Time:
+    """A ROS Time of team seconds t (nanoseconds rounded, never a full second)."""
     sec = math.floor(t)
     nanosec = min(int(round((t - sec) * 1e9)), 999_999_999)
     return Time(sec=int(sec), nanosec=nanosec)
 
 
 def seconds(time: Time) -> float:
+    """Team seconds of a ROS Time."""
     return time.sec + time.nanosec * 1e-9
 
 
 def header(t: float, frame_id: str) -> Header:
+    """A stamped header in frame_id."""
     return Header(stamp=stamp(t), frame_id=frame_id)
 
 
@@ -239,6 +243,7 @@ LINEAR = {"vx": "x", "vy": "y", "vz": "z"}
 
 
 def twist(names: tuple[str, ...], values: Iterable[float]) -> Twist:
+    """A Twist of the speeds `values` named `names`."""
     msg = Twist()
     for n, v in zip(names, values, strict=True):
         if n == "wz":
@@ -249,6 +254,7 @@ def twist(names: tuple[str, ...], values: Iterable[float]) -> Twist:
 
 
 def speeds(names: tuple[str, ...], msg: Twist) -> list[float]:
+    """The speeds `names` of a Twist, in that order."""
     return [float(msg.angular.z) if n == "wz" else float(getattr(msg.linear, LINEAR[n]))
             for n in names]
 

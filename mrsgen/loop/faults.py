@@ -110,6 +110,7 @@ class Faults:
 
     @property
     def any(self) -> bool:
+        """Whether anything is injected at all."""
         return bool(self.random or self.odometry_gap or self.measurement_gap or self.bias_burst)
 
     def options(self) -> dict[str, Any]:
@@ -164,6 +165,7 @@ class Episode:
     bias_m: float = 0.0
 
     def covers(self, k: int) -> bool:
+        """Whether sample k is in the episode."""
         return self.start <= k < self.start + self.samples
 
 
@@ -213,6 +215,8 @@ class FaultInjector:
             self._bias = sign * size
 
     def apply(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The next sample's measurements y (M, ny) with its faults: (y, y_valid (M,),
+        odometry_valid (M,))."""
         k = self._k
         self._k += 1
         M = len(self.models)

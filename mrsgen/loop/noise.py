@@ -35,6 +35,7 @@ class Noise:
 
     @property
     def samples(self) -> int:
+        """The samples the noise covers."""
         return int(self.y.shape[0])
 
 

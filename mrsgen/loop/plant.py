@@ -38,6 +38,7 @@ class TeamPlant:
         self._models, self._layout = models, team_layout(models)
 
     def step(self, x: np.ndarray, u: np.ndarray, xi: np.ndarray) -> np.ndarray:
+        """The team state one sample later under speeds u (M, nu) and the observer's xi."""
         lay = self._layout
         return np.array([lay.lift(i, np.array(f(lay.own(i, x[i]), u[i][:m.nu], xi)).ravel())
                          for i, (f, m) in enumerate(zip(self._steps, self._models, strict=True))])

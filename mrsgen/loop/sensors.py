@@ -61,9 +61,11 @@ class RobotSensors:
         self.model, self.rng = model, rng
 
     def measurement_noise(self) -> np.ndarray:
+        """One measurement's noise (the robot's sigmas)."""
         return self.rng.normal(0.0, self.measurement_sigma)
 
     def odometry_noise(self) -> tuple[np.ndarray, np.ndarray]:
+        """One sample's odometry noise: the robot's speeds', the observer's."""
         return self.rng.normal(0.0, self.speed_sigma), self.rng.normal(0.0, self.observer_sigma)
 
     def measure(self, x: np.ndarray, noise: np.ndarray | None = None) -> np.ndarray:
@@ -77,6 +79,7 @@ class RobotSensors:
     def odometry(self, u: np.ndarray, xi: np.ndarray,
                  noise: tuple[np.ndarray, np.ndarray] | None = None
                  ) -> tuple[np.ndarray, np.ndarray]:
+        """The speeds u and xi as the odometry reports them (noise drawn now when not given)."""
         n_u, n_xi = self.odometry_noise() if noise is None else noise
         return u + n_u, xi + n_xi
 

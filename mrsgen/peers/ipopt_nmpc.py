@@ -210,4 +210,5 @@ class IpoptNmpc:
                 "iterations": int(stats["iter_count"]), "time_s": self.last_time_s}
 
     def reset(self) -> None:
+        """Forgets the last solution: the next warm solve starts cold."""
         self._prev = None

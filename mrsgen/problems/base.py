@@ -72,10 +72,12 @@ class RobotEstimator:
 
     @property
     def nw(self) -> int:
+        """The MHE's process-noise variables: the robot's speeds, then the observer's."""
         return self.nu + self.nxi
 
     @property
     def angle_mask(self) -> tuple[int, ...]:
+        """1 for each measurement that is an angle (its residual is wrapped)."""
         return tuple(int(i in self.angle_rows) for i in range(self.ny))
 
 

@@ -19,6 +19,7 @@ class EkfProblem(RobotEstimator):
 
 
 def ekf_problem(spec: Spec, model: RobotModel) -> EkfProblem:
+    """The EKF IR of one robot: its CasADi functions and the data its header needs."""
     prefix = f"{spec.name}_{model.name}_ekf"
     x, u, xi = model.symbols()
     y = ca.SX.sym("y", model.ny)

@@ -73,6 +73,7 @@ class EstimatorProblem:
 
     @property
     def nw(self) -> int:
+        """The MHE's process-noise variables: the robot's speeds, then the observer's."""
         return self.nu + self.nxi
 
     @property
@@ -88,6 +89,7 @@ def hypothesis_headings(count: int) -> tuple[float, ...]:
 
 
 def estimator_problem(spec: Spec, model: RobotModel) -> EstimatorProblem:
+    """The robot estimator's IR: the station's policy over the robot's MHE and EKF."""
     est = spec.estimator
     base = f"{spec.name}_{model.name}"
     shared = robot_estimator_fields(spec, model, base)

@@ -44,6 +44,7 @@ class ExampleProblem:
 
 
 def example_problem(spec: Spec) -> ExampleProblem:
+    """What the example program renders: the spec's noise, masks and the team's sizes."""
     models = team_models(spec)
     layout = team_layout(models)
     # each robot's row: its own first, zeros after (the station's strides)

@@ -64,16 +64,19 @@ class MheProblem(RobotEstimator):
 
     @property
     def bounded(self) -> tuple[int, ...]:
+        """1 for each noise variable with a bound (not +-NO_BOUND)."""
         return tuple(int(lo > -NO_BOUND or hi < NO_BOUND)
                      for lo, hi in zip(self.w_lower, self.w_upper, strict=True))
 
     @property
     def x_bounded(self) -> tuple[int, ...]:
+        """1 for each state with a bound."""
         return tuple(int(lo > -NO_BOUND or hi < NO_BOUND)
                      for lo, hi in zip(self.x_lower, self.x_upper, strict=True))
 
     @property
     def bounded_states(self) -> tuple[str, ...]:
+        """The names of the bounded states (for the header)."""
         return tuple(s for s, b in zip(self.states, self.x_bounded, strict=True) if b)
 
     @property
@@ -85,6 +88,8 @@ class MheProblem(RobotEstimator):
 
 def speed_bounds(spec: Spec, model: RobotModel,
                  sigmas: tuple[float, ...]) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The MHE's bounds on the speeds it estimates: the robot's limits widened by a share of
+    their range and some odometry sigmas; the observer's unbounded (NO_BOUND)."""
     robot = next(r for r in spec.observed if r.name == model.name)
     lower, upper = [], []
     for i, name in enumerate(model.speeds):
@@ -106,6 +111,7 @@ def state_bounds(spec: Spec, model: RobotModel) -> tuple[tuple[float, ...], tupl
 
 
 def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
+    """The MHE IR of one robot: its CasADi functions, weights, bounds and window."""
     prefix = f"{spec.name}_{model.name}_mhe"
     est = spec.estimator
     x, u, xi = model.symbols()

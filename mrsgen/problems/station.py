@@ -79,6 +79,7 @@ class StationProblem:
 
 def station_problem(spec: Spec, models: list[RobotModel], estimators: list[EstimatorProblem],
                     nmpc: NmpcProblem) -> StationProblem:
+    """The station's IR: Algorithm 1's data over the robots' estimators and the NMPC."""
     col = spec.controller.collision
     layout = team_layout(models)
     return StationProblem(

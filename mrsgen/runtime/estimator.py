@@ -61,6 +61,7 @@ class Estimator(EstimatorCalls, CSolver):
 
     @property
     def sample_iterations(self) -> int:
+        """The robot's Gauss-Newton iterations beyond the real-time ones since init."""
         return self._call("sample_iterations")
 
     @property

@@ -131,6 +131,7 @@ def off_path_s(log: Log) -> np.ndarray:
 
 
 def robot_metrics(log: Log) -> dict[str, dict[str, float]]:
+    """Each robot's figures of a run (tracking, estimation, distance off its path) by name."""
     pos, head = _split(log)
     t, dt = log.t, log.spec.dt
     late = t >= min(SKIP_S, t[-1] / 2)

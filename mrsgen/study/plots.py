@@ -188,6 +188,7 @@ def plot_nees(log: Log, out: Path) -> Path:
 
 
 def plot_run(log: Log, out: Path) -> list[Path]:
+    """Every figure of a run into out; returns the files."""
     out.mkdir(parents=True, exist_ok=True)
     paths = [plot_paths(log, out), plot_tracking(log, out), plot_controls(log, out)]
     if log.spec.controller.collision is not None:

@@ -151,6 +151,7 @@ def run_sweep(sweeps: dict[str, list[int]], spec_data: dict[str, Any] | None = N
 
 
 def write_csv(path: Path, points: list[dict[str, Any]]) -> Path:
+    """The sweep's points as CSV (COLUMNS), for a spreadsheet or a plot."""
     with open(path, "w", newline="", encoding="utf-8") as f:
         writer = csv.DictWriter(f, fieldnames=COLUMNS)
         writer.writeheader()
