@@ -58,14 +58,17 @@ class Target:
 
     @property
     def bare_metal(self) -> bool:
+        """A board target (newlib, QEMU system emulation) rather than a hosted one."""
         return self.board is not None
 
     @property
     def cc(self) -> str:
+        """The target's C compiler (the cross gcc, or the host's cc)."""
         return f"{self.cross}gcc" if self.cross else "cc"
 
     @property
     def size_tool(self) -> str:
+        """The binutils `size` that reads this target's objects (the footprint)."""
         return f"{self.cross}size"
 
     def example(self, name: str) -> str:
@@ -81,6 +84,7 @@ class Target:
             return [program, *args]
         if not self.bare_metal:
             return ["qemu-aarch64", "-L", f"/usr/{self.cross.rstrip('-')}", program, *args]
+        assert self.board is not None   # a bare-metal target has its board
         cmd = ["qemu-system-arm", "-M", self.board.machine, "-nographic", "-semihosting",
                "-kernel", program]
         if icount:
@@ -88,6 +92,7 @@ class Target:
         return cmd + (["-append", " ".join(args)] if args else [])
 
     def runner(self) -> str | None:
+        """The program that runs the target's binaries here (QEMU), None for the host."""
         return None if self.name == "host" else self.run_command("x")[0]
 
 
@@ -161,8 +166,8 @@ def missing_tools(t: Target, run: bool = False) -> str | None:
         if found in ("", library):
             return f"target {t.name} needs the C library of {t.cc}: {install}"
     tools = [("make", "make"), (t.size_tool, "binutils" if not t.cross else t.packages[0])]
-    if run and t.runner():
-        tools.append((t.runner(), " ".join(t.runner_packages)))
+    if run and (runner := t.runner()):
+        tools.append((runner, " ".join(t.runner_packages)))
     for tool, package in tools:
         if shutil.which(tool) is None:
             return f"target {t.name} needs {tool}: apt-get install {package}"

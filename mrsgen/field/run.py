@@ -14,12 +14,15 @@ import tempfile
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from ..spec import load_spec
 from .supervisor import FieldError, Processes, child_file
 
 if TYPE_CHECKING:
+    from tqdm import tqdm
+
+    from ..loop import Log
     from ..runtime.package import Package
     from ..spec import Spec
 
@@ -52,17 +55,19 @@ class FieldOptions:
     domain: int | None = None
 
     def link_faults(self) -> dict[str, float]:
+        """The options' link faults in the units field.link takes (s)."""
         return {"loss": self.loss, "delay_s": self.delay_ms / 1e3,
                 "jitter_s": self.jitter_ms / 1e3}
 
     def domain_id(self) -> int:
+        """The DDS domain: --domain, else ROS 2's ROS_DOMAIN_ID, else 0."""
         if self.domain is not None:
             return int(self.domain)
         return int(os.environ.get("ROS_DOMAIN_ID", "0") or 0)
 
 
 def field_config(spec: Spec, spec_path: str | Path, package: Package, options: FieldOptions,
-                 work_dir: Path) -> dict:
+                 work_dir: Path) -> dict[str, Any]:
     """What every process is told: the spec, the package, the clock, the faults, the ends."""
     dt, steps = spec.dt, spec.steps
     window, timeout = options.window * dt, options.timeout_samples * dt
@@ -82,6 +87,7 @@ def field_config(spec: Spec, spec_path: str | Path, package: Package, options: F
 
 
 def check_options(spec: Spec, options: FieldOptions) -> None:
+    """Refuses options that cannot make a run (one FieldError line) before any process starts."""
     from .topics import OBSERVER
 
     names = [r.name for r in spec.observed]
@@ -104,7 +110,7 @@ def check_options(spec: Spec, options: FieldOptions) -> None:
 
 
 def run_team(spec_path: str | Path, options: FieldOptions, progress: bool = False,
-             logs: Path | None = None) -> tuple[dict, object]:
+             logs: Path | None = None) -> tuple[dict[str, Any], Log]:
     """Runs the networked team; returns results.json's object and the run's Log. The processes
     work in a temporary directory, removed on the way out; when the run fails, their logs are
     copied to `logs` first (if given)."""
@@ -129,7 +135,8 @@ def run_team(spec_path: str | Path, options: FieldOptions, progress: bool = Fals
         shutil.rmtree(work, ignore_errors=True)
 
 
-def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: bool):
+def _run(spec: Spec, spec_path: str | Path, package: Package, options: FieldOptions, work: Path,
+         progress: bool) -> tuple[dict[str, Any], Log]:
     from .record import collect
 
     node = None
@@ -162,7 +169,7 @@ def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: 
         bar = _progress(spec, progress)
         tick = None
         if bar is not None:
-            def tick():
+            def tick() -> None:
                 bar.n = min(spec.duration, max(0.0, (time.monotonic() - start) * options.speed))
                 bar.refresh()
         try:
@@ -184,7 +191,7 @@ def _run(spec, spec_path, package, options: FieldOptions, work: Path, progress: 
 
 
 def run_field(spec_path: str | Path, options: FieldOptions, out: Path | None = None,
-              progress: bool = False, bag: Path | None = None) -> tuple[dict, list[Path]]:
+              progress: bool = False, bag: Path | None = None) -> tuple[dict[str, Any], list[Path]]:
     """`mrsgen field`: runs the team, writes results.json and the plots in out (if given; the
     processes' logs go to out/logs when the run fails) and the run's rosbag2 in bag (if given:
     study.bag); returns results.json's object and the plots."""
@@ -205,7 +212,7 @@ def run_field(spec_path: str | Path, options: FieldOptions, out: Path | None = N
     return result, plots
 
 
-def _progress(spec, enabled: bool):
+def _progress(spec: Spec, enabled: bool) -> tqdm[Any] | None:
     if not enabled:
         return None
     from tqdm import tqdm

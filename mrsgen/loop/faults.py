@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, fields
+from typing import Any
 
 import numpy as np
 
@@ -109,9 +110,10 @@ class Faults:
 
     @property
     def any(self) -> bool:
+        """Whether anything is injected at all."""
         return bool(self.random or self.odometry_gap or self.measurement_gap or self.bias_burst)
 
-    def options(self) -> dict:
+    def options(self) -> dict[str, Any]:
         """The faults by name, as a report lists them."""
         return {f.name: getattr(self, f.name) for f in fields(self)}
 
@@ -163,6 +165,7 @@ class Episode:
     bias_m: float = 0.0
 
     def covers(self, k: int) -> bool:
+        """Whether sample k is in the episode."""
         return self.start <= k < self.start + self.samples
 
 
@@ -212,6 +215,8 @@ class FaultInjector:
             self._bias = sign * size
 
     def apply(self, y: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The next sample's measurements y (M, ny) with its faults: (y, y_valid (M,),
+        odometry_valid (M,))."""
         k = self._k
         self._k += 1
         M = len(self.models)
@@ -230,6 +235,7 @@ class FaultInjector:
             elif name == "measurement_gap":
                 y_valid[:] = False
             else:
+                assert e.robot is not None   # a bias burst is drawn with its robot
                 y[e.robot] = self._biased(self.models[e.robot], y[e.robot], k == e.start)
         return y, y_valid, odometry_valid
 
@@ -255,10 +261,10 @@ class FaultInjector:
         y[j] = max(y[j] + self._bias, MIN_RANGE_M)
         return y
 
-    def records(self) -> dict:
+    def records(self) -> dict[str, Any]:
         """results.json's entries of the episodes: per name {robot (or robots), start_s,
         samples (those applied), bias_m}; None where none was injected."""
-        out: dict = dict.fromkeys(EPISODES)
+        out: dict[str, Any] = dict.fromkeys(EPISODES)
         for name, e in self.episodes.items():
             if not self.applied[name]:
                 continue

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -65,7 +65,7 @@ class Log:
     longest_capped_run: int = 0
     #: samples with some robot held still (degraded: the data could not locate it), and per robot
     degraded_samples: int = 0
-    still_samples: dict = field(default_factory=dict)
+    still_samples: dict[str, Any] = field(default_factory=dict)
     #: what the station was given per sample: y (steps+1, M, ny), u_odometry (steps+1, M, nu),
     #: xi_odometry (steps+1, M, nxi); zero odometry at the first sample (the estimators start);
     #: y_valid, odometry_valid (steps+1, M)
@@ -73,7 +73,7 @@ class Log:
     #: the faults injected (the counts outliers, dropouts, odometry_dropouts; the episodes
     #: odometry_gap, measurement_gap, bias_burst or None: loop.faults.Faults) and, per robot,
     #: what the estimators gated, held and reacquired (started again from a measurement)
-    faults: dict = field(default_factory=dict)
+    faults: dict[str, Any] = field(default_factory=dict)
     #: the sensors' noise of every sample (None with the true states): what
     #: simulate(record_noise=...) writes for the example program's --noise
     noise: Noise | None = None
@@ -113,19 +113,22 @@ def simulate(spec: Spec, package: Package, *, estimator: str = "mhe", controller
     record = StationRecord(steps, M, nx, nu, spec.controller.horizon)
     x_true, x_ref = np.zeros((steps + 1, M, nx)), np.zeros((steps + 1, M, nx))
     u_odo, xi_odo = np.zeros((M, nu)), np.zeros((M, models[0].nxi))
+    u: np.ndarray | None
+    xi_prev: np.ndarray | None
     u, xi_prev = np.zeros((M, nu)), None
     inputs = {"y": np.zeros((steps + 1, M, ny)),
               "u_odometry": np.zeros((steps + 1, M, nu)),
               "xi_odometry": np.zeros((steps + 1, M, models[0].nxi)),
               "y_valid": np.ones((steps + 1, M), dtype=bool),
               "odometry_valid": np.ones((steps + 1, M), dtype=bool)}
-    drawn = [] if not truth else None
+    drawn: list[Any] = []   # each sample's noise (not drawn with true states)
     for k in tqdm(range(steps + 1), disable=not progress, desc=spec.name, unit="step"):
         xi = np.array(xi_fn(t[k])).ravel()
         if not truth:
             if k == 0:
                 y, _, _ = sensors.sample(x)
             else:
+                assert u is not None   # the last sample's commands (only the last has none)
                 y, u_odo, xi_odo = sensors.sample(x, u, xi_prev)
             drawn.append(sensors.last_noise)
             y, y_valid, odo_valid = injector.apply(y)
@@ -145,6 +148,7 @@ def simulate(spec: Spec, package: Package, *, estimator: str = "mhe", controller
         if k == steps:
             break
         record.prepare(k, station, estimated=not truth)
+        assert u is not None
         x = team.step(x, u, xi)
         xi_prev = xi
     log = Log(spec, estimator, controller, plant, t, x_true=x_true, x_est=record.x_est,

@@ -64,16 +64,19 @@ class MheProblem(RobotEstimator):
 
     @property
     def bounded(self) -> tuple[int, ...]:
+        """1 for each noise variable with a bound (not +-NO_BOUND)."""
         return tuple(int(lo > -NO_BOUND or hi < NO_BOUND)
                      for lo, hi in zip(self.w_lower, self.w_upper, strict=True))
 
     @property
     def x_bounded(self) -> tuple[int, ...]:
+        """1 for each state with a bound."""
         return tuple(int(lo > -NO_BOUND or hi < NO_BOUND)
                      for lo, hi in zip(self.x_lower, self.x_upper, strict=True))
 
     @property
     def bounded_states(self) -> tuple[str, ...]:
+        """The names of the bounded states (for the header)."""
         return tuple(s for s, b in zip(self.states, self.x_bounded, strict=True) if b)
 
     @property
@@ -83,7 +86,10 @@ class MheProblem(RobotEstimator):
 
 
 
-def speed_bounds(spec: Spec, model: RobotModel, sigmas: tuple[float, ...]):
+def speed_bounds(spec: Spec, model: RobotModel,
+                 sigmas: tuple[float, ...]) -> tuple[tuple[float, ...], tuple[float, ...]]:
+    """The MHE's bounds on the speeds it estimates: the robot's limits widened by a share of
+    their range and some odometry sigmas; the observer's unbounded (NO_BOUND)."""
     robot = next(r for r in spec.observed if r.name == model.name)
     lower, upper = [], []
     for i, name in enumerate(model.speeds):
@@ -96,7 +102,7 @@ def speed_bounds(spec: Spec, model: RobotModel, sigmas: tuple[float, ...]):
     return tuple(lower), tuple(upper)
 
 
-def state_bounds(spec: Spec, model: RobotModel):
+def state_bounds(spec: Spec, model: RobotModel) -> tuple[tuple[float, ...], tuple[float, ...]]:
     """Per state (phi like any other component, no wrapping), +-NO_BOUND where none."""
     bounds = spec.estimator.state_bounds
     lower = tuple(float(bounds[s][0]) if s in bounds else -NO_BOUND for s in model.states)
@@ -105,6 +111,7 @@ def state_bounds(spec: Spec, model: RobotModel):
 
 
 def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
+    """The MHE IR of one robot: its CasADi functions, weights, bounds and window."""
     prefix = f"{spec.name}_{model.name}_mhe"
     est = spec.estimator
     x, u, xi = model.symbols()

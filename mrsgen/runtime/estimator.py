@@ -5,14 +5,15 @@ from __future__ import annotations
 
 from numpy.typing import ArrayLike
 
-from .csolver import CSolver, DataCounts, EstimatorCalls
+from .csolver import CSolver, DataCounts, EstimatorCalls, SolverPackage
 
 
 class Estimator(EstimatorCalls, DataCounts, CSolver):
     """kind: "mhe" or "ekf" (None: the spec's). Noise sigmas given replace the spec's."""
 
-    def __init__(self, package, robot: str, kind: str | None = None,
-                 odometry_sigma=None, measurement_sigma=None):
+    def __init__(self, package: SolverPackage, robot: str, kind: str | None = None,
+                 odometry_sigma: ArrayLike | None = None,
+                 measurement_sigma: ArrayLike | None = None) -> None:
         prefix = f"{package.spec.name}_{robot}_estimator"
         super().__init__(package, prefix)
         self._fn("init")(self._ws)
@@ -60,6 +61,7 @@ class Estimator(EstimatorCalls, DataCounts, CSolver):
 
     @property
     def sample_iterations(self) -> int:
+        """The robot's Gauss-Newton iterations beyond the real-time ones since init."""
         return self._call("sample_iterations")
 
     @property

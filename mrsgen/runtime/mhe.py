@@ -3,15 +3,18 @@ window. The heading hypotheses a robot's estimator runs are C (runtime.estimator
 
 from __future__ import annotations
 
+from typing import Any
+
 from numpy.typing import ArrayLike
 
-from .csolver import CSolver, DataCounts, EstimatorCalls, RtiTiming
+from .csolver import CSolver, DataCounts, EstimatorCalls, RtiTiming, SolverPackage
 
 
 class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
     """The generated MHE of one robot (one workspace)."""
 
-    def __init__(self, package, prefix: str, iterations: int | None = None):
+    def __init__(self, package: SolverPackage, prefix: str,
+                 iterations: int | None = None) -> None:
         super().__init__(package, prefix)
         self._fn("init")(self._ws)
         p = self.problem
@@ -62,7 +65,7 @@ class Mhe(EstimatorCalls, DataCounts, RtiTiming, CSolver):
         return self._call("iterate", int(max_iter), float(tol))
 
     # results
-    def window(self) -> dict:
+    def window(self) -> dict[str, Any]:
         """The current window: n samples, states (n, nx), speeds (n-1, nw), data, prior."""
         ns = self.ne + 1
         cx, x = self._out(ns * self.nx)

@@ -3,26 +3,35 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from typing import Any, Generic, TypeVar, cast, overload
+
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .csolver import CSolver
+from .csolver import CSolver, SolverPackage
 from .nmpc import Nmpc
 
 ESTIMATES = ("mhe", "ekf", "external")
 CONTROLS = ("nmpc", "reference")
+_T = TypeVar("_T")
 
 
-class _Getter:
+class _Getter(Generic[_T]):
     """A read-only attribute of the station: its C getter `<prefix>_<attribute name>(ws)`."""
 
-    def __init__(self, kind: type, doc: str):
+    def __init__(self, kind: Callable[[Any], _T], doc: str):
         self.kind, self.__doc__ = kind, doc
 
     def __set_name__(self, owner: type, name: str) -> None:
         self.name = name
 
-    def __get__(self, station, owner: type | None = None):
+    @overload
+    def __get__(self, station: None, owner: type | None = None) -> _Getter[_T]: ...
+    @overload
+    def __get__(self, station: Station, owner: type | None = None) -> _T: ...
+    def __get__(self, station: Station | None,
+                owner: type | None = None) -> _Getter[_T] | _T:
         return self if station is None else self.kind(station._fn(self.name)(station._ws))
 
 
@@ -30,7 +39,8 @@ class Station(CSolver):
     """estimate: "mhe", "ekf" or "external" (states given to step_with_states); None: the spec's.
     control: "nmpc" or "reference" (the reference speeds, no feedback)."""
 
-    def __init__(self, package, estimate: str | None = None, control: str = "nmpc"):
+    def __init__(self, package: SolverPackage, estimate: str | None = None,
+                 control: str = "nmpc") -> None:
         super().__init__(package, f"{package.spec.name}_station")
         self._fn("init")(self._ws)
         p = self.problem
@@ -53,7 +63,7 @@ class Station(CSolver):
         self._P, self._cP = self._buffer(self.M * self.nx * self.nx)
         self.nmpc = Nmpc(package, p.nmpc_prefix, inside=(self, self._fn("nmpc")(self._ws)))
 
-    def _buffer(self, n: int):
+    def _buffer(self, n: int) -> tuple[np.ndarray, Any]:
         arr = np.zeros(n)
         return arr, self._ffi.from_buffer("double[]", arr)
 
@@ -79,7 +89,7 @@ class Station(CSolver):
         """A robot unheard for this many samples is lost (0: never)."""
         self._checked("set_lost_after", int(samples))
 
-    def lost(self, robot: int) -> dict:
+    def lost(self, robot: int) -> dict[str, Any]:
         """Robot as of the last step: {"lost", "last_heard_s" (None: nothing yet),
         "changed_at_s" (last lost or found), "episodes"}."""
         flag, episodes = self._ffi.new("int *"), self._ffi.new("int *")
@@ -90,12 +100,13 @@ class Station(CSolver):
                 "changed_at_s": float(changed[0]), "episodes": int(episodes[0])}
 
     @staticmethod
-    def _flags(flags, out, M: int) -> None:
+    def _flags(flags: ArrayLike | None, out: Any, M: int) -> None:
         valid = np.ones(M, dtype=bool) if flags is None else np.asarray(flags, bool)
         for i in range(M):
             out[i] = int(valid[i])
 
-    def _inputs(self, y, y_valid, u_odometry, xi_odometry, odometry_valid) -> None:
+    def _inputs(self, y: ArrayLike, y_valid: ArrayLike | None, u_odometry: ArrayLike,
+                xi_odometry: ArrayLike | None, odometry_valid: ArrayLike | None) -> None:
         self._y[:] = np.asarray(y, dtype=float).reshape(-1)
         self._flags(y_valid, self._valid, self.M)
         self._flags(odometry_valid, self._odo_valid, self.M)
@@ -119,7 +130,7 @@ class Station(CSolver):
         self.last_status = int(self._fn("step")(self._ws, float(t), self._cy, self._valid,
                                                 self._cuo, self._xo_arg, self._odo_valid,
                                                 self._cu))
-        return self._u.reshape(self.M, self.nu).copy()
+        return cast(np.ndarray, self._u.reshape(self.M, self.nu).copy())
 
     def step_with_states(self, t: float, x: ArrayLike, P: ArrayLike | None = None) -> np.ndarray:
         """Commands for given states (M, nx) and covariances (M, nx, nx) or None (no margins)."""
@@ -130,7 +141,7 @@ class Station(CSolver):
             cP = self._cP
         self.last_status = int(self._fn("step_with_states")(self._ws, float(t), self._cx, cP,
                                                             self._cu))
-        return self._u.reshape(self.M, self.nu).copy()
+        return cast(np.ndarray, self._u.reshape(self.M, self.nu).copy())
 
     def estimate(self, y: ArrayLike, y_valid: ArrayLike | None, u_odometry: ArrayLike,
                  xi_odometry: ArrayLike | None, odometry_valid: ArrayLike | None = None) -> int:

@@ -19,7 +19,9 @@ import json
 import math
 import os
 import time
+from collections.abc import Callable
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -30,6 +32,9 @@ from ..runtime import build
 from ..spec import Spec, load_spec
 from .metrics import LOST_S, results
 from .workers import run_tasks
+
+if TYPE_CHECKING:
+    from ..runtime.package import Package
 
 TRACKING_LIMIT_M = 0.12  # a run whose worst steady tracking error exceeds this is counted
 RUN_KEYS = ("seed", "heading", "worst_tracking_m", "min_pair_distance_m",
@@ -52,7 +57,7 @@ def start_state(spec: Spec, heading: float | None) -> np.ndarray:
     return x0
 
 
-def run_figures(result: dict, seed: int, heading: float | None) -> dict:
+def run_figures(result: dict[str, Any], seed: int, heading: float | None) -> dict[str, Any]:
     """The campaign's row of one run, from its results.json object (study.metrics.results)."""
     return {
         "seed": int(seed),
@@ -74,7 +79,7 @@ def run_figures(result: dict, seed: int, heading: float | None) -> dict:
     }
 
 
-def estimation_figures(result: dict) -> dict:
+def estimation_figures(result: dict[str, Any]) -> dict[str, Any]:
     """A run's estimation RMSE (position, heading) over its robots' samples after the first
     5 s (the root of the robots' mean squares); None with true state."""
     robots = list(result["robots"].values())
@@ -84,13 +89,14 @@ def estimation_figures(result: dict) -> dict:
     return {k: float(np.sqrt(np.mean([r[k] ** 2 for r in robots]))) for k in keys}
 
 
-def run_faults(faults: dict) -> dict:
+def run_faults(faults: dict[str, Any]) -> dict[str, Any]:
     """The faults a run was given: its episodes (loop.faults: robot, start_s, samples) and
     its non-zero counts; {} for a clean run."""
     return {key: faults[key] for key in (*COUNTED, *EPISODES) if faults.get(key)}
 
 
-def _worst(values: list, pick) -> float | None:
+def _worst(values: list[Any],
+           pick: Callable[[list[float]], float]) -> float | None:
     """pick (max or min) of the values that exist; NaN if any is NaN (a broken run must not
     hide behind the others)."""
     present = [float(v) for v in values if v is not None]
@@ -101,7 +107,7 @@ def _worst(values: list, pick) -> float | None:
     return pick(present)
 
 
-def summarise(runs: list[dict]) -> dict:
+def summarise(runs: list[dict[str, Any]]) -> dict[str, Any]:
     """The campaign's summary of its runs: the count, how many tracked worse than 0.12 m (NaN
     counts as worse), the worst of each figure, the total failures and capped samples, the
     longest capped run, the samples with a robot held still (degraded) and the runs that lost
@@ -127,16 +133,16 @@ def summarise(runs: list[dict]) -> dict:
     }
 
 
-def _rms(values: list) -> float | None:
+def _rms(values: list[Any]) -> float | None:
     """The root mean square of the runs' figures that exist (the campaign's estimation RMSE)."""
     present = [float(v) for v in values if v is not None]
     return float(np.sqrt(np.mean(np.square(present)))) if present else None
 
 
-_PACKAGES: dict = {}
+_PACKAGES: dict[tuple[str, str], tuple[Spec, Package]] = {}
 
 
-def _task(args: tuple) -> tuple[int, dict]:
+def _task(args: tuple[Any, ...]) -> tuple[int, dict[str, Any]]:
     """One closed loop in a worker: the package is loaded once per process."""
     index, spec_path, package_dir, seed, heading, estimator, controller, plant, faults = args
     key = (spec_path, package_dir)
@@ -153,7 +159,7 @@ def campaign(spec_path: str | Path, seeds: int, headings: int | None = None,
              workers: int | None = None, estimator: str = "spec", controller: str = "nmpc",
              plant: str = "model", out_dir: str | Path | None = None,
              progress: bool = True, faults: Faults | None = None,
-             scheduler: str | None = None) -> dict:
+             scheduler: str | None = None) -> dict[str, Any]:
     """Closed loops of seeds 0..seeds-1 (times `headings` start headings when given); writes
     out_dir/campaign.json, campaign.csv and campaign.png and returns the JSON's object.
     estimator "spec" is the spec's; workers default to the CPUs (1: in this process)."""
@@ -197,7 +203,7 @@ def campaign(spec_path: str | Path, seeds: int, headings: int | None = None,
     return report
 
 
-def write_csv(path: Path, runs: list[dict]) -> None:
+def write_csv(path: Path, runs: list[dict[str, Any]]) -> None:
     """One row per run, the run objects' keys as columns (None: an empty cell; a run's faults
     as JSON)."""
     keys = list(RUN_KEYS) + [k for k in (runs[0] if runs else {}) if k not in RUN_KEYS]
@@ -209,11 +215,11 @@ def write_csv(path: Path, runs: list[dict]) -> None:
                         if isinstance(r[k], (dict, list)) else r[k] for k in keys})
 
 
-def _label(run: dict) -> str:
+def _label(run: dict[str, Any]) -> str:
     return str(run["seed"]) if run["heading"] is None else f"{run['seed']}/{run['heading']:.2f}"
 
 
-def plot(path: Path, report: dict, spec: Spec) -> Path:
+def plot(path: Path, report: dict[str, Any], spec: Spec) -> Path:
     """Per run: worst tracking (with the 0.12 m line), the closest distances (with 2 rc and
     rc + rp), the slowest sample."""
     import matplotlib

@@ -13,9 +13,11 @@ import copy
 import csv
 import math
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import yaml
+from numpy.typing import ArrayLike
 
 from ..runtime import build
 from ..spec import parse_spec
@@ -34,7 +36,7 @@ TEN_HZ_MS = 100.0       # the sample time of a 10 Hz loop: the line on the plot
 COLUMNS = ("robots", "horizon", "median_ms", "p99_ms", "max_ms", "workspace_bytes", "failures")
 
 
-def generated_team(robots: int, horizon: int) -> dict:
+def generated_team(robots: int, horizon: int) -> dict[str, Any]:
     """A spec (as data) of `robots` aerial robots on crossing circles, seen by one observer."""
     ring = NEIGHBOUR_GAP_M / (2.0 * math.sin(math.pi / robots)) if robots > 1 else 0.0
     observed = []
@@ -72,7 +74,7 @@ def generated_team(robots: int, horizon: int) -> dict:
     }
 
 
-def team_from_spec(data: dict, robots: int, horizon: int) -> dict:
+def team_from_spec(data: dict[str, Any], robots: int, horizon: int) -> dict[str, Any]:
     """The spec's team cut or copied to `robots` robots, its controller horizon `horizon`."""
     data = copy.deepcopy(data)
     own = data["observed"]
@@ -104,7 +106,7 @@ def sweep_points(sweeps: dict[str, list[int]], default_horizon: int) -> list[tup
     return points
 
 
-def fit_exponent(x, y) -> float | None:
+def fit_exponent(x: ArrayLike, y: ArrayLike) -> float | None:
     """The exponent of a power law y ~ x^p fitted in least squares on log-log axes."""
     x, y = np.asarray(x, dtype=float), np.asarray(y, dtype=float)
     if x.size < 2 or np.ptp(x) == 0:
@@ -112,7 +114,7 @@ def fit_exponent(x, y) -> float | None:
     return float(np.polyfit(np.log(x), np.log(y), 1)[0])
 
 
-def time_point(data: dict) -> dict:
+def time_point(data: dict[str, Any]) -> dict[str, Any]:
     """One sweep point: build the team's package, time its RTI closed loop on one core."""
     spec = parse_spec(yaml.safe_dump(data), data["name"])
     package = build(spec)
@@ -125,8 +127,8 @@ def time_point(data: dict) -> dict:
             "workspace_bytes": workspace_bytes(package)[nmpc], "failures": int(loop["failures"])}
 
 
-def run_sweep(sweeps: dict[str, list[int]], spec_data: dict | None = None,
-              progress: bool = True) -> dict:
+def run_sweep(sweeps: dict[str, list[int]], spec_data: dict[str, Any] | None = None,
+              progress: bool = True) -> dict[str, Any]:
     """Every point timed, and the exponents: in M from M = 3 at the default horizon, in N at
     M = 3."""
     from tqdm import tqdm
@@ -148,7 +150,8 @@ def run_sweep(sweeps: dict[str, list[int]], spec_data: dict | None = None,
             "team": "the spec's robots" if spec_data else "generated: crossing circles"}
 
 
-def write_csv(path: Path, points: list[dict]) -> Path:
+def write_csv(path: Path, points: list[dict[str, Any]]) -> Path:
+    """The sweep's points as CSV (COLUMNS), for a spreadsheet or a plot."""
     with open(path, "w", newline="", encoding="utf-8") as f:
         writer = csv.DictWriter(f, fieldnames=COLUMNS)
         writer.writeheader()
@@ -156,7 +159,7 @@ def write_csv(path: Path, points: list[dict]) -> Path:
     return path
 
 
-def plot(path: Path, report: dict, sample_ms: float = TEN_HZ_MS) -> Path:
+def plot(path: Path, report: dict[str, Any], sample_ms: float = TEN_HZ_MS) -> Path:
     """Log-log median and max against M and against N, the fits, the sample-time line."""
     import matplotlib
 
