@@ -526,3 +526,42 @@ def test_ipopt_peer_has_the_state_bounds(state_bounds_package):
     assert np.all(lbz[:3 * nx].reshape(3, nx)[:, 0] == -5.0)
     assert np.all(ubz[:3 * nx].reshape(3, nx)[:, 2] == 0.55)
     assert np.all(np.isinf(ubz[:3 * nx].reshape(3, nx)[:, [1, 3]]))
+
+
+def _settled_shift(mhe, ys, odo, prior=None):
+    """Fills the window, each sample iterated to convergence (settled), optionally sets the
+    prior just before the first shift; returns the smoothed x_1 before that shift and the next
+    prior's mean after it."""
+    p = mhe.problem
+    mhe.start(ys[0])
+    mhe.set_heading(0.4)
+    for k in range(1, p.ne + 1):
+        mhe.preparation()
+        mhe.feedback(ys[k], odo[k - 1][:3], odo[k - 1][3:])
+        mhe.iterate(50, 1e-12)
+    if prior is not None:
+        mhe.set_prior(*prior)
+        mhe.iterate(50, 1e-12)
+    before = mhe.window()
+    assert before["n"] == p.ne + 1
+    mhe.preparation()   # the shift: the arrival update
+    return before["x"][1], mhe.window()["xbar"]
+
+
+def test_a_settled_window_against_its_prior_recentres_the_next_one(sim_package):
+    """A window converged on data that contradict its arrival prior (a position 1 m off, held
+    to 5 cm) centres the next prior on its smoothed state (mrs_mhe.inc arrival_mean);
+    the same data with an honest prior leave the EKF step's mean."""
+    rng = np.random.default_rng(5)
+    mhe = sim_package.mhe("R1")
+    p = mhe.problem
+    xs, ys, odo = aerial_data(rng, p.ne + 2, sim_package.spec.dt, np.array(p.measurement_sigma),
+                              np.array(p.odometry_sigma))
+    honest_x1, honest_xbar = _settled_shift(sim_package.mhe("R1"), ys, odo)
+    assert np.max(np.abs(honest_xbar - honest_x1)) > 1e-6
+    window = sim_package.mhe("R1")
+    wrong = xs[0].copy()
+    wrong[:2] += 1.0 / np.sqrt(2.0)
+    P0 = np.diag([0.05, 0.05, 0.05, 0.1]) ** 2
+    x1, xbar = _settled_shift(window, ys, odo, prior=(wrong, P0))
+    np.testing.assert_allclose(xbar, x1, rtol=0, atol=1e-12)

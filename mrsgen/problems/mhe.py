@@ -38,6 +38,11 @@ NO_BOUND = 1e20  # |bound| >= this means "no bound" (the observer's speeds have 
 # iterate() and set_iterations() accept 1..MAX_ITERATIONS Gauss-Newton iterations (a bound on the
 # work of one call; the spec's startup_iterations are at most this many too)
 MAX_ITERATIONS = 10000
+# The window's smoothed state is evidence against the arrival prior only where the window has
+# settled there: its last Gauss-Newton step within this squared Mahalanobis distance (of the
+# prediction) at that sample. An iterate still on its way (a hypothesis just reduced, a turn)
+# moved Problem M's case-1 robots into a wrong heading basin for seconds.
+ARRIVAL_SETTLED_STEP = 1.0
 
 
 @dataclass(frozen=True)
@@ -60,6 +65,7 @@ class MheProblem(RobotEstimator):
     huber: float                           # Huber threshold in sigmas (0: quadratic loss)
     max_iterations: int                    # iterate()'s cap (MAX_ITERATIONS)
     arrival_threshold: float               # chi2 quantile: a smoothed arrival mean beyond (0: no)
+    arrival_settled_step: float            # ... where its last step was within this
     functions: tuple[CFunction, ...]
 
     @property
@@ -141,6 +147,7 @@ def mhe_problem(spec: Spec, model: RobotModel) -> MheProblem:
         huber=est.huber_threshold if est.robust_loss == "huber" else 0.0,
         max_iterations=MAX_ITERATIONS,
         arrival_threshold=gate_threshold(est.arrival_smoothing_probability, model.nx),
+        arrival_settled_step=ARRIVAL_SETTLED_STEP,
         functions=(
             CFunction("mhe_dynamics", dynamics, ("x", "v"), ("xn", "F", "G")),
             CFunction("mhe_measure", measure, ("x",), ("h", "H")),
