@@ -87,9 +87,9 @@ def test_the_jump_gate_takes_the_noise_it_is_told(compare_package):
     for k in range(1, 40):
         if k == 30:
             assert est.gated == 0
+        biased = y[k] + jump if k >= 30 else y[k]
         est.preparation()
-        est.feedback(y[k] + (jump if k >= 30 else 0.0), runs[0].u_odo[k - 1],
-                     runs[0].xi_odo[k - 1])
+        est.feedback(biased, runs[0].u_odo[k - 1], runs[0].xi_odo[k - 1])
     assert est.gated == 10   # 10 samples: less than 2 m at the robot's top speed
 
 

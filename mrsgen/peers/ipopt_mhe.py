@@ -14,12 +14,14 @@ from typing import Any
 
 import casadi as ca
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ..model import team_models
 from ..problems.mhe import NO_BOUND, mhe_problem
+from ..spec import Spec
 
 
-def _ipopt_bounds(bounds) -> np.ndarray:
+def _ipopt_bounds(bounds: ArrayLike) -> np.ndarray:
     """The IR's +-NO_BOUND as IPOPT's infinities."""
     b = np.asarray(bounds, dtype=float)
     return np.where(np.abs(b) >= NO_BOUND, np.sign(b) * np.inf, b)
@@ -28,15 +30,16 @@ def _ipopt_bounds(bounds) -> np.ndarray:
 class IpoptMhe:
     """CasADi+IPOPT on the MHE window of one robot."""
 
-    def __init__(self, spec, robot: str, tol: float = 1e-8, options: dict | None = None):
+    def __init__(self, spec: Spec, robot: str, tol: float = 1e-8,
+                 options: dict[str, Any] | None = None) -> None:
         self.spec = spec
         self.model = next(m for m in team_models(spec) if m.name == robot)
         self.problem = mhe_problem(spec, self.model)
         self.tol = tol
         self.options = options or {}
-        self._solvers: dict[int, tuple] = {}
+        self._solvers: dict[int, tuple[Any, np.ndarray, np.ndarray, int]] = {}
 
-    def _solver(self, n: int):
+    def _solver(self, n: int) -> tuple[Any, np.ndarray, np.ndarray, int]:
         if n in self._solvers:
             return self._solvers[n]
         m, p = self.model, self.problem
@@ -72,8 +75,9 @@ class IpoptMhe:
         self._solvers[n] = (solver, lbz, ubz, len(g) * nx if g else 0)
         return self._solvers[n]
 
-    def solve(self, window: dict, odometry_weight, measurement_weight, x_init=None,
-              w_init=None) -> dict:
+    def solve(self, window: dict[str, Any], odometry_weight: ArrayLike,
+              measurement_weight: ArrayLike, x_init: ArrayLike | None = None,
+              w_init: ArrayLike | None = None) -> dict[str, Any]:
         """window: as Mhe.window() (n, y, odometry, xbar, P0 and the initial x, w)."""
         n = int(window["n"])
         solver, lbz, ubz, ng = self._solver(n)

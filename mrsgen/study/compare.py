@@ -25,7 +25,7 @@ import math
 import os
 import time
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -37,6 +37,11 @@ from ..runtime import build
 from ..spec import Spec, SpecError, load_spec
 from .metrics import errors, nees_values
 from .workers import run_tasks
+
+if TYPE_CHECKING:
+    from ..model import RobotModel
+    from ..runtime.package import Package
+    from ..runtime.station import Station
 
 HEADING_OK = 0.2        # rad
 HEADING_OK_FROM = 5.0   # s
@@ -54,13 +59,14 @@ def converged_spec(spec: Spec) -> Spec:
     return spec.model_copy(update={"name": f"{spec.name[:27]}_conv", "estimator": est})
 
 
-def gap(mhe: dict, converged: dict) -> dict:
+def gap(mhe: dict[str, Any], converged: dict[str, Any]) -> dict[str, float]:
     """How far the MHE's average RMSE is from the converged one's (a share: 0.1 is 10 % worse)."""
     return {f"{key}_rmse_avg": mhe[f"{key}_rmse_avg"] / converged[f"{key}_rmse_avg"] - 1.0
             for key in ("position", "heading")}
 
 
-def station_inputs(trajectories: list[Trajectory], injector: FaultInjector) -> list[tuple]:
+def station_inputs(trajectories: list[Trajectory],
+                   injector: FaultInjector) -> list[tuple[Any, ...]]:
     """Per sample what the station is given: (y, y_valid, u_odometry, xi_odometry,
     odometry_valid), the faults injected (the same data for every estimator)."""
     out = []
@@ -71,7 +77,8 @@ def station_inputs(trajectories: list[Trajectory], injector: FaultInjector) -> l
     return out
 
 
-def run_estimators(station, inputs: list[tuple]) -> tuple[np.ndarray, ...]:
+def run_estimators(station: Station,
+                   inputs: list[tuple[Any, ...]]) -> tuple[np.ndarray, ...]:
     """The station's estimates (steps+1, M, nx), covariances (steps+1, M, nx, nx) and failed
     samples per robot (M,) on the robots' runs: their first measurements start the estimators."""
     n, M = len(inputs), station.M
@@ -103,10 +110,10 @@ def _seed(seed: int, case: int, run: int) -> np.random.SeedSequence:
     return np.random.SeedSequence([seed, case, run])
 
 
-_PACKAGES: dict = {}
+_PACKAGES: dict[tuple[str, str, str], tuple[Spec, Package, Package]] = {}
 
 
-def _task(args) -> dict:
+def _task(args: tuple[Any, ...]) -> dict[str, Any]:
     """One Monte-Carlo run of one noise case: the team, both estimators, same data."""
     spec_path, case, run, seed, sigma, package_dir, converged_dir, faults = args
     key = (spec_path, package_dir, converged_dir)
@@ -143,7 +150,8 @@ def _task(args) -> dict:
     return out
 
 
-def _nees(model, truth, est, Ps) -> np.ndarray:
+def _nees(model: RobotModel, truth: np.ndarray, est: np.ndarray,
+          Ps: np.ndarray) -> np.ndarray:
     e = est - truth
     e[:, model.heading] = wrap_angle(e[:, model.heading])
     return nees_values(e, Ps)
@@ -159,7 +167,7 @@ def settle_steps(rmse: np.ndarray, factor: float = SETTLE_FACTOR,
     return 0 if len(above) == 0 else int(above[-1] + 1)
 
 
-def summarise(errors_pos: np.ndarray, errors_head: np.ndarray, dt: float) -> dict:
+def summarise(errors_pos: np.ndarray, errors_head: np.ndarray, dt: float) -> dict[str, Any]:
     """errors_*: (trajectories, steps+1). RMSE over time across trajectories and its figures."""
     rmse_pos = np.sqrt(np.mean(errors_pos**2, axis=0))
     rmse_head = np.sqrt(np.mean(errors_head**2, axis=0))
@@ -178,9 +186,9 @@ def summarise(errors_pos: np.ndarray, errors_head: np.ndarray, dt: float) -> dic
     }
 
 
-def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0,
-            out_dir=None, progress: bool = True, faults: Faults | None = None,
-            scheduler: str | None = None) -> dict:
+def compare(spec_path: str | Path, runs: int = 15, workers: int | None = None, seed: int = 0,
+            out_dir: str | Path | None = None, progress: bool = True, faults: Faults | None = None,
+            scheduler: str | None = None) -> dict[str, Any]:
     """The Monte-Carlo study (with `faults` injected into the estimators' inputs, the same for
     both); writes out_dir/compare.json, compare.csv and compare.png."""
     from tqdm import tqdm
@@ -239,13 +247,13 @@ def compare(spec_path, runs: int = 15, workers: int | None = None, seed: int = 0
     return report
 
 
-def reference_iterations(package, spec: Spec) -> dict:
+def reference_iterations(package: Package, spec: Spec) -> dict[str, int]:
     """The spec's MHE's Gauss-Newton iterations a sample at most, per robot."""
     return {m.name: package.problems[f"{spec.name}_{m.name}_estimator"].sample_iterations
             for m in team_models(spec)}
 
 
-def _write_csv(path: Path, report: dict) -> None:
+def _write_csv(path: Path, report: dict[str, Any]) -> None:
     """Long format: case, estimator, step, t, position_rmse, heading_rmse."""
     with open(path, "w", newline="", encoding="utf-8") as f:
         w = csv.writer(f)
@@ -258,7 +266,7 @@ def _write_csv(path: Path, report: dict) -> None:
                                 f"{eh:.6g}"])
 
 
-def _plot(path: Path, report: dict) -> None:
+def _plot(path: Path, report: dict[str, Any]) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
