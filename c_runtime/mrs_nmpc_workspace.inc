@@ -124,7 +124,8 @@ struct MRS_WS_TYPE {
 #endif
     /* results */
     int stats_valid;           /* cost and kkt belong to the current plan */
-    int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
+    int prepared;              /* 1: a preparation since the plan or its data last changed */
+    int preparation_status;    /* ... its status (a feedback returns a failed one) */
     int status;
     int gn_iterations;
     int qp_iterations;

@@ -125,6 +125,11 @@ class NmpcProblem:
     working_set_max: ClassVar[int] = WORKING_SET_MAX
 
     @property
+    def qp_backend(self) -> str:
+        """The runtime file of the NMPC's QP back-end (c_runtime/mrs_<this>)."""
+        return "qp_structured.inc" if self.structured else "qp_dense.inc"
+
+    @property
     def qp_cap(self) -> int:
         """Active-set changes of one RTI feedback (over its QPs): the budget's."""
         return self.budget.qp_changes
