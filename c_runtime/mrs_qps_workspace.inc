@@ -1,10 +1,13 @@
-/* The structured QP's state (mrs_qps.inc), for the dimensions the including header defines:
- *   MRS_QS_TYPE  the struct's tag;  MRS_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
- *                of a robot, stages;  MRS_QS_NV  variables (the robots' own speeds times N)
- *   MRS_QS_NR    capacity of live rows;  MRS_QS_NW  capacity of the working set
- *   MRS_QS_NLQ   (optional) doubles of the Riccati factors (R + B'PB)^-1: N times the sum of the
+/* The structured QP's state (mrs_qps.inc), for the dimensions the including header defines
+ * (the names mrs_nmpc_workspace.inc reads too):
+ *   MRS_WS_QS_TYPE  the struct's tag;  MRS_WS_M, _NX, _NU, _N  blocks (robots), states, most
+ *                speeds of a robot, stages;  MRS_WS_NV  variables (the robots' own speeds times N)
+ *   MRS_WS_NR    capacity of live rows;  MRS_WS_NW  capacity of the working set
+ *   MRS_WS_NLQ   (optional) doubles of the Riccati factors (R + B'PB)^-1: N times the sum of the
  *                robots' own speeds squared (default M N NU^2, robot i's at i N NU^2: QS_LQO)
- * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
+ * Included by the NMPC's header before mrs_nmpc_workspace.inc (and by tests); MRS_WS_QS_TYPE,
+ * MRS_WS_NV and MRS_WS_NLQ are undefined at the end, the others are left to
+ * mrs_nmpc_workspace.inc (which undefines them).
  * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (mrs_qps.inc); the
  * Riccati factors are each robot's own sizes (lq at QS_LQO(i), qux at NX QS_VO(i)), wp in
  * slots of the most speeds. A live row r acts on robot ra[r]
@@ -13,23 +16,22 @@
  * Memory: the working set's Schur factor is its lower triangle only, NW (NW + 1) / 2 doubles;
  * H^-1 of the working normals is never stored (the Riccati sweeps give it when needed), so
  * nothing but L grows with NW faster than NW. */
-#define MRS_QS_NBLK_ (MRS_QS_N * MRS_QS_NU)
-#define MRS_QS_NV_ MRS_QS_NV
-#ifndef MRS_QS_NLQ
-#define MRS_QS_NLQ (MRS_QS_M * MRS_QS_N * MRS_QS_NU * MRS_QS_NU)
+#define MRS_WS_QS_NBLK_ (MRS_WS_N * MRS_WS_NU)
+#ifndef MRS_WS_NLQ
+#define MRS_WS_NLQ (MRS_WS_M * MRS_WS_N * MRS_WS_NU * MRS_WS_NU)
 #endif
 
-struct MRS_QS_TYPE {
+struct MRS_WS_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
     int nrow;
-    int ra[MRS_QS_NR], rb[MRS_QS_NR], rk[MRS_QS_NR];
-    double ja[MRS_QS_NR * MRS_QS_NX], jb[MRS_QS_NR * MRS_QS_NX];
-    double anrm[MRS_QS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
-    double ax[MRS_QS_NR];      /* row'x at the iterate */
+    int ra[MRS_WS_NR], rb[MRS_WS_NR], rk[MRS_WS_NR];
+    double ja[MRS_WS_NR * MRS_WS_NX], jb[MRS_WS_NR * MRS_WS_NX];
+    double anrm[MRS_WS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
+    double ax[MRS_WS_NR];      /* row'x at the iterate */
     /* results */
-    double x[MRS_QS_NV_];
-    double u[MRS_QS_NW];       /* multipliers by working position */
-    int active[MRS_QS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
+    double x[MRS_WS_NV];
+    double u[MRS_WS_NW];       /* multipliers by working position */
+    int active[MRS_WS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
     int nact;
     int iter;                  /* add/drop steps of the last solve */
     /* settings */
@@ -37,30 +39,23 @@ struct MRS_QS_TYPE {
     double feas_tol, dep_tol;
     /* private */
     int factored;
-    int pos[2 * MRS_QS_NV_ + MRS_QS_NR];      /* working position of a code, or -1 */
-    double lq[MRS_QS_NLQ];                    /* Riccati, per robot, stage: (R + B'PB)^-1 */
-    double qux[MRS_QS_NV_ * MRS_QS_NX];       /* ... and K = (R + B'PB)^-1 B'PA */
-    double L[MRS_QS_NW * (MRS_QS_NW + 1) / 2];   /* Cholesky factor of C_W H^-1 C_W': its rows
+    int pos[2 * MRS_WS_NV    + MRS_WS_NR];      /* working position of a code, or -1 */
+    double lq[MRS_WS_NLQ];                    /* Riccati, per robot, stage: (R + B'PB)^-1 */
+    double qux[MRS_WS_NV    * MRS_WS_NX];       /* ... and K = (R + B'PB)^-1 B'PA */
+    double L[MRS_WS_NW * (MRS_WS_NW + 1) / 2];   /* Cholesky factor of C_W H^-1 C_W': its rows
                                                * 0..i packed one after the other */
-    double wp[2 * MRS_QS_NBLK_];              /* H^-1 of the normal being added (on its one or
+    double wp[2 * MRS_WS_QS_NBLK_];              /* H^-1 of the normal being added (on its one or
                                                * two blocks); between steps a row's normal */
-    double v[MRS_QS_NW], r[MRS_QS_NW], y[MRS_QS_NW];      /* scratch of the working set (r and
+    double v[MRS_WS_NW], r[MRS_WS_NW], y[MRS_WS_NW];      /* scratch of the working set (r and
                                                * y also hold a drop's Givens rotations) */
-    double z[MRS_QS_NV_];                     /* primal step */
-    double dX[MRS_QS_M * MRS_QS_N * MRS_QS_NX];   /* state responses (scratch: of x or a step;
+    double z[MRS_WS_NV];                     /* primal step */
+    double dX[MRS_WS_M * MRS_WS_N * MRS_WS_NX];   /* state responses (scratch: of x or a step;
                                                * a step's row weights) */
-    double dXp[2 * MRS_QS_N * MRS_QS_NX];     /* ... of wp, on its one or two robots */
-    unsigned char touched[MRS_QS_M];          /* blocks a step changed */
+    double dXp[2 * MRS_WS_N * MRS_WS_NX];     /* ... of wp, on its one or two robots */
+    unsigned char touched[MRS_WS_M];          /* blocks a step changed */
 };
 
-#undef MRS_QS_NBLK_
-#undef MRS_QS_NV_
-#undef MRS_QS_TYPE
-#undef MRS_QS_M
-#undef MRS_QS_NX
-#undef MRS_QS_NU
-#undef MRS_QS_NV
-#undef MRS_QS_N
-#undef MRS_QS_NR
-#undef MRS_QS_NW
-#undef MRS_QS_NLQ
+#undef MRS_WS_QS_NBLK_
+#undef MRS_WS_QS_TYPE
+#undef MRS_WS_NV
+#undef MRS_WS_NLQ

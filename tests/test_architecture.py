@@ -129,8 +129,6 @@ def test_no_status_number_outside_the_status_header():
 #: a comparison that accepts OK and CAPPED one by one instead of asking <NAME>_SUCCEEDED
 SUCCESS_BY_HAND = re.compile(r"(?:[!=]=|\bin\b)[^;]*(?:\b|_)OK\b[^;]*(?:\b|_)CAPPED\b|"
                              r"(?:[!=]=|\bin\b)[^;]*(?:\b|_)CAPPED\b[^;]*(?:\b|_)OK\b")
-#: the NMPC's QP back-ends, being split into their own files (issue 21): they move with it
-SUCCESS_PENDING = {"c_runtime/mrs_nmpc.inc"}
 
 
 def test_a_safe_answer_is_asked_of_succeeded():
@@ -140,7 +138,7 @@ def test_a_safe_answer_is_asked_of_succeeded():
     found = []
     for path in sorted(p for r in roots for p in r.rglob("*") if p.is_file()):
         rel = path.relative_to(ROOT).as_posix()
-        if path.suffix not in {".c", ".h", ".inc", ".j2", ".py"} or rel in SUCCESS_PENDING \
+        if path.suffix not in {".c", ".h", ".inc", ".j2", ".py"} \
                 or rel in {"c_runtime/mrs_status.h", "tests/test_architecture.py"}:
             continue
         for i, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1):
@@ -148,3 +146,86 @@ def test_a_safe_answer_is_asked_of_succeeded():
             if not code.lstrip().startswith(("*", "/*")) and SUCCESS_BY_HAND.search(code):
                 found.append(f"{rel}:{i}: {line.strip()}")
     assert not found, "\n".join(found)
+
+
+#: the NMPC's files that run whatever its QP back-end (the generated source includes them in
+#: this order, the back-end after the first)
+NMPC_COMMON = ("mrs_nmpc_problem.inc", "mrs_condense.inc", "mrs_nmpc.inc", "mrs_nmpc_converged.inc")
+#: the QP back-ends, one file each, behind the same qp_* functions
+QP_BACKENDS = ("mrs_qp_dense.inc", "mrs_qp_structured.inc")
+#: the files of the NMPC's feedback path: its real-time files, the back-ends and their QPs
+FEEDBACK_PATH = ("mrs_nmpc_problem.inc", *QP_BACKENDS, "mrs_condense.inc", "mrs_nmpc.inc",
+                 "mrs_qps.inc", "mrs_qp.c")
+#: a preprocessor condition naming the back-end selector (or a back-end's own parameters)
+BACKEND_CONDITION = re.compile(r"^\s*#\s*(?:if|ifdef|ifndef|elif)\b.*\b(?:\w*STRUCTURED|QS_\w+|NR|NW)\b")
+#: a function definition's first line: at column 0, a name and "(", not a declaration
+C_DEFINITION = re.compile(r"^(?!static\s+const\b)[A-Za-z_][\w\s\*]*?\b(\w+(?:\(\w+\))?)\s*\([^;]*$")
+
+
+def c_functions(text: str) -> list[tuple[str, int]]:
+    """(name, lines from signature to closing brace) of each function of a C file, parsed
+    crudely: a definition starts at column 0 and ends at the next "}" at column 0."""
+    found, start, name = [], None, ""
+    for i, line in enumerate(text.splitlines()):
+        if start is None:
+            m = C_DEFINITION.match(line)
+            if m and not line.startswith(("typedef", "struct", "union", "enum", "#")):
+                start, name = i, m.group(1)
+        elif line.startswith("}"):
+            found.append((name, i - start + 1))
+            start = None
+    return found
+
+
+def test_c_functions_parses_what_it_must():
+    text = ("static int f(int a)\n{\n    return a;\n}\n\nint NMPC_FN(g)(NMPC *ws,\n"
+            "               int b)\n{\n    if (b) {\n        return 1;\n    }\n    return 0;\n}\n"
+            "static int h(int);\nstatic const int t[2] = { 1,\n 2 };\n")
+    assert c_functions(text) == [("f", 4), ("NMPC_FN(g)", 8)]
+
+
+def test_no_common_nmpc_file_chooses_the_qp_backend():
+    """The generated source includes the one back-end the IR names (NmpcProblem.qp_backend);
+    no other file of the NMPC asks which it is."""
+    found = []
+    for name in NMPC_COMMON:
+        for i, line in enumerate((ROOT / "c_runtime" / name).read_text().splitlines(), 1):
+            if BACKEND_CONDITION.match(line):
+                found.append(f"{name}:{i}: {line.strip()}")
+    assert not found, "\n".join(found)
+    assert BACKEND_CONDITION.match("#if STRUCTURED") and BACKEND_CONDITION.match("#if SOFT && !STRUCTURED")
+    assert not BACKEND_CONDITION.match("#if NCS > 0")
+
+
+def test_the_qp_backends_give_the_same_interface():
+    """Each back-end defines the same qp_* functions, and the common files call no other
+    back-end function (no qs_, mrs_qp_ call outside the back-ends)."""
+    defined = re.compile(r"^static [\w\s\*]*?\b(qp_\w+)\(", re.M)
+    names = [set(defined.findall((ROOT / "c_runtime" / b).read_text())) for b in QP_BACKENDS]
+    assert names[0] == names[1] and len(names[0]) >= 12, names
+    for name in NMPC_COMMON:
+        text = (ROOT / "c_runtime" / name).read_text()
+        assert not re.search(r"\b(?:qs_\w+|mrs_qp_\w+)\(|->qs\.|->qp\.", text), name
+    template = (ROOT / "templates" / "nmpc.c.j2").read_text()
+    assert '#include "{{ rt }}{{ p.qp_backend }}"' in template
+
+
+def test_the_feedback_path_has_no_long_function():
+    """The largest C function of the NMPC's feedback path's files is under 80 lines."""
+    sizes = [(n, f, size) for f in FEEDBACK_PATH
+             for n, size in c_functions((ROOT / "c_runtime" / f).read_text())]
+    assert len(sizes) > 100
+    name, file, size = max(sizes, key=lambda s: s[2])
+    assert size < 80, f"{file}: {name} has {size} lines"
+
+
+def test_the_nmpc_source_includes_headers_before_its_defines():
+    """The generated NMPC source includes every header before it defines a bare parameter
+    (M, N, NB, DT ...), and the files it includes after them include no system header."""
+    lines = (ROOT / "templates" / "nmpc.c.j2").read_text().splitlines()
+    first_define = next(i for i, line in enumerate(lines) if line.startswith("#define"))
+    headers = [i for i, line in enumerate(lines) if re.match(r'#include [<"].*\.h[>"]', line)]
+    assert headers and max(headers) < first_define
+    for name in (*NMPC_COMMON, *QP_BACKENDS, "mrs_qps.inc"):
+        assert not re.search(r"^#\s*include\s*<", (ROOT / "c_runtime" / name).read_text(),
+                             re.M), name

@@ -3,6 +3,7 @@
  * room for 48 rows and a working set of 48. Every robot has NU = 2 speeds; built with
  * -DSHIM_OWN_SPEEDS the robots have 2, 1, 3 and 2 (NU = 3 the most), and the robot of a
  * variable is found by mrs_qps.inc's own search instead of the uniform division. */
+#include <math.h>
 #include <string.h>
 
 #include "mrs_qp.h"
@@ -18,39 +19,39 @@
 #define SHIM_MNU 8
 int shim_nur[SHIM_M] = { 2, 1, 3, 2 };
 static const int shim_uo[SHIM_M] = { 0, 2, 3, 6 };
-#define QS_NUR(i) shim_nur[i]
-#define QS_VO(i) (SHIM_N * shim_uo[i])
+#define NUR(i) shim_nur[i]
+#define VO(i) (SHIM_N * shim_uo[i])
 #else
 #define SHIM_NU 2
 #define SHIM_MNU (SHIM_M * SHIM_NU)
 int shim_nur[SHIM_M] = { SHIM_NU, SHIM_NU, SHIM_NU, SHIM_NU };
-#define QS_NUR(i) SHIM_NU
-#define QS_VO(i) ((i) * SHIM_N * SHIM_NU)
+#define NUR(i) SHIM_NU
+#define VO(i) ((i) * SHIM_N * SHIM_NU)
 #define QS_BLOCK_OF(v) ((v) / (SHIM_N * SHIM_NU))
 #endif
 #define SHIM_NV (SHIM_N * SHIM_MNU)
 
-#define MRS_QS_TYPE shim_qs
-#define MRS_QS_M SHIM_M
-#define MRS_QS_NX SHIM_NX
-#define MRS_QS_NU SHIM_NU
-#define MRS_QS_NV SHIM_NV
-#define MRS_QS_N SHIM_N
-#define MRS_QS_NR SHIM_NR
-#define MRS_QS_NW SHIM_NW
+#define MRS_WS_QS_TYPE shim_qs
+#define MRS_WS_M SHIM_M
+#define MRS_WS_NX SHIM_NX
+#define MRS_WS_NU SHIM_NU
+#define MRS_WS_NV SHIM_NV
+#define MRS_WS_N SHIM_N
+#define MRS_WS_NR SHIM_NR
+#define MRS_WS_NW SHIM_NW
 #include "mrs_qps_workspace.inc"
 
 typedef struct shim_qs shim_qs;
 #define QS shim_qs
 #define QS_FN(name) qs_##name
-#define QS_M SHIM_M
-#define QS_NX SHIM_NX
-#define QS_NU SHIM_NU
-#define QS_NBLKR(i) (SHIM_N * QS_NUR(i))
-#define QS_NV SHIM_NV
-#define QS_N SHIM_N
-#define QS_NR SHIM_NR
-#define QS_NW SHIM_NW
+#define M SHIM_M
+#define NX SHIM_NX
+#define NU SHIM_NU
+#define NBLKR(i) (SHIM_N * NUR(i))
+#define NV SHIM_NV
+#define N SHIM_N
+#define NR SHIM_NR
+#define NW SHIM_NW
 #include "mrs_qps.inc"
 
 #define RS (SHIM_M * SHIM_N)

@@ -23,8 +23,10 @@
 #include <string.h>
 
 #include "check.h"
+#include "mrs_linalg.h"
 #include "mrs_qp.h"
 #include "mrs_status.h"
+#include "mrs_timer.h"
 #include "refmath.h"
 
 #ifndef CONDENSE_NAME
@@ -75,7 +77,7 @@ static const int nur_[M] = {1, 2}, uo_[M] = {0, 1};
 #define HEADING_BOX 50.0   /* state 1 (a speed here) stands for the heading */
 #define MAX_ROW_MARGIN 10.0
 #define MAX_ITERATIONS 100
-#define MAX_SOLVE_ITER 1000
+#define SOLVE_STEP_LIMIT 1000
 #define MAX_QP_CAP 1000000
 
 /* ---- the model (hand-written) */
@@ -230,31 +232,15 @@ typedef struct test_nmpc test_nmpc;
 #define MRS_WS_NB NB
 #if STRUCTURED
 typedef struct test_qs test_qs;
-#define MRS_QS_TYPE test_qs
-#define MRS_QS_M M
-#define MRS_QS_NX NX
-#define MRS_QS_NU NU
-#define MRS_QS_NV NV
-#define MRS_QS_N N
-#define MRS_QS_NR NR
-#define MRS_QS_NW NW
+#define MRS_WS_QS_TYPE test_qs
+#define MRS_WS_NV NV
+#define MRS_WS_NR NR
+#define MRS_WS_NW NW
 #include "mrs_qps_workspace.inc"
 #define MRS_WS_STRUCTURED 1
 #define MRS_WS_QS struct test_qs
-#define MRS_WS_NR NR
-#define MRS_WS_NW NW
 #define QS test_qs
 #define QS_FN(name) qs_##name
-#define QS_M M
-#define QS_NX NX
-#define QS_NU NU
-#define QS_NUR(i) NUR(i)
-#define QS_VO(i) VO(i)
-#define QS_NBLKR(i) NBLKR(i)
-#define QS_NV NV
-#define QS_N N
-#define QS_NR NR
-#define QS_NW NW
 #else
 #define MRS_WS_STRUCTURED 0
 #endif
@@ -290,8 +276,14 @@ double test_nmpc_feedback_time(test_nmpc const *ws);
 
 #define NMPC test_nmpc
 #define NMPC_FN(name) test_nmpc_##name
-#include "mrs_nmpc.inc"
+#include "mrs_nmpc_problem.inc"
+#if STRUCTURED
+#include "mrs_qp_structured.inc"
+#else
+#include "mrs_qp_dense.inc"
+#endif
 #include "mrs_condense.inc"
+#include "mrs_nmpc.inc"
 #include "mrs_nmpc_converged.inc"
 
 /* ---- brute-force dense condensing */

@@ -26,29 +26,29 @@
 
 static int assert_failures = 0;
 
-#define MRS_QS_M T_M
-#define MRS_QS_NX T_NX
-#define MRS_QS_NU T_NU
-#define MRS_QS_NV T_NV
-#define MRS_QS_N T_N
-#define MRS_QS_NR T_NR
-#define MRS_QS_TYPE small_qs
-#define MRS_QS_NW T_NW
+#define MRS_WS_M T_M
+#define MRS_WS_NX T_NX
+#define MRS_WS_NU T_NU
+#define MRS_WS_NV T_NV
+#define MRS_WS_N T_N
+#define MRS_WS_NR T_NR
+#define MRS_WS_QS_TYPE small_qs
+#define MRS_WS_NW T_NW
 #include "mrs_qps_workspace.inc"
 
 typedef struct small_qs small_qs;
 #define QS small_qs
 #define QS_FN(name) small_##name
-#define QS_M T_M
-#define QS_NX T_NX
-#define QS_NU T_NU
-#define QS_NUR(i) T_NU
-#define QS_VO(i) ((i) * T_N * T_NU)
-#define QS_NBLKR(i) (T_N * T_NU)
-#define QS_NV T_NV
-#define QS_N T_N
-#define QS_NR T_NR
-#define QS_NW T_NW
+#define M T_M
+#define NX T_NX
+#define NU T_NU
+#define NUR(i) T_NU
+#define VO(i) ((i) * T_N * T_NU)
+#define NBLKR(i) (T_N * T_NU)
+#define NV T_NV
+#define N T_N
+#define NR T_NR
+#define NW T_NW
 #define QS_ASSERT(c) ((void)((c) ? 0 : ++assert_failures))
 #include "mrs_qps.inc"
 
