@@ -5,8 +5,9 @@
  *   MRS_WS_N          horizon (stages);  MRS_WS_NCS  collision rows per stage
  *   MRS_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   MRS_WS_NB         blocks of the QP Hessian
- *   MRS_WS_STRUCTURED 1: the structured QP (mrs_qps.inc), then also MRS_WS_QS (its state's
- *                     type), MRS_WS_NR, MRS_WS_NW (capacities of live rows and working set)
+ *   MRS_WS_STRUCTURED 1: the structured QP (mrs_qp_structured.inc), then also MRS_WS_QS (its
+ *                     state's type, mrs_qps_workspace.inc), MRS_WS_NR, MRS_WS_NW (capacities of
+ *                     live rows and working set); 0: the dense one (mrs_qp_dense.inc)
  * Included once by the generated header; the parameters are undefined at the end.
  * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major, in slots
  * of the most speeds (B, Gam) so that a robot-stage's slot is found without a table. */
@@ -88,7 +89,7 @@ struct MRS_WS_TYPE {
     double lam[2 * MRS_WS_NQ_ + MRS_WS_NCA_];   /* multipliers of the last QP, by code */
 #endif
     double y[MRS_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
-    /* scratch of phases that never overlap (mrs_nmpc.inc's TRIAL_X, TRIAL_U, PDX): a plan to
+    /* scratch of phases that never overlap (mrs_nmpc_problem.inc's TRIAL_X, TRIAL_U, PDX): a plan to
      * try (a robot's turn candidate in initialize and restart_turns, the converged mode's line
      * search), and a feedback's Phi_k dx_0 per robot and stage (the rows' right-hand sides) */
     union {

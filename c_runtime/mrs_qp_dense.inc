@@ -166,7 +166,7 @@ static int qp_condense_rows(NMPC *ws)
 #endif
     if (!mrs_all_finite(NQ, ws->g0) || !mrs_all_finite(NC, ws->b0)) return MRS_NOT_FINITE;
     row_reach(ws);
-    (void)r; (void)s; (void)j; (void)l;
+    (void)r; (void)s;
     return MRS_OK;
 }
 

@@ -25,7 +25,7 @@
 #include "mrs_qps.inc"
 
 /* The structured QP's view of the linearised robots: A, B, state and speed weights. */
-static qs_model qp_model(NMPC const *ws)
+static qs_model structured_model(NMPC const *ws)
 {
     qs_model md;
     md.A = ws->A;
@@ -135,7 +135,7 @@ static double row_box_min(NMPC *ws, int r)
     if (ws->reach[r] >= QP_INF) {
         double cp[2 * NBLK], m = 0.0;
         int side, l;
-        const qs_model md = qp_model(ws);
+        const qs_model md = structured_model(ws);
         qs_normal(&ws->qs, &md, 2 * NV + r, cp);
         for (side = 0; side < 2; ++side) {
             const int rob = side == 0 ? ws->qs.ra[r] : ws->qs.rb[r];
@@ -249,7 +249,7 @@ static int warm_structured(NMPC *ws)
         }
     }
     {
-        const qs_model md = qp_model(ws);
+        const qs_model md = structured_model(ws);
         return qs_warm(&ws->qs, &md, n, ws->wlive);
     }
 }
@@ -257,7 +257,7 @@ static int warm_structured(NMPC *ws)
 /* The factorisation of the prepared QP and its warm working set. */
 static int qp_factor_warm(NMPC *ws)
 {
-    const qs_model md = qp_model(ws);
+    const qs_model md = structured_model(ws);
     int status = qs_factor(&ws->qs, &md);
     if (status == MRS_OK) status = warm_structured(ws);
     return status;
@@ -346,7 +346,7 @@ static double qp_kkt_residual(NMPC const *ws)
         if (m != 0.0) {
             double cp[2 * NBLK];
             int side;
-            const qs_model md = qp_model(ws);
+            const qs_model md = structured_model(ws);
             qs_normal(&ws->qs, &md, 2 * NV + r, cp);
             for (side = 0; side < 2; ++side) {
                 const int rob = side == 0 ? ws->qs.ra[r] : ws->qs.rb[r];
@@ -371,7 +371,7 @@ static double qp_kkt_residual(NMPC const *ws)
  * y drives (the QP's row values are reused). */
 static void qp_model_at(NMPC *ws, const double *y, double *cost, double *violation)
 {
-    const qs_model md = qp_model(ws);
+    const qs_model md = structured_model(ws);
     double q = qs_half_quad(&ws->qs, &md, y), v = 0.0;
     int a, r;
     for (a = 0; a < NV; ++a) q += ws->g[a] * y[a];
@@ -385,7 +385,7 @@ static void qp_model_at(NMPC *ws, const double *y, double *cost, double *violati
 /* One QP with at most `cap` active-set changes. */
 static int qp_solve(NMPC *ws, int cap)
 {
-    const qs_model md = qp_model(ws);
+    const qs_model md = structured_model(ws);
     ws->qs.max_iter = cap;
     return qs_solve(&ws->qs, &md, ws->g, ws->b, ws->lb, ws->ub);
 }

@@ -157,7 +157,8 @@ QP_BACKENDS = ("mrs_qp_dense.inc", "mrs_qp_structured.inc")
 FEEDBACK_PATH = ("mrs_nmpc_problem.inc", *QP_BACKENDS, "mrs_condense.inc", "mrs_nmpc.inc",
                  "mrs_qps.inc", "mrs_qp.c")
 #: a preprocessor condition naming the back-end selector (or a back-end's own parameters)
-BACKEND_CONDITION = re.compile(r"^\s*#\s*(?:if|ifdef|ifndef|elif)\b.*\b(?:\w*STRUCTURED|QS_\w+|NR|NW)\b")
+BACKEND_CONDITION = re.compile(r"^\s*#\s*(?:if|ifdef|ifndef|elif)\b.*"
+                               r"\b(?:\w*STRUCTURED|QS_\w+|NR|NW)\b")
 #: a function definition's first line: at column 0, a name and "(", not a declaration
 C_DEFINITION = re.compile(r"^(?!static\s+const\b)[A-Za-z_][\w\s\*]*?\b(\w+(?:\(\w+\))?)\s*\([^;]*$")
 
@@ -193,7 +194,8 @@ def test_no_common_nmpc_file_chooses_the_qp_backend():
             if BACKEND_CONDITION.match(line):
                 found.append(f"{name}:{i}: {line.strip()}")
     assert not found, "\n".join(found)
-    assert BACKEND_CONDITION.match("#if STRUCTURED") and BACKEND_CONDITION.match("#if SOFT && !STRUCTURED")
+    assert BACKEND_CONDITION.match("#if STRUCTURED")
+    assert BACKEND_CONDITION.match("#if SOFT && !STRUCTURED")
     assert not BACKEND_CONDITION.match("#if NCS > 0")
 
 

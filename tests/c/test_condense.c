@@ -462,7 +462,7 @@ static void check_condensed(test_nmpc *ws, double t)
     }
 #if STRUCTURED
     {
-        const qs_model md = qp_model(ws);
+        const qs_model md = structured_model(ws);
         double y[NV], hy = 0.0, cp[2 * NBLK], row[NQ];
         int v, w;
         /* the Hessian by 0.5 y'Hy (the Riccati factors are the QP's view of it) */
