@@ -35,7 +35,8 @@
  *     C: vx, vz, wz at 6
  *     D: vx, vz, wz at 9
  * The algorithm:
- * four_turning_nmpc.inc (real time), four_turning_condense.inc, four_turning_nmpc_converged.inc (iterated mode). */
+ * four_turning_nmpc_problem.inc (the problem), four_turning_qp_structured.inc (the QP back-end), four_turning_condense.inc,
+ * four_turning_nmpc.inc (real time), four_turning_nmpc_converged.inc (iterated mode). */
 #ifndef FOUR_TURNING_NMPC_H
 #define FOUR_TURNING_NMPC_H
 
@@ -214,19 +215,13 @@ double four_turning_nmpc_feedback_time(four_turning_nmpc const *ws);
 #define FOUR_TURNING_WS_NS FOUR_TURNING_NMPC_NS
 #define FOUR_TURNING_WS_NB FOUR_TURNING_NMPC_NB
 #define FOUR_TURNING_WS_STRUCTURED FOUR_TURNING_NMPC_STRUCTURED
-#define FOUR_TURNING_QS_TYPE four_turning_nmpc_qs
-#define FOUR_TURNING_QS_M FOUR_TURNING_NMPC_M
-#define FOUR_TURNING_QS_NX FOUR_TURNING_NMPC_NX
-#define FOUR_TURNING_QS_NU FOUR_TURNING_NMPC_NU
-#define FOUR_TURNING_QS_NV FOUR_TURNING_NMPC_NV
-#define FOUR_TURNING_QS_N FOUR_TURNING_NMPC_N
-#define FOUR_TURNING_QS_NR FOUR_TURNING_NMPC_NR
-#define FOUR_TURNING_QS_NW FOUR_TURNING_NMPC_NW
-#define FOUR_TURNING_QS_NLQ FOUR_TURNING_NMPC_NLQ
-#include "four_turning_qps_workspace.inc"
-#define FOUR_TURNING_WS_QS struct four_turning_nmpc_qs
 #define FOUR_TURNING_WS_NR FOUR_TURNING_NMPC_NR
 #define FOUR_TURNING_WS_NW FOUR_TURNING_NMPC_NW
+#define FOUR_TURNING_WS_QS_TYPE four_turning_nmpc_qs
+#define FOUR_TURNING_WS_NV FOUR_TURNING_NMPC_NV
+#define FOUR_TURNING_WS_NLQ FOUR_TURNING_NMPC_NLQ
+#include "four_turning_qps_workspace.inc"
+#define FOUR_TURNING_WS_QS struct four_turning_nmpc_qs
 #include "four_turning_nmpc_workspace.inc"
 
 #ifdef __cplusplus

@@ -5,7 +5,7 @@
  * Usage: only the solver's source includes it, once, before its algorithm (the functions and
  * tables are static):
  *     #include "four_turning_nmpc_functions.h"
- *     #include "four_turning_nmpc.inc"
+ *     #include "four_turning_nmpc_problem.inc"   (then the QP back-end and the rest of the algorithm)
  */
 #ifndef FOUR_TURNING_NMPC_FUNCTIONS_H
 #define FOUR_TURNING_NMPC_FUNCTIONS_H

@@ -5,8 +5,9 @@
  *   FOUR_TURNING_WS_N          horizon (stages);  FOUR_TURNING_WS_NCS  collision rows per stage
  *   FOUR_TURNING_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   FOUR_TURNING_WS_NB         blocks of the QP Hessian
- *   FOUR_TURNING_WS_STRUCTURED 1: the structured QP (four_turning_qps.inc), then also FOUR_TURNING_WS_QS (its state's
- *                     type), FOUR_TURNING_WS_NR, FOUR_TURNING_WS_NW (capacities of live rows and working set)
+ *   FOUR_TURNING_WS_STRUCTURED 1: the structured QP (four_turning_qp_structured.inc), then also FOUR_TURNING_WS_QS (its
+ *                     state's type, four_turning_qps_workspace.inc), FOUR_TURNING_WS_NR, FOUR_TURNING_WS_NW (capacities of
+ *                     live rows and working set); 0: the dense one (four_turning_qp_dense.inc)
  * Included once by the generated header; the parameters are undefined at the end.
  * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major, in slots
  * of the most speeds (B, Gam) so that a robot-stage's slot is found without a table. */
@@ -88,7 +89,7 @@ struct FOUR_TURNING_WS_TYPE {
     double lam[2 * FOUR_TURNING_WS_NQ_ + FOUR_TURNING_WS_NCA_];   /* multipliers of the last QP, by code */
 #endif
     double y[FOUR_TURNING_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
-    /* scratch of phases that never overlap (four_turning_nmpc.inc's TRIAL_X, TRIAL_U, PDX): a plan to
+    /* scratch of phases that never overlap (four_turning_nmpc_problem.inc's TRIAL_X, TRIAL_U, PDX): a plan to
      * try (a robot's turn candidate in initialize and restart_turns, the converged mode's line
      * search), and a feedback's Phi_k dx_0 per robot and stage (the rows' right-hand sides) */
     union {
@@ -124,7 +125,8 @@ struct FOUR_TURNING_WS_TYPE {
 #endif
     /* results */
     int stats_valid;           /* cost and kkt belong to the current plan */
-    int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
+    int prepared;              /* 1: a preparation since the plan or its data last changed */
+    int preparation_status;    /* ... its status (a feedback returns a failed one) */
     int status;
     int gn_iterations;
     int qp_iterations;

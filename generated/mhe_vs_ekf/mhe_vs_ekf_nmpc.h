@@ -34,7 +34,8 @@
  *     R2: vx, vy, vz, wz at 4
  *     R3: vx, vy, vz, wz at 8
  * The algorithm:
- * mhe_vs_ekf_nmpc.inc (real time), mhe_vs_ekf_condense.inc, mhe_vs_ekf_nmpc_converged.inc (iterated mode). */
+ * mhe_vs_ekf_nmpc_problem.inc (the problem), mhe_vs_ekf_qp_structured.inc (the QP back-end), mhe_vs_ekf_condense.inc,
+ * mhe_vs_ekf_nmpc.inc (real time), mhe_vs_ekf_nmpc_converged.inc (iterated mode). */
 #ifndef MHE_VS_EKF_NMPC_H
 #define MHE_VS_EKF_NMPC_H
 
@@ -213,19 +214,13 @@ double mhe_vs_ekf_nmpc_feedback_time(mhe_vs_ekf_nmpc const *ws);
 #define MHE_VS_EKF_WS_NS MHE_VS_EKF_NMPC_NS
 #define MHE_VS_EKF_WS_NB MHE_VS_EKF_NMPC_NB
 #define MHE_VS_EKF_WS_STRUCTURED MHE_VS_EKF_NMPC_STRUCTURED
-#define MHE_VS_EKF_QS_TYPE mhe_vs_ekf_nmpc_qs
-#define MHE_VS_EKF_QS_M MHE_VS_EKF_NMPC_M
-#define MHE_VS_EKF_QS_NX MHE_VS_EKF_NMPC_NX
-#define MHE_VS_EKF_QS_NU MHE_VS_EKF_NMPC_NU
-#define MHE_VS_EKF_QS_NV MHE_VS_EKF_NMPC_NV
-#define MHE_VS_EKF_QS_N MHE_VS_EKF_NMPC_N
-#define MHE_VS_EKF_QS_NR MHE_VS_EKF_NMPC_NR
-#define MHE_VS_EKF_QS_NW MHE_VS_EKF_NMPC_NW
-#define MHE_VS_EKF_QS_NLQ MHE_VS_EKF_NMPC_NLQ
-#include "mhe_vs_ekf_qps_workspace.inc"
-#define MHE_VS_EKF_WS_QS struct mhe_vs_ekf_nmpc_qs
 #define MHE_VS_EKF_WS_NR MHE_VS_EKF_NMPC_NR
 #define MHE_VS_EKF_WS_NW MHE_VS_EKF_NMPC_NW
+#define MHE_VS_EKF_WS_QS_TYPE mhe_vs_ekf_nmpc_qs
+#define MHE_VS_EKF_WS_NV MHE_VS_EKF_NMPC_NV
+#define MHE_VS_EKF_WS_NLQ MHE_VS_EKF_NMPC_NLQ
+#include "mhe_vs_ekf_qps_workspace.inc"
+#define MHE_VS_EKF_WS_QS struct mhe_vs_ekf_nmpc_qs
 #include "mhe_vs_ekf_nmpc_workspace.inc"
 
 #ifdef __cplusplus

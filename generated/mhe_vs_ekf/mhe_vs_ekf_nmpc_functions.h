@@ -5,7 +5,7 @@
  * Usage: only the solver's source includes it, once, before its algorithm (the functions and
  * tables are static):
  *     #include "mhe_vs_ekf_nmpc_functions.h"
- *     #include "mhe_vs_ekf_nmpc.inc"
+ *     #include "mhe_vs_ekf_nmpc_problem.inc"   (then the QP back-end and the rest of the algorithm)
  */
 #ifndef MHE_VS_EKF_NMPC_FUNCTIONS_H
 #define MHE_VS_EKF_NMPC_FUNCTIONS_H

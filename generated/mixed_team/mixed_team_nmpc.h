@@ -35,7 +35,8 @@
  *     A1: vx, vz, wz at 5
  *     A2: vx, vy, vz, wz at 8
  * The algorithm:
- * mixed_team_nmpc.inc (real time), mixed_team_condense.inc, mixed_team_nmpc_converged.inc (iterated mode). */
+ * mixed_team_nmpc_problem.inc (the problem), mixed_team_qp_structured.inc (the QP back-end), mixed_team_condense.inc,
+ * mixed_team_nmpc.inc (real time), mixed_team_nmpc_converged.inc (iterated mode). */
 #ifndef MIXED_TEAM_NMPC_H
 #define MIXED_TEAM_NMPC_H
 
@@ -214,19 +215,13 @@ double mixed_team_nmpc_feedback_time(mixed_team_nmpc const *ws);
 #define MIXED_TEAM_WS_NS MIXED_TEAM_NMPC_NS
 #define MIXED_TEAM_WS_NB MIXED_TEAM_NMPC_NB
 #define MIXED_TEAM_WS_STRUCTURED MIXED_TEAM_NMPC_STRUCTURED
-#define MIXED_TEAM_QS_TYPE mixed_team_nmpc_qs
-#define MIXED_TEAM_QS_M MIXED_TEAM_NMPC_M
-#define MIXED_TEAM_QS_NX MIXED_TEAM_NMPC_NX
-#define MIXED_TEAM_QS_NU MIXED_TEAM_NMPC_NU
-#define MIXED_TEAM_QS_NV MIXED_TEAM_NMPC_NV
-#define MIXED_TEAM_QS_N MIXED_TEAM_NMPC_N
-#define MIXED_TEAM_QS_NR MIXED_TEAM_NMPC_NR
-#define MIXED_TEAM_QS_NW MIXED_TEAM_NMPC_NW
-#define MIXED_TEAM_QS_NLQ MIXED_TEAM_NMPC_NLQ
-#include "mixed_team_qps_workspace.inc"
-#define MIXED_TEAM_WS_QS struct mixed_team_nmpc_qs
 #define MIXED_TEAM_WS_NR MIXED_TEAM_NMPC_NR
 #define MIXED_TEAM_WS_NW MIXED_TEAM_NMPC_NW
+#define MIXED_TEAM_WS_QS_TYPE mixed_team_nmpc_qs
+#define MIXED_TEAM_WS_NV MIXED_TEAM_NMPC_NV
+#define MIXED_TEAM_WS_NLQ MIXED_TEAM_NMPC_NLQ
+#include "mixed_team_qps_workspace.inc"
+#define MIXED_TEAM_WS_QS struct mixed_team_nmpc_qs
 #include "mixed_team_nmpc_workspace.inc"
 
 #ifdef __cplusplus

@@ -5,7 +5,7 @@
  * Usage: only the solver's source includes it, once, before its algorithm (the functions and
  * tables are static):
  *     #include "mixed_team_nmpc_functions.h"
- *     #include "mixed_team_nmpc.inc"
+ *     #include "mixed_team_nmpc_problem.inc"   (then the QP back-end and the rest of the algorithm)
  */
 #ifndef MIXED_TEAM_NMPC_FUNCTIONS_H
 #define MIXED_TEAM_NMPC_FUNCTIONS_H

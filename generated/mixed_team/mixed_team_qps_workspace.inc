@@ -1,10 +1,13 @@
-/* The structured QP's state (mixed_team_qps.inc), for the dimensions the including header defines:
- *   MIXED_TEAM_QS_TYPE  the struct's tag;  MIXED_TEAM_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
- *                of a robot, stages;  MIXED_TEAM_QS_NV  variables (the robots' own speeds times N)
- *   MIXED_TEAM_QS_NR    capacity of live rows;  MIXED_TEAM_QS_NW  capacity of the working set
- *   MIXED_TEAM_QS_NLQ   (optional) doubles of the Riccati factors (R + B'PB)^-1: N times the sum of the
+/* The structured QP's state (mixed_team_qps.inc), for the dimensions the including header defines
+ * (the names mixed_team_nmpc_workspace.inc reads too):
+ *   MIXED_TEAM_WS_QS_TYPE  the struct's tag;  MIXED_TEAM_WS_M, _NX, _NU, _N  blocks (robots), states, most
+ *                speeds of a robot, stages;  MIXED_TEAM_WS_NV  variables (the robots' own speeds times N)
+ *   MIXED_TEAM_WS_NR    capacity of live rows;  MIXED_TEAM_WS_NW  capacity of the working set
+ *   MIXED_TEAM_WS_NLQ   (optional) doubles of the Riccati factors (R + B'PB)^-1: N times the sum of the
  *                robots' own speeds squared (default M N NU^2, robot i's at i N NU^2: QS_LQO)
- * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
+ * Included by the NMPC's header before mixed_team_nmpc_workspace.inc (and by tests); MIXED_TEAM_WS_QS_TYPE,
+ * MIXED_TEAM_WS_NV and MIXED_TEAM_WS_NLQ are undefined at the end, the others are left to
+ * mixed_team_nmpc_workspace.inc (which undefines them).
  * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (mixed_team_qps.inc); the
  * Riccati factors are each robot's own sizes (lq at QS_LQO(i), qux at NX QS_VO(i)), wp in
  * slots of the most speeds. A live row r acts on robot ra[r]
@@ -13,23 +16,22 @@
  * Memory: the working set's Schur factor is its lower triangle only, NW (NW + 1) / 2 doubles;
  * H^-1 of the working normals is never stored (the Riccati sweeps give it when needed), so
  * nothing but L grows with NW faster than NW. */
-#define MIXED_TEAM_QS_NBLK_ (MIXED_TEAM_QS_N * MIXED_TEAM_QS_NU)
-#define MIXED_TEAM_QS_NV_ MIXED_TEAM_QS_NV
-#ifndef MIXED_TEAM_QS_NLQ
-#define MIXED_TEAM_QS_NLQ (MIXED_TEAM_QS_M * MIXED_TEAM_QS_N * MIXED_TEAM_QS_NU * MIXED_TEAM_QS_NU)
+#define MIXED_TEAM_WS_QS_NBLK_ (MIXED_TEAM_WS_N * MIXED_TEAM_WS_NU)
+#ifndef MIXED_TEAM_WS_NLQ
+#define MIXED_TEAM_WS_NLQ (MIXED_TEAM_WS_M * MIXED_TEAM_WS_N * MIXED_TEAM_WS_NU * MIXED_TEAM_WS_NU)
 #endif
 
-struct MIXED_TEAM_QS_TYPE {
+struct MIXED_TEAM_WS_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
     int nrow;
-    int ra[MIXED_TEAM_QS_NR], rb[MIXED_TEAM_QS_NR], rk[MIXED_TEAM_QS_NR];
-    double ja[MIXED_TEAM_QS_NR * MIXED_TEAM_QS_NX], jb[MIXED_TEAM_QS_NR * MIXED_TEAM_QS_NX];
-    double anrm[MIXED_TEAM_QS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
-    double ax[MIXED_TEAM_QS_NR];      /* row'x at the iterate */
+    int ra[MIXED_TEAM_WS_NR], rb[MIXED_TEAM_WS_NR], rk[MIXED_TEAM_WS_NR];
+    double ja[MIXED_TEAM_WS_NR * MIXED_TEAM_WS_NX], jb[MIXED_TEAM_WS_NR * MIXED_TEAM_WS_NX];
+    double anrm[MIXED_TEAM_WS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
+    double ax[MIXED_TEAM_WS_NR];      /* row'x at the iterate */
     /* results */
-    double x[MIXED_TEAM_QS_NV_];
-    double u[MIXED_TEAM_QS_NW];       /* multipliers by working position */
-    int active[MIXED_TEAM_QS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
+    double x[MIXED_TEAM_WS_NV];
+    double u[MIXED_TEAM_WS_NW];       /* multipliers by working position */
+    int active[MIXED_TEAM_WS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
     int nact;
     int iter;                  /* add/drop steps of the last solve */
     /* settings */
@@ -37,30 +39,23 @@ struct MIXED_TEAM_QS_TYPE {
     double feas_tol, dep_tol;
     /* private */
     int factored;
-    int pos[2 * MIXED_TEAM_QS_NV_ + MIXED_TEAM_QS_NR];      /* working position of a code, or -1 */
-    double lq[MIXED_TEAM_QS_NLQ];                    /* Riccati, per robot, stage: (R + B'PB)^-1 */
-    double qux[MIXED_TEAM_QS_NV_ * MIXED_TEAM_QS_NX];       /* ... and K = (R + B'PB)^-1 B'PA */
-    double L[MIXED_TEAM_QS_NW * (MIXED_TEAM_QS_NW + 1) / 2];   /* Cholesky factor of C_W H^-1 C_W': its rows
+    int pos[2 * MIXED_TEAM_WS_NV    + MIXED_TEAM_WS_NR];      /* working position of a code, or -1 */
+    double lq[MIXED_TEAM_WS_NLQ];                    /* Riccati, per robot, stage: (R + B'PB)^-1 */
+    double qux[MIXED_TEAM_WS_NV    * MIXED_TEAM_WS_NX];       /* ... and K = (R + B'PB)^-1 B'PA */
+    double L[MIXED_TEAM_WS_NW * (MIXED_TEAM_WS_NW + 1) / 2];   /* Cholesky factor of C_W H^-1 C_W': its rows
                                                * 0..i packed one after the other */
-    double wp[2 * MIXED_TEAM_QS_NBLK_];              /* H^-1 of the normal being added (on its one or
+    double wp[2 * MIXED_TEAM_WS_QS_NBLK_];              /* H^-1 of the normal being added (on its one or
                                                * two blocks); between steps a row's normal */
-    double v[MIXED_TEAM_QS_NW], r[MIXED_TEAM_QS_NW], y[MIXED_TEAM_QS_NW];      /* scratch of the working set (r and
+    double v[MIXED_TEAM_WS_NW], r[MIXED_TEAM_WS_NW], y[MIXED_TEAM_WS_NW];      /* scratch of the working set (r and
                                                * y also hold a drop's Givens rotations) */
-    double z[MIXED_TEAM_QS_NV_];                     /* primal step */
-    double dX[MIXED_TEAM_QS_M * MIXED_TEAM_QS_N * MIXED_TEAM_QS_NX];   /* state responses (scratch: of x or a step;
+    double z[MIXED_TEAM_WS_NV];                     /* primal step */
+    double dX[MIXED_TEAM_WS_M * MIXED_TEAM_WS_N * MIXED_TEAM_WS_NX];   /* state responses (scratch: of x or a step;
                                                * a step's row weights) */
-    double dXp[2 * MIXED_TEAM_QS_N * MIXED_TEAM_QS_NX];     /* ... of wp, on its one or two robots */
-    unsigned char touched[MIXED_TEAM_QS_M];          /* blocks a step changed */
+    double dXp[2 * MIXED_TEAM_WS_N * MIXED_TEAM_WS_NX];     /* ... of wp, on its one or two robots */
+    unsigned char touched[MIXED_TEAM_WS_M];          /* blocks a step changed */
 };
 
-#undef MIXED_TEAM_QS_NBLK_
-#undef MIXED_TEAM_QS_NV_
-#undef MIXED_TEAM_QS_TYPE
-#undef MIXED_TEAM_QS_M
-#undef MIXED_TEAM_QS_NX
-#undef MIXED_TEAM_QS_NU
-#undef MIXED_TEAM_QS_NV
-#undef MIXED_TEAM_QS_N
-#undef MIXED_TEAM_QS_NR
-#undef MIXED_TEAM_QS_NW
-#undef MIXED_TEAM_QS_NLQ
+#undef MIXED_TEAM_WS_QS_NBLK_
+#undef MIXED_TEAM_WS_QS_TYPE
+#undef MIXED_TEAM_WS_NV
+#undef MIXED_TEAM_WS_NLQ

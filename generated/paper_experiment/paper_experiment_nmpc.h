@@ -33,7 +33,8 @@
  *     R1: vx, wz at 0
  *     R2: vx, wz at 2
  * The algorithm:
- * paper_experiment_nmpc.inc (real time), paper_experiment_condense.inc, paper_experiment_nmpc_converged.inc (iterated mode). */
+ * paper_experiment_nmpc_problem.inc (the problem), paper_experiment_qp_structured.inc (the QP back-end), paper_experiment_condense.inc,
+ * paper_experiment_nmpc.inc (real time), paper_experiment_nmpc_converged.inc (iterated mode). */
 #ifndef PAPER_EXPERIMENT_NMPC_H
 #define PAPER_EXPERIMENT_NMPC_H
 
@@ -212,19 +213,13 @@ double paper_experiment_nmpc_feedback_time(paper_experiment_nmpc const *ws);
 #define PAPER_EXPERIMENT_WS_NS PAPER_EXPERIMENT_NMPC_NS
 #define PAPER_EXPERIMENT_WS_NB PAPER_EXPERIMENT_NMPC_NB
 #define PAPER_EXPERIMENT_WS_STRUCTURED PAPER_EXPERIMENT_NMPC_STRUCTURED
-#define PAPER_EXPERIMENT_QS_TYPE paper_experiment_nmpc_qs
-#define PAPER_EXPERIMENT_QS_M PAPER_EXPERIMENT_NMPC_M
-#define PAPER_EXPERIMENT_QS_NX PAPER_EXPERIMENT_NMPC_NX
-#define PAPER_EXPERIMENT_QS_NU PAPER_EXPERIMENT_NMPC_NU
-#define PAPER_EXPERIMENT_QS_NV PAPER_EXPERIMENT_NMPC_NV
-#define PAPER_EXPERIMENT_QS_N PAPER_EXPERIMENT_NMPC_N
-#define PAPER_EXPERIMENT_QS_NR PAPER_EXPERIMENT_NMPC_NR
-#define PAPER_EXPERIMENT_QS_NW PAPER_EXPERIMENT_NMPC_NW
-#define PAPER_EXPERIMENT_QS_NLQ PAPER_EXPERIMENT_NMPC_NLQ
-#include "paper_experiment_qps_workspace.inc"
-#define PAPER_EXPERIMENT_WS_QS struct paper_experiment_nmpc_qs
 #define PAPER_EXPERIMENT_WS_NR PAPER_EXPERIMENT_NMPC_NR
 #define PAPER_EXPERIMENT_WS_NW PAPER_EXPERIMENT_NMPC_NW
+#define PAPER_EXPERIMENT_WS_QS_TYPE paper_experiment_nmpc_qs
+#define PAPER_EXPERIMENT_WS_NV PAPER_EXPERIMENT_NMPC_NV
+#define PAPER_EXPERIMENT_WS_NLQ PAPER_EXPERIMENT_NMPC_NLQ
+#include "paper_experiment_qps_workspace.inc"
+#define PAPER_EXPERIMENT_WS_QS struct paper_experiment_nmpc_qs
 #include "paper_experiment_nmpc_workspace.inc"
 
 #ifdef __cplusplus

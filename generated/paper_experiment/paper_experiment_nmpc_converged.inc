@@ -1,6 +1,6 @@
 /* The team NMPC iterated to convergence (the "converged mode", off the real-time path):
  * Gauss-Newton steps with a line search on an L1 merit, from scratch to a KKT tolerance, with a
- * restart against the symmetric saddle of an active pair row. Included after paper_experiment_condense.inc by
+ * restart against the symmetric saddle of an active pair row. Included after paper_experiment_nmpc.inc by
  * the NMPC's generated source (same parameters). */
 
 /* Sum of the collision violations max(0, h) of a plan's states; with s != NULL the slacks
@@ -26,19 +26,11 @@ static void apply_line_search(NMPC *ws, const double *x0)
 {
     double mu = SOFT ? SOFT_WEIGHT : 1.0, phi0, dphi = 0.0, alpha = 1.0, v0;
     int l, trial;
-#if STRUCTURED
-    for (l = 0; l < ws->nlam; ++l) {   /* the rows' multipliers */
-        if (ws->lcode[l] >= 2 * NQ && 4.0 * ws->lmul[l] > mu) mu = 4.0 * ws->lmul[l];
-    }
-#else
-    for (l = 2 * NQ; l < 2 * NQ + NC; ++l) {
-        if (4.0 * ws->lam[l] > mu) mu = 4.0 * ws->lam[l];
-    }
-#endif
+    mu = qp_merit_weight(ws, mu);
     simulate_plan(ws, x0, ws->ubar, TRIAL_X(ws));
     v0 = violation(ws, TRIAL_X(ws), NULL);
     phi0 = lsq_cost(ws, TRIAL_X(ws), ws->ubar) + mu * v0;
-    for (l = 0; l < NV; ++l) dphi += 2.0 * ws->g[l] * QP_X(ws)[l];
+    for (l = 0; l < NV; ++l) dphi += 2.0 * ws->g[l] * qp_solution(ws)[l];
     dphi -= mu * v0;
     for (trial = 0; trial < 12; ++trial, alpha *= 0.5) {
         double phi;
@@ -47,7 +39,7 @@ static void apply_line_search(NMPC *ws, const double *x0)
             for (i = 0; i < M; ++i) {
                 for (l = 0; l < NUR(i); ++l) {
                     const int c = k * MNU + UO(i) + l;
-                    TRIAL_U(ws)[c] = clip(ws->ubar[c] + alpha * QP_X(ws)[VO(i) + k * NUR(i) + l],
+                    TRIAL_U(ws)[c] = clip(ws->ubar[c] + alpha * qp_solution(ws)[VO(i) + k * NUR(i) + l],
                                        ws->u_lo[UO(i) + l], ws->u_hi[UO(i) + l]);
                 }
             }
@@ -66,13 +58,13 @@ static void apply_line_search(NMPC *ws, const double *x0)
 /* Gauss-Newton steps from a prepared plan until the KKT residual is below tol. */
 static int iterate(NMPC *ws, const double *x0, int max_iter, double tol)
 {
-    int it, status, qp_iter = 0;
+    int it, status, qp_total = 0;
     for (it = 0;; ++it) {
         if (it > 0) {
             status = prepare(ws);
             if (status != PAPER_EXPERIMENT_OK) break;
             qp_data(ws, x0);
-            ws->kkt = kkt_residual(ws);
+            ws->kkt = qp_kkt_residual(ws);
             if (ws->kkt < tol) break;
             if (it >= max_iter) {
                 status = PAPER_EXPERIMENT_NOT_CONVERGED;
@@ -80,7 +72,7 @@ static int iterate(NMPC *ws, const double *x0, int max_iter, double tol)
             }
         }
         status = qp_step(ws, x0, CONVERGED_QP_MAX_ITER);
-        qp_iter += ws->qp_iterations;
+        qp_total += ws->qp_iterations;
         ws->gn_iterations = it + 1;
         if (status != PAPER_EXPERIMENT_OK) {
             fallback(ws, x0);
@@ -89,7 +81,7 @@ static int iterate(NMPC *ws, const double *x0, int max_iter, double tol)
         apply_line_search(ws, x0);
     }
     ws->prepared = 0;
-    ws->qp_iterations = qp_iter;
+    ws->qp_iterations = qp_total;
     ws->cost = plan_cost(ws);
     ws->stats_valid = 1;
     return status;
@@ -109,29 +101,10 @@ int NMPC_FN(iterate)(NMPC *ws, const double *x0)
     return ws->status;
 }
 
-#if NCS > 0
-/* 1 when a pair collision row has a positive multiplier in the last QP. */
-static int pair_active(NMPC const *ws)
-{
-    int r;
-#if STRUCTURED
-    for (r = 0; r < ws->nlam; ++r) {
-        const int c = ws->lcode[r] - 2 * NQ;
-        if (c >= 0 && row_kind[c % NCS] == 0 && ws->lmul[r] > 0.0) return 1;
-    }
-#else
-    for (r = 0; r < NC; ++r) {
-        if (row_kind[r % NCS] == 0 && ws->lam[2 * NQ + r] > 0.0) return 1;
-    }
-#endif
-    return 0;
-}
-
-#endif
 int NMPC_FN(solve)(NMPC *ws, const double *x0, double t)
 {
     if (!ws) return PAPER_EXPERIMENT_NULL_ARGUMENT;
-    return NMPC_FN(solve_to)(ws, x0, t, SOLVE_MAX_ITER, ws->kkt_tolerance);
+    return NMPC_FN(solve_to)(ws, x0, t, SOLVE_DEFAULT_STEPS, ws->kkt_tolerance);
 }
 
 int NMPC_FN(solve_to)(NMPC *ws, const double *x0, double t, int max_iter, double tol)
@@ -139,7 +112,7 @@ int NMPC_FN(solve_to)(NMPC *ws, const double *x0, double t, int max_iter, double
     const double t0 = paper_experiment_seconds();
     int status = usable(ws, 0);
     if (status == PAPER_EXPERIMENT_OK && !x0) status = PAPER_EXPERIMENT_NULL_ARGUMENT;
-    if (status == PAPER_EXPERIMENT_OK && (max_iter < 1 || max_iter > MAX_SOLVE_ITER ||
+    if (status == PAPER_EXPERIMENT_OK && (max_iter < 1 || max_iter > SOLVE_STEP_LIMIT ||
                              !paper_experiment_all_finite(1, &tol) || !(tol > 0.0)))
         status = PAPER_EXPERIMENT_BAD_ARGUMENT;
     if (status == PAPER_EXPERIMENT_OK) status = NMPC_FN(initialize)(ws, x0, t);   /* checks x0 and t */
@@ -159,7 +132,7 @@ int NMPC_FN(solve_to)(NMPC *ws, const double *x0, double t, int max_iter, double
         ws->status = iterate(ws, x0, max_iter, tol);
     }
 #if NCS > 0
-    if (ws->status == PAPER_EXPERIMENT_OK && pair_active(ws)) {
+    if (ws->status == PAPER_EXPERIMENT_OK && qp_pair_active(ws)) {
         /* Gauss-Newton does not see the negative curvature of an active (concave) pair
          * constraint: from a symmetric start (robots meeting head-on at one height) it can
          * converge to the symmetric saddle. Restart from a perturbed plan, keep the better. */

@@ -5,7 +5,7 @@
  * Usage: only the solver's source includes it, once, before its algorithm (the functions and
  * tables are static):
  *     #include "paper_experiment_nmpc_functions.h"
- *     #include "paper_experiment_nmpc.inc"
+ *     #include "paper_experiment_nmpc_problem.inc"   (then the QP back-end and the rest of the algorithm)
  */
 #ifndef PAPER_EXPERIMENT_NMPC_FUNCTIONS_H
 #define PAPER_EXPERIMENT_NMPC_FUNCTIONS_H

@@ -5,8 +5,9 @@
  *   PAPER_EXPERIMENT_WS_N          horizon (stages);  PAPER_EXPERIMENT_WS_NCS  collision rows per stage
  *   PAPER_EXPERIMENT_WS_NS         slacks (soft constraints: one per row of the horizon, else 0)
  *   PAPER_EXPERIMENT_WS_NB         blocks of the QP Hessian
- *   PAPER_EXPERIMENT_WS_STRUCTURED 1: the structured QP (paper_experiment_qps.inc), then also PAPER_EXPERIMENT_WS_QS (its state's
- *                     type), PAPER_EXPERIMENT_WS_NR, PAPER_EXPERIMENT_WS_NW (capacities of live rows and working set)
+ *   PAPER_EXPERIMENT_WS_STRUCTURED 1: the structured QP (paper_experiment_qp_structured.inc), then also PAPER_EXPERIMENT_WS_QS (its
+ *                     state's type, paper_experiment_qps_workspace.inc), PAPER_EXPERIMENT_WS_NR, PAPER_EXPERIMENT_WS_NW (capacities of
+ *                     live rows and working set); 0: the dense one (paper_experiment_qp_dense.inc)
  * Included once by the generated header; the parameters are undefined at the end.
  * Team vectors are stage-major, robot-major inside a stage; linearisations robot-major, in slots
  * of the most speeds (B, Gam) so that a robot-stage's slot is found without a table. */
@@ -88,7 +89,7 @@ struct PAPER_EXPERIMENT_WS_TYPE {
     double lam[2 * PAPER_EXPERIMENT_WS_NQ_ + PAPER_EXPERIMENT_WS_NCA_];   /* multipliers of the last QP, by code */
 #endif
     double y[PAPER_EXPERIMENT_WS_NQ_];           /* QP variables at the linearisation point (0, slacks) */
-    /* scratch of phases that never overlap (paper_experiment_nmpc.inc's TRIAL_X, TRIAL_U, PDX): a plan to
+    /* scratch of phases that never overlap (paper_experiment_nmpc_problem.inc's TRIAL_X, TRIAL_U, PDX): a plan to
      * try (a robot's turn candidate in initialize and restart_turns, the converged mode's line
      * search), and a feedback's Phi_k dx_0 per robot and stage (the rows' right-hand sides) */
     union {
@@ -124,7 +125,8 @@ struct PAPER_EXPERIMENT_WS_TYPE {
 #endif
     /* results */
     int stats_valid;           /* cost and kkt belong to the current plan */
-    int prepared;              /* status of the last preparation + 1 (0: none since the last step) */
+    int prepared;              /* 1: a preparation since the plan or its data last changed */
+    int preparation_status;    /* ... its status (a feedback returns a failed one) */
     int status;
     int gn_iterations;
     int qp_iterations;

@@ -20,45 +20,42 @@
  * robot it touches; so the memory that grows with the working set is its factor alone.
  *
  * Same problem, statuses, tolerances and multipliers as paper_experiment_qp.h (stationarity
- * H x + g - lam_lb + lam_ub + sum_r lam_r row_r = 0); the working set is capped at QS_NW
+ * H x + g - lam_lb + lam_ub + sum_r lam_r row_r = 0); the working set is capped at NW
  * constraints: adding one more ends the solve like its iteration cap (PAPER_EXPERIMENT_QP_MAX_ITER).
  *
- * Included after the definitions of:
+ * Included after <math.h>, <string.h> and the definitions of (the NMPC's own names: the
+ * NMPC's generated source includes this file through paper_experiment_qp_structured.inc):
  *   QS            the state's type (paper_experiment_qps_workspace.inc);  QS_FN(name)  a function's name
- *   QS_M QS_NX QS_NU QS_N QS_NR QS_NW   robots, states, most speeds of a robot, stages, row and
- *                 set capacities
- *   QS_NUR(i)     robot i's own speeds;  QS_VO(i)  its first variable;  QS_NBLKR(i) = N QS_NUR(i)
- *   QS_NV         variables (sum of QS_NBLKR(i));  QS_BLOCK_OF(v)  (optional) the robot of
- *                 variable v, e.g. v / (N QS_NU) when all robots have the same speeds (default:
- *                 a search over QS_VO)
+ *   M NX NU N NR NW   robots, states, most speeds of a robot, stages, row and set capacities
+ *   NUR(i)        robot i's own speeds;  VO(i)  its first variable;  NBLKR(i) = N NUR(i)
+ *   NV            variables (sum of NBLKR(i));  QS_BLOCK_OF(v)  (optional) the robot of
+ *                 variable v, e.g. v / (N NU) when all robots have the same speeds (default:
+ *                 a search over VO)
  *   QS_ASSERT(c)  (optional) checks an index against a capacity (default: nothing; the tests
  *                 count what fails)
- *   QS_LQO(i)     (optional, with PAPER_EXPERIMENT_QS_NLQ of the state) the first of robot i's Riccati
+ *   QS_LQO(i)     (optional, with PAPER_EXPERIMENT_WS_NLQ of the state) the first of robot i's Riccati
  *                 factors in lq: N times the squares of the earlier robots' own speeds (default
- *                 i N QS_NU^2: every robot in slots of the most speeds)
- * Variables: robot i, stage j, speed c at QS_VO(i) + j QS_NUR(i) + c.
+ *                 i N NU^2: every robot in slots of the most speeds)
+ * Variables: robot i, stage j, speed c at VO(i) + j NUR(i) + c.
  * The model (qs_model): A[(i N + k) NX NX] row-major for stage k = 0..N-1; B in slots of
- * NX QS_NU, robot i's at (i N + k) NX QS_NU, row-major NX x QS_NUR(i); W[(i N + k - 1) NX] the
- * state weights of stage k = 1..N; R the speed weights, robot i's at QS_VO(i) / N.
+ * NX NU, robot i's at (i N + k) NX NU, row-major NX x NUR(i); W[(i N + k - 1) NX] the
+ * state weights of stage k = 1..N; R the speed weights, robot i's at VO(i) / N.
  * Codes: [0,NV) lower bound of x[c], [NV,2NV) upper bound of x[c-NV], 2NV + r live row r. */
-#include <math.h>
-#include <string.h>
-
-#define QS_NBLK (QS_N * QS_NU)   /* most variables of a robot: the slots' stride */
-#define QS_CODES (2 * QS_NV + QS_NR)
-#define QS_A(md, i, k) ((md)->A + (size_t)((i) * QS_N + (k)) * QS_NX * QS_NX)
-#define QS_B(md, i, k) ((md)->B + (size_t)((i) * QS_N + (k)) * QS_NX * QS_NU)
-#define QS_W(md, i, k) ((md)->W + (size_t)((i) * QS_N + (k) - 1) * QS_NX)
-#define QS_R(md, i) ((md)->R + QS_VO(i) / QS_N)
+#define QS_NBLK (N * NU)   /* most variables of a robot: the slots' stride */
+#define QS_CODES (2 * NV + NR)
+#define QS_A(md, i, k) ((md)->A + (size_t)((i) * N + (k)) * NX * NX)
+#define QS_B(md, i, k) ((md)->B + (size_t)((i) * N + (k)) * NX * NU)
+#define QS_W(md, i, k) ((md)->W + (size_t)((i) * N + (k) - 1) * NX)
+#define QS_R(md, i) ((md)->R + VO(i) / N)
 #ifndef QS_LQO
-#define QS_LQO(i) ((i) * QS_N * QS_NU * QS_NU)
+#define QS_LQO(i) ((i) * N * NU * NU)
 #endif
 #ifndef QS_ASSERT
 #define QS_ASSERT(c) ((void)0)
 #endif
 /* Robot i's Riccati factors of stage k: (R + B'PB)^-1 (its own NUR(i) x NUR(i)) and K. */
-#define QS_LQ(q, i, k) ((q)->lq + (size_t)QS_LQO(i) + (size_t)(k) * QS_NUR(i) * QS_NUR(i))
-#define QS_QUX(q, i, k) ((q)->qux + (size_t)(QS_VO(i) + (k) * QS_NUR(i)) * QS_NX)
+#define QS_LQ(q, i, k) ((q)->lq + (size_t)QS_LQO(i) + (size_t)(k) * NUR(i) * NUR(i))
+#define QS_QUX(q, i, k) ((q)->qux + (size_t)(VO(i) + (k) * NUR(i)) * NX)
 /* Row i of the working set's Schur factor (i + 1 entries, rows packed one after the other). */
 #define QS_LROW(q, i) ((q)->L + (size_t)(i) * ((size_t)(i) + 1) / 2)
 
@@ -125,66 +122,66 @@ static void qs_small_solve(const double *L, int n, double *v)
  * and K = Quu^-1 Qux (qux), P_k = W_k + A'P A - Qux' K (W_0 = 0: the first state is given). */
 static int qs_riccati(QS *q, const qs_model *md, int i)
 {
-    double P[QS_NX * QS_NX], PA[QS_NX * QS_NX], PB[QS_NX * QS_NU], Qux[QS_NU * QS_NX];
-    double Quu[QS_NU * QS_NU];
-    const int nu = QS_NUR(i);   /* B's rows, Quu's order: the robot's own speeds */
-    const double *WN = QS_W(md, i, QS_N), *R = QS_R(md, i);
+    double P[NX * NX], PA[NX * NX], PB[NX * NU], Qux[NU * NX];
+    double Quu[NU * NU];
+    const int nu = NUR(i);   /* B's rows, Quu's order: the robot's own speeds */
+    const double *WN = QS_W(md, i, N), *R = QS_R(md, i);
     int k, a, b, l;
-    for (a = 0; a < QS_NX * QS_NX; ++a) P[a] = 0.0;
-    for (a = 0; a < QS_NX; ++a) P[a * QS_NX + a] = WN[a];
-    for (k = QS_N - 1; k >= 0; --k) {
+    for (a = 0; a < NX * NX; ++a) P[a] = 0.0;
+    for (a = 0; a < NX; ++a) P[a * NX + a] = WN[a];
+    for (k = N - 1; k >= 0; --k) {
         const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
         double *Qi = QS_LQ(q, i, k);
         double *K = QS_QUX(q, i, k);
-        for (a = 0; a < QS_NX; ++a) {
-            for (b = 0; b < QS_NX; ++b) {
+        for (a = 0; a < NX; ++a) {
+            for (b = 0; b < NX; ++b) {
                 double s = 0.0;
-                for (l = 0; l < QS_NX; ++l) s += P[a * QS_NX + l] * A[l * QS_NX + b];
-                PA[a * QS_NX + b] = s;
+                for (l = 0; l < NX; ++l) s += P[a * NX + l] * A[l * NX + b];
+                PA[a * NX + b] = s;
             }
             for (b = 0; b < nu; ++b) {
                 double s = 0.0;
-                for (l = 0; l < QS_NX; ++l) s += P[a * QS_NX + l] * B[l * nu + b];
+                for (l = 0; l < NX; ++l) s += P[a * NX + l] * B[l * nu + b];
                 PB[a * nu + b] = s;
             }
         }
         for (a = 0; a < nu; ++a) {
             for (b = 0; b < nu; ++b) {
                 double s = a == b ? R[a] : 0.0;
-                for (l = 0; l < QS_NX; ++l) s += B[l * nu + a] * PB[l * nu + b];
+                for (l = 0; l < NX; ++l) s += B[l * nu + a] * PB[l * nu + b];
                 Quu[a * nu + b] = s;
             }
-            for (b = 0; b < QS_NX; ++b) {
+            for (b = 0; b < NX; ++b) {
                 double s = 0.0;
-                for (l = 0; l < QS_NX; ++l) s += B[l * nu + a] * PA[l * QS_NX + b];
-                Qux[a * QS_NX + b] = s;
+                for (l = 0; l < NX; ++l) s += B[l * nu + a] * PA[l * NX + b];
+                Qux[a * NX + b] = s;
             }
         }
         if (qs_small_chol(Quu, nu) != 0) return -1;
-        for (b = 0; b < QS_NX; ++b) {   /* K = Quu^-1 Qux, column by column */
-            double col[QS_NU];
-            for (a = 0; a < nu; ++a) col[a] = Qux[a * QS_NX + b];
+        for (b = 0; b < NX; ++b) {   /* K = Quu^-1 Qux, column by column */
+            double col[NU];
+            for (a = 0; a < nu; ++a) col[a] = Qux[a * NX + b];
             qs_small_solve(Quu, nu, col);
-            for (a = 0; a < nu; ++a) K[a * QS_NX + b] = col[a];
+            for (a = 0; a < nu; ++a) K[a * NX + b] = col[a];
         }
         for (b = 0; b < nu; ++b) {   /* Quu^-1, column by column, kept exactly symmetric */
-            double col[QS_NU];
+            double col[NU];
             for (a = 0; a < nu; ++a) col[a] = a == b ? 1.0 : 0.0;
             qs_small_solve(Quu, nu, col);
             for (a = 0; a < nu; ++a) Qi[a * nu + b] = col[a];
         }
         for (a = 0; a < nu; ++a)
             for (b = 0; b < a; ++b) Qi[a * nu + b] = Qi[b * nu + a] = 0.5 * (Qi[a * nu + b] + Qi[b * nu + a]);
-        for (a = 0; a < QS_NX; ++a) {
-            for (b = 0; b < QS_NX; ++b) {
+        for (a = 0; a < NX; ++a) {
+            for (b = 0; b < NX; ++b) {
                 double s = (k >= 1 && a == b) ? QS_W(md, i, k)[a] : 0.0;
-                for (l = 0; l < QS_NX; ++l) s += A[l * QS_NX + a] * PA[l * QS_NX + b];
-                for (l = 0; l < nu; ++l) s -= Qux[l * QS_NX + a] * K[l * QS_NX + b];
-                P[a * QS_NX + b] = s;
+                for (l = 0; l < NX; ++l) s += A[l * NX + a] * PA[l * NX + b];
+                for (l = 0; l < nu; ++l) s -= Qux[l * NX + a] * K[l * NX + b];
+                P[a * NX + b] = s;
             }
         }
-        for (a = 0; a < QS_NX; ++a)   /* keep P exactly symmetric */
-            for (b = 0; b < a; ++b) P[a * QS_NX + b] = P[b * QS_NX + a] = 0.5 * (P[a * QS_NX + b] + P[b * QS_NX + a]);
+        for (a = 0; a < NX; ++a)   /* keep P exactly symmetric */
+            for (b = 0; b < a; ++b) P[a * NX + b] = P[b * NX + a] = 0.5 * (P[a * NX + b] + P[b * NX + a]);
     }
     return 0;
 }
@@ -199,19 +196,19 @@ static int qs_riccati(QS *q, const qs_model *md, int i)
 static void qs_blk_sweep(QS const *q, const qs_model *md, int i, double *v, int top,
                          const double *rw, double *dXo)
 {
-    double sg[QS_NX], t[QS_NX], x[QS_NX], w[QS_NU];
-    const int nu = QS_NUR(i);
+    double sg[NX], t[NX], x[NX], w[NU];
+    const int nu = NUR(i);
     int k, a, l;
-    for (a = 0; a < QS_NX; ++a) sg[a] = 0.0;
+    for (a = 0; a < NX; ++a) sg[a] = 0.0;
     for (k = top; k >= 0; --k) {
         const double *A = QS_A(md, i, k), *B = QS_B(md, i, k);
         const double *Qi = QS_LQ(q, i, k), *K = QS_QUX(q, i, k);
         double *vk = v + k * nu;
         if (rw)
-            for (l = 0; l < QS_NX; ++l) sg[l] -= rw[k * QS_NX + l];
+            for (l = 0; l < NX; ++l) sg[l] -= rw[k * NX + l];
         for (a = 0; a < nu; ++a) {
             double c = vk[a];
-            for (l = 0; l < QS_NX; ++l) c -= B[l * nu + a] * sg[l];
+            for (l = 0; l < NX; ++l) c -= B[l * nu + a] * sg[l];
             w[a] = c;
         }
         for (a = 0; a < nu; ++a) {   /* kff_k */
@@ -219,40 +216,40 @@ static void qs_blk_sweep(QS const *q, const qs_model *md, int i, double *v, int 
             for (l = 0; l < nu; ++l) c += Qi[a * nu + l] * w[l];
             vk[a] = c;
         }
-        for (a = 0; a < QS_NX; ++a) {
+        for (a = 0; a < NX; ++a) {
             double c = 0.0;
-            for (l = 0; l < QS_NX; ++l) c += A[l * QS_NX + a] * sg[l];
-            for (l = 0; l < nu; ++l) c += K[l * QS_NX + a] * w[l];
+            for (l = 0; l < NX; ++l) c += A[l * NX + a] * sg[l];
+            for (l = 0; l < nu; ++l) c += K[l * NX + a] * w[l];
             t[a] = c;
         }
         memcpy(sg, t, sizeof(sg));
     }
-    for (a = 0; a < QS_NX; ++a) x[a] = 0.0;
-    for (k = 0; k < QS_N; ++k) {
+    for (a = 0; a < NX; ++a) x[a] = 0.0;
+    for (k = 0; k < N; ++k) {
         const double *A = QS_A(md, i, k), *B = QS_B(md, i, k), *K = QS_QUX(q, i, k);
         double *vk = v + k * nu;
         if (k > 0) {
             for (a = 0; a < nu; ++a) {
                 double c = vk[a];
-                for (l = 0; l < QS_NX; ++l) c -= K[a * QS_NX + l] * x[l];
+                for (l = 0; l < NX; ++l) c -= K[a * NX + l] * x[l];
                 vk[a] = c;
             }
         }
-        for (a = 0; a < QS_NX; ++a) {
+        for (a = 0; a < NX; ++a) {
             double c = 0.0;
-            for (l = 0; l < QS_NX; ++l) c += A[a * QS_NX + l] * x[l];
+            for (l = 0; l < NX; ++l) c += A[a * NX + l] * x[l];
             for (l = 0; l < nu; ++l) c += B[a * nu + l] * vk[l];
             t[a] = c;
         }
         memcpy(x, t, sizeof(x));
-        if (dXo) memcpy(dXo + k * QS_NX, x, sizeof(x));
+        if (dXo) memcpy(dXo + k * NX, x, sizeof(x));
     }
 }
 
 /* v <- H_i^-1 v. */
 static void qs_blk_solve(QS const *q, const qs_model *md, int i, double *v)
 {
-    qs_blk_sweep(q, md, i, v, QS_N - 1, NULL, NULL);
+    qs_blk_sweep(q, md, i, v, N - 1, NULL, NULL);
 }
 
 /* ---------------------------------------------------------------- rows */
@@ -261,8 +258,8 @@ static void qs_blk_solve(QS const *q, const qs_model *md, int i, double *v)
 /* The robot of variable v: the last whose first variable is not beyond v. */
 static int qs_block_of(int v)
 {
-    int i = QS_M - 1;
-    while (i > 0 && QS_VO(i) > v) --i;
+    int i = M - 1;
+    while (i > 0 && VO(i) > v) --i;
     return i;
 }
 #define QS_BLOCK_OF(v) qs_block_of(v)
@@ -271,30 +268,30 @@ static int qs_block_of(int v)
 /* Block (robot) of side 0 or 1 of a code; -1 when it has none. */
 static int qs_block(QS const *q, int code, int side)
 {
-    if (code < 2 * QS_NV) return side == 0 ? QS_BLOCK_OF(code % QS_NV) : -1;
-    return side == 0 ? q->ra[code - 2 * QS_NV] : q->rb[code - 2 * QS_NV];
+    if (code < 2 * NV) return side == 0 ? QS_BLOCK_OF(code % NV) : -1;
+    return side == 0 ? q->ra[code - 2 * NV] : q->rb[code - 2 * NV];
 }
 
 /* v[NBLKR(i)] = the normal of J' dX_k on robot i's speeds: B_j' lam_j with lam_k-1 = J,
  * lam_j-1 = A_j' lam_j (zero from stage k on). */
 static void qs_row_side(const qs_model *md, int i, int k, const double *J, double *v)
 {
-    double lam[QS_NX], t[QS_NX];
-    const int nu = QS_NUR(i);
+    double lam[NX], t[NX];
+    const int nu = NUR(i);
     int j, a, l;
-    memset(v, 0, sizeof(double) * (size_t)QS_NBLKR(i));
+    memset(v, 0, sizeof(double) * (size_t)NBLKR(i));
     memcpy(lam, J, sizeof(lam));
     for (j = k - 1; j >= 0; --j) {
         const double *A = QS_A(md, i, j), *B = QS_B(md, i, j);
         for (a = 0; a < nu; ++a) {
             double w = 0.0;
-            for (l = 0; l < QS_NX; ++l) w += B[l * nu + a] * lam[l];
+            for (l = 0; l < NX; ++l) w += B[l * nu + a] * lam[l];
             v[j * nu + a] = w;
         }
         if (j == 0) break;
-        for (a = 0; a < QS_NX; ++a) {
+        for (a = 0; a < NX; ++a) {
             double w = 0.0;
-            for (l = 0; l < QS_NX; ++l) w += A[l * QS_NX + a] * lam[l];
+            for (l = 0; l < NX; ++l) w += A[l * NX + a] * lam[l];
             t[a] = w;
         }
         memcpy(lam, t, sizeof(lam));
@@ -306,29 +303,29 @@ static void qs_row_side(const qs_model *md, int i, int k, const double *J, doubl
 static void qs_normal(QS const *q, const qs_model *md, int code, double *cp)
 {
     memset(cp, 0, sizeof(double) * 2 * QS_NBLK);
-    if (code < 2 * QS_NV) {
-        const int v = code % QS_NV;
-        cp[v - QS_VO(QS_BLOCK_OF(v))] = code < QS_NV ? -1.0 : 1.0;
+    if (code < 2 * NV) {
+        const int v = code % NV;
+        cp[v - VO(QS_BLOCK_OF(v))] = code < NV ? -1.0 : 1.0;
         return;
     }
-    code -= 2 * QS_NV;
-    qs_row_side(md, q->ra[code], q->rk[code], q->ja + code * QS_NX, cp);
-    if (q->rb[code] >= 0) qs_row_side(md, q->rb[code], q->rk[code], q->jb + code * QS_NX, cp + QS_NBLK);
+    code -= 2 * NV;
+    qs_row_side(md, q->ra[code], q->rk[code], q->ja + code * NX, cp);
+    if (q->rb[code] >= 0) qs_row_side(md, q->rb[code], q->rk[code], q->jb + code * NX, cp + QS_NBLK);
 }
 
 /* dX of robot i for speeds v: dX_k+1 = A_k dX_k + B_k v_k from dX_0 = 0 (dX_k at k - 1). */
 static void qs_response(const qs_model *md, int i, const double *v, double *dX)
 {
-    double x[QS_NX];
-    const int nu = QS_NUR(i);
+    double x[NX];
+    const int nu = NUR(i);
     int k, a, l;
-    for (a = 0; a < QS_NX; ++a) x[a] = 0.0;
-    for (k = 0; k < QS_N; ++k) {
+    for (a = 0; a < NX; ++a) x[a] = 0.0;
+    for (k = 0; k < N; ++k) {
         const double *A = QS_A(md, i, k), *B = QS_B(md, i, k), *vk = v + k * nu;
-        double *d = dX + k * QS_NX;
-        for (a = 0; a < QS_NX; ++a) {
+        double *d = dX + k * NX;
+        for (a = 0; a < NX; ++a) {
             double w = 0.0;
-            for (l = 0; l < QS_NX; ++l) w += A[a * QS_NX + l] * x[l];
+            for (l = 0; l < NX; ++l) w += A[a * NX + l] * x[l];
             for (l = 0; l < nu; ++l) w += B[a * nu + l] * vk[l];
             d[a] = w;
         }
@@ -347,12 +344,12 @@ static void qs_rows_dot(QS *q, const unsigned char *mark, double t)
         double s = 0.0;
         if (!ma && !mb) continue;
         if (ma) {
-            const double *d = q->dX + (a * QS_N + k - 1) * QS_NX, *J = q->ja + r * QS_NX;
-            for (l = 0; l < QS_NX; ++l) s += J[l] * d[l];
+            const double *d = q->dX + (a * N + k - 1) * NX, *J = q->ja + r * NX;
+            for (l = 0; l < NX; ++l) s += J[l] * d[l];
         }
         if (mb) {
-            const double *d = q->dX + (b * QS_N + k - 1) * QS_NX, *J = q->jb + r * QS_NX;
-            for (l = 0; l < QS_NX; ++l) s += J[l] * d[l];
+            const double *d = q->dX + (b * N + k - 1) * NX, *J = q->jb + r * NX;
+            for (l = 0; l < NX; ++l) s += J[l] * d[l];
         }
         q->ax[r] = mark ? q->ax[r] + t * s : s;
     }
@@ -363,8 +360,8 @@ static void qs_rows_times(QS *q, const qs_model *md, const double *v, const unsi
                           double t)
 {
     int i;
-    for (i = 0; i < QS_M; ++i)
-        if (!mark || mark[i]) qs_response(md, i, v + QS_VO(i), q->dX + i * QS_N * QS_NX);
+    for (i = 0; i < M; ++i)
+        if (!mark || mark[i]) qs_response(md, i, v + VO(i), q->dX + i * N * NX);
     qs_rows_dot(q, mark, t);
 }
 
@@ -372,17 +369,17 @@ static void qs_rows_times(QS *q, const qs_model *md, const double *v, const unsi
 
 static int qs_present(int code, const double *b, const double *lb, const double *ub)
 {
-    if (code < QS_NV) return lb != NULL && fabs(lb[code]) < PAPER_EXPERIMENT_QP_INF;
-    if (code < 2 * QS_NV) return ub != NULL && fabs(ub[code - QS_NV]) < PAPER_EXPERIMENT_QP_INF;
-    return b[code - 2 * QS_NV] < PAPER_EXPERIMENT_QP_INF;
+    if (code < NV) return lb != NULL && fabs(lb[code]) < PAPER_EXPERIMENT_QP_INF;
+    if (code < 2 * NV) return ub != NULL && fabs(ub[code - NV]) < PAPER_EXPERIMENT_QP_INF;
+    return b[code - 2 * NV] < PAPER_EXPERIMENT_QP_INF;
 }
 
 /* n'x - beta of a code at q->x (rows through q->ax): > 0 when violated. */
 static double qs_excess(QS const *q, int code, const double *b, const double *lb, const double *ub)
 {
-    if (code < QS_NV) return lb[code] - q->x[code];
-    if (code < 2 * QS_NV) return q->x[code - QS_NV] - ub[code - QS_NV];
-    return q->ax[code - 2 * QS_NV] - b[code - 2 * QS_NV];
+    if (code < NV) return lb[code] - q->x[code];
+    if (code < 2 * NV) return q->x[code - NV] - ub[code - NV];
+    return q->ax[code - 2 * NV] - b[code - 2 * NV];
 }
 
 /* wp = H^-1 c_p of a code on its blocks (blk; wp's slots) and the states it drives (dXp), one
@@ -394,23 +391,23 @@ static double qs_load(QS *q, const qs_model *md, int code, int *blk)
     int side, l;
     memset(q->wp, 0, sizeof(q->wp));
     for (side = 0; side < 2; ++side) {
-        double *wp = q->wp + side * QS_NBLK, *d = q->dXp + side * QS_N * QS_NX;
+        double *wp = q->wp + side * QS_NBLK, *d = q->dXp + side * N * NX;
         const int b = qs_block(q, code, side);
         blk[side] = b;
         if (b < 0) continue;
-        if (code < 2 * QS_NV) {
-            const int e = code % QS_NV - QS_VO(b);
-            const double sign = code < QS_NV ? -1.0 : 1.0;
+        if (code < 2 * NV) {
+            const int e = code % NV - VO(b);
+            const double sign = code < NV ? -1.0 : 1.0;
             wp[e] = sign;
-            qs_blk_sweep(q, md, b, wp, e / QS_NUR(b), NULL, d);
+            qs_blk_sweep(q, md, b, wp, e / NUR(b), NULL, d);
             s += sign * wp[e];
         } else {
-            const int r = code - 2 * QS_NV, k = q->rk[r] - 1;
-            const double *J = (side == 0 ? q->ja : q->jb) + r * QS_NX;
-            memset(d, 0, sizeof(double) * QS_N * QS_NX);
-            memcpy(d + k * QS_NX, J, sizeof(double) * QS_NX);
+            const int r = code - 2 * NV, k = q->rk[r] - 1;
+            const double *J = (side == 0 ? q->ja : q->jb) + r * NX;
+            memset(d, 0, sizeof(double) * N * NX);
+            memcpy(d + k * NX, J, sizeof(double) * NX);
             qs_blk_sweep(q, md, b, wp, k, d, d);
-            for (l = 0; l < QS_NX; ++l) s += J[l] * d[k * QS_NX + l];
+            for (l = 0; l < NX; ++l) s += J[l] * d[k * NX + l];
         }
     }
     return s;
@@ -424,24 +421,24 @@ static void qs_couplings(QS *q, const int *blk)
     for (j = 0; j < q->nact; ++j) {
         const int c = q->active[j];
         double sum = 0.0;
-        if (c < 2 * QS_NV) {
-            const int v = c % QS_NV, b = QS_BLOCK_OF(v);
+        if (c < 2 * NV) {
+            const int v = c % NV, b = QS_BLOCK_OF(v);
             for (s = 0; s < 2; ++s)
-                if (blk[s] == b) sum += c < QS_NV ? -q->wp[s * QS_NBLK + v - QS_VO(b)]
-                                                  : q->wp[s * QS_NBLK + v - QS_VO(b)];
+                if (blk[s] == b) sum += c < NV ? -q->wp[s * QS_NBLK + v - VO(b)]
+                                                  : q->wp[s * QS_NBLK + v - VO(b)];
         } else {
-            const int r = c - 2 * QS_NV, a = q->ra[r], b = q->rb[r];
+            const int r = c - 2 * NV, a = q->ra[r], b = q->rb[r];
             const size_t k = (size_t)q->rk[r] - 1;
             for (s = 0; s < 2; ++s) {
                 if (blk[s] < 0) continue;
-                const double *d = q->dXp + (s * QS_N + k) * QS_NX;
+                const double *d = q->dXp + (s * N + k) * NX;
                 if (a == blk[s]) {
-                    const double *J = q->ja + r * QS_NX;
-                    for (l = 0; l < QS_NX; ++l) sum += J[l] * d[l];
+                    const double *J = q->ja + r * NX;
+                    for (l = 0; l < NX; ++l) sum += J[l] * d[l];
                 }
                 if (b == blk[s]) {
-                    const double *J = q->jb + r * QS_NX;
-                    for (l = 0; l < QS_NX; ++l) sum += J[l] * d[l];
+                    const double *J = q->jb + r * NX;
+                    for (l = 0; l < NX; ++l) sum += J[l] * d[l];
                 }
             }
         }
@@ -463,7 +460,7 @@ static int qs_independent(QS const *q, double delta2, double sigma)
 static void qs_fwd(QS const *q, const double *v, double *y)
 {
     int i;
-    QS_ASSERT(q->nact <= QS_NW);
+    QS_ASSERT(q->nact <= NW);
     for (i = 0; i < q->nact; ++i) {
         const double *li = QS_LROW(q, i);
         y[i] = (v[i] - qs_dot(li, y, i)) / li[i];
@@ -486,7 +483,7 @@ static void qs_append(QS *q, int code, const double *l, double delta, double u0)
 {
     const int p = q->nact;
     double *lp = QS_LROW(q, p);
-    QS_ASSERT(p < QS_NW);
+    QS_ASSERT(p < NW);
     memcpy(lp, l, sizeof(double) * p);
     lp[p] = delta;
     q->active[p] = code;
@@ -505,7 +502,7 @@ static void qs_drop(QS *q, int k, double *v)
 {
     const int n = q->nact;
     int j, i;
-    QS_ASSERT(k >= 0 && k < n && n <= QS_NW);
+    QS_ASSERT(k >= 0 && k < n && n <= NW);
     q->pos[q->active[k]] = -1;
     for (j = k; j + 1 < n; ++j) {
         q->active[j] = q->active[j + 1];
@@ -536,9 +533,9 @@ static void qs_drop(QS *q, int k, double *v)
 static void qs_newton(QS *q, const qs_model *md, const double *g)
 {
     int i, l;
-    for (i = 0; i < QS_M; ++i) {
-        double *xi = q->x + QS_VO(i);
-        for (l = 0; l < QS_NBLKR(i); ++l) xi[l] = -g[QS_VO(i) + l];
+    for (i = 0; i < M; ++i) {
+        double *xi = q->x + VO(i);
+        for (l = 0; l < NBLKR(i); ++l) xi[l] = -g[VO(i) + l];
         qs_blk_solve(q, md, i, xi);
     }
 }
@@ -546,11 +543,11 @@ static void qs_newton(QS *q, const qs_model *md, const double *g)
 /* Marks robot b touched by a step, its part of z and its row weights (in dX) zeroed. */
 static void qs_touch(QS *q, int b)
 {
-    QS_ASSERT(b >= 0 && b < QS_M);
+    QS_ASSERT(b >= 0 && b < M);
     if (q->touched[b]) return;
     q->touched[b] = 1;
-    memset(q->z + QS_VO(b), 0, sizeof(double) * (size_t)QS_NBLKR(b));
-    memset(q->dX + b * QS_N * QS_NX, 0, sizeof(double) * QS_N * QS_NX);
+    memset(q->z + VO(b), 0, sizeof(double) * (size_t)NBLKR(b));
+    memset(q->dX + b * N * NX, 0, sizeof(double) * N * NX);
 }
 
 /* x += t z with z = H^-1 sum_j coef_j c_j (minus wp on the blocks pblk when with_p) on the
@@ -560,48 +557,48 @@ static void qs_touch(QS *q, int b)
 static void qs_move(QS *q, const qs_model *md, const double *coef, int with_p, const int *pblk,
                     double t)
 {
-    unsigned char has[QS_M];   /* 1: bounds, 2: rows (bits) of the robot in the sum */
-    int top[QS_M];             /* the last stage they touch */
+    unsigned char has[M];   /* 1: bounds, 2: rows (bits) of the robot in the sum */
+    int top[M];             /* the last stage they touch */
     int i, j, s, l;
     memset(q->touched, 0, sizeof(q->touched));
     memset(has, 0, sizeof(has));
-    for (i = 0; i < QS_M; ++i) top[i] = -1;
+    for (i = 0; i < M; ++i) top[i] = -1;
     for (j = 0; j < q->nact; ++j) {
         const int c = q->active[j];
         if (coef[j] == 0.0) continue;
-        if (c < 2 * QS_NV) {
-            const int v = c % QS_NV, b = QS_BLOCK_OF(v), k = (v - QS_VO(b)) / QS_NUR(b);
+        if (c < 2 * NV) {
+            const int v = c % NV, b = QS_BLOCK_OF(v), k = (v - VO(b)) / NUR(b);
             qs_touch(q, b);
             has[b] |= 1;
             if (k > top[b]) top[b] = k;
-            q->z[v] += c < QS_NV ? -coef[j] : coef[j];
+            q->z[v] += c < NV ? -coef[j] : coef[j];
         } else {
-            const int r = c - 2 * QS_NV, k = q->rk[r] - 1;
+            const int r = c - 2 * NV, k = q->rk[r] - 1;
             for (s = 0; s < 2; ++s) {
                 const int b = s == 0 ? q->ra[r] : q->rb[r];
-                const double *J = (s == 0 ? q->ja : q->jb) + r * QS_NX;
+                const double *J = (s == 0 ? q->ja : q->jb) + r * NX;
                 double *w;
                 if (b < 0) continue;
                 qs_touch(q, b);
                 has[b] |= 2;
                 if (k > top[b]) top[b] = k;
-                w = q->dX + (b * QS_N + k) * QS_NX;
-                for (l = 0; l < QS_NX; ++l) w[l] += coef[j] * J[l];
+                w = q->dX + (b * N + k) * NX;
+                for (l = 0; l < NX; ++l) w[l] += coef[j] * J[l];
             }
         }
     }
     for (s = 0; with_p && s < 2; ++s)
         if (pblk[s] >= 0) qs_touch(q, pblk[s]);
-    for (i = 0; i < QS_M; ++i) {
-        double *zi = q->z + QS_VO(i), *dXi = q->dX + i * QS_N * QS_NX;
+    for (i = 0; i < M; ++i) {
+        double *zi = q->z + VO(i), *dXi = q->dX + i * N * NX;
         if (!q->touched[i]) continue;
         if (has[i]) qs_blk_sweep(q, md, i, zi, top[i], (has[i] & 2) ? dXi : NULL, dXi);
         for (s = 0; with_p && s < 2; ++s) {
             if (pblk[s] != i) continue;
-            for (l = 0; l < QS_NBLKR(i); ++l) zi[l] -= q->wp[s * QS_NBLK + l];
-            for (l = 0; l < QS_N * QS_NX; ++l) dXi[l] -= q->dXp[s * QS_N * QS_NX + l];
+            for (l = 0; l < NBLKR(i); ++l) zi[l] -= q->wp[s * QS_NBLK + l];
+            for (l = 0; l < N * NX; ++l) dXi[l] -= q->dXp[s * N * NX + l];
         }
-        for (l = 0; l < QS_NBLKR(i); ++l) q->x[QS_VO(i) + l] += t * zi[l];
+        for (l = 0; l < NBLKR(i); ++l) q->x[VO(i) + l] += t * zi[l];
     }
 }
 
@@ -637,7 +634,7 @@ static int qs_eqp(QS *q, const qs_model *md, const double *g, const double *b,
 static double qs_row_norm(QS *q, const qs_model *md, int r)
 {
     if (q->anrm[r] < 0.0) {
-        qs_normal(q, md, 2 * QS_NV + r, q->wp);
+        qs_normal(q, md, 2 * NV + r, q->wp);
         q->anrm[r] = sqrt(qs_dot(q->wp, q->wp, 2 * QS_NBLK));
     }
     return q->anrm[r];
@@ -650,7 +647,7 @@ static int qs_most_violated(QS *q, const qs_model *md, const double *b, const do
 {
     double best = 0.0;
     int i, p = -1;
-    for (i = 0; lb && i < QS_NV; ++i) {   /* lower bounds, upper bounds, rows: paper_experiment_qp's order */
+    for (i = 0; lb && i < NV; ++i) {   /* lower bounds, upper bounds, rows: paper_experiment_qp's order */
         const double e = lb[i] - q->x[i];
         if (e > best && e > q->feas_tol * (1.0 + fabs(lb[i])) && fabs(lb[i]) < PAPER_EXPERIMENT_QP_INF &&
             q->pos[i] < 0) {
@@ -658,12 +655,12 @@ static int qs_most_violated(QS *q, const qs_model *md, const double *b, const do
             p = i;
         }
     }
-    for (i = 0; ub && i < QS_NV; ++i) {
+    for (i = 0; ub && i < NV; ++i) {
         const double e = q->x[i] - ub[i];
         if (e > best && e > q->feas_tol * (1.0 + fabs(ub[i])) && fabs(ub[i]) < PAPER_EXPERIMENT_QP_INF &&
-            q->pos[QS_NV + i] < 0) {
+            q->pos[NV + i] < 0) {
             best = e;
-            p = QS_NV + i;
+            p = NV + i;
         }
     }
     for (i = 0; i < q->nrow; ++i) {
@@ -672,11 +669,11 @@ static int qs_most_violated(QS *q, const qs_model *md, const double *b, const do
         if (!(e > q->feas_tol * fabs(b[i])) || b[i] >= PAPER_EXPERIMENT_QP_INF) continue;
         nrm = qs_row_norm(q, md, i);
         if (!(e > q->feas_tol * (nrm + fabs(b[i])))) continue;
-        if (q->pos[2 * QS_NV + i] >= 0) continue;
+        if (q->pos[2 * NV + i] >= 0) continue;
         v = nrm > 0.0 ? e / nrm : HUGE_VAL;
         if (v > best) {
             best = v;
-            p = 2 * QS_NV + i;
+            p = 2 * NV + i;
         }
     }
     if (p >= 0) *excess = qs_excess(q, p, b, lb, ub);
@@ -723,7 +720,7 @@ static int qs_add_step(QS *q, const qs_model *md, int p, double excess)
         t = dep ? t1 : excess / delta2;
         full = !dep && (kb < 0 || t <= t1);
         if (!full) t = t1;
-        if (full && q->nact == QS_NW) return PAPER_EXPERIMENT_QP_MAX_ITER;   /* the working set is full */
+        if (full && q->nact == NW) return PAPER_EXPERIMENT_QP_MAX_ITER;   /* the working set is full */
         for (k = 0; k < q->nact; ++k) {
             q->u[k] -= t * q->r[k];
             if (q->u[k] < 0.0) q->u[k] = 0.0;
@@ -775,7 +772,7 @@ static void QS_FN(init)(QS *q)
     q->nact = 0;
     q->iter = 0;
     q->factored = 0;
-    q->max_iter = 10 * (QS_NV + QS_NR);
+    q->max_iter = 10 * (NV + NR);
     q->feas_tol = 1e-9;
     q->dep_tol = 1e-10;
 }
@@ -788,15 +785,15 @@ static int QS_FN(factor)(QS *q, const qs_model *md)
     int i, k, l;
     q->factored = 0;
     q->nact = 0;
-    for (i = 0; i < QS_M * QS_N * QS_NX * QS_NX; ++i)
+    for (i = 0; i < M * N * NX * NX; ++i)
         if (!isfinite(md->A[i])) return PAPER_EXPERIMENT_QP_BAD_INPUT;
-    for (i = 0; i < QS_M; ++i)   /* robot i's part of each slot of B */
-        for (k = 0; k < QS_N; ++k)
-            for (l = 0; l < QS_NX * QS_NUR(i); ++l)
+    for (i = 0; i < M; ++i)   /* robot i's part of each slot of B */
+        for (k = 0; k < N; ++k)
+            for (l = 0; l < NX * NUR(i); ++l)
                 if (!isfinite(QS_B(md, i, k)[l])) return PAPER_EXPERIMENT_QP_BAD_INPUT;
-    for (i = 0; i < QS_M * QS_N * QS_NX; ++i)
+    for (i = 0; i < M * N * NX; ++i)
         if (!isfinite(md->W[i])) return PAPER_EXPERIMENT_QP_BAD_INPUT;
-    for (i = 0; i < QS_M; ++i)
+    for (i = 0; i < M; ++i)
         if (qs_riccati(q, md, i) != 0) return PAPER_EXPERIMENT_QP_NOT_CONVEX;
     for (i = 0; i < QS_CODES; ++i) q->pos[i] = -1;
     q->factored = 1;
@@ -805,17 +802,17 @@ static int QS_FN(factor)(QS *q, const qs_model *md)
 
 /* Adds working[0..nw) to the factorisation of the working set; codes out of range,
  * duplicate, contradictory or linearly dependent on those already added are skipped, and so
- * are those beyond the capacity QS_NW. PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_QP_BAD_INPUT (not factored). */
+ * are those beyond the capacity NW. PAPER_EXPERIMENT_OK, PAPER_EXPERIMENT_QP_BAD_INPUT (not factored). */
 static int QS_FN(warm)(QS *q, const qs_model *md, int nw, const int *working)
 {
     int k;
     if (!q->factored) return PAPER_EXPERIMENT_QP_BAD_INPUT;
-    for (k = 0; k < nw && q->nact < QS_NW; ++k) {
+    for (k = 0; k < nw && q->nact < NW; ++k) {
         const int c = working[k];
         int blk[2];
         double sigma, delta2;
-        if (c < 0 || c >= 2 * QS_NV + q->nrow || q->pos[c] >= 0) continue;
-        if (c < 2 * QS_NV && q->pos[c < QS_NV ? c + QS_NV : c - QS_NV] >= 0) continue;
+        if (c < 0 || c >= 2 * NV + q->nrow || q->pos[c] >= 0) continue;
+        if (c < 2 * NV && q->pos[c < NV ? c + NV : c - NV] >= 0) continue;
         sigma = qs_load(q, md, c, blk);
         qs_couplings(q, blk);
         qs_fwd(q, q->v, q->y);
@@ -834,7 +831,7 @@ static int QS_FN(solve)(QS *q, const qs_model *md, const double *g,
     int k, st;
     q->iter = 0;
     if (!q->factored) return PAPER_EXPERIMENT_QP_BAD_INPUT;
-    for (k = 0; k < QS_NV; ++k)
+    for (k = 0; k < NV; ++k)
         if (!isfinite(g[k]) || (lb && isnan(lb[k])) || (ub && isnan(ub[k]))) return PAPER_EXPERIMENT_QP_BAD_INPUT;
     for (k = 0; k < q->nrow; ++k)
         if (isnan(b[k])) return PAPER_EXPERIMENT_QP_BAD_INPUT;
@@ -850,12 +847,12 @@ static double QS_FN(half_quad)(QS *q, const qs_model *md, const double *y)
 {
     double s = 0.0;
     int i, k, a;
-    for (i = 0; i < QS_M; ++i) {
-        const double *yi = y + QS_VO(i), *R = QS_R(md, i);
+    for (i = 0; i < M; ++i) {
+        const double *yi = y + VO(i), *R = QS_R(md, i);
         qs_response(md, i, yi, q->dX);
-        for (k = 1; k <= QS_N; ++k)
-            for (a = 0; a < QS_NX; ++a) s += QS_W(md, i, k)[a] * q->dX[(k - 1) * QS_NX + a] * q->dX[(k - 1) * QS_NX + a];
-        for (k = 0; k < QS_NBLKR(i); ++k) s += R[k % QS_NUR(i)] * yi[k] * yi[k];
+        for (k = 1; k <= N; ++k)
+            for (a = 0; a < NX; ++a) s += QS_W(md, i, k)[a] * q->dX[(k - 1) * NX + a] * q->dX[(k - 1) * NX + a];
+        for (k = 0; k < NBLKR(i); ++k) s += R[k % NUR(i)] * yi[k] * yi[k];
     }
     return 0.5 * s;
 }

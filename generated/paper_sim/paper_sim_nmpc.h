@@ -34,7 +34,8 @@
  *     R2: vx, vz, wz at 3
  *     R3: vx, vz, wz at 6
  * The algorithm:
- * paper_sim_nmpc.inc (real time), paper_sim_condense.inc, paper_sim_nmpc_converged.inc (iterated mode). */
+ * paper_sim_nmpc_problem.inc (the problem), paper_sim_qp_structured.inc (the QP back-end), paper_sim_condense.inc,
+ * paper_sim_nmpc.inc (real time), paper_sim_nmpc_converged.inc (iterated mode). */
 #ifndef PAPER_SIM_NMPC_H
 #define PAPER_SIM_NMPC_H
 
@@ -213,19 +214,13 @@ double paper_sim_nmpc_feedback_time(paper_sim_nmpc const *ws);
 #define PAPER_SIM_WS_NS PAPER_SIM_NMPC_NS
 #define PAPER_SIM_WS_NB PAPER_SIM_NMPC_NB
 #define PAPER_SIM_WS_STRUCTURED PAPER_SIM_NMPC_STRUCTURED
-#define PAPER_SIM_QS_TYPE paper_sim_nmpc_qs
-#define PAPER_SIM_QS_M PAPER_SIM_NMPC_M
-#define PAPER_SIM_QS_NX PAPER_SIM_NMPC_NX
-#define PAPER_SIM_QS_NU PAPER_SIM_NMPC_NU
-#define PAPER_SIM_QS_NV PAPER_SIM_NMPC_NV
-#define PAPER_SIM_QS_N PAPER_SIM_NMPC_N
-#define PAPER_SIM_QS_NR PAPER_SIM_NMPC_NR
-#define PAPER_SIM_QS_NW PAPER_SIM_NMPC_NW
-#define PAPER_SIM_QS_NLQ PAPER_SIM_NMPC_NLQ
-#include "paper_sim_qps_workspace.inc"
-#define PAPER_SIM_WS_QS struct paper_sim_nmpc_qs
 #define PAPER_SIM_WS_NR PAPER_SIM_NMPC_NR
 #define PAPER_SIM_WS_NW PAPER_SIM_NMPC_NW
+#define PAPER_SIM_WS_QS_TYPE paper_sim_nmpc_qs
+#define PAPER_SIM_WS_NV PAPER_SIM_NMPC_NV
+#define PAPER_SIM_WS_NLQ PAPER_SIM_NMPC_NLQ
+#include "paper_sim_qps_workspace.inc"
+#define PAPER_SIM_WS_QS struct paper_sim_nmpc_qs
 #include "paper_sim_nmpc_workspace.inc"
 
 #ifdef __cplusplus

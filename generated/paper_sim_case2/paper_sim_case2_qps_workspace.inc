@@ -1,10 +1,13 @@
-/* The structured QP's state (paper_sim_case2_qps.inc), for the dimensions the including header defines:
- *   PAPER_SIM_CASE2_QS_TYPE  the struct's tag;  PAPER_SIM_CASE2_QS_M, _NX, _NU, _N  blocks (robots), states, most speeds
- *                of a robot, stages;  PAPER_SIM_CASE2_QS_NV  variables (the robots' own speeds times N)
- *   PAPER_SIM_CASE2_QS_NR    capacity of live rows;  PAPER_SIM_CASE2_QS_NW  capacity of the working set
- *   PAPER_SIM_CASE2_QS_NLQ   (optional) doubles of the Riccati factors (R + B'PB)^-1: N times the sum of the
+/* The structured QP's state (paper_sim_case2_qps.inc), for the dimensions the including header defines
+ * (the names paper_sim_case2_nmpc_workspace.inc reads too):
+ *   PAPER_SIM_CASE2_WS_QS_TYPE  the struct's tag;  PAPER_SIM_CASE2_WS_M, _NX, _NU, _N  blocks (robots), states, most
+ *                speeds of a robot, stages;  PAPER_SIM_CASE2_WS_NV  variables (the robots' own speeds times N)
+ *   PAPER_SIM_CASE2_WS_NR    capacity of live rows;  PAPER_SIM_CASE2_WS_NW  capacity of the working set
+ *   PAPER_SIM_CASE2_WS_NLQ   (optional) doubles of the Riccati factors (R + B'PB)^-1: N times the sum of the
  *                robots' own speeds squared (default M N NU^2, robot i's at i N NU^2: QS_LQO)
- * Included by the NMPC's header (and by tests); the parameters are undefined at the end.
+ * Included by the NMPC's header before paper_sim_case2_nmpc_workspace.inc (and by tests); PAPER_SIM_CASE2_WS_QS_TYPE,
+ * PAPER_SIM_CASE2_WS_NV and PAPER_SIM_CASE2_WS_NLQ are undefined at the end, the others are left to
+ * paper_sim_case2_nmpc_workspace.inc (which undefines them).
  * Variables: robot i, stage j, speed c at QS_VO(i) + j*QS_NUR(i) + c (paper_sim_case2_qps.inc); the
  * Riccati factors are each robot's own sizes (lq at QS_LQO(i), qux at NX QS_VO(i)), wp in
  * slots of the most speeds. A live row r acts on robot ra[r]
@@ -13,23 +16,22 @@
  * Memory: the working set's Schur factor is its lower triangle only, NW (NW + 1) / 2 doubles;
  * H^-1 of the working normals is never stored (the Riccati sweeps give it when needed), so
  * nothing but L grows with NW faster than NW. */
-#define PAPER_SIM_CASE2_QS_NBLK_ (PAPER_SIM_CASE2_QS_N * PAPER_SIM_CASE2_QS_NU)
-#define PAPER_SIM_CASE2_QS_NV_ PAPER_SIM_CASE2_QS_NV
-#ifndef PAPER_SIM_CASE2_QS_NLQ
-#define PAPER_SIM_CASE2_QS_NLQ (PAPER_SIM_CASE2_QS_M * PAPER_SIM_CASE2_QS_N * PAPER_SIM_CASE2_QS_NU * PAPER_SIM_CASE2_QS_NU)
+#define PAPER_SIM_CASE2_WS_QS_NBLK_ (PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_NU)
+#ifndef PAPER_SIM_CASE2_WS_NLQ
+#define PAPER_SIM_CASE2_WS_NLQ (PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_NU * PAPER_SIM_CASE2_WS_NU)
 #endif
 
-struct PAPER_SIM_CASE2_QS_TYPE {
+struct PAPER_SIM_CASE2_WS_QS_TYPE {
     /* live rows (set by the owner; anrm[r] = -1 for a new row) */
     int nrow;
-    int ra[PAPER_SIM_CASE2_QS_NR], rb[PAPER_SIM_CASE2_QS_NR], rk[PAPER_SIM_CASE2_QS_NR];
-    double ja[PAPER_SIM_CASE2_QS_NR * PAPER_SIM_CASE2_QS_NX], jb[PAPER_SIM_CASE2_QS_NR * PAPER_SIM_CASE2_QS_NX];
-    double anrm[PAPER_SIM_CASE2_QS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
-    double ax[PAPER_SIM_CASE2_QS_NR];      /* row'x at the iterate */
+    int ra[PAPER_SIM_CASE2_WS_NR], rb[PAPER_SIM_CASE2_WS_NR], rk[PAPER_SIM_CASE2_WS_NR];
+    double ja[PAPER_SIM_CASE2_WS_NR * PAPER_SIM_CASE2_WS_NX], jb[PAPER_SIM_CASE2_WS_NR * PAPER_SIM_CASE2_WS_NX];
+    double anrm[PAPER_SIM_CASE2_WS_NR];    /* Euclidean norm of each row's normal (< 0: not computed yet) */
+    double ax[PAPER_SIM_CASE2_WS_NR];      /* row'x at the iterate */
     /* results */
-    double x[PAPER_SIM_CASE2_QS_NV_];
-    double u[PAPER_SIM_CASE2_QS_NW];       /* multipliers by working position */
-    int active[PAPER_SIM_CASE2_QS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
+    double x[PAPER_SIM_CASE2_WS_NV];
+    double u[PAPER_SIM_CASE2_WS_NW];       /* multipliers by working position */
+    int active[PAPER_SIM_CASE2_WS_NW];     /* codes: [0,NV) lower, [NV,2NV) upper bounds, 2NV + live row */
     int nact;
     int iter;                  /* add/drop steps of the last solve */
     /* settings */
@@ -37,30 +39,23 @@ struct PAPER_SIM_CASE2_QS_TYPE {
     double feas_tol, dep_tol;
     /* private */
     int factored;
-    int pos[2 * PAPER_SIM_CASE2_QS_NV_ + PAPER_SIM_CASE2_QS_NR];      /* working position of a code, or -1 */
-    double lq[PAPER_SIM_CASE2_QS_NLQ];                    /* Riccati, per robot, stage: (R + B'PB)^-1 */
-    double qux[PAPER_SIM_CASE2_QS_NV_ * PAPER_SIM_CASE2_QS_NX];       /* ... and K = (R + B'PB)^-1 B'PA */
-    double L[PAPER_SIM_CASE2_QS_NW * (PAPER_SIM_CASE2_QS_NW + 1) / 2];   /* Cholesky factor of C_W H^-1 C_W': its rows
+    int pos[2 * PAPER_SIM_CASE2_WS_NV    + PAPER_SIM_CASE2_WS_NR];      /* working position of a code, or -1 */
+    double lq[PAPER_SIM_CASE2_WS_NLQ];                    /* Riccati, per robot, stage: (R + B'PB)^-1 */
+    double qux[PAPER_SIM_CASE2_WS_NV    * PAPER_SIM_CASE2_WS_NX];       /* ... and K = (R + B'PB)^-1 B'PA */
+    double L[PAPER_SIM_CASE2_WS_NW * (PAPER_SIM_CASE2_WS_NW + 1) / 2];   /* Cholesky factor of C_W H^-1 C_W': its rows
                                                * 0..i packed one after the other */
-    double wp[2 * PAPER_SIM_CASE2_QS_NBLK_];              /* H^-1 of the normal being added (on its one or
+    double wp[2 * PAPER_SIM_CASE2_WS_QS_NBLK_];              /* H^-1 of the normal being added (on its one or
                                                * two blocks); between steps a row's normal */
-    double v[PAPER_SIM_CASE2_QS_NW], r[PAPER_SIM_CASE2_QS_NW], y[PAPER_SIM_CASE2_QS_NW];      /* scratch of the working set (r and
+    double v[PAPER_SIM_CASE2_WS_NW], r[PAPER_SIM_CASE2_WS_NW], y[PAPER_SIM_CASE2_WS_NW];      /* scratch of the working set (r and
                                                * y also hold a drop's Givens rotations) */
-    double z[PAPER_SIM_CASE2_QS_NV_];                     /* primal step */
-    double dX[PAPER_SIM_CASE2_QS_M * PAPER_SIM_CASE2_QS_N * PAPER_SIM_CASE2_QS_NX];   /* state responses (scratch: of x or a step;
+    double z[PAPER_SIM_CASE2_WS_NV];                     /* primal step */
+    double dX[PAPER_SIM_CASE2_WS_M * PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_NX];   /* state responses (scratch: of x or a step;
                                                * a step's row weights) */
-    double dXp[2 * PAPER_SIM_CASE2_QS_N * PAPER_SIM_CASE2_QS_NX];     /* ... of wp, on its one or two robots */
-    unsigned char touched[PAPER_SIM_CASE2_QS_M];          /* blocks a step changed */
+    double dXp[2 * PAPER_SIM_CASE2_WS_N * PAPER_SIM_CASE2_WS_NX];     /* ... of wp, on its one or two robots */
+    unsigned char touched[PAPER_SIM_CASE2_WS_M];          /* blocks a step changed */
 };
 
-#undef PAPER_SIM_CASE2_QS_NBLK_
-#undef PAPER_SIM_CASE2_QS_NV_
-#undef PAPER_SIM_CASE2_QS_TYPE
-#undef PAPER_SIM_CASE2_QS_M
-#undef PAPER_SIM_CASE2_QS_NX
-#undef PAPER_SIM_CASE2_QS_NU
-#undef PAPER_SIM_CASE2_QS_NV
-#undef PAPER_SIM_CASE2_QS_N
-#undef PAPER_SIM_CASE2_QS_NR
-#undef PAPER_SIM_CASE2_QS_NW
-#undef PAPER_SIM_CASE2_QS_NLQ
+#undef PAPER_SIM_CASE2_WS_QS_NBLK_
+#undef PAPER_SIM_CASE2_WS_QS_TYPE
+#undef PAPER_SIM_CASE2_WS_NV
+#undef PAPER_SIM_CASE2_WS_NLQ

@@ -36,7 +36,8 @@
  *     A2: vx, vy, vz, wz at 8
  *     G3: vx, wz at 12
  * The algorithm:
- * turning_observer_nmpc.inc (real time), turning_observer_condense.inc, turning_observer_nmpc_converged.inc (iterated mode). */
+ * turning_observer_nmpc_problem.inc (the problem), turning_observer_qp_structured.inc (the QP back-end), turning_observer_condense.inc,
+ * turning_observer_nmpc.inc (real time), turning_observer_nmpc_converged.inc (iterated mode). */
 #ifndef TURNING_OBSERVER_NMPC_H
 #define TURNING_OBSERVER_NMPC_H
 
@@ -215,19 +216,13 @@ double turning_observer_nmpc_feedback_time(turning_observer_nmpc const *ws);
 #define TURNING_OBSERVER_WS_NS TURNING_OBSERVER_NMPC_NS
 #define TURNING_OBSERVER_WS_NB TURNING_OBSERVER_NMPC_NB
 #define TURNING_OBSERVER_WS_STRUCTURED TURNING_OBSERVER_NMPC_STRUCTURED
-#define TURNING_OBSERVER_QS_TYPE turning_observer_nmpc_qs
-#define TURNING_OBSERVER_QS_M TURNING_OBSERVER_NMPC_M
-#define TURNING_OBSERVER_QS_NX TURNING_OBSERVER_NMPC_NX
-#define TURNING_OBSERVER_QS_NU TURNING_OBSERVER_NMPC_NU
-#define TURNING_OBSERVER_QS_NV TURNING_OBSERVER_NMPC_NV
-#define TURNING_OBSERVER_QS_N TURNING_OBSERVER_NMPC_N
-#define TURNING_OBSERVER_QS_NR TURNING_OBSERVER_NMPC_NR
-#define TURNING_OBSERVER_QS_NW TURNING_OBSERVER_NMPC_NW
-#define TURNING_OBSERVER_QS_NLQ TURNING_OBSERVER_NMPC_NLQ
-#include "turning_observer_qps_workspace.inc"
-#define TURNING_OBSERVER_WS_QS struct turning_observer_nmpc_qs
 #define TURNING_OBSERVER_WS_NR TURNING_OBSERVER_NMPC_NR
 #define TURNING_OBSERVER_WS_NW TURNING_OBSERVER_NMPC_NW
+#define TURNING_OBSERVER_WS_QS_TYPE turning_observer_nmpc_qs
+#define TURNING_OBSERVER_WS_NV TURNING_OBSERVER_NMPC_NV
+#define TURNING_OBSERVER_WS_NLQ TURNING_OBSERVER_NMPC_NLQ
+#include "turning_observer_qps_workspace.inc"
+#define TURNING_OBSERVER_WS_QS struct turning_observer_nmpc_qs
 #include "turning_observer_nmpc_workspace.inc"
 
 #ifdef __cplusplus

@@ -1,6 +1,11 @@
 /* The team's centralised NMPC (paper eq. 7-12) in the real-time iteration: Gauss-Newton,
  * multiple shooting, condensing per robot (turning_observer_condense.inc), a block-diagonal dual active-set QP
- * warm-started from the shifted previous solution. Instantiated by the generated source:
+ * warm-started from the shifted previous solution. Instantiated by the generated source, which
+ * includes <math.h>, <string.h>, turning_observer_linalg.h and turning_observer_timer.h before it defines the parameters
+ * below, then, in this order: turning_observer_nmpc_problem.inc (the problem: rows, residuals, costs), the
+ * QP back-end the spec chose (turning_observer_qp_dense.inc or turning_observer_qp_structured.inc: the qp_* functions
+ * this file calls), turning_observer_condense.inc, this file, turning_observer_nmpc_converged.inc. Nothing is declared
+ * ahead: each file calls only what the files before it define. The parameters:
  *
  *   NMPC            the workspace type;  NMPC_FN(name)  the public name of a call
  *   M NX NU NXI N   robots, states per robot, most speeds of a robot, observer speeds, stages
@@ -22,9 +27,10 @@
  *                   weights and limits, robot i's at UO(i)
  *   block_size row_distance row_kind row_a row_b   the spec's numbers
  *   MAX_TIME POSITION_BOX HEADING_BOX MAX_ROW_MARGIN   the boxes of what a call is given (the
- *                   header documents them); MAX_ITERATIONS MAX_SOLVE_ITER MAX_QP_CAP   settings
- *   STRUCTURED      1: the structured QP (turning_observer_qps.inc, its QS_* parameters defined), rows pruned
- *                   at preparation (NR NW PRUNE_ALLOWANCE NPOS position_state); 0: turning_observer_qp
+ *                   header documents them); MAX_ITERATIONS SOLVE_STEP_LIMIT MAX_QP_CAP   the
+ *                   settings' ranges (SOLVE_STEP_LIMIT: the most Gauss-Newton steps solve_to
+ *                   takes);  the back-end's own (turning_observer_qp_structured.inc: QS QS_FN NR NW
+ *                   PRUNE_ALLOWANCE NPOS position_state)
  *
  * Every entry point checks what it is given (NULL, call order, finite, box) before it changes
  * anything: a refused call leaves the workspace byte for byte as it was. A call that ends with
@@ -40,15 +46,17 @@
  * k = 1..N.
  *
  * This file is the real-time path: initialize, preparation, feedback, shift. The converged mode
- * (iterate, solve) is in turning_observer_nmpc_converged.inc, included after turning_observer_condense.inc. */
-#include <math.h>
-#include <string.h>
-
-#include "turning_observer_linalg.h"
-#include "turning_observer_timer.h"
-
-#define QP_INF TURNING_OBSERVER_QP_INF
-#define SOLVE_MAX_ITER 200   /* Gauss-Newton steps of solve() */
+ * (iterate, solve) is in turning_observer_nmpc_converged.inc.
+ *
+ * One sample's feedback (NMPC_FN(feedback)), as named steps:
+ *   feedback_check   refuse what is not a prepared workspace and a state in its box
+ *   save_plan        keep the plan it starts from
+ *   rti_step         qp_step: qp_data (g, b for the state), keep_reachable, qp_solve (and
+ *                    keep_no_worse, one QP more), the cap's iterate_is_safe, qp_keep_working_set;
+ *                    then apply_linear (the plan moved along the QP's step) or fallback
+ *   guard_plan       a plan that blew up: the saved one back (TURNING_OBSERVER_DIVERGED) */
+#define SOLVE_DEFAULT_STEPS 200   /* Gauss-Newton steps solve() allows solve_to (at most
+                                   * SOLVE_STEP_LIMIT, the most a caller may ask) */
 #define REACH_SHARE 0.5      /* of what the controls can do, asked of a row they cannot meet */
 #define PLAN_BOX_FACTOR 2.0  /* a plan may stray twice as far from its reference as a state given
                               * (the motion of a horizon from the box's edge stays inside) */
@@ -56,118 +64,6 @@
 #define TURN_ALIGNED 0.3     /* rad: the turn candidate drives on once its heading is this close */
 #define TURN_RESTART (0.5 * TURNING_OBSERVER_PI)   /* rad: a plan starting or ending this far off its
                                        * reference heading is priced against a turn */
-
-/* index helpers: robot i, stage k */
-#define IA(i, k) ((size_t)((i) * N + (k)) * NX * NX)
-#define IB(i, k) ((size_t)((i) * N + (k)) * NX * NU)
-#define ID(i, k) ((size_t)((i) * N + (k)) * NX)
-#define IG(i, k, j) ((size_t)((i) * N * (N + 1) / 2 + ((k) - 1) * (k) / 2 + (j)) * NX * NU)
-/* the workspace's scratch (phases that never overlap): a trial plan, a feedback's Phi_k dx_0 */
-#define TRIAL_X(ws) ((ws)->scratch.trial.x)
-#define TRIAL_U(ws) ((ws)->scratch.trial.u)
-#define PDX(ws) ((ws)->scratch.pdx)
-
-#if STRUCTURED
-#include "turning_observer_qps.inc"
-/* The structured QP's view of the linearised robots: A, B, state and speed weights. */
-static qs_model qp_model(NMPC const *ws)
-{
-    qs_model md;
-    md.A = ws->A;
-    md.B = ws->B;
-    md.W = ws->Wd;
-    md.R = Rw;
-    return md;
-}
-#define QP_X(ws) ((ws)->qs.x)
-#define NLIVE(ws) ((ws)->qs.nrow)
-#else
-#define QP_X(ws) ((ws)->qp.x)
-#define NLIVE(ws) NC
-#endif
-
-static int linearise_condense(NMPC *ws);
-
-static double clip(double v, double lo, double hi)
-{
-    return v < lo ? lo : (v > hi ? hi : v);
-}
-
-/* The robot of QP variable v < NV: the last whose first variable is not beyond v. */
-static int robot_of(int v)
-{
-    int i = M - 1;
-    while (i > 0 && VO(i) > v) --i;
-    return i;
-}
-
-#if !STRUCTURED
-/* Offset of robot i's Hessian block in H (blocks packed, robot i's NBLKR(i) x NBLKR(i));
- * hess_offset(M): the slacks' diagonal. */
-static size_t hess_offset(int i)
-{
-    size_t o = 0;
-    int j;
-    for (j = 0; j < i; ++j) o += (size_t)NBLKR(j) * NBLKR(j);
-    return o;
-}
-#endif
-
-/* Constraint s of a stage at the team state x: value h and gradients Ja, Jb (robots a, b).
- * The emitted functions use the spec's distances d0; a row kept at distance d instead is
- * 1 - |p|^2 / d^2 = 1 - (1 - h0) * scale with scale = d0^2 / d^2 (set_row_distances). */
-static double constraint(int s, const double *scale, const double *x, double *Ja, double *Jb)
-{
-    double h = 0.0;
-#if NCS > 0
-    int l;
-    if (row_kind[s] == 0) {
-        pair_function(x + row_a[s] * NX, x + row_b[s] * NX, &h, Ja, Jb);
-    } else {
-        observer_function(x + row_a[s] * NX, &h, Ja);
-        for (l = 0; l < NX; ++l) Jb[l] = 0.0;
-    }
-    for (l = 0; l < NX; ++l) {
-        Ja[l] *= scale[s];
-        Jb[l] *= scale[s];
-    }
-    h = 1.0 - (1.0 - h) * scale[s];
-#else
-    (void)s; (void)scale; (void)x; (void)Ja; (void)Jb;
-#endif
-    return h;
-}
-
-/* The reference headings of the horizon are continuous (xref: no jump of 2 pi between stages,
- * unwrap_reference); a plan's heading errors are measured on the branch of its stage-0 heading:
- * the whole turns between the plan's first heading phi0 of robot i and its reference there.
- * So a plan that turns the long way round is charged for it (a wrapped error would price it as
- * the short one, and the real-time iteration would switch between the two every sample). */
-static double heading_branch(NMPC const *ws, int i, double phi0)
-{
-    const double d = phi0 - ws->xref[i * NX + HEADING];
-    return d - turning_observer_wrap_angle(d);
-}
-
-/* Robot i's state residual at stage k, x - xr, its heading on the branch of phi0. */
-static void stage_error(NMPC const *ws, int i, int k, const double *x, double phi0, double *e)
-{
-    const double *xr = ws->xref + k * MNX + i * NX;
-    int l;
-    for (l = 0; l < NX; ++l) e[l] = x[l] - xr[l];
-    e[HEADING] -= heading_branch(ws, i, phi0);
-}
-
-/* Stage k's reference headings moved by whole turns to within pi of stage k - 1's. */
-static void unwrap_reference(NMPC *ws, int k)
-{
-    int i;
-    for (i = 0; i < M; ++i) {
-        double *h = ws->xref + k * MNX + i * NX + HEADING;
-        const double before = h[-MNX];
-        *h = before + turning_observer_wrap_angle(*h - before);
-    }
-}
 
 /* ---- the checks of what a call is given (shared by the calls that take the same thing) */
 
@@ -209,108 +105,6 @@ static int usable(NMPC const *ws, int planned)
     if (!ws) return TURNING_OBSERVER_NULL_ARGUMENT;
     if (ws->ready != READY_MAGIC || (planned && ws->initialized != 1)) return TURNING_OBSERVER_NOT_INITIALIZED;
     return TURNING_OBSERVER_OK;
-}
-
-/* The turn's price c at the last stage (formulation "reach", else 0), from the reference's
- * forward speed v there: c = D v^2 / (U - v) + (A + B v) / pi^2, times the share of the
- * heading's weight the reference keeps there; the terminal cost gains c |e|^3 for a heading
- * error e (see problems/nmpc.py for the model). */
-static double turn_price(NMPC const *ws, int i)
-{
-    const double *f = turn_factor[i];   /* A, B, D, U */
-    const double v = ws->uref[(N - 1) * MNU + UO(i) + FORWARD_SPEED];
-    const double catch_up = f[3] - v > MIN_CATCH_UP * f[3] ? f[3] - v : MIN_CATCH_UP * f[3];
-    if (!(f[3] > 0.0)) return 0.0;
-    return ws->hweight[N * M + i] * (f[2] * v * v / catch_up + (f[0] + f[1] * v) / (TURNING_OBSERVER_PI * TURNING_OBSERVER_PI));
-}
-
-/* Robot i's state weights at stage k: Q (P at N), the heading's share of it as its reference
- * keeps (heading_weight). */
-static void stage_weights(NMPC const *ws, int i, int k, double *W)
-{
-    memcpy(W, (k == N ? Pw : Qw) + i * NX, sizeof(double) * NX);
-    W[HEADING] *= ws->hweight[k * M + i];
-}
-
-/* Robot i's weights W and residual e at stage k as the Gauss-Newton model sees them: Q (P at N)
- * and x - xr (stage_error, on the plan's branch); at N the turn's price joins the heading's
- * term, its Gauss-Newton form: weight P + 2.25 c |e| and residual (P e + 1.5 c e |e|) / weight. */
-static void stage_residual(NMPC const *ws, int i, int k, const double *x, double *W, double *e)
-{
-    stage_error(ws, i, k, x, ws->xbar[i * NX + HEADING], e);
-    stage_weights(ws, i, k, W);
-    if (k == N) {
-        const double c = turn_price(ws, i), a = fabs(e[HEADING]);
-        if (c > 0.0) {
-            const double w = W[HEADING] + 2.25 * c * a;
-            e[HEADING] = (W[HEADING] * e[HEADING] + 1.5 * c * e[HEADING] * a) / w;
-            W[HEADING] = w;
-        }
-    }
-}
-
-/* Robot i's part of the nonlinear cost of a plan (x: (N+1) x MNX, u: N x MNU). */
-static double robot_cost(NMPC const *ws, int i, const double *x, const double *u)
-{
-    double J = 0.0;
-    int k, l;
-    for (k = 0; k <= N; ++k) {
-        if (k < N) {
-            for (l = 0; l < NUR(i); ++l) {
-                const int c = k * MNU + UO(i) + l;
-                const double e = u[c] - ws->uref[c];
-                J += Rw[UO(i) + l] * e * e;
-            }
-        }
-        if (k > 0) {
-            double e[NX], W[NX];
-            stage_weights(ws, i, k, W);
-            stage_error(ws, i, k, x + k * MNX + i * NX, x[i * NX + HEADING], e);
-            for (l = 0; l < NX; ++l) J += W[l] * e[l] * e[l];
-            if (k == N) J += turn_price(ws, i) * fabs(e[HEADING]) * e[HEADING] * e[HEADING];
-        }
-    }
-    return J;
-}
-
-/* Nonlinear cost of a plan without its slacks. */
-static double lsq_cost(NMPC const *ws, const double *x, const double *u)
-{
-    double J = 0.0;
-    int i;
-    for (i = 0; i < M; ++i) J += robot_cost(ws, i, x, u);
-    return J;
-}
-
-/* References and observer speeds of the horizon at the plan's time. */
-static void horizon_data(NMPC *ws)
-{
-    int i, k;
-    for (k = 0; k <= N; ++k) {
-        const double tk = ws->t + k * DT;
-        double ur[NU];
-        for (i = 0; i < M; ++i) {
-            reference(i, tk, ws->xref + k * MNX + i * NX, ur);
-            ws->hweight[k * M + i] = heading_weight(i, tk);
-            if (k < N) memcpy(ws->uref + k * MNU + UO(i), ur, sizeof(double) * NUR(i));
-        }
-        if (k < N) observer_speeds(tk, ws->xi + k * NXI);
-        if (k > 0) unwrap_reference(ws, k);
-    }
-}
-
-/* Forward simulation of the controls u from x0 into x. */
-static void simulate_plan(NMPC const *ws, const double *x0, const double *u, double *x)
-{
-    int i, k;
-    double A[NX * NX], B[NX * NU];
-    memcpy(x, x0, sizeof(double) * MNX);
-    for (k = 0; k < N; ++k) {
-        for (i = 0; i < M; ++i) {
-            dynamics(i, x + k * MNX + i * NX, u + k * MNU + UO(i), ws->xi + k * NXI,
-                     x + (k + 1) * MNX + i * NX, A, B);
-        }
-    }
 }
 
 /* ---- start-up candidates: a plan for a robot that faces away from its path
@@ -430,19 +224,8 @@ void NMPC_FN(init)(NMPC *ws)
     for (i = 0; i < NCS; ++i) ws->row_scale[i] = 1.0;
     memcpy(ws->u_lo, u_min, sizeof(ws->u_lo));
     memcpy(ws->u_hi, u_max, sizeof(ws->u_hi));
-#if STRUCTURED
-    qs_init(&ws->qs);
-    for (i = 0; i < NCS * N; ++i) ws->row_live[i] = -1;
-#else
-    turning_observer_qp_init(&ws->qp, NQ, NC, NB, ws->bsz, ws->qp_dwork, ws->qp_iwork);
-#endif
+    qp_init(ws);
     NMPC_FN(set_options)(ws, DEFAULT_ITERATIONS, DEFAULT_KKT_TOLERANCE, DEFAULT_QP_CAP);
-#if SOFT && !STRUCTURED
-    for (i = 0; i < NC; ++i) {
-        ws->Acon[(size_t)i * NQ + NV + i] = -1.0;
-        ws->H[hess_offset(M) + i] = SOFT_QUAD;
-    }
-#endif
     ws->kkt = QP_INF;
 }
 
@@ -557,54 +340,23 @@ int NMPC_FN(initialize)(NMPC *ws, const double *x0, double t)
     return TURNING_OBSERVER_OK;
 }
 
-#if STRUCTURED
-/* The warm working set in live codes (rows pruned now cannot be active: left out), then into
- * the factorisation. */
-static int warm_structured(NMPC *ws)
+/* Linearise and condense at the plan, factor the QP, its warm working set: what a feedback
+ * finds (prepared_status). */
+static int prepare(NMPC *ws)
 {
-    int k, n = 0;
-    for (k = 0; k < ws->nwork && n < NW; ++k) {
-        const int c = ws->work[k];
-        if (c < 2 * NQ) {
-            ws->wlive[n++] = c;
-        } else if (ws->row_live[c - 2 * NQ] >= 0) {
-            ws->wlive[n++] = 2 * NQ + ws->row_live[c - 2 * NQ];
-        }
-    }
-    {
-        const qs_model md = qp_model(ws);
-        return qs_warm(&ws->qs, &md, n, ws->wlive);
-    }
+    int status = linearise_condense(ws);
+    if (status == TURNING_OBSERVER_OK) status = qp_factor_warm(ws);
+    ws->prepared = 1;
+    ws->preparation_status = status;
+    return status;
 }
 
-static int prepare(NMPC *ws)
+/* What a feedback finds prepared: TURNING_OBSERVER_OK (a QP for this plan), the failed preparation's status
+ * (until the next one), or TURNING_OBSERVER_NOT_PREPARED (none since the plan or its data last changed). */
+static int prepared_status(NMPC const *ws)
 {
-    const qs_model md = qp_model(ws);
-    int status = linearise_condense(ws);
-    if (status == TURNING_OBSERVER_OK) status = qs_factor(&ws->qs, &md);
-    if (status == TURNING_OBSERVER_OK) status = warm_structured(ws);
-    ws->prepared = status + 1;
-    return status;
+    return ws->prepared ? ws->preparation_status : TURNING_OBSERVER_NOT_PREPARED;
 }
-#else
-static int prepare(NMPC *ws)
-{
-    int status = linearise_condense(ws);
-    if (status == TURNING_OBSERVER_OK) status = turning_observer_qp_factor(&ws->qp, ws->H);
-    /* the warm working set (also when empty: the QP then scans the rows here, not in the
-     * feedback) */
-    if (status == TURNING_OBSERVER_OK) {
-        status = turning_observer_qp_warm(&ws->qp, ws->Acon, ws->nwork, ws->work);
-        if (status != TURNING_OBSERVER_OK) {
-            ws->nwork = 0;
-            status = turning_observer_qp_factor(&ws->qp, ws->H);
-            if (status == TURNING_OBSERVER_OK) status = turning_observer_qp_warm(&ws->qp, ws->Acon, 0, ws->work);
-        }
-    }
-    ws->prepared = status + 1;
-    return status;
-}
-#endif
 
 int NMPC_FN(preparation)(NMPC *ws)
 {
@@ -616,54 +368,13 @@ int NMPC_FN(preparation)(NMPC *ws)
     return status;
 }
 
-#if STRUCTURED
-static void late_rows(NMPC *ws);
-
-/* The live rows' b for dx0 (set in ws->dx0): Phi_k dx0 per robot and stage, how far it moves
- * each robot's positions (rows pruned for a smaller move are looked at again), then
- * b = b0 - ja' Phi_a,k dx0_a - jb' Phi_b,k dx0_b. */
-static void shifted_rows(NMPC *ws)
-{
-    int i, k, l, q, r;
-    for (i = 0; i < M; ++i) {
-        double far = 0.0;
-        for (k = 1; k <= N; ++k) {
-            const double *Phi = ws->Phi + ID(i, k - 1) * NX;
-            double *p = PDX(ws) + ID(i, k - 1), s2 = 0.0;
-            for (l = 0; l < NX; ++l) {
-                double w = 0.0;
-                for (q = 0; q < NX; ++q) w += Phi[l * NX + q] * ws->dx0[i * NX + q];
-                p[l] = w;
-            }
-#if NCS > 0
-            for (l = 0; l < NPOS; ++l) s2 += p[position_state[l]] * p[position_state[l]];
-#endif
-            if (sqrt(s2) > far) far = sqrt(s2);
-        }
-        ws->shift_dist[i] = far;
-    }
-    late_rows(ws);
-    for (r = 0; r < ws->qs.nrow; ++r) {
-        const int a = ws->qs.ra[r], b = ws->qs.rb[r], k = ws->qs.rk[r];
-        const double *pa = PDX(ws) + ID(a, k - 1), *ja = ws->qs.ja + r * NX;
-        double w = ws->b0[r];
-        for (l = 0; l < NX; ++l) w -= ja[l] * pa[l];
-        if (b >= 0) {
-            const double *pb = PDX(ws) + ID(b, k - 1), *jb = ws->qs.jb + r * NX;
-            for (l = 0; l < NX; ++l) w -= jb[l] * pb[l];
-        }
-        ws->b[r] = w;
-    }
-}
-#endif
-
 /* g and b of the QP for the state x0. A heading is an angle: the model and the costs take it
  * through cos, sin and wrapped errors, so x0's heading is read as the turn nearest the plan's
  * (an estimate whose heading drifted by whole turns is the same state, not one the plan must
  * unwind). */
 static void qp_data(NMPC *ws, const double *x0)
 {
-    int i, l, r;
+    int i, l;
     for (l = 0; l < MNX; ++l) {
         const double d = x0[l] - ws->xbar[l];
         ws->dx0[l] = l % NX == HEADING ? turning_observer_wrap_angle(d) : d;
@@ -680,114 +391,8 @@ static void qp_data(NMPC *ws, const double *x0)
         }
     }
     for (l = NV; l < NQ; ++l) ws->g[l] = ws->g0[l];
-#if STRUCTURED
-    shifted_rows(ws);
-    (void)r;
-#elif NCS > 0
-    for (r = 0; r < NC; ++r) {
-        const int s = r % NCS;
-        const double *dxa = ws->dx0 + row_a[s] * NX;
-        double w = ws->b0[r];
-        int q;
-        for (q = 0; q < NX; ++q) w -= ws->bxa[(size_t)r * NX + q] * dxa[q];
-        if (row_b[s] >= 0) {
-            const double *dxb = ws->dx0 + row_b[s] * NX;
-            for (q = 0; q < NX; ++q) w -= ws->bxb[(size_t)r * NX + q] * dxb[q];
-        }
-        ws->b[r] = w;
-    }
-#else
-    (void)r;
-#endif
+    qp_rows_for_state(ws);
 }
-
-/* KKT residual of the current linearisation at the QP point y with the stored multipliers:
- * stationarity, primal infeasibility (rows, bounds, defects) and complementarity (inf-norms). */
-#if STRUCTURED
-/* The multipliers are the last QP's working set's (lcode, lmul: codes as work's); the hard
- * rows' QP point is y = 0, where a row's value is 0. */
-static double kkt_residual(NMPC const *ws)
-{
-    double res = 0.0, st[NQ];
-    int v, r, k, l;
-    for (v = 0; v < NQ; ++v) st[v] = ws->g[v];
-    for (k = 0; k < ws->nlam; ++k) {   /* bounds: a variable has one active at most */
-        const int c = ws->lcode[k];
-        if (c < NQ) st[c] -= ws->lmul[k];
-        else if (c < 2 * NQ) st[c - NQ] += ws->lmul[k];
-    }
-    for (r = 0; r < ws->qs.nrow; ++r)
-        if (-ws->b[r] > res) res = -ws->b[r];
-    for (k = 0; k < ws->nlam; ++k) {
-        const int c = ws->lcode[k];
-        const double m = ws->lmul[k];
-        if (c < 2 * NQ) {
-            const int b = c % NQ;
-            const double gap = c < NQ ? ws->y[b] - ws->lb[b] : ws->ub[b] - ws->y[b];
-            if ((c < NQ ? ws->lb[b] > -QP_INF : ws->ub[b] < QP_INF) && fabs(m * gap) > res)
-                res = fabs(m * gap);
-            continue;
-        }
-        r = ws->row_live[c - 2 * NQ];   /* the row as the prepared QP has it (pruned: -1) */
-        if (r < 0) continue;
-        if (m != 0.0) {
-            double cp[2 * NBLK];
-            int side;
-            const qs_model md = qp_model(ws);
-            qs_normal(&ws->qs, &md, 2 * NV + r, cp);
-            for (side = 0; side < 2; ++side) {
-                const int rob = side == 0 ? ws->qs.ra[r] : ws->qs.rb[r];
-                if (rob < 0) continue;
-                for (l = 0; l < NBLKR(rob); ++l) st[VO(rob) + l] += cp[side * NBLK + l] * m;
-            }
-        }
-        if (fabs(m * ws->b[r]) > res) res = fabs(m * ws->b[r]);
-    }
-    for (v = 0; v < NQ; ++v) {
-        if (fabs(st[v]) > res) res = fabs(st[v]);
-        if (ws->lb[v] - ws->y[v] > res) res = ws->lb[v] - ws->y[v];
-        if (ws->y[v] - ws->ub[v] > res) res = ws->y[v] - ws->ub[v];
-    }
-    for (l = 0; l < M * N * NX; ++l) {
-        if (fabs(ws->d[l]) > res) res = fabs(ws->d[l]);
-    }
-    return res;
-}
-#else
-static double kkt_residual(NMPC const *ws)
-{
-    double res = 0.0, st[NQ];
-    int v, r, l;
-    const double *lam = ws->lam;
-    for (v = 0; v < NQ; ++v) st[v] = ws->g[v] - lam[v] + lam[NQ + v];
-    for (v = NV; v < NQ; ++v) st[v] += SOFT_QUAD * ws->y[v];
-    for (r = 0; r < NC; ++r) {
-        const double lr = lam[2 * NQ + r];
-        const double *a = ws->Acon + (size_t)r * NQ;
-        double ay = 0.0, viol;
-        for (v = NV; v < NQ; ++v) ay += a[v] * ws->y[v];
-        if (lr != 0.0) {
-            for (v = 0; v < NQ; ++v) st[v] += a[v] * lr;
-        }
-        viol = ay - ws->b[r];
-        if (viol > res) res = viol;
-        if (fabs(lr * viol) > res) res = fabs(lr * viol);
-    }
-    for (v = 0; v < NQ; ++v) {
-        if (fabs(st[v]) > res) res = fabs(st[v]);
-        if (ws->lb[v] - ws->y[v] > res) res = ws->lb[v] - ws->y[v];
-        if (ws->y[v] - ws->ub[v] > res) res = ws->y[v] - ws->ub[v];
-        if (ws->lb[v] > -QP_INF && fabs(lam[v] * (ws->y[v] - ws->lb[v])) > res)
-            res = fabs(lam[v] * (ws->y[v] - ws->lb[v]));
-        if (ws->ub[v] < QP_INF && fabs(lam[NQ + v] * (ws->ub[v] - ws->y[v])) > res)
-            res = fabs(lam[NQ + v] * (ws->ub[v] - ws->y[v]));
-    }
-    for (l = 0; l < M * N * NX; ++l) {
-        if (fabs(ws->d[l]) > res) res = fabs(ws->d[l]);
-    }
-    return res;
-}
-#endif
 
 static double plan_cost(NMPC const *ws)
 {
@@ -801,7 +406,7 @@ static double plan_cost(NMPC const *ws)
  * y = (0, slacks) the QP started from (kept out of the feedback's latency). */
 static void solution_stats(NMPC *ws)
 {
-    ws->kkt = kkt_residual(ws);
+    ws->kkt = qp_kkt_residual(ws);
     ws->cost = plan_cost(ws);
     ws->stats_valid = 1;
 }
@@ -822,19 +427,13 @@ static void fallback(NMPC *ws, const double *x0)
  * than that share of the row's minimum over the bound box (from preparation). Less than all of
  * it, so that rows sharing a robot can still be met together; the later stages' rows, reachable,
  * stay as they are. 1 when a row was moved. */
-#if STRUCTURED
-static double row_box_min(NMPC *ws, int r);
-#define ROW_REACH(ws, r) row_box_min(ws, r)
-#else
-#define ROW_REACH(ws, r) ((ws)->reach[r])
-#endif
 static int keep_reachable(NMPC *ws)
 {
     int r, moved = 0;
-    for (r = 0; r < NLIVE(ws); ++r) {
+    for (r = 0; r < qp_live_rows(ws); ++r) {
         /* the floor is at most 1e-9 (the box holds 0: reach <= 0), rows above are left alone
          * (the structured QP's reach is computed for the others only) */
-        const double reach = ws->b[r] < 1e-9 ? ROW_REACH(ws, r) : 0.0;
+        const double reach = ws->b[r] < 1e-9 ? qp_row_reach(ws, r) : 0.0;
         const double floor = reach < 0.0 ? REACH_SHARE * reach : reach + 1e-9 * (1.0 + reach);
         if (ws->b[r] < floor) {
             ws->b[r] = floor;
@@ -849,7 +448,7 @@ static int keep_reachable(NMPC *ws)
 static int keep_no_worse(NMPC *ws)
 {
     int r, moved = 0;
-    for (r = 0; r < NLIVE(ws); ++r) {
+    for (r = 0; r < qp_live_rows(ws); ++r) {
         if (ws->b[r] < 0.0) {
             ws->b[r] = 0.0;
             moved = 1;
@@ -858,121 +457,32 @@ static int keep_no_worse(NMPC *ws)
     return moved;
 }
 
-#if STRUCTURED
-/* The QP model's cost and summed collision-row violation at the point y (NV), from the states
- * y drives (the QP's row values are reused). */
-static void model_at(NMPC *ws, const double *y, double *cost, double *violation)
-{
-    const qs_model md = qp_model(ws);
-    double q = qs_half_quad(&ws->qs, &md, y), v = 0.0;
-    int a, r;
-    for (a = 0; a < NV; ++a) q += ws->g[a] * y[a];
-    qs_rows_times(&ws->qs, &md, y, NULL, 0.0);
-    for (r = 0; r < ws->qs.nrow; ++r)
-        if (ws->qs.ax[r] > ws->b[r]) v += ws->qs.ax[r] - ws->b[r];
-    *cost = q;
-    *violation = v;
-}
-#else
-/* The QP model's cost and summed collision-row violation at the point y (NQ). */
-static void model_at(NMPC const *ws, const double *y, double *cost, double *violation)
-{
-    double q = 0.0, v = 0.0;
-    int i, r, a, c;
-    for (i = 0; i < M; ++i) {
-        const int nb = NBLKR(i);
-        const double *H = ws->H + hess_offset(i), *yi = y + VO(i);
-        for (a = 0; a < nb; ++a) {
-            double hy = 0.0;
-            for (c = 0; c < nb; ++c) hy += H[(size_t)a * nb + c] * yi[c];
-            q += yi[a] * (0.5 * hy + ws->g[VO(i) + a]);
-        }
-    }
-    for (a = NV; a < NQ; ++a) q += y[a] * (0.5 * ws->H[hess_offset(M) + a - NV] * y[a] + ws->g[a]);
-    for (r = 0; r < NC; ++r) {
-        const double *row = ws->Acon + (size_t)r * NQ;
-        double ay = 0.0;
-        for (c = 0; c < NQ; ++c) ay += row[c] * y[c];
-        if (ay > ws->b[r]) v += ay - ws->b[r];
-    }
-    *cost = q;
-    *violation = v;
-}
-#endif
-
 /* At the cap: the QP's iterate, within the bounds (the plan's controls are clipped to them
  * anyway), if it is no worse than the shifted plan (QP point 0) in collision violation and in
  * cost; else the shifted plan. 1 for the iterate. */
 static int iterate_is_safe(NMPC *ws)
 {
-    double cost, violation, cost0, violation0;
+    double cost, violation, cost0, violation0, *x = qp_solution(ws);
     int v;
-    for (v = 0; v < NQ; ++v) QP_X(ws)[v] = clip(QP_X(ws)[v], ws->lb[v], ws->ub[v]);
-    model_at(ws, QP_X(ws), &cost, &violation);
-    model_at(ws, ws->y, &cost0, &violation0);
+    for (v = 0; v < NQ; ++v) x[v] = clip(x[v], ws->lb[v], ws->ub[v]);
+    qp_model_at(ws, x, &cost, &violation);
+    qp_model_at(ws, ws->y, &cost0, &violation0);
     return violation <= violation0 * (1.0 + 1e-12) + 1e-12 && cost <= cost0;
 }
 
-#if STRUCTURED
-/* One QP with at most `cap` active-set changes. */
-static int qp_solve(NMPC *ws, int cap)
-{
-    const qs_model md = qp_model(ws);
-    ws->qs.max_iter = cap;
-    return qs_solve(&ws->qs, &md, ws->g, ws->b, ws->lb, ws->ub);
-}
-
-static int qp_iter(NMPC const *ws)
-{
-    return ws->qs.iter;
-}
-
-/* Multipliers and working set in the rows' numbering (2 NQ + (k - 1)*NCS + s). */
-static void keep_working_set(NMPC *ws)
-{
-    int k;
-    for (k = 0; k < ws->qs.nact; ++k) {
-        const int c = ws->qs.active[k];
-        const int code = c < 2 * NV ? c : 2 * NQ + ws->row_id[c - 2 * NV];
-        ws->lmul[k] = ws->qs.u[k] > 0.0 ? ws->qs.u[k] : 0.0;
-        ws->lcode[k] = ws->work[k] = code;
-    }
-    ws->nlam = ws->nwork = ws->qs.nact;
-}
-#else
-static int qp_solve(NMPC *ws, int cap)
-{
-    ws->qp.max_iter = cap;
-    return turning_observer_qp_solve(&ws->qp, ws->g, ws->Acon, ws->b, ws->lb, ws->ub);
-}
-
-static int qp_iter(NMPC const *ws)
-{
-    return ws->qp.iter;
-}
-
-static void keep_working_set(NMPC *ws)
-{
-    memcpy(ws->lam, ws->qp.lam, sizeof(double) * (2 * NQ + NC));
-    ws->nwork = ws->qp.nact;
-    memcpy(ws->work, ws->qp.active, sizeof(int) * (size_t)ws->qp.nact);
-}
-#endif
-
 /* The QP at the prepared linearisation for the state x0 with at most `cap` active-set changes
- * over its solves (solution in QP_X(ws)). TURNING_OBSERVER_CAPPED: the cap ended it, ws->use_plan tells
+ * over its solves (solution: qp_solution). TURNING_OBSERVER_CAPPED: the cap ended it, ws->use_plan tells
  * whether the safe answer is the iterate (0) or the shifted plan (1). */
 static int qp_step(NMPC *ws, const double *x0, int cap)
 {
     int status, relaxed;
     ws->use_plan = 0;
-    if (ws->prepared != 1) {
-        status = ws->prepared > 1 ? ws->prepared - 1 : TURNING_OBSERVER_NOT_PREPARED;
-        ws->prepared = 0;
+    status = prepared_status(ws);
+    ws->prepared = 0;
+    if (status != TURNING_OBSERVER_OK) {
         ws->qp_iterations = 0;
         return status;
     }
-    ws->prepared = 0;
     if (!turning_observer_all_finite(MNX, x0)) {
         ws->qp_iterations = 0;
         return TURNING_OBSERVER_NOT_FINITE;
@@ -992,10 +502,10 @@ static int qp_step(NMPC *ws, const double *x0, int cap)
         ws->use_plan = !iterate_is_safe(ws);
         ++ws->capped;
     }
-    if (status == TURNING_OBSERVER_OK && !turning_observer_all_finite(NQ, QP_X(ws))) status = TURNING_OBSERVER_NOT_FINITE;
-    if (status != TURNING_OBSERVER_OK && status != TURNING_OBSERVER_CAPPED) return status;
+    if (status == TURNING_OBSERVER_OK && !turning_observer_all_finite(NQ, qp_solution(ws))) status = TURNING_OBSERVER_NOT_FINITE;
+    if (!TURNING_OBSERVER_SUCCEEDED(status)) return status;
     /* the working set reached is the next sample's warm start (a capped solve goes on there) */
-    keep_working_set(ws);
+    qp_keep_working_set(ws);
     return status;
 }
 
@@ -1012,7 +522,7 @@ static void apply_linear(NMPC *ws, const double *x0)
             *x = dx[l] == x0[i * NX + l] - *x ? x0[i * NX + l] : *x + dx[l];
         }
         for (k = 0; k < N; ++k) {
-            const double *A = ws->A + IA(i, k), *B = ws->B + IB(i, k), *du = QP_X(ws) + VO(i) + k * nu;
+            const double *A = ws->A + IA(i, k), *B = ws->B + IB(i, k), *du = qp_solution(ws) + VO(i) + k * nu;
             double *u = ws->ubar + k * MNU + UO(i);
             for (l = 0; l < NX; ++l) {
                 int q;
@@ -1026,16 +536,16 @@ static void apply_linear(NMPC *ws, const double *x0)
             for (l = 0; l < NX; ++l) ws->xbar[(k + 1) * MNX + i * NX + l] += dx[l];
         }
     }
-    for (l = 0; l < NS; ++l) ws->sbar[l] = QP_X(ws)[NV + l];
+    for (l = 0; l < NS; ++l) ws->sbar[l] = qp_solution(ws)[NV + l];
 }
 
 /* The RTI feedback: one bounded QP for the new state x0, the plan moved along its solution or
  * its safe capped iterate; the shifted plan simulated from x0 when the iterate is not safe, and
  * on a failure (with the status). */
-static int feedback(NMPC *ws, const double *x0)
+static int rti_step(NMPC *ws, const double *x0)
 {
     const int status = qp_step(ws, x0, ws->qp_cap);
-    if ((status != TURNING_OBSERVER_OK && status != TURNING_OBSERVER_CAPPED) || ws->use_plan) {
+    if (!TURNING_OBSERVER_SUCCEEDED(status) || ws->use_plan) {
         fallback(ws, x0);
         return status;
     }
@@ -1049,10 +559,11 @@ static int feedback(NMPC *ws, const double *x0)
  * plan's reference at stage 0. */
 static int feedback_check(NMPC const *ws, const double *x0)
 {
-    const int status = usable(ws, 1);
+    int status = usable(ws, 1);
     if (status != TURNING_OBSERVER_OK) return status;
     if (!x0) return TURNING_OBSERVER_NULL_ARGUMENT;
-    if (ws->prepared != 1) return ws->prepared > 1 ? ws->prepared - 1 : TURNING_OBSERVER_NOT_PREPARED;
+    status = prepared_status(ws);
+    if (status != TURNING_OBSERVER_OK) return status;
     return state_check(x0, ws->xref, 1.0);
 }
 
@@ -1099,7 +610,7 @@ int NMPC_FN(feedback)(NMPC *ws, const double *x0)
     const int status = feedback_check(ws, x0);
     if (status != TURNING_OBSERVER_OK) return status;
     save_plan(ws);
-    ws->status = guard_plan(ws, feedback(ws, x0));
+    ws->status = guard_plan(ws, rti_step(ws, x0));
     ws->gn_iterations = 1;
     ws->feedback_time = turning_observer_seconds() - t0;
     return ws->status;
@@ -1275,11 +786,7 @@ int NMPC_FN(qp_iterations)(NMPC const *ws) { return ws ? ws->qp_iterations : 0; 
 int NMPC_FN(gn_iterations)(NMPC const *ws) { return ws ? ws->gn_iterations : 0; }
 int NMPC_FN(live_rows)(NMPC const *ws)
 {
-#if STRUCTURED
-    return ws ? ws->qs.nrow : 0;
-#else
-    return ws ? NC : 0;
-#endif
+    return ws ? qp_live_rows(ws) : 0;
 }
 double NMPC_FN(preparation_time)(NMPC const *ws) { return ws ? ws->preparation_time : NAN; }
 double NMPC_FN(feedback_time)(NMPC const *ws) { return ws ? ws->feedback_time : NAN; }

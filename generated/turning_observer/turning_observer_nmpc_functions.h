@@ -5,7 +5,7 @@
  * Usage: only the solver's source includes it, once, before its algorithm (the functions and
  * tables are static):
  *     #include "turning_observer_nmpc_functions.h"
- *     #include "turning_observer_nmpc.inc"
+ *     #include "turning_observer_nmpc_problem.inc"   (then the QP back-end and the rest of the algorithm)
  */
 #ifndef TURNING_OBSERVER_NMPC_FUNCTIONS_H
 #define TURNING_OBSERVER_NMPC_FUNCTIONS_H

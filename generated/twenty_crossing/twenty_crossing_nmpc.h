@@ -51,7 +51,8 @@
  *     R19: vx, vz, wz at 54
  *     R20: vx, vz, wz at 57
  * The algorithm:
- * twenty_crossing_nmpc.inc (real time), twenty_crossing_condense.inc, twenty_crossing_nmpc_converged.inc (iterated mode). */
+ * twenty_crossing_nmpc_problem.inc (the problem), twenty_crossing_qp_structured.inc (the QP back-end), twenty_crossing_condense.inc,
+ * twenty_crossing_nmpc.inc (real time), twenty_crossing_nmpc_converged.inc (iterated mode). */
 #ifndef TWENTY_CROSSING_NMPC_H
 #define TWENTY_CROSSING_NMPC_H
 
@@ -230,19 +231,13 @@ double twenty_crossing_nmpc_feedback_time(twenty_crossing_nmpc const *ws);
 #define TWENTY_CROSSING_WS_NS TWENTY_CROSSING_NMPC_NS
 #define TWENTY_CROSSING_WS_NB TWENTY_CROSSING_NMPC_NB
 #define TWENTY_CROSSING_WS_STRUCTURED TWENTY_CROSSING_NMPC_STRUCTURED
-#define TWENTY_CROSSING_QS_TYPE twenty_crossing_nmpc_qs
-#define TWENTY_CROSSING_QS_M TWENTY_CROSSING_NMPC_M
-#define TWENTY_CROSSING_QS_NX TWENTY_CROSSING_NMPC_NX
-#define TWENTY_CROSSING_QS_NU TWENTY_CROSSING_NMPC_NU
-#define TWENTY_CROSSING_QS_NV TWENTY_CROSSING_NMPC_NV
-#define TWENTY_CROSSING_QS_N TWENTY_CROSSING_NMPC_N
-#define TWENTY_CROSSING_QS_NR TWENTY_CROSSING_NMPC_NR
-#define TWENTY_CROSSING_QS_NW TWENTY_CROSSING_NMPC_NW
-#define TWENTY_CROSSING_QS_NLQ TWENTY_CROSSING_NMPC_NLQ
-#include "twenty_crossing_qps_workspace.inc"
-#define TWENTY_CROSSING_WS_QS struct twenty_crossing_nmpc_qs
 #define TWENTY_CROSSING_WS_NR TWENTY_CROSSING_NMPC_NR
 #define TWENTY_CROSSING_WS_NW TWENTY_CROSSING_NMPC_NW
+#define TWENTY_CROSSING_WS_QS_TYPE twenty_crossing_nmpc_qs
+#define TWENTY_CROSSING_WS_NV TWENTY_CROSSING_NMPC_NV
+#define TWENTY_CROSSING_WS_NLQ TWENTY_CROSSING_NMPC_NLQ
+#include "twenty_crossing_qps_workspace.inc"
+#define TWENTY_CROSSING_WS_QS struct twenty_crossing_nmpc_qs
 #include "twenty_crossing_nmpc_workspace.inc"
 
 #ifdef __cplusplus

@@ -5,7 +5,7 @@
  * Usage: only the solver's source includes it, once, before its algorithm (the functions and
  * tables are static):
  *     #include "twenty_crossing_nmpc_functions.h"
- *     #include "twenty_crossing_nmpc.inc"
+ *     #include "twenty_crossing_nmpc_problem.inc"   (then the QP back-end and the rest of the algorithm)
  */
 #ifndef TWENTY_CROSSING_NMPC_FUNCTIONS_H
 #define TWENTY_CROSSING_NMPC_FUNCTIONS_H
