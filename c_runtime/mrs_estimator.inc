@@ -287,26 +287,50 @@ static int plausible(ESTIMATOR const *e, const double *y)
 
 /* The sample's data as the estimators take them: a measurement with a component not finite or
  * outside its box, or implausible, is missing (counted as gated: one bad component costs the
- * measurement, not the sample's odometry); odometry outside its box is missing (held). */
-static void screen_inputs(ESTIMATOR *e, const double **y, const double **u, const double **xi)
+ * measurement, not the sample's odometry); odometry outside its box is missing (held). Returns
+ * 1 when the measurement should start the estimate again instead: it is implausible after a
+ * start no measurement has yet agreed with (an outlier first is no anchor: every true
+ * measurement after it would read as a jump for as long as the robot could not have got there,
+ * the whole run for a few metres' outlier). */
+static int screen_inputs(ESTIMATOR *e, const double **y, const double **u, const double **xi)
 {
     if (*u && mrs_check_box(NU, *u, speed_box) != MRS_OK) *u = NULL;
     if (*xi && mrs_check_box(NXI, *xi, speed_box + NU) != MRS_OK) *xi = NULL;
     if (*xi) memcpy(e->xi_last, *xi, sizeof(e->xi_last));
     follow_motion(e, *u, e->xi_last, *xi != NULL);
-    if (!*y) return;
-    if (mrs_check_measurement(NY, *y, angle_row, MIN_RANGE, MAX_RANGE) != MRS_OK ||
-        !plausible(e, *y)) {
+    if (!*y) return 0;
+    if (mrs_check_measurement(NY, *y, angle_row, MIN_RANGE, MAX_RANGE) != MRS_OK) {
         *y = NULL;
         ++e->gated;
-        return;
+        return 0;
     }
+    if (!plausible(e, *y)) {
+        if (!e->confirmed) return 1;
+        *y = NULL;
+        ++e->gated;
+        return 0;
+    }
+    e->confirmed = 1;
     remember(e, *y);
+    return 0;
 }
 
 /* Eq. 14 from the first measurement (every hypothesis at its heading). Returns MRS_OK,
  * MRS_NOT_FINITE, MRS_NOT_POSITIVE_DEFINITE. A refused measurement changes nothing: a running
  * estimator goes on. */
+/* The estimate from y alone (a checked measurement), its anchor for the jump gate not yet
+ * confirmed. */
+static void begin(ESTIMATOR *e, const double *y)
+{
+    remember(e, y);
+    e->confirmed = 0;
+    e->status = start(e, y);
+    e->started = e->status == MRS_OK; /* a failed start is tried again with the next measurement */
+    e->samples = 1;
+    e->best = 0;
+    publish(e);
+}
+
 int ESTIMATOR_FN(start)(ESTIMATOR *e, const double *y)
 {
     const double t0 = mrs_seconds();
@@ -314,12 +338,7 @@ int ESTIMATOR_FN(start)(ESTIMATOR *e, const double *y)
     if (status == MRS_OK && !y) status = MRS_NULL_ARGUMENT;
     if (status == MRS_OK) status = mrs_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);
     if (status != MRS_OK) return status;
-    remember(e, y);
-    e->status = start(e, y);
-    e->started = e->status == MRS_OK; /* a failed start is tried again with the next measurement */
-    e->samples = 1;
-    e->best = 0;
-    publish(e);
+    begin(e, y);
     e->feedback_time = mrs_seconds() - t0;
     e->preparation_time = 0.0;
     return e->status;
@@ -581,7 +600,12 @@ int ESTIMATOR_FN(feedback)(ESTIMATOR *e, const double *y, const double *u, const
     if (!e->started) return MRS_NOT_STARTED;
     memcpy(e->x_kept, e->x, sizeof(e->x));
     memcpy(e->P_kept, e->P, sizeof(e->P));
-    screen_inputs(e, &y, &u, &xi);
+    if (screen_inputs(e, &y, &u, &xi)) {   /* the start's measurement was the outlier */
+        begin(e, y);
+        ++e->reacquired;
+        e->feedback_time = mrs_seconds() - t0;
+        return e->status;
+    }
     status = e->kind == MRS_ESTIMATE_EKF ? ekf_feedback(e, y, u, xi) : mhe_feedback(e, y, u, xi);
     e->status = published_sane(e, status);
     e->feedback_time = mrs_seconds() - t0;

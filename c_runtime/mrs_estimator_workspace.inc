@@ -46,6 +46,7 @@ struct MRS_WS_TYPE {
     /* the measurement last taken, to tell a plausible one from a jump (plausible()) */
     double last_position[3];   /* its position (eq. 14), moved since with the observer's odometry */
     double last_range;
+    int confirmed;             /* a later measurement agreed with the start's (plausible()) */
     double travel;             /* m: the most the robot moved since it (its speeds' integral) */
     double spread2;            /* m^2: the variance the linear speeds' noise added since it */
     double turn_spread2;       /* m^2: across the line of sight, the observer's turn noise's */

@@ -209,3 +209,21 @@ def test_set_kind_refuses_unknown_kinds(compare_package):
     est = compare_package.estimator("R1")
     codes = compare_package.status
     assert est._call("set_kind", 99) == codes.BAD_ARGUMENT
+
+
+@pytest.mark.parametrize("kind", ["mhe", "ekf"])
+def test_an_outlier_first_is_no_anchor(compare_package, kind):
+    """The first measurement 4 m off in range: the next (true) one disagrees with it before any
+    has agreed, so the estimate starts again from it (counted as reacquired) and tracks; it was
+    held off the truth for the whole run, every true measurement refused as a jump."""
+    models, sigma, runs = team_run(compare_package, 21)
+    run, p = runs[0], compare_package.problems[f"{compare_package.spec.name}_R1_mhe"]
+    y = run.y.copy()
+    y[0, 0] += 4.0
+    est = compare_package.estimator("R1", kind=kind, odometry_sigma=p.odometry_sigma,
+                                    measurement_sigma=sigma)
+    xs, _, failures = run_estimator(est, y[:60], run.u_odo, run.xi_odo)
+    e_pos, _ = errors(xs, run.x[:60], list(models[0].position), models[0].heading)
+    assert e_pos[0] > 3.0 and failures == 0
+    assert est.reacquired == 1 and est.gated == 0
+    assert np.all(e_pos[1:] < 0.2)
