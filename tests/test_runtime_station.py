@@ -308,7 +308,8 @@ def test_the_budget_lets_the_qp_finish_where_a_fixed_cap_left_it_capped(four_sma
                                                                          monkeypatch):
     """With the former cap of 8 changes the QP stays capped for the whole run and the robots
     drift; with the budget's (hundreds of changes in a 20 ms budget) it is capped on at most 5
-    samples in a row. The station's counters agree with its statuses."""
+    samples in a row. The station's counters agree with its statuses (a degraded sample's
+status hides whether it was capped)."""
     spec, pkg = four_small
     made = pkg.station
 
@@ -322,9 +323,11 @@ def test_the_budget_lets_the_qp_finish_where_a_fixed_cap_left_it_capped(four_sma
     monkeypatch.setattr(pkg, "station", made)
     after = simulate(spec, pkg, estimator="mhe", seed=2)
     for log in (before, after):
+        # a degraded sample reports DEGRADED whether its QP was capped or not
         capped = log.controller_status == pkg.status.CAPPED
-        assert log.capped_samples == int(capped.sum())
-        assert log.longest_capped_run == _longest_run(capped)
+        maybe = capped | (log.controller_status == pkg.status.DEGRADED)
+        assert int(capped.sum()) <= log.capped_samples <= int(maybe.sum())
+        assert _longest_run(capped) <= log.longest_capped_run <= _longest_run(maybe)
     assert before.longest_capped_run >= 20
     assert after.longest_capped_run <= 5
     drift = np.linalg.norm(before.x_true[-1, :, :3] - before.x_ref[-1, :, :3], axis=-1)

@@ -197,19 +197,9 @@ def run_field(spec_path: str | Path, options: FieldOptions, out: Path | None = N
     study.bag); returns results.json's object and the plots."""
     result, log = run_team(spec_path, options, progress,
                            logs=None if out is None else Path(out) / "logs")
-    plots: list[Path] = []
-    if out is not None:
-        from ..study.plots import plot_run
+    from ..study.closed_loop import write_run
 
-        out = Path(out)
-        out.mkdir(parents=True, exist_ok=True)
-        (out / "results.json").write_text(json.dumps(result, indent=1) + "\n")
-        plots = plot_run(log, out)
-    if bag is not None:
-        from ..study.bag import write_bag
-
-        write_bag(log, bag)
-    return result, plots
+    return result, write_run(result, log, None if out is None else Path(out), bag)
 
 
 def _progress(spec: Spec, enabled: bool) -> tqdm[Any] | None:

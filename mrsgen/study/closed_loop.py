@@ -6,7 +6,7 @@ import json
 from pathlib import Path
 from typing import Any
 
-from ..loop import simulate
+from ..loop import Log, simulate
 from ..loop.faults import Faults
 from ..runtime import build
 from ..spec import Spec
@@ -25,6 +25,12 @@ def run_closed_loop(spec: Spec, estimator: str, controller: str, *, seed: int = 
                    plant=plant, faults=faults, progress=progress)
     result = results(log)
     result["seed"] = seed
+    return result, write_run(result, log, out, bag)
+
+
+def write_run(result: dict[str, Any], log: Log, out: Path | None, bag: Path | None) -> list[Path]:
+    """A run's results.json and plots in out, its rosbag2 in bag (each if given; simulate's
+    and the field's alike); the plots written."""
     plots: list[Path] = []
     if out is not None:
         out = Path(out)
@@ -35,4 +41,4 @@ def run_closed_loop(spec: Spec, estimator: str, controller: str, *, seed: int = 
         from .bag import write_bag
 
         write_bag(log, bag)
-    return result, plots
+    return plots
