@@ -46,9 +46,14 @@ struct MHE_VS_EKF_WS_TYPE {
     /* the measurement last taken, to tell a plausible one from a jump (plausible()) */
     double last_position[3];   /* its position (eq. 14), moved since with the observer's odometry */
     double last_range;
+    int confirmed;             /* a later measurement agreed with the start's (plausible()) */
     double travel;             /* m: the most the robot moved since it (its speeds' integral) */
     double spread2;            /* m^2: the variance the linear speeds' noise added since it */
     double turn_spread2;       /* m^2: across the line of sight, the observer's turn noise's */
+    /* the sigmas the jump gate assumes: those set_noise was last given (init: the spec's) */
+    double speed_sigma;        /* m/s: the robot's linear speeds' odometry noise together */
+    double observer_speed_sigma, observer_turn_sigma;   /* m/s, rad/s: the observer's */
+    double range_sigma, angle_sigma;   /* the largest of the angles' */
     double xi_last[MHE_VS_EKF_WS_NXI];   /* the observer's odometry of the last sample given */
 };
 

@@ -57,6 +57,26 @@ static int usable(ESTIMATOR const *e)
     return e->ready == READY_MAGIC ? MIXED_TEAM_OK : MIXED_TEAM_NOT_INITIALIZED;
 }
 
+/* The jump gate's sigmas from those of the odometry (the robot's speeds, then the observer's;
+ * the turn rate last in both) and the measurement (range, then the angles). */
+static void set_jump_noise(ESTIMATOR *e, const double *odometry_sigma, const double *measurement_sigma)
+{
+    const double *observer = odometry_sigma + NU;
+    double robot2 = 0.0, observer2 = 0.0, angle = 0.0;
+    int i;
+    for (i = 0; i < NU; ++i) robot2 += robot_linear[i] * odometry_sigma[i] * odometry_sigma[i];
+    for (i = 0; i < 3; ++i) {
+        const double s = observer_axis[i] >= 0 ? observer[observer_axis[i]] : 0.0;
+        observer2 += s * s;
+    }
+    for (i = 1; i < NY; ++i) angle = measurement_sigma[i] > angle ? measurement_sigma[i] : angle;
+    e->speed_sigma = sqrt(robot2);
+    e->observer_speed_sigma = sqrt(observer2);
+    e->observer_turn_sigma = observer[NXI - 1];
+    e->range_sigma = measurement_sigma[0];
+    e->angle_sigma = angle;
+}
+
 void ESTIMATOR_FN(init)(ESTIMATOR *e)
 {
     int h;
@@ -76,6 +96,7 @@ void ESTIMATOR_FN(init)(ESTIMATOR *e)
     e->live = HYPOTHESES;
     for (h = 0; h < HYPOTHESES; ++h) e->heading[h] = hypothesis_heading[h];
     for (h = 0; h < NX; ++h) e->P[h * NX + h] = 1.0;
+    set_jump_noise(e, initial_odometry_sigma, initial_measurement_sigma);
 }
 
 int ESTIMATOR_FN(set_kind)(ESTIMATOR *e, int kind)
@@ -116,7 +137,8 @@ static MHE *mhe_of(ESTIMATOR *e, int p)
     return &e->mhe;
 }
 
-/* The EKF checks the sigmas as every MHE does: refused by it, nothing has changed. */
+/* The EKF checks the sigmas as every MHE does: refused by it, nothing has changed. The jump
+ * gate takes them too (a sensor noisier than the spec's must not read as jumps). */
 int ESTIMATOR_FN(set_noise)(ESTIMATOR *e, const double *odometry_sigma, const double *measurement_sigma)
 {
     int h, status = usable(e);
@@ -125,6 +147,7 @@ int ESTIMATOR_FN(set_noise)(ESTIMATOR *e, const double *odometry_sigma, const do
     for (h = 0; h <= HYPOTHESES && status == MIXED_TEAM_OK; ++h) {
         status = MHE_CALL(set_noise)(mhe_of(e, h), odometry_sigma, measurement_sigma);
     }
+    if (status == MIXED_TEAM_OK) set_jump_noise(e, odometry_sigma, measurement_sigma);
     return status;
 }
 
@@ -231,9 +254,9 @@ static void follow_motion(ESTIMATOR *e, const double *u, const double *xi, int x
     r = sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]);
     e->travel += DT * (u ? linear_speed(u, NU) : ROBOT_SPEED);
     if (!xi_given) e->travel += DT * (linear_speed(xi, NXI) + fabs(xi[NXI - 1]) * r);
-    e->spread2 += DT * DT * ((u ? SPEED_SIGMA * SPEED_SIGMA : 0.0)
-                             + OBSERVER_SPEED_SIGMA * OBSERVER_SPEED_SIGMA);
-    e->turn_spread2 += DT * DT * OBSERVER_TURN_SIGMA * OBSERVER_TURN_SIGMA * r * r;
+    e->spread2 += DT * DT * ((u ? e->speed_sigma * e->speed_sigma : 0.0)
+                             + e->observer_speed_sigma * e->observer_speed_sigma);
+    e->turn_spread2 += DT * DT * e->observer_turn_sigma * e->observer_turn_sigma * r * r;
 }
 
 /* 1 when y could follow the measurement last taken: its position within an ellipsoid around
@@ -254,36 +277,60 @@ static int plausible(ESTIMATOR const *e, const double *y)
         d2 += (p[i] - q[i]) * (p[i] - q[i]);
         along += sight > 0.0 ? (p[i] - q[i]) * q[i] / sight : 0.0;
     }
-    along_reach = e->travel + JUMP_SIGMAS * sqrt(e->spread2 + 2.0 * RANGE_SIGMA * RANGE_SIGMA);
+    along_reach = e->travel + JUMP_SIGMAS * sqrt(e->spread2 + 2.0 * e->range_sigma * e->range_sigma);
     across_reach = e->travel + JUMP_SIGMAS * sqrt(e->spread2 + e->turn_spread2
                                                   + (y[0] * y[0] + e->last_range * e->last_range)
-                                                    * ANGLE_SIGMA * ANGLE_SIGMA);
+                                                    * e->angle_sigma * e->angle_sigma);
     return along * along / (along_reach * along_reach)
            + (d2 - along * along) / (across_reach * across_reach) <= 1.0;
 }
 
 /* The sample's data as the estimators take them: a measurement with a component not finite or
  * outside its box, or implausible, is missing (counted as gated: one bad component costs the
- * measurement, not the sample's odometry); odometry outside its box is missing (held). */
-static void screen_inputs(ESTIMATOR *e, const double **y, const double **u, const double **xi)
+ * measurement, not the sample's odometry); odometry outside its box is missing (held). Returns
+ * 1 when the measurement should start the estimate again instead: it is implausible after a
+ * start no measurement has yet agreed with (an outlier first is no anchor: every true
+ * measurement after it would read as a jump for as long as the robot could not have got there,
+ * the whole run for a few metres' outlier). */
+static int screen_inputs(ESTIMATOR *e, const double **y, const double **u, const double **xi)
 {
     if (*u && mixed_team_check_box(NU, *u, speed_box) != MIXED_TEAM_OK) *u = NULL;
     if (*xi && mixed_team_check_box(NXI, *xi, speed_box + NU) != MIXED_TEAM_OK) *xi = NULL;
     if (*xi) memcpy(e->xi_last, *xi, sizeof(e->xi_last));
     follow_motion(e, *u, e->xi_last, *xi != NULL);
-    if (!*y) return;
-    if (mixed_team_check_measurement(NY, *y, angle_row, MIN_RANGE, MAX_RANGE) != MIXED_TEAM_OK ||
-        !plausible(e, *y)) {
+    if (!*y) return 0;
+    if (mixed_team_check_measurement(NY, *y, angle_row, MIN_RANGE, MAX_RANGE) != MIXED_TEAM_OK) {
         *y = NULL;
         ++e->gated;
-        return;
+        return 0;
     }
+    if (!plausible(e, *y)) {
+        if (!e->confirmed) return 1;
+        *y = NULL;
+        ++e->gated;
+        return 0;
+    }
+    e->confirmed = 1;
     remember(e, *y);
+    return 0;
 }
 
 /* Eq. 14 from the first measurement (every hypothesis at its heading). Returns MIXED_TEAM_OK,
  * MIXED_TEAM_NOT_FINITE, MIXED_TEAM_NOT_POSITIVE_DEFINITE. A refused measurement changes nothing: a running
  * estimator goes on. */
+/* The estimate from y alone (a checked measurement), its anchor for the jump gate not yet
+ * confirmed. */
+static void begin(ESTIMATOR *e, const double *y)
+{
+    remember(e, y);
+    e->confirmed = 0;
+    e->status = start(e, y);
+    e->started = e->status == MIXED_TEAM_OK; /* a failed start is tried again with the next measurement */
+    e->samples = 1;
+    e->best = 0;
+    publish(e);
+}
+
 int ESTIMATOR_FN(start)(ESTIMATOR *e, const double *y)
 {
     const double t0 = mixed_team_seconds();
@@ -291,12 +338,7 @@ int ESTIMATOR_FN(start)(ESTIMATOR *e, const double *y)
     if (status == MIXED_TEAM_OK && !y) status = MIXED_TEAM_NULL_ARGUMENT;
     if (status == MIXED_TEAM_OK) status = mixed_team_check_measurement(NY, y, angle_row, MIN_RANGE, MAX_RANGE);
     if (status != MIXED_TEAM_OK) return status;
-    remember(e, y);
-    e->status = start(e, y);
-    e->started = e->status == MIXED_TEAM_OK; /* a failed start is tried again with the next measurement */
-    e->samples = 1;
-    e->best = 0;
-    publish(e);
+    begin(e, y);
     e->feedback_time = mixed_team_seconds() - t0;
     e->preparation_time = 0.0;
     return e->status;
@@ -443,6 +485,35 @@ static void reduction_work(ESTIMATOR *e)
     }
 }
 
+#if SAMPLE_RESTARTS
+/* Every turned copy of the single MHE's window converged too, the lowest cost kept. Only one
+ * hypothesis is resident at a time (mhe_of): the copy is made by copy_hypothesis and the costs
+ * are kept as numbers, never as two pointers at once. */
+static void restart_sample(ESTIMATOR *e)
+{
+    double best = MHE_CALL(cost)(hypothesis(e, 0));
+    int r;
+    for (r = 0; r < RESTARTS; ++r) {
+        MHE *c;
+        double cost;
+        int st;
+        if (fabs(restart_delta(r)) < 1e-12) continue;
+        copy_hypothesis(e, 1, 0);
+        c = hypothesis(e, 1);
+        if (MHE_CALL(rotate_heading)(c, restart_delta(r)) != MIXED_TEAM_OK) continue;
+        st = MHE_CALL(iterate)(c, SAMPLE_ITERATIONS, SAMPLE_TOLERANCE);
+        e->sample_iterations += MHE_CALL(last_iterations)(c);
+        cost = usable_cost(c, st);
+        if (cost < best - 1e-9) {
+            const int t = e->slot[0];
+            e->slot[0] = e->slot[1];
+            e->slot[1] = t;
+            best = cost;
+        }
+    }
+}
+#endif
+
 /* The single MHE's iterations beyond the real-time one, while its window is not settled. */
 static void settle(ESTIMATOR *e)
 {
@@ -452,24 +523,7 @@ static void settle(ESTIMATOR *e)
     (void)MHE_CALL(iterate)(m, SAMPLE_ITERATIONS - 1, SAMPLE_TOLERANCE);
     e->sample_iterations += MHE_CALL(last_iterations)(m);
 #if SAMPLE_RESTARTS
-    {   /* every turned copy of the window converged too, the lowest cost kept */
-        int r;
-        for (r = 0; r < RESTARTS; ++r) {
-            MHE *c = hypothesis(e, 1);
-            if (fabs(restart_delta(r)) < 1e-12) continue;
-            memcpy(c, hypothesis(e, 0), sizeof(MHE));
-            if (MHE_CALL(rotate_heading)(c, restart_delta(r)) != MIXED_TEAM_OK) continue;
-            {
-                const int st = MHE_CALL(iterate)(c, SAMPLE_ITERATIONS, SAMPLE_TOLERANCE);
-                e->sample_iterations += MHE_CALL(last_iterations)(c);
-                if (usable_cost(c, st) < MHE_CALL(cost)(hypothesis(e, 0)) - 1e-9) {
-                    const int t = e->slot[0];
-                    e->slot[0] = e->slot[1];
-                    e->slot[1] = t;
-                }
-            }
-        }
-    }
+    restart_sample(e);
 #endif
 }
 
@@ -546,7 +600,12 @@ int ESTIMATOR_FN(feedback)(ESTIMATOR *e, const double *y, const double *u, const
     if (!e->started) return MIXED_TEAM_NOT_STARTED;
     memcpy(e->x_kept, e->x, sizeof(e->x));
     memcpy(e->P_kept, e->P, sizeof(e->P));
-    screen_inputs(e, &y, &u, &xi);
+    if (screen_inputs(e, &y, &u, &xi)) {   /* the start's measurement was the outlier */
+        begin(e, y);
+        ++e->reacquired;
+        e->feedback_time = mixed_team_seconds() - t0;
+        return e->status;
+    }
     status = e->kind == MIXED_TEAM_ESTIMATE_EKF ? ekf_feedback(e, y, u, xi) : mhe_feedback(e, y, u, xi);
     e->status = published_sane(e, status);
     e->feedback_time = mixed_team_seconds() - t0;

@@ -29,16 +29,14 @@
 #define MIN_RANGE 0.01
 #define MAX_RANGE 50.0
 #define ROBOT_SPEED 0.6
-#define SPEED_SIGMA 0.01
-#define RANGE_SIGMA 0.0167
-#define ANGLE_SIGMA 0.0175
 #define JUMP_SIGMAS 5.0
-#define OBSERVER_SPEED_SIGMA 0.01
-#define OBSERVER_TURN_SIGMA 0.0873
 
 static const double hypothesis_heading[HYPOTHESES] = { 0.0, 1.5707963267948966, 3.141592653589793, -1.5707963267948966 };
 static const int angle_row[NY] = { 0, 1 };
 static const double speed_box[NW] = { 6.0, 7.0, 500.0, 31.41592653589793 };
 static const int observer_axis[3] = { 0, -1, -1 };   /* x, y, z in xi; -1: none */
+static const int robot_linear[NU] = { 1, 0 };   /* 1: a linear speed */
+static const double initial_odometry_sigma[NW] = { 0.01, 0.0873, 0.01, 0.0873 };
+static const double initial_measurement_sigma[NY] = { 0.0167, 0.0175 };
 
 #include "paper_experiment_estimator.inc"

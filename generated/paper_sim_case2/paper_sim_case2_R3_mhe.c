@@ -25,6 +25,7 @@
 #define MAX_ITERATIONS 10000
 #define ARRIVAL_SMOOTHING 1
 #define ARRIVAL_THRESHOLD 18.466826952903602
+#define ARRIVAL_SETTLED_STEP 1.0
 
 #include "paper_sim_case2_mhe.inc"
 #include "paper_sim_case2_mhe_converged.inc"
