@@ -254,15 +254,15 @@ static const double hypothesis_heading[HYPOTHESES] = {2.9, -3.1};  /* across +-p
 #define MIN_RANGE 0.01
 #define MAX_RANGE 50.0
 #define ROBOT_SPEED 1.0
-#define SPEED_SIGMA 0.5
-#define RANGE_SIGMA 0.1
-#define ANGLE_SIGMA 0.05
 #define JUMP_SIGMAS 5.0
-#define OBSERVER_SPEED_SIGMA 0.0
-#define OBSERVER_TURN_SIGMA 0.0
 static const int angle_row[NY] = {0, 1};
 static const double speed_box[NW] = {10.0, 10.0};
 static const int observer_axis[3] = {-1, -1, -1};   /* the observer only turns */
+/* the jump gate's sigmas until set_noise: 0.5 for the robot's speed (counted as linear here),
+ * none for the observer's; 0.1 in range, 0.05 in bearing */
+static const int robot_linear[NU] = {1};
+static const double initial_odometry_sigma[NW] = {0.5, 0.0};
+static const double initial_measurement_sigma[NY] = {0.1, 0.05};
 
 typedef struct test_estimator test_estimator;
 #define MRS_WS_TYPE test_estimator
