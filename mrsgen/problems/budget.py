@@ -75,6 +75,7 @@ class Budget:
 
     @property
     def change_seconds(self) -> float:
+        """One active-set change's bound in seconds at the assumed flop rate."""
         return self.change_flops / self.flop_rate
 
     @property

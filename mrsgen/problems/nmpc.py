@@ -136,6 +136,7 @@ class NmpcProblem:
 
     @property
     def nu_of(self) -> tuple[int, ...]:
+        """Each robot's number of speeds (a mixed team's differ)."""
         return tuple(len(s) for s in self.robot_speeds)
 
     @property
@@ -145,6 +146,7 @@ class NmpcProblem:
 
     @property
     def mnu(self) -> int:
+        """The team's speeds at one stage: the QP's inputs per stage."""
         return sum(self.nu_of)
 
     @property
@@ -169,6 +171,7 @@ class NmpcProblem:
 
     @property
     def nc_stage(self) -> int:
+        """Collision rows at one stage (one per robot pair and robot-observer)."""
         return len(self.rows)
 
     @property
@@ -188,6 +191,7 @@ class NmpcProblem:
 
     @property
     def nq(self) -> int:
+        """QP variables: the inputs over the horizon and the rows' slacks."""
         return self.nv + self.ns
 
     @property
@@ -203,14 +207,17 @@ class NmpcProblem:
 
     @property
     def riccati_size(self) -> int:
+        """Doubles of the structured QP's per-robot input blocks over the horizon."""
         return self.N * sum(n * n for n in self.nu_of)
 
     @property
     def row_a(self) -> tuple[int, ...]:
+        """Each row's first robot."""
         return tuple(r.a for r in self.rows)
 
     @property
     def row_b(self) -> tuple[int, ...]:
+        """Each row's second robot (-1: the observing robot)."""
         return tuple(r.b for r in self.rows)
 
     @property
@@ -317,6 +324,7 @@ def position_box(spec: Spec, models: list[RobotModel]) -> float:
 
 
 def nmpc_problem(spec: Spec, models: list[RobotModel]) -> NmpcProblem:
+    """The team NMPC's IR: what nmpc.c.j2 renders and the runtime checks against."""
     prefix = f"{spec.name}_nmpc"
     layout = team_layout(models)
     m0 = models[0]

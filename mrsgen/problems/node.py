@@ -74,6 +74,7 @@ class NodeProblem:
 
 
 def node_problem(spec: Spec) -> NodeProblem:
+    """The station node's IR: its topics, slots and numbers (node.c.j2 renders them)."""
     models = team_models(spec)
     layout = team_layout(models)
     return NodeProblem(
