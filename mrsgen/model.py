@@ -50,8 +50,29 @@ def wrap_angle(angle: float | np.ndarray) -> float | np.ndarray:
     return np.arctan2(np.sin(angle), np.cos(angle))
 
 
+class StateIndices:
+    """Where a robot's (or a team's) states are by name: RobotModel and TeamLayout alike."""
+
+    states: tuple[str, ...]
+
+    @property
+    def nx(self) -> int:
+        """States."""
+        return len(self.states)
+
+    @property
+    def heading(self) -> int:
+        """The heading's index among the states."""
+        return self.states.index("phi")
+
+    @property
+    def position(self) -> tuple[int, ...]:
+        """The position states' indices."""
+        return tuple(i for i, s in enumerate(self.states) if s != "phi")
+
+
 @dataclass(frozen=True)
-class RobotModel:
+class RobotModel(StateIndices):
     """One observed robot relative to the observing robot."""
 
     name: str
@@ -71,11 +92,6 @@ class RobotModel:
     turn_limit: float = 0.0            # rad/s: the tangent's rate saturates there (0: never)
 
     @property
-    def nx(self) -> int:
-        """States."""
-        return len(self.states)
-
-    @property
     def nu(self) -> int:
         """Speeds."""
         return len(self.speeds)
@@ -90,15 +106,6 @@ class RobotModel:
         """Measurements."""
         return len(self.measurements)
 
-    @property
-    def heading(self) -> int:
-        """The heading's index among the states."""
-        return self.states.index("phi")
-
-    @property
-    def position(self) -> tuple[int, ...]:
-        """The position states' indices."""
-        return tuple(i for i, s in enumerate(self.states) if s != "phi")
 
     @property
     def angle_measurements(self) -> tuple[int, ...]:
@@ -320,7 +327,7 @@ def team_models(spec: Spec) -> list[RobotModel]:
 
 
 @dataclass(frozen=True)
-class TeamLayout:
+class TeamLayout(StateIndices):
     """How team arrays hold robots of different kinds: states in the team's state space (the
     robots' states united, x y [z] phi: a ground robot's z is 0, the plane it drives in), speeds
     and measurements each robot's own first, padded with zeros to the widest. A team of one kind
@@ -332,11 +339,6 @@ class TeamLayout:
     ny: tuple[int, ...]
 
     @property
-    def nx(self) -> int:
-        """States."""
-        return len(self.states)
-
-    @property
     def nu_max(self) -> int:
         """The most speeds a robot has: the width of the team's speed rows."""
         return max(self.nu)
@@ -346,15 +348,6 @@ class TeamLayout:
         """The most measurements a robot has: the width of the team's measurement rows."""
         return max(self.ny)
 
-    @property
-    def heading(self) -> int:
-        """The heading's index among the states."""
-        return self.states.index("phi")
-
-    @property
-    def position(self) -> tuple[int, ...]:
-        """The position states' indices."""
-        return tuple(i for i, s in enumerate(self.states) if s != "phi")
 
     def own(self, i: int, x_team: np.ndarray) -> np.ndarray:
         """Robot i's own states from its team-space row (the last axis)."""
