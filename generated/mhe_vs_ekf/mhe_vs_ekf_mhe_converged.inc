@@ -14,18 +14,13 @@ static double loss(double z2)
  * GATE_THRESHOLD (so windows that gated different samples compare). */
 static double objective(MHE const *e, int n)
 {
-    double L[NX * NX], v[NX], h[NY], H[NY * NX];
-    double cost = 0.0;
+    double L[NX * NX], v[NX], z[NX], h[NY], H[NY * NX];
+    double cost;
     int k, i;
     memcpy(L, e->P0, sizeof(L));
     if (mhe_vs_ekf_cholesky(NX, L) != MHE_VS_EKF_OK) return HUGE_VAL;
     for (i = 0; i < NX; ++i) v[i] = e->x[0][i] - e->xbar[i];
-    {
-        double z[NX];
-        memcpy(z, v, sizeof(z));
-        mhe_vs_ekf_cholesky_solve(NX, 1, L, z);
-        for (i = 0; i < NX; ++i) cost += v[i] * z[i];
-    }
+    cost = mhe_vs_ekf_mahalanobis2(NX, L, v, z);
     for (k = 0; k < n; ++k) {
         if (!e->yvalid[k]) {
             if (e->ygated[k]) cost += GATE_THRESHOLD;

@@ -832,19 +832,6 @@ static int prior_sane(const double *P)
     return mixed_team_check_state_covariance(NX, P, state_box, L) == MIXED_TEAM_OK;
 }
 
-#if ARRIVAL_SMOOTHING
-/* v' P^-1 v for P = L L' (L from mixed_team_cholesky). */
-static double mahalanobis2(const double *L, const double *v)
-{
-    double z[NX], m2 = 0.0;
-    int i;
-    memcpy(z, v, sizeof(z));
-    mixed_team_cholesky_solve(NX, 1, L, z);
-    for (i = 0; i < NX; ++i) m2 += v[i] * z[i];
-    return m2;
-}
-#endif
-
 /* Where the window's smoothed state x_1 lies outside the quantile ARRIVAL_THRESHOLD of the
  * filter's prediction (xn, Pn), the window's data disagree with the prior it carried on (a
  * heading settled in the wrong basin under noisy sensors, which no later window could leave):
@@ -854,12 +841,13 @@ static double mahalanobis2(const double *L, const double *v)
 static void arrival_mean(MHE const *e, const double *Pn, double *xn)
 {
 #if ARRIVAL_SMOOTHING
-    double L[NX * NX], d[NX];
+    double L[NX * NX], d[NX], z[NX];
     int i;
     memcpy(L, Pn, sizeof(L));
     if (e->n < 2 || mixed_team_cholesky(NX, L) != MIXED_TEAM_OK) return;
     for (i = 0; i < NX; ++i) d[i] = e->x[1][i] - xn[i];
-    if (mahalanobis2(L, d) > ARRIVAL_THRESHOLD && mahalanobis2(L, e->dx[1]) <= ARRIVAL_SETTLED_STEP)
+    if (mixed_team_mahalanobis2(NX, L, d, z) > ARRIVAL_THRESHOLD
+        && mixed_team_mahalanobis2(NX, L, e->dx[1], z) <= ARRIVAL_SETTLED_STEP)
         memcpy(xn, e->x[1], sizeof(double) * NX);
 #else
     (void)e;

@@ -103,6 +103,17 @@ static inline void paper_sim_case2_cholesky_solve(int n, int m, const double *L,
     }
 }
 
+/* v' (L L')^-1 v for L n x n from paper_sim_case2_cholesky; z (n) is scratch, left holding (L L')^-1 v. */
+static inline double paper_sim_case2_mahalanobis2(int n, const double *L, const double *v, double *z)
+{
+    double m2 = 0.0;
+    int i;
+    for (i = 0; i < n; ++i) z[i] = v[i];
+    paper_sim_case2_cholesky_solve(n, 1, L, z);
+    for (i = 0; i < n; ++i) m2 += v[i] * z[i];
+    return m2;
+}
+
 /* Covariance through a linear step: Pn = F P F' + G diag(q) G' (symmetrised), F n x n, G n x m;
  * also gives FP = F P and GQ = G diag(q), which smoothers reuse. */
 static inline void paper_sim_case2_propagate_covariance(int n, int m, const double *F, const double *P,

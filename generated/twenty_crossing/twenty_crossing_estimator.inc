@@ -315,9 +315,6 @@ static int screen_inputs(ESTIMATOR *e, const double **y, const double **u, const
     return 0;
 }
 
-/* Eq. 14 from the first measurement (every hypothesis at its heading). Returns TWENTY_CROSSING_OK,
- * TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_NOT_POSITIVE_DEFINITE. A refused measurement changes nothing: a running
- * estimator goes on. */
 /* The estimate from y alone (a checked measurement), its anchor for the jump gate not yet
  * confirmed. */
 static void begin(ESTIMATOR *e, const double *y)
@@ -331,6 +328,9 @@ static void begin(ESTIMATOR *e, const double *y)
     publish(e);
 }
 
+/* Eq. 14 from the first measurement (every hypothesis at its heading). Returns TWENTY_CROSSING_OK,
+ * TWENTY_CROSSING_NOT_FINITE, TWENTY_CROSSING_NOT_POSITIVE_DEFINITE. A refused measurement changes nothing: a running
+ * estimator goes on. */
 int ESTIMATOR_FN(start)(ESTIMATOR *e, const double *y)
 {
     const double t0 = twenty_crossing_seconds();
@@ -485,7 +485,6 @@ static void reduction_work(ESTIMATOR *e)
     }
 }
 
-#if SAMPLE_RESTARTS
 /* Every turned copy of the single MHE's window converged too, the lowest cost kept. Only one
  * hypothesis is resident at a time (mhe_of): the copy is made by copy_hypothesis and the costs
  * are kept as numbers, never as two pointers at once. */
@@ -512,7 +511,6 @@ static void restart_sample(ESTIMATOR *e)
         }
     }
 }
-#endif
 
 /* The single MHE's iterations beyond the real-time one, while its window is not settled. */
 static void settle(ESTIMATOR *e)
@@ -522,9 +520,7 @@ static void settle(ESTIMATOR *e)
     /* a failure restores the real-time iteration's window and estimate (twenty_crossing_mhe_converged.inc) */
     (void)MHE_CALL(iterate)(m, SAMPLE_ITERATIONS - 1, SAMPLE_TOLERANCE);
     e->sample_iterations += MHE_CALL(last_iterations)(m);
-#if SAMPLE_RESTARTS
-    restart_sample(e);
-#endif
+    if (SAMPLE_RESTARTS) restart_sample(e);
 }
 
 static int mhe_feedback(ESTIMATOR *e, const double *y, const double *u, const double *xi)
