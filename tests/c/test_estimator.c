@@ -84,7 +84,11 @@ static void mock_mhe_set_heading(mock_mhe *m, double phi)
     m->xbar[HEADING] = phi;
 }
 
-static void mock_mhe_rotate_heading(mock_mhe *m, double delta) { m->x[HEADING] += delta; }
+static int mock_mhe_rotate_heading(mock_mhe *m, double delta)
+{
+    m->x[HEADING] += delta;
+    return MRS_OK;
+}
 
 static int mock_mhe_get_window(mock_mhe const *m, double *x, double *w, double *xbar, double *P0)
 {

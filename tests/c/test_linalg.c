@@ -1,6 +1,6 @@
 /* Unit test of c_runtime/mrs_linalg.h and mrs_status.c: the dense kernels against plain loops
- * and Gaussian elimination, wrap_angle's range and periodicity, all_finite on NaN and inf,
- * cholesky refusing matrices that are not positive definite, and the status strings. */
+ * and Gaussian elimination (the solve, the squared Mahalanobis distance), wrap_angle's range
+ * and periodicity, all_finite on NaN and inf, cholesky refusing matrices that are not positive definite, and the status strings. */
 #include <math.h>
 #include <string.h>
 
@@ -53,6 +53,14 @@ static void test_cholesky_solve(void)
         for (i = 0; i < NN; ++i) b[i] = B[i * NR + j];
         mrs_cholesky_solve(NN, 1, L, b);
         for (i = 0; i < NN; ++i) CHECK_NEAR(b[i], X[i * NR + j], 1e-14);
+    }
+    /* the squared Mahalanobis distance: b' A^-1 b from the Gaussian elimination's solution */
+    {
+        double b[NN], z[NN], ref = 0.0;
+        for (i = 0; i < NN; ++i) b[i] = B[i * NR];
+        for (i = 0; i < NN; ++i) ref += b[i] * Xg[i * NR];
+        CHECK_NEAR(mrs_mahalanobis2(NN, L, b, z), ref, 1e-10 * fabs(ref));
+        for (i = 0; i < NN; ++i) CHECK_NEAR(z[i], Xg[i * NR], 1e-10);
     }
     /* 1 x 1 */
     {
