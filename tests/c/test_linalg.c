@@ -1,6 +1,7 @@
 /* Unit test of c_runtime/mrs_linalg.h and mrs_status.c: the dense kernels against plain loops
  * and Gaussian elimination (the solve, the squared Mahalanobis distance), wrap_angle's range
- * and periodicity, all_finite on NaN and inf, cholesky refusing matrices that are not positive definite, and the status strings. */
+ * and periodicity, all_finite on NaN and inf, cholesky refusing matrices that are not positive
+ * definite, and the status strings. */
 #include <math.h>
 #include <string.h>
 
